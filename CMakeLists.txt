@@ -1,0 +1,99 @@
+cmake_minimum_required(VERSION 3.20)
+project(caustic VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CAUSTIC_CUDA AUTO CACHE STRING "CUDA backend (NVRTC + driver API, loaded at run time): AUTO, ON or OFF")
+set(CAUSTIC_GUI AUTO CACHE STRING "caustic-view preview window (GLFW + OpenGL): AUTO, ON or OFF")
+set_property(CACHE CAUSTIC_CUDA PROPERTY STRINGS AUTO ON OFF)
+set_property(CACHE CAUSTIC_GUI PROPERTY STRINGS AUTO ON OFF)
+option(CAUSTIC_TESTS "Build the tests" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(OpenCL REQUIRED)
+find_package(PkgConfig REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)
+find_path(TINYEXR_INCLUDE_DIR tinyexr.h REQUIRED)
+find_library(TINYEXR_LIBRARY tinyexr REQUIRED)
+find_package(Threads REQUIRED)
+
+# ---- CUDA: only the toolkit's headers are needed at build time; libcuda and NVRTC are dlopen'ed
+set(caustic_have_cuda OFF)
+if(NOT CAUSTIC_CUDA STREQUAL "OFF")
+  find_package(CUDAToolkit QUIET)
+  if(CUDAToolkit_FOUND AND EXISTS "${CUDAToolkit_INCLUDE_DIRS}/nvrtc.h")
+    set(caustic_have_cuda ON)
+  elseif(CAUSTIC_CUDA STREQUAL "ON")
+    message(FATAL_ERROR "CAUSTIC_CUDA=ON but the CUDA toolkit (cuda.h, nvrtc.h) was not found")
+  endif()
+endif()
+message(STATUS "caustic: CUDA backend ${caustic_have_cuda}")
+
+# ---- kernel sources embedded into the binary
+set(embedded_cpp "${CMAKE_BINARY_DIR}/generated/embedded_kernels.cpp")
+file(GLOB_RECURSE kernel_files CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/cl/*.h" "${CMAKE_SOURCE_DIR}/cl/*.cl"
+     "${CMAKE_SOURCE_DIR}/cuda/*.h")
+add_custom_command(OUTPUT "${embedded_cpp}"
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -DOUT=${embedded_cpp} -P ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
+  DEPENDS ${kernel_files} ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
+  COMMENT "Embedding kernel sources")
+
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE caustic_commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT caustic_commit)
+  set(caustic_commit "unknown")
+endif()
+
+file(GLOB core_sources CONFIGURE_DEPENDS
+  host/device/*.cpp host/scene/*.cpp host/render/*.cpp host/common/*.cpp)
+if(NOT caustic_have_cuda)
+  list(FILTER core_sources EXCLUDE REGEX "host/device/cuda_.*\\.cpp$")
+endif()
+add_library(caustic_core STATIC ${core_sources} "${embedded_cpp}")
+target_include_directories(caustic_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/host
+  ${CMAKE_SOURCE_DIR}/host/device ${GLM_INCLUDE_DIR} ${STB_INCLUDE_DIR} ${TINYEXR_INCLUDE_DIR})
+target_compile_definitions(caustic_core PUBLIC CAUSTIC_VERSION="${PROJECT_VERSION}" CAUSTIC_COMMIT="${caustic_commit}"
+  CL_TARGET_OPENCL_VERSION=120 GLM_FORCE_XYZW_ONLY)
+target_link_libraries(caustic_core PUBLIC OpenCL::OpenCL pugixml::pugixml tinyobjloader::tinyobjloader
+  ${STB_LIBRARY} ${TINYEXR_LIBRARY} Threads::Threads ${CMAKE_DL_LIBS})
+if(caustic_have_cuda)
+  target_include_directories(caustic_core PRIVATE ${CUDAToolkit_INCLUDE_DIRS})
+  target_compile_definitions(caustic_core PUBLIC CAUSTIC_HAVE_CUDA=1 CAUSTIC_CUDA_LIB_DIR="${CUDAToolkit_LIBRARY_DIR}")
+endif()
+
+add_executable(caustic host/cli/main.cpp)
+file(GLOB cli_sources CONFIGURE_DEPENDS host/cli/*.cpp)
+target_sources(caustic PRIVATE ${cli_sources})
+target_link_libraries(caustic PRIVATE caustic_core)
+
+# ---- preview window
+set(caustic_have_gui OFF)
+if(NOT CAUSTIC_GUI STREQUAL "OFF")
+  pkg_check_modules(GLFW3 QUIET glfw3)
+  pkg_check_modules(EPOXY QUIET epoxy)
+  if(GLFW3_FOUND AND EPOXY_FOUND AND EXISTS "${CMAKE_SOURCE_DIR}/host/gui/main.cpp")
+    set(caustic_have_gui ON)
+  elseif(CAUSTIC_GUI STREQUAL "ON")
+    message(FATAL_ERROR "CAUSTIC_GUI=ON but GLFW (libglfw3-dev) or libepoxy (libepoxy-dev) was not found")
+  endif()
+endif()
+if(caustic_have_gui)
+  file(GLOB gui_sources CONFIGURE_DEPENDS host/gui/*.cpp)
+  add_executable(caustic-view ${gui_sources})
+  target_include_directories(caustic-view PRIVATE ${GLFW3_INCLUDE_DIRS} ${EPOXY_INCLUDE_DIRS})
+  target_link_libraries(caustic-view PRIVATE caustic_core ${GLFW3_LIBRARIES} ${EPOXY_LIBRARIES})
+endif()
+message(STATUS "caustic: preview window (caustic-view) ${caustic_have_gui}")
+
+if(CAUSTIC_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,51 @@
+/* features.h - the scene feature mask: which code a scene needs (shared by host and device).
+   The host analyses a scene into a mask of these bits and compiles the kernels with
+   -DCS_FEATURE_<NAME>=0|1 for each; a build without -D flags has every feature on, which must
+   always work and give the same image (the mask is only an optimisation). */
+#ifndef CS_FEATURES_H
+#define CS_FEATURES_H
+
+#define FEATURE_DIELECTRIC     (1u << 0) /* dielectric, thindielectric, mixture transmission */
+#define FEATURE_CONDUCTOR      (1u << 1) /* mirrors and mixture specular reflection */
+#define FEATURE_MIXTURE        (1u << 2) /* the mixture (Russian-roulette) material */
+#define FEATURE_AREA_LIGHT     (1u << 3)
+#define FEATURE_DELTA_LIGHT    (1u << 4) /* point, spot and directional lights */
+#define FEATURE_ENV_LIGHT      (1u << 5) /* constant environment */
+#define FEATURE_THINLENS       (1u << 6)
+#define FEATURE_ANALYTIC       (1u << 7) /* sphere and disk primitives beside triangles */
+#define FEATURE_VERTEX_NORMALS (1u << 8) /* interpolated shading normals */
+#define FEATURE_COUNT 9
+#define FEATURE_ALL ((1u << FEATURE_COUNT) - 1u)
+
+#ifndef CS_FEATURE_DIELECTRIC
+#define CS_FEATURE_DIELECTRIC 1
+#endif
+#ifndef CS_FEATURE_CONDUCTOR
+#define CS_FEATURE_CONDUCTOR 1
+#endif
+#ifndef CS_FEATURE_MIXTURE
+#define CS_FEATURE_MIXTURE 1
+#endif
+#ifndef CS_FEATURE_AREA_LIGHT
+#define CS_FEATURE_AREA_LIGHT 1
+#endif
+#ifndef CS_FEATURE_DELTA_LIGHT
+#define CS_FEATURE_DELTA_LIGHT 1
+#endif
+#ifndef CS_FEATURE_ENV_LIGHT
+#define CS_FEATURE_ENV_LIGHT 1
+#endif
+#ifndef CS_FEATURE_THINLENS
+#define CS_FEATURE_THINLENS 1
+#endif
+#ifndef CS_FEATURE_ANALYTIC
+#define CS_FEATURE_ANALYTIC 1
+#endif
+#ifndef CS_FEATURE_VERTEX_NORMALS
+#define CS_FEATURE_VERTEX_NORMALS 1
+#endif
+
+/* specular surfaces of any kind: eye rays may branch (and, later, caustic photons exist) */
+#define CS_FEATURE_SPECULAR (CS_FEATURE_DIELECTRIC || CS_FEATURE_CONDUCTOR || CS_FEATURE_MIXTURE)
+
+#endif

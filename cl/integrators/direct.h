@@ -1,0 +1,64 @@
+/* direct.h - direct illumination at a diffuse point: one area-light sample chosen by power,
+   every point/spot/directional light, and one cosine-weighted sample of the environment. */
+#ifndef CS_DIRECT_H
+#define CS_DIRECT_H
+
+typedef struct {
+    CS_GLOBAL const SceneInfo *info;
+    CS_GLOBAL const BvhNode *nodes;
+    CS_GLOBAL const Prim *prims;
+    CS_GLOBAL const PrimNormals *normals;
+    CS_GLOBAL const Shape *shapes;
+    CS_GLOBAL const Material *materials;
+    CS_GLOBAL const Light *lights;
+    CS_GLOBAL const float *light_cdf; /* inclusive cdf over the area lights, by power */
+} SceneRefs;
+
+CS_INLINE int light_visible(SceneRefs sr, Surface s, LightSample ls) {
+    if (ls.infinite) {
+        Ray r = spawn_ray(s, ls.wi);
+        return !bvh_any_hit(sr.nodes, sr.prims, r);
+    }
+    float dist;
+    Ray r = spawn_ray_to(s, ls.target, &dist);
+    return !bvh_any_hit(sr.nodes, sr.prims, r);
+}
+
+/* Returns the estimate of the integral of Li cos(theta) over the hemisphere about n. */
+CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, float3 n, RngStream rs, int bounce) {
+    float3 sum = f3s(0.0f);
+    float side = dot(n, s.ng) >= 0.0f ? 1.0f : -1.0f; /* geometric side the light must be on */
+#if CS_FEATURE_AREA_LIGHT
+    if (info.num_area_lights > 0) {
+        float u = rng_bounce(rs, bounce, DIM_LIGHT_SELECT);
+        int i = sample_cdf(sr.light_cdf, info.num_area_lights, u);
+        float prob = sr.light_cdf[i] - (i > 0 ? sr.light_cdf[i - 1] : 0.0f);
+        LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, i, s.p,
+                                      rng_bounce(rs, bounce, DIM_LIGHT_U), rng_bounce(rs, bounce, DIM_LIGHT_V));
+        float c = dot(n, ls.wi);
+        if (ls.valid && prob > 0.0f && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f && light_visible(sr, s, ls))
+            sum += ls.value * (c / prob);
+    }
+#endif
+#if CS_FEATURE_DELTA_LIGHT
+    for (int j = info.num_area_lights; j < info.num_lights; ++j) {
+        LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, j, s.p, 0.0f, 0.0f);
+        float c = dot(n, ls.wi);
+        if (ls.valid && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f && light_visible(sr, s, ls))
+            sum += ls.value * c;
+    }
+#endif
+#if CS_FEATURE_ENV_LIGHT
+    if (!f3_is_black(f3(info.env_radiance))) {
+        float3 lv = sample_cosine_hemisphere(rng_bounce(rs, bounce, DIM_ENV_U), rng_bounce(rs, bounce, DIM_ENV_V));
+        float3 wi = to_world_frame(lv, n);
+        if (side * dot(s.ng, wi) > 0.0f) {
+            Ray r = spawn_ray(s, wi);
+            if (!bvh_any_hit(sr.nodes, sr.prims, r)) sum += f3(info.env_radiance) * CS_PI;
+        }
+    }
+#endif
+    return sum;
+}
+
+#endif

@@ -1,0 +1,63 @@
+/* whitted.h - Whitted-style ray tracing: emission seen directly or through specular chains,
+   direct light at diffuse surfaces, and every specular lobe followed (reflection and refraction
+   both), depth-first through an explicit stack. */
+#ifndef CS_WHITTED_H
+#define CS_WHITTED_H
+
+#define WHITTED_MAX_DEPTH 24
+#define WHITTED_STACK (WHITTED_MAX_DEPTH + 2)
+
+typedef struct {
+    Ray ray;
+    float3 throughput;
+    int depth;      /* path vertices so far, the camera's excluded: a camera ray's hit is 1 */
+    uint32_t key;   /* which branch of the specular tree: selects an independent rng stream */
+} WhittedEntry;
+
+CS_INLINE float3 whitted_radiance(SceneRefs sr, SceneInfo info, Ray camera, RngStream rs) {
+    int max_depth = info.max_depth < 0 ? WHITTED_MAX_DEPTH : i_min(info.max_depth, WHITTED_MAX_DEPTH);
+    WhittedEntry stack[WHITTED_STACK];
+    int top = 0;
+    stack[top].ray = camera;
+    stack[top].throughput = f3s(1.0f);
+    stack[top].depth = 1;
+    stack[top].key = 0u;
+    ++top;
+    float3 L = f3s(0.0f);
+    while (top > 0) {
+        WhittedEntry e = stack[--top];
+        Hit h;
+        if (!bvh_closest_hit(sr.nodes, sr.prims, e.ray, &h, 0)) {
+#if CS_FEATURE_ENV_LIGHT
+            L += e.throughput * f3(info.env_radiance);
+#endif
+            continue;
+        }
+        Surface s = surface_from_hit(sr.prims, sr.shapes, sr.normals, e.ray, h);
+        Shape sh = sr.shapes[s.shape];
+        float3 wo = -e.ray.d;
+#if CS_FEATURE_AREA_LIGHT
+        if (sh.light_first >= 0 && dot(wo, s.ng) > 0.0f) L += e.throughput * f3(sh.radiance);
+#endif
+        if (e.depth >= max_depth) continue;
+        RngStream brs = e.key == 0u ? rs : rng_branch(rs, e.key);
+        Material m = sr.materials[sh.material];
+        Scattering sc = material_scatter(m, s, wo, 1);
+        if (!f3_is_black(sc.diffuse)) {
+            float3 E = direct_irradiance(sr, info, s, sc.n, brs, e.depth - 1);
+            L += e.throughput * sc.diffuse * E * CS_INV_PI;
+        }
+        for (int i = sc.count - 1; i >= 0; --i) {
+            float3 t = e.throughput * sc.lobe[i].weight;
+            if (f3_is_black(t) || top >= WHITTED_STACK) continue;
+            stack[top].ray = spawn_ray(s, sc.lobe[i].dir);
+            stack[top].throughput = t;
+            stack[top].depth = e.depth + 1;
+            stack[top].key = e.key * 2u + (uint32_t)i + 1u;
+            ++top;
+        }
+    }
+    return L;
+}
+
+#endif

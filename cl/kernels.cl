@@ -1,0 +1,126 @@
+/* kernels.cl - every device entry point. The host prepends the backend's prelude
+   (prelude_opencl.h or cuda/prelude_cuda.h) and the feature -D flags; everything below is the
+   one source both backends compile. */
+#include "features.h"
+#include "math.h"
+#include "types.h"
+#include "rng.h"
+#include "sampling.h"
+#include "ray.h"
+#include "intersect.h"
+#include "bvh.h"
+#include "surface.h"
+#include "materials.h"
+#include "lights.h"
+#include "camera.h"
+#include "integrators/direct.h"
+#include "integrators/whitted.h"
+
+#define SCENE_PARAMS                                                                             \
+    CS_GLOBAL const SceneInfo *info, CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, \
+    CS_GLOBAL const PrimNormals *normals, CS_GLOBAL const Shape *shapes,                         \
+    CS_GLOBAL const Material *materials, CS_GLOBAL const Light *lights, CS_GLOBAL const float *light_cdf
+
+CS_INLINE SceneRefs scene_refs(SCENE_PARAMS) {
+    SceneRefs sr;
+    sr.info = info; sr.nodes = nodes; sr.prims = prims; sr.normals = normals;
+    sr.shapes = shapes; sr.materials = materials; sr.lights = lights; sr.light_cdf = light_cdf;
+    return sr;
+}
+
+/* The camera ray of one pixel sample: jittered film position, lens sample. */
+CS_INLINE Ray pixel_sample_ray(SceneInfo sc, uint32_t pixel, RngStream rs) {
+    uint32_t px = pixel % (uint32_t)sc.width, py = pixel / (uint32_t)sc.width;
+    float fx = ((float)px + rng_uniform(rs, DIM_PIXEL_X)) / (float)sc.width;
+    float fy = ((float)py + rng_uniform(rs, DIM_PIXEL_Y)) / (float)sc.height;
+    return camera_ray(sc, fx, fy, rng_uniform(rs, DIM_LENS_U), rng_uniform(rs, DIM_LENS_V));
+}
+
+/* Whitted: sample_count samples per pixel starting at sample_begin; out = (sum of radiance,
+   number of discarded non-finite samples) per pixel, folded into double on the host. */
+CS_KERNEL render_whitted(SCENE_PARAMS, CS_GLOBAL float4 *out, uint32_t sample_begin,
+                         uint32_t sample_count, uint32_t seed) {
+    uint32_t id = cs_global_id();
+    SceneInfo sc = *info;
+    if (id >= (uint32_t)(sc.width * sc.height)) return;
+    SceneRefs sr = scene_refs(info, nodes, prims, normals, shapes, materials, lights, light_cdf);
+    float3 sum = f3s(0.0f);
+    float discarded = 0.0f;
+    for (uint32_t s = sample_begin; s < sample_begin + sample_count; ++s) {
+        RngStream rs = rng_stream(seed, id, s);
+        Ray r = pixel_sample_ray(sc, id, rs);
+        float3 L = whitted_radiance(sr, sc, r, rs);
+        if (f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f) sum += L;
+        else discarded += 1.0f;
+    }
+    out[id] = f4(sum, discarded);
+}
+
+/* ---- ray-throughput benchmark stages (no shading) ---- */
+
+/* Camera rays in tinybvh's order: the samples of a 4x4-pixel tile adjacent in memory. */
+CS_KERNEL generate_camera_rays(CS_GLOBAL const SceneInfo *info, CS_GLOBAL RayRecord *rays,
+                               uint32_t spp, uint32_t seed) {
+    uint32_t id = cs_global_id();
+    SceneInfo sc = *info;
+    uint32_t w = (uint32_t)sc.width, h = (uint32_t)sc.height;
+    if (id >= w * h * spp) return;
+    uint32_t sample = id % spp;
+    uint32_t in_tile = (id / spp) % 16u;
+    uint32_t tile = id / (spp * 16u);
+    uint32_t tiles_x = (w + 3u) / 4u;
+    uint32_t px = (tile % tiles_x) * 4u + in_tile % 4u;
+    uint32_t py = (tile / tiles_x) * 4u + in_tile / 4u;
+    if (px >= w) px = w - 1u;
+    if (py >= h) py = h - 1u;
+    RngStream rs = rng_stream(seed, py * w + px, sample);
+    Ray r = pixel_sample_ray(sc, py * w + px, rs);
+    rays[id].o = f4(r.o, r.tmin);
+    rays[id].d = f4(r.d, r.tmax);
+}
+
+CS_KERNEL trace_rays(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims,
+                     CS_GLOBAL const RayRecord *rays, CS_GLOBAL Hit *hits, uint32_t count) {
+    uint32_t id = cs_global_id();
+    if (id >= count) return;
+    RayRecord rr = rays[id];
+    Ray r = make_ray(f3(rr.o), f3(rr.d), rr.o.w, rr.d.w);
+    Hit h;
+    h.t = CS_INF; h.u = 0.0f; h.v = 0.0f; h.prim = -1;
+    bvh_closest_hit(nodes, prims, r, &h, 0);
+    hits[id] = h;
+}
+
+/* Incoherent rays: a cosine-distributed bounce from each hit of the previous trace (a miss keeps
+   its ray, so the count of rays stays the same). */
+CS_KERNEL generate_diffuse_rays(SCENE_PARAMS, CS_GLOBAL RayRecord *rays, CS_GLOBAL const Hit *hits,
+                                uint32_t count, uint32_t seed) {
+    uint32_t id = cs_global_id();
+    if (id >= count) return;
+    (void)materials; (void)lights; (void)light_cdf; (void)info;
+    Hit h = hits[id];
+    if (h.prim < 0) return;
+    RayRecord rr = rays[id];
+    Ray r = make_ray(f3(rr.o), f3(rr.d), rr.o.w, rr.d.w);
+    Surface s = surface_from_hit(prims, shapes, normals, r, h);
+    float3 n = dot(s.ng, r.d) < 0.0f ? s.ng : -s.ng;
+    RngStream rs = rng_stream(seed, id, 0x5eedu);
+    float3 lv = sample_cosine_hemisphere(rng_bounce(rs, 0, DIM_BSDF_U), rng_bounce(rs, 0, DIM_BSDF_V));
+    Ray b = spawn_ray(s, to_world_frame(lv, n));
+    rays[id].o = f4(b.o, b.tmin);
+    rays[id].d = f4(b.d, b.tmax);
+}
+
+/* BVH heat map: node visits of the camera ray through each pixel centre. */
+CS_KERNEL bvh_heatmap(SCENE_PARAMS, CS_GLOBAL float4 *out) {
+    uint32_t id = cs_global_id();
+    SceneInfo sc = *info;
+    if (id >= (uint32_t)(sc.width * sc.height)) return;
+    (void)normals; (void)shapes; (void)materials; (void)lights; (void)light_cdf;
+    uint32_t px = id % (uint32_t)sc.width, py = id / (uint32_t)sc.width;
+    Ray r = camera_ray(sc, ((float)px + 0.5f) / (float)sc.width, ((float)py + 0.5f) / (float)sc.height, 0.5f, 0.5f);
+    Hit h;
+    int steps = 0;
+    bvh_closest_hit(nodes, prims, r, &h, &steps);
+    out[id] = MAKE_FLOAT4((float)steps, 0.0f, 0.0f, 0.0f);
+}

@@ -1,0 +1,32 @@
+/* prelude_opencl.h - the common kernel vocabulary, spelled for OpenCL C 1.2.
+   Every file in cl/ is written against these names only; cuda/prelude_cuda.h and
+   host/common/prelude_cpp.h spell the same names for CUDA (NVRTC) and for host C++. */
+#ifndef CS_PRELUDE_OPENCL_H
+#define CS_PRELUDE_OPENCL_H
+
+#define CS_OPENCL 1
+#define CS_KERNEL __kernel void
+#define CS_GLOBAL __global
+#define CS_CONSTANT __constant
+#define CS_INLINE static inline
+
+typedef uint uint32_t;
+typedef int int32_t;
+typedef ulong uint64_t;
+typedef long int64_t;
+
+#define MAKE_FLOAT3(a, b, c) ((float3)((a), (b), (c)))
+#define MAKE_FLOAT4(a, b, c, d) ((float4)((a), (b), (c), (d)))
+
+#define cs_global_id() ((uint32_t)get_global_id(0))
+#define cs_as_float(x) as_float(x)
+#define cs_as_uint(x) as_uint(x)
+#define cs_as_int(x) as_int(x)
+#define cs_nextafter(x, y) nextafter((x), (y))
+/* No contraction into fused multiply-add: the watertight triangle test relies on a*b - c*d
+   being exactly antisymmetric (CUDA gets the same through __fmul_rn in cs_fmul_rn). */
+#pragma OPENCL FP_CONTRACT OFF
+#define cs_fmul_rn(a, b) ((a) * (b))
+#define cs_atomic_add_u32(p, v) atomic_add((volatile __global uint *)(p), (v))
+
+#endif

@@ -1,0 +1,87 @@
+/* surface.h - what a ray hit: position with its error bound, normals, shape and material. */
+#ifndef CS_SURFACE_H
+#define CS_SURFACE_H
+
+typedef struct {
+    float3 p;      /* hit position, recomputed from the surface parameters, not o + t d */
+    float3 err;    /* absolute error bound of p per axis */
+    float3 ng;     /* geometric normal (unit), pointing to the shape's outside/front side */
+    float3 ns;     /* shading normal (unit), on the same side as ng */
+    int shape;
+    int prim_id;   /* id in load order */
+} Surface;
+
+CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const Shape *shapes,
+                                   CS_GLOBAL const PrimNormals *normals, Ray r, Hit h) {
+    Surface s;
+    Prim pr = prims[h.prim];
+    s.shape = cs_as_int(pr.a.w);
+    s.prim_id = cs_as_int(pr.c.w);
+    Shape sh = shapes[s.shape];
+    int kind = cs_as_int(pr.b.w);
+#if CS_FEATURE_ANALYTIC
+    if (kind == PRIM_SPHERE) {
+        float3 c = f3(pr.a);
+        float radius = pr.b.x;
+        float3 lv = r.o + r.d * h.t - c;
+        /* re-project onto the sphere: the error is then a few ulps of the local position */
+        float len = length(lv);
+        lv = len > 0.0f ? lv * (radius / len) : MAKE_FLOAT3(0.0f, 0.0f, radius);
+        s.p = c + lv;
+        s.err = fabs(lv) * cs_gamma(5) + fabs(s.p) * cs_gamma(2);
+        s.ng = lv * (1.0f / radius);
+        s.ng = normalize(s.ng);
+        if (sh.flags & SHAPE_FLIP_NORMALS) s.ng = -s.ng;
+        s.ns = s.ng;
+        return s;
+    }
+    if (kind == PRIM_DISK) {
+        float3 c = f3(pr.a), U = f3(pr.b), V = f3(pr.c);
+        float3 su = U * h.u, sv = V * h.v;
+        s.p = c + su + sv;
+        s.err = (fabs(c) + fabs(su) + fabs(sv)) * cs_gamma(4);
+        s.ng = normalize(cross(U, V));
+        if (sh.flags & SHAPE_FLIP_NORMALS) s.ng = -s.ng;
+        s.ns = s.ng;
+        return s;
+    }
+#endif
+    (void)kind;
+    float3 v0 = f3(pr.a), v1 = f3(pr.b), v2 = f3(pr.c);
+    float b1 = h.u, b2 = h.v, b0 = 1.0f - b1 - b2;
+    float3 p0 = v0 * b0, p1 = v1 * b1, p2 = v2 * b2;
+    s.p = p0 + p1 + p2;
+    s.err = (fabs(p0) + fabs(p1) + fabs(p2)) * cs_gamma(7);
+    s.ng = normalize(cross(v1 - v0, v2 - v0));
+    s.ns = s.ng;
+#if CS_FEATURE_VERTEX_NORMALS
+    if (sh.flags & SHAPE_VERTEX_NORMALS) {
+        PrimNormals pn = normals[s.prim_id];
+        float3 n = f3(pn.n0) * b0 + f3(pn.n1) * b1 + f3(pn.n2) * b2;
+        float ln = length(n);
+        if (ln > 0.0f) {
+            n = n * (1.0f / ln);
+            s.ns = dot(n, s.ng) < 0.0f ? -n : n;
+        }
+    }
+#else
+    (void)normals;
+#endif
+    return s;
+}
+
+CS_INLINE Ray spawn_ray(Surface s, float3 dir) {
+    return make_ray(offset_ray_origin(s.p, s.err, s.ng, dir), dir, 0.0f, CS_INF);
+}
+
+/* A shadow ray from s towards the point target (already offset off its own surface). */
+CS_INLINE Ray spawn_ray_to(Surface s, float3 target, float *dist) {
+    float3 d = target - s.p;
+    float3 o = offset_ray_origin(s.p, s.err, s.ng, d);
+    float3 dd = target - o;
+    float len = length(dd);
+    *dist = len;
+    return make_ray(o, dd * (1.0f / len), 0.0f, len * (1.0f - SHADOW_EPSILON));
+}
+
+#endif

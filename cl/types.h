@@ -1,0 +1,100 @@
+/* types.h - the structs shared by host and device. Only float4 and 32-bit scalars, so the layout
+   is the same in OpenCL, CUDA and C++ (host/device/layout_check.cpp asserts sizes and offsets).
+   Integers stored in a float4's w travel as bit patterns (cs_as_float / cs_as_int). */
+#ifndef CS_TYPES_H
+#define CS_TYPES_H
+
+/* BVH node: both children's boxes, so one fetch decides which children a ray enters.
+   lmin.w / rmin.w: child index (node index, or first primitive of a leaf), as int bits;
+   lmax.w / rmax.w: primitive count as int bits (0: interior node; -1: no child). */
+typedef struct {
+    float4 lmin, lmax, rmin, rmax;
+} BvhNode;
+
+#define PRIM_TRIANGLE 0
+#define PRIM_SPHERE 1
+#define PRIM_DISK 2
+/* One primitive in BVH leaf order, 48 bytes.
+   triangle: a, b, c = the vertices;  sphere: a = centre, b.x = radius;
+   disk: a = centre, b = U axis, c = V axis (the disk is centre + s U + t V, s^2 + t^2 <= 1).
+   a.w = shape index, b.w = PRIM_* kind, c.w = the primitive's id in load order (all int bits). */
+typedef struct {
+    float4 a, b, c;
+} Prim;
+
+/* Per-triangle vertex normals, indexed by primitive id (only with FEATURE_VERTEX_NORMALS). */
+typedef struct {
+    float4 n0, n1, n2;
+} PrimNormals;
+
+#define SHAPE_FLIP_NORMALS 1
+#define SHAPE_VERTEX_NORMALS 2
+typedef struct {
+    int material;
+    int flags;
+    int light_first; /* index of the shape's first area light, or -1 when it emits nothing */
+    int pad;
+    float4 radiance; /* area emission (front side only) */
+} Shape;
+
+#define MAT_DIFFUSE 0
+#define MAT_CONDUCTOR 1
+#define MAT_DIELECTRIC 2
+#define MAT_THINDIELECTRIC 3
+#define MAT_MIXTURE 4
+typedef struct {
+    int type;
+    int twosided;
+    float int_ior;
+    float ext_ior;
+    float4 diffuse;  /* diffuse reflectance; mixture: rho_d */
+    float4 specular; /* conductor / dielectric specular reflectance; mixture: rho_s */
+    float4 transmit; /* dielectric specular transmittance; mixture: rho_t */
+} Material;
+
+#define LIGHT_AREA 0
+#define LIGHT_POINT 1
+#define LIGHT_SPOT 2
+#define LIGHT_DIRECTIONAL 3
+/* A light. Area lights: one entry per emitting primitive (prim = its index in leaf order).
+   point/spot: position; spot: axis = beam direction, params = (cos cutoff, cutoff, beam width);
+   directional: axis = direction of travel. power: for the light-selection cdf. */
+typedef struct {
+    int type;
+    int prim;
+    float area;
+    float power;
+    float4 position;
+    float4 axis;
+    float4 intensity; /* W/sr (point, spot), W/m^2 (directional), radiance (area) */
+    float4 params;
+} Light;
+
+/* Everything a kernel needs that is not an array. */
+typedef struct {
+    float4 cam_origin;
+    float4 cam_left;   /* camera frame (Mitsuba: +x left, +y up, +z forward) */
+    float4 cam_up;
+    float4 cam_forward;
+    float4 cam_params; /* tan(half fov x), tan(half fov y), near clip, aperture radius */
+    float4 cam_params2; /* focus distance, thin lens (1) or pinhole (0), -, - */
+    float4 env_radiance;
+    float4 bounds_min;
+    float4 bounds_max;
+    int width, height, num_prims, num_nodes;
+    int num_lights, num_area_lights, num_delta_lights, max_depth;
+    float total_light_power, pad0, pad1, pad2;
+} SceneInfo;
+
+/* A closest hit: t, the primitive (leaf order) and its parametric coordinates. */
+typedef struct {
+    float t, u, v;
+    int prim;
+} Hit;
+
+/* A ray in a buffer (the ray benchmark): o.w = tmin, d.w = tmax. */
+typedef struct {
+    float4 o, d;
+} RayRecord;
+
+#endif

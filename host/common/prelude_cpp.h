@@ -1,0 +1,47 @@
+// prelude_cpp.h - the kernel vocabulary of cl/ for plain host C++, so tests (and host code that
+// must agree with the device bit for bit, such as the feature mask and the RNG) can include the
+// same cl/ headers. float3 here is 12 bytes, like CUDA's; only float4 is shared in memory.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#define CS_HOST 1
+#define CS_KERNEL void
+#define CS_GLOBAL
+#define CS_CONSTANT
+#define CS_INLINE static inline
+
+struct float3 { float x, y, z; };
+struct alignas(16) float4 { float x, y, z, w; };
+
+#define MAKE_FLOAT3(a, b, c) (float3{(float)(a), (float)(b), (float)(c)})
+#define MAKE_FLOAT4(a, b, c, d) (float4{(float)(a), (float)(b), (float)(c), (float)(d)})
+
+inline float cs_as_float(uint32_t x) { float f; std::memcpy(&f, &x, 4); return f; }
+inline float cs_as_float(int32_t x) { float f; std::memcpy(&f, &x, 4); return f; }
+inline uint32_t cs_as_uint(float f) { uint32_t x; std::memcpy(&x, &f, 4); return x; }
+inline int32_t cs_as_int(float f) { int32_t x; std::memcpy(&x, &f, 4); return x; }
+#define cs_nextafter(x, y) std::nextafter((float)(x), (float)(y))
+// volatile keeps the compiler from contracting a*b - c*d into an fma, as on the device
+inline float cs_fmul_rn(float a, float b) { volatile float p = a * b; return p; }
+
+inline float3 operator+(float3 a, float3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline float3 operator-(float3 a, float3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline float3 operator*(float3 a, float3 b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+inline float3 operator/(float3 a, float3 b) { return {a.x / b.x, a.y / b.y, a.z / b.z}; }
+inline float3 operator*(float3 a, float s) { return {a.x * s, a.y * s, a.z * s}; }
+inline float3 operator*(float s, float3 a) { return {a.x * s, a.y * s, a.z * s}; }
+inline float3 operator/(float3 a, float s) { return {a.x / s, a.y / s, a.z / s}; }
+inline float3 operator-(float3 a) { return {-a.x, -a.y, -a.z}; }
+inline float3& operator+=(float3& a, float3 b) { a = a + b; return a; }
+inline float3& operator*=(float3& a, float3 b) { a = a * b; return a; }
+inline float3& operator*=(float3& a, float s) { a = a * s; return a; }
+inline float dot(float3 a, float3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline float3 cross(float3 a, float3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+inline float length(float3 a) { return std::sqrt(dot(a, a)); }
+inline float3 normalize(float3 a) { return a * (1.0f / length(a)); }
+inline float3 fabs(float3 a) { return {std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)}; }
+inline float3 fmin(float3 a, float3 b) { return {std::fmin(a.x, b.x), std::fmin(a.y, b.y), std::fmin(a.z, b.z)}; }
+inline float3 fmax(float3 a, float3 b) { return {std::fmax(a.x, b.x), std::fmax(a.y, b.y), std::fmax(a.z, b.z)}; }
+using std::sqrt; using std::fabs; using std::cos; using std::sin; using std::acos; using std::fmin; using std::fmax;

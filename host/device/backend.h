@@ -1,0 +1,89 @@
+// backend.h - the one interface integrators see: devices, buffers, programs, kernels, launches.
+// Two implementations: OpenCL (opencl_backend.cpp) and CUDA through the driver API and NVRTC,
+// both loaded at run time (cuda_backend.cpp). Integrators never know which one runs them.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace caustic {
+
+// A device-side failure (build error, out of memory, launch failure): exit code 1.
+struct DeviceError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+enum class BackendKind { OpenCL, CUDA };
+const char* backend_name(BackendKind kind);
+
+struct DeviceInfo {
+    BackendKind backend = BackendKind::OpenCL;
+    int index = 0;            // within its backend
+    std::string platform;     // OpenCL platform name, or "CUDA <driver version>"
+    std::string name;
+    bool is_gpu = false;
+    int compute_units = 0;
+    uint64_t memory_bytes = 0;
+    std::string driver;       // driver version (part of the kernel-cache key)
+};
+
+class Buffer {
+public:
+    virtual ~Buffer() = default;
+    size_t size() const { return size_; }
+protected:
+    size_t size_ = 0;
+};
+
+class Kernel {
+public:
+    virtual ~Kernel() = default;
+    virtual void set_buffer(int index, Buffer& buffer) = 0;
+    virtual void set_bytes(int index, const void* data, size_t bytes) = 0;
+    void set_u32(int index, uint32_t v) { set_bytes(index, &v, sizeof v); }
+    void set_f32(int index, float v) { set_bytes(index, &v, sizeof v); }
+    // One thread per item; the local size is fixed per device.
+    virtual void launch(size_t items) = 0;
+};
+
+class Program {
+public:
+    virtual ~Program() = default;
+    virtual std::unique_ptr<Kernel> kernel(const std::string& name) = 0;
+};
+
+struct BuildOptions {
+    std::vector<std::string> defines;  // "NAME=VALUE", given to both compilers as -D
+    std::string cache_dir;             // empty: no on-disk cache
+};
+
+class Device {
+public:
+    virtual ~Device() = default;
+    virtual const DeviceInfo& info() const = 0;
+    virtual std::unique_ptr<Buffer> alloc(size_t bytes) = 0;
+    virtual void upload(Buffer& buffer, const void* data, size_t bytes, size_t offset = 0) = 0;
+    virtual void download(Buffer& buffer, void* data, size_t bytes, size_t offset = 0) = 0;
+    virtual void fill_zero(Buffer& buffer) = 0;
+    // Builds the kernel program (cl/kernels.cl with this backend's prelude), using the cache.
+    virtual std::unique_ptr<Program> build(const BuildOptions& options) = 0;
+    virtual void finish() = 0;  // waits for every launch and copy
+};
+
+// Every device of every backend that is usable here; a missing driver is no error.
+std::vector<DeviceInfo> list_devices(std::vector<std::string>* notes = nullptr);
+
+// backend: "auto" | "cuda" | "opencl"; index < 0: the first suitable one (auto: CUDA GPU, then
+// OpenCL GPU, then OpenCL CPU). Throws DeviceError if nothing fits.
+std::unique_ptr<Device> open_device(const std::string& backend, int index);
+
+// Per-backend entry points (used by list_devices / open_device).
+std::vector<DeviceInfo> opencl_devices(std::string* note);
+std::unique_ptr<Device> opencl_open(int index);
+std::vector<DeviceInfo> cuda_devices(std::string* note);
+std::unique_ptr<Device> cuda_open(int index);
+
+}  // namespace caustic

@@ -1,0 +1,177 @@
+// cuda_backend.cpp - the CUDA implementation of backend.h: driver API + NVRTC, both dlopen'ed.
+// The kernels are the same cl/ sources as OpenCL's, with cuda/prelude_cuda.h in front, compiled
+// by NVRTC at run time to a CUBIN for the device's own architecture and cached on disk.
+#include <vector>
+
+#include "backend.h"
+#include "cuda_loader.h"
+#include "kernel_cache.h"
+#include "kernel_source.h"
+
+namespace caustic {
+namespace {
+
+void check(CUresult r, const char* what) {
+    if (r == CUDA_SUCCESS) return;
+    const char* s = nullptr;
+    cuda_driver().cuGetErrorString(r, &s);
+    std::string msg = std::string("CUDA: ") + what + " failed: " + (s ? s : "unknown error");
+    if (r == CUDA_ERROR_OUT_OF_MEMORY) msg += " (out of device memory)";
+    throw DeviceError(msg);
+}
+
+DeviceInfo describe(int index) {
+    const CudaDriver& cu = cuda_driver();
+    CUdevice dev;
+    check(cu.cuDeviceGet(&dev, index), "cuDeviceGet");
+    DeviceInfo info;
+    info.backend = BackendKind::CUDA;
+    info.index = index;
+    char name[256] = {0};
+    cu.cuDeviceGetName(name, sizeof name, dev);
+    info.name = name;
+    int version = 0;
+    cu.cuDriverGetVersion(&version);
+    int major = 0, minor = 0, sms = 0;
+    cu.cuDeviceGetAttribute(&major, CU_DEVICE_ATTRIBUTE_COMPUTE_CAPABILITY_MAJOR, dev);
+    cu.cuDeviceGetAttribute(&minor, CU_DEVICE_ATTRIBUTE_COMPUTE_CAPABILITY_MINOR, dev);
+    cu.cuDeviceGetAttribute(&sms, CU_DEVICE_ATTRIBUTE_MULTIPROCESSOR_COUNT, dev);
+    info.platform = "CUDA " + std::to_string(version / 1000) + "." + std::to_string(version % 1000 / 10);
+    info.driver = "driver API " + std::to_string(version) + ", sm_" + std::to_string(major) + std::to_string(minor) +
+                  ", NVRTC " + nvrtc().version;
+    info.is_gpu = true;
+    info.compute_units = sms;
+    size_t mem = 0;
+    cu.cuDeviceTotalMem(&mem, dev);
+    info.memory_bytes = mem;
+    return info;
+}
+
+class CuBuffer : public Buffer {
+public:
+    CuBuffer(CUdeviceptr p, size_t bytes) : ptr(p) { size_ = bytes; }
+    ~CuBuffer() override { if (ptr) cuda_driver().cuMemFree(ptr); }
+    CUdeviceptr ptr;
+};
+
+class CuKernel : public Kernel {
+public:
+    explicit CuKernel(CUfunction f) : fn_(f) {}
+    void set_buffer(int index, Buffer& buffer) override {
+        CUdeviceptr p = static_cast<CuBuffer&>(buffer).ptr;
+        set_bytes(index, &p, sizeof p);
+    }
+    void set_bytes(int index, const void* data, size_t bytes) override {
+        if ((int)args_.size() <= index) args_.resize(index + 1);
+        args_[index].assign(static_cast<const unsigned char*>(data), static_cast<const unsigned char*>(data) + bytes);
+    }
+    void launch(size_t items) override {
+        if (items == 0) return;
+        std::vector<void*> ptrs;
+        for (auto& a : args_) ptrs.push_back(a.data());
+        unsigned block = 128;
+        unsigned grid = (unsigned)((items + block - 1) / block);
+        check(cuda_driver().cuLaunchKernel(fn_, grid, 1, 1, block, 1, 1, 0, nullptr, ptrs.data(), nullptr),
+              "cuLaunchKernel");
+    }
+private:
+    CUfunction fn_;
+    std::vector<std::vector<unsigned char>> args_;
+};
+
+class CuProgram : public Program {
+public:
+    explicit CuProgram(CUmodule m) : module_(m) {}
+    ~CuProgram() override { cuda_driver().cuModuleUnload(module_); }
+    std::unique_ptr<Kernel> kernel(const std::string& name) override {
+        CUfunction f;
+        check(cuda_driver().cuModuleGetFunction(&f, module_, name.c_str()), ("cuModuleGetFunction(" + name + ")").c_str());
+        return std::make_unique<CuKernel>(f);
+    }
+private:
+    CUmodule module_;
+};
+
+class CuDevice : public Device {
+public:
+    explicit CuDevice(int index) : info_(describe(index)) {
+        const CudaDriver& cu = cuda_driver();
+        check(cu.cuDeviceGet(&dev_, index), "cuDeviceGet");
+        check(cu.cuDevicePrimaryCtxRetain(&ctx_, dev_), "cuDevicePrimaryCtxRetain");
+        check(cu.cuCtxSetCurrent(ctx_), "cuCtxSetCurrent");
+        int major = 0, minor = 0;
+        cu.cuDeviceGetAttribute(&major, CU_DEVICE_ATTRIBUTE_COMPUTE_CAPABILITY_MAJOR, dev_);
+        cu.cuDeviceGetAttribute(&minor, CU_DEVICE_ATTRIBUTE_COMPUTE_CAPABILITY_MINOR, dev_);
+        arch_ = "sm_" + std::to_string(major) + std::to_string(minor);
+    }
+    ~CuDevice() override {
+        cuda_driver().cuCtxSynchronize();
+        cuda_driver().cuDevicePrimaryCtxRelease(dev_);
+    }
+    const DeviceInfo& info() const override { return info_; }
+    std::unique_ptr<Buffer> alloc(size_t bytes) override {
+        CUdeviceptr p;
+        size_t n = bytes ? bytes : 16;
+        check(cuda_driver().cuMemAlloc(&p, n), ("cuMemAlloc(" + std::to_string(n) + " bytes)").c_str());
+        return std::make_unique<CuBuffer>(p, n);
+    }
+    void upload(Buffer& b, const void* data, size_t bytes, size_t offset) override {
+        if (!bytes) return;
+        check(cuda_driver().cuMemcpyHtoD(static_cast<CuBuffer&>(b).ptr + offset, data, bytes), "cuMemcpyHtoD");
+    }
+    void download(Buffer& b, void* data, size_t bytes, size_t offset) override {
+        if (!bytes) return;
+        check(cuda_driver().cuMemcpyDtoH(data, static_cast<CuBuffer&>(b).ptr + offset, bytes), "cuMemcpyDtoH");
+    }
+    void fill_zero(Buffer& b) override {
+        check(cuda_driver().cuMemsetD8(static_cast<CuBuffer&>(b).ptr, 0, b.size()), "cuMemsetD8");
+    }
+    void finish() override { check(cuda_driver().cuCtxSynchronize(), "cuCtxSynchronize"); }
+
+    std::unique_ptr<Program> build(const BuildOptions& options) override {
+        std::string source = kernel_program_source(Dialect::CUDA);
+        std::string flags;
+        for (const auto& d : options.defines) flags += " -D" + d;
+        KernelCache cache(options.cache_dir);
+        std::string key = content_hash("cuda\n" + source + "\n" + flags + "\n" + arch_ + "\n" + info_.name + "\n" + info_.driver);
+        std::string blob;
+        CUmodule module = nullptr;
+        if (cache.load(key, blob) && cuda_driver().cuModuleLoadDataEx(&module, blob.data(), 0, nullptr, nullptr) == CUDA_SUCCESS)
+            return std::make_unique<CuProgram>(module);
+        blob = nvrtc_compile(source, arch_, options.defines);
+        check(cuda_driver().cuModuleLoadDataEx(&module, blob.data(), 0, nullptr, nullptr), "cuModuleLoadDataEx");
+        cache.store(key, blob);
+        return std::make_unique<CuProgram>(module);
+    }
+
+private:
+    DeviceInfo info_;
+    CUdevice dev_ = 0;
+    CUcontext ctx_ = nullptr;
+    std::string arch_;
+};
+
+}  // namespace
+
+std::vector<DeviceInfo> cuda_devices(std::string* note) {
+    std::vector<DeviceInfo> out;
+    const CudaDriver& cu = cuda_driver();
+    if (!cu.ok) { if (note) *note = "CUDA: " + cu.error; return out; }
+    if (!nvrtc().ok) { if (note) *note = "CUDA: " + nvrtc().error + ", so CUDA devices cannot be used"; return out; }
+    int n = 0;
+    if (cu.cuDeviceGetCount(&n) != CUDA_SUCCESS) return out;
+    for (int i = 0; i < n; ++i) out.push_back(describe(i));
+    return out;
+}
+
+std::unique_ptr<Device> cuda_open(int index) {
+    const CudaDriver& cu = cuda_driver();
+    if (!cu.ok) throw DeviceError("CUDA backend unavailable: " + cu.error);
+    int n = 0;
+    cu.cuDeviceGetCount(&n);
+    if (index < 0 || index >= n)
+        throw DeviceError("no CUDA device with index " + std::to_string(index) + " (see `caustic devices`)");
+    return std::make_unique<CuDevice>(index);
+}
+
+}  // namespace caustic

@@ -1,0 +1,19 @@
+// kernel_source.h - the kernel program as one translation unit: the backend's prelude followed
+// by cl/kernels.cl with every #include "..." expanded from the sources embedded in the binary
+// at build time. The expanded text is what both compilers see and what the cache key hashes.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace caustic {
+
+enum class Dialect { OpenCL, CUDA };
+std::string kernel_program_source(Dialect dialect);
+// Expands the includes of an embedded file ("cl/..." or "cuda/..."); throws on a missing one.
+std::string expand_embedded(const std::string& path);
+const std::vector<std::string>& embedded_source_names();
+
+// 128-bit hash as 32 hex digits (two FNV-1a 64 variants): the kernel cache's key.
+std::string content_hash(const std::string& data);
+
+}  // namespace caustic

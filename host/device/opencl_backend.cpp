@@ -1,0 +1,252 @@
+// opencl_backend.cpp - the OpenCL 1.2 implementation of backend.h (PoCL in CI, any vendor's GPU).
+#define CL_TARGET_OPENCL_VERSION 120
+#include <CL/cl.h>
+
+#include <cstring>
+#include <vector>
+
+#include "backend.h"
+#include "kernel_cache.h"
+#include "kernel_source.h"
+
+namespace caustic {
+namespace {
+
+std::string cl_error_name(cl_int e) {
+    switch (e) {
+    case CL_OUT_OF_RESOURCES: return "CL_OUT_OF_RESOURCES";
+    case CL_OUT_OF_HOST_MEMORY: return "CL_OUT_OF_HOST_MEMORY";
+    case CL_MEM_OBJECT_ALLOCATION_FAILURE: return "CL_MEM_OBJECT_ALLOCATION_FAILURE (out of device memory)";
+    case CL_INVALID_BUFFER_SIZE: return "CL_INVALID_BUFFER_SIZE";
+    case CL_BUILD_PROGRAM_FAILURE: return "CL_BUILD_PROGRAM_FAILURE";
+    case CL_INVALID_KERNEL_NAME: return "CL_INVALID_KERNEL_NAME";
+    case CL_INVALID_KERNEL_ARGS: return "CL_INVALID_KERNEL_ARGS";
+    case CL_INVALID_WORK_GROUP_SIZE: return "CL_INVALID_WORK_GROUP_SIZE";
+    case CL_INVALID_ARG_SIZE: return "CL_INVALID_ARG_SIZE";
+    case CL_INVALID_BINARY: return "CL_INVALID_BINARY";
+    default: return "OpenCL error " + std::to_string(e);
+    }
+}
+
+void check(cl_int e, const char* what) {
+    if (e != CL_SUCCESS) throw DeviceError(std::string("OpenCL: ") + what + " failed: " + cl_error_name(e));
+}
+
+std::string device_string(cl_device_id d, cl_device_info param) {
+    size_t n = 0;
+    clGetDeviceInfo(d, param, 0, nullptr, &n);
+    std::string s(n, '\0');
+    clGetDeviceInfo(d, param, n, s.data(), nullptr);
+    while (!s.empty() && (s.back() == '\0' || s.back() == ' ')) s.pop_back();
+    return s;
+}
+
+std::string platform_string(cl_platform_id p, cl_platform_info param) {
+    size_t n = 0;
+    clGetPlatformInfo(p, param, 0, nullptr, &n);
+    std::string s(n, '\0');
+    clGetPlatformInfo(p, param, n, s.data(), nullptr);
+    while (!s.empty() && s.back() == '\0') s.pop_back();
+    return s;
+}
+
+struct ClDeviceRef {
+    cl_platform_id platform;
+    cl_device_id device;
+    DeviceInfo info;
+};
+
+std::vector<ClDeviceRef> enumerate(std::string* note) {
+    std::vector<ClDeviceRef> out;
+    cl_uint np = 0;
+    cl_int e = clGetPlatformIDs(0, nullptr, &np);
+    if (e != CL_SUCCESS || np == 0) {
+        if (note) *note = "OpenCL: no platform found (is an ICD such as pocl-opencl-icd installed?)";
+        return out;
+    }
+    std::vector<cl_platform_id> platforms(np);
+    clGetPlatformIDs(np, platforms.data(), nullptr);
+    for (auto p : platforms) {
+        cl_uint nd = 0;
+        if (clGetDeviceIDs(p, CL_DEVICE_TYPE_ALL, 0, nullptr, &nd) != CL_SUCCESS || nd == 0) continue;
+        std::vector<cl_device_id> devs(nd);
+        clGetDeviceIDs(p, CL_DEVICE_TYPE_ALL, nd, devs.data(), nullptr);
+        for (auto d : devs) {
+            ClDeviceRef r{p, d, {}};
+            r.info.backend = BackendKind::OpenCL;
+            r.info.index = (int)out.size();
+            r.info.platform = platform_string(p, CL_PLATFORM_NAME);
+            r.info.name = device_string(d, CL_DEVICE_NAME);
+            r.info.driver = device_string(d, CL_DRIVER_VERSION) + " / " + device_string(d, CL_DEVICE_VERSION);
+            cl_device_type type = 0;
+            clGetDeviceInfo(d, CL_DEVICE_TYPE, sizeof type, &type, nullptr);
+            r.info.is_gpu = (type & CL_DEVICE_TYPE_GPU) != 0;
+            cl_uint cu = 0;
+            clGetDeviceInfo(d, CL_DEVICE_MAX_COMPUTE_UNITS, sizeof cu, &cu, nullptr);
+            r.info.compute_units = (int)cu;
+            cl_ulong mem = 0;
+            clGetDeviceInfo(d, CL_DEVICE_GLOBAL_MEM_SIZE, sizeof mem, &mem, nullptr);
+            r.info.memory_bytes = mem;
+            out.push_back(r);
+        }
+    }
+    return out;
+}
+
+class ClBuffer : public Buffer {
+public:
+    ClBuffer(cl_mem m, size_t bytes) : mem(m) { size_ = bytes; }
+    ~ClBuffer() override { if (mem) clReleaseMemObject(mem); }
+    cl_mem mem;
+};
+
+class ClKernel : public Kernel {
+public:
+    ClKernel(cl_kernel k, cl_command_queue q, size_t local) : kernel_(k), queue_(q), local_(local) {}
+    ~ClKernel() override { clReleaseKernel(kernel_); }
+    void set_buffer(int index, Buffer& buffer) override {
+        cl_mem m = static_cast<ClBuffer&>(buffer).mem;
+        check(clSetKernelArg(kernel_, (cl_uint)index, sizeof m, &m), "clSetKernelArg");
+    }
+    void set_bytes(int index, const void* data, size_t bytes) override {
+        check(clSetKernelArg(kernel_, (cl_uint)index, bytes, data), "clSetKernelArg");
+    }
+    void launch(size_t items) override {
+        if (items == 0) return;
+        size_t global = (items + local_ - 1) / local_ * local_;
+        check(clEnqueueNDRangeKernel(queue_, kernel_, 1, nullptr, &global, &local_, 0, nullptr, nullptr),
+              "clEnqueueNDRangeKernel");
+    }
+private:
+    cl_kernel kernel_;
+    cl_command_queue queue_;
+    size_t local_;
+};
+
+class ClProgram : public Program {
+public:
+    ClProgram(cl_program p, cl_command_queue q, size_t local) : program_(p), queue_(q), local_(local) {}
+    ~ClProgram() override { clReleaseProgram(program_); }
+    std::unique_ptr<Kernel> kernel(const std::string& name) override {
+        cl_int e;
+        cl_kernel k = clCreateKernel(program_, name.c_str(), &e);
+        check(e, ("clCreateKernel(" + name + ")").c_str());
+        return std::make_unique<ClKernel>(k, queue_, local_);
+    }
+private:
+    cl_program program_;
+    cl_command_queue queue_;
+    size_t local_;
+};
+
+class ClDevice : public Device {
+public:
+    explicit ClDevice(const ClDeviceRef& ref) : ref_(ref) {
+        cl_int e;
+        cl_context_properties props[] = {CL_CONTEXT_PLATFORM, (cl_context_properties)ref.platform, 0};
+        context_ = clCreateContext(props, 1, &ref.device, nullptr, nullptr, &e);
+        check(e, "clCreateContext");
+        queue_ = clCreateCommandQueue(context_, ref.device, 0, &e);
+        check(e, "clCreateCommandQueue");
+        local_ = ref.info.is_gpu ? 128 : 64;
+        size_t max_wg = 0;
+        clGetDeviceInfo(ref.device, CL_DEVICE_MAX_WORK_GROUP_SIZE, sizeof max_wg, &max_wg, nullptr);
+        if (max_wg && local_ > max_wg) local_ = max_wg;
+    }
+    ~ClDevice() override {
+        clFinish(queue_);
+        clReleaseCommandQueue(queue_);
+        clReleaseContext(context_);
+    }
+    const DeviceInfo& info() const override { return ref_.info; }
+    std::unique_ptr<Buffer> alloc(size_t bytes) override {
+        cl_int e;
+        size_t n = bytes ? bytes : 16;
+        cl_mem m = clCreateBuffer(context_, CL_MEM_READ_WRITE, n, nullptr, &e);
+        check(e, ("clCreateBuffer(" + std::to_string(n) + " bytes)").c_str());
+        return std::make_unique<ClBuffer>(m, n);
+    }
+    void upload(Buffer& b, const void* data, size_t bytes, size_t offset) override {
+        if (!bytes) return;
+        check(clEnqueueWriteBuffer(queue_, static_cast<ClBuffer&>(b).mem, CL_TRUE, offset, bytes, data, 0, nullptr, nullptr),
+              "clEnqueueWriteBuffer");
+    }
+    void download(Buffer& b, void* data, size_t bytes, size_t offset) override {
+        if (!bytes) return;
+        check(clEnqueueReadBuffer(queue_, static_cast<ClBuffer&>(b).mem, CL_TRUE, offset, bytes, data, 0, nullptr, nullptr),
+              "clEnqueueReadBuffer");
+    }
+    void fill_zero(Buffer& b) override {
+        std::vector<unsigned char> zeros(b.size(), 0);
+        upload(b, zeros.data(), zeros.size(), 0);
+    }
+    void finish() override { check(clFinish(queue_), "clFinish"); }
+
+    std::unique_ptr<Program> build(const BuildOptions& options) override {
+        std::string source = kernel_program_source(Dialect::OpenCL);
+        std::string flags = "-cl-std=CL1.2";
+        for (const auto& d : options.defines) flags += " -D" + d;
+        KernelCache cache(options.cache_dir);
+        std::string key = content_hash("opencl\n" + source + "\n" + flags + "\n" + ref_.info.platform + "\n" +
+                                       ref_.info.name + "\n" + ref_.info.driver);
+        cl_int e;
+        std::string blob;
+        if (cache.load(key, blob)) {
+            const unsigned char* bin = reinterpret_cast<const unsigned char*>(blob.data());
+            size_t len = blob.size();
+            cl_int status;
+            cl_program p = clCreateProgramWithBinary(context_, 1, &ref_.device, &len, &bin, &status, &e);
+            if (e == CL_SUCCESS && status == CL_SUCCESS &&
+                clBuildProgram(p, 1, &ref_.device, flags.c_str(), nullptr, nullptr) == CL_SUCCESS)
+                return std::make_unique<ClProgram>(p, queue_, local_);
+            if (p) clReleaseProgram(p);  // a stale or foreign binary: rebuild from source
+        }
+        const char* src = source.c_str();
+        size_t len = source.size();
+        cl_program p = clCreateProgramWithSource(context_, 1, &src, &len, &e);
+        check(e, "clCreateProgramWithSource");
+        e = clBuildProgram(p, 1, &ref_.device, flags.c_str(), nullptr, nullptr);
+        if (e != CL_SUCCESS) {
+            size_t n = 0;
+            clGetProgramBuildInfo(p, ref_.device, CL_PROGRAM_BUILD_LOG, 0, nullptr, &n);
+            std::string log(n, '\0');
+            clGetProgramBuildInfo(p, ref_.device, CL_PROGRAM_BUILD_LOG, n, log.data(), nullptr);
+            clReleaseProgram(p);
+            throw DeviceError("OpenCL: kernel build failed on " + ref_.info.name + " (" + flags + "):\n" + log);
+        }
+        if (cache.enabled()) {
+            size_t bin_size = 0;
+            clGetProgramInfo(p, CL_PROGRAM_BINARY_SIZES, sizeof bin_size, &bin_size, nullptr);
+            if (bin_size) {
+                std::string bin(bin_size, '\0');
+                unsigned char* ptr = reinterpret_cast<unsigned char*>(bin.data());
+                if (clGetProgramInfo(p, CL_PROGRAM_BINARIES, sizeof ptr, &ptr, nullptr) == CL_SUCCESS)
+                    cache.store(key, bin);
+            }
+        }
+        return std::make_unique<ClProgram>(p, queue_, local_);
+    }
+
+private:
+    ClDeviceRef ref_;
+    cl_context context_ = nullptr;
+    cl_command_queue queue_ = nullptr;
+    size_t local_ = 64;
+};
+
+}  // namespace
+
+std::vector<DeviceInfo> opencl_devices(std::string* note) {
+    std::vector<DeviceInfo> out;
+    for (auto& r : enumerate(note)) out.push_back(r.info);
+    return out;
+}
+
+std::unique_ptr<Device> opencl_open(int index) {
+    auto refs = enumerate(nullptr);
+    if (index < 0 || index >= (int)refs.size())
+        throw DeviceError("no OpenCL device with index " + std::to_string(index) + " (see `caustic devices`)");
+    return std::make_unique<ClDevice>(refs[index]);
+}
+
+}  // namespace caustic

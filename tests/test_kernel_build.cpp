@@ -1,0 +1,40 @@
+// The kernel program compiles for both backends: OpenCL on PoCL, and CUDA through NVRTC
+// (which needs no GPU, so CUDA breakage is caught in CI too).
+#include <catch2/catch.hpp>
+
+#include "backend.h"
+#include "kernel_source.h"
+#include "test_support.h"
+#ifdef CAUSTIC_HAVE_CUDA
+#include "cuda_loader.h"
+#endif
+
+using namespace caustic;
+
+TEST_CASE("the kernel program builds on OpenCL with every feature and with none", "[kernels]") {
+    auto& dev = test_device();
+    BuildOptions all;
+    REQUIRE_NOTHROW(dev.build(all));
+    BuildOptions none;
+    for (const char* f : {"DIELECTRIC", "CONDUCTOR", "MIXTURE", "AREA_LIGHT", "DELTA_LIGHT", "ENV_LIGHT", "THINLENS",
+                          "ANALYTIC", "VERTEX_NORMALS"})
+        none.defines.push_back(std::string("CS_FEATURE_") + f + "=0");
+    REQUIRE_NOTHROW(dev.build(none));
+}
+
+TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[cuda]") {
+#ifdef CAUSTIC_HAVE_CUDA
+    const Nvrtc& nv = nvrtc();
+    if (!nv.ok) { WARN("SKIP: " << nv.error); return; }
+    std::string src = kernel_program_source(Dialect::CUDA);
+    std::string ptx;
+    REQUIRE_NOTHROW(ptx = nvrtc_compile(src, "compute_90", {}));
+    CHECK(ptx.find(".entry render_whitted") != std::string::npos);
+    CHECK(ptx.find(".entry trace_rays") != std::string::npos);
+    std::string cubin;
+    REQUIRE_NOTHROW(cubin = nvrtc_compile(src, "sm_90", {"CS_FEATURE_DIELECTRIC=0", "CS_FEATURE_ANALYTIC=0"}));
+    CHECK(cubin.size() > 1000);
+#else
+    WARN("SKIP: built without the CUDA backend");
+#endif
+}
