@@ -24,6 +24,7 @@ find_library(STB_LIBRARY stb REQUIRED)
 find_path(TINYEXR_INCLUDE_DIR tinyexr.h REQUIRED)
 find_library(TINYEXR_LIBRARY tinyexr REQUIRED)
 find_package(Threads REQUIRED)
+find_package(CLI11 REQUIRED)
 
 # ---- CUDA: only the toolkit's headers are needed at build time; libcuda and NVRTC are dlopen'ed
 set(caustic_have_cuda OFF)
@@ -72,7 +73,7 @@ endif()
 add_executable(caustic host/cli/main.cpp)
 file(GLOB cli_sources CONFIGURE_DEPENDS host/cli/*.cpp)
 target_sources(caustic PRIVATE ${cli_sources})
-target_link_libraries(caustic PRIVATE caustic_core)
+target_link_libraries(caustic PRIVATE caustic_core CLI11::CLI11)
 
 # ---- preview window
 set(caustic_have_gui OFF)

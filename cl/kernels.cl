@@ -38,22 +38,24 @@ CS_INLINE Ray pixel_sample_ray(SceneInfo sc, uint32_t pixel, RngStream rs) {
 
 /* Whitted: sample_count samples per pixel starting at sample_begin; out = (sum of radiance,
    number of discarded non-finite samples) per pixel, folded into double on the host. */
-CS_KERNEL render_whitted(SCENE_PARAMS, CS_GLOBAL float4 *out, uint32_t sample_begin,
-                         uint32_t sample_count, uint32_t seed) {
+CS_KERNEL render_whitted(SCENE_PARAMS, CS_GLOBAL float4 *out, CS_GLOBAL uint32_t *ray_count,
+                         uint32_t sample_begin, uint32_t sample_count, uint32_t seed) {
     uint32_t id = cs_global_id();
     SceneInfo sc = *info;
     if (id >= (uint32_t)(sc.width * sc.height)) return;
     SceneRefs sr = scene_refs(info, nodes, prims, normals, shapes, materials, lights, light_cdf);
     float3 sum = f3s(0.0f);
     float discarded = 0.0f;
+    uint32_t rays = 0;
     for (uint32_t s = sample_begin; s < sample_begin + sample_count; ++s) {
         RngStream rs = rng_stream(seed, id, s);
         Ray r = pixel_sample_ray(sc, id, rs);
-        float3 L = whitted_radiance(sr, sc, r, rs);
+        float3 L = whitted_radiance(sr, sc, r, rs, &rays);
         if (f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f) sum += L;
         else discarded += 1.0f;
     }
     out[id] = f4(sum, discarded);
+    cs_atomic_add_u32(ray_count, rays);
 }
 
 /* ---- ray-throughput benchmark stages (no shading) ---- */

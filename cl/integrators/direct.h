@@ -25,7 +25,8 @@ CS_INLINE int light_visible(SceneRefs sr, Surface s, LightSample ls) {
 }
 
 /* Returns the estimate of the integral of Li cos(theta) over the hemisphere about n. */
-CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, float3 n, RngStream rs, int bounce) {
+CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, float3 n, RngStream rs, int bounce,
+                                   uint32_t *rays) {
     float3 sum = f3s(0.0f);
     float side = dot(n, s.ng) >= 0.0f ? 1.0f : -1.0f; /* geometric side the light must be on */
 #if CS_FEATURE_AREA_LIGHT
@@ -36,7 +37,7 @@ CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, floa
         LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, i, s.p,
                                       rng_bounce(rs, bounce, DIM_LIGHT_U), rng_bounce(rs, bounce, DIM_LIGHT_V));
         float c = dot(n, ls.wi);
-        if (ls.valid && prob > 0.0f && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f && light_visible(sr, s, ls))
+        if (ls.valid && prob > 0.0f && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f && (++*rays, light_visible(sr, s, ls)))
             sum += ls.value * (c / prob);
     }
 #endif
@@ -44,7 +45,7 @@ CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, floa
     for (int j = info.num_area_lights; j < info.num_lights; ++j) {
         LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, j, s.p, 0.0f, 0.0f);
         float c = dot(n, ls.wi);
-        if (ls.valid && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f && light_visible(sr, s, ls))
+        if (ls.valid && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f && (++*rays, light_visible(sr, s, ls)))
             sum += ls.value * c;
     }
 #endif
@@ -54,6 +55,7 @@ CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, floa
         float3 wi = to_world_frame(lv, n);
         if (side * dot(s.ng, wi) > 0.0f) {
             Ray r = spawn_ray(s, wi);
+            ++*rays;
             if (!bvh_any_hit(sr.nodes, sr.prims, r)) sum += f3(info.env_radiance) * CS_PI;
         }
     }

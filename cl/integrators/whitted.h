@@ -14,7 +14,7 @@ typedef struct {
     uint32_t key;   /* which branch of the specular tree: selects an independent rng stream */
 } WhittedEntry;
 
-CS_INLINE float3 whitted_radiance(SceneRefs sr, SceneInfo info, Ray camera, RngStream rs) {
+CS_INLINE float3 whitted_radiance(SceneRefs sr, SceneInfo info, Ray camera, RngStream rs, uint32_t *rays) {
     int max_depth = info.max_depth < 0 ? WHITTED_MAX_DEPTH : i_min(info.max_depth, WHITTED_MAX_DEPTH);
     WhittedEntry stack[WHITTED_STACK];
     int top = 0;
@@ -27,6 +27,7 @@ CS_INLINE float3 whitted_radiance(SceneRefs sr, SceneInfo info, Ray camera, RngS
     while (top > 0) {
         WhittedEntry e = stack[--top];
         Hit h;
+        ++*rays;
         if (!bvh_closest_hit(sr.nodes, sr.prims, e.ray, &h, 0)) {
 #if CS_FEATURE_ENV_LIGHT
             L += e.throughput * f3(info.env_radiance);
@@ -44,7 +45,7 @@ CS_INLINE float3 whitted_radiance(SceneRefs sr, SceneInfo info, Ray camera, RngS
         Material m = sr.materials[sh.material];
         Scattering sc = material_scatter(m, s, wo, 1);
         if (!f3_is_black(sc.diffuse)) {
-            float3 E = direct_irradiance(sr, info, s, sc.n, brs, e.depth - 1);
+            float3 E = direct_irradiance(sr, info, s, sc.n, brs, e.depth - 1, rays);
             L += e.throughput * sc.diffuse * E * CS_INV_PI;
         }
         for (int i = sc.count - 1; i >= 0; --i) {

@@ -1,1 +1,103 @@
-int main() { return 0; }
+// main.cpp - the `caustic` command line (shared/CLI.md).
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "backend.h"
+#include "commands.h"
+#include "scene/scene_error.h"
+
+using namespace caustic;
+
+int main(int argc, char** argv) {
+    CLI::App app{"caustic - a photon-mapping renderer for CUDA and OpenCL devices"};
+    app.require_subcommand(0, 1);
+    app.set_version_flag("--version", std::string("caustic ") + CAUSTIC_VERSION + " (commit " + CAUSTIC_COMMIT + ")");
+
+    auto* devices = app.add_subcommand("devices", "List every backend and device");
+
+    std::string info_scene;
+    std::vector<std::string> info_defines;
+    auto* info = app.add_subcommand("info", "What a scene holds, its feature mask and the passes it skips");
+    info->add_option("SCENE", info_scene, "scene .xml or .obj")->required();
+    info->add_option("-D", info_defines, "key=value: override a <default>");
+
+    RenderCommand rc;
+    auto* render = app.add_subcommand("render", "Render a scene to images");
+    render->add_option("SCENE", rc.scene, "scene .xml or .obj")->required();
+    render->add_option("-o,--output", rc.outputs, ".exr/.pfm (linear HDR) or .png (tone-mapped); repeatable");
+    render->add_option("--backend", rc.backend, "auto | cuda | opencl")->check(CLI::IsMember({"auto", "cuda", "opencl"}));
+    render->add_option("--device", rc.device, "index within the backend (see `caustic devices`)");
+    render->add_option("--algo", rc.algo, "path (pt) | whitted | pm | pm_direct | pm_accurate | fg1 | ppm | sppm | pppm");
+    render->add_option("--spp", rc.spp, "samples per pixel");
+    render->add_option("--photons", rc.photons, "photons per pass / in the map");
+    render->add_option("--passes", rc.passes, "iterations of the progressive photon mappers");
+    render->add_option("--time", rc.time_limit, "stop after SECONDS (kernel compilation not counted)");
+    render->add_option("--width", rc.width, "film width");
+    render->add_option("--height", rc.height, "film height");
+    render->add_option("--camera", rc.camera, "\"ox,oy,oz;tx,ty,tz;ux,uy,uz;fov\" (fov in degrees on x)");
+    render->add_option("--exposure", rc.exposure, "EV for .png output: scale by 2^EV");
+    render->add_option("-D", rc.defines, "key=value: override a scene <default> or an integrator parameter");
+    render->add_option("--seed", rc.seed, "random seed (default 0): same seed, same image");
+    render->add_option("--reference", rc.reference, "reference .exr/.pfm for --error-log");
+    render->add_option("--error-log", rc.error_log, "CSV of the error over time");
+    render->add_option("--stats-json", rc.stats_json, "the end-of-run summary as JSON");
+    render->add_option("--kernel-cache", rc.kernel_cache, "folder for compiled kernels, or off");
+    render->add_flag("--quiet", rc.quiet, "no progress output");
+    render->add_flag("--all-features", rc.all_features, "compile every feature, not only what the scene needs");
+
+    std::string cmp_image, cmp_ref, cmp_map;
+    auto* compare = app.add_subcommand("compare", "Error metrics of IMAGE against REF");
+    compare->add_option("IMAGE", cmp_image)->required();
+    compare->add_option("REF", cmp_ref)->required();
+    compare->add_option("--map", cmp_map, "false-colour map of the per-pixel relative squared error (.png)");
+
+    BenchCommand bc;
+    auto* bench = app.add_subcommand("bench", "Benchmarks (never a pass/fail test)");
+    bench->add_option("KIND", bc.kind, "rays")->required()->check(CLI::IsMember({"rays"}));
+    bench->add_option("SCENE", bc.scene, "scene .xml or .obj")->required();
+    bench->add_option("--backend", bc.backend, "all | cuda | opencl")->check(CLI::IsMember({"all", "cuda", "opencl"}));
+    bench->add_option("--device", bc.device, "index within the backend (default: every device)");
+    bench->add_option("--width", bc.width, "image width (default 480, as tinybvh's speedtest)");
+    bench->add_option("--height", bc.height, "image height (default 320)");
+    bench->add_option("--spp", bc.spp, "samples per pixel (default 16)");
+    bench->add_option("--camera", bc.camera, "\"ox,oy,oz;tx,ty,tz;ux,uy,uz;fov\"");
+    bench->add_option("--repeats", bc.repeats, "launches timed per figure (default 8)");
+    bench->add_option("--csv", bc.csv, "also write the table as CSV");
+    bench->add_option("--kernel-cache", bc.kernel_cache, "folder for compiled kernels, or off");
+    bench->add_option("-D", bc.defines, "key=value: override a scene <default>");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 2;
+    }
+    for (int i = 0; i < argc; ++i) rc.command_line += (i ? " " : "") + std::string(argv[i]);
+
+    try {
+        if (*devices) return run_devices();
+        if (*info) return run_info(info_scene, info_defines);
+        if (*render) return run_render(rc);
+        if (*compare) return run_compare(cmp_image, cmp_ref, cmp_map);
+        if (*bench) return run_bench(bc);
+        std::cout << app.help();
+        return 2;
+    } catch (const InputError& e) {
+        std::cerr << "caustic: error: " << e.what() << "\n";
+        return 2;
+    } catch (const DeviceError& e) {
+        std::cerr << "caustic: device error: " << e.what() << "\n";
+        return 1;
+    } catch (const std::bad_alloc&) {
+        std::cerr << "caustic: error: out of host memory\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "caustic: error: " << e.what() << "\n";
+        return 1;
+    }
+}

@@ -1,0 +1,21 @@
+// compare_command.cpp - `caustic compare IMAGE REF [--map ERR.png]`.
+#include <cstdio>
+
+#include "commands.h"
+#include "render/metrics.h"
+#include "scene/scene_error.h"
+
+namespace caustic {
+
+int run_compare(const std::string& image, const std::string& reference, const std::string& map) {
+    Image x = read_image(image), r = read_image(reference);
+    if (x.width != r.width || x.height != r.height)
+        throw InputError(image, 0, "size " + std::to_string(x.width) + "x" + std::to_string(x.height) + " differs from the reference's " +
+                                       std::to_string(r.width) + "x" + std::to_string(r.height) + " (" + reference + ")");
+    ErrorMetrics m = compute_metrics(x, r);
+    printf("rmse %.9g\nrelmse %.9g\nmape %.9g\nsmape %.9g\npsnr %.9g\n", m.rmse, m.relmse, m.mape, m.smape, m.psnr);
+    if (!map.empty()) write_image(map, error_map(x, r), {}, 0.0);
+    return 0;
+}
+
+}  // namespace caustic

@@ -1,0 +1,68 @@
+// info_command.cpp - `caustic devices` and `caustic info`.
+#include <cstdio>
+#include <iostream>
+
+#include "backend.h"
+#include "commands.h"
+#include "scene/gpu_scene.h"
+
+namespace caustic {
+
+int run_devices() {
+    std::vector<std::string> notes;
+    auto list = list_devices(&notes);
+    printf("%-5s %-7s %-34s %-44s %-4s %5s %10s\n", "index", "backend", "platform", "device", "type", "units", "memory");
+    for (const auto& d : list)
+        printf("%-5d %-7s %-34.34s %-44.44s %-4s %5d %7.1f GiB\n", d.index, backend_name(d.backend), d.platform.c_str(),
+               d.name.c_str(), d.is_gpu ? "GPU" : "CPU", d.compute_units, d.memory_bytes / 1073741824.0);
+    for (const auto& n : notes) printf("note: %s\n", n.c_str());
+    if (list.empty()) printf("no device found: install pocl-opencl-icd for the CPU (scripts/install-deps.sh)\n");
+    return 0;
+}
+
+int run_info(const std::string& path, const std::vector<std::string>& defines) {
+    Scene scene = load_scene(path, parse_defines(defines));
+    for (const auto& w : scene.warnings) std::cerr << w << "\n";
+    GpuScene g = build_gpu_scene(scene, scene.width, scene.height, 8);
+    size_t meshes = 0, spheres = 0, disks = 0;
+    for (const auto& s : scene.shapes) {
+        if (s.kind == SceneShape::Mesh) ++meshes;
+        else if (s.kind == SceneShape::Sphere) ++spheres;
+        else ++disks;
+    }
+    glm::dvec3 lo, hi;
+    scene.bounds(lo, hi);
+    const char* mat_names[] = {"diffuse", "conductor", "dielectric", "thindielectric", "mixture"};
+    printf("scene       %s\n", path.c_str());
+    printf("film        %d x %d, %d spp, integrator %s\n", scene.width, scene.height, scene.spp, scene.integrator.c_str());
+    printf("shapes      %zu (%zu meshes, %zu spheres, %zu disks)\n", scene.shapes.size(), meshes, spheres, disks);
+    printf("triangles   %zu\n", scene.triangle_count());
+    printf("lights      %d area (emitting primitives), %zu point/spot/directional%s\n", g.info.num_area_lights,
+           scene.lights.size(), glm::length(scene.env_radiance) > 0 ? ", constant environment" : "");
+    printf("materials   ");
+    int counts[5] = {0};
+    for (const auto& m : scene.materials) counts[m.type]++;
+    bool first = true;
+    for (int i = 0; i < 5; ++i)
+        if (counts[i]) { printf("%s%d %s", first ? "" : ", ", counts[i], mat_names[i]); first = false; }
+    printf("\n");
+    printf("bounds      (%g, %g, %g) - (%g, %g, %g)\n", lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
+    printf("bvh         %zu nodes, built in %.3f s\n", g.nodes.size(), g.bvh_build_seconds);
+    printf("features    %s\n", describe_features(g.features).c_str());
+    bool specular = g.features & (FEATURE_DIELECTRIC | FEATURE_CONDUCTOR | FEATURE_MIXTURE);
+    printf("skipped     ");
+    std::vector<std::string> skip;
+    if (!specular) skip.push_back("caustic photon map and caustic photon pass (no specular surface)");
+    if (!specular) skip.push_back("specular chains of eye rays");
+    if (!(g.features & FEATURE_DIELECTRIC)) skip.push_back("refraction code (no dielectric)");
+    if (!(g.features & FEATURE_ANALYTIC)) skip.push_back("sphere/disk intersection (triangles only)");
+    if (!(g.features & FEATURE_AREA_LIGHT)) skip.push_back("area-light sampling");
+    if (!(g.features & FEATURE_DELTA_LIGHT)) skip.push_back("point/spot/directional lights");
+    if (!(g.features & FEATURE_ENV_LIGHT)) skip.push_back("environment lighting");
+    if (!(g.features & FEATURE_THINLENS)) skip.push_back("thin-lens sampling");
+    if (skip.empty()) printf("nothing: the scene uses every feature\n");
+    for (size_t i = 0; i < skip.size(); ++i) printf("%s%s\n", i ? "            " : "", skip[i].c_str());
+    return 0;
+}
+
+}  // namespace caustic

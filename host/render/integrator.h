@@ -1,0 +1,79 @@
+// integrator.h - the interface every algorithm implements: a short host class that sequences
+// kernel stages (camera pass, photon pass, structure build, gather, accumulate). The CLI, the
+// preview window and the benchmarks drive integrators only through this interface, one
+// iteration at a time, so progressive algorithms (ppm, sppm, ...) plug in like whitted does.
+#pragma once
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "backend.h"
+#include "device_scene.h"
+#include "film.h"
+#include "image_io.h"
+#include "scene/gpu_scene.h"
+
+namespace caustic {
+
+struct RenderSettings {
+    std::string algo = "whitted";
+    int width = 0, height = 0;
+    uint32_t spp = 16;        // whitted, path, pm*, fg1
+    uint64_t photons = 0;     // photon mappers
+    uint32_t passes = 0;      // progressive photon mappers
+    uint32_t seed = 0;
+    int max_depth = 8;
+    bool specialise = true;   // compile only the features the scene needs
+    double launch_target_ms = 100.0;  // work per launch (the preview asks for ~30 ms)
+    std::map<std::string, std::string> params;  // integrator parameters as written
+};
+
+struct Progress {
+    uint64_t spp = 0, passes = 0, photons = 0;
+    double radius = 0;
+    uint64_t rays = 0;
+    uint64_t target_spp = 0, target_passes = 0;
+    double fraction = 0;  // of the requested work, 0..1
+};
+
+class Integrator {
+public:
+    virtual ~Integrator() = default;
+    virtual std::string name() const = 0;
+    // Builds kernels and allocates buffers (kernel compilation happens here, untimed).
+    virtual void prepare() = 0;
+    // One iteration (one preview frame): a launch of bounded length. False once done.
+    virtual bool iterate() = 0;
+    virtual bool done() const = 0;
+    // Restart accumulation (the camera moved: the scene info was re-uploaded).
+    virtual void reset() = 0;
+    virtual Image image() const = 0;
+    virtual const Film& film() const = 0;
+    virtual Progress progress() const = 0;
+    virtual uint64_t discarded_samples() const = 0;
+    // Debug views this integrator offers (the preview cycles through them).
+    virtual std::vector<std::string> debug_views() const { return {}; }
+    virtual Image debug_view(int index) { return image(); }
+};
+
+// What an integrator gets: the device, its programs, the uploaded scene.
+struct RenderContext {
+    Device& device;
+    ProgramCache& programs;
+    const Scene& scene;
+    GpuScene& gpu;
+    DeviceScene& dscene;
+    RenderSettings settings;
+    std::vector<std::string> defines() const;  // feature -D flags (all on when !specialise)
+};
+
+// The algorithms by CLI name (hyphens and underscores both accepted); known but not yet
+// implemented ones are a clear usage error.
+std::string canonical_algo(const std::string& name);
+bool algo_implemented(const std::string& canonical);
+std::vector<std::string> known_algos();
+std::unique_ptr<Integrator> make_integrator(RenderContext& ctx);
+
+}  // namespace caustic

@@ -1,0 +1,50 @@
+// session.h - everything one render needs, set up in order: device, scene flattening and BVH,
+// upload, integrator (kernel build). Shared by the CLI, the preview window and the tests.
+#pragma once
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "integrator.h"
+
+namespace caustic {
+
+struct SessionOptions {
+    std::string backend = "auto";
+    int device = -1;
+    std::string cache_dir;  // empty: no kernel cache
+};
+
+class RenderSession {
+public:
+    // Opens the device and uploads the scene; no kernel is compiled yet.
+    RenderSession(const Scene& scene, const RenderSettings& settings, const SessionOptions& options);
+    // Opens an already chosen device (tests run several sessions on one device).
+    RenderSession(Device& device, const Scene& scene, const RenderSettings& settings, const std::string& cache_dir);
+    ~RenderSession();
+    void prepare();  // kernel build (untimed), buffers
+    Integrator& integrator() { return *integrator_; }
+    Device& device() { return *device_; }
+    GpuScene& gpu() { return gpu_; }
+    DeviceScene& device_scene() { return *dscene_; }
+    const RenderSettings& settings() const { return ctx_->settings; }
+    ProgramCache& programs() { return *programs_; }
+    std::vector<std::string> defines() const { return ctx_->defines(); }
+    void set_camera(const SceneCamera& camera);  // re-uploads the scene info and resets
+    double setup_seconds = 0, compile_seconds = 0;
+private:
+    void init(const RenderSettings& settings, const std::string& cache_dir);
+    std::unique_ptr<Device> owned_;
+    Device* device_ = nullptr;
+    Scene scene_;
+    GpuScene gpu_;
+    std::unique_ptr<ProgramCache> programs_;
+    std::unique_ptr<DeviceScene> dscene_;
+    std::unique_ptr<RenderContext> ctx_;
+    std::unique_ptr<Integrator> integrator_;
+};
+
+// Renders to completion on the test device (or any): the mean image. For tests and tools.
+Image render_image(Device& device, const Scene& scene, const RenderSettings& settings, uint64_t* discarded = nullptr);
+
+}  // namespace caustic

@@ -1,0 +1,180 @@
+// gpu_scene.cpp - flattening the scene model into the kernels' arrays.
+#include <chrono>
+#include <cmath>
+
+#include "gpu_scene.h"
+
+namespace caustic {
+namespace {
+
+float4 v4(glm::dvec3 v, float w = 0.0f) { return float4{(float)v.x, (float)v.y, (float)v.z, w}; }
+float4 v4(glm::vec3 v, float w = 0.0f) { return float4{v.x, v.y, v.z, w}; }
+float lum(glm::vec3 c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+
+}  // namespace
+
+void fill_camera(const SceneCamera& cam, int width, int height, SceneInfo& info) {
+    info.cam_origin = v4(cam.origin);
+    info.cam_left = v4(cam.left);
+    info.cam_up = v4(cam.up);
+    info.cam_forward = v4(cam.forward);
+    double aspect = (double)width / height;
+    double t = std::tan(glm::radians(cam.fov_deg) * 0.5);
+    std::string axis = cam.fov_axis;
+    if (axis == "smaller") axis = aspect > 1 ? "y" : "x";
+    if (axis == "larger") axis = aspect > 1 ? "x" : "y";
+    double tx, ty;
+    if (axis == "x") { tx = t; ty = t / aspect; }
+    else if (axis == "y") { ty = t; tx = t * aspect; }
+    else { double diag = std::sqrt((double)width * width + (double)height * height); tx = t * width / diag; ty = t * height / diag; }
+    info.cam_params = float4{(float)tx, (float)ty, (float)cam.near_clip, (float)(cam.thin_lens ? cam.aperture_radius : 0.0)};
+    info.cam_params2 = float4{(float)cam.focus_distance, (cam.thin_lens && cam.aperture_radius > 0) ? 1.0f : 0.0f, 0, 0};
+}
+
+GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_depth) {
+    GpuScene g;
+    g.features = analyse_features(scene);
+    for (const auto& m : scene.materials) {
+        Material mm{};
+        mm.type = m.type == SceneMaterial::Diffuse ? MAT_DIFFUSE
+                : m.type == SceneMaterial::Conductor ? MAT_CONDUCTOR
+                : m.type == SceneMaterial::Dielectric ? MAT_DIELECTRIC
+                : m.type == SceneMaterial::ThinDielectric ? MAT_THINDIELECTRIC : MAT_MIXTURE;
+        mm.twosided = m.twosided ? 1 : 0;
+        mm.int_ior = m.int_ior;
+        mm.ext_ior = m.ext_ior;
+        mm.diffuse = v4(m.diffuse);
+        mm.specular = v4(m.specular);
+        mm.transmit = v4(m.transmit);
+        g.materials.push_back(mm);
+    }
+    bool any_normals = (g.features & FEATURE_VERTEX_NORMALS) != 0;
+    for (size_t si = 0; si < scene.shapes.size(); ++si) {
+        const SceneShape& s = scene.shapes[si];
+        Shape sh{};
+        sh.material = s.material;
+        sh.flags = (s.flip_normals ? SHAPE_FLIP_NORMALS : 0) | (!s.normals.empty() ? SHAPE_VERTEX_NORMALS : 0);
+        sh.light_first = -1;
+        sh.radiance = v4(s.emitter ? s.radiance : glm::vec3(0.0f));
+        g.shapes.push_back(sh);
+        float shape_bits = cs_as_float((int32_t)si);
+        if (s.kind == SceneShape::Mesh) {
+            for (const auto& t : s.triangles) {
+                int32_t id = (int32_t)g.prims.size();
+                glm::uvec3 tt = t;
+                if (s.flip_normals) std::swap(tt.y, tt.z);
+                Prim p;
+                p.a = v4(s.positions[tt.x], shape_bits);
+                p.b = v4(s.positions[tt.y], cs_as_float((int32_t)PRIM_TRIANGLE));
+                p.c = v4(s.positions[tt.z], cs_as_float(id));
+                g.prims.push_back(p);
+                if (any_normals) {
+                    PrimNormals pn{};
+                    if (!s.normals.empty()) {
+                        float sign = s.flip_normals ? -1.0f : 1.0f;
+                        pn.n0 = v4(s.normals[tt.x] * sign);
+                        pn.n1 = v4(s.normals[tt.y] * sign);
+                        pn.n2 = v4(s.normals[tt.z] * sign);
+                    }
+                    g.normals.push_back(pn);
+                }
+            }
+        } else {
+            int32_t id = (int32_t)g.prims.size();
+            Prim p;
+            p.a = v4(s.centre, shape_bits);
+            if (s.kind == SceneShape::Sphere) {
+                p.b = float4{(float)s.radius, 0, 0, cs_as_float((int32_t)PRIM_SPHERE)};
+                p.c = float4{0, 0, 0, cs_as_float(id)};
+            } else {
+                p.b = v4(s.axis_u, cs_as_float((int32_t)PRIM_DISK));
+                p.c = v4(s.axis_v, cs_as_float(id));
+            }
+            g.prims.push_back(p);
+            if (any_normals) g.normals.push_back(PrimNormals{});
+        }
+    }
+    if (g.normals.empty()) g.normals.push_back(PrimNormals{});
+
+    auto t0 = std::chrono::steady_clock::now();
+    build_bvh(g.prims, g.nodes);
+    g.bvh_build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    // area lights: one per emitting primitive, in leaf order
+    double area_power = 0;
+    for (size_t i = 0; i < g.prims.size(); ++i) {
+        const Prim& p = g.prims[i];
+        int si = cs_as_int(p.a.w);
+        const SceneShape& s = scene.shapes[si];
+        if (!s.emitter) continue;
+        int kind = cs_as_int(p.b.w);
+        double area;
+        if (kind == PRIM_SPHERE) area = 4.0 * M_PI * (double)p.b.x * p.b.x;
+        else if (kind == PRIM_DISK) area = M_PI * glm::length(glm::cross(glm::dvec3(p.b.x, p.b.y, p.b.z), glm::dvec3(p.c.x, p.c.y, p.c.z)));
+        else {
+            glm::dvec3 a(p.a.x, p.a.y, p.a.z), b(p.b.x, p.b.y, p.b.z), c(p.c.x, p.c.y, p.c.z);
+            area = 0.5 * glm::length(glm::cross(b - a, c - a));
+        }
+        Light l{};
+        l.type = LIGHT_AREA;
+        l.prim = (int)i;
+        l.area = (float)area;
+        l.power = (float)(lum(s.radiance) * area * M_PI);
+        l.intensity = v4(s.radiance);
+        if (g.shapes[si].light_first < 0) g.shapes[si].light_first = (int)g.lights.size();
+        area_power += l.power;
+        g.lights.push_back(l);
+    }
+    int num_area = (int)g.lights.size();
+    for (int i = 0; i < num_area; ++i) {
+        double prev = i ? g.light_cdf.back() : 0.0;
+        double p = area_power > 0 ? g.lights[i].power / area_power : 1.0 / num_area;
+        g.light_cdf.push_back((float)(prev + p));
+    }
+    if (!g.light_cdf.empty()) g.light_cdf.back() = 1.0f;
+    if (g.light_cdf.empty()) g.light_cdf.push_back(1.0f);
+
+    glm::dvec3 lo, hi;
+    scene.bounds(lo, hi);
+    double scene_radius = glm::length(hi - lo) * 0.5;
+    double delta_power = 0;
+    for (const auto& sl : scene.lights) {
+        Light l{};
+        l.prim = -1;
+        l.intensity = v4(sl.intensity);
+        l.position = v4(sl.position);
+        l.axis = v4(sl.axis);
+        if (sl.type == SceneLight::Point) {
+            l.type = LIGHT_POINT;
+            l.power = (float)(4.0 * M_PI * lum(sl.intensity));
+        } else if (sl.type == SceneLight::Spot) {
+            l.type = LIGHT_SPOT;
+            double cutoff = glm::radians((double)sl.cutoff_deg), beam = glm::radians((double)sl.beam_width_deg);
+            l.params = float4{(float)std::cos(cutoff), (float)cutoff, (float)beam, 0};
+            l.power = (float)(2.0 * M_PI * (1.0 - std::cos(0.5 * (cutoff + beam))) * lum(sl.intensity));
+        } else {
+            l.type = LIGHT_DIRECTIONAL;
+            l.power = (float)(M_PI * scene_radius * scene_radius * lum(sl.intensity));
+        }
+        delta_power += l.power;
+        g.lights.push_back(l);
+    }
+
+    SceneInfo& info = g.info;
+    fill_camera(scene.camera, width, height, info);
+    info.env_radiance = v4(scene.env_radiance);
+    info.bounds_min = v4(lo);
+    info.bounds_max = v4(hi);
+    info.width = width;
+    info.height = height;
+    info.num_prims = (int)g.prims.size();
+    info.num_nodes = (int)g.nodes.size();
+    info.num_lights = (int)g.lights.size();
+    info.num_area_lights = num_area;
+    info.num_delta_lights = (int)g.lights.size() - num_area;
+    info.max_depth = max_depth;
+    info.total_light_power = (float)(area_power + delta_power);
+    return g;
+}
+
+}  // namespace caustic

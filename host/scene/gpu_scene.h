@@ -1,0 +1,44 @@
+// gpu_scene.h - the scene flattened into the arrays the kernels read (cl/types.h), its
+// feature mask, and the BVH over its primitives.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/prelude_cpp.h"
+#include "cl/features.h"
+#include "cl/types.h"
+#include "scene.h"
+
+namespace caustic {
+
+struct GpuScene {
+    SceneInfo info{};
+    std::vector<BvhNode> nodes;
+    std::vector<Prim> prims;          // BVH leaf order
+    std::vector<PrimNormals> normals; // by primitive id (one dummy entry when unused)
+    std::vector<Shape> shapes;
+    std::vector<Material> materials;
+    std::vector<Light> lights;        // area lights first, then point/spot/directional
+    std::vector<float> light_cdf;     // over the area lights, by power (one dummy entry when none)
+    uint32_t features = 0;
+    double bvh_build_seconds = 0;
+};
+
+// What the scene needs (FEATURE_* bits of cl/features.h).
+uint32_t analyse_features(const Scene& scene);
+std::string describe_features(uint32_t mask);
+// -D flags for a mask: CS_FEATURE_<NAME>=0|1 for every feature.
+std::vector<std::string> feature_defines(uint32_t mask);
+
+// Flattens the scene for a film of width x height (the camera's fov is resolved for it).
+GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_depth);
+
+// The camera part of SceneInfo for a film of width x height.
+void fill_camera(const SceneCamera& camera, int width, int height, SceneInfo& info);
+
+// Binned SAH BVH over primitive bounds; reorders prims into leaf order. Exposed for tests.
+struct BvhStats { int nodes = 0, leaves = 0, max_depth = 0, max_leaf = 0; };
+BvhStats build_bvh(std::vector<Prim>& prims, std::vector<BvhNode>& nodes);
+
+}  // namespace caustic

@@ -1,0 +1,104 @@
+// scene.h - the host's scene model, as loaded from Mitsuba-style XML or a plain OBJ: shapes as
+// triangle meshes or analytic spheres and disks, materials, lights, camera, film, integrator.
+#pragma once
+#include <glm/glm.hpp>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "scene_error.h"
+
+namespace caustic {
+
+struct SceneMaterial {
+    enum Type { Diffuse, Conductor, Dielectric, ThinDielectric, Mixture } type = Diffuse;
+    bool twosided = false;
+    glm::vec3 diffuse{0.5f}, specular{1.0f}, transmit{1.0f};
+    float int_ior = 1.5046f, ext_ior = 1.000277f;
+};
+
+struct SceneShape {
+    enum Kind { Mesh, Sphere, Disk } kind = Mesh;
+    std::string type;                  // as written: obj, rectangle, cube, sphere, disk
+    std::string origin;                // "file:line" for messages
+    int material = 0;
+    bool flip_normals = false;
+    bool emitter = false;
+    glm::vec3 radiance{0.0f};
+    // Mesh: world-space positions, optional normals (one per position), triangles
+    std::vector<glm::dvec3> positions;
+    std::vector<glm::vec3> normals;
+    std::vector<glm::uvec3> triangles;
+    // Sphere: centre, radius; Disk: centre + s U + t V
+    glm::dvec3 centre{0.0};
+    double radius = 1.0;
+    glm::dvec3 axis_u{1, 0, 0}, axis_v{0, 1, 0};
+};
+
+struct SceneLight {
+    enum Type { Point, Spot, Directional } type = Point;
+    glm::dvec3 position{0.0}, axis{0, 0, 1};
+    glm::vec3 intensity{1.0f};  // W/sr, or irradiance for directional
+    float cutoff_deg = 20.0f, beam_width_deg = 15.0f;
+    std::string origin;
+};
+
+struct SceneCamera {
+    glm::dvec3 origin{0, 0, 0}, left{1, 0, 0}, up{0, 1, 0}, forward{0, 0, 1};
+    double fov_deg = 39.3077;
+    std::string fov_axis = "x";
+    double near_clip = 1e-2;
+    bool thin_lens = false;
+    double aperture_radius = 0.0, focus_distance = 1.0;
+    bool defined = false;
+};
+
+struct Scene {
+    std::string path;  // the file it came from
+    std::string name;  // file stem: default output names
+    int width = 768, height = 576;
+    int spp = 16;
+    std::string integrator = "whitted";
+    std::map<std::string, std::string> integrator_params;  // name -> value as written
+    SceneCamera camera;
+    std::vector<SceneMaterial> materials;
+    std::vector<SceneShape> shapes;
+    std::vector<SceneLight> lights;
+    glm::vec3 env_radiance{0.0f};
+    std::vector<std::string> warnings;
+
+    size_t triangle_count() const;
+    void bounds(glm::dvec3& lo, glm::dvec3& hi) const;
+};
+
+// Film limits: a film beyond these is bad input, refused while parsing.
+constexpr int kMaxFilmSide = 16384;
+constexpr long long kMaxFilmPixels = 1ll << 26;  // 8192 x 8192
+
+// Loads an XML scene or a plain .obj. defines: -D key=value overrides of <default>.
+Scene load_scene(const std::string& path, const std::map<std::string, std::string>& defines = {});
+Scene load_xml_scene(const std::string& path, const std::map<std::string, std::string>& defines);
+Scene load_obj_scene(const std::string& path);
+
+// Reads an OBJ mesh (positions world = transform * file, validated line by line).
+struct ObjMesh {
+    std::vector<glm::dvec3> positions;
+    std::vector<glm::vec3> normals;  // per position, empty when the file has none
+    std::vector<glm::uvec3> triangles;
+    std::vector<int> material_ids;   // per triangle, -1 = none
+    struct Material { std::string name; glm::vec3 kd{0.5f}, ks{0.0f}, ke{0.0f}; float ni = 1.5f, d = 1.0f; int illum = 2; };
+    std::vector<Material> materials;
+    std::vector<std::string> warnings;
+};
+ObjMesh read_obj(const std::string& path, bool with_materials);
+
+// Checks what every loader must: finite numbers, shapes representable in float32, a light and
+// something to see. Drops degenerate triangles (with a warning). Throws InputError.
+void validate_scene(Scene& scene);
+
+// The camera for a plain OBJ: looks at the bounds from +z, 40 degrees on x, all in view.
+void frame_camera(Scene& scene);
+// "ox,oy,oz;tx,ty,tz;ux,uy,uz;fov" (the --camera flag)
+void apply_camera_override(Scene& scene, const std::string& spec);
+
+}  // namespace caustic

@@ -1,0 +1,140 @@
+// scene_validate.cpp - checks shared by every loader, and camera framing.
+#include <cmath>
+#include <sstream>
+
+#include "scene.h"
+
+namespace caustic {
+
+size_t Scene::triangle_count() const {
+    size_t n = 0;
+    for (const auto& s : shapes) n += s.triangles.size();
+    return n;
+}
+
+static void shape_bounds(const SceneShape& s, glm::dvec3& lo, glm::dvec3& hi) {
+    lo = glm::dvec3(INFINITY);
+    hi = glm::dvec3(-INFINITY);
+    if (s.kind == SceneShape::Mesh) {
+        for (const auto& t : s.triangles)
+            for (int k = 0; k < 3; ++k) { lo = glm::min(lo, s.positions[t[k]]); hi = glm::max(hi, s.positions[t[k]]); }
+    } else if (s.kind == SceneShape::Sphere) {
+        lo = s.centre - glm::dvec3(s.radius);
+        hi = s.centre + glm::dvec3(s.radius);
+    } else {
+        glm::dvec3 e = glm::abs(s.axis_u) + glm::abs(s.axis_v);
+        lo = s.centre - e;
+        hi = s.centre + e;
+    }
+}
+
+void Scene::bounds(glm::dvec3& lo, glm::dvec3& hi) const {
+    lo = glm::dvec3(INFINITY);
+    hi = glm::dvec3(-INFINITY);
+    for (const auto& s : shapes) {
+        glm::dvec3 a, b;
+        shape_bounds(s, a, b);
+        lo = glm::min(lo, a);
+        hi = glm::max(hi, b);
+    }
+}
+
+void validate_scene(Scene& scene) {
+    if (scene.shapes.empty()) throw InputError(scene.path, 0, "empty scene: it has no shapes");
+    for (auto& s : scene.shapes) {
+        if (s.kind == SceneShape::Mesh) {
+            // zero-area triangles can never be hit reliably and have no normal: drop them
+            std::vector<glm::uvec3> kept;
+            kept.reserve(s.triangles.size());
+            size_t dropped = 0;
+            for (const auto& t : s.triangles) {
+                glm::dvec3 a = s.positions[t.x], b = s.positions[t.y], c = s.positions[t.z];
+                glm::dvec3 cr = glm::cross(b - a, c - a);
+                glm::vec3 fa(a), fb(b), fc(c);  // degenerate once rounded to float, too
+                glm::vec3 fcr = glm::cross(fb - fa, fc - fa);
+                if (t.x == t.y || t.y == t.z || t.x == t.z || glm::length(cr) == 0.0 || glm::length(fcr) == 0.0f) ++dropped;
+                else kept.push_back(t);
+            }
+            if (dropped) {
+                scene.warnings.push_back(s.origin + ": warning: " + std::to_string(dropped) +
+                                         " degenerate (zero-area) triangle" + (dropped > 1 ? "s" : "") + " dropped");
+            }
+            if (kept.empty()) throw InputError(s.origin, 0, "every triangle of the " + s.type + " shape is degenerate (zero area)");
+            s.triangles.swap(kept);
+        } else if (s.kind == SceneShape::Disk) {
+            if (glm::length(glm::cross(s.axis_u, s.axis_v)) == 0.0)
+                throw InputError(s.origin, 0, "disk: to_world collapses the disk to zero area");
+        }
+        // float32 positions: a shape must span at least 64 float steps at its distance from the
+        // origin, or its surface cannot be told apart from rounding (e.g. 1e-4 wide at 1e5 away)
+        glm::dvec3 lo, hi;
+        shape_bounds(s, lo, hi);
+        double extent = glm::length(hi - lo);
+        double far = std::max(glm::length(glm::abs(lo)), glm::length(glm::abs(hi)));
+        double ulp = far * std::ldexp(1.0, -23);
+        if (extent < 64.0 * ulp) {
+            std::ostringstream m;
+            m << s.type << " shape of size " << extent << " at distance " << far
+              << " from the origin cannot be represented in float32 (it must be at least " << 64.0 * ulp
+              << " across there: 64 float steps); move the scene nearer the origin or scale it up";
+            throw InputError(s.origin, 0, m.str());
+        }
+    }
+    bool lit = glm::length(scene.env_radiance) > 0.0f || !scene.lights.empty();
+    for (const auto& s : scene.shapes) lit |= s.emitter;
+    if (!lit) scene.warnings.push_back(scene.path + ": warning: the scene has no light: the image will be black");
+}
+
+void frame_camera(Scene& scene) {
+    glm::dvec3 lo, hi;
+    scene.bounds(lo, hi);
+    glm::dvec3 centre = (lo + hi) * 0.5;
+    double radius = std::max(glm::length(hi - lo) * 0.5, 1e-6);
+    SceneCamera& cam = scene.camera;
+    cam.defined = true;
+    cam.fov_deg = 40.0;
+    cam.fov_axis = "x";
+    double tan_x = std::tan(glm::radians(cam.fov_deg) * 0.5);
+    double tan_y = tan_x * scene.height / scene.width;
+    double half = std::atan(std::min(tan_x, tan_y));
+    double dist = radius / std::sin(half);
+    cam.origin = centre + glm::dvec3(0, 0, dist);
+    cam.forward = {0, 0, -1};
+    cam.up = {0, 1, 0};
+    cam.left = glm::normalize(glm::cross(cam.up, cam.forward));
+    cam.near_clip = std::max(dist - radius, 0.0) * 1e-3;
+}
+
+void apply_camera_override(Scene& scene, const std::string& spec) {
+    std::string s = spec;
+    for (char& c : s) if (c == ';' || c == ',') c = ' ';
+    std::istringstream ss(s);
+    double v[10];
+    int n = 0;
+    std::string tok;
+    while (ss >> tok && n < 11) {
+        char* e = nullptr;
+        double x = std::strtod(tok.c_str(), &e);
+        if (*e != '\0' || !std::isfinite(x)) throw InputError("--camera", 0, "'" + tok + "' is not a finite number");
+        if (n < 10) v[n] = x;
+        ++n;
+    }
+    if (n != 10) throw InputError("--camera", 0, "expected \"ox,oy,oz;tx,ty,tz;ux,uy,uz;fov\" (10 numbers), got " + std::to_string(n));
+    glm::dvec3 o(v[0], v[1], v[2]), t(v[3], v[4], v[5]), up(v[6], v[7], v[8]);
+    glm::dvec3 dir = t - o;
+    if (glm::length(dir) == 0) throw InputError("--camera", 0, "origin and target coincide");
+    dir = glm::normalize(dir);
+    glm::dvec3 left = glm::cross(up, dir);
+    if (glm::length(left) < 1e-12) throw InputError("--camera", 0, "up is parallel to the viewing direction");
+    if (!(v[9] > 0 && v[9] < 180)) throw InputError("--camera", 0, "fov must lie in (0, 180) degrees");
+    SceneCamera& cam = scene.camera;
+    cam.origin = o;
+    cam.forward = dir;
+    cam.left = glm::normalize(left);
+    cam.up = glm::cross(dir, cam.left);
+    cam.fov_deg = v[9];
+    cam.fov_axis = "x";
+    cam.defined = true;
+}
+
+}  // namespace caustic

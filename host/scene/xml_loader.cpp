@@ -1,0 +1,748 @@
+// xml_loader.cpp - the Mitsuba 3 scene-XML subset of shared/SCENES.md (0.6 camelCase names
+// accepted too). Every element and parameter is either understood, in the short list that warns
+// and falls back, or an error naming the file, the line and the element.
+#include <pugixml.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <glm/gtc/matrix_transform.hpp>
+#include <set>
+#include <sstream>
+
+#include "scene.h"
+
+namespace caustic {
+namespace {
+
+namespace fs = std::filesystem;
+
+// camelCase (Mitsuba 0.6) to snake_case (Mitsuba 3): toWorld -> to_world, intIOR -> int_ior
+std::string canonical_name(const std::string& n) {
+    static const std::map<std::string, std::string> special = {
+        {"intIOR", "int_ior"}, {"extIOR", "ext_ior"}, {"toWorld", "to_world"}};
+    auto it = special.find(n);
+    if (it != special.end()) return it->second;
+    std::string out;
+    for (size_t i = 0; i < n.size(); ++i) {
+        char c = n[i];
+        if (c >= 'A' && c <= 'Z') {
+            if (i > 0 && out.back() != '_') out += '_';
+            out += (char)(c - 'A' + 'a');
+        } else {
+            out += c;
+        }
+    }
+    return out;
+}
+
+struct SourceFile {
+    std::string path;
+    std::string text;
+    std::vector<size_t> newlines;
+    pugi::xml_document doc;
+    int line_at(ptrdiff_t offset) const {
+        if (offset < 0) return 0;
+        return 1 + (int)(std::upper_bound(newlines.begin(), newlines.end(), (size_t)offset) - newlines.begin());
+    }
+};
+
+struct Named {
+    std::map<std::string, float> ior = {{"vacuum", 1.0f}, {"air", 1.000277f}, {"water", 1.3330f},
+        {"bk7", 1.5046f}, {"fused quartz", 1.458f}, {"acrylic glass", 1.49f}, {"diamond", 2.419f},
+        {"helium", 1.000036f}, {"hydrogen", 1.000132f}, {"ice", 1.31f}, {"polypropylene", 1.49f},
+        {"pmma", 1.4905f}, {"sodium chloride", 1.544f}, {"amber", 1.55f}, {"pet", 1.5750f},
+        {"carbon dioxide", 1.00045f}, {"water ice", 1.31f}, {"acetone", 1.36f}, {"ethanol", 1.361f},
+        {"carbon tetrachloride", 1.461f}, {"glycerol", 1.4729f}, {"benzene", 1.501f},
+        {"silicone oil", 1.52045f}, {"bromine", 1.661f}};
+};
+
+class XmlLoader {
+public:
+    XmlLoader(Scene& scene, const std::map<std::string, std::string>& overrides) : scene_(scene), overrides_(overrides) {
+        defaults_ = overrides;
+    }
+
+    void load_root(const std::string& path) {
+        SourceFile& f = open(path);
+        pugi::xml_node root = f.doc.document_element();
+        if (std::string(root.name()) != "scene")
+            fail(f, root, "the root element is <" + std::string(root.name()) + ">, expected <scene>");
+        std::string version = root.attribute("version").value();
+        if (version.empty()) fail(f, root, "<scene> needs a version attribute (e.g. version=\"3.0.0\")");
+        scene_children(f, root);
+    }
+
+private:
+    Scene& scene_;
+    std::map<std::string, std::string> overrides_, defaults_;
+    std::map<std::string, int> bsdf_ids_;
+    std::vector<std::unique_ptr<SourceFile>> files_;
+    std::vector<std::string> include_stack_;
+    std::set<std::string> warned_;
+    bool sensor_seen_ = false, integrator_seen_ = false;
+
+    [[noreturn]] void fail(const SourceFile& f, const pugi::xml_node& n, const std::string& what) {
+        throw InputError(f.path, f.line_at(n.offset_debug()), what);
+    }
+    void warn(const SourceFile& f, const pugi::xml_node& n, const std::string& what) {
+        std::string msg = InputError::format(f.path, f.line_at(n.offset_debug()), "warning: " + what);
+        if (warned_.insert(what).second) scene_.warnings.push_back(msg);
+    }
+
+    SourceFile& open(const std::string& path) {
+        auto f = std::make_unique<SourceFile>();
+        f->path = path;
+        std::ifstream in(path, std::ios::binary);
+        if (!in) throw InputError(path, 0, "cannot open the scene file");
+        std::ostringstream ss;
+        ss << in.rdbuf();
+        f->text = ss.str();
+        for (size_t i = 0; i < f->text.size(); ++i) if (f->text[i] == '\n') f->newlines.push_back(i);
+        pugi::xml_parse_result r = f->doc.load_buffer(f->text.data(), f->text.size(), pugi::parse_default | pugi::parse_comments);
+        if (!r) throw InputError(path, f->line_at(r.offset), std::string("malformed XML: ") + r.description());
+        files_.push_back(std::move(f));
+        return *files_.back();
+    }
+
+    // $name substitution from <default> and -D
+    std::string attr(const SourceFile& f, const pugi::xml_node& n, const char* name) {
+        std::string v = n.attribute(name).value();
+        std::string out;
+        for (size_t i = 0; i < v.size(); ++i) {
+            if (v[i] != '$') { out += v[i]; continue; }
+            size_t j = i + 1;
+            while (j < v.size() && (std::isalnum((unsigned char)v[j]) || v[j] == '_')) ++j;
+            std::string key = v.substr(i + 1, j - i - 1);
+            auto it = defaults_.find(key);
+            if (key.empty() || it == defaults_.end())
+                fail(f, n, "$" + key + " in attribute '" + name + "' has no <default> and no -D " + key + "=...");
+            out += it->second;
+            i = j - 1;
+        }
+        return out;
+    }
+
+    // ---------------------------------------------------------------- values
+    double parse_number(const SourceFile& f, const pugi::xml_node& n, const std::string& s, const std::string& what) {
+        const char* b = s.c_str();
+        while (*b == ' ' || *b == '\t') ++b;
+        char* e = nullptr;
+        double v = std::strtod(b, &e);
+        while (e && (*e == ' ' || *e == '\t')) ++e;
+        if (b == e || *b == '\0' || (e && *e != '\0')) fail(f, n, what + ": '" + s + "' is not a number");
+        if (!std::isfinite(v)) fail(f, n, what + ": " + s + " is not finite");
+        if (std::fabs(v) > 1e30) fail(f, n, what + ": " + s + " is too large (|x| > 1e30)");
+        return v;
+    }
+    std::vector<double> parse_list(const SourceFile& f, const pugi::xml_node& n, const std::string& s, const std::string& what) {
+        std::vector<double> out;
+        std::string t = s;
+        std::replace(t.begin(), t.end(), ',', ' ');
+        std::istringstream ss(t);
+        std::string tok;
+        while (ss >> tok) out.push_back(parse_number(f, n, tok, what));
+        return out;
+    }
+
+    struct Prop {
+        std::string tag, name;
+        pugi::xml_node node;
+        bool used = false;
+    };
+    struct Props {
+        std::vector<Prop> items;
+        std::vector<pugi::xml_node> nested;  // bsdf, emitter, film, sampler, rfilter, ref
+    };
+
+    Props collect(const SourceFile& f, const pugi::xml_node& el) {
+        static const std::set<std::string> value_tags = {"float", "integer", "boolean", "string", "point", "vector",
+                                                         "rgb", "spectrum", "transform", "color"};
+        static const std::set<std::string> nested_tags = {"bsdf", "emitter", "film", "sampler", "rfilter", "ref",
+                                                          "shape", "sensor", "texture", "medium", "integrator"};
+        Props p;
+        for (pugi::xml_node c = el.first_child(); c; c = c.next_sibling()) {
+            if (c.type() != pugi::node_element) {
+                if (c.type() == pugi::node_pcdata && std::string(c.value()).find_first_not_of(" \t\r\n") != std::string::npos)
+                    fail(f, c, "unexpected text inside <" + std::string(el.name()) + ">");
+                continue;
+            }
+            std::string tag = c.name();
+            if (value_tags.count(tag)) {
+                std::string name = attr(f, c, "name");
+                if (name.empty()) fail(f, c, "<" + tag + "> needs a name attribute");
+                name = canonical_name(name);
+                for (auto& q : p.items)
+                    if (q.name == name) fail(f, c, "parameter '" + name + "' is given twice");
+                p.items.push_back({tag, name, c, false});
+            } else if (nested_tags.count(tag)) {
+                p.nested.push_back(c);
+            } else {
+                fail(f, c, "unknown element <" + tag + "> inside <" + std::string(el.name()) + ">");
+            }
+        }
+        return p;
+    }
+    Prop* find(Props& p, const std::string& name) {
+        for (auto& q : p.items) if (q.name == name) { q.used = true; return &q; }
+        return nullptr;
+    }
+    void check_unused(const SourceFile& f, Props& p, const std::string& owner,
+                      const std::set<std::string>& ignored_with_warning = {}) {
+        for (auto& q : p.items) {
+            if (q.used) continue;
+            if (ignored_with_warning.count(q.name)) {
+                warn(f, q.node, owner + ": parameter '" + q.name + "' is not supported and is ignored");
+                continue;
+            }
+            fail(f, q.node, owner + " has no parameter '" + q.name + "' (<" + q.tag + " name=\"" + q.name + "\">)");
+        }
+    }
+
+    double get_float(const SourceFile& f, Props& p, const std::string& name, double def) {
+        Prop* q = find(p, name);
+        if (!q) return def;
+        if (q->tag != "float" && q->tag != "integer") fail(f, q->node, "'" + name + "' must be a <float>");
+        return parse_number(f, q->node, attr(f, q->node, "value"), "'" + name + "'");
+    }
+    int get_int(const SourceFile& f, Props& p, const std::string& name, int def) {
+        Prop* q = find(p, name);
+        if (!q) return def;
+        if (q->tag != "integer") fail(f, q->node, "'" + name + "' must be an <integer>");
+        std::string s = attr(f, q->node, "value");
+        char* e = nullptr;
+        long long v = std::strtoll(s.c_str(), &e, 10);
+        if (s.empty() || *e != '\0') fail(f, q->node, "'" + name + "': '" + s + "' is not an integer");
+        if (v > 2147483647ll || v < -2147483648ll) fail(f, q->node, "'" + name + "': " + s + " does not fit in 32 bits");
+        return (int)v;
+    }
+    bool get_bool(const SourceFile& f, Props& p, const std::string& name, bool def) {
+        Prop* q = find(p, name);
+        if (!q) return def;
+        if (q->tag != "boolean") fail(f, q->node, "'" + name + "' must be a <boolean>");
+        std::string s = attr(f, q->node, "value");
+        if (s == "true" || s == "1") return true;
+        if (s == "false" || s == "0") return false;
+        fail(f, q->node, "'" + name + "': '" + s + "' is not true or false");
+    }
+    std::string get_string(const SourceFile& f, Props& p, const std::string& name, const std::string& def) {
+        Prop* q = find(p, name);
+        if (!q) return def;
+        if (q->tag != "string") fail(f, q->node, "'" + name + "' must be a <string>");
+        return attr(f, q->node, "value");
+    }
+    glm::dvec3 get_point(const SourceFile& f, Props& p, const std::string& name, glm::dvec3 def) {
+        Prop* q = find(p, name);
+        if (!q) return def;
+        if (q->tag != "point" && q->tag != "vector") fail(f, q->node, "'" + name + "' must be a <point> or <vector>");
+        return read_xyz(f, q->node, 0.0);
+    }
+    glm::dvec3 read_xyz(const SourceFile& f, const pugi::xml_node& n, double missing) {
+        if (n.attribute("value")) {
+            auto v = parse_list(f, n, attr(f, n, "value"), std::string("<") + n.name() + "> value");
+            if (v.size() == 1) return glm::dvec3(v[0]);
+            if (v.size() != 3) fail(f, n, std::string("<") + n.name() + "> value needs 3 numbers");
+            return {v[0], v[1], v[2]};
+        }
+        glm::dvec3 r(missing);
+        const char* axes[3] = {"x", "y", "z"};
+        for (int i = 0; i < 3; ++i)
+            if (n.attribute(axes[i])) r[i] = parse_number(f, n, attr(f, n, axes[i]), std::string("<") + n.name() + "> " + axes[i]);
+        return r;
+    }
+    glm::vec3 get_rgb(const SourceFile& f, Props& p, const std::string& name, glm::vec3 def) {
+        Prop* q = find(p, name);
+        if (!q) return def;
+        std::string what = "'" + name + "'";
+        if (q->tag == "float") return glm::vec3((float)parse_number(f, q->node, attr(f, q->node, "value"), what));
+        if (q->tag == "spectrum") {
+            std::string s = attr(f, q->node, "value");
+            if (s.find(':') != std::string::npos)
+                fail(f, q->node, what + ": only a single-number <spectrum> is supported (got '" + s + "')");
+            return glm::vec3((float)parse_number(f, q->node, s, what));
+        }
+        if (q->tag != "rgb" && q->tag != "color") fail(f, q->node, what + " must be an <rgb>, <spectrum> or <float>");
+        auto v = parse_list(f, q->node, attr(f, q->node, "value"), what);
+        if (v.size() == 1) return glm::vec3((float)v[0]);
+        if (v.size() != 3) fail(f, q->node, what + ": <rgb> needs 1 or 3 numbers");
+        return {(float)v[0], (float)v[1], (float)v[2]};
+    }
+    glm::vec3 get_reflectance(const SourceFile& f, Props& p, const std::string& name, glm::vec3 def) {
+        Prop* q = nullptr;
+        for (auto& it : p.items) if (it.name == name) q = &it;
+        glm::vec3 v = get_rgb(f, p, name, def);
+        for (int i = 0; i < 3; ++i)
+            if (v[i] < 0.0f || v[i] > 1.0f)
+                fail(f, q->node, "'" + name + "' must lie in [0, 1] (got " + std::to_string(v[i]) + ")");
+        return v;
+    }
+    glm::vec3 get_emission(const SourceFile& f, Props& p, const std::string& name, glm::vec3 def) {
+        Prop* q = nullptr;
+        for (auto& it : p.items) if (it.name == name) q = &it;
+        glm::vec3 v = get_rgb(f, p, name, def);
+        for (int i = 0; i < 3; ++i)
+            if (v[i] < 0.0f) fail(f, q->node, "'" + name + "' must not be negative");
+        return v;
+    }
+    float get_ior(const SourceFile& f, Props& p, const std::string& name, float def) {
+        Prop* q = find(p, name);
+        if (!q) return def;
+        float v;
+        if (q->tag == "string") {
+            static Named named;
+            std::string s = attr(f, q->node, "value");
+            auto it = named.ior.find(s);
+            if (it == named.ior.end()) fail(f, q->node, "'" + name + "': unknown material '" + s + "'");
+            v = it->second;
+        } else {
+            q->used = false;
+            v = (float)get_float(f, p, name, def);
+        }
+        if (!(v > 0.0f)) fail(f, q->node, "'" + name + "' must be positive");
+        return v;
+    }
+
+    glm::dmat4 get_transform(const SourceFile& f, Props& p, const std::string& name) {
+        Prop* q = find(p, name);
+        if (!q) return glm::dmat4(1.0);
+        if (q->tag != "transform") fail(f, q->node, "'" + name + "' must be a <transform>");
+        return read_transform(f, q->node);
+    }
+    glm::dmat4 read_transform(const SourceFile& f, const pugi::xml_node& t) {
+        glm::dmat4 m(1.0);
+        for (pugi::xml_node c = t.first_child(); c; c = c.next_sibling()) {
+            if (c.type() != pugi::node_element) continue;
+            std::string tag = c.name();
+            glm::dmat4 op(1.0);
+            if (tag == "translate") {
+                op = glm::translate(glm::dmat4(1.0), read_xyz(f, c, 0.0));
+            } else if (tag == "scale") {
+                op = glm::scale(glm::dmat4(1.0), read_xyz(f, c, 1.0));
+            } else if (tag == "rotate") {
+                glm::dvec3 axis = read_xyz(f, c, 0.0);
+                if (c.attribute("value")) {
+                    auto v = parse_list(f, c, attr(f, c, "value"), "<rotate> value");
+                    if (v.size() != 3) fail(f, c, "<rotate> value needs 3 numbers");
+                    axis = {v[0], v[1], v[2]};
+                }
+                if (glm::length(axis) == 0.0) fail(f, c, "<rotate> needs a non-zero axis (x, y, z)");
+                double angle = parse_number(f, c, attr(f, c, "angle"), "<rotate> angle");
+                op = glm::rotate(glm::dmat4(1.0), glm::radians(angle), glm::normalize(axis));
+            } else if (tag == "matrix") {
+                auto v = parse_list(f, c, attr(f, c, "value"), "<matrix> value");
+                if (v.size() != 16 && v.size() != 9) fail(f, c, "<matrix> needs 16 (or 9) numbers, row-major");
+                if (v.size() == 16) {
+                    for (int r = 0; r < 4; ++r) for (int col = 0; col < 4; ++col) op[col][r] = v[r * 4 + col];
+                } else {
+                    for (int r = 0; r < 3; ++r) for (int col = 0; col < 3; ++col) op[col][r] = v[r * 3 + col];
+                }
+            } else if (tag == "lookat") {
+                auto vec = [&](const char* a) {
+                    auto v = parse_list(f, c, attr(f, c, a), std::string("<lookat> ") + a);
+                    if (v.size() != 3) fail(f, c, std::string("<lookat> ") + a + " needs 3 numbers");
+                    return glm::dvec3(v[0], v[1], v[2]);
+                };
+                glm::dvec3 o = vec("origin"), target = vec("target");
+                glm::dvec3 up = c.attribute("up") ? vec("up") : glm::dvec3(0, 1, 0);
+                glm::dvec3 dir = target - o;
+                if (glm::length(dir) == 0.0) fail(f, c, "<lookat> origin and target coincide");
+                dir = glm::normalize(dir);
+                glm::dvec3 left = glm::cross(up, dir);
+                if (glm::length(left) < 1e-12) fail(f, c, "<lookat> up is parallel to the viewing direction");
+                left = glm::normalize(left);
+                glm::dvec3 new_up = glm::cross(dir, left);
+                op = glm::dmat4(glm::dvec4(left, 0), glm::dvec4(new_up, 0), glm::dvec4(dir, 0), glm::dvec4(o, 1));
+            } else {
+                fail(f, c, "unknown transform <" + tag + "> (translate, rotate, scale, matrix, lookat)");
+            }
+            m = op * m;  // document order: each new tag applies after those before it
+        }
+        return m;
+    }
+
+    // ---------------------------------------------------------------- elements
+    void scene_children(const SourceFile& f, const pugi::xml_node& root) {
+        for (pugi::xml_node c = root.first_child(); c; c = c.next_sibling()) {
+            if (c.type() == pugi::node_pcdata && std::string(c.value()).find_first_not_of(" \t\r\n") != std::string::npos)
+                fail(f, c, "unexpected text inside <scene>");
+            if (c.type() != pugi::node_element) continue;
+            std::string tag = c.name();
+            if (tag == "default") {
+                std::string name = c.attribute("name").value();
+                if (name.empty() || !c.attribute("value")) fail(f, c, "<default> needs name and value");
+                if (!overrides_.count(name)) defaults_[name] = c.attribute("value").value();
+            } else if (tag == "bsdf") {
+                std::string id = attr(f, c, "id");
+                if (id.empty()) fail(f, c, "a top-level <bsdf> needs an id, to be used by <ref id=\"...\"/>");
+                if (bsdf_ids_.count(id)) fail(f, c, "a <bsdf> with id '" + id + "' exists already");
+                bsdf_ids_[id] = parse_bsdf(f, c);
+            } else if (tag == "shape") {
+                parse_shape(f, c);
+            } else if (tag == "emitter") {
+                parse_emitter(f, c);
+            } else if (tag == "sensor") {
+                if (sensor_seen_) fail(f, c, "only one <sensor> is supported");
+                sensor_seen_ = true;
+                parse_sensor(f, c);
+            } else if (tag == "integrator") {
+                if (integrator_seen_) fail(f, c, "only one <integrator> is allowed");
+                integrator_seen_ = true;
+                parse_integrator(f, c);
+            } else if (tag == "include") {
+                std::string name = attr(f, c, "filename");
+                if (name.empty()) fail(f, c, "<include> needs a filename");
+                std::string path = (fs::path(f.path).parent_path() / name).lexically_normal().string();
+                std::error_code ec;
+                std::string canon = fs::weakly_canonical(path, ec).string();
+                if (std::find(include_stack_.begin(), include_stack_.end(), canon) != include_stack_.end() ||
+                    canon == fs::weakly_canonical(scene_.path, ec).string())
+                    fail(f, c, "recursive <include> of " + name);
+                if (include_stack_.size() >= 16) fail(f, c, "<include> nested more than 16 deep");
+                include_stack_.push_back(canon);
+                SourceFile& inc = open(path);
+                pugi::xml_node r = inc.doc.document_element();
+                if (std::string(r.name()) != "scene") fail(inc, r, "an included file must have a <scene> root");
+                scene_children(inc, r);
+                include_stack_.pop_back();
+            } else {
+                fail(f, c, "unknown element <" + tag + "> (expected default, bsdf, shape, emitter, sensor, integrator, include)");
+            }
+        }
+    }
+
+    int parse_bsdf(const SourceFile& f, const pugi::xml_node& n) {
+        std::string type = attr(f, n, "type");
+        Props p = collect(f, n);
+        SceneMaterial m;
+        std::string owner = "<bsdf type=\"" + type + "\">";
+        if (type == "twosided") {
+            int count = 0, inner = -1;
+            for (auto& c : p.nested) {
+                if (std::string(c.name()) == "bsdf") { inner = parse_bsdf(f, c); ++count; }
+                else if (std::string(c.name()) == "ref") { inner = resolve_ref(f, c); ++count; }
+                else fail(f, c, "<" + std::string(c.name()) + "> is not allowed in a twosided bsdf");
+            }
+            if (count != 1) fail(f, n, "twosided wraps exactly one bsdf");
+            m = scene_.materials[inner];
+            if (m.type == SceneMaterial::Dielectric || m.type == SceneMaterial::ThinDielectric || m.type == SceneMaterial::Mixture)
+                fail(f, n, "twosided may not wrap a transmissive bsdf (dielectrics are two-sided by nature)");
+            m.twosided = true;
+            check_unused(f, p, owner);
+            scene_.materials.push_back(m);
+            return (int)scene_.materials.size() - 1;
+        }
+        for (auto& c : p.nested) fail(f, c, "<" + std::string(c.name()) + "> is not allowed in " + owner);
+        if (type == "diffuse") {
+            m.type = SceneMaterial::Diffuse;
+            m.diffuse = get_reflectance(f, p, "reflectance", glm::vec3(0.5f));
+        } else if (type == "conductor") {
+            m.type = SceneMaterial::Conductor;
+            std::string material = get_string(f, p, "material", "none");
+            bool has_eta = find(p, "eta") != nullptr;
+            if (has_eta && material != "none") fail(f, n, "conductor: give either 'eta' or a named 'material', not both");
+            if (has_eta || find(p, "k")) fail(f, n, "conductor: only the perfect mirror (material=\"none\") is supported, not eta/k");
+            if (material != "none") fail(f, n, "conductor: only material=\"none\" (a perfect mirror) is supported, not '" + material + "'");
+            m.specular = get_reflectance(f, p, "specular_reflectance", glm::vec3(1.0f));
+        } else if (type == "dielectric" || type == "thindielectric") {
+            m.type = type == "dielectric" ? SceneMaterial::Dielectric : SceneMaterial::ThinDielectric;
+            m.int_ior = get_ior(f, p, "int_ior", 1.5046f);
+            m.ext_ior = get_ior(f, p, "ext_ior", 1.000277f);
+            m.specular = get_reflectance(f, p, "specular_reflectance", glm::vec3(1.0f));
+            m.transmit = get_reflectance(f, p, "specular_transmittance", glm::vec3(1.0f));
+        } else if (type == "mixture") {
+            m.type = SceneMaterial::Mixture;
+            m.diffuse = get_reflectance(f, p, "diffuse", glm::vec3(0.5f));
+            m.specular = get_reflectance(f, p, "reflect", glm::vec3(0.0f));
+            m.transmit = get_reflectance(f, p, "transmit", glm::vec3(0.0f));
+            m.int_ior = get_ior(f, p, "int_ior", 1.5046f);
+            m.ext_ior = get_ior(f, p, "ext_ior", 1.000277f);
+            glm::vec3 sum = m.diffuse + m.specular + m.transmit;
+            for (int i = 0; i < 3; ++i)
+                if (sum[i] > 1.0f + 1e-6f) fail(f, n, "mixture: diffuse + reflect + transmit exceeds 1 (channel " + std::to_string(i) + ")");
+        } else {
+            fail(f, n, "unknown bsdf type '" + type + "' (diffuse, conductor, dielectric, thindielectric, twosided, mixture)");
+        }
+        check_unused(f, p, owner);
+        scene_.materials.push_back(m);
+        return (int)scene_.materials.size() - 1;
+    }
+
+    int resolve_ref(const SourceFile& f, const pugi::xml_node& n) {
+        std::string id = attr(f, n, "id");
+        auto it = bsdf_ids_.find(id);
+        if (it == bsdf_ids_.end()) fail(f, n, "<ref id=\"" + id + "\"/> names no bsdf declared before it");
+        return it->second;
+    }
+
+    int default_material() {
+        static const char* key = "__default_diffuse";
+        auto it = bsdf_ids_.find(key);
+        if (it != bsdf_ids_.end()) return it->second;
+        scene_.materials.push_back(SceneMaterial{});
+        return bsdf_ids_[key] = (int)scene_.materials.size() - 1;
+    }
+
+    static void add_quad(SceneShape& s, const glm::dmat4& m, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c, glm::dvec3 d) {
+        uint32_t base = (uint32_t)s.positions.size();
+        for (auto v : {a, b, c, d}) s.positions.push_back(glm::dvec3(m * glm::dvec4(v, 1.0)));
+        s.triangles.push_back({base, base + 1, base + 2});
+        s.triangles.push_back({base, base + 2, base + 3});
+    }
+
+    void parse_shape(const SourceFile& f, const pugi::xml_node& n) {
+        std::string type = attr(f, n, "type");
+        Props p = collect(f, n);
+        SceneShape s;
+        s.type = type;
+        s.origin = f.path + ":" + std::to_string(f.line_at(n.offset_debug()));
+        std::string owner = "<shape type=\"" + type + "\">";
+        glm::dmat4 m = get_transform(f, p, "to_world");
+        s.flip_normals = get_bool(f, p, "flip_normals", false);
+        s.material = -1;
+        for (auto& c : p.nested) {
+            std::string tag = c.name();
+            if (tag == "bsdf" || tag == "ref") {
+                if (s.material >= 0) fail(f, c, owner + " has more than one bsdf");
+                s.material = tag == "bsdf" ? parse_bsdf(f, c) : resolve_ref(f, c);
+            } else if (tag == "emitter") {
+                std::string et = attr(f, c, "type");
+                if (et != "area") fail(f, c, "only an area emitter can be nested in a shape (got '" + et + "')");
+                if (s.emitter) fail(f, c, owner + " has more than one emitter");
+                Props ep = collect(f, c);
+                for (auto& cc : ep.nested) fail(f, cc, "<" + std::string(cc.name()) + "> is not allowed in an area emitter");
+                s.emitter = true;
+                s.radiance = get_emission(f, ep, "radiance", glm::vec3(1.0f));
+                check_unused(f, ep, "<emitter type=\"area\">");
+            } else {
+                fail(f, c, "<" + tag + "> is not allowed in " + owner);
+            }
+        }
+        if (s.material < 0) s.material = default_material();
+        if (type == "obj") {
+            std::string file = get_string(f, p, "filename", "");
+            if (file.empty()) fail(f, n, "obj shape needs <string name=\"filename\" value=\"...\"/>");
+            bool face_normals = get_bool(f, p, "face_normals", false);
+            std::string path = (fs::path(f.path).parent_path() / file).lexically_normal().string();
+            if (!fs::exists(path)) fail(f, n, "mesh file not found: " + path);
+            ObjMesh mesh = read_obj(path, false);
+            for (auto& w : mesh.warnings) scene_.warnings.push_back(w);
+            s.kind = SceneShape::Mesh;
+            for (auto& v : mesh.positions) s.positions.push_back(glm::dvec3(m * glm::dvec4(v, 1.0)));
+            if (!face_normals && !mesh.normals.empty()) {
+                glm::dmat3 nm = glm::transpose(glm::inverse(glm::dmat3(m)));
+                for (auto& nn : mesh.normals) {
+                    glm::dvec3 w = nm * glm::dvec3(nn);
+                    double l = glm::length(w);
+                    s.normals.push_back(l > 0 ? glm::vec3(w / l) : glm::vec3(0.0f));
+                }
+            }
+            s.triangles = mesh.triangles;
+            if (s.triangles.empty()) fail(f, n, "mesh " + path + " has no faces");
+        } else if (type == "rectangle") {
+            s.kind = SceneShape::Mesh;
+            add_quad(s, m, {-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0});
+        } else if (type == "cube") {
+            s.kind = SceneShape::Mesh;
+            // six faces, counter-clockwise seen from outside
+            add_quad(s, m, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1});      // +z
+            add_quad(s, m, {1, -1, -1}, {-1, -1, -1}, {-1, 1, -1}, {1, 1, -1});  // -z
+            add_quad(s, m, {1, -1, 1}, {1, -1, -1}, {1, 1, -1}, {1, 1, 1});      // +x
+            add_quad(s, m, {-1, -1, -1}, {-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1});  // -x
+            add_quad(s, m, {-1, 1, 1}, {1, 1, 1}, {1, 1, -1}, {-1, 1, -1});      // +y
+            add_quad(s, m, {-1, -1, -1}, {1, -1, -1}, {1, -1, 1}, {-1, -1, 1});  // -y
+        } else if (type == "sphere") {
+            s.kind = SceneShape::Sphere;
+            glm::dvec3 c = get_point(f, p, "center", glm::dvec3(0.0));
+            double r = get_float(f, p, "radius", 1.0);
+            if (r < 0) fail(f, n, "sphere: negative radius " + std::to_string(r));
+            if (r == 0) fail(f, n, "sphere: radius 0");
+            glm::dvec3 cx = glm::dvec3(m[0]), cy = glm::dvec3(m[1]), cz = glm::dvec3(m[2]);
+            double sx = glm::length(cx), sy = glm::length(cy), sz = glm::length(cz);
+            double tol = 1e-6 * std::max(sx, std::max(sy, sz));
+            if (std::fabs(sx - sy) > tol || std::fabs(sx - sz) > tol || std::fabs(glm::dot(cx, cy)) > tol * sx ||
+                std::fabs(glm::dot(cx, cz)) > tol * sx || std::fabs(glm::dot(cy, cz)) > tol * sx)
+                fail(f, n, "sphere: to_world may not scale non-uniformly or shear");
+            s.centre = glm::dvec3(m * glm::dvec4(c, 1.0));
+            s.radius = r * sx;
+        } else if (type == "disk") {
+            s.kind = SceneShape::Disk;
+            s.centre = glm::dvec3(m * glm::dvec4(0, 0, 0, 1));
+            s.axis_u = glm::dvec3(m * glm::dvec4(1, 0, 0, 0));
+            s.axis_v = glm::dvec3(m * glm::dvec4(0, 1, 0, 0));
+            // a mirroring transform flips the disk's normal, as it would the mesh's winding
+            if (glm::determinant(glm::dmat3(m)) < 0) s.flip_normals = !s.flip_normals;
+        } else {
+            fail(f, n, "unknown shape type '" + type + "' (obj, rectangle, cube, sphere, disk)");
+        }
+        check_unused(f, p, owner);
+        if (s.kind == SceneShape::Mesh && glm::determinant(glm::dmat3(m)) < 0) {
+            // a mirroring transform reverses the winding: keep normals pointing outwards
+            for (auto& t : s.triangles) std::swap(t.y, t.z);
+        }
+        scene_.shapes.push_back(std::move(s));
+    }
+
+    void parse_emitter(const SourceFile& f, const pugi::xml_node& n) {
+        std::string type = attr(f, n, "type");
+        Props p = collect(f, n);
+        for (auto& c : p.nested) fail(f, c, "<" + std::string(c.name()) + "> is not allowed in an emitter");
+        std::string owner = "<emitter type=\"" + type + "\">";
+        SceneLight l;
+        l.origin = f.path + ":" + std::to_string(f.line_at(n.offset_debug()));
+        if (type == "area") fail(f, n, "an area emitter must be nested inside a <shape>");
+        if (type == "point") {
+            l.type = SceneLight::Point;
+            bool has_pos = find(p, "position") != nullptr;
+            bool has_tw = find(p, "to_world") != nullptr;
+            if (has_pos && has_tw) fail(f, n, "point: give either 'position' or 'to_world', not both");
+            for (auto& q : p.items) if (q.name == "position" || q.name == "to_world") q.used = false;
+            if (has_pos) l.position = get_point(f, p, "position", glm::dvec3(0.0));
+            else l.position = glm::dvec3(get_transform(f, p, "to_world") * glm::dvec4(0, 0, 0, 1));
+            l.intensity = get_emission(f, p, "intensity", glm::vec3(1.0f));
+        } else if (type == "spot") {
+            l.type = SceneLight::Spot;
+            glm::dmat4 m = get_transform(f, p, "to_world");
+            l.position = glm::dvec3(m * glm::dvec4(0, 0, 0, 1));
+            glm::dvec3 axis = glm::dvec3(m * glm::dvec4(0, 0, 1, 0));
+            if (glm::length(axis) == 0) fail(f, n, "spot: to_world has no +z direction");
+            l.axis = glm::normalize(axis);
+            l.intensity = get_emission(f, p, "intensity", glm::vec3(1.0f));
+            l.cutoff_deg = (float)get_float(f, p, "cutoff_angle", 20.0);
+            l.beam_width_deg = (float)get_float(f, p, "beam_width", l.cutoff_deg * 0.75);
+            if (!(l.cutoff_deg > 0 && l.cutoff_deg <= 180)) fail(f, n, "spot: cutoff_angle must lie in (0, 180]");
+            if (!(l.beam_width_deg > 0 && l.beam_width_deg <= l.cutoff_deg))
+                fail(f, n, "spot: beam_width must lie in (0, cutoff_angle]");
+        } else if (type == "directional") {
+            l.type = SceneLight::Directional;
+            Prop* d = find(p, "direction");
+            glm::dvec3 dir;
+            if (d) { d->used = false; dir = get_point(f, p, "direction", glm::dvec3(0, 0, 1)); }
+            else dir = glm::dvec3(get_transform(f, p, "to_world") * glm::dvec4(0, 0, 1, 0));
+            if (glm::length(dir) == 0) fail(f, n, "directional: zero direction");
+            l.axis = glm::normalize(dir);
+            l.intensity = get_emission(f, p, "irradiance", glm::vec3(1.0f));
+        } else if (type == "constant") {
+            scene_.env_radiance += get_emission(f, p, "radiance", glm::vec3(1.0f));
+            check_unused(f, p, owner);
+            return;
+        } else {
+            fail(f, n, "unknown emitter type '" + type + "' (area, point, spot, directional, constant)");
+        }
+        check_unused(f, p, owner);
+        scene_.lights.push_back(l);
+    }
+
+    void parse_sensor(const SourceFile& f, const pugi::xml_node& n) {
+        std::string type = attr(f, n, "type");
+        if (type != "perspective" && type != "thinlens")
+            fail(f, n, "unknown sensor type '" + type + "' (perspective, thinlens)");
+        Props p = collect(f, n);
+        SceneCamera& cam = scene_.camera;
+        cam.defined = true;
+        cam.thin_lens = type == "thinlens";
+        glm::dmat4 m = get_transform(f, p, "to_world");
+        cam.origin = glm::dvec3(m * glm::dvec4(0, 0, 0, 1));
+        cam.left = glm::normalize(glm::dvec3(m * glm::dvec4(1, 0, 0, 0)));
+        cam.up = glm::normalize(glm::dvec3(m * glm::dvec4(0, 1, 0, 0)));
+        cam.forward = glm::normalize(glm::dvec3(m * glm::dvec4(0, 0, 1, 0)));
+        cam.fov_deg = get_float(f, p, "fov", 39.3077);
+        if (!(cam.fov_deg > 0 && cam.fov_deg < 180)) fail(f, n, "fov must lie in (0, 180) degrees");
+        cam.fov_axis = get_string(f, p, "fov_axis", "x");
+        if (cam.fov_axis != "x" && cam.fov_axis != "y" && cam.fov_axis != "smaller" && cam.fov_axis != "larger" &&
+            cam.fov_axis != "diagonal")
+            fail(f, n, "fov_axis '" + cam.fov_axis + "' is not x, y, smaller, larger or diagonal");
+        cam.near_clip = get_float(f, p, "near_clip", 1e-2);
+        if (cam.near_clip < 0) fail(f, n, "near_clip must not be negative");
+        if (find(p, "far_clip")) warn(f, n, "sensor: far_clip is ignored");
+        if (cam.thin_lens) {
+            cam.aperture_radius = get_float(f, p, "aperture_radius", 0.0);
+            cam.focus_distance = get_float(f, p, "focus_distance", 0.0);
+            if (cam.aperture_radius < 0) fail(f, n, "aperture_radius must not be negative");
+            if (!(cam.focus_distance > 0)) fail(f, n, "thinlens needs a positive focus_distance");
+        } else if (find(p, "focus_distance")) {
+            warn(f, n, "perspective sensor: focus_distance is ignored");
+        }
+        for (auto& c : p.nested) {
+            std::string tag = c.name();
+            if (tag == "film") parse_film(f, c);
+            else if (tag == "sampler") parse_sampler(f, c);
+            else fail(f, c, "<" + tag + "> is not allowed in a <sensor>");
+        }
+        check_unused(f, p, "<sensor type=\"" + type + "\">");
+    }
+
+    void parse_film(const SourceFile& f, const pugi::xml_node& n) {
+        std::string type = attr(f, n, "type");
+        if (type != "hdrfilm") fail(f, n, "unknown film type '" + type + "' (hdrfilm)");
+        Props p = collect(f, n);
+        int w = get_int(f, p, "width", 768), h = get_int(f, p, "height", 576);
+        if (w <= 0 || h <= 0) fail(f, n, "film width and height must be positive");
+        if (w > kMaxFilmSide || h > kMaxFilmSide || (long long)w * h > kMaxFilmPixels)
+            fail(f, n, "film " + std::to_string(w) + " x " + std::to_string(h) + " is too large (at most " +
+                           std::to_string(kMaxFilmSide) + " a side and " + std::to_string(kMaxFilmPixels) + " pixels)");
+        scene_.width = w;
+        scene_.height = h;
+        for (const char* ignored : {"pixel_format", "component_format", "banner", "crop_offset_x", "crop_offset_y",
+                                    "crop_width", "crop_height", "rfilter", "high_quality_edges"})
+            if (Prop* q = find(p, ignored)) warn(f, q->node, std::string("hdrfilm: '") + ignored + "' is ignored");
+        for (auto& c : p.nested) {
+            if (std::string(c.name()) != "rfilter") fail(f, c, "<" + std::string(c.name()) + "> is not allowed in a <film>");
+            std::string ft = attr(f, c, "type");
+            if (ft != "box") warn(f, c, "rfilter '" + ft + "' is not supported: a box filter is used");
+        }
+        check_unused(f, p, "<film>");
+    }
+
+    void parse_sampler(const SourceFile& f, const pugi::xml_node& n) {
+        std::string type = attr(f, n, "type");
+        if (type != "independent") warn(f, n, "sampler '" + type + "' is treated as independent");
+        Props p = collect(f, n);
+        int spp = get_int(f, p, "sample_count", 4);
+        if (spp <= 0) fail(f, n, "sample_count must be positive");
+        scene_.spp = spp;
+        if (Prop* q = find(p, "seed")) (void)q;
+        for (auto& q : p.items) q.used = true;  // other sampler parameters do not change an independent sampler
+        for (auto& c : p.nested) fail(f, c, "<" + std::string(c.name()) + "> is not allowed in a <sampler>");
+    }
+
+    void parse_integrator(const SourceFile& f, const pugi::xml_node& n) {
+        std::string type = attr(f, n, "type");
+        scene_.integrator = type;
+        Props p = collect(f, n);
+        for (auto& c : p.nested) fail(f, c, "<" + std::string(c.name()) + "> is not allowed in an <integrator>");
+        for (auto& q : p.items) {
+            if (q.tag == "transform" || q.tag == "point" || q.tag == "vector" || q.tag == "rgb")
+                fail(f, q.node, "integrator parameter '" + q.name + "' must be a number, boolean or string");
+            scene_.integrator_params[q.name] = attr(f, q.node, "value");
+            q.used = true;
+        }
+    }
+};
+
+}  // namespace
+
+Scene load_xml_scene(const std::string& path, const std::map<std::string, std::string>& defines) {
+    Scene scene;
+    scene.path = path;
+    scene.name = fs::path(path).stem().string();
+    XmlLoader loader(scene, defines);
+    loader.load_root(path);
+    if (!scene.camera.defined) throw InputError(path, 0, "the scene has no <sensor>");
+    validate_scene(scene);
+    return scene;
+}
+
+Scene load_scene(const std::string& path, const std::map<std::string, std::string>& defines) {
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    if (!fs::exists(path)) throw InputError(path, 0, "no such file");
+    if (fs::is_directory(path)) throw InputError(path, 0, "is a folder, not a scene file");
+    if (ext == ".obj") return load_obj_scene(path);
+    if (ext == ".xml") return load_xml_scene(path, defines);
+    throw InputError(path, 0, "unknown scene format '" + ext + "' (a .xml scene or an .obj mesh)");
+}
+
+}  // namespace caustic
