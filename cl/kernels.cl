@@ -94,9 +94,10 @@ CS_KERNEL trace_rays(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims
 }
 
 /* Incoherent rays: a cosine-distributed bounce from each hit of the previous trace (a miss keeps
-   its ray, so the count of rays stays the same). */
+   its ray, so the count of rays stays the same). flags & 1: into the surface instead (as a
+   refracted ray would go), which the self-intersection tests use. */
 CS_KERNEL generate_diffuse_rays(SCENE_PARAMS, CS_GLOBAL RayRecord *rays, CS_GLOBAL const Hit *hits,
-                                uint32_t count, uint32_t seed) {
+                                uint32_t count, uint32_t seed, uint32_t flags) {
     uint32_t id = cs_global_id();
     if (id >= count) return;
     (void)materials; (void)lights; (void)light_cdf; (void)info;
@@ -106,6 +107,7 @@ CS_KERNEL generate_diffuse_rays(SCENE_PARAMS, CS_GLOBAL RayRecord *rays, CS_GLOB
     Ray r = make_ray(f3(rr.o), f3(rr.d), rr.o.w, rr.d.w);
     Surface s = surface_from_hit(prims, shapes, normals, r, h);
     float3 n = dot(s.ng, r.d) < 0.0f ? s.ng : -s.ng;
+    if (flags & 1u) n = -n;
     RngStream rs = rng_stream(seed, id, 0x5eedu);
     float3 lv = sample_cosine_hemisphere(rng_bounce(rs, 0, DIM_BSDF_U), rng_bounce(rs, 0, DIM_BSDF_V));
     Ray b = spawn_ray(s, to_world_frame(lv, n));
@@ -125,4 +127,18 @@ CS_KERNEL bvh_heatmap(SCENE_PARAMS, CS_GLOBAL float4 *out) {
     int steps = 0;
     bvh_closest_hit(nodes, prims, r, &h, &steps);
     out[id] = MAKE_FLOAT4((float)steps, 0.0f, 0.0f, 0.0f);
+}
+
+/* Sizes of the host-shared structs as this compiler lays them out (checked against the host). */
+CS_KERNEL layout_probe(CS_GLOBAL uint32_t *out) {
+    if (cs_global_id() != 0u) return;
+    out[0] = (uint32_t)sizeof(BvhNode);
+    out[1] = (uint32_t)sizeof(Prim);
+    out[2] = (uint32_t)sizeof(PrimNormals);
+    out[3] = (uint32_t)sizeof(Shape);
+    out[4] = (uint32_t)sizeof(Material);
+    out[5] = (uint32_t)sizeof(Light);
+    out[6] = (uint32_t)sizeof(SceneInfo);
+    out[7] = (uint32_t)sizeof(Hit);
+    out[8] = (uint32_t)sizeof(RayRecord);
 }

@@ -27,3 +27,108 @@ std::string test_temp_dir() {
     }();
     return dir;
 }
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <glm/gtc/matrix_transform.hpp>
+
+using caustic::Scene;
+using caustic::SceneMaterial;
+using caustic::SceneShape;
+
+Scene test_scene(int width, int height, glm::dvec3 eye, glm::dvec3 target, double fov_deg) {
+    Scene s;
+    s.path = "test";
+    s.name = "test";
+    s.width = width;
+    s.height = height;
+    s.spp = 4;
+    auto& c = s.camera;
+    c.defined = true;
+    c.origin = eye;
+    c.forward = glm::normalize(target - eye);
+    glm::dvec3 up(0, 1, 0);
+    if (std::fabs(glm::dot(up, c.forward)) > 0.999) up = glm::dvec3(0, 0, 1);
+    c.left = glm::normalize(glm::cross(up, c.forward));
+    c.up = glm::cross(c.forward, c.left);
+    c.fov_deg = fov_deg;
+    c.fov_axis = "x";
+    c.near_clip = 0.0;
+    return s;
+}
+
+int add_material(Scene& s, const SceneMaterial& m) {
+    s.materials.push_back(m);
+    return (int)s.materials.size() - 1;
+}
+
+int add_diffuse(Scene& s, glm::vec3 albedo, bool twosided) {
+    SceneMaterial m;
+    m.diffuse = albedo;
+    m.twosided = twosided;
+    return add_material(s, m);
+}
+
+void add_sphere(Scene& s, glm::dvec3 centre, double radius, int material) {
+    SceneShape sh;
+    sh.kind = SceneShape::Sphere;
+    sh.type = "sphere";
+    sh.origin = "test sphere";
+    sh.centre = centre;
+    sh.radius = radius;
+    sh.material = material;
+    s.shapes.push_back(sh);
+}
+
+static void quad(SceneShape& s, const glm::dmat4& m, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c, glm::dvec3 d) {
+    uint32_t base = (uint32_t)s.positions.size();
+    for (auto v : {a, b, c, d}) s.positions.push_back(glm::dvec3(m * glm::dvec4(v, 1.0)));
+    s.triangles.push_back({base, base + 1, base + 2});
+    s.triangles.push_back({base, base + 2, base + 3});
+}
+
+void add_rectangle(Scene& s, const glm::dmat4& m, int material) {
+    SceneShape sh;
+    sh.type = "rectangle";
+    sh.origin = "test rectangle";
+    sh.material = material;
+    quad(sh, m, {-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0});
+    s.shapes.push_back(sh);
+}
+
+void add_cube(Scene& s, const glm::dmat4& m, int material) {
+    SceneShape sh;
+    sh.type = "cube";
+    sh.origin = "test cube";
+    sh.material = material;
+    quad(sh, m, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1});
+    quad(sh, m, {1, -1, -1}, {-1, -1, -1}, {-1, 1, -1}, {1, 1, -1});
+    quad(sh, m, {1, -1, 1}, {1, -1, -1}, {1, 1, -1}, {1, 1, 1});
+    quad(sh, m, {-1, -1, -1}, {-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1});
+    quad(sh, m, {-1, 1, 1}, {1, 1, 1}, {1, 1, -1}, {-1, 1, -1});
+    quad(sh, m, {-1, -1, -1}, {1, -1, -1}, {1, -1, 1}, {-1, -1, 1});
+    s.shapes.push_back(sh);
+}
+
+SceneShape& last_shape(Scene& s) { return s.shapes.back(); }
+
+std::string write_temp_file(const std::string& name, const std::string& text) {
+    std::string path = test_temp_dir() + "/" + name;
+    std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+}
+
+int run_caustic(const std::string& args, std::string* output) {
+    std::string cmd = std::string(CAUSTIC_BINARY) + " " + args + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return -1;
+    std::array<char, 4096> buf;
+    std::string out;
+    size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+    int status = pclose(p);
+    if (output) *output = out;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}

@@ -9,3 +9,19 @@
 caustic::Device& test_device();  // the first OpenCL CPU device, else any OpenCL device
 std::string test_source_dir();
 std::string test_temp_dir();     // a fresh folder per test process
+
+#include "scene/scene.h"
+
+// Programmatic scenes for tests.
+caustic::Scene test_scene(int width, int height, glm::dvec3 eye, glm::dvec3 target, double fov_deg);
+int add_material(caustic::Scene& s, const caustic::SceneMaterial& m);
+int add_diffuse(caustic::Scene& s, glm::vec3 albedo, bool twosided = false);
+void add_sphere(caustic::Scene& s, glm::dvec3 centre, double radius, int material);
+// The rectangle [-1,1]^2 (normal +z), or the cube [-1,1]^3, under to_world.
+void add_rectangle(caustic::Scene& s, const glm::dmat4& to_world, int material);
+void add_cube(caustic::Scene& s, const glm::dmat4& to_world, int material);
+caustic::SceneShape& last_shape(caustic::Scene& s);
+// Writes text to a file in the test temp folder; returns its path.
+std::string write_temp_file(const std::string& name, const std::string& text);
+// Runs the caustic binary; returns the exit code, with stdout+stderr in *output.
+int run_caustic(const std::string& args, std::string* output);

@@ -76,6 +76,7 @@ Row bench_device(Device& dev, const Scene& scene, const BenchCommand& cmd, const
     bounce->set_buffer(9, *hits);
     bounce->set_u32(10, (uint32_t)n);
     bounce->set_u32(11, 7u);
+    bounce->set_u32(12, 0u);
     bounce->launch(n);
     trace->launch(n);  // warm-up
     t = seconds_per_call(dev, [&] { trace->launch(n); }, cmd.repeats);

@@ -1,0 +1,18 @@
+// layout_check.cpp - the host-shared structs of cl/types.h have the same layout on the host as
+// in OpenCL and CUDA: only float4 and 32-bit scalars, sizes multiples of 16 where they hold
+// float4s. (The tests also ask each device compiler for its sizes: layout_probe.)
+#include <cstddef>
+
+#include "common/prelude_cpp.h"
+#include "cl/types.h"
+
+static_assert(sizeof(float4) == 16 && alignof(float4) == 16, "float4 must be 16 bytes, 16-aligned");
+static_assert(sizeof(BvhNode) == 64, "BvhNode");
+static_assert(sizeof(Prim) == 48, "Prim");
+static_assert(sizeof(PrimNormals) == 48, "PrimNormals");
+static_assert(sizeof(Shape) == 32 && offsetof(Shape, radiance) == 16, "Shape");
+static_assert(sizeof(Material) == 64 && offsetof(Material, diffuse) == 16, "Material");
+static_assert(sizeof(Light) == 80 && offsetof(Light, position) == 16, "Light");
+static_assert(sizeof(SceneInfo) == 9 * 16 + 48 && offsetof(SceneInfo, width) == 144, "SceneInfo");
+static_assert(sizeof(Hit) == 16, "Hit");
+static_assert(sizeof(RayRecord) == 32, "RayRecord");

@@ -1,0 +1,206 @@
+// Unit tests of the cl/ helpers, called as plain C++ through host/common/prelude_cpp.h: the
+// very code the kernels run.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+#include "common/prelude_cpp.h"
+#include "cl/features.h"
+#include "cl/math.h"
+#include "cl/types.h"
+#include "cl/rng.h"
+#include "cl/sampling.h"
+#include "cl/ray.h"
+#include "cl/intersect.h"
+#include "cl/surface.h"
+#include "cl/materials.h"
+
+namespace {
+
+// Pearson chi-square statistic's upper tail for dof degrees of freedom (Wilson-Hilferty).
+double chi2_p_value(double chi2, int dof) {
+    double k = dof;
+    double z = (std::pow(chi2 / k, 1.0 / 3.0) - (1.0 - 2.0 / (9.0 * k))) / std::sqrt(2.0 / (9.0 * k));
+    return 0.5 * std::erfc(z / std::sqrt(2.0));
+}
+
+}  // namespace
+
+TEST_CASE("rng: uniform in [0,1), chi-square over 64 bins", "[unit]") {
+    const int bins = 64, n = 200000;
+    std::vector<int> count(bins, 0);
+    for (int i = 0; i < n; ++i) {
+        RngStream s = rng_stream(7u, (uint32_t)i, 3u);
+        float u = rng_uniform(s, 5u);
+        REQUIRE(u >= 0.0f);
+        REQUIRE(u < 1.0f);
+        count[(int)(u * bins)]++;
+    }
+    double chi2 = 0, e = (double)n / bins;
+    for (int c : count) chi2 += (c - e) * (c - e) / e;
+    CHECK(chi2_p_value(chi2, bins - 1) > 1e-3);
+}
+
+TEST_CASE("rng: dimensions, pixels, samples and branches are uncorrelated", "[unit]") {
+    const int n = 100000;
+    auto corr = [&](auto fa, auto fb) {
+        double sa = 0, sb = 0, sab = 0, saa = 0, sbb = 0;
+        for (int i = 0; i < n; ++i) {
+            double a = fa(i), b = fb(i);
+            sa += a; sb += b; sab += a * b; saa += a * a; sbb += b * b;
+        }
+        double cov = sab / n - sa / n * sb / n;
+        return cov / std::sqrt((saa / n - sa * sa / n / n) * (sbb / n - sb * sb / n / n));
+    };
+    // |r| of independent samples is about 1/sqrt(n) = 0.003: 0.015 is five sigma
+    CHECK(std::fabs(corr([](int i) { return rng_uniform(rng_stream(0, i, 0), 0); },
+                         [](int i) { return rng_uniform(rng_stream(0, i, 0), 1); })) < 0.015);
+    CHECK(std::fabs(corr([](int i) { return rng_uniform(rng_stream(0, i, 0), 0); },
+                         [](int i) { return rng_uniform(rng_stream(0, i + 1, 0), 0); })) < 0.015);
+    CHECK(std::fabs(corr([](int i) { return rng_uniform(rng_stream(0, i, 0), 0); },
+                         [](int i) { return rng_uniform(rng_stream(0, i, 1), 0); })) < 0.015);
+    CHECK(std::fabs(corr([](int i) { return rng_uniform(rng_stream(0, i, 0), 0); },
+                         [](int i) { return rng_uniform(rng_stream(1, i, 0), 0); })) < 0.015);
+    CHECK(std::fabs(corr([](int i) { return rng_uniform(rng_stream(0, i, 0), 2); },
+                         [](int i) { return rng_uniform(rng_branch(rng_stream(0, i, 0), 1), 2); })) < 0.015);
+    // a stream is a pure function of its inputs
+    CHECK(rng_uniform(rng_stream(3, 4, 5), 6) == rng_uniform(rng_stream(3, 4, 5), 6));
+}
+
+TEST_CASE("sampling: cosine hemisphere matches its pdf (chi-square over cos theta and phi)", "[unit]") {
+    const int nt = 16, np = 16, n = 200000;
+    std::vector<int> hist(nt * np, 0);
+    for (int i = 0; i < n; ++i) {
+        RngStream s = rng_stream(1, i, 0);
+        float3 d = sample_cosine_hemisphere(rng_uniform(s, 0), rng_uniform(s, 1));
+        REQUIRE(std::fabs(length(d) - 1.0f) < 1e-5f);
+        REQUIRE(d.z >= 0.0f);
+        double ct = d.z, phi = std::atan2(d.y, d.x) + M_PI;
+        int a = std::min(nt - 1, (int)(ct * ct * nt));  // cos^2 is uniform under cosine weighting
+        int b = std::min(np - 1, (int)(phi / (2 * M_PI) * np));
+        hist[a * np + b]++;
+    }
+    double chi2 = 0, e = (double)n / (nt * np);
+    for (int c : hist) chi2 += (c - e) * (c - e) / e;
+    CHECK(chi2_p_value(chi2, nt * np - 1) > 1e-3);
+}
+
+TEST_CASE("sampling: uniform triangle and concentric disk are uniform", "[unit]") {
+    const int n = 100000, bins = 4;
+    // triangle: the four sub-triangles of the midpoint subdivision get equal shares
+    std::vector<int> tri(bins, 0);
+    for (int i = 0; i < n; ++i) {
+        RngStream s = rng_stream(2, i, 0);
+        float b1, b2;
+        sample_uniform_triangle(rng_uniform(s, 0), rng_uniform(s, 1), &b1, &b2);
+        float b0 = 1.0f - b1 - b2;
+        REQUIRE(b0 >= -1e-6f);
+        int k = b0 > 0.5f ? 0 : (b1 > 0.5f ? 1 : (b2 > 0.5f ? 2 : 3));
+        tri[k]++;
+    }
+    for (int c : tri) CHECK(std::fabs(c - n / 4.0) < 5 * std::sqrt(n * 0.25 * 0.75));
+    // disk: the share inside radius 1/sqrt(2) is one half
+    int inner = 0;
+    for (int i = 0; i < n; ++i) {
+        RngStream s = rng_stream(3, i, 0);
+        float x, y;
+        sample_concentric_disk(rng_uniform(s, 0), rng_uniform(s, 1), &x, &y);
+        REQUIRE(x * x + y * y <= 1.0f + 1e-6f);
+        inner += x * x + y * y < 0.5f;
+    }
+    CHECK(std::fabs(inner - n / 2.0) < 5 * std::sqrt(n * 0.25));
+}
+
+TEST_CASE("fresnel: normal incidence, Brewster angle, total internal reflection", "[unit]") {
+    float cos_t;
+    float eta = 1.5f;
+    CHECK(fresnel_dielectric(1.0f, eta, &cos_t) == Approx(std::pow((eta - 1) / (eta + 1), 2)).epsilon(1e-5));
+    CHECK(cos_t == Approx(1.0f));
+    // at Brewster's angle the p-polarised part vanishes: R = Rs / 2
+    float tb = std::atan(eta), ci = std::cos(tb);
+    float R = fresnel_dielectric(ci, eta, &cos_t);
+    float st = std::sin(tb) / eta, ct = std::sqrt(1 - st * st);
+    float rs = (ci - eta * ct) / (ci + eta * ct);
+    CHECK(R == Approx(0.5f * rs * rs).epsilon(1e-4));
+    // glass to air beyond the critical angle (41.8 degrees)
+    CHECK(fresnel_dielectric(std::cos(0.8f), 1.0f / 1.5f, &cos_t) == 1.0f);
+    CHECK(fresnel_dielectric(std::cos(0.7f), 1.0f / 1.5f, &cos_t) < 1.0f);
+    // grazing incidence reflects everything
+    CHECK(fresnel_dielectric(1e-6f, eta, &cos_t) == Approx(1.0f).epsilon(1e-4));
+    // refraction obeys Snell's law
+    float3 n = MAKE_FLOAT3(0, 0, 1);
+    float3 wo = normalize(MAKE_FLOAT3(0.5f, 0.0f, 1.0f));
+    fresnel_dielectric(wo.z, eta, &cos_t);
+    float3 wt = refract_dir(wo, n, eta, cos_t);
+    float sin_i = std::sqrt(1 - wo.z * wo.z), sin_t = std::sqrt(1 - wt.z * wt.z);
+    CHECK(sin_i == Approx(eta * sin_t).epsilon(1e-5));
+    CHECK(wt.z < 0.0f);
+    CHECK(wt.x < 0.0f);
+}
+
+TEST_CASE("materials: dielectric lobes conserve energy; one-sided surfaces are black from behind", "[unit]") {
+    Material glass{};
+    glass.type = MAT_DIELECTRIC;
+    glass.int_ior = 1.5f;
+    glass.ext_ior = 1.0f;
+    glass.specular = MAKE_FLOAT4(1, 1, 1, 0);
+    glass.transmit = MAKE_FLOAT4(1, 1, 1, 0);
+    Surface s{};
+    s.ng = s.ns = MAKE_FLOAT3(0, 0, 1);
+    for (float c : {1.0f, 0.7f, 0.3f, 0.05f}) {
+        float3 wo = MAKE_FLOAT3(std::sqrt(1 - c * c), 0.0f, c);
+        Scattering sc = material_scatter(glass, s, wo, 0);  // importance mode: no eta^2 scaling
+        REQUIRE(sc.count == 2);
+        CHECK(sc.lobe[0].weight.x + sc.lobe[1].weight.x == Approx(1.0f).epsilon(1e-6));
+        Scattering rad = material_scatter(glass, s, wo, 1);  // radiance: refraction scaled by 1/eta^2
+        CHECK(rad.lobe[1].weight.x == Approx(sc.lobe[1].weight.x / (1.5f * 1.5f)).epsilon(1e-5));
+    }
+    Material diffuse{};
+    diffuse.type = MAT_DIFFUSE;
+    diffuse.diffuse = MAKE_FLOAT4(0.5f, 0.5f, 0.5f, 0);
+    float3 back = MAKE_FLOAT3(0, 0, -1);
+    CHECK(f3_is_black(material_scatter(diffuse, s, back, 1).diffuse));
+    diffuse.twosided = 1;
+    Scattering two = material_scatter(diffuse, s, back, 1);
+    CHECK(two.diffuse.x == 0.5f);
+    CHECK(two.n.z == -1.0f);
+}
+
+TEST_CASE("watertight triangles: a ray through a shared edge or vertex hits", "[unit]") {
+    // a fan of triangles around the origin in z = 0; rays down through the edges and the centre
+    std::vector<float3> ring;
+    const int k = 7;
+    for (int i = 0; i < k; ++i) ring.push_back(MAKE_FLOAT3(std::cos(2 * M_PI * i / k), std::sin(2 * M_PI * i / k), 0));
+    float3 c = MAKE_FLOAT3(0, 0, 0);
+    int misses = 0;
+    for (int j = 0; j < 2000; ++j) {
+        int e = j % k;
+        float t = (float)(j / k) / (2000.0f / k);
+        // points on the edge from the centre to ring[e], and the centre itself
+        float3 target = ring[e] * t;
+        float3 o = MAKE_FLOAT3(0.123f, -0.0456f, 3.0f);
+        Ray r = make_ray(o, normalize(target - o), 0.0f, CS_INF);
+        RayPre pre = ray_precompute(r);
+        bool any = false;
+        for (int i = 0; i < k; ++i) {
+            float tt, b1, b2;
+            any |= intersect_triangle(r, pre, c, ring[i], ring[(i + 1) % k], &tt, &b1, &b2) != 0;
+        }
+        misses += !any;
+    }
+    CHECK(misses == 0);
+}
+
+TEST_CASE("offset_ray_origin moves a point outside its error box, on the requested side", "[unit]") {
+    for (float scale : {1e-4f, 1.0f, 1e4f}) {
+        float3 p = MAKE_FLOAT3(0.3f * scale, 0.2f * scale, 0.1f * scale);
+        float3 err = fabs(p) * cs_gamma(7);
+        float3 n = MAKE_FLOAT3(0, 0, 1);
+        float3 up = offset_ray_origin(p, err, n, n);
+        float3 down = offset_ray_origin(p, err, n, -n);
+        CHECK((double)up.z - p.z >= (double)err.z);
+        CHECK((double)p.z - down.z >= (double)err.z);
+        CHECK(up.x == p.x);
+    }
+}
