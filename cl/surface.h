@@ -49,9 +49,11 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
     (void)kind;
     float3 v0 = f3(pr.a), v1 = f3(pr.b), v2 = f3(pr.c);
     float b1 = h.u, b2 = h.v, b0 = 1.0f - b1 - b2;
-    float3 p0 = v0 * b0, p1 = v1 * b1, p2 = v2 * b2;
-    s.p = p0 + p1 + p2;
-    s.err = (fabs(p0) + fabs(p1) + fabs(p2)) * cs_gamma(7);
+    /* relative to v0: the products are small, so far from the origin the only large rounding is
+       the final addition (pbrt's b0 v0 + b1 v1 + b2 v2 is bounded by gamma(7) |v| instead) */
+    float3 q1 = (v1 - v0) * b1, q2 = (v2 - v0) * b2;
+    s.p = v0 + (q1 + q2);
+    s.err = fabs(s.p) * cs_gamma(2) + (fabs(q1) + fabs(q2)) * cs_gamma(5);
     s.ng = normalize(cross(v1 - v0, v2 - v0));
     s.ns = s.ng;
 #if CS_FEATURE_VERTEX_NORMALS

@@ -132,3 +132,8 @@ int run_caustic(const std::string& args, std::string* output) {
     if (output) *output = out;
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
+
+caustic::Program& test_program(uint32_t features) {
+    static caustic::ProgramCache cache(test_device(), "");
+    return cache.get(caustic::feature_defines(features));
+}
