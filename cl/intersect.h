@@ -59,7 +59,19 @@ CS_INLINE int intersect_triangle(Ray r, RayPre p, float3 v0, float3 v1, float3 v
     float ts = det < 0.0f ? -t_scaled : t_scaled;
     if (ts <= r.tmin * abs_det || ts > r.tmax * abs_det) return 0;
     float inv = 1.0f / det;
-    *t_out = t_scaled * inv;
+    float t = t_scaled * inv;
+    /* a conservative bound on the rounding error of t (pbrt-v3 3.9.6): a hit closer than that may
+       be the ray's own surface, e.g. when its origin lies exactly in the triangle's plane */
+    float max_zt = f_max(fabs(az), f_max(fabs(bz), fabs(cz))) * fabs(p.sz);
+    float max_xt = f_max(fabs(ax), f_max(fabs(bx), fabs(cx)));
+    float max_yt = f_max(fabs(ay), f_max(fabs(by), fabs(cy)));
+    float delta_x = cs_gamma(5) * (max_xt + max_zt), delta_y = cs_gamma(5) * (max_yt + max_zt);
+    float delta_z = cs_gamma(3) * max_zt;
+    float delta_e = 2.0f * (cs_gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+    float max_e = f_max(fabs(u), f_max(fabs(v), fabs(w)));
+    float delta_t = 3.0f * (cs_gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * fabs(inv);
+    if (t <= delta_t) return 0;
+    *t_out = t;
     *b1_out = v * inv;
     *b2_out = w * inv;
     return 1;
@@ -87,8 +99,11 @@ CS_INLINE int intersect_disk(Ray r, float3 centre, float3 U, float3 V, float *t_
     float3 n = cross(U, V);
     float denom = dot(r.d, n);
     if (denom == 0.0f) return 0;
-    float t = dot(centre - r.o, n) / denom;
+    float3 co = centre - r.o;
+    float t = dot(co, n) / denom;
     if (!(t > r.tmin && t <= r.tmax)) return 0;
+    /* as for triangles: a hit within the rounding error of t is the ray's own surface */
+    if (t <= cs_gamma(5) * dot(fabs(co), fabs(n)) / fabs(denom)) return 0;
     float3 q = r.o + r.d * t - centre;
     float nn = dot(n, n);
     float s = dot(cross(q, V), n) / nn;

@@ -71,7 +71,9 @@ CS_INLINE Scattering material_scatter(Material m, Surface s, float3 wo, int radi
         float F = fresnel_dielectric(cos_i, eta, &cos_t);
         float3 spec = f3(m.specular), trans = f3(m.transmit);
         if (m.type == MAT_THINDIELECTRIC) {
-            /* both interfaces of a thin slab, summed over internal bounces; no offset */
+            /* both interfaces of a thin slab, summed over internal bounces; no offset. Both sides
+               of the slab are the exterior medium, so there is no total internal reflection */
+            F = fresnel_dielectric(cos_i, m.int_ior / m.ext_ior, &cos_t);
             if (F < 1.0f) F += (1.0f - F) * (1.0f - F) * F / (1.0f - F * F);
             sc.lobe[0].dir = reflect_dir(wo, n);
             sc.lobe[0].weight = spec * F;

@@ -42,7 +42,7 @@ Row bench_device(Device& dev, const Scene& scene, const BenchCommand& cmd, const
     s.height = cmd.height;
     s.spp = 1u << 30;
     s.max_depth = 8;
-    s.launch_target_ms = 0;  // one sample per pixel per launch: a launch is a frame
+    s.max_samples_per_launch = 1;  // one sample per pixel per launch: a launch is a frame
     RenderSession session(dev, scene, s, cache_dir);
     std::fprintf(stderr, "compiling kernels for %s / %s ...\n", backend_name(dev.info().backend), dev.info().name.c_str());
     session.prepare();

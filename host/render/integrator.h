@@ -26,7 +26,13 @@ struct RenderSettings {
     uint32_t seed = 0;
     int max_depth = 8;
     bool specialise = true;   // compile only the features the scene needs
-    double launch_target_ms = 100.0;  // work per launch (the preview asks for ~30 ms)
+    // Work per launch. Deterministic by default: the samples per launch double from 1 up to a
+    // cap set by the device type and film size, so the same seed gives the same image bit for bit
+    // (per-launch float sums are folded into double, so the split must not depend on timing).
+    // The preview sets adaptive_launches and a target of ~30 ms per launch instead.
+    bool adaptive_launches = false;
+    double launch_target_ms = 30.0;
+    uint32_t max_samples_per_launch = 0;  // 0: 2^24 samples (GPU) or 2^20 (CPU) over the film
     std::map<std::string, std::string> params;  // integrator parameters as written
 };
 

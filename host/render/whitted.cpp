@@ -15,6 +15,10 @@ void WhittedIntegrator::prepare() {
     out_ = ctx_.device.alloc(pixels * sizeof(float4));
     rays_buf_ = ctx_.device.alloc(sizeof(uint32_t));
     host_.resize(pixels);
+    uint32_t budget = s.max_samples_per_launch ? s.max_samples_per_launch
+                                               : (ctx_.device.info().is_gpu ? (1u << 24) : (1u << 20));
+    chunk_cap_ = (uint32_t)std::max<size_t>(1, std::min<size_t>(256, budget / pixels));
+    chunk_ = 1;
     ctx_.dscene.bind(*kernel_);
     kernel_->set_buffer(8, *out_);
     kernel_->set_buffer(9, *rays_buf_);
@@ -37,9 +41,13 @@ bool WhittedIntegrator::iterate() {
     double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     film_.accumulate(host_, n);
     rays_ += rays;
-    // grow the launch until it takes about the target time (launch overhead, readback)
-    if (ms < s.launch_target_ms * 0.5 && chunk_ < 1024) chunk_ *= 2;
-    else if (ms > s.launch_target_ms * 2.0 && chunk_ > 1) chunk_ /= 2;
+    if (s.adaptive_launches) {
+        // grow the launch until it takes about the target time (launch overhead, readback)
+        if (ms < s.launch_target_ms * 0.5 && chunk_ < 1024) chunk_ *= 2;
+        else if (ms > s.launch_target_ms * 2.0 && chunk_ > 1) chunk_ /= 2;
+    } else {
+        chunk_ = std::min(chunk_ * 2, chunk_cap_);
+    }
     return film_.samples_per_pixel() < s.spp;
 }
 

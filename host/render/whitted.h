@@ -12,7 +12,7 @@ public:
     void prepare() override;
     bool iterate() override;
     bool done() const override { return film_.samples_per_pixel() >= ctx_.settings.spp; }
-    void reset() override { film_.clear(); rays_ = 0; }
+    void reset() override { film_.clear(); rays_ = 0; chunk_ = 1; }
     Image image() const override;
     const Film& film() const override { return film_; }
     Progress progress() const override;
@@ -25,7 +25,7 @@ private:
     std::unique_ptr<Kernel> kernel_, heatmap_;
     std::unique_ptr<Buffer> out_, rays_buf_;
     std::vector<float4> host_;
-    uint32_t chunk_ = 1;
+    uint32_t chunk_ = 1, chunk_cap_ = 1;
     uint64_t rays_ = 0;
 };
 

@@ -1,0 +1,329 @@
+// Renders on PoCL with analytic answers: diffuse planes under point, spot, directional and area
+// lights; a mirror shows what the direct view shows; glass in a uniform environment passes the
+// environment through; same seed, same image; specialised kernels equal all-features kernels.
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <functional>
+#include <filesystem>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "render/session.h"
+#include "scene/gpu_scene.h"
+#include "test_support.h"
+
+using namespace caustic;
+
+namespace {
+
+// Per-channel mean of an image.
+glm::dvec3 image_mean(const Image& im) {
+    glm::dvec3 m(0.0);
+    for (size_t i = 0; i < im.rgb.size() / 3; ++i) m += glm::dvec3(im.rgb[3 * i], im.rgb[3 * i + 1], im.rgb[3 * i + 2]);
+    return m / (double)(im.rgb.size() / 3);
+}
+
+double rel_mse(const Image& a, const Image& b) {
+    double s = 0;
+    for (size_t i = 0; i < a.rgb.size(); ++i) {
+        double d = a.rgb[i] - b.rgb[i];
+        s += d * d / ((double)b.rgb[i] * b.rgb[i] + 0.01);
+    }
+    return s / a.rgb.size();
+}
+
+RenderSettings settings(int w, int h, uint32_t spp) {
+    RenderSettings s;
+    s.algo = "whitted";
+    s.width = w;
+    s.height = h;
+    s.spp = spp;
+    s.max_depth = 8;
+    return s;
+}
+
+// The point of z = 0 seen through film position (fx, fy), by the camera model of cl/camera.h.
+bool film_to_plane(const Scene& s, int w, int h, double fx, double fy, glm::dvec3& x) {
+    const SceneCamera& c = s.camera;
+    double tx = std::tan(glm::radians(c.fov_deg) * 0.5), ty = tx * h / w;
+    glm::dvec3 d = glm::normalize(c.left * ((1 - 2 * fx) * tx) + c.up * ((1 - 2 * fy) * ty) + c.forward);
+    if (d.z >= 0) return false;
+    double t = -c.origin.z / d.z;
+    x = c.origin + d * t;
+    return true;
+}
+
+// Expected pixel values: the pixel's average of f(x) over an 8x8 grid of film positions; NaN
+// where a film position's view of the plane is blocked (blocked(x) is true).
+template <class F>
+std::vector<double> expected_image(const Scene& s, int w, int h, F f, std::function<bool(glm::dvec3)> blocked = {}) {
+    std::vector<double> out((size_t)w * h, 0.0);
+    for (int py = 0; py < h; ++py)
+        for (int px = 0; px < w; ++px) {
+            double sum = 0;
+            for (int j = 0; j < 8; ++j)
+                for (int i = 0; i < 8; ++i) {
+                    glm::dvec3 x;
+                    if (film_to_plane(s, w, h, (px + (i + 0.5) / 8) / w, (py + (j + 0.5) / 8) / h, x)) {
+                        if (blocked && blocked(x)) sum = NAN;
+                        sum += f(x);
+                    }
+                }
+            out[(size_t)py * w + px] = sum / 64;
+        }
+    return out;
+}
+
+Scene plane_scene(double albedo) {
+    Scene s = test_scene(64, 64, {0.3, -0.4, 3.0}, {0.0, 0.0, 0.0}, 50);
+    int m = add_diffuse(s, glm::vec3((float)albedo));
+    add_rectangle(s, glm::scale(glm::dmat4(1.0), glm::dvec3(20.0)), m);
+    return s;
+}
+
+}  // namespace
+
+TEST_CASE("a diffuse plane under a point light matches the irradiance formula within 1%", "[render]") {
+    const double rho = 0.6, I = 5.0, h = 1.5;
+    Scene s = plane_scene(rho);
+    SceneLight l;
+    l.type = SceneLight::Point;
+    l.position = {0.2, 0.1, h};
+    l.intensity = glm::vec3((float)I);
+    s.lights.push_back(l);
+    Image img = render_image(test_device(), s, settings(64, 64, 32));
+    auto expect = expected_image(s, 64, 64, [&](glm::dvec3 x) {
+        glm::dvec3 d = l.position - x;
+        double r = glm::length(d);
+        return rho / M_PI * I * (d.z / r) / (r * r);
+    });
+    double worst = 0;
+    for (size_t i = 0; i < expect.size(); ++i)
+        for (int c = 0; c < 3; ++c) worst = std::max(worst, std::fabs(img.rgb[3 * i + c] / expect[i] - 1.0));
+    INFO("worst pixel's relative error " << worst);
+    CHECK(worst < 0.01);
+}
+
+TEST_CASE("spot and directional lights follow Mitsuba's definitions", "[render]") {
+    const double rho = 0.5;
+    Scene s = plane_scene(rho);
+    SceneLight spot;
+    spot.type = SceneLight::Spot;
+    spot.position = {0.0, 0.0, 2.0};
+    spot.axis = glm::normalize(glm::dvec3(0.1, 0.0, -1.0));
+    spot.intensity = glm::vec3(6.0f);
+    spot.cutoff_deg = 25.0f;
+    spot.beam_width_deg = 15.0f;
+    s.lights.push_back(spot);
+    SceneLight sun;
+    sun.type = SceneLight::Directional;
+    sun.axis = glm::normalize(glm::dvec3(0.3, 0.2, -1.0));
+    sun.intensity = glm::vec3(0.5f);
+    s.lights.push_back(sun);
+    Image img = render_image(test_device(), s, settings(64, 64, 8));
+    auto expect = expected_image(s, 64, 64, [&](glm::dvec3 x) {
+        glm::dvec3 d = spot.position - x;
+        double r = glm::length(d);
+        glm::dvec3 wi = d / r;
+        double theta = std::acos(glm::dot(-wi, spot.axis));
+        double cut = glm::radians(25.0), beam = glm::radians(15.0);
+        double fall = theta <= beam ? 1.0 : (theta >= cut ? 0.0 : (cut - theta) / (cut - beam));
+        double E = 6.0 * fall * wi.z / (r * r) + 0.5 * -sun.axis.z;
+        return rho / M_PI * E;
+    });
+    // the beam's edge is a kink: compare where the falloff is smooth across the pixel, and the mean
+    double worst = 0, se = 0, sx = 0;
+    int compared = 0;
+    for (size_t i = 0; i < expect.size(); ++i) {
+        se += expect[i];
+        sx += img.rgb[3 * i + 1];
+        double e = std::fabs(img.rgb[3 * i + 1] / expect[i] - 1.0);
+        if (e < 0.05) ++compared;
+        worst = std::max(worst, e);
+    }
+    CHECK(sx / se == Approx(1.0).epsilon(0.003));
+    CHECK(compared > (int)expect.size() * 9 / 10);
+}
+
+TEST_CASE("a plane under a rectangular area light matches the polygon irradiance formula", "[render]") {
+    const double rho = 0.7;
+    const glm::vec3 Le(3.0f);
+    Scene s = plane_scene(rho);
+    int lm = add_diffuse(s, glm::vec3(0.0f));
+    // a 0.8 x 0.6 rectangle at height 1, facing down
+    glm::dmat4 m = glm::translate(glm::dmat4(1.0), glm::dvec3(0.1, -0.1, 1.0)) *
+                   glm::rotate(glm::dmat4(1.0), M_PI, glm::dvec3(1, 0, 0)) * glm::scale(glm::dmat4(1.0), glm::dvec3(0.4, 0.3, 1.0));
+    add_rectangle(s, m, lm);
+    last_shape(s).emitter = true;
+    last_shape(s).radiance = Le;
+    std::vector<glm::dvec3> corners;
+    for (auto v : {glm::dvec3(-1, -1, 0), glm::dvec3(1, -1, 0), glm::dvec3(1, 1, 0), glm::dvec3(-1, 1, 0)})
+        corners.push_back(glm::dvec3(m * glm::dvec4(v, 1)));
+    uint32_t spp = 64;
+    Image img = render_image(test_device(), s, settings(64, 64, spp));
+    auto expect = expected_image(s, 64, 64, [&](glm::dvec3 x) {
+        // Lambert: E = L/2 sum_i angle(r_i, r_i+1) * (normalize(r_i x r_i+1) . n)
+        double E = 0;
+        for (int i = 0; i < 4; ++i) {
+            glm::dvec3 a = glm::normalize(corners[i] - x), b = glm::normalize(corners[(i + 1) % 4] - x);
+            glm::dvec3 c = glm::cross(a, b);
+            E += std::acos(glm::clamp(glm::dot(a, b), -1.0, 1.0)) * glm::normalize(c).z;
+        }
+        return rho / M_PI * Le.x * 0.5 * std::fabs(E);
+    }, [&](glm::dvec3 x) {
+        // the light's (black) back hides part of the plane from the camera
+        glm::dvec3 o = s.camera.origin, d = x - o;
+        double t = (1.0 - o.z) / d.z;
+        glm::dvec3 q = o + d * t;
+        return t > 0 && t < 1 && std::fabs(q.x - 0.1) <= 0.4 && std::fabs(q.y + 0.1) <= 0.3;
+    });
+    double se = 0, sx = 0;
+    int used = 0;
+    for (size_t i = 0; i < expect.size(); ++i)
+        if (std::isfinite(expect[i])) { se += expect[i]; sx += img.rgb[3 * i]; ++used; }
+    CHECK(used > 3000);
+    // 64x64 pixels x 64 samples: the image mean is known to about 0.2% (one sample per light
+    // visit); 1% is five standard errors
+    CHECK(sx / se == Approx(1.0).epsilon(0.01));
+}
+
+TEST_CASE("a mirror shows exactly what the direct view shows", "[render]") {
+    // Camera A looks straight down at the mirror z = 0; beside and below it, outside its view, two
+    // objects lit from below. Camera B is A reflected through the plane (a mirrored frame), with
+    // the mirror removed: it sees the objects directly, and its image must equal A's.
+    auto objects = [](Scene& s) {
+        int red = add_diffuse(s, glm::vec3(0.8f, 0.2f, 0.1f)), blue = add_diffuse(s, glm::vec3(0.1f, 0.3f, 0.9f));
+        add_sphere(s, {1.2, 0.4, 3.0}, 0.6, red);
+        add_cube(s, glm::translate(glm::dmat4(1.0), glm::dvec3(-1.3, -0.6, 3.0)) * glm::rotate(glm::dmat4(1.0), 0.6, glm::dvec3(0, 0, 1)) *
+                        glm::scale(glm::dmat4(1.0), glm::dvec3(0.4)), blue);
+        SceneLight l;
+        l.type = SceneLight::Point;
+        l.position = {0.0, 0.0, 1.5};
+        l.intensity = glm::vec3(8.0f);
+        s.lights.push_back(l);
+    };
+    Scene a = test_scene(64, 64, {0.0, 0.0, 4.0}, {0.0, 0.0, 0.0}, 40);
+    objects(a);
+    SceneMaterial mirror;
+    mirror.type = SceneMaterial::Conductor;
+    int mm = add_material(a, mirror);
+    add_rectangle(a, glm::scale(glm::dmat4(1.0), glm::dvec3(10.0)), mm);
+    Scene b = a;
+    b.shapes.pop_back();
+    auto reflect = [](glm::dvec3 v) { return glm::dvec3(v.x, v.y, -v.z); };
+    b.camera.origin = reflect(a.camera.origin);
+    b.camera.up = reflect(a.camera.up);
+    b.camera.left = reflect(a.camera.left);
+    b.camera.forward = reflect(a.camera.forward);
+    Image ia = render_image(test_device(), a, settings(64, 64, 16));
+    Image ib = render_image(test_device(), b, settings(64, 64, 16));
+    glm::dvec3 ma = image_mean(ia), mb = image_mean(ib);
+    CHECK(ma.x > 0.002);
+    CHECK(ma.z > 0.002);
+    for (int c = 0; c < 3; ++c) CHECK(ma[c] == Approx(mb[c]).epsilon(0.01));
+    CHECK(rel_mse(ia, ib) < 1e-3);
+}
+
+TEST_CASE("glass in a uniform environment passes the environment through", "[render]") {
+    for (int type = 0; type < 2; ++type) {
+        Scene s = test_scene(64, 64, {0.0, 0.0, 3.0}, {0.0, 0.0, 0.0}, 40);
+        SceneMaterial glass;
+        glass.type = type == 0 ? SceneMaterial::Dielectric : SceneMaterial::ThinDielectric;
+        glass.int_ior = 1.5f;
+        glass.ext_ior = 1.0f;
+        int g = add_material(s, glass);
+        add_sphere(s, {0, 0, 0}, 0.8, g);
+        s.env_radiance = glm::vec3(1.0f);
+        RenderSettings rs = settings(64, 64, 4);
+        rs.max_depth = 24;
+        Image img = render_image(test_device(), s, rs);
+        glm::dvec3 m = image_mean(img);
+        INFO((type == 0 ? "dielectric" : "thindielectric"));
+        CHECK(m.x == Approx(1.0).epsilon(0.005));
+        int off = 0;
+        for (float v : img.rgb) off += std::fabs(v - 1.0f) > 0.01f;
+        CHECK(off < (int)img.rgb.size() / 100);
+    }
+}
+
+TEST_CASE("same seed, same image; another seed, another image", "[render]") {
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-spheres.xml");
+    RenderSettings rs = settings(32, 32, 4);
+    Image a = render_image(test_device(), s, rs);
+    Image b = render_image(test_device(), s, rs);
+    CHECK(a.rgb == b.rgb);
+    rs.seed = 1;
+    Image c = render_image(test_device(), s, rs);
+    CHECK(a.rgb != c.rgb);
+    // another estimate of the same image: equal means (1024 pixels x 4 samples: a few % noise)
+    CHECK(image_mean(a).x == Approx(image_mean(c).x).epsilon(0.05));
+}
+
+TEST_CASE("specialised kernels render what the all-features build renders", "[render]") {
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-spheres.xml");
+    RenderSettings rs = settings(64, 64, 16);
+    Image spec = render_image(test_device(), s, rs);
+    rs.specialise = false;
+    Image all = render_image(test_device(), s, rs);
+    glm::dvec3 ms = image_mean(spec), ma = image_mean(all);
+    for (int c = 0; c < 3; ++c) CHECK(std::fabs(ms[c] - ma[c]) / ma[c] < 1e-3);
+    CHECK(rel_mse(spec, all) < 1e-3);
+}
+
+TEST_CASE("no NaN and no negative pixel in the shipped scenes", "[render]") {
+    for (const char* name : {"cornell-box.xml", "glass-bunny.xml"}) {
+        Scene s = load_scene(test_source_dir() + "/scenes/" + name);
+        uint64_t discarded = 0;
+        Image img = render_image(test_device(), s, settings(32, 24, 2), &discarded);
+        int bad = 0;
+        for (float v : img.rgb) bad += !(std::isfinite(v) && v >= 0.0f);
+        INFO(name);
+        CHECK(bad == 0);
+        CHECK(discarded == 0);
+        CHECK(image_mean(img).x > 0.01);
+    }
+}
+
+TEST_CASE("host and device agree on the layout of shared structs", "[kernels]") {
+    Device& dev = test_device();
+    auto out = dev.alloc(16 * sizeof(uint32_t));
+    auto k = test_program(FEATURE_ALL).kernel("layout_probe");
+    k->set_buffer(0, *out);
+    k->launch(1);
+    uint32_t sizes[16];
+    dev.download(*out, sizes, sizeof sizes);
+    CHECK(sizes[0] == sizeof(BvhNode));
+    CHECK(sizes[1] == sizeof(Prim));
+    CHECK(sizes[2] == sizeof(PrimNormals));
+    CHECK(sizes[3] == sizeof(Shape));
+    CHECK(sizes[4] == sizeof(Material));
+    CHECK(sizes[5] == sizeof(Light));
+    CHECK(sizes[6] == sizeof(SceneInfo));
+    CHECK(sizes[7] == sizeof(Hit));
+    CHECK(sizes[8] == sizeof(RayRecord));
+}
+
+TEST_CASE("compiled kernels are cached on disk and reused", "[kernels]") {
+    std::string dir = test_temp_dir() + "/kcache";
+    BuildOptions o;
+    o.cache_dir = dir;
+    o.defines = feature_defines(FEATURE_AREA_LIGHT);
+    auto p1 = test_device().build(o);
+    size_t files = 0;
+    for (auto& e : std::filesystem::directory_iterator(dir)) files += e.path().extension() == ".bin";
+    CHECK(files == 1);
+    auto t0 = std::chrono::steady_clock::now();
+    auto p2 = test_device().build(o);
+    double second = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    CHECK(p2->kernel("render_whitted") != nullptr);
+    files = 0;
+    for (auto& e : std::filesystem::directory_iterator(dir)) files += e.path().extension() == ".bin";
+    CHECK(files == 1);
+    WARN("second build (from the cache) took " << second << " s");
+    // another option set is another entry
+    o.defines = feature_defines(FEATURE_DELTA_LIGHT);
+    test_device().build(o);
+    files = 0;
+    for (auto& e : std::filesystem::directory_iterator(dir)) files += e.path().extension() == ".bin";
+    CHECK(files == 2);
+}
