@@ -2,6 +2,8 @@
 // (which needs no GPU, so CUDA breakage is caught in CI too).
 #include <catch2/catch.hpp>
 
+#include <iostream>
+
 #include "backend.h"
 #include "kernel_source.h"
 #include "test_support.h"
@@ -22,10 +24,10 @@ TEST_CASE("the kernel program builds on OpenCL with every feature and with none"
     REQUIRE_NOTHROW(dev.build(none));
 }
 
-TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[cuda]") {
+TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[nvrtc]") {
 #ifdef CAUSTIC_HAVE_CUDA
     const Nvrtc& nv = nvrtc();
-    if (!nv.ok) { WARN("SKIP: " << nv.error); return; }
+    if (!nv.ok) { std::cout << "SKIP: " << nv.error << "\n"; return; }
     std::string src = kernel_program_source(Dialect::CUDA);
     std::string ptx;
     REQUIRE_NOTHROW(ptx = nvrtc_compile(src, "compute_90", {}));
@@ -35,6 +37,6 @@ TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[cuda]")
     REQUIRE_NOTHROW(cubin = nvrtc_compile(src, "sm_90", {"CS_FEATURE_DIELECTRIC=0", "CS_FEATURE_ANALYTIC=0"}));
     CHECK(cubin.size() > 1000);
 #else
-    WARN("SKIP: built without the CUDA backend");
+    std::cout << "SKIP: built without the CUDA backend\n";
 #endif
 }

@@ -17,7 +17,12 @@ Device& test_device() {
     return *dev;
 }
 
-std::string test_source_dir() { return CAUSTIC_SOURCE_DIR; }
+// The checkout the tests read scenes from; CAUSTIC_SOURCE_DIR in the environment overrides the
+// build-time path (the test binary is copied to the GPU machine and run there).
+std::string test_source_dir() {
+    const char* env = std::getenv("CAUSTIC_SOURCE_DIR");
+    return env && *env ? env : CAUSTIC_SOURCE_DIR;
+}
 
 std::string test_temp_dir() {
     static std::string dir = [] {
@@ -121,7 +126,12 @@ std::string write_temp_file(const std::string& name, const std::string& text) {
 }
 
 int run_caustic(const std::string& args, std::string* output) {
-    std::string cmd = std::string(CAUSTIC_BINARY) + " " + args + " 2>&1";
+    const char* env = std::getenv("CAUSTIC_BINARY");
+    return run_shell(std::string(env && *env ? env : CAUSTIC_BINARY) + " " + args, output);
+}
+
+int run_shell(const std::string& command, std::string* output) {
+    std::string cmd = command + " 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
     if (!p) return -1;
     std::array<char, 4096> buf;

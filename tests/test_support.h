@@ -25,6 +25,7 @@ caustic::SceneShape& last_shape(caustic::Scene& s);
 std::string write_temp_file(const std::string& name, const std::string& text);
 // Runs the caustic binary; returns the exit code, with stdout+stderr in *output.
 int run_caustic(const std::string& args, std::string* output);
+int run_shell(const std::string& command, std::string* output);
 
 #include "render/device_scene.h"
 // The kernel program for a feature mask on the test device (built once per process).

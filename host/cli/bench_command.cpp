@@ -116,8 +116,8 @@ int run_bench(const BenchCommand& cmd) {
         auto dev = d.backend == BackendKind::CUDA ? cuda_open(d.index) : opencl_open(d.index);
         rows.push_back(bench_device(*dev, scene, cmd, cache));
     }
-    printf("bench rays: %s, %zu primitives (%zu triangles), %dx%d x %d spp = %zu rays per launch, mean of %d launches\n",
-           cmd.scene.c_str(), scene.shapes.size() ? (size_t)0 + tris : 0, tris, cmd.width, cmd.height, cmd.spp,
+    printf("bench rays: %s, %zu triangles, %dx%d x %d spp = %zu rays per launch, mean of %d launches\n",
+           cmd.scene.c_str(), tris, cmd.width, cmd.height, cmd.spp,
            (size_t)cmd.width * cmd.height * cmd.spp, cmd.repeats);
     printf("%-7s %-40s %14s %8s %14s %8s %16s %14s\n", "backend", "device", "primary Grays/s", "hit", "diffuse Grays/s", "hit",
            "whitted frame ms", "frame Grays/s");

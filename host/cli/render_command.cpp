@@ -157,15 +157,16 @@ int run_render(const RenderCommand& cmd) {
     ProgressLine progress(cmd.quiet);
     RenderSession session(scene, settings, so);
     const DeviceInfo& dev = session.device().info();
+    // Ctrl-C from here on (kernel compilation included) ends the render and writes what is there
+    g_interrupted = false;
+    auto old_handler = std::signal(SIGINT, on_sigint);
     progress.message("compiling kernels for " + std::string(backend_name(dev.backend)) + " / " + dev.name + " ...");
     session.prepare();
 
-    g_interrupted = false;
-    auto old_handler = std::signal(SIGINT, on_sigint);
     Integrator& integ = session.integrator();
     auto t0 = std::chrono::steady_clock::now();
     double elapsed = 0;
-    while (!g_interrupted) {
+    for (int iteration = 0; iteration == 0 || !g_interrupted; ++iteration) {
         bool more = integ.iterate();
         elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         progress.update(integ.progress(), elapsed, cmd.time_limit);

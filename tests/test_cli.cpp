@@ -1,0 +1,129 @@
+// The `caustic` command line: outputs, metadata, exit codes (0 success, 1 device, 2 bad input),
+// messages that name the file and line, --time, Ctrl-C.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "render/image_io.h"
+#include "test_support.h"
+
+using namespace caustic;
+namespace fs = std::filesystem;
+
+namespace {
+std::string scene(const std::string& name) { return test_source_dir() + "/scenes/" + name; }
+std::string quick() { return " --width 24 --height 24 --spp 2 --quiet --kernel-cache " + test_temp_dir() + "/cli-cache "; }
+}  // namespace
+
+TEST_CASE("caustic --help, --version, devices, info", "[cli]") {
+    std::string out;
+    CHECK(run_caustic("--help", &out) == 0);
+    CHECK(out.find("render") != std::string::npos);
+    CHECK(run_caustic("render --help", &out) == 0);
+    CHECK(out.find("--spp") != std::string::npos);
+    CHECK(run_caustic("--version", &out) == 0);
+    CHECK(out.find("commit") != std::string::npos);
+    CHECK(run_caustic("devices", &out) == 0);
+    CHECK(out.find("opencl") != std::string::npos);
+    CHECK(out.find("CPU") != std::string::npos);
+    CHECK(run_caustic("info " + scene("cornell-spheres.xml"), &out) == 0);
+    CHECK(out.find("DIELECTRIC CONDUCTOR AREA_LIGHT ANALYTIC") != std::string::npos);
+    CHECK(run_caustic("info " + scene("cornell-box.xml"), &out) == 0);
+    CHECK(out.find("caustic photon map and caustic photon pass (no specular surface)") != std::string::npos);
+}
+
+TEST_CASE("caustic render writes every output, with metadata and a summary", "[cli]") {
+    std::string dir = test_temp_dir() + "/out";
+    fs::create_directories(dir);
+    std::string out;
+    int rc = run_caustic("render " + scene("cornell-spheres.xml") + quick() + "-o " + dir + "/a.png -o " + dir + "/a.exr -o " + dir +
+                             "/a.pfm --stats-json " + dir + "/a.json --seed 3",
+                         &out);
+    INFO(out);
+    REQUIRE(rc == 0);
+    CHECK(out.find("rays/s") != std::string::npos);
+    CHECK(out.find("kernel build") != std::string::npos);
+    for (const char* f : {"a.png", "a.exr", "a.pfm", "a.json"}) CHECK(fs::exists(dir + "/" + f));
+    Image exr = read_image(dir + "/a.exr"), pfm = read_image(dir + "/a.pfm");
+    REQUIRE(exr.width == 24);
+    CHECK(exr.rgb == pfm.rgb);
+    auto meta = read_exr_metadata(dir + "/a.exr");
+    CHECK(meta["caustic.algorithm"] == "whitted");
+    CHECK(meta["caustic.spp"] == "2");
+    CHECK(meta["caustic.seed"] == "3");
+    CHECK(meta["caustic.command_line"].find("--seed 3") != std::string::npos);
+    CHECK(!meta["caustic.version"].empty());
+    std::ifstream js(dir + "/a.json");
+    std::stringstream ss;
+    ss << js.rdbuf();
+    CHECK(ss.str().find("\"spp\": 2") != std::string::npos);
+    // no temporary files are left behind
+    for (auto& e : fs::directory_iterator(dir)) CHECK(e.path().string().find(".tmp") == std::string::npos);
+}
+
+TEST_CASE("bad input exits 2 with a message naming the file and line", "[cli]") {
+    std::string out;
+    CHECK(run_caustic("render " + test_temp_dir() + "/nothing.xml" + quick(), &out) == 2);
+    CHECK(out.find("nothing.xml") != std::string::npos);
+    std::string bad = write_temp_file("cli-bad.xml", "<scene version=\"3.0.0\">\n<shape type=\"sphere\">\n<float name=\"radius\" value=\"nan\"/>\n</shape>\n</scene>\n");
+    CHECK(run_caustic("render " + bad + quick(), &out) == 2);
+    CHECK(out.find("cli-bad.xml:3:") != std::string::npos);
+    CHECK(out.find("not finite") != std::string::npos);
+    CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "-o x.tiff", &out) == 2);
+    CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "-o /nonexistent/dir/x.png", &out) == 2);
+    CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "--algo magic", &out) == 2);
+    CHECK(out.find("unknown algorithm") != std::string::npos);
+    CHECK(run_caustic("render " + scene("cornell-box.xml") + " --quiet --width 0", &out) == 2);
+    CHECK(run_caustic("render " + scene("cornell-box.xml") + " --quiet --width 20000 --height 20000", &out) == 2);
+    CHECK(out.find("too large") != std::string::npos);
+    CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "--camera 1,2,3", &out) == 2);
+    CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "-D spp", &out) == 2);
+    CHECK(run_caustic("render " + scene("cornell-box.xml") + " --spp abc", &out) == 2);
+    CHECK(run_caustic("render", &out) == 2);
+    CHECK(run_caustic("frobnicate", &out) == 2);
+}
+
+TEST_CASE("a backend that is not there is a runtime failure (exit 1), not a crash", "[cli]") {
+    std::string out;
+    int rc = run_caustic("render " + scene("cornell-box.xml") + quick() + "--backend opencl --device 99 -o " + test_temp_dir() + "/x.png", &out);
+    CHECK(rc == 1);
+    CHECK(out.find("no OpenCL device with index 99") != std::string::npos);
+}
+
+TEST_CASE("-D overrides defaults; --camera and --algo aliases work", "[cli]") {
+    std::string dir = test_temp_dir() + "/defs";
+    fs::create_directories(dir);
+    std::string out;
+    int rc = run_caustic("render " + scene("cornell-box.xml") + " --quiet --kernel-cache off -D resx=20 -D resy=10 -D spp=1 --algo Whitted "
+                         "--camera \"0,0,3.9;0,0,0;0,1,0;40\" -o " + dir + "/d.exr", &out);
+    INFO(out);
+    REQUIRE(rc == 0);
+    Image im = read_image(dir + "/d.exr");
+    CHECK(im.width == 20);
+    CHECK(im.height == 10);
+}
+
+TEST_CASE("--time stops the render and Ctrl-C writes what has accumulated", "[cli]") {
+    std::string dir = test_temp_dir() + "/time";
+    fs::create_directories(dir);
+    std::string out;
+    auto t0 = std::chrono::steady_clock::now();
+    int rc = run_caustic("render " + scene("cornell-spheres.xml") + " --width 32 --height 32 --time 1 --quiet --kernel-cache " + test_temp_dir() +
+                             "/cli-cache -o " + dir + "/t.exr",
+                         &out);
+    double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    CHECK(rc == 0);
+    CHECK(s < 60.0);
+    auto meta = read_exr_metadata(dir + "/t.exr");
+    CHECK(std::stoi(meta["caustic.spp"]) >= 1);
+    CHECK(std::stod(meta["caustic.seconds"]) < 3.0);
+    // SIGINT after 4 s (compilation included): exit 130, and the image is written
+    rc = run_shell("timeout --preserve-status -s INT 4 " + std::string(CAUSTIC_BINARY) + " render " + scene("cornell-spheres.xml") +
+                         " --width 32 --height 32 --spp 1000000 --quiet --kernel-cache " + test_temp_dir() + "/cli-cache -o " + dir + "/i.exr",
+                     &out);
+    INFO(out);
+    CHECK(rc == 130);
+    CHECK(fs::exists(dir + "/i.exr"));
+}

@@ -1,0 +1,66 @@
+// Backend agreement on a GPU machine: the CUDA backend renders what the OpenCL backend (PoCL,
+// and NVIDIA's OpenCL where registered) renders, from the same kernel source and seed.
+// Without a CUDA device these tests print SKIP: and ctest counts them as skipped.
+#include <catch2/catch.hpp>
+
+#include <iostream>
+
+#include "render/session.h"
+#include "test_support.h"
+
+using namespace caustic;
+
+namespace {
+
+struct Agreement { double max_mean_diff = 0, relmse = 0; };
+
+Agreement compare(const Image& a, const Image& b) {
+    Agreement r;
+    double ma[3] = {0, 0, 0}, mb[3] = {0, 0, 0}, s = 0;
+    size_t n = a.rgb.size() / 3;
+    for (size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) {
+            ma[c] += a.rgb[3 * i + c];
+            mb[c] += b.rgb[3 * i + c];
+            double d = a.rgb[3 * i + c] - b.rgb[3 * i + c];
+            s += d * d / ((double)b.rgb[3 * i + c] * b.rgb[3 * i + c] + 0.01);
+        }
+    for (int c = 0; c < 3; ++c) r.max_mean_diff = std::max(r.max_mean_diff, std::fabs(ma[c] - mb[c]) / mb[c]);
+    r.relmse = s / (3.0 * n);
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("CUDA and OpenCL render the same image from the same seed", "[cuda]") {
+    auto cuda = cuda_devices(nullptr);
+    if (cuda.empty()) {
+        std::cout << "SKIP: no CUDA device here (runs on the GPU machine)\n";
+        return;
+    }
+    std::unique_ptr<Device> cu = cuda_open(0);
+    for (const char* name : {"cornell-spheres.xml", "glass-bunny.xml"}) {
+        Scene s = load_scene(test_source_dir() + "/scenes/" + name);
+        RenderSettings rs;
+        rs.width = 64;
+        rs.height = 64;
+        rs.spp = 64;
+        rs.max_depth = 8;
+        Image on_cuda = render_image(*cu, s, rs);
+        Image on_pocl = render_image(test_device(), s, rs);
+        Agreement a = compare(on_pocl, on_cuda);
+        std::cout << name << ": CUDA vs PoCL: max |mean diff| / mean = " << a.max_mean_diff << ", relMSE = " << a.relmse << "\n";
+        CHECK(a.max_mean_diff < 1e-3);
+        CHECK(a.relmse < 1e-3);
+        for (const auto& d : opencl_devices(nullptr)) {
+            if (!d.is_gpu) continue;
+            auto ocl = opencl_open(d.index);
+            Image on_ocl = render_image(*ocl, s, rs);
+            Agreement b = compare(on_ocl, on_cuda);
+            std::cout << name << ": CUDA vs OpenCL on " << d.name << ": max |mean diff| / mean = " << b.max_mean_diff
+                      << ", relMSE = " << b.relmse << "\n";
+            CHECK(b.max_mean_diff < 1e-3);
+            CHECK(b.relmse < 1e-3);
+        }
+    }
+}
