@@ -5,29 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "render/render_options.h"
+
 namespace caustic {
 
-struct RenderCommand {
-    std::string scene;
-    std::vector<std::string> outputs;
-    std::string backend = "auto";
-    int device = -1;
-    std::string algo;
-    int spp = -1;
-    long long photons = -1;
-    int passes = -1;
-    double time_limit = 0;
-    int width = -1, height = -1;
-    std::string camera;
-    double exposure = 0;
-    std::vector<std::string> defines;
-    uint32_t seed = 0;
-    std::string reference, error_log, stats_json;
-    std::string kernel_cache;
-    bool quiet = false;
-    bool all_features = false;
-    std::string command_line;
-};
 int run_render(const RenderCommand& cmd);
 
 int run_devices();
@@ -48,8 +29,5 @@ int run_bench(const BenchCommand& cmd);
 
 int run_compare(const std::string& image, const std::string& reference, const std::string& map);
 
-// -D key=value list -> map; throws InputError on a malformed entry.
-std::map<std::string, std::string> parse_defines(const std::vector<std::string>& defines);
-std::string resolve_cache_dir(const std::string& flag);
 
 }  // namespace caustic

@@ -5,6 +5,7 @@
 
 #include "backend.h"
 #include "commands.h"
+#include "render_flags.h"
 #include "scene/scene_error.h"
 
 using namespace caustic;
@@ -24,27 +25,7 @@ int main(int argc, char** argv) {
 
     RenderCommand rc;
     auto* render = app.add_subcommand("render", "Render a scene to images");
-    render->add_option("SCENE", rc.scene, "scene .xml or .obj")->required();
-    render->add_option("-o,--output", rc.outputs, ".exr/.pfm (linear HDR) or .png (tone-mapped); repeatable");
-    render->add_option("--backend", rc.backend, "auto | cuda | opencl")->check(CLI::IsMember({"auto", "cuda", "opencl"}));
-    render->add_option("--device", rc.device, "index within the backend (see `caustic devices`)");
-    render->add_option("--algo", rc.algo, "path (pt) | whitted | pm | pm_direct | pm_accurate | fg1 | ppm | sppm | pppm");
-    render->add_option("--spp", rc.spp, "samples per pixel");
-    render->add_option("--photons", rc.photons, "photons per pass / in the map");
-    render->add_option("--passes", rc.passes, "iterations of the progressive photon mappers");
-    render->add_option("--time", rc.time_limit, "stop after SECONDS (kernel compilation not counted)");
-    render->add_option("--width", rc.width, "film width");
-    render->add_option("--height", rc.height, "film height");
-    render->add_option("--camera", rc.camera, "\"ox,oy,oz;tx,ty,tz;ux,uy,uz;fov\" (fov in degrees on x)");
-    render->add_option("--exposure", rc.exposure, "EV for .png output: scale by 2^EV");
-    render->add_option("-D", rc.defines, "key=value: override a scene <default> or an integrator parameter");
-    render->add_option("--seed", rc.seed, "random seed (default 0): same seed, same image");
-    render->add_option("--reference", rc.reference, "reference .exr/.pfm for --error-log");
-    render->add_option("--error-log", rc.error_log, "CSV of the error over time");
-    render->add_option("--stats-json", rc.stats_json, "the end-of-run summary as JSON");
-    render->add_option("--kernel-cache", rc.kernel_cache, "folder for compiled kernels, or off");
-    render->add_flag("--quiet", rc.quiet, "no progress output");
-    render->add_flag("--all-features", rc.all_features, "compile every feature, not only what the scene needs");
+    add_render_options(*render, rc);
 
     std::string cmp_image, cmp_ref, cmp_map;
     auto* compare = app.add_subcommand("compare", "Error metrics of IMAGE against REF");

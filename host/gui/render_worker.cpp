@@ -1,0 +1,149 @@
+#include "render_worker.h"
+
+#include "render/metrics.h"
+#include "scene/scene_error.h"
+
+namespace caustic {
+
+RenderWorker::RenderWorker(const Scene& scene, const RenderSettings& settings, const SessionOptions& options,
+                           const Image* reference)
+    : scene_(scene), settings_(settings), options_(options) {
+    if (reference) reference_ = *reference;
+    frame_.status = "compiling kernels ...";
+    frame_.algo = settings.algo;
+    thread_ = std::thread([this] { run(); });
+}
+
+RenderWorker::~RenderWorker() {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        quit_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+}
+
+void RenderWorker::set_camera(const SceneCamera& c) { std::lock_guard<std::mutex> l(mutex_); pending_camera_ = c; wake_.notify_all(); }
+void RenderWorker::set_algorithm(const std::string& a) { std::lock_guard<std::mutex> l(mutex_); pending_algo_ = a; wake_.notify_all(); }
+void RenderWorker::cycle_debug_view() { std::lock_guard<std::mutex> l(mutex_); pending_debug_ = true; wake_.notify_all(); }
+void RenderWorker::restart() { std::lock_guard<std::mutex> l(mutex_); pending_restart_ = true; wake_.notify_all(); }
+void RenderWorker::save(const std::string& stem, double exposure) {
+    std::lock_guard<std::mutex> l(mutex_);
+    pending_save_ = stem;
+    pending_save_exposure_ = exposure;
+    wake_.notify_all();
+}
+
+bool RenderWorker::take_frame(PublishedFrame& out) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (!frame_dirty_) return false;
+    out = frame_;
+    frame_dirty_ = false;
+    return true;
+}
+
+void RenderWorker::start_session() {
+    session_ = std::make_unique<RenderSession>(scene_, settings_, options_);
+    {
+        std::lock_guard<std::mutex> l(mutex_);
+        const DeviceInfo& d = session_->device().info();
+        frame_.device = std::string(backend_name(d.backend)) + " / " + d.name;
+        frame_.status = "compiling kernels for " + frame_.device + " ...";
+        frame_dirty_ = true;
+    }
+    session_->prepare();
+    debug_view_ = 0;
+}
+
+void RenderWorker::run() {
+    try {
+        start_session();
+    } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> l(mutex_);
+        frame_.error = e.what();
+        frame_dirty_ = true;
+        return;
+    }
+    for (;;) {
+        std::optional<SceneCamera> cam;
+        std::optional<std::string> algo, save;
+        bool debug = false, restart = false;
+        double save_ev = 0;
+        {
+            std::unique_lock<std::mutex> lock(mutex_);
+            // sleep while there is nothing to do: the image is complete and no request is waiting
+            wake_.wait(lock, [&] {
+                return quit_ || pending_camera_ || pending_algo_ || pending_save_ || pending_debug_ || pending_restart_ || !idle_;
+            });
+            if (quit_) return;
+            std::swap(cam, pending_camera_);
+            std::swap(algo, pending_algo_);
+            std::swap(save, pending_save_);
+            save_ev = pending_save_exposure_;
+            debug = pending_debug_;
+            restart = pending_restart_;
+            pending_debug_ = pending_restart_ = false;
+        }
+        try {
+            if (algo) {
+                std::string a = canonical_algo(*algo);
+                if (!algo_implemented(a)) {
+                    std::lock_guard<std::mutex> l(mutex_);
+                    frame_.status = "algorithm '" + a + "' is not implemented yet";
+                    frame_dirty_ = true;
+                } else if (a != settings_.algo) {
+                    settings_.algo = a;
+                    start_session();
+                    idle_ = false;
+                }
+            }
+            if (cam) {
+                scene_.camera = *cam;
+                session_->set_camera(*cam);
+                idle_ = false;
+            }
+            if (restart) {
+                session_->integrator().reset();
+                idle_ = false;
+            }
+            Integrator& integ = session_->integrator();
+            auto views = integ.debug_views();
+            if (debug && !views.empty()) debug_view_ = (debug_view_ + 1) % (int)views.size();
+            if (!integ.done()) {
+                integ.iterate();
+                ++iterations_;
+            }
+            idle_ = integ.done();
+            Image img = debug_view_ == 0 ? integ.image() : integ.debug_view(debug_view_);
+            if (save) {
+                std::map<std::string, std::string> meta = {{"caustic.algorithm", integ.name()},
+                                                           {"caustic.spp", std::to_string(integ.progress().spp)}};
+                write_image(*save + ".exr", integ.image(), meta, save_ev);
+                write_image(*save + ".png", integ.image(), meta, save_ev);
+            }
+            double err = -1;
+            if (reference_ && reference_->width == img.width && reference_->height == img.height && debug_view_ == 0)
+                err = compute_metrics(img, *reference_).relmse;
+            std::lock_guard<std::mutex> l(mutex_);
+            frame_.image = std::move(img);
+            frame_.progress = integ.progress();
+            frame_.algo = integ.name();
+            frame_.debug_views = views;
+            frame_.debug_view = debug_view_;
+            frame_.iterations = iterations_;
+            frame_.error_relmse = err;
+            frame_.ready = true;
+            frame_.done = idle_;
+            frame_.status = save ? "saved " + *save + ".exr and .png" : (idle_ ? "done" : "rendering");
+            frame_dirty_ = true;
+        } catch (const std::exception& e) {
+            std::lock_guard<std::mutex> l(mutex_);
+            frame_.error = e.what();
+            frame_dirty_ = true;
+            idle_ = true;
+            return;
+        }
+    }
+}
+
+}  // namespace caustic

@@ -1,0 +1,66 @@
+// render_worker.h - the preview's render thread. It owns the device and the integrator (a CUDA
+// context is current on one thread), compiles kernels while the window stays responsive, then
+// runs one bounded launch (~30 ms) per iteration and publishes the image. The window thread only
+// posts requests (camera, algorithm, debug view, reset, save) and draws what was published.
+#pragma once
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "render/image_io.h"
+#include "render/session.h"
+
+namespace caustic {
+
+struct PublishedFrame {
+    Image image;
+    Progress progress;
+    std::string algo, device, status;
+    std::vector<std::string> debug_views;
+    int debug_view = 0;
+    uint64_t iterations = 0;
+    double error_relmse = -1;  // against --reference
+    bool ready = false;        // kernels built and rendering
+    bool done = false;         // the integrator reached its target (spp, passes)
+    std::string error;         // a failure (shown in the window)
+};
+
+class RenderWorker {
+public:
+    RenderWorker(const Scene& scene, const RenderSettings& settings, const SessionOptions& options, const Image* reference);
+    ~RenderWorker();
+    void set_camera(const SceneCamera& camera);
+    void set_algorithm(const std::string& algo);
+    void cycle_debug_view();
+    void restart();
+    void save(const std::string& stem, double exposure);  // stem.exr and stem.png
+    // Copies the newest frame if it changed since the last call; returns whether it did.
+    bool take_frame(PublishedFrame& out);
+    uint64_t iterations() const { return iterations_; }
+    bool idle() const { return idle_; }  // ready, and the integrator has finished its target
+private:
+    void run();
+    void start_session();
+    Scene scene_;
+    RenderSettings settings_;
+    SessionOptions options_;
+    std::optional<Image> reference_;
+    std::unique_ptr<RenderSession> session_;
+    std::thread thread_;
+    std::mutex mutex_;
+    std::condition_variable wake_;
+    bool quit_ = false, frame_dirty_ = false;
+    std::optional<SceneCamera> pending_camera_;
+    std::optional<std::string> pending_algo_, pending_save_;
+    double pending_save_exposure_ = 0;
+    bool pending_debug_ = false, pending_restart_ = false;
+    int debug_view_ = 0;
+    PublishedFrame frame_;
+    std::atomic<uint64_t> iterations_{0};
+    std::atomic<bool> idle_{false};
+};
+
+}  // namespace caustic

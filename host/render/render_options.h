@@ -1,0 +1,49 @@
+// render_options.h - the render options of the CLI and the preview window (shared/CLI.md), and
+// their validation into a scene and render settings: bad values are InputErrors (exit 2), found
+// before any device work.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "render/integrator.h"
+#include "scene/scene.h"
+
+namespace caustic {
+
+struct RenderCommand {
+    std::string scene;
+    std::vector<std::string> outputs;
+    std::string backend = "auto";
+    int device = -1;
+    std::string algo;
+    int spp = -1;
+    long long photons = -1;
+    int passes = -1;
+    double time_limit = 0;
+    int width = -1, height = -1;
+    std::string camera;
+    double exposure = 0;
+    std::vector<std::string> defines;
+    uint32_t seed = 0;
+    std::string reference, error_log, stats_json;
+    std::string kernel_cache;
+    bool quiet = false;
+    bool all_features = false;
+    std::string command_line;
+};
+
+struct PreparedRender {
+    Scene scene;
+    RenderSettings settings;
+    std::vector<std::string> outputs;  // validated (extension, folder)
+};
+// Loads the scene and applies -D, --camera, --algo, --spp, ... Throws InputError.
+PreparedRender prepare_render(const RenderCommand& cmd);
+
+// -D key=value list -> map; throws InputError on a malformed entry.
+std::map<std::string, std::string> parse_defines(const std::vector<std::string>& defines);
+// --kernel-cache: a folder, "off", or empty for the user cache folder.
+std::string resolve_cache_dir(const std::string& flag);
+
+}  // namespace caustic

@@ -1,0 +1,94 @@
+// caustic-view: under Xvfb with Mesa, the window's framebuffer after N frames shows what the
+// CLI renders with the same settings; the camera controls move the camera as documented; the
+// BVH heat map debug view shows the traversal cost.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <iostream>
+#include <stb_image.h>
+
+#include "render/camera_control.h"
+#include "render/session.h"
+#include "test_support.h"
+
+using namespace caustic;
+
+TEST_CASE("the preview window shows what the CLI renders (Xvfb)", "[gui]") {
+#ifndef CAUSTIC_VIEW_BINARY
+    std::cout << "SKIP: caustic-view was not built (CAUSTIC_GUI=OFF)\n";
+#else
+    std::string dir = test_temp_dir() + "/view";
+    std::filesystem::create_directories(dir);
+    std::string scene = test_source_dir() + "/scenes/cornell-spheres.xml";
+    std::string common = " --width 64 --height 48 --spp 4 --seed 2 --kernel-cache " + test_temp_dir() + "/view-cache";
+    std::string out;
+    int rc = run_shell("xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(CAUSTIC_VIEW_BINARY) + " " + scene +
+                           " --backend opencl --frames 200 --screenshot " + dir + "/view.png" + common,
+                       &out);
+    INFO(out);
+    REQUIRE(rc == 0);
+    REQUIRE(run_caustic("render " + scene + " --backend opencl --quiet -o " + dir + "/cli.png" + common, &out) == 0);
+    int w1, h1, c1, w2, h2, c2;
+    unsigned char* a = stbi_load((dir + "/view.png").c_str(), &w1, &h1, &c1, 3);
+    unsigned char* b = stbi_load((dir + "/cli.png").c_str(), &w2, &h2, &c2, 3);
+    REQUIRE(a);
+    REQUIRE(b);
+    REQUIRE(w1 == w2);
+    REQUIRE(h1 == h2);
+    double diff = 0, mean = 0;
+    size_t n = (size_t)w1 * h1 * 3;
+    for (size_t i = 0; i < n; ++i) {
+        diff += std::abs((int)a[i] - (int)b[i]);
+        mean += a[i];
+    }
+    stbi_image_free(a);
+    stbi_image_free(b);
+    CHECK(mean / n > 20.0);  // not blank
+    CHECK(diff / n < 1.0);   // the same image, to within 8-bit rounding
+#endif
+}
+
+TEST_CASE("camera controls: orbit keeps the distance, pan moves along the image plane, zoom approaches", "[gui]") {
+    SceneCamera c;
+    c.origin = {0, 0, 4};
+    c.forward = {0, 0, -1};
+    c.left = {-1, 0, 0};
+    c.up = {0, 1, 0};
+    c.fov_deg = 40;
+    CameraControl cc(c, 4.0);
+    glm::dvec3 target(0, 0, 0);
+    cc.orbit(100, 30);
+    CHECK(glm::length(cc.camera().origin - target) == Approx(4.0));
+    CHECK(glm::dot(cc.camera().forward, glm::normalize(target - cc.camera().origin)) == Approx(1.0));
+    CHECK(glm::dot(cc.camera().left, cc.camera().up) == Approx(0.0).margin(1e-9));
+    cc.reset();
+    cc.pan(10, 0, 100);
+    CHECK(cc.camera().origin.x < 0);  // dragging right moves the camera left: the scene follows the mouse
+    CHECK(cc.camera().origin.z == Approx(4.0));
+    cc.reset();
+    cc.zoom(1);
+    CHECK(cc.camera().origin.z == Approx(3.6));
+    cc.change_fov(1);
+    CHECK(cc.camera().fov_deg < 40);
+    cc.reset();
+    cc.fly(0, 0, 1, 0.5);
+    CHECK(cc.camera().origin.z < 4.0);
+}
+
+TEST_CASE("whitted offers the BVH heat map as a debug view", "[render]") {
+    Scene s = load_scene(test_source_dir() + "/scenes/glass-bunny.xml");
+    RenderSettings rs;
+    rs.width = 32;
+    rs.height = 24;
+    rs.spp = 1;
+    RenderSession session(test_device(), s, rs, "");
+    session.prepare();
+    auto views = session.integrator().debug_views();
+    REQUIRE(views.size() == 2);
+    CHECK(views[1] == "BVH heat map");
+    Image heat = session.integrator().debug_view(1);
+    float lo = 1, hi = 0;
+    for (size_t i = 0; i < heat.rgb.size(); i += 3) { lo = std::min(lo, heat.rgb[i]); hi = std::max(hi, heat.rgb[i]); }
+    CHECK(hi == Approx(1.0f));  // the costliest pixel is red
+    CHECK(lo < 0.5f);           // and cheap ones are not
+}
