@@ -4,8 +4,10 @@
 
 #include <stdexcept>
 
-#define STB_EASY_FONT_IMPLEMENTATION
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
 #include <stb_easy_font.h>
+#pragma GCC diagnostic pop
 
 namespace caustic {
 namespace {
