@@ -15,16 +15,19 @@
 #include "camera.h"
 #include "integrators/direct.h"
 #include "integrators/whitted.h"
+#include "integrators/path.h"
 
 #define SCENE_PARAMS                                                                             \
     CS_GLOBAL const SceneInfo *info, CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, \
     CS_GLOBAL const PrimNormals *normals, CS_GLOBAL const Shape *shapes,                         \
-    CS_GLOBAL const Material *materials, CS_GLOBAL const Light *lights, CS_GLOBAL const float *light_cdf
+    CS_GLOBAL const Material *materials, CS_GLOBAL const Light *lights, CS_GLOBAL const float *light_cdf, \
+    CS_GLOBAL const int *light_of_prim
 
 CS_INLINE SceneRefs scene_refs(SCENE_PARAMS) {
     SceneRefs sr;
     sr.info = info; sr.nodes = nodes; sr.prims = prims; sr.normals = normals;
     sr.shapes = shapes; sr.materials = materials; sr.lights = lights; sr.light_cdf = light_cdf;
+    sr.light_of_prim = light_of_prim;
     return sr;
 }
 
@@ -36,21 +39,27 @@ CS_INLINE Ray pixel_sample_ray(SceneInfo sc, uint32_t pixel, RngStream rs) {
     return camera_ray(sc, fx, fy, rng_uniform(rs, DIM_LENS_U), rng_uniform(rs, DIM_LENS_V));
 }
 
-/* Whitted: sample_count samples per pixel starting at sample_begin; out = (sum of radiance,
-   number of discarded non-finite samples) per pixel, folded into double on the host. */
-CS_KERNEL render_whitted(SCENE_PARAMS, CS_GLOBAL float4 *out, CS_GLOBAL uint32_t *ray_count,
-                         uint32_t sample_begin, uint32_t sample_count, uint32_t seed) {
+#define INTEGRATOR_WHITTED 0u
+#define INTEGRATOR_PATH 1u
+
+/* The per-pixel-sample integrators (whitted, path): sample_count samples per pixel from
+   sample_begin; out = (sum of radiance, number of discarded non-finite samples) per pixel,
+   folded into double on the host. ray_count gets the rays traced. */
+CS_KERNEL render_camera(SCENE_PARAMS, CS_GLOBAL float4 *out, CS_GLOBAL uint32_t *ray_count,
+                        uint32_t sample_begin, uint32_t sample_count, uint32_t seed, uint32_t integrator,
+                        int rr_depth, uint32_t nan_period) {
     uint32_t id = cs_global_id();
     SceneInfo sc = *info;
     if (id >= (uint32_t)(sc.width * sc.height)) return;
-    SceneRefs sr = scene_refs(info, nodes, prims, normals, shapes, materials, lights, light_cdf);
+    SceneRefs sr = scene_refs(info, nodes, prims, normals, shapes, materials, lights, light_cdf, light_of_prim);
     float3 sum = f3s(0.0f);
     float discarded = 0.0f;
     uint32_t rays = 0;
     for (uint32_t s = sample_begin; s < sample_begin + sample_count; ++s) {
         RngStream rs = rng_stream(seed, id, s);
         Ray r = pixel_sample_ray(sc, id, rs);
-        float3 L = whitted_radiance(sr, sc, r, rs, &rays);
+        float3 L = integrator == INTEGRATOR_PATH ? path_radiance(sr, sc, r, rs, &rays, sc.max_depth, rr_depth, nan_period)
+                                                 : whitted_radiance(sr, sc, r, rs, &rays);
         if (f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f) sum += L;
         else discarded += 1.0f;
     }
@@ -100,7 +109,7 @@ CS_KERNEL generate_diffuse_rays(SCENE_PARAMS, CS_GLOBAL RayRecord *rays, CS_GLOB
                                 uint32_t count, uint32_t seed, uint32_t flags) {
     uint32_t id = cs_global_id();
     if (id >= count) return;
-    (void)materials; (void)lights; (void)light_cdf; (void)info;
+    (void)materials; (void)lights; (void)light_cdf; (void)light_of_prim; (void)info;
     Hit h = hits[id];
     if (h.prim < 0) return;
     RayRecord rr = rays[id];
@@ -120,7 +129,7 @@ CS_KERNEL bvh_heatmap(SCENE_PARAMS, CS_GLOBAL float4 *out) {
     uint32_t id = cs_global_id();
     SceneInfo sc = *info;
     if (id >= (uint32_t)(sc.width * sc.height)) return;
-    (void)normals; (void)shapes; (void)materials; (void)lights; (void)light_cdf;
+    (void)normals; (void)shapes; (void)materials; (void)lights; (void)light_cdf; (void)light_of_prim;
     uint32_t px = id % (uint32_t)sc.width, py = id / (uint32_t)sc.width;
     Ray r = camera_ray(sc, ((float)px + 0.5f) / (float)sc.width, ((float)py + 0.5f) / (float)sc.height, 0.5f, 0.5f);
     Hit h;

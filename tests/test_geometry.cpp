@@ -63,12 +63,12 @@ void bounce_on_device(DeviceScene& ds, std::vector<RayRecord> rays, bool inward,
     first.resize(n);
     dev.download(*hb, first.data(), n * sizeof(Hit));
     auto bounce = prog.kernel("generate_diffuse_rays");
-    ds.bind(*bounce);
-    bounce->set_buffer(8, *rb);
-    bounce->set_buffer(9, *hb);
-    bounce->set_u32(10, (uint32_t)n);
-    bounce->set_u32(11, 99u);
-    bounce->set_u32(12, inward ? 1u : 0u);
+    int a = ds.bind(*bounce);
+    bounce->set_buffer(a, *rb);
+    bounce->set_buffer(a + 1, *hb);
+    bounce->set_u32(a + 2, (uint32_t)n);
+    bounce->set_u32(a + 3, 99u);
+    bounce->set_u32(a + 4, inward ? 1u : 0u);
     bounce->launch(n);
     trace->launch(n);
     second.resize(n);

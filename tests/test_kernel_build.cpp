@@ -31,7 +31,7 @@ TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[nvrtc]"
     std::string src = kernel_program_source(Dialect::CUDA);
     std::string ptx;
     REQUIRE_NOTHROW(ptx = nvrtc_compile(src, "compute_90", {}));
-    CHECK(ptx.find(".entry render_whitted") != std::string::npos);
+    CHECK(ptx.find(".entry render_camera") != std::string::npos);
     CHECK(ptx.find(".entry trace_rays") != std::string::npos);
     std::string cubin;
     REQUIRE_NOTHROW(cubin = nvrtc_compile(src, "sm_90", {"CS_FEATURE_DIELECTRIC=0", "CS_FEATURE_ANALYTIC=0"}));

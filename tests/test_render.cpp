@@ -315,7 +315,7 @@ TEST_CASE("compiled kernels are cached on disk and reused", "[kernels]") {
     auto t0 = std::chrono::steady_clock::now();
     auto p2 = test_device().build(o);
     double second = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    CHECK(p2->kernel("render_whitted") != nullptr);
+    CHECK(p2->kernel("render_camera") != nullptr);
     files = 0;
     for (auto& e : std::filesystem::directory_iterator(dir)) files += e.path().extension() == ".bin";
     CHECK(files == 1);

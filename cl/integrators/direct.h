@@ -12,6 +12,7 @@ typedef struct {
     CS_GLOBAL const Material *materials;
     CS_GLOBAL const Light *lights;
     CS_GLOBAL const float *light_cdf; /* inclusive cdf over the area lights, by power */
+    CS_GLOBAL const int *light_of_prim; /* area light index of each primitive (leaf order), or -1 */
 } SceneRefs;
 
 CS_INLINE int light_visible(SceneRefs sr, Surface s, LightSample ls) {

@@ -71,12 +71,12 @@ Row bench_device(Device& dev, const Scene& scene, const BenchCommand& cmd, const
     double t = seconds_per_call(dev, [&] { trace->launch(n); }, cmd.repeats);
     row.primary = n / t;
     row.hit_primary = hit_fraction(dev, *hits, n);
-    ds.bind(*bounce);
-    bounce->set_buffer(8, *rays);
-    bounce->set_buffer(9, *hits);
-    bounce->set_u32(10, (uint32_t)n);
-    bounce->set_u32(11, 7u);
-    bounce->set_u32(12, 0u);
+    int a = ds.bind(*bounce);
+    bounce->set_buffer(a, *rays);
+    bounce->set_buffer(a + 1, *hits);
+    bounce->set_u32(a + 2, (uint32_t)n);
+    bounce->set_u32(a + 3, 7u);
+    bounce->set_u32(a + 4, 0u);
     bounce->launch(n);
     trace->launch(n);  // warm-up
     t = seconds_per_call(dev, [&] { trace->launch(n); }, cmd.repeats);

@@ -25,9 +25,10 @@ DeviceScene::DeviceScene(Device& device, const GpuScene& s) : device_(device) {
     if (lights.empty()) lights.push_back(Light{});
     lights_ = upload_vector(device, lights, bytes_);
     light_cdf_ = upload_vector(device, s.light_cdf, bytes_);
+    light_of_prim_ = upload_vector(device, s.light_of_prim, bytes_);
 }
 
-void DeviceScene::bind(Kernel& k, int first) {
+int DeviceScene::bind(Kernel& k, int first) {
     k.set_buffer(first + 0, *info_);
     k.set_buffer(first + 1, *nodes_);
     k.set_buffer(first + 2, *prims_);
@@ -36,6 +37,8 @@ void DeviceScene::bind(Kernel& k, int first) {
     k.set_buffer(first + 5, *materials_);
     k.set_buffer(first + 6, *lights_);
     k.set_buffer(first + 7, *light_cdf_);
+    k.set_buffer(first + 8, *light_of_prim_);
+    return first + 9;
 }
 
 void DeviceScene::update_info(const SceneInfo& info) { device_.upload(*info_, &info, sizeof(SceneInfo)); }

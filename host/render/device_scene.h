@@ -12,8 +12,9 @@ namespace caustic {
 class DeviceScene {
 public:
     DeviceScene(Device& device, const GpuScene& scene);
-    // Binds the eight scene arrays (SCENE_PARAMS of cl/kernels.cl) as arguments first..first+7.
-    void bind(Kernel& k, int first = 0);
+    // Binds the scene arrays (SCENE_PARAMS of cl/kernels.cl) as arguments first, first+1, ...;
+    // returns the index of the next argument.
+    int bind(Kernel& k, int first = 0);
     Buffer& info() { return *info_; }
     Buffer& nodes() { return *nodes_; }
     Buffer& prims() { return *prims_; }
@@ -23,7 +24,7 @@ public:
     void update_info(const SceneInfo& info);  // e.g. the camera moved
 private:
     Device& device_;
-    std::unique_ptr<Buffer> info_, nodes_, prims_, normals_, shapes_, materials_, lights_, light_cdf_;
+    std::unique_ptr<Buffer> info_, nodes_, prims_, normals_, shapes_, materials_, lights_, light_cdf_, light_of_prim_;
     size_t bytes_ = 0;
 };
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "scene/scene_error.h"
-#include "whitted.h"
+#include "camera_integrator.h"
 
 namespace caustic {
 
@@ -23,7 +23,7 @@ std::string canonical_algo(const std::string& name) {
     return n;
 }
 
-bool algo_implemented(const std::string& c) { return c == "whitted"; }
+bool algo_implemented(const std::string& c) { return c == "whitted" || c == "path"; }
 
 std::unique_ptr<Integrator> make_integrator(RenderContext& ctx) {
     std::string a = canonical_algo(ctx.settings.algo);
@@ -33,8 +33,9 @@ std::unique_ptr<Integrator> make_integrator(RenderContext& ctx) {
         for (auto& k : known) list += (list.empty() ? "" : ", ") + k;
         throw InputError("--algo", 0, "unknown algorithm '" + ctx.settings.algo + "' (one of " + list + ")");
     }
-    if (a == "whitted") return std::make_unique<WhittedIntegrator>(ctx);
-    throw InputError("--algo", 0, "algorithm '" + a + "' is not implemented yet in this version (available: whitted)");
+    if (a == "whitted") return std::make_unique<CameraIntegrator>(ctx, CameraIntegrator::Whitted);
+    if (a == "path") return std::make_unique<CameraIntegrator>(ctx, CameraIntegrator::Path);
+    throw InputError("--algo", 0, "algorithm '" + a + "' is not implemented yet in this version (available: whitted, path)");
 }
 
 }  // namespace caustic

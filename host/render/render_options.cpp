@@ -54,7 +54,7 @@ PreparedRender prepare_render(const RenderCommand& cmd) {
         for (auto& k : known) list += (list.empty() ? "" : ", ") + k;
         if (std::find(known.begin(), known.end(), settings.algo) == known.end())
             throw InputError("--algo", 0, "unknown algorithm '" + settings.algo + "' (one of " + list + ")");
-        throw InputError("--algo", 0, "algorithm '" + settings.algo + "' is not implemented yet in this version (available: whitted)");
+        throw InputError("--algo", 0, "algorithm '" + settings.algo + "' is not implemented yet in this version (available: whitted, path)");
     }
     settings.width = cmd.width > 0 ? cmd.width : scene.width;
     settings.height = cmd.height > 0 ? cmd.height : scene.height;
@@ -70,7 +70,8 @@ PreparedRender prepare_render(const RenderCommand& cmd) {
     if (cmd.time_limit < 0) throw InputError("--time", 0, "the time limit must not be negative");
     if (cmd.time_limit > 0 && cmd.spp < 0) settings.spp = 1u << 30;  // --time alone: run until the time is up
     settings.seed = cmd.seed;
-    settings.max_depth = parse_int_param(scene.integrator_params, "max_depth", 8);
+    // Mitsuba's defaults: the path tracer is unlimited (Russian roulette ends it); whitted stops at 8
+    settings.max_depth = parse_int_param(scene.integrator_params, "max_depth", settings.algo == "path" ? -1 : 8);
     if (settings.max_depth == 0 || settings.max_depth < -1)
         throw InputError("integrator", 0, "max_depth must be -1 (unlimited) or positive");
     settings.specialise = !cmd.all_features;

@@ -102,6 +102,7 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
 
     // area lights: one per emitting primitive, in leaf order
     double area_power = 0;
+    g.light_of_prim.assign(g.prims.size(), -1);
     for (size_t i = 0; i < g.prims.size(); ++i) {
         const Prim& p = g.prims[i];
         int si = cs_as_int(p.a.w);
@@ -122,6 +123,7 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         l.power = (float)(lum(s.radiance) * area * M_PI);
         l.intensity = v4(s.radiance);
         if (g.shapes[si].light_first < 0) g.shapes[si].light_first = (int)g.lights.size();
+        g.light_of_prim[i] = (int32_t)g.lights.size();
         area_power += l.power;
         g.lights.push_back(l);
     }

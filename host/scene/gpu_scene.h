@@ -21,6 +21,7 @@ struct GpuScene {
     std::vector<Material> materials;
     std::vector<Light> lights;        // area lights first, then point/spot/directional
     std::vector<float> light_cdf;     // over the area lights, by power (one dummy entry when none)
+    std::vector<int32_t> light_of_prim; // area light of each primitive (leaf order), -1 for none
     uint32_t features = 0;
     double bvh_build_seconds = 0;
 };

@@ -1,15 +1,28 @@
-#include "whitted.h"
+#include "camera_integrator.h"
+
+#include "scene/scene_error.h"
 
 #include <algorithm>
 #include <chrono>
 
 namespace caustic {
 
-void WhittedIntegrator::prepare() {
+void CameraIntegrator::prepare() {
     const auto& s = ctx_.settings;
     film_ = Film(s.width, s.height);
     Program& prog = ctx_.programs.get(ctx_.defines());
-    kernel_ = prog.kernel("render_whitted");
+    kernel_ = prog.kernel("render_camera");
+    auto param = [&](const char* key, long def) {
+        auto it = s.params.find(key);
+        if (it == s.params.end()) return def;
+        char* e = nullptr;
+        long v = std::strtol(it->second.c_str(), &e, 10);
+        if (it->second.empty() || *e != '\0') throw InputError("integrator", 0, std::string(key) + "='" + it->second + "' is not an integer");
+        return v;
+    };
+    rr_depth_ = (int)param("rr_depth", 5);
+    if (rr_depth_ < 1) throw InputError("integrator", 0, "rr_depth must be at least 1");
+    nan_period_ = (uint32_t)param("debug_nan_period", 0);
     heatmap_ = prog.kernel("bvh_heatmap");
     size_t pixels = (size_t)s.width * s.height;
     out_ = ctx_.device.alloc(pixels * sizeof(float4));
@@ -19,21 +32,24 @@ void WhittedIntegrator::prepare() {
                                                : (ctx_.device.info().is_gpu ? (1u << 24) : (1u << 20));
     chunk_cap_ = (uint32_t)std::max<size_t>(1, std::min<size_t>(256, budget / pixels));
     chunk_ = 1;
-    ctx_.dscene.bind(*kernel_);
-    kernel_->set_buffer(8, *out_);
-    kernel_->set_buffer(9, *rays_buf_);
+    arg_ = ctx_.dscene.bind(*kernel_);
+    kernel_->set_buffer(arg_, *out_);
+    kernel_->set_buffer(arg_ + 1, *rays_buf_);
 }
 
-bool WhittedIntegrator::iterate() {
+bool CameraIntegrator::iterate() {
     const auto& s = ctx_.settings;
     uint32_t have = (uint32_t)film_.samples_per_pixel();
     if (have >= s.spp) return false;
     uint32_t n = std::min(chunk_, s.spp - have);
     auto t0 = std::chrono::steady_clock::now();
     ctx_.device.fill_zero(*rays_buf_);
-    kernel_->set_u32(10, have);
-    kernel_->set_u32(11, n);
-    kernel_->set_u32(12, s.seed);
+    kernel_->set_u32(arg_ + 2, have);
+    kernel_->set_u32(arg_ + 3, n);
+    kernel_->set_u32(arg_ + 4, s.seed);
+    kernel_->set_u32(arg_ + 5, (uint32_t)kind_);
+    kernel_->set_u32(arg_ + 6, (uint32_t)rr_depth_);
+    kernel_->set_u32(arg_ + 7, nan_period_);
     kernel_->launch((size_t)s.width * s.height);
     ctx_.device.download(*out_, host_.data(), host_.size() * sizeof(float4));
     uint32_t rays = 0;
@@ -51,11 +67,11 @@ bool WhittedIntegrator::iterate() {
     return film_.samples_per_pixel() < s.spp;
 }
 
-Image WhittedIntegrator::image() const {
+Image CameraIntegrator::image() const {
     return Image{film_.width(), film_.height(), film_.mean()};
 }
 
-Progress WhittedIntegrator::progress() const {
+Progress CameraIntegrator::progress() const {
     Progress p;
     p.spp = film_.samples_per_pixel();
     p.target_spp = ctx_.settings.spp;
@@ -64,11 +80,10 @@ Progress WhittedIntegrator::progress() const {
     return p;
 }
 
-Image WhittedIntegrator::debug_view(int index) {
+Image CameraIntegrator::debug_view(int index) {
     if (index == 0) return image();
     const auto& s = ctx_.settings;
-    ctx_.dscene.bind(*heatmap_);
-    heatmap_->set_buffer(8, *out_);
+    heatmap_->set_buffer(ctx_.dscene.bind(*heatmap_), *out_);
     heatmap_->launch((size_t)s.width * s.height);
     ctx_.device.download(*out_, host_.data(), host_.size() * sizeof(float4));
     float mx = 1.0f;

@@ -1,0 +1,124 @@
+/* path.h - the unbiased reference: a path tracer with next-event estimation and multiple
+   importance sampling (power heuristic) between light sampling and BSDF sampling for area
+   lights, light sampling alone for point/spot/directional lights, BSDF sampling alone for the
+   constant environment (the cosine lobe is its ideal sampler), Russian roulette after rr_depth. */
+#ifndef CS_PATH_H
+#define CS_PATH_H
+
+CS_INLINE float power_heuristic(float a, float b) {
+    float a2 = a * a, b2 = b * b;
+    return a2 + b2 > 0.0f ? a2 / (a2 + b2) : 0.0f;
+}
+
+/* The solid-angle pdf with which next-event estimation picks point q (normal nq) of primitive
+   prim when shading point p, light selection included. */
+CS_INLINE float area_light_pdf(SceneRefs sr, SceneInfo info, int prim, float3 p, float3 q, float3 nq) {
+    int li = sr.light_of_prim[prim];
+    if (li < 0 || info.num_area_lights == 0) return 0.0f;
+    float prob = sr.light_cdf[li] - (li > 0 ? sr.light_cdf[li - 1] : 0.0f);
+    float3 d = q - p;
+    float dist2 = dot(d, d);
+    float cos_l = fabs(dot(nq, d)) / sqrt(dist2);
+    float area = sr.lights[li].area;
+    return cos_l > 0.0f && area > 0.0f ? prob * dist2 / (cos_l * area) : 0.0f;
+}
+
+/* max_depth < 0: unlimited; rr_depth: the first depth at which Russian roulette may stop a path.
+   nan_period > 0 (tests only): every sample whose stream key is a multiple of it gets a NaN
+   throughput, which the caller must discard and count. */
+CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream rs, uint32_t *rays,
+                               int max_depth, int rr_depth, uint32_t nan_period) {
+    float3 L = f3s(0.0f), beta = f3s(1.0f);
+    int specular = 1;
+    float prev_pdf = 0.0f;
+    float3 prev_p = ray.o;
+    for (int depth = 1;; ++depth) {
+        Hit h;
+        ++*rays;
+        if (!bvh_closest_hit(sr.nodes, sr.prims, ray, &h, 0)) {
+#if CS_FEATURE_ENV_LIGHT
+            L += beta * f3(info.env_radiance);
+#endif
+            break;
+        }
+        Surface s = surface_from_hit(sr.prims, sr.shapes, sr.normals, ray, h);
+        Shape sh = sr.shapes[s.shape];
+        float3 wo = -ray.d;
+#if CS_FEATURE_AREA_LIGHT
+        if (sh.light_first >= 0 && dot(wo, s.ng) > 0.0f) {
+            float w = specular ? 1.0f : power_heuristic(prev_pdf, area_light_pdf(sr, info, h.prim, prev_p, s.p, s.ng));
+            L += beta * f3(sh.radiance) * w;
+        }
+#endif
+        if (max_depth >= 0 && depth >= max_depth) break;
+        int b = depth - 1;
+        Material m = sr.materials[sh.material];
+        Scattering sc = material_scatter(m, s, wo, 1);
+        float pd = f3_luminance(sc.diffuse);
+        float total = pd;
+        for (int i = 0; i < sc.count; ++i) total += f3_luminance(sc.lobe[i].weight);
+        if (!(total > 0.0f)) break;
+        float sel_d = pd / total;
+        float side = dot(sc.n, s.ng) >= 0.0f ? 1.0f : -1.0f;
+        if (pd > 0.0f) {
+            float3 f = sc.diffuse * CS_INV_PI;
+#if CS_FEATURE_AREA_LIGHT
+            if (info.num_area_lights > 0) {
+                int li = sample_cdf(sr.light_cdf, info.num_area_lights, rng_bounce(rs, b, DIM_LIGHT_SELECT));
+                float prob = sr.light_cdf[li] - (li > 0 ? sr.light_cdf[li - 1] : 0.0f);
+                LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, li, s.p, rng_bounce(rs, b, DIM_LIGHT_U),
+                                              rng_bounce(rs, b, DIM_LIGHT_V));
+                float c = dot(sc.n, ls.wi);
+                if (ls.valid && prob > 0.0f && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f) {
+                    ++*rays;
+                    if (light_visible(sr, s, ls)) {
+                        float w = power_heuristic(prob * ls.pdf, sel_d * c * CS_INV_PI);
+                        L += beta * f * ls.value * (c * w / prob);
+                    }
+                }
+            }
+#endif
+#if CS_FEATURE_DELTA_LIGHT
+            for (int j = info.num_area_lights; j < info.num_lights; ++j) {
+                LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, j, s.p, 0.0f, 0.0f);
+                float c = dot(sc.n, ls.wi);
+                if (ls.valid && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f) {
+                    ++*rays;
+                    if (light_visible(sr, s, ls)) L += beta * f * ls.value * c;
+                }
+            }
+#endif
+        }
+        /* choose one lobe in proportion to its albedo */
+        float u = rng_bounce(rs, b, DIM_BSDF_LOBE) * total;
+        float3 wi;
+        if (u < pd) {
+            float3 lv = sample_cosine_hemisphere(rng_bounce(rs, b, DIM_BSDF_U), rng_bounce(rs, b, DIM_BSDF_V));
+            wi = to_world_frame(lv, sc.n);
+            if (side * dot(s.ng, wi) <= 0.0f || lv.z <= 0.0f) break;
+            beta *= sc.diffuse * (1.0f / sel_d);
+            prev_pdf = sel_d * lv.z * CS_INV_PI;
+            specular = 0;
+        } else {
+            u -= pd;
+            int i = 0;
+            float pi = f3_luminance(sc.lobe[0].weight);
+            if (sc.count > 1 && u >= pi) { i = 1; pi = f3_luminance(sc.lobe[1].weight); }
+            wi = sc.lobe[i].dir;
+            beta *= sc.lobe[i].weight * (total / pi);
+            specular = 1;
+        }
+        if (nan_period > 0u && depth == 1 && rs.key % nan_period == 0u) beta *= cs_as_float(0x7fc00000u);
+        if (!f3_is_finite(beta)) return beta;
+        prev_p = s.p;
+        ray = spawn_ray(s, wi);
+        if (depth >= rr_depth) {
+            float q = f_min(f3_max_component(beta), 0.95f);
+            if (rng_bounce(rs, b, DIM_RR) >= q) break;
+            beta *= 1.0f / q;
+        }
+    }
+    return L;
+}
+
+#endif
