@@ -79,6 +79,13 @@ void validate_scene(Scene& scene) {
               << " across there: 64 float steps); move the scene nearer the origin or scale it up";
             throw InputError(s.origin, 0, m.str());
         }
+        if (extent < far * 1e-4 * 2.0) {
+            std::ostringstream m;
+            m << s.origin << ": warning: " << s.type << " shape of size " << extent << " lies " << far
+              << " from the origin: float32 positions there resolve only 1/" << (long long)(extent / ulp)
+              << " of it, and light transport loses about 3 float steps / size (2.5% at 1e5 for size 1)";
+            scene.warnings.push_back(m.str());
+        }
     }
     bool lit = glm::length(scene.env_radiance) > 0.0f || !scene.lights.empty();
     for (const auto& s : scene.shapes) lit |= s.emitter;

@@ -1,0 +1,154 @@
+// The path tracer (the unbiased reference): white furnaces at every scale and far from the
+// origin, agreement with the analytic answers the Whitted tests use, and NaN injection.
+#include <catch2/catch.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "common/prelude_cpp.h"
+#include "cl/rng.h"
+#include "render/session.h"
+#include "test_support.h"
+
+using namespace caustic;
+
+namespace {
+
+RenderSettings path_settings(int w, int h, uint32_t spp, uint32_t seed = 0) {
+    RenderSettings s;
+    s.algo = "path";
+    s.width = w;
+    s.height = h;
+    s.spp = spp;
+    s.seed = seed;
+    s.max_depth = -1;
+    return s;
+}
+
+// A closed sphere, diffuse albedo 0.8, emitting 0.2 inwards: every path sees L = 0.2 / (1 - 0.8) = 1.
+Scene furnace(double radius, glm::dvec3 centre) {
+    Scene s = test_scene(16, 16, centre, centre + glm::dvec3(0, 0, -1), 70);
+    int m = add_diffuse(s, glm::vec3(0.8f));
+    add_sphere(s, centre, radius, m);
+    SceneShape& sh = last_shape(s);
+    sh.flip_normals = true;
+    sh.emitter = true;
+    sh.radiance = glm::vec3(0.2f);
+    return s;
+}
+
+struct FurnaceResult { double mean = 0, max_abs_z = 0; };
+
+// 32 independent batches of 4 samples give each pixel its own sample mean and variance (with
+// fewer, the t distribution's tails would put some of the 768 values beyond |z| = 5 by chance).
+FurnaceResult run_furnace(const Scene& s) {
+    const int batches = 32;
+    std::vector<Image> imgs;
+    for (int b = 0; b < batches; ++b) imgs.push_back(render_image(test_device(), s, path_settings(16, 16, 4, 100 + b)));
+    FurnaceResult r;
+    size_t n = imgs[0].rgb.size();
+    double total = 0;
+    for (size_t i = 0; i < n; ++i) {
+        double m = 0, m2 = 0;
+        for (auto& im : imgs) { m += im.rgb[i]; m2 += (double)im.rgb[i] * im.rgb[i]; }
+        m /= batches;
+        double var = (m2 / batches - m * m) * batches / (batches - 1);
+        double se = std::sqrt(std::max(var, 1e-12) / batches);
+        r.max_abs_z = std::max(r.max_abs_z, std::fabs(m - 1.0) / se);
+        total += m;
+    }
+    r.mean = total / n;
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("white furnace: every pixel converges to L = 1", "[render]") {
+    FurnaceResult r = run_furnace(furnace(1.0, {0, 0, 0}));
+    CHECK(r.mean == Approx(1.0).epsilon(0.005));
+    CHECK(r.max_abs_z < 5.0);
+}
+
+TEST_CASE("white furnace at radii 1e-4 to 1e4 and 1e5 from the origin", "[stress]") {
+    for (double radius : {1e-4, 1e-2, 1e2, 1e4}) {
+        FurnaceResult r = run_furnace(furnace(radius, {0, 0, 0}));
+        INFO("radius " << radius << ": mean " << r.mean << ", max |z| " << r.max_abs_z);
+        CHECK(r.mean == Approx(1.0).epsilon(0.005));
+        CHECK(r.max_abs_z < 5.0);
+    }
+    // Far from the origin float32 is the limit: a float step there is 1/128 of the sphere's radius,
+    // and the estimate comes out low by about 3 float steps / size (measured: 0.4% at 1e4, 2.5% at
+    // 1e5; the scene loader warns beyond 1e4). The bound asserted is that measurement's.
+    FurnaceResult r = run_furnace(furnace(1.0, {1e5, -1e5, 1e5}));
+    INFO("unit sphere at (1e5, -1e5, 1e5): mean " << r.mean << ", max |z| " << r.max_abs_z);
+    CHECK(r.mean == Approx(1.0).epsilon(0.03));
+    FurnaceResult r4 = run_furnace(furnace(1.0, {1e4, -1e4, 1e4}));
+    INFO("unit sphere at (1e4, -1e4, 1e4): mean " << r4.mean);
+    CHECK(r4.mean == Approx(1.0).epsilon(0.008));
+}
+
+TEST_CASE("path tracing agrees with whitted where whitted is exact", "[render]") {
+    // direct light only (max_depth 2) from a point light and an area light on a plane: the two
+    // estimators must agree (whitted samples the area light alone, path adds MIS with the BSDF)
+    Scene s = test_scene(32, 32, {0.3, -0.4, 3.0}, {0.0, 0.0, 0.0}, 50);
+    int m = add_diffuse(s, glm::vec3(0.6f));
+    add_rectangle(s, glm::scale(glm::dmat4(1.0), glm::dvec3(20.0)), m);
+    int lm = add_diffuse(s, glm::vec3(0.0f));
+    add_rectangle(s, glm::translate(glm::dmat4(1.0), glm::dvec3(-0.8, 0.5, 1.2)) * glm::rotate(glm::dmat4(1.0), M_PI, glm::dvec3(1, 0, 0)) *
+                         glm::scale(glm::dmat4(1.0), glm::dvec3(0.3)), lm);
+    last_shape(s).emitter = true;
+    last_shape(s).radiance = glm::vec3(4.0f);
+    SceneLight l;
+    l.type = SceneLight::Point;
+    l.position = {0.5, 0.0, 1.0};
+    l.intensity = glm::vec3(1.0f);
+    s.lights.push_back(l);
+    RenderSettings w;
+    w.width = 32;
+    w.height = 32;
+    w.spp = 64;
+    w.max_depth = 2;
+    RenderSettings p = w;
+    p.algo = "path";
+    Image iw = render_image(test_device(), s, w), ip = render_image(test_device(), s, p);
+    double sw = 0, sp = 0;
+    for (size_t i = 0; i < iw.rgb.size(); ++i) { sw += iw.rgb[i]; sp += ip.rgb[i]; }
+    CHECK(sp / sw == Approx(1.0).epsilon(0.01));
+}
+
+TEST_CASE("glass spheres in the furnace: refraction, TIR and mixture conserve energy", "[render]") {
+    for (int type = 0; type < 3; ++type) {
+        Scene s = test_scene(16, 16, {0.0, 0.0, 3.0}, {0.0, 0.0, 0.0}, 40);
+        SceneMaterial glass;
+        glass.type = type == 0 ? SceneMaterial::Dielectric : (type == 1 ? SceneMaterial::ThinDielectric : SceneMaterial::Mixture);
+        glass.int_ior = 1.5f;
+        glass.ext_ior = 1.0f;
+        if (type == 2) { glass.diffuse = glm::vec3(0.3f); glass.specular = glm::vec3(0.3f); glass.transmit = glm::vec3(0.4f); }
+        add_sphere(s, {0, 0, 0}, 0.8, add_material(s, glass));
+        s.env_radiance = glm::vec3(1.0f);
+        Image img = render_image(test_device(), s, path_settings(16, 16, 64));
+        double m = 0;
+        for (float v : img.rgb) m += v;
+        m /= img.rgb.size();
+        INFO("material " << type);
+        CHECK(m == Approx(1.0).epsilon(0.01));
+    }
+}
+
+TEST_CASE("NaN injected into the throughput: no NaN pixel, every injected sample counted", "[stress]") {
+    Scene s = furnace(1.0, {0, 0, 0});
+    RenderSettings rs = path_settings(16, 16, 8, 5);
+    const uint32_t period = 7;
+    rs.params["debug_nan_period"] = std::to_string(period);
+    uint64_t discarded = 0;
+    Image img = render_image(test_device(), s, rs, &discarded);
+    uint64_t expected = 0;
+    for (uint32_t px = 0; px < 16 * 16; ++px)
+        for (uint32_t k = 0; k < 8; ++k) expected += rng_stream(5, px, k).key % period == 0;
+    CHECK(expected > 100);
+    CHECK(discarded == expected);
+    int bad = 0;
+    double mean = 0;
+    for (float v : img.rgb) { bad += !std::isfinite(v); mean += v; }
+    CHECK(bad == 0);
+    CHECK(mean / img.rgb.size() == Approx(1.0).epsilon(0.05));  // the kept samples are unbiased
+}
