@@ -27,6 +27,17 @@ struct BenchCommand {
 };
 int run_bench(const BenchCommand& cmd);
 
+struct ConvergenceCommand {
+    std::string scene, algos = "path,whitted", reference, output;
+    double seconds = 10;
+    std::string backend = "auto";
+    int device = -1;
+    uint32_t seed = 0;
+    std::string kernel_cache;
+    std::vector<std::string> defines;
+};
+int run_convergence(const ConvergenceCommand& cmd);
+
 int run_compare(const std::string& image, const std::string& reference, const std::string& map);
 
 

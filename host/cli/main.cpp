@@ -35,7 +35,13 @@ int main(int argc, char** argv) {
 
     BenchCommand bc;
     auto* bench = app.add_subcommand("bench", "Benchmarks (never a pass/fail test)");
-    bench->add_option("KIND", bc.kind, "rays")->required()->check(CLI::IsMember({"rays"}));
+    bench->add_option("KIND", bc.kind, "rays | convergence")->required()->check(CLI::IsMember({"rays", "convergence"}));
+    ConvergenceCommand cc;
+    bench->add_option("--algos", cc.algos, "convergence: comma-separated algorithms (default path,whitted)");
+    bench->add_option("--time", cc.seconds, "convergence: seconds per algorithm (default 10)");
+    bench->add_option("--reference", cc.reference, "convergence: reference .exr/.pfm (its size is the film's)");
+    bench->add_option("--out", cc.output, "convergence: output prefix (default <scene>-convergence): .csv, .svg, .png");
+    bench->add_option("--seed", cc.seed, "convergence: random seed");
     bench->add_option("SCENE", bc.scene, "scene .xml or .obj")->required();
     bench->add_option("--backend", bc.backend, "all | cuda | opencl")->check(CLI::IsMember({"all", "cuda", "opencl"}));
     bench->add_option("--device", bc.device, "index within the backend (default: every device)");
@@ -65,6 +71,14 @@ int main(int argc, char** argv) {
         if (*info) return run_info(info_scene, info_defines);
         if (*render) return run_render(rc);
         if (*compare) return run_compare(cmp_image, cmp_ref, cmp_map);
+        if (*bench && bc.kind == "convergence") {
+            cc.scene = bc.scene;
+            cc.backend = bc.backend == "all" ? "auto" : bc.backend;
+            cc.device = bc.device;
+            cc.kernel_cache = bc.kernel_cache;
+            cc.defines = bc.defines;
+            return run_convergence(cc);
+        }
         if (*bench) return run_bench(bc);
         std::cout << app.help();
         return 2;

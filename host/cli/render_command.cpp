@@ -14,6 +14,7 @@
 
 #include "commands.h"
 #include "kernel_cache.h"
+#include "render/error_log.h"
 #include "render/image_io.h"
 #include "render/session.h"
 #include "scene/scene_error.h"
@@ -84,6 +85,12 @@ int run_render(const RenderCommand& cmd) {
     if (!cmd.quiet)
         for (const auto& w : scene.warnings) std::cerr << w << "\n";
 
+    std::unique_ptr<ErrorLog> error_log;
+    if (!cmd.reference.empty()) {
+        Image ref = read_image(cmd.reference);
+        check_reference_size(ref, cmd.reference, settings.width, settings.height);
+        error_log = std::make_unique<ErrorLog>(ref, cmd.error_log);
+    }
     SessionOptions so;
     so.backend = cmd.backend;
     so.device = cmd.device;
@@ -103,12 +110,20 @@ int run_render(const RenderCommand& cmd) {
     for (int iteration = 0; iteration == 0 || !g_interrupted; ++iteration) {
         bool more = integ.iterate();
         elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (error_log) {
+            session.device().finish();
+            error_log->maybe_log(elapsed - error_log->excluded_seconds(), integ);
+            elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        }
+        elapsed -= error_log ? error_log->excluded_seconds() : 0.0;
         progress.update(integ.progress(), elapsed, cmd.time_limit);
         if (!more) break;
         if (cmd.time_limit > 0 && elapsed >= cmd.time_limit) break;
     }
     session.device().finish();
-    elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() -
+              (error_log ? error_log->excluded_seconds() : 0.0);
+    if (error_log) error_log->maybe_log(elapsed, integ, true);
     progress.update(integ.progress(), elapsed, cmd.time_limit, true);
     progress.done();
     std::signal(SIGINT, old_handler);

@@ -76,8 +76,8 @@ PreparedRender prepare_render(const RenderCommand& cmd) {
         throw InputError("integrator", 0, "max_depth must be -1 (unlimited) or positive");
     settings.specialise = !cmd.all_features;
     settings.params = scene.integrator_params;
-    if (!cmd.reference.empty() || !cmd.error_log.empty())
-        throw InputError("--reference/--error-log", 0, "error logging is not implemented yet in this version");
+    if (cmd.error_log.empty() != cmd.reference.empty())
+        throw InputError("--reference/--error-log", 0, "--error-log and --reference go together");
 
     std::vector<std::string>& outputs = pr.outputs;
     outputs = cmd.outputs;

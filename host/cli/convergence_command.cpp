@@ -1,0 +1,112 @@
+// convergence_command.cpp - `caustic bench convergence SCENE --algos a,b --time SEC --reference
+// REF`: each algorithm gets the same time budget on the same device; the error against the
+// reference is logged over time (error computation excluded) into one CSV, and gnuplot draws
+// relMSE against time on log-log axes, one line per algorithm, with reference slopes of N^-1
+// (an unbiased estimator's variance) and N^-2/3 (the progressive photon mappers' best rate).
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "commands.h"
+#include "render/error_log.h"
+#include "render/session.h"
+#include "scene/scene_error.h"
+
+namespace caustic {
+
+int run_convergence(const ConvergenceCommand& cmd) {
+    if (cmd.reference.empty()) throw InputError("bench convergence", 0, "needs --reference REF.exr (e.g. a long path-traced render)");
+    if (!(cmd.seconds > 0)) throw InputError("bench convergence", 0, "--time must be positive");
+    Image ref = read_image(cmd.reference);
+    auto meta = read_exr_metadata(cmd.reference);
+    if (meta.count("caustic.seed") && meta["caustic.seed"] == std::to_string(cmd.seed))
+        std::cerr << "caustic: warning: the reference was rendered with the same seed (" << cmd.seed
+                  << "): its samples are the ones being measured; render it with another --seed\n";
+    Scene scene = load_scene(cmd.scene, parse_defines(cmd.defines));
+    std::vector<std::string> algos;
+    std::stringstream ss(cmd.algos);
+    std::string a;
+    while (std::getline(ss, a, ','))
+        if (!a.empty()) {
+            std::string c = canonical_algo(a);
+            if (!algo_implemented(c)) throw InputError("--algos", 0, "algorithm '" + a + "' is unknown or not implemented yet");
+            algos.push_back(c);
+        }
+    if (algos.empty()) throw InputError("--algos", 0, "name at least one algorithm");
+    std::string prefix = cmd.output.empty() ? scene.name + "-convergence" : cmd.output;
+    std::string csv_path = prefix + ".csv";
+    std::ofstream all(csv_path);
+    if (!all) throw InputError(csv_path, 0, "cannot write");
+    all << "algorithm,seconds,passes,photons,spp,radius,rmse,relmse,mape,smape\n";
+    SessionOptions so;
+    so.backend = cmd.backend;
+    so.device = cmd.device;
+    so.cache_dir = resolve_cache_dir(cmd.kernel_cache);
+    std::string device_name;
+    double t0_ref = 0, e0_ref = 0;
+    for (const auto& algo : algos) {
+        RenderSettings s;
+        s.algo = algo;
+        s.width = ref.width;
+        s.height = ref.height;
+        s.spp = 1u << 30;
+        s.seed = cmd.seed;
+        s.params = scene.integrator_params;
+        auto it = scene.integrator_params.find("max_depth");
+        s.max_depth = it != scene.integrator_params.end() ? std::atoi(it->second.c_str()) : (algo == "path" ? -1 : 8);
+        RenderSession session(scene, s, so);
+        device_name = std::string(backend_name(session.device().info().backend)) + " / " + session.device().info().name;
+        std::cerr << "bench convergence: " << algo << " on " << device_name << " for " << cmd.seconds << " s\n";
+        session.prepare();
+        ErrorLog log(ref, "");
+        Integrator& integ = session.integrator();
+        auto t0 = std::chrono::steady_clock::now();
+        for (;;) {
+            integ.iterate();
+            session.device().finish();
+            double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - log.excluded_seconds();
+            bool last = t >= cmd.seconds || integ.done();
+            log.maybe_log(t, integ, last);
+            if (last) break;
+        }
+        for (const auto& r : log.rows())
+            all << algo << "," << r.seconds << "," << r.p.passes << "," << r.p.photons << "," << r.p.spp << "," << r.p.radius << ","
+                << r.m.rmse << "," << r.m.relmse << "," << r.m.mape << "," << r.m.smape << "\n";
+        if (t0_ref == 0 && log.rows().size() > 1) { t0_ref = log.rows()[1].seconds; e0_ref = log.rows()[1].m.relmse; }
+        const auto& last = log.rows().back();
+        printf("%-10s %8.3f s  %8llu spp  relMSE %.6g  rmse %.6g\n", algo.c_str(), last.seconds, (unsigned long long)last.p.spp,
+               last.m.relmse, last.m.rmse);
+    }
+    all.close();
+    // the plot: one data block per algorithm, selected by a column filter
+    std::string gp = prefix + ".gp";
+    {
+        std::ofstream g(gp);
+        g << "set datafile separator ','\nset logscale xy\nset key top right\nset grid\n"
+          << "set xlabel 'seconds (kernel compilation excluded)'\nset ylabel 'relMSE'\n"
+          << "set title \"" << scene.name << ": relMSE against time on " << device_name << "\" noenhanced\n";
+        // reference slopes through the first algorithm's first point
+        g << "t0 = " << (t0_ref > 0 ? t0_ref : 1.0) << "; e0 = " << (e0_ref > 0 ? e0_ref : 1.0) << "\n";
+        g << "f1(x) = e0 * (x / t0)**(-1.0)\nf23(x) = e0 * (x / t0)**(-2.0/3.0)\n";
+        for (const char* term : {"svg size 800,560 dynamic background rgb 'white'", "pngcairo size 800,560"}) {
+            std::string ext = std::string(term).rfind("svg", 0) == 0 ? ".svg" : ".png";
+            g << "set terminal " << term << "\nset output '" << prefix << ext << "'\nplot ";
+            for (size_t i = 0; i < algos.size(); ++i)
+                g << "'" << csv_path << "' using 2:(strcol(1) eq '" << algos[i] << "' ? $8 : 1/0) with linespoints title '" << algos[i] << "', ";
+            g << "f1(x) with lines dashtype 2 lc rgb 'gray40' title 'N^{-1}', f23(x) with lines dashtype 3 lc rgb 'gray60' title 'N^{-2/3}'\n";
+        }
+    }
+    std::string run = "gnuplot '" + gp + "' 2>&1";
+    if (std::system(run.c_str()) != 0) {
+        std::cerr << "caustic: error: gnuplot failed (installed by scripts/install-deps.sh as gnuplot-nox)\n";
+        return 1;
+    }
+    printf("wrote %s, %s.svg, %s.png\n", csv_path.c_str(), prefix.c_str(), prefix.c_str());
+    return 0;
+}
+
+}  // namespace caustic
