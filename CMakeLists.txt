@@ -6,6 +6,7 @@ set(CAUSTIC_GUI AUTO CACHE STRING "caustic-view preview window (GLFW + OpenGL): 
 set_property(CACHE CAUSTIC_CUDA PROPERTY STRINGS AUTO ON OFF)
 set_property(CACHE CAUSTIC_GUI PROPERTY STRINGS AUTO ON OFF)
 option(CAUSTIC_TESTS "Build the tests" ON)
+option(CAUSTIC_FUZZ "Build the libFuzzer targets of the scene loaders (clang only)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -93,6 +94,10 @@ if(caustic_have_gui)
   target_link_libraries(caustic-view PRIVATE caustic_core ${GLFW3_LIBRARIES} ${EPOXY_LIBRARIES})
 endif()
 message(STATUS "caustic: preview window (caustic-view) ${caustic_have_gui}")
+
+if(CAUSTIC_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(CAUSTIC_TESTS)
   enable_testing()

@@ -151,3 +151,42 @@ CS_KERNEL layout_probe(CS_GLOBAL uint32_t *out) {
     out[7] = (uint32_t)sizeof(Hit);
     out[8] = (uint32_t)sizeof(RayRecord);
 }
+
+/* Sampling probes for the chi-square tests, run on the device: n samples of one routine.
+   which 0: cosine hemisphere about +z, out = (direction, pdf);
+   which 1: area-light sampling from point p as the integrators do it (light chosen by power,
+            point uniform by area), out = (direction, solid-angle pdf with the choice), w = 0
+            when the sample is invalid;
+   which 2: the path tracer's lobe choice for material `material` seen from direction p (unit,
+            above the +z surface), out = (lobe index: -1 diffuse, 0 or 1 specular, its probability). */
+CS_KERNEL sampling_probe(SCENE_PARAMS, CS_GLOBAL float4 *out, uint32_t n, uint32_t which, float px, float py, float pz,
+                         uint32_t material) {
+    uint32_t id = cs_global_id();
+    if (id >= n) return;
+    SceneRefs sr = scene_refs(info, nodes, prims, normals, shapes, materials, lights, light_cdf, light_of_prim);
+    SceneInfo sc = *info;
+    RngStream rs = rng_stream(77u, id, which);
+    float3 p = MAKE_FLOAT3(px, py, pz);
+    float4 r = MAKE_FLOAT4(0.0f, 0.0f, 0.0f, 0.0f);
+    if (which == 0u) {
+        float3 d = sample_cosine_hemisphere(rng_uniform(rs, 0), rng_uniform(rs, 1));
+        r = f4(d, cosine_hemisphere_pdf(d.z));
+    } else if (which == 1u) {
+#if CS_FEATURE_AREA_LIGHT
+        int li = sample_cdf(sr.light_cdf, sc.num_area_lights, rng_uniform(rs, 0));
+        float prob = sr.light_cdf[li] - (li > 0 ? sr.light_cdf[li - 1] : 0.0f);
+        LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, li, p, rng_uniform(rs, 1), rng_uniform(rs, 2));
+        r = f4(ls.wi, ls.valid ? prob * ls.pdf : 0.0f);
+#endif
+    } else {
+        Surface s;
+        s.p = f3s(0.0f); s.err = f3s(0.0f);
+        s.ng = MAKE_FLOAT3(0.0f, 0.0f, 1.0f); s.ns = s.ng;
+        s.shape = 0; s.prim_id = 0;
+        Scattering scat = material_scatter(sr.materials[material], s, p, 1);
+        float prob;
+        int lobe = choose_lobe(scat, rng_uniform(rs, 0), &prob);
+        r = MAKE_FLOAT4((float)lobe, prob, 0.0f, 0.0f);
+    }
+    out[id] = r;
+}

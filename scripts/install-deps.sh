@@ -9,6 +9,8 @@ packages=(
   libglfw3-dev libepoxy-dev xvfb xauth libgl1-mesa-dri
   gnuplot-nox
 )
+# --fuzz: also clang, for the libFuzzer targets (scripts/fuzz.sh)
+if [ "${1:-}" = "--fuzz" ]; then packages+=(clang libclang-rt-14-dev); fi
 sudo=""
 if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
 missing=()

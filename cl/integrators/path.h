@@ -23,6 +23,23 @@ CS_INLINE float area_light_pdf(SceneRefs sr, SceneInfo info, int prim, float3 p,
     return cos_l > 0.0f && area > 0.0f ? prob * dist2 / (cos_l * area) : 0.0f;
 }
 
+/* The path tracer's lobe choice: in proportion to each part's albedo (luminance). Returns -1 for
+   the diffuse part or the specular lobe's index; *prob gets the choice's probability. */
+CS_INLINE int choose_lobe(Scattering sc, float u, float *prob) {
+    float pd = f3_luminance(sc.diffuse);
+    float total = pd;
+    for (int i = 0; i < sc.count; ++i) total += f3_luminance(sc.lobe[i].weight);
+    if (!(total > 0.0f)) { *prob = 0.0f; return -2; }
+    u *= total;
+    if (u < pd) { *prob = pd / total; return -1; }
+    u -= pd;
+    int i = 0;
+    float pi = f3_luminance(sc.lobe[0].weight);
+    if (sc.count > 1 && u >= pi) { i = 1; pi = f3_luminance(sc.lobe[1].weight); }
+    *prob = pi / total;
+    return i;
+}
+
 /* max_depth < 0: unlimited; rr_depth: the first depth at which Russian roulette may stop a path.
    nan_period > 0 (tests only): every sample whose stream key is a multiple of it gets a NaN
    throughput, which the caller must discard and count. */
@@ -90,9 +107,10 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
 #endif
         }
         /* choose one lobe in proportion to its albedo */
-        float u = rng_bounce(rs, b, DIM_BSDF_LOBE) * total;
+        float lobe_prob;
+        int lobe = choose_lobe(sc, rng_bounce(rs, b, DIM_BSDF_LOBE), &lobe_prob);
         float3 wi;
-        if (u < pd) {
+        if (lobe == -1) {
             float3 lv = sample_cosine_hemisphere(rng_bounce(rs, b, DIM_BSDF_U), rng_bounce(rs, b, DIM_BSDF_V));
             wi = to_world_frame(lv, sc.n);
             if (side * dot(s.ng, wi) <= 0.0f || lv.z <= 0.0f) break;
@@ -100,12 +118,8 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
             prev_pdf = sel_d * lv.z * CS_INV_PI;
             specular = 0;
         } else {
-            u -= pd;
-            int i = 0;
-            float pi = f3_luminance(sc.lobe[0].weight);
-            if (sc.count > 1 && u >= pi) { i = 1; pi = f3_luminance(sc.lobe[1].weight); }
-            wi = sc.lobe[i].dir;
-            beta *= sc.lobe[i].weight * (total / pi);
+            wi = sc.lobe[lobe].dir;
+            beta *= sc.lobe[lobe].weight * (1.0f / lobe_prob);
             specular = 1;
         }
         if (nan_period > 0u && depth == 1 && rs.key % nan_period == 0u) beta *= cs_as_float(0x7fc00000u);

@@ -87,6 +87,22 @@ void validate_scene(Scene& scene) {
             scene.warnings.push_back(m.str());
         }
     }
+    // suspicious but legal light values: say so
+    auto check_power = [&](const std::string& where, glm::vec3 v, const char* what) {
+        float mx = std::max(v.x, std::max(v.y, v.z));
+        if (mx == 0.0f) scene.warnings.push_back(where + ": warning: " + what + " is zero: this light adds nothing");
+        else if (mx > 1e20f) {
+            std::ostringstream m;
+            m << where << ": warning: " << what << " of " << mx << " is enormous; float32 sums overflow above 3.4e38";
+            scene.warnings.push_back(m.str());
+        }
+    };
+    for (const auto& l : scene.lights) check_power(l.origin, l.intensity, l.type == SceneLight::Directional ? "irradiance" : "intensity");
+    for (const auto& s : scene.shapes)
+        if (s.emitter) check_power(s.origin, s.radiance, "radiance");
+    for (const auto& m : scene.materials)
+        if ((m.type == SceneMaterial::Dielectric || m.type == SceneMaterial::ThinDielectric) && m.int_ior == m.ext_ior)
+            scene.warnings.push_back(scene.path + ": warning: a dielectric with int_ior = ext_ior is invisible (no refraction, no reflection)");
     bool lit = glm::length(scene.env_radiance) > 0.0f || !scene.lights.empty();
     for (const auto& s : scene.shapes) lit |= s.emitter;
     if (!lit) scene.warnings.push_back(scene.path + ": warning: the scene has no light: the image will be black");

@@ -1,0 +1,125 @@
+// The numerical stress suite (ctest label stress): transformed scenes render the same image,
+// degenerate and hostile values give finite images without crashing, and say so.
+#include <catch2/catch.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "render/session.h"
+#include "test_support.h"
+
+using namespace caustic;
+
+namespace {
+
+RenderSettings rs(const std::string& algo, int w, int h, uint32_t spp) {
+    RenderSettings s;
+    s.algo = algo;
+    s.width = w;
+    s.height = h;
+    s.spp = spp;
+    s.max_depth = 8;
+    return s;
+}
+
+int non_finite(const Image& im) {
+    int n = 0;
+    for (float v : im.rgb) n += !std::isfinite(v) || v < 0.0f;
+    return n;
+}
+
+double mean(const Image& im) {
+    double m = 0;
+    for (float v : im.rgb) m += v;
+    return m / im.rgb.size();
+}
+
+bool warned(const Scene& s, const std::string& what) {
+    for (const auto& w : s.warnings) if (w.find(what) != std::string::npos) return true;
+    return false;
+}
+
+}  // namespace
+
+TEST_CASE("cornell-spheres scaled by 1e3 and moved to (1e5, -1e5, 1e5), camera included, renders the same image", "[stress]") {
+    Scene a = load_scene(test_source_dir() + "/scenes/cornell-spheres.xml");
+    Scene b = a;
+    glm::dmat4 m = glm::translate(glm::dmat4(1.0), glm::dvec3(1e5, -1e5, 1e5)) * glm::scale(glm::dmat4(1.0), glm::dvec3(1e3));
+    for (auto& s : b.shapes) {
+        for (auto& p : s.positions) p = glm::dvec3(m * glm::dvec4(p, 1.0));
+        s.centre = glm::dvec3(m * glm::dvec4(s.centre, 1.0));
+        s.radius *= 1e3;
+        s.axis_u *= 1e3;
+        s.axis_v *= 1e3;
+    }
+    b.camera.origin = glm::dvec3(m * glm::dvec4(b.camera.origin, 1.0));
+    b.camera.near_clip *= 1e3;
+    validate_scene(b);
+    for (const char* algo : {"whitted", "path"}) {
+        Image ia = render_image(test_device(), a, rs(algo, 32, 32, 64));
+        Image ib = render_image(test_device(), b, rs(algo, 32, 32, 64));
+        INFO(algo << ": mean " << mean(ia) << " vs " << mean(ib));
+        CHECK(non_finite(ib) == 0);
+        // both are 65536-sample estimates of the same image: the means agree within noise
+        CHECK(mean(ib) == Approx(mean(ia)).epsilon(0.02));
+    }
+}
+
+TEST_CASE("degenerate geometry: zero-area and sliver triangles, coincident faces, a sphere of radius 1e-6", "[stress]") {
+    Scene s = test_scene(32, 32, {0, 0, 3}, {0, 0, 0}, 40);
+    int m = add_diffuse(s, glm::vec3(0.7f));
+    SceneShape mesh;
+    mesh.type = "obj";
+    mesh.origin = "stress mesh";
+    mesh.material = m;
+    mesh.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}, {0, 0, 0}, {1e-7, 0, 0}, {2e-7, 0, 0}, {0.5, 0.5, 1e-9}};
+    mesh.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 2, 1}, {4, 5, 6}, {4, 4, 5}, {0, 2, 7}};  // coincident, zero-area, sliver
+    s.shapes.push_back(mesh);
+    add_sphere(s, {0.0, 0.0, 2e-6}, 1e-6, m);  // near the origin float32 holds it; 0.6 away it is refused
+    SceneLight l;
+    l.type = SceneLight::Point;
+    l.position = {0.2, 0.1, 2.0};
+    l.intensity = glm::vec3(3.0f);
+    s.lights.push_back(l);
+    Scene far = s;
+    far.shapes.back().centre = {0.3, 0.2, 0.5};
+    CHECK_THROWS_WITH(validate_scene(far), Catch::Contains("cannot be represented in float32"));
+    validate_scene(s);
+    CHECK(warned(s, "degenerate"));
+    for (const char* algo : {"whitted", "path"}) {
+        uint64_t discarded = 0;
+        Image im = render_image(test_device(), s, rs(algo, 32, 32, 8), &discarded);
+        INFO(algo);
+        CHECK(non_finite(im) == 0);
+        CHECK(discarded == 0);
+        CHECK(mean(im) > 0.01);
+    }
+}
+
+TEST_CASE("grazing rays, ior 1, albedo 1, a light of power 1e30 and one of power 0", "[stress]") {
+    Scene s = test_scene(32, 32, {0, -3, 0.02}, {0, 0, 0}, 60);  // the camera looks along the plane
+    int white = add_diffuse(s, glm::vec3(1.0f));
+    add_rectangle(s, glm::scale(glm::dmat4(1.0), glm::dvec3(5.0)), white);
+    SceneMaterial clear;
+    clear.type = SceneMaterial::Dielectric;
+    clear.int_ior = 1.0f;
+    clear.ext_ior = 1.0f;
+    add_sphere(s, {0, 0, 0.4}, 0.3, add_material(s, clear));
+    SceneLight bright;
+    bright.type = SceneLight::Point;
+    bright.position = {0.5, 0.0, 1.0};
+    bright.intensity = glm::vec3(1e30f);
+    s.lights.push_back(bright);
+    SceneLight dark = bright;
+    dark.position = {-0.5, 0.0, 1.0};
+    dark.intensity = glm::vec3(0.0f);
+    s.lights.push_back(dark);
+    validate_scene(s);
+    CHECK(warned(s, "1e+30"));
+    CHECK(warned(s, "zero"));
+    for (const char* algo : {"whitted", "path"}) {
+        uint64_t discarded = 0;
+        Image im = render_image(test_device(), s, rs(algo, 32, 32, 4), &discarded);
+        INFO(algo);
+        CHECK(non_finite(im) == 0);
+    }
+}
