@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <filesystem>
 
 #include "scene/scene.h"
 #include "test_support.h"
@@ -154,4 +155,17 @@ TEST_CASE("shapes too small for float32 at their distance are refused", "[badinp
     // a unit sphere that far away is fine
     CHECK(load_error("far-unit.xml", std::string(kHead) + "<shape type=\"sphere\"><point name=\"center\" x=\"1e5\" y=\"-1e5\" z=\"1e5\"/></shape>\n"
                                                           "<emitter type=\"constant\"/>\n</scene>\n") == "");
+}
+
+TEST_CASE("inputs the fuzzers found: no crash, a clear error or a scene", "[badinput]") {
+    // tests/data/fuzz/: every file that once crashed a loader under scripts/fuzz.sh
+    for (auto& e : std::filesystem::directory_iterator(test_source_dir() + "/tests/data/fuzz")) {
+        std::string p = e.path().string();
+        INFO(p);
+        try {
+            load_scene(p);
+        } catch (const InputError& err) {
+            CHECK(std::string(err.what()).find(e.path().filename().string()) != std::string::npos);
+        }
+    }
 }

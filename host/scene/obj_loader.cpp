@@ -56,9 +56,12 @@ void validate_obj_text(const std::string& path, std::vector<std::string>& warnin
         if (!line.empty() && line.back() == '\r') line.pop_back();
         auto hash = line.find('#');
         if (hash != std::string::npos) line.resize(hash);
-        std::istringstream ss(line);
-        std::string key;
-        if (!(ss >> key)) continue;
+        size_t start = line.find_first_not_of(" \t");
+        if (start == std::string::npos) continue;
+        size_t end = line.find_first_of(" \t", start);
+        std::string key = line.substr(start, end == std::string::npos ? std::string::npos : end - start);
+        std::istringstream ss(end == std::string::npos ? std::string() : line.substr(end));
+        if (key.empty() || key[0] == '\r' || key[0] == '\v' || key[0] == '\f') continue;
         if (key == "v") { check_numbers(path, lineno, ss, 3, 7, "vertex"); ++nv; }
         else if (key == "vn") { check_numbers(path, lineno, ss, 3, 3, "normal"); ++nvn; }
         else if (key == "vt") { check_numbers(path, lineno, ss, 1, 3, "texture coordinate"); ++nvt; }
@@ -139,6 +142,14 @@ ObjMesh read_obj(const std::string& path, bool with_materials) {
     }
     const auto& attrib = reader.GetAttrib();
     bool has_normals = !attrib.normals.empty();
+    // tinyobjloader and the check above must agree on every index: a line they read differently
+    // (e.g. "v" followed by a vertical tab) must not turn into an out-of-range access
+    const long long nverts = (long long)attrib.vertices.size() / 3, nnormals = (long long)attrib.normals.size() / 3;
+    for (const auto& shape : reader.GetShapes())
+        for (const auto& idx : shape.mesh.indices)
+            if (idx.vertex_index < 0 || idx.vertex_index >= nverts || idx.normal_index >= nnormals || idx.normal_index < -1)
+                throw InputError(path, 0, "a face refers to a vertex or normal that does not exist (lines tinyobjloader "
+                                          "could not read as vertices?)");
     std::unordered_map<long long, uint32_t> remap;
     for (const auto& shape : reader.GetShapes()) {
         const auto& m = shape.mesh;
