@@ -119,12 +119,12 @@ int run_bench(const BenchCommand& cmd) {
     printf("bench rays: %s, %zu triangles, %dx%d x %d spp = %zu rays per launch, mean of %d launches\n",
            cmd.scene.c_str(), tris, cmd.width, cmd.height, cmd.spp,
            (size_t)cmd.width * cmd.height * cmd.spp, cmd.repeats);
-    printf("%-7s %-40s %14s %8s %14s %8s %16s %14s\n", "backend", "device", "primary Grays/s", "hit", "diffuse Grays/s", "hit",
-           "whitted frame ms", "frame Grays/s");
+    printf("%-7s %-40s %16s %7s %16s %7s %17s %16s\n", "backend", "device", "primary Mrays/s", "hit", "diffuse Mrays/s", "hit",
+           "whitted frame ms", "frame Mrays/s");
     for (const auto& r : rows)
-        printf("%-7s %-40.40s %14.3f %7.1f%% %14.3f %7.1f%% %16.2f %14.3f\n", r.backend.c_str(), r.device.c_str(),
-               r.primary / 1e9, r.hit_primary * 100, r.diffuse / 1e9, r.hit_diffuse * 100, r.frame_ms,
-               r.frame_rays / (r.frame_ms * 1e-3) / 1e9);
+        printf("%-7s %-40.40s %16.1f %6.1f%% %16.1f %6.1f%% %17.2f %16.1f\n", r.backend.c_str(), r.device.c_str(),
+               r.primary / 1e6, r.hit_primary * 100, r.diffuse / 1e6, r.hit_diffuse * 100, r.frame_ms,
+               r.frame_rays / (r.frame_ms * 1e-3) / 1e6);
     if (!cmd.csv.empty()) {
         std::ofstream out(cmd.csv);
         out << "backend,device,width,height,spp,triangles,primary_rays_per_s,primary_hit_fraction,diffuse_rays_per_s,"
