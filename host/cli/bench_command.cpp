@@ -105,7 +105,7 @@ int run_bench(const BenchCommand& cmd) {
     std::string cache = resolve_cache_dir(cmd.kernel_cache);
     std::vector<DeviceInfo> devices;
     for (const auto& d : list_devices(nullptr)) {
-        if (cmd.backend != "all" && cmd.backend != backend_name(d.backend)) continue;
+        if (cmd.backend != "all" && cmd.backend != "auto" && cmd.backend != backend_name(d.backend)) continue;
         if (cmd.device >= 0 && d.index != cmd.device) continue;
         devices.push_back(d);
     }

@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
     bench->add_option("--out", cc.output, "convergence: output prefix (default <scene>-convergence): .csv, .svg, .png");
     bench->add_option("--seed", cc.seed, "convergence: random seed");
     bench->add_option("SCENE", bc.scene, "scene .xml or .obj")->required();
-    bench->add_option("--backend", bc.backend, "all | cuda | opencl")->check(CLI::IsMember({"all", "cuda", "opencl"}));
+    bench->add_option("--backend", bc.backend, "rays: all (default) | cuda | opencl; convergence: auto (default) | cuda | opencl")
+        ->check(CLI::IsMember({"all", "auto", "cuda", "opencl"}));
     bench->add_option("--device", bc.device, "index within the backend (default: every device)");
     bench->add_option("--width", bc.width, "image width (default 480, as tinybvh's speedtest)");
     bench->add_option("--height", bc.height, "image height (default 320)");
