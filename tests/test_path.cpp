@@ -3,9 +3,11 @@
 #include <catch2/catch.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
+#include <map>
 
 #include "common/prelude_cpp.h"
 #include "cl/rng.h"
+#include "render/image_io.h"
 #include "render/session.h"
 #include "test_support.h"
 
@@ -151,4 +153,30 @@ TEST_CASE("NaN injected into the throughput: no NaN pixel, every injected sample
     for (float v : img.rgb) { bad += !std::isfinite(v); mean += v; }
     CHECK(bad == 0);
     CHECK(mean / img.rgb.size() == Approx(1.0).epsilon(0.05));  // the kept samples are unbiased
+}
+
+TEST_CASE("the path tracer converges to the committed references", "[render]") {
+    // scenes/refs/*-64.exr: 4096-spp path-traced references (scripts/accuracy.sh, seed 12345)
+    // relMSE at 64 spp as measured (noise, mostly: the glass sphere's caustic is found only by
+    // BSDF sampling); three times that is each scene's bound
+    const std::map<std::string, double> bound = {{"cornell-box", 0.015}, {"cornell-spheres", 0.25}, {"glass-bunny", 0.005}};
+    for (const char* name : {"cornell-box", "cornell-spheres", "glass-bunny"}) {
+        Scene s = load_scene(test_source_dir() + "/scenes/" + name + ".xml");
+        Image ref = read_image(test_source_dir() + "/scenes/refs/" + name + "-64.exr");
+        RenderSettings rs = path_settings(64, 64, 64, 1);
+        rs.max_depth = std::atoi(s.integrator_params["max_depth"].c_str());
+        Image img = render_image(test_device(), s, rs);
+        double mi = 0, mr = 0, rel = 0;
+        for (size_t i = 0; i < img.rgb.size(); ++i) {
+            mi += img.rgb[i];
+            mr += ref.rgb[i];
+            double d = img.rgb[i] - ref.rgb[i];
+            rel += d * d / ((double)ref.rgb[i] * ref.rgb[i] + 0.01);
+        }
+        rel /= img.rgb.size();
+        INFO(name << ": mean " << mi / img.rgb.size() << " vs " << mr / img.rgb.size() << ", relMSE " << rel);
+        // 262,144 paths: the image mean is known to a few tenths of a percent
+        CHECK(mi / mr == Approx(1.0).epsilon(0.015));
+        CHECK(rel < bound.at(name));
+    }
 }
