@@ -127,3 +127,65 @@ TEST_CASE("--time stops the render and Ctrl-C writes what has accumulated", "[cl
     CHECK(rc == 130);
     CHECK(fs::exists(dir + "/i.exr"));
 }
+
+TEST_CASE("the hostile corpus: exit 2 with a message naming the file, within 10 s and 2 GB", "[badinput]") {
+    // tests/data/badinput/: one file per kind of hostile input; plus an OBJ of 10^6 identical lines
+    std::string dir = test_source_dir() + "/tests/data/badinput";
+    std::vector<std::string> files;
+    for (auto& e : fs::directory_iterator(dir)) files.push_back(e.path().string());
+    std::string million = test_temp_dir() + "/million-lines.obj";
+    {
+        std::ofstream out(million);
+        for (int i = 0; i < 1000000; ++i) out << "f 1 2 3\n";
+    }
+    files.push_back(million);
+    CHECK(files.size() >= 12);
+    for (const auto& f : files) {
+        std::string out;
+        auto t0 = std::chrono::steady_clock::now();
+        int rc = run_shell("ulimit -v 2097152; timeout 10 " + std::string(CAUSTIC_BINARY) + " info " + f, &out);
+        double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        INFO(f << ": " << out);
+        CHECK(rc == 2);
+        CHECK(s < 10.0);
+        // the file the problem is in: the scene, or the mesh it loads
+        std::string name = fs::path(f).filename().string();
+        std::string expect = name == "mesh-with-nan.xml" ? "nan-vertex.obj:2:" : name;
+        CHECK(out.find(expect) != std::string::npos);
+    }
+}
+
+TEST_CASE("compare, error logs and the convergence benchmark", "[cli]") {
+    std::string dir = test_temp_dir() + "/errors";
+    fs::create_directories(dir);
+    std::string scene_file = scene("cornell-box.xml");
+    std::string out;
+    std::string cache = " --kernel-cache " + test_temp_dir() + "/cli-cache";
+    REQUIRE(run_caustic("render " + scene_file + " --algo path --width 24 --height 24 --spp 16 --seed 7 --quiet -o " + dir + "/ref.exr -o " + dir + "/ref.pfm" + cache, &out) == 0);
+    REQUIRE(run_caustic("render " + scene_file + " --algo path --width 24 --height 24 --spp 4 --quiet -o " + dir + "/x.exr --reference " + dir +
+                            "/ref.exr --error-log " + dir + "/log.csv" + cache, &out) == 0);
+    std::ifstream log(dir + "/log.csv");
+    std::string header;
+    std::getline(log, header);
+    CHECK(header == "seconds,passes,photons,spp,radius,rmse,relmse,mape,smape");
+    int rows = 0;
+    std::string line;
+    while (std::getline(log, line)) ++rows;
+    CHECK(rows >= 2);
+    // compare: the same image is error-free; a different one is not; mismatched sizes are exit 2
+    REQUIRE(run_caustic("compare " + dir + "/ref.exr " + dir + "/ref.pfm", &out) == 0);
+    CHECK(out.find("rmse 0\n") != std::string::npos);
+    CHECK(out.find("psnr inf") != std::string::npos);
+    REQUIRE(run_caustic("compare " + dir + "/x.exr " + dir + "/ref.exr --map " + dir + "/map.png", &out) == 0);
+    CHECK(out.find("relmse") != std::string::npos);
+    CHECK(fs::exists(dir + "/map.png"));
+    REQUIRE(run_caustic("render " + scene_file + " --width 16 --height 16 --spp 1 --quiet -o " + dir + "/small.exr" + cache, &out) == 0);
+    CHECK(run_caustic("compare " + dir + "/small.exr " + dir + "/ref.exr", &out) == 2);
+    CHECK(out.find("differs") != std::string::npos);
+    CHECK(run_caustic("compare " + dir + "/nothing.exr " + dir + "/ref.exr", &out) == 2);
+    CHECK(run_caustic("render " + scene_file + " --width 16 --height 16 --spp 1 --quiet --reference " + dir + "/ref.exr --error-log " + dir + "/e.csv", &out) == 2);
+    // the convergence benchmark: CSV, SVG and PNG
+    REQUIRE(run_caustic("bench convergence " + scene_file + " --algos path,whitted --time 0.3 --reference " + dir + "/ref.exr --out " + dir + "/conv" + cache, &out) == 0);
+    for (const char* ext : {".csv", ".svg", ".png"}) CHECK(fs::exists(dir + "/conv" + ext));
+    CHECK(run_caustic("bench convergence " + scene_file + " --algos magic --time 1 --reference " + dir + "/ref.exr", &out) == 2);
+}

@@ -1,0 +1,3 @@
+<scene version="3.0.0">
+<sensor type="perspective"><transform name="to_world"><lookat origin="0,0,5" target="0,0,0"/></transform></sensor>
+</scene>
