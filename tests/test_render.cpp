@@ -327,3 +327,27 @@ TEST_CASE("compiled kernels are cached on disk and reused", "[kernels]") {
     for (auto& e : std::filesystem::directory_iterator(dir)) files += e.path().extension() == ".bin";
     CHECK(files == 2);
 }
+
+TEST_CASE("a thin lens focused on a plane sees it as the pinhole does", "[render]") {
+    // every lens sample of a pixel meets the focus plane at the same point, so a plane at the
+    // focus distance, facing the camera, renders as through a pinhole
+    Scene s = test_scene(48, 48, {0.0, 0.0, 2.0}, {0.0, 0.0, 0.0}, 50);
+    int m = add_diffuse(s, glm::vec3(0.7f));
+    add_rectangle(s, glm::scale(glm::dmat4(1.0), glm::dvec3(5.0)), m);
+    SceneLight l;
+    l.type = SceneLight::Point;
+    l.position = {0.3, 0.2, 1.0};
+    l.intensity = glm::vec3(2.0f);
+    s.lights.push_back(l);
+    Image pin = render_image(test_device(), s, settings(48, 48, 16));
+    s.camera.thin_lens = true;
+    s.camera.aperture_radius = 0.2;
+    s.camera.focus_distance = 2.0;
+    REQUIRE((analyse_features(s) & FEATURE_THINLENS));
+    Image lens = render_image(test_device(), s, settings(48, 48, 16));
+    CHECK(rel_mse(lens, pin) < 1e-4);
+    // focused elsewhere, the lens blurs: the same plane is no longer the pinhole's image
+    s.camera.focus_distance = 0.7;
+    Image blurred = render_image(test_device(), s, settings(48, 48, 16));
+    CHECK(rel_mse(blurred, pin) > 1e-3);
+}
