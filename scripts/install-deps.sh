@@ -6,7 +6,7 @@ packages=(
   ocl-icd-opencl-dev opencl-headers pocl-opencl-icd clinfo
   libglm-dev libtinyobjloader-dev libpugixml-dev libstb-dev libtinyexr-dev
   catch2 libcli11-dev
-  libglfw3-dev libepoxy-dev xvfb xauth libgl1-mesa-dri
+  libglfw3-dev libepoxy-dev xvfb xauth libgl1-mesa-dri xdotool
   gnuplot-nox
 )
 # --fuzz: also clang, for the libFuzzer targets (scripts/fuzz.sh)

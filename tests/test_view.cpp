@@ -8,6 +8,7 @@
 #include <stb_image.h>
 
 #include "render/camera_control.h"
+#include "render/image_io.h"
 #include "render/session.h"
 #include "test_support.h"
 
@@ -91,4 +92,22 @@ TEST_CASE("whitted offers the BVH heat map as a debug view", "[render]") {
     for (size_t i = 0; i < heat.rgb.size(); i += 3) { lo = std::min(lo, heat.rgb[i]); hi = std::max(hi, heat.rgb[i]); }
     CHECK(hi == Approx(1.0f));  // the costliest pixel is red
     CHECK(lo < 0.5f);           // and cheap ones are not
+}
+
+TEST_CASE("the preview answers its keys and mouse: orbit, V, 2, P saves, Esc quits (Xvfb + xdotool)", "[gui]") {
+#ifndef CAUSTIC_VIEW_BINARY
+    std::cout << "SKIP: caustic-view was not built (CAUSTIC_GUI=OFF)\n";
+#else
+    std::string dir = test_temp_dir() + "/keys";
+    std::filesystem::create_directories(dir);
+    std::string out;
+    int rc = run_shell("xvfb-run -a -s '-screen 0 1024x768x24' bash " + test_source_dir() + "/tests/view_keys.sh " +
+                           std::string(CAUSTIC_VIEW_BINARY) + " " + test_source_dir() + "/scenes/cornell-spheres.xml " + dir + " " +
+                           test_temp_dir() + "/view-cache",
+                       &out);
+    INFO(out);
+    CHECK(rc == 0);
+    auto meta = read_exr_metadata(dir + "/cornell-spheres-view-1.exr");
+    CHECK(meta["caustic.algorithm"] == "path");  // key 2 switched the algorithm before P saved
+#endif
 }
