@@ -7,8 +7,10 @@
 #              and on cornell-spheres at 1024^2 x 16 spp, CUDA / NVIDIA OpenCL / PoCL
 #   ref-*.exr  128^2 path-traced references of the shipped scenes, 10^5 spp (seed 12345)
 #   conv.csv   `caustic bench convergence` (path, whitted) against those references
+# $2: all (default) | rays (devices, tests, ray benchmarks) | refs (references, convergence)
 set -u
 out=${1:?output folder}
+part=${2:-all}
 mkdir -p "$out"
 root=$PWD
 b=$root/build-gpu
@@ -18,6 +20,7 @@ export XDG_CACHE_HOME=$(mktemp -d) POCL_CACHE_DIR=$(mktemp -d)
 mkdir -p /etc/OpenCL/vendors && echo libnvidia-opencl.so.1 > /etc/OpenCL/vendors/nvidia.icd
 log=$out/log.txt
 run() { echo "\$ $*" >>"$log"; "$@" >>"$log" 2>&1; echo "(exit $?)" >>"$log"; }
+if [ "$part" != refs ]; then
 { date -u; nvidia-smi -L; nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv; } >>"$log" 2>&1
 run "$b/caustic" --version
 run "$b/caustic" devices
@@ -37,6 +40,8 @@ for s in bunny cave262k cave cornell-spheres; do
   if [ $first = 1 ]; then sed -n '1s/^/scene,/p' /tmp/rays-$s.csv >"$out/rays.csv"; first=0; fi
   sed -n "2,\$s/^/$s,/p" /tmp/rays-$s.csv >>"$out/rays.csv"
 done
+fi
+if [ "$part" != rays ]; then
 echo "scene,algorithm,seconds,passes,photons,spp,radius,rmse,relmse,mape,smape" >"$out/conv.csv"
 for s in cornell-box cornell-spheres glass-bunny; do
   run timeout 120 "$b/caustic" render scenes/$s.xml --backend cuda --algo path --width 128 --height 128 --spp 100000 \
@@ -45,5 +50,6 @@ for s in cornell-box cornell-spheres glass-bunny; do
       --reference "$out/ref-$s.exr" --out /tmp/conv-$s
   [ -f /tmp/conv-$s.csv ] && sed -n "2,\$s/^/$s,/p" /tmp/conv-$s.csv >>"$out/conv.csv"
 done
+fi
 date -u >>"$log"
 tail -c 6000 "$log"
