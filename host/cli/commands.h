@@ -28,7 +28,8 @@ struct BenchCommand {
 int run_bench(const BenchCommand& cmd);
 
 struct ConvergenceCommand {
-    std::string scene, algos = "path,whitted", reference, output;
+    std::string scene, algos = "path,whitted", reference, output, title;
+    bool replot = false;
     double seconds = 10;
     std::string backend = "auto";
     int device = -1;

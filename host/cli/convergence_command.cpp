@@ -3,7 +3,9 @@
 // reference is logged over time (error computation excluded) into one CSV, and gnuplot draws
 // relMSE against time on log-log axes, one line per algorithm, with reference slopes of N^-1
 // (an unbiased estimator's variance) and N^-2/3 (the progressive photon mappers' best rate).
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -18,7 +20,67 @@
 
 namespace caustic {
 
+namespace {
+
+// Draws PREFIX.svg and PREFIX.png from the CSV (algorithm, seconds, ..., relmse in column 8).
+bool plot_convergence(const std::string& csv_path, const std::string& prefix, const std::string& title,
+                      const std::vector<std::string>& algos, double t0_ref, double e0_ref) {
+    // the plot: one data block per algorithm, selected by a column filter
+    std::string gp = prefix + ".gp";
+    {
+        std::ofstream g(gp);
+        g << "set datafile separator ','\nset logscale xy\nset key top right\nset grid\n"
+          << "set xlabel 'seconds (kernel compilation excluded)'\nset ylabel 'relMSE'\n"
+          << "set title \"" << title << "\" noenhanced\n";
+        // reference slopes through the first algorithm's first point
+        g << "t0 = " << (t0_ref > 0 ? t0_ref : 1.0) << "; e0 = " << (e0_ref > 0 ? e0_ref : 1.0) << "\n";
+        g << "f1(x) = e0 * (x / t0)**(-1.0)\nf23(x) = e0 * (x / t0)**(-2.0/3.0)\n";
+        for (const char* term : {"svg size 800,560 dynamic background rgb 'white'", "pngcairo size 800,560"}) {
+            std::string ext = std::string(term).rfind("svg", 0) == 0 ? ".svg" : ".png";
+            g << "set terminal " << term << "\nset output '" << prefix << ext << "'\nplot ";
+            for (size_t i = 0; i < algos.size(); ++i)
+                g << "'" << csv_path << "' using 2:(strcol(1) eq '" << algos[i] << "' ? $8 : 1/0) with linespoints title '" << algos[i] << "', ";
+            g << "f1(x) with lines dashtype 2 lc rgb 'gray40' title 'N^{-1}', f23(x) with lines dashtype 3 lc rgb 'gray60' title 'N^{-2/3}'\n";
+        }
+    }
+    std::string run = "gnuplot '" + gp + "' 2>&1";
+    if (std::system(run.c_str()) != 0) {
+        std::cerr << "caustic: error: gnuplot failed (installed by scripts/install-deps.sh as gnuplot-nox)\n";
+        return false;
+    }
+    std::remove(gp.c_str());
+    return true;
+}
+
+// --replot: the plot of an existing CSV (e.g. one made on a machine without gnuplot).
+int replot(const ConvergenceCommand& cmd) {
+    std::string csv_path = cmd.output + ".csv";
+    std::ifstream in(csv_path);
+    if (!in) throw InputError(csv_path, 0, "cannot read (--replot draws PREFIX.csv given by --out PREFIX)");
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> algos;
+    double t0 = 0, e0 = 0;
+    int row = 0;
+    while (std::getline(in, line)) {
+        std::vector<std::string> f;
+        std::stringstream ls(line);
+        std::string cell;
+        while (std::getline(ls, cell, ',')) f.push_back(cell);
+        if (f.size() < 8) throw InputError(csv_path, row + 2, "expected 10 columns");
+        if (std::find(algos.begin(), algos.end(), f[0]) == algos.end()) algos.push_back(f[0]);
+        if (row++ == 1) { t0 = std::atof(f[1].c_str()); e0 = std::atof(f[7].c_str()); }
+    }
+    std::string title = cmd.title.empty() ? cmd.output : cmd.title;
+    if (!plot_convergence(csv_path, cmd.output, title, algos, t0, e0)) return 1;
+    printf("wrote %s.svg, %s.png\n", cmd.output.c_str(), cmd.output.c_str());
+    return 0;
+}
+
+}  // namespace
+
 int run_convergence(const ConvergenceCommand& cmd) {
+    if (cmd.replot) return replot(cmd);
     if (cmd.reference.empty()) throw InputError("bench convergence", 0, "needs --reference REF.exr (e.g. a long path-traced render)");
     if (!(cmd.seconds > 0)) throw InputError("bench convergence", 0, "--time must be positive");
     Image ref = read_image(cmd.reference);
@@ -82,29 +144,7 @@ int run_convergence(const ConvergenceCommand& cmd) {
                last.m.relmse, last.m.rmse);
     }
     all.close();
-    // the plot: one data block per algorithm, selected by a column filter
-    std::string gp = prefix + ".gp";
-    {
-        std::ofstream g(gp);
-        g << "set datafile separator ','\nset logscale xy\nset key top right\nset grid\n"
-          << "set xlabel 'seconds (kernel compilation excluded)'\nset ylabel 'relMSE'\n"
-          << "set title \"" << scene.name << ": relMSE against time on " << device_name << "\" noenhanced\n";
-        // reference slopes through the first algorithm's first point
-        g << "t0 = " << (t0_ref > 0 ? t0_ref : 1.0) << "; e0 = " << (e0_ref > 0 ? e0_ref : 1.0) << "\n";
-        g << "f1(x) = e0 * (x / t0)**(-1.0)\nf23(x) = e0 * (x / t0)**(-2.0/3.0)\n";
-        for (const char* term : {"svg size 800,560 dynamic background rgb 'white'", "pngcairo size 800,560"}) {
-            std::string ext = std::string(term).rfind("svg", 0) == 0 ? ".svg" : ".png";
-            g << "set terminal " << term << "\nset output '" << prefix << ext << "'\nplot ";
-            for (size_t i = 0; i < algos.size(); ++i)
-                g << "'" << csv_path << "' using 2:(strcol(1) eq '" << algos[i] << "' ? $8 : 1/0) with linespoints title '" << algos[i] << "', ";
-            g << "f1(x) with lines dashtype 2 lc rgb 'gray40' title 'N^{-1}', f23(x) with lines dashtype 3 lc rgb 'gray60' title 'N^{-2/3}'\n";
-        }
-    }
-    std::string run = "gnuplot '" + gp + "' 2>&1";
-    if (std::system(run.c_str()) != 0) {
-        std::cerr << "caustic: error: gnuplot failed (installed by scripts/install-deps.sh as gnuplot-nox)\n";
-        return 1;
-    }
+    if (!plot_convergence(csv_path, prefix, scene.name + ": relMSE against time on " + device_name, algos, t0_ref, e0_ref)) return 1;
     printf("wrote %s, %s.svg, %s.png\n", csv_path.c_str(), prefix.c_str(), prefix.c_str());
     return 0;
 }
