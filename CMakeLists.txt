@@ -48,11 +48,10 @@ add_custom_command(OUTPUT "${embedded_cpp}"
   DEPENDS ${kernel_files} ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
   COMMENT "Embedding kernel sources")
 
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE caustic_commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT caustic_commit)
-  set(caustic_commit "unknown")
-endif()
+set(version_h "${CMAKE_BINARY_DIR}/generated/caustic_version.h")
+add_custom_target(caustic_version
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -DOUT=${version_h} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${version_h} COMMENT "Stamping the commit")
 
 file(GLOB core_sources CONFIGURE_DEPENDS
   host/device/*.cpp host/scene/*.cpp host/render/*.cpp host/common/*.cpp)
@@ -62,7 +61,9 @@ endif()
 add_library(caustic_core STATIC ${core_sources} "${embedded_cpp}")
 target_include_directories(caustic_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/host
   ${CMAKE_SOURCE_DIR}/host/device ${GLM_INCLUDE_DIR} ${STB_INCLUDE_DIR} ${TINYEXR_INCLUDE_DIR})
-target_compile_definitions(caustic_core PUBLIC CAUSTIC_VERSION="${PROJECT_VERSION}" CAUSTIC_COMMIT="${caustic_commit}"
+add_dependencies(caustic_core caustic_version)
+target_include_directories(caustic_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
+target_compile_definitions(caustic_core PUBLIC CAUSTIC_VERSION="${PROJECT_VERSION}"
   CL_TARGET_OPENCL_VERSION=120 GLM_FORCE_XYZW_ONLY)
 target_link_libraries(caustic_core PUBLIC OpenCL::OpenCL pugixml::pugixml tinyobjloader::tinyobjloader
   ${STB_LIBRARY} ${TINYEXR_LIBRARY} Threads::Threads ${CMAKE_DL_LIBS})

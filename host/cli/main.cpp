@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "backend.h"
+#include "caustic_version.h"
 #include "commands.h"
 #include "render_flags.h"
 #include "scene/scene_error.h"

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "caustic_version.h"
 #include "commands.h"
 #include "kernel_cache.h"
 #include "render/error_log.h"
