@@ -1,6 +1,7 @@
 // cuda_backend.cpp - the CUDA implementation of backend.h: driver API + NVRTC, both dlopen'ed.
 // The kernels are the same cl/ sources as OpenCL's, with cuda/prelude_cuda.h in front, compiled
 // by NVRTC at run time to a CUBIN for the device's own architecture and cached on disk.
+#include <cstdlib>
 #include <vector>
 
 #include "backend.h"
@@ -69,7 +70,12 @@ public:
         if (items == 0) return;
         std::vector<void*> ptrs;
         for (auto& a : args_) ptrs.push_back(a.data());
-        unsigned block = 128;
+        // threads per block: 128, or CAUSTIC_CUDA_BLOCK for tuning experiments
+        static const unsigned block = [] {
+            const char* e = std::getenv("CAUSTIC_CUDA_BLOCK");
+            int v = e ? std::atoi(e) : 0;
+            return v >= 32 && v <= 1024 ? (unsigned)v : 128u;
+        }();
         unsigned grid = (unsigned)((items + block - 1) / block);
         check(cuda_driver().cuLaunchKernel(fn_, grid, 1, 1, block, 1, 1, 0, nullptr, ptrs.data(), nullptr),
               "cuLaunchKernel");
