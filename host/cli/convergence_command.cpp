@@ -118,8 +118,7 @@ int run_convergence(const ConvergenceCommand& cmd) {
         s.spp = 1u << 30;
         s.seed = cmd.seed;
         s.params = scene.integrator_params;
-        auto it = scene.integrator_params.find("max_depth");
-        s.max_depth = it != scene.integrator_params.end() ? std::atoi(it->second.c_str()) : (algo == "path" ? -1 : 8);
+        s.max_depth = integrator_param_int(scene.integrator_params, "max_depth", algo == "path" ? -1 : 8);
         RenderSession session(scene, s, so);
         device_name = std::string(backend_name(session.device().info().backend)) + " / " + session.device().info().name;
         std::cerr << "bench convergence: " << algo << " on " << device_name << " for " << cmd.seconds << " s\n";

@@ -1,5 +1,6 @@
 #include "camera_integrator.h"
 
+#include "render_options.h"
 #include "scene/scene_error.h"
 
 #include <algorithm>
@@ -12,17 +13,9 @@ void CameraIntegrator::prepare() {
     film_ = Film(s.width, s.height);
     Program& prog = ctx_.programs.get(ctx_.defines());
     kernel_ = prog.kernel("render_camera");
-    auto param = [&](const char* key, long def) {
-        auto it = s.params.find(key);
-        if (it == s.params.end()) return def;
-        char* e = nullptr;
-        long v = std::strtol(it->second.c_str(), &e, 10);
-        if (it->second.empty() || *e != '\0') throw InputError("integrator", 0, std::string(key) + "='" + it->second + "' is not an integer");
-        return v;
-    };
-    rr_depth_ = (int)param("rr_depth", 5);
+    rr_depth_ = integrator_param_int(s.params, "rr_depth", 5);
     if (rr_depth_ < 1) throw InputError("integrator", 0, "rr_depth must be at least 1");
-    nan_period_ = (uint32_t)param("debug_nan_period", 0);
+    nan_period_ = (uint32_t)integrator_param_int(s.params, "debug_nan_period", 0);
     heatmap_ = prog.kernel("bvh_heatmap");
     size_t pixels = (size_t)s.width * s.height;
     out_ = ctx_.device.alloc(pixels * sizeof(float4));

@@ -8,9 +8,7 @@
 #include "scene/scene_error.h"
 
 namespace caustic {
-namespace {
-
-int parse_int_param(const std::map<std::string, std::string>& params, const std::string& key, int def) {
+int integrator_param_int(const std::map<std::string, std::string>& params, const std::string& key, int def) {
     auto it = params.find(key);
     if (it == params.end()) return def;
     char* e = nullptr;
@@ -18,8 +16,6 @@ int parse_int_param(const std::map<std::string, std::string>& params, const std:
     if (it->second.empty() || *e != '\0') throw InputError("integrator", 0, "parameter " + key + "='" + it->second + "' is not an integer");
     return (int)v;
 }
-
-}  // namespace
 
 std::map<std::string, std::string> parse_defines(const std::vector<std::string>& defines) {
     std::map<std::string, std::string> out;
@@ -71,7 +67,7 @@ PreparedRender prepare_render(const RenderCommand& cmd) {
     if (cmd.time_limit > 0 && cmd.spp < 0) settings.spp = 1u << 30;  // --time alone: run until the time is up
     settings.seed = cmd.seed;
     // Mitsuba's defaults: the path tracer is unlimited (Russian roulette ends it); whitted stops at 8
-    settings.max_depth = parse_int_param(scene.integrator_params, "max_depth", settings.algo == "path" ? -1 : 8);
+    settings.max_depth = integrator_param_int(scene.integrator_params, "max_depth", settings.algo == "path" ? -1 : 8);
     if (settings.max_depth == 0 || settings.max_depth < -1)
         throw InputError("integrator", 0, "max_depth must be -1 (unlimited) or positive");
     settings.specialise = !cmd.all_features;
