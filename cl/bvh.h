@@ -1,5 +1,4 @@
-/* bvh.h - stack-based BVH traversal: closest hit and any hit (shadow rays). The arrays are
-   read-only and unaliased (CS_RESTRICT), which lets CUDA load them through the read-only cache.
+/* bvh.h - stack-based BVH traversal: closest hit and any hit (shadow rays).
    The BVH is built on the host (host/scene/bvh_build.cpp); a node holds both children's boxes,
    leaves are tested as soon as they are met, and the nearer interior child is visited first. */
 #ifndef CS_BVH_H
@@ -8,7 +7,7 @@
 #define BVH_STACK_SIZE 64
 
 /* Tests one primitive; on a hit closer than r->tmax, shrinks r->tmax and fills hit. */
-CS_INLINE int intersect_prim(CS_GLOBAL const Prim *CS_RESTRICT prims, int index, Ray *r, RayPre *pre, Hit *hit) {
+CS_INLINE int intersect_prim(CS_GLOBAL const Prim *prims, int index, Ray *r, RayPre *pre, Hit *hit) {
     Prim pr = prims[index];
     float t, u, v;
 #if CS_FEATURE_ANALYTIC
@@ -30,7 +29,7 @@ CS_INLINE int intersect_prim(CS_GLOBAL const Prim *CS_RESTRICT prims, int index,
 
 /* Closest hit along r (within r.tmin, r.tmax). Returns 1 on a hit. steps, if not null, counts
    node visits (for the BVH heat map). */
-CS_INLINE int bvh_closest_hit(CS_GLOBAL const BvhNode *CS_RESTRICT nodes, CS_GLOBAL const Prim *CS_RESTRICT prims, Ray r,
+CS_INLINE int bvh_closest_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, Ray r,
                               Hit *hit, int *steps) {
     RayPre pre = ray_precompute(r);
     int stack[BVH_STACK_SIZE];
@@ -75,7 +74,7 @@ CS_INLINE int bvh_closest_hit(CS_GLOBAL const BvhNode *CS_RESTRICT nodes, CS_GLO
 }
 
 /* Any hit within (r.tmin, r.tmax): the visibility query of shadow rays. */
-CS_INLINE int bvh_any_hit(CS_GLOBAL const BvhNode *CS_RESTRICT nodes, CS_GLOBAL const Prim *CS_RESTRICT prims, Ray r) {
+CS_INLINE int bvh_any_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, Ray r) {
     RayPre pre = ray_precompute(r);
     int stack[BVH_STACK_SIZE];
     int top = 0;

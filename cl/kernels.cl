@@ -18,7 +18,7 @@
 #include "integrators/path.h"
 
 #define SCENE_PARAMS                                                                             \
-    CS_GLOBAL const SceneInfo *info, CS_GLOBAL const BvhNode *CS_RESTRICT nodes, CS_GLOBAL const Prim *CS_RESTRICT prims, \
+    CS_GLOBAL const SceneInfo *info, CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, \
     CS_GLOBAL const PrimNormals *normals, CS_GLOBAL const Shape *shapes,                         \
     CS_GLOBAL const Material *materials, CS_GLOBAL const Light *lights, CS_GLOBAL const float *light_cdf, \
     CS_GLOBAL const int *light_of_prim
@@ -90,8 +90,8 @@ CS_KERNEL generate_camera_rays(CS_GLOBAL const SceneInfo *info, CS_GLOBAL RayRec
     rays[id].d = f4(r.d, r.tmax);
 }
 
-CS_KERNEL trace_rays(CS_GLOBAL const BvhNode *CS_RESTRICT nodes, CS_GLOBAL const Prim *CS_RESTRICT prims,
-                     CS_GLOBAL const RayRecord *CS_RESTRICT rays, CS_GLOBAL Hit *CS_RESTRICT hits, uint32_t count) {
+CS_KERNEL trace_rays(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims,
+                     CS_GLOBAL const RayRecord *rays, CS_GLOBAL Hit *hits, uint32_t count) {
     uint32_t id = cs_global_id();
     if (id >= count) return;
     RayRecord rr = rays[id];

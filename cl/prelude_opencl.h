@@ -9,7 +9,6 @@
 #define CS_GLOBAL __global
 #define CS_CONSTANT __constant
 #define CS_INLINE static inline
-#define CS_RESTRICT restrict
 
 typedef uint uint32_t;
 typedef int int32_t;

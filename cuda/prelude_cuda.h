@@ -10,7 +10,6 @@
 #define CS_GLOBAL
 #define CS_CONSTANT __constant__
 #define CS_INLINE static __forceinline__
-#define CS_RESTRICT __restrict__
 
 typedef unsigned int uint32_t;
 typedef int int32_t;

@@ -11,7 +11,6 @@
 #define CS_GLOBAL
 #define CS_CONSTANT
 #define CS_INLINE static inline
-#define CS_RESTRICT __restrict
 
 struct float3 { float x, y, z; };
 struct alignas(16) float4 { float x, y, z, w; };
