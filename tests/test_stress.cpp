@@ -33,6 +33,19 @@ double mean(const Image& im) {
     return m / im.rgb.size();
 }
 
+// Renders with whitted and path: no NaN, Inf or negative pixel either way. Returns the images.
+std::vector<Image> render_both(const Scene& s, uint32_t spp, std::vector<uint64_t>* discarded = nullptr) {
+    std::vector<Image> out;
+    for (const char* algo : {"whitted", "path"}) {
+        uint64_t d = 0;
+        out.push_back(render_image(test_device(), s, rs(algo, 32, 32, spp), &d));
+        INFO(algo);
+        CHECK(non_finite(out.back()) == 0);
+        if (discarded) discarded->push_back(d);
+    }
+    return out;
+}
+
 bool warned(const Scene& s, const std::string& what) {
     for (const auto& w : s.warnings) if (w.find(what) != std::string::npos) return true;
     return false;
@@ -85,14 +98,9 @@ TEST_CASE("degenerate geometry: zero-area and sliver triangles, coincident faces
     CHECK_THROWS_WITH(validate_scene(far), Catch::Contains("cannot be represented in float32"));
     validate_scene(s);
     CHECK(warned(s, "degenerate"));
-    for (const char* algo : {"whitted", "path"}) {
-        uint64_t discarded = 0;
-        Image im = render_image(test_device(), s, rs(algo, 32, 32, 8), &discarded);
-        INFO(algo);
-        CHECK(non_finite(im) == 0);
-        CHECK(discarded == 0);
-        CHECK(mean(im) > 0.01);
-    }
+    std::vector<uint64_t> discarded;
+    for (const Image& im : render_both(s, 8, &discarded)) CHECK(mean(im) > 0.01);
+    for (uint64_t d : discarded) CHECK(d == 0);
 }
 
 TEST_CASE("grazing rays, ior 1, albedo 1, a light of power 1e30 and one of power 0", "[stress]") {
@@ -116,10 +124,5 @@ TEST_CASE("grazing rays, ior 1, albedo 1, a light of power 1e30 and one of power
     validate_scene(s);
     CHECK(warned(s, "1e+30"));
     CHECK(warned(s, "zero"));
-    for (const char* algo : {"whitted", "path"}) {
-        uint64_t discarded = 0;
-        Image im = render_image(test_device(), s, rs(algo, 32, 32, 4), &discarded);
-        INFO(algo);
-        CHECK(non_finite(im) == 0);
-    }
+    render_both(s, 4);  // 1e30 may overflow float32 sums: such samples are discarded, never a NaN pixel
 }

@@ -230,8 +230,7 @@ Scene load_obj_scene(const std::string& path) {
             s.origin = path;
             SceneMaterial m;
             if (mid < 0) {
-                if (!mesh.materials.empty() || true)
-                    scene.warnings.push_back(path + ": warning: faces without a material get a grey diffuse default");
+                scene.warnings.push_back(path + ": warning: faces without a material get a grey diffuse default");
             } else {
                 const auto& om = mesh.materials[mid];
                 if (om.illum == 4 || om.illum == 6 || om.illum == 7 || om.d < 1.0f) {

@@ -703,7 +703,6 @@ private:
         int spp = get_int(f, p, "sample_count", 4);
         if (spp <= 0) fail(f, n, "sample_count must be positive");
         scene_.spp = spp;
-        if (Prop* q = find(p, "seed")) (void)q;
         for (auto& q : p.items) q.used = true;  // other sampler parameters do not change an independent sampler
         for (auto& c : p.nested) fail(f, c, "<" + std::string(c.name()) + "> is not allowed in a <sampler>");
     }
