@@ -32,8 +32,10 @@ CS_INLINE float intersect_box(float3 o, float3 inv_d, float3 bmin, float3 bmax, 
     float3 t0 = (bmin - o) * inv_d;
     float3 t1 = (bmax - o) * inv_d;
     float3 tn = fmin(t0, t1), tf = fmax(t0, t1);
-    float enter = f_max(f_max(tn.x, tn.y), f_max(tn.z, tmin));
-    float leave = f_min(f_min(tf.x, tf.y), f_min(tf.z, tmax)) * (1.0f + 2.0f * cs_gamma(3));
+    /* fmin/fmax (one instruction each on GPUs): no operand is NaN, as a box is never flat
+       (bvh_build rounds it outwards), so at most one of t0, t1 per axis is 0 * inf */
+    float enter = fmax(fmax(tn.x, tn.y), fmax(tn.z, tmin));
+    float leave = fmin(fmin(tf.x, tf.y), fmin(tf.z, tmax)) * (1.0f + 2.0f * cs_gamma(3));
     return enter <= leave ? enter : CS_INF;
 }
 

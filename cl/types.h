@@ -5,8 +5,10 @@
 #define CS_TYPES_H
 
 /* BVH node: both children's boxes, so one fetch decides which children a ray enters.
-   lmin.w / rmin.w: child index (node index, or first primitive of a leaf), as int bits;
-   lmax.w / rmax.w: primitive count as int bits (0: interior node; -1: no child). */
+   lmin.w / rmin.w: the child reference, as int bits: >= 0 an interior node's index; < 0 a leaf,
+   ~(first primitive << BVH_LEAF_COUNT_BITS | (count - 1)), so reaching a leaf costs no fetch.
+   lmax.w / rmax.w: unused (0). The root is node 0 and always interior. */
+#define BVH_LEAF_COUNT_BITS 3
 typedef struct {
     float4 lmin, lmax, rmin, rmax;
 } BvhNode;

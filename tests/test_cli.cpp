@@ -105,6 +105,18 @@ TEST_CASE("-D overrides defaults; --camera and --algo aliases work", "[cli]") {
     CHECK(im.height == 10);
 }
 
+TEST_CASE("CAUSTIC_KERNEL_DEFINES builds kernel variants that render the same image", "[cli]") {
+    std::string dir = test_temp_dir() + "/variants";
+    fs::create_directories(dir);
+    std::string args = " render " + scene("cornell-spheres.xml") + quick() + "--seed 3 -o ";
+    std::string out;
+    REQUIRE(run_caustic(args + dir + "/default.exr", &out) == 0);
+    // the traversal without read-only loads and without culling of deferred children
+    REQUIRE(run_shell("CAUSTIC_KERNEL_DEFINES='CS_BVH_LDG=0 CS_BVH_CULL=0' " + caustic_binary() + args + dir + "/variant.exr", &out) == 0);
+    REQUIRE(run_caustic("compare " + dir + "/default.exr " + dir + "/variant.exr", &out) == 0);
+    CHECK(out.find("rmse 0\n") != std::string::npos);
+}
+
 TEST_CASE("--time stops the render and Ctrl-C writes what has accumulated", "[cli]") {
     std::string dir = test_temp_dir() + "/time";
     fs::create_directories(dir);

@@ -125,10 +125,12 @@ std::string write_temp_file(const std::string& name, const std::string& text) {
     return path;
 }
 
-int run_caustic(const std::string& args, std::string* output) {
+std::string caustic_binary() {
     const char* env = std::getenv("CAUSTIC_BINARY");
-    return run_shell(std::string(env && *env ? env : CAUSTIC_BINARY) + " " + args, output);
+    return env && *env ? env : CAUSTIC_BINARY;
 }
+
+int run_caustic(const std::string& args, std::string* output) { return run_shell(caustic_binary() + " " + args, output); }
 
 int run_shell(const std::string& command, std::string* output) {
     std::string cmd = command + " 2>&1";

@@ -23,6 +23,7 @@ void add_cube(caustic::Scene& s, const glm::dmat4& to_world, int material);
 caustic::SceneShape& last_shape(caustic::Scene& s);
 // Writes text to a file in the test temp folder; returns its path.
 std::string write_temp_file(const std::string& name, const std::string& text);
+std::string caustic_binary();  // the caustic executable under test (CAUSTIC_BINARY overrides)
 // Runs the caustic binary; returns the exit code, with stdout+stderr in *output.
 int run_caustic(const std::string& args, std::string* output);
 int run_shell(const std::string& command, std::string* output);

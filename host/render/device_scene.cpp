@@ -1,5 +1,7 @@
 #include "device_scene.h"
 
+#include <cstdlib>
+#include <sstream>
 
 namespace caustic {
 
@@ -43,6 +45,19 @@ int DeviceScene::bind(Kernel& k, int first) {
 
 void DeviceScene::update_info(const SceneInfo& info) { device_.upload(*info_, &info, sizeof(SceneInfo)); }
 
+namespace {
+// CAUSTIC_KERNEL_DEFINES="NAME=VALUE ...": extra -D flags for both compilers, for A/B runs of
+// kernel variants without a rebuild (they enter the kernel cache key like any other option).
+std::vector<std::string> extra_kernel_defines() {
+    std::vector<std::string> out;
+    if (const char* e = std::getenv("CAUSTIC_KERNEL_DEFINES")) {
+        std::istringstream in(e);
+        for (std::string d; in >> d;) out.push_back(d);
+    }
+    return out;
+}
+}  // namespace
+
 Program& ProgramCache::get(const std::vector<std::string>& defines) {
     std::string key;
     for (const auto& d : defines) key += d + ";";
@@ -50,6 +65,8 @@ Program& ProgramCache::get(const std::vector<std::string>& defines) {
     if (!slot) {
         BuildOptions o;
         o.defines = defines;
+        static const std::vector<std::string> extra = extra_kernel_defines();
+        o.defines.insert(o.defines.end(), extra.begin(), extra.end());
         o.cache_dir = cache_dir_;
         slot = device_.build(o);
     }

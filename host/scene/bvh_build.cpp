@@ -3,6 +3,7 @@
 // (cl/bvh.h, 64 entries) can never overflow. Flattened into nodes that hold both children's boxes.
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "gpu_scene.h"
 
@@ -10,7 +11,7 @@ namespace caustic {
 namespace {
 
 constexpr int kBins = 32;
-constexpr int kMaxLeaf = 8;
+constexpr int kMaxLeaf = 1 << BVH_LEAF_COUNT_BITS;  // what a leaf reference can hold
 constexpr int kMaxDepth = 60;
 
 struct Box {
@@ -144,17 +145,24 @@ private:
     std::vector<Item>& items_;
 };
 
+// A child reference (cl/bvh.h): an interior node's index, or a leaf's first primitive and count
+// packed as ~(first << BVH_LEAF_COUNT_BITS | (count - 1)).
+int32_t child_ref(const BuildNode& c, int gpu_index) {
+    if (c.left >= 0) return gpu_index;
+    return ~((c.start << BVH_LEAF_COUNT_BITS) | (c.count - 1));
+}
+
 void set_child(const std::vector<BuildNode>& bn, int child, int gpu_index, float4& mn, float4& mx) {
     const BuildNode& c = bn[child];
-    mn = float4{c.box.lo.x, c.box.lo.y, c.box.lo.z, 0};
+    mn = float4{c.box.lo.x, c.box.lo.y, c.box.lo.z, cs_as_float(child_ref(c, gpu_index))};
     mx = float4{c.box.hi.x, c.box.hi.y, c.box.hi.z, 0};
-    if (c.left < 0) {
-        mn.w = cs_as_float((int32_t)c.start);
-        mx.w = cs_as_float((int32_t)c.count);
-    } else {
-        mn.w = cs_as_float((int32_t)gpu_index);
-        mx.w = cs_as_float((int32_t)0);
-    }
+}
+
+// A child no ray reaches: the box is the point (+inf, +inf, +inf), whose slab test fails for every
+// finite direction (some slab is entered at +inf, or left at -inf).
+void set_unreachable_child(float4& mn, float4& mx) {
+    mn = float4{INFINITY, INFINITY, INFINITY, cs_as_float((int32_t)~0)};
+    mx = float4{INFINITY, INFINITY, INFINITY, 0};
 }
 
 int flatten(const std::vector<BuildNode>& bn, int b, std::vector<BvhNode>& out) {
@@ -173,6 +181,8 @@ int flatten(const std::vector<BuildNode>& bn, int b, std::vector<BvhNode>& out) 
 }  // namespace
 
 BvhStats build_bvh(std::vector<Prim>& prims, std::vector<BvhNode>& nodes) {
+    if (prims.size() >= (size_t(1) << (31 - BVH_LEAF_COUNT_BITS)))
+        throw std::length_error("more primitives than a BVH leaf reference can address (2^28)");
     std::vector<Item> items(prims.size());
     for (size_t i = 0; i < prims.size(); ++i) {
         items[i].box = prim_box(prims[i]);
@@ -186,12 +196,11 @@ BvhStats build_bvh(std::vector<Prim>& prims, std::vector<BvhNode>& nodes) {
     for (size_t i = 0; i < items.size(); ++i) ordered[i] = prims[items[i].prim];
     prims.swap(ordered);
     if (b.nodes.empty() || b.nodes[0].left < 0) {
-        // a single leaf: one node whose right child is absent
+        // no interior node: the root holds the single leaf (if any) beside an unreachable child
         BvhNode g{};
         if (!b.nodes.empty()) set_child(b.nodes, 0, -1, g.lmin, g.lmax);
-        else { g.lmin = float4{0, 0, 0, cs_as_float((int32_t)0)}; g.lmax = float4{0, 0, 0, cs_as_float((int32_t)-1)}; }
-        g.rmin = float4{INFINITY, INFINITY, INFINITY, cs_as_float((int32_t)0)};
-        g.rmax = float4{-INFINITY, -INFINITY, -INFINITY, cs_as_float((int32_t)-1)};
+        else set_unreachable_child(g.lmin, g.lmax);
+        set_unreachable_child(g.rmin, g.rmax);
         nodes.push_back(g);
     } else {
         flatten(b.nodes, 0, nodes);
