@@ -44,6 +44,19 @@ CS_INLINE int intersect_prim(CS_GLOBAL const Prim *prims, int index, Ray *r, Ray
 CS_INLINE int bvh_leaf_first(int ref) { return (~ref) >> BVH_LEAF_COUNT_BITS; }
 CS_INLINE int bvh_leaf_count(int ref) { return ((~ref) & ((1 << BVH_LEAF_COUNT_BITS) - 1)) + 1; }
 
+/* Fetches node ref and tests its two child boxes against r: the entry distances (CS_INF: missed)
+   and the child references. */
+CS_INLINE void bvh_test_children(CS_GLOBAL const BvhNode *nodes, int ref, Ray r, RayPre pre,
+                                 float *tl, float *tr, int *left, int *right) {
+    CS_GLOBAL const BvhNode *n = nodes + ref;
+    float4 lmin = bvh_load4(&n->lmin), lmax = bvh_load4(&n->lmax);
+    float4 rmin = bvh_load4(&n->rmin), rmax = bvh_load4(&n->rmax);
+    *tl = intersect_box(r.o, pre.inv_d, f3(lmin), f3(lmax), r.tmin, r.tmax);
+    *tr = intersect_box(r.o, pre.inv_d, f3(rmin), f3(rmax), r.tmin, r.tmax);
+    *left = cs_as_int(lmin.w);
+    *right = cs_as_int(rmin.w);
+}
+
 /* CS_BVH_CULL: a deferred child is kept with its entry distance and skipped when popped beyond the
    closest hit found since (an int2 entry: one 64-bit local store and load, as a bare index costs). */
 #ifndef CS_BVH_CULL
@@ -65,13 +78,10 @@ CS_INLINE int bvh_closest_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Pr
             int first = bvh_leaf_first(ref), count = bvh_leaf_count(ref);
             for (int i = 0; i < count; ++i) found |= intersect_prim(prims, first + i, &r, &pre, hit);
         } else {
-            CS_GLOBAL const BvhNode *n = nodes + ref;
-            float4 lmin = bvh_load4(&n->lmin), lmax = bvh_load4(&n->lmax);
-            float4 rmin = bvh_load4(&n->rmin), rmax = bvh_load4(&n->rmax);
+            float tl, tr;
+            int left, right;
+            bvh_test_children(nodes, ref, r, pre, &tl, &tr, &left, &right);
             ++visits;
-            float tl = intersect_box(r.o, pre.inv_d, f3(lmin), f3(lmax), r.tmin, r.tmax);
-            float tr = intersect_box(r.o, pre.inv_d, f3(rmin), f3(rmax), r.tmin, r.tmax);
-            int left = cs_as_int(lmin.w), right = cs_as_int(rmin.w);
             if (tl != CS_INF && tr != CS_INF) {
                 /* the builder's depth cap keeps top below BVH_STACK_SIZE; the test guards the array */
                 if (top < BVH_STACK_SIZE)
@@ -115,12 +125,9 @@ CS_INLINE int bvh_any_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *
             ref = stack[--top];
             continue;
         }
-        CS_GLOBAL const BvhNode *n = nodes + ref;
-        float4 lmin = bvh_load4(&n->lmin), lmax = bvh_load4(&n->lmax);
-        float4 rmin = bvh_load4(&n->rmin), rmax = bvh_load4(&n->rmax);
-        float tl = intersect_box(r.o, pre.inv_d, f3(lmin), f3(lmax), r.tmin, r.tmax);
-        float tr = intersect_box(r.o, pre.inv_d, f3(rmin), f3(rmax), r.tmin, r.tmax);
-        int left = cs_as_int(lmin.w), right = cs_as_int(rmin.w);
+        float tl, tr;
+        int left, right;
+        bvh_test_children(nodes, ref, r, pre, &tl, &tr, &left, &right);
         if (tl != CS_INF && tr != CS_INF) {
             if (top < BVH_STACK_SIZE) stack[top++] = right;
             ref = left;
