@@ -9,19 +9,10 @@
 
 #define BVH_STACK_SIZE 64
 
-/* CS_BVH_LDG: fetch nodes and primitives through the read-only data path (CUDA's __ldg). */
-#ifndef CS_BVH_LDG
-#define CS_BVH_LDG 1
-#endif
-#if CS_BVH_LDG
-#define bvh_load4(p) cs_ldg4(p)
-#else
-#define bvh_load4(p) (*(p))
-#endif
-
 /* Tests one primitive; on a hit closer than r->tmax, shrinks r->tmax and fills hit. */
 CS_INLINE int intersect_prim(CS_GLOBAL const Prim *prims, int index, Ray *r, RayPre *pre, Hit *hit) {
-    float4 pa = bvh_load4(&prims[index].a), pb = bvh_load4(&prims[index].b), pc = bvh_load4(&prims[index].c);
+    Prim pr = prims[index];
+    float4 pa = pr.a, pb = pr.b, pc = pr.c;
     float t, u, v;
 #if CS_FEATURE_ANALYTIC
     int kind = cs_as_int(pb.w);
@@ -49,61 +40,67 @@ CS_INLINE int bvh_leaf_count(int ref) { return ((~ref) & ((1 << BVH_LEAF_COUNT_B
 CS_INLINE void bvh_test_children(CS_GLOBAL const BvhNode *nodes, int ref, Ray r, RayPre pre,
                                  float *tl, float *tr, int *left, int *right) {
     CS_GLOBAL const BvhNode *n = nodes + ref;
-    float4 lmin = bvh_load4(&n->lmin), lmax = bvh_load4(&n->lmax);
-    float4 rmin = bvh_load4(&n->rmin), rmax = bvh_load4(&n->rmax);
+    float4 lmin = n->lmin, lmax = n->lmax, rmin = n->rmin, rmax = n->rmax;
     *tl = intersect_box(r.o, pre.inv_d, f3(lmin), f3(lmax), r.tmin, r.tmax);
     *tr = intersect_box(r.o, pre.inv_d, f3(rmin), f3(rmax), r.tmin, r.tmax);
     *left = cs_as_int(lmin.w);
     *right = cs_as_int(rmin.w);
 }
 
-/* CS_BVH_CULL: a deferred child is kept with its entry distance and skipped when popped beyond the
-   closest hit found since (an int2 entry: one 64-bit local store and load, as a bare index costs). */
-#ifndef CS_BVH_CULL
-#define CS_BVH_CULL 1
+/* CS_BVH_WHILE_WHILE=1 (Aila & Laine 2009): descend through interior nodes until the ray holds a
+   leaf, then test leaves, so a warp tests leaves together instead of whenever one of its rays meets
+   one. Off by default: on an H200 it traced the cave's camera rays 10% slower than this single loop
+   (docs/benchmarks.md); kept as a switch for other GPUs. */
+#ifndef CS_BVH_WHILE_WHILE
+#define CS_BVH_WHILE_WHILE 0
 #endif
+/* One interior step: tests the children of node ref and moves ref to the nearer child entered,
+   deferring the other, or pops a deferred child. Returns 0 when nothing is left. */
+CS_INLINE int bvh_step(CS_GLOBAL const BvhNode *nodes, Ray r, RayPre pre, int *ref, int *stack, int *top) {
+    float tl, tr;
+    int left, right;
+    bvh_test_children(nodes, *ref, r, pre, &tl, &tr, &left, &right);
+    if (tl != CS_INF && tr != CS_INF) {
+        /* the builder's depth cap keeps top below BVH_STACK_SIZE; the test guards the array */
+        if (*top < BVH_STACK_SIZE) stack[(*top)++] = tl <= tr ? right : left;
+        *ref = tl <= tr ? left : right;
+    } else if (tl != CS_INF) {
+        *ref = left;
+    } else if (tr != CS_INF) {
+        *ref = right;
+    } else {
+        if (*top == 0) return 0;
+        *ref = stack[--(*top)];
+    }
+    return 1;
+}
 
 /* Closest hit along r (within r.tmin, r.tmax). Returns 1 on a hit. steps, if not null, counts
    node visits (for the BVH heat map). */
 CS_INLINE int bvh_closest_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, Ray r,
                               Hit *hit, int *steps) {
     RayPre pre = ray_precompute(r);
-    int2 stack[BVH_STACK_SIZE]; /* x: child reference, y: entry distance (float bits) */
+    int stack[BVH_STACK_SIZE];
     int top = 0;
     int ref = 0;
     int found = 0;
     int visits = 0;
     for (;;) {
-        if (ref < 0) {
-            int first = bvh_leaf_first(ref), count = bvh_leaf_count(ref);
-            for (int i = 0; i < count; ++i) found |= intersect_prim(prims, first + i, &r, &pre, hit);
-        } else {
-            float tl, tr;
-            int left, right;
-            bvh_test_children(nodes, ref, r, pre, &tl, &tr, &left, &right);
+#if CS_BVH_WHILE_WHILE
+        int more = 1;
+        while (ref >= 0 && more) { more = bvh_step(nodes, r, pre, &ref, stack, &top); ++visits; }
+        if (!more) break;
+#else
+        if (ref >= 0) {
             ++visits;
-            if (tl != CS_INF && tr != CS_INF) {
-                /* the builder's depth cap keeps top below BVH_STACK_SIZE; the test guards the array */
-                if (top < BVH_STACK_SIZE)
-                    stack[top++] = tl <= tr ? MAKE_INT2(right, cs_as_int(tr)) : MAKE_INT2(left, cs_as_int(tl));
-                ref = tl <= tr ? left : right;
-                continue;
-            }
-            if (tl != CS_INF) { ref = left; continue; }
-            if (tr != CS_INF) { ref = right; continue; }
+            if (!bvh_step(nodes, r, pre, &ref, stack, &top)) break;
+            continue;
         }
-        /* pop the nearest deferred child that can still hold a closer hit */
-        ref = 0;
-        while (top > 0) {
-            int2 e = stack[--top];
-#if CS_BVH_CULL
-            /* the slack of intersect_box's exit test, so culling never drops what it would enter */
-            if (cs_as_float(e.y) > r.tmax * (1.0f + 2.0f * cs_gamma(3))) continue;
 #endif
-            ref = e.x;
-            break;
-        }
-        if (ref == 0) break;
+        int first = bvh_leaf_first(ref), count = bvh_leaf_count(ref);
+        for (int i = 0; i < count; ++i) found |= intersect_prim(prims, first + i, &r, &pre, hit);
+        if (top == 0) break;
+        ref = stack[--top];
     }
     if (steps) *steps = visits;
     return found;
@@ -117,28 +114,21 @@ CS_INLINE int bvh_any_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *
     int ref = 0;
     Hit hit;
     for (;;) {
-        if (ref < 0) {
-            int first = bvh_leaf_first(ref), count = bvh_leaf_count(ref);
-            for (int i = 0; i < count; ++i)
-                if (intersect_prim(prims, first + i, &r, &pre, &hit)) return 1;
-            if (top == 0) break;
-            ref = stack[--top];
+#if CS_BVH_WHILE_WHILE
+        int more = 1;
+        while (ref >= 0 && more) more = bvh_step(nodes, r, pre, &ref, stack, &top);
+        if (!more) break;
+#else
+        if (ref >= 0) {
+            if (!bvh_step(nodes, r, pre, &ref, stack, &top)) break;
             continue;
         }
-        float tl, tr;
-        int left, right;
-        bvh_test_children(nodes, ref, r, pre, &tl, &tr, &left, &right);
-        if (tl != CS_INF && tr != CS_INF) {
-            if (top < BVH_STACK_SIZE) stack[top++] = right;
-            ref = left;
-        } else if (tl != CS_INF) {
-            ref = left;
-        } else if (tr != CS_INF) {
-            ref = right;
-        } else {
-            if (top == 0) break;
-            ref = stack[--top];
-        }
+#endif
+        int first = bvh_leaf_first(ref), count = bvh_leaf_count(ref);
+        for (int i = 0; i < count; ++i)
+            if (intersect_prim(prims, first + i, &r, &pre, &hit)) return 1;
+        if (top == 0) break;
+        ref = stack[--top];
     }
     return 0;
 }

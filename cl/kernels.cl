@@ -90,15 +90,7 @@ CS_KERNEL generate_camera_rays(CS_GLOBAL const SceneInfo *info, CS_GLOBAL RayRec
     rays[id].d = f4(r.d, r.tmax);
 }
 
-#ifndef CS_TRACE_MIN_BLOCKS
-#define CS_TRACE_MIN_BLOCKS 0
-#endif
-#if CS_TRACE_MIN_BLOCKS
-#define CS_TRACE_BOUNDS CS_OCCUPANCY(128, CS_TRACE_MIN_BLOCKS)
-#else
-#define CS_TRACE_BOUNDS
-#endif
-CS_KERNEL CS_TRACE_BOUNDS trace_rays(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims,
+CS_KERNEL trace_rays(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims,
                      CS_GLOBAL const RayRecord *rays, CS_GLOBAL Hit *hits, uint32_t count) {
     uint32_t id = cs_global_id();
     if (id >= count) return;

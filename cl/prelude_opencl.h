@@ -6,8 +6,6 @@
 
 #define CS_OPENCL 1
 #define CS_KERNEL __kernel void
-/* a register budget: at most `threads` per block, at least `blocks` resident per multiprocessor */
-#define CS_OCCUPANCY(threads, blocks)
 #define CS_GLOBAL __global
 #define CS_CONSTANT __constant
 #define CS_INLINE static inline
@@ -19,7 +17,6 @@ typedef long int64_t;
 
 #define MAKE_FLOAT3(a, b, c) ((float3)((a), (b), (c)))
 #define MAKE_FLOAT4(a, b, c, d) ((float4)((a), (b), (c), (d)))
-#define MAKE_INT2(a, b) ((int2)((a), (b)))
 
 #define cs_global_id() ((uint32_t)get_global_id(0))
 #define cs_as_float(x) as_float(x)
@@ -28,8 +25,6 @@ typedef long int64_t;
 #define cs_nextafter(x, y) nextafter((x), (y))
 /* No contraction into fused multiply-add: the watertight triangle test relies on a*b - c*d
    being exactly antisymmetric (CUDA gets the same through __fmul_rn in cs_fmul_rn). */
-/* a read-only load (cl/bvh.h): CUDA routes it through the non-coherent data cache */
-#define cs_ldg4(p) (*(p))
 #pragma OPENCL FP_CONTRACT OFF
 #define cs_fmul_rn(a, b) ((a) * (b))
 #define cs_atomic_add_u32(p, v) atomic_add((volatile __global uint *)(p), (v))

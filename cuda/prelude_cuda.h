@@ -7,8 +7,6 @@
 
 #define CS_CUDA 1
 #define CS_KERNEL extern "C" __global__ void
-/* a register budget: at most `threads` per block, at least `blocks` resident per multiprocessor */
-#define CS_OCCUPANCY(threads, blocks) __launch_bounds__(threads, blocks)
 #define CS_GLOBAL
 #define CS_CONSTANT __constant__
 #define CS_INLINE static __forceinline__
@@ -21,7 +19,6 @@ typedef unsigned int uint;
 
 #define MAKE_FLOAT3(a, b, c) make_float3((a), (b), (c))
 #define MAKE_FLOAT4(a, b, c, d) make_float4((a), (b), (c), (d))
-#define MAKE_INT2(a, b) make_int2((a), (b))
 
 #define cs_global_id() ((uint32_t)(blockIdx.x * blockDim.x + threadIdx.x))
 #define cs_as_float(x) __uint_as_float((uint32_t)(x))
@@ -29,8 +26,6 @@ typedef unsigned int uint;
 #define cs_as_int(x) __float_as_int(x)
 #define cs_nextafter(x, y) nextafterf((x), (y))
 #define cs_fmul_rn(a, b) __fmul_rn((a), (b))
-/* a read-only load (cl/bvh.h): CUDA routes it through the non-coherent data cache */
-#define cs_ldg4(p) __ldg(p)
 #define cs_atomic_add_u32(p, v) atomicAdd((p), (v))
 
 /* float3 arithmetic as OpenCL C defines it */

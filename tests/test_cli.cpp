@@ -111,8 +111,8 @@ TEST_CASE("CAUSTIC_KERNEL_DEFINES builds kernel variants that render the same im
     std::string args = " render " + scene("cornell-spheres.xml") + quick() + "--seed 3 -o ";
     std::string out;
     REQUIRE(run_caustic(args + dir + "/default.exr", &out) == 0);
-    // the traversal without read-only loads and without culling of deferred children
-    REQUIRE(run_shell("CAUSTIC_KERNEL_DEFINES='CS_BVH_LDG=0 CS_BVH_CULL=0' " + caustic_binary() + args + dir + "/variant.exr", &out) == 0);
+    // the while-while traversal loop
+    REQUIRE(run_shell("CAUSTIC_KERNEL_DEFINES='CS_BVH_WHILE_WHILE=1' " + caustic_binary() + args + dir + "/variant.exr", &out) == 0);
     REQUIRE(run_caustic("compare " + dir + "/default.exr " + dir + "/variant.exr", &out) == 0);
     CHECK(out.find("rmse 0\n") != std::string::npos);
 }

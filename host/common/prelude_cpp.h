@@ -8,19 +8,15 @@
 
 #define CS_HOST 1
 #define CS_KERNEL void
-/* a register budget: at most `threads` per block, at least `blocks` resident per multiprocessor */
-#define CS_OCCUPANCY(threads, blocks)
 #define CS_GLOBAL
 #define CS_CONSTANT
 #define CS_INLINE static inline
 
 struct float3 { float x, y, z; };
 struct alignas(16) float4 { float x, y, z, w; };
-struct alignas(8) int2 { int x, y; };
 
 #define MAKE_FLOAT3(a, b, c) (float3{(float)(a), (float)(b), (float)(c)})
 #define MAKE_FLOAT4(a, b, c, d) (float4{(float)(a), (float)(b), (float)(c), (float)(d)})
-#define MAKE_INT2(a, b) (int2{(int)(a), (int)(b)})
 
 inline float cs_as_float(uint32_t x) { float f; std::memcpy(&f, &x, 4); return f; }
 inline float cs_as_float(int32_t x) { float f; std::memcpy(&f, &x, 4); return f; }
@@ -29,8 +25,6 @@ inline int32_t cs_as_int(float f) { int32_t x; std::memcpy(&x, &f, 4); return x;
 #define cs_nextafter(x, y) std::nextafter((float)(x), (float)(y))
 // volatile keeps the compiler from contracting a*b - c*d into an fma, as on the device
 inline float cs_fmul_rn(float a, float b) { volatile float p = a * b; return p; }
-/* a read-only load (cl/bvh.h): CUDA routes it through the non-coherent data cache */
-#define cs_ldg4(p) (*(p))
 
 inline float3 operator+(float3 a, float3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 inline float3 operator-(float3 a, float3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
