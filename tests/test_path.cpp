@@ -99,11 +99,7 @@ TEST_CASE("path tracing agrees with whitted where whitted is exact", "[render]")
                          glm::scale(glm::dmat4(1.0), glm::dvec3(0.3)), lm);
     last_shape(s).emitter = true;
     last_shape(s).radiance = glm::vec3(4.0f);
-    SceneLight l;
-    l.type = SceneLight::Point;
-    l.position = {0.5, 0.0, 1.0};
-    l.intensity = glm::vec3(1.0f);
-    s.lights.push_back(l);
+    add_point_light(s, {0.5, 0.0, 1.0}, glm::vec3(1.0f));
     RenderSettings w;
     w.width = 32;
     w.height = 32;

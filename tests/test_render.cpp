@@ -86,11 +86,7 @@ Scene plane_scene(double albedo) {
 TEST_CASE("a diffuse plane under a point light matches the irradiance formula within 1%", "[render]") {
     const double rho = 0.6, I = 5.0, h = 1.5;
     Scene s = plane_scene(rho);
-    SceneLight l;
-    l.type = SceneLight::Point;
-    l.position = {0.2, 0.1, h};
-    l.intensity = glm::vec3((float)I);
-    s.lights.push_back(l);
+    const SceneLight l = add_point_light(s, {0.2, 0.1, h}, glm::vec3((float)I));
     Image img = render_image(test_device(), s, settings(64, 64, 32));
     auto expect = expected_image(s, 64, 64, [&](glm::dvec3 x) {
         glm::dvec3 d = l.position - x;
@@ -196,11 +192,7 @@ TEST_CASE("a mirror shows exactly what the direct view shows", "[render]") {
         add_sphere(s, {1.2, 0.4, 3.0}, 0.6, red);
         add_cube(s, glm::translate(glm::dmat4(1.0), glm::dvec3(-1.3, -0.6, 3.0)) * glm::rotate(glm::dmat4(1.0), 0.6, glm::dvec3(0, 0, 1)) *
                         glm::scale(glm::dmat4(1.0), glm::dvec3(0.4)), blue);
-        SceneLight l;
-        l.type = SceneLight::Point;
-        l.position = {0.0, 0.0, 1.5};
-        l.intensity = glm::vec3(8.0f);
-        s.lights.push_back(l);
+        add_point_light(s, {0.0, 0.0, 1.5}, glm::vec3(8.0f));
     };
     Scene a = test_scene(64, 64, {0.0, 0.0, 4.0}, {0.0, 0.0, 0.0}, 40);
     objects(a);
@@ -334,11 +326,7 @@ TEST_CASE("a thin lens focused on a plane sees it as the pinhole does", "[render
     Scene s = test_scene(48, 48, {0.0, 0.0, 2.0}, {0.0, 0.0, 0.0}, 50);
     int m = add_diffuse(s, glm::vec3(0.7f));
     add_rectangle(s, glm::scale(glm::dmat4(1.0), glm::dvec3(5.0)), m);
-    SceneLight l;
-    l.type = SceneLight::Point;
-    l.position = {0.3, 0.2, 1.0};
-    l.intensity = glm::vec3(2.0f);
-    s.lights.push_back(l);
+    add_point_light(s, {0.3, 0.2, 1.0}, glm::vec3(2.0f));
     Image pin = render_image(test_device(), s, settings(48, 48, 16));
     s.camera.thin_lens = true;
     s.camera.aperture_radius = 0.2;

@@ -88,11 +88,7 @@ TEST_CASE("degenerate geometry: zero-area and sliver triangles, coincident faces
     mesh.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 2, 1}, {4, 5, 6}, {4, 4, 5}, {0, 2, 7}};  // coincident, zero-area, sliver
     s.shapes.push_back(mesh);
     add_sphere(s, {0.0, 0.0, 2e-6}, 1e-6, m);  // near the origin float32 holds it; 0.6 away it is refused
-    SceneLight l;
-    l.type = SceneLight::Point;
-    l.position = {0.2, 0.1, 2.0};
-    l.intensity = glm::vec3(3.0f);
-    s.lights.push_back(l);
+    add_point_light(s, {0.2, 0.1, 2.0}, glm::vec3(3.0f));
     Scene far = s;
     far.shapes.back().centre = {0.3, 0.2, 0.5};
     CHECK_THROWS_WITH(validate_scene(far), Catch::Contains("cannot be represented in float32"));
@@ -112,15 +108,8 @@ TEST_CASE("grazing rays, ior 1, albedo 1, a light of power 1e30 and one of power
     clear.int_ior = 1.0f;
     clear.ext_ior = 1.0f;
     add_sphere(s, {0, 0, 0.4}, 0.3, add_material(s, clear));
-    SceneLight bright;
-    bright.type = SceneLight::Point;
-    bright.position = {0.5, 0.0, 1.0};
-    bright.intensity = glm::vec3(1e30f);
-    s.lights.push_back(bright);
-    SceneLight dark = bright;
-    dark.position = {-0.5, 0.0, 1.0};
-    dark.intensity = glm::vec3(0.0f);
-    s.lights.push_back(dark);
+    add_point_light(s, {0.5, 0.0, 1.0}, glm::vec3(1e30f));
+    add_point_light(s, {-0.5, 0.0, 1.0}, glm::vec3(0.0f));
     validate_scene(s);
     CHECK(warned(s, "1e+30"));
     CHECK(warned(s, "zero"));

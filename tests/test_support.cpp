@@ -125,6 +125,15 @@ std::string write_temp_file(const std::string& name, const std::string& text) {
     return path;
 }
 
+SceneLight& add_point_light(Scene& s, glm::dvec3 position, glm::vec3 intensity) {
+    SceneLight l;
+    l.type = SceneLight::Point;
+    l.position = position;
+    l.intensity = intensity;
+    s.lights.push_back(l);
+    return s.lights.back();
+}
+
 std::string caustic_binary() {
     const char* env = std::getenv("CAUSTIC_BINARY");
     return env && *env ? env : CAUSTIC_BINARY;

@@ -21,6 +21,8 @@ void add_sphere(caustic::Scene& s, glm::dvec3 centre, double radius, int materia
 void add_rectangle(caustic::Scene& s, const glm::dmat4& to_world, int material);
 void add_cube(caustic::Scene& s, const glm::dmat4& to_world, int material);
 caustic::SceneShape& last_shape(caustic::Scene& s);
+// A point light of the given intensity (W/sr); returns it for further settings.
+caustic::SceneLight& add_point_light(caustic::Scene& s, glm::dvec3 position, glm::vec3 intensity);
 // Writes text to a file in the test temp folder; returns its path.
 std::string write_temp_file(const std::string& name, const std::string& text);
 std::string caustic_binary();  // the caustic executable under test (CAUSTIC_BINARY overrides)
