@@ -12,19 +12,18 @@
 /* Tests one primitive; on a hit closer than r->tmax, shrinks r->tmax and fills hit. */
 CS_INLINE int intersect_prim(CS_GLOBAL const Prim *prims, int index, Ray *r, RayPre *pre, Hit *hit) {
     Prim pr = prims[index];
-    float4 pa = pr.a, pb = pr.b, pc = pr.c;
     float t, u, v;
 #if CS_FEATURE_ANALYTIC
-    int kind = cs_as_int(pb.w);
+    int kind = cs_as_int(pr.b.w);
     if (kind == PRIM_SPHERE) {
-        if (!intersect_sphere(*r, f3(pa), pb.x, &t)) return 0;
+        if (!intersect_sphere(*r, f3(pr.a), pr.b.x, &t)) return 0;
         u = 0.0f; v = 0.0f;
     } else if (kind == PRIM_DISK) {
-        if (!intersect_disk(*r, f3(pa), f3(pb), f3(pc), &t, &u, &v)) return 0;
+        if (!intersect_disk(*r, f3(pr.a), f3(pr.b), f3(pr.c), &t, &u, &v)) return 0;
     } else
 #endif
     {
-        if (!intersect_triangle(*r, *pre, f3(pa), f3(pb), f3(pc), &t, &u, &v)) return 0;
+        if (!intersect_triangle(*r, *pre, f3(pr.a), f3(pr.b), f3(pr.c), &t, &u, &v)) return 0;
     }
     r->tmax = t;
     hit->t = t; hit->u = u; hit->v = v; hit->prim = index;

@@ -250,3 +250,42 @@ TEST_CASE("the BVH stays within the traversal stack on degenerate input", "[geom
     CHECK(bvh_closest_hit(nodes.data(), prims.data(), r, &h, nullptr) == 1);
     CHECK(h.t == Approx(1.0f));
 }
+
+TEST_CASE("a BVH of one leaf, or of nothing: the unreachable sibling box is never entered", "[geometry]") {
+    std::vector<Prim> one = {Prim{float4{-1, -1, 0, cs_as_float((int32_t)0)}, float4{1, -1, 0, cs_as_float((int32_t)PRIM_TRIANGLE)},
+                                  float4{0, 1, 0, cs_as_float((int32_t)0)}}};
+    std::vector<BvhNode> nodes;
+    build_bvh(one, nodes);
+    REQUIRE(nodes.size() == 1);
+    std::vector<Prim> none;
+    std::vector<BvhNode> empty_nodes;
+    build_bvh(none, empty_nodes);
+    REQUIRE(empty_nodes.size() == 1);
+    // every octant of directions, axis-aligned ones and signed zeros included, with finite and infinite tmax
+    int hits = 0, misses = 0, empty_hits = 0;
+    const float comps[] = {-1.0f, -0.0f, 0.0f, 0.3f, 1.0f};
+    for (float dx : comps)
+        for (float dy : comps)
+            for (float dz : comps) {
+                if (dx == 0 && dy == 0 && dz == 0) continue;
+                float3 d = normalize(MAKE_FLOAT3(dx, dy, dz));
+                for (float tmax : {CS_INF, 100.0f}) {
+                    Ray r = make_ray(MAKE_FLOAT3(0.0f, 0.0f, 0.0f) - d * 2.0f, d, 0.0f, tmax);
+                    Hit h{CS_INF, 0, 0, -1};
+                    bool hit = bvh_closest_hit(nodes.data(), one.data(), r, &h, nullptr) == 1;
+                    bool any = bvh_any_hit(nodes.data(), one.data(), r) == 1;
+                    CHECK(hit == any);
+                    // the ray passes through the origin, inside the triangle, unless it runs in its plane
+                    bool expect = d.z != 0.0f;
+                    CHECK(hit == expect);
+                    if (hit) CHECK(h.t == Approx(2.0f));
+                    (hit ? hits : misses)++;
+                    Hit e{CS_INF, 0, 0, -1};
+                    empty_hits += bvh_closest_hit(empty_nodes.data(), none.data(), r, &e, nullptr);
+                    empty_hits += bvh_any_hit(empty_nodes.data(), none.data(), r);
+                }
+            }
+    CHECK(hits > 100);
+    CHECK(misses > 10);
+    CHECK(empty_hits == 0);
+}
