@@ -4,6 +4,11 @@
 #include "features.h"
 #include "math.h"
 #include "types.h"
+#include "scene_refs.h"
+#include "stage.h"
+#include "util/atomics.h"
+#include "util/scan.h"
+#include "film.h"
 #include "rng.h"
 #include "sampling.h"
 #include "ray.h"
@@ -16,20 +21,6 @@
 #include "integrators/direct.h"
 #include "integrators/whitted.h"
 #include "integrators/path.h"
-
-#define SCENE_PARAMS                                                                             \
-    CS_GLOBAL const SceneInfo *info, CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, \
-    CS_GLOBAL const PrimNormals *normals, CS_GLOBAL const Shape *shapes,                         \
-    CS_GLOBAL const Material *materials, CS_GLOBAL const Light *lights, CS_GLOBAL const float *light_cdf, \
-    CS_GLOBAL const int *light_of_prim
-
-CS_INLINE SceneRefs scene_refs(SCENE_PARAMS) {
-    SceneRefs sr;
-    sr.info = info; sr.nodes = nodes; sr.prims = prims; sr.normals = normals;
-    sr.shapes = shapes; sr.materials = materials; sr.lights = lights; sr.light_cdf = light_cdf;
-    sr.light_of_prim = light_of_prim;
-    return sr;
-}
 
 /* The camera ray of one pixel sample: jittered film position, lens sample. */
 CS_INLINE Ray pixel_sample_ray(SceneInfo sc, uint32_t pixel, RngStream rs) {
@@ -44,14 +35,13 @@ CS_INLINE Ray pixel_sample_ray(SceneInfo sc, uint32_t pixel, RngStream rs) {
 
 /* The per-pixel-sample integrators (whitted, path): sample_count samples per pixel from
    sample_begin; out = (sum of radiance, number of discarded non-finite samples) per pixel,
-   folded into double on the host. ray_count gets the rays traced. */
+   folded into the film by film_accumulate. ray_count gets the rays traced. Items: pixels. */
 CS_KERNEL render_camera(SCENE_PARAMS, CS_GLOBAL float4 *out, CS_GLOBAL uint32_t *ray_count,
                         uint32_t sample_begin, uint32_t sample_count, uint32_t seed, uint32_t integrator,
-                        int rr_depth, uint32_t nan_period) {
-    uint32_t id = cs_global_id();
+                        int rr_depth, uint32_t nan_period, STAGE_RANGE) {
+    STAGE_ITEM(id);
     SceneInfo sc = *info;
-    if (id >= (uint32_t)(sc.width * sc.height)) return;
-    SceneRefs sr = scene_refs(info, nodes, prims, normals, shapes, materials, lights, light_cdf, light_of_prim);
+    SceneRefs sr = SCENE_REFS;
     float3 sum = f3s(0.0f);
     float discarded = 0.0f;
     uint32_t rays = 0;
@@ -125,10 +115,9 @@ CS_KERNEL generate_diffuse_rays(SCENE_PARAMS, CS_GLOBAL RayRecord *rays, CS_GLOB
 }
 
 /* BVH heat map: node visits of the camera ray through each pixel centre. */
-CS_KERNEL bvh_heatmap(SCENE_PARAMS, CS_GLOBAL float4 *out) {
-    uint32_t id = cs_global_id();
+CS_KERNEL bvh_heatmap(SCENE_PARAMS, CS_GLOBAL float4 *out, STAGE_RANGE) {
+    STAGE_ITEM(id);
     SceneInfo sc = *info;
-    if (id >= (uint32_t)(sc.width * sc.height)) return;
     (void)normals; (void)shapes; (void)materials; (void)lights; (void)light_cdf; (void)light_of_prim;
     uint32_t px = id % (uint32_t)sc.width, py = id / (uint32_t)sc.width;
     Ray r = camera_ray(sc, ((float)px + 0.5f) / (float)sc.width, ((float)py + 0.5f) / (float)sc.height, 0.5f, 0.5f);
@@ -163,7 +152,7 @@ CS_KERNEL sampling_probe(SCENE_PARAMS, CS_GLOBAL float4 *out, uint32_t n, uint32
                          uint32_t material) {
     uint32_t id = cs_global_id();
     if (id >= n) return;
-    SceneRefs sr = scene_refs(info, nodes, prims, normals, shapes, materials, lights, light_cdf, light_of_prim);
+    SceneRefs sr = SCENE_REFS;
     SceneInfo sc = *info;
     RngStream rs = rng_stream(77u, id, which);
     float3 p = MAKE_FLOAT3(px, py, pz);
@@ -174,7 +163,7 @@ CS_KERNEL sampling_probe(SCENE_PARAMS, CS_GLOBAL float4 *out, uint32_t n, uint32
     } else if (which == 1u) {
 #if CS_FEATURE_AREA_LIGHT
         int li = sample_cdf(sr.light_cdf, sc.num_area_lights, rng_uniform(rs, 0));
-        float prob = sr.light_cdf[li] - (li > 0 ? sr.light_cdf[li - 1] : 0.0f);
+        float prob = light_pick_prob(sr.light_cdf, li);
         LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, li, p, rng_uniform(rs, 1), rng_uniform(rs, 2));
         r = f4(ls.wi, ls.valid ? prob * ls.pdf : 0.0f);
 #endif

@@ -55,6 +55,9 @@ CS_INLINE void sample_prim_area(Prim pr, int flags, float u1, float u2,
     *n = normalize(cr);
 }
 
+/* The probability with which an area light is picked: the step of the inclusive cdf at i. */
+CS_INLINE float light_pick_prob(CS_GLOBAL const float *cdf, int i) { return cdf[i] - (i > 0 ? cdf[i - 1] : 0.0f); }
+
 CS_INLINE LightSample sample_light(CS_GLOBAL const Light *lights, CS_GLOBAL const Prim *prims,
                                    CS_GLOBAL const Shape *shapes, int index, float3 p, float u1, float u2) {
     LightSample ls;

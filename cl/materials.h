@@ -132,4 +132,21 @@ CS_INLINE Scattering material_scatter(Material m, Surface s, float3 wo, int radi
     return sc;
 }
 
+/* The lobe choice of the path tracer and the photon tracer's Russian roulette: in proportion to
+   each part's albedo (luminance). Returns -1 for the diffuse part or the specular lobe's index; *prob gets the choice's probability. */
+CS_INLINE int choose_lobe(Scattering sc, float u, float *prob) {
+    float pd = f3_luminance(sc.diffuse);
+    float total = pd;
+    for (int i = 0; i < sc.count; ++i) total += f3_luminance(sc.lobe[i].weight);
+    if (!(total > 0.0f)) { *prob = 0.0f; return -2; }
+    u *= total;
+    if (u < pd) { *prob = pd / total; return -1; }
+    u -= pd;
+    int i = 0;
+    float pi = f3_luminance(sc.lobe[0].weight);
+    if (sc.count > 1 && u >= pi) { i = 1; pi = f3_luminance(sc.lobe[1].weight); }
+    *prob = pi / total;
+    return i;
+}
+
 #endif

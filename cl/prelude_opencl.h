@@ -28,5 +28,17 @@ typedef long int64_t;
 #pragma OPENCL FP_CONTRACT OFF
 #define cs_fmul_rn(a, b) ((a) * (b))
 #define cs_atomic_add_u32(p, v) atomic_add((volatile __global uint *)(p), (v))
+#define cs_atomic_inc_u32(p) atomic_inc((volatile __global uint *)(p))
+/* 64-bit integer atomics (fixed-point sums): PoCL and NVIDIA both offer the extension */
+#pragma OPENCL EXTENSION cl_khr_int64_base_atomics : enable
+#define cs_atomic_add_u64(p, v) atom_add((volatile __global ulong *)(p), (ulong)(v))
+/* doubles for the device film where the device has them (host/render/device_film.cpp falls back
+   to folding on the host otherwise) */
+#ifdef cl_khr_fp64
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+#define CS_HAS_FP64 1
+#else
+#define CS_HAS_FP64 0
+#endif
 
 #endif

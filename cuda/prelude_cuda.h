@@ -27,6 +27,9 @@ typedef unsigned int uint;
 #define cs_nextafter(x, y) nextafterf((x), (y))
 #define cs_fmul_rn(a, b) __fmul_rn((a), (b))
 #define cs_atomic_add_u32(p, v) atomicAdd((p), (v))
+#define cs_atomic_inc_u32(p) atomicAdd((p), 1u)
+#define cs_atomic_add_u64(p, v) atomicAdd((unsigned long long *)(p), (unsigned long long)(v))
+#define CS_HAS_FP64 1
 
 /* float3 arithmetic as OpenCL C defines it */
 static __forceinline__ float3 operator+(float3 a, float3 b) { return make_float3(a.x + b.x, a.y + b.y, a.z + b.z); }

@@ -3,18 +3,6 @@
 #ifndef CS_DIRECT_H
 #define CS_DIRECT_H
 
-typedef struct {
-    CS_GLOBAL const SceneInfo *info;
-    CS_GLOBAL const BvhNode *nodes;
-    CS_GLOBAL const Prim *prims;
-    CS_GLOBAL const PrimNormals *normals;
-    CS_GLOBAL const Shape *shapes;
-    CS_GLOBAL const Material *materials;
-    CS_GLOBAL const Light *lights;
-    CS_GLOBAL const float *light_cdf; /* inclusive cdf over the area lights, by power */
-    CS_GLOBAL const int *light_of_prim; /* area light index of each primitive (leaf order), or -1 */
-} SceneRefs;
-
 CS_INLINE int light_visible(SceneRefs sr, Surface s, LightSample ls) {
     if (ls.infinite) {
         Ray r = spawn_ray(s, ls.wi);
@@ -23,6 +11,26 @@ CS_INLINE int light_visible(SceneRefs sr, Surface s, LightSample ls) {
     float dist;
     Ray r = spawn_ray_to(s, ls.target, &dist);
     return !bvh_any_hit(sr.nodes, sr.prims, r);
+}
+
+/* Adds weight * (the irradiance from every visible point, spot and directional light at s, about
+   n) to acc: the one loop over delta lights of every integrator. side: the geometric side of s
+   the light must be on. */
+CS_INLINE float3 add_delta_lights(SceneRefs sr, SceneInfo info, Surface s, float3 n, float side, float3 weight,
+                                  float3 acc, uint32_t *rays) {
+#if CS_FEATURE_DELTA_LIGHT
+    for (int j = info.num_area_lights; j < info.num_lights; ++j) {
+        LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, j, s.p, 0.0f, 0.0f);
+        float c = dot(n, ls.wi);
+        if (ls.valid && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f) {
+            ++*rays;
+            if (light_visible(sr, s, ls)) acc += weight * ls.value * c;
+        }
+    }
+#else
+    (void)sr; (void)info; (void)s; (void)n; (void)side; (void)weight; (void)rays;
+#endif
+    return acc;
 }
 
 /* Returns the estimate of the integral of Li cos(theta) over the hemisphere about n. */
@@ -34,7 +42,7 @@ CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, floa
     if (info.num_area_lights > 0) {
         float u = rng_bounce(rs, bounce, DIM_LIGHT_SELECT);
         int i = sample_cdf(sr.light_cdf, info.num_area_lights, u);
-        float prob = sr.light_cdf[i] - (i > 0 ? sr.light_cdf[i - 1] : 0.0f);
+        float prob = light_pick_prob(sr.light_cdf, i);
         LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, i, s.p,
                                       rng_bounce(rs, bounce, DIM_LIGHT_U), rng_bounce(rs, bounce, DIM_LIGHT_V));
         float c = dot(n, ls.wi);
@@ -42,14 +50,7 @@ CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, floa
             sum += ls.value * (c / prob);
     }
 #endif
-#if CS_FEATURE_DELTA_LIGHT
-    for (int j = info.num_area_lights; j < info.num_lights; ++j) {
-        LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, j, s.p, 0.0f, 0.0f);
-        float c = dot(n, ls.wi);
-        if (ls.valid && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f && (++*rays, light_visible(sr, s, ls)))
-            sum += ls.value * c;
-    }
-#endif
+    sum = add_delta_lights(sr, info, s, n, side, f3s(1.0f), sum, rays);
 #if CS_FEATURE_ENV_LIGHT
     if (!f3_is_black(f3(info.env_radiance))) {
         float3 lv = sample_cosine_hemisphere(rng_bounce(rs, bounce, DIM_ENV_U), rng_bounce(rs, bounce, DIM_ENV_V));

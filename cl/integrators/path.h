@@ -15,29 +15,12 @@ CS_INLINE float power_heuristic(float a, float b) {
 CS_INLINE float area_light_pdf(SceneRefs sr, SceneInfo info, int prim, float3 p, float3 q, float3 nq) {
     int li = sr.light_of_prim[prim];
     if (li < 0 || info.num_area_lights == 0) return 0.0f;
-    float prob = sr.light_cdf[li] - (li > 0 ? sr.light_cdf[li - 1] : 0.0f);
+    float prob = light_pick_prob(sr.light_cdf, li);
     float3 d = q - p;
     float dist2 = dot(d, d);
     float cos_l = fabs(dot(nq, d)) / sqrt(dist2);
     float area = sr.lights[li].area;
     return cos_l > 0.0f && area > 0.0f ? prob * dist2 / (cos_l * area) : 0.0f;
-}
-
-/* The path tracer's lobe choice: in proportion to each part's albedo (luminance). Returns -1 for
-   the diffuse part or the specular lobe's index; *prob gets the choice's probability. */
-CS_INLINE int choose_lobe(Scattering sc, float u, float *prob) {
-    float pd = f3_luminance(sc.diffuse);
-    float total = pd;
-    for (int i = 0; i < sc.count; ++i) total += f3_luminance(sc.lobe[i].weight);
-    if (!(total > 0.0f)) { *prob = 0.0f; return -2; }
-    u *= total;
-    if (u < pd) { *prob = pd / total; return -1; }
-    u -= pd;
-    int i = 0;
-    float pi = f3_luminance(sc.lobe[0].weight);
-    if (sc.count > 1 && u >= pi) { i = 1; pi = f3_luminance(sc.lobe[1].weight); }
-    *prob = pi / total;
-    return i;
 }
 
 /* max_depth < 0: unlimited; rr_depth: the first depth at which Russian roulette may stop a path.
@@ -82,7 +65,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
 #if CS_FEATURE_AREA_LIGHT
             if (info.num_area_lights > 0) {
                 int li = sample_cdf(sr.light_cdf, info.num_area_lights, rng_bounce(rs, b, DIM_LIGHT_SELECT));
-                float prob = sr.light_cdf[li] - (li > 0 ? sr.light_cdf[li - 1] : 0.0f);
+                float prob = light_pick_prob(sr.light_cdf, li);
                 LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, li, s.p, rng_bounce(rs, b, DIM_LIGHT_U),
                                               rng_bounce(rs, b, DIM_LIGHT_V));
                 float c = dot(sc.n, ls.wi);
@@ -95,16 +78,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
                 }
             }
 #endif
-#if CS_FEATURE_DELTA_LIGHT
-            for (int j = info.num_area_lights; j < info.num_lights; ++j) {
-                LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, j, s.p, 0.0f, 0.0f);
-                float c = dot(sc.n, ls.wi);
-                if (ls.valid && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f) {
-                    ++*rays;
-                    if (light_visible(sr, s, ls)) L += beta * f * ls.value * c;
-                }
-            }
-#endif
+            L = add_delta_lights(sr, info, s, sc.n, side, beta * f, L, rays);
         }
         /* choose one lobe in proportion to its albedo */
         float lobe_prob;

@@ -10,7 +10,7 @@
 
 #include "commands.h"
 #include "render/session.h"
-#include "scene/scene_error.h"
+#include "common/input_error.h"
 
 namespace caustic {
 namespace {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "render/render_options.h"
+#include "app/render_options.h"
 
 namespace caustic {
 

@@ -3,7 +3,7 @@
 
 #include "commands.h"
 #include "render/metrics.h"
-#include "scene/scene_error.h"
+#include "common/input_error.h"
 
 namespace caustic {
 

@@ -16,7 +16,7 @@
 #include "commands.h"
 #include "render/error_log.h"
 #include "render/session.h"
-#include "scene/scene_error.h"
+#include "common/input_error.h"
 
 namespace caustic {
 
@@ -88,15 +88,18 @@ int run_convergence(const ConvergenceCommand& cmd) {
     if (meta.count("caustic.seed") && meta["caustic.seed"] == std::to_string(cmd.seed))
         std::cerr << "caustic: warning: the reference was rendered with the same seed (" << cmd.seed
                   << "): its samples are the ones being measured; render it with another --seed\n";
-    Scene scene = load_scene(cmd.scene, parse_defines(cmd.defines));
+    auto defines = parse_defines(cmd.defines);
+    Scene scene = load_scene(cmd.scene, defines);
+    for (const auto& kv : defines)
+        if (!scene.default_names.count(kv.first)) scene.integrator_params[kv.first] = kv.second;
     std::vector<std::string> algos;
     std::stringstream ss(cmd.algos);
     std::string a;
     while (std::getline(ss, a, ','))
         if (!a.empty()) {
-            std::string c = canonical_algo(a);
-            if (!algo_implemented(c)) throw InputError("--algos", 0, "algorithm '" + a + "' is unknown or not implemented yet");
-            algos.push_back(c);
+            const AlgorithmInfo& info = require_algorithm(a);
+            for (const auto& w : check_params(info, scene.integrator_params)) std::cerr << w << "\n";
+            algos.push_back(info.name);
         }
     if (algos.empty()) throw InputError("--algos", 0, "name at least one algorithm");
     std::string prefix = cmd.output.empty() ? scene.name + "-convergence" : cmd.output;
@@ -118,7 +121,7 @@ int run_convergence(const ConvergenceCommand& cmd) {
         s.spp = 1u << 30;
         s.seed = cmd.seed;
         s.params = scene.integrator_params;
-        s.max_depth = integrator_param_int(scene.integrator_params, "max_depth", algo == "path" ? -1 : 8);
+        s.max_depth = resolve_max_depth(*find_algorithm(algo), scene.integrator_params);
         RenderSession session(scene, s, so);
         device_name = std::string(backend_name(session.device().info().backend)) + " / " + session.device().info().name;
         std::cerr << "bench convergence: " << algo << " on " << device_name << " for " << cmd.seconds << " s\n";

@@ -6,8 +6,8 @@
 #include "backend.h"
 #include "caustic_version.h"
 #include "commands.h"
-#include "render_flags.h"
-#include "scene/scene_error.h"
+#include "app/render_flags.h"
+#include "common/input_error.h"
 
 using namespace caustic;
 

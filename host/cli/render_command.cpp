@@ -18,7 +18,7 @@
 #include "render/error_log.h"
 #include "render/image_io.h"
 #include "render/session.h"
-#include "scene/scene_error.h"
+#include "common/input_error.h"
 
 namespace caustic {
 namespace {

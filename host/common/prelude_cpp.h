@@ -25,6 +25,11 @@ inline int32_t cs_as_int(float f) { int32_t x; std::memcpy(&x, &f, 4); return x;
 #define cs_nextafter(x, y) std::nextafter((float)(x), (float)(y))
 // volatile keeps the compiler from contracting a*b - c*d into an fma, as on the device
 inline float cs_fmul_rn(float a, float b) { volatile float p = a * b; return p; }
+// host code calls the kernels' helpers from one thread: plain read-modify-write
+inline uint32_t cs_atomic_add_u32(uint32_t* p, uint32_t v) { uint32_t o = *p; *p = o + v; return o; }
+inline uint32_t cs_atomic_inc_u32(uint32_t* p) { return cs_atomic_add_u32(p, 1u); }
+inline void cs_atomic_add_u64(uint64_t* p, uint64_t v) { *p += v; }
+#define CS_HAS_FP64 1
 
 inline float3 operator+(float3 a, float3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 inline float3 operator-(float3 a, float3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }

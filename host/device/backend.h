@@ -68,6 +68,8 @@ public:
     virtual void upload(Buffer& buffer, const void* data, size_t bytes, size_t offset = 0) = 0;
     virtual void download(Buffer& buffer, void* data, size_t bytes, size_t offset = 0) = 0;
     virtual void fill_zero(Buffer& buffer) = 0;
+    // Device-side copy of bytes from src (at src_offset) to dst (at dst_offset), in queue order.
+    virtual void copy(Buffer& src, Buffer& dst, size_t bytes, size_t src_offset = 0, size_t dst_offset = 0) = 0;
     // Builds the kernel program (cl/kernels.cl with this backend's prelude), using the cache.
     virtual std::unique_ptr<Program> build(const BuildOptions& options) = 0;
     virtual void finish() = 0;  // waits for every launch and copy

@@ -132,6 +132,12 @@ public:
     void fill_zero(Buffer& b) override {
         check(cuda_driver().cuMemsetD8(static_cast<CuBuffer&>(b).ptr, 0, b.size()), "cuMemsetD8");
     }
+    void copy(Buffer& src, Buffer& dst, size_t bytes, size_t src_offset, size_t dst_offset) override {
+        if (!bytes) return;
+        check(cuda_driver().cuMemcpyDtoD(static_cast<CuBuffer&>(dst).ptr + dst_offset,
+                                         static_cast<CuBuffer&>(src).ptr + src_offset, bytes),
+              "cuMemcpyDtoD");
+    }
     void finish() override { check(cuda_driver().cuCtxSynchronize(), "cuCtxSynchronize"); }
 
     std::unique_ptr<Program> build(const BuildOptions& options) override {

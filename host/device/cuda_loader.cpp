@@ -52,6 +52,7 @@ const CudaDriver& cuda_driver() {
         ok &= bind(lib, "cuMemFree_v2", c.cuMemFree, c.error);
         ok &= bind(lib, "cuMemcpyHtoD_v2", c.cuMemcpyHtoD, c.error);
         ok &= bind(lib, "cuMemcpyDtoH_v2", c.cuMemcpyDtoH, c.error);
+        ok &= bind(lib, "cuMemcpyDtoD_v2", c.cuMemcpyDtoD, c.error);
         ok &= bind(lib, "cuMemsetD8_v2", c.cuMemsetD8, c.error);
         ok &= bind(lib, "cuModuleLoadDataEx", c.cuModuleLoadDataEx, c.error);
         ok &= bind(lib, "cuModuleUnload", c.cuModuleUnload, c.error);

@@ -14,7 +14,7 @@ struct CudaDriver {
     CS_CU_FN(cuDeviceGetName) CS_CU_FN(cuDeviceTotalMem) CS_CU_FN(cuDeviceGetAttribute)
     CS_CU_FN(cuDevicePrimaryCtxRetain) CS_CU_FN(cuDevicePrimaryCtxRelease) CS_CU_FN(cuCtxSetCurrent)
     CS_CU_FN(cuCtxSynchronize) CS_CU_FN(cuMemAlloc) CS_CU_FN(cuMemFree) CS_CU_FN(cuMemcpyHtoD)
-    CS_CU_FN(cuMemcpyDtoH) CS_CU_FN(cuMemsetD8) CS_CU_FN(cuModuleLoadDataEx) CS_CU_FN(cuModuleUnload)
+    CS_CU_FN(cuMemcpyDtoH) CS_CU_FN(cuMemcpyDtoD) CS_CU_FN(cuMemsetD8) CS_CU_FN(cuModuleLoadDataEx) CS_CU_FN(cuModuleUnload)
     CS_CU_FN(cuModuleGetFunction) CS_CU_FN(cuLaunchKernel) CS_CU_FN(cuGetErrorString)
 #undef CS_CU_FN
     bool ok = false;

@@ -177,8 +177,21 @@ public:
               "clEnqueueReadBuffer");
     }
     void fill_zero(Buffer& b) override {
-        std::vector<unsigned char> zeros(b.size(), 0);
-        upload(b, zeros.data(), zeros.size(), 0);
+        cl_uint zero = 0;
+        size_t n = b.size();
+        if (n % sizeof zero == 0) {
+            check(clEnqueueFillBuffer(queue_, static_cast<ClBuffer&>(b).mem, &zero, sizeof zero, 0, n, 0, nullptr, nullptr),
+                  "clEnqueueFillBuffer");
+        } else {
+            std::vector<unsigned char> zeros(n, 0);
+            upload(b, zeros.data(), n, 0);
+        }
+    }
+    void copy(Buffer& src, Buffer& dst, size_t bytes, size_t src_offset, size_t dst_offset) override {
+        if (!bytes) return;
+        check(clEnqueueCopyBuffer(queue_, static_cast<ClBuffer&>(src).mem, static_cast<ClBuffer&>(dst).mem, src_offset,
+                                  dst_offset, bytes, 0, nullptr, nullptr),
+              "clEnqueueCopyBuffer");
     }
     void finish() override { check(clFinish(queue_), "clFinish"); }
 

@@ -11,10 +11,10 @@
 #include <sstream>
 
 #include "render/camera_control.h"
-#include "cli/render_flags.h"
+#include "app/render_flags.h"
 #include "gl_view.h"
 #include "render_worker.h"
-#include "scene/scene_error.h"
+#include "common/input_error.h"
 #include <stb_image_write.h>
 
 using namespace caustic;
@@ -24,10 +24,9 @@ namespace {
 const char* kHelp[] = {
     "left drag: orbit    right drag: pan    wheel: zoom    shift+wheel: field of view",
     "W A S D: fly forward/left/back/right    Q E: down/up",
-    "+ / -: exposure    R: reset camera and restart    1-9: algorithm    V: debug view",
+    "+ / -: exposure    R: reset camera and restart    0-9: algorithm    V: debug view",
     "P: save EXR + PNG    Tab: stats on/off    H: this help    Esc: quit"};
 
-const char* kAlgoKeys[] = {"whitted", "path", "pm", "pm_direct", "pm_accurate", "fg1", "ppm", "sppm", "pppm"};
 
 struct ViewState {
     CameraControl* camera = nullptr;
@@ -56,7 +55,9 @@ void on_key(GLFWwindow* w, int key, int, int action, int) {
     case GLFW_KEY_V: s->worker->cycle_debug_view(); break;
     case GLFW_KEY_P: s->worker->save(s->scene_name + "-view-" + std::to_string(++s->saves), s->exposure); break;
     default:
-        if (key >= GLFW_KEY_1 && key <= GLFW_KEY_9) s->worker->set_algorithm(kAlgoKeys[key - GLFW_KEY_1]);
+        if (key >= GLFW_KEY_0 && key <= GLFW_KEY_9)
+            for (const auto& a : algorithms())  // the registry says which key runs which algorithm
+                if (a.preview_key == (char)('0' + (key - GLFW_KEY_0))) s->worker->set_algorithm(a.name);
     }
 }
 

@@ -1,7 +1,9 @@
 #include "render_worker.h"
 
+#include <cstdio>
+
 #include "render/metrics.h"
-#include "scene/scene_error.h"
+#include "common/input_error.h"
 
 namespace caustic {
 
@@ -86,14 +88,25 @@ void RenderWorker::run() {
         }
         try {
             if (algo) {
-                std::string a = canonical_algo(*algo);
-                if (!algo_implemented(a)) {
+                const AlgorithmInfo* a = find_algorithm(*algo);
+                if (!a || !a->implemented()) {
                     std::lock_guard<std::mutex> l(mutex_);
-                    frame_.status = "algorithm '" + a + "' is not implemented yet";
+                    frame_.status = "algorithm '" + *algo + "' is not implemented yet";
                     frame_dirty_ = true;
-                } else if (a != settings_.algo) {
-                    settings_.algo = a;
-                    start_session();
+                } else if (a->name != settings_.algo) {
+                    // a new integrator on the uploaded scene, with that algorithm's own max_depth
+                    // default unless the scene or -D set one
+                    settings_.algo = a->name;
+                    settings_.max_depth = resolve_max_depth(*a, settings_.params);
+                    for (const auto& w : check_params(*a, settings_.params)) std::fprintf(stderr, "%s\n", w.c_str());
+                    {
+                        std::lock_guard<std::mutex> l(mutex_);
+                        frame_.status = "compiling kernels for " + a->name + " ...";
+                        frame_dirty_ = true;
+                    }
+                    session_->set_integrator(settings_);
+                    session_->prepare();
+                    debug_view_ = 0;
                     idle_ = false;
                 }
             }
@@ -103,7 +116,7 @@ void RenderWorker::run() {
                 idle_ = false;
             }
             if (restart) {
-                session_->integrator().reset();
+                session_->integrator().reset(ResetScope::Camera);
                 idle_ = false;
             }
             Integrator& integ = session_->integrator();

@@ -1,54 +1,57 @@
 #include "camera_integrator.h"
 
-#include "render_options.h"
-#include "scene/scene_error.h"
-
 #include <algorithm>
 #include <chrono>
+
+#include "common/input_error.h"
 
 namespace caustic {
 
 void CameraIntegrator::prepare() {
     const auto& s = ctx_.settings;
-    film_ = Film(s.width, s.height);
-    Program& prog = ctx_.programs.get(ctx_.defines());
-    kernel_ = prog.kernel("render_camera");
-    rr_depth_ = integrator_param_int(s.params, "rr_depth", 5);
-    if (rr_depth_ < 1) throw InputError("integrator", 0, "rr_depth must be at least 1");
-    nan_period_ = (uint32_t)integrator_param_int(s.params, "debug_nan_period", 0);
-    heatmap_ = prog.kernel("bvh_heatmap");
+    Program& prog = ctx_.program();
     size_t pixels = (size_t)s.width * s.height;
-    out_ = ctx_.device.alloc(pixels * sizeof(float4));
+    film_ = std::make_unique<DeviceFilm>(ctx_.device, prog, s.width, s.height);
     rays_buf_ = ctx_.device.alloc(sizeof(uint32_t));
-    host_.resize(pixels);
+    int rr_depth = kind_ == Path ? ctx_.param_int("rr_depth") : 5;
+    if (rr_depth < 1) throw InputError("integrator", 0, "rr_depth must be at least 1");
+    uint32_t nan_period = kind_ == Path ? (uint32_t)ctx_.param_int("debug_nan_period") : 0u;
+
+    render_ = Stage(prog, "render_camera");
+    render_.scene(ctx_.dscene);
+    render_.buffer(film_->sums());
+    render_.buffer(*rays_buf_);
+    first_sample_slot_ = render_.u32(0);
+    sample_count_slot_ = render_.u32(1);
+    render_.u32(s.seed);
+    render_.u32((uint32_t)kind_);
+    render_.u32((uint32_t)rr_depth);
+    render_.u32(nan_period);
+    pass_.add("render_camera", [this] { return render_chunk(); });
+
+    heatmap_ = Stage(prog, "bvh_heatmap");
+    heatmap_.scene(ctx_.dscene);
+    heatmap_.buffer(film_->sums());
+
     uint32_t budget = s.max_samples_per_launch ? s.max_samples_per_launch
                                                : (ctx_.device.info().is_gpu ? (1u << 24) : (1u << 20));
     chunk_cap_ = (uint32_t)std::max<size_t>(1, std::min<size_t>(256, budget / pixels));
     chunk_ = 1;
-    arg_ = ctx_.dscene.bind(*kernel_);
-    kernel_->set_buffer(arg_, *out_);
-    kernel_->set_buffer(arg_ + 1, *rays_buf_);
 }
 
-bool CameraIntegrator::iterate() {
+bool CameraIntegrator::render_chunk() {
     const auto& s = ctx_.settings;
-    uint32_t have = (uint32_t)film_.samples_per_pixel();
-    if (have >= s.spp) return false;
+    uint32_t have = (uint32_t)film_->samples_per_pixel();
     uint32_t n = std::min(chunk_, s.spp - have);
     auto t0 = std::chrono::steady_clock::now();
     ctx_.device.fill_zero(*rays_buf_);
-    kernel_->set_u32(arg_ + 2, have);
-    kernel_->set_u32(arg_ + 3, n);
-    kernel_->set_u32(arg_ + 4, s.seed);
-    kernel_->set_u32(arg_ + 5, (uint32_t)kind_);
-    kernel_->set_u32(arg_ + 6, (uint32_t)rr_depth_);
-    kernel_->set_u32(arg_ + 7, nan_period_);
-    kernel_->launch((size_t)s.width * s.height);
-    ctx_.device.download(*out_, host_.data(), host_.size() * sizeof(float4));
+    render_.set_u32(first_sample_slot_, have);
+    render_.set_u32(sample_count_slot_, n);
+    render_.launch((size_t)s.width * s.height);
+    film_->accumulate(n);
     uint32_t rays = 0;
-    ctx_.device.download(*rays_buf_, &rays, sizeof rays);
+    ctx_.device.download(*rays_buf_, &rays, sizeof rays);  // also waits for the launch
     double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    film_.accumulate(host_, n);
     rays_ += rays;
     if (s.adaptive_launches) {
         // grow the launch until it takes about the target time (launch overhead, readback)
@@ -57,16 +60,19 @@ bool CameraIntegrator::iterate() {
     } else {
         chunk_ = std::min(chunk_ * 2, chunk_cap_);
     }
-    return film_.samples_per_pixel() < s.spp;
+    return true;
 }
 
-Image CameraIntegrator::image() const {
-    return Image{film_.width(), film_.height(), film_.mean()};
+bool CameraIntegrator::iterate() {
+    if (done()) return false;
+    pass_.run_next();
+    return !done();
 }
 
 Progress CameraIntegrator::progress() const {
     Progress p;
-    p.spp = film_.samples_per_pixel();
+    p.stage = pass_.current();
+    p.spp = film_->samples_per_pixel();
     p.target_spp = ctx_.settings.spp;
     p.rays = rays_;
     p.fraction = p.target_spp ? (double)p.spp / p.target_spp : 1.0;
@@ -76,14 +82,15 @@ Progress CameraIntegrator::progress() const {
 Image CameraIntegrator::debug_view(int index) {
     if (index == 0) return image();
     const auto& s = ctx_.settings;
-    heatmap_->set_buffer(ctx_.dscene.bind(*heatmap_), *out_);
-    heatmap_->launch((size_t)s.width * s.height);
-    ctx_.device.download(*out_, host_.data(), host_.size() * sizeof(float4));
+    size_t pixels = (size_t)s.width * s.height;
+    heatmap_.launch(pixels);
+    std::vector<float4> visits(pixels);
+    ctx_.device.download(film_->sums(), visits.data(), pixels * sizeof(float4));
     float mx = 1.0f;
-    for (const auto& v : host_) mx = std::max(mx, v.x);
-    Image img{s.width, s.height, std::vector<float>(host_.size() * 3)};
-    for (size_t i = 0; i < host_.size(); ++i) {
-        float t = host_[i].x / mx;  // blue -> red by node visits
+    for (const auto& v : visits) mx = std::max(mx, v.x);
+    Image img{s.width, s.height, std::vector<float>(pixels * 3)};
+    for (size_t i = 0; i < pixels; ++i) {
+        float t = visits[i].x / mx;  // blue -> red by node visits
         img.rgb[3 * i] = t;
         img.rgb[3 * i + 1] = 1.0f - std::abs(2.0f * t - 1.0f);
         img.rgb[3 * i + 2] = 1.0f - t;

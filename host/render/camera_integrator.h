@@ -1,8 +1,11 @@
 // camera_integrator.h - the host side of the integrators that estimate each pixel from
-// independent camera samples: whitted and path (the unbiased reference). Launches render_camera
-// over the film, a few samples per pixel at a time, and folds each launch into the film.
+// independent camera samples: whitted and path (the unbiased reference). Its pass is one stage,
+// render_camera over the film a few samples per pixel at a time, folded into the device film.
 #pragma once
+#include "device_film.h"
 #include "integrator.h"
+#include "pass.h"
+#include "stage.h"
 
 namespace caustic {
 
@@ -13,25 +16,23 @@ public:
     std::string name() const override { return kind_ == Path ? "path" : "whitted"; }
     void prepare() override;
     bool iterate() override;
-    bool done() const override { return film_.samples_per_pixel() >= ctx_.settings.spp; }
-    void reset() override { film_.clear(); rays_ = 0; chunk_ = 1; }
-    Image image() const override;
-    const Film& film() const override { return film_; }
+    bool done() const override { return film_->samples_per_pixel() >= ctx_.settings.spp; }
+    void reset(ResetScope) override { film_->clear(); rays_ = 0; chunk_ = 1; }
+    Image image() const override { return film_->image(); }
     Progress progress() const override;
-    uint64_t discarded_samples() const override { return film_.discarded(); }
+    uint64_t discarded_samples() const override { return film_->discarded(); }
     std::vector<std::string> debug_views() const override { return {"image", "BVH heat map"}; }
     Image debug_view(int index) override;
 private:
+    bool render_chunk();
     RenderContext& ctx_;
     Kind kind_;
-    int rr_depth_ = 5;
-    uint32_t nan_period_ = 0;
-    Film film_;
-    std::unique_ptr<Kernel> kernel_, heatmap_;
-    std::unique_ptr<Buffer> out_, rays_buf_;
-    std::vector<float4> host_;
+    std::unique_ptr<DeviceFilm> film_;
+    Stage render_, heatmap_;
+    Pass pass_;
+    std::unique_ptr<Buffer> rays_buf_;
+    int first_sample_slot_ = 0, sample_count_slot_ = 0;
     uint32_t chunk_ = 1, chunk_cap_ = 1;
-    int arg_ = 0;  // first argument after the scene arrays
     uint64_t rays_ = 0;
 };
 

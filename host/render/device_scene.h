@@ -1,10 +1,11 @@
-// device_scene.h - a GpuScene uploaded to a device, and the kernel program built for its
-// feature mask (one build per feature set per process; the disk cache makes reruns fast).
+// device_scene.h - a GpuScene uploaded to a device: the SceneInfo and the scene arrays of
+// cl/scene_refs.h, bound to a kernel in that file's order.
 #pragma once
-#include <map>
 #include <memory>
+#include <vector>
 
 #include "backend.h"
+#include "program_cache.h"
 #include "scene/gpu_scene.h"
 
 namespace caustic {
@@ -12,32 +13,22 @@ namespace caustic {
 class DeviceScene {
 public:
     DeviceScene(Device& device, const GpuScene& scene);
-    // Binds the scene arrays (SCENE_PARAMS of cl/kernels.cl) as arguments first, first+1, ...;
-    // returns the index of the next argument.
+    // Binds SCENE_PARAMS (cl/scene_refs.h) as arguments first, first+1, ...; returns the index of
+    // the next argument.
     int bind(Kernel& k, int first = 0);
+    static int array_count();  // the SceneInfo and every array: the arguments bind() sets
     Buffer& info() { return *info_; }
-    Buffer& nodes() { return *nodes_; }
-    Buffer& prims() { return *prims_; }
-    Buffer& normals() { return *normals_; }
-    Buffer& shapes() { return *shapes_; }
+    Buffer& nodes() { return *arrays_[0]; }
+    Buffer& prims() { return *arrays_[1]; }
+    Buffer& normals() { return *arrays_[2]; }
+    Buffer& shapes() { return *arrays_[3]; }
     size_t bytes() const { return bytes_; }
     void update_info(const SceneInfo& info);  // e.g. the camera moved
 private:
     Device& device_;
-    std::unique_ptr<Buffer> info_, nodes_, prims_, normals_, shapes_, materials_, lights_, light_cdf_, light_of_prim_;
+    std::unique_ptr<Buffer> info_;
+    std::vector<std::unique_ptr<Buffer>> arrays_;  // in CS_SCENE_ARRAYS order
     size_t bytes_ = 0;
-};
-
-// The kernel programs of one device, one per feature set, built on first use.
-class ProgramCache {
-public:
-    ProgramCache(Device& device, std::string cache_dir) : device_(device), cache_dir_(std::move(cache_dir)) {}
-    Program& get(const std::vector<std::string>& defines);
-    Device& device() { return device_; }
-private:
-    Device& device_;
-    std::string cache_dir_;
-    std::map<std::string, std::unique_ptr<Program>> programs_;
 };
 
 }  // namespace caustic

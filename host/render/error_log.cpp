@@ -1,6 +1,6 @@
 #include "error_log.h"
 
-#include "scene/scene_error.h"
+#include "common/input_error.h"
 
 namespace caustic {
 

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <unistd.h>
 
-#include "scene/scene_error.h"
+#include "common/input_error.h"
 
 namespace caustic {
 namespace fs = std::filesystem;

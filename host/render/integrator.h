@@ -1,7 +1,8 @@
-// integrator.h - the interface every algorithm implements: a short host class that sequences
-// kernel stages (camera pass, photon pass, structure build, gather, accumulate). The CLI, the
-// preview window and the benchmarks drive integrators only through this interface, one
-// iteration at a time, so progressive algorithms (ppm, sppm, ...) plug in like whitted does.
+// integrator.h - the interface every algorithm implements: a short host class that runs its
+// pass as a list of named kernel stages (host/render/pass.h). The CLI, the preview window and the
+// benchmarks drive integrators only through this interface, one bounded chunk of work at a
+// time, so progressive algorithms plug in like whitted does. The algorithms themselves are listed
+// in the registry (algorithms.h).
 #pragma once
 #include <cstdint>
 #include <map>
@@ -9,10 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "algorithms.h"
 #include "backend.h"
 #include "device_scene.h"
-#include "film.h"
 #include "image_io.h"
+#include "program_cache.h"
 #include "scene/gpu_scene.h"
 
 namespace caustic {
@@ -21,7 +23,7 @@ struct RenderSettings {
     std::string algo = "whitted";
     int width = 0, height = 0;
     uint32_t spp = 16;        // whitted, path, pm*, fg1
-    uint64_t photons = 0;     // photon mappers
+    uint64_t photons = 0;     // photon mappers: emitted photon paths (0: the algorithm's default)
     uint32_t passes = 0;      // progressive photon mappers
     uint32_t seed = 0;
     int max_depth = 8;
@@ -37,12 +39,18 @@ struct RenderSettings {
 };
 
 struct Progress {
+    std::string stage;        // the stage that runs next
     uint64_t spp = 0, passes = 0, photons = 0;
     double radius = 0;
     uint64_t rays = 0;
     uint64_t target_spp = 0, target_passes = 0;
-    double fraction = 0;  // of the requested work, 0..1
+    double fraction = 0;      // of the requested work, 0..1
+    std::vector<std::string> notes;  // e.g. photon-map overflow, for the summary
 };
+
+// What a reset throws away: the camera moved (redo the eye-side work), or the scene changed
+// (also rebuild what depends on the lights and geometry, such as photon maps).
+enum class ResetScope { Camera, Scene };
 
 class Integrator {
 public:
@@ -50,13 +58,11 @@ public:
     virtual std::string name() const = 0;
     // Builds kernels and allocates buffers (kernel compilation happens here, untimed).
     virtual void prepare() = 0;
-    // One iteration (one preview frame): a launch of bounded length. False once done.
+    // One bounded chunk of work (one preview frame at most). False once done.
     virtual bool iterate() = 0;
     virtual bool done() const = 0;
-    // Restart accumulation (the camera moved: the scene info was re-uploaded).
-    virtual void reset() = 0;
+    virtual void reset(ResetScope scope) = 0;
     virtual Image image() const = 0;
-    virtual const Film& film() const = 0;
     virtual Progress progress() const = 0;
     virtual uint64_t discarded_samples() const = 0;
     // Debug views this integrator offers (the preview cycles through them).
@@ -72,14 +78,12 @@ struct RenderContext {
     GpuScene& gpu;
     DeviceScene& dscene;
     RenderSettings settings;
+    const AlgorithmInfo& algorithm;
     std::vector<std::string> defines() const;  // feature -D flags (all on when !specialise)
+    Program& program() const { return programs.get(defines()); }
+    int param_int(const std::string& name) const { return caustic::param_int(algorithm, settings.params, name); }
+    double param_float(const std::string& name) const { return caustic::param_float(algorithm, settings.params, name); }
+    int param_choice(const std::string& name) const { return caustic::param_choice(algorithm, settings.params, name); }
 };
-
-// The algorithms by CLI name (hyphens and underscores both accepted); known but not yet
-// implemented ones are a clear usage error.
-std::string canonical_algo(const std::string& name);
-bool algo_implemented(const std::string& canonical);
-std::vector<std::string> known_algos();
-std::unique_ptr<Integrator> make_integrator(RenderContext& ctx);
 
 }  // namespace caustic

@@ -1,5 +1,7 @@
 #include "session.h"
 
+#include "common/input_error.h"
+
 namespace caustic {
 
 RenderSession::RenderSession(const Scene& scene, const RenderSettings& settings, const SessionOptions& options)
@@ -16,17 +18,41 @@ RenderSession::RenderSession(Device& device, const Scene& scene, const RenderSet
 
 RenderSession::~RenderSession() = default;
 
+int resolve_max_depth(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params) {
+    auto it = params.find("max_depth");
+    if (it == params.end()) return algo.default_max_depth;
+    int d = param_int(algo, params, "max_depth");
+    if (d == 0 || d < -1) throw InputError("integrator", 0, "max_depth must be -1 (unlimited) or positive");
+    return d;
+}
+
 void RenderSession::init(const RenderSettings& s, const std::string& cache_dir) {
     auto t0 = std::chrono::steady_clock::now();
     RenderSettings settings = s;
     if (settings.width <= 0) settings.width = scene_.width;
     if (settings.height <= 0) settings.height = scene_.height;
+    const AlgorithmInfo& algo = require_algorithm(settings.algo);
     gpu_ = build_gpu_scene(scene_, settings.width, settings.height, settings.max_depth);
     programs_ = std::make_unique<ProgramCache>(*device_, cache_dir);
     dscene_ = std::make_unique<DeviceScene>(*device_, gpu_);
-    ctx_ = std::make_unique<RenderContext>(RenderContext{*device_, *programs_, scene_, gpu_, *dscene_, settings});
-    integrator_ = make_integrator(*ctx_);
+    ++uploads_;
+    ctx_ = std::make_unique<RenderContext>(RenderContext{*device_, *programs_, scene_, gpu_, *dscene_, settings, algo});
+    integrator_ = algo.make(*ctx_);
     setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void RenderSession::set_integrator(const RenderSettings& s) {
+    RenderSettings settings = s;
+    settings.width = ctx_->settings.width;
+    settings.height = ctx_->settings.height;
+    const AlgorithmInfo& algo = require_algorithm(settings.algo);
+    integrator_.reset();
+    if (gpu_.info.max_depth != settings.max_depth) {  // the only per-algorithm part of the scene
+        gpu_.info.max_depth = settings.max_depth;
+        dscene_->update_info(gpu_.info);
+    }
+    ctx_ = std::make_unique<RenderContext>(RenderContext{*device_, *programs_, scene_, gpu_, *dscene_, settings, algo});
+    integrator_ = algo.make(*ctx_);
 }
 
 void RenderSession::prepare() {
@@ -40,7 +66,7 @@ void RenderSession::set_camera(const SceneCamera& camera) {
     scene_.camera = camera;
     fill_camera(camera, ctx_->settings.width, ctx_->settings.height, gpu_.info);
     dscene_->update_info(gpu_.info);
-    integrator_->reset();
+    integrator_->reset(ResetScope::Camera);
 }
 
 Image render_image(Device& device, const Scene& scene, const RenderSettings& settings, uint64_t* discarded) {

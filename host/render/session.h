@@ -1,5 +1,7 @@
 // session.h - everything one render needs, set up in order: device, scene flattening and BVH,
-// upload, integrator (kernel build). Shared by the CLI, the preview window and the tests.
+// upload, integrator (kernel build). The uploaded scene outlives the integrator: switching the
+// algorithm (the preview's number keys) swaps the integrator only. Shared by the CLI, the
+// preview window and the tests.
 #pragma once
 #include <chrono>
 #include <memory>
@@ -23,6 +25,8 @@ public:
     RenderSession(Device& device, const Scene& scene, const RenderSettings& settings, const std::string& cache_dir);
     ~RenderSession();
     void prepare();  // kernel build (untimed), buffers
+    // A new integrator on the uploaded scene (settings.algo and params may differ); prepare() again.
+    void set_integrator(const RenderSettings& settings);
     Integrator& integrator() { return *integrator_; }
     Device& device() { return *device_; }
     GpuScene& gpu() { return gpu_; }
@@ -31,6 +35,7 @@ public:
     ProgramCache& programs() { return *programs_; }
     std::vector<std::string> defines() const { return ctx_->defines(); }
     void set_camera(const SceneCamera& camera);  // re-uploads the scene info and resets
+    uint64_t scene_uploads() const { return uploads_; }
     double setup_seconds = 0, compile_seconds = 0;
 private:
     void init(const RenderSettings& settings, const std::string& cache_dir);
@@ -42,7 +47,11 @@ private:
     std::unique_ptr<DeviceScene> dscene_;
     std::unique_ptr<RenderContext> ctx_;
     std::unique_ptr<Integrator> integrator_;
+    uint64_t uploads_ = 0;
 };
+
+// The max_depth a render uses: the parameter if given, else the algorithm's default.
+int resolve_max_depth(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params);
 
 // Renders to completion on the test device (or any): the mean image. For tests and tools.
 Image render_image(Device& device, const Scene& scene, const RenderSettings& settings, uint64_t* discarded = nullptr);

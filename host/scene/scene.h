@@ -3,10 +3,11 @@
 #pragma once
 #include <glm/glm.hpp>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
-#include "scene_error.h"
+#include "common/input_error.h"
 
 namespace caustic {
 
@@ -60,6 +61,7 @@ struct Scene {
     int spp = 16;
     std::string integrator = "whitted";
     std::map<std::string, std::string> integrator_params;  // name -> value as written
+    std::set<std::string> default_names;  // the <default>s the file declares (-D may set them)
     SceneCamera camera;
     std::vector<SceneMaterial> materials;
     std::vector<SceneShape> shapes;

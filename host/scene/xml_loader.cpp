@@ -374,6 +374,7 @@ private:
                 std::string name = c.attribute("name").value();
                 if (name.empty() || !c.attribute("value")) fail(f, c, "<default> needs name and value");
                 if (!overrides_.count(name)) defaults_[name] = c.attribute("value").value();
+                scene_.default_names.insert(name);
             } else if (tag == "bsdf") {
                 std::string id = attr(f, c, "id");
                 if (id.empty()) fail(f, c, "a top-level <bsdf> needs an id, to be used by <ref id=\"...\"/>");

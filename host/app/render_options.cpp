@@ -1,22 +1,14 @@
-#include "render_options.h"
+#include "app/render_options.h"
 
 #include <algorithm>
 #include <filesystem>
 
 #include "device/kernel_cache.h"
 #include "render/image_io.h"
-#include "scene/scene_error.h"
+#include "render/session.h"
+#include "common/input_error.h"
 
 namespace caustic {
-int integrator_param_int(const std::map<std::string, std::string>& params, const std::string& key, int def) {
-    auto it = params.find(key);
-    if (it == params.end()) return def;
-    char* e = nullptr;
-    long v = std::strtol(it->second.c_str(), &e, 10);
-    if (it->second.empty() || *e != '\0') throw InputError("integrator", 0, "parameter " + key + "='" + it->second + "' is not an integer");
-    return (int)v;
-}
-
 std::map<std::string, std::string> parse_defines(const std::vector<std::string>& defines) {
     std::map<std::string, std::string> out;
     for (const auto& d : defines) {
@@ -38,20 +30,15 @@ PreparedRender prepare_render(const RenderCommand& cmd) {
     PreparedRender pr;
     pr.scene = load_scene(cmd.scene, defines);
     Scene& scene = pr.scene;
-    // -D keys that are not <default>s set integrator parameters
-    for (const auto& kv : defines) scene.integrator_params[kv.first] = kv.second;
+    // -D keys that are not the file's <default>s set integrator parameters
+    for (const auto& kv : defines)
+        if (!scene.default_names.count(kv.first)) scene.integrator_params[kv.first] = kv.second;
     if (!cmd.camera.empty()) apply_camera_override(scene, cmd.camera);
 
     RenderSettings& settings = pr.settings;
-    settings.algo = canonical_algo(cmd.algo.empty() ? scene.integrator : cmd.algo);
-    auto known = known_algos();
-    if (std::find(known.begin(), known.end(), settings.algo) == known.end() || !algo_implemented(settings.algo)) {
-        std::string list;
-        for (auto& k : known) list += (list.empty() ? "" : ", ") + k;
-        if (std::find(known.begin(), known.end(), settings.algo) == known.end())
-            throw InputError("--algo", 0, "unknown algorithm '" + settings.algo + "' (one of " + list + ")");
-        throw InputError("--algo", 0, "algorithm '" + settings.algo + "' is not implemented yet in this version (available: whitted, path)");
-    }
+    const AlgorithmInfo& algo = require_algorithm(cmd.algo.empty() ? scene.integrator : cmd.algo);
+    settings.algo = algo.name;
+    for (auto& w : check_params(algo, scene.integrator_params)) scene.warnings.push_back(w);
     settings.width = cmd.width > 0 ? cmd.width : scene.width;
     settings.height = cmd.height > 0 ? cmd.height : scene.height;
     if (cmd.width == 0 || cmd.height == 0 || cmd.width < -1 || cmd.height < -1)
@@ -67,9 +54,19 @@ PreparedRender prepare_render(const RenderCommand& cmd) {
     if (cmd.time_limit > 0 && cmd.spp < 0) settings.spp = 1u << 30;  // --time alone: run until the time is up
     settings.seed = cmd.seed;
     // Mitsuba's defaults: the path tracer is unlimited (Russian roulette ends it); whitted stops at 8
-    settings.max_depth = integrator_param_int(scene.integrator_params, "max_depth", settings.algo == "path" ? -1 : 8);
-    if (settings.max_depth == 0 || settings.max_depth < -1)
-        throw InputError("integrator", 0, "max_depth must be -1 (unlimited) or positive");
+    settings.max_depth = resolve_max_depth(algo, scene.integrator_params);
+    if (cmd.photons == 0 || cmd.photons < -1) throw InputError("--photons", 0, "the photon count must be positive");
+    if (cmd.photons > 0) {
+        if (!algo.param("photon_count")) scene.warnings.push_back("warning: --photons is not used by " + algo.name);
+        scene.integrator_params["photon_count"] = std::to_string(cmd.photons);
+        if (cmd.photons > 0xffffffffll) throw InputError("--photons", 0, "at most 4294967295 photons per map");
+    }
+    if (const ParamSpec* pc = algo.param("photon_count")) {
+        auto it = scene.integrator_params.find("photon_count");
+        long long n = std::strtoll((it == scene.integrator_params.end() ? pc->def : it->second).c_str(), nullptr, 10);
+        if (n <= 0 || n > 0xffffffffll) throw InputError("integrator", 0, "photon_count must be 1 .. 4294967295");
+        settings.photons = (uint64_t)n;
+    }
     settings.specialise = !cmd.all_features;
     settings.params = scene.integrator_params;
     if (cmd.error_log.empty() != cmd.reference.empty())

@@ -1,4 +1,4 @@
-// scene_error.h - bad input: names the file, the line (0 when there is none) and the problem.
+// input_error.h - bad input: names the file, the line (0 when there is none) and the problem.
 // The CLI turns it into exit code 2.
 #pragma once
 #include <stdexcept>

@@ -3,7 +3,8 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
-#include "render/render_options.h"
+#include "app/render_options.h"
+#include "render/algorithms.h"
 
 namespace caustic {
 
@@ -12,7 +13,7 @@ inline void add_render_options(CLI::App& app, RenderCommand& rc) {
     app.add_option("-o,--output", rc.outputs, ".exr/.pfm (linear HDR) or .png (tone-mapped); repeatable");
     app.add_option("--backend", rc.backend, "auto | cuda | opencl")->check(CLI::IsMember({"auto", "cuda", "opencl"}));
     app.add_option("--device", rc.device, "index within the backend (see `caustic devices`)");
-    app.add_option("--algo", rc.algo, "path (pt) | whitted | pm | pm_direct | pm_accurate | fg1 | ppm | sppm | pppm");
+    app.add_option("--algo", rc.algo, "one of: " + algorithm_list());
     app.add_option("--spp", rc.spp, "samples per pixel");
     app.add_option("--photons", rc.photons, "photons per pass / in the map");
     app.add_option("--passes", rc.passes, "iterations of the progressive photon mappers");

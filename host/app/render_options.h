@@ -41,10 +41,6 @@ struct PreparedRender {
 // Loads the scene and applies -D, --camera, --algo, --spp, ... Throws InputError.
 PreparedRender prepare_render(const RenderCommand& cmd);
 
-// An integer integrator parameter (max_depth, rr_depth, ...), def when absent; InputError when
-// it is not an integer.
-int integrator_param_int(const std::map<std::string, std::string>& params, const std::string& key, int def);
-
 // -D key=value list -> map; throws InputError on a malformed entry.
 std::map<std::string, std::string> parse_defines(const std::vector<std::string>& defines);
 // --kernel-cache: a folder, "off", or empty for the user cache folder.

@@ -1,0 +1,24 @@
+// program_cache.h - the kernel programs of one device, one per -D set, built on first use and
+// shared by every integrator of the process (the disk cache makes later processes fast).
+#pragma once
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "backend.h"
+
+namespace caustic {
+
+class ProgramCache {
+public:
+    ProgramCache(Device& device, std::string cache_dir) : device_(device), cache_dir_(std::move(cache_dir)) {}
+    Program& get(const std::vector<std::string>& defines);
+    Device& device() { return device_; }
+private:
+    Device& device_;
+    std::string cache_dir_;
+    std::map<std::string, std::unique_ptr<Program>> programs_;
+};
+
+}  // namespace caustic

@@ -1,0 +1,227 @@
+#include "algorithms.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "camera_integrator.h"
+#include "common/input_error.h"
+
+namespace caustic {
+namespace {
+
+using P = ParamSpec;
+
+// The parameters of the photon-map family (pm, pm_direct; later pm_accurate), one table.
+std::vector<ParamSpec> photon_map_params() {
+    return {
+        {"photon_count", P::Int, "262144", "emitted photon paths (--photons sets the same)"},
+        {"k", P::Int, "50", "photons per density estimate (at most knn_max_k)"},
+        {"knn_max_k", P::Int, "128", "compile-time bound of k (the size of the candidate heap)"},
+        {"max_radius", P::Float, "0", "search radius bound; 0: 1/20 of the scene's bounding-box diagonal"},
+        {"structure", P::Choice, "grid", "photon map structure", {"grid", "kdtree", "hashgrid", "brute"}},
+        {"filter", P::Choice, "none", "density estimation kernel", {"none", "cone", "gaussian"}},
+        {"cone_k", P::Float, "1.1", "the cone filter's constant k >= 1"},
+        {"normal_filter", P::Int, "1", "skip photons arriving from behind the query's surface (1) or not (0)"},
+        {"store", P::Choice, "every_hit", "which diffuse hits store a photon", {"every_hit", "absorbed"}},
+        {"flux", P::Choice, "incoming", "stored flux before or after the surface's reflectance", {"incoming", "outgoing"}},
+        {"photon_sampling", P::Choice, "random", "directions at the light and the first diffuse bounce",
+         {"random", "linear"}},
+        {"max_photon_depth", P::Int, "16", "photon path vertices at most"},
+        {"grid_cells", P::Int, "64", "uniform grid cells per dimension (2..512)"},
+        {"grid_expand", P::Choice, "neighbour", "kNN search growth on the grid", {"neighbour", "block"}},
+        {"knn_heap", P::Choice, "on", "max-heap of candidates (on) or a sorted list (off)", {"on", "off"}},
+        {"kd_split_axis", P::Choice, "photons", "longest extent of the node's box or of its photons",
+         {"node", "photons"}},
+        {"kd_split", P::Choice, "median", "where a KD-tree node is split", {"center", "average", "median"}},
+        {"kd_min_leaf", P::Int, "8", "KD-tree leaves hold at most this many photons"},
+        {"kd_max_depth", P::Int, "32", "KD-tree depth bound"},
+        {"kd_range_check", P::Choice, "on", "re-test a popped KD node against the current k-th distance", {"on", "off"}},
+        {"hash_cell", P::Choice, "2r", "hash grid cell side: r (27-cell query) or 2r (8-cell query)", {"r", "2r"}},
+        {"hash_table_size", P::Int, "0", "hash grid buckets; 0: twice the photon count"},
+    };
+}
+
+std::vector<AlgorithmInfo> build_registry() {
+    std::vector<AlgorithmInfo> r;
+    auto camera = [](CameraIntegrator::Kind k) {
+        return [k](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<CameraIntegrator>(ctx, k); };
+    };
+    r.push_back({"whitted", {}, "Whitted ray tracing: direct light, specular reflection and refraction", 8, '1', {},
+                 camera(CameraIntegrator::Whitted)});
+    r.push_back({"path", {"pt"}, "unbiased path tracer with next-event estimation and MIS (the reference)", -1, '2',
+                 {{"rr_depth", P::Int, "5", "first depth at which Russian roulette may end a path"},
+                  {"debug_nan_period", P::Int, "0", "tests only: poison every N-th sample with NaN"}},
+                 camera(CameraIntegrator::Path)});
+    r.push_back({"pm", {"photonmapper"}, "photon map visualised at the first diffuse hit (specular by ray tracing)", 8, '3',
+                 photon_map_params(), nullptr});
+    r.push_back({"pm_direct", {}, "direct light by ray tracing, indirect from the photon map", 8, '4', photon_map_params(),
+                 nullptr});
+    r.push_back({"pm_accurate", {}, "caustic map + final gather (Jensen's accurate mode)", 8, '5', {}, nullptr});
+    r.push_back({"fg1", {}, "one-bounce path tracer compared with final gather", 8, '6', {}, nullptr});
+    r.push_back({"ppm", {}, "progressive photon mapping", 8, '7', {}, nullptr});
+    r.push_back({"sppm", {}, "stochastic progressive photon mapping", 8, '8', {}, nullptr});
+    r.push_back({"pppm", {}, "probabilistic progressive photon mapping", 8, '9', {}, nullptr});
+    r.push_back({"ptracer", {}, "light tracer: light paths connected to the camera", -1, '0', {}, nullptr});
+    return r;
+}
+
+std::string canonical(const std::string& name) {
+    std::string n = name;
+    std::replace(n.begin(), n.end(), '-', '_');
+    std::transform(n.begin(), n.end(), n.begin(), ::tolower);
+    return n;
+}
+
+// Levenshtein distance, for "did you mean".
+size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+    for (size_t i = 1; i <= a.size(); ++i) {
+        cur[0] = i;
+        for (size_t j = 1; j <= b.size(); ++j)
+            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        std::swap(prev, cur);
+    }
+    return prev[b.size()];
+}
+
+const ParamSpec* find_param(const AlgorithmInfo& a, const std::string& name) {
+    for (const auto& p : common_params())
+        if (p.name == name) return &p;
+    return a.param(name);
+}
+
+const ParamSpec& spec_or_throw(const AlgorithmInfo& a, const std::string& name) {
+    const ParamSpec* p = find_param(a, name);
+    if (!p) throw std::logic_error("integrator parameter '" + name + "' is not in the registry entry of " + a.name);
+    return *p;
+}
+
+std::string value_of(const ParamSpec& p, const std::map<std::string, std::string>& params) {
+    auto it = params.find(p.name);
+    return it == params.end() ? p.def : it->second;
+}
+
+void check_value(const std::string& algo, const ParamSpec& p, const std::string& v) {
+    char* e = nullptr;
+    if (p.type == P::Int) {
+        long x = std::strtol(v.c_str(), &e, 10);
+        (void)x;
+        if (v.empty() || *e != '\0') throw InputError("integrator", 0, "parameter " + p.name + "='" + v + "' is not an integer");
+    } else if (p.type == P::Float) {
+        double x = std::strtod(v.c_str(), &e);
+        if (v.empty() || *e != '\0' || !std::isfinite(x))
+            throw InputError("integrator", 0, "parameter " + p.name + "='" + v + "' is not a finite number");
+    } else {
+        if (std::find(p.choices.begin(), p.choices.end(), v) == p.choices.end()) {
+            std::string list;
+            for (const auto& c : p.choices) list += (list.empty() ? "" : ", ") + c;
+            throw InputError("integrator", 0, "parameter " + p.name + "='" + v + "' for " + algo + " is not one of " + list);
+        }
+    }
+}
+
+}  // namespace
+
+const ParamSpec* AlgorithmInfo::param(const std::string& n) const {
+    for (const auto& p : params)
+        if (p.name == n) return &p;
+    return nullptr;
+}
+
+const std::vector<AlgorithmInfo>& algorithms() {
+    static const std::vector<AlgorithmInfo> r = build_registry();
+    return r;
+}
+
+const std::vector<ParamSpec>& common_params() {
+    static const std::vector<ParamSpec> p = {
+        {"max_depth", P::Int, "", "path vertices at most, -1 unlimited (default per algorithm)"},
+    };
+    return p;
+}
+
+const AlgorithmInfo* find_algorithm(const std::string& name) {
+    std::string n = canonical(name);
+    for (const auto& a : algorithms()) {
+        if (a.name == n) return &a;
+        for (const auto& al : a.aliases)
+            if (al == n) return &a;
+    }
+    return nullptr;
+}
+
+std::string algorithm_list(bool implemented_only) {
+    std::string list;
+    for (const auto& a : algorithms()) {
+        if (implemented_only && !a.implemented()) continue;
+        list += (list.empty() ? "" : ", ") + a.name;
+        if (!a.aliases.empty()) list += " (" + a.aliases.front() + ")";
+    }
+    return list;
+}
+
+const AlgorithmInfo& require_algorithm(const std::string& name) {
+    const AlgorithmInfo* a = find_algorithm(name);
+    if (!a) throw InputError("--algo", 0, "unknown algorithm '" + name + "' (one of " + algorithm_list(false) + ")");
+    if (!a->implemented())
+        throw InputError("--algo", 0, "algorithm '" + a->name + "' is not implemented yet in this version (available: " +
+                                          algorithm_list() + ")");
+    return *a;
+}
+
+std::vector<std::string> check_params(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params) {
+    std::vector<std::string> warnings;
+    for (const auto& kv : params) {
+        if (const ParamSpec* p = find_param(algo, kv.first)) {
+            if (!(p->name == "max_depth" && kv.second.empty())) check_value(algo.name, *p, kv.second);
+            continue;
+        }
+        std::vector<std::string> users;
+        for (const auto& a : algorithms())
+            if (a.param(kv.first)) users.push_back(a.name);
+        if (!users.empty()) {
+            std::string list;
+            for (const auto& u : users) list += (list.empty() ? "" : ", ") + u;
+            warnings.push_back("warning: integrator parameter '" + kv.first + "' is read by " + list + ", not by " +
+                               algo.name + ": ignored");
+            continue;
+        }
+        std::string best;
+        size_t best_d = 3;  // suggest only close names
+        auto consider = [&](const std::string& n) {
+            size_t d = edit_distance(kv.first, n);
+            if (d < best_d) { best_d = d; best = n; }
+        };
+        for (const auto& p : common_params()) consider(p.name);
+        for (const auto& a : algorithms())
+            for (const auto& p : a.params) consider(p.name);
+        throw InputError("integrator", 0, "unknown parameter '" + kv.first + "' for " + algo.name +
+                                              (best.empty() ? std::string() : "; did you mean '" + best + "'?"));
+    }
+    return warnings;
+}
+
+int param_int(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params, const std::string& name) {
+    const ParamSpec& p = spec_or_throw(algo, name);
+    std::string v = value_of(p, params);
+    check_value(algo.name, p, v);
+    return (int)std::strtol(v.c_str(), nullptr, 10);
+}
+
+double param_float(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params, const std::string& name) {
+    const ParamSpec& p = spec_or_throw(algo, name);
+    std::string v = value_of(p, params);
+    check_value(algo.name, p, v);
+    return std::strtod(v.c_str(), nullptr);
+}
+
+int param_choice(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params, const std::string& name) {
+    const ParamSpec& p = spec_or_throw(algo, name);
+    std::string v = value_of(p, params);
+    check_value(algo.name, p, v);
+    return (int)(std::find(p.choices.begin(), p.choices.end(), v) - p.choices.begin());
+}
+
+}  // namespace caustic

@@ -1,0 +1,25 @@
+// prefix_sum.h - the host driver of the device's exclusive prefix sum (cl/util/scan.h): chunk
+// sums, a recursive scan of them, and a rescan of each chunk from its offset. Temporary buffers
+// are kept between calls; nothing is read back.
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "backend.h"
+
+namespace caustic {
+
+class PrefixSum {
+public:
+    PrefixSum(Device& device, Program& program);
+    // data[0..n) becomes its exclusive prefix sum; total[0] gets the sum of all n values.
+    void run(Buffer& data, uint32_t n, Buffer& total);
+private:
+    void scan_level(Buffer& data, uint32_t n, Buffer& total, size_t level);
+    Device& device_;
+    std::unique_ptr<Kernel> sums_, apply_, serial_;
+    std::vector<std::unique_ptr<Buffer>> levels_;  // chunk sums of each recursion level
+    std::unique_ptr<Buffer> scratch_total_;
+};
+
+}  // namespace caustic

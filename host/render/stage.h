@@ -1,0 +1,42 @@
+// stage.h - one named entry point of the kernel program, as an integrator runs it: arguments
+// bound by a running index (never hand-numbered positions), launched over a range of items so a
+// long stage can run in chunks. The kernel ends with STAGE_RANGE (cl/stage.h); launch() binds it.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "backend.h"
+#include "device_scene.h"
+
+namespace caustic {
+
+class Stage {
+public:
+    Stage() = default;
+    Stage(Program& program, const std::string& entry_point);
+    bool valid() const { return (bool)kernel_; }
+    const std::string& name() const { return name_; }
+
+    // Append arguments in the kernel's order; each returns its slot, so a value that changes
+    // between launches can be set again with set_*().
+    int scene(DeviceScene& ds);  // SCENE_PARAMS: the SceneInfo and every scene array
+    int buffer(Buffer& b);
+    int u32(uint32_t v);
+    int f32(float v);
+    void set_buffer(int slot, Buffer& b) { kernel_->set_buffer(slot, b); }
+    void set_u32(int slot, uint32_t v) { kernel_->set_u32(slot, v); }
+    void set_f32(int slot, float v) { kernel_->set_f32(slot, v); }
+
+    // Runs items [offset, offset + count).
+    void launch(size_t count, size_t offset = 0);
+    uint64_t launches() const { return launches_; }
+
+private:
+    std::unique_ptr<Kernel> kernel_;
+    std::string name_;
+    int next_ = 0;
+    uint64_t launches_ = 0;
+};
+
+}  // namespace caustic
