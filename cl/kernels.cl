@@ -18,6 +18,12 @@
 #include "materials.h"
 #include "lights.h"
 #include "camera.h"
+#include "photon/photon_types.h"
+#include "photon/photon.h"
+#include "photon/trace.h"
+#include "photon/grid.h"
+#include "photon/knn.h"
+#include "photon/estimate.h"
 #include "integrators/direct.h"
 #include "integrators/whitted.h"
 #include "integrators/path.h"
@@ -33,28 +39,50 @@ CS_INLINE Ray pixel_sample_ray(SceneInfo sc, uint32_t pixel, RngStream rs) {
 #define INTEGRATOR_WHITTED 0u
 #define INTEGRATOR_PATH 1u
 
-/* The per-pixel-sample integrators (whitted, path): sample_count samples per pixel from
-   sample_begin; out = (sum of radiance, number of discarded non-finite samples) per pixel,
-   folded into the film by film_accumulate. ray_count gets the rays traced. Items: pixels. */
+/* The loop of every per-pixel-sample integrator: sample_count samples of pixel id from
+   sample_begin, each RADIANCE(r, rs) of camera ray r with stream rs; out[id] = (sum of the finite,
+   non-negative radiance, number of discarded samples), folded into the film by film_accumulate. */
+#define PIXEL_SAMPLES(RADIANCE)                                                                  \
+    float3 sum = f3s(0.0f);                                                                      \
+    float discarded = 0.0f;                                                                      \
+    uint32_t rays = 0;                                                                           \
+    for (uint32_t s = sample_begin; s < sample_begin + sample_count; ++s) {                      \
+        RngStream rs = rng_stream(seed, id, s);                                                  \
+        Ray r = pixel_sample_ray(sc, id, rs);                                                    \
+        float3 L = RADIANCE;                                                                     \
+        if (f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f) sum += L;             \
+        else discarded += 1.0f;                                                                  \
+    }                                                                                            \
+    out[id] = f4(sum, discarded);                                                                \
+    cs_atomic_add_u32(ray_count, rays)
+
+/* whitted and path. ray_count gets the rays traced. Items: pixels. */
 CS_KERNEL render_camera(SCENE_PARAMS, CS_GLOBAL float4 *out, CS_GLOBAL uint32_t *ray_count,
                         uint32_t sample_begin, uint32_t sample_count, uint32_t seed, uint32_t integrator,
                         int rr_depth, uint32_t nan_period, STAGE_RANGE) {
     STAGE_ITEM(id);
     SceneInfo sc = *info;
     SceneRefs sr = SCENE_REFS;
-    float3 sum = f3s(0.0f);
-    float discarded = 0.0f;
-    uint32_t rays = 0;
-    for (uint32_t s = sample_begin; s < sample_begin + sample_count; ++s) {
-        RngStream rs = rng_stream(seed, id, s);
-        Ray r = pixel_sample_ray(sc, id, rs);
-        float3 L = integrator == INTEGRATOR_PATH ? path_radiance(sr, sc, r, rs, &rays, sc.max_depth, rr_depth, nan_period)
-                                                 : whitted_radiance(sr, sc, r, rs, &rays);
-        if (f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f) sum += L;
-        else discarded += 1.0f;
+    PIXEL_SAMPLES(integrator == INTEGRATOR_PATH ? path_radiance(sr, sc, r, rs, &rays, sc.max_depth, rr_depth, nan_period)
+                                                : whitted_radiance(sr, sc, r, rs, &rays));
+}
+
+/* pm (mode DIFFUSE_PHOTONS) and pm_direct (DIFFUSE_DIRECT_PHOTONS): the photon map read at the
+   diffuse hits of the eye's specular tree. Items: pixels. */
+CS_KERNEL photon_map_gather(SCENE_PARAMS, CS_GLOBAL const Photon *photons, CS_GLOBAL const uint32_t *cell_start,
+                            CS_GLOBAL const uint32_t *counters, CS_GLOBAL const PhotonMapInfo *map_info,
+                            CS_GLOBAL float4 *out, CS_GLOBAL uint32_t *ray_count, uint32_t sample_begin,
+                            uint32_t sample_count, uint32_t seed, uint32_t mode, STAGE_RANGE) {
+    STAGE_ITEM(id);
+    SceneInfo sc = *info;
+    SceneRefs sr = SCENE_REFS;
+    PhotonMapRefs pm;
+    pm.photons = photons; pm.cell_start = cell_start; pm.counters = counters; pm.info = *map_info;
+    if (mode == DIFFUSE_PHOTONS) {
+        PIXEL_SAMPLES(specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_PHOTONS, pm));
+    } else {
+        PIXEL_SAMPLES(specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_DIRECT_PHOTONS, pm));
     }
-    out[id] = f4(sum, discarded);
-    cs_atomic_add_u32(ray_count, rays);
 }
 
 /* ---- ray-throughput benchmark stages (no shading) ---- */
@@ -127,6 +155,20 @@ CS_KERNEL bvh_heatmap(SCENE_PARAMS, CS_GLOBAL float4 *out, STAGE_RANGE) {
     out[id] = MAKE_FLOAT4((float)steps, 0.0f, 0.0f, 0.0f);
 }
 
+/* kNN probe for the tests: the k nearest photons of each query (normal in normals[i]); out_d2
+   gets their squared distances (in heap or list order, KNN_MAX_K per query), out_n how many. */
+CS_KERNEL knn_probe(CS_GLOBAL const Photon *photons, CS_GLOBAL const uint32_t *cell_start, CS_GLOBAL const uint32_t *counters,
+                    CS_GLOBAL const PhotonMapInfo *map_info, CS_GLOBAL const float4 *queries, CS_GLOBAL const float4 *normals,
+                    CS_GLOBAL float *out_d2, CS_GLOBAL uint32_t *out_n, STAGE_RANGE) {
+    STAGE_ITEM(i);
+    PhotonMapRefs pm;
+    pm.photons = photons; pm.cell_start = cell_start; pm.counters = counters; pm.info = *map_info;
+    Knn q;
+    knn_search(pm, &q, f3(queries[i]), f3(normals[i]));
+    for (uint32_t j = 0; j < q.n; ++j) out_d2[i * (uint32_t)KNN_MAX_K + j] = q.d2[j];
+    out_n[i] = q.n;
+}
+
 /* Sizes of the host-shared structs as this compiler lays them out (checked against the host). */
 CS_KERNEL layout_probe(CS_GLOBAL uint32_t *out) {
     if (cs_global_id() != 0u) return;
@@ -139,6 +181,10 @@ CS_KERNEL layout_probe(CS_GLOBAL uint32_t *out) {
     out[6] = (uint32_t)sizeof(SceneInfo);
     out[7] = (uint32_t)sizeof(Hit);
     out[8] = (uint32_t)sizeof(RayRecord);
+    out[9] = (uint32_t)sizeof(Photon);
+    out[10] = (uint32_t)sizeof(PhotonEmitter);
+    out[11] = (uint32_t)sizeof(PhotonTraceParams);
+    out[12] = (uint32_t)sizeof(PhotonMapInfo);
 }
 
 /* Sampling probes for the chi-square tests, run on the device: n samples of one routine.

@@ -10,7 +10,14 @@
 
 #include "render/session.h"
 #include "scene/gpu_scene.h"
+#include "common/prelude_cpp.h"
+#include "cl/math.h"
+#include "cl/photon/photon_types.h"
+#include "cl/photon/photon.h"
 #include "test_support.h"
+#include "cl/math.h"
+#include "cl/photon/photon_types.h"
+#include "cl/photon/photon.h"
 
 using namespace caustic;
 
@@ -293,6 +300,10 @@ TEST_CASE("host and device agree on the layout of shared structs", "[kernels]") 
     CHECK(sizes[6] == sizeof(SceneInfo));
     CHECK(sizes[7] == sizeof(Hit));
     CHECK(sizes[8] == sizeof(RayRecord));
+    CHECK(sizes[9] == sizeof(Photon));
+    CHECK(sizes[10] == sizeof(PhotonEmitter));
+    CHECK(sizes[11] == sizeof(PhotonTraceParams));
+    CHECK(sizes[12] == sizeof(PhotonMapInfo));
 }
 
 TEST_CASE("compiled kernels are cached on disk and reused", "[kernels]") {

@@ -1,6 +1,11 @@
 /* whitted.h - Whitted-style ray tracing: emission seen directly or through specular chains,
-   direct light at diffuse surfaces, and every specular lobe followed (reflection and refraction
-   both), depth-first through an explicit stack. */
+   every specular lobe followed (reflection and refraction both), depth-first through an
+   explicit stack, and at each diffuse part an estimate chosen by the caller:
+     DIFFUSE_DIRECT       direct light by light sampling (whitted)
+     DIFFUSE_PHOTONS      the photon map's radiance estimate, direct light included (pm)
+     DIFFUSE_DIRECT_PHOTONS  direct light sampled, indirect from a map without direct photons
+                             (pm_direct)
+   The mode is a constant at each call site, so each entry point compiles only its own branch. */
 #ifndef CS_WHITTED_H
 #define CS_WHITTED_H
 
@@ -14,7 +19,12 @@ typedef struct {
     uint32_t key;   /* which branch of the specular tree: selects an independent rng stream */
 } WhittedEntry;
 
-CS_INLINE float3 whitted_radiance(SceneRefs sr, SceneInfo info, Ray camera, RngStream rs, uint32_t *rays) {
+#define DIFFUSE_DIRECT 0
+#define DIFFUSE_PHOTONS 1
+#define DIFFUSE_DIRECT_PHOTONS 2
+
+CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera, RngStream rs, uint32_t *rays,
+                                        int diffuse_mode, PhotonMapRefs pm) {
     int max_depth = info.max_depth < 0 ? WHITTED_MAX_DEPTH : i_min(info.max_depth, WHITTED_MAX_DEPTH);
     WhittedEntry stack[WHITTED_STACK];
     int top = 0;
@@ -45,8 +55,14 @@ CS_INLINE float3 whitted_radiance(SceneRefs sr, SceneInfo info, Ray camera, RngS
         Material m = sr.materials[sh.material];
         Scattering sc = material_scatter(m, s, wo, 1);
         if (!f3_is_black(sc.diffuse)) {
-            float3 E = direct_irradiance(sr, info, s, sc.n, brs, e.depth - 1, rays);
-            L += e.throughput * sc.diffuse * E * CS_INV_PI;
+            if (diffuse_mode != DIFFUSE_PHOTONS) {
+                float3 E = direct_irradiance(sr, info, s, sc.n, brs, e.depth - 1, rays);
+                L += e.throughput * sc.diffuse * E * CS_INV_PI;
+            }
+            if (diffuse_mode != DIFFUSE_DIRECT) {
+                uint32_t found;
+                L += e.throughput * photon_radiance(pm, s.p, sc.n, sc.diffuse, &found);
+            }
         }
         for (int i = sc.count - 1; i >= 0; --i) {
             float3 t = e.throughput * sc.lobe[i].weight;
@@ -59,6 +75,12 @@ CS_INLINE float3 whitted_radiance(SceneRefs sr, SceneInfo info, Ray camera, RngS
         }
     }
     return L;
+}
+
+CS_INLINE float3 whitted_radiance(SceneRefs sr, SceneInfo info, Ray camera, RngStream rs, uint32_t *rays) {
+    PhotonMapRefs none;
+    none.photons = 0; none.cell_start = 0; none.counters = 0;
+    return specular_tree_radiance(sr, info, camera, rs, rays, DIFFUSE_DIRECT, none);
 }
 
 #endif

@@ -14,6 +14,7 @@
 
 struct float3 { float x, y, z; };
 struct alignas(16) float4 { float x, y, z, w; };
+struct alignas(8) uint2 { uint32_t x, y; };
 
 #define MAKE_FLOAT3(a, b, c) (float3{(float)(a), (float)(b), (float)(c)})
 #define MAKE_FLOAT4(a, b, c, d) (float4{(float)(a), (float)(b), (float)(c), (float)(d)})
@@ -49,4 +50,4 @@ inline float3 normalize(float3 a) { return a * (1.0f / length(a)); }
 inline float3 fabs(float3 a) { return {std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)}; }
 inline float3 fmin(float3 a, float3 b) { return {std::fmin(a.x, b.x), std::fmin(a.y, b.y), std::fmin(a.z, b.z)}; }
 inline float3 fmax(float3 a, float3 b) { return {std::fmax(a.x, b.x), std::fmax(a.y, b.y), std::fmax(a.z, b.z)}; }
-using std::sqrt; using std::fabs; using std::cos; using std::sin; using std::acos; using std::fmin; using std::fmax;
+using std::sqrt; using std::fabs; using std::floor; using std::ceil; using std::exp; using std::abs; using std::cos; using std::sin; using std::acos; using std::fmin; using std::fmax;

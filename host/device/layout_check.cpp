@@ -5,6 +5,9 @@
 
 #include "common/prelude_cpp.h"
 #include "cl/types.h"
+#include "cl/photon/photon_types.h"
+#include "cl/math.h"
+#include "cl/photon/photon.h"
 
 static_assert(sizeof(float4) == 16 && alignof(float4) == 16, "float4 must be 16 bytes, 16-aligned");
 static_assert(sizeof(BvhNode) == 64, "BvhNode");
@@ -16,3 +19,7 @@ static_assert(sizeof(Light) == 80 && offsetof(Light, position) == 16, "Light");
 static_assert(sizeof(SceneInfo) == 9 * 16 + 48 && offsetof(SceneInfo, width) == 144, "SceneInfo");
 static_assert(sizeof(Hit) == 16, "Hit");
 static_assert(sizeof(RayRecord) == 32, "RayRecord");
+static_assert(sizeof(Photon) == 20, "Photon: the 20-byte record");
+static_assert(sizeof(PhotonEmitter) == 32 && offsetof(PhotonEmitter, first) == 16, "PhotonEmitter");
+static_assert(sizeof(PhotonTraceParams) == 64 && offsetof(PhotonTraceParams, scene_centre) == 32, "PhotonTraceParams");
+static_assert(sizeof(PhotonMapInfo) == 64 && offsetof(PhotonMapInfo, k) == 32, "PhotonMapInfo");

@@ -6,6 +6,7 @@
 
 #include "camera_integrator.h"
 #include "common/input_error.h"
+#include "photon_map_integrator.h"
 
 namespace caustic {
 namespace {
@@ -17,9 +18,9 @@ std::vector<ParamSpec> photon_map_params() {
     return {
         {"photon_count", P::Int, "262144", "emitted photon paths (--photons sets the same)"},
         {"k", P::Int, "50", "photons per density estimate (at most knn_max_k)"},
-        {"knn_max_k", P::Int, "128", "compile-time bound of k (the size of the candidate heap)"},
+        {"knn_max_k", P::Int, "64", "compile-time bound of k (the size of the candidate heap)"},
         {"max_radius", P::Float, "0", "search radius bound; 0: 1/20 of the scene's bounding-box diagonal"},
-        {"structure", P::Choice, "grid", "photon map structure", {"grid", "kdtree", "hashgrid", "brute"}},
+        {"structure", P::Choice, "grid", "photon map structure (kdtree and hashgrid: not yet)", {"grid", "brute"}},
         {"filter", P::Choice, "none", "density estimation kernel", {"none", "cone", "gaussian"}},
         {"cone_k", P::Float, "1.1", "the cone filter's constant k >= 1"},
         {"normal_filter", P::Int, "1", "skip photons arriving from behind the query's surface (1) or not (0)"},
@@ -27,18 +28,10 @@ std::vector<ParamSpec> photon_map_params() {
         {"flux", P::Choice, "incoming", "stored flux before or after the surface's reflectance", {"incoming", "outgoing"}},
         {"photon_sampling", P::Choice, "random", "directions at the light and the first diffuse bounce",
          {"random", "linear"}},
-        {"max_photon_depth", P::Int, "16", "photon path vertices at most"},
+        {"max_photon_depth", P::Int, "32", "photon path vertices at most (1..64)"},
         {"grid_cells", P::Int, "64", "uniform grid cells per dimension (2..512)"},
         {"grid_expand", P::Choice, "neighbour", "kNN search growth on the grid", {"neighbour", "block"}},
         {"knn_heap", P::Choice, "on", "max-heap of candidates (on) or a sorted list (off)", {"on", "off"}},
-        {"kd_split_axis", P::Choice, "photons", "longest extent of the node's box or of its photons",
-         {"node", "photons"}},
-        {"kd_split", P::Choice, "median", "where a KD-tree node is split", {"center", "average", "median"}},
-        {"kd_min_leaf", P::Int, "8", "KD-tree leaves hold at most this many photons"},
-        {"kd_max_depth", P::Int, "32", "KD-tree depth bound"},
-        {"kd_range_check", P::Choice, "on", "re-test a popped KD node against the current k-th distance", {"on", "off"}},
-        {"hash_cell", P::Choice, "2r", "hash grid cell side: r (27-cell query) or 2r (8-cell query)", {"r", "2r"}},
-        {"hash_table_size", P::Int, "0", "hash grid buckets; 0: twice the photon count"},
     };
 }
 
@@ -54,9 +47,9 @@ std::vector<AlgorithmInfo> build_registry() {
                   {"debug_nan_period", P::Int, "0", "tests only: poison every N-th sample with NaN"}},
                  camera(CameraIntegrator::Path)});
     r.push_back({"pm", {"photonmapper"}, "photon map visualised at the first diffuse hit (specular by ray tracing)", 8, '3',
-                 photon_map_params(), nullptr});
+                 photon_map_params(), make_photon_map_integrator(PhotonMapMode::Global)});
     r.push_back({"pm_direct", {}, "direct light by ray tracing, indirect from the photon map", 8, '4', photon_map_params(),
-                 nullptr});
+                 make_photon_map_integrator(PhotonMapMode::Direct)});
     r.push_back({"pm_accurate", {}, "caustic map + final gather (Jensen's accurate mode)", 8, '5', {}, nullptr});
     r.push_back({"fg1", {}, "one-bounce path tracer compared with final gather", 8, '6', {}, nullptr});
     r.push_back({"ppm", {}, "progressive photon mapping", 8, '7', {}, nullptr});

@@ -1,10 +1,10 @@
 // camera_integrator.h - the host side of the integrators that estimate each pixel from
 // independent camera samples: whitted and path (the unbiased reference). Its pass is one stage,
-// render_camera over the film a few samples per pixel at a time, folded into the device film.
+// render_camera, run by a PixelSampler.
 #pragma once
-#include "device_film.h"
 #include "integrator.h"
 #include "pass.h"
+#include "pixel_sampler.h"
 #include "stage.h"
 
 namespace caustic {
@@ -16,24 +16,19 @@ public:
     std::string name() const override { return kind_ == Path ? "path" : "whitted"; }
     void prepare() override;
     bool iterate() override;
-    bool done() const override { return film_->samples_per_pixel() >= ctx_.settings.spp; }
-    void reset(ResetScope) override { film_->clear(); rays_ = 0; chunk_ = 1; }
-    Image image() const override { return film_->image(); }
+    bool done() const override { return sampler_->done(); }
+    void reset(ResetScope) override { sampler_->reset(); }
+    Image image() const override { return sampler_->film().image(); }
     Progress progress() const override;
-    uint64_t discarded_samples() const override { return film_->discarded(); }
+    uint64_t discarded_samples() const override { return sampler_->film().discarded(); }
     std::vector<std::string> debug_views() const override { return {"image", "BVH heat map"}; }
     Image debug_view(int index) override;
 private:
-    bool render_chunk();
     RenderContext& ctx_;
     Kind kind_;
-    std::unique_ptr<DeviceFilm> film_;
+    std::unique_ptr<PixelSampler> sampler_;
     Stage render_, heatmap_;
     Pass pass_;
-    std::unique_ptr<Buffer> rays_buf_;
-    int first_sample_slot_ = 0, sample_count_slot_ = 0;
-    uint32_t chunk_ = 1, chunk_cap_ = 1;
-    uint64_t rays_ = 0;
 };
 
 }  // namespace caustic

@@ -1,0 +1,85 @@
+/* grid.h - the uniform grid over a point set (photons now, hit points later): cubic cells, built
+   on the device by a counting sort. Stages, in order:
+     grid_count       cell of every point, points per cell (atomic counts)
+     (prefix sum)     cell_start = exclusive scan of the counts (cl/util/scan.h)
+     grid_scatter     every point's index into its cell's range
+     grid_sort_cells  each cell's indices ordered by the points' keys, so the result does not depend
+                      on the order the atomics ran in (same seed, same image)
+   The number of points is read on the device (counters[0], clipped to the capacity), so the
+   build needs no read-back. */
+#ifndef CS_GRID_H
+#define CS_GRID_H
+
+CS_INLINE uint32_t point_count(CS_GLOBAL const uint32_t *counters, uint32_t capacity) {
+    uint32_t n = counters[0];
+    return n < capacity ? n : capacity;
+}
+
+CS_INLINE int grid_axis_cell(float x, float lo, float inv_cell, uint32_t dim) {
+    int c = (int)floor((x - lo) * inv_cell);
+    return i_max(0, i_min(c, (int)dim - 1));
+}
+
+CS_INLINE uint32_t grid_cell_index(PhotonMapInfo g, int cx, int cy, int cz) {
+    return ((uint32_t)cz * g.dim_y + (uint32_t)cy) * g.dim_x + (uint32_t)cx;
+}
+
+CS_INLINE uint32_t grid_cell_of(PhotonMapInfo g, float3 p) {
+    return grid_cell_index(g, grid_axis_cell(p.x, g.lo.x, g.inv_cell, g.dim_x), grid_axis_cell(p.y, g.lo.y, g.inv_cell, g.dim_y),
+                           grid_axis_cell(p.z, g.lo.z, g.inv_cell, g.dim_z));
+}
+
+CS_KERNEL grid_count(CS_GLOBAL const PhotonMapInfo *info, CS_GLOBAL const float4 *points, CS_GLOBAL const uint32_t *counters,
+                     CS_GLOBAL uint32_t *cell_of, CS_GLOBAL uint32_t *cell_counts, STAGE_RANGE) {
+    STAGE_ITEM(i);
+    PhotonMapInfo g = *info;
+    if (i >= point_count(counters, g.capacity)) return;
+    uint32_t c = grid_cell_of(g, f3(points[i]));
+    cell_of[i] = c;
+    atomic_inc_u32(cell_counts + c);
+}
+
+CS_KERNEL grid_scatter(CS_GLOBAL const PhotonMapInfo *info, CS_GLOBAL const uint32_t *counters, CS_GLOBAL const uint32_t *cell_of,
+                       CS_GLOBAL const uint32_t *cell_start, CS_GLOBAL uint32_t *cell_fill, CS_GLOBAL uint32_t *order,
+                       STAGE_RANGE) {
+    STAGE_ITEM(i);
+    if (i >= point_count(counters, info->capacity)) return;
+    uint32_t c = cell_of[i];
+    order[cell_start[c] + atomic_inc_u32(cell_fill + c)] = i;
+}
+
+/* Insertion sort of one cell's indices by key (the points' w bits): cells hold few points. */
+CS_KERNEL grid_sort_cells(CS_GLOBAL const PhotonMapInfo *info, CS_GLOBAL const uint32_t *cell_start,
+                          CS_GLOBAL const float4 *points, CS_GLOBAL uint32_t *order, STAGE_RANGE) {
+    STAGE_ITEM(c);
+    if (c >= info->num_cells) return;
+    uint32_t begin = cell_start[c], end = cell_start[c + 1u];
+    for (uint32_t j = begin + 1u; j < end; ++j) {
+        uint32_t v = order[j];
+        uint32_t key = cs_as_uint(points[v].w);
+        uint32_t m = j;
+        while (m > begin && cs_as_uint(points[order[m - 1u]].w) > key) {
+            order[m] = order[m - 1u];
+            --m;
+        }
+        order[m] = v;
+    }
+}
+
+/* The photons in grid order: sorted[j] = the photon of order[j], as a 20-byte record. */
+CS_KERNEL photon_reorder(CS_GLOBAL const PhotonMapInfo *info, CS_GLOBAL const uint32_t *counters, CS_GLOBAL const uint32_t *order,
+                         CS_GLOBAL const float4 *points, CS_GLOBAL const uint2 *payload, CS_GLOBAL Photon *sorted,
+                         STAGE_RANGE) {
+    STAGE_ITEM(j);
+    if (j >= point_count(counters, info->capacity)) return;
+    uint32_t i = order[j];
+    float4 p = points[i];
+    uint2 pl = payload[i];
+    Photon ph;
+    ph.x = p.x; ph.y = p.y; ph.z = p.z;
+    ph.flux = pl.x;
+    ph.dir_flags = pl.y;
+    sorted[j] = ph;
+}
+
+#endif

@@ -1,0 +1,137 @@
+/* knn.h - the k nearest photons of a query point, within a maximum radius: candidates kept in a
+   max-heap (the farthest on top, replaced in O(log k)) or, for the source's comparison, a sorted
+   list; searched on the uniform grid ring by ring of neighbouring cells (the source's "parallel
+   range expansion") or by growing a cube of cells from scratch, or over every photon (the
+   reference). Photons arriving from behind the query's surface can be skipped (normal filter). */
+#ifndef CS_KNN_H
+#define CS_KNN_H
+
+#ifndef KNN_MAX_K
+#define KNN_MAX_K 64
+#endif
+
+/* A photon map as the lookups see it. */
+typedef struct {
+    CS_GLOBAL const Photon *photons;     /* in grid order */
+    CS_GLOBAL const uint32_t *cell_start; /* num_cells + 1 entries */
+    CS_GLOBAL const uint32_t *counters;   /* [0]: photons stored (may exceed the capacity) */
+    PhotonMapInfo info;
+} PhotonMapRefs;
+
+typedef struct {
+    float d2[KNN_MAX_K];
+    uint32_t idx[KNN_MAX_K];
+    uint32_t n, k;
+    int heap;
+} Knn;
+
+CS_INLINE void knn_init(Knn *q, uint32_t k, int heap) {
+    q->n = 0u;
+    q->k = k < (uint32_t)KNN_MAX_K ? k : (uint32_t)KNN_MAX_K;
+    if (q->k == 0u) q->k = 1u;
+    q->heap = heap;
+}
+/* The squared distance a candidate must beat: the k-th so far, or the search radius. */
+CS_INLINE float knn_bound(const Knn *q, float max_r2) {
+    if (q->n < q->k) return max_r2;
+    return q->heap ? q->d2[0] : q->d2[q->n - 1u];
+}
+
+CS_INLINE void knn_insert(Knn *q, float d2, uint32_t idx) {
+    if (q->heap) {
+        uint32_t i;
+        if (q->n < q->k) {
+            i = q->n++;
+            while (i > 0u) { /* sift up */
+                uint32_t p = (i - 1u) >> 1;
+                if (q->d2[p] >= d2) break;
+                q->d2[i] = q->d2[p]; q->idx[i] = q->idx[p];
+                i = p;
+            }
+        } else {
+            i = 0u;
+            for (;;) { /* replace the root, sift down */
+                uint32_t c = 2u * i + 1u;
+                if (c >= q->n) break;
+                if (c + 1u < q->n && q->d2[c + 1u] > q->d2[c]) ++c;
+                if (q->d2[c] <= d2) break;
+                q->d2[i] = q->d2[c]; q->idx[i] = q->idx[c];
+                i = c;
+            }
+        }
+        q->d2[i] = d2; q->idx[i] = idx;
+        return;
+    }
+    /* sorted list, nearest first */
+    uint32_t m = q->n < q->k ? q->n++ : q->n - 1u;
+    while (m > 0u && q->d2[m - 1u] > d2) {
+        q->d2[m] = q->d2[m - 1u]; q->idx[m] = q->idx[m - 1u];
+        --m;
+    }
+    q->d2[m] = d2; q->idx[m] = idx;
+}
+
+CS_INLINE void knn_scan(PhotonMapRefs pm, Knn *q, float3 x, float3 n, uint32_t begin, uint32_t end) {
+    int normal_filter = (pm.info.flags & MAP_NORMAL_FILTER) != 0u;
+    for (uint32_t j = begin; j < end; ++j) {
+        Photon ph = pm.photons[j];
+        float3 d = photon_position(ph) - x;
+        float d2 = dot(d, d);
+        if (d2 >= knn_bound(q, pm.info.max_radius2)) continue;
+        if (normal_filter && dot(unpack_direction(ph.dir_flags & 0xffffu), n) <= 0.0f) continue;
+        knn_insert(q, d2, j);
+    }
+}
+
+/* Squared distance from x to cell (cx, cy, cz)'s box. */
+CS_INLINE float cell_distance2(PhotonMapInfo g, float3 x, int cx, int cy, int cz) {
+    float c = g.lo.w;
+    float3 lo = MAKE_FLOAT3(g.lo.x + (float)cx * c, g.lo.y + (float)cy * c, g.lo.z + (float)cz * c);
+    float dx = f_max(f_max(lo.x - x.x, x.x - (lo.x + c)), 0.0f);
+    float dy = f_max(f_max(lo.y - x.y, x.y - (lo.y + c)), 0.0f);
+    float dz = f_max(f_max(lo.z - x.z, x.z - (lo.z + c)), 0.0f);
+    return dx * dx + dy * dy + dz * dz;
+}
+
+CS_INLINE void knn_cell(PhotonMapRefs pm, Knn *q, float3 x, float3 n, int cx, int cy, int cz) {
+    PhotonMapInfo g = pm.info;
+    if (cx < 0 || cy < 0 || cz < 0 || cx >= (int)g.dim_x || cy >= (int)g.dim_y || cz >= (int)g.dim_z) return;
+    if (cell_distance2(g, x, cx, cy, cz) >= knn_bound(q, g.max_radius2)) return;
+    uint32_t c = grid_cell_index(g, cx, cy, cz);
+    knn_scan(pm, q, x, n, pm.cell_start[c], pm.cell_start[c + 1u]);
+}
+
+CS_INLINE void knn_grid(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
+    PhotonMapInfo g = pm.info;
+    int cx = grid_axis_cell(x.x, g.lo.x, g.inv_cell, g.dim_x);
+    int cy = grid_axis_cell(x.y, g.lo.y, g.inv_cell, g.dim_y);
+    int cz = grid_axis_cell(x.z, g.lo.z, g.inv_cell, g.dim_z);
+    /* every photon closer than r cells plus x's distance to its own cell's faces has been seen
+       once rings 0..r are searched */
+    float fx = (x.x - g.lo.x) * g.inv_cell - (float)cx, fy = (x.y - g.lo.y) * g.inv_cell - (float)cy,
+          fz = (x.z - g.lo.z) * g.inv_cell - (float)cz;
+    float inner = f_max(0.0f, f_min(f_min(f_min(fx, 1.0f - fx), f_min(fy, 1.0f - fy)), f_min(fz, 1.0f - fz))) * g.lo.w;
+    int dmax = i_max((int)g.dim_x, i_max((int)g.dim_y, (int)g.dim_z));
+    int rmax = i_min((int)ceil(sqrt(g.max_radius2) * g.inv_cell) + 1, dmax);
+    int block = (g.flags & MAP_EXPAND_BLOCK) != 0u;
+    for (int r = 0; r <= rmax; ++r) {
+        if (block) q->n = 0u; /* the cube is searched again from scratch */
+        for (int dz = -r; dz <= r; ++dz)
+            for (int dy = -r; dy <= r; ++dy)
+                for (int dx = -r; dx <= r; ++dx) {
+                    int ring = i_max(abs(dx), i_max(abs(dy), abs(dz)));
+                    if (!block && ring != r) continue;
+                    knn_cell(pm, q, x, n, cx + dx, cy + dy, cz + dz);
+                }
+        float reach = (float)r * g.lo.w + inner;
+        if (reach * reach >= knn_bound(q, g.max_radius2)) break;
+    }
+}
+
+CS_INLINE void knn_search(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
+    knn_init(q, pm.info.k, (pm.info.flags & MAP_HEAP) != 0u);
+    if (pm.info.flags & MAP_BRUTE) knn_scan(pm, q, x, n, 0u, point_count(pm.counters, pm.info.capacity));
+    else knn_grid(pm, q, x, n);
+}
+
+#endif

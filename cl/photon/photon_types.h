@@ -1,0 +1,45 @@
+/* photon_types.h - the host-shared structs of the photon passes (scalars and float4 only). */
+#ifndef CS_PHOTON_TYPES_H
+#define CS_PHOTON_TYPES_H
+
+/* One emitter of photons: a light, or the environment (light = -1). Photon paths
+   [first, next emitter's first) leave it, each carrying flux = its RGB power / its photon count,
+   so every light emits exactly its power whatever the count (the stratified choice). */
+typedef struct {
+    float4 flux;
+    uint32_t first;
+    int light;
+    uint32_t pad0, pad1;
+} PhotonEmitter;
+
+/* Photon-tracing parameters of one pass. */
+#define TRACE_STORE_DIRECT (1u << 0)      /* store photons at their first hit (pm; not pm_direct) */
+#define TRACE_STORE_ABSORBED (1u << 1)    /* store only where Russian roulette absorbs */
+#define TRACE_CAUSTIC_ONLY (1u << 2)      /* store only L S+ D photons (the caustic map) */
+#define TRACE_LINEAR_SAMPLING (1u << 3)   /* fixed stratified directions at the light and 1st bounce */
+#define TRACE_FLUX_OUTGOING (1u << 4)     /* store flux times the surface's diffuse reflectance */
+typedef struct {
+    uint32_t num_paths, num_emitters, capacity, flags;
+    uint32_t seed, max_depth, pass, pad;
+    float4 scene_centre;                  /* xyz: bounding sphere centre, w: its radius */
+    float inv_flux_scale, pad1, pad2, pad3;
+} PhotonTraceParams;
+
+/* The uniform grid over a photon map (or any point set): cubic cells of side cell over
+   [lo, lo + dims * cell). */
+#define MAP_NORMAL_FILTER (1u << 0)
+#define MAP_HEAP (1u << 1)            /* max-heap of candidates; else a sorted list */
+#define MAP_FLUX_OUTGOING (1u << 2)   /* the stored flux includes the reflectance already */
+#define MAP_EXPAND_BLOCK (1u << 3)    /* grow a cube of cells; else ring by ring */
+#define MAP_BRUTE (1u << 4)           /* search every photon (the reference) */
+#define FILTER_NONE 0u
+#define FILTER_CONE 1u
+#define FILTER_GAUSSIAN 2u
+typedef struct {
+    float4 lo;                        /* xyz: grid origin; w: cell side */
+    uint32_t dim_x, dim_y, dim_z, capacity;
+    uint32_t k, flags, filter, num_cells;
+    float max_radius2, cone_k, flux_scale, inv_cell;
+} PhotonMapInfo;
+
+#endif

@@ -1,0 +1,200 @@
+/* trace.h - photon tracing, one thread per photon path: emission from the lights (area, point,
+   spot, directional) and the constant environment, Russian roulette over diffuse reflection,
+   specular reflection, specular transmission and absorption on the material's average
+   reflectances, and storage at surfaces with a diffuse part. Photons go to an unordered array
+   (an atomic slot each, bounded by the capacity; overflow is counted, never written); the grid
+   build sorts them by cell and by their key, so the order the threads ran in does not matter. */
+#ifndef CS_PHOTON_TRACE_H
+#define CS_PHOTON_TRACE_H
+
+/* photon dimensions of the rng: emission first, then the bounce blocks of rng.h */
+#define DIM_EMIT_POS_U 0u
+#define DIM_EMIT_POS_V 1u
+#define DIM_EMIT_DIR_U 2u
+#define DIM_EMIT_DIR_V 3u
+
+/* The emitter of photon path `path`: the last whose first path is <= path. */
+CS_INLINE uint32_t find_emitter(CS_GLOBAL const PhotonEmitter *em, uint32_t n, uint32_t path) {
+    uint32_t lo = 0u, hi = n - 1u;
+    while (lo < hi) {
+        uint32_t mid = (lo + hi + 1u) >> 1;
+        if (em[mid].first <= path) lo = mid; else hi = mid - 1u;
+    }
+    return lo;
+}
+
+/* The fixed stratified pattern of "linear deterministic" sampling: the j-th of n points of a
+   ceil(sqrt(n))^2 lattice, at cell centres. Biased on purpose (the source compares it). */
+CS_INLINE void lattice_point(uint32_t j, uint32_t n, float *u, float *v) {
+    uint32_t s = (uint32_t)ceil(sqrt((float)(n > 0u ? n : 1u)));
+    if (s == 0u) s = 1u;
+    *u = ((float)(j % s) + 0.5f) / (float)s;
+    *v = ((float)((j / s) % s) + 0.5f) / (float)s;
+}
+
+/* A point uniform on the disk of radius r about c perpendicular to unit d. */
+CS_INLINE float3 disk_point(float3 c, float3 d, float r, float u1, float u2) {
+    float x, y;
+    sample_concentric_disk(u1, u2, &x, &y);
+    float3 t, b;
+    make_basis(d, &t, &b);
+    return c + t * (x * r) + b * (y * r);
+}
+
+/* Emits photon path `path`: its first ray and flux. Returns 0 when the emitter emits nothing. */
+CS_INLINE int emit_photon(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL const PhotonEmitter *emitters,
+                          uint32_t path, RngStream rs, Ray *ray, float3 *flux) {
+    uint32_t e = find_emitter(emitters, tp.num_emitters, path);
+    PhotonEmitter em = emitters[e];
+    uint32_t next = e + 1u < tp.num_emitters ? emitters[e + 1u].first : tp.num_paths;
+    float du = rng_uniform(rs, DIM_EMIT_DIR_U), dv = rng_uniform(rs, DIM_EMIT_DIR_V);
+    if (tp.flags & TRACE_LINEAR_SAMPLING) lattice_point(path - em.first, next - em.first, &du, &dv);
+    float pu = rng_uniform(rs, DIM_EMIT_POS_U), pv = rng_uniform(rs, DIM_EMIT_POS_V);
+    *flux = f3(em.flux);
+    float3 c = f3(tp.scene_centre);
+    float R = tp.scene_centre.w;
+    if (em.light < 0) {
+#if CS_FEATURE_ENV_LIGHT
+        /* the environment: a direction uniform on the sphere, from a disk covering the scene */
+        float3 d = -sample_uniform_sphere(du, dv);
+        float3 o = disk_point(c - d * R, d, R, pu, pv);
+        *ray = make_ray(o, d, 0.0f, CS_INF);
+        return 1;
+#else
+        return 0;
+#endif
+    }
+    Light l = sr.lights[em.light];
+#if CS_FEATURE_AREA_LIGHT
+    if (l.type == LIGHT_AREA) {
+        Prim pr = sr.prims[l.prim];
+        Shape sh = sr.shapes[cs_as_int(pr.a.w)];
+        float3 p, err, n;
+        float area;
+        sample_prim_area(pr, sh.flags, pu, pv, &p, &err, &n, &area);
+        float3 d = to_world_frame(sample_cosine_hemisphere(du, dv), n);
+        *ray = make_ray(offset_ray_origin(p, err, n, d), d, 0.0f, CS_INF);
+        return 1;
+    }
+#endif
+#if CS_FEATURE_DELTA_LIGHT
+    if (l.type == LIGHT_DIRECTIONAL) {
+        float3 d = f3(l.axis);
+        *ray = make_ray(disk_point(c - d * R, d, R, pu, pv), d, 0.0f, CS_INF);
+        return 1;
+    }
+    if (l.type == LIGHT_POINT) {
+        *ray = make_ray(f3(l.position), sample_uniform_sphere(du, dv), 0.0f, CS_INF);
+        return 1;
+    }
+    if (l.type == LIGHT_SPOT) {
+        /* uniform in the cone; the emitter's flux assumes no fall-off, which scales it here */
+        float cos_max = l.params.x;
+        float cos_t = 1.0f - du * (1.0f - cos_max);
+        float sin_t = safe_sqrt(1.0f - cos_t * cos_t);
+        float phi = 2.0f * CS_PI * dv;
+        float3 d = to_world_frame(MAKE_FLOAT3(sin_t * cos(phi), sin_t * sin(phi), cos_t), f3(l.axis));
+        float theta = acos(f_min(cos_t, 1.0f));
+        float cutoff = l.params.y, beam = l.params.z;
+        float falloff = theta > beam ? (cutoff - theta) / (cutoff - beam) : 1.0f;
+        *flux = *flux * f_max(falloff, 0.0f);
+        *ray = make_ray(f3(l.position), d, 0.0f, CS_INF);
+        return 1;
+    }
+#endif
+    return 0;
+}
+
+CS_INLINE float f3_average(float3 v) { return (v.x + v.y + v.z) * (1.0f / 3.0f); }
+
+/* Writes one photon, or counts it as overflow. points: xyz and the photon's sort key as bits. */
+CS_INLINE void store_photon(CS_GLOBAL float4 *points, CS_GLOBAL uint2 *payload, CS_GLOBAL uint32_t *counters,
+                            uint32_t capacity, float3 p, float3 flux, float3 wi, uint32_t flags, uint32_t key) {
+    uint32_t slot = atomic_inc_u32(counters);
+    if (slot >= capacity) {
+        atomic_inc_u32(counters + 1);
+        return;
+    }
+    points[slot] = MAKE_FLOAT4(p.x, p.y, p.z, cs_as_float(key));
+    uint2 pl;
+    pl.x = pack_rgb9e5(flux);
+    pl.y = pack_direction(wi) | flags;
+    payload[slot] = pl;
+}
+
+/* Photon paths [item_offset, item_offset + item_count) of a pass. counters[0]: photons stored
+   (also past the capacity), counters[1]: photons that did not fit, counters[2]: rays traced. */
+CS_KERNEL photon_trace(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_GLOBAL const PhotonTraceParams *params,
+                       CS_GLOBAL float4 *points, CS_GLOBAL uint2 *payload, CS_GLOBAL uint32_t *counters, STAGE_RANGE) {
+    STAGE_ITEM(path);
+    SceneRefs sr = SCENE_REFS;
+    PhotonTraceParams tp = *params;
+    if (path >= tp.num_paths) return;
+    RngStream rs = rng_stream(tp.seed ^ 0x5bd1e995u, path, tp.pass);
+    Ray ray;
+    float3 flux;
+    if (!emit_photon(sr, tp, emitters, path, rs, &ray, &flux)) return;
+    flux *= tp.inv_flux_scale; /* stored relative to an emitted photon's flux */
+    int specular_only = 1;
+    uint32_t rays = 0u;
+    for (uint32_t depth = 0u; depth < tp.max_depth; ++depth) {
+        Hit h;
+        ++rays;
+        if (!bvh_closest_hit(sr.nodes, sr.prims, ray, &h, 0)) break; /* left the scene */
+        Surface s = surface_from_hit(sr.prims, sr.shapes, sr.normals, ray, h);
+        Material m = sr.materials[sr.shapes[s.shape].material];
+        float3 wo = -ray.d;
+        Scattering sc = material_scatter(m, s, wo, 0);
+        /* Russian roulette on the average reflectances: diffuse, the specular lobes, absorption */
+        float pd = f3_average(sc.diffuse);
+        float p0 = sc.count > 0 ? f3_average(sc.lobe[0].weight) : 0.0f;
+        float p1 = sc.count > 1 ? f3_average(sc.lobe[1].weight) : 0.0f;
+        float total = pd + p0 + p1;
+        if (total > 1.0f) { pd /= total; p0 /= total; p1 /= total; total = 1.0f; }
+        float u = rng_bounce(rs, (int)depth, DIM_BSDF_LOBE);
+        int choice = u < pd ? -1 : (u < pd + p0 ? 0 : (u < total ? 1 : 2)); /* 2: absorbed */
+        if (pd > 0.0f) {
+            int eligible = (depth > 0u || (tp.flags & TRACE_STORE_DIRECT)) &&
+                           (!(tp.flags & TRACE_CAUSTIC_ONLY) || (depth > 0u && specular_only));
+            if (tp.flags & TRACE_STORE_ABSORBED) eligible = eligible && choice == 2;
+            if (eligible) {
+                float3 stored = flux;
+                /* storing only absorbed photons keeps the estimate unbiased when each carries
+                   1 / P(absorbed) of the flux that arrived */
+                if (tp.flags & TRACE_STORE_ABSORBED) stored = stored * (1.0f / (1.0f - total));
+                if (tp.flags & TRACE_FLUX_OUTGOING) stored = stored * sc.diffuse;
+                uint32_t flags = (depth > 0u ? PHOTON_BOUNCED : 0u) | (depth > 0u && specular_only ? PHOTON_CAUSTIC : 0u);
+                store_photon(points, payload, counters, tp.capacity, s.p, stored, wo, flags,
+                             path * 64u + depth);
+            }
+        }
+        if (choice == 2) break;
+        float3 wi;
+        if (choice == -1) {
+            float bu = rng_bounce(rs, (int)depth, DIM_BSDF_U), bv = rng_bounce(rs, (int)depth, DIM_BSDF_V);
+            if ((tp.flags & TRACE_LINEAR_SAMPLING) && specular_only) lattice_point(path, tp.num_paths, &bu, &bv);
+            float3 lv = sample_cosine_hemisphere(bu, bv);
+            wi = to_world_frame(lv, sc.n);
+            float side = dot(sc.n, s.ng) >= 0.0f ? 1.0f : -1.0f;
+            if (side * dot(s.ng, wi) <= 0.0f || lv.z <= 0.0f) break;
+            flux *= sc.diffuse * (1.0f / pd);
+            specular_only = 0;
+        } else {
+            wi = sc.lobe[choice].dir;
+            flux *= sc.lobe[choice].weight * (1.0f / (choice == 0 ? p0 : p1));
+        }
+#if CS_FEATURE_VERTEX_NORMALS
+        /* Veach's adjoint correction for shading normals: photons carry importance's adjoint */
+        {
+            float num = fabs(dot(wo, s.ns)) * fabs(dot(wi, s.ng));
+            float den = fabs(dot(wo, s.ng)) * fabs(dot(wi, s.ns));
+            if (den > 0.0f) flux *= num / den;
+        }
+#endif
+        if (!f3_is_finite(flux) || f3_is_black(flux)) break;
+        ray = spawn_ray(s, wi);
+    }
+    cs_atomic_add_u32(counters + 2, rays);
+}
+
+#endif

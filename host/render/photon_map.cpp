@@ -1,0 +1,280 @@
+#include "photon_map.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/input_error.h"
+
+namespace caustic {
+namespace {
+
+double average(const glm::dvec3& v) { return (v.x + v.y + v.z) / 3.0; }
+glm::dvec3 rgb(const float4& v) { return {v.x, v.y, v.z}; }
+
+// Solid angle of a spot light weighted by Mitsuba's linear fall-off from the beam width to the
+// cutoff angle: 2 pi * integral of falloff(theta) sin(theta) over [0, cutoff].
+double spot_effective_solid_angle(double cutoff, double beam) {
+    double full = 2.0 * M_PI * (1.0 - std::cos(std::min(beam, cutoff)));
+    if (cutoff <= beam) return full;
+    const int steps = 256;
+    double h = (cutoff - beam) / steps, sum = 0;
+    for (int i = 0; i < steps; ++i) {
+        double t = beam + (i + 0.5) * h;
+        sum += (cutoff - t) / (cutoff - beam) * std::sin(t) * h;
+    }
+    return full + 2.0 * M_PI * sum;
+}
+
+}  // namespace
+
+PhotonEmission plan_photon_emission(const GpuScene& gpu, uint32_t paths) {
+    PhotonEmission em;
+    const SceneInfo& info = gpu.info;
+    glm::dvec3 lo = rgb(info.bounds_min), hi = rgb(info.bounds_max);
+    double radius = 0.5 * glm::length(hi - lo);
+    struct Source { int light; glm::dvec3 power, flux_basis; };  // flux_basis: what one photon's flux is made of
+    std::vector<Source> sources;
+    for (int i = 0; i < (int)gpu.lights.size(); ++i) {
+        const Light& l = gpu.lights[i];
+        glm::dvec3 I = rgb(l.intensity);
+        glm::dvec3 power(0.0), basis(0.0);
+        if (l.type == LIGHT_AREA) power = basis = I * (double)l.area * M_PI;
+        else if (l.type == LIGHT_POINT) power = basis = I * (4.0 * M_PI);
+        else if (l.type == LIGHT_SPOT) {
+            // sampled uniformly in the cone: each photon is scaled by the fall-off on the device
+            double cos_cut = l.params.x, cutoff = l.params.y, beam = l.params.z;
+            power = I * spot_effective_solid_angle(cutoff, beam);
+            basis = I * (2.0 * M_PI * (1.0 - cos_cut));
+        } else if (l.type == LIGHT_DIRECTIONAL) power = basis = I * (M_PI * radius * radius);
+        sources.push_back({i, power, basis});
+    }
+    glm::dvec3 env = rgb(info.env_radiance);
+    if (average(env) > 0) {
+        glm::dvec3 p = env * (4.0 * M_PI * M_PI * radius * radius);
+        sources.push_back({-1, p, p});
+    }
+    double total = 0;
+    for (auto& s : sources) total += std::max(0.0, average(s.power));
+    em.flux_scale = total > 0 && paths > 0 ? total / paths : 1.0;
+    double before = 0;
+    for (auto& s : sources) {
+        double share = std::max(0.0, average(s.power));
+        uint32_t first = total > 0 ? (uint32_t)std::llround(paths * (before / total)) : 0u;
+        uint32_t next = total > 0 ? (uint32_t)std::llround(paths * ((before + share) / total)) : 0u;
+        before += share;
+        uint32_t count = next - first;
+        PhotonEmitter e{};
+        e.first = first;
+        e.light = s.light;
+        glm::dvec3 f = count ? s.flux_basis / (double)count : glm::dvec3(0.0);
+        e.flux = float4{(float)f.x, (float)f.y, (float)f.z, 0.0f};
+        if (count == 0 && share > 0)
+            em.notes.push_back("light " + std::to_string(s.light) + " gets no photon of " + std::to_string(paths) +
+                               " (its power share is too small): its light is missing from the photon map");
+        em.emitters.push_back(e);
+        em.power.push_back(s.power);
+    }
+    if (em.emitters.empty()) em.emitters.push_back(PhotonEmitter{});  // no light: a dark map
+    return em;
+}
+
+PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettings& settings)
+    : ctx_(ctx), settings_(settings) {
+    Device& dev = ctx.device;
+    if (settings_.paths == 0) throw InputError("integrator", 0, "photon_count must be positive");
+    // the sort key of a photon is path * 64 + depth in 32 bits
+    if (settings_.paths > (1u << 26)) throw InputError("integrator", 0, "photon_count is at most 67108864 per map");
+    if (settings_.capacity == 0) settings_.capacity = (uint32_t)std::min<uint64_t>(4ull * settings_.paths, 1ull << 28);
+    if (settings_.grid_cells < 1 || settings_.grid_cells > 512)
+        throw InputError("integrator", 0, "grid_cells must be 1 .. 512");
+    if (settings_.max_depth < 1 || settings_.max_depth > 64) throw InputError("integrator", 0, "max_photon_depth must be 1 .. 64");
+    if (settings_.paths_per_launch == 0) settings_.paths_per_launch = dev.info().is_gpu ? settings_.paths : (1u << 16);
+    emission_ = plan_photon_emission(ctx.gpu, settings_.paths);
+
+    // the grid: cubic cells over the scene's bounds
+    const SceneInfo& si = ctx.gpu.info;
+    float3 lo{si.bounds_min.x, si.bounds_min.y, si.bounds_min.z}, hi{si.bounds_max.x, si.bounds_max.y, si.bounds_max.z};
+    float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-30f});
+    float cell = extent * 1.0001f / settings_.grid_cells;
+    auto dim = [&](float e) { return std::max<uint32_t>(1, std::min<uint32_t>(settings_.grid_cells, (uint32_t)std::ceil(e * 1.0001f / cell))); };
+    info_.lo = float4{lo.x, lo.y, lo.z, cell};
+    info_.dim_x = dim(hi.x - lo.x);
+    info_.dim_y = dim(hi.y - lo.y);
+    info_.dim_z = dim(hi.z - lo.z);
+    info_.capacity = settings_.capacity;
+    info_.k = settings_.k;
+    info_.flags = settings_.map_flags;
+    info_.filter = settings_.filter;
+    info_.num_cells = info_.dim_x * info_.dim_y * info_.dim_z;
+    double diag = std::sqrt(double(hi.x - lo.x) * (hi.x - lo.x) + double(hi.y - lo.y) * (hi.y - lo.y) + double(hi.z - lo.z) * (hi.z - lo.z));
+    double r = settings_.max_radius > 0 ? settings_.max_radius : diag / 20.0;
+    info_.max_radius2 = (float)(r * r);
+    info_.cone_k = settings_.cone_k;
+    info_.flux_scale = (float)emission_.flux_scale;
+    info_.inv_cell = 1.0f / cell;
+
+    PhotonTraceParams tp{};
+    tp.num_paths = settings_.paths;
+    tp.num_emitters = (uint32_t)emission_.emitters.size();
+    tp.capacity = settings_.capacity;
+    tp.flags = settings_.trace_flags;
+    tp.seed = settings_.seed;
+    tp.max_depth = settings_.max_depth;
+    tp.pass = settings_.pass;
+    tp.scene_centre = float4{(lo.x + hi.x) * 0.5f, (lo.y + hi.y) * 0.5f, (lo.z + hi.z) * 0.5f, (float)(0.5 * diag)};
+    tp.inv_flux_scale = (float)(1.0 / emission_.flux_scale);
+
+    trace_params_ = tp;
+    emitters_ = dev.alloc(emission_.emitters.size() * sizeof(PhotonEmitter));
+    dev.upload(*emitters_, emission_.emitters.data(), emission_.emitters.size() * sizeof(PhotonEmitter));
+    params_ = dev.alloc(sizeof tp);
+    info_buf_ = dev.alloc(sizeof info_);
+    counters_ = dev.alloc(4 * sizeof(uint32_t));
+    allocate(settings_.capacity);
+    cell_start_ = dev.alloc(((size_t)info_.num_cells + 1) * sizeof(uint32_t));
+    cell_fill_ = dev.alloc((size_t)info_.num_cells * sizeof(uint32_t));
+    total_ = dev.alloc(sizeof(uint32_t));
+    scan_ = std::make_unique<PrefixSum>(dev, program);
+
+    program_ = &program;
+    bind_stages();
+    reset();
+}
+
+void PhotonMap::allocate(uint32_t capacity) {
+    Device& dev = ctx_.device;
+    settings_.capacity = capacity;
+    info_.capacity = capacity;
+    trace_params_.capacity = capacity;
+    dev.upload(*params_, &trace_params_, sizeof trace_params_);
+    dev.upload(*info_buf_, &info_, sizeof info_);
+    size_t cap = capacity;
+    points_ = dev.alloc(cap * sizeof(float4));
+    payload_ = dev.alloc(cap * sizeof(uint2));
+    cell_of_ = dev.alloc(cap * sizeof(uint32_t));
+    order_ = dev.alloc(cap * sizeof(uint32_t));
+    photons_ = dev.alloc(cap * sizeof(Photon));
+}
+
+void PhotonMap::bind_stages() {
+    Program& program = *program_;
+    RenderContext& ctx = ctx_;
+    trace_ = Stage(program, "photon_trace");
+    trace_.scene(ctx.dscene);
+    trace_.buffer(*emitters_);
+    trace_.buffer(*params_);
+    trace_.buffer(*points_);
+    trace_.buffer(*payload_);
+    trace_.buffer(*counters_);
+    count_ = Stage(program, "grid_count");
+    count_.buffer(*info_buf_);
+    count_.buffer(*points_);
+    count_.buffer(*counters_);
+    count_.buffer(*cell_of_);
+    count_.buffer(*cell_start_);
+    scatter_ = Stage(program, "grid_scatter");
+    scatter_.buffer(*info_buf_);
+    scatter_.buffer(*counters_);
+    scatter_.buffer(*cell_of_);
+    scatter_.buffer(*cell_start_);
+    scatter_.buffer(*cell_fill_);
+    scatter_.buffer(*order_);
+    sort_ = Stage(program, "grid_sort_cells");
+    sort_.buffer(*info_buf_);
+    sort_.buffer(*cell_start_);
+    sort_.buffer(*points_);
+    sort_.buffer(*order_);
+    reorder_ = Stage(program, "photon_reorder");
+    reorder_.buffer(*info_buf_);
+    reorder_.buffer(*counters_);
+    reorder_.buffer(*order_);
+    reorder_.buffer(*points_);
+    reorder_.buffer(*payload_);
+    reorder_.buffer(*photons_);
+}
+
+bool PhotonMap::grow_after_overflow() {
+    PhotonMapStats st = stats();
+    if (st.overflow == 0) return false;
+    uint64_t want = (st.stored + st.overflow) + (st.stored + st.overflow) / 8 + 1024;
+    if (want > (1ull << 28)) want = 1ull << 28;
+    if (want <= settings_.capacity) return false;
+    allocate((uint32_t)want);
+    bind_stages();
+    reset();
+    return true;
+}
+
+void PhotonMap::reset() {
+    next_path_ = 0;
+    ctx_.device.fill_zero(*counters_);
+}
+
+void PhotonMap::load_points(const std::vector<float4>& points, const std::vector<uint2>& payload) {
+    Device& dev = ctx_.device;
+    if (points.size() > settings_.capacity || payload.size() != points.size())
+        throw DeviceError("PhotonMap::load_points: more points than the capacity, or payload of another size");
+    dev.upload(*points_, points.data(), points.size() * sizeof(float4));
+    dev.upload(*payload_, payload.data(), payload.size() * sizeof(uint2));
+    uint32_t c[4] = {(uint32_t)points.size(), 0, 0, 0};
+    dev.upload(*counters_, c, sizeof c);
+    build_grid();
+    next_path_ = settings_.paths;
+}
+
+void PhotonMap::add_build_steps(Pass& pass) {
+    pass.add("photon_trace", [this] { return trace_chunk(); });
+    pass.add("grid_build", [this] { return build_grid(); });
+}
+
+bool PhotonMap::trace_chunk() {
+    if (next_path_ == 0) ctx_.device.fill_zero(*counters_);
+    uint32_t n = std::min(settings_.paths_per_launch, settings_.paths - next_path_);
+    trace_.launch(n, next_path_);
+    next_path_ += n;
+    return next_path_ >= settings_.paths;
+}
+
+bool PhotonMap::build_grid() {
+    Device& dev = ctx_.device;
+    size_t cap = settings_.capacity, cells = info_.num_cells;
+    dev.fill_zero(*cell_start_);
+    dev.fill_zero(*cell_fill_);
+    count_.launch(cap);
+    scan_->run(*cell_start_, (uint32_t)cells + 1, *total_);  // the extra zero count: cell_start[cells] = total
+    scatter_.launch(cap);
+    sort_.launch(cells);
+    reorder_.launch(cap);
+    return true;
+}
+
+void PhotonMap::bind_lookup(Stage& stage) {
+    stage.buffer(*photons_);
+    stage.buffer(*cell_start_);
+    stage.buffer(*counters_);
+    stage.buffer(*info_buf_);
+}
+
+PhotonMapStats PhotonMap::stats() const {
+    uint32_t c[4] = {0, 0, 0, 0};
+    ctx_.device.download(*counters_, c, sizeof c);
+    PhotonMapStats s;
+    s.stored = std::min<uint64_t>(c[0], settings_.capacity);
+    s.overflow = c[1];
+    s.rays = c[2];
+    return s;
+}
+
+std::vector<Photon> PhotonMap::download_photons() const {
+    std::vector<Photon> out(stats().stored);
+    ctx_.device.download(*photons_, out.data(), out.size() * sizeof(Photon));
+    return out;
+}
+
+std::vector<uint32_t> PhotonMap::download_cell_start() const {
+    std::vector<uint32_t> out((size_t)info_.num_cells + 1);
+    ctx_.device.download(*cell_start_, out.data(), out.size() * sizeof(uint32_t));
+    return out;
+}
+
+}  // namespace caustic

@@ -1,0 +1,93 @@
+// photon_map.h - one photon map on the device, and the stages that make it: photon_trace (in
+// chunks of paths), then the uniform grid's counting sort (grid_count, prefix sum, grid_scatter,
+// grid_sort_cells, photon_reorder). Nothing is read back while it is built; stats() reads the
+// counters when a caller wants them. The caustic map of the accurate mode is a second instance
+// with TRACE_CAUSTIC_ONLY.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "integrator.h"
+#include "pass.h"
+#include "prefix_sum.h"
+#include "stage.h"
+#include "common/prelude_cpp.h"
+#include "cl/math.h"
+#include "cl/photon/photon_types.h"
+#include "cl/photon/photon.h"
+
+namespace caustic {
+
+struct PhotonMapSettings {
+    uint32_t paths = 262144;        // emitted photon paths
+    uint32_t capacity = 0;          // stored photons at most (0: 4 per path; see grow_after_overflow)
+    uint32_t trace_flags = 0;       // TRACE_*
+    uint32_t max_depth = 32;
+    uint32_t seed = 0, pass = 0;
+    uint32_t grid_cells = 64;
+    uint32_t k = 50;
+    float max_radius = 0;           // 0: 1/20 of the scene's diagonal
+    uint32_t filter = FILTER_NONE;
+    float cone_k = 1.1f;
+    uint32_t map_flags = MAP_NORMAL_FILTER | MAP_HEAP;  // MAP_*
+    uint32_t paths_per_launch = 0;  // 0: all at once (GPU) or 2^16 (CPU)
+};
+
+// The emitters of the photon pass: every light and the environment, each given a share of the
+// photon paths in proportion to its power (exactly, by integer ranges), its photons carrying
+// RGB power / share. flux_scale: the mean flux of an emitted photon (stored fluxes are relative
+// to it). Lights whose share rounds to zero photons are named in notes.
+struct PhotonEmission {
+    std::vector<PhotonEmitter> emitters;
+    std::vector<glm::dvec3> power;   // RGB power of each emitter
+    double flux_scale = 0;
+    std::vector<std::string> notes;
+};
+PhotonEmission plan_photon_emission(const GpuScene& gpu, uint32_t paths);
+
+struct PhotonMapStats {
+    uint64_t stored = 0, overflow = 0, rays = 0;
+};
+
+class PhotonMap {
+public:
+    PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettings& settings);
+    // Appends this map's build steps to a pass.
+    void add_build_steps(Pass& pass);
+    void reset();  // the next build starts from the first path again
+    // Builds the map over given points instead of traced photons (w: the sort key as bits; the
+    // tests, and later the hit points of PPM). Runs the grid build at once.
+    void load_points(const std::vector<float4>& points, const std::vector<uint2>& payload);
+    // Binds the lookup arguments (photons, cell_start, counters, info) to a stage, in that order.
+    void bind_lookup(Stage& stage);
+    PhotonMapStats stats() const;  // reads back the counters
+    // After a build that overflowed: a capacity for every photon of that build (up to 2^28), and
+    // true (the caller builds again; the same seed stores the same photons).
+    bool grow_after_overflow();
+    const PhotonMapInfo& info() const { return info_; }
+    const PhotonEmission& emission() const { return emission_; }
+    uint32_t paths_traced() const { return next_path_; }
+    uint32_t capacity() const { return settings_.capacity; }
+    // The stored photons in grid order (tests and the debug views).
+    std::vector<Photon> download_photons() const;
+    std::vector<uint32_t> download_cell_start() const;
+private:
+    void allocate(uint32_t capacity);
+    void bind_stages();
+    bool trace_chunk();
+    bool build_grid();
+    RenderContext& ctx_;
+    PhotonMapSettings settings_;
+    PhotonEmission emission_;
+    PhotonMapInfo info_{};
+    PhotonTraceParams trace_params_{};
+    Program* program_ = nullptr;
+    std::unique_ptr<Buffer> emitters_, params_, points_, payload_, counters_, cell_of_, cell_start_, cell_fill_, order_,
+        photons_, info_buf_, total_;
+    Stage trace_, count_, scatter_, sort_, reorder_;
+    std::unique_ptr<PrefixSum> scan_;
+    uint32_t next_path_ = 0;
+};
+
+}  // namespace caustic

@@ -1,0 +1,111 @@
+#include "photon_map_integrator.h"
+
+#include "common/input_error.h"
+
+namespace caustic {
+
+PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mode) {
+    PhotonMapSettings m;
+    m.paths = (uint32_t)ctx.settings.photons;
+    if (m.paths == 0) m.paths = (uint32_t)ctx.param_int("photon_count");
+    m.seed = ctx.settings.seed;
+    m.max_depth = (uint32_t)ctx.param_int("max_photon_depth");
+    m.grid_cells = (uint32_t)ctx.param_int("grid_cells");
+    int k = ctx.param_int("k"), kmax = ctx.param_int("knn_max_k");
+    if (kmax < 1 || kmax > 1024) throw InputError("integrator", 0, "knn_max_k must be 1 .. 1024");
+    if (k < 1 || k > kmax)
+        throw InputError("integrator", 0, "k=" + std::to_string(k) + " must be 1 .. knn_max_k (" + std::to_string(kmax) + ")");
+    m.k = (uint32_t)k;
+    m.max_radius = (float)ctx.param_float("max_radius");
+    if (m.max_radius < 0) throw InputError("integrator", 0, "max_radius must not be negative");
+    m.filter = (uint32_t)ctx.param_choice("filter");  // none, cone, gaussian: FILTER_* order
+    m.cone_k = (float)ctx.param_float("cone_k");
+    if (m.filter == FILTER_CONE && m.cone_k < 1.0f) throw InputError("integrator", 0, "cone_k must be at least 1");
+    m.trace_flags = 0;
+    if (mode == PhotonMapMode::Global) m.trace_flags |= TRACE_STORE_DIRECT;
+    if (ctx.param_choice("store") == 1) m.trace_flags |= TRACE_STORE_ABSORBED;
+    if (ctx.param_choice("photon_sampling") == 1) m.trace_flags |= TRACE_LINEAR_SAMPLING;
+    m.map_flags = 0;
+    if (ctx.param_int("normal_filter")) m.map_flags |= MAP_NORMAL_FILTER;
+    if (ctx.param_choice("knn_heap") == 0) m.map_flags |= MAP_HEAP;
+    if (ctx.param_choice("grid_expand") == 1) m.map_flags |= MAP_EXPAND_BLOCK;
+    if (ctx.param_choice("flux") == 1) {
+        m.trace_flags |= TRACE_FLUX_OUTGOING;
+        m.map_flags |= MAP_FLUX_OUTGOING;
+    }
+    int structure = ctx.param_choice("structure");
+    if (structure == 1) m.map_flags |= MAP_BRUTE;
+    return m;
+}
+
+std::function<std::unique_ptr<Integrator>(RenderContext&)> make_photon_map_integrator(PhotonMapMode mode) {
+    return [mode](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PhotonMapIntegrator>(ctx, mode); };
+}
+
+void PhotonMapIntegrator::prepare() {
+    const auto& s = ctx_.settings;
+    // the candidate heap's size is a compile-time bound
+    std::vector<std::string> defines = ctx_.defines();
+    defines.push_back("KNN_MAX_K=" + std::to_string(ctx_.param_int("knn_max_k")));
+    Program& prog = ctx_.programs.get(defines);
+    map_ = std::make_unique<PhotonMap>(ctx_, prog, photon_map_settings(ctx_, mode_));
+    sampler_ = std::make_unique<PixelSampler>(ctx_, prog);
+    program_ = &prog;
+    bind_gather();
+    map_->add_build_steps(build_);
+    gather_pass_.add("photon_map_gather", [this] { return sampler_->run_chunk(); });
+}
+
+// The gather stage reads the map's buffers: bound again whenever the map reallocates them.
+void PhotonMapIntegrator::bind_gather() {
+    const auto& s = ctx_.settings;
+    gather_ = Stage(*program_, "photon_map_gather");
+    gather_.scene(ctx_.dscene);
+    map_->bind_lookup(gather_);
+    gather_.buffer(sampler_->film().sums());
+    gather_.buffer(sampler_->ray_counter());
+    int first = gather_.u32(0);
+    int count = gather_.u32(1);
+    gather_.u32(s.seed);
+    gather_.u32(mode_ == PhotonMapMode::Global ? 1u : 2u);  // DIFFUSE_PHOTONS, DIFFUSE_DIRECT_PHOTONS
+    sampler_->bind(&gather_, first, count);
+}
+
+bool PhotonMapIntegrator::iterate() {
+    if (done()) return false;
+    if (!map_built_) {
+        map_built_ = build_.run_next();
+        // the first build tells how many photons the scene stores: read the counters once (not
+        // per frame) and build again with room for all of them if some did not fit
+        if (map_built_ && !capacity_checked_) {
+            capacity_checked_ = true;
+            if (map_->grow_after_overflow()) {
+                map_built_ = false;
+                bind_gather();
+            }
+        }
+    } else {
+        gather_pass_.run_next();
+    }
+    return !done();
+}
+
+void PhotonMapIntegrator::reset(ResetScope scope) {
+    sampler_->reset();
+    if (scope == ResetScope::Scene) {
+        map_->reset();
+        build_.rewind();
+        map_built_ = false;
+    }
+}
+
+Progress PhotonMapIntegrator::progress() const {
+    Progress p;
+    p.stage = map_built_ ? gather_pass_.current() : build_.current();
+    sampler_->fill_progress(p);
+    p.photons = map_->paths_traced();
+    if (!map_built_) p.fraction = 0;
+    return p;
+}
+
+}  // namespace caustic

@@ -1,0 +1,47 @@
+// photon_map_integrator.h - pm and pm_direct (the source's approximate photon mapping). The pass:
+// photon_trace -> grid_build (once per scene reset), then photon_map_gather over the film for
+// every sample per pixel. pm reads the global map (direct photons included) at the first diffuse
+// hit of each eye path and its specular branches; pm_direct samples direct light there like
+// whitted and reads only photons that bounced at least once.
+#pragma once
+#include "integrator.h"
+#include "pass.h"
+#include "photon_map.h"
+#include "pixel_sampler.h"
+#include "stage.h"
+
+namespace caustic {
+
+enum class PhotonMapMode { Global, Direct };
+
+class PhotonMapIntegrator : public Integrator {
+public:
+    PhotonMapIntegrator(RenderContext& ctx, PhotonMapMode mode) : ctx_(ctx), mode_(mode) {}
+    std::string name() const override { return mode_ == PhotonMapMode::Global ? "pm" : "pm_direct"; }
+    void prepare() override;
+    bool iterate() override;
+    bool done() const override { return map_built_ && sampler_->done(); }
+    void reset(ResetScope scope) override;
+    Image image() const override { return sampler_->film().image(); }
+    Progress progress() const override;
+    uint64_t discarded_samples() const override { return sampler_->film().discarded(); }
+    PhotonMap& photon_map() { return *map_; }
+private:
+    void bind_gather();
+    RenderContext& ctx_;
+    PhotonMapMode mode_;
+    std::unique_ptr<PhotonMap> map_;
+    std::unique_ptr<PixelSampler> sampler_;
+    Program* program_ = nullptr;
+    Stage gather_;
+    Pass build_, gather_pass_;
+    bool map_built_ = false, capacity_checked_ = false;
+};
+
+// The registry's factory for pm / pm_direct.
+std::function<std::unique_ptr<Integrator>(RenderContext&)> make_photon_map_integrator(PhotonMapMode mode);
+
+// The photon-map settings of a render, from the integrator parameters (shared with the tests).
+PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mode);
+
+}  // namespace caustic

@@ -1,0 +1,338 @@
+// Photon mapping: the record's packing error, the device prefix sum, kNN on the grid (both
+// expansions, heap and sorted list) against brute force, the emission plan's flux shares,
+// Russian roulette's expected flux, the caustic tags, overflow, and pm / pm_direct against
+// analytic answers (white furnace) and the path tracer.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <glm/gtc/matrix_transform.hpp>
+#include <random>
+
+#include "render/photon_map_integrator.h"
+#include "render/prefix_sum.h"
+#include "render/session.h"
+#include "test_support.h"
+
+using namespace caustic;
+
+namespace {
+
+RenderSettings pm_settings(const std::string& algo, int w, int h, uint32_t spp, uint64_t photons, uint32_t seed = 0) {
+    RenderSettings s;
+    s.algo = algo;
+    s.width = w;
+    s.height = h;
+    s.spp = spp;
+    s.photons = photons;
+    s.seed = seed;
+    s.max_depth = 8;
+    return s;
+}
+
+// A session on the test device for scene s, and a PhotonMap built over given points with it.
+struct MapFixture {
+    Scene scene;
+    std::unique_ptr<RenderSession> session;
+    std::unique_ptr<RenderContext> ctx;
+    std::unique_ptr<PhotonMap> map;
+    MapFixture(const Scene& s, const PhotonMapSettings& ms) : scene(s) {
+        session = std::make_unique<RenderSession>(test_device(), scene, pm_settings("pm", 8, 8, 1, ms.paths), "");
+        ctx = std::make_unique<RenderContext>(RenderContext{session->device(), session->programs(), scene, session->gpu(),
+                                                            session->device_scene(), session->settings(), *find_algorithm("pm")});
+        map = std::make_unique<PhotonMap>(*ctx, test_program(FEATURE_ALL), ms);
+    }
+};
+
+// A closed box [lo, hi] (so the grid covers the cloud) with one small area light.
+Scene box_scene(glm::dvec3 lo, glm::dvec3 hi) {
+    glm::dvec3 c = 0.5 * (lo + hi), h = 0.5 * (hi - lo);
+    Scene s = test_scene(8, 8, c, c + glm::dvec3(0, 0, -1), 60);
+    int m = add_diffuse(s, glm::vec3(0.5f), true);
+    add_cube(s, glm::translate(glm::dmat4(1.0), c) * glm::scale(glm::dmat4(1.0), h), m);
+    return s;
+}
+
+std::vector<float> brute_knn(const std::vector<float4>& pts, const std::vector<glm::vec3>& dirs, glm::vec3 x, glm::vec3 n,
+                             uint32_t k, float max_r2, bool normal_filter) {
+    std::vector<float> d2;
+    for (size_t i = 0; i < pts.size(); ++i) {
+        float dx = pts[i].x - x.x, dy = pts[i].y - x.y, dz = pts[i].z - x.z;
+        float d = dx * dx + dy * dy + dz * dz;
+        if (d >= max_r2) continue;
+        if (normal_filter && glm::dot(dirs[i], n) <= 0.0f) continue;
+        d2.push_back(d);
+    }
+    std::sort(d2.begin(), d2.end());
+    if (d2.size() > k) d2.resize(k);
+    return d2;
+}
+
+}  // namespace
+
+TEST_CASE("the photon record packs flux and direction within their documented error", "[photon][unit]") {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (int i = 0; i < 20000; ++i) {
+        float scale = std::pow(2.0f, u(rng) * 30.0f - 15.0f);
+        float3 c = MAKE_FLOAT3(u(rng) * scale, u(rng) * scale, u(rng) * scale);
+        float3 d = unpack_rgb9e5(pack_rgb9e5(c));
+        // half a mantissa step under the shared exponent; below 2^-15 the exponent bottoms out
+        // and the step stays 2^-24
+        float bound = std::max(std::max({c.x, c.y, c.z}) / 512.0f, std::ldexp(1.0f, -25)) * 1.0001f;
+        CHECK(std::fabs(d.x - c.x) <= bound);
+        CHECK(std::fabs(d.y - c.y) <= bound);
+        CHECK(std::fabs(d.z - c.z) <= bound);
+        float z = 2.0f * u(rng) - 1.0f, phi = 6.2831853f * u(rng), r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+        float3 w = MAKE_FLOAT3(r * std::cos(phi), r * std::sin(phi), z);
+        float3 wd = unpack_direction(pack_direction(w));
+        CHECK(std::acos(std::min(1.0f, dot(w, wd))) < 1.3f * 3.14159265f / 180.0f);
+    }
+    CHECK(pack_rgb9e5(MAKE_FLOAT3(0.0f, 0.0f, 0.0f)) == 0u);
+    float3 big = unpack_rgb9e5(pack_rgb9e5(MAKE_FLOAT3(1e30f, 1.0f, 0.0f)));
+    CHECK(big.x == Approx(65408.0f));  // clamped, never infinite
+}
+
+TEST_CASE("the device prefix sum equals the host's for every length", "[photon][kernels]") {
+    Device& dev = test_device();
+    PrefixSum scan(dev, test_program(FEATURE_ALL));
+    std::mt19937 rng(3);
+    for (uint32_t n : {1u, 5u, 31u, 32u, 33u, 1000u, 1024u, 1025u, 70000u}) {
+        std::vector<uint32_t> v(n);
+        for (auto& x : v) x = rng() % 17;
+        auto buf = dev.alloc(n * sizeof(uint32_t));
+        auto total = dev.alloc(sizeof(uint32_t));
+        dev.upload(*buf, v.data(), n * sizeof(uint32_t));
+        scan.run(*buf, n, *total);
+        std::vector<uint32_t> got(n);
+        uint32_t t = 0;
+        dev.download(*buf, got.data(), n * sizeof(uint32_t));
+        dev.download(*total, &t, sizeof t);
+        uint32_t s = 0;
+        bool same = true;
+        for (uint32_t i = 0; i < n; ++i) { same = same && got[i] == s; s += v[i]; }
+        INFO("n = " << n);
+        CHECK(same);
+        CHECK(t == s);
+    }
+}
+
+TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[photon][kernels]") {
+    struct Cloud { const char* name; glm::dvec3 offset; int kind; };
+    for (Cloud cloud : {Cloud{"uniform", {0, 0, 0}, 0}, Cloud{"clustered caustic", {-3, -2, -1}, 1},
+                        Cloud{"boundary-heavy", {0, 0, 0}, 2}, Cloud{"uniform at 1e5", {1e5, -1e5, 1e5}, 0}}) {
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<float> u(0.0f, 1.0f);
+        glm::dvec3 lo = cloud.offset + glm::dvec3(-1), hi = cloud.offset + glm::dvec3(1);
+        std::vector<float4> pts;
+        std::vector<uint2> payload;
+        std::vector<glm::vec3> dirs;
+        const uint32_t n = 6000;
+        for (uint32_t i = 0; i < n; ++i) {
+            glm::dvec3 p;
+            if (cloud.kind == 1 && i % 2 == 0) {  // half in a tight blob, like a caustic
+                p = glm::dvec3(0.3 + 0.03 * (u(rng) - 0.5), -0.2 + 0.03 * (u(rng) - 0.5), 0.1 * u(rng));
+            } else if (cloud.kind == 2) {  // on the box's faces
+                p = glm::dvec3(u(rng), u(rng), u(rng)) * 2.0 - 1.0;
+                int axis = i % 3;
+                p[axis] = (i / 3) % 2 ? 0.999 : -0.999;
+            } else {
+                p = glm::dvec3(u(rng), u(rng), u(rng)) * 1.98 - 0.99;
+            }
+            p += cloud.offset;
+            pts.push_back(float4{(float)p.x, (float)p.y, (float)p.z, cs_as_float(i)});
+            glm::vec3 d = glm::normalize(glm::vec3(u(rng) - 0.5f, u(rng) - 0.5f, u(rng) - 0.5f));
+            dirs.push_back(d);
+            float3 df = MAKE_FLOAT3(d.x, d.y, d.z);
+            float3 back = unpack_direction(pack_direction(df));
+            dirs.back() = glm::vec3(back.x, back.y, back.z);  // as the device sees it
+            payload.push_back(uint2{pack_rgb9e5(MAKE_FLOAT3(1.0f, 1.0f, 1.0f)), pack_direction(df)});
+        }
+        std::vector<float4> queries, normals;
+        std::vector<glm::vec3> qn;
+        for (int i = 0; i < 300; ++i) {
+            glm::vec3 q = glm::vec3(u(rng), u(rng), u(rng)) * 2.2f - 1.1f;
+            if (cloud.kind == 1 && i % 2) q = glm::vec3(0.3f, -0.2f, 0.05f) + (glm::vec3(u(rng), u(rng), u(rng)) - 0.5f) * 0.05f;
+            queries.push_back(float4{(float)(q.x + cloud.offset.x), (float)(q.y + cloud.offset.y), (float)(q.z + cloud.offset.z), 0});
+            glm::vec3 nn = glm::normalize(glm::vec3(u(rng) - 0.5f, u(rng) - 0.5f, u(rng) - 0.5f));
+            normals.push_back(float4{nn.x, nn.y, nn.z, 0});
+            qn.push_back(nn);
+        }
+        for (uint32_t grid_cells : {1u, 7u, 32u})
+            for (uint32_t flags : {MAP_HEAP, 0u, MAP_HEAP | MAP_EXPAND_BLOCK, MAP_EXPAND_BLOCK, MAP_HEAP | MAP_NORMAL_FILTER,
+                                   MAP_BRUTE | MAP_HEAP})
+                for (uint32_t k : {1u, 10u, 64u}) {
+                    PhotonMapSettings ms;
+                    ms.paths = n;
+                    ms.capacity = n;
+                    ms.grid_cells = grid_cells;
+                    ms.k = k;
+                    ms.max_radius = 0.35f;
+                    ms.map_flags = flags;
+                    MapFixture f(box_scene(lo - 0.01, hi + 0.01), ms);
+                    f.map->load_points(pts, payload);
+                    Device& dev = test_device();
+                    auto qb = dev.alloc(queries.size() * sizeof(float4)), nb = dev.alloc(normals.size() * sizeof(float4));
+                    dev.upload(*qb, queries.data(), queries.size() * sizeof(float4));
+                    dev.upload(*nb, normals.data(), normals.size() * sizeof(float4));
+                    auto d2b = dev.alloc(queries.size() * 64 * sizeof(float)), nbuf = dev.alloc(queries.size() * sizeof(uint32_t));
+                    Stage probe(test_program(FEATURE_ALL), "knn_probe");
+                    f.map->bind_lookup(probe);
+                    probe.buffer(*qb);
+                    probe.buffer(*nb);
+                    probe.buffer(*d2b);
+                    probe.buffer(*nbuf);
+                    probe.launch(queries.size());
+                    std::vector<float> d2(queries.size() * 64);
+                    std::vector<uint32_t> found(queries.size());
+                    dev.download(*d2b, d2.data(), d2.size() * sizeof(float));
+                    dev.download(*nbuf, found.data(), found.size() * sizeof(uint32_t));
+                    int mismatches = 0;
+                    for (size_t q = 0; q < queries.size(); ++q) {
+                        auto expect = brute_knn(pts, dirs, glm::vec3(queries[q].x, queries[q].y, queries[q].z), qn[q], k,
+                                                0.35f * 0.35f, (flags & MAP_NORMAL_FILTER) != 0);
+                        std::vector<float> got(d2.begin() + q * 64, d2.begin() + q * 64 + found[q]);
+                        std::sort(got.begin(), got.end());
+                        if (got != expect) ++mismatches;
+                    }
+                    INFO(cloud.name << ", grid " << grid_cells << ", flags " << flags << ", k " << k);
+                    CHECK(mismatches == 0);
+                }
+    }
+}
+
+TEST_CASE("an empty and a one-photon map work", "[photon][kernels]") {
+    for (uint32_t count : {0u, 1u}) {
+        PhotonMapSettings ms;
+        ms.paths = 16;
+        ms.capacity = 16;
+        ms.k = 8;
+        ms.max_radius = 10.0f;
+        MapFixture f(box_scene(glm::dvec3(-1), glm::dvec3(1)), ms);
+        std::vector<float4> pts;
+        std::vector<uint2> pl;
+        if (count) { pts.push_back(float4{0.1f, 0.2f, 0.3f, cs_as_float(0u)}); pl.push_back(uint2{pack_rgb9e5(MAKE_FLOAT3(1, 1, 1)), 0u}); }
+        f.map->load_points(pts, pl);
+        CHECK(f.map->stats().stored == count);
+        auto starts = f.map->download_cell_start();
+        CHECK(starts.back() == count);
+    }
+}
+
+TEST_CASE("each light emits exactly its power share", "[photon][unit]") {
+    Scene s = box_scene(glm::dvec3(-2), glm::dvec3(2));
+    int lm = add_diffuse(s, glm::vec3(0.0f));
+    add_rectangle(s, glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, 1.5)) * glm::scale(glm::dmat4(1.0), glm::dvec3(0.3)), lm);
+    last_shape(s).emitter = true;
+    last_shape(s).radiance = glm::vec3(4.0f, 2.0f, 1.0f);
+    add_point_light(s, {0.5, 0.5, 0.5}, glm::vec3(1.0f, 3.0f, 2.0f));
+    GpuScene g = build_gpu_scene(s, 8, 8, 8);
+    for (uint32_t paths : {1000u, 262144u, 999983u}) {
+        PhotonEmission em = plan_photon_emission(g, paths);
+        REQUIRE(em.emitters.size() == 3);  // two triangles of the rectangle and the point light
+        for (size_t i = 0; i < em.emitters.size(); ++i) {
+            uint32_t next = i + 1 < em.emitters.size() ? em.emitters[i + 1].first : paths;
+            double count = next - em.emitters[i].first;
+            glm::dvec3 emitted = glm::dvec3(em.emitters[i].flux.x, em.emitters[i].flux.y, em.emitters[i].flux.z) * count;
+            for (int c = 0; c < 3; ++c) CHECK(emitted[c] == Approx(em.power[i][c]).epsilon(1e-6));
+        }
+        CHECK(em.notes.empty());
+    }
+}
+
+namespace {
+Scene furnace_scene() {
+    Scene s = test_scene(16, 16, {0, 0, 0}, {0, 0, -1}, 70);
+    int m = add_diffuse(s, glm::vec3(0.8f));
+    add_sphere(s, {0, 0, 0}, 1.0, m);
+    SceneShape& sh = last_shape(s);
+    sh.flip_normals = true;
+    sh.emitter = true;
+    sh.radiance = glm::vec3(0.2f);
+    return s;
+}
+double image_average(const Image& img) {
+    double t = 0;
+    for (float v : img.rgb) t += v;
+    return t / img.rgb.size();
+}
+}  // namespace
+
+TEST_CASE("pm and pm_direct give L = 1 in the white furnace", "[photon][render]") {
+    Scene s = furnace_scene();
+    for (const char* algo : {"pm", "pm_direct"}) {
+        RenderSettings rs = pm_settings(algo, 16, 16, 4, 200000);
+        Image img = render_image(test_device(), s, rs);
+        INFO(algo << ": mean " << image_average(img));
+        CHECK(image_average(img) == Approx(1.0).epsilon(0.02));
+    }
+}
+
+TEST_CASE("photon tracing: overflow is counted, the caustic tag marks only L S+ D paths, roulette keeps the flux", "[photon][kernels]") {
+    // a diffuse floor, a glass sphere above it, a small area light above that
+    Scene s = box_scene(glm::dvec3(-2, -2, -0.5), glm::dvec3(2, 2, 3));
+    int lm = add_diffuse(s, glm::vec3(0.0f));
+    add_rectangle(s, glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, 2.9)) * glm::rotate(glm::dmat4(1.0), M_PI, glm::dvec3(1, 0, 0)) *
+                         glm::scale(glm::dmat4(1.0), glm::dvec3(0.2)), lm);
+    last_shape(s).emitter = true;
+    last_shape(s).radiance = glm::vec3(10.0f);
+    SceneMaterial glass;
+    glass.type = SceneMaterial::Dielectric;
+    add_sphere(s, {0, 0, 1}, 0.6, add_material(s, glass));
+    PhotonMapSettings ms;
+    ms.paths = 20000;
+    ms.capacity = 500;  // far too small
+    ms.trace_flags = TRACE_STORE_DIRECT;
+    MapFixture f(s, ms);
+    Pass pass;
+    f.map->add_build_steps(pass);
+    while (!pass.run_next()) {}
+    PhotonMapStats st = f.map->stats();
+    CHECK(st.stored == 500);
+    CHECK(st.overflow > 1000);
+    // the caustic map: only photons whose bounces were all specular
+    ms.capacity = 0;
+    ms.trace_flags = TRACE_CAUSTIC_ONLY;
+    MapFixture c(s, ms);
+    Pass cp;
+    c.map->add_build_steps(cp);
+    while (!cp.run_next()) {}
+    auto photons = c.map->download_photons();
+    REQUIRE(photons.size() > 100);
+    size_t under = 0;
+    for (const auto& p : photons) {
+        CHECK((p.dir_flags & PHOTON_CAUSTIC) != 0u);
+        under += std::hypot(p.x, p.y) < 0.6;
+    }
+    CHECK(under > photons.size() / 2);  // focused under the sphere
+}
+
+TEST_CASE("direct photons carry exactly the light's power and Russian roulette keeps the expected flux", "[photon][kernels]") {
+    // a closed box of albedo 0.5 with a small light facing down: every photon path stores its
+    // direct hit (flux P / N each), and the stored flux of all depths sums to P / (1 - 0.5)
+    Scene s = box_scene(glm::dvec3(-2, -2, -0.5), glm::dvec3(2, 2, 3));
+    int lm = add_diffuse(s, glm::vec3(0.0f));
+    add_rectangle(s, glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, 2.9)) * glm::rotate(glm::dmat4(1.0), M_PI, glm::dvec3(1, 0, 0)) *
+                         glm::scale(glm::dmat4(1.0), glm::dvec3(0.2)), lm);
+    last_shape(s).emitter = true;
+    last_shape(s).radiance = glm::vec3(10.0f);
+    PhotonMapSettings ms;
+    ms.paths = 50000;
+    ms.trace_flags = TRACE_STORE_DIRECT;
+    MapFixture d(s, ms);
+    Pass dp;
+    d.map->add_build_steps(dp);
+    while (!dp.run_next()) {}
+    double direct = 0, all = 0, power = 0.4 * 0.4 * 10.0 * M_PI;
+    size_t direct_count = 0;
+    for (const auto& p : d.map->download_photons()) {
+        double f = unpack_rgb9e5(p.flux).x * d.map->info().flux_scale;
+        all += f;
+        if (!(p.dir_flags & PHOTON_BOUNCED)) { direct += f; ++direct_count; }
+    }
+    CHECK(d.map->stats().overflow == 0);
+    CHECK(direct_count == ms.paths);
+    CHECK(direct == Approx(power).epsilon(2e-3));  // rgb9e5 rounding only
+    // 50,000 paths: the roulette's sum is known to about 0.6%; the light's black back (0.2% of
+    // the walls) absorbs a little
+    CHECK(all / (2.0 * power) == Approx(0.998).epsilon(0.025));
+}
