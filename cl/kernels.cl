@@ -70,14 +70,16 @@ CS_KERNEL render_camera(SCENE_PARAMS, CS_GLOBAL float4 *out, CS_GLOBAL uint32_t 
 /* pm (mode DIFFUSE_PHOTONS) and pm_direct (DIFFUSE_DIRECT_PHOTONS): the photon map read at the
    diffuse hits of the eye's specular tree. Items: pixels. */
 CS_KERNEL photon_map_gather(SCENE_PARAMS, CS_GLOBAL const Photon *photons, CS_GLOBAL const uint32_t *cell_start,
-                            CS_GLOBAL const uint32_t *counters, CS_GLOBAL const PhotonMapInfo *map_info,
+                            CS_GLOBAL const uint32_t *counters, CS_GLOBAL const KdNode *kd_nodes,
+                            CS_GLOBAL const PhotonMapInfo *map_info,
                             CS_GLOBAL float4 *out, CS_GLOBAL uint32_t *ray_count, uint32_t sample_begin,
                             uint32_t sample_count, uint32_t seed, uint32_t mode, STAGE_RANGE) {
     STAGE_ITEM(id);
     SceneInfo sc = *info;
     SceneRefs sr = SCENE_REFS;
     PhotonMapRefs pm;
-    pm.photons = photons; pm.cell_start = cell_start; pm.counters = counters; pm.info = *map_info;
+    pm.photons = photons; pm.cell_start = cell_start; pm.counters = counters; pm.kd_nodes = kd_nodes;
+    pm.info = *map_info;
     if (mode == DIFFUSE_PHOTONS) {
         PIXEL_SAMPLES(specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_PHOTONS, pm));
     } else {
@@ -158,11 +160,12 @@ CS_KERNEL bvh_heatmap(SCENE_PARAMS, CS_GLOBAL float4 *out, STAGE_RANGE) {
 /* kNN probe for the tests: the k nearest photons of each query (normal in normals[i]); out_d2
    gets their squared distances (in heap or list order, KNN_MAX_K per query), out_n how many. */
 CS_KERNEL knn_probe(CS_GLOBAL const Photon *photons, CS_GLOBAL const uint32_t *cell_start, CS_GLOBAL const uint32_t *counters,
-                    CS_GLOBAL const PhotonMapInfo *map_info, CS_GLOBAL const float4 *queries, CS_GLOBAL const float4 *normals,
+                    CS_GLOBAL const KdNode *kd_nodes, CS_GLOBAL const PhotonMapInfo *map_info, CS_GLOBAL const float4 *queries, CS_GLOBAL const float4 *normals,
                     CS_GLOBAL float *out_d2, CS_GLOBAL uint32_t *out_n, STAGE_RANGE) {
     STAGE_ITEM(i);
     PhotonMapRefs pm;
-    pm.photons = photons; pm.cell_start = cell_start; pm.counters = counters; pm.info = *map_info;
+    pm.photons = photons; pm.cell_start = cell_start; pm.counters = counters; pm.kd_nodes = kd_nodes;
+    pm.info = *map_info;
     Knn q;
     knn_search(pm, &q, f3(queries[i]), f3(normals[i]));
     for (uint32_t j = 0; j < q.n; ++j) out_d2[i * (uint32_t)KNN_MAX_K + j] = q.d2[j];

@@ -157,47 +157,89 @@ TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[pho
             normals.push_back(float4{nn.x, nn.y, nn.z, 0});
             qn.push_back(nn);
         }
-        for (uint32_t grid_cells : {1u, 7u, 32u})
-            for (uint32_t flags : {MAP_HEAP, 0u, MAP_HEAP | MAP_EXPAND_BLOCK, MAP_EXPAND_BLOCK, MAP_HEAP | MAP_NORMAL_FILTER,
-                                   MAP_BRUTE | MAP_HEAP})
-                for (uint32_t k : {1u, 10u, 64u}) {
+        Device& dev = test_device();
+        auto qb = dev.alloc(queries.size() * sizeof(float4)), nb = dev.alloc(normals.size() * sizeof(float4));
+        dev.upload(*qb, queries.data(), queries.size() * sizeof(float4));
+        dev.upload(*nb, normals.data(), normals.size() * sizeof(float4));
+        auto d2b = dev.alloc(queries.size() * 64 * sizeof(float)), nbuf = dev.alloc(queries.size() * sizeof(uint32_t));
+        // builds the map with these settings, runs every query, and counts the queries whose
+        // k nearest distances differ from brute force's
+        auto mismatches = [&](PhotonMapSettings ms) {
+            ms.paths = n;
+            ms.capacity = n;
+            ms.max_radius = 0.35f;
+            MapFixture f(box_scene(lo - 0.01, hi + 0.01), ms);
+            f.map->load_points(pts, payload);
+            Stage probe(test_program(FEATURE_ALL), "knn_probe");
+            f.map->bind_lookup(probe);
+            probe.buffer(*qb);
+            probe.buffer(*nb);
+            probe.buffer(*d2b);
+            probe.buffer(*nbuf);
+            probe.launch(queries.size());
+            std::vector<float> d2(queries.size() * 64);
+            std::vector<uint32_t> found(queries.size());
+            dev.download(*d2b, d2.data(), d2.size() * sizeof(float));
+            dev.download(*nbuf, found.data(), found.size() * sizeof(uint32_t));
+            int bad = 0;
+            for (size_t q = 0; q < queries.size(); ++q) {
+                auto expect = brute_knn(pts, dirs, glm::vec3(queries[q].x, queries[q].y, queries[q].z), qn[q], ms.k,
+                                        0.35f * 0.35f, (ms.map_flags & MAP_NORMAL_FILTER) != 0);
+                std::vector<float> got(d2.begin() + q * 64, d2.begin() + q * 64 + found[q]);
+                std::sort(got.begin(), got.end());
+                if (got != expect) ++bad;
+            }
+            return bad;
+        };
+        for (uint32_t k : {1u, 10u, 64u}) {
+            for (uint32_t grid_cells : {1u, 7u, 32u})
+                for (uint32_t flags : {MAP_HEAP, 0u, MAP_HEAP | MAP_EXPAND_BLOCK, MAP_EXPAND_BLOCK, MAP_HEAP | MAP_NORMAL_FILTER,
+                                       MAP_BRUTE | MAP_HEAP}) {
                     PhotonMapSettings ms;
-                    ms.paths = n;
-                    ms.capacity = n;
                     ms.grid_cells = grid_cells;
                     ms.k = k;
-                    ms.max_radius = 0.35f;
                     ms.map_flags = flags;
-                    MapFixture f(box_scene(lo - 0.01, hi + 0.01), ms);
-                    f.map->load_points(pts, payload);
-                    Device& dev = test_device();
-                    auto qb = dev.alloc(queries.size() * sizeof(float4)), nb = dev.alloc(normals.size() * sizeof(float4));
-                    dev.upload(*qb, queries.data(), queries.size() * sizeof(float4));
-                    dev.upload(*nb, normals.data(), normals.size() * sizeof(float4));
-                    auto d2b = dev.alloc(queries.size() * 64 * sizeof(float)), nbuf = dev.alloc(queries.size() * sizeof(uint32_t));
-                    Stage probe(test_program(FEATURE_ALL), "knn_probe");
-                    f.map->bind_lookup(probe);
-                    probe.buffer(*qb);
-                    probe.buffer(*nb);
-                    probe.buffer(*d2b);
-                    probe.buffer(*nbuf);
-                    probe.launch(queries.size());
-                    std::vector<float> d2(queries.size() * 64);
-                    std::vector<uint32_t> found(queries.size());
-                    dev.download(*d2b, d2.data(), d2.size() * sizeof(float));
-                    dev.download(*nbuf, found.data(), found.size() * sizeof(uint32_t));
-                    int mismatches = 0;
-                    for (size_t q = 0; q < queries.size(); ++q) {
-                        auto expect = brute_knn(pts, dirs, glm::vec3(queries[q].x, queries[q].y, queries[q].z), qn[q], k,
-                                                0.35f * 0.35f, (flags & MAP_NORMAL_FILTER) != 0);
-                        std::vector<float> got(d2.begin() + q * 64, d2.begin() + q * 64 + found[q]);
-                        std::sort(got.begin(), got.end());
-                        if (got != expect) ++mismatches;
-                    }
                     INFO(cloud.name << ", grid " << grid_cells << ", flags " << flags << ", k " << k);
-                    CHECK(mismatches == 0);
+                    CHECK(mismatches(ms) == 0);
                 }
+            for (auto axis : {KdBuildOptions::NodeBox, KdBuildOptions::PhotonBox})
+                for (auto split : {KdBuildOptions::Centre, KdBuildOptions::Average, KdBuildOptions::Median})
+                    for (uint32_t flags : {MAP_KDTREE | MAP_HEAP | MAP_KD_RANGE_CHECK, MAP_KDTREE | MAP_HEAP, MAP_KDTREE | MAP_KD_RANGE_CHECK}) {
+                        PhotonMapSettings ms;
+                        ms.k = k;
+                        ms.map_flags = flags;
+                        ms.kd.axis = axis;
+                        ms.kd.split = split;
+                        ms.kd.min_leaf = split == KdBuildOptions::Median ? 1 : 6;
+                        INFO(cloud.name << ", kd-tree axis " << axis << " split " << split << " flags " << flags << ", k " << k);
+                        CHECK(mismatches(ms) == 0);
+                    }
+            for (uint32_t flags : {MAP_HASHGRID | MAP_HEAP, MAP_HASHGRID | MAP_HEAP | MAP_HASH_27, MAP_HASHGRID | MAP_NORMAL_FILTER})
+                for (uint32_t table : {0u, 17u}) {  // 17 buckets: many cells share one
+                    PhotonMapSettings ms;
+                    ms.k = k;
+                    ms.map_flags = flags;
+                    ms.hash_table_size = table;
+                    INFO(cloud.name << ", hash grid flags " << flags << " table " << table << ", k " << k);
+                    CHECK(mismatches(ms) == 0);
+                }
+        }
     }
+}
+
+TEST_CASE("a median-split KD-tree is balanced", "[photon][unit]") {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    std::vector<Photon> ph(10000);
+    for (auto& p : ph) { p.x = u(rng) * u(rng); p.y = u(rng); p.z = 0.01f * u(rng); }  // skewed
+    KdBuildOptions o;
+    o.min_leaf = 1;
+    o.max_depth = 60;
+    KdTreeStats st;
+    build_kdtree(ph, float3{0, 0, 0}, float3{1, 1, 1}, o, &st);
+    // 10,000 photons halved at every level: leaves of one photon at depth 13 or 14
+    CHECK(st.max_depth <= 14);
+    CHECK(st.leaves == 10000);
 }
 
 TEST_CASE("an empty and a one-photon map work", "[photon][kernels]") {

@@ -148,12 +148,18 @@ TEST_CASE("spot and directional lights follow Mitsuba's definitions", "[render]"
     CHECK(compared > (int)expect.size() * 9 / 10);
 }
 
-TEST_CASE("a plane under a rectangular area light matches the polygon irradiance formula", "[render]") {
-    const double rho = 0.7;
-    const glm::vec3 Le(3.0f);
-    Scene s = plane_scene(rho);
+// A plane of albedo rho under a 0.8 x 0.6 rectangle of radiance Le at height 1, facing down
+// (its back is black), and the expected image by Lambert's polygon formula (NaN where the light
+// hides the plane from the camera).
+struct AreaLitPlane {
+    Scene scene;
+    std::vector<double> expect;
+};
+AreaLitPlane area_lit_plane(double rho, glm::vec3 Le, int w, int h) {
+    AreaLitPlane r;
+    Scene& s = r.scene;
+    s = plane_scene(rho);
     int lm = add_diffuse(s, glm::vec3(0.0f));
-    // a 0.8 x 0.6 rectangle at height 1, facing down
     glm::dmat4 m = glm::translate(glm::dmat4(1.0), glm::dvec3(0.1, -0.1, 1.0)) *
                    glm::rotate(glm::dmat4(1.0), M_PI, glm::dvec3(1, 0, 0)) * glm::scale(glm::dmat4(1.0), glm::dvec3(0.4, 0.3, 1.0));
     add_rectangle(s, m, lm);
@@ -162,9 +168,7 @@ TEST_CASE("a plane under a rectangular area light matches the polygon irradiance
     std::vector<glm::dvec3> corners;
     for (auto v : {glm::dvec3(-1, -1, 0), glm::dvec3(1, -1, 0), glm::dvec3(1, 1, 0), glm::dvec3(-1, 1, 0)})
         corners.push_back(glm::dvec3(m * glm::dvec4(v, 1)));
-    uint32_t spp = 64;
-    Image img = render_image(test_device(), s, settings(64, 64, spp));
-    auto expect = expected_image(s, 64, 64, [&](glm::dvec3 x) {
+    r.expect = expected_image(s, w, h, [&](glm::dvec3 x) {
         // Lambert: E = L/2 sum_i angle(r_i, r_i+1) * (normalize(r_i x r_i+1) . n)
         double E = 0;
         for (int i = 0; i < 4; ++i) {
@@ -180,6 +184,17 @@ TEST_CASE("a plane under a rectangular area light matches the polygon irradiance
         glm::dvec3 q = o + d * t;
         return t > 0 && t < 1 && std::fabs(q.x - 0.1) <= 0.4 && std::fabs(q.y + 0.1) <= 0.3;
     });
+    return r;
+}
+
+TEST_CASE("a plane under a rectangular area light matches the polygon irradiance formula", "[render]") {
+    const double rho = 0.7;
+    const glm::vec3 Le(3.0f);
+    AreaLitPlane p = area_lit_plane(rho, Le, 64, 64);
+    Scene& s = p.scene;
+    auto& expect = p.expect;
+    uint32_t spp = 64;
+    Image img = render_image(test_device(), s, settings(64, 64, spp));
     double se = 0, sx = 0;
     int used = 0;
     for (size_t i = 0; i < expect.size(); ++i)
@@ -349,4 +364,26 @@ TEST_CASE("a thin lens focused on a plane sees it as the pinhole does", "[render
     s.camera.focus_distance = 0.7;
     Image blurred = render_image(test_device(), s, settings(48, 48, 16));
     CHECK(rel_mse(blurred, pin) > 1e-3);
+}
+
+TEST_CASE("pm on a plane under an area light: the central half's mean within 2% of E rho / pi", "[photon][render]") {
+    AreaLitPlane p = area_lit_plane(0.7, glm::vec3(3.0f), 64, 64);
+    RenderSettings rs = settings(64, 64, 4);
+    rs.algo = "pm";
+    rs.photons = 1000000;
+    rs.params["max_radius"] = "0.2";
+    Image img = render_image(test_device(), p.scene, rs);
+    double se = 0, sx = 0;
+    int used = 0;
+    for (int y = 16; y < 48; ++y)
+        for (int x = 16; x < 48; ++x) {
+            size_t i = (size_t)y * 64 + x;
+            if (!std::isfinite(p.expect[i])) continue;
+            se += p.expect[i];
+            sx += img.rgb[3 * i];
+            ++used;
+        }
+    CHECK(used > 400);
+    INFO("pm / analytic over the central half: " << sx / se);
+    CHECK(sx / se == Approx(1.0).epsilon(0.02));
 }

@@ -79,7 +79,7 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
 
 CS_INLINE float3 whitted_radiance(SceneRefs sr, SceneInfo info, Ray camera, RngStream rs, uint32_t *rays) {
     PhotonMapRefs none;
-    none.photons = 0; none.cell_start = 0; none.counters = 0;
+    none.photons = 0; none.cell_start = 0; none.counters = 0; none.kd_nodes = 0;
     return specular_tree_radiance(sr, info, camera, rs, rays, DIFFUSE_DIRECT, none);
 }
 

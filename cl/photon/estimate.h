@@ -1,5 +1,8 @@
 /* estimate.h - radiance from the k nearest photons: L = f_r * sum(w_p * flux_p) / (pi r^2 * norm),
-   r the k-th distance (the search radius when fewer than k photons were found). Filters: none
+   r the k-th distance (the search radius when fewer than k photons were found). The sum leaves
+   out the k-th photon itself, which lies on the disk's rim: for uniformly spread photons
+   E[(k - 1) / (pi r_k^2)] is the density exactly, where Jensen's k / (pi r_k^2) is k / (k - 1)
+   too high (2% at k = 50; tests/test_render.cpp's area-lit plane showed it). Filters: none
    (w = 1), cone (w = 1 - d / (k_cone r), norm = 1 - 2 / (3 k_cone)) and Gaussian (Jensen's
    w = alpha (1 - (1 - e^(-beta d^2 / 2r^2)) / (1 - e^-beta)), alpha 0.918, beta 1.953). The
    Gaussian's weights average 0.531 over the disk, not 1, so it is normalised by that mean here
@@ -37,8 +40,11 @@ CS_INLINE float3 photon_radiance(PhotonMapRefs pm, float3 x, float3 n, float3 rh
     PhotonMapInfo g = pm.info;
     float r2 = q.n == q.k ? knn_bound(&q, g.max_radius2) : g.max_radius2;
     if (!(r2 > 0.0f)) return f3s(0.0f);
+    /* the rim photon: the heap's root, the sorted list's last */
+    uint32_t rim = (q.n == q.k && q.k > 1u) ? (q.heap ? 0u : q.n - 1u) : q.n;
     float3 sum = f3s(0.0f);
     for (uint32_t i = 0; i < q.n; ++i) {
+        if (i == rim) continue;
         Photon ph = pm.photons[q.idx[i]];
         sum += unpack_rgb9e5(ph.flux) * photon_filter_weight(g, q.d2[i], r2);
     }

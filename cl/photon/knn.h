@@ -15,6 +15,7 @@ typedef struct {
     CS_GLOBAL const Photon *photons;     /* in grid order */
     CS_GLOBAL const uint32_t *cell_start; /* num_cells + 1 entries */
     CS_GLOBAL const uint32_t *counters;   /* [0]: photons stored (may exceed the capacity) */
+    CS_GLOBAL const KdNode *kd_nodes;     /* with MAP_KDTREE */
     PhotonMapInfo info;
 } PhotonMapRefs;
 
@@ -128,9 +129,78 @@ CS_INLINE void knn_grid(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
     }
 }
 
+/* The hash grid's fixed-radius query: the 27 cells around x's cell (cell side r), or the 8 cells
+   that the ball of radius r <= cell / 2 can reach (cell side 2r). A bucket may hold photons of
+   other cells that hash alike, and two of the queried cells may share a bucket: a photon counts
+   only when its own cell is the one being visited, so none is seen twice. */
+CS_INLINE void knn_hashgrid(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
+    PhotonMapInfo g = pm.info;
+    int span = (g.flags & MAP_HASH_27) ? 3 : 2;
+    float fx = (x.x - g.lo.x) * g.inv_cell, fy = (x.y - g.lo.y) * g.inv_cell, fz = (x.z - g.lo.z) * g.inv_cell;
+    int bx, by, bz;
+    if (span == 3) { bx = (int)floor(fx) - 1; by = (int)floor(fy) - 1; bz = (int)floor(fz) - 1; }
+    else { bx = (int)floor(fx - 0.5f); by = (int)floor(fy - 0.5f); bz = (int)floor(fz - 0.5f); }
+    int normal_filter = (g.flags & MAP_NORMAL_FILTER) != 0u;
+    for (int dz = 0; dz < span; ++dz)
+        for (int dy = 0; dy < span; ++dy)
+            for (int dx = 0; dx < span; ++dx) {
+                int cx = bx + dx, cy = by + dy, cz = bz + dz;
+                uint32_t b = hash_bucket(g, cx, cy, cz);
+                uint32_t end = pm.cell_start[b + 1u];
+                for (uint32_t j = pm.cell_start[b]; j < end; ++j) {
+                    Photon ph = pm.photons[j];
+                    float3 p = photon_position(ph);
+                    if (hash_axis_cell(p.x, g.lo.x, g.inv_cell) != cx || hash_axis_cell(p.y, g.lo.y, g.inv_cell) != cy ||
+                        hash_axis_cell(p.z, g.lo.z, g.inv_cell) != cz)
+                        continue;
+                    float3 d = p - x;
+                    float d2 = dot(d, d);
+                    if (d2 >= knn_bound(q, g.max_radius2)) continue;
+                    if (normal_filter && dot(unpack_direction(ph.dir_flags & 0xffffu), n) <= 0.0f) continue;
+                    knn_insert(q, d2, j);
+                }
+            }
+}
+
+#define KD_STACK 64
+/* The KD-tree: descend to the near child, push the far one with its plane distance when the
+   plane is closer than the current bound; with MAP_KD_RANGE_CHECK a popped node is tested again
+   against the bound as it is now (it may have shrunk since the push). */
+CS_INLINE void knn_kdtree(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
+    uint32_t stack_node[KD_STACK];
+    float stack_d2[KD_STACK];
+    int top = 0;
+    int range_check = (pm.info.flags & MAP_KD_RANGE_CHECK) != 0u;
+    uint32_t node = 0u;
+    float node_d2 = 0.0f;
+    for (;;) {
+        if (!range_check || node_d2 < knn_bound(q, pm.info.max_radius2)) {
+            KdNode nd = pm.kd_nodes[node];
+            while (nd.axis != KD_LEAF) {
+                float delta = f3_get(x, (int)nd.axis) - nd.split;
+                uint32_t near_child = delta < 0.0f ? nd.a : nd.b, far_child = delta < 0.0f ? nd.b : nd.a;
+                float d2 = delta * delta;
+                if (d2 < knn_bound(q, pm.info.max_radius2) && top < KD_STACK) {
+                    stack_node[top] = far_child;
+                    stack_d2[top] = d2;
+                    ++top;
+                }
+                nd = pm.kd_nodes[near_child];
+            }
+            knn_scan(pm, q, x, n, nd.a, nd.b);
+        }
+        if (top == 0) break;
+        --top;
+        node = stack_node[top];
+        node_d2 = stack_d2[top];
+    }
+}
+
 CS_INLINE void knn_search(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
     knn_init(q, pm.info.k, (pm.info.flags & MAP_HEAP) != 0u);
     if (pm.info.flags & MAP_BRUTE) knn_scan(pm, q, x, n, 0u, point_count(pm.counters, pm.info.capacity));
+    else if (pm.info.flags & MAP_KDTREE) knn_kdtree(pm, q, x, n);
+    else if (pm.info.flags & MAP_HASHGRID) knn_hashgrid(pm, q, x, n);
     else knn_grid(pm, q, x, n);
 }
 

@@ -32,6 +32,10 @@ typedef struct {
 #define MAP_FLUX_OUTGOING (1u << 2)   /* the stored flux includes the reflectance already */
 #define MAP_EXPAND_BLOCK (1u << 3)    /* grow a cube of cells; else ring by ring */
 #define MAP_BRUTE (1u << 4)           /* search every photon (the reference) */
+#define MAP_KDTREE (1u << 5)          /* the KD-tree (kd_nodes) */
+#define MAP_HASHGRID (1u << 6)        /* cells hashed into num_cells buckets; fixed-radius query */
+#define MAP_KD_RANGE_CHECK (1u << 7)  /* re-test a popped KD node against the current bound */
+#define MAP_HASH_27 (1u << 8)         /* hash cell = r, 27-cell query; else cell = 2r, 8 cells */
 #define FILTER_NONE 0u
 #define FILTER_CONE 1u
 #define FILTER_GAUSSIAN 2u
@@ -41,5 +45,14 @@ typedef struct {
     uint32_t k, flags, filter, num_cells;
     float max_radius2, cone_k, flux_scale, inv_cell;
 } PhotonMapInfo;
+
+/* A KD-tree node over the photons of a map (built on the host, tests/test_photon.cpp checks it
+   against brute force). axis 0-2: interior, children a and b, split plane at `split` on that
+   axis; axis 3: a leaf of photons [a, b) in the map's photon order. */
+#define KD_LEAF 3u
+typedef struct {
+    float split;
+    uint32_t axis, a, b;
+} KdNode;
 
 #endif

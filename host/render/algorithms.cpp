@@ -20,7 +20,7 @@ std::vector<ParamSpec> photon_map_params() {
         {"k", P::Int, "50", "photons per density estimate (at most knn_max_k)"},
         {"knn_max_k", P::Int, "64", "compile-time bound of k (the size of the candidate heap)"},
         {"max_radius", P::Float, "0", "search radius bound; 0: 1/20 of the scene's bounding-box diagonal"},
-        {"structure", P::Choice, "grid", "photon map structure (kdtree and hashgrid: not yet)", {"grid", "brute"}},
+        {"structure", P::Choice, "grid", "photon map structure", {"grid", "brute", "kdtree", "hashgrid"}},
         {"filter", P::Choice, "none", "density estimation kernel", {"none", "cone", "gaussian"}},
         {"cone_k", P::Float, "1.1", "the cone filter's constant k >= 1"},
         {"normal_filter", P::Int, "1", "skip photons arriving from behind the query's surface (1) or not (0)"},
@@ -32,6 +32,15 @@ std::vector<ParamSpec> photon_map_params() {
         {"grid_cells", P::Int, "64", "uniform grid cells per dimension (2..512)"},
         {"grid_expand", P::Choice, "neighbour", "kNN search growth on the grid", {"neighbour", "block"}},
         {"knn_heap", P::Choice, "on", "max-heap of candidates (on) or a sorted list (off)", {"on", "off"}},
+        {"kd_split_axis", P::Choice, "photons", "longest extent of the node's box (the source's old rule) or of its photons (new)",
+         {"node", "photons"}},
+        {"kd_split", P::Choice, "median", "where a KD-tree node is split", {"center", "average", "median"}},
+        {"kd_min_leaf", P::Int, "8", "KD-tree leaves hold at most this many photons"},
+        {"kd_max_depth", P::Int, "32", "KD-tree depth bound (1..60)"},
+        {"kd_range_check", P::Choice, "on", "re-test a popped KD node against the current k-th distance", {"on", "off"}},
+        {"hash_cell", P::Choice, "2r", "hash grid cell side: r (27-cell query) or 2r (8-cell query), r = max_radius",
+         {"r", "2r"}},
+        {"hash_table_size", P::Int, "0", "hash grid buckets; 0: twice the photon count"},
     };
 }
 

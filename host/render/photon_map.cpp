@@ -88,6 +88,8 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
     if (settings_.grid_cells < 1 || settings_.grid_cells > 512)
         throw InputError("integrator", 0, "grid_cells must be 1 .. 512");
     if (settings_.max_depth < 1 || settings_.max_depth > 64) throw InputError("integrator", 0, "max_photon_depth must be 1 .. 64");
+    if (settings_.kd.max_depth < 1 || settings_.kd.max_depth > 60) throw InputError("integrator", 0, "kd_max_depth must be 1 .. 60");
+    if (settings_.kd.min_leaf < 1) throw InputError("integrator", 0, "kd_min_leaf must be at least 1");
     if (settings_.paths_per_launch == 0) settings_.paths_per_launch = dev.info().is_gpu ? settings_.paths : (1u << 16);
     emission_ = plan_photon_emission(ctx.gpu, settings_.paths);
 
@@ -109,9 +111,20 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
     double diag = std::sqrt(double(hi.x - lo.x) * (hi.x - lo.x) + double(hi.y - lo.y) * (hi.y - lo.y) + double(hi.z - lo.z) * (hi.z - lo.z));
     double r = settings_.max_radius > 0 ? settings_.max_radius : diag / 20.0;
     info_.max_radius2 = (float)(r * r);
+    if (settings_.map_flags & MAP_HASHGRID) {
+        // cells of side r (27-cell query) or 2r (8 cells), hashed into a table of buckets
+        float hc = (float)((settings_.map_flags & MAP_HASH_27) ? r : 2.0 * r);
+        uint64_t table = settings_.hash_table_size ? settings_.hash_table_size : 2ull * settings_.paths;
+        table = std::max<uint64_t>(1, std::min<uint64_t>(table, 1ull << 28));
+        info_.lo.w = hc;
+        info_.inv_cell = 1.0f / hc;
+        info_.dim_x = info_.dim_y = info_.dim_z = 1;
+        info_.num_cells = (uint32_t)table;
+        cell = hc;
+    }
     info_.cone_k = settings_.cone_k;
     info_.flux_scale = (float)emission_.flux_scale;
-    info_.inv_cell = 1.0f / cell;
+    if (!(settings_.map_flags & MAP_HASHGRID)) info_.inv_cell = 1.0f / cell;
 
     PhotonTraceParams tp{};
     tp.num_paths = settings_.paths;
@@ -154,6 +167,11 @@ void PhotonMap::allocate(uint32_t capacity) {
     cell_of_ = dev.alloc(cap * sizeof(uint32_t));
     order_ = dev.alloc(cap * sizeof(uint32_t));
     photons_ = dev.alloc(cap * sizeof(Photon));
+    // a KD-tree over n photons has at most 2n + 1 nodes when no leaf is empty; the budget makes
+    // the builder stop splitting before it could need more
+    size_t kd = (settings_.map_flags & MAP_KDTREE) ? 2 * cap + 3 : 1;
+    settings_.kd.max_nodes = (uint32_t)kd;
+    kd_nodes_ = dev.alloc(kd * sizeof(KdNode));
 }
 
 void PhotonMap::bind_stages() {
@@ -219,12 +237,14 @@ void PhotonMap::load_points(const std::vector<float4>& points, const std::vector
     uint32_t c[4] = {(uint32_t)points.size(), 0, 0, 0};
     dev.upload(*counters_, c, sizeof c);
     build_grid();
+    if (settings_.map_flags & MAP_KDTREE) build_kdtree_step();
     next_path_ = settings_.paths;
 }
 
 void PhotonMap::add_build_steps(Pass& pass) {
     pass.add("photon_trace", [this] { return trace_chunk(); });
     pass.add("grid_build", [this] { return build_grid(); });
+    if (settings_.map_flags & MAP_KDTREE) pass.add("kdtree_build", [this] { return build_kdtree_step(); });
 }
 
 bool PhotonMap::trace_chunk() {
@@ -248,10 +268,23 @@ bool PhotonMap::build_grid() {
     return true;
 }
 
+// The KD-tree is built on the host over the photons in grid order (so the same seed gives the
+// same tree), and the photons go back in leaf order.
+bool PhotonMap::build_kdtree_step() {
+    std::vector<Photon> ph = download_photons();
+    const SceneInfo& si = ctx_.gpu.info;
+    std::vector<KdNode> nodes = build_kdtree(ph, float3{si.bounds_min.x, si.bounds_min.y, si.bounds_min.z},
+                                             float3{si.bounds_max.x, si.bounds_max.y, si.bounds_max.z}, settings_.kd, &kd_stats_);
+    ctx_.device.upload(*photons_, ph.data(), ph.size() * sizeof(Photon));
+    ctx_.device.upload(*kd_nodes_, nodes.data(), nodes.size() * sizeof(KdNode));
+    return true;
+}
+
 void PhotonMap::bind_lookup(Stage& stage) {
     stage.buffer(*photons_);
     stage.buffer(*cell_start_);
     stage.buffer(*counters_);
+    stage.buffer(*kd_nodes_);
     stage.buffer(*info_buf_);
 }
 

@@ -12,6 +12,7 @@
 #include "pass.h"
 #include "prefix_sum.h"
 #include "stage.h"
+#include "kdtree_build.h"
 #include "common/prelude_cpp.h"
 #include "cl/math.h"
 #include "cl/photon/photon_types.h"
@@ -30,7 +31,9 @@ struct PhotonMapSettings {
     float max_radius = 0;           // 0: 1/20 of the scene's diagonal
     uint32_t filter = FILTER_NONE;
     float cone_k = 1.1f;
-    uint32_t map_flags = MAP_NORMAL_FILTER | MAP_HEAP;  // MAP_*
+    uint32_t map_flags = MAP_NORMAL_FILTER | MAP_HEAP;  // MAP_* (the structure bits included)
+    KdBuildOptions kd;                 // with MAP_KDTREE
+    uint32_t hash_table_size = 0;      // with MAP_HASHGRID; 0: twice the photon paths
     uint32_t paths_per_launch = 0;  // 0: all at once (GPU) or 2^16 (CPU)
 };
 
@@ -72,11 +75,13 @@ public:
     // The stored photons in grid order (tests and the debug views).
     std::vector<Photon> download_photons() const;
     std::vector<uint32_t> download_cell_start() const;
+    const KdTreeStats& kd_stats() const { return kd_stats_; }
 private:
     void allocate(uint32_t capacity);
     void bind_stages();
     bool trace_chunk();
     bool build_grid();
+    bool build_kdtree_step();
     RenderContext& ctx_;
     PhotonMapSettings settings_;
     PhotonEmission emission_;
@@ -84,10 +89,11 @@ private:
     PhotonTraceParams trace_params_{};
     Program* program_ = nullptr;
     std::unique_ptr<Buffer> emitters_, params_, points_, payload_, counters_, cell_of_, cell_start_, cell_fill_, order_,
-        photons_, info_buf_, total_;
+        photons_, info_buf_, total_, kd_nodes_;
     Stage trace_, count_, scatter_, sort_, reorder_;
     std::unique_ptr<PrefixSum> scan_;
     uint32_t next_path_ = 0;
+    KdTreeStats kd_stats_;
 };
 
 }  // namespace caustic

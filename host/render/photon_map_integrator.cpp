@@ -2,6 +2,8 @@
 
 #include "common/input_error.h"
 
+#include <algorithm>
+
 namespace caustic {
 
 PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mode) {
@@ -33,8 +35,19 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mo
         m.trace_flags |= TRACE_FLUX_OUTGOING;
         m.map_flags |= MAP_FLUX_OUTGOING;
     }
-    int structure = ctx.param_choice("structure");
+    int structure = ctx.param_choice("structure");  // grid, brute, kdtree, hashgrid
     if (structure == 1) m.map_flags |= MAP_BRUTE;
+    if (structure == 2) m.map_flags |= MAP_KDTREE;
+    if (structure == 3) m.map_flags |= MAP_HASHGRID;
+    m.kd.axis = ctx.param_choice("kd_split_axis") == 0 ? KdBuildOptions::NodeBox : KdBuildOptions::PhotonBox;
+    m.kd.split = (KdBuildOptions::Split)ctx.param_choice("kd_split");
+    m.kd.min_leaf = (uint32_t)std::max(0, ctx.param_int("kd_min_leaf"));
+    m.kd.max_depth = (uint32_t)std::max(0, ctx.param_int("kd_max_depth"));
+    if (ctx.param_choice("kd_range_check") == 0) m.map_flags |= MAP_KD_RANGE_CHECK;
+    if (ctx.param_choice("hash_cell") == 0) m.map_flags |= MAP_HASH_27;
+    int table = ctx.param_int("hash_table_size");
+    if (table < 0) throw InputError("integrator", 0, "hash_table_size must not be negative");
+    m.hash_table_size = (uint32_t)table;
     return m;
 }
 
