@@ -27,6 +27,7 @@
 #include "integrators/direct.h"
 #include "integrators/whitted.h"
 #include "integrators/path.h"
+#include "integrators/ptracer.h"
 
 /* The camera ray of one pixel sample: jittered film position, lens sample. */
 CS_INLINE Ray pixel_sample_ray(SceneInfo sc, uint32_t pixel, RngStream rs) {

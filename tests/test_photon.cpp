@@ -53,11 +53,15 @@ Scene box_scene(glm::dvec3 lo, glm::dvec3 hi) {
 }
 
 std::vector<float> brute_knn(const std::vector<float4>& pts, const std::vector<glm::vec3>& dirs, glm::vec3 x, glm::vec3 n,
-                             uint32_t k, float max_r2, bool normal_filter) {
+                             uint32_t k, float max_r2, bool normal_filter, float flatten2 = 0.0f) {
     std::vector<float> d2;
     for (size_t i = 0; i < pts.size(); ++i) {
         float dx = pts[i].x - x.x, dy = pts[i].y - x.y, dz = pts[i].z - x.z;
         float d = dx * dx + dy * dy + dz * dz;
+        if (flatten2 > 0.0f) {
+            float h = dx * n.x + dy * n.y + dz * n.z;
+            d += flatten2 * h * h;
+        }
         if (d >= max_r2) continue;
         if (normal_filter && glm::dot(dirs[i], n) <= 0.0f) continue;
         d2.push_back(d);
@@ -184,7 +188,8 @@ TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[pho
             int bad = 0;
             for (size_t q = 0; q < queries.size(); ++q) {
                 auto expect = brute_knn(pts, dirs, glm::vec3(queries[q].x, queries[q].y, queries[q].z), qn[q], ms.k,
-                                        0.35f * 0.35f, (ms.map_flags & MAP_NORMAL_FILTER) != 0);
+                                        0.35f * 0.35f, (ms.map_flags & MAP_NORMAL_FILTER) != 0,
+                                        ms.ellipsoid * ms.ellipsoid - 1.0f);
                 std::vector<float> got(d2.begin() + q * 64, d2.begin() + q * 64 + found[q]);
                 std::sort(got.begin(), got.end());
                 if (got != expect) ++bad;
@@ -202,6 +207,14 @@ TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[pho
                     INFO(cloud.name << ", grid " << grid_cells << ", flags " << flags << ", k " << k);
                     CHECK(mismatches(ms) == 0);
                 }
+            for (uint32_t flags : {MAP_HEAP, MAP_KDTREE | MAP_HEAP | MAP_KD_RANGE_CHECK, MAP_HASHGRID | MAP_HEAP}) {
+                PhotonMapSettings ms;  // the flattened search on every structure
+                ms.k = k;
+                ms.map_flags = flags;
+                ms.ellipsoid = 4.0f;
+                INFO(cloud.name << ", ellipsoid search, flags " << flags << ", k " << k);
+                CHECK(mismatches(ms) == 0);
+            }
             for (auto axis : {KdBuildOptions::NodeBox, KdBuildOptions::PhotonBox})
                 for (auto split : {KdBuildOptions::Centre, KdBuildOptions::Average, KdBuildOptions::Median})
                     for (uint32_t flags : {MAP_KDTREE | MAP_HEAP | MAP_KD_RANGE_CHECK, MAP_KDTREE | MAP_HEAP, MAP_KDTREE | MAP_KD_RANGE_CHECK}) {
@@ -303,6 +316,7 @@ TEST_CASE("pm and pm_direct give L = 1 in the white furnace", "[photon][render]"
     Scene s = furnace_scene();
     for (const char* algo : {"pm", "pm_direct"}) {
         RenderSettings rs = pm_settings(algo, 16, 16, 4, 200000);
+        rs.max_depth = -1;  // every bounce (photon paths end by Russian roulette)
         Image img = render_image(test_device(), s, rs);
         INFO(algo << ": mean " << image_average(img));
         CHECK(image_average(img) == Approx(1.0).epsilon(0.02));
@@ -377,4 +391,71 @@ TEST_CASE("direct photons carry exactly the light's power and Russian roulette k
     // 50,000 paths: the roulette's sum is known to about 0.6%; the light's black back (0.2% of
     // the walls) absorbs a little
     CHECK(all / (2.0 * power) == Approx(0.998).epsilon(0.025));
+}
+
+namespace {
+struct RefError { double mean_ratio = 0, relmse = 0; };
+RefError against_reference(const Image& img, const Image& ref) {
+    double mi = 0, mr = 0, rel = 0;
+    for (size_t i = 0; i < img.rgb.size(); ++i) {
+        mi += img.rgb[i];
+        mr += ref.rgb[i];
+        double d = img.rgb[i] - ref.rgb[i];
+        rel += d * d / ((double)ref.rgb[i] * ref.rgb[i] + 0.01);
+    }
+    return {mi / mr, rel / img.rgb.size()};
+}
+}  // namespace
+
+TEST_CASE("pm and pm_direct approach the path tracer's cornell-box as photons grow", "[photon][render]") {
+    // scenes/refs/cornell-box-64.exr: 4096-spp path tracing. Measured (docs/accuracy.md):
+    // pm 0.026 -> 0.0097 -> 0.0037 relMSE for 1e4 -> 1e5 -> 1e6 photons at k = 50
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    Image ref = read_image(test_source_dir() + "/scenes/refs/cornell-box-64.exr");
+    for (const char* algo : {"pm", "pm_direct"}) {
+        double prev = 1e9;
+        for (uint64_t photons : {10000u, 100000u, 1000000u}) {
+            RenderSettings rs = pm_settings(algo, 64, 64, 8, photons, 1);
+            RefError e = against_reference(render_image(test_device(), s, rs), ref);
+            INFO(algo << " with " << photons << " photons: mean ratio " << e.mean_ratio << ", relMSE " << e.relmse);
+            CHECK(e.relmse < prev);
+            CHECK(e.mean_ratio == Approx(1.0).epsilon(0.03));
+            prev = e.relmse;
+        }
+        CHECK(prev < 0.006);
+    }
+}
+
+TEST_CASE("ptracer equals path on cornell-box within noise", "[photon][render]") {
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    Image ref = read_image(test_source_dir() + "/scenes/refs/cornell-box-64.exr");
+    RenderSettings rs = pm_settings("ptracer", 64, 64, 64, 0, 1);
+    rs.max_depth = std::atoi(s.integrator_params["max_depth"].c_str());
+    RefError e = against_reference(render_image(test_device(), s, rs), ref);
+    INFO("mean ratio " << e.mean_ratio << ", relMSE " << e.relmse);
+    // 64 passes of 4096 light paths: the mean is known to about 0.5%; relMSE measured 0.0065
+    CHECK(e.mean_ratio == Approx(1.0).epsilon(0.015));
+    CHECK(e.relmse < 0.02);
+}
+
+TEST_CASE("ptracer renders the spot-lit glass bunny's floor caustic that path cannot", "[photon][render]") {
+    Scene s = load_scene(test_source_dir() + "/scenes/glass-bunny.xml");
+    auto render = [&](const char* algo) {
+        RenderSettings rs = pm_settings(algo, 64, 64, 64, 0, 2);
+        rs.max_depth = std::atoi(s.integrator_params["max_depth"].c_str());
+        return render_image(test_device(), s, rs);
+    };
+    Image lt = render("ptracer"), pt = render("path");
+    // the 4x4 block where the light tracer is brightest against the path tracer: the caustic
+    double best = 0;
+    for (int by = 0; by + 4 <= 64; ++by)
+        for (int bx = 0; bx + 4 <= 64; ++bx) {
+            double a = 0, b = 0;
+            for (int y = by; y < by + 4; ++y)
+                for (int x = bx; x < bx + 4; ++x)
+                    for (int c = 0; c < 3; ++c) { a += lt.rgb[(y * 64 + x) * 3 + c]; b += pt.rgb[(y * 64 + x) * 3 + c]; }
+            if (b > 0) best = std::max(best, a / b);
+        }
+    INFO("brightest block ratio ptracer / path: " << best);
+    CHECK(best > 2.0);  // measured 3.3 at 128 passes
 }

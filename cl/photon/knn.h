@@ -72,12 +72,25 @@ CS_INLINE void knn_insert(Knn *q, float d2, uint32_t idx) {
     q->d2[m] = d2; q->idx[m] = idx;
 }
 
+/* The search metric: Euclidean, or with flatten2 > 0 a sphere squashed along the query's normal
+   (an offset h off the surface's plane counts as sqrt(1 + flatten2) h), so photons on a wall
+   that meets the surface at a corner are not taken for its own (corner bleeding). Never less
+   than the Euclidean distance, so every structure's pruning by Euclidean bounds stays exact. */
+CS_INLINE float photon_distance2(PhotonMapInfo g, float3 d, float3 n) {
+    float d2 = dot(d, d);
+    if (g.flatten2 > 0.0f) {
+        float h = dot(d, n);
+        d2 += g.flatten2 * h * h;
+    }
+    return d2;
+}
+
 CS_INLINE void knn_scan(PhotonMapRefs pm, Knn *q, float3 x, float3 n, uint32_t begin, uint32_t end) {
     int normal_filter = (pm.info.flags & MAP_NORMAL_FILTER) != 0u;
     for (uint32_t j = begin; j < end; ++j) {
         Photon ph = pm.photons[j];
         float3 d = photon_position(ph) - x;
-        float d2 = dot(d, d);
+        float d2 = photon_distance2(pm.info, d, n);
         if (d2 >= knn_bound(q, pm.info.max_radius2)) continue;
         if (normal_filter && dot(unpack_direction(ph.dir_flags & 0xffffu), n) <= 0.0f) continue;
         knn_insert(q, d2, j);
@@ -153,8 +166,7 @@ CS_INLINE void knn_hashgrid(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
                     if (hash_axis_cell(p.x, g.lo.x, g.inv_cell) != cx || hash_axis_cell(p.y, g.lo.y, g.inv_cell) != cy ||
                         hash_axis_cell(p.z, g.lo.z, g.inv_cell) != cz)
                         continue;
-                    float3 d = p - x;
-                    float d2 = dot(d, d);
+                    float d2 = photon_distance2(g, p - x, n);
                     if (d2 >= knn_bound(q, g.max_radius2)) continue;
                     if (normal_filter && dot(unpack_direction(ph.dir_flags & 0xffffu), n) <= 0.0f) continue;
                     knn_insert(q, d2, j);

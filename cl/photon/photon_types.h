@@ -44,6 +44,8 @@ typedef struct {
     uint32_t dim_x, dim_y, dim_z, capacity;
     uint32_t k, flags, filter, num_cells;
     float max_radius2, cone_k, flux_scale, inv_cell;
+    float flatten2;                   /* ellipsoid search: distance^2 + flatten2 (d.n)^2; 0 = sphere */
+    float pad0, pad1, pad2;
 } PhotonMapInfo;
 
 /* A KD-tree node over the photons of a map (built on the host, tests/test_photon.cpp checks it

@@ -41,9 +41,12 @@ CS_INLINE float3 disk_point(float3 c, float3 d, float r, float u1, float u2) {
     return c + t * (x * r) + b * (y * r);
 }
 
-/* Emits photon path `path`: its first ray and flux. Returns 0 when the emitter emits nothing. */
-CS_INLINE int emit_photon(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL const PhotonEmitter *emitters,
-                          uint32_t path, RngStream rs, Ray *ray, float3 *flux) {
+/* Emits photon path `path`: its first ray and flux. Returns 0 when the emitter emits nothing.
+   *on_surface gets 1 for an area light, and *origin its surface point (the light tracer connects
+   it to the camera: area lights are seen, point lights are not). */
+CS_INLINE int emit_photon_vertex(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL const PhotonEmitter *emitters,
+                                 uint32_t path, RngStream rs, Ray *ray, float3 *flux, Surface *origin, int *on_surface) {
+    *on_surface = 0;
     uint32_t e = find_emitter(emitters, tp.num_emitters, path);
     PhotonEmitter em = emitters[e];
     uint32_t next = e + 1u < tp.num_emitters ? emitters[e + 1u].first : tp.num_paths;
@@ -74,6 +77,9 @@ CS_INLINE int emit_photon(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL const Ph
         sample_prim_area(pr, sh.flags, pu, pv, &p, &err, &n, &area);
         float3 d = to_world_frame(sample_cosine_hemisphere(du, dv), n);
         *ray = make_ray(offset_ray_origin(p, err, n, d), d, 0.0f, CS_INF);
+        origin->p = p; origin->err = err; origin->ng = n; origin->ns = n;
+        origin->shape = cs_as_int(pr.a.w); origin->prim_id = cs_as_int(pr.c.w);
+        *on_surface = 1;
         return 1;
     }
 #endif
@@ -105,6 +111,13 @@ CS_INLINE int emit_photon(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL const Ph
     return 0;
 }
 
+CS_INLINE int emit_photon(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL const PhotonEmitter *emitters, uint32_t path,
+                          RngStream rs, Ray *ray, float3 *flux) {
+    Surface origin;
+    int on_surface;
+    return emit_photon_vertex(sr, tp, emitters, path, rs, ray, flux, &origin, &on_surface);
+}
+
 CS_INLINE float f3_average(float3 v) { return (v.x + v.y + v.z) * (1.0f / 3.0f); }
 
 /* Writes one photon, or counts it as overflow. points: xyz and the photon's sort key as bits. */
@@ -120,6 +133,59 @@ CS_INLINE void store_photon(CS_GLOBAL float4 *points, CS_GLOBAL uint2 *payload, 
     pl.x = pack_rgb9e5(flux);
     pl.y = pack_direction(wi) | flags;
     payload[slot] = pl;
+}
+
+/* Russian roulette at a photon's hit on the average reflectances: diffuse reflection (choice -1),
+   specular lobe 0 or 1, or absorption (2), with their probabilities. */
+typedef struct {
+    int choice;
+    float pd, p0, p1, total;
+} Roulette;
+
+CS_INLINE Roulette photon_roulette(Scattering sc, float u) {
+    Roulette r;
+    r.pd = f3_average(sc.diffuse);
+    r.p0 = sc.count > 0 ? f3_average(sc.lobe[0].weight) : 0.0f;
+    r.p1 = sc.count > 1 ? f3_average(sc.lobe[1].weight) : 0.0f;
+    r.total = r.pd + r.p0 + r.p1;
+    if (r.total > 1.0f) { r.pd /= r.total; r.p0 /= r.total; r.p1 /= r.total; r.total = 1.0f; }
+    r.choice = u < r.pd ? -1 : (u < r.pd + r.p0 ? 0 : (u < r.total ? 1 : 2));
+    return r;
+}
+
+/* Follows the roulette's choice: the next ray and the flux rescaled by reflectance / probability
+   per channel (so the estimate stays unbiased), with Veach's adjoint correction for shading
+   normals. Returns 0 when the path ends. lattice: use the fixed pattern (j of n) for a diffuse
+   bounce. */
+CS_INLINE int photon_continue(Scattering sc, Surface s, float3 wo, Roulette rr, RngStream rs, uint32_t depth, int lattice,
+                              uint32_t j, uint32_t n, float3 *flux, Ray *ray, int *specular_only) {
+    if (rr.choice == 2) return 0;
+    float3 wi;
+    if (rr.choice == -1) {
+        float bu = rng_bounce(rs, (int)depth, DIM_BSDF_U), bv = rng_bounce(rs, (int)depth, DIM_BSDF_V);
+        if (lattice) lattice_point(j, n, &bu, &bv);
+        float3 lv = sample_cosine_hemisphere(bu, bv);
+        wi = to_world_frame(lv, sc.n);
+        float side = dot(sc.n, s.ng) >= 0.0f ? 1.0f : -1.0f;
+        if (side * dot(s.ng, wi) <= 0.0f || lv.z <= 0.0f) return 0;
+        *flux = *flux * sc.diffuse * (1.0f / rr.pd);
+        *specular_only = 0;
+    } else {
+        wi = sc.lobe[rr.choice].dir;
+        *flux = *flux * sc.lobe[rr.choice].weight * (1.0f / (rr.choice == 0 ? rr.p0 : rr.p1));
+    }
+#if CS_FEATURE_VERTEX_NORMALS
+    {
+        float num = fabs(dot(wo, s.ns)) * fabs(dot(wi, s.ng));
+        float den = fabs(dot(wo, s.ng)) * fabs(dot(wi, s.ns));
+        if (den > 0.0f) *flux = *flux * (num / den);
+    }
+#else
+    (void)wo;
+#endif
+    if (!f3_is_finite(*flux) || f3_is_black(*flux)) return 0;
+    *ray = spawn_ray(s, wi);
+    return 1;
 }
 
 /* Photon paths [item_offset, item_offset + item_count) of a pass. counters[0]: photons stored
@@ -145,54 +211,23 @@ CS_KERNEL photon_trace(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS
         Material m = sr.materials[sr.shapes[s.shape].material];
         float3 wo = -ray.d;
         Scattering sc = material_scatter(m, s, wo, 0);
-        /* Russian roulette on the average reflectances: diffuse, the specular lobes, absorption */
-        float pd = f3_average(sc.diffuse);
-        float p0 = sc.count > 0 ? f3_average(sc.lobe[0].weight) : 0.0f;
-        float p1 = sc.count > 1 ? f3_average(sc.lobe[1].weight) : 0.0f;
-        float total = pd + p0 + p1;
-        if (total > 1.0f) { pd /= total; p0 /= total; p1 /= total; total = 1.0f; }
-        float u = rng_bounce(rs, (int)depth, DIM_BSDF_LOBE);
-        int choice = u < pd ? -1 : (u < pd + p0 ? 0 : (u < total ? 1 : 2)); /* 2: absorbed */
-        if (pd > 0.0f) {
+        Roulette rr = photon_roulette(sc, rng_bounce(rs, (int)depth, DIM_BSDF_LOBE));
+        if (rr.pd > 0.0f) {
             int eligible = (depth > 0u || (tp.flags & TRACE_STORE_DIRECT)) &&
                            (!(tp.flags & TRACE_CAUSTIC_ONLY) || (depth > 0u && specular_only));
-            if (tp.flags & TRACE_STORE_ABSORBED) eligible = eligible && choice == 2;
+            if (tp.flags & TRACE_STORE_ABSORBED) eligible = eligible && rr.choice == 2;
             if (eligible) {
                 float3 stored = flux;
                 /* storing only absorbed photons keeps the estimate unbiased when each carries
                    1 / P(absorbed) of the flux that arrived */
-                if (tp.flags & TRACE_STORE_ABSORBED) stored = stored * (1.0f / (1.0f - total));
+                if (tp.flags & TRACE_STORE_ABSORBED) stored = stored * (1.0f / (1.0f - rr.total));
                 if (tp.flags & TRACE_FLUX_OUTGOING) stored = stored * sc.diffuse;
                 uint32_t flags = (depth > 0u ? PHOTON_BOUNCED : 0u) | (depth > 0u && specular_only ? PHOTON_CAUSTIC : 0u);
-                store_photon(points, payload, counters, tp.capacity, s.p, stored, wo, flags,
-                             path * 64u + depth);
+                store_photon(points, payload, counters, tp.capacity, s.p, stored, wo, flags, path * 64u + depth);
             }
         }
-        if (choice == 2) break;
-        float3 wi;
-        if (choice == -1) {
-            float bu = rng_bounce(rs, (int)depth, DIM_BSDF_U), bv = rng_bounce(rs, (int)depth, DIM_BSDF_V);
-            if ((tp.flags & TRACE_LINEAR_SAMPLING) && specular_only) lattice_point(path, tp.num_paths, &bu, &bv);
-            float3 lv = sample_cosine_hemisphere(bu, bv);
-            wi = to_world_frame(lv, sc.n);
-            float side = dot(sc.n, s.ng) >= 0.0f ? 1.0f : -1.0f;
-            if (side * dot(s.ng, wi) <= 0.0f || lv.z <= 0.0f) break;
-            flux *= sc.diffuse * (1.0f / pd);
-            specular_only = 0;
-        } else {
-            wi = sc.lobe[choice].dir;
-            flux *= sc.lobe[choice].weight * (1.0f / (choice == 0 ? p0 : p1));
-        }
-#if CS_FEATURE_VERTEX_NORMALS
-        /* Veach's adjoint correction for shading normals: photons carry importance's adjoint */
-        {
-            float num = fabs(dot(wo, s.ns)) * fabs(dot(wi, s.ng));
-            float den = fabs(dot(wo, s.ng)) * fabs(dot(wi, s.ns));
-            if (den > 0.0f) flux *= num / den;
-        }
-#endif
-        if (!f3_is_finite(flux) || f3_is_black(flux)) break;
-        ray = spawn_ray(s, wi);
+        int lattice = (tp.flags & TRACE_LINEAR_SAMPLING) && specular_only;
+        if (!photon_continue(sc, s, wo, rr, rs, depth, lattice, path, tp.num_paths, &flux, &ray, &specular_only)) break;
     }
     cs_atomic_add_u32(counters + 2, rays);
 }

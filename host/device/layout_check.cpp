@@ -22,4 +22,4 @@ static_assert(sizeof(RayRecord) == 32, "RayRecord");
 static_assert(sizeof(Photon) == 20, "Photon: the 20-byte record");
 static_assert(sizeof(PhotonEmitter) == 32 && offsetof(PhotonEmitter, first) == 16, "PhotonEmitter");
 static_assert(sizeof(PhotonTraceParams) == 64 && offsetof(PhotonTraceParams, scene_centre) == 32, "PhotonTraceParams");
-static_assert(sizeof(PhotonMapInfo) == 64 && offsetof(PhotonMapInfo, k) == 32, "PhotonMapInfo");
+static_assert(sizeof(PhotonMapInfo) == 80 && offsetof(PhotonMapInfo, k) == 32, "PhotonMapInfo");

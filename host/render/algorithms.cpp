@@ -7,6 +7,7 @@
 #include "camera_integrator.h"
 #include "common/input_error.h"
 #include "photon_map_integrator.h"
+#include "ptracer_integrator.h"
 
 namespace caustic {
 namespace {
@@ -23,6 +24,7 @@ std::vector<ParamSpec> photon_map_params() {
         {"structure", P::Choice, "grid", "photon map structure", {"grid", "brute", "kdtree", "hashgrid"}},
         {"filter", P::Choice, "none", "density estimation kernel", {"none", "cone", "gaussian"}},
         {"cone_k", P::Float, "1.1", "the cone filter's constant k >= 1"},
+        {"ellipsoid", P::Float, "1", "search sphere flattened along the normal by this factor (1: off; 3-5 against corner bleeding)"},
         {"normal_filter", P::Int, "1", "skip photons arriving from behind the query's surface (1) or not (0)"},
         {"store", P::Choice, "every_hit", "which diffuse hits store a photon", {"every_hit", "absorbed"}},
         {"flux", P::Choice, "incoming", "stored flux before or after the surface's reflectance", {"incoming", "outgoing"}},
@@ -64,7 +66,9 @@ std::vector<AlgorithmInfo> build_registry() {
     r.push_back({"ppm", {}, "progressive photon mapping", 8, '7', {}, nullptr});
     r.push_back({"sppm", {}, "stochastic progressive photon mapping", 8, '8', {}, nullptr});
     r.push_back({"pppm", {}, "probabilistic progressive photon mapping", 8, '9', {}, nullptr});
-    r.push_back({"ptracer", {}, "light tracer: light paths connected to the camera", -1, '0', {}, nullptr});
+    r.push_back({"ptracer", {"lighttracer"}, "light tracer: light paths connected to the camera (unbiased)", -1, '0',
+                 {{"max_photon_depth", P::Int, "1024", "light path vertices at most (Russian roulette ends paths)"}},
+                 [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PtracerIntegrator>(ctx); }});
     return r;
 }
 

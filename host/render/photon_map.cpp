@@ -78,6 +78,22 @@ PhotonEmission plan_photon_emission(const GpuScene& gpu, uint32_t paths) {
     return em;
 }
 
+PhotonTraceParams make_trace_params(const GpuScene& gpu, const PhotonEmission& emission, uint32_t paths, uint32_t flags,
+                                    uint32_t seed, uint32_t max_depth, uint32_t capacity) {
+    const SceneInfo& si = gpu.info;
+    glm::dvec3 lo = rgb(si.bounds_min), hi = rgb(si.bounds_max), c = 0.5 * (lo + hi);
+    PhotonTraceParams tp{};
+    tp.num_paths = paths;
+    tp.num_emitters = (uint32_t)emission.emitters.size();
+    tp.capacity = capacity;
+    tp.flags = flags;
+    tp.seed = seed;
+    tp.max_depth = max_depth;
+    tp.scene_centre = float4{(float)c.x, (float)c.y, (float)c.z, (float)(0.5 * glm::length(hi - lo))};
+    tp.inv_flux_scale = (float)(1.0 / emission.flux_scale);
+    return tp;
+}
+
 PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettings& settings)
     : ctx_(ctx), settings_(settings) {
     Device& dev = ctx.device;
@@ -123,20 +139,14 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
         cell = hc;
     }
     info_.cone_k = settings_.cone_k;
+    if (!(settings_.ellipsoid >= 1.0f)) throw InputError("integrator", 0, "ellipsoid must be at least 1");
+    info_.flatten2 = settings_.ellipsoid * settings_.ellipsoid - 1.0f;
     info_.flux_scale = (float)emission_.flux_scale;
     if (!(settings_.map_flags & MAP_HASHGRID)) info_.inv_cell = 1.0f / cell;
 
-    PhotonTraceParams tp{};
-    tp.num_paths = settings_.paths;
-    tp.num_emitters = (uint32_t)emission_.emitters.size();
-    tp.capacity = settings_.capacity;
-    tp.flags = settings_.trace_flags;
-    tp.seed = settings_.seed;
-    tp.max_depth = settings_.max_depth;
+    PhotonTraceParams tp = make_trace_params(ctx.gpu, emission_, settings_.paths, settings_.trace_flags, settings_.seed,
+                                             settings_.max_depth, settings_.capacity);
     tp.pass = settings_.pass;
-    tp.scene_centre = float4{(lo.x + hi.x) * 0.5f, (lo.y + hi.y) * 0.5f, (lo.z + hi.z) * 0.5f, (float)(0.5 * diag)};
-    tp.inv_flux_scale = (float)(1.0 / emission_.flux_scale);
-
     trace_params_ = tp;
     emitters_ = dev.alloc(emission_.emitters.size() * sizeof(PhotonEmitter));
     dev.upload(*emitters_, emission_.emitters.data(), emission_.emitters.size() * sizeof(PhotonEmitter));

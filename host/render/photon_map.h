@@ -31,6 +31,7 @@ struct PhotonMapSettings {
     float max_radius = 0;           // 0: 1/20 of the scene's diagonal
     uint32_t filter = FILTER_NONE;
     float cone_k = 1.1f;
+    float ellipsoid = 1.0f;         // flattening of the search sphere along the normal (1: none)
     uint32_t map_flags = MAP_NORMAL_FILTER | MAP_HEAP;  // MAP_* (the structure bits included)
     KdBuildOptions kd;                 // with MAP_KDTREE
     uint32_t hash_table_size = 0;      // with MAP_HASHGRID; 0: twice the photon paths
@@ -48,6 +49,9 @@ struct PhotonEmission {
     std::vector<std::string> notes;
 };
 PhotonEmission plan_photon_emission(const GpuScene& gpu, uint32_t paths);
+// The tracing parameters of a pass of `paths` photon paths (flux relative to the plan's scale).
+PhotonTraceParams make_trace_params(const GpuScene& gpu, const PhotonEmission& emission, uint32_t paths, uint32_t flags,
+                                    uint32_t seed, uint32_t max_depth, uint32_t capacity);
 
 struct PhotonMapStats {
     uint64_t stored = 0, overflow = 0, rays = 0;

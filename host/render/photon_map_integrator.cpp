@@ -12,6 +12,9 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mo
     if (m.paths == 0) m.paths = (uint32_t)ctx.param_int("photon_count");
     m.seed = ctx.settings.seed;
     m.max_depth = (uint32_t)ctx.param_int("max_photon_depth");
+    // max_depth counts the segments of a whole path, the camera's included, as the path tracer
+    // does: a photon stored at its (d+1)-th hit ends a path of d + 2 segments when seen directly
+    if (ctx.settings.max_depth > 1) m.max_depth = std::min<uint32_t>(m.max_depth, (uint32_t)ctx.settings.max_depth - 1);
     m.grid_cells = (uint32_t)ctx.param_int("grid_cells");
     int k = ctx.param_int("k"), kmax = ctx.param_int("knn_max_k");
     if (kmax < 1 || kmax > 1024) throw InputError("integrator", 0, "knn_max_k must be 1 .. 1024");
@@ -22,6 +25,7 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mo
     if (m.max_radius < 0) throw InputError("integrator", 0, "max_radius must not be negative");
     m.filter = (uint32_t)ctx.param_choice("filter");  // none, cone, gaussian: FILTER_* order
     m.cone_k = (float)ctx.param_float("cone_k");
+    m.ellipsoid = (float)ctx.param_float("ellipsoid");
     if (m.filter == FILTER_CONE && m.cone_k < 1.0f) throw InputError("integrator", 0, "cone_k must be at least 1");
     m.trace_flags = 0;
     if (mode == PhotonMapMode::Global) m.trace_flags |= TRACE_STORE_DIRECT;
