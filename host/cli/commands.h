@@ -27,6 +27,16 @@ struct BenchCommand {
 };
 int run_bench(const BenchCommand& cmd);
 
+// `caustic bench tables`: the source's photon-map tables (host/cli/tables_command.cpp).
+struct TablesCommand {
+    std::string scene, algo = "pm", backend = "auto", tables, csv, kernel_cache;
+    int device = -1;
+    int width = 512, height = 512, k = 20, repeats = 5;
+    long long photons = 262144;
+    std::vector<std::string> defines;
+};
+int run_tables(const TablesCommand& cmd);
+
 struct ConvergenceCommand {
     std::string scene, algos = "path,whitted", reference, output, title;
     bool replot = false;

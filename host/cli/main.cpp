@@ -36,7 +36,12 @@ int main(int argc, char** argv) {
 
     BenchCommand bc;
     auto* bench = app.add_subcommand("bench", "Benchmarks (never a pass/fail test)");
-    bench->add_option("KIND", bc.kind, "rays | convergence")->required()->check(CLI::IsMember({"rays", "convergence"}));
+    bench->add_option("KIND", bc.kind, "rays | convergence | tables")->required()->check(CLI::IsMember({"rays", "convergence", "tables"}));
+    TablesCommand tc;
+    bench->add_option("--algo", tc.algo, "tables: pm (default) or pm_direct");
+    bench->add_option("--photons", tc.photons, "tables: photon paths per map (default 262144; table 8 sweeps its own)");
+    bench->add_option("--k", tc.k, "tables: photons per estimate (default 20)");
+    bench->add_option("--tables", tc.tables, "tables: which, e.g. 1,6,8 (default all: 1..8)");
     ConvergenceCommand cc;
     bench->add_option("--algos", cc.algos, "convergence: comma-separated algorithms (default path,whitted)");
     bench->add_option("--time", cc.seconds, "convergence: seconds per algorithm (default 10)");
@@ -49,11 +54,11 @@ int main(int argc, char** argv) {
     bench->add_option("--backend", bc.backend, "rays: all (default) | cuda | opencl; convergence: auto (default) | cuda | opencl")
         ->check(CLI::IsMember({"all", "auto", "cuda", "opencl"}));
     bench->add_option("--device", bc.device, "index within the backend (default: every device)");
-    bench->add_option("--width", bc.width, "image width (default 480, as tinybvh's speedtest)");
-    bench->add_option("--height", bc.height, "image height (default 320)");
+    bench->add_option("--width", bc.width, "image width (default 480, as tinybvh's speedtest; tables: 512)");
+    bench->add_option("--height", bc.height, "image height (default 320; tables: 512)");
     bench->add_option("--spp", bc.spp, "samples per pixel (default 16)");
     bench->add_option("--camera", bc.camera, "\"ox,oy,oz;tx,ty,tz;ux,uy,uz;fov\"");
-    bench->add_option("--repeats", bc.repeats, "launches timed per figure (default 8)");
+    bench->add_option("--repeats", bc.repeats, "launches timed per figure (default 8; tables: frames per row, 5)");
     bench->add_option("--csv", bc.csv, "also write the table as CSV");
     bench->add_option("--kernel-cache", bc.kernel_cache, "folder for compiled kernels, or off");
     bench->add_option("-D", bc.defines, "key=value: override a scene <default>");
@@ -82,6 +87,18 @@ int main(int argc, char** argv) {
             cc.kernel_cache = bc.kernel_cache;
             cc.defines = bc.defines;
             return run_convergence(cc);
+        }
+        if (*bench && bc.kind == "tables") {
+            tc.scene = bc.scene;
+            tc.backend = bc.backend == "all" ? "auto" : bc.backend;
+            tc.device = bc.device;
+            tc.kernel_cache = bc.kernel_cache;
+            tc.defines = bc.defines;
+            tc.csv = bc.csv;
+            if (bench->get_option("--width")->count()) tc.width = bc.width;
+            if (bench->get_option("--height")->count()) tc.height = bc.height;
+            if (bench->get_option("--repeats")->count()) tc.repeats = bc.repeats;
+            return run_tables(tc);
         }
         if (*bench) return run_bench(bc);
         std::cout << app.help();

@@ -55,7 +55,8 @@ public:
         int width = 30, fill = (int)(frac * width);
         std::ostringstream s;
         s << "[" << std::string(fill, '#') << std::string(width - fill, '.') << "] " << (int)(frac * 100) << "%  "
-          << p.spp << " spp  " << std::fixed;
+          << p.spp << " spp  " << (p.photons ? std::to_string(p.photons) + " photons  " : std::string())
+          << (p.stage.empty() ? std::string() : p.stage + "  ") << std::fixed;
         s.precision(1);
         s << elapsed << " s, ETA " << eta << " s  " << human_rate(elapsed > 0 ? p.rays / elapsed : 0) << "rays/s";
         std::cerr << (tty_ ? "\r\033[K" : "") << s.str() << (tty_ ? "" : "\n") << std::flush;
@@ -154,6 +155,7 @@ int run_render(const RenderCommand& cmd) {
         << "  device memory              " << session.device_scene().bytes() / 1048576.0 << " MiB scene + "
         << (double)settings.width * settings.height * 16 / 1048576.0 << " MiB film\n"
         << "  discarded samples          " << integ.discarded_samples() << "\n";
+    for (const auto& line : integ.summary()) sum << "  " << line << "\n";
     for (const auto& o : outputs) sum << "  wrote " << o << "\n";
     std::cout << sum.str();
 

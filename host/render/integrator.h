@@ -45,7 +45,6 @@ struct Progress {
     uint64_t rays = 0;
     uint64_t target_spp = 0, target_passes = 0;
     double fraction = 0;      // of the requested work, 0..1
-    std::vector<std::string> notes;  // e.g. photon-map overflow, for the summary
 };
 
 // What a reset throws away: the camera moved (redo the eye-side work), or the scene changed
@@ -65,6 +64,8 @@ public:
     virtual Image image() const = 0;
     virtual Progress progress() const = 0;
     virtual uint64_t discarded_samples() const = 0;
+    // Lines for the end-of-render summary (photon-map sizes, overflow, ...); may read back.
+    virtual std::vector<std::string> summary() const { return {}; }
     // Debug views this integrator offers (the preview cycles through them).
     virtual std::vector<std::string> debug_views() const { return {}; }
     virtual Image debug_view(int index) { return image(); }

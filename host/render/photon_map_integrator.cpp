@@ -3,6 +3,7 @@
 #include "common/input_error.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace caustic {
 
@@ -123,6 +124,32 @@ Progress PhotonMapIntegrator::progress() const {
     p.photons = map_->paths_traced();
     if (!map_built_) p.fraction = 0;
     return p;
+}
+
+}  // namespace caustic
+
+namespace caustic {
+
+std::vector<std::string> PhotonMapIntegrator::summary() const {
+    std::vector<std::string> out;
+    PhotonMapStats st = map_->stats();
+    const PhotonMapInfo& g = map_->info();
+    const char* structure = (g.flags & MAP_BRUTE) ? "brute force" : (g.flags & MAP_KDTREE) ? "KD-tree"
+                            : (g.flags & MAP_HASHGRID) ? "hash grid" : "uniform grid";
+    std::string grid = (g.flags & MAP_HASHGRID) ? std::to_string(g.num_cells) + " buckets"
+                                                 : std::to_string(g.dim_x) + "x" + std::to_string(g.dim_y) + "x" + std::to_string(g.dim_z) + " cells";
+    out.push_back("photon map: " + std::to_string(map_->paths_traced()) + " paths, " + std::to_string(st.stored) + " photons stored (" +
+                  structure + ", " + grid + "), " + std::to_string(st.rays) + " photon rays, k " + std::to_string(g.k) +
+                  ", max radius " + std::to_string(std::sqrt(g.max_radius2)));
+    if (g.flags & MAP_KDTREE) {
+        const KdTreeStats& kd = map_->kd_stats();
+        out.push_back("KD-tree: " + std::to_string(kd.nodes) + " nodes, " + std::to_string(kd.leaves) + " leaves, depth " +
+                      std::to_string(kd.max_depth) + " (mean leaf depth " + std::to_string(kd.mean_leaf_depth) + ")");
+    }
+    if (st.overflow) out.push_back("warning: " + std::to_string(st.overflow) + " photons did not fit the map's capacity of " +
+                                   std::to_string(map_->capacity()) + " and were dropped");
+    for (const auto& n : map_->emission().notes) out.push_back("warning: " + n);
+    return out;
 }
 
 }  // namespace caustic

@@ -25,6 +25,7 @@ public:
     Image image() const override { return sampler_->film().image(); }
     Progress progress() const override;
     uint64_t discarded_samples() const override { return sampler_->film().discarded(); }
+    std::vector<std::string> summary() const override;
     PhotonMap& photon_map() { return *map_; }
 private:
     void bind_gather();

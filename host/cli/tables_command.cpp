@@ -1,0 +1,140 @@
+// tables_command.cpp - `caustic bench tables SCENE --algo pm`: the source thesis's photon-map
+// tables on today's hardware. Every row is a whole-frame rate: a new photon map (shoot + build)
+// and one gather sample per pixel, frames back to back with no read-back inside a frame; a second
+// run of the same frames with a wait after every stage splits the time by stage.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "commands.h"
+#include "render/session.h"
+#include "common/input_error.h"
+
+namespace caustic {
+namespace {
+
+struct TableRow {
+    std::string table, label;
+    std::map<std::string, std::string> params;
+    uint64_t photons = 0;
+};
+
+std::vector<TableRow> table_rows(const std::string& which, uint64_t photons) {
+    std::vector<TableRow> rows;
+    auto want = [&](const std::string& t) { return which.empty() || ("," + which + ",").find("," + t + ",") != std::string::npos; };
+    auto add = [&](const std::string& t, const std::string& label, std::map<std::string, std::string> p, uint64_t n = 0) {
+        if (want(t)) rows.push_back({t, label, std::move(p), n ? n : photons});
+    };
+    for (int cells : {2, 4, 8, 16, 32, 64, 128})
+        add("1", "grid_cells=" + std::to_string(cells), {{"structure", "grid"}, {"grid_cells", std::to_string(cells)}});
+    // tables 2-5: split rule x leaf size x depth bound
+    const char* rules[4][3] = {{"2", "center", "node"}, {"3", "center", "photons"}, {"4", "average", "photons"}, {"5", "median", "photons"}};
+    for (auto& r : rules)
+        for (int depth : {8, 16, 32, 60})
+            for (int leaf : {4, 8, 16, 32, 64})
+                add(r[0], std::string("kd ") + r[1] + "/" + r[2] + " max_depth=" + std::to_string(depth) + " min_leaf=" + std::to_string(leaf),
+                    {{"structure", "kdtree"}, {"kd_split", r[1]}, {"kd_split_axis", r[2]}, {"kd_max_depth", std::to_string(depth)},
+                     {"kd_min_leaf", std::to_string(leaf)}});
+    for (const char* heap : {"on", "off"})
+        for (const char* expand : {"neighbour", "block"})
+            add("6", std::string("grid heap=") + heap + " expand=" + expand, {{"structure", "grid"}, {"knn_heap", heap}, {"grid_expand", expand}});
+    for (const char* heap : {"on", "off"})
+        for (const char* check : {"on", "off"})
+            add("7", std::string("kd heap=") + heap + " range_check=" + check,
+                {{"structure", "kdtree"}, {"knn_heap", heap}, {"kd_range_check", check}});
+    for (uint64_t n : {32768ull, 65536ull, 131072ull, 262144ull, 524288ull, 1048576ull, 2097152ull})
+        for (const char* st : {"grid", "kdtree", "hashgrid"})
+            add("8", std::string(st) + " photons=" + std::to_string(n), {{"structure", st}}, n);
+    return rows;
+}
+
+}  // namespace
+
+int run_tables(const TablesCommand& cmd) {
+    if (cmd.width <= 0 || cmd.height <= 0 || cmd.repeats <= 0 || cmd.photons <= 0 || cmd.k <= 0)
+        throw InputError("bench tables", 0, "width, height, photons, k and repeats must be positive");
+    auto defines = parse_defines(cmd.defines);
+    Scene scene = load_scene(cmd.scene, defines);
+    for (const auto& kv : defines)
+        if (!scene.default_names.count(kv.first)) scene.integrator_params[kv.first] = kv.second;
+    const AlgorithmInfo& algo = require_algorithm(cmd.algo);
+    if (!algo.param("structure")) throw InputError("--algo", 0, "bench tables sweeps photon maps: use pm or pm_direct");
+    auto rows = table_rows(cmd.tables, (uint64_t)cmd.photons);
+    if (rows.empty()) throw InputError("--tables", 0, "no table among '" + cmd.tables + "' (1 .. 8)");
+    SessionOptions so;
+    so.backend = cmd.backend;
+    so.device = cmd.device;
+    so.cache_dir = resolve_cache_dir(cmd.kernel_cache);
+    std::ofstream csv;
+    if (!cmd.csv.empty()) {
+        csv.open(cmd.csv);
+        if (!csv) throw InputError(cmd.csv, 0, "cannot write");
+        csv << "table,configuration,photons,k,width,height,frame_ms,fps,trace_ms,build_ms,gather_ms,stored\n";
+    }
+    std::string device_name;
+    for (size_t i = 0; i < rows.size(); ++i) {
+        const TableRow& row = rows[i];
+        RenderSettings s;
+        s.algo = algo.name;
+        s.width = cmd.width;
+        s.height = cmd.height;
+        s.spp = 1;
+        s.photons = row.photons;
+        s.params = scene.integrator_params;
+        s.params["k"] = std::to_string(cmd.k);
+        if (cmd.k > 64) s.params["knn_max_k"] = std::to_string(cmd.k);
+        for (const auto& kv : row.params) s.params[kv.first] = kv.second;
+        s.max_depth = resolve_max_depth(algo, s.params);
+        RenderSession session(scene, s, so);
+        Device& dev = session.device();
+        if (device_name.empty()) {
+            device_name = std::string(backend_name(dev.info().backend)) + " / " + dev.info().name;
+            printf("bench tables: %s, %s, %dx%d, k %d, %d frames per row, on %s\n", cmd.scene.c_str(), algo.name.c_str(),
+                   cmd.width, cmd.height, cmd.k, cmd.repeats, device_name.c_str());
+            printf("%-5s %-48s %9s %10s %8s %9s %9s %9s %10s\n", "table", "configuration", "photons", "frame ms", "fps", "trace ms",
+                   "build ms", "gather ms", "stored");
+        }
+        session.prepare();
+        Integrator& integ = session.integrator();
+        auto frame = [&] {
+            integ.reset(ResetScope::Scene);
+            while (integ.iterate()) {}
+        };
+        frame();  // warm-up: first launches, and the map's capacity check
+        dev.finish();
+        auto t0 = std::chrono::steady_clock::now();
+        for (int r = 0; r < cmd.repeats; ++r) frame();
+        dev.finish();
+        double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / cmd.repeats;
+        // the same frames with a wait after each step: where the time goes
+        std::map<std::string, double> stage_ms;
+        for (int r = 0; r < cmd.repeats; ++r) {
+            integ.reset(ResetScope::Scene);
+            for (bool more = true; more;) {
+                std::string stage = integ.progress().stage;
+                auto s0 = std::chrono::steady_clock::now();
+                more = integ.iterate();
+                dev.finish();
+                stage_ms[stage] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s0).count() / cmd.repeats;
+            }
+        }
+        double trace = stage_ms["photon_trace"], gather = stage_ms["photon_map_gather"];
+        double build = stage_ms["grid_build"] + stage_ms["kdtree_build"];
+        std::string stored = "?";
+        for (const auto& line : integ.summary()) {
+            auto p = line.find(" photons stored");
+            if (p != std::string::npos) { auto b = line.rfind(' ', p - 1); stored = line.substr(b + 1, p - b - 1); }
+        }
+        printf("%-5s %-48.48s %9llu %10.3f %8.1f %9.3f %9.3f %9.3f %10s\n", row.table.c_str(), row.label.c_str(),
+               (unsigned long long)row.photons, ms, 1000.0 / ms, trace, build, gather, stored.c_str());
+        fflush(stdout);
+        if (csv)
+            csv << row.table << ",\"" << row.label << "\"," << row.photons << "," << cmd.k << "," << cmd.width << "," << cmd.height << ","
+                << ms << "," << 1000.0 / ms << "," << trace << "," << build << "," << gather << "," << stored << "\n";
+    }
+    return 0;
+}
+
+}  // namespace caustic
