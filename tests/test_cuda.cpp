@@ -64,3 +64,39 @@ TEST_CASE("CUDA and OpenCL render the same image from the same seed", "[cuda]") 
         }
     }
 }
+
+TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[cuda]") {
+    auto cuda = cuda_devices(nullptr);
+    if (cuda.empty()) {
+        std::cout << "SKIP: no CUDA device here (runs on the GPU machine)\n";
+        return;
+    }
+    std::unique_ptr<Device> cu = cuda_open(0);
+    struct Case { const char* scene; const char* algo; const char* structure; };
+    for (Case c : {Case{"cornell-spheres.xml", "pm", "grid"}, Case{"cornell-spheres.xml", "pm", "kdtree"},
+                   Case{"cornell-spheres.xml", "pm", "hashgrid"}, Case{"cornell-box.xml", "pm_direct", "grid"},
+                   Case{"cornell-spheres.xml", "ptracer", ""}, Case{"glass-bunny.xml", "ptracer", ""}}) {
+        Scene s = load_scene(test_source_dir() + "/scenes/" + c.scene);
+        RenderSettings rs;
+        rs.algo = c.algo;
+        rs.width = 64;
+        rs.height = 64;
+        rs.spp = 16;
+        rs.max_depth = 8;
+        if (std::string(c.algo) != "ptracer") {
+            rs.photons = 100000;
+            rs.params["structure"] = c.structure;
+        }
+        Image on_cuda = render_image(*cu, s, rs);
+        std::vector<std::pair<std::string, std::unique_ptr<Device>>> others;
+        for (const auto& d : opencl_devices(nullptr)) others.emplace_back(d.name, opencl_open(d.index));
+        for (auto& o : others) {
+            Image on_ocl = render_image(*o.second, s, rs);
+            Agreement a = compare(on_ocl, on_cuda);
+            std::cout << c.scene << " " << c.algo << " " << c.structure << ": CUDA vs OpenCL on " << o.first
+                      << ": max |mean diff| / mean = " << a.max_mean_diff << ", relMSE = " << a.relmse << "\n";
+            CHECK(a.max_mean_diff < 1e-3);
+            CHECK(a.relmse < 1e-3);
+        }
+    }
+}

@@ -10,7 +10,12 @@
 #define CS_WHITTED_H
 
 #define WHITTED_MAX_DEPTH 24
+/* Depth-first, each level pushes at most two branches: max_depth + 2 entries always suffice. An
+   integrator that knows its max_depth may compile a smaller stack (-DWHITTED_STACK=N); a deeper
+   branch than the stack holds is dropped. */
+#ifndef WHITTED_STACK
 #define WHITTED_STACK (WHITTED_MAX_DEPTH + 2)
+#endif
 
 typedef struct {
     Ray ray;

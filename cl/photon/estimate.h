@@ -42,12 +42,19 @@ CS_INLINE float3 photon_radiance(PhotonMapRefs pm, float3 x, float3 n, float3 rh
     if (!(r2 > 0.0f)) return f3s(0.0f);
     /* the rim photon: the heap's root, the sorted list's last */
     uint32_t rim = (q.n == q.k && q.k > 1u) ? (q.heap ? 0u : q.n - 1u) : q.n;
-    float3 sum = f3s(0.0f);
+    /* summed in 64-bit fixed point: exact in any order, so the image does not depend on the order
+       of photons within a grid cell (atomics decide it) or of the candidates in the heap */
+    uint64_t sx = 0, sy = 0, sz = 0;
     for (uint32_t i = 0; i < q.n; ++i) {
         if (i == rim) continue;
         Photon ph = pm.photons[q.idx[i]];
-        sum += unpack_rgb9e5(ph.flux) * photon_filter_weight(g, q.d2[i], r2);
+        float3 f = unpack_rgb9e5(ph.flux) * photon_filter_weight(g, q.d2[i], r2);
+        sx += to_fixed(f.x, FIXED_SCALE);
+        sy += to_fixed(f.y, FIXED_SCALE);
+        sz += to_fixed(f.z, FIXED_SCALE);
     }
+    const float inv_fixed = 1.0f / FIXED_SCALE;
+    float3 sum = MAKE_FLOAT3((float)sx * inv_fixed, (float)sy * inv_fixed, (float)sz * inv_fixed);
     float scale = g.flux_scale / (CS_PI * r2 * photon_filter_norm(g)) * CS_INV_PI;
     return (g.flags & MAP_FLUX_OUTGOING) ? sum * scale : sum * rho * scale;
 }

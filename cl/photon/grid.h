@@ -2,9 +2,8 @@
    on the device by a counting sort. Stages, in order:
      grid_count       cell of every point, points per cell (atomic counts)
      (prefix sum)     cell_start = exclusive scan of the counts (cl/util/scan.h)
-     grid_scatter     every point's index into its cell's range
-     grid_sort_cells  each cell's indices ordered by the points' keys, so the result does not depend
-                      on the order the atomics ran in (same seed, same image)
+     grid_scatter     every point's index into its cell's range (in whatever order the atomics
+                      run: lookups must not depend on the order within a cell, see estimate.h)
    The number of points is read on the device (counters[0], clipped to the capacity), so the
    build needs no read-back. */
 #ifndef CS_GRID_H
@@ -58,24 +57,6 @@ CS_KERNEL grid_scatter(CS_GLOBAL const PhotonMapInfo *info, CS_GLOBAL const uint
     if (i >= point_count(counters, info->capacity)) return;
     uint32_t c = cell_of[i];
     order[cell_start[c] + atomic_inc_u32(cell_fill + c)] = i;
-}
-
-/* Insertion sort of one cell's indices by key (the points' w bits): cells hold few points. */
-CS_KERNEL grid_sort_cells(CS_GLOBAL const PhotonMapInfo *info, CS_GLOBAL const uint32_t *cell_start,
-                          CS_GLOBAL const float4 *points, CS_GLOBAL uint32_t *order, STAGE_RANGE) {
-    STAGE_ITEM(c);
-    if (c >= info->num_cells) return;
-    uint32_t begin = cell_start[c], end = cell_start[c + 1u];
-    for (uint32_t j = begin + 1u; j < end; ++j) {
-        uint32_t v = order[j];
-        uint32_t key = cs_as_uint(points[v].w);
-        uint32_t m = j;
-        while (m > begin && cs_as_uint(points[order[m - 1u]].w) > key) {
-            order[m] = order[m - 1u];
-            --m;
-        }
-        order[m] = v;
-    }
 }
 
 /* The photons in grid order: sorted[j] = the photon of order[j], as a 20-byte record. */

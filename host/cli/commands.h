@@ -33,6 +33,7 @@ struct TablesCommand {
     int device = -1;
     int width = 512, height = 512, k = 20, repeats = 5;
     long long photons = 262144;
+    bool all_features = false;
     std::vector<std::string> defines;
 };
 int run_tables(const TablesCommand& cmd);

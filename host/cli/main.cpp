@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
     bench->add_option("--photons", tc.photons, "tables: photon paths per map (default 262144; table 8 sweeps its own)");
     bench->add_option("--k", tc.k, "tables: photons per estimate (default 20)");
     bench->add_option("--tables", tc.tables, "tables: which, e.g. 1,6,8 (default all: 1..8)");
+    bench->add_flag("--all-features", tc.all_features, "tables: compile every feature, not only what the scene needs");
     ConvergenceCommand cc;
     bench->add_option("--algos", cc.algos, "convergence: comma-separated algorithms (default path,whitted)");
     bench->add_option("--time", cc.seconds, "convergence: seconds per algorithm (default 10)");

@@ -2,6 +2,7 @@
 // tables on today's hardware. Every row is a whole-frame rate: a new photon map (shoot + build)
 // and one gather sample per pixel, frames back to back with no read-back inside a frame; a second
 // run of the same frames with a wait after every stage splits the time by stage.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -82,6 +83,7 @@ int run_tables(const TablesCommand& cmd) {
         s.height = cmd.height;
         s.spp = 1;
         s.photons = row.photons;
+        s.specialise = !cmd.all_features;
         s.params = scene.integrator_params;
         s.params["k"] = std::to_string(cmd.k);
         if (cmd.k > 64) s.params["knn_max_k"] = std::to_string(cmd.k);
@@ -91,8 +93,9 @@ int run_tables(const TablesCommand& cmd) {
         Device& dev = session.device();
         if (device_name.empty()) {
             device_name = std::string(backend_name(dev.info().backend)) + " / " + dev.info().name;
-            printf("bench tables: %s, %s, %dx%d, k %d, %d frames per row, on %s\n", cmd.scene.c_str(), algo.name.c_str(),
-                   cmd.width, cmd.height, cmd.k, cmd.repeats, device_name.c_str());
+            printf("bench tables: %s, %s, %dx%d, k %d, at least %d frames per row (0.3 s), %s kernels, on %s\n", cmd.scene.c_str(),
+                   algo.name.c_str(), cmd.width, cmd.height, cmd.k, cmd.repeats, cmd.all_features ? "all-features" : "specialised",
+                   device_name.c_str());
             printf("%-5s %-48s %9s %10s %8s %9s %9s %9s %10s\n", "table", "configuration", "photons", "frame ms", "fps", "trace ms",
                    "build ms", "gather ms", "stored");
         }
@@ -102,22 +105,28 @@ int run_tables(const TablesCommand& cmd) {
             integ.reset(ResetScope::Scene);
             while (integ.iterate()) {}
         };
+        auto f0 = std::chrono::steady_clock::now();
         frame();  // warm-up: first launches, and the map's capacity check
         dev.finish();
+        double warm_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - f0).count();
+        // at least --repeats frames and about 0.3 s of them (GPU frames of a few ms timed five at a
+        // time varied by 30% between identical rows); slow rows (the 2-cell grid) get one
+        int frames = std::max(1, std::min(200, std::max(cmd.repeats, (int)(300.0 / std::max(warm_ms, 1e-3)))));
+        if (warm_ms > 1000.0) frames = 1;
         auto t0 = std::chrono::steady_clock::now();
-        for (int r = 0; r < cmd.repeats; ++r) frame();
+        for (int r = 0; r < frames; ++r) frame();
         dev.finish();
-        double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / cmd.repeats;
+        double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / frames;
         // the same frames with a wait after each step: where the time goes
         std::map<std::string, double> stage_ms;
-        for (int r = 0; r < cmd.repeats; ++r) {
+        for (int r = 0; r < frames; ++r) {
             integ.reset(ResetScope::Scene);
             for (bool more = true; more;) {
                 std::string stage = integ.progress().stage;
                 auto s0 = std::chrono::steady_clock::now();
                 more = integ.iterate();
                 dev.finish();
-                stage_ms[stage] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s0).count() / cmd.repeats;
+                stage_ms[stage] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s0).count() / frames;
             }
         }
         double trace = stage_ms["photon_trace"], gather = stage_ms["photon_map_gather"];

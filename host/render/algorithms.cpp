@@ -31,7 +31,7 @@ std::vector<ParamSpec> photon_map_params() {
         {"photon_sampling", P::Choice, "random", "directions at the light and the first diffuse bounce",
          {"random", "linear"}},
         {"max_photon_depth", P::Int, "32", "photon path vertices at most (1..64)"},
-        {"grid_cells", P::Int, "64", "uniform grid cells per dimension (2..512)"},
+        {"grid_cells", P::Int, "64", "uniform grid cells per dimension (1..512; 0: about the k-photon radius)"},
         {"grid_expand", P::Choice, "neighbour", "kNN search growth on the grid", {"neighbour", "block"}},
         {"knn_heap", P::Choice, "on", "max-heap of candidates (on) or a sorted list (off)", {"on", "off"}},
         {"kd_split_axis", P::Choice, "photons", "longest extent of the node's box (the source's old rule) or of its photons (new)",

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "common/input_error.h"
 
@@ -78,6 +79,31 @@ PhotonEmission plan_photon_emission(const GpuScene& gpu, uint32_t paths) {
     return em;
 }
 
+double scene_surface_area(const GpuScene& gpu) {
+    double area = 0;
+    for (const Prim& p : gpu.prims) {
+        int kind;
+        std::memcpy(&kind, &p.b.w, sizeof kind);
+        glm::dvec3 a(p.a.x, p.a.y, p.a.z), b(p.b.x, p.b.y, p.b.z), c(p.c.x, p.c.y, p.c.z);
+        if (kind == PRIM_SPHERE) area += 4.0 * M_PI * p.b.x * p.b.x;
+        else if (kind == PRIM_DISK) area += M_PI * glm::length(glm::cross(b, c));
+        else area += 0.5 * glm::length(glm::cross(b - a, c - a));
+    }
+    return area;
+}
+
+uint32_t auto_grid_cells(const GpuScene& gpu, uint32_t paths, uint32_t k) {
+    // cells about as large as the radius that holds k photons, if about one photon per path lands
+    // evenly on the scene's surfaces: a query then searches about 3^3 cells
+    const SceneInfo& si = gpu.info;
+    double extent = std::max({(double)si.bounds_max.x - si.bounds_min.x, (double)si.bounds_max.y - si.bounds_min.y,
+                              (double)si.bounds_max.z - si.bounds_min.z});
+    double area = scene_surface_area(gpu);
+    if (!(area > 0) || !(extent > 0) || paths == 0) return 64;
+    double r = std::sqrt(k * area / (M_PI * paths));
+    return (uint32_t)std::max(2.0, std::min(256.0, std::round(extent / r)));
+}
+
 PhotonTraceParams make_trace_params(const GpuScene& gpu, const PhotonEmission& emission, uint32_t paths, uint32_t flags,
                                     uint32_t seed, uint32_t max_depth, uint32_t capacity) {
     const SceneInfo& si = gpu.info;
@@ -101,8 +127,8 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
     // the sort key of a photon is path * 64 + depth in 32 bits
     if (settings_.paths > (1u << 26)) throw InputError("integrator", 0, "photon_count is at most 67108864 per map");
     if (settings_.capacity == 0) settings_.capacity = (uint32_t)std::min<uint64_t>(4ull * settings_.paths, 1ull << 28);
-    if (settings_.grid_cells < 1 || settings_.grid_cells > 512)
-        throw InputError("integrator", 0, "grid_cells must be 1 .. 512");
+    if (settings_.grid_cells > 512) throw InputError("integrator", 0, "grid_cells must be 0 (auto) .. 512");
+    if (settings_.grid_cells == 0) settings_.grid_cells = auto_grid_cells(ctx.gpu, settings_.paths, settings_.k);
     if (settings_.max_depth < 1 || settings_.max_depth > 64) throw InputError("integrator", 0, "max_photon_depth must be 1 .. 64");
     if (settings_.kd.max_depth < 1 || settings_.kd.max_depth > 60) throw InputError("integrator", 0, "kd_max_depth must be 1 .. 60");
     if (settings_.kd.min_leaf < 1) throw InputError("integrator", 0, "kd_min_leaf must be at least 1");
@@ -126,6 +152,12 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
     info_.num_cells = info_.dim_x * info_.dim_y * info_.dim_z;
     double diag = std::sqrt(double(hi.x - lo.x) * (hi.x - lo.x) + double(hi.y - lo.y) * (hi.y - lo.y) + double(hi.z - lo.z) * (hi.z - lo.z));
     double r = settings_.max_radius > 0 ? settings_.max_radius : diag / 20.0;
+    if ((settings_.map_flags & MAP_HASHGRID) && settings_.max_radius <= 0) {
+        // the hash grid's query is a fixed radius: by default twice the radius that would hold k
+        // photons if one photon per path landed evenly on the scene's surfaces
+        double area = scene_surface_area(ctx.gpu);
+        if (area > 0) r = std::min(r, 2.0 * std::sqrt(settings_.k * area / (M_PI * settings_.paths)));
+    }
     info_.max_radius2 = (float)(r * r);
     if (settings_.map_flags & MAP_HASHGRID) {
         // cells of side r (27-cell query) or 2r (8 cells), hashed into a table of buckets
@@ -207,11 +239,6 @@ void PhotonMap::bind_stages() {
     scatter_.buffer(*cell_start_);
     scatter_.buffer(*cell_fill_);
     scatter_.buffer(*order_);
-    sort_ = Stage(program, "grid_sort_cells");
-    sort_.buffer(*info_buf_);
-    sort_.buffer(*cell_start_);
-    sort_.buffer(*points_);
-    sort_.buffer(*order_);
     reorder_ = Stage(program, "photon_reorder");
     reorder_.buffer(*info_buf_);
     reorder_.buffer(*counters_);
@@ -273,7 +300,6 @@ bool PhotonMap::build_grid() {
     count_.launch(cap);
     scan_->run(*cell_start_, (uint32_t)cells + 1, *total_);  // the extra zero count: cell_start[cells] = total
     scatter_.launch(cap);
-    sort_.launch(cells);
     reorder_.launch(cap);
     return true;
 }

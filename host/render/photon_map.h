@@ -1,6 +1,6 @@
 // photon_map.h - one photon map on the device, and the stages that make it: photon_trace (in
 // chunks of paths), then the uniform grid's counting sort (grid_count, prefix sum, grid_scatter,
-// grid_sort_cells, photon_reorder). Nothing is read back while it is built; stats() reads the
+// photon_reorder). Nothing is read back while it is built; stats() reads the
 // counters when a caller wants them. The caustic map of the accurate mode is a second instance
 // with TRACE_CAUSTIC_ONLY.
 #pragma once
@@ -26,7 +26,7 @@ struct PhotonMapSettings {
     uint32_t trace_flags = 0;       // TRACE_*
     uint32_t max_depth = 32;
     uint32_t seed = 0, pass = 0;
-    uint32_t grid_cells = 64;
+    uint32_t grid_cells = 64;       // 0: auto_grid_cells
     uint32_t k = 50;
     float max_radius = 0;           // 0: 1/20 of the scene's diagonal
     uint32_t filter = FILTER_NONE;
@@ -49,6 +49,10 @@ struct PhotonEmission {
     std::vector<std::string> notes;
 };
 PhotonEmission plan_photon_emission(const GpuScene& gpu, uint32_t paths);
+// The area of every surface of the scene (the hash grid's default radius).
+double scene_surface_area(const GpuScene& gpu);
+// The uniform grid's resolution for grid_cells = 0: cells about the size of the k-photon radius.
+uint32_t auto_grid_cells(const GpuScene& gpu, uint32_t paths, uint32_t k);
 // The tracing parameters of a pass of `paths` photon paths (flux relative to the plan's scale).
 PhotonTraceParams make_trace_params(const GpuScene& gpu, const PhotonEmission& emission, uint32_t paths, uint32_t flags,
                                     uint32_t seed, uint32_t max_depth, uint32_t capacity);
@@ -94,7 +98,7 @@ private:
     Program* program_ = nullptr;
     std::unique_ptr<Buffer> emitters_, params_, points_, payload_, counters_, cell_of_, cell_start_, cell_fill_, order_,
         photons_, info_buf_, total_, kd_nodes_;
-    Stage trace_, count_, scatter_, sort_, reorder_;
+    Stage trace_, count_, scatter_, reorder_;
     std::unique_ptr<PrefixSum> scan_;
     uint32_t next_path_ = 0;
     KdTreeStats kd_stats_;

@@ -16,7 +16,9 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mo
     // max_depth counts the segments of a whole path, the camera's included, as the path tracer
     // does: a photon stored at its (d+1)-th hit ends a path of d + 2 segments when seen directly
     if (ctx.settings.max_depth > 1) m.max_depth = std::min<uint32_t>(m.max_depth, (uint32_t)ctx.settings.max_depth - 1);
-    m.grid_cells = (uint32_t)ctx.param_int("grid_cells");
+    int cells = ctx.param_int("grid_cells");
+    if (cells < 0) throw InputError("integrator", 0, "grid_cells must be 0 (auto) .. 512");
+    m.grid_cells = (uint32_t)cells;
     int k = ctx.param_int("k"), kmax = ctx.param_int("knn_max_k");
     if (kmax < 1 || kmax > 1024) throw InputError("integrator", 0, "knn_max_k must be 1 .. 1024");
     if (k < 1 || k > kmax)
