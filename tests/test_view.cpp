@@ -94,7 +94,7 @@ TEST_CASE("whitted offers the BVH heat map as a debug view", "[render]") {
     CHECK(lo < 0.5f);           // and cheap ones are not
 }
 
-TEST_CASE("the preview answers its keys and mouse: orbit, V, 2, P saves, Esc quits (Xvfb + xdotool)", "[gui]") {
+TEST_CASE("the preview answers its keys and mouse: orbit, V, 2, 3, 0, P saves, Esc quits (Xvfb + xdotool)", "[gui]") {
 #ifndef CAUSTIC_VIEW_BINARY
     std::cout << "SKIP: caustic-view was not built (CAUSTIC_GUI=OFF)\n";
 #else
@@ -109,5 +109,7 @@ TEST_CASE("the preview answers its keys and mouse: orbit, V, 2, P saves, Esc qui
     CHECK(rc == 0);
     auto meta = read_exr_metadata(dir + "/cornell-spheres-view-1.exr");
     CHECK(meta["caustic.algorithm"] == "path");  // key 2 switched the algorithm before P saved
+    CHECK(read_exr_metadata(dir + "/cornell-spheres-view-2.exr")["caustic.algorithm"] == "pm");       // key 3
+    CHECK(read_exr_metadata(dir + "/cornell-spheres-view-3.exr")["caustic.algorithm"] == "ptracer");  // key 0
 #endif
 }
