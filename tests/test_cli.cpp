@@ -201,3 +201,31 @@ TEST_CASE("compare, error logs and the convergence benchmark", "[cli]") {
     for (const char* ext : {".csv", ".svg", ".png"}) CHECK(fs::exists(dir + "/conv" + ext));
     CHECK(run_caustic("bench convergence " + scene_file + " --algos magic --time 1 --reference " + dir + "/ref.exr", &out) == 2);
 }
+
+TEST_CASE("integrator parameters are checked against the registry; pm reports its photon map", "[cli]") {
+    std::string dir = test_temp_dir() + "/params";
+    fs::create_directories(dir);
+    std::string out;
+    // a misspelt parameter is bad input, with the near name
+    CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "--algo path -D max_dpeth=1 -o " + dir + "/a.png", &out) == 2);
+    CHECK(out.find("unknown parameter 'max_dpeth' for path; did you mean 'max_depth'?") != std::string::npos);
+    CHECK(!fs::exists(dir + "/a.png"));
+    // a parameter of another algorithm warns and renders
+    CHECK(run_caustic("render " + scene("cornell-box.xml") + " --width 24 --height 24 --spp 2 --kernel-cache " + test_temp_dir() +
+                          "/cli-cache --algo path -D k=5 -o " + dir + "/b.png",
+                      &out) == 0);
+    CHECK(out.find("'k' is read by pm, pm_direct, not by path") != std::string::npos);
+    // a value of the wrong kind is bad input
+    CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "--algo pm -D structure=octree -o " + dir + "/c.png", &out) == 2);
+    CHECK(out.find("structure='octree' for pm is not one of grid, brute, kdtree, hashgrid") != std::string::npos);
+    CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "--algo pm -D k=500 -o " + dir + "/c.png", &out) == 2);
+    CHECK(out.find("knn_max_k") != std::string::npos);
+    // pm: the summary names the map, the EXR records the photons
+    CHECK(run_caustic("render " + scene("cornell-box.xml") + " --width 24 --height 24 --spp 2 --kernel-cache " + test_temp_dir() +
+                          "/cli-cache --algo pm --photons 20000 -o " + dir + "/d.exr",
+                      &out) == 0);
+    CHECK(out.find("photon map: 20000 paths") != std::string::npos);
+    CHECK(read_exr_metadata(dir + "/d.exr")["caustic.photons"] == "20000");
+    CHECK(run_caustic("info " + scene("cornell-box.xml"), &out) == 0);
+    CHECK(out.find("ptracer") != std::string::npos);
+}

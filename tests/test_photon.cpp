@@ -345,6 +345,14 @@ TEST_CASE("photon tracing: overflow is counted, the caustic tag marks only L S+ 
     PhotonMapStats st = f.map->stats();
     CHECK(st.stored == 500);
     CHECK(st.overflow > 1000);
+    // what did fit is intact: inside the box, with a finite positive flux
+    int bad = 0;
+    for (const auto& p : f.map->download_photons()) {
+        float3 fl = unpack_rgb9e5(p.flux);
+        bool inside = p.x >= -2.01f && p.x <= 2.01f && p.y >= -2.01f && p.y <= 2.01f && p.z >= -0.51f && p.z <= 3.01f;
+        if (!inside || !(fl.x > 0.0f) || !std::isfinite(fl.x)) ++bad;
+    }
+    CHECK(bad == 0);
     // the caustic map: only photons whose bounces were all specular
     ms.capacity = 0;
     ms.trace_flags = TRACE_CAUSTIC_ONLY;

@@ -39,7 +39,7 @@ bool plot_convergence(const std::string& csv_path, const std::string& prefix, co
             std::string ext = std::string(term).rfind("svg", 0) == 0 ? ".svg" : ".png";
             g << "set terminal " << term << "\nset output '" << prefix << ext << "'\nplot ";
             for (size_t i = 0; i < algos.size(); ++i)
-                g << "'" << csv_path << "' using 2:(strcol(1) eq '" << algos[i] << "' ? $8 : 1/0) with linespoints title '" << algos[i] << "', ";
+                g << "'" << csv_path << "' using 2:(strcol(1) eq '" << algos[i] << "' ? $8 : 1/0) with linespoints title '" << algos[i] << "' noenhanced, ";
             g << "f1(x) with lines dashtype 2 lc rgb 'gray40' title 'N^{-1}', f23(x) with lines dashtype 3 lc rgb 'gray60' title 'N^{-2/3}'\n";
         }
     }

@@ -4,6 +4,7 @@
 
 #include "backend.h"
 #include "commands.h"
+#include "render/algorithms.h"
 #include "scene/gpu_scene.h"
 
 namespace caustic {
@@ -62,6 +63,15 @@ int run_info(const std::string& path, const std::vector<std::string>& defines) {
     if (!(g.features & FEATURE_THINLENS)) skip.push_back("thin-lens sampling");
     if (skip.empty()) printf("nothing: the scene uses every feature\n");
     for (size_t i = 0; i < skip.size(); ++i) printf("%s%s\n", i ? "            " : "", skip[i].c_str());
+    // the registry's algorithms, as --algo takes them
+    printf("algorithms  ");
+    bool first_algo = true;
+    for (const auto& a : algorithms()) {
+        std::string depth = a.default_max_depth < 0 ? "unlimited" : std::to_string(a.default_max_depth);
+        printf("%s%-12s %s (max_depth %s)%s\n", first_algo ? "" : "            ", a.name.c_str(), a.summary.c_str(),
+               depth.c_str(), a.implemented() ? "" : " [not implemented yet]");
+        first_algo = false;
+    }
     return 0;
 }
 
