@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.20)
 project(caustic VERSION 0.1.0 LANGUAGES C CXX)
 
-set(CAUSTIC_CUDA AUTO CACHE STRING "CUDA backend (NVRTC + driver API, loaded at run time): AUTO, ON or OFF")
+set(CAUSTIC_CUDA AUTO CACHE STRING "CUDA backend (NVRTC + driver API, loaded at run time; no toolkit needed): AUTO, ON or OFF")
 set(CAUSTIC_GUI AUTO CACHE STRING "caustic-view preview window (GLFW + OpenGL): AUTO, ON or OFF")
 set_property(CACHE CAUSTIC_CUDA PROPERTY STRINGS AUTO ON OFF)
 set_property(CACHE CAUSTIC_GUI PROPERTY STRINGS AUTO ON OFF)
@@ -27,15 +27,11 @@ find_library(TINYEXR_LIBRARY tinyexr REQUIRED)
 find_package(Threads REQUIRED)
 find_package(CLI11 REQUIRED)
 
-# ---- CUDA: only the toolkit's headers are needed at build time; libcuda and NVRTC are dlopen'ed
+# ---- CUDA: no toolkit needed to build; the driver (libcuda.so.1) and NVRTC are dlopen'ed at run
+# time, their few types and entry points declared in host/device/cuda_api.h
 set(caustic_have_cuda OFF)
 if(NOT CAUSTIC_CUDA STREQUAL "OFF")
-  find_package(CUDAToolkit QUIET)
-  if(CUDAToolkit_FOUND AND EXISTS "${CUDAToolkit_INCLUDE_DIRS}/nvrtc.h")
-    set(caustic_have_cuda ON)
-  elseif(CAUSTIC_CUDA STREQUAL "ON")
-    message(FATAL_ERROR "CAUSTIC_CUDA=ON but the CUDA toolkit (cuda.h, nvrtc.h) was not found")
-  endif()
+  set(caustic_have_cuda ON)
 endif()
 message(STATUS "caustic: CUDA backend ${caustic_have_cuda}")
 
@@ -68,8 +64,8 @@ target_compile_definitions(caustic_core PUBLIC CAUSTIC_VERSION="${PROJECT_VERSIO
 target_link_libraries(caustic_core PUBLIC OpenCL::OpenCL pugixml::pugixml tinyobjloader::tinyobjloader
   ${STB_LIBRARY} ${TINYEXR_LIBRARY} Threads::Threads ${CMAKE_DL_LIBS})
 if(caustic_have_cuda)
-  target_include_directories(caustic_core PRIVATE ${CUDAToolkit_INCLUDE_DIRS})
-  target_compile_definitions(caustic_core PUBLIC CAUSTIC_HAVE_CUDA=1 CAUSTIC_CUDA_LIB_DIR="${CUDAToolkit_LIBRARY_DIR}")
+  # where scripts/install-deps.sh puts NVRTC from PyPI for machines without a CUDA toolkit
+  target_compile_definitions(caustic_core PUBLIC CAUSTIC_HAVE_CUDA=1 CAUSTIC_NVRTC_DIR="${CMAKE_BINARY_DIR}/nvrtc")
 endif()
 
 add_executable(caustic host/cli/main.cpp)

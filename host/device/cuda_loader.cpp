@@ -5,8 +5,12 @@
 
 #include "backend.h"
 
-#ifndef CAUSTIC_CUDA_LIB_DIR
-#define CAUSTIC_CUDA_LIB_DIR ""
+#include <cstdlib>
+#include <filesystem>
+
+// The folder of the build that scripts/install-deps.sh fills with NVRTC from PyPI, if any.
+#ifndef CAUSTIC_NVRTC_DIR
+#define CAUSTIC_NVRTC_DIR ""
 #endif
 
 namespace caustic {
@@ -77,14 +81,32 @@ const Nvrtc& nvrtc() {
     static Nvrtc n = [] {
         Nvrtc v;
         std::string tried;
-        std::vector<std::string> names = {"libnvrtc.so.13", "libnvrtc.so.12", "libnvrtc.so"};
-        std::string dir = CAUSTIC_CUDA_LIB_DIR;
-        if (!dir.empty()) {
-            names.push_back(dir + "/libnvrtc.so.13");
-            names.push_back(dir + "/libnvrtc.so.12");
-            names.push_back(dir + "/libnvrtc.so");
+        // search order: CAUSTIC_NVRTC (a path to the library), the system's libnvrtc (the loader's
+        // path, then the toolkit's usual place), then the NVRTC wheel the build installed
+        std::vector<std::string> names;
+        if (const char* e = std::getenv("CAUSTIC_NVRTC"); e && *e) names.push_back(e);
+        for (const char* n : {"libnvrtc.so.13", "libnvrtc.so.12", "libnvrtc.so"}) names.push_back(n);
+        for (const char* n : {"/usr/local/cuda/lib64/libnvrtc.so.13", "/usr/local/cuda/lib64/libnvrtc.so.12"}) names.push_back(n);
+        std::string dir = CAUSTIC_NVRTC_DIR;
+        std::error_code ec;
+        if (!dir.empty() && std::filesystem::is_directory(dir, ec))
+            for (const auto& entry : std::filesystem::recursive_directory_iterator(dir, ec)) {
+                std::string f = entry.path().filename().string();
+                if (f.rfind("libnvrtc.so.", 0) == 0 && f.find("builtins") == std::string::npos) names.push_back(entry.path().string());
+            }
+        void* lib = nullptr;
+        for (const auto& n : names) {
+            // NVRTC opens its builtins library by name at compile time: a libnvrtc loaded by its
+            // path (CAUSTIC_NVRTC, the wheel) would not find the one beside it, so that one first
+            std::error_code ec2;
+            if (n.find('/') != std::string::npos && std::filesystem::is_regular_file(n, ec2))
+                for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(n).parent_path(), ec2)) {
+                    std::string f = entry.path().filename().string();
+                    if (f.rfind("libnvrtc-builtins.so.", 0) == 0) dlopen(entry.path().c_str(), RTLD_NOW | RTLD_GLOBAL);
+                }
+            if ((lib = dlopen(n.c_str(), RTLD_NOW | RTLD_LOCAL))) break;
+            tried += (tried.empty() ? "" : ", ") + n;
         }
-        void* lib = open_first(names, tried);
         if (!lib) { v.error = "NVRTC not found (" + tried + ")"; return v; }
         bool ok = true;
         ok &= bind(lib, "nvrtcVersion", v.nvrtcVersion, v.error);

@@ -1,15 +1,15 @@
 // cuda_loader.h - the CUDA driver API and NVRTC, loaded at run time with dlopen, so the binary
 // starts on machines with neither: no libcuda.so.1 simply means no CUDA devices.
 #pragma once
-#include <cuda.h>
-#include <nvrtc.h>
 #include <string>
 #include <vector>
+
+#include "cuda_api.h"
 
 namespace caustic {
 
 struct CudaDriver {
-#define CS_CU_FN(name) decltype(&::name) name = nullptr;
+#define CS_CU_FN(name) cuapi::name name = nullptr;
     CS_CU_FN(cuInit) CS_CU_FN(cuDriverGetVersion) CS_CU_FN(cuDeviceGetCount) CS_CU_FN(cuDeviceGet)
     CS_CU_FN(cuDeviceGetName) CS_CU_FN(cuDeviceTotalMem) CS_CU_FN(cuDeviceGetAttribute)
     CS_CU_FN(cuDevicePrimaryCtxRetain) CS_CU_FN(cuDevicePrimaryCtxRelease) CS_CU_FN(cuCtxSetCurrent)
@@ -22,7 +22,7 @@ struct CudaDriver {
 };
 
 struct Nvrtc {
-#define CS_NV_FN(name) decltype(&::name) name = nullptr;
+#define CS_NV_FN(name) cuapi::name name = nullptr;
     CS_NV_FN(nvrtcVersion) CS_NV_FN(nvrtcCreateProgram) CS_NV_FN(nvrtcCompileProgram)
     CS_NV_FN(nvrtcDestroyProgram) CS_NV_FN(nvrtcGetProgramLogSize) CS_NV_FN(nvrtcGetProgramLog)
     CS_NV_FN(nvrtcGetPTXSize) CS_NV_FN(nvrtcGetPTX) CS_NV_FN(nvrtcGetCUBINSize) CS_NV_FN(nvrtcGetCUBIN)
