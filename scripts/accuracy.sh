@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 size=${1:-64} spp=${2:-4096} seconds=${3:-10} backend=${4:-auto}
 mkdir -p scenes/refs docs/img
-for s in cornell-box cornell-spheres glass-bunny; do
+for s in cornell-box cornell-spheres glass-bunny glass-bunny-area; do
   ref=scenes/refs/$s-$size.exr
   [ -f "$ref" ] || ./build/caustic render scenes/$s.xml --backend "$backend" --algo path --width "$size" --height "$size" \
       --spp "$spp" --seed 12345 --quiet -o "$ref"

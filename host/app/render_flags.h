@@ -28,7 +28,8 @@ inline void add_render_options(CLI::App& app, RenderCommand& rc) {
     app.add_option("--error-log", rc.error_log, "CSV of the error over time");
     app.add_option("--stats-json", rc.stats_json, "the end-of-run summary as JSON");
     app.add_option("--kernel-cache", rc.kernel_cache, "folder for compiled kernels, or off");
-    app.add_flag("--quiet", rc.quiet, "no progress output");
+    app.add_flag("--quiet", rc.quiet, "no progress line (warnings still print)");
+    app.add_flag("--no-warnings", rc.no_warnings, "do not print warnings");
     app.add_flag("--all-features", rc.all_features, "compile every feature, not only what the scene needs");
 
 }

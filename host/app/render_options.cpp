@@ -1,6 +1,7 @@
 #include "app/render_options.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "device/kernel_cache.h"
@@ -26,6 +27,8 @@ std::string resolve_cache_dir(const std::string& flag) {
 }
 
 PreparedRender prepare_render(const RenderCommand& cmd) {
+    if (!std::isfinite(cmd.exposure) || std::fabs(cmd.exposure) > 64)
+        throw InputError("--exposure", 0, "the exposure must be a finite number of stops (-64 .. 64)");
     auto defines = parse_defines(cmd.defines);
     PreparedRender pr;
     pr.scene = load_scene(cmd.scene, defines);

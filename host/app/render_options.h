@@ -29,6 +29,7 @@ struct RenderCommand {
     std::string reference, error_log, stats_json;
     std::string kernel_cache;
     bool quiet = false;
+    bool no_warnings = false;
     bool all_features = false;
     std::string command_line;
 };

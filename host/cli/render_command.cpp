@@ -84,7 +84,8 @@ int run_render(const RenderCommand& cmd) {
     Scene& scene = pr.scene;
     RenderSettings& settings = pr.settings;
     std::vector<std::string>& outputs = pr.outputs;
-    if (!cmd.quiet)
+    // --quiet silences the progress line only; --no-warnings the warnings
+    if (!cmd.no_warnings)
         for (const auto& w : scene.warnings) std::cerr << w << "\n";
 
     std::unique_ptr<ErrorLog> error_log;
