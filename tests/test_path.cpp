@@ -162,17 +162,10 @@ TEST_CASE("the path tracer converges to the committed references", "[render]") {
         RenderSettings rs = path_settings(64, 64, 64, 1);
         rs.max_depth = std::atoi(s.integrator_params["max_depth"].c_str());
         Image img = render_image(test_device(), s, rs);
-        double mi = 0, mr = 0, rel = 0;
-        for (size_t i = 0; i < img.rgb.size(); ++i) {
-            mi += img.rgb[i];
-            mr += ref.rgb[i];
-            double d = img.rgb[i] - ref.rgb[i];
-            rel += d * d / ((double)ref.rgb[i] * ref.rgb[i] + 0.01);
-        }
-        rel /= img.rgb.size();
-        INFO(name << ": mean " << mi / img.rgb.size() << " vs " << mr / img.rgb.size() << ", relMSE " << rel);
+        RefError e = reference_error(img, ref);
+        INFO(name << ": mean ratio " << e.mean_ratio << ", relMSE " << e.relmse);
         // 262,144 paths: the image mean is known to a few tenths of a percent
-        CHECK(mi / mr == Approx(1.0).epsilon(0.015));
-        CHECK(rel < bound.at(name));
+        CHECK(e.mean_ratio == Approx(1.0).epsilon(0.015));
+        CHECK(e.relmse < bound.at(name));
     }
 }

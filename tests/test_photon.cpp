@@ -52,6 +52,24 @@ Scene box_scene(glm::dvec3 lo, glm::dvec3 hi) {
     return s;
 }
 
+// A closed box [-2,2]x[-2,2]x[-0.5,3] of albedo 0.5 with a 0.4 x 0.4 light of radiance 10 facing down.
+Scene lit_box_scene() {
+    Scene s = box_scene(glm::dvec3(-2, -2, -0.5), glm::dvec3(2, 2, 3));
+    int lm = add_diffuse(s, glm::vec3(0.0f));
+    add_rectangle(s, glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, 2.9)) * glm::rotate(glm::dmat4(1.0), M_PI, glm::dvec3(1, 0, 0)) *
+                         glm::scale(glm::dmat4(1.0), glm::dvec3(0.2)), lm);
+    last_shape(s).emitter = true;
+    last_shape(s).radiance = glm::vec3(10.0f);
+    return s;
+}
+
+// Traces and builds the fixture's photon map through its pass steps.
+void build_map(MapFixture& f) {
+    Pass pass;
+    f.map->add_build_steps(pass);
+    while (!pass.run_next()) {}
+}
+
 std::vector<float> brute_knn(const std::vector<float4>& pts, const std::vector<glm::vec3>& dirs, glm::vec3 x, glm::vec3 n,
                              uint32_t k, float max_r2, bool normal_filter, float flatten2 = 0.0f) {
     std::vector<float> d2;
@@ -325,12 +343,7 @@ TEST_CASE("pm and pm_direct give L = 1 in the white furnace", "[photon][render]"
 
 TEST_CASE("photon tracing: overflow is counted, the caustic tag marks only L S+ D paths, roulette keeps the flux", "[photon][kernels]") {
     // a diffuse floor, a glass sphere above it, a small area light above that
-    Scene s = box_scene(glm::dvec3(-2, -2, -0.5), glm::dvec3(2, 2, 3));
-    int lm = add_diffuse(s, glm::vec3(0.0f));
-    add_rectangle(s, glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, 2.9)) * glm::rotate(glm::dmat4(1.0), M_PI, glm::dvec3(1, 0, 0)) *
-                         glm::scale(glm::dmat4(1.0), glm::dvec3(0.2)), lm);
-    last_shape(s).emitter = true;
-    last_shape(s).radiance = glm::vec3(10.0f);
+    Scene s = lit_box_scene();
     SceneMaterial glass;
     glass.type = SceneMaterial::Dielectric;
     add_sphere(s, {0, 0, 1}, 0.6, add_material(s, glass));
@@ -339,9 +352,7 @@ TEST_CASE("photon tracing: overflow is counted, the caustic tag marks only L S+ 
     ms.capacity = 500;  // far too small
     ms.trace_flags = TRACE_STORE_DIRECT;
     MapFixture f(s, ms);
-    Pass pass;
-    f.map->add_build_steps(pass);
-    while (!pass.run_next()) {}
+    build_map(f);
     PhotonMapStats st = f.map->stats();
     CHECK(st.stored == 500);
     CHECK(st.overflow > 1000);
@@ -357,9 +368,7 @@ TEST_CASE("photon tracing: overflow is counted, the caustic tag marks only L S+ 
     ms.capacity = 0;
     ms.trace_flags = TRACE_CAUSTIC_ONLY;
     MapFixture c(s, ms);
-    Pass cp;
-    c.map->add_build_steps(cp);
-    while (!cp.run_next()) {}
+    build_map(c);
     auto photons = c.map->download_photons();
     REQUIRE(photons.size() > 100);
     size_t under = 0;
@@ -373,19 +382,12 @@ TEST_CASE("photon tracing: overflow is counted, the caustic tag marks only L S+ 
 TEST_CASE("direct photons carry exactly the light's power and Russian roulette keeps the expected flux", "[photon][kernels]") {
     // a closed box of albedo 0.5 with a small light facing down: every photon path stores its
     // direct hit (flux P / N each), and the stored flux of all depths sums to P / (1 - 0.5)
-    Scene s = box_scene(glm::dvec3(-2, -2, -0.5), glm::dvec3(2, 2, 3));
-    int lm = add_diffuse(s, glm::vec3(0.0f));
-    add_rectangle(s, glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, 2.9)) * glm::rotate(glm::dmat4(1.0), M_PI, glm::dvec3(1, 0, 0)) *
-                         glm::scale(glm::dmat4(1.0), glm::dvec3(0.2)), lm);
-    last_shape(s).emitter = true;
-    last_shape(s).radiance = glm::vec3(10.0f);
+    Scene s = lit_box_scene();
     PhotonMapSettings ms;
     ms.paths = 50000;
     ms.trace_flags = TRACE_STORE_DIRECT;
     MapFixture d(s, ms);
-    Pass dp;
-    d.map->add_build_steps(dp);
-    while (!dp.run_next()) {}
+    build_map(d);
     double direct = 0, all = 0, power = 0.4 * 0.4 * 10.0 * M_PI;
     size_t direct_count = 0;
     for (const auto& p : d.map->download_photons()) {
@@ -401,19 +403,6 @@ TEST_CASE("direct photons carry exactly the light's power and Russian roulette k
     CHECK(all / (2.0 * power) == Approx(0.998).epsilon(0.025));
 }
 
-namespace {
-struct RefError { double mean_ratio = 0, relmse = 0; };
-RefError against_reference(const Image& img, const Image& ref) {
-    double mi = 0, mr = 0, rel = 0;
-    for (size_t i = 0; i < img.rgb.size(); ++i) {
-        mi += img.rgb[i];
-        mr += ref.rgb[i];
-        double d = img.rgb[i] - ref.rgb[i];
-        rel += d * d / ((double)ref.rgb[i] * ref.rgb[i] + 0.01);
-    }
-    return {mi / mr, rel / img.rgb.size()};
-}
-}  // namespace
 
 TEST_CASE("pm and pm_direct approach the path tracer's cornell-box as photons grow", "[photon][render]") {
     // scenes/refs/cornell-box-64.exr: 4096-spp path tracing. Measured (docs/accuracy.md):
@@ -424,7 +413,7 @@ TEST_CASE("pm and pm_direct approach the path tracer's cornell-box as photons gr
         double prev = 1e9;
         for (uint64_t photons : {10000u, 100000u, 1000000u}) {
             RenderSettings rs = pm_settings(algo, 64, 64, 8, photons, 1);
-            RefError e = against_reference(render_image(test_device(), s, rs), ref);
+            RefError e = reference_error(render_image(test_device(), s, rs), ref);
             INFO(algo << " with " << photons << " photons: mean ratio " << e.mean_ratio << ", relMSE " << e.relmse);
             CHECK(e.relmse < prev);
             CHECK(e.mean_ratio == Approx(1.0).epsilon(0.03));
@@ -439,7 +428,7 @@ TEST_CASE("ptracer equals path on cornell-box within noise", "[photon][render]")
     Image ref = read_image(test_source_dir() + "/scenes/refs/cornell-box-64.exr");
     RenderSettings rs = pm_settings("ptracer", 64, 64, 64, 0, 1);
     rs.max_depth = std::atoi(s.integrator_params["max_depth"].c_str());
-    RefError e = against_reference(render_image(test_device(), s, rs), ref);
+    RefError e = reference_error(render_image(test_device(), s, rs), ref);
     INFO("mean ratio " << e.mean_ratio << ", relMSE " << e.relmse);
     // 64 passes of 4096 light paths: the mean is known to about 0.5%; relMSE measured 0.0065
     CHECK(e.mean_ratio == Approx(1.0).epsilon(0.015));

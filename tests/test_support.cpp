@@ -158,3 +158,14 @@ caustic::Program& test_program(uint32_t features) {
     static caustic::ProgramCache cache(test_device(), "");
     return cache.get(caustic::feature_defines(features));
 }
+
+RefError reference_error(const caustic::Image& img, const caustic::Image& ref) {
+    double mi = 0, mr = 0, rel = 0;
+    for (size_t i = 0; i < img.rgb.size(); ++i) {
+        mi += img.rgb[i];
+        mr += ref.rgb[i];
+        double d = img.rgb[i] - ref.rgb[i];
+        rel += d * d / ((double)ref.rgb[i] * ref.rgb[i] + 0.01);
+    }
+    return {mi / mr, rel / img.rgb.size()};
+}

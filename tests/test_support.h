@@ -5,6 +5,7 @@
 #include <string>
 
 #include "backend.h"
+#include "render/image_io.h"
 
 caustic::Device& test_device();  // the first OpenCL CPU device, else any OpenCL device
 std::string test_source_dir();
@@ -33,3 +34,8 @@ int run_shell(const std::string& command, std::string* output);
 #include "render/device_scene.h"
 // The kernel program for a feature mask on the test device (built once per process).
 caustic::Program& test_program(uint32_t features);
+
+// An image against a reference of the same size: the ratio of their means and the relMSE of
+// docs/cli.md (mean of (x - r)^2 / (r^2 + 0.01) over pixels and channels).
+struct RefError { double mean_ratio = 0, relmse = 0; };
+RefError reference_error(const caustic::Image& img, const caustic::Image& ref);
