@@ -173,6 +173,14 @@ CS_KERNEL knn_probe(CS_GLOBAL const Photon *photons, CS_GLOBAL const uint32_t *c
     out_n[i] = q.n;
 }
 
+/* Atomics probe for the tests: every item adds 2^33 + item to one 64-bit sum and increments a
+   32-bit counter. */
+CS_KERNEL atomics_probe(CS_GLOBAL uint64_t *sum, CS_GLOBAL uint32_t *count, STAGE_RANGE) {
+    STAGE_ITEM(i);
+    atomic_add_u64(sum, ((uint64_t)1 << 33) + (uint64_t)i);
+    atomic_inc_u32(count);
+}
+
 /* Sizes of the host-shared structs as this compiler lays them out (checked against the host). */
 CS_KERNEL layout_probe(CS_GLOBAL uint32_t *out) {
     if (cs_global_id() != 0u) return;

@@ -229,3 +229,22 @@ TEST_CASE("integrator parameters are checked against the registry; pm reports it
     CHECK(run_caustic("info " + scene("cornell-box.xml"), &out) == 0);
     CHECK(out.find("ptracer") != std::string::npos);
 }
+
+TEST_CASE("an output that cannot be written costs no other output", "[cli]") {
+    std::string dir = test_temp_dir() + "/partial";
+    fs::create_directories(dir);
+    std::string out;
+    // a folder that does not exist: refused before rendering, nothing written
+    CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "-o " + dir + "/none/a.png -o " + dir + "/b.png", &out) == 2);
+    CHECK(out.find(dir + "/none/a.png") != std::string::npos);
+    CHECK(!fs::exists(dir + "/b.png"));
+    // a folder that accepts the check but not the file (sysfs): the other output is written, the
+    // failed one is named with the OS's reason, exit 1
+    if (FILE* f = std::fopen("/sys/caustic-probe.png", "wb")) {
+        std::fclose(f);  // writable here: nothing to test
+    } else {
+        CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "-o /sys/a.png -o " + dir + "/c.png", &out) == 1);
+        CHECK(out.find("cannot write /sys/a.png: ") != std::string::npos);
+        CHECK(fs::exists(dir + "/c.png"));
+    }
+}

@@ -456,3 +456,48 @@ TEST_CASE("ptracer renders the spot-lit glass bunny's floor caustic that path ca
     INFO("brightest block ratio ptracer / path: " << best);
     CHECK(best > 2.0);  // measured 3.3 at 128 passes
 }
+
+TEST_CASE("same seed, same image: pm on every structure, and ptracer", "[photon][render]") {
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-spheres.xml");
+    for (const char* structure : {"grid", "kdtree", "hashgrid"}) {
+        RenderSettings rs = pm_settings("pm", 32, 32, 2, 30000, 9);
+        rs.params["structure"] = structure;
+        Image a = render_image(test_device(), s, rs), b = render_image(test_device(), s, rs);
+        INFO(structure);
+        CHECK(a.rgb == b.rgb);  // bit for bit, though atomics order the photons within a cell
+        rs.seed = 10;
+        CHECK(render_image(test_device(), s, rs).rgb != a.rgb);
+    }
+    RenderSettings lt = pm_settings("ptracer", 32, 32, 4, 0, 9);
+    CHECK(render_image(test_device(), s, lt).rgb == render_image(test_device(), s, lt).rgb);
+}
+
+TEST_CASE("device buffer copy and 64-bit atomics", "[photon][kernels]") {
+    Device& dev = test_device();
+    std::vector<uint32_t> v(1000);
+    for (uint32_t i = 0; i < v.size(); ++i) v[i] = i * 7u + 3u;
+    auto a = dev.alloc(v.size() * 4), b = dev.alloc(v.size() * 4);
+    dev.upload(*a, v.data(), v.size() * 4);
+    dev.fill_zero(*b);
+    dev.copy(*a, *b, 400 * 4, 100 * 4, 50 * 4);  // a[100..500) -> b[50..450)
+    std::vector<uint32_t> got(v.size());
+    dev.download(*b, got.data(), got.size() * 4);
+    bool ok = true;
+    for (uint32_t i = 0; i < got.size(); ++i) ok = ok && got[i] == (i >= 50 && i < 450 ? v[i + 50] : 0u);
+    CHECK(ok);
+    auto sum = dev.alloc(8), count = dev.alloc(4);
+    dev.fill_zero(*sum);
+    dev.fill_zero(*count);
+    Stage probe(test_program(FEATURE_ALL), "atomics_probe");
+    probe.buffer(*sum);
+    probe.buffer(*count);
+    const uint64_t n = 1 << 20;
+    probe.launch(n / 2);
+    probe.launch(n / 2, n / 2);  // the second half through the launch offset
+    uint64_t s64 = 0;
+    uint32_t c32 = 0;
+    dev.download(*sum, &s64, 8);
+    dev.download(*count, &c32, 4);
+    CHECK(c32 == n);
+    CHECK(s64 == n * (1ull << 33) + n * (n - 1) / 2);
+}

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
+#include <unistd.h>
 
 #include "device/kernel_cache.h"
 #include "render/image_io.h"
@@ -82,6 +85,10 @@ PreparedRender prepare_render(const RenderCommand& cmd) {
         if (!is_supported_output(o)) throw InputError(o, 0, "unknown output format (use .exr, .pfm or .png)");
         auto dir = std::filesystem::path(o).parent_path();
         if (!dir.empty() && !std::filesystem::is_directory(dir)) throw InputError(o, 0, "the output folder does not exist");
+        // refuse before rendering, not after: a folder that cannot be written
+        std::string d = dir.empty() ? "." : dir.string();
+        if (access(d.c_str(), W_OK | X_OK) != 0)
+            throw InputError(o, 0, "the output folder " + d + " cannot be written: " + std::strerror(errno));
     }
 
     return pr;

@@ -141,7 +141,15 @@ int run_render(const RenderCommand& cmd) {
         {"caustic.command_line", cmd.command_line},
         {"caustic.version", std::string(CAUSTIC_VERSION) + " (" + CAUSTIC_COMMIT + ")"},
         {"caustic.device", std::string(backend_name(dev.backend)) + ": " + dev.name}};
-    for (const auto& o : outputs) write_image(o, img, meta, cmd.exposure);
+    // every output is tried: one that cannot be written does not cost the others
+    std::vector<std::string> failed;
+    for (const auto& o : outputs) {
+        try {
+            write_image(o, img, meta, cmd.exposure);
+        } catch (const std::exception& e) {
+            failed.push_back(e.what());
+        }
+    }
 
     double rays_per_s = elapsed > 0 ? p.rays / elapsed : 0;
     std::ostringstream sum;
@@ -157,8 +165,13 @@ int run_render(const RenderCommand& cmd) {
         << (double)settings.width * settings.height * 16 / 1048576.0 << " MiB film\n"
         << "  discarded samples          " << integ.discarded_samples() << "\n";
     for (const auto& line : integ.summary()) sum << "  " << line << "\n";
-    for (const auto& o : outputs) sum << "  wrote " << o << "\n";
+    for (const auto& o : outputs) {
+        bool bad = false;
+        for (const auto& f : failed) bad = bad || f.find(o + ":") != std::string::npos;
+        if (!bad) sum << "  wrote " << o << "\n";
+    }
     std::cout << sum.str();
+    for (const auto& f : failed) std::cerr << "caustic: error: " << f << "\n";
 
     if (!cmd.stats_json.empty()) {
         std::ostringstream j;
@@ -179,6 +192,7 @@ int run_render(const RenderCommand& cmd) {
         { std::ofstream out(tmp); out << j.str(); }
         std::filesystem::rename(tmp, cmd.stats_json);
     }
+    if (!failed.empty()) return 1;
     return g_interrupted ? 130 : 0;
 }
 
