@@ -92,6 +92,16 @@ if(caustic_have_gui)
 endif()
 message(STATUS "caustic: preview window (caustic-view) ${caustic_have_gui}")
 
+# ---- cmake --install: the programs, the shipped scenes and the documentation
+include(GNUInstallDirs)
+install(TARGETS caustic RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET caustic-view)
+  install(TARGETS caustic-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/caustic/scenes)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
 if(CAUSTIC_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

@@ -22,9 +22,9 @@ CS_INLINE Ray camera_ray(SceneInfo sc, float fx, float fy, float lu, float lw) {
     float3 dl = normalize(lv);
     float3 d = f3(sc.cam_left) * dl.x + f3(sc.cam_up) * dl.y + f3(sc.cam_forward) * dl.z;
     float3 o = f3(sc.cam_origin) + f3(sc.cam_left) * origin.x + f3(sc.cam_up) * origin.y;
-    /* the near clip plane is at camera-space z = near_clip */
+    /* the clip planes are at camera-space z = near_clip and z = far_clip */
     float tmin = sc.cam_params.z / dl.z;
-    return make_ray(o, normalize(d), tmin, CS_INF);
+    return make_ray(o, normalize(d), tmin, sc.cam_params2.z / dl.z);
 }
 
 #endif

@@ -79,7 +79,7 @@ typedef struct {
     float4 cam_up;
     float4 cam_forward;
     float4 cam_params; /* tan(half fov x), tan(half fov y), near clip, aperture radius */
-    float4 cam_params2; /* focus distance, thin lens (1) or pinhole (0), -, - */
+    float4 cam_params2; /* focus distance, thin lens (1) or pinhole (0), far clip, - */
     float4 env_radiance;
     float4 bounds_min;
     float4 bounds_max;

@@ -387,3 +387,19 @@ TEST_CASE("pm on a plane under an area light: the central half's mean within 2% 
     INFO("pm / analytic over the central half: " << sx / se);
     CHECK(sx / se == Approx(1.0).epsilon(0.02));
 }
+
+TEST_CASE("the sensor's far clip plane hides what lies beyond it, as in Mitsuba", "[render]") {
+    Scene s = plane_scene(0.5);
+    add_point_light(s, {0.0, 0.0, 2.0}, glm::vec3(4.0f));
+    s.camera.far_clip = 10.0;  // the plane is about 3 away
+    Image seen = render_image(test_device(), s, settings(16, 16, 1));
+    s.camera.far_clip = 2.0;
+    Image hidden = render_image(test_device(), s, settings(16, 16, 1));
+    double a = 0, b = 0;
+    for (size_t i = 0; i < seen.rgb.size(); ++i) { a += seen.rgb[i]; b += hidden.rgb[i]; }
+    CHECK(a > 0.01 * seen.rgb.size());
+    CHECK(b == 0.0);
+    // an XML sensor without far_clip gets Mitsuba's 10^4
+    Scene x = load_scene(test_source_dir() + "/scenes/glass-bunny.xml");
+    CHECK(x.camera.far_clip == 1e4);
+}

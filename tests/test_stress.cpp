@@ -66,6 +66,7 @@ TEST_CASE("cornell-spheres scaled by 1e3 and moved to (1e5, -1e5, 1e5), camera i
     }
     b.camera.origin = glm::dvec3(m * glm::dvec4(b.camera.origin, 1.0));
     b.camera.near_clip *= 1e3;
+    b.camera.far_clip *= 1e3;
     validate_scene(b);
     for (const char* algo : {"whitted", "path"}) {
         Image ia = render_image(test_device(), a, rs(algo, 32, 32, 64));

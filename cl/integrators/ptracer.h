@@ -57,7 +57,7 @@ CS_INLINE CameraConnection connect_camera(SceneInfo sc, float3 x, float lu, floa
     float d2 = dot(v, v);
     float dist = sqrt(d2);
     float cos_t = c / dist;
-    if (c < sc.cam_params.z) return cc; /* in front of the near clip plane */
+    if (c < sc.cam_params.z || c > sc.cam_params2.z) return cc; /* outside the clip planes */
     uint32_t px = (uint32_t)(fx * (float)sc.width), py = (uint32_t)(fy * (float)sc.height);
     if (px >= (uint32_t)sc.width) px = (uint32_t)sc.width - 1u;
     if (py >= (uint32_t)sc.height) py = (uint32_t)sc.height - 1u;

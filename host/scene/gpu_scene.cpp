@@ -28,7 +28,8 @@ void fill_camera(const SceneCamera& cam, int width, int height, SceneInfo& info)
     else if (axis == "y") { ty = t; tx = t * aspect; }
     else { double diag = std::sqrt((double)width * width + (double)height * height); tx = t * width / diag; ty = t * height / diag; }
     info.cam_params = float4{(float)tx, (float)ty, (float)cam.near_clip, (float)(cam.thin_lens ? cam.aperture_radius : 0.0)};
-    info.cam_params2 = float4{(float)cam.focus_distance, (cam.thin_lens && cam.aperture_radius > 0) ? 1.0f : 0.0f, 0, 0};
+    info.cam_params2 = float4{(float)cam.focus_distance, (cam.thin_lens && cam.aperture_radius > 0) ? 1.0f : 0.0f,
+                              std::isfinite(cam.far_clip) ? (float)cam.far_clip : INFINITY, 0};
 }
 
 GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_depth) {

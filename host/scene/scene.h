@@ -2,6 +2,7 @@
 // triangle meshes or analytic spheres and disks, materials, lights, camera, film, integrator.
 #pragma once
 #include <glm/glm.hpp>
+#include <cmath>
 #include <map>
 #include <set>
 #include <string>
@@ -49,6 +50,7 @@ struct SceneCamera {
     double fov_deg = 39.3077;
     std::string fov_axis = "x";
     double near_clip = 1e-2;
+    double far_clip = INFINITY;  // XML sensors: Mitsuba's 1e4 unless given
     bool thin_lens = false;
     double aperture_radius = 0.0, focus_distance = 1.0;
     bool defined = false;

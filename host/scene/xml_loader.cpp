@@ -657,14 +657,15 @@ private:
             fail(f, n, "fov_axis '" + cam.fov_axis + "' is not x, y, smaller, larger or diagonal");
         cam.near_clip = get_float(f, p, "near_clip", 1e-2);
         if (cam.near_clip < 0) fail(f, n, "near_clip must not be negative");
-        if (find(p, "far_clip")) warn(f, n, "sensor: far_clip is ignored");
+        cam.far_clip = get_float(f, p, "far_clip", 1e4);  // Mitsuba's default
+        if (!(cam.far_clip > cam.near_clip)) fail(f, n, "far_clip must be larger than near_clip");
         if (cam.thin_lens) {
             cam.aperture_radius = get_float(f, p, "aperture_radius", 0.0);
             cam.focus_distance = get_float(f, p, "focus_distance", 0.0);
             if (cam.aperture_radius < 0) fail(f, n, "aperture_radius must not be negative");
             if (!(cam.focus_distance > 0)) fail(f, n, "thinlens needs a positive focus_distance");
-        } else if (find(p, "focus_distance")) {
-            warn(f, n, "perspective sensor: focus_distance is ignored");
+        } else {
+            find(p, "focus_distance");  // a pinhole has no focus: the image is the same
         }
         for (auto& c : p.nested) {
             std::string tag = c.name();
@@ -686,8 +687,11 @@ private:
                            std::to_string(kMaxFilmSide) + " a side and " + std::to_string(kMaxFilmPixels) + " pixels)");
         scene_.width = w;
         scene_.height = h;
-        for (const char* ignored : {"pixel_format", "component_format", "banner", "crop_offset_x", "crop_offset_y",
-                                    "crop_width", "crop_height", "rfilter", "high_quality_edges"})
+        // the image is the same whatever these say (outputs are float RGB, or sRGB PNG): read silently
+        for (const char* same : {"pixel_format", "component_format"}) find(p, same);
+        // these would change the image in Mitsuba: caustic ignores them, and says so
+        for (const char* ignored : {"banner", "crop_offset_x", "crop_offset_y", "crop_width", "crop_height", "rfilter",
+                                    "high_quality_edges"})
             if (Prop* q = find(p, ignored)) warn(f, q->node, std::string("hdrfilm: '") + ignored + "' is ignored");
         for (auto& c : p.nested) {
             if (std::string(c.name()) != "rfilter") fail(f, c, "<" + std::string(c.name()) + "> is not allowed in a <film>");
