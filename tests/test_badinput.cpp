@@ -169,3 +169,37 @@ TEST_CASE("inputs the fuzzers found: no crash, a clear error or a scene", "[badi
         }
     }
 }
+
+TEST_CASE("bad input says where and what: includes, mismatched tags, binary meshes, missing .mtl, unused defaults", "[badinput]") {
+    // a missing <include>: the including file and line
+    expect_error("inc.xml", std::string(kHead) + "<include filename=\"nothere.xml\"/>\n</scene>\n", "<include>: cannot open", 3);
+    // a mismatched end tag: the line of the element it should have closed, too
+    expect_error("mismatch.xml", std::string(kHead) + "<shape type=\"sphere\">\n<float name=\"radius\" value=\"1\"/>\n</bsdf>\n</scene>\n",
+                 "opened at line 3", 5);
+    // a binary file as .obj
+    std::string bin(600, '\0');
+    for (size_t i = 0; i < bin.size(); ++i) bin[i] = (char)(i * 37 % 256);
+    std::string p = write_temp_file("bad/binary.obj", bin);
+    try {
+        load_scene(p);
+        FAIL("a binary .obj loaded");
+    } catch (const InputError& e) {
+        CHECK(std::string(e.what()).find("not a text file") != std::string::npos);
+    }
+    // a missing .mtl: one warning in caustic's words, with the OBJ's line
+    std::string obj = write_temp_file("bad/nomtl.obj", "# a triangle\nmtllib missing.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    Scene s = load_scene(obj);
+    int mtl_warnings = 0;
+    for (const auto& w : s.warnings) mtl_warnings += w.find("missing.mtl") != std::string::npos || w.find("aterial file") != std::string::npos;
+    CHECK(mtl_warnings == 1);
+    bool named = false;
+    for (const auto& w : s.warnings) named = named || w.find("nomtl.obj:2: warning: material library 'missing.mtl' not found") != std::string::npos;
+    CHECK(named);
+    // a <default> nothing reads warns, naming its line
+    std::string xml = write_temp_file("bad/unused-default.xml", std::string(kHead) + "<default name=\"spp_typo\" value=\"4\"/>\n"
+                                                                 "<shape type=\"sphere\"/>\n</scene>\n");
+    Scene u = load_scene(xml);
+    bool warned = false;
+    for (const auto& w : u.warnings) warned = warned || w.find("unused-default.xml:3: warning: <default name=\"spp_typo\"> is never referenced") != std::string::npos;
+    CHECK(warned);
+}

@@ -46,6 +46,21 @@ void check_numbers(const std::string& path, int line, std::istringstream& ss, si
 void validate_obj_text(const std::string& path, std::vector<std::string>& warnings) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, 0, "cannot open the mesh file");
+    {
+        // a binary file (an image, a compiled program) given as .obj: say so, not "no vertices"
+        char head[4096];
+        in.read(head, sizeof head);
+        std::streamsize n = in.gcount();
+        int odd = 0;
+        for (std::streamsize i = 0; i < n; ++i) {
+            unsigned char c = (unsigned char)head[i];
+            if (c == 0) throw InputError(path, 0, "not a text file (an OBJ mesh is text)");
+            if (c < 9 || (c > 13 && c < 32)) ++odd;
+        }
+        if (n > 0 && odd * 10 > n) throw InputError(path, 0, "not a text file (an OBJ mesh is text)");
+        in.clear();
+        in.seekg(0);
+    }
     std::string line;
     int lineno = 0;
     long long nv = 0, nvn = 0, nvt = 0, faces = 0;
@@ -102,7 +117,15 @@ void validate_obj_text(const std::string& path, std::vector<std::string>& warnin
             }
             if (count < 3) throw InputError(path, lineno, "face with " + std::to_string(count) + " vertices (at least 3 needed)");
             ++faces;
-        } else if (key == "o" || key == "g" || key == "s" || key == "usemtl" || key == "mtllib") {
+        } else if (key == "mtllib") {
+            std::string lib;
+            std::getline(ss >> std::ws, lib);
+            while (!lib.empty() && (lib.back() == ' ' || lib.back() == '\t')) lib.pop_back();
+            std::error_code ec;
+            if (!lib.empty() && !fs::is_regular_file(fs::path(path).parent_path() / lib, ec))
+                warnings.push_back(InputError::format(path, lineno, "warning: material library '" + lib +
+                                                                         "' not found: its materials are grey diffuse"));
+        } else if (key == "o" || key == "g" || key == "s" || key == "usemtl") {
             continue;
         } else if (key == "l" || key == "p") {
             warnings.push_back(InputError::format(path, lineno, "warning: line and point elements are ignored"));
@@ -137,8 +160,12 @@ ObjMesh read_obj(const std::string& path, bool with_materials) {
     if (with_materials && !reader.Warning().empty()) {
         std::istringstream ws(reader.Warning());
         std::string w;
-        while (std::getline(ws, w))
-            if (!w.empty()) mesh.warnings.push_back(path + ": warning: " + w);
+        while (std::getline(ws, w)) {
+            // a missing .mtl is reported above, in our words and with its line
+            if (w.empty() || w.find("Material file") != std::string::npos || w.find("Failed to load material") != std::string::npos)
+                continue;
+            mesh.warnings.push_back(path + ": warning: " + w);
+        }
     }
     const auto& attrib = reader.GetAttrib();
     bool has_normals = !attrib.normals.empty();

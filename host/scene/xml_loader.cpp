@@ -74,6 +74,9 @@ public:
         std::string version = root.attribute("version").value();
         if (version.empty()) fail(f, root, "<scene> needs a version attribute (e.g. version=\"3.0.0\")");
         scene_children(f, root);
+        // a <default> that nothing reads is most likely a typo in a $name or a -D
+        for (const auto& d : default_nodes_)
+            if (!used_defaults_.count(d.first)) warn(*d.second.first, d.second.second, "<default name=\"" + d.first + "\"> is never referenced");
     }
 
 private:
@@ -82,6 +85,8 @@ private:
     std::map<std::string, int> bsdf_ids_;
     std::vector<std::unique_ptr<SourceFile>> files_;
     std::vector<std::string> include_stack_;
+    std::set<std::string> used_defaults_;
+    std::map<std::string, std::pair<const SourceFile*, pugi::xml_node>> default_nodes_;
     std::set<std::string> warned_;
     bool sensor_seen_ = false, integrator_seen_ = false;
 
@@ -91,6 +96,24 @@ private:
     void warn(const SourceFile& f, const pugi::xml_node& n, const std::string& what) {
         std::string msg = InputError::format(f.path, f.line_at(n.offset_debug()), "warning: " + what);
         if (warned_.insert(what).second) scene_.warnings.push_back(msg);
+    }
+
+    // The line of the innermost element still open at offset end (a tag stack over the text; comments,
+    // declarations and self-closing tags skipped), or 0.
+    static int unclosed_element_line(const std::string& text, size_t end) {
+        std::vector<size_t> stack;
+        for (size_t i = 0; i < end && i < text.size(); ++i) {
+            if (text[i] != '<') continue;
+            if (text.compare(i, 4, "<!--") == 0) { size_t e = text.find("-->", i); if (e == std::string::npos) break; i = e; continue; }
+            size_t close = text.find('>', i);
+            if (close == std::string::npos || close >= end) break;
+            if (text[i + 1] == '?' || text[i + 1] == '!') { i = close; continue; }
+            if (text[i + 1] == '/') { if (!stack.empty()) stack.pop_back(); }
+            else if (text[close - 1] != '/') stack.push_back(i);
+            i = close;
+        }
+        if (stack.empty()) return 0;
+        return 1 + (int)std::count(text.begin(), text.begin() + (long)stack.back(), '\n');
     }
 
     SourceFile& open(const std::string& path) {
@@ -103,7 +126,15 @@ private:
         f->text = ss.str();
         for (size_t i = 0; i < f->text.size(); ++i) if (f->text[i] == '\n') f->newlines.push_back(i);
         pugi::xml_parse_result r = f->doc.load_buffer(f->text.data(), f->text.size(), pugi::parse_default | pugi::parse_comments);
-        if (!r) throw InputError(path, f->line_at(r.offset), std::string("malformed XML: ") + r.description());
+        if (!r) {
+            std::string what = std::string("malformed XML: ") + r.description();
+            // a mismatched end tag: say where the element it should close was opened
+            if (r.status == pugi::status_end_element_mismatch) {
+                int open_line = unclosed_element_line(f->text, (size_t)r.offset);
+                if (open_line > 0) what += " (the element open here was opened at line " + std::to_string(open_line) + ")";
+            }
+            throw InputError(path, f->line_at(r.offset), what);
+        }
         files_.push_back(std::move(f));
         return *files_.back();
     }
@@ -118,6 +149,7 @@ private:
             while (j < v.size() && (std::isalnum((unsigned char)v[j]) || v[j] == '_')) ++j;
             std::string key = v.substr(i + 1, j - i - 1);
             auto it = defaults_.find(key);
+            used_defaults_.insert(key);
             if (key.empty() || it == defaults_.end())
                 fail(f, n, "$" + key + " in attribute '" + name + "' has no <default> and no -D " + key + "=...");
             out += it->second;
@@ -375,6 +407,7 @@ private:
                 if (name.empty() || !c.attribute("value")) fail(f, c, "<default> needs name and value");
                 if (!overrides_.count(name)) defaults_[name] = c.attribute("value").value();
                 scene_.default_names.insert(name);
+                default_nodes_.emplace(name, std::make_pair(&f, c));
             } else if (tag == "bsdf") {
                 std::string id = attr(f, c, "id");
                 if (id.empty()) fail(f, c, "a top-level <bsdf> needs an id, to be used by <ref id=\"...\"/>");
@@ -403,6 +436,7 @@ private:
                     fail(f, c, "recursive <include> of " + name);
                 if (include_stack_.size() >= 16) fail(f, c, "<include> nested more than 16 deep");
                 include_stack_.push_back(canon);
+                if (!fs::is_regular_file(path, ec)) fail(f, c, "<include>: cannot open " + path);
                 SourceFile& inc = open(path);
                 pugi::xml_node r = inc.doc.document_element();
                 if (std::string(r.name()) != "scene") fail(inc, r, "an included file must have a <scene> root");
