@@ -113,3 +113,16 @@ TEST_CASE("the preview answers its keys and mouse: orbit, V, 2, 3, 0, P saves, E
     CHECK(read_exr_metadata(dir + "/cornell-spheres-view-3.exr")["caustic.algorithm"] == "ptracer");  // key 0
 #endif
 }
+
+TEST_CASE("caustic-view refuses a reference of another size", "[gui]") {
+#ifndef CAUSTIC_VIEW_BINARY
+    std::cout << "SKIP: caustic-view was not built (CAUSTIC_GUI=OFF)\n";
+#else
+    std::string out;
+    int rc = run_shell(std::string(CAUSTIC_VIEW_BINARY) + " " + test_source_dir() + "/scenes/cornell-box.xml --width 32 --height 32 --reference " +
+                           test_source_dir() + "/scenes/refs/cornell-box-64.exr 2>&1",
+                       &out);
+    CHECK(rc == 2);
+    CHECK(out.find("the reference is 64x64, the render 32x32") != std::string::npos);
+#endif
+}

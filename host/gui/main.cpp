@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "render/camera_control.h"
+#include "render/error_log.h"
 #include "app/render_flags.h"
 #include "gl_view.h"
 #include "render_worker.h"
@@ -121,7 +122,11 @@ int main(int argc, char** argv) {
     try {
         if (!screenshot.empty() && frames <= 0) throw InputError("--screenshot", 0, "needs --frames N (N > 0)");
         pr = prepare_render(rc);
-        if (!reference_path.empty()) reference = read_image(reference_path);
+        if (!reference_path.empty()) {
+            reference = read_image(reference_path);
+            // a reference of another size would silently show no error: refuse it
+            check_reference_size(reference, reference_path, pr.settings.width, pr.settings.height);
+        }
     } catch (const InputError& e) {
         std::cerr << "caustic-view: error: " << e.what() << "\n";
         return 2;
