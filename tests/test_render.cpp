@@ -403,3 +403,28 @@ TEST_CASE("the sensor's far clip plane hides what lies beyond it, as in Mitsuba"
     Scene x = load_scene(test_source_dir() + "/scenes/glass-bunny.xml");
     CHECK(x.camera.far_clip == 1e4);
 }
+
+TEST_CASE("--time: adaptive launches grow under their target, and none is planned past the deadline", "[render]") {
+    Scene s = plane_scene(0.5);
+    add_point_light(s, {0.0, 0.0, 2.0}, glm::vec3(4.0f));
+    RenderSettings rs = settings(16, 16, 1000);
+    rs.adaptive_launches = true;
+    rs.launch_target_ms = 1e6;  // every launch is far under the target: the next one doubles
+    {
+        RenderSession session(test_device(), s, rs, "");
+        session.prepare();
+        std::vector<uint64_t> spp;
+        for (int i = 0; i < 4; ++i) { session.integrator().iterate(); spp.push_back(session.integrator().progress().spp); }
+        CHECK(spp == std::vector<uint64_t>{1, 3, 7, 15});
+    }
+    {
+        // a deadline already passed: the launches that follow are one sample each, whatever the
+        // schedule says
+        RenderSession session(test_device(), s, rs, "");
+        session.prepare();
+        session.integrator().iterate();  // measures the cost of a sample
+        session.set_deadline(std::chrono::steady_clock::now());
+        for (int i = 0; i < 3; ++i) session.integrator().iterate();
+        CHECK(session.integrator().progress().spp == 4);
+    }
+}

@@ -58,6 +58,12 @@ PreparedRender prepare_render(const RenderCommand& cmd) {
     settings.spp = cmd.spp > 0 ? (uint32_t)cmd.spp : (uint32_t)scene.spp;
     if (cmd.time_limit < 0) throw InputError("--time", 0, "the time limit must not be negative");
     if (cmd.time_limit > 0 && cmd.spp < 0) settings.spp = 1u << 30;  // --time alone: run until the time is up
+    if (cmd.time_limit > 0) {
+        // a budget is kept by launches of about 100 ms, sized by the last one, and none planned
+        // past the end (the fixed schedule of --spp alone would end with launches of seconds on a CPU)
+        settings.adaptive_launches = true;
+        settings.launch_target_ms = 100.0;
+    }
     settings.seed = cmd.seed;
     // Mitsuba's defaults: the path tracer is unlimited (Russian roulette ends it); whitted stops at 8
     settings.max_depth = resolve_max_depth(algo, scene.integrator_params);

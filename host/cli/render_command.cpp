@@ -109,6 +109,8 @@ int run_render(const RenderCommand& cmd) {
 
     Integrator& integ = session.integrator();
     auto t0 = std::chrono::steady_clock::now();
+    if (cmd.time_limit > 0) session.set_deadline(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                          std::chrono::duration<double>(cmd.time_limit)));
     double elapsed = 0;
     for (int iteration = 0; iteration == 0 || !g_interrupted; ++iteration) {
         bool more = integ.iterate();

@@ -4,6 +4,7 @@
 // time, so progressive algorithms plug in like whitted does. The algorithms themselves are listed
 // in the registry (algorithms.h).
 #pragma once
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -35,6 +36,10 @@ struct RenderSettings {
     bool adaptive_launches = false;
     double launch_target_ms = 30.0;
     uint32_t max_samples_per_launch = 0;  // 0: 2^24 samples (GPU) or 2^20 (CPU) over the film
+    // --time: launches adapt to launch_target_ms, and none is planned past the deadline (set by
+    // the caller when the clock starts: RenderSession::set_deadline)
+    bool has_deadline = false;
+    std::chrono::steady_clock::time_point deadline{};
     std::map<std::string, std::string> params;  // integrator parameters as written
 };
 

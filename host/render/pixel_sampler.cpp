@@ -27,6 +27,11 @@ bool PixelSampler::run_chunk() {
     if (have >= s.spp) return true;
     uint32_t n = std::min(chunk_, s.spp - have);
     auto t0 = std::chrono::steady_clock::now();
+    if (s.has_deadline && last_ms_per_sample_ > 0) {
+        // the last launch's cost per sample tells how many fit before the deadline (one at least)
+        double left_ms = std::chrono::duration<double, std::milli>(s.deadline - t0).count();
+        n = (uint32_t)std::max(1.0, std::min((double)n, std::floor(left_ms / last_ms_per_sample_)));
+    }
     ctx_.device.fill_zero(*rays_buf_);
     stage_->set_u32(first_slot_, have);
     stage_->set_u32(count_slot_, n);
@@ -36,6 +41,7 @@ bool PixelSampler::run_chunk() {
     ctx_.device.download(*rays_buf_, &rays, sizeof rays);  // also waits for the launch
     double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     rays_ += rays;
+    last_ms_per_sample_ = ms / n;
     if (s.adaptive_launches) {
         // grow the launch until it takes about the target time (launch overhead, readback)
         if (ms < s.launch_target_ms * 0.5 && chunk_ < 1024) chunk_ *= 2;

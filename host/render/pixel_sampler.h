@@ -24,6 +24,7 @@ public:
     bool run_chunk();
     bool done() const { return film_->samples_per_pixel() >= ctx_.settings.spp; }
     void reset() { film_->clear(); rays_ = 0; chunk_ = 1; }
+    uint32_t samples_per_launch() const { return chunk_; }  // of the next launch, before the deadline cap
     uint64_t rays() const { return rays_; }
     void fill_progress(Progress& p) const;
 private:
@@ -33,6 +34,7 @@ private:
     Stage* stage_ = nullptr;
     int first_slot_ = 0, count_slot_ = 0;
     uint32_t chunk_ = 1, chunk_cap_ = 1;
+    double last_ms_per_sample_ = 0;
     uint64_t rays_ = 0;
 };
 

@@ -35,6 +35,8 @@ public:
     ProgramCache& programs() { return *programs_; }
     std::vector<std::string> defines() const { return ctx_->defines(); }
     void set_camera(const SceneCamera& camera);  // re-uploads the scene info and resets
+    // No launch is planned to end after t (the integrators size their launches by the last one).
+    void set_deadline(std::chrono::steady_clock::time_point t) { ctx_->settings.has_deadline = true; ctx_->settings.deadline = t; }
     uint64_t scene_uploads() const { return uploads_; }
     double setup_seconds = 0, compile_seconds = 0;
 private:
