@@ -9,6 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "render/session.h"
+#include "render/stage.h"
 #include "scene/gpu_scene.h"
 #include "common/prelude_cpp.h"
 #include "cl/math.h"
@@ -426,5 +427,26 @@ TEST_CASE("--time: adaptive launches grow under their target, and none is planne
         session.set_deadline(std::chrono::steady_clock::now());
         for (int i = 0; i < 3; ++i) session.integrator().iterate();
         CHECK(session.integrator().progress().spp == 4);
+    }
+}
+
+TEST_CASE("prepare() launches every kernel a render then uses", "[render]") {
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-spheres.xml");
+    struct Case { const char* algo; const char* structure; };
+    for (Case c : {Case{"whitted", ""}, Case{"path", ""}, Case{"pm", "grid"}, Case{"pm", "kdtree"}, Case{"pm_direct", "hashgrid"},
+                   Case{"ptracer", ""}}) {
+        RenderSettings rs = settings(16, 16, 2);
+        rs.algo = c.algo;
+        if (*c.structure) {
+            rs.photons = 5000;
+            rs.params["structure"] = c.structure;
+        }
+        RenderSession session(test_device(), s, rs, "");
+        session.prepare();
+        uint64_t before = cold_launches();
+        while (session.integrator().iterate()) {}
+        session.integrator().image();
+        INFO(c.algo << " " << c.structure);
+        CHECK(cold_launches() == before);  // no kernel launched for the first time after prepare()
     }
 }

@@ -30,6 +30,8 @@ void CameraIntegrator::prepare() {
     heatmap_ = Stage(prog, "bvh_heatmap");
     heatmap_.scene(ctx_.dscene);
     heatmap_.buffer(sampler_->film().sums());
+    render_.warm_up();
+    heatmap_.warm_up();
 }
 
 bool CameraIntegrator::iterate() {

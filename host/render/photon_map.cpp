@@ -190,6 +190,7 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
     cell_fill_ = dev.alloc((size_t)info_.num_cells * sizeof(uint32_t));
     total_ = dev.alloc(sizeof(uint32_t));
     scan_ = std::make_unique<PrefixSum>(dev, program);
+    scan_->warm_up();
 
     program_ = &program;
     bind_stages();
@@ -246,6 +247,7 @@ void PhotonMap::bind_stages() {
     reorder_.buffer(*points_);
     reorder_.buffer(*payload_);
     reorder_.buffer(*photons_);
+    for (Stage* st : {&trace_, &count_, &scatter_, &reorder_}) st->warm_up();
 }
 
 bool PhotonMap::grow_after_overflow() {

@@ -89,6 +89,7 @@ void PhotonMapIntegrator::bind_gather() {
     gather_.u32(s.seed);
     gather_.u32(mode_ == PhotonMapMode::Global ? 1u : 2u);  // DIFFUSE_PHOTONS, DIFFUSE_DIRECT_PHOTONS
     sampler_->bind(&gather_, first, count);
+    gather_.warm_up();
 }
 
 bool PhotonMapIntegrator::iterate() {

@@ -1,13 +1,26 @@
 #include "prefix_sum.h"
 
 #include "cl/util/scan_chunk.h"
+#include "stage.h"
 
 namespace caustic {
 
 PrefixSum::PrefixSum(Device& device, Program& program)
-    : device_(device), sums_(program.kernel("scan_chunk_sums")), apply_(program.kernel("scan_chunk_apply")),
+    : device_(device), program_(&program), sums_(program.kernel("scan_chunk_sums")), apply_(program.kernel("scan_chunk_apply")),
       serial_(program.kernel("scan_serial")) {
     scratch_total_ = device.alloc(sizeof(uint32_t));
+}
+
+void PrefixSum::warm_up() {
+    Buffer& b = *scratch_total_;
+    sums_->set_buffer(0, b); sums_->set_buffer(1, b); sums_->set_u32(2, 0u);
+    sums_->launch(1);
+    apply_->set_buffer(0, b); apply_->set_buffer(1, b); apply_->set_buffer(2, b); apply_->set_u32(3, 0u);
+    apply_->set_u32(4, 0u); apply_->set_buffer(5, b);
+    apply_->launch(1);
+    serial_->set_buffer(0, b); serial_->set_u32(1, 0u); serial_->set_buffer(2, b);
+    serial_->launch(1);
+    for (const char* k : {"scan_chunk_sums", "scan_chunk_apply", "scan_serial"}) record_launch(program_, k, true);
 }
 
 void PrefixSum::run(Buffer& data, uint32_t n, Buffer& total) {
@@ -24,6 +37,7 @@ void PrefixSum::scan_level(Buffer& data, uint32_t n, Buffer& total, size_t level
         serial_->set_u32(1, n);
         serial_->set_buffer(2, total);
         serial_->launch(1);
+        record_launch(program_, "scan_serial", false);
         return;
     }
     uint32_t chunks = (n + SCAN_CHUNK - 1) / SCAN_CHUNK;
@@ -35,6 +49,7 @@ void PrefixSum::scan_level(Buffer& data, uint32_t n, Buffer& total, size_t level
     sums_->set_buffer(1, sums);
     sums_->set_u32(2, n);
     sums_->launch(chunks);
+    record_launch(program_, "scan_chunk_sums", false);
     scan_level(sums, chunks, *scratch_total_, level + 1);  // the chunk offsets
     apply_->set_buffer(0, data);
     apply_->set_buffer(1, sums);
@@ -43,6 +58,7 @@ void PrefixSum::scan_level(Buffer& data, uint32_t n, Buffer& total, size_t level
     apply_->set_u32(4, 1u);
     apply_->set_buffer(5, total);
     apply_->launch(chunks);
+    record_launch(program_, "scan_chunk_apply", false);
 }
 
 }  // namespace caustic

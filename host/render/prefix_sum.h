@@ -14,9 +14,11 @@ public:
     PrefixSum(Device& device, Program& program);
     // data[0..n) becomes its exclusive prefix sum; total[0] gets the sum of all n values.
     void run(Buffer& data, uint32_t n, Buffer& total);
+    void warm_up();  // each kernel launched once over nothing (see Stage::warm_up)
 private:
     void scan_level(Buffer& data, uint32_t n, Buffer& total, size_t level);
     Device& device_;
+    const void* program_;
     std::unique_ptr<Kernel> sums_, apply_, serial_;
     std::vector<std::unique_ptr<Buffer>> levels_;  // chunk sums of each recursion level
     std::unique_ptr<Buffer> scratch_total_;

@@ -1,8 +1,32 @@
 #include "stage.h"
 
+#include <atomic>
+#include <mutex>
+#include <set>
+
 namespace caustic {
 
-Stage::Stage(Program& program, const std::string& entry_point) : kernel_(program.kernel(entry_point)), name_(entry_point) {}
+namespace {
+std::mutex g_launch_mutex;
+std::set<std::pair<const void*, std::string>> g_launched;
+std::atomic<uint64_t> g_cold{0};
+}  // namespace
+
+void record_launch(const void* program, const std::string& kernel, bool warm_up) {
+    std::lock_guard<std::mutex> lock(g_launch_mutex);
+    if (g_launched.insert({program, kernel}).second && !warm_up) ++g_cold;
+}
+uint64_t cold_launches() { return g_cold; }
+
+Stage::Stage(Program& program, const std::string& entry_point)
+    : program_(&program), kernel_(program.kernel(entry_point)), name_(entry_point) {}
+
+void Stage::warm_up() {
+    kernel_->set_u32(next_, 0u);
+    kernel_->set_u32(next_ + 1, 0u);
+    kernel_->launch(1);  // one work-group, every thread past the (empty) range
+    record_launch(program_, name_, true);
+}
 
 int Stage::scene(DeviceScene& ds) {
     int first = next_;
@@ -20,6 +44,7 @@ void Stage::launch(size_t count, size_t offset) {
     kernel_->set_u32(next_ + 1, (uint32_t)count);
     kernel_->launch(count);
     ++launches_;
+    record_launch(program_, name_, false);
 }
 
 }  // namespace caustic

@@ -31,12 +31,21 @@ public:
     // Runs items [offset, offset + count).
     void launch(size_t count, size_t offset = 0);
     uint64_t launches() const { return launches_; }
+    // One launch over no item: the device compiles what it compiles at a kernel's first launch
+    // (PoCL its work-group function) now, in prepare(), not inside the first timed frame.
+    void warm_up();
 
 private:
+    const void* program_ = nullptr;
     std::unique_ptr<Kernel> kernel_;
     std::string name_;
     int next_ = 0;
     uint64_t launches_ = 0;
 };
+
+// Which kernels of which program have been launched, and how many launched before any warm-up:
+// the test that prepare() warms up every kernel a render uses reads it.
+void record_launch(const void* program, const std::string& kernel, bool warm_up);
+uint64_t cold_launches();  // first launches of a kernel that no warm-up preceded
 
 }  // namespace caustic
