@@ -238,6 +238,12 @@ TEST_CASE("an output that cannot be written costs no other output", "[cli]") {
     CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "-o " + dir + "/none/a.png -o " + dir + "/b.png", &out) == 2);
     CHECK(out.find(dir + "/none/a.png") != std::string::npos);
     CHECK(!fs::exists(dir + "/b.png"));
+    // the other commands' outputs are checked the same way, before any work
+    CHECK(run_caustic("compare " + scene("refs/cornell-box-64.exr") + " " + scene("refs/cornell-box-64.exr") + " --map " + dir +
+                          "/none/m.png", &out) == 2);
+    CHECK(out.find(dir + "/none/m.png: the output folder does not exist") != std::string::npos);
+    CHECK(run_caustic("bench rays " + scene("cornell-box.xml") + " --csv " + dir + "/none/r.csv", &out) == 2);
+    CHECK(run_caustic("bench tables " + scene("cornell-box.xml") + " --csv " + dir + "/none/t.csv", &out) == 2);
     // a folder that accepts the check but not the file (sysfs): the other output is written, the
     // failed one is named with the OS's reason, exit 1
     if (FILE* f = std::fopen("/sys/caustic-probe.png", "wb")) {

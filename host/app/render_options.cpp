@@ -29,6 +29,15 @@ std::string resolve_cache_dir(const std::string& flag) {
     return default_kernel_cache_dir();
 }
 
+void check_output_path(const std::string& o) {
+    auto dir = std::filesystem::path(o).parent_path();
+    if (!dir.empty() && !std::filesystem::is_directory(dir)) throw InputError(o, 0, "the output folder does not exist");
+    // refuse before the work, not after: a folder that cannot be written
+    std::string d = dir.empty() ? "." : dir.string();
+    if (access(d.c_str(), W_OK | X_OK) != 0)
+        throw InputError(o, 0, "the output folder " + d + " cannot be written: " + std::strerror(errno));
+}
+
 PreparedRender prepare_render(const RenderCommand& cmd) {
     if (!std::isfinite(cmd.exposure) || std::fabs(cmd.exposure) > 64)
         throw InputError("--exposure", 0, "the exposure must be a finite number of stops (-64 .. 64)");
@@ -89,12 +98,7 @@ PreparedRender prepare_render(const RenderCommand& cmd) {
     if (outputs.empty()) outputs = {scene.name + ".png", scene.name + ".exr"};
     for (const auto& o : outputs) {
         if (!is_supported_output(o)) throw InputError(o, 0, "unknown output format (use .exr, .pfm or .png)");
-        auto dir = std::filesystem::path(o).parent_path();
-        if (!dir.empty() && !std::filesystem::is_directory(dir)) throw InputError(o, 0, "the output folder does not exist");
-        // refuse before rendering, not after: a folder that cannot be written
-        std::string d = dir.empty() ? "." : dir.string();
-        if (access(d.c_str(), W_OK | X_OK) != 0)
-            throw InputError(o, 0, "the output folder " + d + " cannot be written: " + std::strerror(errno));
+        check_output_path(o);
     }
 
     return pr;

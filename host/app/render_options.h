@@ -42,6 +42,10 @@ struct PreparedRender {
 // Loads the scene and applies -D, --camera, --algo, --spp, ... Throws InputError.
 PreparedRender prepare_render(const RenderCommand& cmd);
 
+// An output path whose folder exists and can be written: else an InputError naming the path and
+// the reason. Every command checks its outputs with it before doing the work.
+void check_output_path(const std::string& path);
+
 // -D key=value list -> map; throws InputError on a malformed entry.
 std::map<std::string, std::string> parse_defines(const std::vector<std::string>& defines);
 // --kernel-cache: a folder, "off", or empty for the user cache folder.

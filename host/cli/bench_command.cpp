@@ -100,6 +100,7 @@ int run_bench(const BenchCommand& cmd) {
         throw InputError("bench", 0, "width, height, spp and repeats must be positive");
     if ((double)cmd.width * cmd.height * cmd.spp > 2.0e8)
         throw InputError("bench", 0, "at most 2e8 rays per launch (width x height x spp)");
+    if (!cmd.csv.empty()) check_output_path(cmd.csv);
     Scene scene = load_scene(cmd.scene, parse_defines(cmd.defines));
     if (!cmd.camera.empty()) apply_camera_override(scene, cmd.camera);
     std::string cache = resolve_cache_dir(cmd.kernel_cache);

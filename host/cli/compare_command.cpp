@@ -8,6 +8,7 @@
 namespace caustic {
 
 int run_compare(const std::string& image, const std::string& reference, const std::string& map) {
+    if (!map.empty()) check_output_path(map);
     Image x = read_image(image), r = read_image(reference);
     if (x.width != r.width || x.height != r.height)
         throw InputError(image, 0, "size " + std::to_string(x.width) + "x" + std::to_string(x.height) + " differs from the reference's " +

@@ -56,6 +56,7 @@ std::vector<TableRow> table_rows(const std::string& which, uint64_t photons) {
 int run_tables(const TablesCommand& cmd) {
     if (cmd.width <= 0 || cmd.height <= 0 || cmd.repeats <= 0 || cmd.photons <= 0 || cmd.k <= 0)
         throw InputError("bench tables", 0, "width, height, photons, k and repeats must be positive");
+    if (!cmd.csv.empty()) check_output_path(cmd.csv);
     auto defines = parse_defines(cmd.defines);
     Scene scene = load_scene(cmd.scene, defines);
     for (const auto& kv : defines)

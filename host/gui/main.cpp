@@ -121,6 +121,7 @@ int main(int argc, char** argv) {
     Image reference;
     try {
         if (!screenshot.empty() && frames <= 0) throw InputError("--screenshot", 0, "needs --frames N (N > 0)");
+        if (!screenshot.empty()) check_output_path(screenshot);
         pr = prepare_render(rc);
         if (!reference_path.empty()) {
             reference = read_image(reference_path);
