@@ -11,15 +11,7 @@
 set -u
 out=${1:?output folder}
 part=${2:-all}
-mkdir -p "$out"
-root=$PWD
-b=$root/build-gpu
-export LD_LIBRARY_PATH=$b/lib:${LD_LIBRARY_PATH:-}
-export CAUSTIC_SOURCE_DIR=$root CAUSTIC_BINARY=$b/caustic
-export XDG_CACHE_HOME=$(mktemp -d) POCL_CACHE_DIR=$(mktemp -d)
-mkdir -p /etc/OpenCL/vendors && echo libnvidia-opencl.so.1 > /etc/OpenCL/vendors/nvidia.icd
-log=$out/log.txt
-run() { echo "\$ $*" >>"$log"; "$@" >>"$log" 2>&1; echo "(exit $?)" >>"$log"; }
+. "$(dirname "$0")/gpu-env.sh"
 if [ "$part" != refs ]; then
 { date -u; nvidia-smi -L; nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv; } >>"$log" 2>&1
 run "$b/caustic" --version

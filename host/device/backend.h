@@ -73,6 +73,12 @@ public:
     // Builds the kernel program (cl/kernels.cl with this backend's prelude), using the cache.
     virtual std::unique_ptr<Program> build(const BuildOptions& options) = 0;
     virtual void finish() = 0;  // waits for every launch and copy
+    // A new buffer holding bytes of data (at least one byte is allocated).
+    std::unique_ptr<Buffer> upload_new(const void* data, size_t bytes) {
+        auto b = alloc(bytes);
+        upload(*b, data, bytes);
+        return b;
+    }
 };
 
 // Every device of every backend that is usable here; a missing driver is no error.

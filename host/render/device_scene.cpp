@@ -9,10 +9,9 @@ namespace {
 template <class T>
 std::unique_ptr<Buffer> upload_vector(Device& d, const std::vector<T>& v, size_t& total) {
     size_t bytes = std::max<size_t>(v.size() * sizeof(T), sizeof(T));
-    auto b = d.alloc(bytes);
-    if (!v.empty()) d.upload(*b, v.data(), v.size() * sizeof(T));
     total += bytes;
-    return b;
+    if (v.empty()) return d.alloc(bytes);
+    return d.upload_new(v.data(), bytes);
 }
 
 }  // namespace

@@ -180,8 +180,7 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
                                              settings_.max_depth, settings_.capacity);
     tp.pass = settings_.pass;
     trace_params_ = tp;
-    emitters_ = dev.alloc(emission_.emitters.size() * sizeof(PhotonEmitter));
-    dev.upload(*emitters_, emission_.emitters.data(), emission_.emitters.size() * sizeof(PhotonEmitter));
+    emitters_ = dev.upload_new(emission_.emitters.data(), emission_.emitters.size() * sizeof(PhotonEmitter));
     params_ = dev.alloc(sizeof tp);
     info_buf_ = dev.alloc(sizeof info_);
     counters_ = dev.alloc(4 * sizeof(uint32_t));

@@ -129,10 +129,6 @@ Progress PhotonMapIntegrator::progress() const {
     return p;
 }
 
-}  // namespace caustic
-
-namespace caustic {
-
 std::vector<std::string> PhotonMapIntegrator::summary() const {
     std::vector<std::string> out;
     PhotonMapStats st = map_->stats();

@@ -16,10 +16,8 @@ void PtracerIntegrator::prepare() {
     if (max_photon_depth < 1 || max_photon_depth > 1024) throw InputError("integrator", 0, "max_photon_depth must be 1 .. 1024");
     emission_ = plan_photon_emission(ctx_.gpu, paths_);
     PhotonTraceParams tp = make_trace_params(ctx_.gpu, emission_, paths_, 0u, s.seed, (uint32_t)max_photon_depth, 0u);
-    emitters_ = dev.alloc(emission_.emitters.size() * sizeof(PhotonEmitter));
-    dev.upload(*emitters_, emission_.emitters.data(), emission_.emitters.size() * sizeof(PhotonEmitter));
-    params_ = dev.alloc(sizeof tp);
-    dev.upload(*params_, &tp, sizeof tp);
+    emitters_ = dev.upload_new(emission_.emitters.data(), emission_.emitters.size() * sizeof(PhotonEmitter));
+    params_ = dev.upload_new(&tp, sizeof tp);
     film_ = dev.alloc((size_t)s.width * s.height * 3 * sizeof(uint64_t));
     counters_ = dev.alloc(4 * sizeof(uint32_t));
     trace_ = Stage(prog, "light_trace");
