@@ -22,8 +22,10 @@
 #include "photon/photon.h"
 #include "photon/trace.h"
 #include "photon/grid.h"
+#include "photon/filter.h"
 #include "photon/knn.h"
 #include "photon/estimate.h"
+#include "photon/hit_point.h"
 #include "integrators/direct.h"
 #include "integrators/whitted.h"
 #include "integrators/path.h"
@@ -55,10 +57,10 @@ CS_INLINE Ray pixel_sample_ray(SceneInfo sc, uint32_t pixel, RngStream rs) {
         else discarded += 1.0f;                                                                  \
     }                                                                                            \
     out[id] = f4(sum, discarded);                                                                \
-    cs_atomic_add_u32(ray_count, rays)
+    cs_atomic_add_u64(ray_count, (uint64_t)rays)
 
 /* whitted and path. ray_count gets the rays traced. Items: pixels. */
-CS_KERNEL render_camera(SCENE_PARAMS, CS_GLOBAL float4 *out, CS_GLOBAL uint32_t *ray_count,
+CS_KERNEL render_camera(SCENE_PARAMS, CS_GLOBAL float4 *out, CS_GLOBAL uint64_t *ray_count,
                         uint32_t sample_begin, uint32_t sample_count, uint32_t seed, uint32_t integrator,
                         int rr_depth, uint32_t nan_period, STAGE_RANGE) {
     STAGE_ITEM(id);
@@ -68,24 +70,60 @@ CS_KERNEL render_camera(SCENE_PARAMS, CS_GLOBAL float4 *out, CS_GLOBAL uint32_t 
                                                 : whitted_radiance(sr, sc, r, rs, &rays));
 }
 
-/* pm (mode DIFFUSE_PHOTONS) and pm_direct (DIFFUSE_DIRECT_PHOTONS): the photon map read at the
-   diffuse hits of the eye's specular tree. Items: pixels. */
-CS_KERNEL photon_map_gather(SCENE_PARAMS, CS_GLOBAL const Photon *photons, CS_GLOBAL const uint32_t *cell_start,
-                            CS_GLOBAL const uint32_t *counters, CS_GLOBAL const KdNode *kd_nodes,
-                            CS_GLOBAL const PhotonMapInfo *map_info,
-                            CS_GLOBAL float4 *out, CS_GLOBAL uint32_t *ray_count, uint32_t sample_begin,
-                            uint32_t sample_count, uint32_t seed, uint32_t mode, STAGE_RANGE) {
+/* pm and pm_direct, stage 1: one sample of pixel id through the eye's specular tree. out[id]
+   gets what ray tracing sees (emission; with DIFFUSE_DIRECT in mode, direct light at the diffuse
+   hits) and the number of discarded samples; the diffuse hits go to points, their count to
+   point_count[id], the hits that did not fit to dropped. Items: pixels. */
+CS_KERNEL eye_hit_points(SCENE_PARAMS, CS_GLOBAL HitPoint *points, CS_GLOBAL uint32_t *point_count,
+                         CS_GLOBAL uint32_t *dropped, CS_GLOBAL float4 *out, CS_GLOBAL uint64_t *ray_count,
+                         uint32_t sample, uint32_t seed, uint32_t mode, uint32_t slots, STAGE_RANGE) {
     STAGE_ITEM(id);
     SceneInfo sc = *info;
     SceneRefs sr = SCENE_REFS;
+    HitPointSink sink;
+    sink.points = points;
+    sink.stride = (uint32_t)sc.width * (uint32_t)sc.height;
+    sink.pixel = id;
+    sink.slots = slots;
+    sink.n = 0u;
+    sink.dropped = 0u;
+    uint32_t rays = 0;
+    RngStream rs = rng_stream(seed, id, sample);
+    Ray r = pixel_sample_ray(sc, id, rs);
+    float3 L = mode == (DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS)
+                   ? specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS, &sink)
+                   : specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_HIT_POINTS, &sink);
+    int ok = f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f;
+    out[id] = ok ? f4(L, 0.0f) : f4(f3s(0.0f), 1.0f);
+    point_count[id] = ok ? sink.n : 0u;
+    if (sink.dropped) cs_atomic_add_u32(dropped, sink.dropped);
+    cs_atomic_add_u64(ray_count, (uint64_t)rays);
+}
+
+/* pm and pm_direct, stage 2: the photon map's radiance estimate at each hit point of pixel id,
+   weighted by the path's throughput and added to out[id]. Items: pixels. */
+CS_KERNEL hit_point_estimate(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const uint4 *photon_pos,
+                             CS_GLOBAL const uint32_t *photon_flux, CS_GLOBAL const uint32_t *cell_start, CS_GLOBAL const uint32_t *counters,
+                             CS_GLOBAL const KdNode *kd_nodes, CS_GLOBAL const PhotonMapInfo *map_info,
+                             CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count,
+                             CS_GLOBAL float4 *out, STAGE_RANGE) {
+    STAGE_ITEM(id);
+    uint32_t n = point_count[id];
+    if (n == 0u) return;
+    SceneInfo sc = *info;
+    uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
     PhotonMapRefs pm;
-    pm.photons = photons; pm.cell_start = cell_start; pm.counters = counters; pm.kd_nodes = kd_nodes;
+    pm.photon_pos = photon_pos; pm.photon_flux = photon_flux; pm.cell_start = cell_start; pm.counters = counters; pm.kd_nodes = kd_nodes;
     pm.info = *map_info;
-    if (mode == DIFFUSE_PHOTONS) {
-        PIXEL_SAMPLES(specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_PHOTONS, pm));
-    } else {
-        PIXEL_SAMPLES(specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_DIRECT_PHOTONS, pm));
+    float3 L = f3s(0.0f);
+    for (uint32_t s = 0; s < n; ++s) {
+        HitPoint h = points[s * stride + id];
+        uint32_t found;
+        L += hit_point_weight(h) * photon_radiance(pm, hit_point_position(h), hit_point_normal(h), hit_point_albedo(h), &found);
     }
+    float4 o = out[id];
+    int ok = f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f;
+    out[id] = ok ? f4(f3(o) + L, o.w) : f4(f3s(0.0f), 1.0f);
 }
 
 /* ---- ray-throughput benchmark stages (no shading) ---- */
@@ -160,12 +198,12 @@ CS_KERNEL bvh_heatmap(SCENE_PARAMS, CS_GLOBAL float4 *out, STAGE_RANGE) {
 
 /* kNN probe for the tests: the k nearest photons of each query (normal in normals[i]); out_d2
    gets their squared distances (in heap or list order, KNN_MAX_K per query), out_n how many. */
-CS_KERNEL knn_probe(CS_GLOBAL const Photon *photons, CS_GLOBAL const uint32_t *cell_start, CS_GLOBAL const uint32_t *counters,
+CS_KERNEL knn_probe(CS_GLOBAL const uint4 *photon_pos, CS_GLOBAL const uint32_t *photon_flux, CS_GLOBAL const uint32_t *cell_start, CS_GLOBAL const uint32_t *counters,
                     CS_GLOBAL const KdNode *kd_nodes, CS_GLOBAL const PhotonMapInfo *map_info, CS_GLOBAL const float4 *queries, CS_GLOBAL const float4 *normals,
                     CS_GLOBAL float *out_d2, CS_GLOBAL uint32_t *out_n, STAGE_RANGE) {
     STAGE_ITEM(i);
     PhotonMapRefs pm;
-    pm.photons = photons; pm.cell_start = cell_start; pm.counters = counters; pm.kd_nodes = kd_nodes;
+    pm.photon_pos = photon_pos; pm.photon_flux = photon_flux; pm.cell_start = cell_start; pm.counters = counters; pm.kd_nodes = kd_nodes;
     pm.info = *map_info;
     Knn q;
     knn_search(pm, &q, f3(queries[i]), f3(normals[i]));

@@ -1,10 +1,9 @@
 /* whitted.h - Whitted-style ray tracing: emission seen directly or through specular chains,
    every specular lobe followed (reflection and refraction both), depth-first through an
-   explicit stack, and at each diffuse part an estimate chosen by the caller:
-     DIFFUSE_DIRECT       direct light by light sampling (whitted)
-     DIFFUSE_PHOTONS      the photon map's radiance estimate, direct light included (pm)
-     DIFFUSE_DIRECT_PHOTONS  direct light sampled, indirect from a map without direct photons
-                             (pm_direct)
+   explicit stack, and at each diffuse part what the caller asks for (bits of diffuse_mode):
+     DIFFUSE_DIRECT      direct light by light sampling (whitted; pm_direct)
+     DIFFUSE_HIT_POINTS  the hit point stored for a later stage (pm: the photon map's estimate,
+                         direct light included; pm_direct: with DIFFUSE_DIRECT, indirect only)
    The mode is a constant at each call site, so each entry point compiles only its own branch. */
 #ifndef CS_WHITTED_H
 #define CS_WHITTED_H
@@ -24,12 +23,10 @@ typedef struct {
     uint32_t key;   /* which branch of the specular tree: selects an independent rng stream */
 } WhittedEntry;
 
-#define DIFFUSE_DIRECT 0
-#define DIFFUSE_PHOTONS 1
-#define DIFFUSE_DIRECT_PHOTONS 2
+/* DIFFUSE_DIRECT and DIFFUSE_HIT_POINTS: photon/hit_point.h */
 
 CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera, RngStream rs, uint32_t *rays,
-                                        int diffuse_mode, PhotonMapRefs pm) {
+                                        int diffuse_mode, HitPointSink *sink) {
     int max_depth = info.max_depth < 0 ? WHITTED_MAX_DEPTH : i_min(info.max_depth, WHITTED_MAX_DEPTH);
     WhittedEntry stack[WHITTED_STACK];
     int top = 0;
@@ -60,14 +57,11 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
         Material m = sr.materials[sh.material];
         Scattering sc = material_scatter(m, s, wo, 1);
         if (!f3_is_black(sc.diffuse)) {
-            if (diffuse_mode != DIFFUSE_PHOTONS) {
+            if (diffuse_mode & DIFFUSE_DIRECT) {
                 float3 E = direct_irradiance(sr, info, s, sc.n, brs, e.depth - 1, rays);
                 L += e.throughput * sc.diffuse * E * CS_INV_PI;
             }
-            if (diffuse_mode != DIFFUSE_DIRECT) {
-                uint32_t found;
-                L += e.throughput * photon_radiance(pm, s.p, sc.n, sc.diffuse, &found);
-            }
+            if (diffuse_mode & DIFFUSE_HIT_POINTS) hit_point_store(sink, s.p, sc.n, e.throughput, sc.diffuse);
         }
         for (int i = sc.count - 1; i >= 0; --i) {
             float3 t = e.throughput * sc.lobe[i].weight;
@@ -83,9 +77,9 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
 }
 
 CS_INLINE float3 whitted_radiance(SceneRefs sr, SceneInfo info, Ray camera, RngStream rs, uint32_t *rays) {
-    PhotonMapRefs none;
-    none.photons = 0; none.cell_start = 0; none.counters = 0; none.kd_nodes = 0;
-    return specular_tree_radiance(sr, info, camera, rs, rays, DIFFUSE_DIRECT, none);
+    HitPointSink none;
+    none.points = 0;
+    return specular_tree_radiance(sr, info, camera, rs, rays, DIFFUSE_DIRECT, &none);
 }
 
 #endif

@@ -59,20 +59,20 @@ CS_KERNEL grid_scatter(CS_GLOBAL const PhotonMapInfo *info, CS_GLOBAL const uint
     order[cell_start[c] + atomic_inc_u32(cell_fill + c)] = i;
 }
 
-/* The photons in grid order: sorted[j] = the photon of order[j], as a 20-byte record. */
+/* The photons in grid order: record j = the photon of order[j], its 20 bytes in the two arrays
+   of photon.h. */
 CS_KERNEL photon_reorder(CS_GLOBAL const PhotonMapInfo *info, CS_GLOBAL const uint32_t *counters, CS_GLOBAL const uint32_t *order,
-                         CS_GLOBAL const float4 *points, CS_GLOBAL const uint2 *payload, CS_GLOBAL Photon *sorted,
-                         STAGE_RANGE) {
+                         CS_GLOBAL const float4 *points, CS_GLOBAL const uint2 *payload, CS_GLOBAL uint4 *sorted_pos,
+                         CS_GLOBAL uint32_t *sorted_flux, STAGE_RANGE) {
     STAGE_ITEM(j);
     if (j >= point_count(counters, info->capacity)) return;
     uint32_t i = order[j];
     float4 p = points[i];
     uint2 pl = payload[i];
-    Photon ph;
-    ph.x = p.x; ph.y = p.y; ph.z = p.z;
-    ph.flux = pl.x;
-    ph.dir_flags = pl.y;
-    sorted[j] = ph;
+    uint4 r;
+    r.x = cs_as_uint(p.x); r.y = cs_as_uint(p.y); r.z = cs_as_uint(p.z); r.w = pl.y;
+    sorted_pos[j] = r;
+    sorted_flux[j] = pl.x;
 }
 
 #endif

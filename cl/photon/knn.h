@@ -12,30 +12,53 @@
 
 /* A photon map as the lookups see it. */
 typedef struct {
-    CS_GLOBAL const Photon *photons;     /* in grid order */
+    CS_GLOBAL const uint4 *photon_pos;   /* in grid order: position bits, dir_flags (photon.h) */
+    CS_GLOBAL const uint32_t *photon_flux;
     CS_GLOBAL const uint32_t *cell_start; /* num_cells + 1 entries */
     CS_GLOBAL const uint32_t *counters;   /* [0]: photons stored (may exceed the capacity) */
     CS_GLOBAL const KdNode *kd_nodes;     /* with MAP_KDTREE */
     PhotonMapInfo info;
 } PhotonMapRefs;
 
+/* The search's state. It either collects candidates (d2, and idx unless the estimate will search
+   again) or, on the second search of MAP_RESCAN, sums the filtered flux of every photon closer
+   than the k-th distance found by the first (sum_r2): the same traversal code visits both. */
 typedef struct {
     float d2[KNN_MAX_K];
     uint32_t idx[KNN_MAX_K];
     uint32_t n, k;
-    int heap;
+    int heap, keep_idx;
+    int summing;
+    float sum_r2;
+    float bound, max_r2; /* the squared distance a candidate must beat (kept, not recomputed) */
+    uint64_t sx, sy, sz; /* 64-bit fixed point (FIXED_SCALE) */
 } Knn;
 
-CS_INLINE void knn_init(Knn *q, uint32_t k, int heap) {
+CS_INLINE void knn_init(Knn *q, uint32_t k, int heap, float max_r2) {
     q->n = 0u;
+    q->bound = max_r2;
+    q->max_r2 = max_r2;
     q->k = k < (uint32_t)KNN_MAX_K ? k : (uint32_t)KNN_MAX_K;
     if (q->k == 0u) q->k = 1u;
     q->heap = heap;
+    q->keep_idx = 1;
+    q->summing = 0;
+    q->sum_r2 = 0.0f;
+    q->sx = 0; q->sy = 0; q->sz = 0;
 }
-/* The squared distance a candidate must beat: the k-th so far, or the search radius. */
-CS_INLINE float knn_bound(const Knn *q, float max_r2) {
-    if (q->n < q->k) return max_r2;
-    return q->heap ? q->d2[0] : q->d2[q->n - 1u];
+/* The squared distance a candidate must beat: the k-th so far, or the search radius (when
+   summing: the k-th distance of the first search). */
+CS_INLINE float knn_bound(const Knn *q) { return q->bound; }
+CS_INLINE void knn_update_bound(Knn *q) {
+    if (q->summing) q->bound = q->sum_r2;
+    else if (q->n < q->k) q->bound = q->max_r2;
+    else q->bound = q->heap ? q->d2[0] : q->d2[q->n - 1u];
+}
+/* The block expansion searches each larger cube from scratch. */
+CS_INLINE void knn_restart(Knn *q) {
+    q->n = 0u;
+    knn_update_bound(q);
+    q->sx = 0; q->sy = 0; q->sz = 0;
 }
 
 CS_INLINE void knn_insert(Knn *q, float d2, uint32_t idx) {
@@ -46,7 +69,8 @@ CS_INLINE void knn_insert(Knn *q, float d2, uint32_t idx) {
             while (i > 0u) { /* sift up */
                 uint32_t p = (i - 1u) >> 1;
                 if (q->d2[p] >= d2) break;
-                q->d2[i] = q->d2[p]; q->idx[i] = q->idx[p];
+                q->d2[i] = q->d2[p];
+                if (q->keep_idx) q->idx[i] = q->idx[p];
                 i = p;
             }
         } else {
@@ -56,20 +80,26 @@ CS_INLINE void knn_insert(Knn *q, float d2, uint32_t idx) {
                 if (c >= q->n) break;
                 if (c + 1u < q->n && q->d2[c + 1u] > q->d2[c]) ++c;
                 if (q->d2[c] <= d2) break;
-                q->d2[i] = q->d2[c]; q->idx[i] = q->idx[c];
+                q->d2[i] = q->d2[c];
+                if (q->keep_idx) q->idx[i] = q->idx[c];
                 i = c;
             }
         }
-        q->d2[i] = d2; q->idx[i] = idx;
+        q->d2[i] = d2;
+        if (q->keep_idx) q->idx[i] = idx;
+        if (q->n == q->k) q->bound = q->d2[0];
         return;
     }
     /* sorted list, nearest first */
     uint32_t m = q->n < q->k ? q->n++ : q->n - 1u;
     while (m > 0u && q->d2[m - 1u] > d2) {
-        q->d2[m] = q->d2[m - 1u]; q->idx[m] = q->idx[m - 1u];
+        q->d2[m] = q->d2[m - 1u];
+        if (q->keep_idx) q->idx[m] = q->idx[m - 1u];
         --m;
     }
-    q->d2[m] = d2; q->idx[m] = idx;
+    q->d2[m] = d2;
+    if (q->keep_idx) q->idx[m] = idx;
+    if (q->n == q->k) q->bound = q->d2[q->n - 1u];
 }
 
 /* The search metric: Euclidean, or with flatten2 > 0 a sphere squashed along the query's normal
@@ -85,15 +115,30 @@ CS_INLINE float photon_distance2(PhotonMapInfo g, float3 d, float3 n) {
     return d2;
 }
 
+/* A photon within the bound (and past the normal filter): a candidate, or a term of the sum. */
+CS_INLINE void knn_visit(PhotonMapRefs pm, Knn *q, float d2, uint32_t j) {
+    if (!q->summing) {
+        knn_insert(q, d2, j);
+        return;
+    }
+    float3 f = unpack_rgb9e5(pm.photon_flux[j]) * photon_filter_weight(pm.info, d2, q->sum_r2);
+    q->sx += to_fixed(f.x, FIXED_SCALE);
+    q->sy += to_fixed(f.y, FIXED_SCALE);
+    q->sz += to_fixed(f.z, FIXED_SCALE);
+    ++q->n;
+}
+
 CS_INLINE void knn_scan(PhotonMapRefs pm, Knn *q, float3 x, float3 n, uint32_t begin, uint32_t end) {
     int normal_filter = (pm.info.flags & MAP_NORMAL_FILTER) != 0u;
+    float bound = knn_bound(q); /* in a register: it changes only when a candidate is taken */
     for (uint32_t j = begin; j < end; ++j) {
-        Photon ph = pm.photons[j];
-        float3 d = photon_position(ph) - x;
+        uint4 ph = pm.photon_pos[j];
+        float3 d = photon_record_position(ph) - x;
         float d2 = photon_distance2(pm.info, d, n);
-        if (d2 >= knn_bound(q, pm.info.max_radius2)) continue;
-        if (normal_filter && dot(unpack_direction(ph.dir_flags & 0xffffu), n) <= 0.0f) continue;
-        knn_insert(q, d2, j);
+        if (d2 >= bound) continue;
+        if (normal_filter && dot(unpack_direction(ph.w & 0xffffu), n) <= 0.0f) continue;
+        knn_visit(pm, q, d2, j);
+        bound = knn_bound(q);
     }
 }
 
@@ -110,7 +155,7 @@ CS_INLINE float cell_distance2(PhotonMapInfo g, float3 x, int cx, int cy, int cz
 CS_INLINE void knn_cell(PhotonMapRefs pm, Knn *q, float3 x, float3 n, int cx, int cy, int cz) {
     PhotonMapInfo g = pm.info;
     if (cx < 0 || cy < 0 || cz < 0 || cx >= (int)g.dim_x || cy >= (int)g.dim_y || cz >= (int)g.dim_z) return;
-    if (cell_distance2(g, x, cx, cy, cz) >= knn_bound(q, g.max_radius2)) return;
+    if (cell_distance2(g, x, cx, cy, cz) >= knn_bound(q)) return;
     uint32_t c = grid_cell_index(g, cx, cy, cz);
     knn_scan(pm, q, x, n, pm.cell_start[c], pm.cell_start[c + 1u]);
 }
@@ -129,7 +174,7 @@ CS_INLINE void knn_grid(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
     int rmax = i_min((int)ceil(sqrt(g.max_radius2) * g.inv_cell) + 1, dmax);
     int block = (g.flags & MAP_EXPAND_BLOCK) != 0u;
     for (int r = 0; r <= rmax; ++r) {
-        if (block) q->n = 0u; /* the cube is searched again from scratch */
+        if (block) knn_restart(q); /* the cube is searched again from scratch */
         for (int dz = -r; dz <= r; ++dz)
             for (int dy = -r; dy <= r; ++dy)
                 for (int dx = -r; dx <= r; ++dx) {
@@ -138,7 +183,7 @@ CS_INLINE void knn_grid(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
                     knn_cell(pm, q, x, n, cx + dx, cy + dy, cz + dz);
                 }
         float reach = (float)r * g.lo.w + inner;
-        if (reach * reach >= knn_bound(q, g.max_radius2)) break;
+        if (reach * reach >= knn_bound(q)) break;
     }
 }
 
@@ -161,15 +206,15 @@ CS_INLINE void knn_hashgrid(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
                 uint32_t b = hash_bucket(g, cx, cy, cz);
                 uint32_t end = pm.cell_start[b + 1u];
                 for (uint32_t j = pm.cell_start[b]; j < end; ++j) {
-                    Photon ph = pm.photons[j];
-                    float3 p = photon_position(ph);
+                    uint4 ph = pm.photon_pos[j];
+                    float3 p = photon_record_position(ph);
                     if (hash_axis_cell(p.x, g.lo.x, g.inv_cell) != cx || hash_axis_cell(p.y, g.lo.y, g.inv_cell) != cy ||
                         hash_axis_cell(p.z, g.lo.z, g.inv_cell) != cz)
                         continue;
                     float d2 = photon_distance2(g, p - x, n);
-                    if (d2 >= knn_bound(q, g.max_radius2)) continue;
-                    if (normal_filter && dot(unpack_direction(ph.dir_flags & 0xffffu), n) <= 0.0f) continue;
-                    knn_insert(q, d2, j);
+                    if (d2 >= knn_bound(q)) continue;
+                    if (normal_filter && dot(unpack_direction(ph.w & 0xffffu), n) <= 0.0f) continue;
+                    knn_visit(pm, q, d2, j);
                 }
             }
 }
@@ -186,13 +231,13 @@ CS_INLINE void knn_kdtree(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
     uint32_t node = 0u;
     float node_d2 = 0.0f;
     for (;;) {
-        if (!range_check || node_d2 < knn_bound(q, pm.info.max_radius2)) {
+        if (!range_check || node_d2 < knn_bound(q)) {
             KdNode nd = pm.kd_nodes[node];
             while (nd.axis != KD_LEAF) {
                 float delta = f3_get(x, (int)nd.axis) - nd.split;
                 uint32_t near_child = delta < 0.0f ? nd.a : nd.b, far_child = delta < 0.0f ? nd.b : nd.a;
                 float d2 = delta * delta;
-                if (d2 < knn_bound(q, pm.info.max_radius2) && top < KD_STACK) {
+                if (d2 < knn_bound(q) && top < KD_STACK) {
                     stack_node[top] = far_child;
                     stack_d2[top] = d2;
                     ++top;
@@ -208,12 +253,18 @@ CS_INLINE void knn_kdtree(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
     }
 }
 
-CS_INLINE void knn_search(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
-    knn_init(q, pm.info.k, (pm.info.flags & MAP_HEAP) != 0u);
+/* Visits the structure with q's current state (collecting or summing). */
+CS_INLINE void knn_traverse(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
     if (pm.info.flags & MAP_BRUTE) knn_scan(pm, q, x, n, 0u, point_count(pm.counters, pm.info.capacity));
     else if (pm.info.flags & MAP_KDTREE) knn_kdtree(pm, q, x, n);
     else if (pm.info.flags & MAP_HASHGRID) knn_hashgrid(pm, q, x, n);
     else knn_grid(pm, q, x, n);
+}
+
+CS_INLINE void knn_search(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
+    knn_init(q, pm.info.k, (pm.info.flags & MAP_HEAP) != 0u, pm.info.max_radius2);
+    q->keep_idx = (pm.info.flags & MAP_RESCAN) == 0u;
+    knn_traverse(pm, q, x, n);
 }
 
 #endif

@@ -5,7 +5,10 @@
    max(max(r, g, b) / 512, 2^-25) for the flux (half a step of 9-bit mantissas under the shared
    exponent; below 2^-15 the exponent bottoms out), and
    under 1.3 degrees for the direction (8 bits per octahedral axis); tests/test_photon.cpp checks
-   both bounds. The normal filter only needs the direction's side of a surface. */
+   both bounds. The normal filter only needs the direction's side of a surface.
+   On the device a map keeps the record in two arrays: a uint4 of the position's bits and
+   dir_flags, which the kNN search reads for every candidate in one aligned 16-byte load, and the
+   flux, read only for the photons the estimate sums. */
 #ifndef CS_PHOTON_H
 #define CS_PHOTON_H
 
@@ -76,5 +79,20 @@ CS_INLINE float3 unpack_direction(uint32_t bits) {
 }
 
 CS_INLINE float3 photon_position(Photon p) { return MAKE_FLOAT3(p.x, p.y, p.z); }
+
+/* The search's half of a stored photon: position bits and dir_flags. */
+CS_INLINE uint4 photon_search_record(Photon p) {
+    uint4 r;
+    r.x = cs_as_uint(p.x); r.y = cs_as_uint(p.y); r.z = cs_as_uint(p.z); r.w = p.dir_flags;
+    return r;
+}
+CS_INLINE float3 photon_record_position(uint4 r) { return MAKE_FLOAT3(cs_as_float(r.x), cs_as_float(r.y), cs_as_float(r.z)); }
+CS_INLINE Photon photon_from_parts(uint4 r, uint32_t flux) {
+    Photon p;
+    p.x = cs_as_float(r.x); p.y = cs_as_float(r.y); p.z = cs_as_float(r.z);
+    p.flux = flux;
+    p.dir_flags = r.w;
+    return p;
+}
 
 #endif

@@ -36,6 +36,7 @@ typedef struct {
 #define MAP_HASHGRID (1u << 6)        /* cells hashed into num_cells buckets; fixed-radius query */
 #define MAP_KD_RANGE_CHECK (1u << 7)  /* re-test a popped KD node against the current bound */
 #define MAP_HASH_27 (1u << 8)         /* hash cell = r, 27-cell query; else cell = 2r, 8 cells */
+#define MAP_RESCAN (1u << 9)          /* sum the estimate by a second search within the k-th distance */
 #define FILTER_NONE 0u
 #define FILTER_CONE 1u
 #define FILTER_GAUSSIAN 2u

@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
     bench->add_option("--algo", tc.algo, "tables: pm (default) or pm_direct");
     bench->add_option("--photons", tc.photons, "tables: photon paths per map (default 262144; table 8 sweeps its own)");
     bench->add_option("--k", tc.k, "tables: photons per estimate (default 20)");
-    bench->add_option("--tables", tc.tables, "tables: which, e.g. 1,6,8 (default all: 1..8)");
+    bench->add_option("--tables", tc.tables, "tables: which, e.g. 1,6,8 (default 1..8; 9: grid resolution x knn_sum)");
     bench->add_flag("--all-features", tc.all_features, "tables: compile every feature, not only what the scene needs");
     ConvergenceCommand cc;
     bench->add_option("--algos", cc.algos, "convergence: comma-separated algorithms (default path,whitted)");

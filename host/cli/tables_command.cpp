@@ -24,7 +24,7 @@ struct TableRow {
 
 std::vector<TableRow> table_rows(const std::string& which, uint64_t photons) {
     std::vector<TableRow> rows;
-    auto want = [&](const std::string& t) { return which.empty() || ("," + which + ",").find("," + t + ",") != std::string::npos; };
+    auto want = [&](const std::string& t) { return (which.empty() && t != "9") || ("," + which + ",").find("," + t + ",") != std::string::npos; };
     auto add = [&](const std::string& t, const std::string& label, std::map<std::string, std::string> p, uint64_t n = 0) {
         if (want(t)) rows.push_back({t, label, std::move(p), n ? n : photons});
     };
@@ -48,6 +48,14 @@ std::vector<TableRow> table_rows(const std::string& which, uint64_t photons) {
     for (uint64_t n : {32768ull, 65536ull, 131072ull, 262144ull, 524288ull, 1048576ull, 2097152ull})
         for (const char* st : {"grid", "kdtree", "hashgrid"})
             add("8", std::string(st) + " photons=" + std::to_string(n), {{"structure", st}}, n);
+    // table 9 (caustic's, not the source's): the grid's resolution (0: fitted to the stored
+    // photons) against how the estimate is summed, at the photon count given
+    for (int cells : {0, 64, 96, 128, 192, 256, 384})
+        for (const char* sum : {"indices", "rescan"})
+            add("9", "grid_cells=" + std::to_string(cells) + " knn_sum=" + sum,
+                {{"structure", "grid"}, {"grid_cells", std::to_string(cells)}, {"knn_sum", sum}});
+    for (const char* sum : {"indices", "rescan"})
+        add("9", std::string("kdtree knn_sum=") + sum, {{"structure", "kdtree"}, {"knn_sum", sum}});
     return rows;
 }
 
@@ -64,7 +72,7 @@ int run_tables(const TablesCommand& cmd) {
     const AlgorithmInfo& algo = require_algorithm(cmd.algo);
     if (!algo.param("structure")) throw InputError("--algo", 0, "bench tables sweeps photon maps: use pm or pm_direct");
     auto rows = table_rows(cmd.tables, (uint64_t)cmd.photons);
-    if (rows.empty()) throw InputError("--tables", 0, "no table among '" + cmd.tables + "' (1 .. 8)");
+    if (rows.empty()) throw InputError("--tables", 0, "no table among '" + cmd.tables + "' (1 .. 9)");
     SessionOptions so;
     so.backend = cmd.backend;
     so.device = cmd.device;
@@ -73,7 +81,7 @@ int run_tables(const TablesCommand& cmd) {
     if (!cmd.csv.empty()) {
         csv.open(cmd.csv);
         if (!csv) throw InputError(cmd.csv, 0, "cannot write");
-        csv << "table,configuration,photons,k,width,height,frame_ms,fps,trace_ms,build_ms,gather_ms,stored\n";
+        csv << "table,configuration,photons,k,width,height,frame_ms,fps,trace_ms,build_ms,gather_ms,stored,eye_ms\n";
     }
     std::string device_name;
     for (size_t i = 0; i < rows.size(); ++i) {
@@ -87,7 +95,6 @@ int run_tables(const TablesCommand& cmd) {
         s.specialise = !cmd.all_features;
         s.params = scene.integrator_params;
         s.params["k"] = std::to_string(cmd.k);
-        if (cmd.k > 64) s.params["knn_max_k"] = std::to_string(cmd.k);
         for (const auto& kv : row.params) s.params[kv.first] = kv.second;
         s.max_depth = resolve_max_depth(algo, s.params);
         RenderSession session(scene, s, so);
@@ -130,7 +137,8 @@ int run_tables(const TablesCommand& cmd) {
                 stage_ms[stage] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s0).count() / frames;
             }
         }
-        double trace = stage_ms["photon_trace"], gather = stage_ms["photon_map_gather"];
+        double trace = stage_ms["photon_trace"], eye = stage_ms["eye_hit_points"];
+        double gather = eye + stage_ms["hit_point_estimate"];
         double build = stage_ms["grid_build"] + stage_ms["kdtree_build"];
         std::string stored = "?";
         for (const auto& line : integ.summary()) {
@@ -142,7 +150,7 @@ int run_tables(const TablesCommand& cmd) {
         fflush(stdout);
         if (csv)
             csv << row.table << ",\"" << row.label << "\"," << row.photons << "," << cmd.k << "," << cmd.width << "," << cmd.height << ","
-                << ms << "," << 1000.0 / ms << "," << trace << "," << build << "," << gather << "," << stored << "\n";
+                << ms << "," << 1000.0 / ms << "," << trace << "," << build << "," << gather << "," << stored << "," << eye << "\n";
     }
     return 0;
 }

@@ -15,6 +15,7 @@
 struct float3 { float x, y, z; };
 struct alignas(16) float4 { float x, y, z, w; };
 struct alignas(8) uint2 { uint32_t x, y; };
+struct alignas(16) uint4 { uint32_t x, y, z, w; };
 
 #define MAKE_FLOAT3(a, b, c) (float3{(float)(a), (float)(b), (float)(c)})
 #define MAKE_FLOAT4(a, b, c, d) (float4{(float)(a), (float)(b), (float)(c), (float)(d)})

@@ -19,7 +19,8 @@ std::vector<ParamSpec> photon_map_params() {
     return {
         {"photon_count", P::Int, "262144", "emitted photon paths (--photons sets the same)"},
         {"k", P::Int, "50", "photons per density estimate (at most knn_max_k)"},
-        {"knn_max_k", P::Int, "64", "compile-time bound of k (the size of the candidate heap)"},
+        {"knn_max_k", P::Int, "0", "compile-time bound of k, the size of the candidate heap (0: k itself)"},
+        {"max_hit_points_per_pixel", P::Int, "4", "diffuse hits of a pixel sample's specular tree kept for the estimate (1..64)"},
         {"max_radius", P::Float, "0", "search radius bound; 0: 1/20 of the scene's bounding-box diagonal"},
         {"structure", P::Choice, "grid", "photon map structure", {"grid", "brute", "kdtree", "hashgrid"}},
         {"filter", P::Choice, "none", "density estimation kernel", {"none", "cone", "gaussian"}},
@@ -31,9 +32,11 @@ std::vector<ParamSpec> photon_map_params() {
         {"photon_sampling", P::Choice, "random", "directions at the light and the first diffuse bounce",
          {"random", "linear"}},
         {"max_photon_depth", P::Int, "32", "photon path vertices at most (1..64)"},
-        {"grid_cells", P::Int, "64", "uniform grid cells per dimension (1..512; 0: about the k-photon radius)"},
+        {"grid_cells", P::Int, "0", "uniform grid cells per dimension (1..512; 0: fitted to the stored photons and k)"},
         {"grid_expand", P::Choice, "neighbour", "kNN search growth on the grid", {"neighbour", "block"}},
         {"knn_heap", P::Choice, "on", "max-heap of candidates (on) or a sorted list (off)", {"on", "off"}},
+        {"knn_sum", P::Choice, "auto", "estimate from the candidates' indices, or from a second search within the k-th distance "
+         "(less state per thread); auto: rescan for k > 32", {"auto", "indices", "rescan"}},
         {"kd_split_axis", P::Choice, "photons", "longest extent of the node's box (the source's old rule) or of its photons (new)",
          {"node", "photons"}},
         {"kd_split", P::Choice, "median", "where a KD-tree node is split", {"center", "average", "median"}},

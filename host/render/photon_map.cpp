@@ -92,16 +92,19 @@ double scene_surface_area(const GpuScene& gpu) {
     return area;
 }
 
-uint32_t auto_grid_cells(const GpuScene& gpu, uint32_t paths, uint32_t k) {
-    // cells about as large as the radius that holds k photons, if about one photon per path lands
-    // evenly on the scene's surfaces: a query then searches about 3^3 cells
+uint32_t auto_grid_cells(const GpuScene& gpu, uint64_t photons, uint32_t k) {
+    // cells about as large as the radius that holds k photons if the photons spread evenly over
+    // the scene's surfaces, so a query searches about 3^3 cells; finer for large k, where a
+    // scanned photon costs more than a visited cell (on the H100 the best grid for k = 20 had
+    // cells of about that radius, for k = 100 of 0.55 times it: docs/benchmarks.md, table 9)
     const SceneInfo& si = gpu.info;
     double extent = std::max({(double)si.bounds_max.x - si.bounds_min.x, (double)si.bounds_max.y - si.bounds_min.y,
                               (double)si.bounds_max.z - si.bounds_min.z});
     double area = scene_surface_area(gpu);
-    if (!(area > 0) || !(extent > 0) || paths == 0) return 64;
-    double r = std::sqrt(k * area / (M_PI * paths));
-    return (uint32_t)std::max(2.0, std::min(256.0, std::round(extent / r)));
+    if (!(area > 0) || !(extent > 0) || photons == 0) return 64;
+    double r = std::sqrt(k * area / (M_PI * (double)photons));
+    double finer = std::max(1.0, std::sqrt(k / 32.0));
+    return (uint32_t)std::max(2.0, std::min(256.0, std::round(finer * extent / r)));
 }
 
 PhotonTraceParams make_trace_params(const GpuScene& gpu, const PhotonEmission& emission, uint32_t paths, uint32_t flags,
@@ -128,6 +131,7 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
     if (settings_.paths > (1u << 26)) throw InputError("integrator", 0, "photon_count is at most 67108864 per map");
     if (settings_.capacity == 0) settings_.capacity = (uint32_t)std::min<uint64_t>(4ull * settings_.paths, 1ull << 28);
     if (settings_.grid_cells > 512) throw InputError("integrator", 0, "grid_cells must be 0 (auto) .. 512");
+    auto_cells_ = settings_.grid_cells == 0 && !(settings_.map_flags & (MAP_HASHGRID | MAP_KDTREE | MAP_BRUTE));
     if (settings_.grid_cells == 0) settings_.grid_cells = auto_grid_cells(ctx.gpu, settings_.paths, settings_.k);
     if (settings_.max_depth < 1 || settings_.max_depth > 64) throw InputError("integrator", 0, "max_photon_depth must be 1 .. 64");
     if (settings_.kd.max_depth < 1 || settings_.kd.max_depth > 60) throw InputError("integrator", 0, "kd_max_depth must be 1 .. 60");
@@ -135,21 +139,14 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
     if (settings_.paths_per_launch == 0) settings_.paths_per_launch = dev.info().is_gpu ? settings_.paths : (1u << 16);
     emission_ = plan_photon_emission(ctx.gpu, settings_.paths);
 
-    // the grid: cubic cells over the scene's bounds
+    set_grid_cells(settings_.grid_cells);
     const SceneInfo& si = ctx.gpu.info;
     float3 lo{si.bounds_min.x, si.bounds_min.y, si.bounds_min.z}, hi{si.bounds_max.x, si.bounds_max.y, si.bounds_max.z};
-    float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-30f});
-    float cell = extent * 1.0001f / settings_.grid_cells;
-    auto dim = [&](float e) { return std::max<uint32_t>(1, std::min<uint32_t>(settings_.grid_cells, (uint32_t)std::ceil(e * 1.0001f / cell))); };
-    info_.lo = float4{lo.x, lo.y, lo.z, cell};
-    info_.dim_x = dim(hi.x - lo.x);
-    info_.dim_y = dim(hi.y - lo.y);
-    info_.dim_z = dim(hi.z - lo.z);
+    float cell = info_.lo.w;
     info_.capacity = settings_.capacity;
     info_.k = settings_.k;
     info_.flags = settings_.map_flags;
     info_.filter = settings_.filter;
-    info_.num_cells = info_.dim_x * info_.dim_y * info_.dim_z;
     double diag = std::sqrt(double(hi.x - lo.x) * (hi.x - lo.x) + double(hi.y - lo.y) * (hi.y - lo.y) + double(hi.z - lo.z) * (hi.z - lo.z));
     double r = settings_.max_radius > 0 ? settings_.max_radius : diag / 20.0;
     if ((settings_.map_flags & MAP_HASHGRID) && settings_.max_radius <= 0) {
@@ -196,6 +193,22 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
     reset();
 }
 
+// The uniform grid: cubic cells over the scene's bounds, `cells` along the longest side.
+void PhotonMap::set_grid_cells(uint32_t cells) {
+    const SceneInfo& si = ctx_.gpu.info;
+    settings_.grid_cells = cells;
+    float3 lo{si.bounds_min.x, si.bounds_min.y, si.bounds_min.z}, hi{si.bounds_max.x, si.bounds_max.y, si.bounds_max.z};
+    float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-30f});
+    float cell = extent * 1.0001f / cells;
+    auto dim = [&](float e) { return std::max<uint32_t>(1, std::min<uint32_t>(cells, (uint32_t)std::ceil(e * 1.0001f / cell))); };
+    info_.lo = float4{lo.x, lo.y, lo.z, cell};
+    info_.inv_cell = 1.0f / cell;
+    info_.dim_x = dim(hi.x - lo.x);
+    info_.dim_y = dim(hi.y - lo.y);
+    info_.dim_z = dim(hi.z - lo.z);
+    info_.num_cells = info_.dim_x * info_.dim_y * info_.dim_z;
+}
+
 void PhotonMap::allocate(uint32_t capacity) {
     Device& dev = ctx_.device;
     settings_.capacity = capacity;
@@ -208,7 +221,8 @@ void PhotonMap::allocate(uint32_t capacity) {
     payload_ = dev.alloc(cap * sizeof(uint2));
     cell_of_ = dev.alloc(cap * sizeof(uint32_t));
     order_ = dev.alloc(cap * sizeof(uint32_t));
-    photons_ = dev.alloc(cap * sizeof(Photon));
+    photon_pos_ = dev.alloc(cap * sizeof(uint4));
+    photon_flux_ = dev.alloc(cap * sizeof(uint32_t));
     // a KD-tree over n photons has at most 2n + 1 nodes when no leaf is empty; the budget makes
     // the builder stop splitting before it could need more
     size_t kd = (settings_.map_flags & MAP_KDTREE) ? 2 * cap + 3 : 1;
@@ -245,20 +259,43 @@ void PhotonMap::bind_stages() {
     reorder_.buffer(*order_);
     reorder_.buffer(*points_);
     reorder_.buffer(*payload_);
-    reorder_.buffer(*photons_);
+    reorder_.buffer(*photon_pos_);
+    reorder_.buffer(*photon_flux_);
     for (Stage* st : {&trace_, &count_, &scatter_, &reorder_}) st->warm_up();
 }
 
-bool PhotonMap::grow_after_overflow() {
+PhotonMap::Refit PhotonMap::refit_after_first_build() {
     PhotonMapStats st = stats();
-    if (st.overflow == 0) return false;
-    uint64_t want = (st.stored + st.overflow) + (st.stored + st.overflow) / 8 + 1024;
-    if (want > (1ull << 28)) want = 1ull << 28;
-    if (want <= settings_.capacity) return false;
-    allocate((uint32_t)want);
+    bool retrace = false, regrid = false;
+    if (st.overflow > 0) {
+        uint64_t want = (st.stored + st.overflow) + (st.stored + st.overflow) / 8 + 1024;
+        if (want > (1ull << 28)) want = 1ull << 28;
+        if (want > settings_.capacity) {
+            allocate((uint32_t)want);
+            retrace = true;
+        }
+    }
+    if (auto_cells_) {
+        // the automatic resolution assumed one stored photon per path; a scene stores more (every
+        // diffuse bounce) or fewer (light lost): fit the cells to the photons there are
+        uint32_t cells = auto_grid_cells(ctx_.gpu, std::max<uint64_t>(1, st.stored + st.overflow), settings_.k);
+        auto_cells_ = false;
+        if (cells != settings_.grid_cells) {
+            set_grid_cells(cells);
+            ctx_.device.upload(*info_buf_, &info_, sizeof info_);
+            cell_start_ = ctx_.device.alloc(((size_t)info_.num_cells + 1) * sizeof(uint32_t));
+            cell_fill_ = ctx_.device.alloc((size_t)info_.num_cells * sizeof(uint32_t));
+            regrid = true;
+        }
+    }
+    if (!retrace && !regrid) return Refit::None;
     bind_stages();
-    reset();
-    return true;
+    if (retrace) {
+        reset();
+        return Refit::Retrace;
+    }
+    build_grid();  // the traced photons are still there: only their grid changes
+    return Refit::Regridded;
 }
 
 void PhotonMap::reset() {
@@ -312,13 +349,14 @@ bool PhotonMap::build_kdtree_step() {
     const SceneInfo& si = ctx_.gpu.info;
     std::vector<KdNode> nodes = build_kdtree(ph, float3{si.bounds_min.x, si.bounds_min.y, si.bounds_min.z},
                                              float3{si.bounds_max.x, si.bounds_max.y, si.bounds_max.z}, settings_.kd, &kd_stats_);
-    ctx_.device.upload(*photons_, ph.data(), ph.size() * sizeof(Photon));
+    upload_photons(ph);
     ctx_.device.upload(*kd_nodes_, nodes.data(), nodes.size() * sizeof(KdNode));
     return true;
 }
 
 void PhotonMap::bind_lookup(Stage& stage) {
-    stage.buffer(*photons_);
+    stage.buffer(*photon_pos_);
+    stage.buffer(*photon_flux_);
     stage.buffer(*cell_start_);
     stage.buffer(*counters_);
     stage.buffer(*kd_nodes_);
@@ -336,9 +374,28 @@ PhotonMapStats PhotonMap::stats() const {
 }
 
 std::vector<Photon> PhotonMap::download_photons() const {
-    std::vector<Photon> out(stats().stored);
-    ctx_.device.download(*photons_, out.data(), out.size() * sizeof(Photon));
+    size_t n = stats().stored;
+    std::vector<uint4> pos(n);
+    std::vector<uint32_t> flux(n);
+    if (n) {
+        ctx_.device.download(*photon_pos_, pos.data(), n * sizeof(uint4));
+        ctx_.device.download(*photon_flux_, flux.data(), n * sizeof(uint32_t));
+    }
+    std::vector<Photon> out(n);
+    for (size_t i = 0; i < n; ++i) out[i] = photon_from_parts(pos[i], flux[i]);
     return out;
+}
+
+void PhotonMap::upload_photons(const std::vector<Photon>& ph) {
+    std::vector<uint4> pos(ph.size());
+    std::vector<uint32_t> flux(ph.size());
+    for (size_t i = 0; i < ph.size(); ++i) {
+        pos[i] = photon_search_record(ph[i]);
+        flux[i] = ph[i].flux;
+    }
+    if (ph.empty()) return;
+    ctx_.device.upload(*photon_pos_, pos.data(), pos.size() * sizeof(uint4));
+    ctx_.device.upload(*photon_flux_, flux.data(), flux.size() * sizeof(uint32_t));
 }
 
 std::vector<uint32_t> PhotonMap::download_cell_start() const {

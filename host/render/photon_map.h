@@ -26,7 +26,7 @@ struct PhotonMapSettings {
     uint32_t trace_flags = 0;       // TRACE_*
     uint32_t max_depth = 32;
     uint32_t seed = 0, pass = 0;
-    uint32_t grid_cells = 64;       // 0: auto_grid_cells
+    uint32_t grid_cells = 0;        // 0: auto_grid_cells
     uint32_t k = 50;
     float max_radius = 0;           // 0: 1/20 of the scene's diagonal
     uint32_t filter = FILTER_NONE;
@@ -51,8 +51,9 @@ struct PhotonEmission {
 PhotonEmission plan_photon_emission(const GpuScene& gpu, uint32_t paths);
 // The area of every surface of the scene (the hash grid's default radius).
 double scene_surface_area(const GpuScene& gpu);
-// The uniform grid's resolution for grid_cells = 0: cells about the size of the k-photon radius.
-uint32_t auto_grid_cells(const GpuScene& gpu, uint32_t paths, uint32_t k);
+// The uniform grid's resolution for grid_cells = 0 over a given number of stored photons: cells
+// about the size of the k-photon radius (finer for k > 32).
+uint32_t auto_grid_cells(const GpuScene& gpu, uint64_t photons, uint32_t k);
 // The tracing parameters of a pass of `paths` photon paths (flux relative to the plan's scale).
 PhotonTraceParams make_trace_params(const GpuScene& gpu, const PhotonEmission& emission, uint32_t paths, uint32_t flags,
                                     uint32_t seed, uint32_t max_depth, uint32_t capacity);
@@ -70,12 +71,17 @@ public:
     // Builds the map over given points instead of traced photons (w: the sort key as bits; the
     // tests, and later the hit points of PPM). Runs the grid build at once.
     void load_points(const std::vector<float4>& points, const std::vector<uint2>& payload);
-    // Binds the lookup arguments (photons, cell_start, counters, info) to a stage, in that order.
+    // Binds the lookup arguments (photon positions, fluxes, cell_start, counters, KD nodes, info)
+    // to a stage, in that order.
     void bind_lookup(Stage& stage);
     PhotonMapStats stats() const;  // reads back the counters
-    // After a build that overflowed: a capacity for every photon of that build (up to 2^28), and
-    // true (the caller builds again; the same seed stores the same photons).
-    bool grow_after_overflow();
+    // After the first build, which tells how many photons the scene stores: when some did not
+    // fit, a capacity for every one (up to 2^28: Retrace, the caller builds again and the same
+    // seed stores the same photons); with grid_cells = 0, the grid's resolution fitted to the
+    // stored count (Regridded: the grid is built again over the traced photons at once). Either
+    // way the lookup buffers are new: the caller binds them again.
+    enum class Refit { None, Regridded, Retrace };
+    Refit refit_after_first_build();
     const PhotonMapInfo& info() const { return info_; }
     const PhotonEmission& emission() const { return emission_; }
     uint32_t paths_traced() const { return next_path_; }
@@ -86,6 +92,8 @@ public:
     const KdTreeStats& kd_stats() const { return kd_stats_; }
 private:
     void allocate(uint32_t capacity);
+    void set_grid_cells(uint32_t cells);
+    void upload_photons(const std::vector<Photon>& photons);
     void bind_stages();
     bool trace_chunk();
     bool build_grid();
@@ -97,10 +105,11 @@ private:
     PhotonTraceParams trace_params_{};
     Program* program_ = nullptr;
     std::unique_ptr<Buffer> emitters_, params_, points_, payload_, counters_, cell_of_, cell_start_, cell_fill_, order_,
-        photons_, info_buf_, total_, kd_nodes_;
+        photon_pos_, photon_flux_, info_buf_, total_, kd_nodes_;
     Stage trace_, count_, scatter_, reorder_;
     std::unique_ptr<PrefixSum> scan_;
     uint32_t next_path_ = 0;
+    bool auto_cells_ = false;  // grid_cells = 0: refit once the stored count is known
     KdTreeStats kd_stats_;
 };
 

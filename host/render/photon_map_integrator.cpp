@@ -1,11 +1,17 @@
 #include "photon_map_integrator.h"
 
 #include "common/input_error.h"
+#include "cl/photon/hit_point.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace caustic {
+
+int knn_max_k(const RenderContext& ctx) {
+    int kmax = ctx.param_int("knn_max_k");
+    return kmax == 0 ? ctx.param_int("k") : kmax;
+}
 
 PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mode) {
     PhotonMapSettings m;
@@ -19,8 +25,8 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mo
     int cells = ctx.param_int("grid_cells");
     if (cells < 0) throw InputError("integrator", 0, "grid_cells must be 0 (auto) .. 512");
     m.grid_cells = (uint32_t)cells;
-    int k = ctx.param_int("k"), kmax = ctx.param_int("knn_max_k");
-    if (kmax < 1 || kmax > 1024) throw InputError("integrator", 0, "knn_max_k must be 1 .. 1024");
+    int k = ctx.param_int("k"), kmax = knn_max_k(ctx);
+    if (kmax < 1 || kmax > 1024) throw InputError("integrator", 0, "knn_max_k must be 0 (k) or 1 .. 1024");
     if (k < 1 || k > kmax)
         throw InputError("integrator", 0, "k=" + std::to_string(k) + " must be 1 .. knn_max_k (" + std::to_string(kmax) + ")");
     m.k = (uint32_t)k;
@@ -37,6 +43,8 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mo
     m.map_flags = 0;
     if (ctx.param_int("normal_filter")) m.map_flags |= MAP_NORMAL_FILTER;
     if (ctx.param_choice("knn_heap") == 0) m.map_flags |= MAP_HEAP;
+    int sum = ctx.param_choice("knn_sum");  // auto, indices, rescan
+    if (sum == 2 || (sum == 0 && k > 32)) m.map_flags |= MAP_RESCAN;
     if (ctx.param_choice("grid_expand") == 1) m.map_flags |= MAP_EXPAND_BLOCK;
     if (ctx.param_choice("flux") == 1) {
         m.trace_flags |= TRACE_FLUX_OUTGOING;
@@ -66,30 +74,52 @@ void PhotonMapIntegrator::prepare() {
     const auto& s = ctx_.settings;
     // the candidate heap's size is a compile-time bound
     std::vector<std::string> defines = ctx_.defines();
-    defines.push_back("KNN_MAX_K=" + std::to_string(ctx_.param_int("knn_max_k")));
+    defines.push_back("KNN_MAX_K=" + std::to_string(knn_max_k(ctx_)));
     Program& prog = ctx_.programs.get(defines);
     map_ = std::make_unique<PhotonMap>(ctx_, prog, photon_map_settings(ctx_, mode_));
     sampler_ = std::make_unique<PixelSampler>(ctx_, prog);
     program_ = &prog;
-    bind_gather();
+    int slots = ctx_.param_int("max_hit_points_per_pixel");
+    if (slots < 1 || slots > 64) throw InputError("integrator", 0, "max_hit_points_per_pixel must be 1 .. 64");
+    size_t pixels = (size_t)s.width * s.height;
+    hit_points_ = ctx_.device.alloc(pixels * (size_t)slots * sizeof(HitPoint));
+    point_count_ = ctx_.device.alloc(pixels * sizeof(uint32_t));
+    dropped_ = ctx_.device.alloc(sizeof(uint32_t));
+    ctx_.device.fill_zero(*dropped_);
+
+    eye_ = Stage(prog, "eye_hit_points");
+    eye_.scene(ctx_.dscene);
+    eye_.buffer(*hit_points_);
+    eye_.buffer(*point_count_);
+    eye_.buffer(*dropped_);
+    eye_.buffer(sampler_->film().sums());
+    eye_.buffer(sampler_->ray_counter());
+    int first = eye_.u32(0);
+    eye_.u32(s.seed);
+    eye_.u32(mode_ == PhotonMapMode::Global ? DIFFUSE_HIT_POINTS : DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS);
+    eye_.u32((uint32_t)slots);
+    sampler_->bind(&eye_, first);
+    eye_.warm_up();
+    bind_estimate();
+
     map_->add_build_steps(build_);
-    gather_pass_.add("photon_map_gather", [this] { return sampler_->run_chunk(); });
+    gather_pass_.add("eye_hit_points", [this] { sampler_->begin_chunk(); return true; });
+    gather_pass_.add("hit_point_estimate", [this] {
+        estimate_.launch((size_t)ctx_.settings.width * ctx_.settings.height);
+        sampler_->end_chunk();
+        return true;
+    });
 }
 
-// The gather stage reads the map's buffers: bound again whenever the map reallocates them.
-void PhotonMapIntegrator::bind_gather() {
-    const auto& s = ctx_.settings;
-    gather_ = Stage(*program_, "photon_map_gather");
-    gather_.scene(ctx_.dscene);
-    map_->bind_lookup(gather_);
-    gather_.buffer(sampler_->film().sums());
-    gather_.buffer(sampler_->ray_counter());
-    int first = gather_.u32(0);
-    int count = gather_.u32(1);
-    gather_.u32(s.seed);
-    gather_.u32(mode_ == PhotonMapMode::Global ? 1u : 2u);  // DIFFUSE_PHOTONS, DIFFUSE_DIRECT_PHOTONS
-    sampler_->bind(&gather_, first, count);
-    gather_.warm_up();
+// The estimate stage reads the map's buffers: bound again whenever the map reallocates them.
+void PhotonMapIntegrator::bind_estimate() {
+    estimate_ = Stage(*program_, "hit_point_estimate");
+    estimate_.buffer(ctx_.dscene.info());
+    map_->bind_lookup(estimate_);
+    estimate_.buffer(*hit_points_);
+    estimate_.buffer(*point_count_);
+    estimate_.buffer(sampler_->film().sums());
+    estimate_.warm_up();
 }
 
 bool PhotonMapIntegrator::iterate() {
@@ -97,13 +127,12 @@ bool PhotonMapIntegrator::iterate() {
     if (!map_built_) {
         map_built_ = build_.run_next();
         // the first build tells how many photons the scene stores: read the counters once (not
-        // per frame) and build again with room for all of them if some did not fit
+        // per frame) and build again with room for all of them or a grid fitted to them
         if (map_built_ && !capacity_checked_) {
             capacity_checked_ = true;
-            if (map_->grow_after_overflow()) {
-                map_built_ = false;
-                bind_gather();
-            }
+            PhotonMap::Refit refit = map_->refit_after_first_build();
+            if (refit != PhotonMap::Refit::None) bind_estimate();
+            if (refit == PhotonMap::Refit::Retrace) map_built_ = false;
         }
     } else {
         gather_pass_.run_next();
@@ -113,6 +142,7 @@ bool PhotonMapIntegrator::iterate() {
 
 void PhotonMapIntegrator::reset(ResetScope scope) {
     sampler_->reset();
+    gather_pass_.rewind();
     if (scope == ResetScope::Scene) {
         map_->reset();
         build_.rewind();
@@ -145,6 +175,11 @@ std::vector<std::string> PhotonMapIntegrator::summary() const {
         out.push_back("KD-tree: " + std::to_string(kd.nodes) + " nodes, " + std::to_string(kd.leaves) + " leaves, depth " +
                       std::to_string(kd.max_depth) + " (mean leaf depth " + std::to_string(kd.mean_leaf_depth) + ")");
     }
+    uint32_t dropped = 0;
+    ctx_.device.download(*dropped_, &dropped, sizeof dropped);
+    if (dropped)
+        out.push_back("note: " + std::to_string(dropped) + " diffuse hits of glass pixels exceeded max_hit_points_per_pixel (" +
+                      std::to_string(ctx_.param_int("max_hit_points_per_pixel")) + ") and the least important were dropped");
     if (st.overflow) out.push_back("warning: " + std::to_string(st.overflow) + " photons did not fit the map's capacity of " +
                                    std::to_string(map_->capacity()) + " and were dropped");
     for (const auto& n : map_->emission().notes) out.push_back("warning: " + n);

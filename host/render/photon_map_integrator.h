@@ -1,6 +1,7 @@
 // photon_map_integrator.h - pm and pm_direct (the source's approximate photon mapping). The pass:
-// photon_trace -> grid_build (once per scene reset), then photon_map_gather over the film for
-// every sample per pixel. pm reads the global map (direct photons included) at the first diffuse
+// photon_trace -> grid_build (once per scene reset), then for every sample per pixel
+// eye_hit_points (the eye's specular tree, hit points at its diffuse hits) -> hit_point_estimate
+// (the map's density estimate at each) -> the film. pm reads the global map (direct photons included) at the first diffuse
 // hit of each eye path and its specular branches; pm_direct samples direct light there like
 // whitted and reads only photons that bounced at least once.
 #pragma once
@@ -28,19 +29,23 @@ public:
     std::vector<std::string> summary() const override;
     PhotonMap& photon_map() { return *map_; }
 private:
-    void bind_gather();
+    void bind_estimate();
     RenderContext& ctx_;
     PhotonMapMode mode_;
     std::unique_ptr<PhotonMap> map_;
     std::unique_ptr<PixelSampler> sampler_;
     Program* program_ = nullptr;
-    Stage gather_;
+    Stage eye_, estimate_;
+    std::unique_ptr<Buffer> hit_points_, point_count_, dropped_;
     Pass build_, gather_pass_;
     bool map_built_ = false, capacity_checked_ = false;
 };
 
 // The registry's factory for pm / pm_direct.
 std::function<std::unique_ptr<Integrator>(RenderContext&)> make_photon_map_integrator(PhotonMapMode mode);
+
+// knn_max_k as compiled: the parameter, or k when it is 0.
+int knn_max_k(const RenderContext& ctx);
 
 // The photon-map settings of a render, from the integrator parameters (shared with the tests).
 PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mode);

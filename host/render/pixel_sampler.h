@@ -1,9 +1,13 @@
-// pixel_sampler.h - the host side of a per-pixel estimator stage (render_camera,
-// photon_map_gather): launches it over the film a few samples per pixel at a time and folds each
-// launch into the device film. The samples per launch double from 1 up to a cap set by the device
-// and the film size (deterministic, so the same seed gives the same image bit for bit), or adapt
-// to a target launch time in the preview.
+// pixel_sampler.h - the host side of a per-pixel estimator stage (render_camera, or
+// eye_hit_points followed by other stages over the same pixels): launches it over the film a few
+// samples per pixel at a time and folds each launch into the device film. The samples per launch
+// double from 1 up to a cap set by the device and the film size (deterministic, so the same seed
+// gives the same image bit for bit), or adapt to a target launch time in the preview. A stage
+// that takes one sample per launch (no count argument) is launched one sample at a time. The
+// host waits for a launch only when it needs its time (a deadline, adaptive launches); the ray
+// counter is read when progress is asked for.
 #pragma once
+#include <chrono>
 #include <memory>
 
 #include "device_film.h"
@@ -18,14 +22,19 @@ public:
     DeviceFilm& film() { return *film_; }
     const DeviceFilm& film() const { return *film_; }
     Buffer& ray_counter() { return *rays_buf_; }
-    // The stage to launch and its argument slots of the first sample and the sample count.
-    void bind(Stage* stage, int first_sample_slot, int sample_count_slot);
+    // The stage to launch and its argument slots of the first sample and the sample count (-1:
+    // the stage takes one sample a launch).
+    void bind(Stage* stage, int first_sample_slot, int sample_count_slot = -1);
     // One launch of the stage and its accumulation; true (a pass step that is always complete).
-    bool run_chunk();
+    bool run_chunk() { if (begin_chunk()) end_chunk(); return true; }
+    // The two halves, for an integrator that launches stages of its own in between: the launch
+    // (false when every sample is done), then the fold into the film.
+    bool begin_chunk();
+    void end_chunk();
     bool done() const { return film_->samples_per_pixel() >= ctx_.settings.spp; }
-    void reset() { film_->clear(); rays_ = 0; chunk_ = 1; }
+    void reset();
     uint32_t samples_per_launch() const { return chunk_; }  // of the next launch, before the deadline cap
-    uint64_t rays() const { return rays_; }
+    uint64_t rays() const;
     void fill_progress(Progress& p) const;
 private:
     RenderContext& ctx_;
@@ -34,8 +43,9 @@ private:
     Stage* stage_ = nullptr;
     int first_slot_ = 0, count_slot_ = 0;
     uint32_t chunk_ = 1, chunk_cap_ = 1;
+    uint32_t pending_ = 0;  // samples of the launch begun
+    std::chrono::steady_clock::time_point started_;
     double last_ms_per_sample_ = 0;
-    uint64_t rays_ = 0;
 };
 
 }  // namespace caustic

@@ -1,0 +1,61 @@
+/* hit_point.h - the diffuse hits of the eye's specular tree, written by one stage (eye_hit_points)
+   and read by the next (the photon map's density estimate; final gather and the progressive
+   methods read the same records). Splitting the frame there keeps the eye's specular stack and
+   the kNN's candidate heap out of one kernel: each stage gets the registers it needs and the
+   estimate runs at several times the occupancy.
+   A pixel sample has up to `slots` hit points, slot s of pixel i at index s * stride + i (slot 0
+   of every pixel contiguous: most pixels have just one). When a glass pixel has more diffuse hits
+   than slots, the ones of least weight are dropped and counted. */
+#ifndef CS_HIT_POINT_H
+#define CS_HIT_POINT_H
+
+/* What the eye's specular tree does at a diffuse hit (cl/integrators/whitted.h; bits): sample
+   direct light, store a hit point. The host passes them to eye_hit_points. */
+#define DIFFUSE_DIRECT 1u
+#define DIFFUSE_HIT_POINTS 2u
+
+/* 48 bytes: position, shading normal (on the viewer's side), the path's throughput, and the
+   surface's diffuse albedo split over the three w components. */
+typedef struct {
+    float4 p_rho_r;
+    float4 n_rho_g;
+    float4 w_rho_b;
+} HitPoint;
+
+CS_INLINE float3 hit_point_position(HitPoint h) { return f3(h.p_rho_r); }
+CS_INLINE float3 hit_point_normal(HitPoint h) { return f3(h.n_rho_g); }
+CS_INLINE float3 hit_point_weight(HitPoint h) { return f3(h.w_rho_b); }
+CS_INLINE float3 hit_point_albedo(HitPoint h) { return MAKE_FLOAT3(h.p_rho_r.w, h.n_rho_g.w, h.w_rho_b.w); }
+
+/* Where one pixel sample's hit points go. */
+typedef struct {
+    CS_GLOBAL HitPoint *points; /* null: nothing is stored (whitted) */
+    uint32_t stride, pixel, slots;
+    uint32_t n, dropped;
+} HitPointSink;
+
+CS_INLINE float hit_point_importance(float3 w, float3 rho) { return f3_luminance(w * rho); }
+
+CS_INLINE void hit_point_store(HitPointSink *sink, float3 p, float3 n, float3 w, float3 rho) {
+    HitPoint h;
+    h.p_rho_r = f4(p, rho.x);
+    h.n_rho_g = f4(n, rho.y);
+    h.w_rho_b = f4(w, rho.z);
+    if (sink->n < sink->slots) {
+        sink->points[sink->n * sink->stride + sink->pixel] = h;
+        ++sink->n;
+        return;
+    }
+    /* full: the new one replaces the slot of least importance if it matters more */
+    ++sink->dropped;
+    uint32_t least = 0u;
+    float least_imp = CS_INF;
+    for (uint32_t s = 0; s < sink->n; ++s) {
+        HitPoint o = sink->points[s * sink->stride + sink->pixel];
+        float imp = hit_point_importance(hit_point_weight(o), hit_point_albedo(o));
+        if (imp < least_imp) { least_imp = imp; least = s; }
+    }
+    if (hit_point_importance(w, rho) > least_imp) sink->points[least * sink->stride + sink->pixel] = h;
+}
+
+#endif
