@@ -94,7 +94,7 @@ Scene bunny_scene() {
 TEST_CASE("BVH closest hits equal brute force, on the host and on the device", "[geometry]") {
     Scene s = bunny_scene();
     add_sphere(s, {0.02, 0.1, 0.0}, 0.03, 0);  // an analytic primitive among the triangles
-    GpuScene g = build_gpu_scene(s, 16, 16, 8);
+    GpuScene g = build_gpu_scene(s, 16, 16, 8, glm::dvec3(0.0));
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u(-1, 1);
     glm::dvec3 lo, hi;
@@ -143,7 +143,7 @@ TEST_CASE("spawned rays never re-hit their own surface, from 1e-4 to 1e4 and 1e5
             if (shape == 0) add_sphere(s, cfg.centre, cfg.size, m);
             else add_cube(s, glm::translate(glm::dmat4(1.0), cfg.centre) * glm::rotate(glm::dmat4(1.0), 0.3, glm::dvec3(1, 2, 3)) *
                                  glm::scale(glm::dmat4(1.0), glm::dvec3(cfg.size)), m);
-            GpuScene g = build_gpu_scene(s, 16, 16, 8);
+            GpuScene g = build_gpu_scene(s, 16, 16, 8, glm::dvec3(0.0));
             DeviceScene ds(test_device(), g);
             std::mt19937 rng(11);
             std::normal_distribution<double> nd;
@@ -195,7 +195,7 @@ TEST_CASE("closed meshes do not leak: rays from inside aimed at vertices, edges 
     Scene s = bunny_scene();
     add_cube(s, glm::translate(glm::dmat4(1.0), glm::dvec3(1, 0, 0)) * glm::rotate(glm::dmat4(1.0), 0.5, glm::dvec3(0, 1, 1)) *
                     glm::scale(glm::dmat4(1.0), glm::dvec3(0.1)), 0);
-    GpuScene g = build_gpu_scene(s, 16, 16, 8);
+    GpuScene g = build_gpu_scene(s, 16, 16, 8, glm::dvec3(0.0));
     DeviceScene ds(test_device(), g);
     std::vector<RayRecord> rays;
     // an interior point of each mesh: the midpoint of the first two crossings of a ray through it

@@ -77,15 +77,15 @@ TEST_CASE("white furnace at radii 1e-4 to 1e4 and 1e5 from the origin", "[stress
         CHECK(r.mean == Approx(1.0).epsilon(0.005));
         CHECK(r.max_abs_z < 5.0);
     }
-    // Far from the origin float32 is the limit: a float step there is 1/128 of the sphere's radius,
-    // and the estimate comes out low by about 3 float steps / size (measured: 0.4% at 1e4, 2.5% at
-    // 1e5; the scene loader warns beyond 1e4). The bound asserted is that measurement's.
-    FurnaceResult r = run_furnace(furnace(1.0, {1e5, -1e5, 1e5}));
-    INFO("unit sphere at (1e5, -1e5, 1e5): mean " << r.mean << ", max |z| " << r.max_abs_z);
-    CHECK(r.mean == Approx(1.0).epsilon(0.03));
-    FurnaceResult r4 = run_furnace(furnace(1.0, {1e4, -1e4, 1e4}));
-    INFO("unit sphere at (1e4, -1e4, 1e4): mean " << r4.mean);
-    CHECK(r4.mean == Approx(1.0).epsilon(0.008));
+    // Far from the origin, with the camera inside: the kernels see the scene relative to the camera
+    // (build_gpu_scene), so the sphere is as precise as at the origin. In world space a float step
+    // there is 1/128 of the radius and the estimate came out 2.5% low at 1e5, 0.4% at 1e4.
+    for (double d : {1e4, 1e5}) {
+        FurnaceResult r = run_furnace(furnace(1.0, {d, -d, d}));
+        INFO("unit sphere at " << d << ": mean " << r.mean << ", max |z| " << r.max_abs_z);
+        CHECK(r.mean == Approx(1.0).epsilon(0.005));
+        CHECK(r.max_abs_z < 5.0);
+    }
 }
 
 TEST_CASE("path tracing agrees with whitted where whitted is exact", "[render]") {

@@ -43,10 +43,13 @@ struct MapFixture {
     }
 };
 
-// A closed box [lo, hi] (so the grid covers the cloud) with one small area light.
-Scene box_scene(glm::dvec3 lo, glm::dvec3 hi) {
+// A closed box [lo, hi] (so the grid covers the cloud), the camera at its centre, or at the
+// world's origin where a test loads points in world coordinates (the device sees the scene
+// relative to the camera: build_gpu_scene).
+Scene box_scene(glm::dvec3 lo, glm::dvec3 hi, bool eye_at_origin = false) {
     glm::dvec3 c = 0.5 * (lo + hi), h = 0.5 * (hi - lo);
-    Scene s = test_scene(8, 8, c, c + glm::dvec3(0, 0, -1), 60);
+    glm::dvec3 eye = eye_at_origin ? glm::dvec3(0.0) : c;
+    Scene s = test_scene(8, 8, eye, c + glm::dvec3(0, 0, -1), 60);
     int m = add_diffuse(s, glm::vec3(0.5f), true);
     add_cube(s, glm::translate(glm::dmat4(1.0), c) * glm::scale(glm::dmat4(1.0), h), m);
     return s;
@@ -190,7 +193,7 @@ TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[pho
             ms.paths = n;
             ms.capacity = n;
             ms.max_radius = 0.35f;
-            MapFixture f(box_scene(lo - 0.01, hi + 0.01), ms);
+            MapFixture f(box_scene(lo - 0.01, hi + 0.01, true), ms);
             f.map->load_points(pts, payload);
             Stage probe(test_program(FEATURE_ALL), "knn_probe");
             f.map->bind_lookup(probe);
@@ -298,7 +301,7 @@ TEST_CASE("each light emits exactly its power share", "[photon][unit]") {
     last_shape(s).emitter = true;
     last_shape(s).radiance = glm::vec3(4.0f, 2.0f, 1.0f);
     add_point_light(s, {0.5, 0.5, 0.5}, glm::vec3(1.0f, 3.0f, 2.0f));
-    GpuScene g = build_gpu_scene(s, 8, 8, 8);
+    GpuScene g = build_gpu_scene(s, 8, 8, 8, glm::dvec3(0.0));
     for (uint32_t paths : {1000u, 262144u, 999983u}) {
         PhotonEmission em = plan_photon_emission(g, paths);
         REQUIRE(em.emitters.size() == 3);  // two triangles of the rectangle and the point light
@@ -358,9 +361,11 @@ TEST_CASE("photon tracing: overflow is counted, the caustic tag marks only L S+ 
     CHECK(st.overflow > 1000);
     // what did fit is intact: inside the box, with a finite positive flux
     int bad = 0;
+    const glm::dvec3 off = f.session->gpu().world_offset;  // the device's positions are the camera's
     for (const auto& p : f.map->download_photons()) {
         float3 fl = unpack_rgb9e5(p.flux);
-        bool inside = p.x >= -2.01f && p.x <= 2.01f && p.y >= -2.01f && p.y <= 2.01f && p.z >= -0.51f && p.z <= 3.01f;
+        glm::dvec3 w = glm::dvec3(p.x, p.y, p.z) + off;
+        bool inside = w.x >= -2.01 && w.x <= 2.01 && w.y >= -2.01 && w.y <= 2.01 && w.z >= -0.51 && w.z <= 3.01;
         if (!inside || !(fl.x > 0.0f) || !std::isfinite(fl.x)) ++bad;
     }
     CHECK(bad == 0);
@@ -374,7 +379,7 @@ TEST_CASE("photon tracing: overflow is counted, the caustic tag marks only L S+ 
     size_t under = 0;
     for (const auto& p : photons) {
         CHECK((p.dir_flags & PHOTON_CAUSTIC) != 0u);
-        under += std::hypot(p.x, p.y) < 0.6;
+        under += std::hypot(p.x + off.x, p.y + off.y) < 0.6;
     }
     CHECK(under > photons.size() / 2);  // focused under the sphere
 }

@@ -63,7 +63,7 @@ Scene light_scene() {
 
 TEST_CASE("device cosine-hemisphere sampling matches cos(theta)/pi", "[unit]") {
     Scene s = light_scene();
-    GpuScene g = build_gpu_scene(s, 8, 8, 8);
+    GpuScene g = build_gpu_scene(s, 8, 8, 8, glm::dvec3(0.0));
     const uint32_t n = 200000;
     auto r = probe(g, 0, n, {0, 0, 0}, 0);
     const int nt = 10, np = 12;
@@ -79,7 +79,7 @@ TEST_CASE("device cosine-hemisphere sampling matches cos(theta)/pi", "[unit]") {
 
 TEST_CASE("device area-light sampling: lights by power, points uniform by area, pdf as stated", "[unit]") {
     Scene s = light_scene();
-    GpuScene g = build_gpu_scene(s, 8, 8, 8);
+    GpuScene g = build_gpu_scene(s, 8, 8, 8, glm::dvec3(0.0));
     const uint32_t n = 200000;
     glm::dvec3 p(0.1, -0.2, 0.0);
     auto r = probe(g, 1, n, glm::vec3(p), 0);
@@ -127,7 +127,7 @@ TEST_CASE("device BSDF lobe choice: Fresnel for glass, albedo for the mixture", 
     mix.specular = glm::vec3(0.3f);
     mix.transmit = glm::vec3(0.1f, 0.2f, 0.5f);
     int mi = add_material(s, mix);
-    GpuScene g = build_gpu_scene(s, 8, 8, 8);
+    GpuScene g = build_gpu_scene(s, 8, 8, 8, glm::dvec3(0.0));
     const uint32_t n = 100000;
     auto lum = [](glm::vec3 c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; };
     for (double theta : {0.0, 0.8, 1.4}) {

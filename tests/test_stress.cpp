@@ -53,6 +53,34 @@ bool warned(const Scene& s, const std::string& what) {
 
 }  // namespace
 
+TEST_CASE("cornell-box moved to (1e5, -1e5, 1e5), camera included, renders the image it renders at the origin", "[stress]") {
+    // positions reach the kernels relative to the camera, subtracted in double: the moved box's
+    // float32 geometry is the near one's to within double rounding, so the same seed gives the
+    // same samples (before, in world space, float steps of 1/128 of the box made it visibly off)
+    Scene a = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    Scene b = a;
+    const glm::dvec3 t(1e5, -1e5, 1e5);
+    for (auto& s : b.shapes) {
+        for (auto& p : s.positions) p += t;
+        s.centre += t;
+    }
+    for (auto& l : b.lights) l.position += t;
+    b.camera.origin += t;
+    validate_scene(b);
+    for (const char* algo : {"path", "pm"}) {
+        RenderSettings r = rs(algo, 32, 32, 16);
+        r.photons = 50000;
+        Image ia = render_image(test_device(), a, r);
+        Image ib = render_image(test_device(), b, r);
+        double diff = 0;
+        for (size_t i = 0; i < ia.rgb.size(); ++i) diff = std::max(diff, (double)std::fabs(ia.rgb[i] - ib.rgb[i]));
+        INFO(algo << ": mean " << mean(ia) << " vs " << mean(ib) << ", largest pixel difference " << diff);
+        CHECK(non_finite(ib) == 0);
+        CHECK(mean(ib) == Approx(mean(ia)).epsilon(0.002));
+        CHECK(diff < 0.05 * std::max(1e-3, mean(ia)));
+    }
+}
+
 TEST_CASE("cornell-spheres scaled by 1e3 and moved to (1e5, -1e5, 1e5), camera included, renders the same image", "[stress]") {
     Scene a = load_scene(test_source_dir() + "/scenes/cornell-spheres.xml");
     Scene b = a;
@@ -78,7 +106,7 @@ TEST_CASE("cornell-spheres scaled by 1e3 and moved to (1e5, -1e5, 1e5), camera i
     }
 }
 
-TEST_CASE("degenerate geometry: zero-area and sliver triangles, coincident faces, a sphere of radius 1e-6", "[stress]") {
+TEST_CASE("degenerate geometry: zero-area and sliver triangles, coincident faces, a sphere of radius 1e-5", "[stress]") {
     Scene s = test_scene(32, 32, {0, 0, 3}, {0, 0, 0}, 40);
     int m = add_diffuse(s, glm::vec3(0.7f));
     SceneShape mesh;
@@ -88,11 +116,13 @@ TEST_CASE("degenerate geometry: zero-area and sliver triangles, coincident faces
     mesh.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}, {0, 0, 0}, {1e-7, 0, 0}, {2e-7, 0, 0}, {0.5, 0.5, 1e-9}};
     mesh.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 2, 1}, {4, 5, 6}, {4, 4, 5}, {0, 2, 7}};  // coincident, zero-area, sliver
     s.shapes.push_back(mesh);
-    add_sphere(s, {0.0, 0.0, 2e-6}, 1e-6, m);  // near the origin float32 holds it; 0.6 away it is refused
+    // 3 from the camera (positions reach the kernels relative to it) float32 holds a sphere of
+    // radius 1e-5, 8 float steps across (64 needed); one of radius 1e-6 is refused
+    add_sphere(s, {0.0, 0.0, 2e-5}, 1e-5, m);
     add_point_light(s, {0.2, 0.1, 2.0}, glm::vec3(3.0f));
-    Scene far = s;
-    far.shapes.back().centre = {0.3, 0.2, 0.5};
-    CHECK_THROWS_WITH(validate_scene(far), Catch::Contains("cannot be represented in float32"));
+    Scene tiny = s;
+    tiny.shapes.back().radius = 1e-6;
+    CHECK_THROWS_WITH(validate_scene(tiny), Catch::Contains("from the camera cannot be represented in float32"));
     validate_scene(s);
     CHECK(warned(s, "degenerate"));
     std::vector<uint64_t> discarded;

@@ -64,7 +64,7 @@ void RenderSession::prepare() {
 
 void RenderSession::set_camera(const SceneCamera& camera) {
     scene_.camera = camera;
-    fill_camera(camera, ctx_->settings.width, ctx_->settings.height, gpu_.info);
+    fill_camera(camera, ctx_->settings.width, ctx_->settings.height, gpu_.world_offset, gpu_.info);
     dscene_->update_info(gpu_.info);
     integrator_->reset(ResetScope::Camera);
 }

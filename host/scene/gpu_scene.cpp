@@ -13,8 +13,8 @@ float lum(glm::vec3 c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 
 }  // namespace
 
-void fill_camera(const SceneCamera& cam, int width, int height, SceneInfo& info) {
-    info.cam_origin = v4(cam.origin);
+void fill_camera(const SceneCamera& cam, int width, int height, glm::dvec3 world_offset, SceneInfo& info) {
+    info.cam_origin = v4(cam.origin - world_offset);
     info.cam_left = v4(cam.left);
     info.cam_up = v4(cam.up);
     info.cam_forward = v4(cam.forward);
@@ -33,7 +33,13 @@ void fill_camera(const SceneCamera& cam, int width, int height, SceneInfo& info)
 }
 
 GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_depth) {
+    return build_gpu_scene(scene, width, height, max_depth, scene.camera.origin);
+}
+
+GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_depth, glm::dvec3 world_offset) {
     GpuScene g;
+    const glm::dvec3 off = world_offset;
+    g.world_offset = off;
     g.features = analyse_features(scene);
     for (const auto& m : scene.materials) {
         Material mm{};
@@ -65,9 +71,9 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
                 glm::uvec3 tt = t;
                 if (s.flip_normals) std::swap(tt.y, tt.z);
                 Prim p;
-                p.a = v4(s.positions[tt.x], shape_bits);
-                p.b = v4(s.positions[tt.y], cs_as_float((int32_t)PRIM_TRIANGLE));
-                p.c = v4(s.positions[tt.z], cs_as_float(id));
+                p.a = v4(s.positions[tt.x] - off, shape_bits);
+                p.b = v4(s.positions[tt.y] - off, cs_as_float((int32_t)PRIM_TRIANGLE));
+                p.c = v4(s.positions[tt.z] - off, cs_as_float(id));
                 g.prims.push_back(p);
                 if (any_normals) {
                     PrimNormals pn{};
@@ -83,7 +89,7 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         } else {
             int32_t id = (int32_t)g.prims.size();
             Prim p;
-            p.a = v4(s.centre, shape_bits);
+            p.a = v4(s.centre - off, shape_bits);
             if (s.kind == SceneShape::Sphere) {
                 p.b = float4{(float)s.radius, 0, 0, cs_as_float((int32_t)PRIM_SPHERE)};
                 p.c = float4{0, 0, 0, cs_as_float(id)};
@@ -145,7 +151,7 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         Light l{};
         l.prim = -1;
         l.intensity = v4(sl.intensity);
-        l.position = v4(sl.position);
+        l.position = v4(sl.position - off);
         l.axis = v4(sl.axis);
         if (sl.type == SceneLight::Point) {
             l.type = LIGHT_POINT;
@@ -164,10 +170,10 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
     }
 
     SceneInfo& info = g.info;
-    fill_camera(scene.camera, width, height, info);
+    fill_camera(scene.camera, width, height, off, info);
     info.env_radiance = v4(scene.env_radiance);
-    info.bounds_min = v4(lo);
-    info.bounds_max = v4(hi);
+    info.bounds_min = v4(lo - off);
+    info.bounds_max = v4(hi - off);
     info.width = width;
     info.height = height;
     info.num_prims = (int)g.prims.size();

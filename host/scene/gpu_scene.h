@@ -24,6 +24,11 @@ struct GpuScene {
     std::vector<int32_t> light_of_prim; // area light of each primitive (leaf order), -1 for none
     uint32_t features = 0;
     double bvh_build_seconds = 0;
+    // Every position the kernels see is relative to this point: the camera's position when the
+    // scene was flattened, subtracted in double (pbrt-v4's camera-world space), so that what the
+    // camera sees nearby has the float32 precision of the origin wherever the scene lies. A later
+    // camera move (the preview) keeps it.
+    glm::dvec3 world_offset{0.0};
 };
 
 // What the scene needs (FEATURE_* bits of cl/features.h).
@@ -32,11 +37,15 @@ std::string describe_features(uint32_t mask);
 // -D flags for a mask: CS_FEATURE_<NAME>=0|1 for every feature.
 std::vector<std::string> feature_defines(uint32_t mask);
 
-// Flattens the scene for a film of width x height (the camera's fov is resolved for it).
+// Flattens the scene for a film of width x height (the camera's fov is resolved for it), relative
+// to the camera's position; the tests that trace rays of their own in world coordinates pass a
+// world_offset of 0.
 GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_depth);
+GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_depth, glm::dvec3 world_offset);
 
-// The camera part of SceneInfo for a film of width x height.
-void fill_camera(const SceneCamera& camera, int width, int height, SceneInfo& info);
+// The camera part of SceneInfo for a film of width x height, its position relative to
+// world_offset (GpuScene).
+void fill_camera(const SceneCamera& camera, int width, int height, glm::dvec3 world_offset, SceneInfo& info);
 
 // Binned SAH BVH over primitive bounds; reorders prims into leaf order. Exposed for tests.
 struct BvhStats { int nodes = 0, leaves = 0, max_depth = 0, max_leaf = 0; };

@@ -99,6 +99,9 @@ ObjMesh read_obj(const std::string& path, bool with_materials);
 // Checks what every loader must: finite numbers, shapes representable in float32, a light and
 // something to see. Drops degenerate triangles (with a warning). Throws InputError.
 void validate_scene(Scene& scene);
+// Refuses shapes too small for float32 at their distance from the camera (and with warn, warns
+// about those that are close to it).
+void check_float32_extents(Scene& scene, bool warn);
 
 // The camera for a plain OBJ: looks at the bounds from +z, 40 degrees on x, all in view.
 void frame_camera(Scene& scene);

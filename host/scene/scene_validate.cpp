@@ -39,6 +39,36 @@ void Scene::bounds(glm::dvec3& lo, glm::dvec3& hi) const {
     }
 }
 
+void check_float32_extents(Scene& scene, bool warn) {
+    // The kernels see positions relative to the camera (build_gpu_scene), in float32: a shape
+    // must span at least 64 float steps at its distance from the camera, or its surface cannot
+    // be told apart from rounding (e.g. 1e-4 wide at 1e5 away)
+    const glm::dvec3 eye = scene.camera.origin;
+    for (const auto& s : scene.shapes) {
+        glm::dvec3 lo, hi;
+        shape_bounds(s, lo, hi);
+        lo -= eye;
+        hi -= eye;
+        double extent = glm::length(hi - lo);
+        double far = std::max(glm::length(glm::abs(lo)), glm::length(glm::abs(hi)));
+        double ulp = far * std::ldexp(1.0, -23);
+        if (extent < 64.0 * ulp) {
+            std::ostringstream m;
+            m << s.type << " shape of size " << extent << " at distance " << far
+              << " from the camera cannot be represented in float32 (it must be at least " << 64.0 * ulp
+              << " across there: 64 float steps); move the camera nearer or scale the shape up";
+            throw InputError(s.origin, 0, m.str());
+        }
+        if (warn && extent < far * 1e-4 * 2.0) {
+            std::ostringstream m;
+            m << s.origin << ": warning: " << s.type << " shape of size " << extent << " lies " << far
+              << " from the camera: float32 positions there resolve only 1/" << (long long)(extent / ulp)
+              << " of it, and light transport loses about 3 float steps / size (2.5% at 1e5 for size 1)";
+            scene.warnings.push_back(m.str());
+        }
+    }
+}
+
 void validate_scene(Scene& scene) {
     if (scene.shapes.empty()) throw InputError(scene.path, 0, "empty scene: it has no shapes");
     for (auto& s : scene.shapes) {
@@ -65,28 +95,8 @@ void validate_scene(Scene& scene) {
             if (glm::length(glm::cross(s.axis_u, s.axis_v)) == 0.0)
                 throw InputError(s.origin, 0, "disk: to_world collapses the disk to zero area");
         }
-        // float32 positions: a shape must span at least 64 float steps at its distance from the
-        // origin, or its surface cannot be told apart from rounding (e.g. 1e-4 wide at 1e5 away)
-        glm::dvec3 lo, hi;
-        shape_bounds(s, lo, hi);
-        double extent = glm::length(hi - lo);
-        double far = std::max(glm::length(glm::abs(lo)), glm::length(glm::abs(hi)));
-        double ulp = far * std::ldexp(1.0, -23);
-        if (extent < 64.0 * ulp) {
-            std::ostringstream m;
-            m << s.type << " shape of size " << extent << " at distance " << far
-              << " from the origin cannot be represented in float32 (it must be at least " << 64.0 * ulp
-              << " across there: 64 float steps); move the scene nearer the origin or scale it up";
-            throw InputError(s.origin, 0, m.str());
-        }
-        if (extent < far * 1e-4 * 2.0) {
-            std::ostringstream m;
-            m << s.origin << ": warning: " << s.type << " shape of size " << extent << " lies " << far
-              << " from the origin: float32 positions there resolve only 1/" << (long long)(extent / ulp)
-              << " of it, and light transport loses about 3 float steps / size (2.5% at 1e5 for size 1)";
-            scene.warnings.push_back(m.str());
-        }
     }
+    check_float32_extents(scene, true);
     // suspicious but legal light values: say so
     auto check_power = [&](const std::string& where, glm::vec3 v, const char* what) {
         float mx = std::max(v.x, std::max(v.y, v.z));
@@ -158,6 +168,7 @@ void apply_camera_override(Scene& scene, const std::string& spec) {
     cam.fov_deg = v[9];
     cam.fov_axis = "x";
     cam.defined = true;
+    check_float32_extents(scene, false);  // the same shapes seen from the new camera
 }
 
 }  // namespace caustic
