@@ -257,3 +257,14 @@ TEST_CASE("an output that cannot be written costs no other output", "[cli]") {
         CHECK(fs::exists(dir + "/c.png"));
     }
 }
+
+TEST_CASE("\"compiling kernels\" is said only when kernels are compiled", "[cli]") {
+    std::string cache = test_temp_dir() + "/compile-notice-cache";
+    fs::remove_all(cache);
+    std::string out, cmd = "render " + scene("cornell-box.xml") + " --width 8 --height 8 --spp 1 --kernel-cache " + cache + " -o " +
+                           test_temp_dir() + "/notice.png";
+    REQUIRE(run_caustic(cmd, &out) == 0);
+    CHECK(out.find("compiling kernels") != std::string::npos);  // an empty cache: compiled
+    REQUIRE(run_caustic(cmd, &out) == 0);
+    CHECK(out.find("compiling kernels") == std::string::npos);  // from the cache
+}

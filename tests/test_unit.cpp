@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/prelude_cpp.h"
+#include "render/metrics.h"
 #include "cl/features.h"
 #include "cl/math.h"
 #include "cl/types.h"
@@ -203,4 +204,28 @@ TEST_CASE("offset_ray_origin moves a point outside its error box, on the request
         CHECK((double)p.z - down.z >= (double)err.z);
         CHECK(up.x == p.x);
     }
+}
+
+TEST_CASE("compare's metrics: PSNR's peak is the reference's maximum unless given; the error map's legend", "[unit]") {
+    using caustic::Image;
+    Image ref{4, 2, std::vector<float>(24, 0.5f)}, x = ref;
+    ref.rgb[0] = 2.0f;  // the peak
+    x.rgb[3] = 0.6f;    // one channel off by 0.1
+    double mse = 0.01 / 24 + (2.0 - 0.5) * (2.0 - 0.5) / 24;
+    caustic::ErrorMetrics m = caustic::compute_metrics(x, ref);
+    CHECK(m.psnr == Approx(10.0 * std::log10(4.0 / mse)));
+    CHECK(caustic::compute_metrics(x, ref, 1.0).psnr == Approx(10.0 * std::log10(1.0 / mse)));
+    // the map keeps the image's pixels on top; the legend below runs blue to red with white text
+    Image a = caustic::error_map(x, ref), b = caustic::error_map(x, ref, true);
+    REQUIRE(a.height == 2);
+    REQUIRE(b.height > a.height + 8);
+    for (size_t i = 0; i < a.rgb.size(); ++i) CHECK(a.rgb[i] == b.rgb[i]);
+    size_t bar = (size_t)(a.height + 4) * b.width;  // a row of the colour bar
+    CHECK(b.rgb[3 * bar + 2] == 1.0f);                        // left end: blue
+    CHECK(b.rgb[3 * (bar + b.width - 1)] == 1.0f);            // right end: red
+    Image wide = caustic::error_map(Image{200, 10, std::vector<float>(6000, 0.5f)}, Image{200, 10, std::vector<float>(6000, 0.5f)}, true);
+    int white = 0;
+    for (int y = 10 + 12; y < wide.height; ++y)
+        for (int px = 0; px < wide.width; ++px) white += wide.rgb[3 * ((size_t)y * wide.width + px)] == 1.0f;
+    CHECK(white > 100);  // the values and the caption
 }

@@ -44,7 +44,8 @@ Row bench_device(Device& dev, const Scene& scene, const BenchCommand& cmd, const
     s.max_depth = 8;
     s.max_samples_per_launch = 1;  // one sample per pixel per launch: a launch is a frame
     RenderSession session(dev, scene, s, cache_dir);
-    std::fprintf(stderr, "compiling kernels for %s / %s ...\n", backend_name(dev.info().backend), dev.info().name.c_str());
+    session.programs().set_compile_notice(
+        [&] { std::fprintf(stderr, "compiling kernels for %s / %s ...\n", backend_name(dev.info().backend), dev.info().name.c_str()); });
     session.prepare();
     Program& prog = session.programs().get(session.defines());
     auto gen = prog.kernel("generate_camera_rays");

@@ -50,7 +50,8 @@ struct ConvergenceCommand {
 };
 int run_convergence(const ConvergenceCommand& cmd);
 
-int run_compare(const std::string& image, const std::string& reference, const std::string& map);
+// peak: PSNR's peak value (0: max of the reference)
+int run_compare(const std::string& image, const std::string& reference, const std::string& map, double peak);
 
 
 }  // namespace caustic

@@ -22,6 +22,29 @@ namespace caustic {
 
 namespace {
 
+// A gnuplot title: quotes escaped, broken at spaces into lines of at most `width` characters (a
+// title with a long device name ran past the plot's edges).
+std::string plot_title(const std::string& title, size_t width = 72) {
+    std::string out, line, word;
+    auto flush_word = [&] {
+        if (word.empty()) return;
+        if (!line.empty() && line.size() + 1 + word.size() > width) {
+            out += (out.empty() ? "" : "\\n") + line;
+            line.clear();
+        }
+        line += (line.empty() ? "" : " ") + word;
+        word.clear();
+    };
+    for (char c : title) {
+        if (c == ' ') flush_word();
+        else if (c == '"' || c == '\\') word += std::string("\\") + c;
+        else word += c;
+    }
+    flush_word();
+    if (!line.empty()) out += (out.empty() ? "" : "\\n") + line;
+    return out;
+}
+
 // Draws PREFIX.svg and PREFIX.png from the CSV (algorithm, seconds, ..., relmse in column 8).
 bool plot_convergence(const std::string& csv_path, const std::string& prefix, const std::string& title,
                       const std::vector<std::string>& algos, double t0_ref, double e0_ref) {
@@ -31,7 +54,7 @@ bool plot_convergence(const std::string& csv_path, const std::string& prefix, co
         std::ofstream g(gp);
         g << "set datafile separator ','\nset logscale xy\nset key top right\nset grid\n"
           << "set xlabel 'seconds (kernel compilation excluded)'\nset ylabel 'relMSE'\n"
-          << "set title \"" << title << "\" noenhanced\n";
+          << "set title \"" << plot_title(title) << "\" noenhanced\n";
         // reference slopes through the first algorithm's first point
         g << "t0 = " << (t0_ref > 0 ? t0_ref : 1.0) << "; e0 = " << (e0_ref > 0 ? e0_ref : 1.0) << "\n";
         g << "f1(x) = e0 * (x / t0)**(-1.0)\nf23(x) = e0 * (x / t0)**(-2.0/3.0)\n";

@@ -29,10 +29,12 @@ int main(int argc, char** argv) {
     add_render_options(*render, rc);
 
     std::string cmp_image, cmp_ref, cmp_map;
+    double cmp_peak = 0;
     auto* compare = app.add_subcommand("compare", "Error metrics of IMAGE against REF");
     compare->add_option("IMAGE", cmp_image)->required();
     compare->add_option("REF", cmp_ref)->required();
-    compare->add_option("--map", cmp_map, "false-colour map of the per-pixel relative squared error (.png)");
+    compare->add_option("--map", cmp_map, "false-colour map of the per-pixel relative squared error, with a colour legend (.png)");
+    compare->add_option("--peak", cmp_peak, "PSNR's peak value (default: the reference's largest value)");
 
     BenchCommand bc;
     auto* bench = app.add_subcommand("bench", "Benchmarks (never a pass/fail test)");
@@ -80,7 +82,7 @@ int main(int argc, char** argv) {
         if (*devices) return run_devices();
         if (*info) return run_info(info_scene, info_defines);
         if (*render) return run_render(rc);
-        if (*compare) return run_compare(cmp_image, cmp_ref, cmp_map);
+        if (*compare) return run_compare(cmp_image, cmp_ref, cmp_map, cmp_peak);
         if (*bench && bc.kind == "convergence") {
             cc.scene = bc.scene;
             cc.backend = bc.backend == "all" ? "auto" : bc.backend;

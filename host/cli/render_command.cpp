@@ -104,7 +104,8 @@ int run_render(const RenderCommand& cmd) {
     // Ctrl-C from here on (kernel compilation included) ends the render and writes what is there
     g_interrupted = false;
     auto old_handler = std::signal(SIGINT, on_sigint);
-    progress.message("compiling kernels for " + std::string(backend_name(dev.backend)) + " / " + dev.name + " ...");
+    session.programs().set_compile_notice(
+        [&] { progress.message("compiling kernels for " + std::string(backend_name(dev.backend)) + " / " + dev.name + " ..."); });
     session.prepare();
 
     Integrator& integ = session.integrator();

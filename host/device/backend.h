@@ -4,6 +4,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -58,6 +59,7 @@ public:
 struct BuildOptions {
     std::vector<std::string> defines;  // "NAME=VALUE", given to both compilers as -D
     std::string cache_dir;             // empty: no on-disk cache
+    std::function<void()> before_compile;  // called when the program is compiled (not on a cache hit)
 };
 
 class Device {

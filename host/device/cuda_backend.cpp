@@ -150,6 +150,7 @@ public:
         CUmodule module = nullptr;
         if (cache.load(key, blob) && cuda_driver().cuModuleLoadDataEx(&module, blob.data(), 0, nullptr, nullptr) == CUDA_SUCCESS)
             return std::make_unique<CuProgram>(module);
+        if (options.before_compile) options.before_compile();
         blob = nvrtc_compile(source, arch_, options.defines);
         check(cuda_driver().cuModuleLoadDataEx(&module, blob.data(), 0, nullptr, nullptr), "cuModuleLoadDataEx");
         cache.store(key, blob);

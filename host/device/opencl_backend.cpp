@@ -214,6 +214,7 @@ public:
                 return std::make_unique<ClProgram>(p, queue_, local_);
             if (p) clReleaseProgram(p);  // a stale or foreign binary: rebuild from source
         }
+        if (options.before_compile) options.before_compile();
         const char* src = source.c_str();
         size_t len = source.size();
         cl_program p = clCreateProgramWithSource(context_, 1, &src, &len, &e);

@@ -27,6 +27,7 @@ Program& ProgramCache::get(const std::vector<std::string>& defines) {
         static const std::vector<std::string> extra = extra_kernel_defines();
         o.defines.insert(o.defines.end(), extra.begin(), extra.end());
         o.cache_dir = cache_dir_;
+        o.before_compile = notice_;
         slot = device_.build(o);
     }
     return *slot;

@@ -1,6 +1,7 @@
 // program_cache.h - the kernel programs of one device, one per -D set, built on first use and
 // shared by every integrator of the process (the disk cache makes later processes fast).
 #pragma once
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -15,9 +16,12 @@ public:
     ProgramCache(Device& device, std::string cache_dir) : device_(device), cache_dir_(std::move(cache_dir)) {}
     Program& get(const std::vector<std::string>& defines);
     Device& device() { return device_; }
+    // Called before a program is compiled, not when it comes from a cache (progress messages).
+    void set_compile_notice(std::function<void()> notice) { notice_ = std::move(notice); }
 private:
     Device& device_;
     std::string cache_dir_;
+    std::function<void()> notice_;
     std::map<std::string, std::unique_ptr<Program>> programs_;
 };
 

@@ -94,7 +94,33 @@ void GlView::set_image(const Image& img, double ev) {
     tex_h_ = img.height;
 }
 
-void GlView::draw(int fbw, int fbh, const std::vector<std::string>& lines, const std::string& centre) {
+// Breaks text at spaces into lines no wider than max_px at the given scale (a long device name
+// ran past the window's edge); a single word wider than that stays whole.
+static std::vector<std::string> wrap_text(const std::string& text, float max_px, float scale) {
+    std::vector<std::string> out;
+    std::string line, word;
+    auto width = [&](std::string s) { return stb_easy_font_width(s.data()) * scale; };
+    auto flush = [&] {
+        if (word.empty()) return;
+        std::string joined = line.empty() ? word : line + " " + word;
+        if (!line.empty() && width(joined) > max_px) {
+            out.push_back(line);
+            line = word;
+        } else {
+            line = joined;
+        }
+        word.clear();
+    };
+    for (char c : text) {
+        if (c == ' ') { flush(); if (line.empty()) continue; }
+        else word += c;
+    }
+    flush();
+    if (!line.empty() || out.empty()) out.push_back(line);
+    return out;
+}
+
+void GlView::draw(int fbw, int fbh, const std::vector<std::string>& lines, const std::string& centre, float ui_scale) {
     glViewport(0, 0, fbw, fbh);
     glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
@@ -110,9 +136,24 @@ void GlView::draw(int fbw, int fbh, const std::vector<std::string>& lines, const
         glUniform1i(glGetUniformLocation(image_program_, "image"), 0);
         glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
     }
-    float y = 6;
-    for (const auto& l : lines) { draw_text(l, 6, y, fbw, fbh, 1.5f); y += 16; }
-    if (!centre.empty()) draw_text(centre, fbw * 0.5f - stb_easy_font_width((char*)centre.c_str()) * 1.0f, fbh * 0.5f, fbw, fbh, 2.0f);
+    // the overlay: 1.5x stb_easy_font (its glyphs are about 7 pixels tall) times the display's
+    // content scale, so it is as readable on a small or HiDPI window; lines wrapped to fit
+    float s = 1.5f * ui_scale, margin = 6.0f * ui_scale, step = 11.0f * s;
+    float y = margin;
+    for (const auto& l : lines)
+        for (const auto& w : wrap_text(l, fbw - 2.0f * margin, s)) {
+            draw_text(w, margin, y, fbw, fbh, s);
+            y += step;
+        }
+    if (!centre.empty()) {
+        float cs = 2.0f * ui_scale;
+        std::vector<std::string> c = wrap_text(centre, fbw - 2.0f * margin, cs);
+        float cy = fbh * 0.5f - 0.5f * c.size() * 11.0f * cs;
+        for (const auto& w : c) {
+            draw_text(w, std::max(margin, fbw * 0.5f - 0.5f * stb_easy_font_width((char*)w.c_str()) * cs), cy, fbw, fbh, cs);
+            cy += 11.0f * cs;
+        }
+    }
 }
 
 void GlView::draw_text(const std::string& text, float x, float y, int fbw, int fbh, float scale) {

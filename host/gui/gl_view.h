@@ -14,7 +14,8 @@ public:
     ~GlView();
     void set_image(const Image& img, double exposure_ev);
     // Draws the image fitted to the framebuffer, then the text lines (top left) if any.
-    void draw(int fb_width, int fb_height, const std::vector<std::string>& lines, const std::string& centre_text);
+    // ui_scale: framebuffer pixels per window unit (HiDPI), which the overlay's text follows.
+    void draw(int fb_width, int fb_height, const std::vector<std::string>& lines, const std::string& centre_text, float ui_scale = 1.0f);
     // The framebuffer's pixels, top row first, RGB 8 bit.
     std::vector<unsigned char> read_pixels(int fb_width, int fb_height);
 private:

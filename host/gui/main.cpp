@@ -201,11 +201,15 @@ int main(int argc, char** argv) {
                 if (frame.ready) view.set_image(frame.image, vs.exposure);
                 vs.exposure_changed = false;
             }
+            // frames/s over at least 0.5 s of new frames; while none comes (a frame over 0.5 s, or
+            // an idle preview), the rate is at most one frame over the time waited so far
             double since = std::chrono::duration<double>(now - fps_clock).count();
-            if (since > 0.5) {
+            if (frame.iterations != last_iterations && since > 0.5) {
                 fps = (frame.iterations - last_iterations) / since;
                 last_iterations = frame.iterations;
                 fps_clock = now;
+            } else if (frame.iterations == last_iterations && since > 0.5 && !frame.done) {
+                fps = std::min(fps, 1.0 / since);
             }
             std::vector<std::string> lines;
             if (vs.stats) {
@@ -226,10 +230,11 @@ int main(int argc, char** argv) {
             if (vs.help) for (const char* h : kHelp) lines.push_back(h);
             std::string centre;
             if (!frame.error.empty()) centre = "error: " + frame.error;
-            else if (!frame.ready) centre = frame.status.empty() ? "compiling kernels ..." : frame.status;
-            int fbw, fbh;
+            else if (!frame.ready) centre = frame.status.empty() ? "preparing ..." : frame.status;
+            int fbw, fbh, winw, winh;
             glfwGetFramebufferSize(window, &fbw, &fbh);
-            view.draw(fbw, fbh, lines, centre);
+            glfwGetWindowSize(window, &winw, &winh);
+            view.draw(fbw, fbh, lines, centre, winw > 0 ? std::max(1.0f, (float)fbw / winw) : 1.0f);
             if (!screenshot.empty() || frames > 0) {
                 if (!frame.error.empty()) {
                     std::cerr << "caustic-view: " << frame.error << "\n";

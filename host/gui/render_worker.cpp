@@ -11,7 +11,7 @@ RenderWorker::RenderWorker(const Scene& scene, const RenderSettings& settings, c
                            const Image* reference)
     : scene_(scene), settings_(settings), options_(options) {
     if (reference) reference_ = *reference;
-    frame_.status = "compiling kernels ...";
+    frame_.status = "preparing ...";
     frame_.algo = settings.algo;
     thread_ = std::thread([this] { run(); });
 }
@@ -50,9 +50,15 @@ void RenderWorker::start_session() {
         std::lock_guard<std::mutex> l(mutex_);
         const DeviceInfo& d = session_->device().info();
         frame_.device = std::string(backend_name(d.backend)) + " / " + d.name;
-        frame_.status = "compiling kernels for " + frame_.device + " ...";
+        frame_.status = "preparing " + frame_.device + " ...";
         frame_dirty_ = true;
     }
+    // the status says "compiling" only when a program is compiled, not when it comes from a cache
+    session_->programs().set_compile_notice([this] {
+        std::lock_guard<std::mutex> l(mutex_);
+        frame_.status = "compiling kernels for " + settings_.algo + " on " + frame_.device + " ...";
+        frame_dirty_ = true;
+    });
     session_->prepare();
     debug_view_ = 0;
 }
@@ -101,7 +107,7 @@ void RenderWorker::run() {
                     for (const auto& w : check_params(*a, settings_.params)) std::fprintf(stderr, "%s\n", w.c_str());
                     {
                         std::lock_guard<std::mutex> l(mutex_);
-                        frame_.status = "compiling kernels for " + a->name + " ...";
+                        frame_.status = "preparing " + a->name + " ...";
                         frame_dirty_ = true;
                     }
                     session_->set_integrator(settings_);

@@ -8,8 +8,11 @@ namespace caustic {
 struct ErrorMetrics {
     double rmse = 0, relmse = 0, mape = 0, smape = 0, psnr = 0;
 };
-ErrorMetrics compute_metrics(const Image& x, const Image& ref);  // sizes must match
-// False-colour map of the per-pixel relative squared error (mean over channels), log-scaled.
-Image error_map(const Image& x, const Image& ref);
+// Sizes must match. PSNR's peak is max(ref) unless peak > 0 is given.
+ErrorMetrics compute_metrics(const Image& x, const Image& ref, double peak = 0);
+// False-colour map of the per-pixel relative squared error (mean over channels), log-scaled from
+// 1e-6 (blue) through 1e-3 (green) to 1 (red); with legend, a colour bar with those values is
+// added below the image.
+Image error_map(const Image& x, const Image& ref, bool legend = false);
 
 }  // namespace caustic
