@@ -136,7 +136,7 @@ CS_INLINE void knn_scan(PhotonMapRefs pm, Knn *q, float3 x, float3 n, uint32_t b
         float3 d = photon_record_position(ph) - x;
         float d2 = photon_distance2(pm.info, d, n);
         if (d2 >= bound) continue;
-        if (normal_filter && dot(unpack_direction(ph.w & 0xffffu), n) <= 0.0f) continue;
+        if (normal_filter && dot(unpack_direction_unnormalised(ph.w & 0xffffu), n) <= 0.0f) continue;
         knn_visit(pm, q, d2, j);
         bound = knn_bound(q);
     }
@@ -213,7 +213,7 @@ CS_INLINE void knn_hashgrid(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
                         continue;
                     float d2 = photon_distance2(g, p - x, n);
                     if (d2 >= knn_bound(q)) continue;
-                    if (normal_filter && dot(unpack_direction(ph.w & 0xffffu), n) <= 0.0f) continue;
+                    if (normal_filter && dot(unpack_direction_unnormalised(ph.w & 0xffffu), n) <= 0.0f) continue;
                     knn_visit(pm, q, d2, j);
                 }
             }

@@ -66,7 +66,9 @@ CS_INLINE uint32_t pack_direction(float3 d) {
     uint32_t qv = (uint32_t)f_clamp((v * 0.5f + 0.5f) * 255.0f + 0.5f, 0.0f, 255.0f);
     return qu | (qv << 8);
 }
-CS_INLINE float3 unpack_direction(uint32_t bits) {
+/* The direction before normalisation: enough for the sign of a dot product (the normal filter,
+   once per candidate photon, skips the square root). */
+CS_INLINE float3 unpack_direction_unnormalised(uint32_t bits) {
     float u = (float)(bits & 255u) * (2.0f / 255.0f) - 1.0f;
     float v = (float)((bits >> 8) & 255u) * (2.0f / 255.0f) - 1.0f;
     float z = 1.0f - fabs(u) - fabs(v);
@@ -75,8 +77,9 @@ CS_INLINE float3 unpack_direction(uint32_t bits) {
         float ov = (1.0f - fabs(u)) * (v >= 0.0f ? 1.0f : -1.0f);
         u = ou; v = ov;
     }
-    return normalize(MAKE_FLOAT3(u, v, z));
+    return MAKE_FLOAT3(u, v, z);
 }
+CS_INLINE float3 unpack_direction(uint32_t bits) { return normalize(unpack_direction_unnormalised(bits)); }
 
 CS_INLINE float3 photon_position(Photon p) { return MAKE_FLOAT3(p.x, p.y, p.z); }
 
