@@ -75,6 +75,9 @@ void PhotonMapIntegrator::prepare() {
     // the candidate heap's size is a compile-time bound
     std::vector<std::string> defines = ctx_.defines();
     defines.push_back("KNN_MAX_K=" + std::to_string(knn_max_k(ctx_)));
+    // the eye's specular stack sized to max_depth (max_depth + 2 entries suffice): less private
+    // memory for eye_hit_points than the 26 entries of an unbounded depth
+    if (s.max_depth >= 1 && s.max_depth < 24) defines.push_back("WHITTED_STACK=" + std::to_string(s.max_depth + 2));
     Program& prog = ctx_.programs.get(defines);
     map_ = std::make_unique<PhotonMap>(ctx_, prog, photon_map_settings(ctx_, mode_));
     sampler_ = std::make_unique<PixelSampler>(ctx_, prog);
