@@ -27,6 +27,8 @@ typedef struct {
     float3 dir;
     float3 weight;   /* throughput factor of the lobe */
     int transmit;    /* crosses the surface */
+    float eta2;      /* (eta_t / eta_i)^2 of a refraction in radiance mode, which weight divides
+                        out (1 otherwise): Russian roulette multiplies it back, as Mitsuba does */
 } SpecularLobe;
 
 typedef struct {
@@ -58,6 +60,7 @@ CS_INLINE Scattering material_scatter(Material m, Surface s, float3 wo, int radi
             sc.lobe[0].dir = reflect_dir(wo, n);
             sc.lobe[0].weight = f3(m.specular);
             sc.lobe[0].transmit = 0;
+            sc.lobe[0].eta2 = 1.0f;
             sc.count = 1;
         }
         return sc;
@@ -78,21 +81,25 @@ CS_INLINE Scattering material_scatter(Material m, Surface s, float3 wo, int radi
             sc.lobe[0].dir = reflect_dir(wo, n);
             sc.lobe[0].weight = spec * F;
             sc.lobe[0].transmit = 0;
+            sc.lobe[0].eta2 = 1.0f;
             sc.lobe[1].dir = -wo;
             sc.lobe[1].weight = trans * (1.0f - F);
             sc.lobe[1].transmit = 1;
+            sc.lobe[1].eta2 = 1.0f;  /* straight through the slab: no change of medium */
             sc.count = F < 1.0f ? 2 : 1;
             return sc;
         }
         sc.lobe[0].dir = reflect_dir(wo, n);
         sc.lobe[0].weight = spec * F;
         sc.lobe[0].transmit = 0;
+        sc.lobe[0].eta2 = 1.0f;
         sc.count = 1;
         if (F < 1.0f) {
             float scale = radiance_mode ? 1.0f / (eta * eta) : 1.0f;
             sc.lobe[1].dir = refract_dir(wo, n, eta, cos_t);
             sc.lobe[1].weight = trans * ((1.0f - F) * scale);
             sc.lobe[1].transmit = 1;
+            sc.lobe[1].eta2 = 1.0f / scale;
             sc.count = 2;
         }
         return sc;
@@ -107,6 +114,7 @@ CS_INLINE Scattering material_scatter(Material m, Surface s, float3 wo, int radi
             sc.lobe[sc.count].dir = reflect_dir(wo, n);
             sc.lobe[sc.count].weight = rs;
             sc.lobe[sc.count].transmit = 0;
+            sc.lobe[sc.count].eta2 = 1.0f;
             sc.count++;
         }
         if (!f3_is_black(rt)) {
@@ -119,10 +127,12 @@ CS_INLINE Scattering material_scatter(Material m, Surface s, float3 wo, int radi
                 sc.lobe[sc.count].dir = reflect_dir(wo, n);
                 sc.lobe[sc.count].weight = rt;
                 sc.lobe[sc.count].transmit = 0;
+                sc.lobe[sc.count].eta2 = 1.0f;
             } else {
                 sc.lobe[sc.count].dir = refract_dir(wo, n, eta, cos_t);
                 sc.lobe[sc.count].weight = rt * scale;
                 sc.lobe[sc.count].transmit = 1;
+                sc.lobe[sc.count].eta2 = 1.0f / scale;
             }
             sc.count++;
         }

@@ -29,6 +29,10 @@ CS_INLINE float area_light_pdf(SceneRefs sr, SceneInfo info, int prim, float3 p,
 CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream rs, uint32_t *rays,
                                int max_depth, int rr_depth, uint32_t nan_period) {
     float3 L = f3s(0.0f), beta = f3s(1.0f);
+    /* the product of (eta_t / eta_i)^2 over the refractions so far: radiance is scaled down
+       entering glass and back up leaving it, and Russian roulette on beta alone would end
+       paths inside glass that carry their full weight out (Mitsuba's rule: throughput x eta^2) */
+    float eta2 = 1.0f;
     int specular = 1;
     float prev_pdf = 0.0f;
     float3 prev_p = ray.o;
@@ -94,6 +98,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
         } else {
             wi = sc.lobe[lobe].dir;
             beta *= sc.lobe[lobe].weight * (1.0f / lobe_prob);
+            eta2 *= sc.lobe[lobe].eta2;
             specular = 1;
         }
         if (nan_period > 0u && depth == 1 && rs.key % nan_period == 0u) beta *= cs_as_float(0x7fc00000u);
@@ -101,7 +106,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
         prev_p = s.p;
         ray = spawn_ray(s, wi);
         if (depth >= rr_depth) {
-            float q = f_min(f3_max_component(beta), 0.95f);
+            float q = f_min(f3_max_component(beta) * eta2, 0.95f);
             if (rng_bounce(rs, b, DIM_RR) >= q) break;
             beta *= 1.0f / q;
         }

@@ -198,6 +198,10 @@ public:
     std::unique_ptr<Program> build(const BuildOptions& options) override {
         std::string source = kernel_program_source(Dialect::OpenCL);
         std::string flags = "-cl-std=CL1.2";
+        // On a CPU, float denormals cost about a hundred cycles an operation: flushing them to zero
+        // made the path tracer 1.56 times faster on PoCL (docs/benchmarks.md). GPUs handle them at
+        // full speed, and CUDA keeps its default, so they keep IEEE denormals.
+        if (!ref_.info.is_gpu) flags += " -cl-denorms-are-zero";
         for (const auto& d : options.defines) flags += " -D" + d;
         KernelCache cache(options.cache_dir);
         std::string key = content_hash("opencl\n" + source + "\n" + flags + "\n" + ref_.info.platform + "\n" +

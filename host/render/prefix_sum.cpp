@@ -15,9 +15,11 @@ void PrefixSum::warm_up() {
     Buffer& b = *scratch_total_;
     sums_->set_buffer(0, b); sums_->set_buffer(1, b); sums_->set_u32(2, 0u);
     sums_->launch(1);
+    sums_->launch(kWarmUpLargeGrid);  // both of PoCL's work-group functions (stage.h)
     apply_->set_buffer(0, b); apply_->set_buffer(1, b); apply_->set_buffer(2, b); apply_->set_u32(3, 0u);
     apply_->set_u32(4, 0u); apply_->set_buffer(5, b);
     apply_->launch(1);
+    apply_->launch(kWarmUpLargeGrid);
     serial_->set_buffer(0, b); serial_->set_u32(1, 0u); serial_->set_buffer(2, b);
     serial_->launch(1);
     for (const char* k : {"scan_chunk_sums", "scan_chunk_apply", "scan_serial"}) record_launch(program_, k, true);

@@ -24,7 +24,11 @@ Stage::Stage(Program& program, const std::string& entry_point)
 void Stage::warm_up() {
     kernel_->set_u32(next_, 0u);
     kernel_->set_u32(next_ + 1, 0u);
-    kernel_->launch(1);  // one work-group, every thread past the (empty) range
+    // every thread past the (empty) range, in one work-group and in many: PoCL compiles a
+    // "small grid" work-group function and a generic one, chosen by the launch's size, and a
+    // first large launch otherwise compiled in the first frame (0.8 s of a 512^2 render)
+    kernel_->launch(1);
+    kernel_->launch(kWarmUpLargeGrid);
     record_launch(program_, name_, true);
 }
 

@@ -31,8 +31,8 @@ public:
     // Runs items [offset, offset + count).
     void launch(size_t count, size_t offset = 0);
     uint64_t launches() const { return launches_; }
-    // One launch over no item: the device compiles what it compiles at a kernel's first launch
-    // (PoCL its work-group function) now, in prepare(), not inside the first timed frame.
+    // Launches over no item: the device compiles what it compiles at a kernel's first launch
+    // (PoCL its work-group functions) now, in prepare(), not inside the first timed frame.
     void warm_up();
 
 private:
@@ -42,6 +42,9 @@ private:
     int next_ = 0;
     uint64_t launches_ = 0;
 };
+
+// A launch this large gets PoCL's generic (not "small grid") work-group function.
+constexpr size_t kWarmUpLargeGrid = size_t(1) << 20;
 
 // Which kernels of which program have been launched, and how many launched before any warm-up:
 // the test that prepare() warms up every kernel a render uses reads it.
