@@ -7,6 +7,7 @@
 
 #include "common/prelude_cpp.h"
 #include "render/metrics.h"
+#include "app/overlay_text.h"
 #include "cl/features.h"
 #include "cl/math.h"
 #include "cl/types.h"
@@ -228,4 +229,27 @@ TEST_CASE("compare's metrics: PSNR's peak is the reference's maximum unless give
     for (int y = 10 + 12; y < wide.height; ++y)
         for (int px = 0; px < wide.width; ++px) white += wide.rgb[3 * ((size_t)y * wide.width + px)] == 1.0f;
     CHECK(white > 100);  // the values and the caption
+}
+
+TEST_CASE("the preview's overlay: lines wrap to the window; frames/s stays right when frames are slow", "[unit]") {
+    auto chars = [](const std::string& s) { return (double)s.size(); };  // one unit a character
+    auto lines = caustic::wrap_words("cornell-spheres path opencl / pthread-skylake-avx512-Intel(R) Xeon(R) Processor", 30, chars);
+    REQUIRE(lines.size() == 3);
+    for (const auto& l : lines) CHECK((l.size() <= 30 || l.find(' ') == std::string::npos));
+    CHECK(lines[0] == "cornell-spheres path opencl /");
+    CHECK(caustic::wrap_words("short", 30, chars) == std::vector<std::string>{"short"});
+    CHECK(caustic::wrap_words("", 30, chars) == std::vector<std::string>{""});
+    // frames of 2 s: never 0 between them, about 0.5 frames/s once they come
+    using namespace std::chrono;
+    auto t0 = caustic::FrameRate::Clock::time_point{};
+    caustic::FrameRate fr(t0);
+    CHECK(fr.update(10, t0 + milliseconds(1000), false) == Approx(10.0));  // 10 fast frames in 1 s
+    double seen_min = 1e9;
+    for (int ms = 1100; ms <= 5000; ms += 100) {
+        uint64_t frames = 10 + (ms - 1000) / 2000;  // then one frame every 2 s
+        double fps = fr.update(frames, t0 + milliseconds(ms), false);
+        seen_min = std::min(seen_min, fps);
+        if (ms == 3000 || ms == 5000) CHECK(fps == Approx(0.5));
+    }
+    CHECK(seen_min > 0.4);  // at most one frame over the time waited, never 0
 }

@@ -1,5 +1,7 @@
 #include "gl_view.h"
 
+#include "app/overlay_text.h"
+
 #include <epoxy/gl.h>
 
 #include <stdexcept>
@@ -94,30 +96,12 @@ void GlView::set_image(const Image& img, double ev) {
     tex_h_ = img.height;
 }
 
-// Breaks text at spaces into lines no wider than max_px at the given scale (a long device name
-// ran past the window's edge); a single word wider than that stays whole.
+// The overlay's lines wrapped to max_px at the given text scale (app/overlay_text.h).
 static std::vector<std::string> wrap_text(const std::string& text, float max_px, float scale) {
-    std::vector<std::string> out;
-    std::string line, word;
-    auto width = [&](std::string s) { return stb_easy_font_width(s.data()) * scale; };
-    auto flush = [&] {
-        if (word.empty()) return;
-        std::string joined = line.empty() ? word : line + " " + word;
-        if (!line.empty() && width(joined) > max_px) {
-            out.push_back(line);
-            line = word;
-        } else {
-            line = joined;
-        }
-        word.clear();
-    };
-    for (char c : text) {
-        if (c == ' ') { flush(); if (line.empty()) continue; }
-        else word += c;
-    }
-    flush();
-    if (!line.empty() || out.empty()) out.push_back(line);
-    return out;
+    return wrap_words(text, max_px, [scale](const std::string& s) {
+        std::string t = s;
+        return (double)stb_easy_font_width(t.data()) * scale;
+    });
 }
 
 void GlView::draw(int fbw, int fbh, const std::vector<std::string>& lines, const std::string& centre, float ui_scale) {

@@ -14,6 +14,7 @@
 #include "render/error_log.h"
 #include "app/render_flags.h"
 #include "gl_view.h"
+#include "app/overlay_text.h"
 #include "render_worker.h"
 #include "common/input_error.h"
 #include <stb_image_write.h>
@@ -182,9 +183,7 @@ int main(int argc, char** argv) {
 
         PublishedFrame frame;
         auto last = std::chrono::steady_clock::now();
-        double fps = 0;
-        uint64_t last_iterations = 0;
-        auto fps_clock = last;
+        FrameRate frame_rate(last);
         while (!glfwWindowShouldClose(window)) {
             if (screenshot.empty()) glfwWaitEventsTimeout(0.03);
             else glfwPollEvents();
@@ -201,16 +200,7 @@ int main(int argc, char** argv) {
                 if (frame.ready) view.set_image(frame.image, vs.exposure);
                 vs.exposure_changed = false;
             }
-            // frames/s over at least 0.5 s of new frames; while none comes (a frame over 0.5 s, or
-            // an idle preview), the rate is at most one frame over the time waited so far
-            double since = std::chrono::duration<double>(now - fps_clock).count();
-            if (frame.iterations != last_iterations && since > 0.5) {
-                fps = (frame.iterations - last_iterations) / since;
-                last_iterations = frame.iterations;
-                fps_clock = now;
-            } else if (frame.iterations == last_iterations && since > 0.5 && !frame.done) {
-                fps = std::min(fps, 1.0 / since);
-            }
+            double fps = frame_rate.update(frame.iterations, now, frame.done);
             std::vector<std::string> lines;
             if (vs.stats) {
                 lines.push_back(pr.scene.name + "  " + frame.algo + "  " + frame.device);
