@@ -28,6 +28,8 @@
 #include "photon/hit_point.h"
 #include "integrators/direct.h"
 #include "integrators/whitted.h"
+#include "integrators/gather_sampling.h"
+#include "integrators/final_gather.h"
 #include "integrators/path.h"
 #include "integrators/ptracer.h"
 
@@ -124,6 +126,48 @@ CS_KERNEL hit_point_estimate(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const ui
     float4 o = out[id];
     int ok = f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f;
     out[id] = ok ? f4(f3(o) + L, o.w) : f4(f3s(0.0f), 1.0f);
+}
+
+/* pm_accurate and fg1, stage 2: at each hit point of pixel id, the caustic map's estimate (with
+   use_caustic) and final gathering's indirect light (GATHER_MAP from the global map, or
+   GATHER_DIRECT: one path-traced bounce), weighted by the path's throughput and added to out[id].
+   Items: pixels. */
+CS_KERNEL final_gather(SCENE_PARAMS, CS_GLOBAL const uint4 *g_pos, CS_GLOBAL const uint32_t *g_flux,
+                       CS_GLOBAL const uint32_t *g_cells, CS_GLOBAL const uint32_t *g_counters, CS_GLOBAL const KdNode *g_kd,
+                       CS_GLOBAL const PhotonMapInfo *g_info, CS_GLOBAL const uint4 *c_pos, CS_GLOBAL const uint32_t *c_flux,
+                       CS_GLOBAL const uint32_t *c_cells, CS_GLOBAL const uint32_t *c_counters, CS_GLOBAL const KdNode *c_kd,
+                       CS_GLOBAL const PhotonMapInfo *c_info, CS_GLOBAL const HitPoint *points,
+                       CS_GLOBAL const uint32_t *point_count, CS_GLOBAL float4 *out, CS_GLOBAL uint64_t *ray_count,
+                       uint32_t sample, uint32_t seed, uint32_t gather_rays, uint32_t sampling, uint32_t mode,
+                       uint32_t use_caustic, float min_dist, STAGE_RANGE) {
+    STAGE_ITEM(id);
+    uint32_t n = point_count[id];
+    if (n == 0u) return;
+    SceneInfo sc = *info;
+    SceneRefs sr = SCENE_REFS;
+    uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
+    PhotonMapRefs gm, cm;
+    gm.photon_pos = g_pos; gm.photon_flux = g_flux; gm.cell_start = g_cells; gm.counters = g_counters; gm.kd_nodes = g_kd;
+    gm.info = *g_info;
+    cm.photon_pos = c_pos; cm.photon_flux = c_flux; cm.cell_start = c_cells; cm.counters = c_counters; cm.kd_nodes = c_kd;
+    cm.info = *c_info;
+    /* the gather's own stream: independent of the eye pass's dimensions */
+    RngStream rs = rng_branch(rng_stream(seed, id, sample), 0x6a7u);
+    uint32_t rays = 0;
+    float3 L = f3s(0.0f);
+    for (uint32_t s = 0; s < n; ++s) {
+        HitPoint h = points[s * stride + id];
+        float3 l = final_gather_radiance(sr, sc, gm, h, gather_rays, sampling, mode, min_dist, rng_branch(rs, s + 1u), &rays);
+        if (use_caustic) {
+            uint32_t found;
+            l += photon_radiance(cm, hit_point_position(h), hit_point_normal(h), hit_point_albedo(h), &found);
+        }
+        L += hit_point_weight(h) * l;
+    }
+    float4 o = out[id];
+    int ok = f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f;
+    out[id] = ok ? f4(f3(o) + L, o.w) : f4(f3s(0.0f), 1.0f);
+    cs_atomic_add_u64(ray_count, (uint64_t)rays);
 }
 
 /* ---- ray-throughput benchmark stages (no shading) ---- */

@@ -61,7 +61,7 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
                 float3 E = direct_irradiance(sr, info, s, sc.n, brs, e.depth - 1, rays);
                 L += e.throughput * sc.diffuse * E * CS_INV_PI;
             }
-            if (diffuse_mode & DIFFUSE_HIT_POINTS) hit_point_store(sink, s.p, sc.n, e.throughput, sc.diffuse);
+            if (diffuse_mode & DIFFUSE_HIT_POINTS) hit_point_store(sink, s, sc.n, e.throughput, sc.diffuse);
         }
         for (int i = sc.count - 1; i >= 0; --i) {
             float3 t = e.throughput * sc.lobe[i].weight;

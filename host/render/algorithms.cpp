@@ -49,6 +49,29 @@ std::vector<ParamSpec> photon_map_params() {
     };
 }
 
+// What final gathering adds (pm_accurate, fg1).
+std::vector<ParamSpec> gather_params() {
+    return {
+        {"final_gather_rays", P::Int, "64", "gather rays per hit point (1..65536)"},
+        {"gather_sampling", P::Choice, "random", "gather directions: random (cosine), stratified (jittered grid, one random shift per gather), "
+         "linear (the same grid every time: biased, for comparison)", {"random", "stratified", "linear"}},
+    };
+}
+
+std::vector<ParamSpec> accurate_params() {
+    std::vector<ParamSpec> p = photon_map_params();
+    for (auto& g : gather_params()) p.push_back(g);
+    p.push_back({"caustic_photons", P::Int, "0", "photon paths of the caustic map (0: photon_count)"});
+    p.push_back({"gather_min_dist", P::Float, "0", "gather rays shorter than this use one path-traced bounce instead of the map (corners)"});
+    return p;
+}
+
+std::vector<ParamSpec> fg1_params() {
+    std::vector<ParamSpec> p = gather_params();
+    p.push_back({"max_hit_points_per_pixel", P::Int, "4", "diffuse hits of a pixel sample's specular tree kept for the gather (1..64)"});
+    return p;
+}
+
 std::vector<AlgorithmInfo> build_registry() {
     std::vector<AlgorithmInfo> r;
     auto camera = [](CameraIntegrator::Kind k) {
@@ -64,8 +87,10 @@ std::vector<AlgorithmInfo> build_registry() {
                  photon_map_params(), make_photon_map_integrator(PhotonMapMode::Global)});
     r.push_back({"pm_direct", {}, "direct light by ray tracing, indirect from the photon map", 8, '4', photon_map_params(),
                  make_photon_map_integrator(PhotonMapMode::Direct)});
-    r.push_back({"pm_accurate", {}, "caustic map + final gather (Jensen's accurate mode)", 8, '5', {}, nullptr});
-    r.push_back({"fg1", {}, "one-bounce path tracer compared with final gather", 8, '6', {}, nullptr});
+    r.push_back({"pm_accurate", {}, "direct light sampled, caustics from a caustic map, indirect light by final gathering (Jensen's accurate mode)",
+                 8, '5', accurate_params(), make_photon_map_integrator(PhotonMapMode::Accurate)});
+    r.push_back({"fg1", {}, "final gathering's rays as one path-traced bounce with next-event estimation (no photon map)", 8, '6',
+                 fg1_params(), make_photon_map_integrator(PhotonMapMode::OneBounce)});
     r.push_back({"ppm", {}, "progressive photon mapping", 8, '7', {}, nullptr});
     r.push_back({"sppm", {}, "stochastic progressive photon mapping", 8, '8', {}, nullptr});
     r.push_back({"pppm", {}, "probabilistic progressive photon mapping", 8, '9', {}, nullptr});

@@ -1,6 +1,10 @@
 #include "photon_map_integrator.h"
 
 #include "common/input_error.h"
+#include "cl/features.h"
+#include "cl/types.h"
+#include "cl/ray.h"
+#include "cl/surface.h"
 #include "cl/photon/hit_point.h"
 
 #include <algorithm>
@@ -22,6 +26,11 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mo
     // max_depth counts the segments of a whole path, the camera's included, as the path tracer
     // does: a photon stored at its (d+1)-th hit ends a path of d + 2 segments when seen directly
     if (ctx.settings.max_depth > 1) m.max_depth = std::min<uint32_t>(m.max_depth, (uint32_t)ctx.settings.max_depth - 1);
+    // pm_accurate reads its global map one bounce further from the eye (at the gather rays'
+    // hits), so its photons may have one hit fewer (without this the Cornell box came out 5%
+    // bright against a max_depth 8 reference: the light of 9-segment paths)
+    if (mode == PhotonMapMode::Accurate && ctx.settings.max_depth > 2)
+        m.max_depth = std::min<uint32_t>(m.max_depth, (uint32_t)ctx.settings.max_depth - 2);
     int cells = ctx.param_int("grid_cells");
     if (cells < 0) throw InputError("integrator", 0, "grid_cells must be 0 (auto) .. 512");
     m.grid_cells = (uint32_t)cells;
@@ -37,7 +46,7 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mo
     m.ellipsoid = (float)ctx.param_float("ellipsoid");
     if (m.filter == FILTER_CONE && m.cone_k < 1.0f) throw InputError("integrator", 0, "cone_k must be at least 1");
     m.trace_flags = 0;
-    if (mode == PhotonMapMode::Global) m.trace_flags |= TRACE_STORE_DIRECT;
+    if (mode == PhotonMapMode::Global || mode == PhotonMapMode::Accurate) m.trace_flags |= TRACE_STORE_DIRECT;
     if (ctx.param_choice("store") == 1) m.trace_flags |= TRACE_STORE_ABSORBED;
     if (ctx.param_choice("photon_sampling") == 1) m.trace_flags |= TRACE_LINEAR_SAMPLING;
     m.map_flags = 0;
@@ -66,6 +75,16 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mo
     return m;
 }
 
+PhotonMapSettings caustic_map_settings(const RenderContext& ctx) {
+    PhotonMapSettings m = photon_map_settings(ctx, PhotonMapMode::Direct);
+    int n = ctx.param_int("caustic_photons");
+    if (n < 0) throw InputError("integrator", 0, "caustic_photons must not be negative");
+    if (n > 0) m.paths = (uint32_t)n;
+    m.trace_flags = (m.trace_flags & ~TRACE_STORE_DIRECT) | TRACE_CAUSTIC_ONLY;
+    m.seed = ctx.settings.seed ^ 0x5bd1e995u;  // its own photons, not the global map's first ones
+    return m;
+}
+
 std::function<std::unique_ptr<Integrator>(RenderContext&)> make_photon_map_integrator(PhotonMapMode mode) {
     return [mode](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PhotonMapIntegrator>(ctx, mode); };
 }
@@ -74,14 +93,20 @@ void PhotonMapIntegrator::prepare() {
     const auto& s = ctx_.settings;
     // the candidate heap's size is a compile-time bound
     std::vector<std::string> defines = ctx_.defines();
-    defines.push_back("KNN_MAX_K=" + std::to_string(knn_max_k(ctx_)));
+    defines.push_back("KNN_MAX_K=" + std::to_string(mode_ == PhotonMapMode::OneBounce ? 1 : knn_max_k(ctx_)));
     // the eye's specular stack sized to max_depth (max_depth + 2 entries suffice): less private
     // memory for eye_hit_points than the 26 entries of an unbounded depth
     if (s.max_depth >= 1 && s.max_depth < 24) defines.push_back("WHITTED_STACK=" + std::to_string(s.max_depth + 2));
     Program& prog = ctx_.programs.get(defines);
-    map_ = std::make_unique<PhotonMap>(ctx_, prog, photon_map_settings(ctx_, mode_));
-    sampler_ = std::make_unique<PixelSampler>(ctx_, prog);
     program_ = &prog;
+    if (mode_ != PhotonMapMode::OneBounce) map_ = std::make_unique<PhotonMap>(ctx_, prog, photon_map_settings(ctx_, mode_));
+    // the caustic map only where something is specular (FEATURE_* of the scene)
+    const uint32_t specular = FEATURE_DIELECTRIC | FEATURE_CONDUCTOR | FEATURE_MIXTURE;
+    if (mode_ == PhotonMapMode::Accurate && (ctx_.gpu.features & specular))
+        caustic_ = std::make_unique<PhotonMap>(ctx_, prog, caustic_map_settings(ctx_));
+    no_map_ = ctx_.device.alloc(sizeof(PhotonMapInfo));
+    ctx_.device.fill_zero(*no_map_);
+    sampler_ = std::make_unique<PixelSampler>(ctx_, prog);
     int slots = ctx_.param_int("max_hit_points_per_pixel");
     if (slots < 1 || slots > 64) throw InputError("integrator", 0, "max_hit_points_per_pixel must be 1 .. 64");
     size_t pixels = (size_t)s.width * s.height;
@@ -105,23 +130,50 @@ void PhotonMapIntegrator::prepare() {
     eye_.warm_up();
     bind_estimate();
 
-    map_->add_build_steps(build_);
+    if (map_) map_->add_build_steps(build_);
+    if (caustic_) caustic_->add_build_steps(build_);
     gather_pass_.add("eye_hit_points", [this] { sampler_->begin_chunk(); return true; });
-    gather_pass_.add("hit_point_estimate", [this] {
+    gather_pass_.add(gathers() ? "final_gather" : "hit_point_estimate", [this] {
+        if (gather_sample_slot_ >= 0) estimate_.set_u32(gather_sample_slot_, (uint32_t)sampler_->film().samples_per_pixel());
         estimate_.launch((size_t)ctx_.settings.width * ctx_.settings.height);
         sampler_->end_chunk();
         return true;
     });
 }
 
-// The estimate stage reads the map's buffers: bound again whenever the map reallocates them.
+// The estimate stage reads the maps' buffers: bound again whenever a map reallocates them.
 void PhotonMapIntegrator::bind_estimate() {
-    estimate_ = Stage(*program_, "hit_point_estimate");
-    estimate_.buffer(ctx_.dscene.info());
-    map_->bind_lookup(estimate_);
+    if (!gathers()) {
+        estimate_ = Stage(*program_, "hit_point_estimate");
+        estimate_.buffer(ctx_.dscene.info());
+        map_->bind_lookup(estimate_);
+        estimate_.buffer(*hit_points_);
+        estimate_.buffer(*point_count_);
+        estimate_.buffer(sampler_->film().sums());
+        estimate_.warm_up();
+        return;
+    }
+    estimate_ = Stage(*program_, "final_gather");
+    estimate_.scene(ctx_.dscene);
+    for (PhotonMap* m : {map_.get(), caustic_.get()}) {
+        if (m) m->bind_lookup(estimate_);
+        else for (int i = 0; i < 6; ++i) estimate_.buffer(*no_map_);
+    }
     estimate_.buffer(*hit_points_);
     estimate_.buffer(*point_count_);
     estimate_.buffer(sampler_->film().sums());
+    estimate_.buffer(sampler_->ray_counter());
+    gather_sample_slot_ = estimate_.u32(0);
+    estimate_.u32(ctx_.settings.seed);
+    int rays = ctx_.param_int("final_gather_rays");
+    if (rays < 1 || rays > 65536) throw InputError("integrator", 0, "final_gather_rays must be 1 .. 65536");
+    estimate_.u32((uint32_t)rays);
+    estimate_.u32((uint32_t)ctx_.param_choice("gather_sampling"));  // random, stratified, linear: GATHER_* order
+    estimate_.u32(mode_ == PhotonMapMode::Accurate ? 0u : 1u);      // GATHER_MAP, GATHER_DIRECT
+    estimate_.u32(caustic_ ? 1u : 0u);
+    float min_dist = mode_ == PhotonMapMode::Accurate ? (float)ctx_.param_float("gather_min_dist") : 0.0f;
+    if (!(min_dist >= 0.0f)) throw InputError("integrator", 0, "gather_min_dist must not be negative");
+    estimate_.f32(min_dist);
     estimate_.warm_up();
 }
 
@@ -133,9 +185,20 @@ bool PhotonMapIntegrator::iterate() {
         // per frame) and build again with room for all of them or a grid fitted to them
         if (map_built_ && !capacity_checked_) {
             capacity_checked_ = true;
-            PhotonMap::Refit refit = map_->refit_after_first_build();
-            if (refit != PhotonMap::Refit::None) bind_estimate();
-            if (refit == PhotonMap::Refit::Retrace) map_built_ = false;
+            bool rebind = false, retrace = false;
+            for (PhotonMap* m : {map_.get(), caustic_.get()}) {
+                if (!m) continue;
+                PhotonMap::Refit refit = m->refit_after_first_build();
+                rebind |= refit != PhotonMap::Refit::None;
+                retrace |= refit == PhotonMap::Refit::Retrace;
+            }
+            if (rebind) bind_estimate();
+            if (retrace) {
+                // both maps again (a refit map starts over; the other one is rebuilt the same)
+                for (PhotonMap* m : {map_.get(), caustic_.get()}) if (m) m->reset();
+                build_.rewind();
+                map_built_ = false;
+            }
         }
     } else {
         gather_pass_.run_next();
@@ -147,7 +210,7 @@ void PhotonMapIntegrator::reset(ResetScope scope) {
     sampler_->reset();
     gather_pass_.rewind();
     if (scope == ResetScope::Scene) {
-        map_->reset();
+        for (PhotonMap* m : {map_.get(), caustic_.get()}) if (m) m->reset();
         build_.rewind();
         map_built_ = false;
     }
@@ -157,35 +220,49 @@ Progress PhotonMapIntegrator::progress() const {
     Progress p;
     p.stage = map_built_ ? gather_pass_.current() : build_.current();
     sampler_->fill_progress(p);
-    p.photons = map_->paths_traced();
+    p.photons = map_ ? map_->paths_traced() : 0;
     if (!map_built_) p.fraction = 0;
     return p;
 }
 
-std::vector<std::string> PhotonMapIntegrator::summary() const {
-    std::vector<std::string> out;
-    PhotonMapStats st = map_->stats();
-    const PhotonMapInfo& g = map_->info();
+namespace {
+
+// The summary lines of one map.
+void describe_map(const char* what, const PhotonMap& map, std::vector<std::string>& out) {
+    PhotonMapStats st = map.stats();
+    const PhotonMapInfo& g = map.info();
     const char* structure = (g.flags & MAP_BRUTE) ? "brute force" : (g.flags & MAP_KDTREE) ? "KD-tree"
                             : (g.flags & MAP_HASHGRID) ? "hash grid" : "uniform grid";
     std::string grid = (g.flags & MAP_HASHGRID) ? std::to_string(g.num_cells) + " buckets"
                                                  : std::to_string(g.dim_x) + "x" + std::to_string(g.dim_y) + "x" + std::to_string(g.dim_z) + " cells";
-    out.push_back("photon map: " + std::to_string(map_->paths_traced()) + " paths, " + std::to_string(st.stored) + " photons stored (" +
-                  structure + ", " + grid + "), " + std::to_string(st.rays) + " photon rays, k " + std::to_string(g.k) +
-                  ", max radius " + std::to_string(std::sqrt(g.max_radius2)));
+    out.push_back(std::string(what) + ": " + std::to_string(map.paths_traced()) + " paths, " + std::to_string(st.stored) +
+                  " photons stored (" + structure + ", " + grid + "), " + std::to_string(st.rays) + " photon rays, k " +
+                  std::to_string(g.k) + ", max radius " + std::to_string(std::sqrt(g.max_radius2)));
     if (g.flags & MAP_KDTREE) {
-        const KdTreeStats& kd = map_->kd_stats();
+        const KdTreeStats& kd = map.kd_stats();
         out.push_back("KD-tree: " + std::to_string(kd.nodes) + " nodes, " + std::to_string(kd.leaves) + " leaves, depth " +
                       std::to_string(kd.max_depth) + " (mean leaf depth " + std::to_string(kd.mean_leaf_depth) + ")");
     }
+    if (st.overflow) out.push_back("warning: " + std::to_string(st.overflow) + " photons did not fit the " + what + "'s capacity of " +
+                                   std::to_string(map.capacity()) + " and were dropped");
+    for (const auto& n : map.emission().notes) out.push_back("warning: " + n);
+}
+
+}  // namespace
+
+std::vector<std::string> PhotonMapIntegrator::summary() const {
+    std::vector<std::string> out;
+    if (map_) describe_map(mode_ == PhotonMapMode::Accurate ? "global photon map" : "photon map", *map_, out);
+    if (caustic_) describe_map("caustic photon map", *caustic_, out);
+    else if (mode_ == PhotonMapMode::Accurate) out.push_back("caustic photon map: none (nothing in the scene is specular)");
+    if (gathers())
+        out.push_back("final gather: " + std::to_string(ctx_.param_int("final_gather_rays")) + " rays per hit point (" +
+                      (mode_ == PhotonMapMode::Accurate ? "global map at their hits" : "one path-traced bounce") + ")");
     uint32_t dropped = 0;
     ctx_.device.download(*dropped_, &dropped, sizeof dropped);
     if (dropped)
         out.push_back("note: " + std::to_string(dropped) + " diffuse hits of glass pixels exceeded max_hit_points_per_pixel (" +
                       std::to_string(ctx_.param_int("max_hit_points_per_pixel")) + ") and the least important were dropped");
-    if (st.overflow) out.push_back("warning: " + std::to_string(st.overflow) + " photons did not fit the map's capacity of " +
-                                   std::to_string(map_->capacity()) + " and were dropped");
-    for (const auto& n : map_->emission().notes) out.push_back("warning: " + n);
     return out;
 }
 

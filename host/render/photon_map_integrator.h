@@ -13,12 +13,18 @@
 
 namespace caustic {
 
-enum class PhotonMapMode { Global, Direct };
+// Global: pm. Direct: pm_direct. Accurate: pm_accurate (direct light sampled, caustics from the
+// caustic map, indirect light by final gathering on the global map). OneBounce: fg1 (final
+// gathering's rays, each a path-traced bounce with next-event estimation; no photon map).
+enum class PhotonMapMode { Global, Direct, Accurate, OneBounce };
 
 class PhotonMapIntegrator : public Integrator {
 public:
     PhotonMapIntegrator(RenderContext& ctx, PhotonMapMode mode) : ctx_(ctx), mode_(mode) {}
-    std::string name() const override { return mode_ == PhotonMapMode::Global ? "pm" : "pm_direct"; }
+    std::string name() const override {
+        return mode_ == PhotonMapMode::Global ? "pm" : mode_ == PhotonMapMode::Direct ? "pm_direct"
+             : mode_ == PhotonMapMode::Accurate ? "pm_accurate" : "fg1";
+    }
     void prepare() override;
     bool iterate() override;
     bool done() const override { return map_built_ && sampler_->done(); }
@@ -27,12 +33,16 @@ public:
     Progress progress() const override;
     uint64_t discarded_samples() const override { return sampler_->film().discarded(); }
     std::vector<std::string> summary() const override;
-    PhotonMap& photon_map() { return *map_; }
+    PhotonMap& photon_map() { return *map_; }  // not for fg1
+    PhotonMap* caustic_map() { return caustic_.get(); }  // pm_accurate in a scene with specular surfaces
 private:
     void bind_estimate();
     RenderContext& ctx_;
     PhotonMapMode mode_;
-    std::unique_ptr<PhotonMap> map_;
+    bool gathers() const { return mode_ == PhotonMapMode::Accurate || mode_ == PhotonMapMode::OneBounce; }
+    std::unique_ptr<PhotonMap> map_, caustic_;
+    std::unique_ptr<Buffer> no_map_;  // bound where a map is absent (never read there)
+    int gather_sample_slot_ = -1;
     std::unique_ptr<PixelSampler> sampler_;
     Program* program_ = nullptr;
     Stage eye_, estimate_;
@@ -43,6 +53,9 @@ private:
 
 // The registry's factory for pm / pm_direct.
 std::function<std::unique_ptr<Integrator>(RenderContext&)> make_photon_map_integrator(PhotonMapMode mode);
+
+// The caustic map of pm_accurate: only L S+ D photons, caustic_photons paths (0: photon_count).
+PhotonMapSettings caustic_map_settings(const RenderContext& ctx);
 
 // knn_max_k as compiled: the parameter, or k when it is 0.
 int knn_max_k(const RenderContext& ctx);

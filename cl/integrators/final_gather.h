@@ -1,0 +1,74 @@
+/* final_gather.h - indirect light at an eye hit point by final gathering (Jensen's accurate photon
+   mapping): gather_rays cosine-distributed rays from the hit point; each that meets an emitter or
+   leaves the scene adds nothing (direct light is sampled at the hit point itself); one that meets
+   a specular surface follows the specular chain (one lobe chosen by its albedo at each vertex) to
+   the next diffuse surface, where
+     GATHER_MAP     the global photon map's radiance estimate is read (pm_accurate), or, when the
+                    ray's first segment is shorter than min_dist (the corner fix), the direct light
+                    there by light sampling;
+     GATHER_DIRECT  the direct light there by light sampling (fg1: a one-bounce path tracer).
+   With cosine sampling f cos / pdf = albedo, so the indirect radiance is albedo x the mean of what
+   the rays bring back. Directions: random; stratified (cell centres of a near-square grid, moved
+   by one random toroidal shift per gather); linear (the same cell centres every time: the
+   source's fixed pattern, biased, for comparison only). */
+#ifndef CS_FINAL_GATHER_H
+#define CS_FINAL_GATHER_H
+
+#define GATHER_MAP 0u
+#define GATHER_DIRECT 1u
+
+/* GATHER_RANDOM, GATHER_STRATIFIED, GATHER_LINEAR and gather_sample: gather_sampling.h */
+
+/* specular vertices a gather ray follows at most before it gives up */
+#define GATHER_MAX_SPECULAR 8
+
+/* What one gather ray brings back (radiance towards the hit point). */
+CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs gmap, Ray ray, uint32_t mode,
+                                     float min_dist, RngStream rs, uint32_t *rays) {
+    float3 beta = f3s(1.0f);
+    for (int v = 0; v <= GATHER_MAX_SPECULAR; ++v) {
+        Hit h;
+        ++*rays;
+        if (!bvh_closest_hit(sr.nodes, sr.prims, ray, &h, 0)) return f3s(0.0f);
+        Surface s = surface_from_hit(sr.prims, sr.shapes, sr.normals, ray, h);
+        Shape sh = sr.shapes[s.shape];
+        float3 wo = -ray.d;
+        Material m = sr.materials[sh.material];
+        Scattering sc = material_scatter(m, s, wo, 1);
+        if (!f3_is_black(sc.diffuse)) {
+            if (mode == GATHER_MAP && !(v == 0 && h.t < min_dist)) {
+                uint32_t found;
+                return beta * photon_radiance(gmap, s.p, sc.n, sc.diffuse, &found);
+            }
+            RngStream ds = rng_branch(rs, 0x9e37u + (uint32_t)v);
+            return beta * sc.diffuse * direct_irradiance(sr, info, s, sc.n, ds, 1, rays) * CS_INV_PI;
+        }
+        if (sc.count == 0) return f3s(0.0f);
+        float prob;
+        int lobe = choose_lobe(sc, rng_uniform(rs, 2u + (uint32_t)v), &prob);
+        if (lobe < 0 || !(prob > 0.0f)) return f3s(0.0f);
+        beta *= sc.lobe[lobe].weight * (1.0f / prob);
+        ray = spawn_ray(s, sc.lobe[lobe].dir);
+    }
+    return f3s(0.0f);
+}
+
+/* The indirect radiance at hit point hp from gather_rays rays (the albedo applied). */
+CS_INLINE float3 final_gather_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs gmap, HitPoint hp, uint32_t gather_rays,
+                                       uint32_t sampling, uint32_t mode, float min_dist, RngStream rs, uint32_t *rays) {
+    float3 n = hit_point_normal(hp), ng = f3(hp.ng_err);
+    float side = dot(n, ng) >= 0.0f ? 1.0f : -1.0f;
+    float3 sum = f3s(0.0f);
+    for (uint32_t j = 0; j < gather_rays; ++j) {
+        float u1, u2;
+        gather_sample(j, gather_rays, sampling, rs, &u1, &u2);
+        float3 lv = sample_cosine_hemisphere(u1, u2);
+        float3 wi = to_world_frame(lv, n);
+        if (side * dot(ng, wi) <= 0.0f || lv.z <= 0.0f) continue; /* below the geometric surface */
+        RngStream gs = rng_branch(rs, 0x10000u + j);
+        sum += gather_ray_radiance(sr, info, gmap, hit_point_ray(hp, wi), mode, min_dist, gs, rays);
+    }
+    return hit_point_albedo(hp) * sum * (1.0f / (float)(gather_rays > 0u ? gather_rays : 1u));
+}
+
+#endif

@@ -1,0 +1,182 @@
+// Final gathering: pm_accurate (direct light sampled, the caustic map at the eye's diffuse hits,
+// indirect light from gather rays reading the global map) and fg1 (the same gather rays, each a
+// path-traced bounce with next-event estimation), against the white furnace and the path tracer.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+
+#include "common/prelude_cpp.h"
+#include "render/image_io.h"
+#include "render/photon_map_integrator.h"
+#include "cl/photon/photon.h"
+#include "cl/math.h"
+#include "cl/rng.h"
+#include "cl/integrators/gather_sampling.h"
+#include "render/session.h"
+#include "test_support.h"
+
+using namespace caustic;
+
+namespace {
+
+RenderSettings gather_settings(const std::string& algo, int size, uint32_t spp, uint64_t photons, uint32_t rays,
+                               uint32_t seed = 1) {
+    RenderSettings s;
+    s.algo = algo;
+    s.width = size;
+    s.height = size;
+    s.spp = spp;
+    s.photons = photons;
+    s.seed = seed;
+    s.max_depth = 8;
+    if (rays) s.params["final_gather_rays"] = std::to_string(rays);
+    return s;
+}
+
+// Mean of img over mean of ref where the reference is below 1: without the lamp and its edge,
+// whose pixels' jittered coverage at a few samples per pixel moves the whole image's mean by
+// percents.
+double mean_ratio_without_lamp(const Image& img, const Image& ref) {
+    double a = 0, b = 0;
+    for (size_t p = 0; p < (size_t)ref.width * ref.height; ++p) {
+        if (ref.rgb[3 * p] + ref.rgb[3 * p + 1] + ref.rgb[3 * p + 2] > 3.0f) continue;
+        for (int c = 0; c < 3; ++c) { a += img.rgb[3 * p + c]; b += ref.rgb[3 * p + c]; }
+    }
+    return b > 0 ? a / b : 0;
+}
+
+double average(const Image& img) {
+    double t = 0;
+    for (float v : img.rgb) t += v;
+    return t / img.rgb.size();
+}
+
+}  // namespace
+
+TEST_CASE("fg1 equals the path tracer with one indirect bounce (max_depth 3) on cornell-box", "[photon][render]") {
+    // the same light transport: emission, direct light at the eye's hit and one bounce with
+    // next-event estimation; fg1 samples the light only (no MIS), so the lamp's edges give it
+    // heavy tails: stratified gathers and a 2% bound on the mean (measured: 0.6% low at 64^2)
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    RenderSettings p = gather_settings("path", 32, 256, 0, 0);
+    p.max_depth = 3;
+    Image path = render_image(test_device(), s, p);
+    RenderSettings g = gather_settings("fg1", 32, 16, 0, 64);
+    g.params["gather_sampling"] = "stratified";
+    Image fg1 = render_image(test_device(), s, g);
+    INFO("path (max_depth 3) mean " << average(path) << ", fg1 mean " << average(fg1));
+    CHECK(average(fg1) == Approx(average(path)).epsilon(0.02));
+}
+
+TEST_CASE("pm_accurate gives L = 1 in the white furnace", "[photon][render]") {
+    Scene s = test_scene(16, 16, {0, 0, 0}, {0, 0, -1}, 70);
+    int m = add_diffuse(s, glm::vec3(0.8f));
+    add_sphere(s, {0, 0, 0}, 1.0, m);
+    last_shape(s).flip_normals = true;
+    last_shape(s).emitter = true;
+    last_shape(s).radiance = glm::vec3(0.2f);
+    RenderSettings rs = gather_settings("pm_accurate", 16, 2, 100000, 64);
+    rs.max_depth = -1;
+    Image img = render_image(test_device(), s, rs);
+    INFO("mean " << average(img));
+    CHECK(average(img) == Approx(1.0).epsilon(0.02));
+}
+
+TEST_CASE("pm_accurate is closer to the path tracer's cornell-box than pm with the same photons", "[photon][render]") {
+    // the final gather moves the photon map's blur one bounce away from the eye (measured at
+    // 64^2, 4 spp, 100,000 photons: relMSE 0.0078 against pm's 0.0116)
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    Image ref = read_image(test_source_dir() + "/scenes/refs/cornell-box-64.exr");
+    RefError pm = reference_error(render_image(test_device(), s, gather_settings("pm", 64, 4, 100000, 0)), ref);
+    RenderSettings a = gather_settings("pm_accurate", 64, 4, 100000, 32);
+    Image img = render_image(test_device(), s, a);
+    RefError acc = reference_error(img, ref);
+    double ratio = mean_ratio_without_lamp(img, ref);
+    INFO("relMSE pm " << pm.relmse << ", pm_accurate " << acc.relmse << "; mean ratio without the lamp " << ratio);
+    CHECK(acc.relmse < 0.8 * pm.relmse);
+    // measured 0.997 (1.004 before its photons were held to max_depth - 2 hits: 9-segment light)
+    CHECK(ratio == Approx(1.0).epsilon(0.015));
+}
+
+TEST_CASE("pm_accurate builds a caustic map only where something is specular, and it holds the caustic", "[photon][render]") {
+    RenderSettings rs = gather_settings("pm_accurate", 16, 1, 20000, 4);
+    {
+        RenderSession box(test_device(), load_scene(test_source_dir() + "/scenes/cornell-box.xml"), rs, "");
+        box.prepare();
+        while (box.integrator().iterate()) {}
+        bool none = false;
+        for (const auto& l : box.integrator().summary()) none |= l.find("caustic photon map: none") != std::string::npos;
+        CHECK(none);
+    }
+    RenderSession spheres(test_device(), load_scene(test_source_dir() + "/scenes/cornell-spheres.xml"), rs, "");
+    spheres.prepare();
+    while (spheres.integrator().iterate()) {}
+    auto& integ = dynamic_cast<PhotonMapIntegrator&>(spheres.integrator());
+    REQUIRE(integ.caustic_map() != nullptr);
+    auto photons = integ.caustic_map()->download_photons();
+    REQUIRE(photons.size() > 100);
+    for (const auto& p : photons) CHECK((p.dir_flags & PHOTON_CAUSTIC) != 0u);
+}
+
+TEST_CASE("the gather's direction sampling: stratified covers every cell once, linear repeats itself", "[photon][unit]") {
+    const uint32_t n = 16, cols = 4;
+    RngStream a = rng_stream(1, 7, 0), b = rng_stream(2, 7, 0);
+    for (uint32_t sampling : {GATHER_STRATIFIED, GATHER_LINEAR}) {
+        std::vector<int> cells(n, 0);
+        bool same = true;
+        for (uint32_t j = 0; j < n; ++j) {
+            float u1, u2, v1, v2;
+            gather_sample(j, n, sampling, a, &u1, &u2);
+            gather_sample(j, n, sampling, b, &v1, &v2);
+            REQUIRE((u1 >= 0.0f && u1 < 1.0f && u2 >= 0.0f && u2 < 1.0f));
+            ++cells[(int)(u2 * cols) * cols + (int)(u1 * cols)];
+            same &= u1 == v1 && u2 == v2;
+        }
+        for (int c : cells) CHECK(c == 1);            // one point in each of the 4x4 cells
+        CHECK(same == (sampling == GATHER_LINEAR));    // only the stratified pattern moves with the gather
+    }
+    // random: independent uniform points, different for different gathers
+    double mean = 0;
+    float first_a, first_b, dummy;
+    gather_sample(0, n, GATHER_RANDOM, a, &first_a, &dummy);
+    gather_sample(0, n, GATHER_RANDOM, b, &first_b, &dummy);
+    CHECK(first_a != first_b);
+    for (uint32_t j = 0; j < 4096; ++j) {
+        float u1, u2;
+        gather_sample(j, 4096, GATHER_RANDOM, a, &u1, &u2);
+        mean += (u1 + u2) / 2.0;
+    }
+    CHECK(mean / 4096 == Approx(0.5).margin(0.01));
+}
+
+TEST_CASE("stratified gathers are less noisy than random ones", "[photon][render]") {
+    // fg1 on cornell-box's ceiling, which the lamp does not light: all of its light comes through
+    // the gather, so the gather's directions are most of its noise there
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    RenderSettings p = gather_settings("path", 32, 1024, 0, 0, 11);
+    p.max_depth = 3;  // fg1's light transport
+    Image path = render_image(test_device(), s, p);
+    auto ceiling_relmse = [&](const Image& img) {
+        double e = 0;
+        size_t n = 0;
+        for (int y = 0; y < 6; ++y)
+            for (int x = 4; x < 28; ++x)
+                for (int c = 0; c < 3; ++c) {
+                    size_t i = 3 * ((size_t)y * img.width + x) + c;
+                    if (path.rgb[3 * ((size_t)y * img.width + x) + 1] > 0.5f) continue;  // the lamp (and its jittered edge)
+                    double d = img.rgb[i] - path.rgb[i], r = path.rgb[i];
+                    e += d * d / (r * r + 0.01);
+                    ++n;
+                }
+        return e / n;
+    };
+    double err[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+        RenderSettings g = gather_settings("fg1", 32, 1, 0, 64, 3);
+        g.params["gather_sampling"] = k ? "stratified" : "random";
+        err[k] = ceiling_relmse(render_image(test_device(), s, g));
+    }
+    INFO("ceiling relMSE: random " << err[0] << ", stratified " << err[1]);
+    CHECK(err[1] < 0.8 * err[0]);
+}
