@@ -27,6 +27,8 @@ inline void add_render_options(CLI::App& app, RenderCommand& rc) {
     app.add_option("--reference", rc.reference, "reference .exr/.pfm for --error-log");
     app.add_option("--error-log", rc.error_log, "CSV of the error over time");
     app.add_option("--stats-json", rc.stats_json, "the end-of-run summary as JSON");
+    app.add_option("--debug-view", rc.debug_view,
+                   "write a debug view instead of the image: photons, density, structure (photon maps), voronoi (k = 2, cone filter)");
     app.add_option("--kernel-cache", rc.kernel_cache, "folder for compiled kernels, or off");
     app.add_flag("--quiet", rc.quiet, "no progress line (warnings still print)");
     app.add_flag("--no-warnings", rc.no_warnings, "do not print warnings");

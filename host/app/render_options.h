@@ -28,6 +28,7 @@ struct RenderCommand {
     uint32_t seed = 0;
     std::string reference, error_log, stats_json;
     std::string kernel_cache;
+    std::string debug_view;  // --debug-view NAME: the outputs get that view instead of the image
     bool quiet = false;
     bool no_warnings = false;
     bool all_features = false;

@@ -81,6 +81,16 @@ std::string json_escape(const std::string& s) {
 
 int run_render(const RenderCommand& cmd) {
     PreparedRender pr = prepare_render(cmd);
+    // voronoi: every photon's cell, by a two-photon estimate with the cone filter (the source's
+    // picture of a map); the other views come from the integrator after the render
+    const bool voronoi = cmd.debug_view == "voronoi";
+    if (voronoi) {
+        const AlgorithmInfo* a = find_algorithm(pr.settings.algo);
+        if (!a || !a->param("k")) throw InputError("--debug-view", 0, "voronoi needs a photon map algorithm (pm, pm_direct, pm_accurate), not " + pr.settings.algo);
+        pr.settings.params["k"] = "2";
+        pr.settings.params["knn_max_k"] = "2";
+        pr.settings.params["filter"] = "cone";
+    }
     Scene& scene = pr.scene;
     RenderSettings& settings = pr.settings;
     std::vector<std::string>& outputs = pr.outputs;
@@ -109,6 +119,18 @@ int run_render(const RenderCommand& cmd) {
     session.prepare();
 
     Integrator& integ = session.integrator();
+    int debug_index = 0;
+    if (!cmd.debug_view.empty() && !voronoi) {
+        std::vector<std::string> views = integ.debug_views();
+        auto it = std::find(views.begin(), views.end(), cmd.debug_view);
+        if (it == views.end() || it == views.begin()) {
+            std::string list;
+            for (size_t i = 1; i < views.size(); ++i) list += (list.empty() ? "" : ", ") + views[i];
+            throw InputError("--debug-view", 0, "'" + cmd.debug_view + "' is not a view of " + integ.name() +
+                                                    (list.empty() ? " (it has none but voronoi for photon maps)" : " (" + list + ", or voronoi)"));
+        }
+        debug_index = (int)(it - views.begin());
+    }
     auto t0 = std::chrono::steady_clock::now();
     if (cmd.time_limit > 0) session.set_deadline(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                           std::chrono::duration<double>(cmd.time_limit)));
@@ -136,7 +158,7 @@ int run_render(const RenderCommand& cmd) {
     if (g_interrupted && !cmd.quiet) std::cerr << "interrupted: writing what has accumulated\n";
 
     Progress p = integ.progress();
-    Image img = integ.image();
+    Image img = debug_index ? integ.debug_view(debug_index) : integ.image();
     std::map<std::string, std::string> meta = {
         {"caustic.algorithm", integ.name()},      {"caustic.spp", std::to_string(p.spp)},
         {"caustic.passes", std::to_string(p.passes)}, {"caustic.photons", std::to_string(p.photons)},

@@ -63,6 +63,7 @@ std::vector<ParamSpec> accurate_params() {
     for (auto& g : gather_params()) p.push_back(g);
     p.push_back({"caustic_photons", P::Int, "0", "photon paths of the caustic map (0: photon_count)"});
     p.push_back({"gather_min_dist", P::Float, "0", "gather rays shorter than this use one path-traced bounce instead of the map (corners)"});
+    p.push_back({"debug_map", P::Choice, "global", "the map the photons debug view draws", {"global", "caustic"}});
     return p;
 }
 

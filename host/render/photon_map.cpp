@@ -398,6 +398,12 @@ void PhotonMap::upload_photons(const std::vector<Photon>& ph) {
     ctx_.device.upload(*photon_flux_, flux.data(), flux.size() * sizeof(uint32_t));
 }
 
+std::vector<KdNode> PhotonMap::download_kd_nodes() const {
+    std::vector<KdNode> out(kd_stats_.nodes);
+    if (!out.empty()) ctx_.device.download(*kd_nodes_, out.data(), out.size() * sizeof(KdNode));
+    return out;
+}
+
 std::vector<uint32_t> PhotonMap::download_cell_start() const {
     std::vector<uint32_t> out((size_t)info_.num_cells + 1);
     ctx_.device.download(*cell_start_, out.data(), out.size() * sizeof(uint32_t));

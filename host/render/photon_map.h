@@ -89,6 +89,7 @@ public:
     // The stored photons in grid order (tests and the debug views).
     std::vector<Photon> download_photons() const;
     std::vector<uint32_t> download_cell_start() const;
+    std::vector<KdNode> download_kd_nodes() const;  // with MAP_KDTREE
     const KdTreeStats& kd_stats() const { return kd_stats_; }
 private:
     void allocate(uint32_t capacity);

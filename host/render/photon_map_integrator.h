@@ -16,6 +16,12 @@ namespace caustic {
 // Global: pm. Direct: pm_direct. Accurate: pm_accurate (direct light sampled, caustics from the
 // caustic map, indirect light by final gathering on the global map). OneBounce: fg1 (final
 // gathering's rays, each a path-traced bounce with next-event estimation; no photon map).
+// The first hit point of each pixel as the debug views read it (valid = the pixel had one).
+struct HitPointHost {
+    float3 p, n;
+    bool valid = false;
+};
+
 enum class PhotonMapMode { Global, Direct, Accurate, OneBounce };
 
 class PhotonMapIntegrator : public Integrator {
@@ -33,12 +39,19 @@ public:
     Progress progress() const override;
     uint64_t discarded_samples() const override { return sampler_->film().discarded(); }
     std::vector<std::string> summary() const override;
+    // image; with a photon map: photons (every stored photon of debug_map over the dimmed image),
+    // density (share of k found within max_radius at each pixel's first hit point), structure
+    // (the grid's cells or the KD-tree's leaves under each pixel, edges drawn, coloured by
+    // occupancy or depth). host/render/photon_debug_views.cpp.
+    std::vector<std::string> debug_views() const override;
+    Image debug_view(int index) override;
     PhotonMap& photon_map() { return *map_; }  // not for fg1
     PhotonMap* caustic_map() { return caustic_.get(); }  // pm_accurate in a scene with specular surfaces
 private:
     void bind_estimate();
     RenderContext& ctx_;
     PhotonMapMode mode_;
+    std::vector<HitPointHost> first_hit_points() const;
     bool gathers() const { return mode_ == PhotonMapMode::Accurate || mode_ == PhotonMapMode::OneBounce; }
     std::unique_ptr<PhotonMap> map_, caustic_;
     std::unique_ptr<Buffer> no_map_;  // bound where a map is absent (never read there)
