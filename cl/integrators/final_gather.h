@@ -53,20 +53,59 @@ CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs
     return f3s(0.0f);
 }
 
+/* The importance histogram of hit point hp: the global map's k nearest photons' incoming
+   directions, by flux (and with weighted, 1 - d / r), in the cells of gather_sampling.h. */
+CS_INLINE float gather_histogram(PhotonMapRefs gmap, HitPoint hp, int weighted, float *cell_w) {
+    for (int c = 0; c < GI_CELLS; ++c) cell_w[c] = 0.0f;
+    float3 n = hit_point_normal(hp);
+    Knn q;
+    knn_init(&q, gmap.info.k, (gmap.info.flags & MAP_HEAP) != 0u, gmap.info.max_radius2);
+    q.keep_idx = 1; /* the photons themselves are wanted, whatever the estimate does */
+    knn_traverse(gmap, &q, hit_point_position(hp), n);
+    float r2 = q.n == q.k ? knn_bound(&q) : gmap.info.max_radius2;
+    float3 t, b;
+    make_basis(n, &t, &b);
+    float total = 0.0f;
+    for (uint32_t i = 0; i < q.n; ++i) {
+        uint4 rec = gmap.photon_pos[q.idx[i]];
+        float3 d = unpack_direction(rec.w & 0xffffu);
+        float3 l = MAKE_FLOAT3(dot(d, t), dot(d, b), dot(d, n));
+        if (l.z <= 0.0f) continue;
+        float w = f3_luminance(unpack_rgb9e5(gmap.photon_flux[q.idx[i]]));
+        if (weighted && r2 > 0.0f) w *= f_max(0.0f, 1.0f - sqrt(q.d2[i] / r2));
+        cell_w[gather_cell_of_local(l)] += w;
+        total += w;
+    }
+    return total;
+}
+
 /* The indirect radiance at hit point hp from gather_rays rays (the albedo applied). */
 CS_INLINE float3 final_gather_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs gmap, HitPoint hp, uint32_t gather_rays,
                                        uint32_t sampling, uint32_t mode, float min_dist, RngStream rs, uint32_t *rays) {
     float3 n = hit_point_normal(hp), ng = f3(hp.ng_err);
     float side = dot(n, ng) >= 0.0f ? 1.0f : -1.0f;
     float3 sum = f3s(0.0f);
+    int importance = sampling == GATHER_IMPORTANCE || sampling == GATHER_IMPORTANCE_WEIGHTED;
+    float cell_w[GI_CELLS];
+    float total = importance ? gather_histogram(gmap, hp, sampling == GATHER_IMPORTANCE_WEIGHTED, cell_w) : 0.0f;
     for (uint32_t j = 0; j < gather_rays; ++j) {
-        float u1, u2;
-        gather_sample(j, gather_rays, sampling, rs, &u1, &u2);
-        float3 lv = sample_cosine_hemisphere(u1, u2);
+        float3 lv;
+        float ratio = 1.0f; /* pdf / cosine pdf: f cos / pdf = albedo / ratio */
+        if (importance) {
+            RngStream us = rng_branch(rs, 0x20000u + j);
+            float a, b;
+            gather_importance_sample(cell_w, total, rng_uniform(us, 0u), rng_uniform(us, 1u), rng_uniform(us, 2u),
+                                     rng_uniform(us, 3u), &a, &b, &ratio);
+            lv = gather_square_to_local(a, b);
+        } else {
+            float u1, u2;
+            gather_sample(j, gather_rays, sampling, rs, &u1, &u2);
+            lv = sample_cosine_hemisphere(u1, u2);
+        }
         float3 wi = to_world_frame(lv, n);
         if (side * dot(ng, wi) <= 0.0f || lv.z <= 0.0f) continue; /* below the geometric surface */
         RngStream gs = rng_branch(rs, 0x10000u + j);
-        sum += gather_ray_radiance(sr, info, gmap, hit_point_ray(hp, wi), mode, min_dist, gs, rays);
+        sum += gather_ray_radiance(sr, info, gmap, hit_point_ray(hp, wi), mode, min_dist, gs, rays) * (1.0f / ratio);
     }
     return hit_point_albedo(hp) * sum * (1.0f / (float)(gather_rays > 0u ? gather_rays : 1u));
 }

@@ -54,7 +54,9 @@ std::vector<ParamSpec> gather_params() {
     return {
         {"final_gather_rays", P::Int, "64", "gather rays per hit point (1..65536)"},
         {"gather_sampling", P::Choice, "random", "gather directions: random (cosine), stratified (jittered grid, one random shift per gather), "
-         "linear (the same grid every time: biased, for comparison)", {"random", "stratified", "linear"}},
+         "linear (the same grid every time: biased, for comparison), importance / importance_weighted (from the nearest photons' "
+         "directions, mixed half and half with the cosine pdf; pm_accurate only)",
+         {"random", "stratified", "linear", "importance", "importance_weighted"}},
     };
 }
 

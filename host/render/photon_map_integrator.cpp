@@ -168,7 +168,9 @@ void PhotonMapIntegrator::bind_estimate() {
     int rays = ctx_.param_int("final_gather_rays");
     if (rays < 1 || rays > 65536) throw InputError("integrator", 0, "final_gather_rays must be 1 .. 65536");
     estimate_.u32((uint32_t)rays);
-    estimate_.u32((uint32_t)ctx_.param_choice("gather_sampling"));  // random, stratified, linear: GATHER_* order
+    uint32_t sampling = (uint32_t)ctx_.param_choice("gather_sampling");  // GATHER_* order
+    if (sampling >= 3 && !map_) throw InputError("integrator", 0, "gather_sampling=importance needs a photon map: pm_accurate, not fg1");
+    estimate_.u32(sampling);
     estimate_.u32(mode_ == PhotonMapMode::Accurate ? 0u : 1u);      // GATHER_MAP, GATHER_DIRECT
     estimate_.u32(caustic_ ? 1u : 0u);
     float min_dist = mode_ == PhotonMapMode::Accurate ? (float)ctx_.param_float("gather_min_dist") : 0.0f;
