@@ -1,6 +1,6 @@
 // Final gathering: pm_accurate (direct light sampled, the caustic map at the eye's diffuse hits,
 // indirect light from gather rays reading the global map) and fg1 (the same gather rays, each a
-// path-traced bounce with next-event estimation), against the white furnace and the path tracer.
+// path-traced bounce with next-event estimation), against the path tracer (the white furnace: tests/test_photon.cpp).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -46,12 +46,6 @@ double mean_ratio_without_lamp(const Image& img, const Image& ref) {
     return b > 0 ? a / b : 0;
 }
 
-double average(const Image& img) {
-    double t = 0;
-    for (float v : img.rgb) t += v;
-    return t / img.rgb.size();
-}
-
 }  // namespace
 
 TEST_CASE("fg1 equals the path tracer with one indirect bounce (max_depth 3) on cornell-box", "[photon][render]") {
@@ -65,22 +59,8 @@ TEST_CASE("fg1 equals the path tracer with one indirect bounce (max_depth 3) on 
     RenderSettings g = gather_settings("fg1", 32, 16, 0, 64);
     g.params["gather_sampling"] = "stratified";
     Image fg1 = render_image(test_device(), s, g);
-    INFO("path (max_depth 3) mean " << average(path) << ", fg1 mean " << average(fg1));
-    CHECK(average(fg1) == Approx(average(path)).epsilon(0.02));
-}
-
-TEST_CASE("pm_accurate gives L = 1 in the white furnace", "[photon][render]") {
-    Scene s = test_scene(16, 16, {0, 0, 0}, {0, 0, -1}, 70);
-    int m = add_diffuse(s, glm::vec3(0.8f));
-    add_sphere(s, {0, 0, 0}, 1.0, m);
-    last_shape(s).flip_normals = true;
-    last_shape(s).emitter = true;
-    last_shape(s).radiance = glm::vec3(0.2f);
-    RenderSettings rs = gather_settings("pm_accurate", 16, 2, 100000, 64);
-    rs.max_depth = -1;
-    Image img = render_image(test_device(), s, rs);
-    INFO("mean " << average(img));
-    CHECK(average(img) == Approx(1.0).epsilon(0.02));
+    INFO("path (max_depth 3) mean " << mean_value(path) << ", fg1 mean " << mean_value(fg1));
+    CHECK(mean_value(fg1) == Approx(mean_value(path)).epsilon(0.02));
 }
 
 TEST_CASE("pm_accurate is closer to the path tracer's cornell-box than pm with the same photons", "[photon][render]") {

@@ -326,21 +326,17 @@ Scene furnace_scene() {
     sh.radiance = glm::vec3(0.2f);
     return s;
 }
-double image_average(const Image& img) {
-    double t = 0;
-    for (float v : img.rgb) t += v;
-    return t / img.rgb.size();
-}
 }  // namespace
 
-TEST_CASE("pm and pm_direct give L = 1 in the white furnace", "[photon][render]") {
+TEST_CASE("pm, pm_direct and pm_accurate give L = 1 in the white furnace", "[photon][render]") {
     Scene s = furnace_scene();
-    for (const char* algo : {"pm", "pm_direct"}) {
+    for (const char* algo : {"pm", "pm_direct", "pm_accurate"}) {
         RenderSettings rs = pm_settings(algo, 16, 16, 4, 200000);
         rs.max_depth = -1;  // every bounce (photon paths end by Russian roulette)
+        if (std::string(algo) == "pm_accurate") rs.params["final_gather_rays"] = "32";
         Image img = render_image(test_device(), s, rs);
-        INFO(algo << ": mean " << image_average(img));
-        CHECK(image_average(img) == Approx(1.0).epsilon(0.02));
+        INFO(algo << ": mean " << mean_value(img));
+        CHECK(mean_value(img) == Approx(1.0).epsilon(0.02));
     }
 }
 

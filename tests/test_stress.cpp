@@ -27,12 +27,6 @@ int non_finite(const Image& im) {
     return n;
 }
 
-double mean(const Image& im) {
-    double m = 0;
-    for (float v : im.rgb) m += v;
-    return m / im.rgb.size();
-}
-
 // Renders with whitted and path: no NaN, Inf or negative pixel either way. Returns the images.
 std::vector<Image> render_both(const Scene& s, uint32_t spp, std::vector<uint64_t>* discarded = nullptr) {
     std::vector<Image> out;
@@ -74,10 +68,10 @@ TEST_CASE("cornell-box moved to (1e5, -1e5, 1e5), camera included, renders the i
         Image ib = render_image(test_device(), b, r);
         double diff = 0;
         for (size_t i = 0; i < ia.rgb.size(); ++i) diff = std::max(diff, (double)std::fabs(ia.rgb[i] - ib.rgb[i]));
-        INFO(algo << ": mean " << mean(ia) << " vs " << mean(ib) << ", largest pixel difference " << diff);
+        INFO(algo << ": mean " << mean_value(ia) << " vs " << mean_value(ib) << ", largest pixel difference " << diff);
         CHECK(non_finite(ib) == 0);
-        CHECK(mean(ib) == Approx(mean(ia)).epsilon(0.002));
-        CHECK(diff < 0.05 * std::max(1e-3, mean(ia)));
+        CHECK(mean_value(ib) == Approx(mean_value(ia)).epsilon(0.002));
+        CHECK(diff < 0.05 * std::max(1e-3, mean_value(ia)));
     }
 }
 
@@ -99,10 +93,10 @@ TEST_CASE("cornell-spheres scaled by 1e3 and moved to (1e5, -1e5, 1e5), camera i
     for (const char* algo : {"whitted", "path"}) {
         Image ia = render_image(test_device(), a, rs(algo, 32, 32, 64));
         Image ib = render_image(test_device(), b, rs(algo, 32, 32, 64));
-        INFO(algo << ": mean " << mean(ia) << " vs " << mean(ib));
+        INFO(algo << ": mean " << mean_value(ia) << " vs " << mean_value(ib));
         CHECK(non_finite(ib) == 0);
         // both are 65536-sample estimates of the same image: the means agree within noise
-        CHECK(mean(ib) == Approx(mean(ia)).epsilon(0.02));
+        CHECK(mean_value(ib) == Approx(mean_value(ia)).epsilon(0.02));
     }
 }
 
@@ -126,7 +120,7 @@ TEST_CASE("degenerate geometry: zero-area and sliver triangles, coincident faces
     validate_scene(s);
     CHECK(warned(s, "degenerate"));
     std::vector<uint64_t> discarded;
-    for (const Image& im : render_both(s, 8, &discarded)) CHECK(mean(im) > 0.01);
+    for (const Image& im : render_both(s, 8, &discarded)) CHECK(mean_value(im) > 0.01);
     for (uint64_t d : discarded) CHECK(d == 0);
 }
 

@@ -159,6 +159,12 @@ caustic::Program& test_program(uint32_t features) {
     return cache.get(caustic::feature_defines(features));
 }
 
+double mean_value(const caustic::Image& img) {
+    double t = 0;
+    for (float v : img.rgb) t += v;
+    return img.rgb.empty() ? 0.0 : t / img.rgb.size();
+}
+
 RefError reference_error(const caustic::Image& img, const caustic::Image& ref) {
     double mi = 0, mr = 0, rel = 0;
     for (size_t i = 0; i < img.rgb.size(); ++i) {

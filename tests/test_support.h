@@ -38,4 +38,6 @@ caustic::Program& test_program(uint32_t features);
 // An image against a reference of the same size: the ratio of their means and the relMSE of
 // docs/cli.md (mean of (x - r)^2 / (r^2 + 0.01) over pixels and channels).
 struct RefError { double mean_ratio = 0, relmse = 0; };
+// The mean over all pixels and channels.
+double mean_value(const caustic::Image& img);
 RefError reference_error(const caustic::Image& img, const caustic::Image& ref);

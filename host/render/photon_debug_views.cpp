@@ -13,11 +13,7 @@
 #include "cl/ray.h"
 #include "cl/surface.h"
 #include "cl/photon/hit_point.h"
-#include "cl/stage.h"
-#include "cl/util/atomics.h"
-// grid.h's cell functions are what the views need; its kernels compile here but never run
-static inline uint32_t cs_global_id() { return 0u; }
-#include "cl/photon/grid.h"
+#include "cl/photon/grid_cells.h"
 
 namespace caustic {
 namespace {
