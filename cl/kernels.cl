@@ -26,6 +26,8 @@
 #include "photon/knn.h"
 #include "photon/estimate.h"
 #include "photon/hit_point.h"
+#include "photon/irradiance.h"
+#include "integrators/components.h"
 #include "integrators/direct.h"
 #include "integrators/whitted.h"
 #include "integrators/gather_sampling.h"
@@ -136,7 +138,9 @@ CS_KERNEL final_gather(SCENE_PARAMS, CS_GLOBAL const uint4 *g_pos, CS_GLOBAL con
                        CS_GLOBAL const uint32_t *g_cells, CS_GLOBAL const uint32_t *g_counters, CS_GLOBAL const KdNode *g_kd,
                        CS_GLOBAL const PhotonMapInfo *g_info, CS_GLOBAL const uint4 *c_pos, CS_GLOBAL const uint32_t *c_flux,
                        CS_GLOBAL const uint32_t *c_cells, CS_GLOBAL const uint32_t *c_counters, CS_GLOBAL const KdNode *c_kd,
-                       CS_GLOBAL const PhotonMapInfo *c_info, CS_GLOBAL const HitPoint *points,
+                       CS_GLOBAL const PhotonMapInfo *c_info, CS_GLOBAL const uint4 *i_pos, CS_GLOBAL const uint32_t *i_flux,
+                       CS_GLOBAL const uint32_t *i_cells, CS_GLOBAL const uint32_t *i_counters, CS_GLOBAL const KdNode *i_kd,
+                       CS_GLOBAL const PhotonMapInfo *i_info, CS_GLOBAL const HitPoint *points,
                        CS_GLOBAL const uint32_t *point_count, CS_GLOBAL float4 *out, CS_GLOBAL uint64_t *ray_count,
                        uint32_t sample, uint32_t seed, uint32_t gather_rays, uint32_t sampling, uint32_t mode,
                        uint32_t use_caustic, float min_dist, STAGE_RANGE) {
@@ -151,14 +155,26 @@ CS_KERNEL final_gather(SCENE_PARAMS, CS_GLOBAL const uint4 *g_pos, CS_GLOBAL con
     gm.info = *g_info;
     cm.photon_pos = c_pos; cm.photon_flux = c_flux; cm.cell_start = c_cells; cm.counters = c_counters; cm.kd_nodes = c_kd;
     cm.info = *c_info;
+    PhotonMapRefs im; /* the precomputed irradiance; info.k = 0 when there is none */
+    im.photon_pos = i_pos; im.photon_flux = i_flux; im.cell_start = i_cells; im.counters = i_counters; im.kd_nodes = i_kd;
+    im.info = *i_info;
     /* the gather's own stream: independent of the eye pass's dimensions */
     RngStream rs = rng_branch(rng_stream(seed, id, sample), 0x6a7u);
     uint32_t rays = 0;
     float3 L = f3s(0.0f);
     for (uint32_t s = 0; s < n; ++s) {
         HitPoint h = points[s * stride + id];
-        float3 l = final_gather_radiance(sr, sc, gm, h, gather_rays, sampling, mode, min_dist, rng_branch(rs, s + 1u), &rays);
-        if (use_caustic) {
+#if COMPONENTS != COMPONENTS_ALL
+        /* a hit point seen through a specular lobe belongs to the specular component whole */
+        int through = hit_point_through_specular(h);
+        int want_indirect = through || COMPONENT_ON(COMPONENT_INDIRECT), want_caustic = through || COMPONENT_ON(COMPONENT_CAUSTIC);
+#else
+        const int want_indirect = 1, want_caustic = 1;
+#endif
+        float3 l = f3s(0.0f);
+        if (want_indirect)
+            l = final_gather_radiance(sr, sc, gm, im, h, gather_rays, sampling, mode, min_dist, rng_branch(rs, s + 1u), &rays);
+        if (use_caustic && want_caustic) {
             uint32_t found;
             l += photon_radiance(cm, hit_point_position(h), hit_point_normal(h), hit_point_albedo(h), &found);
         }
@@ -168,6 +184,59 @@ CS_KERNEL final_gather(SCENE_PARAMS, CS_GLOBAL const uint4 *g_pos, CS_GLOBAL con
     int ok = f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f;
     out[id] = ok ? f4(f3(o) + L, o.w) : f4(f3s(0.0f), 1.0f);
     cs_atomic_add_u64(ray_count, (uint64_t)rays);
+}
+
+/* What a gather ray of the debug view met first. */
+#define GATHER_SEEN_NOTHING 0.0f
+#define GATHER_SEEN_EMITTER 1.0f
+#define GATHER_SEEN_DIFFUSE 2.0f
+#define GATHER_SEEN_SPECULAR 3.0f
+
+/* pm_accurate's and fg1's gather view: the gather rays of pixel `pixel`'s first hit point in
+   sample `sample`, drawn as final_gather drew them (the same stream and directions). seg[2j]:
+   ray j's origin (w 1: the ray exists), seg[2j + 1]: where it first hit (or a scene's length
+   away), w: GATHER_SEEN_*. Items: 1. */
+CS_KERNEL gather_debug_rays(SCENE_PARAMS, CS_GLOBAL const uint4 *g_pos, CS_GLOBAL const uint32_t *g_flux,
+                            CS_GLOBAL const uint32_t *g_cells, CS_GLOBAL const uint32_t *g_counters, CS_GLOBAL const KdNode *g_kd,
+                            CS_GLOBAL const PhotonMapInfo *g_info, CS_GLOBAL const HitPoint *points,
+                            CS_GLOBAL const uint32_t *point_count, CS_GLOBAL float4 *seg, uint32_t pixel, uint32_t sample,
+                            uint32_t seed, uint32_t gather_rays, uint32_t sampling, STAGE_RANGE) {
+    STAGE_ITEM(id);
+    if (id != 0u) return;
+    SceneInfo sc = *info;
+    SceneRefs sr = SCENE_REFS;
+    for (uint32_t j = 0; j < gather_rays; ++j) seg[2u * j] = f4(f3s(0.0f), 0.0f);
+    if (point_count[pixel] == 0u) return;
+    PhotonMapRefs gm;
+    gm.photon_pos = g_pos; gm.photon_flux = g_flux; gm.cell_start = g_cells; gm.counters = g_counters; gm.kd_nodes = g_kd;
+    gm.info = *g_info;
+    HitPoint h = points[pixel];
+    RngStream rs = rng_branch(rng_branch(rng_stream(seed, pixel, sample), 0x6a7u), 1u);
+    float3 n = hit_point_normal(h);
+    int importance = sampling == GATHER_IMPORTANCE || sampling == GATHER_IMPORTANCE_WEIGHTED;
+    float cell_w[GI_CELLS];
+    float total = importance ? gather_histogram(gm, h, sampling == GATHER_IMPORTANCE_WEIGHTED, cell_w) : 0.0f;
+    float3 lo = f3(sc.bounds_min), hi = f3(sc.bounds_max);
+    float far = length(hi - lo);
+    for (uint32_t j = 0; j < gather_rays; ++j) {
+        float3 wi;
+        float ratio;
+        if (!gather_direction(h, n, j, gather_rays, sampling, cell_w, total, rs, &wi, &ratio)) continue;
+        Ray r = hit_point_ray(h, wi);
+        Hit hit;
+        float3 end = r.o + wi * far;
+        float seen = GATHER_SEEN_NOTHING;
+        if (bvh_closest_hit(sr.nodes, sr.prims, r, &hit, 0)) {
+            Surface s = surface_from_hit(sr.prims, sr.shapes, sr.normals, r, hit);
+            Shape shp = sr.shapes[s.shape];
+            Scattering scat = material_scatter(sr.materials[shp.material], s, -wi, 1);
+            end = s.p;
+            seen = shp.light_first >= 0 ? GATHER_SEEN_EMITTER
+                 : !f3_is_black(scat.diffuse) ? GATHER_SEEN_DIFFUSE : GATHER_SEEN_SPECULAR;
+        }
+        seg[2u * j] = f4(r.o, 1.0f);
+        seg[2u * j + 1u] = f4(end, seen);
+    }
 }
 
 /* ---- ray-throughput benchmark stages (no shading) ---- */

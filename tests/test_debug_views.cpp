@@ -91,3 +91,41 @@ TEST_CASE("caustic render --debug-view writes the view, refuses an unknown one",
     CHECK(out.find("'nonsense' is not a view of pm (photons, density, structure, or voronoi)") != std::string::npos);
     CHECK(run_caustic(base + "--algo path --debug-view voronoi -o " + dir + "/n.exr", &out) == 2);
 }
+
+TEST_CASE("debug views: gather draws the gather rays of the chosen pixel and follows the sampling", "[photon][render]") {
+    auto gather_view = [](const std::string& algo, int x, int y, const std::string& sampling) {
+        RenderSettings s;
+        s.algo = algo;
+        s.width = s.height = 48;
+        s.spp = 1;
+        s.photons = 20000;
+        s.max_depth = 8;
+        s.params["final_gather_rays"] = "16";
+        s.params["gather_sampling"] = sampling;
+        RenderSession session(test_device(), load_scene(test_source_dir() + "/scenes/cornell-spheres.xml"), s, "");
+        session.prepare();
+        Integrator& integ = session.integrator();
+        while (integ.iterate()) {}
+        std::vector<std::string> views = integ.debug_views();
+        auto it = std::find(views.begin(), views.end(), "gather");
+        REQUIRE(it != views.end());
+        integ.set_debug_pixel(x, y);
+        Image img = integ.debug_view((int)(it - views.begin()));
+        return std::make_pair(img, integ.image());
+    };
+    auto [left, image] = gather_view("pm_accurate", 12, 30, "random");
+    // drawn: the rays (green where they met a diffuse surface) over the dimmed image
+    int green = 0;
+    for (size_t p = 0; p < left.rgb.size() / 3; ++p) green += left.rgb[3 * p + 1] == 1.0f && left.rgb[3 * p] < 0.2f;
+    INFO(green << " green pixels");
+    CHECK(green > 20);
+    CHECK(difference(left, image) > 0.01);
+    // another pixel, another fan of rays; another sampling, other directions from the same pixel
+    Image right = gather_view("pm_accurate", 36, 30, "random").first;
+    Image stratified = gather_view("pm_accurate", 12, 30, "stratified").first;
+    CHECK(difference(left, right) > 0.01);
+    CHECK(difference(left, stratified) > 0.005);
+    // fg1 has the view too (no photon map)
+    Image fg1 = gather_view("fg1", 12, 30, "random").first;
+    CHECK(difference(fg1, image) > 0.01);
+}

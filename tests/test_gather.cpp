@@ -201,3 +201,115 @@ TEST_CASE("importance-sampled gathers keep the mean of cosine gathers", "[photon
     INFO("mean random " << mean_ratio_without_lamp(random, random) << " importance/random " << mean_ratio_without_lamp(importance, random));
     CHECK(mean_ratio_without_lamp(importance, random) == Approx(1.0).epsilon(0.015));
 }
+
+namespace {
+
+// Pixel-wise sum of images of one size.
+Image sum_images(const std::vector<Image>& parts) {
+    Image out = parts.at(0);
+    for (size_t i = 1; i < parts.size(); ++i)
+        for (size_t j = 0; j < out.rgb.size(); ++j) out.rgb[j] += parts[i].rgb[j];
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("pm_accurate's four components add up to the full image (cornell-spheres)", "[photon][render]") {
+    // one seed, one set of photon maps: each component masks what the full render adds, so the
+    // sum equals it but for float rounding and the hit points a full sample has to drop (slots)
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-spheres.xml");
+    RenderSettings rs = gather_settings("pm_accurate", 32, 2, 30000, 8);
+    Image all = render_image(test_device(), s, rs);
+    std::vector<Image> parts;
+    std::vector<double> means;
+    for (const char* c : {"direct", "specular", "caustic", "indirect"}) {
+        RenderSettings p = rs;
+        p.params["components"] = c;
+        parts.push_back(render_image(test_device(), s, p));
+        means.push_back(mean_value(parts.back()));
+        CHECK(means.back() > 0.0);  // each part is there in this scene
+    }
+    RefError e = reference_error(sum_images(parts), all);
+    INFO("component means direct " << means[0] << ", specular " << means[1] << ", caustic " << means[2] << ", indirect "
+                                   << means[3] << "; full " << mean_value(all) << "; sum vs full relMSE " << e.relmse);
+    CHECK(e.relmse < 1e-6);
+    CHECK(mean_value(sum_images(parts)) == Approx(mean_value(all)).epsilon(1e-4));
+}
+
+TEST_CASE("pm_accurate's direct component is Whitted's image where nothing is specular (cornell-box)", "[photon][render]") {
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    RenderSettings d = gather_settings("pm_accurate", 32, 64, 20000, 1);
+    d.params["components"] = "direct";
+    Image direct = render_image(test_device(), s, d);
+    RenderSettings w = gather_settings("whitted", 32, 64, 0, 0, 7);
+    Image whitted = render_image(test_device(), s, w);
+    RefError e = reference_error(direct, whitted);
+    double ratio = mean_ratio_without_lamp(direct, whitted);
+    INFO("means: pm_accurate direct " << mean_value(direct) << ", whitted " << mean_value(whitted) << "; without the lamp "
+                                      << ratio << "; relMSE " << e.relmse);
+    CHECK(ratio == Approx(1.0).epsilon(0.01));
+    CHECK(e.relmse < 0.01);
+}
+
+TEST_CASE("the path tracer's components add up to its full image", "[render]") {
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-spheres.xml");
+    RenderSettings rs = gather_settings("path", 32, 8, 0, 0);
+    Image all = render_image(test_device(), s, rs);
+    std::vector<Image> parts;
+    for (const char* c : {"direct", "specular", "caustic", "indirect"}) {
+        RenderSettings p = rs;
+        p.params["components"] = c;
+        parts.push_back(render_image(test_device(), s, p));
+        CHECK(mean_value(parts.back()) > 0.0);
+    }
+    RefError e = reference_error(sum_images(parts), all);
+    INFO("sum vs full relMSE " << e.relmse);
+    CHECK(e.relmse < 1e-6);
+}
+
+TEST_CASE("pm_accurate's caustic component approaches the path tracer's E D S+ L paths as caustic photons grow", "[photon][render]") {
+    // reference: caustic render scenes/cornell-spheres.xml --algo path --width 64 --height 64
+    // --spp 32768 --seed 1 -D components=caustic (another seed differs from it by relMSE 1.8e-4,
+    // so each carries about 0.9e-4 of noise). Measured with these settings: 0.0033 at 50,000
+    // caustic paths, 0.00067 at 400,000.
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-spheres.xml");
+    Image ref = read_image(test_source_dir() + "/scenes/refs/cornell-spheres-caustic-64.exr");
+    std::vector<double> err;
+    for (int paths : {25000, 100000, 400000}) {
+        RenderSettings rs = gather_settings("pm_accurate", 64, 16, 50000, 1);
+        rs.params["components"] = "caustic";
+        rs.params["caustic_photons"] = std::to_string(paths);
+        err.push_back(reference_error(render_image(test_device(), s, rs), ref).relmse);
+    }
+    INFO("relMSE at 25,000 / 100,000 / 400,000 caustic paths: " << err[0] << " / " << err[1] << " / " << err[2]);
+    CHECK(err[1] < 0.7 * err[0]);
+    CHECK(err[2] < 0.7 * err[1]);
+    CHECK(err[2] < 0.0012);
+}
+
+TEST_CASE("precomputed irradiance keeps the gather's accuracy (cornell-box)", "[photon][render]") {
+    // measured at 64^2, 4 spp, 100,000 photons, 32 gather rays: relMSE 0.00777 precomputed
+    // (every 4th photon, nearest one) against 0.00778 with an estimate per gather ray
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    Image ref = read_image(test_source_dir() + "/scenes/refs/cornell-box-64.exr");
+    RenderSettings rs = gather_settings("pm_accurate", 64, 4, 100000, 32);
+    Image pre = render_image(test_device(), s, rs);
+    rs.params["gather_lookup"] = "estimate";
+    Image est = render_image(test_device(), s, rs);
+    RefError ep = reference_error(pre, ref), ee = reference_error(est, ref);
+    double ratio = mean_ratio_without_lamp(pre, est);
+    INFO("relMSE precomputed " << ep.relmse << ", estimate " << ee.relmse << "; mean ratio " << ratio);
+    CHECK(ep.relmse < 1.15 * ee.relmse);
+    CHECK(ratio == Approx(1.0).epsilon(0.01));
+    // about one photon in four became a precomputed point
+    RenderSession session(test_device(), s, gather_settings("pm_accurate", 16, 1, 20000, 4), "");
+    session.prepare();
+    while (session.integrator().iterate()) {}
+    auto& integ = dynamic_cast<PhotonMapIntegrator&>(session.integrator());
+    REQUIRE(integ.irradiance_map() != nullptr);
+    uint64_t stored = integ.photon_map().stats().stored, points = integ.irradiance_map()->stats().stored;
+    // 1 in 4 by a hash of the position: binomial, within 4 standard deviations
+    double expect = stored / 4.0, sigma = std::sqrt(stored * 0.25 * 0.75);
+    INFO(stored << " photons stored, " << points << " precomputed");
+    CHECK(std::abs((double)points - expect) < 4 * sigma);
+}

@@ -7,6 +7,7 @@
 
 #include "common/prelude_cpp.h"
 #include "render/metrics.h"
+#include "app/image_fit.h"
 #include "app/overlay_text.h"
 #include "cl/features.h"
 #include "cl/math.h"
@@ -252,4 +253,19 @@ TEST_CASE("the preview's overlay: lines wrap to the window; frames/s stays right
         if (ms == 3000 || ms == 5000) CHECK(fps == Approx(0.5));
     }
     CHECK(seen_min > 0.4);  // at most one frame over the time waited, never 0
+}
+
+TEST_CASE("the preview's image fit: centred, aspect kept, the cursor's pixel found back", "[unit]") {
+    // a 200 x 100 image in an 800 x 600 window: scale 4, bars of 100 above and below
+    caustic::ImageFit f = caustic::fit_image(200, 100, 800, 600);
+    CHECK(f.scale == Approx(4.0));
+    CHECK(f.x0 == Approx(0.0));
+    CHECK(f.y0 == Approx(100.0));
+    int px = -1, py = -1;
+    REQUIRE(caustic::window_to_pixel(f, 200, 100, 0.5, 100.5, &px, &py));
+    CHECK((px == 0 && py == 0));
+    REQUIRE(caustic::window_to_pixel(f, 200, 100, 799.9, 499.9, &px, &py));
+    CHECK((px == 199 && py == 99));
+    CHECK(!caustic::window_to_pixel(f, 200, 100, 400, 50, &px, &py));  // on the bar above
+    CHECK(!caustic::window_to_pixel(f, 200, 100, 400, 550, &px, &py));
 }

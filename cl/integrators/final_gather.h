@@ -3,7 +3,8 @@
    leaves the scene adds nothing (direct light is sampled at the hit point itself); one that meets
    a specular surface follows the specular chain (one lobe chosen by its albedo at each vertex) to
    the next diffuse surface, where
-     GATHER_MAP     the global photon map's radiance estimate is read (pm_accurate), or, when the
+     GATHER_MAP     the global photon map's radiance estimate is read (pm_accurate; from the
+                    precomputed irradiance map when there is one: irradiance.h), or, when the
                     ray's first segment is shorter than min_dist (the corner fix), the direct light
                     there by light sampling;
      GATHER_DIRECT  the direct light there by light sampling (fg1: a one-bounce path tracer).
@@ -23,8 +24,8 @@
 #define GATHER_MAX_SPECULAR 8
 
 /* What one gather ray brings back (radiance towards the hit point). */
-CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs gmap, Ray ray, uint32_t mode,
-                                     float min_dist, RngStream rs, uint32_t *rays) {
+CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs gmap, PhotonMapRefs imap, Ray ray,
+                                     uint32_t mode, float min_dist, RngStream rs, uint32_t *rays) {
     float3 beta = f3s(1.0f);
     for (int v = 0; v <= GATHER_MAX_SPECULAR; ++v) {
         Hit h;
@@ -37,6 +38,8 @@ CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs
         Scattering sc = material_scatter(m, s, wo, 1);
         if (!f3_is_black(sc.diffuse)) {
             if (mode == GATHER_MAP && !(v == 0 && h.t < min_dist)) {
+                if (imap.info.k != 0u) /* the precomputed irradiance (irradiance.h) */
+                    return beta * precomputed_radiance(imap, s.p, sc.n, sc.diffuse, (gmap.info.flags & MAP_FLUX_OUTGOING) != 0u);
                 uint32_t found;
                 return beta * photon_radiance(gmap, s.p, sc.n, sc.diffuse, &found);
             }
@@ -79,33 +82,45 @@ CS_INLINE float gather_histogram(PhotonMapRefs gmap, HitPoint hp, int weighted, 
     return total;
 }
 
-/* The indirect radiance at hit point hp from gather_rays rays (the albedo applied). */
-CS_INLINE float3 final_gather_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs gmap, HitPoint hp, uint32_t gather_rays,
-                                       uint32_t sampling, uint32_t mode, float min_dist, RngStream rs, uint32_t *rays) {
-    float3 n = hit_point_normal(hp), ng = f3(hp.ng_err);
+/* Gather ray j of hit point hp (normal n): its direction in the world, and its pdf over the
+   cosine pdf's (f cos / pdf = albedo / ratio). 0 when the direction falls below the geometric
+   surface (it adds nothing). */
+CS_INLINE int gather_direction(HitPoint hp, float3 n, uint32_t j, uint32_t gather_rays, uint32_t sampling,
+                               const float *cell_w, float total, RngStream rs, float3 *wi, float *ratio) {
+    float3 lv;
+    *ratio = 1.0f;
+    if (sampling == GATHER_IMPORTANCE || sampling == GATHER_IMPORTANCE_WEIGHTED) {
+        RngStream us = rng_branch(rs, 0x20000u + j);
+        float a, b;
+        gather_importance_sample(cell_w, total, rng_uniform(us, 0u), rng_uniform(us, 1u), rng_uniform(us, 2u),
+                                 rng_uniform(us, 3u), &a, &b, ratio);
+        lv = gather_square_to_local(a, b);
+    } else {
+        float u1, u2;
+        gather_sample(j, gather_rays, sampling, rs, &u1, &u2);
+        lv = sample_cosine_hemisphere(u1, u2);
+    }
+    *wi = to_world_frame(lv, n);
+    float3 ng = f3(hp.ng_err);
     float side = dot(n, ng) >= 0.0f ? 1.0f : -1.0f;
+    return side * dot(ng, *wi) > 0.0f && lv.z > 0.0f;
+}
+
+/* The indirect radiance at hit point hp from gather_rays rays (the albedo applied). */
+CS_INLINE float3 final_gather_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs gmap, PhotonMapRefs imap, HitPoint hp,
+                                       uint32_t gather_rays,
+                                       uint32_t sampling, uint32_t mode, float min_dist, RngStream rs, uint32_t *rays) {
+    float3 n = hit_point_normal(hp);
     float3 sum = f3s(0.0f);
     int importance = sampling == GATHER_IMPORTANCE || sampling == GATHER_IMPORTANCE_WEIGHTED;
     float cell_w[GI_CELLS];
     float total = importance ? gather_histogram(gmap, hp, sampling == GATHER_IMPORTANCE_WEIGHTED, cell_w) : 0.0f;
     for (uint32_t j = 0; j < gather_rays; ++j) {
-        float3 lv;
-        float ratio = 1.0f; /* pdf / cosine pdf: f cos / pdf = albedo / ratio */
-        if (importance) {
-            RngStream us = rng_branch(rs, 0x20000u + j);
-            float a, b;
-            gather_importance_sample(cell_w, total, rng_uniform(us, 0u), rng_uniform(us, 1u), rng_uniform(us, 2u),
-                                     rng_uniform(us, 3u), &a, &b, &ratio);
-            lv = gather_square_to_local(a, b);
-        } else {
-            float u1, u2;
-            gather_sample(j, gather_rays, sampling, rs, &u1, &u2);
-            lv = sample_cosine_hemisphere(u1, u2);
-        }
-        float3 wi = to_world_frame(lv, n);
-        if (side * dot(ng, wi) <= 0.0f || lv.z <= 0.0f) continue; /* below the geometric surface */
+        float3 wi;
+        float ratio;
+        if (!gather_direction(hp, n, j, gather_rays, sampling, cell_w, total, rs, &wi, &ratio)) continue;
         RngStream gs = rng_branch(rs, 0x10000u + j);
-        sum += gather_ray_radiance(sr, info, gmap, hit_point_ray(hp, wi), mode, min_dist, gs, rays) * (1.0f / ratio);
+        sum += gather_ray_radiance(sr, info, gmap, imap, hit_point_ray(hp, wi), mode, min_dist, gs, rays) * (1.0f / ratio);
     }
     return hit_point_albedo(hp) * sum * (1.0f / (float)(gather_rays > 0u ? gather_rays : 1u));
 }

@@ -1,7 +1,9 @@
 /* path.h - the unbiased reference: a path tracer with next-event estimation and multiple
    importance sampling (power heuristic) between light sampling and BSDF sampling for area
    lights, light sampling alone for point/spot/directional lights, BSDF sampling alone for the
-   constant environment (the cosine lobe is its ideal sampler), Russian roulette after rr_depth. */
+   constant environment (the cosine lobe is its ideal sampler), Russian roulette after rr_depth.
+   With -DCOMPONENTS (components.h) only the paths of the chosen components add: the path's
+   phase says what its vertices were so far (path_emission_class, path_nee_class). */
 #ifndef CS_PATH_H
 #define CS_PATH_H
 
@@ -23,6 +25,31 @@ CS_INLINE float area_light_pdf(SceneRefs sr, SceneInfo info, int prim, float3 p,
     return cos_l > 0.0f && area > 0.0f ? prob * dist2 / (cos_l * area) : 0.0f;
 }
 
+/* The phase of a path, for COMPONENTS: nothing scattered yet; the first vertex (x) scattered
+   diffusely and only specular vertices since; x diffuse and another diffuse vertex since; x
+   specular. */
+#define PATH_AT_X 0
+#define PATH_X_DIFFUSE 1
+#define PATH_X_DIFFUSE_MORE 2
+#define PATH_X_SPECULAR 3
+
+/* The component of light that the ray into vertex `depth` finds (emission, environment). */
+CS_INLINE uint32_t path_emission_class(int phase, int depth) {
+    if (phase == PATH_AT_X) return COMPONENT_DIRECT;
+    if (phase == PATH_X_SPECULAR) return COMPONENT_SPECULAR;
+    if (phase == PATH_X_DIFFUSE_MORE) return COMPONENT_INDIRECT;
+    return depth == 2 ? COMPONENT_DIRECT : COMPONENT_CAUSTIC; /* x's own BSDF sample, or through S+ */
+}
+/* The component of next-event estimation at the current vertex. */
+CS_INLINE uint32_t path_nee_class(int phase) {
+    return phase == PATH_AT_X ? COMPONENT_DIRECT : phase == PATH_X_SPECULAR ? COMPONENT_SPECULAR : COMPONENT_INDIRECT;
+}
+CS_INLINE int path_next_phase(int phase, int diffuse) {
+    if (phase == PATH_AT_X) return diffuse ? PATH_X_DIFFUSE : PATH_X_SPECULAR;
+    if (phase == PATH_X_DIFFUSE && diffuse) return PATH_X_DIFFUSE_MORE;
+    return phase;
+}
+
 /* max_depth < 0: unlimited; rr_depth: the first depth at which Russian roulette may stop a path.
    nan_period > 0 (tests only): every sample whose stream key is a multiple of it gets a NaN
    throughput, which the caller must discard and count. */
@@ -34,6 +61,8 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
        paths inside glass that carry their full weight out (Mitsuba's rule: throughput x eta^2) */
     float eta2 = 1.0f;
     int specular = 1;
+    int phase = PATH_AT_X;
+    (void)phase;
     float prev_pdf = 0.0f;
     float3 prev_p = ray.o;
     for (int depth = 1;; ++depth) {
@@ -41,7 +70,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
         ++*rays;
         if (!bvh_closest_hit(sr.nodes, sr.prims, ray, &h, 0)) {
 #if CS_FEATURE_ENV_LIGHT
-            L += beta * f3(info.env_radiance);
+            if (COMPONENT_ON(path_emission_class(phase, depth))) L += beta * f3(info.env_radiance);
 #endif
             break;
         }
@@ -49,7 +78,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
         Shape sh = sr.shapes[s.shape];
         float3 wo = -ray.d;
 #if CS_FEATURE_AREA_LIGHT
-        if (sh.light_first >= 0 && dot(wo, s.ng) > 0.0f) {
+        if (sh.light_first >= 0 && dot(wo, s.ng) > 0.0f && COMPONENT_ON(path_emission_class(phase, depth))) {
             float w = specular ? 1.0f : power_heuristic(prev_pdf, area_light_pdf(sr, info, h.prim, prev_p, s.p, s.ng));
             L += beta * f3(sh.radiance) * w;
         }
@@ -64,7 +93,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
         if (!(total > 0.0f)) break;
         float sel_d = pd / total;
         float side = dot(sc.n, s.ng) >= 0.0f ? 1.0f : -1.0f;
-        if (pd > 0.0f) {
+        if (pd > 0.0f && COMPONENT_ON(path_nee_class(phase))) {
             float3 f = sc.diffuse * CS_INV_PI;
 #if CS_FEATURE_AREA_LIGHT
             if (info.num_area_lights > 0) {
@@ -95,11 +124,13 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
             beta *= sc.diffuse * (1.0f / sel_d);
             prev_pdf = sel_d * lv.z * CS_INV_PI;
             specular = 0;
+            phase = path_next_phase(phase, 1);
         } else {
             wi = sc.lobe[lobe].dir;
             beta *= sc.lobe[lobe].weight * (1.0f / lobe_prob);
             eta2 *= sc.lobe[lobe].eta2;
             specular = 1;
+            phase = path_next_phase(phase, 0);
         }
         if (nan_period > 0u && depth == 1 && rs.key % nan_period == 0u) beta *= cs_as_float(0x7fc00000u);
         if (!f3_is_finite(beta)) return beta;

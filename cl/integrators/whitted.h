@@ -4,7 +4,10 @@
      DIFFUSE_DIRECT      direct light by light sampling (whitted; pm_direct)
      DIFFUSE_HIT_POINTS  the hit point stored for a later stage (pm: the photon map's estimate,
                          direct light included; pm_direct: with DIFFUSE_DIRECT, indirect only)
-   The mode is a constant at each call site, so each entry point compiles only its own branch. */
+   The mode is a constant at each call site, so each entry point compiles only its own branch.
+   With -DCOMPONENTS (components.h) what the camera ray's own hit adds is kept apart from what is
+   seen through specular lobes (depth > 1): each is added only when its component is asked for,
+   and a hit point reached through a specular lobe is marked (hit_point_store's `through`). */
 #ifndef CS_WHITTED_H
 #define CS_WHITTED_H
 
@@ -42,27 +45,33 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
         ++*rays;
         if (!bvh_closest_hit(sr.nodes, sr.prims, e.ray, &h, 0)) {
 #if CS_FEATURE_ENV_LIGHT
-            L += e.throughput * f3(info.env_radiance);
+            if (COMPONENT_ON(e.depth == 1 ? COMPONENT_DIRECT : COMPONENT_SPECULAR)) L += e.throughput * f3(info.env_radiance);
 #endif
             continue;
         }
         Surface s = surface_from_hit(sr.prims, sr.shapes, sr.normals, e.ray, h);
         Shape sh = sr.shapes[s.shape];
         float3 wo = -e.ray.d;
+        /* the class of what this vertex adds by itself (emission, direct light) */
+        uint32_t own = e.depth == 1 ? COMPONENT_DIRECT : COMPONENT_SPECULAR;
+        (void)own;
 #if CS_FEATURE_AREA_LIGHT
-        if (sh.light_first >= 0 && dot(wo, s.ng) > 0.0f) L += e.throughput * f3(sh.radiance);
+        if (sh.light_first >= 0 && dot(wo, s.ng) > 0.0f && COMPONENT_ON(own)) L += e.throughput * f3(sh.radiance);
 #endif
         if (e.depth >= max_depth) continue;
         RngStream brs = e.key == 0u ? rs : rng_branch(rs, e.key);
         Material m = sr.materials[sh.material];
         Scattering sc = material_scatter(m, s, wo, 1);
         if (!f3_is_black(sc.diffuse)) {
-            if (diffuse_mode & DIFFUSE_DIRECT) {
+            if ((diffuse_mode & DIFFUSE_DIRECT) && COMPONENT_ON(own)) {
                 float3 E = direct_irradiance(sr, info, s, sc.n, brs, e.depth - 1, rays);
                 L += e.throughput * sc.diffuse * E * CS_INV_PI;
             }
-            if (diffuse_mode & DIFFUSE_HIT_POINTS) hit_point_store(sink, s, sc.n, e.throughput, sc.diffuse);
+            if ((diffuse_mode & DIFFUSE_HIT_POINTS) &&
+                COMPONENT_ON(e.depth == 1 ? COMPONENT_CAUSTIC | COMPONENT_INDIRECT : COMPONENT_SPECULAR))
+                hit_point_store(sink, s, sc.n, e.throughput, sc.diffuse, e.depth > 1);
         }
+        if (!COMPONENT_ON(COMPONENT_SPECULAR) && e.depth == 1) continue; /* nothing through the lobes is wanted */
         for (int i = sc.count - 1; i >= 0; --i) {
             float3 t = e.throughput * sc.lobe[i].weight;
             if (f3_is_black(t) || top >= WHITTED_STACK) continue;

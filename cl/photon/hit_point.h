@@ -16,7 +16,9 @@
 
 /* 64 bytes: position, shading normal (on the viewer's side), the path's throughput, the
    surface's diffuse albedo split over the three w components, and the geometric normal with the
-   position's largest rounding error, so that a later stage can spawn rays from it (final gather). */
+   position's largest rounding error, so that a later stage can spawn rays from it (final gather);
+   the error's sign bit marks a hit point seen through a specular lobe of the camera ray's hit
+   (components.h), which only a render of one component asks about. */
 typedef struct {
     float4 p_rho_r;
     float4 n_rho_g;
@@ -29,8 +31,10 @@ CS_INLINE float3 hit_point_normal(HitPoint h) { return f3(h.n_rho_g); }
 CS_INLINE float3 hit_point_weight(HitPoint h) { return f3(h.w_rho_b); }
 CS_INLINE float3 hit_point_albedo(HitPoint h) { return MAKE_FLOAT3(h.p_rho_r.w, h.n_rho_g.w, h.w_rho_b.w); }
 /* A ray leaving the hit point in direction dir, its origin outside the rounding-error box. */
+/* Reached through a specular lobe of the camera ray's hit (COMPONENT_SPECULAR). */
+CS_INLINE int hit_point_through_specular(HitPoint h) { return (cs_as_uint(h.ng_err.w) >> 31) != 0u; }
 CS_INLINE Ray hit_point_ray(HitPoint h, float3 dir) {
-    float3 o = offset_ray_origin(hit_point_position(h), f3s(h.ng_err.w), f3(h.ng_err), dir);
+    float3 o = offset_ray_origin(hit_point_position(h), f3s(fabs(h.ng_err.w)), f3(h.ng_err), dir);
     return make_ray(o, dir, 0.0f, CS_INF);
 }
 
@@ -43,12 +47,13 @@ typedef struct {
 
 CS_INLINE float hit_point_importance(float3 w, float3 rho) { return f3_luminance(w * rho); }
 
-CS_INLINE void hit_point_store(HitPointSink *sink, Surface s, float3 n, float3 w, float3 rho) {
+CS_INLINE void hit_point_store(HitPointSink *sink, Surface s, float3 n, float3 w, float3 rho, int through) {
     HitPoint h;
     h.p_rho_r = f4(s.p, rho.x);
     h.n_rho_g = f4(n, rho.y);
     h.w_rho_b = f4(w, rho.z);
-    h.ng_err = f4(s.ng, f_max(s.err.x, f_max(s.err.y, s.err.z)));
+    float err = f_max(s.err.x, f_max(s.err.y, s.err.z));
+    h.ng_err = f4(s.ng, through ? -err : err);
     if (sink->n < sink->slots) {
         sink->points[sink->n * sink->stride + sink->pixel] = h;
         ++sink->n;

@@ -3,7 +3,7 @@
    specular reflection, specular transmission and absorption on the material's average
    reflectances, and storage at surfaces with a diffuse part. Photons go to an unordered array
    (an atomic slot each, bounded by the capacity; overflow is counted, never written); the grid
-   build sorts them by cell and by their key, so the order the threads ran in does not matter. */
+   build sorts them by cell, and lookups do not depend on the order within a cell. */
 #ifndef CS_PHOTON_TRACE_H
 #define CS_PHOTON_TRACE_H
 
@@ -120,15 +120,17 @@ CS_INLINE int emit_photon(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL const Ph
 
 CS_INLINE float f3_average(float3 v) { return (v.x + v.y + v.z) * (1.0f / 3.0f); }
 
-/* Writes one photon, or counts it as overflow. points: xyz and the photon's sort key as bits. */
+/* Writes one photon, or counts it as overflow. points: xyz, and in w the surface's shading
+   normal on the photon's side, packed like a direction (the precomputed irradiance reads it:
+   irradiance.h). */
 CS_INLINE void store_photon(CS_GLOBAL float4 *points, CS_GLOBAL uint2 *payload, CS_GLOBAL uint32_t *counters,
-                            uint32_t capacity, float3 p, float3 flux, float3 wi, uint32_t flags, uint32_t key) {
+                            uint32_t capacity, float3 p, float3 flux, float3 wi, uint32_t flags, float3 n) {
     uint32_t slot = atomic_inc_u32(counters);
     if (slot >= capacity) {
         atomic_inc_u32(counters + 1);
         return;
     }
-    points[slot] = MAKE_FLOAT4(p.x, p.y, p.z, cs_as_float(key));
+    points[slot] = MAKE_FLOAT4(p.x, p.y, p.z, cs_as_float(pack_direction(n)));
     uint2 pl;
     pl.x = pack_rgb9e5(flux);
     pl.y = pack_direction(wi) | flags;
@@ -223,7 +225,7 @@ CS_KERNEL photon_trace(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS
                 if (tp.flags & TRACE_STORE_ABSORBED) stored = stored * (1.0f / (1.0f - rr.total));
                 if (tp.flags & TRACE_FLUX_OUTGOING) stored = stored * sc.diffuse;
                 uint32_t flags = (depth > 0u ? PHOTON_BOUNCED : 0u) | (depth > 0u && specular_only ? PHOTON_CAUSTIC : 0u);
-                store_photon(points, payload, counters, tp.capacity, s.p, stored, wo, flags, path * 64u + depth);
+                store_photon(points, payload, counters, tp.capacity, s.p, stored, wo, flags, sc.n);
             }
         }
         int lattice = (tp.flags & TRACE_LINEAR_SAMPLING) && specular_only;

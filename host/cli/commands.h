@@ -40,7 +40,7 @@ int run_tables(const TablesCommand& cmd);
 
 struct ConvergenceCommand {
     std::string scene, algos = "path,whitted", reference, output, title;
-    bool replot = false;
+    bool replot = false, save_images = false;
     double seconds = 10;
     std::string backend = "auto";
     int device = -1;

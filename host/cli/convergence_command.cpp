@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +14,7 @@
 
 #include "commands.h"
 #include "render/error_log.h"
+#include "render/image_io.h"
 #include "render/session.h"
 #include "common/input_error.h"
 
@@ -164,6 +164,12 @@ int run_convergence(const ConvergenceCommand& cmd) {
             all << algo << "," << r.seconds << "," << r.p.passes << "," << r.p.photons << "," << r.p.spp << "," << r.p.radius << ","
                 << r.m.rmse << "," << r.m.relmse << "," << r.m.mape << "," << r.m.smape << "\n";
         if (t0_ref == 0 && log.rows().size() > 1) { t0_ref = log.rows()[1].seconds; e0_ref = log.rows()[1].m.relmse; }
+        if (cmd.save_images) {
+            std::string path = prefix + "-" + algo + ".exr";
+            Progress p = integ.progress();
+            write_image(path, integ.image(), {{"caustic.algorithm", algo}, {"caustic.spp", std::to_string(p.spp)},
+                                              {"caustic.seconds", std::to_string(log.rows().back().seconds)}}, 0);
+        }
         const auto& last = log.rows().back();
         printf("%-10s %8.3f s  %8llu spp  relMSE %.6g  rmse %.6g\n", algo.c_str(), last.seconds, (unsigned long long)last.p.spp,
                last.m.relmse, last.m.rmse);

@@ -24,7 +24,7 @@ struct TableRow {
 
 std::vector<TableRow> table_rows(const std::string& which, uint64_t photons) {
     std::vector<TableRow> rows;
-    auto want = [&](const std::string& t) { return (which.empty() && t != "9") || ("," + which + ",").find("," + t + ",") != std::string::npos; };
+    auto want = [&](const std::string& t) { return (which.empty() && t != "9" && t != "10") || ("," + which + ",").find("," + t + ",") != std::string::npos; };
     auto add = [&](const std::string& t, const std::string& label, std::map<std::string, std::string> p, uint64_t n = 0) {
         if (want(t)) rows.push_back({t, label, std::move(p), n ? n : photons});
     };
@@ -56,6 +56,12 @@ std::vector<TableRow> table_rows(const std::string& which, uint64_t photons) {
                 {{"structure", "grid"}, {"grid_cells", std::to_string(cells)}, {"knn_sum", sum}});
     for (const char* sum : {"indices", "rescan"})
         add("9", std::string("kdtree knn_sum=") + sum, {{"structure", "kdtree"}, {"knn_sum", sum}});
+    // table 10 (pm_accurate): what a gather ray reads, by gather rays per hit point; the caustic
+    // map gets a quarter of the global map's paths
+    for (const char* lookup : {"precomputed", "estimate"})
+        for (int rays : {16, 64})
+            add("10", std::string("gather_lookup=") + lookup + " final_gather_rays=" + std::to_string(rays),
+                {{"gather_lookup", lookup}, {"final_gather_rays", std::to_string(rays)}, {"caustic_photons", std::to_string(photons / 4)}});
     return rows;
 }
 
@@ -70,9 +76,11 @@ int run_tables(const TablesCommand& cmd) {
     for (const auto& kv : defines)
         if (!scene.default_names.count(kv.first)) scene.integrator_params[kv.first] = kv.second;
     const AlgorithmInfo& algo = require_algorithm(cmd.algo);
-    if (!algo.param("structure")) throw InputError("--algo", 0, "bench tables sweeps photon maps: use pm or pm_direct");
+    if (!algo.param("structure")) throw InputError("--algo", 0, "bench tables sweeps photon maps: use pm, pm_direct or pm_accurate");
     auto rows = table_rows(cmd.tables, (uint64_t)cmd.photons);
-    if (rows.empty()) throw InputError("--tables", 0, "no table among '" + cmd.tables + "' (1 .. 9)");
+    if (rows.empty()) throw InputError("--tables", 0, "no table among '" + cmd.tables + "' (1 .. 10)");
+    for (const auto& r : rows)
+        if (r.table == "10" && algo.name != "pm_accurate") throw InputError("--tables", 0, "table 10 is pm_accurate's (--algo pm_accurate)");
     SessionOptions so;
     so.backend = cmd.backend;
     so.device = cmd.device;
@@ -81,7 +89,7 @@ int run_tables(const TablesCommand& cmd) {
     if (!cmd.csv.empty()) {
         csv.open(cmd.csv);
         if (!csv) throw InputError(cmd.csv, 0, "cannot write");
-        csv << "table,configuration,photons,k,width,height,frame_ms,fps,trace_ms,build_ms,gather_ms,stored,eye_ms\n";
+        csv << "table,configuration,photons,k,width,height,frame_ms,fps,trace_ms,build_ms,gather_ms,stored,eye_ms,stages\n";
     }
     std::string device_name;
     for (size_t i = 0; i < rows.size(); ++i) {
@@ -137,9 +145,12 @@ int run_tables(const TablesCommand& cmd) {
                 stage_ms[stage] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s0).count() / frames;
             }
         }
+        // (pm_accurate's two maps both add to photon_trace and grid_build)
         double trace = stage_ms["photon_trace"], eye = stage_ms["eye_hit_points"];
-        double gather = eye + stage_ms["hit_point_estimate"];
-        double build = stage_ms["grid_build"] + stage_ms["kdtree_build"];
+        double gather = eye + stage_ms["hit_point_estimate"] + stage_ms["final_gather"];
+        double build = stage_ms["grid_build"] + stage_ms["kdtree_build"] + stage_ms["photon_irradiance"];
+        std::string stages;
+        for (const auto& kv : stage_ms) stages += (stages.empty() ? "" : ";") + kv.first + "=" + std::to_string(kv.second);
         std::string stored = "?";
         for (const auto& line : integ.summary()) {
             auto p = line.find(" photons stored");
@@ -150,7 +161,8 @@ int run_tables(const TablesCommand& cmd) {
         fflush(stdout);
         if (csv)
             csv << row.table << ",\"" << row.label << "\"," << row.photons << "," << cmd.k << "," << cmd.width << "," << cmd.height << ","
-                << ms << "," << 1000.0 / ms << "," << trace << "," << build << "," << gather << "," << stored << "," << eye << "\n";
+                << ms << "," << 1000.0 / ms << "," << trace << "," << build << "," << gather << "," << stored << "," << eye << ",\""
+                << stages << "\"\n";
     }
     return 0;
 }

@@ -1,4 +1,5 @@
 #include "gl_view.h"
+#include "app/image_fit.h"
 
 #include "app/overlay_text.h"
 
@@ -110,9 +111,9 @@ void GlView::draw(int fbw, int fbh, const std::vector<std::string>& lines, const
     glClear(GL_COLOR_BUFFER_BIT);
     glBindVertexArray(vao_);
     if (tex_w_ > 0) {
-        // fit, keeping the aspect ratio
-        double sx = (double)fbw / tex_w_, sy = (double)fbh / tex_h_, s = std::min(sx, sy);
-        double w = tex_w_ * s / fbw, h = tex_h_ * s / fbh;
+        // fit, keeping the aspect ratio (image_fit.h: the cursor's pixel is found the same way)
+        ImageFit f = fit_image(tex_w_, tex_h_, fbw, fbh);
+        double w = tex_w_ * f.scale / fbw, h = tex_h_ * f.scale / fbh;
         glUseProgram(image_program_);
         glUniform4f(glGetUniformLocation(image_program_, "rect"), (float)-w, (float)-h, (float)w, (float)h);
         glActiveTexture(GL_TEXTURE0);

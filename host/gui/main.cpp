@@ -14,6 +14,7 @@
 #include "render/error_log.h"
 #include "app/render_flags.h"
 #include "gl_view.h"
+#include "app/image_fit.h"
 #include "app/overlay_text.h"
 #include "render_worker.h"
 #include "common/input_error.h"
@@ -26,7 +27,7 @@ namespace {
 const char* kHelp[] = {
     "left drag: orbit    right drag: pan    wheel: zoom    shift+wheel: field of view",
     "W A S D: fly forward/left/back/right    Q E: down/up",
-    "+ / -: exposure    R: reset camera and restart    0-9: algorithm    V: debug view",
+    "+ / -: exposure    R: reset camera and restart    0-9: algorithm    V: debug view (gather: move the mouse)",
     "P: save EXR + PNG    Tab: stats on/off    H: this help    Esc: quit"};
 
 
@@ -38,6 +39,8 @@ struct ViewState {
     bool dragging_left = false, dragging_right = false;
     double last_x = 0, last_y = 0;
     bool camera_moved = false, exposure_changed = false;
+    bool gather_view = false;     // the view shows the gather rays of the pixel under the cursor
+    int image_w = 0, image_h = 0;  // the published image's size
     std::string scene_name;
     int saves = 0;
 };
@@ -79,6 +82,11 @@ void on_cursor(GLFWwindow* w, double x, double y) {
     glfwGetWindowSize(w, &ww, &wh);
     if (s->dragging_left) { s->camera->orbit(dx, dy); s->camera_moved = true; }
     else if (s->dragging_right) { s->camera->pan(dx, dy, wh); s->camera_moved = true; }
+    else if (s->gather_view) {
+        int px, py;
+        if (window_to_pixel(fit_image(s->image_w, s->image_h, ww, wh), s->image_w, s->image_h, x, y, &px, &py))
+            s->worker->set_debug_pixel(px, py);
+    }
 }
 
 void on_scroll(GLFWwindow* w, double, double dy) {
@@ -198,6 +206,10 @@ int main(int argc, char** argv) {
             bool fresh = worker.take_frame(frame);
             if (fresh || vs.exposure_changed) {
                 if (frame.ready) view.set_image(frame.image, vs.exposure);
+                vs.image_w = frame.image.width;
+                vs.image_h = frame.image.height;
+                vs.gather_view = frame.debug_view > 0 && frame.debug_view < (int)frame.debug_views.size() &&
+                                 frame.debug_views[frame.debug_view] == "gather";
                 vs.exposure_changed = false;
             }
             double fps = frame_rate.update(frame.iterations, now, frame.done);

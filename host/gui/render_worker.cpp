@@ -28,6 +28,11 @@ RenderWorker::~RenderWorker() {
 void RenderWorker::set_camera(const SceneCamera& c) { std::lock_guard<std::mutex> l(mutex_); pending_camera_ = c; wake_.notify_all(); }
 void RenderWorker::set_algorithm(const std::string& a) { std::lock_guard<std::mutex> l(mutex_); pending_algo_ = a; wake_.notify_all(); }
 void RenderWorker::cycle_debug_view() { std::lock_guard<std::mutex> l(mutex_); pending_debug_ = true; wake_.notify_all(); }
+void RenderWorker::set_debug_pixel(int x, int y) {
+    std::lock_guard<std::mutex> l(mutex_);
+    pending_pixel_ = std::make_pair(x, y);
+    wake_.notify_all();
+}
 void RenderWorker::restart() { std::lock_guard<std::mutex> l(mutex_); pending_restart_ = true; wake_.notify_all(); }
 void RenderWorker::save(const std::string& stem, double exposure) {
     std::lock_guard<std::mutex> l(mutex_);
@@ -75,18 +80,21 @@ void RenderWorker::run() {
     for (;;) {
         std::optional<SceneCamera> cam;
         std::optional<std::string> algo, save;
+        std::optional<std::pair<int, int>> pixel;
         bool debug = false, restart = false;
         double save_ev = 0;
         {
             std::unique_lock<std::mutex> lock(mutex_);
             // sleep while there is nothing to do: the image is complete and no request is waiting
             wake_.wait(lock, [&] {
-                return quit_ || pending_camera_ || pending_algo_ || pending_save_ || pending_debug_ || pending_restart_ || !idle_;
+                return quit_ || pending_camera_ || pending_algo_ || pending_save_ || pending_debug_ || pending_restart_ ||
+                       pending_pixel_ || !idle_;
             });
             if (quit_) return;
             std::swap(cam, pending_camera_);
             std::swap(algo, pending_algo_);
             std::swap(save, pending_save_);
+            std::swap(pixel, pending_pixel_);
             save_ev = pending_save_exposure_;
             debug = pending_debug_;
             restart = pending_restart_;
@@ -126,6 +134,7 @@ void RenderWorker::run() {
                 idle_ = false;
             }
             Integrator& integ = session_->integrator();
+            if (pixel) integ.set_debug_pixel(pixel->first, pixel->second);
             auto views = integ.debug_views();
             if (debug && !views.empty()) debug_view_ = (debug_view_ + 1) % (int)views.size();
             if (!integ.done()) {

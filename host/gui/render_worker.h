@@ -35,6 +35,7 @@ public:
     void set_camera(const SceneCamera& camera);
     void set_algorithm(const std::string& algo);
     void cycle_debug_view();
+    void set_debug_pixel(int x, int y);  // the pixel the gather view looks at
     void restart();
     void save(const std::string& stem, double exposure);  // stem.exr and stem.png
     // Copies the newest frame if it changed since the last call; returns whether it did.
@@ -55,6 +56,7 @@ private:
     bool quit_ = false, frame_dirty_ = false;
     std::optional<SceneCamera> pending_camera_;
     std::optional<std::string> pending_algo_, pending_save_;
+    std::optional<std::pair<int, int>> pending_pixel_;
     double pending_save_exposure_ = 0;
     bool pending_debug_ = false, pending_restart_ = false;
     int debug_view_ = 0;

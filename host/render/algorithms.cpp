@@ -49,9 +49,17 @@ std::vector<ParamSpec> photon_map_params() {
     };
 }
 
+// The parts of the rendering equation (cl/integrators/components.h), by the eye's first vertex x.
+ParamSpec components_param() {
+    return {"components", P::Choice, "all",
+            "render one part alone: direct (emission and direct light at x), specular (all seen through x's specular lobes), "
+            "caustic (E D S+ L), indirect (light reflected diffusely again before x); the four add up to all",
+            {"all", "direct", "specular", "caustic", "indirect"}};
+}
+
 // What final gathering adds (pm_accurate, fg1).
 std::vector<ParamSpec> gather_params() {
-    return {
+    return {components_param(),
         {"final_gather_rays", P::Int, "64", "gather rays per hit point (1..65536)"},
         {"gather_sampling", P::Choice, "random", "gather directions: random (cosine), stratified (jittered grid, one random shift per gather), "
          "linear (the same grid every time: biased, for comparison), importance / importance_weighted (from the nearest photons' "
@@ -66,6 +74,11 @@ std::vector<ParamSpec> accurate_params() {
     p.push_back({"caustic_photons", P::Int, "0", "photon paths of the caustic map (0: photon_count)"});
     p.push_back({"gather_min_dist", P::Float, "0", "gather rays shorter than this use one path-traced bounce instead of the map (corners)"});
     p.push_back({"debug_map", P::Choice, "global", "the map the photons debug view draws", {"global", "caustic"}});
+    p.push_back({"gather_lookup", P::Choice, "precomputed", "what a gather ray reads at its diffuse hit: the radiance precomputed "
+                 "at every irradiance_stride-th photon (nearest irradiance_k of them), or a k-nearest estimate of its own",
+                 {"precomputed", "estimate"}});
+    p.push_back({"irradiance_stride", P::Int, "4", "precomputed irradiance at every N-th stored global photon (1..1024)"});
+    p.push_back({"irradiance_k", P::Int, "1", "precomputed points averaged per gather ray (1..16)"});
     return p;
 }
 
@@ -84,7 +97,7 @@ std::vector<AlgorithmInfo> build_registry() {
                  camera(CameraIntegrator::Whitted)});
     r.push_back({"path", {"pt"}, "unbiased path tracer with next-event estimation and MIS (the reference)", -1, '2',
                  {{"rr_depth", P::Int, "5", "first depth at which Russian roulette may end a path"},
-                  {"debug_nan_period", P::Int, "0", "tests only: poison every N-th sample with NaN"}},
+                  {"debug_nan_period", P::Int, "0", "tests only: poison every N-th sample with NaN"}, components_param()},
                  camera(CameraIntegrator::Path)});
     r.push_back({"pm", {"photonmapper"}, "photon map visualised at the first diffuse hit (specular by ray tracing)", 8, '3',
                  photon_map_params(), make_photon_map_integrator(PhotonMapMode::Global)});

@@ -74,6 +74,8 @@ public:
     // Debug views this integrator offers (the preview cycles through them).
     virtual std::vector<std::string> debug_views() const { return {}; }
     virtual Image debug_view(int index) { return image(); }
+    // The pixel a debug view looks at (the gather view's; the preview's cursor). -1: the centre.
+    virtual void set_debug_pixel(int x, int y) { (void)x; (void)y; }
 };
 
 // What an integrator gets: the device, its programs, the uploaded scene.

@@ -71,8 +71,67 @@ std::vector<HitPointHost> PhotonMapIntegrator::first_hit_points() const {
 }
 
 std::vector<std::string> PhotonMapIntegrator::debug_views() const {
-    if (!map_) return {"image"};
-    return {"image", "photons", "density", "structure"};
+    std::vector<std::string> v = {"image"};
+    if (map_) v.insert(v.end(), {"photons", "density", "structure"});
+    if (gathers()) v.push_back("gather");
+    return v;
+}
+
+namespace {
+
+// Draws the 3D segment a-b into img (sampled along its length, so whatever part projects into
+// the film is drawn, clipped by project()).
+void draw_segment(Image& img, const SceneInfo& si, float3 a, float3 b, float r, float g, float bl) {
+    const int steps = 4 * std::max(si.width, si.height);
+    for (int i = 0; i <= steps; ++i) {
+        float t = (float)i / steps;
+        float3 p{a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.z + (b.z - a.z) * t};
+        int px, py;
+        if (project(si, p, &px, &py)) put(img, (size_t)py * si.width + px, r, g, bl);
+    }
+}
+
+}  // namespace
+
+Image PhotonMapIntegrator::gather_view(const Image& base) {
+    const SceneInfo& si = ctx_.gpu.info;
+    int x = debug_x_ >= 0 && debug_x_ < si.width ? debug_x_ : si.width / 2;
+    int y = debug_y_ >= 0 && debug_y_ < si.height ? debug_y_ : si.height / 2;
+    uint32_t pixel = (uint32_t)y * si.width + x;
+    uint32_t rays = (uint32_t)ctx_.param_int("final_gather_rays");
+    uint32_t spp = (uint32_t)sampler_->film().samples_per_pixel();
+    Device& dev = ctx_.device;
+    auto seg = dev.alloc((size_t)rays * 2 * sizeof(float4));
+    Stage st(*program_, "gather_debug_rays");
+    st.scene(ctx_.dscene);
+    if (map_) map_->bind_lookup(st);
+    else for (int i = 0; i < 6; ++i) st.buffer(*no_map_);
+    st.buffer(*hit_points_);
+    st.buffer(*point_count_);
+    st.buffer(*seg);
+    st.u32(pixel);
+    st.u32(spp > 0 ? spp - 1 : 0);  // the hit points and gathers of the last sample
+    st.u32(ctx_.settings.seed);
+    st.u32(rays);
+    st.u32((uint32_t)ctx_.param_choice("gather_sampling"));
+    st.launch(1);
+    std::vector<float4> s((size_t)rays * 2);
+    dev.download(*seg, s.data(), s.size() * sizeof(float4));
+    Image out = dimmed(base, 0.3f);
+    for (uint32_t j = 0; j < rays; ++j) {
+        if (s[2 * j].w == 0.0f) continue;
+        float3 a{s[2 * j].x, s[2 * j].y, s[2 * j].z}, b{s[2 * j + 1].x, s[2 * j + 1].y, s[2 * j + 1].z};
+        int seen = (int)s[2 * j + 1].w;  // GATHER_SEEN_* of cl/kernels.cl
+        float c[4][3] = {{0.5f, 0.5f, 0.5f}, {1, 0.1f, 0.1f}, {0.1f, 1, 0.1f}, {1, 1, 0.1f}};
+        seen = std::clamp(seen, 0, 3);
+        draw_segment(out, si, a, b, c[seen][0], c[seen][1], c[seen][2]);
+    }
+    // the pixel itself, a white cross
+    for (int d = -2; d <= 2; ++d) {
+        if (x + d >= 0 && x + d < si.width) put(out, (size_t)y * si.width + x + d, 1, 1, 1);
+        if (y + d >= 0 && y + d < si.height) put(out, (size_t)(y + d) * si.width + x, 1, 1, 1);
+    }
+    return out;
 }
 
 Image PhotonMapIntegrator::debug_view(int index) {
@@ -82,6 +141,7 @@ Image PhotonMapIntegrator::debug_view(int index) {
     const SceneInfo& si = ctx_.gpu.info;
     const size_t pixels = (size_t)si.width * si.height;
     Image base = image();
+    if (view == "gather") return gather_view(base);
 
     if (view == "photons") {
         // debug_map: the global map (pm, pm_direct: the only one) or pm_accurate's caustic map

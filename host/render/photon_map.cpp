@@ -127,8 +127,9 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
     : ctx_(ctx), settings_(settings) {
     Device& dev = ctx.device;
     if (settings_.paths == 0) throw InputError("integrator", 0, "photon_count must be positive");
-    // the sort key of a photon is path * 64 + depth in 32 bits
+    // 4 stored photons a path fill 2^28 slots (5 GB of photon records) at 2^26 paths
     if (settings_.paths > (1u << 26)) throw InputError("integrator", 0, "photon_count is at most 67108864 per map");
+    if (settings_.derived && settings_.capacity == 0) throw DeviceError("PhotonMap: a derived map needs a capacity");
     if (settings_.capacity == 0) settings_.capacity = (uint32_t)std::min<uint64_t>(4ull * settings_.paths, 1ull << 28);
     if (settings_.grid_cells > 512) throw InputError("integrator", 0, "grid_cells must be 0 (auto) .. 512");
     auto_cells_ = settings_.grid_cells == 0 && !(settings_.map_flags & (MAP_HASHGRID | MAP_KDTREE | MAP_BRUTE));
@@ -137,7 +138,8 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
     if (settings_.kd.max_depth < 1 || settings_.kd.max_depth > 60) throw InputError("integrator", 0, "kd_max_depth must be 1 .. 60");
     if (settings_.kd.min_leaf < 1) throw InputError("integrator", 0, "kd_min_leaf must be at least 1");
     if (settings_.paths_per_launch == 0) settings_.paths_per_launch = dev.info().is_gpu ? settings_.paths : (1u << 16);
-    emission_ = plan_photon_emission(ctx.gpu, settings_.paths);
+    if (!settings_.derived) emission_ = plan_photon_emission(ctx.gpu, settings_.paths);
+    else emission_.flux_scale = settings_.flux_scale;
 
     set_grid_cells(settings_.grid_cells);
     const SceneInfo& si = ctx.gpu.info;
@@ -177,6 +179,7 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
                                              settings_.max_depth, settings_.capacity);
     tp.pass = settings_.pass;
     trace_params_ = tp;
+    if (emission_.emitters.empty()) emission_.emitters.push_back(PhotonEmitter{});  // derived: never traced
     emitters_ = dev.upload_new(emission_.emitters.data(), emission_.emitters.size() * sizeof(PhotonEmitter));
     params_ = dev.alloc(sizeof tp);
     info_buf_ = dev.alloc(sizeof info_);
@@ -353,6 +356,14 @@ bool PhotonMap::build_kdtree_step() {
     ctx_.device.upload(*kd_nodes_, nodes.data(), nodes.size() * sizeof(KdNode));
     return true;
 }
+
+void PhotonMap::bind_points(Stage& stage) {
+    stage.buffer(*points_);
+    stage.buffer(*payload_);
+    stage.buffer(*counters_);
+}
+
+void PhotonMap::bind_point_positions(Stage& stage) { stage.buffer(*points_); }
 
 void PhotonMap::bind_lookup(Stage& stage) {
     stage.buffer(*photon_pos_);

@@ -36,6 +36,11 @@ struct PhotonMapSettings {
     KdBuildOptions kd;                 // with MAP_KDTREE
     uint32_t hash_table_size = 0;      // with MAP_HASHGRID; 0: twice the photon paths
     uint32_t paths_per_launch = 0;  // 0: all at once (GPU) or 2^16 (CPU)
+    // A map over points that another stage writes (bind_points), not traced photons: the
+    // precomputed irradiance of pm_accurate. paths is then the expected point count (for the
+    // automatic grid), capacity must be set, and flux_scale is the unit of the stored values.
+    bool derived = false;
+    double flux_scale = 0;
 };
 
 // The emitters of the photon pass: every light and the environment, each given a share of the
@@ -71,6 +76,12 @@ public:
     // Builds the map over given points instead of traced photons (w: the sort key as bits; the
     // tests, and later the hit points of PPM). Runs the grid build at once.
     void load_points(const std::vector<float4>& points, const std::vector<uint2>& payload);
+    // Binds the unsorted point arrays (points, payload, counters) to a stage that writes them
+    // (derived maps).
+    void bind_points(Stage& stage);
+    void bind_point_positions(Stage& stage);  // the unsorted points alone
+    // The grid's counting sort over the points there are (add_build_steps runs it after tracing).
+    bool build_grid();
     // Binds the lookup arguments (photon positions, fluxes, cell_start, counters, KD nodes, info)
     // to a stage, in that order.
     void bind_lookup(Stage& stage);
@@ -97,7 +108,6 @@ private:
     void upload_photons(const std::vector<Photon>& photons);
     void bind_stages();
     bool trace_chunk();
-    bool build_grid();
     bool build_kdtree_step();
     RenderContext& ctx_;
     PhotonMapSettings settings_;

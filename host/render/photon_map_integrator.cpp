@@ -104,6 +104,7 @@ void PhotonMapIntegrator::prepare() {
     const uint32_t specular = FEATURE_DIELECTRIC | FEATURE_CONDUCTOR | FEATURE_MIXTURE;
     if (mode_ == PhotonMapMode::Accurate && (ctx_.gpu.features & specular))
         caustic_ = std::make_unique<PhotonMap>(ctx_, prog, caustic_map_settings(ctx_));
+    if (mode_ == PhotonMapMode::Accurate && ctx_.param_choice("gather_lookup") == 0) make_irradiance_map();
     no_map_ = ctx_.device.alloc(sizeof(PhotonMapInfo));
     ctx_.device.fill_zero(*no_map_);
     sampler_ = std::make_unique<PixelSampler>(ctx_, prog);
@@ -132,6 +133,7 @@ void PhotonMapIntegrator::prepare() {
 
     if (map_) map_->add_build_steps(build_);
     if (caustic_) caustic_->add_build_steps(build_);
+    if (irradiance_) build_.add("photon_irradiance", [this] { return build_irradiance(); });
     gather_pass_.add("eye_hit_points", [this] { sampler_->begin_chunk(); return true; });
     gather_pass_.add(gathers() ? "final_gather" : "hit_point_estimate", [this] {
         if (gather_sample_slot_ >= 0) estimate_.set_u32(gather_sample_slot_, (uint32_t)sampler_->film().samples_per_pixel());
@@ -139,6 +141,46 @@ void PhotonMapIntegrator::prepare() {
         sampler_->end_chunk();
         return true;
     });
+}
+
+// The precomputed irradiance (cl/photon/irradiance.h): a derived map of every irradiance_stride-th
+// stored photon of the global map, with irradiance_k nearest of them read per gather ray.
+void PhotonMapIntegrator::make_irradiance_map() {
+    int stride = ctx_.param_int("irradiance_stride"), k = ctx_.param_int("irradiance_k");
+    if (stride < 1 || stride > 1024) throw InputError("integrator", 0, "irradiance_stride must be 1 .. 1024");
+    if (k < 1 || k > std::min(16, knn_max_k(ctx_))) throw InputError("integrator", 0, "irradiance_k must be 1 .. min(16, knn_max_k)");
+    const PhotonMapInfo& g = map_->info();
+    PhotonMapSettings m;
+    m.derived = true;
+    // 1 in stride chosen by a hash: room for the binomial spread over the count
+    uint64_t mean = ((uint64_t)map_->capacity() + stride - 1) / stride;
+    m.capacity = (uint32_t)std::min<uint64_t>(map_->capacity(), mean + mean / 8 + 64);
+    m.paths = std::max<uint32_t>(1, m.capacity / 4);  // the expected count before the first build tells
+    m.k = (uint32_t)k;
+    m.max_radius = std::sqrt(g.max_radius2);
+    m.map_flags = MAP_NORMAL_FILTER | MAP_HEAP;
+    // the unit of the stored radiance: white Lambertian radiance if one photon of each path
+    // spread evenly over the scene's surfaces, so the values sit near 1 in rgb9e5
+    double area = scene_surface_area(ctx_.gpu);
+    double paths = map_->emission().flux_scale > 0 ? (double)map_->info().capacity / 4.0 : 1.0;
+    m.flux_scale = area > 0 ? map_->emission().flux_scale * paths / (CS_PI * area) * CS_INV_PI : 1.0;
+    if (!(m.flux_scale > 0) || !std::isfinite(m.flux_scale)) m.flux_scale = 1.0;
+    irradiance_ = std::make_unique<PhotonMap>(ctx_, *program_, m);
+    irradiance_stage_ = Stage(*program_, "photon_irradiance");
+    map_->bind_lookup(irradiance_stage_);
+    map_->bind_point_positions(irradiance_stage_);  // unsorted: their w holds the normals
+    irradiance_->bind_points(irradiance_stage_);
+    irradiance_stage_.u32((uint32_t)stride);
+    irradiance_stage_.u32(m.capacity);
+    irradiance_stage_.f32((float)(1.0 / m.flux_scale));
+    irradiance_stage_.warm_up();
+    irradiance_fitted_ = false;
+}
+
+bool PhotonMapIntegrator::build_irradiance() {
+    irradiance_->reset();
+    irradiance_stage_.launch(map_->capacity());
+    return irradiance_->build_grid();
 }
 
 // The estimate stage reads the maps' buffers: bound again whenever a map reallocates them.
@@ -155,7 +197,7 @@ void PhotonMapIntegrator::bind_estimate() {
     }
     estimate_ = Stage(*program_, "final_gather");
     estimate_.scene(ctx_.dscene);
-    for (PhotonMap* m : {map_.get(), caustic_.get()}) {
+    for (PhotonMap* m : {map_.get(), caustic_.get(), irradiance_.get()}) {
         if (m) m->bind_lookup(estimate_);
         else for (int i = 0; i < 6; ++i) estimate_.buffer(*no_map_);
     }
@@ -194,6 +236,11 @@ bool PhotonMapIntegrator::iterate() {
                 rebind |= refit != PhotonMap::Refit::None;
                 retrace |= refit == PhotonMap::Refit::Retrace;
             }
+            if (irradiance_ && rebind) {
+                // over the global map's new buffers; computed again now unless all is retraced
+                make_irradiance_map();
+                if (!retrace) build_irradiance();
+            }
             if (rebind) bind_estimate();
             if (retrace) {
                 // both maps again (a refit map starts over; the other one is rebuilt the same)
@@ -204,6 +251,11 @@ bool PhotonMapIntegrator::iterate() {
         }
     } else {
         gather_pass_.run_next();
+    }
+    if (map_built_ && irradiance_ && !irradiance_fitted_) {
+        // the irradiance map's grid fitted to its point count, once that is known
+        irradiance_fitted_ = true;
+        if (irradiance_->refit_after_first_build() != PhotonMap::Refit::None) bind_estimate();
     }
     return !done();
 }

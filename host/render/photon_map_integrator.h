@@ -45,15 +45,24 @@ public:
     // occupancy or depth). host/render/photon_debug_views.cpp.
     std::vector<std::string> debug_views() const override;
     Image debug_view(int index) override;
+    // gather (pm_accurate, fg1): the last sample's gather rays of this pixel's first hit point,
+    // coloured by what each met (green diffuse, yellow specular, red an emitter, grey nothing)
+    void set_debug_pixel(int x, int y) override { debug_x_ = x; debug_y_ = y; }
     PhotonMap& photon_map() { return *map_; }  // not for fg1
     PhotonMap* caustic_map() { return caustic_.get(); }  // pm_accurate in a scene with specular surfaces
+    PhotonMap* irradiance_map() { return irradiance_.get(); }  // pm_accurate with gather_lookup=precomputed
 private:
     void bind_estimate();
+    void make_irradiance_map();   // the map and its stage, over the global map's current buffers
+    bool build_irradiance();      // its points from the global map, then its grid
     RenderContext& ctx_;
     PhotonMapMode mode_;
     std::vector<HitPointHost> first_hit_points() const;
+    Image gather_view(const Image& base);
+    int debug_x_ = -1, debug_y_ = -1;
     bool gathers() const { return mode_ == PhotonMapMode::Accurate || mode_ == PhotonMapMode::OneBounce; }
-    std::unique_ptr<PhotonMap> map_, caustic_;
+    std::unique_ptr<PhotonMap> map_, caustic_, irradiance_;
+    Stage irradiance_stage_;
     std::unique_ptr<Buffer> no_map_;  // bound where a map is absent (never read there)
     int gather_sample_slot_ = -1;
     std::unique_ptr<PixelSampler> sampler_;
@@ -61,7 +70,7 @@ private:
     Stage eye_, estimate_;
     std::unique_ptr<Buffer> hit_points_, point_count_, dropped_;
     Pass build_, gather_pass_;
-    bool map_built_ = false, capacity_checked_ = false;
+    bool map_built_ = false, capacity_checked_ = false, irradiance_fitted_ = false;
 };
 
 // The registry's factory for pm / pm_direct.
