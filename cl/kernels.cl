@@ -104,8 +104,9 @@ CS_KERNEL eye_hit_points(SCENE_PARAMS, CS_GLOBAL HitPoint *points, CS_GLOBAL uin
     cs_atomic_add_u64(ray_count, (uint64_t)rays);
 }
 
-/* pm and pm_direct, stage 2: the photon map's radiance estimate at each hit point of pixel id,
-   weighted by the path's throughput and added to out[id]. Items: pixels. */
+/* pm and pm_direct, stage 2 (and pm_accurate's caustic map): the photon map's radiance estimate
+   at each hit point of pixel id, weighted by the path's throughput and added to out[id]. Items:
+   pixels. */
 CS_KERNEL hit_point_estimate(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const uint4 *photon_pos,
                              CS_GLOBAL const uint32_t *photon_flux, CS_GLOBAL const uint32_t *cell_start, CS_GLOBAL const uint32_t *counters,
                              CS_GLOBAL const KdNode *kd_nodes, CS_GLOBAL const PhotonMapInfo *map_info,
@@ -122,6 +123,10 @@ CS_KERNEL hit_point_estimate(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const ui
     float3 L = f3s(0.0f);
     for (uint32_t s = 0; s < n; ++s) {
         HitPoint h = points[s * stride + id];
+#if COMPONENTS != COMPONENTS_ALL
+        /* pm_accurate's caustic map: a hit point of the camera ray's own hit is its caustic part */
+        if (!hit_point_through_specular(h) && !COMPONENT_ON(COMPONENT_CAUSTIC)) continue;
+#endif
         uint32_t found;
         L += hit_point_weight(h) * photon_radiance(pm, hit_point_position(h), hit_point_normal(h), hit_point_albedo(h), &found);
     }
@@ -130,34 +135,20 @@ CS_KERNEL hit_point_estimate(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const ui
     out[id] = ok ? f4(f3(o) + L, o.w) : f4(f3s(0.0f), 1.0f);
 }
 
-/* pm_accurate and fg1, stage 2: at each hit point of pixel id, the caustic map's estimate (with
-   use_caustic) and final gathering's indirect light (GATHER_MAP from the global map, or
-   GATHER_DIRECT: one path-traced bounce), weighted by the path's throughput and added to out[id].
+/* pm_accurate and fg1, the gather stage: at each hit point of pixel id, final gathering's
+   indirect light (GATHER_MAP: from the precomputed irradiance or the global map; GATHER_DIRECT:
+   one path-traced bounce), weighted by the path's throughput and added to out[id] (pm_accurate's
+   caustic map is read before, by hit_point_estimate). `search` is a constant of each entry point:
+   final_gather runs no k-nearest search (precomputed lookups, fg1), final_gather_search does
+   (gather_lookup=estimate, importance sampling), so the common kernel carries no candidate heap.
    Items: pixels. */
-CS_KERNEL final_gather(SCENE_PARAMS, CS_GLOBAL const uint4 *g_pos, CS_GLOBAL const uint32_t *g_flux,
-                       CS_GLOBAL const uint32_t *g_cells, CS_GLOBAL const uint32_t *g_counters, CS_GLOBAL const KdNode *g_kd,
-                       CS_GLOBAL const PhotonMapInfo *g_info, CS_GLOBAL const uint4 *c_pos, CS_GLOBAL const uint32_t *c_flux,
-                       CS_GLOBAL const uint32_t *c_cells, CS_GLOBAL const uint32_t *c_counters, CS_GLOBAL const KdNode *c_kd,
-                       CS_GLOBAL const PhotonMapInfo *c_info, CS_GLOBAL const uint4 *i_pos, CS_GLOBAL const uint32_t *i_flux,
-                       CS_GLOBAL const uint32_t *i_cells, CS_GLOBAL const uint32_t *i_counters, CS_GLOBAL const KdNode *i_kd,
-                       CS_GLOBAL const PhotonMapInfo *i_info, CS_GLOBAL const HitPoint *points,
-                       CS_GLOBAL const uint32_t *point_count, CS_GLOBAL float4 *out, CS_GLOBAL uint64_t *ray_count,
-                       uint32_t sample, uint32_t seed, uint32_t gather_rays, uint32_t sampling, uint32_t mode,
-                       uint32_t use_caustic, float min_dist, STAGE_RANGE) {
-    STAGE_ITEM(id);
+CS_INLINE void final_gather_pixel(SceneRefs sr, SceneInfo sc, PhotonMapRefs gm, PhotonMapRefs im, CS_GLOBAL const HitPoint *points,
+                                  CS_GLOBAL const uint32_t *point_count, CS_GLOBAL float4 *out, CS_GLOBAL uint64_t *ray_count,
+                                  uint32_t id, uint32_t sample, uint32_t seed, uint32_t gather_rays, uint32_t sampling,
+                                  uint32_t mode, float min_dist, int search) {
     uint32_t n = point_count[id];
     if (n == 0u) return;
-    SceneInfo sc = *info;
-    SceneRefs sr = SCENE_REFS;
     uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
-    PhotonMapRefs gm, cm;
-    gm.photon_pos = g_pos; gm.photon_flux = g_flux; gm.cell_start = g_cells; gm.counters = g_counters; gm.kd_nodes = g_kd;
-    gm.info = *g_info;
-    cm.photon_pos = c_pos; cm.photon_flux = c_flux; cm.cell_start = c_cells; cm.counters = c_counters; cm.kd_nodes = c_kd;
-    cm.info = *c_info;
-    PhotonMapRefs im; /* the precomputed irradiance; info.k = 0 when there is none */
-    im.photon_pos = i_pos; im.photon_flux = i_flux; im.cell_start = i_cells; im.counters = i_counters; im.kd_nodes = i_kd;
-    im.info = *i_info;
     /* the gather's own stream: independent of the eye pass's dimensions */
     RngStream rs = rng_branch(rng_stream(seed, id, sample), 0x6a7u);
     uint32_t rays = 0;
@@ -166,24 +157,45 @@ CS_KERNEL final_gather(SCENE_PARAMS, CS_GLOBAL const uint4 *g_pos, CS_GLOBAL con
         HitPoint h = points[s * stride + id];
 #if COMPONENTS != COMPONENTS_ALL
         /* a hit point seen through a specular lobe belongs to the specular component whole */
-        int through = hit_point_through_specular(h);
-        int want_indirect = through || COMPONENT_ON(COMPONENT_INDIRECT), want_caustic = through || COMPONENT_ON(COMPONENT_CAUSTIC);
-#else
-        const int want_indirect = 1, want_caustic = 1;
+        if (!hit_point_through_specular(h) && !COMPONENT_ON(COMPONENT_INDIRECT)) continue;
 #endif
-        float3 l = f3s(0.0f);
-        if (want_indirect)
-            l = final_gather_radiance(sr, sc, gm, im, h, gather_rays, sampling, mode, min_dist, rng_branch(rs, s + 1u), &rays);
-        if (use_caustic && want_caustic) {
-            uint32_t found;
-            l += photon_radiance(cm, hit_point_position(h), hit_point_normal(h), hit_point_albedo(h), &found);
-        }
-        L += hit_point_weight(h) * l;
+        L += hit_point_weight(h) *
+             final_gather_radiance(sr, sc, gm, im, h, gather_rays, sampling, mode, min_dist, rng_branch(rs, s + 1u), &rays, search);
     }
     float4 o = out[id];
     int ok = f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f;
     out[id] = ok ? f4(f3(o) + L, o.w) : f4(f3s(0.0f), 1.0f);
     cs_atomic_add_u64(ray_count, (uint64_t)rays);
+}
+
+#define FINAL_GATHER_PARAMS SCENE_PARAMS, CS_GLOBAL const uint4 *g_pos, CS_GLOBAL const uint32_t *g_flux, \
+    CS_GLOBAL const uint32_t *g_cells, CS_GLOBAL const uint32_t *g_counters, CS_GLOBAL const KdNode *g_kd, \
+    CS_GLOBAL const PhotonMapInfo *g_info, CS_GLOBAL const uint4 *i_pos, CS_GLOBAL const uint32_t *i_flux, \
+    CS_GLOBAL const uint32_t *i_cells, CS_GLOBAL const uint32_t *i_counters, CS_GLOBAL const KdNode *i_kd, \
+    CS_GLOBAL const PhotonMapInfo *i_info, CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count, \
+    CS_GLOBAL float4 *out, CS_GLOBAL uint64_t *ray_count, uint32_t sample, uint32_t seed, uint32_t gather_rays, \
+    uint32_t sampling, uint32_t mode, float min_dist, STAGE_RANGE
+/* The maps as the gather reads them: the global map (its search, importance histograms) and the
+   precomputed irradiance (info.k = 0 when there is none). */
+#define FINAL_GATHER_MAPS \
+    PhotonMapRefs gm, im; \
+    gm.photon_pos = g_pos; gm.photon_flux = g_flux; gm.cell_start = g_cells; gm.counters = g_counters; gm.kd_nodes = g_kd; \
+    gm.info = *g_info; \
+    im.photon_pos = i_pos; im.photon_flux = i_flux; im.cell_start = i_cells; im.counters = i_counters; im.kd_nodes = i_kd; \
+    im.info = *i_info
+
+CS_KERNEL final_gather(FINAL_GATHER_PARAMS) {
+    STAGE_ITEM(id);
+    FINAL_GATHER_MAPS;
+    final_gather_pixel(SCENE_REFS, *info, gm, im, points, point_count, out, ray_count, id, sample, seed, gather_rays, sampling,
+                       mode, min_dist, 0);
+}
+
+CS_KERNEL final_gather_search(FINAL_GATHER_PARAMS) {
+    STAGE_ITEM(id);
+    FINAL_GATHER_MAPS;
+    final_gather_pixel(SCENE_REFS, *info, gm, im, points, point_count, out, ray_count, id, sample, seed, gather_rays, sampling,
+                       mode, min_dist, 1);
 }
 
 /* What a gather ray of the debug view met first. */

@@ -14,9 +14,9 @@ set -u
 out=${1:?output folder}
 . "$(dirname "$0")/gpu-env.sh"
 steps=${STEPS:-tests tables refs}
-REF_SPP=${REF_SPP:-10240}
+REF_SPP=${REF_SPP:-65536}   # seed 1; seed 2 gets a quarter (its noise is 4x: relMSE(s1, s2) / 5 is s1's)
 CONV_TIME=${CONV_TIME:-6}
-scenes="cornell-box cornell-spheres glass-bunny-area"
+scenes=${SCENES:-cornell-box cornell-spheres glass-bunny-area}
 algos=path,whitted,pm,pm_direct,pm_accurate,fg1,ptracer
 { date -u; nvidia-smi -L; } >>"$log" 2>&1
 r=$out/r
@@ -31,7 +31,8 @@ for step in $steps; do
   refs)
     for S in $scenes; do
       for seed in 1 2; do
-        run timeout -s INT 120 "$b/caustic" render scenes/$S.xml --algo path --backend cuda --width 512 --height 512 --spp $REF_SPP \
+        spp=$REF_SPP; [ $seed = 2 ] && spp=$((REF_SPP / 4))
+        run timeout -s INT 120 "$b/caustic" render scenes/$S.xml --algo path --backend cuda --width 512 --height 512 --spp $spp \
           --seed $seed -o "$r/$S-512-s$seed.exr"
       done
       run "$b/caustic" compare "$r/$S-512-s1.exr" "$r/$S-512-s2.exr"
@@ -43,12 +44,12 @@ for step in $steps; do
         --reference "$ref" --seed 7 --save-images --out "$r/conv-$S-512"
     done ;;
   floor)
-    # the biased methods' error floor: 64 spp (the eye's jitter averaged) over one map
-    for S in cornell-box cornell-spheres; do
+    # the biased methods' error floor: FLOOR_SPP spp (the eye's jitter averaged) over one map
+    for S in ${FLOOR_SCENES:-cornell-spheres}; do
       for a in pm pm_direct pm_accurate; do
         for k in 20 50 100; do
           for n in 65536 262144 1048576 4194304; do
-            run timeout 60 "$b/caustic" render scenes/$S.xml --algo $a --backend cuda --width 512 --height 512 --spp 64 --seed 7 \
+            run timeout 60 "$b/caustic" render scenes/$S.xml --algo $a --backend cuda --width 512 --height 512 --spp ${FLOOR_SPP:-32} --seed 7 \
               --photons $n -D k=$k -o "$r/floor.exr" --quiet
             echo "floor $S $a k=$k photons=$n $("$b/caustic" compare "$r/floor.exr" "${REFDIR:-$r}/$S-512-s1.exr" | tr '\n' ' ')" >>"$log"
           done
@@ -58,4 +59,7 @@ for step in $steps; do
     rm -f "$r/floor.exr" ;;
   esac
 done
-(cd "$out" && tar czf results.tgz r log.txt && rm -rf r)
+# the references apart (the device returns files of up to 16 MiB); the 512^2 EXRs of the
+# convergence runs stay there (their PNGs come back)
+(cd "$out" && { ls r/*-512-s1.exr >/dev/null 2>&1 && tar czf refs.tgz r/*-512-s1.exr; rm -f r/*-512-s*.exr r/conv-*.exr;
+  tar czf results.tgz r log.txt && rm -rf r; })

@@ -3,6 +3,8 @@
 // Without a CUDA device these tests print SKIP: and ctest counts them as skipped.
 #include <catch2/catch.hpp>
 
+#include <map>
+
 #include <iostream>
 
 #include "render/session.h"
@@ -72,10 +74,14 @@ TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[
         return;
     }
     std::unique_ptr<Device> cu = cuda_open(0);
-    struct Case { const char* scene; const char* algo; const char* structure; };
-    for (Case c : {Case{"cornell-spheres.xml", "pm", "grid"}, Case{"cornell-spheres.xml", "pm", "kdtree"},
-                   Case{"cornell-spheres.xml", "pm", "hashgrid"}, Case{"cornell-box.xml", "pm_direct", "grid"},
-                   Case{"cornell-spheres.xml", "ptracer", ""}, Case{"glass-bunny.xml", "ptracer", ""}}) {
+    struct Case { const char* scene; const char* algo; const char* structure; std::map<std::string, std::string> params; };
+    for (Case c : {Case{"cornell-spheres.xml", "pm", "grid", {}}, Case{"cornell-spheres.xml", "pm", "kdtree", {}},
+                   Case{"cornell-spheres.xml", "pm", "hashgrid", {}}, Case{"cornell-box.xml", "pm_direct", "grid", {}},
+                   Case{"cornell-spheres.xml", "ptracer", "", {}}, Case{"glass-bunny.xml", "ptracer", "", {}},
+                   Case{"cornell-spheres.xml", "pm_accurate", "grid", {{"final_gather_rays", "16"}}},
+                   Case{"cornell-spheres.xml", "pm_accurate", "grid",
+                        {{"final_gather_rays", "16"}, {"gather_lookup", "estimate"}, {"gather_sampling", "importance"}}},
+                   Case{"cornell-box.xml", "fg1", "", {{"final_gather_rays", "16"}, {"gather_sampling", "stratified"}}}}) {
         Scene s = load_scene(test_source_dir() + "/scenes/" + c.scene);
         RenderSettings rs;
         rs.algo = c.algo;
@@ -83,17 +89,20 @@ TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[
         rs.height = 64;
         rs.spp = 16;
         rs.max_depth = 8;
-        if (std::string(c.algo) != "ptracer") {
+        if (std::string(c.algo) != "ptracer" && std::string(c.algo) != "fg1") {
             rs.photons = 100000;
             rs.params["structure"] = c.structure;
         }
+        for (const auto& kv : c.params) rs.params[kv.first] = kv.second;
         Image on_cuda = render_image(*cu, s, rs);
         std::vector<std::pair<std::string, std::unique_ptr<Device>>> others;
         for (const auto& d : opencl_devices(nullptr)) others.emplace_back(d.name, opencl_open(d.index));
         for (auto& o : others) {
             Image on_ocl = render_image(*o.second, s, rs);
             Agreement a = compare(on_ocl, on_cuda);
-            std::cout << c.scene << " " << c.algo << " " << c.structure << ": CUDA vs OpenCL on " << o.first
+            std::string extra;
+            for (const auto& kv : c.params) extra += " " + kv.first + "=" + kv.second;
+            std::cout << c.scene << " " << c.algo << " " << c.structure << extra << ": CUDA vs OpenCL on " << o.first
                       << ": max |mean diff| / mean = " << a.max_mean_diff << ", relMSE = " << a.relmse << "\n";
             CHECK(a.max_mean_diff < 1e-3);
             CHECK(a.relmse < 1e-3);

@@ -25,7 +25,7 @@
 
 /* What one gather ray brings back (radiance towards the hit point). */
 CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs gmap, PhotonMapRefs imap, Ray ray,
-                                     uint32_t mode, float min_dist, RngStream rs, uint32_t *rays) {
+                                     uint32_t mode, float min_dist, RngStream rs, uint32_t *rays, int search) {
     float3 beta = f3s(1.0f);
     for (int v = 0; v <= GATHER_MAX_SPECULAR; ++v) {
         Hit h;
@@ -40,6 +40,7 @@ CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs
             if (mode == GATHER_MAP && !(v == 0 && h.t < min_dist)) {
                 if (imap.info.k != 0u) /* the precomputed irradiance (irradiance.h) */
                     return beta * precomputed_radiance(imap, s.p, sc.n, sc.diffuse, (gmap.info.flags & MAP_FLUX_OUTGOING) != 0u);
+                if (!search) return f3s(0.0f); /* not compiled: the host runs final_gather_search */
                 uint32_t found;
                 return beta * photon_radiance(gmap, s.p, sc.n, sc.diffuse, &found);
             }
@@ -109,18 +110,21 @@ CS_INLINE int gather_direction(HitPoint hp, float3 n, uint32_t j, uint32_t gathe
 /* The indirect radiance at hit point hp from gather_rays rays (the albedo applied). */
 CS_INLINE float3 final_gather_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs gmap, PhotonMapRefs imap, HitPoint hp,
                                        uint32_t gather_rays,
-                                       uint32_t sampling, uint32_t mode, float min_dist, RngStream rs, uint32_t *rays) {
+                                       uint32_t sampling, uint32_t mode, float min_dist, RngStream rs, uint32_t *rays,
+                                       int search) {
     float3 n = hit_point_normal(hp);
     float3 sum = f3s(0.0f);
-    int importance = sampling == GATHER_IMPORTANCE || sampling == GATHER_IMPORTANCE_WEIGHTED;
+    /* importance sampling reads the k nearest photons: only where the kernel searches */
+    int importance = search && (sampling == GATHER_IMPORTANCE || sampling == GATHER_IMPORTANCE_WEIGHTED);
     float cell_w[GI_CELLS];
     float total = importance ? gather_histogram(gmap, hp, sampling == GATHER_IMPORTANCE_WEIGHTED, cell_w) : 0.0f;
+    uint32_t pattern = importance || sampling < GATHER_IMPORTANCE ? sampling : GATHER_RANDOM;
     for (uint32_t j = 0; j < gather_rays; ++j) {
         float3 wi;
         float ratio;
-        if (!gather_direction(hp, n, j, gather_rays, sampling, cell_w, total, rs, &wi, &ratio)) continue;
+        if (!gather_direction(hp, n, j, gather_rays, pattern, cell_w, total, rs, &wi, &ratio)) continue;
         RngStream gs = rng_branch(rs, 0x10000u + j);
-        sum += gather_ray_radiance(sr, info, gmap, imap, hit_point_ray(hp, wi), mode, min_dist, gs, rays) * (1.0f / ratio);
+        sum += gather_ray_radiance(sr, info, gmap, imap, hit_point_ray(hp, wi), mode, min_dist, gs, rays, search) * (1.0f / ratio);
     }
     return hit_point_albedo(hp) * sum * (1.0f / (float)(gather_rays > 0u ? gather_rays : 1u));
 }

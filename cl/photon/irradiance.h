@@ -6,7 +6,9 @@
    of the surface (the normal filter, the stored normal standing in for the photon's direction)
    instead of running a k-nearest search of its own: one k = 50 search per stride photons
    instead of one per gather ray. The nearest point's value is constant over its Voronoi cell, a
-   blur that the gather's many rays average away. */
+   blur that the gather's many rays average away. The map's radius is twice the global map's
+   k-photon radius at the scene's mean density, with grid cells of half that: a lookup searches
+   at most a few rings of cells. */
 #ifndef CS_IRRADIANCE_H
 #define CS_IRRADIANCE_H
 
@@ -49,24 +51,54 @@ CS_KERNEL photon_irradiance(CS_GLOBAL const uint4 *g_pos, CS_GLOBAL const uint32
     payload[slot] = pl;
 }
 
-/* Radiance of a Lambertian surface of albedo rho at x (normal n on the viewer's side): the mean
-   of the k nearest precomputed points on that side (k of the irradiance map). */
-CS_INLINE float3 precomputed_radiance(PhotonMapRefs im, float3 x, float3 n, float3 rho, int flux_outgoing) {
-    Knn q;
-    knn_init(&q, im.info.k, 1, im.info.max_radius2);
-    knn_traverse(im, &q, x, n);
-    if (q.n == 0u) return f3s(0.0f);
-    /* in fixed point: the heap's order, which depends on the order within a cell, must not
-       change the sum's rounding */
-    for (uint32_t i = 0; i < q.n; ++i) {
-        float3 f = unpack_rgb9e5(im.photon_flux[q.idx[i]]);
-        q.sx += to_fixed(f.x, FIXED_SCALE);
-        q.sy += to_fixed(f.y, FIXED_SCALE);
-        q.sz += to_fixed(f.z, FIXED_SCALE);
+/* The nearest precomputed point to x on its side of the surface (stored normal . n > 0) within
+   the irradiance map's radius, on its uniform grid, ring by ring; -1 when there is none. A
+   search of its own, not knn.h's: one candidate needs no heap, and the gather kernel that runs it
+   per ray stays small. */
+CS_INLINE int irradiance_nearest(PhotonMapRefs im, float3 x, float3 n) {
+    PhotonMapInfo g = im.info;
+    int cx = grid_axis_cell(x.x, g.lo.x, g.inv_cell, g.dim_x);
+    int cy = grid_axis_cell(x.y, g.lo.y, g.inv_cell, g.dim_y);
+    int cz = grid_axis_cell(x.z, g.lo.z, g.inv_cell, g.dim_z);
+    float fx = (x.x - g.lo.x) * g.inv_cell - (float)cx, fy = (x.y - g.lo.y) * g.inv_cell - (float)cy,
+          fz = (x.z - g.lo.z) * g.inv_cell - (float)cz;
+    float inner = f_max(0.0f, f_min(f_min(f_min(fx, 1.0f - fx), f_min(fy, 1.0f - fy)), f_min(fz, 1.0f - fz))) * g.lo.w;
+    int dmax = i_max((int)g.dim_x, i_max((int)g.dim_y, (int)g.dim_z));
+    int rmax = i_min((int)ceil(sqrt(g.max_radius2) * g.inv_cell) + 1, dmax);
+    float best = g.max_radius2;
+    int found = -1;
+    for (int r = 0; r <= rmax; ++r) {
+        for (int dz = -r; dz <= r; ++dz)
+            for (int dy = -r; dy <= r; ++dy)
+                for (int dx = -r; dx <= r; ++dx) {
+                    if (i_max(abs(dx), i_max(abs(dy), abs(dz))) != r) continue;
+                    int ax = cx + dx, ay = cy + dy, az = cz + dz;
+                    if (ax < 0 || ay < 0 || az < 0 || ax >= (int)g.dim_x || ay >= (int)g.dim_y || az >= (int)g.dim_z) continue;
+                    if (cell_distance2(g, x, ax, ay, az) >= best) continue;
+                    uint32_t c = grid_cell_index(g, ax, ay, az);
+                    uint32_t end = im.cell_start[c + 1u];
+                    for (uint32_t j = im.cell_start[c]; j < end; ++j) {
+                        uint4 ph = im.photon_pos[j];
+                        float3 d = photon_record_position(ph) - x;
+                        float d2 = dot(d, d);
+                        if (d2 >= best || dot(unpack_direction_unnormalised(ph.w & 0xffffu), n) <= 0.0f) continue;
+                        best = d2;
+                        found = (int)j;
+                    }
+                }
+        float reach = (float)r * g.lo.w + inner;
+        if (reach * reach >= best) break;
     }
-    const float inv_fixed = 1.0f / FIXED_SCALE;
-    float3 sum = MAKE_FLOAT3((float)q.sx * inv_fixed, (float)q.sy * inv_fixed, (float)q.sz * inv_fixed);
-    float3 L = sum * (im.info.flux_scale / (float)q.n);
+    return found;
+}
+
+/* Radiance of a Lambertian surface of albedo rho at x (normal n on the viewer's side): the
+   nearest precomputed point's on that side; 0 where none lies within the map's radius (where
+   the global map has so few photons that its own estimate would be near 0 too). */
+CS_INLINE float3 precomputed_radiance(PhotonMapRefs im, float3 x, float3 n, float3 rho, int flux_outgoing) {
+    int j = irradiance_nearest(im, x, n);
+    if (j < 0) return f3s(0.0f);
+    float3 L = unpack_rgb9e5(im.photon_flux[j]) * im.info.flux_scale;
     return flux_outgoing ? L : L * rho;
 }
 

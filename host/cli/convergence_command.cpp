@@ -52,7 +52,7 @@ bool plot_convergence(const std::string& csv_path, const std::string& prefix, co
     std::string gp = prefix + ".gp";
     {
         std::ofstream g(gp);
-        g << "set datafile separator ','\nset logscale xy\nset key top right\nset grid\n"
+        g << "set datafile separator ','\nset logscale xy\nset key top right\nset grid\nset format x '%g'\nset format y '%g'\n"
           << "set xlabel 'seconds (kernel compilation excluded)'\nset ylabel 'relMSE'\n"
           << "set title \"" << plot_title(title) << "\" noenhanced\n";
         // reference slopes through the first algorithm's first point
@@ -126,6 +126,7 @@ int run_convergence(const ConvergenceCommand& cmd) {
         }
     if (algos.empty()) throw InputError("--algos", 0, "name at least one algorithm");
     std::string prefix = cmd.output.empty() ? scene.name + "-convergence" : cmd.output;
+    if (cmd.save_images) write_image(prefix + "-reference.png", ref, {}, 0);  // beside the equal-time images
     std::string csv_path = prefix + ".csv";
     std::ofstream all(csv_path);
     if (!all) throw InputError(csv_path, 0, "cannot write");
@@ -165,10 +166,10 @@ int run_convergence(const ConvergenceCommand& cmd) {
                 << r.m.rmse << "," << r.m.relmse << "," << r.m.mape << "," << r.m.smape << "\n";
         if (t0_ref == 0 && log.rows().size() > 1) { t0_ref = log.rows()[1].seconds; e0_ref = log.rows()[1].m.relmse; }
         if (cmd.save_images) {
-            std::string path = prefix + "-" + algo + ".exr";
             Progress p = integ.progress();
-            write_image(path, integ.image(), {{"caustic.algorithm", algo}, {"caustic.spp", std::to_string(p.spp)},
-                                              {"caustic.seconds", std::to_string(log.rows().back().seconds)}}, 0);
+            std::map<std::string, std::string> meta = {{"caustic.algorithm", algo}, {"caustic.spp", std::to_string(p.spp)},
+                                                       {"caustic.seconds", std::to_string(log.rows().back().seconds)}};
+            for (const char* ext : {".exr", ".png"}) write_image(prefix + "-" + algo + ext, integ.image(), meta, 0);
         }
         const auto& last = log.rows().back();
         printf("%-10s %8.3f s  %8llu spp  relMSE %.6g  rmse %.6g\n", algo.c_str(), last.seconds, (unsigned long long)last.p.spp,

@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     bench->add_option("--out", cc.output, "convergence: output prefix (default <scene>-convergence): .csv, .svg, .png");
     bench->add_option("--seed", cc.seed, "convergence: random seed");
     bench->add_flag("--replot", cc.replot, "convergence: only draw the plot of an existing --out PREFIX.csv");
-    bench->add_flag("--save-images", cc.save_images, "convergence: write each algorithm's last image as PREFIX-ALGO.exr (equal time)");
+    bench->add_flag("--save-images", cc.save_images, "convergence: write each algorithm's last image as PREFIX-ALGO.exr and .png (equal time)");
     bench->add_option("--title", cc.title, "convergence: the plot's title (with --replot)");
     bench->add_option("SCENE", bc.scene, "scene .xml or .obj")->required();
     bench->add_option("--backend", bc.backend, "rays: all (default) | cuda | opencl; convergence: auto (default) | cuda | opencl")

@@ -147,7 +147,7 @@ int run_tables(const TablesCommand& cmd) {
         }
         // (pm_accurate's two maps both add to photon_trace and grid_build)
         double trace = stage_ms["photon_trace"], eye = stage_ms["eye_hit_points"];
-        double gather = eye + stage_ms["hit_point_estimate"] + stage_ms["final_gather"];
+        double gather = eye + stage_ms["hit_point_estimate"] + stage_ms["caustic_estimate"] + stage_ms["final_gather"];
         double build = stage_ms["grid_build"] + stage_ms["kdtree_build"] + stage_ms["photon_irradiance"];
         std::string stages;
         for (const auto& kv : stage_ms) stages += (stages.empty() ? "" : ";") + kv.first + "=" + std::to_string(kv.second);

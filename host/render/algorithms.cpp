@@ -75,10 +75,9 @@ std::vector<ParamSpec> accurate_params() {
     p.push_back({"gather_min_dist", P::Float, "0", "gather rays shorter than this use one path-traced bounce instead of the map (corners)"});
     p.push_back({"debug_map", P::Choice, "global", "the map the photons debug view draws", {"global", "caustic"}});
     p.push_back({"gather_lookup", P::Choice, "precomputed", "what a gather ray reads at its diffuse hit: the radiance precomputed "
-                 "at every irradiance_stride-th photon (nearest irradiance_k of them), or a k-nearest estimate of its own",
+                 "at one stored photon in irradiance_stride (the nearest on the ray's side), or a k-nearest estimate of its own",
                  {"precomputed", "estimate"}});
     p.push_back({"irradiance_stride", P::Int, "4", "precomputed irradiance at every N-th stored global photon (1..1024)"});
-    p.push_back({"irradiance_k", P::Int, "1", "precomputed points averaged per gather ray (1..16)"});
     return p;
 }
 

@@ -135,6 +135,11 @@ void PhotonMapIntegrator::prepare() {
     if (caustic_) caustic_->add_build_steps(build_);
     if (irradiance_) build_.add("photon_irradiance", [this] { return build_irradiance(); });
     gather_pass_.add("eye_hit_points", [this] { sampler_->begin_chunk(); return true; });
+    if (caustic_)
+        gather_pass_.add("caustic_estimate", [this] {
+            caustic_estimate_.launch((size_t)ctx_.settings.width * ctx_.settings.height);
+            return true;
+        });
     gather_pass_.add(gathers() ? "final_gather" : "hit_point_estimate", [this] {
         if (gather_sample_slot_ >= 0) estimate_.set_u32(gather_sample_slot_, (uint32_t)sampler_->film().samples_per_pixel());
         estimate_.launch((size_t)ctx_.settings.width * ctx_.settings.height);
@@ -143,26 +148,32 @@ void PhotonMapIntegrator::prepare() {
     });
 }
 
-// The precomputed irradiance (cl/photon/irradiance.h): a derived map of every irradiance_stride-th
-// stored photon of the global map, with irradiance_k nearest of them read per gather ray.
+// The precomputed irradiance (cl/photon/irradiance.h): a derived map of one stored photon of the
+// global map in irradiance_stride, the nearest of them read per gather ray.
 void PhotonMapIntegrator::make_irradiance_map() {
-    int stride = ctx_.param_int("irradiance_stride"), k = ctx_.param_int("irradiance_k");
+    int stride = ctx_.param_int("irradiance_stride");
     if (stride < 1 || stride > 1024) throw InputError("integrator", 0, "irradiance_stride must be 1 .. 1024");
-    if (k < 1 || k > std::min(16, knn_max_k(ctx_))) throw InputError("integrator", 0, "irradiance_k must be 1 .. min(16, knn_max_k)");
     const PhotonMapInfo& g = map_->info();
     PhotonMapSettings m;
     m.derived = true;
     // 1 in stride chosen by a hash: room for the binomial spread over the count
     uint64_t mean = ((uint64_t)map_->capacity() + stride - 1) / stride;
     m.capacity = (uint32_t)std::min<uint64_t>(map_->capacity(), mean + mean / 8 + 64);
-    m.paths = std::max<uint32_t>(1, m.capacity / 4);  // the expected count before the first build tells
-    m.k = (uint32_t)k;
-    m.max_radius = std::sqrt(g.max_radius2);
+    m.paths = std::max<uint32_t>(1, m.capacity / 4);
+    m.k = 1;
+    // the search radius: twice the global map's k-photon radius at the scene's mean density (one
+    // photon a path), at most the global map's own; cells of half of it
+    double area = scene_surface_area(ctx_.gpu), paths = std::max(1.0, (double)map_->capacity() / 4.0);
+    double r = std::sqrt((double)g.max_radius2);
+    if (area > 0) r = std::min(r, 2.0 * std::sqrt(g.k * area / (CS_PI * paths)));
+    m.max_radius = (float)r;
+    const SceneInfo& si = ctx_.gpu.info;
+    double extent = std::max({(double)si.bounds_max.x - si.bounds_min.x, (double)si.bounds_max.y - si.bounds_min.y,
+                              (double)si.bounds_max.z - si.bounds_min.z});
+    m.grid_cells = (uint32_t)std::clamp(std::round(extent / (0.5 * r)), 2.0, 256.0);
     m.map_flags = MAP_NORMAL_FILTER | MAP_HEAP;
     // the unit of the stored radiance: white Lambertian radiance if one photon of each path
     // spread evenly over the scene's surfaces, so the values sit near 1 in rgb9e5
-    double area = scene_surface_area(ctx_.gpu);
-    double paths = map_->emission().flux_scale > 0 ? (double)map_->info().capacity / 4.0 : 1.0;
     m.flux_scale = area > 0 ? map_->emission().flux_scale * paths / (CS_PI * area) * CS_INV_PI : 1.0;
     if (!(m.flux_scale > 0) || !std::isfinite(m.flux_scale)) m.flux_scale = 1.0;
     irradiance_ = std::make_unique<PhotonMap>(ctx_, *program_, m);
@@ -174,7 +185,6 @@ void PhotonMapIntegrator::make_irradiance_map() {
     irradiance_stage_.u32(m.capacity);
     irradiance_stage_.f32((float)(1.0 / m.flux_scale));
     irradiance_stage_.warm_up();
-    irradiance_fitted_ = false;
 }
 
 bool PhotonMapIntegrator::build_irradiance() {
@@ -183,21 +193,33 @@ bool PhotonMapIntegrator::build_irradiance() {
     return irradiance_->build_grid();
 }
 
-// The estimate stage reads the maps' buffers: bound again whenever a map reallocates them.
+// The estimate stages read the maps' buffers: bound again whenever a map reallocates them.
 void PhotonMapIntegrator::bind_estimate() {
+    // the density estimate at the hit points: pm's and pm_direct's map, pm_accurate's caustic map
+    auto density_estimate = [this](PhotonMap& m) {
+        Stage st(*program_, "hit_point_estimate");
+        st.buffer(ctx_.dscene.info());
+        m.bind_lookup(st);
+        st.buffer(*hit_points_);
+        st.buffer(*point_count_);
+        st.buffer(sampler_->film().sums());
+        st.warm_up();
+        return st;
+    };
     if (!gathers()) {
-        estimate_ = Stage(*program_, "hit_point_estimate");
-        estimate_.buffer(ctx_.dscene.info());
-        map_->bind_lookup(estimate_);
-        estimate_.buffer(*hit_points_);
-        estimate_.buffer(*point_count_);
-        estimate_.buffer(sampler_->film().sums());
-        estimate_.warm_up();
+        estimate_ = density_estimate(*map_);
         return;
     }
-    estimate_ = Stage(*program_, "final_gather");
+    if (caustic_) caustic_estimate_ = density_estimate(*caustic_);
+    int rays = ctx_.param_int("final_gather_rays");
+    if (rays < 1 || rays > 65536) throw InputError("integrator", 0, "final_gather_rays must be 1 .. 65536");
+    uint32_t sampling = (uint32_t)ctx_.param_choice("gather_sampling");  // GATHER_* order
+    if (sampling >= 3 && !map_) throw InputError("integrator", 0, "gather_sampling=importance needs a photon map: pm_accurate, not fg1");
+    // the kernel with a k-nearest search only where one is run: per-ray estimates, importance
+    bool search = (mode_ == PhotonMapMode::Accurate && !irradiance_) || sampling >= 3;
+    estimate_ = Stage(*program_, search ? "final_gather_search" : "final_gather");
     estimate_.scene(ctx_.dscene);
-    for (PhotonMap* m : {map_.get(), caustic_.get(), irradiance_.get()}) {
+    for (PhotonMap* m : {map_.get(), irradiance_.get()}) {
         if (m) m->bind_lookup(estimate_);
         else for (int i = 0; i < 6; ++i) estimate_.buffer(*no_map_);
     }
@@ -207,14 +229,9 @@ void PhotonMapIntegrator::bind_estimate() {
     estimate_.buffer(sampler_->ray_counter());
     gather_sample_slot_ = estimate_.u32(0);
     estimate_.u32(ctx_.settings.seed);
-    int rays = ctx_.param_int("final_gather_rays");
-    if (rays < 1 || rays > 65536) throw InputError("integrator", 0, "final_gather_rays must be 1 .. 65536");
     estimate_.u32((uint32_t)rays);
-    uint32_t sampling = (uint32_t)ctx_.param_choice("gather_sampling");  // GATHER_* order
-    if (sampling >= 3 && !map_) throw InputError("integrator", 0, "gather_sampling=importance needs a photon map: pm_accurate, not fg1");
     estimate_.u32(sampling);
     estimate_.u32(mode_ == PhotonMapMode::Accurate ? 0u : 1u);      // GATHER_MAP, GATHER_DIRECT
-    estimate_.u32(caustic_ ? 1u : 0u);
     float min_dist = mode_ == PhotonMapMode::Accurate ? (float)ctx_.param_float("gather_min_dist") : 0.0f;
     if (!(min_dist >= 0.0f)) throw InputError("integrator", 0, "gather_min_dist must not be negative");
     estimate_.f32(min_dist);
@@ -251,11 +268,6 @@ bool PhotonMapIntegrator::iterate() {
         }
     } else {
         gather_pass_.run_next();
-    }
-    if (map_built_ && irradiance_ && !irradiance_fitted_) {
-        // the irradiance map's grid fitted to its point count, once that is known
-        irradiance_fitted_ = true;
-        if (irradiance_->refit_after_first_build() != PhotonMap::Refit::None) bind_estimate();
     }
     return !done();
 }

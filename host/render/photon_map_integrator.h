@@ -67,10 +67,10 @@ private:
     int gather_sample_slot_ = -1;
     std::unique_ptr<PixelSampler> sampler_;
     Program* program_ = nullptr;
-    Stage eye_, estimate_;
+    Stage eye_, estimate_, caustic_estimate_;
     std::unique_ptr<Buffer> hit_points_, point_count_, dropped_;
     Pass build_, gather_pass_;
-    bool map_built_ = false, capacity_checked_ = false, irradiance_fitted_ = false;
+    bool map_built_ = false, capacity_checked_ = false;
 };
 
 // The registry's factory for pm / pm_direct.
