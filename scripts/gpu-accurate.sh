@@ -9,7 +9,7 @@
 #           each), each one's last image kept (equal time: the pictures)
 #   floor   pm, pm_direct, pm_accurate at 64 spp against the references: photons x k
 # (conv and floor read the references from $REFDIR, default the refs step's output).
-# Steps: $STEPS (default "tests tables refs").
+# Steps: $STEPS (default "tests tables refs"); ALGOS, SCENES, TABLE_SCENES, CUDA_TESTS narrow them.
 set -u
 out=${1:?output folder}
 . "$(dirname "$0")/gpu-env.sh"
@@ -17,15 +17,15 @@ steps=${STEPS:-tests tables refs}
 REF_SPP=${REF_SPP:-65536}   # seed 1; seed 2 gets a quarter (its noise is 4x: relMSE(s1, s2) / 5 is s1's)
 CONV_TIME=${CONV_TIME:-6}
 scenes=${SCENES:-cornell-box cornell-spheres glass-bunny-area}
-algos=path,whitted,pm,pm_direct,pm_accurate,fg1,ptracer
+algos=${ALGOS:-path,whitted,pm,pm_direct,pm_accurate,fg1,ptracer}
 { date -u; nvidia-smi -L; } >>"$log" 2>&1
 r=$out/r
 mkdir -p "$r"
 for step in $steps; do
   case $step in
-  tests) (cd "$b/tests" && run timeout 300 ./caustic_tests "[cuda]" --durations yes) ;;
+  tests) (cd "$b/tests" && run timeout 300 ./caustic_tests "${CUDA_TESTS:-[cuda]}" --durations yes) ;;
   tables)
-    for S in cornell-spheres cornell-box; do
+    for S in ${TABLE_SCENES:-cornell-spheres cornell-box}; do
       run timeout 120 "$b/caustic" bench tables scenes/$S.xml --algo pm_accurate --backend cuda --tables 10 --k 50 --csv "$r/table10-$S.csv"
     done ;;
   refs)

@@ -270,21 +270,43 @@ TEST_CASE("the path tracer's components add up to its full image", "[render]") {
 TEST_CASE("pm_accurate's caustic component approaches the path tracer's E D S+ L paths as caustic photons grow", "[photon][render]") {
     // reference: caustic render scenes/cornell-spheres.xml --algo path --width 64 --height 64
     // --spp 32768 --seed 1 -D components=caustic (another seed differs from it by relMSE 1.8e-4,
-    // so each carries about 0.9e-4 of noise). Measured with these settings: 0.0033 at 50,000
-    // caustic paths, 0.00067 at 400,000.
+    // so each carries about 0.9e-4 of noise)
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-spheres.xml");
     Image ref = read_image(test_source_dir() + "/scenes/refs/cornell-spheres-caustic-64.exr");
-    std::vector<double> err;
-    for (int paths : {25000, 100000, 400000}) {
+    auto caustic = [&](int paths, const char* projection, int k = 50) {
         RenderSettings rs = gather_settings("pm_accurate", 64, 16, 50000, 1);
+        rs.params["k"] = std::to_string(k);
         rs.params["components"] = "caustic";
         rs.params["caustic_photons"] = std::to_string(paths);
-        err.push_back(reference_error(render_image(test_device(), s, rs), ref).relmse);
+        rs.params["caustic_projection"] = projection;
+        return render_image(test_device(), s, rs);
+    };
+    // emitted in every direction (measured: 0.0066 / 0.0021 / 0.00091)
+    std::vector<double> err, mean_off;
+    for (int paths : {25000, 100000, 400000}) {
+        Image img = caustic(paths, "off");
+        err.push_back(reference_error(img, ref).relmse);
+        mean_off.push_back(mean_value(img));
     }
-    INFO("relMSE at 25,000 / 100,000 / 400,000 caustic paths: " << err[0] << " / " << err[1] << " / " << err[2]);
+    INFO("means without: " << mean_off[0] << " / " << mean_off[1] << " / " << mean_off[2]);
+    INFO("without the projection map, relMSE at 25,000 / 100,000 / 400,000 caustic paths: " << err[0] << " / " << err[1] << " / " << err[2]);
     CHECK(err[1] < 0.7 * err[0]);
     CHECK(err[2] < 0.7 * err[1]);
     CHECK(err[2] < 0.0012);
+    // aimed at the spheres (the default): 13 times the stored photons a path, the same light
+    // (measured: relMSE 0.00105 at 25,000 paths, 0.00057 at 100,000)
+    Image aimed = caustic(25000, "on");
+    double e_aimed = reference_error(aimed, ref).relmse, e_more = reference_error(caustic(100000, "on"), ref).relmse;
+    INFO("with it: " << e_aimed << " at 25,000, " << e_more << " at 100,000; mean " << mean_value(aimed) << " against the reference's "
+                      << mean_value(ref));
+    CHECK(e_aimed < 0.25 * err[0]);
+    CHECK(e_more < 0.7 * e_aimed);
+    // the light is the path tracer's: the mean comes within 1.5% with a small k (measured: 0.5%
+    // at k 5, 1.5% at 10, 2.5% at 20, 7% at 50 with either emission: the blur of the k nearest
+    // carries the caustic's light from under the sphere, where the camera cannot see, into view)
+    Image sharp = caustic(400000, "on", 10);
+    INFO("k 10, 400,000 aimed paths: mean " << mean_value(sharp) << ", relMSE " << reference_error(sharp, ref).relmse);
+    CHECK(mean_value(sharp) == Approx(mean_value(ref)).epsilon(0.03));
 }
 
 TEST_CASE("precomputed irradiance keeps the gather's accuracy (cornell-box)", "[photon][render]") {

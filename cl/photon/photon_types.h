@@ -18,11 +18,16 @@ typedef struct {
 #define TRACE_CAUSTIC_ONLY (1u << 2)      /* store only L S+ D photons (the caustic map) */
 #define TRACE_LINEAR_SAMPLING (1u << 3)   /* fixed stratified directions at the light and 1st bounce */
 #define TRACE_FLUX_OUTGOING (1u << 4)     /* store flux times the surface's diffuse reflectance */
+#define TRACE_PROJECTION (1u << 5)        /* aim emission at the target spheres (the caustic map) */
+#define PHOTON_MAX_TARGETS 8
 typedef struct {
     uint32_t num_paths, num_emitters, capacity, flags;
-    uint32_t seed, max_depth, pass, pad;
+    uint32_t seed, max_depth, pass, num_targets;
     float4 scene_centre;                  /* xyz: bounding sphere centre, w: its radius */
     float inv_flux_scale, pad1, pad2, pad3;
+    /* with TRACE_PROJECTION: bounding spheres (xyz centre, w radius) of the specular objects,
+       at which point, spot and area lights aim their photons (trace.h, the projection map) */
+    float4 targets[PHOTON_MAX_TARGETS];
 } PhotonTraceParams;
 
 /* The uniform grid over a photon map (or any point set): cubic cells of side cell over

@@ -41,6 +41,48 @@ CS_INLINE float3 disk_point(float3 c, float3 d, float r, float u1, float u2) {
     return c + t * (x * r) + b * (y * r);
 }
 
+#define DIM_EMIT_TARGET 4u
+
+/* The projection map (Jensen): directions from p aimed at the target spheres, a cone each, the
+   cone chosen in proportion to its solid angle and the direction uniform in it, so that the
+   direction's pdf is (cones containing it) / (their total solid angle). Returns 0 (the caller
+   emits as usual) when p lies inside a target or there is none. *pdf: the solid-angle pdf of d. */
+CS_INLINE int projection_direction(PhotonTraceParams tp, float3 p, float u, float du, float dv, float3 *d, float *pdf) {
+    float total = 0.0f;
+    for (uint32_t i = 0; i < tp.num_targets; ++i) {
+        float4 t = tp.targets[i];
+        float3 v = f3(t) - p;
+        float dist2 = dot(v, v);
+        if (dist2 <= t.w * t.w) return 0;
+        total += 2.0f * CS_PI * (1.0f - safe_sqrt(1.0f - t.w * t.w / dist2));
+    }
+    if (!(total > 0.0f)) return 0;
+    float pick = u * total, acc = 0.0f;
+    for (uint32_t i = 0; i < tp.num_targets; ++i) {
+        float4 t = tp.targets[i];
+        float3 v = f3(t) - p;
+        float dist2 = dot(v, v);
+        float cos_max = safe_sqrt(1.0f - t.w * t.w / dist2);
+        acc += 2.0f * CS_PI * (1.0f - cos_max);
+        if (pick < acc || i + 1u == tp.num_targets) {
+            float cos_t = 1.0f - du * (1.0f - cos_max);
+            float sin_t = safe_sqrt(1.0f - cos_t * cos_t);
+            float phi = 2.0f * CS_PI * dv;
+            *d = to_world_frame(MAKE_FLOAT3(sin_t * cos(phi), sin_t * sin(phi), cos_t), v * (1.0f / sqrt(dist2)));
+            break;
+        }
+    }
+    uint32_t inside = 0u;
+    for (uint32_t i = 0; i < tp.num_targets; ++i) {
+        float4 t = tp.targets[i];
+        float3 v = f3(t) - p;
+        float dist2 = dot(v, v);
+        if (dot(*d, v) >= sqrt(dist2) * safe_sqrt(1.0f - t.w * t.w / dist2)) ++inside;
+    }
+    *pdf = (float)(inside > 0u ? inside : 1u) / total;
+    return 1;
+}
+
 /* Emits photon path `path`: its first ray and flux. Returns 0 when the emitter emits nothing.
    *on_surface gets 1 for an area light, and *origin its surface point (the light tracer connects
    it to the camera: area lights are seen, point lights are not). */
@@ -76,6 +118,13 @@ CS_INLINE int emit_photon_vertex(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL c
         float area;
         sample_prim_area(pr, sh.flags, pu, pv, &p, &err, &n, &area);
         float3 d = to_world_frame(sample_cosine_hemisphere(du, dv), n);
+        float pdf;
+        if ((tp.flags & TRACE_PROJECTION) && projection_direction(tp, p, rng_uniform(rs, DIM_EMIT_TARGET), du, dv, &d, &pdf)) {
+            /* the cosine-weighted emission's pdf (cos / pi) over the projection's */
+            float c = dot(d, n);
+            if (!(c > 0.0f)) return 0;
+            *flux = *flux * (c * CS_INV_PI / pdf);
+        }
         *ray = make_ray(offset_ray_origin(p, err, n, d), d, 0.0f, CS_INF);
         origin->p = p; origin->err = err; origin->ng = n; origin->ns = n;
         origin->shape = cs_as_int(pr.a.w); origin->prim_id = cs_as_int(pr.c.w);
@@ -90,7 +139,12 @@ CS_INLINE int emit_photon_vertex(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL c
         return 1;
     }
     if (l.type == LIGHT_POINT) {
-        *ray = make_ray(f3(l.position), sample_uniform_sphere(du, dv), 0.0f, CS_INF);
+        float3 d = sample_uniform_sphere(du, dv);
+        float pdf;
+        if ((tp.flags & TRACE_PROJECTION) &&
+            projection_direction(tp, f3(l.position), rng_uniform(rs, DIM_EMIT_TARGET), du, dv, &d, &pdf))
+            *flux = *flux * (1.0f / (4.0f * CS_PI * pdf));
+        *ray = make_ray(f3(l.position), d, 0.0f, CS_INF);
         return 1;
     }
     if (l.type == LIGHT_SPOT) {
@@ -100,6 +154,14 @@ CS_INLINE int emit_photon_vertex(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL c
         float sin_t = safe_sqrt(1.0f - cos_t * cos_t);
         float phi = 2.0f * CS_PI * dv;
         float3 d = to_world_frame(MAKE_FLOAT3(sin_t * cos(phi), sin_t * sin(phi), cos_t), f3(l.axis));
+        float pdf;
+        if ((tp.flags & TRACE_PROJECTION) &&
+            projection_direction(tp, f3(l.position), rng_uniform(rs, DIM_EMIT_TARGET), du, dv, &d, &pdf)) {
+            /* the uniform cone's pdf over the projection's; nothing outside the cone */
+            cos_t = dot(d, f3(l.axis));
+            if (!(cos_t >= cos_max)) return 0;
+            *flux = *flux * (1.0f / (2.0f * CS_PI * (1.0f - cos_max) * pdf));
+        }
         float theta = acos(f_min(cos_t, 1.0f));
         float cutoff = l.params.y, beam = l.params.z;
         float falloff = theta > beam ? (cutoff - theta) / (cutoff - beam) : 1.0f;

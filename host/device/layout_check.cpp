@@ -21,5 +21,6 @@ static_assert(sizeof(Hit) == 16, "Hit");
 static_assert(sizeof(RayRecord) == 32, "RayRecord");
 static_assert(sizeof(Photon) == 20, "Photon: the 20-byte record");
 static_assert(sizeof(PhotonEmitter) == 32 && offsetof(PhotonEmitter, first) == 16, "PhotonEmitter");
-static_assert(sizeof(PhotonTraceParams) == 64 && offsetof(PhotonTraceParams, scene_centre) == 32, "PhotonTraceParams");
+static_assert(sizeof(PhotonTraceParams) == 64 + 16 * PHOTON_MAX_TARGETS && offsetof(PhotonTraceParams, scene_centre) == 32 &&
+                  offsetof(PhotonTraceParams, targets) == 64, "PhotonTraceParams");
 static_assert(sizeof(PhotonMapInfo) == 80 && offsetof(PhotonMapInfo, k) == 32, "PhotonMapInfo");

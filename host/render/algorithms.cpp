@@ -72,6 +72,8 @@ std::vector<ParamSpec> accurate_params() {
     std::vector<ParamSpec> p = photon_map_params();
     for (auto& g : gather_params()) p.push_back(g);
     p.push_back({"caustic_photons", P::Int, "0", "photon paths of the caustic map (0: photon_count)"});
+    p.push_back({"caustic_projection", P::Choice, "on", "aim the caustic map's photons at the specular objects' bounding spheres "
+                 "(a projection map; point, spot and area lights)", {"on", "off"}});
     p.push_back({"gather_min_dist", P::Float, "0", "gather rays shorter than this use one path-traced bounce instead of the map (corners)"});
     p.push_back({"debug_map", P::Choice, "global", "the map the photons debug view draws", {"global", "caustic"}});
     p.push_back({"gather_lookup", P::Choice, "precomputed", "what a gather ray reads at its diffuse hit: the radiance precomputed "

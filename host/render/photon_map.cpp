@@ -107,6 +107,47 @@ uint32_t auto_grid_cells(const GpuScene& gpu, uint64_t photons, uint32_t k) {
     return (uint32_t)std::max(2.0, std::min(256.0, std::round(finer * extent / r)));
 }
 
+std::vector<float4> projection_targets(const GpuScene& gpu) {
+    // the box of every specular shape's primitives (a lone sphere primitive: its own sphere)
+    struct Box { glm::dvec3 lo{1e300}, hi{-1e300}; int prims = 0; bool sphere = false; float4 exact{}; };
+    std::vector<Box> boxes(gpu.shapes.size());
+    auto specular = [&](int shape) {
+        const Material& m = gpu.materials[gpu.shapes[shape].material];
+        if (m.type == MAT_CONDUCTOR || m.type == MAT_DIELECTRIC || m.type == MAT_THINDIELECTRIC) return true;
+        return m.type == MAT_MIXTURE && (m.specular.x + m.specular.y + m.specular.z + m.transmit.x + m.transmit.y + m.transmit.z) > 0;
+    };
+    for (const Prim& p : gpu.prims) {
+        int shape, kind;
+        std::memcpy(&shape, &p.a.w, sizeof shape);
+        std::memcpy(&kind, &p.b.w, sizeof kind);
+        if (shape < 0 || shape >= (int)boxes.size() || !specular(shape)) continue;
+        Box& b = boxes[shape];
+        glm::dvec3 a(p.a.x, p.a.y, p.a.z), u(p.b.x, p.b.y, p.b.z), v(p.c.x, p.c.y, p.c.z);
+        auto grow = [&](glm::dvec3 q, double r) { b.lo = glm::min(b.lo, q - r); b.hi = glm::max(b.hi, q + r); };
+        if (kind == PRIM_SPHERE) { grow(a, p.b.x); b.sphere = true; b.exact = float4{p.a.x, p.a.y, p.a.z, p.b.x}; }
+        else if (kind == PRIM_DISK) grow(a, glm::length(u) + glm::length(v));
+        else { grow(a, 0); grow(u, 0); grow(v, 0); }
+        ++b.prims;
+    }
+    std::vector<float4> out;
+    glm::dvec3 all_lo(1e300), all_hi(-1e300);
+    for (const Box& b : boxes) {
+        if (!b.prims) continue;
+        all_lo = glm::min(all_lo, b.lo);
+        all_hi = glm::max(all_hi, b.hi);
+        glm::dvec3 c = 0.5 * (b.lo + b.hi);
+        double r = 0.5 * glm::length(b.hi - b.lo) * 1.0001;  // round-off: nothing of the shape outside
+        out.push_back(b.prims == 1 && b.sphere ? float4{b.exact.x, b.exact.y, b.exact.z, b.exact.w * 1.0001f}
+                                               : float4{(float)c.x, (float)c.y, (float)c.z, (float)r});
+    }
+    if (out.size() > PHOTON_MAX_TARGETS) {
+        // more specular objects than the parameters hold: one sphere around all of them
+        glm::dvec3 c = 0.5 * (all_lo + all_hi);
+        out = {float4{(float)c.x, (float)c.y, (float)c.z, (float)(0.5 * glm::length(all_hi - all_lo) * 1.0001)}};
+    }
+    return out;
+}
+
 PhotonTraceParams make_trace_params(const GpuScene& gpu, const PhotonEmission& emission, uint32_t paths, uint32_t flags,
                                     uint32_t seed, uint32_t max_depth, uint32_t capacity) {
     const SceneInfo& si = gpu.info;
@@ -120,6 +161,12 @@ PhotonTraceParams make_trace_params(const GpuScene& gpu, const PhotonEmission& e
     tp.max_depth = max_depth;
     tp.scene_centre = float4{(float)c.x, (float)c.y, (float)c.z, (float)(0.5 * glm::length(hi - lo))};
     tp.inv_flux_scale = (float)(1.0 / emission.flux_scale);
+    if (flags & TRACE_PROJECTION) {
+        std::vector<float4> t = projection_targets(gpu);
+        tp.num_targets = (uint32_t)t.size();
+        for (size_t i = 0; i < t.size(); ++i) tp.targets[i] = t[i];
+        if (t.empty()) tp.flags &= ~TRACE_PROJECTION;
+    }
     return tp;
 }
 

@@ -59,6 +59,10 @@ double scene_surface_area(const GpuScene& gpu);
 // The uniform grid's resolution for grid_cells = 0 over a given number of stored photons: cells
 // about the size of the k-photon radius (finer for k > 32).
 uint32_t auto_grid_cells(const GpuScene& gpu, uint64_t photons, uint32_t k);
+// The projection map's targets: a bounding sphere per specular shape (conductor, dielectric,
+// mixture with a specular part), or one around all of them when they are more than
+// PHOTON_MAX_TARGETS.
+std::vector<float4> projection_targets(const GpuScene& gpu);
 // The tracing parameters of a pass of `paths` photon paths (flux relative to the plan's scale).
 PhotonTraceParams make_trace_params(const GpuScene& gpu, const PhotonEmission& emission, uint32_t paths, uint32_t flags,
                                     uint32_t seed, uint32_t max_depth, uint32_t capacity);

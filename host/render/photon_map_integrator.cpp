@@ -81,6 +81,7 @@ PhotonMapSettings caustic_map_settings(const RenderContext& ctx) {
     if (n < 0) throw InputError("integrator", 0, "caustic_photons must not be negative");
     if (n > 0) m.paths = (uint32_t)n;
     m.trace_flags = (m.trace_flags & ~TRACE_STORE_DIRECT) | TRACE_CAUSTIC_ONLY;
+    if (ctx.param_choice("caustic_projection") == 0) m.trace_flags |= TRACE_PROJECTION;  // aimed at the specular objects
     m.seed = ctx.settings.seed ^ 0x5bd1e995u;  // its own photons, not the global map's first ones
     return m;
 }
