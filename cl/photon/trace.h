@@ -252,48 +252,4 @@ CS_INLINE int photon_continue(Scattering sc, Surface s, float3 wo, Roulette rr, 
     return 1;
 }
 
-/* Photon paths [item_offset, item_offset + item_count) of a pass. counters[0]: photons stored
-   (also past the capacity), counters[1]: photons that did not fit, counters[2]: rays traced. */
-CS_KERNEL photon_trace(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_GLOBAL const PhotonTraceParams *params,
-                       CS_GLOBAL float4 *points, CS_GLOBAL uint2 *payload, CS_GLOBAL uint32_t *counters, STAGE_RANGE) {
-    STAGE_ITEM(path);
-    SceneRefs sr = SCENE_REFS;
-    PhotonTraceParams tp = *params;
-    if (path >= tp.num_paths) return;
-    RngStream rs = rng_stream(tp.seed ^ 0x5bd1e995u, path, tp.pass);
-    Ray ray;
-    float3 flux;
-    if (!emit_photon(sr, tp, emitters, path, rs, &ray, &flux)) return;
-    flux *= tp.inv_flux_scale; /* stored relative to an emitted photon's flux */
-    int specular_only = 1;
-    uint32_t rays = 0u;
-    for (uint32_t depth = 0u; depth < tp.max_depth; ++depth) {
-        Hit h;
-        ++rays;
-        if (!bvh_closest_hit(sr.nodes, sr.prims, ray, &h, 0)) break; /* left the scene */
-        Surface s = surface_from_hit(sr.prims, sr.shapes, sr.normals, ray, h);
-        Material m = sr.materials[sr.shapes[s.shape].material];
-        float3 wo = -ray.d;
-        Scattering sc = material_scatter(m, s, wo, 0);
-        Roulette rr = photon_roulette(sc, rng_bounce(rs, (int)depth, DIM_BSDF_LOBE));
-        if (rr.pd > 0.0f) {
-            int eligible = (depth > 0u || (tp.flags & TRACE_STORE_DIRECT)) &&
-                           (!(tp.flags & TRACE_CAUSTIC_ONLY) || (depth > 0u && specular_only));
-            if (tp.flags & TRACE_STORE_ABSORBED) eligible = eligible && rr.choice == 2;
-            if (eligible) {
-                float3 stored = flux;
-                /* storing only absorbed photons keeps the estimate unbiased when each carries
-                   1 / P(absorbed) of the flux that arrived */
-                if (tp.flags & TRACE_STORE_ABSORBED) stored = stored * (1.0f / (1.0f - rr.total));
-                if (tp.flags & TRACE_FLUX_OUTGOING) stored = stored * sc.diffuse;
-                uint32_t flags = (depth > 0u ? PHOTON_BOUNCED : 0u) | (depth > 0u && specular_only ? PHOTON_CAUSTIC : 0u);
-                store_photon(points, payload, counters, tp.capacity, s.p, stored, wo, flags, sc.n);
-            }
-        }
-        int lattice = (tp.flags & TRACE_LINEAR_SAMPLING) && specular_only;
-        if (!photon_continue(sc, s, wo, rr, rs, depth, lattice, path, tp.num_paths, &flux, &ray, &specular_only)) break;
-    }
-    cs_atomic_add_u32(counters + 2, rays);
-}
-
 #endif

@@ -73,6 +73,8 @@ PreparedRender prepare_render(const RenderCommand& cmd) {
         settings.adaptive_launches = true;
         settings.launch_target_ms = 100.0;
     }
+    if (cmd.passes == 0 || cmd.passes < -1) throw InputError("--passes", 0, "the pass count must be positive");
+    if (cmd.passes > 0) settings.passes = (uint32_t)cmd.passes;
     settings.seed = cmd.seed;
     // Mitsuba's defaults: the path tracer is unlimited (Russian roulette ends it); whitted stops at 8
     settings.max_depth = resolve_max_depth(algo, scene.integrator_params);

@@ -7,6 +7,7 @@
 #include "camera_integrator.h"
 #include "common/input_error.h"
 #include "photon_map_integrator.h"
+#include "ppm_integrator.h"
 #include "ptracer_integrator.h"
 
 namespace caustic {
@@ -89,6 +90,20 @@ std::vector<ParamSpec> fg1_params() {
     return p;
 }
 
+// Progressive photon mapping's parameters (SCENES.md names).
+std::vector<ParamSpec> ppm_params() {
+    return {
+        {"photon_count", P::Int, "262144", "photon paths per pass (--photons sets the same)"},
+        {"alpha", P::Float, "0.7", "the share of a pass's photons a hit point keeps (0..1): its radius shrinks by it"},
+        {"initial_radius", P::Float, "0", "every hit point's first radius; 0: footprint pixels at its distance"},
+        {"footprint", P::Float, "2", "the first radius in pixels' widths at the hit point's distance (initial_radius 0)"},
+        {"structure", P::Choice, "grid", "hit-point lookup: a uniform grid over the hit points, or every hit point per photon",
+         {"grid", "brute_photons"}},
+        {"max_hit_points_per_pixel", P::Int, "4", "diffuse hits of a pixel's specular tree kept as hit points (1..64)"},
+        {"max_photon_depth", P::Int, "32", "photon path vertices at most (1..64)"},
+    };
+}
+
 std::vector<AlgorithmInfo> build_registry() {
     std::vector<AlgorithmInfo> r;
     auto camera = [](CameraIntegrator::Kind k) {
@@ -108,7 +123,8 @@ std::vector<AlgorithmInfo> build_registry() {
                  8, '5', accurate_params(), make_photon_map_integrator(PhotonMapMode::Accurate)});
     r.push_back({"fg1", {}, "final gathering's rays as one path-traced bounce with next-event estimation (no photon map)", 8, '6',
                  fg1_params(), make_photon_map_integrator(PhotonMapMode::OneBounce)});
-    r.push_back({"ppm", {}, "progressive photon mapping", 8, '7', {}, nullptr});
+    r.push_back({"ppm", {}, "progressive photon mapping: hit points stored once, photon passes shrink their radii", 8, '7',
+                 ppm_params(), [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PpmIntegrator>(ctx); }});
     r.push_back({"sppm", {}, "stochastic progressive photon mapping", 8, '8', {}, nullptr});
     r.push_back({"pppm", {}, "probabilistic progressive photon mapping", 8, '9', {}, nullptr});
     r.push_back({"ptracer", {"lighttracer"}, "light tracer: light paths connected to the camera (unbiased)", -1, '0',

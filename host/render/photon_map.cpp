@@ -316,7 +316,7 @@ void PhotonMap::bind_stages() {
 
 PhotonMap::Refit PhotonMap::refit_after_first_build() {
     PhotonMapStats st = stats();
-    bool retrace = false, regrid = false;
+    bool retrace = false, regrid_done = false;
     if (st.overflow > 0) {
         uint64_t want = (st.stored + st.overflow) + (st.stored + st.overflow) / 8 + 1024;
         if (want > (1ull << 28)) want = 1ull << 28;
@@ -331,14 +331,11 @@ PhotonMap::Refit PhotonMap::refit_after_first_build() {
         uint32_t cells = auto_grid_cells(ctx_.gpu, std::max<uint64_t>(1, st.stored + st.overflow), settings_.k);
         auto_cells_ = false;
         if (cells != settings_.grid_cells) {
-            set_grid_cells(cells);
-            ctx_.device.upload(*info_buf_, &info_, sizeof info_);
-            cell_start_ = ctx_.device.alloc(((size_t)info_.num_cells + 1) * sizeof(uint32_t));
-            cell_fill_ = ctx_.device.alloc((size_t)info_.num_cells * sizeof(uint32_t));
-            regrid = true;
+            regrid(cells);
+            regrid_done = true;
         }
     }
-    if (!retrace && !regrid) return Refit::None;
+    if (!retrace && !regrid_done) return Refit::None;
     bind_stages();
     if (retrace) {
         reset();
@@ -346,6 +343,14 @@ PhotonMap::Refit PhotonMap::refit_after_first_build() {
     }
     build_grid();  // the traced photons are still there: only their grid changes
     return Refit::Regridded;
+}
+
+void PhotonMap::regrid(uint32_t cells) {
+    set_grid_cells(cells);
+    ctx_.device.upload(*info_buf_, &info_, sizeof info_);
+    cell_start_ = ctx_.device.alloc(((size_t)info_.num_cells + 1) * sizeof(uint32_t));
+    cell_fill_ = ctx_.device.alloc((size_t)info_.num_cells * sizeof(uint32_t));
+    bind_stages();
 }
 
 void PhotonMap::reset() {

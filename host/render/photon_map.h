@@ -86,6 +86,8 @@ public:
     void bind_point_positions(Stage& stage);  // the unsorted points alone
     // The grid's counting sort over the points there are (add_build_steps runs it after tracing).
     bool build_grid();
+    // A new resolution, `cells` along the longest side (the lookup buffers are new: bind again).
+    void regrid(uint32_t cells);
     // Binds the lookup arguments (photon positions, fluxes, cell_start, counters, KD nodes, info)
     // to a stage, in that order.
     void bind_lookup(Stage& stage);

@@ -1,0 +1,131 @@
+/* ppm.h - progressive photon mapping's stages (Hachisuka, Ogaki and Jensen 2008). The eye pass
+   (eye_hit_points) stores each pixel's hit points once; then, pass after pass:
+     ppm_photons  photon paths, each photon deposited at the hit points around it (ppm_deposit.h)
+     ppm_update   per hit point, with M the photons it received in the pass and Phi_M their
+                  summed f_r * flux: N' = N + alpha M, R'^2 = R^2 (N + alpha M) / (N + M),
+                  tau' = (tau + Phi_M) R'^2 / R^2, in double
+     ppm_resolve  per pixel, what the eye pass saw (emission) plus, over its hit points,
+                  W tau / (pi R^2 passes): each pass's photons carry the lights' power / its paths
+   The statistics need doubles (N passes 1e8; tau sums as many photons): the stages are compiled
+   where the device has them (CS_HAS_FP64), and the host refuses ppm otherwise. */
+#ifndef CS_PPM_H
+#define CS_PPM_H
+
+#if CS_HAS_FP64
+
+#include "ppm_fold.h"
+
+/* The radius a hit point starts with: initial_radius, or by default `footprint` pixels' width at
+   its distance from the camera (a specular chain's length is not known here: the straight
+   distance stands in for it). */
+CS_INLINE float ppm_initial_radius(SceneInfo sc, float3 p, float initial_radius, float footprint) {
+    if (initial_radius > 0.0f) return initial_radius;
+    float3 v = p - f3(sc.cam_origin);
+    float pixel = 2.0f * sc.cam_params.y / (float)sc.height; /* the pinhole's pixel, per unit distance */
+    return footprint * pixel * sqrt(dot(v, v));
+}
+
+/* Per pixel: its hit points start their statistics, and go to the grid's unsorted arrays
+   (position; index and packed normal). Items: pixels. */
+CS_KERNEL ppm_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count,
+                   uint32_t slots, float initial_radius, float footprint, CS_GLOBAL PpmStat *stats, CS_GLOBAL float *radius2,
+                   CS_GLOBAL uint64_t *acc, CS_GLOBAL float4 *grid_points, CS_GLOBAL uint2 *grid_payload,
+                   CS_GLOBAL uint32_t *grid_counters, STAGE_RANGE) {
+    STAGE_ITEM(id);
+    SceneInfo sc = *info;
+    uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
+    uint32_t n = point_count[id];
+    for (uint32_t s = 0; s < slots; ++s) {
+        uint32_t idx = s * stride + id;
+        for (int c = 0; c < 4; ++c) acc[4u * idx + (uint32_t)c] = (uint64_t)0;
+        PpmStat st;
+        st.r2 = 0.0; st.n = 0.0; st.tau_r = 0.0; st.tau_g = 0.0; st.tau_b = 0.0; st.pad = 0.0;
+        if (s >= n) {
+            stats[idx] = st;
+            radius2[idx] = 0.0f;
+            continue;
+        }
+        HitPoint h = points[idx];
+        float r = ppm_initial_radius(sc, hit_point_position(h), initial_radius, footprint);
+        st.r2 = (double)r * (double)r;
+        stats[idx] = st;
+        radius2[idx] = r * r;
+        uint32_t slot = atomic_inc_u32(grid_counters);
+        grid_points[slot] = f4(hit_point_position(h), 0.0f);
+        uint2 pl;
+        pl.x = idx;
+        pl.y = pack_direction(hit_point_normal(h));
+        grid_payload[slot] = pl;
+    }
+}
+
+/* Photon paths [item_offset, item_offset + item_count) of one pass, deposited at the hit
+   points. counters[2] gets the rays traced. */
+CS_KERNEL ppm_photons(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_GLOBAL const PhotonTraceParams *params,
+                      CS_GLOBAL const uint4 *h_pos, CS_GLOBAL const uint32_t *h_index, CS_GLOBAL const uint32_t *h_cells,
+                      CS_GLOBAL const uint32_t *h_counters, CS_GLOBAL const KdNode *h_kd, CS_GLOBAL const PhotonMapInfo *h_info,
+                      CS_GLOBAL const HitPoint *points, CS_GLOBAL const float *radius2, CS_GLOBAL uint64_t *acc,
+                      CS_GLOBAL uint32_t *counters, uint32_t lookup, STAGE_RANGE) {
+    STAGE_ITEM(path);
+    PhotonTraceParams tp = *params;
+    if (path >= tp.num_paths) return;
+    PhotonSink sink;
+    sink.kind = PHOTON_SINK_HIT_POINTS;
+    sink.points = 0;
+    sink.payload = 0;
+    sink.counters = 0;
+    sink.ppm.hits.photon_pos = h_pos; sink.ppm.hits.photon_flux = h_index; sink.ppm.hits.cell_start = h_cells;
+    sink.ppm.hits.counters = h_counters; sink.ppm.hits.kd_nodes = h_kd; sink.ppm.hits.info = *h_info;
+    sink.ppm.points = points;
+    sink.ppm.radius2 = radius2;
+    sink.ppm.acc = acc;
+    sink.ppm.lookup = lookup;
+    uint32_t rays = photon_trace_path(SCENE_REFS, tp, emitters, path, sink);
+    cs_atomic_add_u32(counters + 2, rays);
+}
+
+/* Items: every hit point slot (pixels x slots). The pass's sums are cleared for the next. */
+CS_KERNEL ppm_update(CS_GLOBAL PpmStat *stats, CS_GLOBAL uint64_t *acc, CS_GLOBAL float *radius2, float alpha, float min_r2,
+                     STAGE_RANGE) {
+    STAGE_ITEM(idx);
+    CS_GLOBAL uint64_t *a = acc + 4u * idx;
+    uint64_t m = a[0];
+    if (m == (uint64_t)0) return;
+    const double inv = 1.0 / 4294967296.0; /* FIXED_SCALE */
+    PpmStat st = ppm_fold(stats[idx], (double)m, (double)a[1] * inv, (double)a[2] * inv, (double)a[3] * inv, (double)alpha);
+    /* a radius floor relative to the scene: the float radius must stay a usable search bound */
+    if (st.r2 < (double)min_r2) st.r2 = (double)min_r2;
+    stats[idx] = st;
+    radius2[idx] = (float)st.r2;
+    a[0] = (uint64_t)0; a[1] = (uint64_t)0; a[2] = (uint64_t)0; a[3] = (uint64_t)0;
+}
+
+/* Items: pixels. out[id] = eye[id] + sum over the pixel's hit points of W tau / (pi R^2 passes),
+   flux_scale: an emitted photon's flux (the sums are relative to it). */
+CS_KERNEL ppm_resolve(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count,
+                      CS_GLOBAL const PpmStat *stats, CS_GLOBAL const float4 *eye, CS_GLOBAL float4 *out, float passes,
+                      float flux_scale, STAGE_RANGE) {
+    STAGE_ITEM(id);
+    SceneInfo sc = *info;
+    uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
+    uint32_t n = point_count[id];
+    float4 e = eye[id];
+    double r = 0.0, g = 0.0, b = 0.0;
+    for (uint32_t s = 0; s < n && passes > 0.0f; ++s) {
+        uint32_t idx = s * stride + id;
+        PpmStat st = stats[idx];
+        if (!(st.r2 > 0.0)) continue;
+        float3 w = hit_point_weight(points[idx]);
+        double k = (double)flux_scale / (3.14159265358979323846 * st.r2 * (double)passes);
+        r += (double)w.x * st.tau_r * k;
+        g += (double)w.y * st.tau_g * k;
+        b += (double)w.z * st.tau_b * k;
+    }
+    float3 L = f3(e) + MAKE_FLOAT3((float)r, (float)g, (float)b);
+    int ok = f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f;
+    out[id] = ok ? f4(L, e.w) : f4(f3s(0.0f), 1.0f);
+}
+
+#endif
+
+#endif

@@ -1,0 +1,62 @@
+/* ppm_deposit.h - where a photon of progressive photon mapping goes (Hachisuka et al. 2008): to
+   every hit point whose current radius holds it, each receiving the photon's flux times its
+   Lambertian BRDF (albedo / pi), summed over the pass in 64-bit fixed point (exact in any
+   order; ppm_update folds the sums into the hit point's statistics after the pass). The hit
+   points are found on the photon-map grid built over them (one implementation, two uses): each
+   grid record is a hit point's position with its normal packed where a photon's direction
+   would be, and its index (slot * pixels + pixel) where a photon's flux would be. The grid's
+   cells are at least as large as the largest radius, so the 27 cells around a photon hold every
+   hit point that can take it; `brute` visits all of them instead (the reference). */
+#ifndef CS_PPM_DEPOSIT_H
+#define CS_PPM_DEPOSIT_H
+
+#define PPM_LOOKUP_GRID 0u
+#define PPM_LOOKUP_BRUTE 1u
+
+typedef struct {
+    PhotonMapRefs hits;               /* the grid over the hit points */
+    CS_GLOBAL const HitPoint *points; /* the hit points (their albedo) */
+    CS_GLOBAL const float *radius2;   /* each hit point's current squared radius */
+    CS_GLOBAL uint64_t *acc;          /* per hit point: photons, then flux r, g, b (FIXED_SCALE) */
+    uint32_t lookup;                  /* PPM_LOOKUP_* */
+} PpmRefs;
+
+CS_INLINE void ppm_take(PpmRefs r, uint32_t j, float3 x, float3 wi, float3 flux) {
+    uint4 rec = r.hits.photon_pos[j];
+    float3 d = photon_record_position(rec) - x;
+    uint32_t idx = r.hits.photon_flux[j];
+    if (dot(d, d) >= r.radius2[idx]) return;
+    /* from the front of the hit point's surface: a back-lit thin wall's unlit side gets nothing */
+    if (dot(unpack_direction_unnormalised(rec.w & 0xffffu), wi) <= 0.0f) return;
+    float3 f = hit_point_albedo(r.points[idx]) * flux * CS_INV_PI;
+    CS_GLOBAL uint64_t *a = r.acc + 4u * idx;
+    cs_atomic_add_u64(a, (uint64_t)1);
+    cs_atomic_add_u64(a + 1, to_fixed(f.x, FIXED_SCALE));
+    cs_atomic_add_u64(a + 2, to_fixed(f.y, FIXED_SCALE));
+    cs_atomic_add_u64(a + 3, to_fixed(f.z, FIXED_SCALE));
+}
+
+/* A photon at x arriving from direction wi (towards where it came from), flux relative to an
+   emitted photon's. */
+CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux) {
+    PhotonMapInfo g = r.hits.info;
+    if (r.lookup == PPM_LOOKUP_BRUTE) {
+        uint32_t n = point_count(r.hits.counters, g.capacity);
+        for (uint32_t j = 0; j < n; ++j) ppm_take(r, j, x, wi, flux);
+        return;
+    }
+    int cx = grid_axis_cell(x.x, g.lo.x, g.inv_cell, g.dim_x);
+    int cy = grid_axis_cell(x.y, g.lo.y, g.inv_cell, g.dim_y);
+    int cz = grid_axis_cell(x.z, g.lo.z, g.inv_cell, g.dim_z);
+    for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                int ax = cx + dx, ay = cy + dy, az = cz + dz;
+                if (ax < 0 || ay < 0 || az < 0 || ax >= (int)g.dim_x || ay >= (int)g.dim_y || az >= (int)g.dim_z) continue;
+                uint32_t c = grid_cell_index(g, ax, ay, az);
+                uint32_t end = r.hits.cell_start[c + 1u];
+                for (uint32_t j = r.hits.cell_start[c]; j < end; ++j) ppm_take(r, j, x, wi, flux);
+            }
+}
+
+#endif

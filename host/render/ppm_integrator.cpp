@@ -1,0 +1,291 @@
+#include "ppm_integrator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "common/input_error.h"
+#include "cl/features.h"
+#include "cl/types.h"
+#include "cl/ray.h"
+#include "cl/surface.h"
+#include "cl/photon/hit_point.h"
+
+namespace caustic {
+
+void PpmIntegrator::prepare() {
+    const auto& s = ctx_.settings;
+    Device& dev = ctx_.device;
+    std::vector<std::string> defines = ctx_.defines();
+    if (s.max_depth >= 1 && s.max_depth < 24) defines.push_back("WHITTED_STACK=" + std::to_string(s.max_depth + 2));
+    program_ = &ctx_.programs.get(defines);
+    Program& prog = *program_;
+    alpha_ = (float)ctx_.param_float("alpha");
+    if (!(alpha_ > 0.0f && alpha_ < 1.0f)) throw InputError("integrator", 0, "alpha must be in (0, 1)");
+    int slots = ctx_.param_int("max_hit_points_per_pixel");
+    if (slots < 1 || slots > 64) throw InputError("integrator", 0, "max_hit_points_per_pixel must be 1 .. 64");
+    slots_ = (uint32_t)slots;
+    float initial_radius = (float)ctx_.param_float("initial_radius");
+    if (!(initial_radius >= 0.0f)) throw InputError("integrator", 0, "initial_radius must not be negative (0: from the pixel footprint)");
+    float footprint = (float)ctx_.param_float("footprint");
+    if (!(footprint > 0.0f)) throw InputError("integrator", 0, "footprint must be positive");
+    photons_per_pass_ = (uint32_t)std::min<uint64_t>(s.photons ? s.photons : (uint64_t)ctx_.param_int("photon_count"), 1u << 26);
+    if (photons_per_pass_ == 0) throw InputError("integrator", 0, "photon_count must be positive");
+    int max_depth = ctx_.param_int("max_photon_depth");
+    if (max_depth < 1 || max_depth > 64) throw InputError("integrator", 0, "max_photon_depth must be 1 .. 64");
+    uint32_t photon_depth = (uint32_t)max_depth;
+    // a photon at its (d+1)-th hit ends a path of d + 2 segments when seen directly (as pm)
+    if (s.max_depth > 1) photon_depth = std::min<uint32_t>(photon_depth, (uint32_t)s.max_depth - 1);
+
+    size_t pixels = (size_t)s.width * s.height, n = pixels * slots_;
+    hit_points_ = dev.alloc(n * sizeof(HitPoint));
+    point_count_ = dev.alloc(pixels * sizeof(uint32_t));
+    dropped_ = dev.alloc(sizeof(uint32_t));
+    eye_ = dev.alloc(pixels * sizeof(float4));
+    out_ = dev.alloc(pixels * sizeof(float4));
+    rays_ = dev.alloc(2 * sizeof(uint64_t));
+    stats_ = dev.alloc(n * sizeof(PpmStat));
+    radius2_ = dev.alloc(n * sizeof(float));
+    acc_ = dev.alloc(n * 4 * sizeof(uint64_t));
+    counters_ = dev.alloc(4 * sizeof(uint32_t));
+
+    // the statistics are doubles: a device without them cannot run ppm
+    try {
+        update_ = Stage(prog, "ppm_update");
+    } catch (const DeviceError&) {
+        throw InputError("--algo", 0, "ppm needs a device with double precision (cl_khr_fp64); " + dev.info().name + " has none");
+    }
+
+    eye_stage_ = Stage(prog, "eye_hit_points");
+    eye_stage_.scene(ctx_.dscene);
+    eye_stage_.buffer(*hit_points_);
+    eye_stage_.buffer(*point_count_);
+    eye_stage_.buffer(*dropped_);
+    eye_stage_.buffer(*eye_);
+    eye_stage_.buffer(*rays_);
+    eye_stage_.u32(0);  // one sample: the hit points are stored once
+    eye_stage_.u32(s.seed);
+    eye_stage_.u32(DIFFUSE_HIT_POINTS);
+    eye_stage_.u32(slots_);
+    eye_stage_.warm_up();
+
+    // the grid over the hit points: a derived photon map (its resolution set once the radii are)
+    PhotonMapSettings m;
+    m.derived = true;
+    m.capacity = (uint32_t)n;
+    m.paths = (uint32_t)pixels;
+    m.k = 1;
+    m.grid_cells = 1;
+    m.map_flags = MAP_HEAP;
+    m.flux_scale = 1.0;
+    grid_ = std::make_unique<PhotonMap>(ctx_, prog, m);
+
+    init_ = Stage(prog, "ppm_init");
+    init_.buffer(ctx_.dscene.info());
+    init_.buffer(*hit_points_);
+    init_.buffer(*point_count_);
+    init_.u32(slots_);
+    init_.f32(initial_radius);
+    init_.f32(footprint);
+    init_.buffer(*stats_);
+    init_.buffer(*radius2_);
+    init_.buffer(*acc_);
+    grid_->bind_points(init_);
+    init_.warm_up();
+
+    emission_ = plan_photon_emission(ctx_.gpu, photons_per_pass_);
+    trace_params_ = make_trace_params(ctx_.gpu, emission_, photons_per_pass_, TRACE_STORE_DIRECT, s.seed, photon_depth, 0u);
+    emitters_ = dev.upload_new(emission_.emitters.data(), emission_.emitters.size() * sizeof(PhotonEmitter));
+    params_ = dev.upload_new(&trace_params_, sizeof trace_params_);
+    paths_per_launch_ = dev.info().is_gpu ? photons_per_pass_ : std::min<uint32_t>(photons_per_pass_, 1u << 16);
+
+    const SceneInfo& si = ctx_.gpu.info;
+    double diag = std::sqrt(std::pow(si.bounds_max.x - si.bounds_min.x, 2.0) + std::pow(si.bounds_max.y - si.bounds_min.y, 2.0) +
+                            std::pow(si.bounds_max.z - si.bounds_min.z, 2.0));
+    update_.buffer(*stats_);
+    update_.buffer(*acc_);
+    update_.buffer(*radius2_);
+    update_.f32(alpha_);
+    update_.f32((float)std::pow(1e-6 * diag, 2.0));  // the radius floor: a millionth of the scene
+    update_.warm_up();
+
+    resolve_ = Stage(prog, "ppm_resolve");
+    resolve_.buffer(ctx_.dscene.info());
+    resolve_.buffer(*hit_points_);
+    resolve_.buffer(*point_count_);
+    resolve_.buffer(*stats_);
+    resolve_.buffer(*eye_);
+    resolve_.buffer(*out_);
+    resolve_passes_slot_ = resolve_.f32(0.0f);
+    resolve_.f32((float)emission_.flux_scale);
+    resolve_.warm_up();
+
+    bind_photons();
+    photons_.warm_up();
+
+    setup_.add("eye_hit_points", [this] { return setup_chunk(); });
+    pass_.add("ppm_photons", [this] { return photon_chunk(); });
+    pass_.add("ppm_update", [this] { update(); return true; });
+    reset(ResetScope::Scene);
+}
+
+// The photon stage over the grid's current buffers.
+void PpmIntegrator::bind_photons() {
+    photons_ = Stage(*program_, "ppm_photons");
+    photons_.scene(ctx_.dscene);
+    photons_.buffer(*emitters_);
+    photons_.buffer(*params_);
+    grid_->bind_lookup(photons_);
+    photons_.buffer(*hit_points_);
+    photons_.buffer(*radius2_);
+    photons_.buffer(*acc_);
+    photons_.buffer(*counters_);
+    photons_.u32((uint32_t)ctx_.param_choice("structure"));  // grid, brute_photons: PPM_LOOKUP_*
+}
+
+void PpmIntegrator::reset(ResetScope) {
+    passes_ = 0;
+    next_path_ = 0;
+    set_up_ = false;
+    mean_radius_pass_ = ~0ull;
+    setup_.rewind();
+    pass_.rewind();
+    ctx_.device.fill_zero(*rays_);
+    ctx_.device.fill_zero(*counters_);
+    ctx_.device.fill_zero(*dropped_);
+}
+
+// The eye pass, the hit points' start and their grid, in one step (the grid's cells need the
+// largest radius, read back once).
+bool PpmIntegrator::setup_chunk() {
+    const auto& s = ctx_.settings;
+    Device& dev = ctx_.device;
+    size_t pixels = (size_t)s.width * s.height, n = pixels * slots_;
+    eye_stage_.launch(pixels);
+    grid_->reset();
+    init_.launch(pixels);
+    std::vector<float> r2(n);
+    dev.download(*radius2_, r2.data(), n * sizeof(float));
+    float max_r2 = 0;
+    for (float v : r2) max_r2 = std::max(max_r2, v);
+    hit_point_count_ = grid_->stats().stored;
+    // cells at least as large as the largest radius, so a photon's 27 cells hold every hit point
+    // that can take it (at most 256 a side)
+    const SceneInfo& si = ctx_.gpu.info;
+    double extent = std::max({(double)si.bounds_max.x - si.bounds_min.x, (double)si.bounds_max.y - si.bounds_min.y,
+                              (double)si.bounds_max.z - si.bounds_min.z});
+    double r = std::sqrt((double)max_r2);
+    uint32_t cells = r > 0 ? (uint32_t)std::clamp(std::floor(extent / r), 1.0, 256.0) : 1u;
+    grid_->regrid(cells);
+    grid_->build_grid();
+    bind_photons();  // the grid's buffers are new
+    set_up_ = true;
+    return true;
+}
+
+bool PpmIntegrator::photon_chunk() {
+    if (next_path_ == 0) {
+        trace_params_.pass = (uint32_t)passes_;  // each pass its own photons
+        ctx_.device.upload(*params_, &trace_params_, sizeof trace_params_);
+    }
+    uint32_t n = std::min(paths_per_launch_, photons_per_pass_ - next_path_);
+    photons_.launch(n, next_path_);
+    next_path_ += n;
+    return next_path_ >= photons_per_pass_;
+}
+
+void PpmIntegrator::update() {
+    update_.launch((size_t)ctx_.settings.width * ctx_.settings.height * slots_);
+    next_path_ = 0;
+    ++passes_;
+}
+
+void PpmIntegrator::trace_pass_only() {
+    if (!set_up_) setup_.run_next();
+    while (!photon_chunk()) {}
+    next_path_ = 0;
+}
+
+std::vector<uint64_t> PpmIntegrator::pass_sums() const {
+    size_t n = (size_t)ctx_.settings.width * ctx_.settings.height * slots_ * 4;
+    std::vector<uint64_t> out(n);
+    ctx_.device.download(*acc_, out.data(), n * sizeof(uint64_t));
+    return out;
+}
+
+std::vector<PpmStat> PpmIntegrator::statistics() const {
+    size_t n = (size_t)ctx_.settings.width * ctx_.settings.height * slots_;
+    std::vector<PpmStat> out(n);
+    ctx_.device.download(*stats_, out.data(), n * sizeof(PpmStat));
+    return out;
+}
+
+bool PpmIntegrator::iterate() {
+    if (done()) return false;
+    if (!set_up_) setup_.run_next();
+    else pass_.run_next();
+    return !done();
+}
+
+Image PpmIntegrator::image() const {
+    const auto& s = ctx_.settings;
+    size_t pixels = (size_t)s.width * s.height;
+    Image img{s.width, s.height, std::vector<float>(pixels * 3, 0.0f)};
+    if (!set_up_) return img;
+    resolve_.set_f32(resolve_passes_slot_, (float)passes_);
+    resolve_.launch(pixels);
+    std::vector<float4> px(pixels);
+    ctx_.device.download(*out_, px.data(), pixels * sizeof(float4));
+    for (size_t i = 0; i < pixels; ++i) {
+        img.rgb[3 * i] = px[i].x;
+        img.rgb[3 * i + 1] = px[i].y;
+        img.rgb[3 * i + 2] = px[i].z;
+    }
+    return img;
+}
+
+Progress PpmIntegrator::progress() const {
+    Progress p;
+    p.stage = set_up_ ? pass_.current() : setup_.current();
+    p.passes = passes_;
+    p.spp = passes_;
+    p.target_passes = target_passes();
+    p.target_spp = p.target_passes;
+    p.photons = passes_ * photons_per_pass_ + next_path_;
+    p.fraction = p.target_passes ? (double)passes_ / (double)p.target_passes : 1.0;
+    uint64_t r[2] = {0, 0};
+    ctx_.device.download(*rays_, r, sizeof r);
+    uint32_t c[4] = {0, 0, 0, 0};
+    ctx_.device.download(*counters_, c, sizeof c);
+    p.rays = r[0] + c[2];
+    // the mean radius over the hit points: read back when a pass has passed since the last time
+    if (set_up_ && mean_radius_pass_ != passes_) {
+        size_t n = (size_t)ctx_.settings.width * ctx_.settings.height * slots_;
+        std::vector<float> r2(n);
+        ctx_.device.download(*radius2_, r2.data(), n * sizeof(float));
+        double sum = 0;
+        uint64_t count = 0;
+        for (float v : r2)
+            if (v > 0) { sum += std::sqrt((double)v); ++count; }
+        mean_radius_ = count ? sum / count : 0;
+        mean_radius_pass_ = passes_;
+    }
+    p.radius = mean_radius_;
+    return p;
+}
+
+std::vector<std::string> PpmIntegrator::summary() const {
+    std::vector<std::string> out;
+    out.push_back("progressive photon mapping: " + std::to_string(passes_) + " passes of " + std::to_string(photons_per_pass_) +
+                  " photon paths, " + std::to_string(hit_point_count_) + " hit points, alpha " + std::to_string(alpha_) +
+                  (ctx_.param_choice("structure") == 1 ? ", brute force" : ", uniform grid"));
+    for (const auto& n : emission_.notes) out.push_back("warning: " + n);
+    uint32_t dropped = 0;
+    ctx_.device.download(*dropped_, &dropped, sizeof dropped);
+    if (dropped)
+        out.push_back("note: " + std::to_string(dropped) + " diffuse hits of glass pixels exceeded max_hit_points_per_pixel (" +
+                      std::to_string(slots_) + ") and the least important were dropped");
+    return out;
+}
+
+}  // namespace caustic

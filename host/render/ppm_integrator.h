@@ -1,0 +1,61 @@
+// ppm_integrator.h - progressive photon mapping (--algo ppm; cl/progressive/ppm.h). The eye pass
+// stores each pixel's hit points once (the same eye_hit_points stage as pm: up to
+// max_hit_points_per_pixel diffuse hits of the eye's specular tree); ppm_init starts their
+// statistics and a uniform grid is built over them (a derived photon map: the photon-map grid,
+// its records hit points). Then each pass traces photon_count photon paths that deposit at the
+// hit points around them (ppm_photons), and ppm_update folds the pass into each hit point's
+// radius, count and flux. Memory is bounded by the film, not by the photons: a pass's photons
+// are never stored. --passes (or --spp, or --time) says how many passes.
+#pragma once
+#include "integrator.h"
+#include "pass.h"
+#include "photon_map.h"
+#include "stage.h"
+#include "cl/progressive/ppm_types.h"
+
+namespace caustic {
+
+class PpmIntegrator : public Integrator {
+public:
+    explicit PpmIntegrator(RenderContext& ctx) : ctx_(ctx) {}
+    std::string name() const override { return "ppm"; }
+    void prepare() override;
+    bool iterate() override;
+    bool done() const override { return passes_ >= target_passes(); }
+    void reset(ResetScope scope) override;
+    Image image() const override;
+    Progress progress() const override;
+    uint64_t discarded_samples() const override { return 0; }
+    std::vector<std::string> summary() const override;
+    // The hit points' statistics after the passes so far (tests), in slot-major order.
+    std::vector<PpmStat> statistics() const;
+    // The per-pass sums of the pass being traced: a pass of photons without its update (tests).
+    void trace_pass_only();
+    std::vector<uint64_t> pass_sums() const;
+    uint64_t hit_points() const { return hit_point_count_; }
+private:
+    uint64_t target_passes() const { return ctx_.settings.passes ? ctx_.settings.passes : ctx_.settings.spp; }
+    bool setup_chunk();
+    void bind_photons();
+    bool photon_chunk();
+    void update();
+    RenderContext& ctx_;
+    Program* program_ = nullptr;
+    PhotonEmission emission_;
+    PhotonTraceParams trace_params_{};
+    std::unique_ptr<PhotonMap> grid_;
+    std::unique_ptr<Buffer> hit_points_, point_count_, dropped_, eye_, rays_, stats_, radius2_, acc_, out_, emitters_, params_,
+        counters_;
+    Stage eye_stage_, init_, photons_, update_;
+    mutable Stage resolve_;
+    int resolve_passes_slot_ = 0;
+    Pass setup_, pass_;
+    bool set_up_ = false;
+    uint32_t slots_ = 4, photons_per_pass_ = 0, next_path_ = 0, paths_per_launch_ = 0;
+    uint64_t passes_ = 0, hit_point_count_ = 0;
+    float alpha_ = 0.7f;
+    mutable double mean_radius_ = 0;
+    mutable uint64_t mean_radius_pass_ = ~0ull;
+};
+
+}  // namespace caustic

@@ -1,0 +1,167 @@
+// Progressive photon mapping: the lookup structures against brute force, the statistics'
+// recurrence against a double model, and analytic scenes (the white furnace, a back-lit plane).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "common/prelude_cpp.h"
+#include "render/ppm_integrator.h"
+#include "render/session.h"
+#include "cl/math.h"
+#include "cl/progressive/ppm_types.h"
+#include "cl/progressive/ppm_fold.h"
+#include "test_support.h"
+
+using namespace caustic;
+
+namespace {
+
+RenderSettings ppm_settings(int size, uint32_t passes, uint64_t photons, uint32_t seed = 1) {
+    RenderSettings s;
+    s.algo = "ppm";
+    s.width = size;
+    s.height = size;
+    s.spp = passes;
+    s.passes = passes;
+    s.photons = photons;
+    s.seed = seed;
+    s.max_depth = 8;
+    return s;
+}
+
+// The furnace of tests/test_photon.cpp: inside a sphere of albedo 0.8 emitting 0.2, L = 1.
+Scene furnace() {
+    Scene s = test_scene(16, 16, {0, 0, 0}, {0, 0, -1}, 70);
+    int m = add_diffuse(s, glm::vec3(0.8f));
+    add_sphere(s, {0, 0, 0}, 1.0, m);
+    SceneShape& sh = last_shape(s);
+    sh.flip_normals = true;
+    sh.emitter = true;
+    sh.radiance = glm::vec3(0.2f);
+    return s;
+}
+
+// The recurrence as the source states it, in long double, for one hit point.
+struct Model {
+    long double r2, n = 0, tau = 0;
+    void pass(long double m, long double phi, long double alpha) {
+        if (m <= 0) return;
+        long double r2_new = r2 * (n + alpha * m) / (n + m);
+        tau = (tau + phi) * r2_new / r2;
+        n += alpha * m;
+        r2 = r2_new;
+    }
+};
+
+}  // namespace
+
+TEST_CASE("ppm: the grid gives the per-pass sums of brute force, photon for photon", "[ppm]") {
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    auto sums = [&](const char* structure) {
+        RenderSettings rs = ppm_settings(24, 1, 20000);
+        rs.params["structure"] = structure;
+        RenderSession session(test_device(), s, rs, "");
+        session.prepare();
+        auto& ppm = dynamic_cast<PpmIntegrator&>(session.integrator());
+        ppm.trace_pass_only();
+        return ppm.pass_sums();
+    };
+    std::vector<uint64_t> grid = sums("grid"), brute = sums("brute_photons");
+    REQUIRE(grid.size() == brute.size());
+    uint64_t photons = 0, differ = 0;
+    for (size_t i = 0; i < grid.size(); i += 4) {
+        photons += brute[i];
+        for (int c = 0; c < 4; ++c) differ += grid[i + c] != brute[i + c];
+    }
+    INFO(photons << " photon deposits by brute force, " << differ << " sums differ");
+    CHECK(photons > 1000);
+    CHECK(differ == 0);  // fixed-point sums: exact in any order
+}
+
+TEST_CASE("ppm: the statistics follow the double-precision recurrence", "[ppm]") {
+    // the device's fold (cl/progressive/ppm.h, compiled here by the host prelude) over 1e6
+    // passes of random photon counts against the same recurrence in long double
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> flux(0.0, 2.0);
+    PpmStat st{};
+    st.r2 = 0.25;
+    Model model;
+    model.r2 = 0.25;
+    const double alpha = 0.7;
+    for (int pass = 0; pass < 1000000; ++pass) {
+        // photons spread evenly: a pass brings 3 into the first radius, fewer as it shrinks
+        int m = std::poisson_distribution<int>(3.0 * model.r2 / 0.25)(rng);
+        double phi = 0;
+        for (int i = 0; i < m; ++i) phi += flux(rng);
+        st = ppm_fold(st, m, phi, phi, phi, alpha);
+        model.pass(m, phi, alpha);
+    }
+    INFO("after 1e6 passes: N " << st.n << " (model " << (double)model.n << "), R^2 " << st.r2 << " (" << (double)model.r2 << "), tau "
+                               << st.tau_r << " (" << (double)model.tau << ")");
+    CHECK(st.n > 1e3);
+    CHECK(st.n == Approx((double)model.n).epsilon(1e-12));
+    CHECK(st.r2 == Approx((double)model.r2).epsilon(1e-9));
+    CHECK(st.tau_r == Approx((double)model.tau).epsilon(1e-9));
+    // the estimate tau / (pi R^2 passes) converges to the density: 3 photons of mean flux 1 a pass
+    // over the first radius's area
+    double L = st.tau_r / (M_PI * st.r2 * 1e6);
+    CHECK(L == Approx(3.0 / (M_PI * 0.25)).epsilon(0.01));
+}
+
+TEST_CASE("ppm: the statistics on the device after passes match the host's fold of the same sums", "[ppm]") {
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    RenderSettings rs = ppm_settings(16, 1, 20000);
+    RenderSession session(test_device(), s, rs, "");
+    session.prepare();
+    auto& ppm = dynamic_cast<PpmIntegrator&>(session.integrator());
+    ppm.trace_pass_only();
+    std::vector<uint64_t> sums = ppm.pass_sums();
+    std::vector<PpmStat> before = ppm.statistics();
+    // the pass as the integrator runs it: traced again (the same pass index: the same photons,
+    // so its sums are twice those read) and folded
+    while (session.integrator().iterate()) {}
+    std::vector<PpmStat> after = ppm.statistics();
+    size_t checked = 0;
+    for (size_t i = 0; i < before.size(); ++i) {
+        if (sums[4 * i] == 0) continue;
+        const double inv = 1.0 / 4294967296.0;
+        PpmStat want = ppm_fold(before[i], 2.0 * sums[4 * i], 2.0 * sums[4 * i + 1] * inv, 2.0 * sums[4 * i + 2] * inv,
+                                2.0 * sums[4 * i + 3] * inv, (double)0.7f);
+        CHECK(after[i].n == Approx(want.n));
+        CHECK(after[i].r2 == Approx(want.r2).epsilon(1e-12));
+        CHECK(after[i].tau_g == Approx(want.tau_g).epsilon(1e-12));
+        if (++checked > 200) break;
+    }
+    CHECK(checked > 50);
+}
+
+TEST_CASE("ppm gives L = 1 in the white furnace", "[ppm]") {
+    RenderSettings rs = ppm_settings(16, 32, 20000);
+    rs.max_depth = -1;
+    Image img = render_image(test_device(), furnace(), rs);
+    INFO("mean " << mean_value(img));
+    CHECK(mean_value(img) == Approx(1.0).epsilon(0.02));
+}
+
+TEST_CASE("ppm: a back-lit thin plane's unlit side stays black and its radii do not shrink", "[ppm]") {
+    // a one-sided-lit square: the light above it, the camera below looking up at its underside
+    Scene s = test_scene(16, 16, {0, 0, -2}, {0, 0, 0}, 40);
+    int m = add_diffuse(s, glm::vec3(0.8f), true);
+    add_rectangle(s, glm::scale(glm::dmat4(1.0), glm::dvec3(1.0)), m);
+    add_point_light(s, {0, 0, 1}, glm::vec3(10.0f));
+    RenderSettings rs = ppm_settings(16, 8, 20000);
+    RenderSession session(test_device(), s, rs, "");
+    session.prepare();
+    Integrator& integ = session.integrator();
+    while (integ.iterate()) {}
+    Image img = integ.image();
+    auto& ppm = dynamic_cast<PpmIntegrator&>(integ);
+    CHECK(ppm.hit_points() > 100);
+    CHECK(mean_value(img) == 0.0);
+    size_t shrunk = 0;
+    for (const PpmStat& st : ppm.statistics()) shrunk += st.n > 0;
+    CHECK(shrunk == 0);
+}
