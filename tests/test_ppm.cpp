@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "common/prelude_cpp.h"
+#include "render/image_io.h"
 #include "render/ppm_integrator.h"
 #include "render/session.h"
 #include "cl/math.h"
@@ -58,10 +59,12 @@ struct Model {
 
 }  // namespace
 
-TEST_CASE("ppm: the grid gives the per-pass sums of brute force, photon for photon", "[ppm]") {
+TEST_CASE("ppm and sppm: the grid gives the per-pass sums of brute force, photon for photon", "[ppm]") {
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    for (const char* algo : {"ppm", "sppm"}) {
     auto sums = [&](const char* structure) {
         RenderSettings rs = ppm_settings(24, 1, 20000);
+        rs.algo = algo;
         rs.params["structure"] = structure;
         RenderSession session(test_device(), s, rs, "");
         session.prepare();
@@ -76,9 +79,10 @@ TEST_CASE("ppm: the grid gives the per-pass sums of brute force, photon for phot
         photons += brute[i];
         for (int c = 0; c < 4; ++c) differ += grid[i + c] != brute[i + c];
     }
-    INFO(photons << " photon deposits by brute force, " << differ << " sums differ");
+    INFO(algo << ": " << photons << " photon deposits by brute force, " << differ << " sums differ");
     CHECK(photons > 1000);
     CHECK(differ == 0);  // fixed-point sums: exact in any order
+    }
 }
 
 TEST_CASE("ppm: the statistics follow the double-precision recurrence", "[ppm]") {
@@ -138,12 +142,37 @@ TEST_CASE("ppm: the statistics on the device after passes match the host's fold 
     CHECK(checked > 50);
 }
 
-TEST_CASE("ppm gives L = 1 in the white furnace", "[ppm]") {
-    RenderSettings rs = ppm_settings(16, 32, 20000);
-    rs.max_depth = -1;
-    Image img = render_image(test_device(), furnace(), rs);
-    INFO("mean " << mean_value(img));
-    CHECK(mean_value(img) == Approx(1.0).epsilon(0.02));
+TEST_CASE("ppm and sppm give L = 1 in the white furnace", "[ppm]") {
+    for (const char* algo : {"ppm", "sppm"}) {
+        RenderSettings rs = ppm_settings(16, 32, 20000);
+        rs.algo = algo;
+        rs.max_depth = -1;
+        Image img = render_image(test_device(), furnace(), rs);
+        INFO(algo << ": mean " << mean_value(img));
+        CHECK(mean_value(img) == Approx(1.0).epsilon(0.02));
+    }
+}
+
+TEST_CASE("sppm converges on cornell-box: relMSE falls with passes at a steady log-log slope", "[ppm]") {
+    // against the committed 4096-spp path reference (noise about 2e-4); 16,384 photons a pass,
+    // alpha 2/3. Measured: 0.0082 at 16 passes, 0.0046 at 64, 0.0025 at 256: slopes -0.41 and
+    // -0.44, flatter than the asymptotic -2/3 this early (the first radii's blur still shrinks)
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    Image ref = read_image(test_source_dir() + "/scenes/refs/cornell-box-64.exr");
+    std::vector<double> err;
+    for (uint32_t passes : {16u, 64u, 256u}) {
+        RenderSettings rs = ppm_settings(64, passes, 16384, 3);
+        rs.algo = "sppm";
+        rs.params["alpha"] = "0.6667";
+        err.push_back(reference_error(render_image(test_device(), s, rs), ref).relmse);
+    }
+    double slope1 = std::log(err[1] / err[0]) / std::log(4.0), slope2 = std::log(err[2] / err[1]) / std::log(4.0);
+    INFO("relMSE " << err[0] << " / " << err[1] << " / " << err[2] << "; slopes " << slope1 << ", " << slope2);
+    CHECK(slope1 < -0.3);
+    CHECK(slope1 > -0.8);
+    CHECK(slope2 < -0.3);
+    CHECK(slope2 > -0.8);
+    CHECK(err[2] < 0.004);
 }
 
 TEST_CASE("ppm: a back-lit thin plane's unlit side stays black and its radii do not shrink", "[ppm]") {

@@ -6,6 +6,8 @@
                   tau' = (tau + Phi_M) R'^2 / R^2, in double
      ppm_resolve  per pixel, what the eye pass saw (emission) plus, over its hit points,
                   W tau / (pi R^2 passes): each pass's photons carry the lights' power / its paths
+   sppm (Hachisuka and Jensen 2009) runs the eye pass every pass (new pixel positions: anti-
+   aliasing) with one statistic per pixel, its hit points' W applied at deposit time.
    The statistics need doubles (N passes 1e8; tau sums as many photons): the stages are compiled
    where the device has them (CS_HAS_FP64), and the host refuses ppm otherwise. */
 #ifndef CS_PPM_H
@@ -65,7 +67,7 @@ CS_KERNEL ppm_photons(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
                       CS_GLOBAL const uint4 *h_pos, CS_GLOBAL const uint32_t *h_index, CS_GLOBAL const uint32_t *h_cells,
                       CS_GLOBAL const uint32_t *h_counters, CS_GLOBAL const KdNode *h_kd, CS_GLOBAL const PhotonMapInfo *h_info,
                       CS_GLOBAL const HitPoint *points, CS_GLOBAL const float *radius2, CS_GLOBAL uint64_t *acc,
-                      CS_GLOBAL uint32_t *counters, uint32_t lookup, STAGE_RANGE) {
+                      CS_GLOBAL uint32_t *counters, uint32_t lookup, uint32_t per_pixel, uint32_t pixels, STAGE_RANGE) {
     STAGE_ITEM(path);
     PhotonTraceParams tp = *params;
     if (path >= tp.num_paths) return;
@@ -80,6 +82,8 @@ CS_KERNEL ppm_photons(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
     sink.ppm.radius2 = radius2;
     sink.ppm.acc = acc;
     sink.ppm.lookup = lookup;
+    sink.ppm.per_pixel = per_pixel;
+    sink.ppm.pixels = pixels;
     uint32_t rays = photon_trace_path(SCENE_REFS, tp, emitters, path, sink);
     cs_atomic_add_u32(counters + 2, rays);
 }
@@ -122,6 +126,53 @@ CS_KERNEL ppm_resolve(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint 
         b += (double)w.z * st.tau_b * k;
     }
     float3 L = f3(e) + MAKE_FLOAT3((float)r, (float)g, (float)b);
+    int ok = f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f;
+    out[id] = ok ? f4(L, e.w) : f4(f3s(0.0f), 1.0f);
+}
+
+/* sppm, every pass after its eye pass (Hachisuka and Jensen 2009): a statistic per pixel. The
+   pixel's emission is summed over passes; a pixel seen for the first time gets its radius from its
+   first hit point (at most max_r: the grid's cells); the pass's hit points go to the grid's
+   unsorted arrays. Items: pixels. */
+CS_KERNEL sppm_pass_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count,
+                         CS_GLOBAL const float4 *eye, CS_GLOBAL float4 *eye_sum, float initial_radius, float footprint, float max_r,
+                         CS_GLOBAL PpmStat *stats, CS_GLOBAL float *radius2, CS_GLOBAL float4 *grid_points,
+                         CS_GLOBAL uint2 *grid_payload, CS_GLOBAL uint32_t *grid_counters, STAGE_RANGE) {
+    STAGE_ITEM(id);
+    SceneInfo sc = *info;
+    uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
+    float4 e = eye[id], es = eye_sum[id];
+    eye_sum[id] = MAKE_FLOAT4(es.x + e.x, es.y + e.y, es.z + e.z, es.w + e.w);
+    uint32_t n = point_count[id];
+    for (uint32_t s = 0; s < n; ++s) {
+        uint32_t idx = s * stride + id;
+        HitPoint h = points[idx];
+        if (s == 0u && !(stats[id].r2 > 0.0)) {
+            float r = ppm_initial_radius(sc, hit_point_position(h), initial_radius, footprint);
+            if (max_r > 0.0f) r = f_min(r, max_r);
+            PpmStat st;
+            st.r2 = (double)r * (double)r; st.n = 0.0; st.tau_r = 0.0; st.tau_g = 0.0; st.tau_b = 0.0; st.pad = 0.0;
+            stats[id] = st;
+            radius2[id] = r * r;
+        }
+        uint32_t slot = atomic_inc_u32(grid_counters);
+        grid_points[slot] = f4(hit_point_position(h), 0.0f);
+        uint2 pl;
+        pl.x = idx;
+        pl.y = pack_direction(hit_point_normal(h));
+        grid_payload[slot] = pl;
+    }
+}
+
+/* sppm's image. Items: pixels. out[id] = the mean emission seen + tau / (pi R^2 passes). */
+CS_KERNEL sppm_resolve(CS_GLOBAL const PpmStat *stats, CS_GLOBAL const float4 *eye_sum, CS_GLOBAL float4 *out, float passes,
+                       float flux_scale, STAGE_RANGE) {
+    STAGE_ITEM(id);
+    PpmStat st = stats[id];
+    float4 e = eye_sum[id];
+    float inv = passes > 0.0f ? 1.0f / passes : 0.0f;
+    double k = st.r2 > 0.0 && passes > 0.0f ? (double)flux_scale / (3.14159265358979323846 * st.r2 * (double)passes) : 0.0;
+    float3 L = f3(e) * inv + MAKE_FLOAT3((float)(st.tau_r * k), (float)(st.tau_g * k), (float)(st.tau_b * k));
     int ok = f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f;
     out[id] = ok ? f4(L, e.w) : f4(f3s(0.0f), 1.0f);
 }

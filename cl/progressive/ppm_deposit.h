@@ -15,21 +15,27 @@
 
 typedef struct {
     PhotonMapRefs hits;               /* the grid over the hit points */
-    CS_GLOBAL const HitPoint *points; /* the hit points (their albedo) */
-    CS_GLOBAL const float *radius2;   /* each hit point's current squared radius */
-    CS_GLOBAL uint64_t *acc;          /* per hit point: photons, then flux r, g, b (FIXED_SCALE) */
+    CS_GLOBAL const HitPoint *points; /* the hit points (their albedo, their weight) */
+    CS_GLOBAL const float *radius2;   /* each statistic's current squared radius */
+    CS_GLOBAL uint64_t *acc;          /* per statistic: photons, then flux r, g, b (FIXED_SCALE) */
     uint32_t lookup;                  /* PPM_LOOKUP_* */
+    /* ppm: a statistic per hit point (W applied when the pixel is resolved); sppm (per_pixel): a
+       statistic per pixel (index % pixels), its hit points new every pass, W applied here */
+    uint32_t per_pixel, pixels;
 } PpmRefs;
 
 CS_INLINE void ppm_take(PpmRefs r, uint32_t j, float3 x, float3 wi, float3 flux) {
     uint4 rec = r.hits.photon_pos[j];
     float3 d = photon_record_position(rec) - x;
     uint32_t idx = r.hits.photon_flux[j];
-    if (dot(d, d) >= r.radius2[idx]) return;
+    uint32_t stat = r.per_pixel ? idx % r.pixels : idx;
+    if (dot(d, d) >= r.radius2[stat]) return;
     /* from the front of the hit point's surface: a back-lit thin wall's unlit side gets nothing */
     if (dot(unpack_direction_unnormalised(rec.w & 0xffffu), wi) <= 0.0f) return;
-    float3 f = hit_point_albedo(r.points[idx]) * flux * CS_INV_PI;
-    CS_GLOBAL uint64_t *a = r.acc + 4u * idx;
+    HitPoint h = r.points[idx];
+    float3 f = hit_point_albedo(h) * flux * CS_INV_PI;
+    if (r.per_pixel) f = f * hit_point_weight(h);
+    CS_GLOBAL uint64_t *a = r.acc + 4u * stat;
     cs_atomic_add_u64(a, (uint64_t)1);
     cs_atomic_add_u64(a + 1, to_fixed(f.x, FIXED_SCALE));
     cs_atomic_add_u64(a + 2, to_fixed(f.y, FIXED_SCALE));

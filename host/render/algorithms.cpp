@@ -124,8 +124,9 @@ std::vector<AlgorithmInfo> build_registry() {
     r.push_back({"fg1", {}, "final gathering's rays as one path-traced bounce with next-event estimation (no photon map)", 8, '6',
                  fg1_params(), make_photon_map_integrator(PhotonMapMode::OneBounce)});
     r.push_back({"ppm", {}, "progressive photon mapping: hit points stored once, photon passes shrink their radii", 8, '7',
-                 ppm_params(), [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PpmIntegrator>(ctx); }});
-    r.push_back({"sppm", {}, "stochastic progressive photon mapping", 8, '8', {}, nullptr});
+                 ppm_params(), [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PpmIntegrator>(ctx, false); }});
+    r.push_back({"sppm", {}, "stochastic progressive photon mapping: the eye pass every pass, a statistic per pixel", 8, '8',
+                 ppm_params(), [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PpmIntegrator>(ctx, true); }});
     r.push_back({"pppm", {}, "probabilistic progressive photon mapping", 8, '9', {}, nullptr});
     r.push_back({"ptracer", {"lighttracer"}, "light tracer: light paths connected to the camera (unbiased)", -1, '0',
                  {{"max_photon_depth", P::Int, "1024", "light path vertices at most (Russian roulette ends paths)"}},

@@ -37,16 +37,17 @@ void PpmIntegrator::prepare() {
     // a photon at its (d+1)-th hit ends a path of d + 2 segments when seen directly (as pm)
     if (s.max_depth > 1) photon_depth = std::min<uint32_t>(photon_depth, (uint32_t)s.max_depth - 1);
 
-    size_t pixels = (size_t)s.width * s.height, n = pixels * slots_;
+    size_t pixels = (size_t)s.width * s.height, n = pixels * slots_, nstat = statistic_count();
     hit_points_ = dev.alloc(n * sizeof(HitPoint));
     point_count_ = dev.alloc(pixels * sizeof(uint32_t));
     dropped_ = dev.alloc(sizeof(uint32_t));
     eye_ = dev.alloc(pixels * sizeof(float4));
+    eye_sum_ = dev.alloc(pixels * sizeof(float4));
     out_ = dev.alloc(pixels * sizeof(float4));
     rays_ = dev.alloc(2 * sizeof(uint64_t));
-    stats_ = dev.alloc(n * sizeof(PpmStat));
-    radius2_ = dev.alloc(n * sizeof(float));
-    acc_ = dev.alloc(n * 4 * sizeof(uint64_t));
+    stats_ = dev.alloc(nstat * sizeof(PpmStat));
+    radius2_ = dev.alloc(nstat * sizeof(float));
+    acc_ = dev.alloc(nstat * 4 * sizeof(uint64_t));
     counters_ = dev.alloc(4 * sizeof(uint32_t));
 
     // the statistics are doubles: a device without them cannot run ppm
@@ -63,7 +64,7 @@ void PpmIntegrator::prepare() {
     eye_stage_.buffer(*dropped_);
     eye_stage_.buffer(*eye_);
     eye_stage_.buffer(*rays_);
-    eye_stage_.u32(0);  // one sample: the hit points are stored once
+    eye_sample_slot_ = eye_stage_.u32(0);  // ppm: one sample, the hit points stored once; sppm: the pass
     eye_stage_.u32(s.seed);
     eye_stage_.u32(DIFFUSE_HIT_POINTS);
     eye_stage_.u32(slots_);
@@ -80,16 +81,30 @@ void PpmIntegrator::prepare() {
     m.flux_scale = 1.0;
     grid_ = std::make_unique<PhotonMap>(ctx_, prog, m);
 
-    init_ = Stage(prog, "ppm_init");
-    init_.buffer(ctx_.dscene.info());
-    init_.buffer(*hit_points_);
-    init_.buffer(*point_count_);
-    init_.u32(slots_);
-    init_.f32(initial_radius);
-    init_.f32(footprint);
-    init_.buffer(*stats_);
-    init_.buffer(*radius2_);
-    init_.buffer(*acc_);
+    if (!stochastic_) {
+        init_ = Stage(prog, "ppm_init");
+        init_.buffer(ctx_.dscene.info());
+        init_.buffer(*hit_points_);
+        init_.buffer(*point_count_);
+        init_.u32(slots_);
+        init_.f32(initial_radius);
+        init_.f32(footprint);
+        init_.buffer(*stats_);
+        init_.buffer(*radius2_);
+        init_.buffer(*acc_);
+    } else {
+        init_ = Stage(prog, "sppm_pass_init");
+        init_.buffer(ctx_.dscene.info());
+        init_.buffer(*hit_points_);
+        init_.buffer(*point_count_);
+        init_.buffer(*eye_);
+        init_.buffer(*eye_sum_);
+        init_.f32(initial_radius);
+        init_.f32(footprint);
+        init_max_r_slot_ = init_.f32(0.0f);  // set once the grid's cells are
+        init_.buffer(*stats_);
+        init_.buffer(*radius2_);
+    }
     grid_->bind_points(init_);
     init_.warm_up();
 
@@ -109,12 +124,18 @@ void PpmIntegrator::prepare() {
     update_.f32((float)std::pow(1e-6 * diag, 2.0));  // the radius floor: a millionth of the scene
     update_.warm_up();
 
-    resolve_ = Stage(prog, "ppm_resolve");
-    resolve_.buffer(ctx_.dscene.info());
-    resolve_.buffer(*hit_points_);
-    resolve_.buffer(*point_count_);
-    resolve_.buffer(*stats_);
-    resolve_.buffer(*eye_);
+    if (!stochastic_) {
+        resolve_ = Stage(prog, "ppm_resolve");
+        resolve_.buffer(ctx_.dscene.info());
+        resolve_.buffer(*hit_points_);
+        resolve_.buffer(*point_count_);
+        resolve_.buffer(*stats_);
+        resolve_.buffer(*eye_);
+    } else {
+        resolve_ = Stage(prog, "sppm_resolve");
+        resolve_.buffer(*stats_);
+        resolve_.buffer(*eye_sum_);
+    }
     resolve_.buffer(*out_);
     resolve_passes_slot_ = resolve_.f32(0.0f);
     resolve_.f32((float)emission_.flux_scale);
@@ -123,7 +144,8 @@ void PpmIntegrator::prepare() {
     bind_photons();
     photons_.warm_up();
 
-    setup_.add("eye_hit_points", [this] { return setup_chunk(); });
+    setup_.add(stochastic_ ? "sppm_start" : "eye_hit_points", [this] { return setup_chunk(); });
+    if (stochastic_) pass_.add("eye_hit_points", [this] { return sppm_eye_chunk(); });
     pass_.add("ppm_photons", [this] { return photon_chunk(); });
     pass_.add("ppm_update", [this] { update(); return true; });
     reset(ResetScope::Scene);
@@ -141,6 +163,32 @@ void PpmIntegrator::bind_photons() {
     photons_.buffer(*acc_);
     photons_.buffer(*counters_);
     photons_.u32((uint32_t)ctx_.param_choice("structure"));  // grid, brute_photons: PPM_LOOKUP_*
+    photons_.u32(stochastic_ ? 1u : 0u);                        // a statistic per pixel (sppm)
+    photons_.u32((uint32_t)((size_t)ctx_.settings.width * ctx_.settings.height));
+}
+
+size_t PpmIntegrator::statistic_count() const {
+    size_t pixels = (size_t)ctx_.settings.width * ctx_.settings.height;
+    return stochastic_ ? pixels : pixels * slots_;
+}
+
+// The grid's cells from the largest radius (read back once): at least as large, so a photon's 27
+// cells hold every hit point that can take it (at most 256 a side).
+void PpmIntegrator::fit_grid() {
+    size_t n = statistic_count();
+    std::vector<float> r2(n);
+    ctx_.device.download(*radius2_, r2.data(), n * sizeof(float));
+    float max_r2 = 0;
+    for (float v : r2) max_r2 = std::max(max_r2, v);
+    const SceneInfo& si = ctx_.gpu.info;
+    double extent = std::max({(double)si.bounds_max.x - si.bounds_min.x, (double)si.bounds_max.y - si.bounds_min.y,
+                              (double)si.bounds_max.z - si.bounds_min.z});
+    double r = std::sqrt((double)max_r2);
+    uint32_t cells = r > 0 ? (uint32_t)std::clamp(std::floor(extent / r), 1.0, 256.0) : 1u;
+    grid_->regrid(cells);
+    max_r_ = grid_->info().lo.w;  // the cell side: no radius may exceed it
+    if (stochastic_) init_.set_f32(init_max_r_slot_, max_r_);
+    bind_photons();  // the grid's buffers are new
 }
 
 void PpmIntegrator::reset(ResetScope) {
@@ -155,31 +203,40 @@ void PpmIntegrator::reset(ResetScope) {
     ctx_.device.fill_zero(*dropped_);
 }
 
-// The eye pass, the hit points' start and their grid, in one step (the grid's cells need the
-// largest radius, read back once).
+// ppm: the eye pass, the hit points' start and their grid, in one step. sppm: the statistics
+// start empty (each pixel's radius is set by its first hit point).
 bool PpmIntegrator::setup_chunk() {
     const auto& s = ctx_.settings;
     Device& dev = ctx_.device;
-    size_t pixels = (size_t)s.width * s.height, n = pixels * slots_;
+    size_t pixels = (size_t)s.width * s.height;
+    if (stochastic_) {
+        for (Buffer* b : {stats_.get(), radius2_.get(), acc_.get(), eye_sum_.get()}) dev.fill_zero(*b);
+        max_r_ = 0;
+        set_up_ = true;
+        return true;
+    }
     eye_stage_.launch(pixels);
     grid_->reset();
     init_.launch(pixels);
-    std::vector<float> r2(n);
-    dev.download(*radius2_, r2.data(), n * sizeof(float));
-    float max_r2 = 0;
-    for (float v : r2) max_r2 = std::max(max_r2, v);
     hit_point_count_ = grid_->stats().stored;
-    // cells at least as large as the largest radius, so a photon's 27 cells hold every hit point
-    // that can take it (at most 256 a side)
-    const SceneInfo& si = ctx_.gpu.info;
-    double extent = std::max({(double)si.bounds_max.x - si.bounds_min.x, (double)si.bounds_max.y - si.bounds_min.y,
-                              (double)si.bounds_max.z - si.bounds_min.z});
-    double r = std::sqrt((double)max_r2);
-    uint32_t cells = r > 0 ? (uint32_t)std::clamp(std::floor(extent / r), 1.0, 256.0) : 1u;
-    grid_->regrid(cells);
+    fit_grid();
     grid_->build_grid();
-    bind_photons();  // the grid's buffers are new
     set_up_ = true;
+    return true;
+}
+
+// sppm, each pass: new hit points (the pass's pixel positions), their grid.
+bool PpmIntegrator::sppm_eye_chunk() {
+    size_t pixels = (size_t)ctx_.settings.width * ctx_.settings.height;
+    eye_stage_.set_u32(eye_sample_slot_, (uint32_t)passes_);
+    eye_stage_.launch(pixels);
+    grid_->reset();
+    init_.launch(pixels);
+    if (passes_ == 0) {
+        hit_point_count_ = grid_->stats().stored;
+        fit_grid();
+    }
+    grid_->build_grid();
     return true;
 }
 
@@ -195,26 +252,27 @@ bool PpmIntegrator::photon_chunk() {
 }
 
 void PpmIntegrator::update() {
-    update_.launch((size_t)ctx_.settings.width * ctx_.settings.height * slots_);
+    update_.launch(statistic_count());
     next_path_ = 0;
     ++passes_;
 }
 
 void PpmIntegrator::trace_pass_only() {
     if (!set_up_) setup_.run_next();
+    if (stochastic_) sppm_eye_chunk();
     while (!photon_chunk()) {}
     next_path_ = 0;
 }
 
 std::vector<uint64_t> PpmIntegrator::pass_sums() const {
-    size_t n = (size_t)ctx_.settings.width * ctx_.settings.height * slots_ * 4;
+    size_t n = statistic_count() * 4;
     std::vector<uint64_t> out(n);
     ctx_.device.download(*acc_, out.data(), n * sizeof(uint64_t));
     return out;
 }
 
 std::vector<PpmStat> PpmIntegrator::statistics() const {
-    size_t n = (size_t)ctx_.settings.width * ctx_.settings.height * slots_;
+    size_t n = statistic_count();
     std::vector<PpmStat> out(n);
     ctx_.device.download(*stats_, out.data(), n * sizeof(PpmStat));
     return out;
@@ -260,7 +318,7 @@ Progress PpmIntegrator::progress() const {
     p.rays = r[0] + c[2];
     // the mean radius over the hit points: read back when a pass has passed since the last time
     if (set_up_ && mean_radius_pass_ != passes_) {
-        size_t n = (size_t)ctx_.settings.width * ctx_.settings.height * slots_;
+        size_t n = statistic_count();
         std::vector<float> r2(n);
         ctx_.device.download(*radius2_, r2.data(), n * sizeof(float));
         double sum = 0;
@@ -276,8 +334,10 @@ Progress PpmIntegrator::progress() const {
 
 std::vector<std::string> PpmIntegrator::summary() const {
     std::vector<std::string> out;
-    out.push_back("progressive photon mapping: " + std::to_string(passes_) + " passes of " + std::to_string(photons_per_pass_) +
-                  " photon paths, " + std::to_string(hit_point_count_) + " hit points, alpha " + std::to_string(alpha_) +
+    out.push_back(std::string(stochastic_ ? "stochastic progressive photon mapping: " : "progressive photon mapping: ") +
+                  std::to_string(passes_) + " passes of " + std::to_string(photons_per_pass_) + " photon paths, " +
+                  std::to_string(hit_point_count_) + (stochastic_ ? " hit points in the first pass" : " hit points") + ", alpha " +
+                  std::to_string(alpha_) +
                   (ctx_.param_choice("structure") == 1 ? ", brute force" : ", uniform grid"));
     for (const auto& n : emission_.notes) out.push_back("warning: " + n);
     uint32_t dropped = 0;

@@ -1,11 +1,13 @@
-// ppm_integrator.h - progressive photon mapping (--algo ppm; cl/progressive/ppm.h). The eye pass
+// ppm_integrator.h - progressive photon mapping (--algo ppm) and its stochastic form (--algo sppm;
+// cl/progressive/ppm.h). The eye pass
 // stores each pixel's hit points once (the same eye_hit_points stage as pm: up to
 // max_hit_points_per_pixel diffuse hits of the eye's specular tree); ppm_init starts their
 // statistics and a uniform grid is built over them (a derived photon map: the photon-map grid,
 // its records hit points). Then each pass traces photon_count photon paths that deposit at the
 // hit points around them (ppm_photons), and ppm_update folds the pass into each hit point's
 // radius, count and flux. Memory is bounded by the film, not by the photons: a pass's photons
-// are never stored. --passes (or --spp, or --time) says how many passes.
+// are never stored. --passes (or --spp, or --time) says how many passes. sppm runs the eye pass
+// every pass (new pixel positions and lens samples) into a statistic per pixel.
 #pragma once
 #include "integrator.h"
 #include "pass.h"
@@ -17,8 +19,9 @@ namespace caustic {
 
 class PpmIntegrator : public Integrator {
 public:
-    explicit PpmIntegrator(RenderContext& ctx) : ctx_(ctx) {}
-    std::string name() const override { return "ppm"; }
+    // stochastic: sppm (the eye pass every pass, a statistic per pixel)
+    PpmIntegrator(RenderContext& ctx, bool stochastic) : ctx_(ctx), stochastic_(stochastic) {}
+    std::string name() const override { return stochastic_ ? "sppm" : "ppm"; }
     void prepare() override;
     bool iterate() override;
     bool done() const override { return passes_ >= target_passes(); }
@@ -27,7 +30,8 @@ public:
     Progress progress() const override;
     uint64_t discarded_samples() const override { return 0; }
     std::vector<std::string> summary() const override;
-    // The hit points' statistics after the passes so far (tests), in slot-major order.
+    // The statistics after the passes so far (tests): ppm's per hit point in slot-major order,
+    // sppm's per pixel.
     std::vector<PpmStat> statistics() const;
     // The per-pass sums of the pass being traced: a pass of photons without its update (tests).
     void trace_pass_only();
@@ -36,19 +40,24 @@ public:
 private:
     uint64_t target_passes() const { return ctx_.settings.passes ? ctx_.settings.passes : ctx_.settings.spp; }
     bool setup_chunk();
+    bool sppm_eye_chunk();
+    void fit_grid();
     void bind_photons();
+    size_t statistic_count() const;
     bool photon_chunk();
     void update();
     RenderContext& ctx_;
+    bool stochastic_ = false;
     Program* program_ = nullptr;
     PhotonEmission emission_;
     PhotonTraceParams trace_params_{};
     std::unique_ptr<PhotonMap> grid_;
-    std::unique_ptr<Buffer> hit_points_, point_count_, dropped_, eye_, rays_, stats_, radius2_, acc_, out_, emitters_, params_,
-        counters_;
+    std::unique_ptr<Buffer> hit_points_, point_count_, dropped_, eye_, eye_sum_, rays_, stats_, radius2_, acc_, out_, emitters_,
+        params_, counters_;
     Stage eye_stage_, init_, photons_, update_;
     mutable Stage resolve_;
-    int resolve_passes_slot_ = 0;
+    int resolve_passes_slot_ = 0, eye_sample_slot_ = 0, init_max_r_slot_ = 0;
+    float max_r_ = 0;
     Pass setup_, pass_;
     bool set_up_ = false;
     uint32_t slots_ = 4, photons_per_pass_ = 0, next_path_ = 0, paths_per_launch_ = 0;
