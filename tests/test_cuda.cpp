@@ -81,7 +81,9 @@ TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[
                    Case{"cornell-spheres.xml", "pm_accurate", "grid", {{"final_gather_rays", "16"}}},
                    Case{"cornell-spheres.xml", "pm_accurate", "grid",
                         {{"final_gather_rays", "16"}, {"gather_lookup", "estimate"}, {"gather_sampling", "importance"}}},
-                   Case{"cornell-box.xml", "fg1", "", {{"final_gather_rays", "16"}, {"gather_sampling", "stratified"}}}}) {
+                   Case{"cornell-box.xml", "fg1", "", {{"final_gather_rays", "16"}, {"gather_sampling", "stratified"}}},
+                   Case{"cornell-spheres.xml", "ppm", "grid", {}}, Case{"cornell-spheres.xml", "sppm", "grid", {}},
+                   Case{"cornell-spheres.xml", "pppm", "grid", {}}}) {
         Scene s = load_scene(test_source_dir() + "/scenes/" + c.scene);
         RenderSettings rs;
         rs.algo = c.algo;

@@ -142,15 +142,35 @@ TEST_CASE("ppm: the statistics on the device after passes match the host's fold 
     CHECK(checked > 50);
 }
 
-TEST_CASE("ppm and sppm give L = 1 in the white furnace", "[ppm]") {
-    for (const char* algo : {"ppm", "sppm"}) {
+TEST_CASE("ppm and sppm give L = 1 in the white furnace, with every photon policy", "[ppm]") {
+    struct Case { const char* algo; const char* end; const char* store; };
+    for (Case c : {Case{"ppm", "terminate", "every_hit"}, Case{"sppm", "terminate", "every_hit"}, Case{"sppm", "reshoot", "every_hit"},
+                   Case{"sppm", "terminate", "absorbed"}}) {
         RenderSettings rs = ppm_settings(16, 32, 20000);
-        rs.algo = algo;
+        rs.algo = c.algo;
         rs.max_depth = -1;
+        rs.params["photon_end"] = c.end;
+        rs.params["store"] = c.store;
         Image img = render_image(test_device(), furnace(), rs);
-        INFO(algo << ": mean " << mean_value(img));
+        INFO(c.algo << " photon_end=" << c.end << " store=" << c.store << ": mean " << mean_value(img));
         CHECK(mean_value(img) == Approx(1.0).epsilon(0.02));
     }
+}
+
+TEST_CASE("sppm: reshooting keeps the image of terminating where paths are lost (a box open at the front)", "[ppm]") {
+    // cornell-box loses paths through its open side and on the lamp's black housing: reshoot
+    // emits them again and counts them; the two estimates agree (measured at 64^2, 64 passes of
+    // 16,384: relMSE 0.0045 reshoot, 0.0047 terminate against the reference)
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    auto render = [&](const char* end) {
+        RenderSettings rs = ppm_settings(32, 32, 16384, 3);
+        rs.algo = "sppm";
+        rs.params["photon_end"] = end;
+        return render_image(test_device(), s, rs);
+    };
+    Image t = render("terminate"), r = render("reshoot");
+    INFO("means: terminate " << mean_value(t) << ", reshoot " << mean_value(r));
+    CHECK(mean_value(r) == Approx(mean_value(t)).epsilon(0.02));
 }
 
 TEST_CASE("sppm converges on cornell-box: relMSE falls with passes at a steady log-log slope", "[ppm]") {
@@ -193,4 +213,31 @@ TEST_CASE("ppm: a back-lit thin plane's unlit side stays black and its radii do 
     size_t shrunk = 0;
     for (const PpmStat& st : ppm.statistics()) shrunk += st.n > 0;
     CHECK(shrunk == 0);
+}
+
+TEST_CASE("pppm: L = 1 in the furnace, error falls with passes, a pass depends on its index alone", "[ppm]") {
+    RenderSettings fs = ppm_settings(16, 16, 20000);
+    fs.algo = "pppm";
+    fs.max_depth = -1;
+    Image furnace_img = render_image(test_device(), furnace(), fs);
+    INFO("furnace mean " << mean_value(furnace_img));
+    CHECK(mean_value(furnace_img) == Approx(1.0).epsilon(0.02));
+    // cornell-box 64^2, 16,384 photons a pass, alpha 2/3 (measured: relMSE 0.0121 at 16 passes,
+    // 0.0086 at 64, 0.0058 at 256: slopes -0.24 and -0.29)
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    Image ref = read_image(test_source_dir() + "/scenes/refs/cornell-box-64.exr");
+    auto render = [&](uint32_t passes, uint32_t seed) {
+        RenderSettings rs = ppm_settings(64, passes, 16384, seed);
+        rs.algo = "pppm";
+        rs.params["alpha"] = "0.6667";
+        return render_image(test_device(), s, rs);
+    };
+    Image a = render(16, 3), b = render(64, 3);
+    double e16 = reference_error(a, ref).relmse, e64 = reference_error(b, ref).relmse;
+    INFO("relMSE at 16 passes " << e16 << ", at 64 " << e64);
+    CHECK(e64 < 0.85 * e16);
+    // the same seed, the same passes: the same image, bit for bit (each pass a pure function of
+    // the scene, the seed and its index)
+    Image again = render(16, 3);
+    CHECK(reference_error(again, a).relmse == 0.0);
 }

@@ -16,6 +16,23 @@
    albedo rho, from the photon map. *found gets the number of photons used. */
 CS_INLINE float3 photon_radiance(PhotonMapRefs pm, float3 x, float3 n, float3 rho, uint32_t *found) {
     Knn q;
+    if (pm.info.flags & MAP_FIXED_RADIUS) {
+        /* a fixed radius (pppm's radius of the pass): the sum of every photon within it, which
+           over pi r^2 is the density exactly, no rim to leave out */
+        PhotonMapInfo g = pm.info;
+        knn_init(&q, 1u, 0, g.max_radius2);
+        q.keep_idx = 0;
+        q.summing = 1;
+        q.sum_r2 = g.max_radius2;
+        knn_update_bound(&q);
+        knn_traverse(pm, &q, x, n);
+        *found = q.n;
+        if (!(g.max_radius2 > 0.0f)) return f3s(0.0f);
+        const float inv = 1.0f / FIXED_SCALE;
+        float3 sum = MAKE_FLOAT3((float)q.sx * inv, (float)q.sy * inv, (float)q.sz * inv);
+        float scale = g.flux_scale / (CS_PI * g.max_radius2 * photon_filter_norm(g)) * CS_INV_PI;
+        return (g.flags & MAP_FLUX_OUTGOING) ? sum * scale : sum * rho * scale;
+    }
     knn_search(pm, &q, x, n);
     *found = q.n;
     if (q.n == 0u) return f3s(0.0f);

@@ -19,6 +19,8 @@ typedef struct {
 #define TRACE_LINEAR_SAMPLING (1u << 3)   /* fixed stratified directions at the light and 1st bounce */
 #define TRACE_FLUX_OUTGOING (1u << 4)     /* store flux times the surface's diffuse reflectance */
 #define TRACE_PROJECTION (1u << 5)        /* aim emission at the target spheres (the caustic map) */
+#define TRACE_RESHOOT (1u << 6)           /* ppm: a path that stores nothing is emitted again (counted) */
+#define PHOTON_MAX_RESHOOTS 8
 #define PHOTON_MAX_TARGETS 8
 typedef struct {
     uint32_t num_paths, num_emitters, capacity, flags;
@@ -42,6 +44,7 @@ typedef struct {
 #define MAP_KD_RANGE_CHECK (1u << 7)  /* re-test a popped KD node against the current bound */
 #define MAP_HASH_27 (1u << 8)         /* hash cell = r, 27-cell query; else cell = 2r, 8 cells */
 #define MAP_RESCAN (1u << 9)          /* sum the estimate by a second search within the k-th distance */
+#define MAP_FIXED_RADIUS (1u << 10)   /* every photon within max_radius, no k nearest (pppm) */
 #define FILTER_NONE 0u
 #define FILTER_CONE 1u
 #define FILTER_GAUSSIAN 2u

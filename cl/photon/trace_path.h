@@ -16,10 +16,11 @@ typedef struct {
     PpmRefs ppm;              /* PHOTON_SINK_HIT_POINTS */
 } PhotonSink;
 
-/* Photon path `path` of the pass in tp; returns the rays it traced. */
-CS_INLINE uint32_t photon_trace_path(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL const PhotonEmitter *emitters, uint32_t path,
-                                     PhotonSink sink) {
-    RngStream rs = rng_stream(tp.seed ^ 0x5bd1e995u, path, tp.pass);
+/* Photon path `path` of the pass in tp, emitted with stream rs; returns the rays it traced and
+   in *stored_any whether any of its photons went to the sink. */
+CS_INLINE uint32_t photon_trace_one(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL const PhotonEmitter *emitters, uint32_t path,
+                                    RngStream rs, PhotonSink sink, int *stored_any) {
+    *stored_any = 0;
     Ray ray;
     float3 flux;
     if (!emit_photon(sr, tp, emitters, path, rs, &ray, &flux)) return 0u;
@@ -44,6 +45,7 @@ CS_INLINE uint32_t photon_trace_path(SceneRefs sr, PhotonTraceParams tp, CS_GLOB
                 /* storing only absorbed photons keeps the estimate unbiased when each carries
                    1 / P(absorbed) of the flux that arrived */
                 if (tp.flags & TRACE_STORE_ABSORBED) stored = stored * (1.0f / (1.0f - rr.total));
+                *stored_any = 1;
                 if (sink.kind == PHOTON_SINK_HIT_POINTS) {
                     ppm_deposit(sink.ppm, s.p, wo, stored);
                 } else {
@@ -56,6 +58,24 @@ CS_INLINE uint32_t photon_trace_path(SceneRefs sr, PhotonTraceParams tp, CS_GLOB
         int lattice = (tp.flags & TRACE_LINEAR_SAMPLING) && specular_only;
         if (!photon_continue(sc, s, wo, rr, rs, depth, lattice, path, tp.num_paths, &flux, &ray, &specular_only)) break;
     }
+    return rays;
+}
+
+/* Photon path `path` of the pass in tp; returns the rays it traced. With TRACE_RESHOOT a path
+   that stores nothing (absorbed or gone before any diffuse surface) is emitted again, from the
+   same emitter with a stream of its own, up to PHOTON_MAX_RESHOOTS times; *reshot counts the
+   extra emissions (the estimate divides by every path emitted). */
+CS_INLINE uint32_t photon_trace_path(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL const PhotonEmitter *emitters, uint32_t path,
+                                     PhotonSink sink, uint32_t *reshot) {
+    RngStream rs = rng_stream(tp.seed ^ 0x5bd1e995u, path, tp.pass);
+    int stored;
+    uint32_t rays = photon_trace_one(sr, tp, emitters, path, rs, sink, &stored);
+    *reshot = 0u;
+    if (tp.flags & TRACE_RESHOOT)
+        for (uint32_t a = 1u; !stored && a <= (uint32_t)PHOTON_MAX_RESHOOTS; ++a) {
+            rays += photon_trace_one(sr, tp, emitters, path, rng_branch(rs, 0x7e500u + a), sink, &stored);
+            ++*reshot;
+        }
     return rays;
 }
 
@@ -72,7 +92,8 @@ CS_KERNEL photon_trace(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS
     sink.points = points;
     sink.payload = payload;
     sink.counters = counters;
-    uint32_t rays = photon_trace_path(SCENE_REFS, tp, emitters, path, sink);
+    uint32_t reshot;
+    uint32_t rays = photon_trace_path(SCENE_REFS, tp, emitters, path, sink, &reshot);
     cs_atomic_add_u32(counters + 2, rays);
 }
 

@@ -62,7 +62,7 @@ CS_KERNEL ppm_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *po
 }
 
 /* Photon paths [item_offset, item_offset + item_count) of one pass, deposited at the hit
-   points. counters[2] gets the rays traced. */
+   points. counters[2] gets the rays traced, counters[3] the paths emitted again (TRACE_RESHOOT). */
 CS_KERNEL ppm_photons(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_GLOBAL const PhotonTraceParams *params,
                       CS_GLOBAL const uint4 *h_pos, CS_GLOBAL const uint32_t *h_index, CS_GLOBAL const uint32_t *h_cells,
                       CS_GLOBAL const uint32_t *h_counters, CS_GLOBAL const KdNode *h_kd, CS_GLOBAL const PhotonMapInfo *h_info,
@@ -84,8 +84,10 @@ CS_KERNEL ppm_photons(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
     sink.ppm.lookup = lookup;
     sink.ppm.per_pixel = per_pixel;
     sink.ppm.pixels = pixels;
-    uint32_t rays = photon_trace_path(SCENE_REFS, tp, emitters, path, sink);
+    uint32_t reshot;
+    uint32_t rays = photon_trace_path(SCENE_REFS, tp, emitters, path, sink, &reshot);
     cs_atomic_add_u32(counters + 2, rays);
+    if (reshot) cs_atomic_add_u32(counters + 3, reshot); /* rarely: no contention on the common path */
 }
 
 /* Items: every hit point slot (pixels x slots). The pass's sums are cleared for the next. */
@@ -105,6 +107,7 @@ CS_KERNEL ppm_update(CS_GLOBAL PpmStat *stats, CS_GLOBAL uint64_t *acc, CS_GLOBA
 }
 
 /* Items: pixels. out[id] = eye[id] + sum over the pixel's hit points of W tau / (pi R^2 passes),
+   passes the paths emitted over those of a pass (reshot ones included),
    flux_scale: an emitted photon's flux (the sums are relative to it). */
 CS_KERNEL ppm_resolve(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count,
                       CS_GLOBAL const PpmStat *stats, CS_GLOBAL const float4 *eye, CS_GLOBAL float4 *out, float passes,
@@ -164,14 +167,15 @@ CS_KERNEL sppm_pass_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoi
     }
 }
 
-/* sppm's image. Items: pixels. out[id] = the mean emission seen + tau / (pi R^2 passes). */
-CS_KERNEL sppm_resolve(CS_GLOBAL const PpmStat *stats, CS_GLOBAL const float4 *eye_sum, CS_GLOBAL float4 *out, float passes,
-                       float flux_scale, STAGE_RANGE) {
+/* sppm's image. Items: pixels. out[id] = the mean emission seen over the eye passes + tau / (pi R^2
+   photon_passes), photon_passes the paths emitted over those of a pass (reshot ones included). */
+CS_KERNEL sppm_resolve(CS_GLOBAL const PpmStat *stats, CS_GLOBAL const float4 *eye_sum, CS_GLOBAL float4 *out, float photon_passes,
+                       float flux_scale, float passes, STAGE_RANGE) {
     STAGE_ITEM(id);
     PpmStat st = stats[id];
     float4 e = eye_sum[id];
     float inv = passes > 0.0f ? 1.0f / passes : 0.0f;
-    double k = st.r2 > 0.0 && passes > 0.0f ? (double)flux_scale / (3.14159265358979323846 * st.r2 * (double)passes) : 0.0;
+    double k = st.r2 > 0.0 && photon_passes > 0.0f ? (double)flux_scale / (3.14159265358979323846 * st.r2 * (double)photon_passes) : 0.0;
     float3 L = f3(e) * inv + MAKE_FLOAT3((float)(st.tau_r * k), (float)(st.tau_g * k), (float)(st.tau_b * k));
     int ok = f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f;
     out[id] = ok ? f4(L, e.w) : f4(f3s(0.0f), 1.0f);

@@ -101,7 +101,19 @@ std::vector<ParamSpec> ppm_params() {
          {"grid", "brute_photons"}},
         {"max_hit_points_per_pixel", P::Int, "4", "diffuse hits of a pixel's specular tree kept as hit points (1..64)"},
         {"max_photon_depth", P::Int, "32", "photon path vertices at most (1..64)"},
+        {"photon_end", P::Choice, "terminate", "a photon path that stores nothing (absorbed, or gone before a diffuse surface): "
+         "ends, or is emitted again up to 8 times (every emission counted)", {"terminate", "reshoot"}},
+        {"store", P::Choice, "every_hit", "where a photon is deposited: at every diffuse hit, or only where Russian roulette "
+         "absorbs it (flux / P(absorbed))", {"every_hit", "absorbed"}},
     };
+}
+
+// Probabilistic PPM: pm's photon maps, every photon within the pass's radius.
+std::vector<ParamSpec> pppm_params() {
+    std::vector<ParamSpec> p = photon_map_params();
+    p.push_back({"alpha", P::Float, "0.7", "the radius sequence r_{i+1}^2 = r_i^2 (i + alpha) / (i + 1) (0..1)"});
+    p.push_back({"initial_radius", P::Float, "0", "the first pass's radius; 0: the radius that would hold k photons spread evenly"});
+    return p;
 }
 
 std::vector<AlgorithmInfo> build_registry() {
@@ -127,7 +139,8 @@ std::vector<AlgorithmInfo> build_registry() {
                  ppm_params(), [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PpmIntegrator>(ctx, false); }});
     r.push_back({"sppm", {}, "stochastic progressive photon mapping: the eye pass every pass, a statistic per pixel", 8, '8',
                  ppm_params(), [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PpmIntegrator>(ctx, true); }});
-    r.push_back({"pppm", {}, "probabilistic progressive photon mapping", 8, '9', {}, nullptr});
+    r.push_back({"pppm", {}, "probabilistic progressive photon mapping: independent photon-map passes, a shrinking radius, averaged",
+                 8, '9', pppm_params(), make_photon_map_integrator(PhotonMapMode::Probabilistic)});
     r.push_back({"ptracer", {"lighttracer"}, "light tracer: light paths connected to the camera (unbiased)", -1, '0',
                  {{"max_photon_depth", P::Int, "1024", "light path vertices at most (Russian roulette ends paths)"}},
                  [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PtracerIntegrator>(ctx); }});

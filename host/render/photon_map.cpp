@@ -353,6 +353,16 @@ void PhotonMap::regrid(uint32_t cells) {
     bind_stages();
 }
 
+void PhotonMap::set_pass(uint32_t pass) {
+    trace_params_.pass = pass;
+    ctx_.device.upload(*params_, &trace_params_, sizeof trace_params_);
+}
+
+void PhotonMap::set_max_radius(float r) {
+    info_.max_radius2 = r * r;
+    ctx_.device.upload(*info_buf_, &info_, sizeof info_);
+}
+
 void PhotonMap::reset() {
     next_path_ = 0;
     ctx_.device.fill_zero(*counters_);

@@ -88,6 +88,10 @@ public:
     bool build_grid();
     // A new resolution, `cells` along the longest side (the lookup buffers are new: bind again).
     void regrid(uint32_t cells);
+    // pppm: the photons of pass `pass` (their own random numbers) at the next build, and the
+    // fixed search radius of the estimate (MAP_FIXED_RADIUS).
+    void set_pass(uint32_t pass);
+    void set_max_radius(float r);
     // Binds the lookup arguments (photon positions, fluxes, cell_start, counters, KD nodes, info)
     // to a stage, in that order.
     void bind_lookup(Stage& stage);

@@ -46,7 +46,8 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mo
     m.ellipsoid = (float)ctx.param_float("ellipsoid");
     if (m.filter == FILTER_CONE && m.cone_k < 1.0f) throw InputError("integrator", 0, "cone_k must be at least 1");
     m.trace_flags = 0;
-    if (mode == PhotonMapMode::Global || mode == PhotonMapMode::Accurate) m.trace_flags |= TRACE_STORE_DIRECT;
+    if (mode == PhotonMapMode::Global || mode == PhotonMapMode::Accurate || mode == PhotonMapMode::Probabilistic)
+        m.trace_flags |= TRACE_STORE_DIRECT;
     if (ctx.param_choice("store") == 1) m.trace_flags |= TRACE_STORE_ABSORBED;
     if (ctx.param_choice("photon_sampling") == 1) m.trace_flags |= TRACE_LINEAR_SAMPLING;
     m.map_flags = 0;
@@ -63,6 +64,7 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mo
     if (structure == 1) m.map_flags |= MAP_BRUTE;
     if (structure == 2) m.map_flags |= MAP_KDTREE;
     if (structure == 3) m.map_flags |= MAP_HASHGRID;
+    if (mode == PhotonMapMode::Probabilistic) m.map_flags = (m.map_flags | MAP_FIXED_RADIUS) & ~MAP_RESCAN;
     m.kd.axis = ctx.param_choice("kd_split_axis") == 0 ? KdBuildOptions::NodeBox : KdBuildOptions::PhotonBox;
     m.kd.split = (KdBuildOptions::Split)ctx.param_choice("kd_split");
     m.kd.min_leaf = (uint32_t)std::max(0, ctx.param_int("kd_min_leaf"));
@@ -126,12 +128,26 @@ void PhotonMapIntegrator::prepare() {
     eye_.buffer(sampler_->ray_counter());
     int first = eye_.u32(0);
     eye_.u32(s.seed);
-    eye_.u32(mode_ == PhotonMapMode::Global ? DIFFUSE_HIT_POINTS : DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS);
+    bool global = mode_ == PhotonMapMode::Global || mode_ == PhotonMapMode::Probabilistic;
+    eye_.u32(global ? DIFFUSE_HIT_POINTS : DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS);
     eye_.u32((uint32_t)slots);
     sampler_->bind(&eye_, first);
     eye_.warm_up();
     bind_estimate();
 
+    if (mode_ == PhotonMapMode::Probabilistic) {
+        // the first radius: initial_radius, or the one that would hold k photons were one photon of
+        // each path spread evenly over the scene's surfaces
+        double r0 = ctx_.param_float("initial_radius");
+        if (!(r0 >= 0)) throw InputError("integrator", 0, "initial_radius must not be negative (0: from k and the photon count)");
+        double alpha = ctx_.param_float("alpha");
+        if (!(alpha > 0 && alpha < 1)) throw InputError("integrator", 0, "alpha must be in (0, 1)");
+        double area = scene_surface_area(ctx_.gpu);
+        if (r0 == 0 && area > 0) r0 = std::sqrt(ctx_.param_int("k") * area / (CS_PI * (double)map_->info().capacity / 4.0));
+        if (!(r0 > 0)) r0 = std::sqrt((double)map_->info().max_radius2);
+        pppm_r0_ = r0;
+        map_->set_max_radius((float)pppm_radius(0));
+    }
     if (map_) map_->add_build_steps(build_);
     if (caustic_) caustic_->add_build_steps(build_);
     if (irradiance_) build_.add("photon_irradiance", [this] { return build_irradiance(); });
@@ -267,8 +283,15 @@ bool PhotonMapIntegrator::iterate() {
                 map_built_ = false;
             }
         }
-    } else {
-        gather_pass_.run_next();
+    } else if (gather_pass_.run_next() && mode_ == PhotonMapMode::Probabilistic && !done()) {
+        // pppm: the next sample is a pass of its own, a pure function of (scene, seed, pass):
+        // new photons, a smaller radius
+        uint64_t pass = sampler_->film().samples_per_pixel();
+        map_->reset();
+        map_->set_pass((uint32_t)pass);
+        map_->set_max_radius((float)pppm_radius(pass));
+        build_.rewind();
+        map_built_ = false;
     }
     return !done();
 }
@@ -276,11 +299,21 @@ bool PhotonMapIntegrator::iterate() {
 void PhotonMapIntegrator::reset(ResetScope scope) {
     sampler_->reset();
     gather_pass_.rewind();
-    if (scope == ResetScope::Scene) {
+    if (scope == ResetScope::Scene || mode_ == PhotonMapMode::Probabilistic) {
+        if (mode_ == PhotonMapMode::Probabilistic) {  // from pass 0 again
+            map_->set_pass(0);
+            map_->set_max_radius((float)pppm_radius(0));
+        }
         for (PhotonMap* m : {map_.get(), caustic_.get()}) if (m) m->reset();
         build_.rewind();
         map_built_ = false;
     }
+}
+
+double PhotonMapIntegrator::pppm_radius(uint64_t pass) const {
+    double alpha = ctx_.param_float("alpha"), r2 = pppm_r0_ * pppm_r0_;
+    for (uint64_t i = 1; i <= pass; ++i) r2 *= ((double)i + alpha) / ((double)i + 1.0);
+    return std::sqrt(r2);
 }
 
 Progress PhotonMapIntegrator::progress() const {
@@ -288,6 +321,11 @@ Progress PhotonMapIntegrator::progress() const {
     p.stage = map_built_ ? gather_pass_.current() : build_.current();
     sampler_->fill_progress(p);
     p.photons = map_ ? map_->paths_traced() : 0;
+    if (mode_ == PhotonMapMode::Probabilistic) {
+        p.passes = sampler_->film().samples_per_pixel();
+        p.photons = p.passes * (uint64_t)map_->paths_traced();
+        p.radius = pppm_radius(p.passes);
+    }
     if (!map_built_) p.fraction = 0;
     return p;
 }

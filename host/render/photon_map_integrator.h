@@ -22,14 +22,16 @@ struct HitPointHost {
     bool valid = false;
 };
 
-enum class PhotonMapMode { Global, Direct, Accurate, OneBounce };
+// Probabilistic: pppm (Knaus and Zwicker 2011): pm with a new photon map every sample, read
+// with a fixed radius that shrinks from sample to sample, the samples averaged.
+enum class PhotonMapMode { Global, Direct, Accurate, OneBounce, Probabilistic };
 
 class PhotonMapIntegrator : public Integrator {
 public:
     PhotonMapIntegrator(RenderContext& ctx, PhotonMapMode mode) : ctx_(ctx), mode_(mode) {}
     std::string name() const override {
         return mode_ == PhotonMapMode::Global ? "pm" : mode_ == PhotonMapMode::Direct ? "pm_direct"
-             : mode_ == PhotonMapMode::Accurate ? "pm_accurate" : "fg1";
+             : mode_ == PhotonMapMode::Accurate ? "pm_accurate" : mode_ == PhotonMapMode::Probabilistic ? "pppm" : "fg1";
     }
     void prepare() override;
     bool iterate() override;
@@ -71,6 +73,9 @@ private:
     std::unique_ptr<Buffer> hit_points_, point_count_, dropped_;
     Pass build_, gather_pass_;
     bool map_built_ = false, capacity_checked_ = false;
+    // pppm: the radius of pass i (r_1 = initial_radius, r_{i+1}^2 = r_i^2 (i + alpha) / (i + 1))
+    double pppm_radius(uint64_t pass) const;
+    double pppm_r0_ = 0;
 };
 
 // The registry's factory for pm / pm_direct.

@@ -109,7 +109,10 @@ void PpmIntegrator::prepare() {
     init_.warm_up();
 
     emission_ = plan_photon_emission(ctx_.gpu, photons_per_pass_);
-    trace_params_ = make_trace_params(ctx_.gpu, emission_, photons_per_pass_, TRACE_STORE_DIRECT, s.seed, photon_depth, 0u);
+    uint32_t flags = TRACE_STORE_DIRECT;
+    if (ctx_.param_choice("store") == 1) flags |= TRACE_STORE_ABSORBED;  // every_hit, absorbed
+    if (ctx_.param_choice("photon_end") == 1) flags |= TRACE_RESHOOT;    // terminate, reshoot
+    trace_params_ = make_trace_params(ctx_.gpu, emission_, photons_per_pass_, flags, s.seed, photon_depth, 0u);
     emitters_ = dev.upload_new(emission_.emitters.data(), emission_.emitters.size() * sizeof(PhotonEmitter));
     params_ = dev.upload_new(&trace_params_, sizeof trace_params_);
     paths_per_launch_ = dev.info().is_gpu ? photons_per_pass_ : std::min<uint32_t>(photons_per_pass_, 1u << 16);
@@ -139,6 +142,7 @@ void PpmIntegrator::prepare() {
     resolve_.buffer(*out_);
     resolve_passes_slot_ = resolve_.f32(0.0f);
     resolve_.f32((float)emission_.flux_scale);
+    if (stochastic_) resolve_eye_slot_ = resolve_.f32(0.0f);
     resolve_.warm_up();
 
     bind_photons();
@@ -290,7 +294,11 @@ Image PpmIntegrator::image() const {
     size_t pixels = (size_t)s.width * s.height;
     Image img{s.width, s.height, std::vector<float>(pixels * 3, 0.0f)};
     if (!set_up_) return img;
-    resolve_.set_f32(resolve_passes_slot_, (float)passes_);
+    // every path emitted counts, the reshot ones too: in passes' worth of photons
+    uint32_t c[4] = {0, 0, 0, 0};
+    ctx_.device.download(*counters_, c, sizeof c);
+    resolve_.set_f32(resolve_passes_slot_, (float)((double)passes_ + (double)c[3] / photons_per_pass_));
+    if (stochastic_) resolve_.set_f32(resolve_eye_slot_, (float)passes_);
     resolve_.launch(pixels);
     std::vector<float4> px(pixels);
     ctx_.device.download(*out_, px.data(), pixels * sizeof(float4));
@@ -309,7 +317,7 @@ Progress PpmIntegrator::progress() const {
     p.spp = passes_;
     p.target_passes = target_passes();
     p.target_spp = p.target_passes;
-    p.photons = passes_ * photons_per_pass_ + next_path_;
+    p.photons = passes_ * photons_per_pass_ + next_path_;  // emitted in order; reshot ones in the summary
     p.fraction = p.target_passes ? (double)passes_ / (double)p.target_passes : 1.0;
     uint64_t r[2] = {0, 0};
     ctx_.device.download(*rays_, r, sizeof r);
@@ -339,6 +347,9 @@ std::vector<std::string> PpmIntegrator::summary() const {
                   std::to_string(hit_point_count_) + (stochastic_ ? " hit points in the first pass" : " hit points") + ", alpha " +
                   std::to_string(alpha_) +
                   (ctx_.param_choice("structure") == 1 ? ", brute force" : ", uniform grid"));
+    uint32_t c[4] = {0, 0, 0, 0};
+    ctx_.device.download(*counters_, c, sizeof c);
+    if (trace_params_.flags & TRACE_RESHOOT) out.push_back("photon paths emitted again (photon_end=reshoot): " + std::to_string(c[3]));
     for (const auto& n : emission_.notes) out.push_back("warning: " + n);
     uint32_t dropped = 0;
     ctx_.device.download(*dropped_, &dropped, sizeof dropped);
