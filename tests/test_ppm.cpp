@@ -59,7 +59,7 @@ struct Model {
 
 }  // namespace
 
-TEST_CASE("ppm and sppm: the grid gives the per-pass sums of brute force, photon for photon", "[ppm]") {
+TEST_CASE("ppm and sppm: the grid and the hash grid give the per-pass sums of brute force, photon for photon", "[ppm]") {
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
     for (const char* algo : {"ppm", "sppm"}) {
     auto sums = [&](const char* structure) {
@@ -72,12 +72,13 @@ TEST_CASE("ppm and sppm: the grid gives the per-pass sums of brute force, photon
         ppm.trace_pass_only();
         return ppm.pass_sums();
     };
-    std::vector<uint64_t> grid = sums("grid"), brute = sums("brute_photons");
+    std::vector<uint64_t> grid = sums("grid"), hash = sums("hashgrid"), brute = sums("brute_photons");
     REQUIRE(grid.size() == brute.size());
+    REQUIRE(hash.size() == brute.size());
     uint64_t photons = 0, differ = 0;
     for (size_t i = 0; i < grid.size(); i += 4) {
         photons += brute[i];
-        for (int c = 0; c < 4; ++c) differ += grid[i + c] != brute[i + c];
+        for (int c = 0; c < 4; ++c) differ += (grid[i + c] != brute[i + c]) + (hash[i + c] != brute[i + c]);
     }
     INFO(algo << ": " << photons << " photon deposits by brute force, " << differ << " sums differ");
     CHECK(photons > 1000);

@@ -51,6 +51,27 @@ CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux) {
         for (uint32_t j = 0; j < n; ++j) ppm_take(r, j, x, wi, flux);
         return;
     }
+    if (g.flags & MAP_HASHGRID) {
+        /* cells of at least twice the largest radius: the 8 cells the ball can reach; a bucket
+           may hold other cells' hit points (skipped), each hit point is seen once */
+        float fx = (x.x - g.lo.x) * g.inv_cell, fy = (x.y - g.lo.y) * g.inv_cell, fz = (x.z - g.lo.z) * g.inv_cell;
+        int bx = (int)floor(fx - 0.5f), by = (int)floor(fy - 0.5f), bz = (int)floor(fz - 0.5f);
+        for (int dz = 0; dz < 2; ++dz)
+            for (int dy = 0; dy < 2; ++dy)
+                for (int dx = 0; dx < 2; ++dx) {
+                    int hx = bx + dx, hy = by + dy, hz = bz + dz;
+                    uint32_t b = hash_bucket(g, hx, hy, hz);
+                    uint32_t end = r.hits.cell_start[b + 1u];
+                    for (uint32_t j = r.hits.cell_start[b]; j < end; ++j) {
+                        float3 p = photon_record_position(r.hits.photon_pos[j]);
+                        if (hash_axis_cell(p.x, g.lo.x, g.inv_cell) != hx || hash_axis_cell(p.y, g.lo.y, g.inv_cell) != hy ||
+                            hash_axis_cell(p.z, g.lo.z, g.inv_cell) != hz)
+                            continue;
+                        ppm_take(r, j, x, wi, flux);
+                    }
+                }
+        return;
+    }
     int cx = grid_axis_cell(x.x, g.lo.x, g.inv_cell, g.dim_x);
     int cy = grid_axis_cell(x.y, g.lo.y, g.inv_cell, g.dim_y);
     int cz = grid_axis_cell(x.z, g.lo.z, g.inv_cell, g.dim_z);

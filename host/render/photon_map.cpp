@@ -363,6 +363,12 @@ void PhotonMap::set_max_radius(float r) {
     ctx_.device.upload(*info_buf_, &info_, sizeof info_);
 }
 
+void PhotonMap::set_hash_cell(float side) {
+    info_.lo.w = side;
+    info_.inv_cell = 1.0f / side;
+    ctx_.device.upload(*info_buf_, &info_, sizeof info_);
+}
+
 void PhotonMap::reset() {
     next_path_ = 0;
     ctx_.device.fill_zero(*counters_);

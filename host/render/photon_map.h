@@ -92,6 +92,8 @@ public:
     // fixed search radius of the estimate (MAP_FIXED_RADIUS).
     void set_pass(uint32_t pass);
     void set_max_radius(float r);
+    // A hash grid's cell side (its bucket count stays).
+    void set_hash_cell(float side);
     // Binds the lookup arguments (photon positions, fluxes, cell_start, counters, KD nodes, info)
     // to a stage, in that order.
     void bind_lookup(Stage& stage);

@@ -78,6 +78,10 @@ void PpmIntegrator::prepare() {
     m.k = 1;
     m.grid_cells = 1;
     m.map_flags = MAP_HEAP;
+    if (ctx_.param_choice("structure") == 2) {  // hashgrid: twice as many buckets as hit points
+        m.map_flags |= MAP_HASHGRID;
+        m.hash_table_size = (uint32_t)std::min<size_t>(2 * n, 1u << 28);
+    }
     m.flux_scale = 1.0;
     grid_ = std::make_unique<PhotonMap>(ctx_, prog, m);
 
@@ -166,7 +170,7 @@ void PpmIntegrator::bind_photons() {
     photons_.buffer(*radius2_);
     photons_.buffer(*acc_);
     photons_.buffer(*counters_);
-    photons_.u32((uint32_t)ctx_.param_choice("structure"));  // grid, brute_photons: PPM_LOOKUP_*
+    photons_.u32(ctx_.param_choice("structure") == 1 ? 1u : 0u);  // PPM_LOOKUP_BRUTE, else the (hash) grid
     photons_.u32(stochastic_ ? 1u : 0u);                        // a statistic per pixel (sppm)
     photons_.u32((uint32_t)((size_t)ctx_.settings.width * ctx_.settings.height));
 }
@@ -188,9 +192,16 @@ void PpmIntegrator::fit_grid() {
     double extent = std::max({(double)si.bounds_max.x - si.bounds_min.x, (double)si.bounds_max.y - si.bounds_min.y,
                               (double)si.bounds_max.z - si.bounds_min.z});
     double r = std::sqrt((double)max_r2);
-    uint32_t cells = r > 0 ? (uint32_t)std::clamp(std::floor(extent / r), 1.0, 256.0) : 1u;
-    grid_->regrid(cells);
-    max_r_ = grid_->info().lo.w;  // the cell side: no radius may exceed it
+    if (grid_->info().flags & MAP_HASHGRID) {
+        // cells of twice the largest radius (unbounded: hashed), so 8 of them hold the ball
+        float side = (float)std::max(2.0 * r, 1e-6 * extent);
+        grid_->set_hash_cell(side);
+        max_r_ = 0.5f * side;
+    } else {
+        uint32_t cells = r > 0 ? (uint32_t)std::clamp(std::floor(extent / r), 1.0, 256.0) : 1u;
+        grid_->regrid(cells);
+        max_r_ = grid_->info().lo.w;  // the cell side: no radius may exceed it
+    }
     if (stochastic_) init_.set_f32(init_max_r_slot_, max_r_);
     bind_photons();  // the grid's buffers are new
 }
@@ -346,7 +357,7 @@ std::vector<std::string> PpmIntegrator::summary() const {
                   std::to_string(passes_) + " passes of " + std::to_string(photons_per_pass_) + " photon paths, " +
                   std::to_string(hit_point_count_) + (stochastic_ ? " hit points in the first pass" : " hit points") + ", alpha " +
                   std::to_string(alpha_) +
-                  (ctx_.param_choice("structure") == 1 ? ", brute force" : ", uniform grid"));
+                  (ctx_.param_choice("structure") == 1 ? ", brute force" : ctx_.param_choice("structure") == 2 ? ", hash grid" : ", uniform grid"));
     uint32_t c[4] = {0, 0, 0, 0};
     ctx_.device.download(*counters_, c, sizeof c);
     if (trace_params_.flags & TRACE_RESHOOT) out.push_back("photon paths emitted again (photon_end=reshoot): " + std::to_string(c[3]));
