@@ -86,6 +86,35 @@ TEST_CASE("ppm and sppm: the grid and the hash grid give the per-pass sums of br
     }
 }
 
+TEST_CASE("ppm and sppm: the pass's photons stored and gathered per hit point give the deposits' sums", "[ppm]") {
+    // brute_hitpoints traces the same photon paths into a photon map's arrays: the same photons
+    // reach the same hit points; the flux went through rgb9e5 (1/512 at most per photon)
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    for (const char* algo : {"ppm", "sppm"}) {
+        auto sums = [&](const char* structure) {
+            RenderSettings rs = ppm_settings(24, 1, 20000);
+            rs.algo = algo;
+            rs.params["structure"] = structure;
+            RenderSession session(test_device(), s, rs, "");
+            session.prepare();
+            auto& ppm = dynamic_cast<PpmIntegrator&>(session.integrator());
+            ppm.trace_pass_only();
+            return ppm.pass_sums();
+        };
+        std::vector<uint64_t> stored = sums("brute_hitpoints"), deposited = sums("brute_photons");
+        REQUIRE(stored.size() == deposited.size());
+        double m_s = 0, m_d = 0, f_s = 0, f_d = 0;
+        for (size_t i = 0; i < stored.size(); i += 4) {
+            m_s += stored[i]; m_d += deposited[i];
+            f_s += (double)stored[i + 2]; f_d += (double)deposited[i + 2];
+        }
+        INFO(algo << ": photons " << m_s << " stored-and-gathered, " << m_d << " deposited; green flux " << f_s << " / " << f_d);
+        CHECK(m_d > 1000);
+        CHECK(m_s == Approx(m_d).epsilon(0.002));
+        CHECK(f_s == Approx(f_d).epsilon(0.005));
+    }
+}
+
 TEST_CASE("ppm: the statistics follow the double-precision recurrence", "[ppm]") {
     // the device's fold (cl/progressive/ppm.h, compiled here by the host prelude) over 1e6
     // passes of random photon counts against the same recurrence in long double

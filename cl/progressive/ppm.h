@@ -133,6 +133,48 @@ CS_KERNEL ppm_resolve(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint 
     out[id] = ok ? f4(L, e.w) : f4(f3s(0.0f), 1.0f);
 }
 
+/* structure=brute_hitpoints (the source's second brute force): the pass's photons were stored
+   (a photon map's unsorted arrays: position, flux in rgb9e5, direction); each pixel's hit points
+   then run over all of them. One item a pixel writes its statistics' sums: no atomics. */
+CS_KERNEL ppm_gather_photons(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const float4 *photon_points,
+                             CS_GLOBAL const uint2 *photon_payload, CS_GLOBAL const uint32_t *photon_counters, uint32_t capacity,
+                             CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *hit_count,
+                             CS_GLOBAL const float *radius2, CS_GLOBAL uint64_t *acc, uint32_t per_pixel, STAGE_RANGE) {
+    STAGE_ITEM(id);
+    SceneInfo sc = *info;
+    uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
+    uint32_t n = hit_count[id], photons = point_count(photon_counters, capacity);
+    uint64_t m = 0, fr = 0, fg = 0, fb = 0;
+    for (uint32_t s = 0; s < n; ++s) {
+        uint32_t idx = s * stride + id;
+        uint32_t stat = per_pixel ? id : idx;
+        HitPoint h = points[idx];
+        float3 x = hit_point_position(h), nrm = hit_point_normal(h);
+        float r2 = radius2[stat];
+        float3 w = per_pixel ? hit_point_weight(h) * hit_point_albedo(h) * CS_INV_PI : hit_point_albedo(h) * CS_INV_PI;
+        for (uint32_t j = 0; j < photons; ++j) {
+            float3 d = f3(photon_points[j]) - x;
+            if (dot(d, d) >= r2) continue;
+            uint2 pl = photon_payload[j];
+            if (dot(unpack_direction_unnormalised(pl.y & 0xffffu), nrm) <= 0.0f) continue;
+            float3 f = unpack_rgb9e5(pl.x) * w;
+            ++m;
+            fr += to_fixed(f.x, FIXED_SCALE);
+            fg += to_fixed(f.y, FIXED_SCALE);
+            fb += to_fixed(f.z, FIXED_SCALE);
+        }
+        if (!per_pixel) {
+            CS_GLOBAL uint64_t *a = acc + 4u * idx;
+            a[0] = m; a[1] = fr; a[2] = fg; a[3] = fb;
+            m = 0; fr = 0; fg = 0; fb = 0;
+        }
+    }
+    if (per_pixel) {
+        CS_GLOBAL uint64_t *a = acc + 4u * id;
+        a[0] = m; a[1] = fr; a[2] = fg; a[3] = fb;
+    }
+}
+
 /* sppm, every pass after its eye pass (Hachisuka and Jensen 2009): a statistic per pixel. The
    pixel's emission is summed over passes; a pixel seen for the first time gets its radius from its
    first hit point (at most max_r: the grid's cells); the pass's hit points go to the grid's

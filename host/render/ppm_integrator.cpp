@@ -152,6 +152,29 @@ void PpmIntegrator::prepare() {
     bind_photons();
     photons_.warm_up();
 
+    if (ctx_.param_choice("structure") == 3) {
+        // brute_hitpoints: the pass's photons into a photon map's arrays, then every hit point
+        // over all of them (no grid over the hit points is read)
+        PhotonMapSettings pm;
+        pm.paths = photons_per_pass_;
+        pm.seed = s.seed;
+        pm.max_depth = photon_depth;
+        pm.k = 1;
+        pm.grid_cells = 1;
+        pm.trace_flags = trace_params_.flags & ~TRACE_RESHOOT;  // photons are stored: each path counts once
+        pm.map_flags = MAP_BRUTE;
+        pass_map_ = std::make_unique<PhotonMap>(ctx_, prog, pm);
+        gather_ = Stage(prog, "ppm_gather_photons");
+        gather_.buffer(ctx_.dscene.info());
+        pass_map_->bind_points(gather_);
+        gather_.u32(pass_map_->capacity());
+        gather_.buffer(*hit_points_);
+        gather_.buffer(*point_count_);
+        gather_.buffer(*radius2_);
+        gather_.buffer(*acc_);
+        gather_.u32(stochastic_ ? 1u : 0u);
+        gather_.warm_up();
+    }
     setup_.add(stochastic_ ? "sppm_start" : "eye_hit_points", [this] { return setup_chunk(); });
     if (stochastic_) pass_.add("eye_hit_points", [this] { return sppm_eye_chunk(); });
     pass_.add("ppm_photons", [this] { return photon_chunk(); });
@@ -256,6 +279,17 @@ bool PpmIntegrator::sppm_eye_chunk() {
 }
 
 bool PpmIntegrator::photon_chunk() {
+    if (pass_map_) {
+        // brute_hitpoints: trace and store the whole pass, then gather it per pixel
+        pass_map_->set_pass((uint32_t)passes_);
+        pass_map_->reset();
+        Pass build;
+        pass_map_->add_build_steps(build);
+        while (!build.run_next()) {}
+        gather_.launch((size_t)ctx_.settings.width * ctx_.settings.height);
+        next_path_ = photons_per_pass_;
+        return true;
+    }
     if (next_path_ == 0) {
         trace_params_.pass = (uint32_t)passes_;  // each pass its own photons
         ctx_.device.upload(*params_, &trace_params_, sizeof trace_params_);
@@ -357,7 +391,10 @@ std::vector<std::string> PpmIntegrator::summary() const {
                   std::to_string(passes_) + " passes of " + std::to_string(photons_per_pass_) + " photon paths, " +
                   std::to_string(hit_point_count_) + (stochastic_ ? " hit points in the first pass" : " hit points") + ", alpha " +
                   std::to_string(alpha_) +
-                  (ctx_.param_choice("structure") == 1 ? ", brute force" : ctx_.param_choice("structure") == 2 ? ", hash grid" : ", uniform grid"));
+                  (ctx_.param_choice("structure") == 1   ? ", brute force over the hit points"
+                   : ctx_.param_choice("structure") == 2 ? ", hash grid"
+                   : ctx_.param_choice("structure") == 3 ? ", brute force over the stored photons"
+                                                         : ", uniform grid"));
     uint32_t c[4] = {0, 0, 0, 0};
     ctx_.device.download(*counters_, c, sizeof c);
     if (trace_params_.flags & TRACE_RESHOOT) out.push_back("photon paths emitted again (photon_end=reshoot): " + std::to_string(c[3]));

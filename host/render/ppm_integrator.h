@@ -52,6 +52,9 @@ private:
     PhotonEmission emission_;
     PhotonTraceParams trace_params_{};
     std::unique_ptr<PhotonMap> grid_;
+    std::unique_ptr<PhotonMap> pass_map_;  // structure=brute_hitpoints: the pass's photons, stored
+    Pass pass_map_build_;
+    Stage gather_;
     std::unique_ptr<Buffer> hit_points_, point_count_, dropped_, eye_, eye_sum_, rays_, stats_, radius2_, acc_, out_, emitters_,
         params_, counters_;
     Stage eye_stage_, init_, photons_, update_;
