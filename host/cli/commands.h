@@ -33,10 +33,14 @@ struct TablesCommand {
     int device = -1;
     int width = 512, height = 512, k = 20, repeats = 5;
     long long photons = 262144;
+    long long max_photons = 100000000;  // ppm, sppm: the photons each row runs to
     bool all_features = false;
     std::vector<std::string> defines;
 };
 int run_tables(const TablesCommand& cmd);
+// The progressive photon mappers' tables (tables_command.cpp): seconds to reach a tenth, two
+// tenths ... of max_photons, by structure and photon policy.
+int run_progressive_tables(const TablesCommand& cmd);
 
 struct ConvergenceCommand {
     std::string scene, algos = "path,whitted", reference, output, title;

@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
     auto* bench = app.add_subcommand("bench", "Benchmarks (never a pass/fail test)");
     bench->add_option("KIND", bc.kind, "rays | convergence | tables")->required()->check(CLI::IsMember({"rays", "convergence", "tables"}));
     TablesCommand tc;
-    bench->add_option("--algo", tc.algo, "tables: pm (default) or pm_direct");
+    bench->add_option("--algo", tc.algo, "tables: pm (default), pm_direct, pm_accurate, ppm or sppm");
+    bench->add_option("--max-photons", tc.max_photons, "tables, ppm/sppm: photons each row runs to (default 100000000)");
     bench->add_option("--photons", tc.photons, "tables: photon paths per map (default 262144; table 8 sweeps its own)");
     bench->add_option("--k", tc.k, "tables: photons per estimate (default 20)");
     bench->add_option("--tables", tc.tables, "tables: which, e.g. 1,6,8 (default 1..8; 9: grid resolution x knn_sum)");

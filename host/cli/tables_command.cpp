@@ -76,7 +76,8 @@ int run_tables(const TablesCommand& cmd) {
     for (const auto& kv : defines)
         if (!scene.default_names.count(kv.first)) scene.integrator_params[kv.first] = kv.second;
     const AlgorithmInfo& algo = require_algorithm(cmd.algo);
-    if (!algo.param("structure")) throw InputError("--algo", 0, "bench tables sweeps photon maps: use pm, pm_direct or pm_accurate");
+    if (algo.param("photon_end")) return run_progressive_tables(cmd);
+    if (!algo.param("structure")) throw InputError("--algo", 0, "bench tables sweeps photon maps: use pm, pm_direct, pm_accurate, ppm or sppm");
     auto rows = table_rows(cmd.tables, (uint64_t)cmd.photons);
     if (rows.empty()) throw InputError("--tables", 0, "no table among '" + cmd.tables + "' (1 .. 10)");
     for (const auto& r : rows)
@@ -163,6 +164,94 @@ int run_tables(const TablesCommand& cmd) {
             csv << row.table << ",\"" << row.label << "\"," << row.photons << "," << cmd.k << "," << cmd.width << "," << cmd.height << ","
                 << ms << "," << 1000.0 / ms << "," << trace << "," << build << "," << gather << "," << stored << "," << eye << ",\""
                 << stages << "\"\n";
+    }
+    return 0;
+}
+
+// The source's progressive tables (its tables 9-11): per row a structure and photon policy, the
+// seconds (kernel compilation excluded, the eye pass included) until a tenth, two tenths, ... of
+// max_photons have been traced, passes of --photons photon paths, a wait after every pass.
+int run_progressive_tables(const TablesCommand& cmd) {
+    if (cmd.width <= 0 || cmd.height <= 0 || cmd.photons <= 0 || cmd.max_photons < cmd.photons)
+        throw InputError("bench tables", 0, "width, height and photons must be positive, --max-photons at least --photons");
+    if (!cmd.csv.empty()) check_output_path(cmd.csv);
+    auto defines = parse_defines(cmd.defines);
+    Scene scene = load_scene(cmd.scene, defines);
+    for (const auto& kv : defines)
+        if (!scene.default_names.count(kv.first)) scene.integrator_params[kv.first] = kv.second;
+    const AlgorithmInfo& algo = require_algorithm(cmd.algo);
+    struct Row { std::string table, label; std::map<std::string, std::string> params; };
+    std::vector<Row> rows;
+    auto want = [&](const std::string& t) { return cmd.tables.empty() || ("," + cmd.tables + ",").find("," + t + ",") != std::string::npos; };
+    // 9: the structures with the source's first policies (reshoot, one photon a path where it is
+    // absorbed); 10: terminate instead; 11: terminate and a photon at every diffuse hit
+    for (const char* st : {"grid", "hashgrid", "brute_hitpoints", "brute_photons"})
+        if (want("9")) rows.push_back({"9", std::string(st) + " reshoot absorbed", {{"structure", st}, {"photon_end", "reshoot"}, {"store", "absorbed"}}});
+    for (const char* st : {"grid", "hashgrid"})
+        if (want("10")) rows.push_back({"10", std::string(st) + " terminate absorbed", {{"structure", st}, {"photon_end", "terminate"}, {"store", "absorbed"}}});
+    for (const char* st : {"grid", "hashgrid"})
+        if (want("11")) rows.push_back({"11", std::string(st) + " terminate every_hit", {{"structure", st}, {"photon_end", "terminate"}, {"store", "every_hit"}}});
+    if (rows.empty()) throw InputError("--tables", 0, "no table among '" + cmd.tables + "' (9, 10, 11 for " + algo.name + ")");
+    SessionOptions so;
+    so.backend = cmd.backend;
+    so.device = cmd.device;
+    so.cache_dir = resolve_cache_dir(cmd.kernel_cache);
+    std::ofstream csv;
+    if (!cmd.csv.empty()) {
+        csv.open(cmd.csv);
+        if (!csv) throw InputError(cmd.csv, 0, "cannot write");
+        csv << "table,configuration,photons_per_pass,width,height,photons,seconds\n";
+    }
+    uint64_t per_pass = (uint64_t)cmd.photons, passes = ((uint64_t)cmd.max_photons + per_pass - 1) / per_pass;
+    bool header = false;
+    for (const Row& row : rows) {
+        RenderSettings s;
+        s.algo = algo.name;
+        s.width = cmd.width;
+        s.height = cmd.height;
+        s.photons = per_pass;
+        s.passes = (uint32_t)passes;
+        s.spp = (uint32_t)passes;
+        s.specialise = !cmd.all_features;
+        s.params = scene.integrator_params;
+        for (const auto& kv : row.params) s.params[kv.first] = kv.second;
+        s.max_depth = resolve_max_depth(algo, s.params);
+        RenderSession session(scene, s, so);
+        Device& dev = session.device();
+        if (!header) {
+            header = true;
+            printf("bench tables: %s, %s, %dx%d, %llu photons a pass to %lld, on %s / %s\n", cmd.scene.c_str(), algo.name.c_str(),
+                   cmd.width, cmd.height, (unsigned long long)per_pass, cmd.max_photons, backend_name(dev.info().backend),
+                   dev.info().name.c_str());
+            printf("%-5s %-36s  seconds at each tenth of the photons\n", "table", "configuration");
+        }
+        session.prepare();
+        Integrator& integ = session.integrator();
+        auto t0 = std::chrono::steady_clock::now();
+        std::string line;
+        uint64_t next = 1, last_passes = 0;
+        for (;;) {
+            integ.iterate();
+            uint64_t p = integ.progress().passes;
+            if (p == last_passes) {
+                if (integ.done()) break;
+                continue;
+            }
+            last_passes = p;
+            dev.finish();
+            double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            while (next <= 10 && p * per_pass >= (uint64_t)((double)cmd.max_photons * next / 10.0)) {
+                uint64_t at = (uint64_t)((double)cmd.max_photons * next / 10.0);
+                char b[32];
+                snprintf(b, sizeof b, " %8.3f", sec);
+                line += b;
+                if (csv) csv << row.table << ",\"" << row.label << "\"," << per_pass << "," << cmd.width << "," << cmd.height << "," << at << "," << sec << "\n";
+                ++next;
+            }
+            if (integ.done()) break;
+        }
+        printf("%-5s %-36s %s\n", row.table.c_str(), row.label.c_str(), line.c_str());
+        fflush(stdout);
     }
     return 0;
 }
