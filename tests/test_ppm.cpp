@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <iostream>
 #include <random>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -270,4 +272,50 @@ TEST_CASE("pppm: L = 1 in the furnace, error falls with passes, a pass depends o
     // the scene, the seed and its index)
     Image again = render(16, 3);
     CHECK(reference_error(again, a).relmse == 0.0);
+}
+
+namespace {
+// The process's resident memory in KiB (Linux), or -1.
+long resident_kib() {
+    FILE* f = std::fopen("/proc/self/status", "r");
+    if (!f) return -1;
+    char line[256];
+    long kib = -1;
+    while (std::fgets(line, sizeof line, f))
+        if (std::sscanf(line, "VmRSS: %ld kB", &kib) == 1) break;
+    std::fclose(f);
+    return kib;
+}
+}  // namespace
+
+TEST_CASE("ppm: memory stays bounded from 1e6 to 1e8 photons", "[ppm]") {
+    // a lit square seen from above: photon paths of one or two rays, so 1e8 of them take seconds
+    // on PoCL, whose device memory is this process's memory: what the resident size does not
+    // gain, the device did not allocate
+    long rss0 = resident_kib();
+    if (rss0 < 0) {
+        std::cout << "SKIP: no /proc/self/status here\n";
+        return;
+    }
+    Scene s = test_scene(8, 8, {0, 0, 2}, {0, 0, 0}, 40);
+    add_rectangle(s, glm::scale(glm::dmat4(1.0), glm::dvec3(1.0)), add_diffuse(s, glm::vec3(0.5f)));
+    add_point_light(s, {0, 0, 1}, glm::vec3(5.0f));
+    RenderSettings rs = ppm_settings(8, 100, 1000000);
+    RenderSession session(test_device(), s, rs, "");
+    session.prepare();
+    Integrator& integ = session.integrator();
+    while (integ.progress().passes < 1) integ.iterate();
+    session.device().finish();
+    Image first = integ.image();
+    long rss1 = resident_kib();
+    while (integ.iterate()) {}
+    session.device().finish();
+    Image last = integ.image();
+    long rss2 = resident_kib();
+    INFO("resident memory: " << rss1 / 1024 << " MiB after 1e6 photons, " << rss2 / 1024 << " MiB after " << integ.progress().photons
+                             << "; mean " << mean_value(first) << " then " << mean_value(last));
+    CHECK(integ.progress().photons == 100000000u);
+    CHECK(rss2 - rss1 < 16 * 1024);
+    CHECK(mean_value(last) > 0.0);
+    CHECK(mean_value(last) == Approx(mean_value(first)).epsilon(0.2));
 }
