@@ -316,20 +316,10 @@ TEST_CASE("each light emits exactly its power share", "[photon][unit]") {
 }
 
 namespace {
-Scene furnace_scene() {
-    Scene s = test_scene(16, 16, {0, 0, 0}, {0, 0, -1}, 70);
-    int m = add_diffuse(s, glm::vec3(0.8f));
-    add_sphere(s, {0, 0, 0}, 1.0, m);
-    SceneShape& sh = last_shape(s);
-    sh.flip_normals = true;
-    sh.emitter = true;
-    sh.radiance = glm::vec3(0.2f);
-    return s;
-}
 }  // namespace
 
 TEST_CASE("pm, pm_direct and pm_accurate give L = 1 in the white furnace", "[photon][render]") {
-    Scene s = furnace_scene();
+    Scene s = photon_furnace_scene();
     for (const char* algo : {"pm", "pm_direct", "pm_accurate"}) {
         RenderSettings rs = pm_settings(algo, 16, 16, 4, 200000);
         rs.max_depth = -1;  // every bounce (photon paths end by Russian roulette)

@@ -35,16 +35,16 @@ RenderSettings ppm_settings(int size, uint32_t passes, uint64_t photons, uint32_
     return s;
 }
 
-// The furnace of tests/test_photon.cpp: inside a sphere of albedo 0.8 emitting 0.2, L = 1.
-Scene furnace() {
-    Scene s = test_scene(16, 16, {0, 0, 0}, {0, 0, -1}, 70);
-    int m = add_diffuse(s, glm::vec3(0.8f));
-    add_sphere(s, {0, 0, 0}, 1.0, m);
-    SceneShape& sh = last_shape(s);
-    sh.flip_normals = true;
-    sh.emitter = true;
-    sh.radiance = glm::vec3(0.2f);
-    return s;
+// One pass of photons traced, not folded: the per-pass sums of every statistic.
+std::vector<uint64_t> one_pass_sums(const Scene& s, const char* algo, const char* structure) {
+    RenderSettings rs = ppm_settings(24, 1, 20000);
+    rs.algo = algo;
+    rs.params["structure"] = structure;
+    RenderSession session(test_device(), s, rs, "");
+    session.prepare();
+    auto& ppm = dynamic_cast<PpmIntegrator&>(session.integrator());
+    ppm.trace_pass_only();
+    return ppm.pass_sums();
 }
 
 // The recurrence as the source states it, in long double, for one hit point.
@@ -64,17 +64,8 @@ struct Model {
 TEST_CASE("ppm and sppm: the grid and the hash grid give the per-pass sums of brute force, photon for photon", "[ppm]") {
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
     for (const char* algo : {"ppm", "sppm"}) {
-    auto sums = [&](const char* structure) {
-        RenderSettings rs = ppm_settings(24, 1, 20000);
-        rs.algo = algo;
-        rs.params["structure"] = structure;
-        RenderSession session(test_device(), s, rs, "");
-        session.prepare();
-        auto& ppm = dynamic_cast<PpmIntegrator&>(session.integrator());
-        ppm.trace_pass_only();
-        return ppm.pass_sums();
-    };
-    std::vector<uint64_t> grid = sums("grid"), hash = sums("hashgrid"), brute = sums("brute_photons");
+    std::vector<uint64_t> grid = one_pass_sums(s, algo, "grid"), hash = one_pass_sums(s, algo, "hashgrid"),
+                          brute = one_pass_sums(s, algo, "brute_photons");
     REQUIRE(grid.size() == brute.size());
     REQUIRE(hash.size() == brute.size());
     uint64_t photons = 0, differ = 0;
@@ -93,17 +84,7 @@ TEST_CASE("ppm and sppm: the pass's photons stored and gathered per hit point gi
     // reach the same hit points; the flux went through rgb9e5 (1/512 at most per photon)
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
     for (const char* algo : {"ppm", "sppm"}) {
-        auto sums = [&](const char* structure) {
-            RenderSettings rs = ppm_settings(24, 1, 20000);
-            rs.algo = algo;
-            rs.params["structure"] = structure;
-            RenderSession session(test_device(), s, rs, "");
-            session.prepare();
-            auto& ppm = dynamic_cast<PpmIntegrator&>(session.integrator());
-            ppm.trace_pass_only();
-            return ppm.pass_sums();
-        };
-        std::vector<uint64_t> stored = sums("brute_hitpoints"), deposited = sums("brute_photons");
+        std::vector<uint64_t> stored = one_pass_sums(s, algo, "brute_hitpoints"), deposited = one_pass_sums(s, algo, "brute_photons");
         REQUIRE(stored.size() == deposited.size());
         double m_s = 0, m_d = 0, f_s = 0, f_d = 0;
         for (size_t i = 0; i < stored.size(); i += 4) {
@@ -183,7 +164,7 @@ TEST_CASE("ppm and sppm give L = 1 in the white furnace, with every photon polic
         rs.max_depth = -1;
         rs.params["photon_end"] = c.end;
         rs.params["store"] = c.store;
-        Image img = render_image(test_device(), furnace(), rs);
+        Image img = render_image(test_device(), photon_furnace_scene(), rs);
         INFO(c.algo << " photon_end=" << c.end << " store=" << c.store << ": mean " << mean_value(img));
         CHECK(mean_value(img) == Approx(1.0).epsilon(0.02));
     }
@@ -251,7 +232,7 @@ TEST_CASE("pppm: L = 1 in the furnace, error falls with passes, a pass depends o
     RenderSettings fs = ppm_settings(16, 16, 20000);
     fs.algo = "pppm";
     fs.max_depth = -1;
-    Image furnace_img = render_image(test_device(), furnace(), fs);
+    Image furnace_img = render_image(test_device(), photon_furnace_scene(), fs);
     INFO("furnace mean " << mean_value(furnace_img));
     CHECK(mean_value(furnace_img) == Approx(1.0).epsilon(0.02));
     // cornell-box 64^2, 16,384 photons a pass, alpha 2/3 (measured: relMSE 0.0121 at 16 passes,

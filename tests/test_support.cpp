@@ -159,6 +159,17 @@ caustic::Program& test_program(uint32_t features) {
     return cache.get(caustic::feature_defines(features));
 }
 
+caustic::Scene photon_furnace_scene() {
+    caustic::Scene s = test_scene(16, 16, {0, 0, 0}, {0, 0, -1}, 70);
+    int m = add_diffuse(s, glm::vec3(0.8f));
+    add_sphere(s, {0, 0, 0}, 1.0, m);
+    caustic::SceneShape& sh = last_shape(s);
+    sh.flip_normals = true;
+    sh.emitter = true;
+    sh.radiance = glm::vec3(0.2f);
+    return s;
+}
+
 double mean_value(const caustic::Image& img) {
     double t = 0;
     for (float v : img.rgb) t += v;

@@ -40,4 +40,7 @@ caustic::Program& test_program(uint32_t features);
 struct RefError { double mean_ratio = 0, relmse = 0; };
 // The mean over all pixels and channels.
 double mean_value(const caustic::Image& img);
+// The photon mappers' white furnace: the camera inside a sphere of albedo 0.8 emitting 0.2
+// inwards, so L = 0.2 / (1 - 0.8) = 1 everywhere (16 x 16 film).
+caustic::Scene photon_furnace_scene();
 RefError reference_error(const caustic::Image& img, const caustic::Image& ref);

@@ -27,6 +27,24 @@ CS_INLINE float ppm_initial_radius(SceneInfo sc, float3 p, float initial_radius,
     return footprint * pixel * sqrt(dot(v, v));
 }
 
+/* Hit point idx into the grid's unsorted arrays: its position; its index and packed normal. */
+CS_INLINE void ppm_grid_add(CS_GLOBAL float4 *grid_points, CS_GLOBAL uint2 *grid_payload, CS_GLOBAL uint32_t *grid_counters,
+                            HitPoint h, uint32_t idx) {
+    uint32_t slot = atomic_inc_u32(grid_counters);
+    grid_points[slot] = f4(hit_point_position(h), 0.0f);
+    uint2 pl;
+    pl.x = idx;
+    pl.y = pack_direction(hit_point_normal(h));
+    grid_payload[slot] = pl;
+}
+
+/* A hit point's statistics at the start: radius r, nothing gathered. */
+CS_INLINE PpmStat ppm_start(float r) {
+    PpmStat st;
+    st.r2 = (double)r * (double)r; st.n = 0.0; st.tau_r = 0.0; st.tau_g = 0.0; st.tau_b = 0.0; st.pad = 0.0;
+    return st;
+}
+
 /* Per pixel: its hit points start their statistics, and go to the grid's unsorted arrays
    (position; index and packed normal). Items: pixels. */
 CS_KERNEL ppm_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count,
@@ -40,24 +58,16 @@ CS_KERNEL ppm_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *po
     for (uint32_t s = 0; s < slots; ++s) {
         uint32_t idx = s * stride + id;
         for (int c = 0; c < 4; ++c) acc[4u * idx + (uint32_t)c] = (uint64_t)0;
-        PpmStat st;
-        st.r2 = 0.0; st.n = 0.0; st.tau_r = 0.0; st.tau_g = 0.0; st.tau_b = 0.0; st.pad = 0.0;
         if (s >= n) {
-            stats[idx] = st;
+            stats[idx] = ppm_start(0.0f);
             radius2[idx] = 0.0f;
             continue;
         }
         HitPoint h = points[idx];
         float r = ppm_initial_radius(sc, hit_point_position(h), initial_radius, footprint);
-        st.r2 = (double)r * (double)r;
-        stats[idx] = st;
+        stats[idx] = ppm_start(r);
         radius2[idx] = r * r;
-        uint32_t slot = atomic_inc_u32(grid_counters);
-        grid_points[slot] = f4(hit_point_position(h), 0.0f);
-        uint2 pl;
-        pl.x = idx;
-        pl.y = pack_direction(hit_point_normal(h));
-        grid_payload[slot] = pl;
+        ppm_grid_add(grid_points, grid_payload, grid_counters, h, idx);
     }
 }
 
@@ -195,17 +205,10 @@ CS_KERNEL sppm_pass_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoi
         if (s == 0u && !(stats[id].r2 > 0.0)) {
             float r = ppm_initial_radius(sc, hit_point_position(h), initial_radius, footprint);
             if (max_r > 0.0f) r = f_min(r, max_r);
-            PpmStat st;
-            st.r2 = (double)r * (double)r; st.n = 0.0; st.tau_r = 0.0; st.tau_g = 0.0; st.tau_b = 0.0; st.pad = 0.0;
-            stats[id] = st;
+            stats[id] = ppm_start(r);
             radius2[id] = r * r;
         }
-        uint32_t slot = atomic_inc_u32(grid_counters);
-        grid_points[slot] = f4(hit_point_position(h), 0.0f);
-        uint2 pl;
-        pl.x = idx;
-        pl.y = pack_direction(hit_point_normal(h));
-        grid_payload[slot] = pl;
+        ppm_grid_add(grid_points, grid_payload, grid_counters, h, idx);
     }
 }
 

@@ -65,16 +65,40 @@ std::vector<TableRow> table_rows(const std::string& which, uint64_t photons) {
     return rows;
 }
 
+// The scene with the -D values: scene defaults, the rest integrator parameters.
+Scene load_bench_scene(const TablesCommand& cmd) {
+    auto defines = parse_defines(cmd.defines);
+    Scene scene = load_scene(cmd.scene, defines);
+    for (const auto& kv : defines)
+        if (!scene.default_names.count(kv.first)) scene.integrator_params[kv.first] = kv.second;
+    return scene;
+}
+
+SessionOptions session_options(const TablesCommand& cmd) {
+    SessionOptions so;
+    so.backend = cmd.backend;
+    so.device = cmd.device;
+    so.cache_dir = resolve_cache_dir(cmd.kernel_cache);
+    return so;
+}
+
+// --csv's file with its header line, or a closed stream without --csv.
+std::ofstream open_csv(const TablesCommand& cmd, const std::string& header) {
+    std::ofstream csv;
+    if (cmd.csv.empty()) return csv;
+    csv.open(cmd.csv);
+    if (!csv) throw InputError(cmd.csv, 0, "cannot write");
+    csv << header << "\n";
+    return csv;
+}
+
 }  // namespace
 
 int run_tables(const TablesCommand& cmd) {
     if (cmd.width <= 0 || cmd.height <= 0 || cmd.repeats <= 0 || cmd.photons <= 0 || cmd.k <= 0)
         throw InputError("bench tables", 0, "width, height, photons, k and repeats must be positive");
     if (!cmd.csv.empty()) check_output_path(cmd.csv);
-    auto defines = parse_defines(cmd.defines);
-    Scene scene = load_scene(cmd.scene, defines);
-    for (const auto& kv : defines)
-        if (!scene.default_names.count(kv.first)) scene.integrator_params[kv.first] = kv.second;
+    Scene scene = load_bench_scene(cmd);
     const AlgorithmInfo& algo = require_algorithm(cmd.algo);
     if (algo.param("photon_end")) return run_progressive_tables(cmd);
     if (!algo.param("structure")) throw InputError("--algo", 0, "bench tables sweeps photon maps: use pm, pm_direct, pm_accurate, ppm or sppm");
@@ -82,16 +106,8 @@ int run_tables(const TablesCommand& cmd) {
     if (rows.empty()) throw InputError("--tables", 0, "no table among '" + cmd.tables + "' (1 .. 10)");
     for (const auto& r : rows)
         if (r.table == "10" && algo.name != "pm_accurate") throw InputError("--tables", 0, "table 10 is pm_accurate's (--algo pm_accurate)");
-    SessionOptions so;
-    so.backend = cmd.backend;
-    so.device = cmd.device;
-    so.cache_dir = resolve_cache_dir(cmd.kernel_cache);
-    std::ofstream csv;
-    if (!cmd.csv.empty()) {
-        csv.open(cmd.csv);
-        if (!csv) throw InputError(cmd.csv, 0, "cannot write");
-        csv << "table,configuration,photons,k,width,height,frame_ms,fps,trace_ms,build_ms,gather_ms,stored,eye_ms,stages\n";
-    }
+    SessionOptions so = session_options(cmd);
+    std::ofstream csv = open_csv(cmd, "table,configuration,photons,k,width,height,frame_ms,fps,trace_ms,build_ms,gather_ms,stored,eye_ms,stages");
     std::string device_name;
     for (size_t i = 0; i < rows.size(); ++i) {
         const TableRow& row = rows[i];
@@ -175,10 +191,7 @@ int run_progressive_tables(const TablesCommand& cmd) {
     if (cmd.width <= 0 || cmd.height <= 0 || cmd.photons <= 0 || cmd.max_photons < cmd.photons)
         throw InputError("bench tables", 0, "width, height and photons must be positive, --max-photons at least --photons");
     if (!cmd.csv.empty()) check_output_path(cmd.csv);
-    auto defines = parse_defines(cmd.defines);
-    Scene scene = load_scene(cmd.scene, defines);
-    for (const auto& kv : defines)
-        if (!scene.default_names.count(kv.first)) scene.integrator_params[kv.first] = kv.second;
+    Scene scene = load_bench_scene(cmd);
     const AlgorithmInfo& algo = require_algorithm(cmd.algo);
     struct Row { std::string table, label; std::map<std::string, std::string> params; };
     std::vector<Row> rows;
@@ -192,16 +205,8 @@ int run_progressive_tables(const TablesCommand& cmd) {
     for (const char* st : {"grid", "hashgrid"})
         if (want("11")) rows.push_back({"11", std::string(st) + " terminate every_hit", {{"structure", st}, {"photon_end", "terminate"}, {"store", "every_hit"}}});
     if (rows.empty()) throw InputError("--tables", 0, "no table among '" + cmd.tables + "' (9, 10, 11 for " + algo.name + ")");
-    SessionOptions so;
-    so.backend = cmd.backend;
-    so.device = cmd.device;
-    so.cache_dir = resolve_cache_dir(cmd.kernel_cache);
-    std::ofstream csv;
-    if (!cmd.csv.empty()) {
-        csv.open(cmd.csv);
-        if (!csv) throw InputError(cmd.csv, 0, "cannot write");
-        csv << "table,configuration,photons_per_pass,width,height,photons,seconds\n";
-    }
+    SessionOptions so = session_options(cmd);
+    std::ofstream csv = open_csv(cmd, "table,configuration,photons_per_pass,width,height,photons,seconds");
     uint64_t per_pass = (uint64_t)cmd.photons, passes = ((uint64_t)cmd.max_photons + per_pass - 1) / per_pass;
     bool header = false;
     for (const Row& row : rows) {
