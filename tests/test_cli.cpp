@@ -214,7 +214,7 @@ TEST_CASE("integrator parameters are checked against the registry; pm reports it
     CHECK(run_caustic("render " + scene("cornell-box.xml") + " --width 24 --height 24 --spp 2 --kernel-cache " + test_temp_dir() +
                           "/cli-cache --algo path -D k=5 -o " + dir + "/b.png",
                       &out) == 0);
-    CHECK(out.find("'k' is read by pm, pm_direct, pm_accurate, not by path") != std::string::npos);
+    CHECK(out.find("'k' is read by pm, pm_direct, pm_accurate, pppm, not by path") != std::string::npos);
     // a value of the wrong kind is bad input
     CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "--algo pm -D structure=octree -o " + dir + "/c.png", &out) == 2);
     CHECK(out.find("structure='octree' for pm is not one of grid, brute, kdtree, hashgrid") != std::string::npos);
