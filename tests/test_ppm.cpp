@@ -61,17 +61,18 @@ struct Model {
 
 }  // namespace
 
-TEST_CASE("ppm and sppm: the grid and the hash grid give the per-pass sums of brute force, photon for photon", "[ppm]") {
+TEST_CASE("ppm and sppm: the grid, the hash grid and the KD-tree give the per-pass sums of brute force, photon for photon", "[ppm]") {
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
     for (const char* algo : {"ppm", "sppm"}) {
     std::vector<uint64_t> grid = one_pass_sums(s, algo, "grid"), hash = one_pass_sums(s, algo, "hashgrid"),
-                          brute = one_pass_sums(s, algo, "brute_photons");
+                          kd = one_pass_sums(s, algo, "kdtree"), brute = one_pass_sums(s, algo, "brute_photons");
     REQUIRE(grid.size() == brute.size());
     REQUIRE(hash.size() == brute.size());
+    REQUIRE(kd.size() == brute.size());
     uint64_t photons = 0, differ = 0;
     for (size_t i = 0; i < grid.size(); i += 4) {
         photons += brute[i];
-        for (int c = 0; c < 4; ++c) differ += (grid[i + c] != brute[i + c]) + (hash[i + c] != brute[i + c]);
+        for (int c = 0; c < 4; ++c) differ += (grid[i + c] != brute[i + c]) + (hash[i + c] != brute[i + c]) + (kd[i + c] != brute[i + c]);
     }
     INFO(algo << ": " << photons << " photon deposits by brute force, " << differ << " sums differ");
     CHECK(photons > 1000);

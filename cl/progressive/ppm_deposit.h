@@ -51,6 +51,26 @@ CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux) {
         for (uint32_t j = 0; j < n; ++j) ppm_take(r, j, x, wi, flux);
         return;
     }
+    if (g.flags & MAP_KDTREE) {
+        /* the KD-tree over the hit points: every leaf whose box may lie within the largest
+           radius (max_radius2) of x */
+        uint32_t stack[KD_STACK];
+        int top = 0;
+        uint32_t node = 0u;
+        for (;;) {
+            KdNode nd = r.hits.kd_nodes[node];
+            while (nd.axis != KD_LEAF) {
+                float delta = f3_get(x, (int)nd.axis) - nd.split;
+                uint32_t near_child = delta < 0.0f ? nd.a : nd.b, far_child = delta < 0.0f ? nd.b : nd.a;
+                if (delta * delta < g.max_radius2 && top < KD_STACK) stack[top++] = far_child;
+                nd = r.hits.kd_nodes[near_child];
+            }
+            for (uint32_t j = nd.a; j < nd.b; ++j) ppm_take(r, j, x, wi, flux);
+            if (top == 0) break;
+            node = stack[--top];
+        }
+        return;
+    }
     if (g.flags & MAP_HASHGRID) {
         /* cells of at least twice the largest radius: the 8 cells the ball can reach; a bucket
            may hold other cells' hit points (skipped), each hit point is seen once */

@@ -198,11 +198,11 @@ int run_progressive_tables(const TablesCommand& cmd) {
     auto want = [&](const std::string& t) { return cmd.tables.empty() || ("," + cmd.tables + ",").find("," + t + ",") != std::string::npos; };
     // 9: the structures with the source's first policies (reshoot, one photon a path where it is
     // absorbed); 10: terminate instead; 11: terminate and a photon at every diffuse hit
-    for (const char* st : {"grid", "hashgrid", "brute_hitpoints", "brute_photons"})
+    for (const char* st : {"grid", "kdtree", "hashgrid", "brute_hitpoints", "brute_photons"})
         if (want("9")) rows.push_back({"9", std::string(st) + " reshoot absorbed", {{"structure", st}, {"photon_end", "reshoot"}, {"store", "absorbed"}}});
-    for (const char* st : {"grid", "hashgrid"})
+    for (const char* st : {"grid", "kdtree", "hashgrid"})
         if (want("10")) rows.push_back({"10", std::string(st) + " terminate absorbed", {{"structure", st}, {"photon_end", "terminate"}, {"store", "absorbed"}}});
-    for (const char* st : {"grid", "hashgrid"})
+    for (const char* st : {"grid", "kdtree", "hashgrid"})
         if (want("11")) rows.push_back({"11", std::string(st) + " terminate every_hit", {{"structure", st}, {"photon_end", "terminate"}, {"store", "every_hit"}}});
     if (rows.empty()) throw InputError("--tables", 0, "no table among '" + cmd.tables + "' (9, 10, 11 for " + algo.name + ")");
     SessionOptions so = session_options(cmd);

@@ -99,7 +99,8 @@ std::vector<ParamSpec> ppm_params() {
         {"footprint", P::Float, "2", "the first radius in pixels' widths at the hit point's distance (initial_radius 0)"},
         {"structure", P::Choice, "grid", "hit-point lookup: a uniform grid over the hit points (cells >= the largest radius, 27 "
          "a photon), every hit point per photon, a hash grid (cells of twice the largest radius, 8 a photon), or the pass's "
-         "photons stored and every photon per hit point", {"grid", "brute_photons", "hashgrid", "brute_hitpoints"}},
+         "photons stored and every photon per hit point, or a KD-tree over the hit points (split on their own extent, at the "
+         "median)", {"grid", "brute_photons", "hashgrid", "brute_hitpoints", "kdtree"}},
         {"max_hit_points_per_pixel", P::Int, "4", "diffuse hits of a pixel's specular tree kept as hit points (1..64)"},
         {"max_photon_depth", P::Int, "32", "photon path vertices at most (1..64)"},
         {"photon_end", P::Choice, "terminate", "a photon path that stores nothing (absorbed, or gone before a diffuse surface): "

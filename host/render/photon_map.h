@@ -86,6 +86,8 @@ public:
     void bind_point_positions(Stage& stage);  // the unsorted points alone
     // The grid's counting sort over the points there are (add_build_steps runs it after tracing).
     bool build_grid();
+    // The KD-tree over the points in the grid's order (MAP_KDTREE; add_build_steps runs it).
+    bool build_kdtree_step();
     // A new resolution, `cells` along the longest side (the lookup buffers are new: bind again).
     void regrid(uint32_t cells);
     // pppm: the photons of pass `pass` (their own random numbers) at the next build, and the
@@ -120,7 +122,6 @@ private:
     void upload_photons(const std::vector<Photon>& photons);
     void bind_stages();
     bool trace_chunk();
-    bool build_kdtree_step();
     RenderContext& ctx_;
     PhotonMapSettings settings_;
     PhotonEmission emission_;

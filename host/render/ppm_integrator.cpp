@@ -78,6 +78,11 @@ void PpmIntegrator::prepare() {
     m.k = 1;
     m.grid_cells = 1;
     m.map_flags = MAP_HEAP;
+    if (ctx_.param_choice("structure") == 4) {  // kdtree: the source's "new" split axis, median splits
+        m.map_flags |= MAP_KDTREE;
+        m.kd.axis = KdBuildOptions::PhotonBox;
+        m.kd.split = KdBuildOptions::Median;
+    }
     if (ctx_.param_choice("structure") == 2) {  // hashgrid: twice as many buckets as hit points
         m.map_flags |= MAP_HASHGRID;
         m.hash_table_size = (uint32_t)std::min<size_t>(2 * n, 1u << 28);
@@ -215,6 +220,7 @@ void PpmIntegrator::fit_grid() {
     double extent = std::max({(double)si.bounds_max.x - si.bounds_min.x, (double)si.bounds_max.y - si.bounds_min.y,
                               (double)si.bounds_max.z - si.bounds_min.z});
     double r = std::sqrt((double)max_r2);
+    grid_->set_max_radius((float)r);  // the KD-tree's search bound
     if (grid_->info().flags & MAP_HASHGRID) {
         // cells of twice the largest radius (unbounded: hashed), so 8 of them hold the ball
         float side = (float)std::max(2.0 * r, 1e-6 * extent);
@@ -258,9 +264,15 @@ bool PpmIntegrator::setup_chunk() {
     init_.launch(pixels);
     hit_point_count_ = grid_->stats().stored;
     fit_grid();
-    grid_->build_grid();
+    build_structure();
     set_up_ = true;
     return true;
+}
+
+// The structure over the hit points: the grid's counting sort, and the KD-tree over it.
+void PpmIntegrator::build_structure() {
+    grid_->build_grid();
+    if (grid_->info().flags & MAP_KDTREE) grid_->build_kdtree_step();
 }
 
 // sppm, each pass: new hit points (the pass's pixel positions), their grid.
@@ -274,7 +286,7 @@ bool PpmIntegrator::sppm_eye_chunk() {
         hit_point_count_ = grid_->stats().stored;
         fit_grid();
     }
-    grid_->build_grid();
+    build_structure();
     return true;
 }
 
@@ -394,6 +406,7 @@ std::vector<std::string> PpmIntegrator::summary() const {
                   (ctx_.param_choice("structure") == 1   ? ", brute force over the hit points"
                    : ctx_.param_choice("structure") == 2 ? ", hash grid"
                    : ctx_.param_choice("structure") == 3 ? ", brute force over the stored photons"
+                   : ctx_.param_choice("structure") == 4 ? ", KD-tree"
                                                          : ", uniform grid"));
     uint32_t c[4] = {0, 0, 0, 0};
     ctx_.device.download(*counters_, c, sizeof c);

@@ -42,6 +42,7 @@ private:
     bool setup_chunk();
     bool sppm_eye_chunk();
     void fit_grid();
+    void build_structure();
     void bind_photons();
     size_t statistic_count() const;
     bool photon_chunk();
