@@ -6,6 +6,16 @@
 #ifndef CS_FILM_H
 #define CS_FILM_H
 
+/* A pixel's radiance is kept when finite and non-negative; otherwise it is a discarded sample. */
+CS_INLINE int radiance_ok(float3 L) { return f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f; }
+/* What a per-pixel stage writes: (L, w), or (0, 1) for a discarded sample (the film counts w). */
+CS_INLINE float4 pixel_value(float3 L, float w) { return radiance_ok(L) ? f4(L, w) : f4(f3s(0.0f), 1.0f); }
+/* Adds L to what an earlier stage wrote for the pixel (its discarded count kept). */
+CS_INLINE void pixel_add(CS_GLOBAL float4 *out, uint32_t id, float3 L) {
+    float4 o = out[id];
+    out[id] = radiance_ok(L) ? f4(f3(o) + L, o.w) : f4(f3s(0.0f), 1.0f);
+}
+
 #if CS_HAS_FP64
 CS_KERNEL film_accumulate(CS_GLOBAL double *film, CS_GLOBAL uint32_t *kept, CS_GLOBAL const float4 *sums,
                           uint32_t samples, STAGE_RANGE) {

@@ -61,7 +61,7 @@ CS_INLINE Ray pixel_sample_ray(SceneInfo sc, uint32_t pixel, RngStream rs) {
         RngStream rs = rng_stream(seed, id, s);                                                  \
         Ray r = pixel_sample_ray(sc, id, rs);                                                    \
         float3 L = RADIANCE;                                                                     \
-        if (f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f) sum += L;             \
+        if (radiance_ok(L)) sum += L;                                                        \
         else discarded += 1.0f;                                                                  \
     }                                                                                            \
     out[id] = f4(sum, discarded);                                                                \
@@ -101,8 +101,8 @@ CS_KERNEL eye_hit_points(SCENE_PARAMS, CS_GLOBAL HitPoint *points, CS_GLOBAL uin
     float3 L = mode == (DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS)
                    ? specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS, &sink)
                    : specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_HIT_POINTS, &sink);
-    int ok = f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f;
-    out[id] = ok ? f4(L, 0.0f) : f4(f3s(0.0f), 1.0f);
+    int ok = radiance_ok(L);
+    out[id] = pixel_value(L, 0.0f);
     point_count[id] = ok ? sink.n : 0u;
     if (sink.dropped) cs_atomic_add_u32(dropped, sink.dropped);
     cs_atomic_add_u64(ray_count, (uint64_t)rays);
@@ -134,9 +134,7 @@ CS_KERNEL hit_point_estimate(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const ui
         uint32_t found;
         L += hit_point_weight(h) * photon_radiance(pm, hit_point_position(h), hit_point_normal(h), hit_point_albedo(h), &found);
     }
-    float4 o = out[id];
-    int ok = f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f;
-    out[id] = ok ? f4(f3(o) + L, o.w) : f4(f3s(0.0f), 1.0f);
+    pixel_add(out, id, L);
 }
 
 /* pm_accurate and fg1, the gather stage: at each hit point of pixel id, final gathering's
@@ -166,9 +164,7 @@ CS_INLINE void final_gather_pixel(SceneRefs sr, SceneInfo sc, PhotonMapRefs gm, 
         L += hit_point_weight(h) *
              final_gather_radiance(sr, sc, gm, im, h, gather_rays, sampling, mode, min_dist, rng_branch(rs, s + 1u), &rays, search);
     }
-    float4 o = out[id];
-    int ok = f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f;
-    out[id] = ok ? f4(f3(o) + L, o.w) : f4(f3s(0.0f), 1.0f);
+    pixel_add(out, id, L);
     cs_atomic_add_u64(ray_count, (uint64_t)rays);
 }
 

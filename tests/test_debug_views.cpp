@@ -14,8 +14,10 @@ using namespace caustic;
 
 namespace {
 
-// Renders cornell-spheres at 48x48 with the given parameters and returns the named view.
-Image view_of(const std::string& algo, const std::string& view, std::map<std::string, std::string> params) {
+// Renders cornell-spheres at 48x48 with the given parameters and returns the named view (of
+// pixel (x, y) where the view has one; the image itself in *image).
+Image view_of(const std::string& algo, const std::string& view, std::map<std::string, std::string> params, int x = -1,
+              int y = -1, Image* image = nullptr) {
     RenderSettings s;
     s.algo = algo;
     s.width = s.height = 48;
@@ -23,8 +25,8 @@ Image view_of(const std::string& algo, const std::string& view, std::map<std::st
     s.photons = 20000;
     s.max_depth = 8;
     s.params = params;
-    s.params["final_gather_rays"] = "4";
-    if (algo != "pm_accurate") s.params.erase("final_gather_rays");
+    bool gathers = algo == "pm_accurate" || algo == "fg1";
+    if (gathers && !s.params.count("final_gather_rays")) s.params["final_gather_rays"] = "4";
     RenderSession session(test_device(), load_scene(test_source_dir() + "/scenes/cornell-spheres.xml"), s, "");
     session.prepare();
     Integrator& integ = session.integrator();
@@ -32,6 +34,8 @@ Image view_of(const std::string& algo, const std::string& view, std::map<std::st
     std::vector<std::string> views = integ.debug_views();
     auto it = std::find(views.begin(), views.end(), view);
     REQUIRE(it != views.end());
+    integ.set_debug_pixel(x, y);
+    if (image) *image = integ.image();
     return integ.debug_view((int)(it - views.begin()));
 }
 
@@ -94,24 +98,9 @@ TEST_CASE("caustic render --debug-view writes the view, refuses an unknown one",
 
 TEST_CASE("debug views: gather draws the gather rays of the chosen pixel and follows the sampling", "[photon][render]") {
     auto gather_view = [](const std::string& algo, int x, int y, const std::string& sampling) {
-        RenderSettings s;
-        s.algo = algo;
-        s.width = s.height = 48;
-        s.spp = 1;
-        s.photons = 20000;
-        s.max_depth = 8;
-        s.params["final_gather_rays"] = "16";
-        s.params["gather_sampling"] = sampling;
-        RenderSession session(test_device(), load_scene(test_source_dir() + "/scenes/cornell-spheres.xml"), s, "");
-        session.prepare();
-        Integrator& integ = session.integrator();
-        while (integ.iterate()) {}
-        std::vector<std::string> views = integ.debug_views();
-        auto it = std::find(views.begin(), views.end(), "gather");
-        REQUIRE(it != views.end());
-        integ.set_debug_pixel(x, y);
-        Image img = integ.debug_view((int)(it - views.begin()));
-        return std::make_pair(img, integ.image());
+        Image image;
+        Image view = view_of(algo, "gather", {{"final_gather_rays", "16"}, {"gather_sampling", sampling}}, x, y, &image);
+        return std::make_pair(view, image);
     };
     auto [left, image] = gather_view("pm_accurate", 12, 30, "random");
     // drawn: the rays (green where they met a diffuse surface) over the dimmed image

@@ -57,14 +57,9 @@ CS_KERNEL photon_irradiance(CS_GLOBAL const uint4 *g_pos, CS_GLOBAL const uint32
    per ray stays small. */
 CS_INLINE int irradiance_nearest(PhotonMapRefs im, float3 x, float3 n) {
     PhotonMapInfo g = im.info;
-    int cx = grid_axis_cell(x.x, g.lo.x, g.inv_cell, g.dim_x);
-    int cy = grid_axis_cell(x.y, g.lo.y, g.inv_cell, g.dim_y);
-    int cz = grid_axis_cell(x.z, g.lo.z, g.inv_cell, g.dim_z);
-    float fx = (x.x - g.lo.x) * g.inv_cell - (float)cx, fy = (x.y - g.lo.y) * g.inv_cell - (float)cy,
-          fz = (x.z - g.lo.z) * g.inv_cell - (float)cz;
-    float inner = f_max(0.0f, f_min(f_min(f_min(fx, 1.0f - fx), f_min(fy, 1.0f - fy)), f_min(fz, 1.0f - fz))) * g.lo.w;
-    int dmax = i_max((int)g.dim_x, i_max((int)g.dim_y, (int)g.dim_z));
-    int rmax = i_min((int)ceil(sqrt(g.max_radius2) * g.inv_cell) + 1, dmax);
+    GridRings gr = grid_rings(g, x);
+    int cx = gr.cx, cy = gr.cy, cz = gr.cz, rmax = gr.rmax;
+    float inner = gr.inner;
     float best = g.max_radius2;
     int found = -1;
     for (int r = 0; r <= rmax; ++r) {

@@ -160,18 +160,32 @@ CS_INLINE void knn_cell(PhotonMapRefs pm, Knn *q, float3 x, float3 n, int cx, in
     knn_scan(pm, q, x, n, pm.cell_start[c], pm.cell_start[c + 1u]);
 }
 
+/* A ring-by-ring search of the uniform grid around x: x's cell; `inner`, x's distance to its own
+   cell's faces, so that every point closer than r cells + inner has been seen once rings 0..r
+   are searched; and the last ring the map's radius can reach. */
+typedef struct {
+    int cx, cy, cz, rmax;
+    float inner;
+} GridRings;
+
+CS_INLINE GridRings grid_rings(PhotonMapInfo g, float3 x) {
+    GridRings gr;
+    gr.cx = grid_axis_cell(x.x, g.lo.x, g.inv_cell, g.dim_x);
+    gr.cy = grid_axis_cell(x.y, g.lo.y, g.inv_cell, g.dim_y);
+    gr.cz = grid_axis_cell(x.z, g.lo.z, g.inv_cell, g.dim_z);
+    float fx = (x.x - g.lo.x) * g.inv_cell - (float)gr.cx, fy = (x.y - g.lo.y) * g.inv_cell - (float)gr.cy,
+          fz = (x.z - g.lo.z) * g.inv_cell - (float)gr.cz;
+    gr.inner = f_max(0.0f, f_min(f_min(f_min(fx, 1.0f - fx), f_min(fy, 1.0f - fy)), f_min(fz, 1.0f - fz))) * g.lo.w;
+    int dmax = i_max((int)g.dim_x, i_max((int)g.dim_y, (int)g.dim_z));
+    gr.rmax = i_min((int)ceil(sqrt(g.max_radius2) * g.inv_cell) + 1, dmax);
+    return gr;
+}
+
 CS_INLINE void knn_grid(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
     PhotonMapInfo g = pm.info;
-    int cx = grid_axis_cell(x.x, g.lo.x, g.inv_cell, g.dim_x);
-    int cy = grid_axis_cell(x.y, g.lo.y, g.inv_cell, g.dim_y);
-    int cz = grid_axis_cell(x.z, g.lo.z, g.inv_cell, g.dim_z);
-    /* every photon closer than r cells plus x's distance to its own cell's faces has been seen
-       once rings 0..r are searched */
-    float fx = (x.x - g.lo.x) * g.inv_cell - (float)cx, fy = (x.y - g.lo.y) * g.inv_cell - (float)cy,
-          fz = (x.z - g.lo.z) * g.inv_cell - (float)cz;
-    float inner = f_max(0.0f, f_min(f_min(f_min(fx, 1.0f - fx), f_min(fy, 1.0f - fy)), f_min(fz, 1.0f - fz))) * g.lo.w;
-    int dmax = i_max((int)g.dim_x, i_max((int)g.dim_y, (int)g.dim_z));
-    int rmax = i_min((int)ceil(sqrt(g.max_radius2) * g.inv_cell) + 1, dmax);
+    GridRings gr = grid_rings(g, x);
+    int cx = gr.cx, cy = gr.cy, cz = gr.cz, rmax = gr.rmax;
+    float inner = gr.inner;
     int block = (g.flags & MAP_EXPAND_BLOCK) != 0u;
     for (int r = 0; r <= rmax; ++r) {
         if (block) knn_restart(q); /* the cube is searched again from scratch */

@@ -139,8 +139,7 @@ CS_KERNEL ppm_resolve(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint 
         b += (double)w.z * st.tau_b * k;
     }
     float3 L = f3(e) + MAKE_FLOAT3((float)r, (float)g, (float)b);
-    int ok = f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f;
-    out[id] = ok ? f4(L, e.w) : f4(f3s(0.0f), 1.0f);
+    out[id] = pixel_value(L, e.w);
 }
 
 /* structure=brute_hitpoints (the source's second brute force): the pass's photons were stored
@@ -222,8 +221,7 @@ CS_KERNEL sppm_resolve(CS_GLOBAL const PpmStat *stats, CS_GLOBAL const float4 *e
     float inv = passes > 0.0f ? 1.0f / passes : 0.0f;
     double k = st.r2 > 0.0 && photon_passes > 0.0f ? (double)flux_scale / (3.14159265358979323846 * st.r2 * (double)photon_passes) : 0.0;
     float3 L = f3(e) * inv + MAKE_FLOAT3((float)(st.tau_r * k), (float)(st.tau_g * k), (float)(st.tau_b * k));
-    int ok = f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f;
-    out[id] = ok ? f4(L, e.w) : f4(f3s(0.0f), 1.0f);
+    out[id] = pixel_value(L, e.w);
 }
 
 #endif

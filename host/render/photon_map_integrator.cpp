@@ -310,10 +310,12 @@ void PhotonMapIntegrator::reset(ResetScope scope) {
     }
 }
 
+// r_pass^2 = r_0^2 prod_{i=1..pass} (i + alpha) / (i + 1) = r_0^2 Gamma(pass + 1 + alpha) / (Gamma(1 + alpha) (pass + 1)!):
+// in closed form, so a million passes cost no more than one.
 double PhotonMapIntegrator::pppm_radius(uint64_t pass) const {
-    double alpha = ctx_.param_float("alpha"), r2 = pppm_r0_ * pppm_r0_;
-    for (uint64_t i = 1; i <= pass; ++i) r2 *= ((double)i + alpha) / ((double)i + 1.0);
-    return std::sqrt(r2);
+    double alpha = ctx_.param_float("alpha"), n = (double)pass;
+    double log_ratio = std::lgamma(n + 1.0 + alpha) - std::lgamma(1.0 + alpha) - std::lgamma(n + 2.0);
+    return pppm_r0_ * std::exp(0.5 * log_ratio);
 }
 
 Progress PhotonMapIntegrator::progress() const {

@@ -1,6 +1,7 @@
 #include "ppm_integrator.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 
@@ -381,8 +382,11 @@ Progress PpmIntegrator::progress() const {
     uint32_t c[4] = {0, 0, 0, 0};
     ctx_.device.download(*counters_, c, sizeof c);
     p.rays = r[0] + c[2];
-    // the mean radius over the hit points: read back when a pass has passed since the last time
-    if (set_up_ && mean_radius_pass_ != passes_) {
+    // the mean radius over the hit points: read back (a wait and a copy of every radius) at most
+    // every quarter second, so that a progress line does not stall fast passes
+    auto now = std::chrono::steady_clock::now();
+    if (set_up_ && mean_radius_pass_ != passes_ && (mean_radius_pass_ == ~0ull || now - mean_radius_time_ > std::chrono::milliseconds(250))) {
+        mean_radius_time_ = now;
         size_t n = statistic_count();
         std::vector<float> r2(n);
         ctx_.device.download(*radius2_, r2.data(), n * sizeof(float));

@@ -9,6 +9,7 @@
 // are never stored. --passes (or --spp, or --time) says how many passes. sppm runs the eye pass
 // every pass (new pixel positions and lens samples) into a statistic per pixel.
 #pragma once
+#include <chrono>
 #include "integrator.h"
 #include "pass.h"
 #include "photon_map.h"
@@ -69,6 +70,7 @@ private:
     float alpha_ = 0.7f;
     mutable double mean_radius_ = 0;
     mutable uint64_t mean_radius_pass_ = ~0ull;
+    mutable std::chrono::steady_clock::time_point mean_radius_time_{};
 };
 
 }  // namespace caustic
