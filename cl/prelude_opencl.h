@@ -32,6 +32,15 @@ typedef long int64_t;
 /* 64-bit integer atomics (fixed-point sums): PoCL and NVIDIA both offer the extension */
 #pragma OPENCL EXTENSION cl_khr_int64_base_atomics : enable
 #define cs_atomic_add_u64(p, v) atom_add((volatile __global ulong *)(p), (ulong)(v))
+/* a work-group's shared memory: CS_SHARED declares an array at kernel scope, CS_LOCAL qualifies a
+   pointer to it; the work-group's barrier and its atomics */
+#define CS_SHARED __local
+#define CS_LOCAL __local
+#define cs_local_id() ((uint32_t)get_local_id(0))
+#define cs_local_size() ((uint32_t)get_local_size(0))
+#define cs_barrier() barrier(CLK_LOCAL_MEM_FENCE)
+#define cs_local_cmpxchg_u32(p, cmp, v) atomic_cmpxchg((volatile __local uint *)(p), (cmp), (v))
+#define cs_local_add_u64(p, v) atom_add((volatile __local ulong *)(p), (ulong)(v))
 /* doubles for the device film where the device has them (host/render/device_film.cpp falls back
    to folding on the host otherwise) */
 #ifdef cl_khr_fp64

@@ -11,4 +11,10 @@
     if (cs_global_id() >= item_count) return;            \
     uint32_t i = item_offset + cs_global_id()
 
+/* For a stage whose work-group meets at a barrier: every thread stays, `active` says whether it
+   has an item. */
+#define STAGE_ITEM_ALL(i, active)                        \
+    int active = cs_global_id() < item_count;            \
+    uint32_t i = item_offset + cs_global_id()
+
 #endif

@@ -29,6 +29,13 @@ typedef unsigned int uint;
 #define cs_atomic_add_u32(p, v) atomicAdd((p), (v))
 #define cs_atomic_inc_u32(p) atomicAdd((p), 1u)
 #define cs_atomic_add_u64(p, v) atomicAdd((unsigned long long *)(p), (unsigned long long)(v))
+#define CS_SHARED __shared__
+#define CS_LOCAL
+#define cs_local_id() ((uint32_t)threadIdx.x)
+#define cs_local_size() ((uint32_t)blockDim.x)
+#define cs_barrier() __syncthreads()
+#define cs_local_cmpxchg_u32(p, cmp, v) atomicCAS((unsigned int *)(p), (cmp), (v))
+#define cs_local_add_u64(p, v) atomicAdd((unsigned long long *)(p), (unsigned long long)(v))
 #define CS_HAS_FP64 1
 
 /* float3 arithmetic as OpenCL C defines it */

@@ -268,3 +268,21 @@ TEST_CASE("\"compiling kernels\" is said only when kernels are compiled", "[cli]
     REQUIRE(run_caustic(cmd, &out) == 0);
     CHECK(out.find("compiling kernels") == std::string::npos);  // from the cache
 }
+
+TEST_CASE("--write-every writes the outputs every K passes; the EXR records passes and photons", "[cli]") {
+    std::string dir = test_temp_dir() + "/write-every";
+    fs::create_directories(dir);
+    std::string out;
+    int rc = run_caustic("render " + scene("cornell-box.xml") + quick() + "--algo ppm --passes 5 --photons 2000 --write-every 2 -o " + dir +
+                             "/p.exr",
+                         &out);
+    INFO(out);
+    REQUIRE(rc == 0);
+    CHECK(out.find("--write-every 2: outputs also written after passes 2 4\n") != std::string::npos);
+    auto meta = read_exr_metadata(dir + "/p.exr");
+    CHECK(meta["caustic.passes"] == "5");
+    CHECK(meta["caustic.photons"] == "10000");
+    for (auto& e : fs::directory_iterator(dir)) CHECK(e.path().string().find(".tmp") == std::string::npos);
+    CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "--algo ppm --write-every -1 -o " + dir + "/q.exr", &out) == 2);
+    CHECK(out.find("--write-every") != std::string::npos);
+}

@@ -3,6 +3,7 @@
 // Without a CUDA device these tests print SKIP: and ctest counts them as skipped.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <map>
 
 #include <iostream>
@@ -82,8 +83,10 @@ TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[
                    Case{"cornell-spheres.xml", "pm_accurate", "grid",
                         {{"final_gather_rays", "16"}, {"gather_lookup", "estimate"}, {"gather_sampling", "importance"}}},
                    Case{"cornell-box.xml", "fg1", "", {{"final_gather_rays", "16"}, {"gather_sampling", "stratified"}}},
-                   Case{"cornell-spheres.xml", "ppm", "grid", {}}, Case{"cornell-spheres.xml", "sppm", "grid", {}},
-                   Case{"cornell-spheres.xml", "pppm", "grid", {}}}) {
+                   Case{"cornell-spheres.xml", "ppm", "grid", {}}, Case{"cornell-spheres.xml", "ppm", "kdtree", {}},
+                   Case{"cornell-spheres.xml", "ppm", "hashgrid", {{"photon_end", "reshoot"}}},
+                   Case{"cornell-spheres.xml", "sppm", "grid", {}}, Case{"glass-bunny.xml", "sppm", "hashgrid", {}},
+                   Case{"cornell-spheres.xml", "sppm", "brute_hitpoints", {}}, Case{"cornell-spheres.xml", "pppm", "grid", {}}}) {
         Scene s = load_scene(test_source_dir() + "/scenes/" + c.scene);
         RenderSettings rs;
         rs.algo = c.algo;
@@ -109,5 +112,23 @@ TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[
             CHECK(a.max_mean_diff < 1e-3);
             CHECK(a.relmse < 1e-3);
         }
+    }
+}
+
+TEST_CASE("ppm on the GPU: 5e9 photons into one hit point keep tau = N f within 1e-6", "[cuda]") {
+    auto cuda = cuda_devices(nullptr);
+    if (cuda.empty()) {
+        std::cout << "SKIP: no CUDA device here (runs on the GPU machine)\n";
+        return;
+    }
+    std::unique_ptr<Device> cu = cuda_open(0);
+    for (bool aggregate : {true, false}) {
+        OnePointResult r = ppm_one_hit_point(*cu, 5000000000ull, 1u << 26, aggregate);
+        double p = 1.0 / 6.0, sigma = std::sqrt(p * (1 - p) / r.emitted);
+        std::cout << "one hit point, aggregate " << (aggregate ? "on" : "off") << ": " << r.emitted << " photons, " << r.deposits
+                  << " deposits, |tau / (N f) - 1| = " << r.tau_error << ", " << r.seconds << " s\n";
+        CHECK(r.emitted >= 5e9);
+        CHECK(r.tau_error < 1e-6);
+        CHECK(std::fabs(r.deposits / r.emitted - p) < 5 * sigma);
     }
 }

@@ -10,6 +10,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "common/prelude_cpp.h"
+#include "common/process_memory.h"
 #include "render/image_io.h"
 #include "render/ppm_integrator.h"
 #include "render/session.h"
@@ -36,10 +37,11 @@ RenderSettings ppm_settings(int size, uint32_t passes, uint64_t photons, uint32_
 }
 
 // One pass of photons traced, not folded: the per-pass sums of every statistic.
-std::vector<uint64_t> one_pass_sums(const Scene& s, const char* algo, const char* structure) {
+std::vector<uint64_t> one_pass_sums(const Scene& s, const char* algo, const char* structure, const char* aggregate = "on") {
     RenderSettings rs = ppm_settings(24, 1, 20000);
     rs.algo = algo;
     rs.params["structure"] = structure;
+    rs.params["aggregate"] = aggregate;
     RenderSession session(test_device(), s, rs, "");
     session.prepare();
     auto& ppm = dynamic_cast<PpmIntegrator&>(session.integrator());
@@ -62,17 +64,22 @@ struct Model {
 }  // namespace
 
 TEST_CASE("ppm and sppm: the grid, the hash grid and the KD-tree give the per-pass sums of brute force, photon for photon", "[ppm]") {
+    // brute force without the work-group's sums (aggregate=off) is the reference
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
     for (const char* algo : {"ppm", "sppm"}) {
     std::vector<uint64_t> grid = one_pass_sums(s, algo, "grid"), hash = one_pass_sums(s, algo, "hashgrid"),
-                          kd = one_pass_sums(s, algo, "kdtree"), brute = one_pass_sums(s, algo, "brute_photons");
+                          kd = one_pass_sums(s, algo, "kdtree"), brute = one_pass_sums(s, algo, "brute_photons", "off"),
+                          aggregated = one_pass_sums(s, algo, "brute_photons");
     REQUIRE(grid.size() == brute.size());
     REQUIRE(hash.size() == brute.size());
     REQUIRE(kd.size() == brute.size());
+    REQUIRE(aggregated.size() == brute.size());
     uint64_t photons = 0, differ = 0;
     for (size_t i = 0; i < grid.size(); i += 4) {
         photons += brute[i];
-        for (int c = 0; c < 4; ++c) differ += (grid[i + c] != brute[i + c]) + (hash[i + c] != brute[i + c]) + (kd[i + c] != brute[i + c]);
+        for (int c = 0; c < 4; ++c)
+            differ += (grid[i + c] != brute[i + c]) + (hash[i + c] != brute[i + c]) + (kd[i + c] != brute[i + c]) +
+                      (aggregated[i + c] != brute[i + c]);
     }
     INFO(algo << ": " << photons << " photon deposits by brute force, " << differ << " sums differ");
     CHECK(photons > 1000);
@@ -258,16 +265,7 @@ TEST_CASE("pppm: L = 1 in the furnace, error falls with passes, a pass depends o
 
 namespace {
 // The process's resident memory in KiB (Linux), or -1.
-long resident_kib() {
-    FILE* f = std::fopen("/proc/self/status", "r");
-    if (!f) return -1;
-    char line[256];
-    long kib = -1;
-    while (std::fgets(line, sizeof line, f))
-        if (std::sscanf(line, "VmRSS: %ld kB", &kib) == 1) break;
-    std::fclose(f);
-    return kib;
-}
+long resident_kib() { return process_memory_kib(); }
 }  // namespace
 
 TEST_CASE("ppm: memory stays bounded from 1e6 to 1e8 photons", "[ppm]") {
@@ -290,14 +288,32 @@ TEST_CASE("ppm: memory stays bounded from 1e6 to 1e8 photons", "[ppm]") {
     session.device().finish();
     Image first = integ.image();
     long rss1 = resident_kib();
+    size_t dev1 = session.device().memory_in_use();
     while (integ.iterate()) {}
     session.device().finish();
     Image last = integ.image();
     long rss2 = resident_kib();
+    size_t dev2 = session.device().memory_in_use();
     INFO("resident memory: " << rss1 / 1024 << " MiB after 1e6 photons, " << rss2 / 1024 << " MiB after " << integ.progress().photons
                              << "; mean " << mean_value(first) << " then " << mean_value(last));
     CHECK(integ.progress().photons == 100000000u);
+    INFO("device buffers: " << dev1 << " bytes after 1e6 photons, " << dev2 << " after 1e8");
+    CHECK(dev1 > 0);
+    CHECK(dev2 == dev1);
     CHECK(rss2 - rss1 < 16 * 1024);
     CHECK(mean_value(last) > 0.0);
     CHECK(mean_value(last) == Approx(mean_value(first)).epsilon(0.2));
+}
+
+TEST_CASE("ppm: millions of photons into one hit point keep tau = N f, with and without the work-group's sums", "[ppm]") {
+    // the GPU machine runs the same with 5e9 photons (tests/test_cuda.cpp)
+    for (bool aggregate : {true, false}) {
+        OnePointResult r = ppm_one_hit_point(test_device(), 3000000, 1000000, aggregate);
+        double p = 1.0 / 6.0, sigma = std::sqrt(p * (1 - p) / r.emitted);
+        INFO("aggregate " << aggregate << ": " << r.emitted << " photons, " << r.deposits << " deposits, |tau / (N f) - 1| = "
+                          << r.tau_error);
+        CHECK(r.emitted == 3000000.0);
+        CHECK(r.tau_error < 1e-9);
+        CHECK(std::fabs(r.deposits / r.emitted - p) < 5 * sigma);
+    }
 }

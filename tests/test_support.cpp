@@ -37,6 +37,9 @@ std::string test_temp_dir() {
 #include <cstdio>
 #include <fstream>
 #include <glm/gtc/matrix_transform.hpp>
+#include <chrono>
+#include "render/ppm_integrator.h"
+#include "render/session.h"
 
 using caustic::Scene;
 using caustic::SceneMaterial;
@@ -185,4 +188,44 @@ RefError reference_error(const caustic::Image& img, const caustic::Image& ref) {
         rel += d * d / ((double)ref.rgb[i] * ref.rgb[i] + 0.01);
     }
     return {mi / mr, rel / img.rgb.size()};
+}
+
+OnePointResult ppm_one_hit_point(caustic::Device& device, uint64_t photons, uint32_t per_pass, bool aggregate) {
+    using namespace caustic;
+    Scene s = load_scene(test_source_dir() + "/tests/data/one-hit-point.xml");
+    RenderSettings rs;
+    rs.algo = "ppm";
+    rs.width = 1;
+    rs.height = 1;
+    rs.max_depth = 4;
+    rs.photons = std::min<uint64_t>(photons, per_pass);
+    rs.passes = (uint32_t)((photons + rs.photons - 1) / rs.photons);
+    rs.spp = rs.passes;
+    rs.params["initial_radius"] = "100";
+    rs.params["alpha"] = "0.7";
+    rs.params["aggregate"] = aggregate ? "on" : "off";
+    // f: one pass's sums, traced and not folded (every deposit the same: the sum divides exactly)
+    double f[3] = {0, 0, 0};
+    {
+        RenderSession one(device, s, rs, "");
+        one.prepare();
+        auto& ppm = dynamic_cast<PpmIntegrator&>(one.integrator());
+        ppm.trace_pass_only();
+        std::vector<uint64_t> sums = ppm.pass_sums();
+        for (int c = 0; c < 3; ++c) f[c] = sums[0] ? (double)(sums[1 + c] / sums[0]) / 4294967296.0 : 0.0;
+    }
+    RenderSession session(device, s, rs, "");
+    session.prepare();
+    auto& ppm = dynamic_cast<PpmIntegrator&>(session.integrator());
+    auto t0 = std::chrono::steady_clock::now();
+    while (ppm.iterate()) {}
+    session.device().finish();
+    OnePointResult r;
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    PpmStat st = ppm.statistics()[0];
+    double tau[3] = {st.tau_r, st.tau_g, st.tau_b};
+    for (int c = 0; c < 3; ++c) r.tau_error = std::max(r.tau_error, f[c] > 0 ? std::fabs(tau[c] / (st.n * f[c]) - 1.0) : 1.0);
+    r.deposits = st.n / 0.7;
+    r.emitted = (double)ppm.progress().photons;
+    return r;
 }

@@ -44,3 +44,15 @@ double mean_value(const caustic::Image& img);
 // inwards, so L = 0.2 / (1 - 0.8) = 1 everywhere (16 x 16 film).
 caustic::Scene photon_furnace_scene();
 RefError reference_error(const caustic::Image& img, const caustic::Image& ref);
+
+// ppm on tests/data/one-hit-point.xml: `photons` photon paths (in passes of at most `per_pass`)
+// into a single hit point, every deposit of the same flux f. The statistics' arithmetic should
+// keep tau = N f exactly (the recurrence preserves it for any alpha), and N / alpha counts the
+// deposits, a sixth of the photons (the square's solid angle from the light, 2 pi / 3).
+struct OnePointResult {
+    double tau_error = 0;     // max over channels of |tau / (N f) - 1|
+    double deposits = 0;      // N / alpha
+    double emitted = 0;       // photon paths emitted
+    double seconds = 0;       // the passes, device finished
+};
+OnePointResult ppm_one_hit_point(caustic::Device& device, uint64_t photons, uint32_t per_pass, bool aggregate);

@@ -27,14 +27,15 @@ CS_INLINE float ppm_initial_radius(SceneInfo sc, float3 p, float initial_radius,
     return footprint * pixel * sqrt(dot(v, v));
 }
 
-/* Hit point idx into the grid's unsorted arrays: its position; its index and packed normal. */
+/* Hit point idx into the grid's unsorted arrays: its position; its index, and its packed normal
+   with its squared radius r2 (the record of ppm_deposit.h). */
 CS_INLINE void ppm_grid_add(CS_GLOBAL float4 *grid_points, CS_GLOBAL uint2 *grid_payload, CS_GLOBAL uint32_t *grid_counters,
-                            HitPoint h, uint32_t idx) {
+                            HitPoint h, uint32_t idx, float r2) {
     uint32_t slot = atomic_inc_u32(grid_counters);
     grid_points[slot] = f4(hit_point_position(h), 0.0f);
     uint2 pl;
     pl.x = idx;
-    pl.y = pack_direction(hit_point_normal(h));
+    pl.y = pack_direction(hit_point_normal(h)) | (ppm_record_radius_bits(r2) << 16);
     grid_payload[slot] = pl;
 }
 
@@ -67,46 +68,75 @@ CS_KERNEL ppm_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *po
         float r = ppm_initial_radius(sc, hit_point_position(h), initial_radius, footprint);
         stats[idx] = ppm_start(r);
         radius2[idx] = r * r;
-        ppm_grid_add(grid_points, grid_payload, grid_counters, h, idx);
+        ppm_grid_add(grid_points, grid_payload, grid_counters, h, idx, r * r);
     }
 }
 
 /* Photon paths [item_offset, item_offset + item_count) of one pass, deposited at the hit
-   points. counters[2] gets the rays traced, counters[3] the paths emitted again (TRACE_RESHOOT). */
+   points, through the work-group's slots where `aggregate` (ppm_deposit.h). totals[0] gets the
+   rays traced, totals[1] the paths emitted again (TRACE_RESHOOT): 64-bit, a render may pass 4e9. */
 CS_KERNEL ppm_photons(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_GLOBAL const PhotonTraceParams *params,
                       CS_GLOBAL const uint4 *h_pos, CS_GLOBAL const uint32_t *h_index, CS_GLOBAL const uint32_t *h_cells,
                       CS_GLOBAL const uint32_t *h_counters, CS_GLOBAL const KdNode *h_kd, CS_GLOBAL const PhotonMapInfo *h_info,
                       CS_GLOBAL const HitPoint *points, CS_GLOBAL const float *radius2, CS_GLOBAL uint64_t *acc,
-                      CS_GLOBAL uint32_t *counters, uint32_t lookup, uint32_t per_pixel, uint32_t pixels, STAGE_RANGE) {
-    STAGE_ITEM(path);
+                      CS_GLOBAL uint64_t *totals, uint32_t lookup, uint32_t per_pixel, uint32_t pixels, uint32_t aggregate,
+                      STAGE_RANGE) {
+    CS_SHARED uint32_t wg_key[PPM_WG_SLOTS];
+    CS_SHARED uint64_t wg_acc[4u * PPM_WG_SLOTS];
+    STAGE_ITEM_ALL(path, active);
+    uint32_t lid = cs_local_id(), lsize = cs_local_size();
+    if (aggregate) {
+        for (uint32_t s = lid; s < PPM_WG_SLOTS; s += lsize) {
+            wg_key[s] = PPM_WG_FREE;
+            wg_acc[4u * s] = (uint64_t)0; wg_acc[4u * s + 1u] = (uint64_t)0;
+            wg_acc[4u * s + 2u] = (uint64_t)0; wg_acc[4u * s + 3u] = (uint64_t)0;
+        }
+        cs_barrier();
+    }
     PhotonTraceParams tp = *params;
-    if (path >= tp.num_paths) return;
-    PhotonSink sink;
-    sink.kind = PHOTON_SINK_HIT_POINTS;
-    sink.points = 0;
-    sink.payload = 0;
-    sink.counters = 0;
-    sink.ppm.hits.photon_pos = h_pos; sink.ppm.hits.photon_flux = h_index; sink.ppm.hits.cell_start = h_cells;
-    sink.ppm.hits.counters = h_counters; sink.ppm.hits.kd_nodes = h_kd; sink.ppm.hits.info = *h_info;
-    sink.ppm.points = points;
-    sink.ppm.radius2 = radius2;
-    sink.ppm.acc = acc;
-    sink.ppm.lookup = lookup;
-    sink.ppm.per_pixel = per_pixel;
-    sink.ppm.pixels = pixels;
-    uint32_t reshot;
-    uint32_t rays = photon_trace_path(SCENE_REFS, tp, emitters, path, sink, &reshot);
-    cs_atomic_add_u32(counters + 2, rays);
-    if (reshot) cs_atomic_add_u32(counters + 3, reshot); /* rarely: no contention on the common path */
+    if (active && path < tp.num_paths) {
+        PhotonSink sink;
+        sink.kind = PHOTON_SINK_HIT_POINTS;
+        sink.points = 0;
+        sink.payload = 0;
+        sink.counters = 0;
+        sink.ppm.hits.photon_pos = h_pos; sink.ppm.hits.photon_flux = h_index; sink.ppm.hits.cell_start = h_cells;
+        sink.ppm.hits.counters = h_counters; sink.ppm.hits.kd_nodes = h_kd; sink.ppm.hits.info = *h_info;
+        sink.ppm.points = points;
+        sink.ppm.radius2 = radius2;
+        sink.ppm.acc = acc;
+        sink.ppm.wg_key = wg_key;
+        sink.ppm.wg_acc = wg_acc;
+        sink.ppm.lookup = lookup;
+        sink.ppm.aggregate = aggregate;
+        sink.ppm.per_pixel = per_pixel;
+        sink.ppm.pixels = pixels;
+        uint32_t reshot;
+        uint32_t rays = photon_trace_path(SCENE_REFS, tp, emitters, path, sink, &reshot);
+        cs_atomic_add_u64(totals, (uint64_t)rays);
+        if (reshot) cs_atomic_add_u64(totals + 1, (uint64_t)reshot); /* rarely: no contention on the common path */
+    }
+    if (aggregate) {
+        cs_barrier();
+        for (uint32_t s = lid; s < PPM_WG_SLOTS; s += lsize) {
+            uint32_t stat = wg_key[s];
+            if (stat == PPM_WG_FREE) continue;
+            CS_GLOBAL uint64_t *a = acc + 4u * stat;
+            cs_atomic_add_u64(a, wg_acc[4u * s]);
+            cs_atomic_add_u64(a + 1, wg_acc[4u * s + 1u]);
+            cs_atomic_add_u64(a + 2, wg_acc[4u * s + 2u]);
+            cs_atomic_add_u64(a + 3, wg_acc[4u * s + 3u]);
+        }
+    }
 }
 
-/* Items: every hit point slot (pixels x slots). The pass's sums are cleared for the next. */
-CS_KERNEL ppm_update(CS_GLOBAL PpmStat *stats, CS_GLOBAL uint64_t *acc, CS_GLOBAL float *radius2, float alpha, float min_r2,
-                     STAGE_RANGE) {
-    STAGE_ITEM(idx);
+/* One statistic after a pass: the pass's sums folded in (then cleared for the next pass); the
+   new squared radius, or a negative value when nothing arrived. */
+CS_INLINE float ppm_update_one(CS_GLOBAL PpmStat *stats, CS_GLOBAL uint64_t *acc, CS_GLOBAL float *radius2, uint32_t idx,
+                               float alpha, float min_r2) {
     CS_GLOBAL uint64_t *a = acc + 4u * idx;
     uint64_t m = a[0];
-    if (m == (uint64_t)0) return;
+    if (m == (uint64_t)0) return -1.0f;
     const double inv = 1.0 / 4294967296.0; /* FIXED_SCALE */
     PpmStat st = ppm_fold(stats[idx], (double)m, (double)a[1] * inv, (double)a[2] * inv, (double)a[3] * inv, (double)alpha);
     /* a radius floor relative to the scene: the float radius must stay a usable search bound */
@@ -114,6 +144,28 @@ CS_KERNEL ppm_update(CS_GLOBAL PpmStat *stats, CS_GLOBAL uint64_t *acc, CS_GLOBA
     stats[idx] = st;
     radius2[idx] = (float)st.r2;
     a[0] = (uint64_t)0; a[1] = (uint64_t)0; a[2] = (uint64_t)0; a[3] = (uint64_t)0;
+    return (float)st.r2;
+}
+
+/* sppm: items are the statistics (pixels); their hit points' records are new every pass. */
+CS_KERNEL ppm_update(CS_GLOBAL PpmStat *stats, CS_GLOBAL uint64_t *acc, CS_GLOBAL float *radius2, float alpha, float min_r2,
+                     STAGE_RANGE) {
+    STAGE_ITEM(idx);
+    ppm_update_one(stats, acc, radius2, idx, alpha, min_r2);
+}
+
+/* ppm: items are the hit points' records (built once), each its own statistic; the record's
+   radius follows the statistic's. */
+CS_KERNEL ppm_update_records(CS_GLOBAL uint4 *h_pos, CS_GLOBAL const uint32_t *h_index, CS_GLOBAL const uint32_t *h_counters,
+                             uint32_t capacity, CS_GLOBAL PpmStat *stats, CS_GLOBAL uint64_t *acc, CS_GLOBAL float *radius2,
+                             float alpha, float min_r2, STAGE_RANGE) {
+    STAGE_ITEM(j);
+    if (j >= point_count(h_counters, capacity)) return;
+    float r2 = ppm_update_one(stats, acc, radius2, h_index[j], alpha, min_r2);
+    if (r2 < 0.0f) return;
+    uint4 rec = h_pos[j];
+    rec.w = (rec.w & 0xffffu) | (ppm_record_radius_bits(r2) << 16);
+    h_pos[j] = rec;
 }
 
 /* Items: pixels. out[id] = eye[id] + sum over the pixel's hit points of W tau / (pi R^2 passes),
@@ -207,7 +259,7 @@ CS_KERNEL sppm_pass_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoi
             stats[id] = ppm_start(r);
             radius2[id] = r * r;
         }
-        ppm_grid_add(grid_points, grid_payload, grid_counters, h, idx);
+        ppm_grid_add(grid_points, grid_payload, grid_counters, h, idx, radius2[id]);
     }
 }
 

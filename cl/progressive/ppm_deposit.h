@@ -13,33 +13,71 @@
 #define PPM_LOOKUP_GRID 0u
 #define PPM_LOOKUP_BRUTE 1u
 
+/* A hit point's grid record (16 bytes: the photon record's layout) is its position and, in .w,
+   its packed normal (low 16 bits) and its squared radius (high 16 bits: the float's upper half,
+   rounded up, so never below the radius and at most 1/128 above). A photon far from a hit point
+   is rejected from the record alone; only the few inside read the index and the exact radius. */
+CS_INLINE uint32_t ppm_record_radius_bits(float r2) {
+    uint32_t b = cs_as_uint(r2);
+    return b >= 0x7f7f0000u ? 0x7f7fu : (b + 0xffffu) >> 16;
+}
+CS_INLINE float ppm_record_radius2(uint32_t w) { return cs_as_float(w & 0xffff0000u); }
+
+/* Where many photons of a work-group reach the same statistic (a small bright spot, a single hit
+   point), their sums meet first in the work-group's shared memory: PPM_WG_SLOTS statistics, each
+   slot claimed by the first statistic hashed to it; the rest go to the global sums directly. */
+#define PPM_WG_SLOTS 64u
+#define PPM_WG_FREE 0xffffffffu
+
 typedef struct {
     PhotonMapRefs hits;               /* the grid over the hit points */
     CS_GLOBAL const HitPoint *points; /* the hit points (their albedo, their weight) */
     CS_GLOBAL const float *radius2;   /* each statistic's current squared radius */
     CS_GLOBAL uint64_t *acc;          /* per statistic: photons, then flux r, g, b (FIXED_SCALE) */
+    CS_LOCAL uint32_t *wg_key;        /* the work-group's slots: the statistic, or PPM_WG_FREE */
+    CS_LOCAL uint64_t *wg_acc;        /* and its sums, 4 a slot (as acc) */
     uint32_t lookup;                  /* PPM_LOOKUP_* */
+    uint32_t aggregate;               /* 1: through the work-group's slots */
     /* ppm: a statistic per hit point (W applied when the pixel is resolved); sppm (per_pixel): a
        statistic per pixel (index % pixels), its hit points new every pass, W applied here */
     uint32_t per_pixel, pixels;
 } PpmRefs;
 
+CS_INLINE void ppm_add(PpmRefs r, uint32_t stat, float3 f) {
+    uint64_t fr = to_fixed(f.x, FIXED_SCALE), fg = to_fixed(f.y, FIXED_SCALE), fb = to_fixed(f.z, FIXED_SCALE);
+    if (r.aggregate) {
+        uint32_t slot = (stat * 2654435761u) >> 26; /* PPM_WG_SLOTS = 2^6 */
+        uint32_t key = cs_local_cmpxchg_u32(r.wg_key + slot, PPM_WG_FREE, stat);
+        if (key == PPM_WG_FREE || key == stat) {
+            CS_LOCAL uint64_t *w = r.wg_acc + 4u * slot;
+            cs_local_add_u64(w, (uint64_t)1);
+            cs_local_add_u64(w + 1, fr);
+            cs_local_add_u64(w + 2, fg);
+            cs_local_add_u64(w + 3, fb);
+            return;
+        }
+    }
+    CS_GLOBAL uint64_t *a = r.acc + 4u * stat;
+    cs_atomic_add_u64(a, (uint64_t)1);
+    cs_atomic_add_u64(a + 1, fr);
+    cs_atomic_add_u64(a + 2, fg);
+    cs_atomic_add_u64(a + 3, fb);
+}
+
 CS_INLINE void ppm_take(PpmRefs r, uint32_t j, float3 x, float3 wi, float3 flux) {
     uint4 rec = r.hits.photon_pos[j];
     float3 d = photon_record_position(rec) - x;
-    uint32_t idx = r.hits.photon_flux[j];
-    uint32_t stat = r.per_pixel ? idx % r.pixels : idx;
-    if (dot(d, d) >= r.radius2[stat]) return;
+    float d2 = dot(d, d);
+    if (d2 >= ppm_record_radius2(rec.w)) return;
     /* from the front of the hit point's surface: a back-lit thin wall's unlit side gets nothing */
     if (dot(unpack_direction_unnormalised(rec.w & 0xffffu), wi) <= 0.0f) return;
+    uint32_t idx = r.hits.photon_flux[j];
+    uint32_t stat = r.per_pixel ? idx % r.pixels : idx;
+    if (d2 >= r.radius2[stat]) return;
     HitPoint h = r.points[idx];
     float3 f = hit_point_albedo(h) * flux * CS_INV_PI;
     if (r.per_pixel) f = f * hit_point_weight(h);
-    CS_GLOBAL uint64_t *a = r.acc + 4u * stat;
-    cs_atomic_add_u64(a, (uint64_t)1);
-    cs_atomic_add_u64(a + 1, to_fixed(f.x, FIXED_SCALE));
-    cs_atomic_add_u64(a + 2, to_fixed(f.y, FIXED_SCALE));
-    cs_atomic_add_u64(a + 3, to_fixed(f.z, FIXED_SCALE));
+    ppm_add(r, stat, f);
 }
 
 /* A photon at x arriving from direction wi (towards where it came from), flux relative to an

@@ -20,6 +20,7 @@ struct RenderCommand {
     int spp = -1;
     long long photons = -1;
     int passes = -1;
+    int write_every = 0;  // caustic render: the outputs every K passes (0: at the end only)
     double time_limit = 0;
     int width = -1, height = -1;
     std::string camera;

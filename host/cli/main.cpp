@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
     RenderCommand rc;
     auto* render = app.add_subcommand("render", "Render a scene to images");
     add_render_options(*render, rc);
+    render->add_option("--write-every", rc.write_every, "write the outputs every K passes as well (progressive algorithms)");
 
     std::string cmp_image, cmp_ref, cmp_map;
     double cmp_peak = 0;

@@ -14,6 +14,7 @@
 
 #include "caustic_version.h"
 #include "commands.h"
+#include "common/process_memory.h"
 #include "kernel_cache.h"
 #include "render/error_log.h"
 #include "render/image_io.h"
@@ -131,6 +132,30 @@ int run_render(const RenderCommand& cmd) {
         }
         debug_index = (int)(it - views.begin());
     }
+    if (cmd.write_every < 0) throw InputError("--write-every", 0, "the pass interval must not be negative");
+    // the outputs with what has accumulated (each written beside, then renamed over the old one);
+    // the error of any that cannot be written
+    auto write_outputs = [&](double seconds, std::vector<std::string>& failed) {
+        Progress p = integ.progress();
+        Image img = debug_index ? integ.debug_view(debug_index) : integ.image();
+        std::map<std::string, std::string> meta = {
+            {"caustic.algorithm", integ.name()},      {"caustic.spp", std::to_string(p.spp)},
+            {"caustic.passes", std::to_string(p.passes)}, {"caustic.photons", std::to_string(p.photons)},
+            {"caustic.seconds", std::to_string(seconds)}, {"caustic.seed", std::to_string(settings.seed)},
+            {"caustic.command_line", cmd.command_line},
+            {"caustic.version", std::string(CAUSTIC_VERSION) + " (" + CAUSTIC_COMMIT + ")"},
+            {"caustic.device", std::string(backend_name(dev.backend)) + ": " + dev.name}};
+        // every output is tried: one that cannot be written does not cost the others
+        for (const auto& o : outputs) {
+            try {
+                write_image(o, img, meta, cmd.exposure);
+            } catch (const std::exception& e) {
+                failed.push_back(e.what());
+            }
+        }
+    };
+    std::vector<uint64_t> written_at;  // the passes after which --write-every wrote
+    uint64_t next_write = cmd.write_every > 0 ? (uint64_t)cmd.write_every : ~0ull;
     auto t0 = std::chrono::steady_clock::now();
     if (cmd.time_limit > 0) session.set_deadline(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                           std::chrono::duration<double>(cmd.time_limit)));
@@ -145,6 +170,14 @@ int run_render(const RenderCommand& cmd) {
         }
         elapsed -= error_log ? error_log->excluded_seconds() : 0.0;
         progress.update(integ.progress(), elapsed, cmd.time_limit);
+        if (more && integ.progress().passes >= next_write) {
+            std::vector<std::string> failed;
+            write_outputs(elapsed, failed);
+            written_at.push_back(integ.progress().passes);
+            // the render goes on; the end's write reports (and fails on) what still cannot be written
+            if (!failed.empty() && !cmd.quiet) progress.message("--write-every: " + failed.front());
+            while (next_write <= integ.progress().passes) next_write += (uint64_t)cmd.write_every;
+        }
         if (!more) break;
         if (cmd.time_limit > 0 && elapsed >= cmd.time_limit) break;
     }
@@ -158,23 +191,8 @@ int run_render(const RenderCommand& cmd) {
     if (g_interrupted && !cmd.quiet) std::cerr << "interrupted: writing what has accumulated\n";
 
     Progress p = integ.progress();
-    Image img = debug_index ? integ.debug_view(debug_index) : integ.image();
-    std::map<std::string, std::string> meta = {
-        {"caustic.algorithm", integ.name()},      {"caustic.spp", std::to_string(p.spp)},
-        {"caustic.passes", std::to_string(p.passes)}, {"caustic.photons", std::to_string(p.photons)},
-        {"caustic.seconds", std::to_string(elapsed)}, {"caustic.seed", std::to_string(settings.seed)},
-        {"caustic.command_line", cmd.command_line},
-        {"caustic.version", std::string(CAUSTIC_VERSION) + " (" + CAUSTIC_COMMIT + ")"},
-        {"caustic.device", std::string(backend_name(dev.backend)) + ": " + dev.name}};
-    // every output is tried: one that cannot be written does not cost the others
     std::vector<std::string> failed;
-    for (const auto& o : outputs) {
-        try {
-            write_image(o, img, meta, cmd.exposure);
-        } catch (const std::exception& e) {
-            failed.push_back(e.what());
-        }
-    }
+    write_outputs(elapsed, failed);
 
     double rays_per_s = elapsed > 0 ? p.rays / elapsed : 0;
     std::ostringstream sum;
@@ -186,10 +204,17 @@ int run_render(const RenderCommand& cmd) {
         << session.gpu().prims.size() << " primitives)\n"
         << "  kernel build               " << session.compile_seconds << " s (features: " << describe_features(session.gpu().features) << ")\n"
         << "  render                     " << elapsed << " s, " << p.rays << " rays, " << human_rate(rays_per_s) << "rays/s\n"
-        << "  device memory              " << session.device_scene().bytes() / 1048576.0 << " MiB scene + "
-        << (double)settings.width * settings.height * 16 / 1048576.0 << " MiB film\n"
+        << "  device memory              " << session.device().memory_in_use() / 1048576.0 << " MiB in buffers, at most "
+        << session.device().memory_peak() / 1048576.0 << " (scene " << session.device_scene().bytes() / 1048576.0 << ")\n"
+        << "  host memory                " << (process_memory_kib("VmHWM") >= 0 ? std::to_string(process_memory_kib("VmHWM") / 1024) + " MiB resident at most" : std::string("unknown")) << "\n"
         << "  discarded samples          " << integ.discarded_samples() << "\n";
     for (const auto& line : integ.summary()) sum << "  " << line << "\n";
+    if (!written_at.empty()) {
+        sum << "  --write-every " << cmd.write_every << ": outputs also written after passes";
+        for (size_t i = 0; i < written_at.size() && i < 8; ++i) sum << " " << written_at[i];
+        if (written_at.size() > 8) sum << " ... " << written_at.back() << " (" << written_at.size() << " times)";
+        sum << "\n";
+    }
     for (const auto& o : outputs) {
         bool bad = false;
         for (const auto& f : failed) bad = bad || f.find(o + ":") != std::string::npos;

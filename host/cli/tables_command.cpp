@@ -198,8 +198,14 @@ int run_progressive_tables(const TablesCommand& cmd) {
     auto want = [&](const std::string& t) { return cmd.tables.empty() || ("," + cmd.tables + ",").find("," + t + ",") != std::string::npos; };
     // 9: the structures with the source's first policies (reshoot, one photon a path where it is
     // absorbed); 10: terminate instead; 11: terminate and a photon at every diffuse hit
+    // brute force pairs every photon of a pass with every hit point: past 1e12 pairs a pass
+    // (1024^2 hit points, a million photons) a row would take hours, and is left out (said so)
+    double pairs = (double)cmd.width * cmd.height * (double)cmd.photons;
+    bool brute = pairs <= 1e12;
+    if (!brute && want("9"))
+        printf("bench tables: brute_hitpoints and brute_photons left out (%.3g photon x hit point pairs a pass)\n", pairs);
     for (const char* st : {"grid", "kdtree", "hashgrid", "brute_hitpoints", "brute_photons"})
-        if (want("9")) rows.push_back({"9", std::string(st) + " reshoot absorbed", {{"structure", st}, {"photon_end", "reshoot"}, {"store", "absorbed"}}});
+        if (want("9") && (brute || std::string(st).rfind("brute", 0) != 0)) rows.push_back({"9", std::string(st) + " reshoot absorbed", {{"structure", st}, {"photon_end", "reshoot"}, {"store", "absorbed"}}});
     for (const char* st : {"grid", "kdtree", "hashgrid"})
         if (want("10")) rows.push_back({"10", std::string(st) + " terminate absorbed", {{"structure", st}, {"photon_end", "terminate"}, {"store", "absorbed"}}});
     for (const char* st : {"grid", "kdtree", "hashgrid"})

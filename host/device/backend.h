@@ -2,6 +2,7 @@
 // Two implementations: OpenCL (opencl_backend.cpp) and CUDA through the driver API and NVRTC,
 // both loaded at run time (cuda_backend.cpp). Integrators never know which one runs them.
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -31,12 +32,22 @@ struct DeviceInfo {
     std::string driver;       // driver version (part of the kernel-cache key)
 };
 
+// The bytes a device's buffers hold now and at most (shared with the buffers, which may outlive
+// their device's object).
+struct MemoryCount {
+    size_t live = 0, peak = 0;
+};
+
 class Buffer {
 public:
-    virtual ~Buffer() = default;
+    virtual ~Buffer() {
+        if (count_) count_->live -= size_;
+    }
     size_t size() const { return size_; }
 protected:
+    friend class Device;
     size_t size_ = 0;
+    std::shared_ptr<MemoryCount> count_;
 };
 
 class Kernel {
@@ -75,12 +86,25 @@ public:
     // Builds the kernel program (cl/kernels.cl with this backend's prelude), using the cache.
     virtual std::unique_ptr<Program> build(const BuildOptions& options) = 0;
     virtual void finish() = 0;  // waits for every launch and copy
+    // Device memory in buffers now, and the most there has been since the device was opened.
+    size_t memory_in_use() const { return memory_->live; }
+    size_t memory_peak() const { return memory_->peak; }
     // A new buffer holding bytes of data (at least one byte is allocated).
     std::unique_ptr<Buffer> upload_new(const void* data, size_t bytes) {
         auto b = alloc(bytes);
         upload(*b, data, bytes);
         return b;
     }
+protected:
+    // Every backend's alloc passes its new buffer through here.
+    std::unique_ptr<Buffer> counted(std::unique_ptr<Buffer> b) {
+        b->count_ = memory_;
+        memory_->live += b->size_;
+        memory_->peak = std::max(memory_->peak, memory_->live);
+        return b;
+    }
+private:
+    std::shared_ptr<MemoryCount> memory_ = std::make_shared<MemoryCount>();
 };
 
 // Every device of every backend that is usable here; a missing driver is no error.

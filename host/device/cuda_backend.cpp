@@ -119,7 +119,7 @@ public:
         CUdeviceptr p;
         size_t n = bytes ? bytes : 16;
         check(cuda_driver().cuMemAlloc(&p, n), ("cuMemAlloc(" + std::to_string(n) + " bytes)").c_str());
-        return std::make_unique<CuBuffer>(p, n);
+        return counted(std::make_unique<CuBuffer>(p, n));
     }
     void upload(Buffer& b, const void* data, size_t bytes, size_t offset) override {
         if (!bytes) return;

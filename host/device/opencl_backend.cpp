@@ -164,7 +164,7 @@ public:
         size_t n = bytes ? bytes : 16;
         cl_mem m = clCreateBuffer(context_, CL_MEM_READ_WRITE, n, nullptr, &e);
         check(e, ("clCreateBuffer(" + std::to_string(n) + " bytes)").c_str());
-        return std::make_unique<ClBuffer>(m, n);
+        return counted(std::make_unique<ClBuffer>(m, n));
     }
     void upload(Buffer& b, const void* data, size_t bytes, size_t offset) override {
         if (!bytes) return;

@@ -442,6 +442,13 @@ void PhotonMap::bind_lookup(Stage& stage) {
     stage.buffer(*info_buf_);
 }
 
+void PhotonMap::bind_records(Stage& stage) {
+    stage.buffer(*photon_pos_);
+    stage.buffer(*photon_flux_);
+    stage.buffer(*counters_);
+    stage.u32(settings_.capacity);
+}
+
 PhotonMapStats PhotonMap::stats() const {
     uint32_t c[4] = {0, 0, 0, 0};
     ctx_.device.download(*counters_, c, sizeof c);

@@ -99,6 +99,9 @@ public:
     // Binds the lookup arguments (photon positions, fluxes, cell_start, counters, KD nodes, info)
     // to a stage, in that order.
     void bind_lookup(Stage& stage);
+    // The sorted records, writable (a derived map whose records change: ppm's radii), the point
+    // count and the capacity.
+    void bind_records(Stage& stage);
     PhotonMapStats stats() const;  // reads back the counters
     // After the first build, which tells how many photons the scene stores: when some did not
     // fit, a capacity for every one (up to 2^28: Retrace, the caller builds again and the same

@@ -49,11 +49,11 @@ void PpmIntegrator::prepare() {
     stats_ = dev.alloc(nstat * sizeof(PpmStat));
     radius2_ = dev.alloc(nstat * sizeof(float));
     acc_ = dev.alloc(nstat * 4 * sizeof(uint64_t));
-    counters_ = dev.alloc(4 * sizeof(uint32_t));
+    totals_ = dev.alloc(2 * sizeof(uint64_t));
 
     // the statistics are doubles: a device without them cannot run ppm
     try {
-        update_ = Stage(prog, "ppm_update");
+        update_ = Stage(prog, stochastic_ ? "ppm_update" : "ppm_update_records");
     } catch (const DeviceError&) {
         throw InputError("--algo", 0, "ppm needs a device with double precision (cl_khr_fp64); " + dev.info().name + " has none");
     }
@@ -130,11 +130,8 @@ void PpmIntegrator::prepare() {
     const SceneInfo& si = ctx_.gpu.info;
     double diag = std::sqrt(std::pow(si.bounds_max.x - si.bounds_min.x, 2.0) + std::pow(si.bounds_max.y - si.bounds_min.y, 2.0) +
                             std::pow(si.bounds_max.z - si.bounds_min.z, 2.0));
-    update_.buffer(*stats_);
-    update_.buffer(*acc_);
-    update_.buffer(*radius2_);
-    update_.f32(alpha_);
-    update_.f32((float)std::pow(1e-6 * diag, 2.0));  // the radius floor: a millionth of the scene
+    min_r2_ = (float)std::pow(1e-6 * diag, 2.0);  // the radius floor: a millionth of the scene
+    bind_update();
     update_.warm_up();
 
     if (!stochastic_) {
@@ -198,10 +195,29 @@ void PpmIntegrator::bind_photons() {
     photons_.buffer(*hit_points_);
     photons_.buffer(*radius2_);
     photons_.buffer(*acc_);
-    photons_.buffer(*counters_);
+    photons_.buffer(*totals_);
     photons_.u32(ctx_.param_choice("structure") == 1 ? 1u : 0u);  // PPM_LOOKUP_BRUTE, else the (hash) grid
     photons_.u32(stochastic_ ? 1u : 0u);                        // a statistic per pixel (sppm)
     photons_.u32((uint32_t)((size_t)ctx_.settings.width * ctx_.settings.height));
+    photons_.u32(ctx_.param_choice("aggregate") == 0 ? 1u : 0u);
+}
+
+// The update over the statistics (sppm), or over the hit points' records, whose radii it keeps
+// (ppm: the grid's buffers, bound anew with them).
+void PpmIntegrator::bind_update() {
+    update_ = Stage(*program_, stochastic_ ? "ppm_update" : "ppm_update_records");
+    if (!stochastic_) grid_->bind_records(update_);
+    update_.buffer(*stats_);
+    update_.buffer(*acc_);
+    update_.buffer(*radius2_);
+    update_.f32(alpha_);
+    update_.f32(min_r2_);
+}
+
+uint64_t PpmIntegrator::reshot_paths() const {
+    uint64_t t[2] = {0, 0};
+    ctx_.device.download(*totals_, t, sizeof t);
+    return t[1];
 }
 
 size_t PpmIntegrator::statistic_count() const {
@@ -234,6 +250,7 @@ void PpmIntegrator::fit_grid() {
     }
     if (stochastic_) init_.set_f32(init_max_r_slot_, max_r_);
     bind_photons();  // the grid's buffers are new
+    bind_update();
 }
 
 void PpmIntegrator::reset(ResetScope) {
@@ -244,7 +261,7 @@ void PpmIntegrator::reset(ResetScope) {
     setup_.rewind();
     pass_.rewind();
     ctx_.device.fill_zero(*rays_);
-    ctx_.device.fill_zero(*counters_);
+    ctx_.device.fill_zero(*totals_);
     ctx_.device.fill_zero(*dropped_);
 }
 
@@ -314,7 +331,7 @@ bool PpmIntegrator::photon_chunk() {
 }
 
 void PpmIntegrator::update() {
-    update_.launch(statistic_count());
+    update_.launch(stochastic_ ? statistic_count() : (size_t)hit_point_count_);
     next_path_ = 0;
     ++passes_;
 }
@@ -353,9 +370,7 @@ Image PpmIntegrator::image() const {
     Image img{s.width, s.height, std::vector<float>(pixels * 3, 0.0f)};
     if (!set_up_) return img;
     // every path emitted counts, the reshot ones too: in passes' worth of photons
-    uint32_t c[4] = {0, 0, 0, 0};
-    ctx_.device.download(*counters_, c, sizeof c);
-    resolve_.set_f32(resolve_passes_slot_, (float)((double)passes_ + (double)c[3] / photons_per_pass_));
+    resolve_.set_f32(resolve_passes_slot_, (float)((double)passes_ + (double)reshot_paths() / photons_per_pass_));
     if (stochastic_) resolve_.set_f32(resolve_eye_slot_, (float)passes_);
     resolve_.launch(pixels);
     std::vector<float4> px(pixels);
@@ -377,26 +392,30 @@ Progress PpmIntegrator::progress() const {
     p.target_spp = p.target_passes;
     p.photons = passes_ * photons_per_pass_ + next_path_;  // emitted in order; reshot ones in the summary
     p.fraction = p.target_passes ? (double)passes_ / (double)p.target_passes : 1.0;
-    uint64_t r[2] = {0, 0};
-    ctx_.device.download(*rays_, r, sizeof r);
-    uint32_t c[4] = {0, 0, 0, 0};
-    ctx_.device.download(*counters_, c, sizeof c);
-    p.rays = r[0] + c[2];
-    // the mean radius over the hit points: read back (a wait and a copy of every radius) at most
-    // every quarter second, so that a progress line does not stall fast passes
+    // what lives on the device (rays, the mean radius over the hit points) is read back (a wait,
+    // and a copy of every radius) at most every quarter second, and once more when done: a
+    // progress line must not put a host synchronisation inside fast passes
     auto now = std::chrono::steady_clock::now();
-    if (set_up_ && mean_radius_pass_ != passes_ && (mean_radius_pass_ == ~0ull || now - mean_radius_time_ > std::chrono::milliseconds(250))) {
+    bool first = mean_radius_pass_ == ~0ull, finished = done() && mean_radius_pass_ != passes_;
+    if (first || finished || now - mean_radius_time_ > std::chrono::milliseconds(250)) {
         mean_radius_time_ = now;
-        size_t n = statistic_count();
-        std::vector<float> r2(n);
-        ctx_.device.download(*radius2_, r2.data(), n * sizeof(float));
-        double sum = 0;
-        uint64_t count = 0;
-        for (float v : r2)
-            if (v > 0) { sum += std::sqrt((double)v); ++count; }
-        mean_radius_ = count ? sum / count : 0;
         mean_radius_pass_ = passes_;
+        uint64_t r[2] = {0, 0}, t[2] = {0, 0};
+        ctx_.device.download(*rays_, r, sizeof r);
+        ctx_.device.download(*totals_, t, sizeof t);
+        rays_read_ = r[0] + t[0];
+        if (set_up_) {
+            size_t n = statistic_count();
+            std::vector<float> r2(n);
+            ctx_.device.download(*radius2_, r2.data(), n * sizeof(float));
+            double sum = 0;
+            uint64_t count = 0;
+            for (float v : r2)
+                if (v > 0) { sum += std::sqrt((double)v); ++count; }
+            mean_radius_ = count ? sum / count : 0;
+        }
     }
+    p.rays = rays_read_;
     p.radius = mean_radius_;
     return p;
 }
@@ -412,9 +431,8 @@ std::vector<std::string> PpmIntegrator::summary() const {
                    : ctx_.param_choice("structure") == 3 ? ", brute force over the stored photons"
                    : ctx_.param_choice("structure") == 4 ? ", KD-tree"
                                                          : ", uniform grid"));
-    uint32_t c[4] = {0, 0, 0, 0};
-    ctx_.device.download(*counters_, c, sizeof c);
-    if (trace_params_.flags & TRACE_RESHOOT) out.push_back("photon paths emitted again (photon_end=reshoot): " + std::to_string(c[3]));
+    if (trace_params_.flags & TRACE_RESHOOT)
+        out.push_back("photon paths emitted again (photon_end=reshoot): " + std::to_string(reshot_paths()));
     for (const auto& n : emission_.notes) out.push_back("warning: " + n);
     uint32_t dropped = 0;
     ctx_.device.download(*dropped_, &dropped, sizeof dropped);

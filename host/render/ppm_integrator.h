@@ -45,6 +45,8 @@ private:
     void fit_grid();
     void build_structure();
     void bind_photons();
+    void bind_update();
+    uint64_t reshot_paths() const;
     size_t statistic_count() const;
     bool photon_chunk();
     void update();
@@ -58,7 +60,7 @@ private:
     Pass pass_map_build_;
     Stage gather_;
     std::unique_ptr<Buffer> hit_points_, point_count_, dropped_, eye_, eye_sum_, rays_, stats_, radius2_, acc_, out_, emitters_,
-        params_, counters_;
+        params_, totals_;
     Stage eye_stage_, init_, photons_, update_;
     mutable Stage resolve_;
     int resolve_passes_slot_ = 0, resolve_eye_slot_ = 0, eye_sample_slot_ = 0, init_max_r_slot_ = 0;
@@ -67,8 +69,9 @@ private:
     bool set_up_ = false;
     uint32_t slots_ = 4, photons_per_pass_ = 0, next_path_ = 0, paths_per_launch_ = 0;
     uint64_t passes_ = 0, hit_point_count_ = 0;
-    float alpha_ = 0.7f;
+    float alpha_ = 0.7f, min_r2_ = 0;
     mutable double mean_radius_ = 0;
+    mutable uint64_t rays_read_ = 0;
     mutable uint64_t mean_radius_pass_ = ~0ull;
     mutable std::chrono::steady_clock::time_point mean_radius_time_{};
 };

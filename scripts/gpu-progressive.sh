@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# The progressive photon mappers on the GPU machine (docs/benchmarks.md, docs/accuracy.md), into
+# folder $1, packed as $1/results.tgz (the device returns few files). Steps ($STEPS, default
+# "tests tables sppm onepoint"):
+#   tests     the CUDA-vs-OpenCL tests of the progressive family and the 5e9-photon test
+#   tables    bench tables --algo ppm --tables 9,10,11 on cornell-spheres at 1024^2: seconds to
+#             each tenth of 1e8 photons, passes of 1e7 (brute force left out at this size)
+#   sppm      sppm at 512^2, 262,144 photons a pass: passes per second, grid and hash grid
+#   onepoint  5e9 photons into one hit point, the work-group's sums on and off
+#   memory    ppm at 512^2 to 1e7 and to 1e10 photons: device buffers and resident memory
+#   sppmref   the spot-lit glass bunny's reference: a long sppm run at 512^2 (no path tracer
+#             converges there), under seeds 1 and 2
+#   conv      bench convergence at 512^2 of ALGOS on SCENES against the references in $REFDIR
+#             (path-traced, build-gpu/refs), glass-bunny against the sppmref step's
+set -u
+out=${1:?output folder}
+. "$(dirname "$0")/gpu-env.sh"
+steps=${STEPS:-tests tables sppm onepoint}
+algos=${ALGOS:-path,pm,pm_accurate,ppm,sppm,pppm,ptracer}
+scenes=${SCENES:-cornell-spheres glass-bunny-area glass-bunny}
+refdir=${REFDIR:-$b/refs}
+{ date -u; nvidia-smi -L; } >>"$log" 2>&1
+r=$out/r
+mkdir -p "$r"
+for step in $steps; do
+  case $step in
+  tests) (cd "$b/tests" && run timeout 500 ./caustic_tests "${CUDA_TESTS:-CUDA and OpenCL agree on the photon mappers*,ppm on the GPU*}" --durations yes) ;;
+  tables)
+    run timeout 300 "$b/caustic" bench tables scenes/cornell-spheres.xml --algo ppm --backend cuda --tables 9,10,11 \
+      --width 1024 --height 1024 --photons 10000000 --max-photons 100000000 --csv "$r/ppm-tables-1024.csv" ;;
+  sppm)
+    for st in grid hashgrid; do
+      run timeout 120 "$b/caustic" render scenes/cornell-spheres.xml --algo sppm --backend cuda --width 512 --height 512 \
+        --photons 262144 --passes 2000 -D structure=$st -o "$r/sppm-$st.png" --quiet
+    done ;;
+  onepoint)
+    for ag in on off; do
+      run timeout 120 "$b/caustic" render tests/data/one-hit-point.xml --backend cuda --photons 67108864 --passes 75 \
+        -D aggregate=$ag -o "$r/one-$ag.pfm" --quiet
+    done ;;
+  memory)
+    run timeout 60 "$b/caustic" render scenes/cornell-spheres.xml --algo ppm --backend cuda --width 512 --height 512 \
+      --photons 10000000 --passes 1 -o "$r/mem-1e7.png" --quiet
+    run timeout 400 "$b/caustic" render scenes/cornell-spheres.xml --algo ppm --backend cuda --width 512 --height 512 \
+      --photons 10000000 --passes 1000 --time 300 -o "$r/mem-1e10.png" --quiet ;;
+  sppmref)
+    for seed in 1 2; do
+      run timeout 200 "$b/caustic" render scenes/glass-bunny.xml --algo sppm --backend cuda --width 512 --height 512 \
+        --photons 1048576 --time ${SPPM_REF_TIME:-60} --passes 1000000 --seed $seed -o "$r/glass-bunny-512-s$seed.exr" --quiet
+    done
+    run "$b/caustic" compare "$r/glass-bunny-512-s1.exr" "$r/glass-bunny-512-s2.exr" ;;
+  conv)
+    for S in $scenes; do
+      ref=$refdir/$S-512-s1.exr
+      [ $S = glass-bunny ] && ref=$r/glass-bunny-512-s1.exr
+      run timeout 300 "$b/caustic" bench convergence scenes/$S.xml --backend cuda --algos $algos --time ${CONV_TIME:-6} \
+        --reference "$ref" --seed 7 --save-images --out "$r/conv-$S-512"
+    done ;;
+  esac
+done
+(cd "$out" && { ls r/glass-bunny-512-s1.exr >/dev/null 2>&1 && tar czf refs.tgz r/glass-bunny-512-s1.exr; rm -f r/*-512-s*.exr r/conv-*.exr r/*.pfm;
+  tar czf results.tgz r log.txt && rm -rf r; })
