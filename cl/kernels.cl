@@ -100,6 +100,8 @@ CS_KERNEL eye_hit_points(SCENE_PARAMS, CS_GLOBAL HitPoint *points, CS_GLOBAL uin
     Ray r = pixel_sample_ray(sc, id, rs);
     float3 L = mode == (DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS)
                    ? specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS, &sink)
+               : mode == (DIFFUSE_HIT_POINTS | DIFFUSE_EMISSION_BY_PHOTONS)
+                   ? specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_HIT_POINTS | DIFFUSE_EMISSION_BY_PHOTONS, &sink)
                    : specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_HIT_POINTS, &sink);
     int ok = radiance_ok(L);
     out[id] = pixel_value(L, 0.0f);

@@ -164,16 +164,18 @@ TEST_CASE("ppm: the statistics on the device after passes match the host's fold 
 }
 
 TEST_CASE("ppm and sppm give L = 1 in the white furnace, with every photon policy", "[ppm]") {
-    struct Case { const char* algo; const char* end; const char* store; };
-    for (Case c : {Case{"ppm", "terminate", "every_hit"}, Case{"sppm", "terminate", "every_hit"}, Case{"sppm", "reshoot", "every_hit"},
-                   Case{"sppm", "terminate", "absorbed"}}) {
+    struct Case { const char* algo; const char* end; const char* store; const char* light_vertex; };
+    for (Case c : {Case{"ppm", "terminate", "every_hit", "off"}, Case{"sppm", "terminate", "every_hit", "off"},
+                   Case{"sppm", "reshoot", "every_hit", "off"}, Case{"sppm", "terminate", "absorbed", "off"},
+                   Case{"ppm", "terminate", "every_hit", "on"}}) {
         RenderSettings rs = ppm_settings(16, 32, 20000);
         rs.algo = c.algo;
         rs.max_depth = -1;
         rs.params["photon_end"] = c.end;
         rs.params["store"] = c.store;
+        rs.params["light_vertex"] = c.light_vertex;
         Image img = render_image(test_device(), photon_furnace_scene(), rs);
-        INFO(c.algo << " photon_end=" << c.end << " store=" << c.store << ": mean " << mean_value(img));
+        INFO(c.algo << " photon_end=" << c.end << " store=" << c.store << " light_vertex=" << c.light_vertex << ": mean " << mean_value(img));
         CHECK(mean_value(img) == Approx(1.0).epsilon(0.02));
     }
 }
@@ -316,4 +318,28 @@ TEST_CASE("ppm: millions of photons into one hit point keep tau = N f, with and 
         CHECK(r.tau_error < 1e-9);
         CHECK(std::fabs(r.deposits / r.emitted - p) < 5 * sigma);
     }
+}
+
+TEST_CASE("ppm and sppm: light_vertex=on estimates an area light's radiance from its photons' origins", "[ppm]") {
+    // the camera faces an emitting square (radiance 1, albedo 0.5) that fills the film; nothing
+    // else is there to reflect light, so a pixel sees L_e = 1: from the eye pass (off), or from the
+    // density of the photons' light vertices, exitance pi L_e, times 1 / pi (on)
+    Scene s = test_scene(24, 24, {0, 0, 2}, {0, 0, 0}, 40);
+    add_rectangle(s, glm::scale(glm::dmat4(1.0), glm::dvec3(1.5)), add_diffuse(s, glm::vec3(0.5f)));
+    SceneShape& sh = last_shape(s);
+    sh.emitter = true;
+    sh.radiance = glm::vec3(1.0f);
+    for (const char* algo : {"ppm", "sppm"})
+        for (const char* lv : {"off", "on"}) {
+            RenderSettings rs = ppm_settings(24, 8, 100000);
+            rs.algo = algo;
+            rs.params["light_vertex"] = lv;
+            Image img = render_image(test_device(), s, rs);
+            double sum = 0, n = 0;
+            for (int y = 4; y < 20; ++y)  // away from the film's border, where radii reach past the square
+                for (int x = 4; x < 20; ++x)
+                    for (int c = 0; c < 3; ++c) { sum += img.rgb[3 * (y * 24 + x) + c]; n += 1; }
+            INFO(algo << " light_vertex=" << lv << ": mean " << sum / n);
+            CHECK(sum / n == Approx(1.0).epsilon(std::string(lv) == "on" ? 0.01 : 1e-6));
+        }
 }

@@ -4,6 +4,8 @@
      DIFFUSE_DIRECT      direct light by light sampling (whitted; pm_direct)
      DIFFUSE_HIT_POINTS  the hit point stored for a later stage (pm: the photon map's estimate,
                          direct light included; pm_direct: with DIFFUSE_DIRECT, indirect only)
+     DIFFUSE_EMISSION_BY_PHOTONS  no emission where a hit point is stored on an emitter (ppm's
+                         light vertices estimate it)
    The mode is a constant at each call site, so each entry point compiles only its own branch.
    With -DCOMPONENTS (components.h) what the camera ray's own hit adds is kept apart from what is
    seen through specular lobes (depth > 1): each is added only when its component is asked for,
@@ -55,13 +57,19 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
         /* the class of what this vertex adds by itself (emission, direct light) */
         uint32_t own = e.depth == 1 ? COMPONENT_DIRECT : COMPONENT_SPECULAR;
         (void)own;
+        int emits = 0;
 #if CS_FEATURE_AREA_LIGHT
-        if (sh.light_first >= 0 && dot(wo, s.ng) > 0.0f && COMPONENT_ON(own)) L += e.throughput * f3(sh.radiance);
+        emits = sh.light_first >= 0 && dot(wo, s.ng) > 0.0f && COMPONENT_ON(own);
 #endif
-        if (e.depth >= max_depth) continue;
+        if (e.depth >= max_depth) {
+            if (emits) L += e.throughput * f3(sh.radiance);
+            continue;
+        }
         RngStream brs = e.key == 0u ? rs : rng_branch(rs, e.key);
         Material m = sr.materials[sh.material];
         Scattering sc = material_scatter(m, s, wo, 1);
+        if (emits && !((diffuse_mode & DIFFUSE_EMISSION_BY_PHOTONS) && !f3_is_black(sc.diffuse)))
+            L += e.throughput * f3(sh.radiance);
         if (!f3_is_black(sc.diffuse)) {
             if ((diffuse_mode & DIFFUSE_DIRECT) && COMPONENT_ON(own)) {
                 float3 E = direct_irradiance(sr, info, s, sc.n, brs, e.depth - 1, rays);

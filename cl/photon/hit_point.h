@@ -13,6 +13,9 @@
    direct light, store a hit point. The host passes them to eye_hit_points. */
 #define DIFFUSE_DIRECT 1u
 #define DIFFUSE_HIT_POINTS 2u
+/* with DIFFUSE_HIT_POINTS: an emitter's radiance is left out where a hit point is stored on it,
+   the photons' own light vertices bringing it instead (ppm's light_vertex=on) */
+#define DIFFUSE_EMISSION_BY_PHOTONS 4u
 
 /* 64 bytes: position, shading normal (on the viewer's side), the path's throughput, the
    surface's diffuse albedo split over the three w components, and the geometric normal with the

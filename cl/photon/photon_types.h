@@ -20,6 +20,7 @@ typedef struct {
 #define TRACE_FLUX_OUTGOING (1u << 4)     /* store flux times the surface's diffuse reflectance */
 #define TRACE_PROJECTION (1u << 5)        /* aim emission at the target spheres (the caustic map) */
 #define TRACE_RESHOOT (1u << 6)           /* ppm: a path that stores nothing is emitted again (counted) */
+#define TRACE_LIGHT_VERTEX (1u << 7)      /* ppm: a photon also deposits where an area light emits it */
 #define PHOTON_MAX_RESHOOTS 8
 #define PHOTON_MAX_TARGETS 8
 typedef struct {

@@ -23,8 +23,15 @@ CS_INLINE uint32_t photon_trace_one(SceneRefs sr, PhotonTraceParams tp, CS_GLOBA
     *stored_any = 0;
     Ray ray;
     float3 flux;
-    if (!emit_photon(sr, tp, emitters, path, rs, &ray, &flux)) return 0u;
+    Surface origin;
+    int on_surface;
+    if (!emit_photon_vertex(sr, tp, emitters, path, rs, &ray, &flux, &origin, &on_surface)) return 0u;
     flux *= tp.inv_flux_scale; /* stored relative to an emitted photon's flux */
+    /* ppm's light vertex: the photon where an area light emits it (its front: the light's normal) */
+    if (sink.kind == PHOTON_SINK_HIT_POINTS && (tp.flags & TRACE_LIGHT_VERTEX) && on_surface) {
+        ppm_deposit(sink.ppm, origin.p, origin.ng, flux, 1);
+        *stored_any = 1;
+    }
     int specular_only = 1;
     uint32_t rays = 0u;
     for (uint32_t depth = 0u; depth < tp.max_depth; ++depth) {
@@ -47,7 +54,7 @@ CS_INLINE uint32_t photon_trace_one(SceneRefs sr, PhotonTraceParams tp, CS_GLOBA
                 if (tp.flags & TRACE_STORE_ABSORBED) stored = stored * (1.0f / (1.0f - rr.total));
                 *stored_any = 1;
                 if (sink.kind == PHOTON_SINK_HIT_POINTS) {
-                    ppm_deposit(sink.ppm, s.p, wo, stored);
+                    ppm_deposit(sink.ppm, s.p, wo, stored, 0);
                 } else {
                     if (tp.flags & TRACE_FLUX_OUTGOING) stored = stored * sc.diffuse;
                     uint32_t flags = (depth > 0u ? PHOTON_BOUNCED : 0u) | (depth > 0u && specular_only ? PHOTON_CAUSTIC : 0u);

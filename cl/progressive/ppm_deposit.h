@@ -64,7 +64,9 @@ CS_INLINE void ppm_add(PpmRefs r, uint32_t stat, float3 f) {
     cs_atomic_add_u64(a + 3, fb);
 }
 
-CS_INLINE void ppm_take(PpmRefs r, uint32_t j, float3 x, float3 wi, float3 flux) {
+/* emitted: the photon's light vertex, whose density on the light estimates its exitance (pi L_e
+   for a Lambertian emitter): weighted 1 / pi, not by the hit point's albedo. */
+CS_INLINE void ppm_take(PpmRefs r, uint32_t j, float3 x, float3 wi, float3 flux, int emitted) {
     uint4 rec = r.hits.photon_pos[j];
     float3 d = photon_record_position(rec) - x;
     float d2 = dot(d, d);
@@ -75,18 +77,18 @@ CS_INLINE void ppm_take(PpmRefs r, uint32_t j, float3 x, float3 wi, float3 flux)
     uint32_t stat = r.per_pixel ? idx % r.pixels : idx;
     if (d2 >= r.radius2[stat]) return;
     HitPoint h = r.points[idx];
-    float3 f = hit_point_albedo(h) * flux * CS_INV_PI;
+    float3 f = (emitted ? flux : hit_point_albedo(h) * flux) * CS_INV_PI;
     if (r.per_pixel) f = f * hit_point_weight(h);
     ppm_add(r, stat, f);
 }
 
-/* A photon at x arriving from direction wi (towards where it came from), flux relative to an
-   emitted photon's. */
-CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux) {
+/* A photon at x arriving from direction wi (towards where it came from; at a light vertex the
+   light's normal), flux relative to an emitted photon's. */
+CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux, int emitted) {
     PhotonMapInfo g = r.hits.info;
     if (r.lookup == PPM_LOOKUP_BRUTE) {
         uint32_t n = point_count(r.hits.counters, g.capacity);
-        for (uint32_t j = 0; j < n; ++j) ppm_take(r, j, x, wi, flux);
+        for (uint32_t j = 0; j < n; ++j) ppm_take(r, j, x, wi, flux, emitted);
         return;
     }
     if (g.flags & MAP_KDTREE) {
@@ -103,7 +105,7 @@ CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux) {
                 if (delta * delta < g.max_radius2 && top < KD_STACK) stack[top++] = far_child;
                 nd = r.hits.kd_nodes[near_child];
             }
-            for (uint32_t j = nd.a; j < nd.b; ++j) ppm_take(r, j, x, wi, flux);
+            for (uint32_t j = nd.a; j < nd.b; ++j) ppm_take(r, j, x, wi, flux, emitted);
             if (top == 0) break;
             node = stack[--top];
         }
@@ -125,7 +127,7 @@ CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux) {
                         if (hash_axis_cell(p.x, g.lo.x, g.inv_cell) != hx || hash_axis_cell(p.y, g.lo.y, g.inv_cell) != hy ||
                             hash_axis_cell(p.z, g.lo.z, g.inv_cell) != hz)
                             continue;
-                        ppm_take(r, j, x, wi, flux);
+                        ppm_take(r, j, x, wi, flux, emitted);
                     }
                 }
         return;
@@ -140,7 +142,7 @@ CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux) {
                 if (ax < 0 || ay < 0 || az < 0 || ax >= (int)g.dim_x || ay >= (int)g.dim_y || az >= (int)g.dim_z) continue;
                 uint32_t c = grid_cell_index(g, ax, ay, az);
                 uint32_t end = r.hits.cell_start[c + 1u];
-                for (uint32_t j = r.hits.cell_start[c]; j < end; ++j) ppm_take(r, j, x, wi, flux);
+                for (uint32_t j = r.hits.cell_start[c]; j < end; ++j) ppm_take(r, j, x, wi, flux, emitted);
             }
 }
 

@@ -197,7 +197,8 @@ int run_progressive_tables(const TablesCommand& cmd) {
     std::vector<Row> rows;
     auto want = [&](const std::string& t) { return cmd.tables.empty() || ("," + cmd.tables + ",").find("," + t + ",") != std::string::npos; };
     // 9: the structures with the source's first policies (reshoot, one photon a path where it is
-    // absorbed); 10: terminate instead; 11: terminate and a photon at every diffuse hit
+    // absorbed); 10: terminate instead; 11: terminate, a photon at every diffuse hit and at the
+    // light
     // brute force pairs every photon of a pass with every hit point: past 1e12 pairs a pass
     // (1024^2 hit points, a million photons) a row would take hours, and is left out (said so)
     double pairs = (double)cmd.width * cmd.height * (double)cmd.photons;
@@ -209,7 +210,8 @@ int run_progressive_tables(const TablesCommand& cmd) {
     for (const char* st : {"grid", "kdtree", "hashgrid"})
         if (want("10")) rows.push_back({"10", std::string(st) + " terminate absorbed", {{"structure", st}, {"photon_end", "terminate"}, {"store", "absorbed"}}});
     for (const char* st : {"grid", "kdtree", "hashgrid"})
-        if (want("11")) rows.push_back({"11", std::string(st) + " terminate every_hit", {{"structure", st}, {"photon_end", "terminate"}, {"store", "every_hit"}}});
+        if (want("11"))
+            rows.push_back({"11", std::string(st) + " terminate every_hit light", {{"structure", st}, {"photon_end", "terminate"}, {"store", "every_hit"}, {"light_vertex", "on"}}});
     if (rows.empty()) throw InputError("--tables", 0, "no table among '" + cmd.tables + "' (9, 10, 11 for " + algo.name + ")");
     SessionOptions so = session_options(cmd);
     std::ofstream csv = open_csv(cmd, "table,configuration,photons_per_pass,width,height,photons,seconds");

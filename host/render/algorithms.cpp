@@ -107,6 +107,8 @@ std::vector<ParamSpec> ppm_params() {
          "ends, or is emitted again up to 8 times (every emission counted)", {"terminate", "reshoot"}},
         {"store", P::Choice, "every_hit", "where a photon is deposited: at every diffuse hit, or only where Russian roulette "
          "absorbs it (flux / P(absorbed))", {"every_hit", "absorbed"}},
+        {"light_vertex", P::Choice, "off", "a photon also deposited where an area light emits it, its density there "
+         "estimating the light's radiance (which the eye pass then leaves out where it stores a hit point)", {"off", "on"}},
         {"aggregate", P::Choice, "on", "a work-group's deposits to one hit point summed in shared memory before the global "
          "atomics (many photons into few hit points)", {"on", "off"}},
     };

@@ -67,7 +67,10 @@ void PpmIntegrator::prepare() {
     eye_stage_.buffer(*rays_);
     eye_sample_slot_ = eye_stage_.u32(0);  // ppm: one sample, the hit points stored once; sppm: the pass
     eye_stage_.u32(s.seed);
-    eye_stage_.u32(DIFFUSE_HIT_POINTS);
+    const bool light_vertex = ctx_.param_choice("light_vertex") == 1;
+    if (light_vertex && ctx_.param_choice("structure") == 3)
+        throw InputError("integrator", 0, "light_vertex=on needs a structure over the hit points, not brute_hitpoints");
+    eye_stage_.u32(light_vertex ? DIFFUSE_HIT_POINTS | DIFFUSE_EMISSION_BY_PHOTONS : DIFFUSE_HIT_POINTS);
     eye_stage_.u32(slots_);
     eye_stage_.warm_up();
 
@@ -122,6 +125,7 @@ void PpmIntegrator::prepare() {
     uint32_t flags = TRACE_STORE_DIRECT;
     if (ctx_.param_choice("store") == 1) flags |= TRACE_STORE_ABSORBED;  // every_hit, absorbed
     if (ctx_.param_choice("photon_end") == 1) flags |= TRACE_RESHOOT;    // terminate, reshoot
+    if (light_vertex) flags |= TRACE_LIGHT_VERTEX;
     trace_params_ = make_trace_params(ctx_.gpu, emission_, photons_per_pass_, flags, s.seed, photon_depth, 0u);
     emitters_ = dev.upload_new(emission_.emitters.data(), emission_.emitters.size() * sizeof(PhotonEmitter));
     params_ = dev.upload_new(&trace_params_, sizeof trace_params_);
