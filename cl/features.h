@@ -14,7 +14,8 @@
 #define FEATURE_THINLENS       (1u << 6)
 #define FEATURE_ANALYTIC       (1u << 7) /* sphere and disk primitives beside triangles */
 #define FEATURE_VERTEX_NORMALS (1u << 8) /* interpolated shading normals */
-#define FEATURE_COUNT 9
+#define FEATURE_ROUGH          (1u << 9) /* roughconductor, roughdielectric (GGX) */
+#define FEATURE_COUNT 10
 #define FEATURE_ALL ((1u << FEATURE_COUNT) - 1u)
 
 #ifndef CS_FEATURE_DIELECTRIC
@@ -40,6 +41,9 @@
 #endif
 #ifndef CS_FEATURE_ANALYTIC
 #define CS_FEATURE_ANALYTIC 1
+#endif
+#ifndef CS_FEATURE_ROUGH
+#define CS_FEATURE_ROUGH 1
 #endif
 #ifndef CS_FEATURE_VERTEX_NORMALS
 #define CS_FEATURE_VERTEX_NORMALS 1

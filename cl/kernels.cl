@@ -15,6 +15,7 @@
 #include "intersect.h"
 #include "bvh.h"
 #include "surface.h"
+#include "microfacet.h"
 #include "materials.h"
 #include "lights.h"
 #include "camera.h"
@@ -98,11 +99,14 @@ CS_KERNEL eye_hit_points(SCENE_PARAMS, CS_GLOBAL HitPoint *points, CS_GLOBAL uin
     uint32_t rays = 0;
     RngStream rs = rng_stream(seed, id, sample);
     Ray r = pixel_sample_ray(sc, id, rs);
-    float3 L = mode == (DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS)
+    /* the mode's constant bits select a compiled variant; DIFFUSE_SAMPLE_ROUGH stays a runtime bit */
+    int rough = (int)(mode & DIFFUSE_SAMPLE_ROUGH);
+    uint32_t fixed = mode & ~DIFFUSE_SAMPLE_ROUGH;
+    float3 L = fixed == (DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS)
                    ? specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS, &sink)
-               : mode == (DIFFUSE_HIT_POINTS | DIFFUSE_EMISSION_BY_PHOTONS)
-                   ? specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_HIT_POINTS | DIFFUSE_EMISSION_BY_PHOTONS, &sink)
-                   : specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_HIT_POINTS, &sink);
+               : fixed == (DIFFUSE_HIT_POINTS | DIFFUSE_EMISSION_BY_PHOTONS)
+                   ? specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_HIT_POINTS | DIFFUSE_EMISSION_BY_PHOTONS | rough, &sink)
+                   : specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_HIT_POINTS | rough, &sink);
     int ok = radiance_ok(L);
     out[id] = pixel_value(L, 0.0f);
     point_count[id] = ok ? sink.n : 0u;

@@ -1,7 +1,13 @@
 /* materials.h - the BSDFs of the scene format: Lambertian diffuse, perfect mirror, smooth and
-   thin dielectric with Fresnel, and the mixture material of the classic photon-mapping papers.
+   thin dielectric with Fresnel, the mixture material of the classic photon-mapping papers, and
+   the GGX rough conductor and dielectric (microfacet.h).
    A material splits into a diffuse part (shaded by direct light) and at most two specular lobes
-   (followed as rays). Directions point away from the surface. */
+   (followed as rays). A rough material's lobes are those of one microfacet normal drawn from
+   the visible normals (material_scatter_sampled: the reflection and the refraction about it,
+   each weighted by what it carries, so that following the lobes in proportion to their weights
+   samples the BSDF exactly); material_scatter gives the smooth counterpart's lobes instead (the
+   integrators that follow every lobe: whitted and the pm family). Directions point away from
+   the surface. */
 #ifndef CS_MATERIALS_H
 #define CS_MATERIALS_H
 
@@ -38,8 +44,10 @@ typedef struct {
     float3 n;        /* shading normal on the side of wo */
 } Scattering;
 
-/* radiance_mode: camera paths scale refracted radiance by (eta_i/eta_t)^2; photons do not. */
-CS_INLINE Scattering material_scatter(Material m, Surface s, float3 wo, int radiance_mode) {
+/* radiance_mode: camera paths scale refracted radiance by (eta_i/eta_t)^2; photons do not.
+   rough: a rough material's lobes about the visible microfacet normal drawn with (u1, u2);
+   otherwise its smooth counterpart's. */
+CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int radiance_mode, int rough, float u1, float u2) {
     Scattering sc;
     sc.count = 0;
     sc.diffuse = f3s(0.0f);
@@ -54,8 +62,38 @@ CS_INLINE Scattering material_scatter(Material m, Surface s, float3 wo, int radi
         if (front || twosided) sc.diffuse = f3(m.diffuse);
         return sc;
     }
+#if CS_FEATURE_ROUGH
+    /* the visible microfacet normal, where it is asked for (mf: the facet the lobes are about) */
+    float3 mf = n;
+    float alpha = m.diffuse.w;
+    int sampled = rough && (m.type == MAT_ROUGHCONDUCTOR || m.type == MAT_ROUGHDIELECTRIC);
+    if (sampled) {
+        float3 t, b;
+        make_basis(n, &t, &b);
+        float3 wl = MAKE_FLOAT3(dot(wo, t), dot(wo, b), f_max(dot(wo, n), 1e-6f));
+        float3 ml = ggx_sample_visible(normalize(wl), alpha, u1, u2);
+        mf = t * ml.x + b * ml.y + n * ml.z;
+    }
+#else
+    (void)rough; (void)u1; (void)u2;
+#endif
 #if CS_FEATURE_CONDUCTOR
-    if (m.type == MAT_CONDUCTOR) {
+#if CS_FEATURE_ROUGH
+    if (m.type == MAT_ROUGHCONDUCTOR && sampled) {
+        /* F = 1 (material "none"), the sample's weight G1(wi) (separable Smith, visible normals) */
+        if (front || twosided) {
+            float3 wi = reflect_dir(wo, mf);
+            float g = dot(wi, n) > 0.0f ? ggx_g1(to_local_frame(wi, n), to_local_frame(mf, n), alpha) : 0.0f;
+            sc.lobe[0].dir = wi;
+            sc.lobe[0].weight = f3(m.specular) * g;
+            sc.lobe[0].transmit = 0;
+            sc.lobe[0].eta2 = 1.0f;
+            sc.count = g > 0.0f ? 1 : 0;
+        }
+        return sc;
+    }
+#endif
+    if (m.type == MAT_CONDUCTOR || m.type == MAT_ROUGHCONDUCTOR) {
         if (front || twosided) {
             sc.lobe[0].dir = reflect_dir(wo, n);
             sc.lobe[0].weight = f3(m.specular);
@@ -66,8 +104,38 @@ CS_INLINE Scattering material_scatter(Material m, Surface s, float3 wo, int radi
         return sc;
     }
 #endif
+#if CS_FEATURE_DIELECTRIC && CS_FEATURE_ROUGH
+    if (m.type == MAT_ROUGHDIELECTRIC && sampled) {
+        /* Fresnel on the microfacet; each lobe valid on its own side of the surface, weighted by
+           G1 of its direction (Walter et al. 2007 with visible-normal sampling) */
+        float cos_i = f_min(dot(wo, mf), 1.0f);
+        float eta = front ? m.int_ior / m.ext_ior : m.ext_ior / m.int_ior;
+        float cos_t;
+        float F = cos_i > 0.0f ? fresnel_dielectric(cos_i, eta, &cos_t) : 1.0f;
+        float3 ml = to_local_frame(mf, n);
+        float3 wr = reflect_dir(wo, mf);
+        float gr = dot(wr, n) > 0.0f ? ggx_g1(to_local_frame(wr, n), ml, alpha) : 0.0f;
+        sc.lobe[0].dir = wr;
+        sc.lobe[0].weight = f3(m.specular) * (F * gr);
+        sc.lobe[0].transmit = 0;
+        sc.lobe[0].eta2 = 1.0f;
+        sc.count = 1;
+        if (F < 1.0f) {
+            float3 wt = refract_dir(wo, mf, eta, cos_t);
+            float3 wtl = to_local_frame(wt, n);
+            float gt = wtl.z < 0.0f ? ggx_g1(wtl, ml, alpha) : 0.0f;
+            float scale = radiance_mode ? 1.0f / (eta * eta) : 1.0f;
+            sc.lobe[1].dir = wt;
+            sc.lobe[1].weight = f3(m.transmit) * ((1.0f - F) * gt * scale);
+            sc.lobe[1].transmit = 1;
+            sc.lobe[1].eta2 = 1.0f / scale;
+            sc.count = 2;
+        }
+        return sc;
+    }
+#endif
 #if CS_FEATURE_DIELECTRIC
-    if (m.type == MAT_DIELECTRIC || m.type == MAT_THINDIELECTRIC) {
+    if (m.type == MAT_DIELECTRIC || m.type == MAT_THINDIELECTRIC || m.type == MAT_ROUGHDIELECTRIC) {
         float cos_i = f_min(dot(wo, n), 1.0f);
         float eta = front ? m.int_ior / m.ext_ior : m.ext_ior / m.int_ior;
         float cos_t;
@@ -141,6 +209,48 @@ CS_INLINE Scattering material_scatter(Material m, Surface s, float3 wo, int radi
 #endif
     return sc;
 }
+
+/* The smooth lobes (a rough material's smooth counterpart). */
+CS_INLINE Scattering material_scatter(Material m, Surface s, float3 wo, int radiance_mode) {
+    return material_scatter_u(m, s, wo, radiance_mode, 0, 0.0f, 0.0f);
+}
+/* A rough material's lobes about a visible microfacet normal drawn with (u1, u2). */
+CS_INLINE Scattering material_scatter_sampled(Material m, Surface s, float3 wo, int radiance_mode, float u1, float u2) {
+    return material_scatter_u(m, s, wo, radiance_mode, 1, u1, u2);
+}
+
+#if CS_FEATURE_ROUGH
+/* A rough material's BSDF times |cos| of wo, for light arriving from wi and leaving towards wo
+   (both away from the surface; n the shading normal on the side of wi, front whether that side is
+   the outside): Mitsuba 3's roughconductor and roughdielectric evaluation. radiance_mode scales
+   refraction by (eta_i / eta_t)^2 as material_scatter does. The light tracer's connections to
+   the camera read it (importance: radiance_mode 0). */
+CS_INLINE float3 material_eval_rough(Material m, float3 n, int front, float3 wi, float3 wo, int radiance_mode) {
+    float alpha = m.diffuse.w;
+    float3 i = to_local_frame(wi, n), o = to_local_frame(wo, n);
+    if (i.z <= 0.0f || o.z == 0.0f) return f3s(0.0f);
+    if (m.type == MAT_ROUGHCONDUCTOR) {
+        if (o.z <= 0.0f || !(front || m.twosided)) return f3s(0.0f);
+        float3 h = normalize(i + o);
+        float g = ggx_g1(i, h, alpha) * ggx_g1(o, h, alpha);
+        return f3(m.specular) * (ggx_d(h, alpha) * g / (4.0f * i.z));
+    }
+    if (m.type != MAT_ROUGHDIELECTRIC) return f3s(0.0f);
+    int reflect = o.z > 0.0f;
+    float eta = front ? m.int_ior / m.ext_ior : m.ext_ior / m.int_ior;
+    float3 h = normalize(reflect ? i + o : i + o * eta);
+    if (h.z < 0.0f) h = -h;
+    float ci = dot(i, h), co = dot(o, h);
+    if (ci * i.z <= 0.0f || co * o.z <= 0.0f) return f3s(0.0f);
+    float cos_t;
+    float F = fresnel_dielectric(ci, eta, &cos_t);
+    float D = ggx_d(h, alpha), G = ggx_g1(i, h, alpha) * ggx_g1(o, h, alpha);
+    if (reflect) return f3(m.specular) * (F * D * G / (4.0f * i.z));
+    float denom = ci + eta * co;
+    float scale = radiance_mode ? 1.0f / (eta * eta) : 1.0f;
+    return f3(m.transmit) * fabs(scale * (1.0f - F) * D * G * eta * eta * ci * co / (i.z * denom * denom));
+}
+#endif
 
 /* The lobe choice of the path tracer and the photon tracer's Russian roulette: in proportion to
    each part's albedo (luminance). Returns -1 for the diffuse part or the specular lobe's index; *prob gets the choice's probability. */

@@ -47,6 +47,8 @@ CS_INLINE float rng_uniform(RngStream s, uint32_t dim) {
 #define DIM_RR 6u
 #define DIM_ENV_U 7u
 #define DIM_ENV_V 8u
+#define DIM_MICROFACET_U 9u /* a rough material's visible normal */
+#define DIM_MICROFACET_V 10u
 #define DIM_DEBUG 15u
 
 CS_INLINE float rng_bounce(RngStream s, int bounce, uint32_t which) {

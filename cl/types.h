@@ -44,12 +44,14 @@ typedef struct {
 #define MAT_DIELECTRIC 2
 #define MAT_THINDIELECTRIC 3
 #define MAT_MIXTURE 4
+#define MAT_ROUGHCONDUCTOR 5
+#define MAT_ROUGHDIELECTRIC 6
 typedef struct {
     int type;
     int twosided;
     float int_ior;
     float ext_ior;
-    float4 diffuse;  /* diffuse reflectance; mixture: rho_d */
+    float4 diffuse;  /* diffuse reflectance; mixture: rho_d; rough types: w = GGX alpha */
     float4 specular; /* conductor / dielectric specular reflectance; mixture: rho_s */
     float4 transmit; /* dielectric specular transmittance; mixture: rho_t */
 } Material;

@@ -203,3 +203,17 @@ TEST_CASE("bad input says where and what: includes, mismatched tags, binary mesh
     for (const auto& w : u.warnings) warned = warned || w.find("unused-default.xml:3: warning: <default name=\"spp_typo\"> is never referenced") != std::string::npos;
     CHECK(warned);
 }
+
+TEST_CASE("rough materials: only GGX, isotropic, alpha in (0, 1]", "[badinput]") {
+    auto shape = [](const std::string& bsdf) {
+        return std::string(kHead) + "<shape type=\"sphere\">\n" + bsdf + "\n</shape>\n</scene>\n";
+    };
+    expect_error("beckmann.xml", shape(R"(<bsdf type="roughconductor"><string name="distribution" value="beckmann"/></bsdf>)"),
+                 "distribution 'beckmann' is not supported (only ggx)", 4);
+    expect_error("alpha0.xml", shape(R"(<bsdf type="roughdielectric"><string name="distribution" value="ggx"/>
+<float name="alpha" value="0"/></bsdf>)"), "alpha must lie in (0, 1]", 5);
+    expect_error("aniso.xml", shape(R"(<bsdf type="roughconductor"><string name="distribution" value="ggx"/>
+<float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.3"/></bsdf>)"), "anisotropic roughness", 5);
+    expect_error("twosided-rough-glass.xml", shape(R"(<bsdf type="twosided"><bsdf type="roughdielectric"><string name="distribution" value="ggx"/></bsdf></bsdf>)"),
+                 "twosided may not wrap a transmissive bsdf", 4);
+}

@@ -201,3 +201,33 @@ TEST_CASE("--camera overrides the camera", "[scene]") {
     CHECK(s.camera.fov_deg == Approx(50.0));
     CHECK(s.camera.fov_axis == "x");
 }
+
+TEST_CASE("roughconductor and roughdielectric: GGX alpha, iors; a missing distribution is warned about", "[scene]") {
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-rough.xml");
+    int conductor = -1, dielectric = -1;
+    for (const auto& sh : s.shapes) {
+        const SceneMaterial& m = s.materials[sh.material];
+        if (m.type == SceneMaterial::RoughConductor) conductor = sh.material;
+        if (m.type == SceneMaterial::RoughDielectric) dielectric = sh.material;
+    }
+    REQUIRE(conductor >= 0);
+    REQUIRE(dielectric >= 0);
+    CHECK(s.materials[conductor].alpha == Approx(0.15f));
+    CHECK(s.materials[dielectric].alpha == Approx(0.2f));
+    CHECK(s.materials[dielectric].int_ior == Approx(1.5f));
+    CHECK(s.warnings.empty());
+    uint32_t f = analyse_features(s);
+    CHECK((f & FEATURE_ROUGH));
+    CHECK((f & FEATURE_CONDUCTOR));
+    CHECK((f & FEATURE_DIELECTRIC));
+    std::string p = write_temp_file("rough-default.xml", R"(<scene version="3.0.0">
+  <sensor type="perspective"><transform name="to_world"><lookat origin="0,0,5" target="0,0,0"/></transform></sensor>
+  <shape type="sphere"><bsdf type="roughconductor"><float name="alpha_u" value="0.3"/><float name="alpha_v" value="0.3"/>
+    <rgb name="specular_reflectance" value="0.9"/></bsdf></shape>
+  <emitter type="constant"/>
+</scene>)");
+    Scene d = load_scene(p);
+    CHECK(d.materials[d.shapes[0].material].alpha == Approx(0.3f));
+    REQUIRE(d.warnings.size() == 1);
+    CHECK(d.warnings[0].find("no 'distribution' given: caustic uses ggx (Mitsuba's default is beckmann)") != std::string::npos);
+}

@@ -17,6 +17,7 @@
 #include "cl/ray.h"
 #include "cl/intersect.h"
 #include "cl/surface.h"
+#include "cl/microfacet.h"
 #include "cl/materials.h"
 
 namespace {

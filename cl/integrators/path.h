@@ -86,7 +86,9 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
         if (max_depth >= 0 && depth >= max_depth) break;
         int b = depth - 1;
         Material m = sr.materials[sh.material];
-        Scattering sc = material_scatter(m, s, wo, 1);
+        /* a rough surface's lobes about a sampled visible normal (no light sampling there: its
+           sampled lobe finds the lights, counted in full like a specular one's) */
+        Scattering sc = material_scatter_sampled(m, s, wo, 1, rng_bounce(rs, b, DIM_MICROFACET_U), rng_bounce(rs, b, DIM_MICROFACET_V));
         float pd = f3_luminance(sc.diffuse);
         float total = pd;
         for (int i = 0; i < sc.count; ++i) total += f3_luminance(sc.lobe[i].weight);

@@ -97,6 +97,27 @@ CS_INLINE void connect_and_splat(SceneRefs sr, SceneInfo sc, Surface s, float3 n
     splat(film, counters, cc.pixel, flux * f * (cos_x * cc.weight));
 }
 
+#if CS_FEATURE_ROUGH
+/* A rough surface's splat: the camera on either side (reflection or refraction towards it), the
+   BSDF times the cosine towards the camera from material_eval_rough (importance: no eta^2). wi:
+   towards where the light came from; n the shading normal on its side. */
+CS_INLINE void connect_rough_and_splat(SceneRefs sr, SceneInfo sc, Surface s, Material m, float3 n, float3 wi, float3 flux,
+                                       RngStream rs, uint32_t depth, CS_GLOBAL uint64_t *film, CS_GLOBAL uint32_t *counters,
+                                       uint32_t *rays) {
+    CameraConnection cc = connect_camera(sc, s.p, rng_bounce(rs, (int)depth, DIM_PT_LENS_U), rng_bounce(rs, (int)depth, DIM_PT_LENS_V));
+    if (!cc.valid) return;
+    /* the shading and geometric sides must agree about where the camera is */
+    if (dot(n, cc.wc) * dot(s.ng, cc.wc) * dot(n, s.ng) <= 0.0f) return;
+    float3 fc = material_eval_rough(m, n, dot(wi, s.ng) > 0.0f, wi, cc.wc, 0);
+    if (f3_is_black(fc)) return;
+    float dist;
+    Ray r = spawn_ray_to(s, cc.lens, &dist);
+    ++*rays;
+    if (bvh_any_hit(sr.nodes, sr.prims, r)) return;
+    splat(film, counters, cc.pixel, flux * fc * cc.weight);
+}
+#endif
+
 /* Light paths [item_offset, item_offset + item_count) of pass `pass`. counters[0..1]: rays traced
    (one 64-bit count), counters[2]: discarded (non-finite) splats. */
 CS_KERNEL light_trace(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_GLOBAL const PhotonTraceParams *params,
@@ -126,11 +147,16 @@ CS_KERNEL light_trace(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
         Surface s = surface_from_hit(sr.prims, sr.shapes, sr.normals, ray, h);
         Material m = sr.materials[sr.shapes[s.shape].material];
         float3 wo = -ray.d;
-        Scattering scat = material_scatter(m, s, wo, 0);
+        Scattering scat = material_scatter_sampled(m, s, wo, 0, rng_bounce(rs, (int)depth, DIM_MICROFACET_U),
+                                                   rng_bounce(rs, (int)depth, DIM_MICROFACET_V));
         /* path vertices so far, the camera's included, as the path tracer's max_depth counts them */
         if (max_depth >= 0 && (int)depth + 2 > max_depth) break;
         if (!f3_is_black(scat.diffuse))
             connect_and_splat(sr, sc, s, scat.n, scat.diffuse * CS_INV_PI, flux, rs, depth, film, counters, &rays);
+#if CS_FEATURE_ROUGH
+        if (m.type == MAT_ROUGHCONDUCTOR || m.type == MAT_ROUGHDIELECTRIC)
+            connect_rough_and_splat(sr, sc, s, m, scat.n, wo, flux, rs, depth, film, counters, &rays);
+#endif
         Roulette rr = photon_roulette(scat, rng_bounce(rs, (int)depth, DIM_BSDF_LOBE));
         if (!photon_continue(scat, s, wo, rr, rs, depth, 0, 0u, 1u, &flux, &ray, &specular_only)) break;
     }

@@ -6,6 +6,8 @@
                          direct light included; pm_direct: with DIFFUSE_DIRECT, indirect only)
      DIFFUSE_EMISSION_BY_PHOTONS  no emission where a hit point is stored on an emitter (ppm's
                          light vertices estimate it)
+     DIFFUSE_SAMPLE_ROUGH  rough surfaces' lobes about a sampled microfacet normal (sppm: a new
+                         one every pass), not their smooth counterparts' 
    The mode is a constant at each call site, so each entry point compiles only its own branch.
    With -DCOMPONENTS (components.h) what the camera ray's own hit adds is kept apart from what is
    seen through specular lobes (depth > 1): each is added only when its component is asked for,
@@ -67,7 +69,12 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
         }
         RngStream brs = e.key == 0u ? rs : rng_branch(rs, e.key);
         Material m = sr.materials[sh.material];
-        Scattering sc = material_scatter(m, s, wo, 1);
+        /* DIFFUSE_SAMPLE_ROUGH (sppm's eye pass): a rough surface's lobes about a visible normal
+           drawn for this branch; otherwise its smooth counterpart's */
+        Scattering sc = (diffuse_mode & DIFFUSE_SAMPLE_ROUGH)
+                            ? material_scatter_sampled(m, s, wo, 1, rng_uniform(brs, DIM_BOUNCE_BASE + DIM_MICROFACET_U),
+                                                       rng_uniform(brs, DIM_BOUNCE_BASE + DIM_MICROFACET_V))
+                            : material_scatter(m, s, wo, 1);
         if (emits && !((diffuse_mode & DIFFUSE_EMISSION_BY_PHOTONS) && !f3_is_black(sc.diffuse)))
             L += e.throughput * f3(sh.radiance);
         if (!f3_is_black(sc.diffuse)) {

@@ -16,6 +16,8 @@
 /* with DIFFUSE_HIT_POINTS: an emitter's radiance is left out where a hit point is stored on it,
    the photons' own light vertices bringing it instead (ppm's light_vertex=on) */
 #define DIFFUSE_EMISSION_BY_PHOTONS 4u
+/* rough surfaces sampled (a runtime bit: sppm's eye pass) */
+#define DIFFUSE_SAMPLE_ROUGH 8u
 
 /* 64 bytes: position, shading normal (on the viewer's side), the path's throughput, the
    surface's diffuse albedo split over the three w components, and the geometric normal with the

@@ -41,7 +41,11 @@ CS_INLINE uint32_t photon_trace_one(SceneRefs sr, PhotonTraceParams tp, CS_GLOBA
         Surface s = surface_from_hit(sr.prims, sr.shapes, sr.normals, ray, h);
         Material m = sr.materials[sr.shapes[s.shape].material];
         float3 wo = -ray.d;
-        Scattering sc = material_scatter(m, s, wo, 0);
+        /* sppm samples rough surfaces (TRACE_SAMPLE_ROUGH); the pm family takes their smooth lobes */
+        Scattering sc = (tp.flags & TRACE_SAMPLE_ROUGH)
+                            ? material_scatter_sampled(m, s, wo, 0, rng_bounce(rs, (int)depth, DIM_MICROFACET_U),
+                                                       rng_bounce(rs, (int)depth, DIM_MICROFACET_V))
+                            : material_scatter(m, s, wo, 0);
         Roulette rr = photon_roulette(sc, rng_bounce(rs, (int)depth, DIM_BSDF_LOBE));
         if (rr.pd > 0.0f) {
             int eligible = (depth > 0u || (tp.flags & TRACE_STORE_DIRECT)) &&

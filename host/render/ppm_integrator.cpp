@@ -70,7 +70,10 @@ void PpmIntegrator::prepare() {
     const bool light_vertex = ctx_.param_choice("light_vertex") == 1;
     if (light_vertex && ctx_.param_choice("structure") == 3)
         throw InputError("integrator", 0, "light_vertex=on needs a structure over the hit points, not brute_hitpoints");
-    eye_stage_.u32(light_vertex ? DIFFUSE_HIT_POINTS | DIFFUSE_EMISSION_BY_PHOTONS : DIFFUSE_HIT_POINTS);
+    // sppm samples rough surfaces afresh every pass (exact); ppm takes their smooth lobes
+    uint32_t eye_mode = light_vertex ? DIFFUSE_HIT_POINTS | DIFFUSE_EMISSION_BY_PHOTONS : DIFFUSE_HIT_POINTS;
+    if (stochastic_) eye_mode |= DIFFUSE_SAMPLE_ROUGH;
+    eye_stage_.u32(eye_mode);
     eye_stage_.u32(slots_);
     eye_stage_.warm_up();
 
@@ -126,6 +129,7 @@ void PpmIntegrator::prepare() {
     if (ctx_.param_choice("store") == 1) flags |= TRACE_STORE_ABSORBED;  // every_hit, absorbed
     if (ctx_.param_choice("photon_end") == 1) flags |= TRACE_RESHOOT;    // terminate, reshoot
     if (light_vertex) flags |= TRACE_LIGHT_VERTEX;
+    if (stochastic_) flags |= TRACE_SAMPLE_ROUGH;
     trace_params_ = make_trace_params(ctx_.gpu, emission_, photons_per_pass_, flags, s.seed, photon_depth, 0u);
     emitters_ = dev.upload_new(emission_.emitters.data(), emission_.emitters.size() * sizeof(PhotonEmitter));
     params_ = dev.upload_new(&trace_params_, sizeof trace_params_);

@@ -4,7 +4,7 @@
 namespace caustic {
 
 static const char* kFeatureNames[FEATURE_COUNT] = {"DIELECTRIC", "CONDUCTOR", "MIXTURE", "AREA_LIGHT", "DELTA_LIGHT",
-                                                   "ENV_LIGHT", "THINLENS", "ANALYTIC", "VERTEX_NORMALS"};
+                                                   "ENV_LIGHT", "THINLENS", "ANALYTIC", "VERTEX_NORMALS", "ROUGH"};
 
 uint32_t analyse_features(const Scene& scene) {
     uint32_t m = 0;
@@ -20,6 +20,9 @@ uint32_t analyse_features(const Scene& scene) {
         const auto& mat = scene.materials[i];
         switch (mat.type) {
         case SceneMaterial::Conductor: m |= FEATURE_CONDUCTOR; break;
+        // the rough ones are their smooth counterparts where an integrator treats them so
+        case SceneMaterial::RoughConductor: m |= FEATURE_CONDUCTOR | FEATURE_ROUGH; break;
+        case SceneMaterial::RoughDielectric: m |= FEATURE_DIELECTRIC | FEATURE_ROUGH; break;
         case SceneMaterial::Dielectric:
         case SceneMaterial::ThinDielectric: m |= FEATURE_DIELECTRIC; break;
         case SceneMaterial::Mixture:

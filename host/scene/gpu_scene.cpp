@@ -46,11 +46,14 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         mm.type = m.type == SceneMaterial::Diffuse ? MAT_DIFFUSE
                 : m.type == SceneMaterial::Conductor ? MAT_CONDUCTOR
                 : m.type == SceneMaterial::Dielectric ? MAT_DIELECTRIC
-                : m.type == SceneMaterial::ThinDielectric ? MAT_THINDIELECTRIC : MAT_MIXTURE;
+                : m.type == SceneMaterial::ThinDielectric ? MAT_THINDIELECTRIC
+                : m.type == SceneMaterial::RoughConductor ? MAT_ROUGHCONDUCTOR
+                : m.type == SceneMaterial::RoughDielectric ? MAT_ROUGHDIELECTRIC : MAT_MIXTURE;
         mm.twosided = m.twosided ? 1 : 0;
         mm.int_ior = m.int_ior;
         mm.ext_ior = m.ext_ior;
         mm.diffuse = v4(m.diffuse);
+        if (m.type == SceneMaterial::RoughConductor || m.type == SceneMaterial::RoughDielectric) mm.diffuse = {0, 0, 0, m.alpha};
         mm.specular = v4(m.specular);
         mm.transmit = v4(m.transmit);
         g.materials.push_back(mm);

@@ -13,10 +13,11 @@
 namespace caustic {
 
 struct SceneMaterial {
-    enum Type { Diffuse, Conductor, Dielectric, ThinDielectric, Mixture } type = Diffuse;
+    enum Type { Diffuse, Conductor, Dielectric, ThinDielectric, Mixture, RoughConductor, RoughDielectric } type = Diffuse;
     bool twosided = false;
     glm::vec3 diffuse{0.5f}, specular{1.0f}, transmit{1.0f};
     float int_ior = 1.5046f, ext_ior = 1.000277f;
+    float alpha = 0.1f;  // roughconductor, roughdielectric: GGX roughness (Mitsuba's alpha)
 };
 
 struct SceneShape {

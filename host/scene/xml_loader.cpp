@@ -337,6 +337,28 @@ private:
         return v;
     }
 
+    // roughconductor / roughdielectric: GGX only, isotropic; Mitsuba's default distribution is
+    // Beckmann, so a file that does not say which gets a warning
+    float get_roughness(const SourceFile& f, const pugi::xml_node& n, Props& p, const std::string& owner) {
+        Prop* d = find(p, "distribution");
+        std::string dist = get_string(f, p, "distribution", "ggx");
+        if (dist != "ggx") fail(f, d->node, owner + ": distribution '" + dist + "' is not supported (only ggx)");
+        if (!d) warn(f, n, owner + ": no 'distribution' given: caustic uses ggx (Mitsuba's default is beckmann)");
+        Prop* au = find(p, "alpha_u");
+        Prop* av = find(p, "alpha_v");
+        double alpha = get_float(f, p, "alpha", 0.1);
+        if (au || av) {
+            if (!au || !av) fail(f, (au ? au : av)->node, owner + ": give both alpha_u and alpha_v, or alpha");
+            double u = get_float(f, p, "alpha_u", alpha), v = get_float(f, p, "alpha_v", alpha);
+            if (u != v) fail(f, au->node, owner + ": anisotropic roughness (alpha_u != alpha_v) is not supported");
+            alpha = u;
+        }
+        get_bool(f, p, "sample_visible", true);  // caustic always samples the visible normals
+        Prop* q = find(p, "alpha");
+        if (!(alpha > 0.0 && alpha <= 1.0)) fail(f, q ? q->node : (au ? au->node : n), owner + ": alpha must lie in (0, 1] (got " + std::to_string(alpha) + ")");
+        return (float)alpha;
+    }
+
     glm::dmat4 get_transform(const SourceFile& f, Props& p, const std::string& name) {
         Prop* q = find(p, name);
         if (!q) return glm::dmat4(1.0);
@@ -462,7 +484,8 @@ private:
             }
             if (count != 1) fail(f, n, "twosided wraps exactly one bsdf");
             m = scene_.materials[inner];
-            if (m.type == SceneMaterial::Dielectric || m.type == SceneMaterial::ThinDielectric || m.type == SceneMaterial::Mixture)
+            if (m.type == SceneMaterial::Dielectric || m.type == SceneMaterial::ThinDielectric || m.type == SceneMaterial::Mixture ||
+                m.type == SceneMaterial::RoughDielectric)
                 fail(f, n, "twosided may not wrap a transmissive bsdf (dielectrics are two-sided by nature)");
             m.twosided = true;
             check_unused(f, p, owner);
@@ -473,16 +496,18 @@ private:
         if (type == "diffuse") {
             m.type = SceneMaterial::Diffuse;
             m.diffuse = get_reflectance(f, p, "reflectance", glm::vec3(0.5f));
-        } else if (type == "conductor") {
-            m.type = SceneMaterial::Conductor;
+        } else if (type == "conductor" || type == "roughconductor") {
+            m.type = type == "conductor" ? SceneMaterial::Conductor : SceneMaterial::RoughConductor;
+            if (m.type == SceneMaterial::RoughConductor) m.alpha = get_roughness(f, n, p, owner);
             std::string material = get_string(f, p, "material", "none");
             bool has_eta = find(p, "eta") != nullptr;
             if (has_eta && material != "none") fail(f, n, "conductor: give either 'eta' or a named 'material', not both");
             if (has_eta || find(p, "k")) fail(f, n, "conductor: only the perfect mirror (material=\"none\") is supported, not eta/k");
             if (material != "none") fail(f, n, "conductor: only material=\"none\" (a perfect mirror) is supported, not '" + material + "'");
             m.specular = get_reflectance(f, p, "specular_reflectance", glm::vec3(1.0f));
-        } else if (type == "dielectric" || type == "thindielectric") {
-            m.type = type == "dielectric" ? SceneMaterial::Dielectric : SceneMaterial::ThinDielectric;
+        } else if (type == "dielectric" || type == "thindielectric" || type == "roughdielectric") {
+            m.type = type == "dielectric" ? SceneMaterial::Dielectric : type == "thindielectric" ? SceneMaterial::ThinDielectric : SceneMaterial::RoughDielectric;
+            if (m.type == SceneMaterial::RoughDielectric) m.alpha = get_roughness(f, n, p, owner);
             m.int_ior = get_ior(f, p, "int_ior", 1.5046f);
             m.ext_ior = get_ior(f, p, "ext_ior", 1.000277f);
             m.specular = get_reflectance(f, p, "specular_reflectance", glm::vec3(1.0f));
@@ -498,7 +523,7 @@ private:
             for (int i = 0; i < 3; ++i)
                 if (sum[i] > 1.0f + 1e-6f) fail(f, n, "mixture: diffuse + reflect + transmit exceeds 1 (channel " + std::to_string(i) + ")");
         } else {
-            fail(f, n, "unknown bsdf type '" + type + "' (diffuse, conductor, dielectric, thindielectric, twosided, mixture)");
+            fail(f, n, "unknown bsdf type '" + type + "' (diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, twosided, mixture)");
         }
         check_unused(f, p, owner);
         scene_.materials.push_back(m);

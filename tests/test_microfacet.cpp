@@ -1,0 +1,235 @@
+// The GGX rough materials (cl/microfacet.h, cl/materials.h), as plain C++ through
+// host/common/prelude_cpp.h: chi-square tests of the visible-normal sampling against its density,
+// and of the sampled lobes (what the path tracer, sppm and the light tracer follow) against the
+// BSDF's evaluation (what the light tracer connects with), in radiance and importance modes.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+#include "common/prelude_cpp.h"
+#include "cl/features.h"
+#include "cl/math.h"
+#include "cl/types.h"
+#include "cl/rng.h"
+#include "cl/sampling.h"
+#include "cl/ray.h"
+#include "cl/intersect.h"
+#include "cl/surface.h"
+#include "cl/microfacet.h"
+#include "cl/materials.h"
+
+namespace {
+
+// The upper tail of a chi-square statistic with dof degrees of freedom (Wilson-Hilferty).
+double chi2_tail(double chi2, int dof) {
+    double k = dof;
+    double z = (std::pow(chi2 / k, 1.0 / 3.0) - (1.0 - 2.0 / (9.0 * k))) / std::sqrt(2.0 / (9.0 * k));
+    return 0.5 * std::erfc(z / std::sqrt(2.0));
+}
+
+float3 from_angles(double theta, double phi) {
+    return MAKE_FLOAT3((float)(std::sin(theta) * std::cos(phi)), (float)(std::sin(theta) * std::sin(phi)), (float)std::cos(theta));
+}
+
+Material rough(int type, float alpha) {
+    Material m{};
+    m.type = type;
+    m.int_ior = 1.5f;
+    m.ext_ior = 1.0f;
+    m.diffuse = MAKE_FLOAT4(0, 0, 0, alpha);
+    m.specular = MAKE_FLOAT4(1, 1, 1, 0);
+    m.transmit = MAKE_FLOAT4(1, 1, 1, 0);
+    return m;
+}
+
+}  // namespace
+
+TEST_CASE("GGX: visible normals are drawn with the density G1 max(0, v.m) D / v.z (chi-square)", "[unit]") {
+    // bins in t = tan^2 / (alpha^2 + tan^2), the CDF of D cos over theta (near-uniform bins at
+    // every roughness), and in phi; each bin's expectation by the midpoint rule on 64 x 8 points in theta and phi
+    const int nt = 16, np = 16, sub_t = 64, sub_p = 8, n = 400000;
+    for (float alpha : {0.05f, 0.3f, 0.8f})
+        for (double view : {0.0, 40.0, 80.0}) {
+            float3 v = from_angles(view * M_PI / 180.0, 0.3);
+            std::vector<double> observed(nt * np, 0.0), expected(nt * np, 0.0);
+            for (int i = 0; i < n; ++i) {
+                RngStream s = rng_stream(7, (uint32_t)i, 0);
+                float3 m = ggx_sample_visible(v, alpha, rng_uniform(s, 0), rng_uniform(s, 1));
+                REQUIRE(std::fabs(length(m) - 1.0f) < 1e-4f);
+                double tan2 = (1.0 - (double)m.z * m.z) / std::max((double)m.z * m.z, 1e-30);
+                double t = tan2 / ((double)alpha * alpha + tan2);
+                double phi = std::atan2((double)m.y, (double)m.x) + M_PI;
+                int a = std::min(nt - 1, (int)(t * nt)), b = std::min(np - 1, (int)(phi / (2 * M_PI) * np));
+                observed[a * np + b] += 1;
+            }
+            double total = 0;
+            for (int a = 0; a < nt; ++a)
+                for (int b = 0; b < np; ++b) {
+                    // the bin's theta range (t = 1 is theta = 90 degrees), integrated in theta
+                    auto theta_of = [&](double t) { return t >= 1 ? M_PI / 2 : std::atan(alpha * std::sqrt(t / (1 - t))); };
+                    double th0 = theta_of((double)a / nt), th1 = theta_of((double)(a + 1) / nt);
+                    double e = 0;
+                    for (int i = 0; i < sub_t; ++i)
+                        for (int j = 0; j < sub_p; ++j) {
+                            double theta = th0 + (th1 - th0) * (i + 0.5) / sub_t, phi = (b + (j + 0.5) / sub_p) / np * 2 * M_PI - M_PI;
+                            e += ggx_visible_pdf(v, from_angles(theta, phi), alpha) * std::sin(theta);
+                        }
+                    e *= (th1 - th0) / sub_t * (2 * M_PI / (np * sub_p));
+                    expected[a * np + b] = e * n;
+                    total += e;
+                }
+            INFO("alpha " << alpha << ", view " << view << " deg: the density integrates to " << total);
+            CHECK(total == Approx(1.0).epsilon(2e-3));
+            double chi2 = 0, pooled_o = 0, pooled_e = 0;
+            int dof = 0;
+            for (int k = 0; k < nt * np; ++k) {
+                if (expected[k] < 20) { pooled_o += observed[k]; pooled_e += expected[k]; continue; }
+                chi2 += (observed[k] - expected[k]) * (observed[k] - expected[k]) / expected[k];
+                ++dof;
+            }
+            if (pooled_e >= 20) { chi2 += (pooled_o - pooled_e) * (pooled_o - pooled_e) / pooled_e; ++dof; }
+            INFO("chi2 " << chi2 << " over " << dof << " bins");
+            CHECK(chi2_tail(chi2, dof - 1) > 1e-4);
+        }
+}
+
+TEST_CASE("rough conductor and dielectric: the sampled lobes carry what the BSDF evaluates to (chi-square)", "[unit]") {
+    // Per bin of directions over the sphere (cos theta x phi), the mean of (lobe weight / its
+    // choice probability) x [direction in the bin] against the integral of f |cos| over the bin,
+    // with the sample variance: sum of z^2 is chi-square. From outside and from inside the glass,
+    // in radiance mode (the path tracer, sppm's eye) and importance mode (photons, the light tracer).
+    const int nc = 24, np = 24, sub = 12, n = 300000;
+    struct Case { int type; float alpha; double view; int inside; int radiance; };
+    for (Case c : {Case{MAT_ROUGHCONDUCTOR, 0.3f, 30, 0, 1}, Case{MAT_ROUGHCONDUCTOR, 0.7f, 70, 0, 1},
+                   Case{MAT_ROUGHDIELECTRIC, 0.3f, 30, 0, 1}, Case{MAT_ROUGHDIELECTRIC, 0.5f, 60, 0, 0},
+                   Case{MAT_ROUGHDIELECTRIC, 0.4f, 20, 1, 1}, Case{MAT_ROUGHDIELECTRIC, 0.6f, 50, 1, 0}}) {
+        Material m = rough(c.type, c.alpha);
+        Surface s{};
+        s.ng = s.ns = MAKE_FLOAT3(0, 0, c.inside ? -1.0f : 1.0f);  // inside: the outward normal points away
+        float3 wo = from_angles(c.view * M_PI / 180.0, 1.1);
+        std::vector<double> sum(nc * np, 0.0), sum2(nc * np, 0.0), integral(nc * np, 0.0), hits(nc * np, 0.0);
+        for (int i = 0; i < n; ++i) {
+            RngStream r = rng_stream(11, (uint32_t)i, 0);
+            Scattering sc = material_scatter_sampled(m, s, wo, c.radiance, rng_uniform(r, 0), rng_uniform(r, 1));
+            float prob;
+            int lobe = choose_lobe(sc, rng_uniform(r, 2), &prob);
+            if (lobe < 0) continue;  // nothing left (the facet's reflection below the surface)
+            float3 d = sc.lobe[lobe].dir;
+            double w = sc.lobe[lobe].weight.x / prob;
+            int a = std::min(nc - 1, (int)((d.z + 1.0) * 0.5 * nc));
+            int b = std::min(np - 1, (int)((std::atan2((double)d.y, (double)d.x) + M_PI) / (2 * M_PI) * np));
+            sum[a * np + b] += w;
+            sum2[a * np + b] += w * w;
+            hits[a * np + b] += 1;
+        }
+        float3 n_wo = c.inside ? MAKE_FLOAT3(0, 0, 1) : MAKE_FLOAT3(0, 0, 1);  // wo is above z = 0 either way
+        double expected_total = 0, sampled_total = 0;
+        for (int a = 0; a < nc; ++a)
+            for (int b = 0; b < np; ++b) {
+                double e = 0;
+                for (int i = 0; i < sub; ++i)
+                    for (int j = 0; j < sub; ++j) {
+                        double z = -1.0 + 2.0 * (a + (i + 0.5) / sub) / nc, phi = (b + (j + 0.5) / sub) / np * 2 * M_PI - M_PI;
+                        double rxy = std::sqrt(std::max(0.0, 1 - z * z));
+                        float3 wi = MAKE_FLOAT3((float)(rxy * std::cos(phi)), (float)(rxy * std::sin(phi)), (float)z);
+                        e += material_eval_rough(m, n_wo, !c.inside, wo, wi, c.radiance).x;
+                    }
+                integral[a * np + b] = e * (2.0 / (nc * sub)) * (2 * M_PI / (np * sub));
+                expected_total += integral[a * np + b];
+                sampled_total += sum[a * np + b] / n;
+            }
+        // bins of fewer than 64 samples have no trustworthy sample variance: they are pooled
+        double chi2 = 0, pool_sum = 0, pool_sum2 = 0, pool_int = 0;
+        int dof = 0;
+        auto z2 = [&](double s1, double s2, double integ) {
+            double mean = s1 / n, var = (s2 / n - mean * mean) / n;
+            return (mean - integ) * (mean - integ) / (std::max(var, 1e-12) + 1e-4 * integ * integ);  // 1%: the quadrature
+        };
+        for (int k = 0; k < nc * np; ++k) {
+            if (hits[k] < 64) { pool_sum += sum[k]; pool_sum2 += sum2[k]; pool_int += integral[k]; continue; }
+            double z = z2(sum[k], sum2[k], integral[k]);
+            if (getenv("CHI2_DEBUG") && z > 9) printf("bin c%d p%d: %g hits, mean %g integral %g z2 %g\n", k / np, k % np, hits[k], sum[k] / n, integral[k], z);
+            chi2 += z;
+            ++dof;
+        }
+        chi2 += z2(pool_sum, pool_sum2, pool_int);
+        ++dof;
+        INFO((c.type == MAT_ROUGHCONDUCTOR ? "roughconductor" : "roughdielectric") << " alpha " << c.alpha << " view " << c.view
+             << (c.inside ? " inside" : " outside") << (c.radiance ? " radiance" : " importance") << ": albedo sampled "
+             << sampled_total << ", integrated " << expected_total << "; chi2 " << chi2 << " over " << dof << " bins");
+        CHECK(sampled_total == Approx(expected_total).epsilon(0.01));
+        if (!(c.inside && c.radiance)) CHECK(sampled_total <= 1.0 + 1e-3);  // radiance leaving glass gains eta^2
+        CHECK(chi2_tail(chi2, dof) > 1e-4);
+    }
+}
+
+// ---- rendering with them ---------------------------------------------------------------------
+
+#include "render/session.h"
+#include "scene/scene.h"
+#include "test_support.h"
+
+namespace {
+
+// The image's means over blocks of b x b pixels.
+std::vector<double> block_means(const caustic::Image& img, int b) {
+    int bw = img.width / b, bh = img.height / b;
+    std::vector<double> out((size_t)bw * bh, 0.0);
+    for (int y = 0; y < bh * b; ++y)
+        for (int x = 0; x < bw * b; ++x)
+            for (int c = 0; c < 3; ++c) out[(y / b) * bw + x / b] += img.rgb[3 * ((size_t)y * img.width + x) + c] / (3.0 * b * b);
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("rough Cornell box: path, ptracer and sppm agree; whitted and pm see the smooth counterparts", "[render]") {
+    using namespace caustic;
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-rough.xml");
+    auto settings = [](const char* algo, uint32_t spp, uint32_t seed) {
+        RenderSettings rs;
+        rs.algo = algo;
+        rs.width = 32;
+        rs.height = 32;
+        rs.spp = spp;
+        rs.passes = spp;
+        rs.seed = seed;
+        rs.max_depth = 8;
+        if (std::string(algo) == "sppm") rs.photons = 20000;
+        return rs;
+    };
+    Image path = render_image(test_device(), s, settings("path", 2048, 1)), path2 = render_image(test_device(), s, settings("path", 2048, 2));
+    Image pt = render_image(test_device(), s, settings("ptracer", 2048, 3)), sppm = render_image(test_device(), s, settings("sppm", 512, 4));
+    // 16 blocks of 8 x 8 pixels: each block's mean against the path tracer's, relative
+    std::vector<double> ref = block_means(path, 8);
+    auto worst = [&](const Image& img) {
+        std::vector<double> b = block_means(img, 8);
+        double w = 0;
+        for (size_t i = 0; i < b.size(); ++i) w = std::max(w, std::fabs(b[i] / ref[i] - 1.0));
+        return w;
+    };
+    double noise = worst(path2), w_pt = worst(pt), w_sppm = worst(sppm);
+    INFO("largest block difference from path: path (seed 2) " << noise << ", ptracer " << w_pt << ", sppm " << w_sppm
+                                                             << "; image means " << mean_value(path) << " / " << mean_value(pt) << " / "
+                                                             << mean_value(sppm));
+    CHECK(mean_value(pt) == Approx(mean_value(path)).epsilon(0.02));
+    CHECK(mean_value(sppm) == Approx(mean_value(path)).epsilon(0.02));
+    CHECK(w_pt < 0.06);
+    CHECK(w_sppm < 0.06);
+    // the smooth counterparts: the same scene with a mirror and glass renders the same image
+    Scene smooth = s;
+    for (auto& m : smooth.materials) {
+        if (m.type == SceneMaterial::RoughConductor) m.type = SceneMaterial::Conductor;
+        if (m.type == SceneMaterial::RoughDielectric) m.type = SceneMaterial::Dielectric;
+    }
+    for (const char* algo : {"whitted", "pm"}) {
+        RenderSettings rs = settings(algo, 4, 5);
+        rs.photons = 20000;
+        Image a = render_image(test_device(), s, rs), b = render_image(test_device(), smooth, rs);
+        double diff = 0;
+        for (size_t i = 0; i < a.rgb.size(); ++i) diff = std::max(diff, (double)std::fabs(a.rgb[i] - b.rgb[i]));
+        INFO(algo << ": largest pixel difference, rough against smooth " << diff);
+        CHECK(diff < 1e-5);
+    }
+}
