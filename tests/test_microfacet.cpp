@@ -18,15 +18,11 @@
 #include "cl/surface.h"
 #include "cl/microfacet.h"
 #include "cl/materials.h"
+#include "render/session.h"
+#include "scene/scene.h"
+#include "test_support.h"
 
 namespace {
-
-// The upper tail of a chi-square statistic with dof degrees of freedom (Wilson-Hilferty).
-double chi2_tail(double chi2, int dof) {
-    double k = dof;
-    double z = (std::pow(chi2 / k, 1.0 / 3.0) - (1.0 - 2.0 / (9.0 * k))) / std::sqrt(2.0 / (9.0 * k));
-    return 0.5 * std::erfc(z / std::sqrt(2.0));
-}
 
 float3 from_angles(double theta, double phi) {
     return MAKE_FLOAT3((float)(std::sin(theta) * std::cos(phi)), (float)(std::sin(theta) * std::sin(phi)), (float)std::cos(theta));
@@ -90,7 +86,7 @@ TEST_CASE("GGX: visible normals are drawn with the density G1 max(0, v.m) D / v.
             }
             if (pooled_e >= 20) { chi2 += (pooled_o - pooled_e) * (pooled_o - pooled_e) / pooled_e; ++dof; }
             INFO("chi2 " << chi2 << " over " << dof << " bins");
-            CHECK(chi2_tail(chi2, dof - 1) > 1e-4);
+            CHECK(chi2_p_value(chi2, dof - 1) > 1e-4);
         }
 }
 
@@ -160,15 +156,11 @@ TEST_CASE("rough conductor and dielectric: the sampled lobes carry what the BSDF
              << sampled_total << ", integrated " << expected_total << "; chi2 " << chi2 << " over " << dof << " bins");
         CHECK(sampled_total == Approx(expected_total).epsilon(0.01));
         if (!(c.inside && c.radiance)) CHECK(sampled_total <= 1.0 + 1e-3);  // radiance leaving glass gains eta^2
-        CHECK(chi2_tail(chi2, dof) > 1e-4);
+        CHECK(chi2_p_value(chi2, dof) > 1e-4);
     }
 }
 
 // ---- rendering with them ---------------------------------------------------------------------
-
-#include "render/session.h"
-#include "scene/scene.h"
-#include "test_support.h"
 
 namespace {
 

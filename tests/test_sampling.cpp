@@ -14,12 +14,6 @@ using namespace caustic;
 
 namespace {
 
-double chi2_p_value(double chi2, int dof) {
-    double k = dof;
-    double z = (std::pow(chi2 / k, 1.0 / 3.0) - (1.0 - 2.0 / (9.0 * k))) / std::sqrt(2.0 / (9.0 * k));
-    return 0.5 * std::erfc(z / std::sqrt(2.0));
-}
-
 double chi2(const std::vector<double>& observed, const std::vector<double>& expected) {
     double c = 0;
     for (size_t i = 0; i < observed.size(); ++i) c += (observed[i] - expected[i]) * (observed[i] - expected[i]) / expected[i];

@@ -229,3 +229,9 @@ OnePointResult ppm_one_hit_point(caustic::Device& device, uint64_t photons, uint
     r.emitted = (double)ppm.progress().photons;
     return r;
 }
+
+double chi2_p_value(double chi2, int dof) {
+    double k = dof;
+    double z = (std::pow(chi2 / k, 1.0 / 3.0) - (1.0 - 2.0 / (9.0 * k))) / std::sqrt(2.0 / (9.0 * k));
+    return 0.5 * std::erfc(z / std::sqrt(2.0));
+}

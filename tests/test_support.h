@@ -56,3 +56,7 @@ struct OnePointResult {
     double seconds = 0;       // the passes, device finished
 };
 OnePointResult ppm_one_hit_point(caustic::Device& device, uint64_t photons, uint32_t per_pass, bool aggregate);
+
+// The upper tail of a chi-square statistic with dof degrees of freedom (Wilson-Hilferty's normal
+// approximation: good to a few percent of the p-value down to 1e-6, which is what a test needs).
+double chi2_p_value(double chi2, int dof);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/prelude_cpp.h"
+#include "test_support.h"
 #include "render/metrics.h"
 #include "app/image_fit.h"
 #include "app/overlay_text.h"
@@ -19,17 +20,6 @@
 #include "cl/surface.h"
 #include "cl/microfacet.h"
 #include "cl/materials.h"
-
-namespace {
-
-// Pearson chi-square statistic's upper tail for dof degrees of freedom (Wilson-Hilferty).
-double chi2_p_value(double chi2, int dof) {
-    double k = dof;
-    double z = (std::pow(chi2 / k, 1.0 / 3.0) - (1.0 - 2.0 / (9.0 * k))) / std::sqrt(2.0 / (9.0 * k));
-    return 0.5 * std::erfc(z / std::sqrt(2.0));
-}
-
-}  // namespace
 
 TEST_CASE("rng: uniform in [0,1), chi-square over 64 bins", "[unit]") {
     const int bins = 64, n = 200000;
