@@ -40,9 +40,9 @@ for step in $steps; do
     done ;;
   memory)
     run timeout 60 "$b/caustic" render scenes/cornell-spheres.xml --algo ppm --backend cuda --width 512 --height 512 \
-      --photons 10000000 --passes 1 -o "$r/mem-1e7.png" --quiet
+      --photons 10000000 --passes 1 -o /tmp/mem-1e7.png --quiet
     run timeout 400 "$b/caustic" render scenes/cornell-spheres.xml --algo ppm --backend cuda --width 512 --height 512 \
-      --photons 10000000 --passes 1000 --time 300 -o "$r/mem-1e10.png" --quiet ;;
+      --photons 10000000 --passes 1000 --time ${MEMORY_TIME:-300} -o /tmp/mem-1e10.png --quiet ;;
   sppmref)
     for seed in 1 2; do
       run timeout 200 "$b/caustic" render scenes/glass-bunny.xml --algo sppm --backend cuda --width 512 --height 512 \
@@ -54,7 +54,7 @@ for step in $steps; do
       ref=$refdir/$S-512-s1.exr
       [ $S = glass-bunny ] && ref=$r/glass-bunny-512-s1.exr
       run timeout 300 "$b/caustic" bench convergence scenes/$S.xml --backend cuda --algos $algos --time ${CONV_TIME:-6} \
-        --reference "$ref" --seed 7 --save-images --out "$r/conv-$S-512"
+        --reference "$ref" --seed 7 ${SAVE_IMAGES---save-images} --out "$r/conv-$S-512"
     done ;;
   esac
 done
