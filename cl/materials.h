@@ -250,6 +250,45 @@ CS_INLINE float3 material_eval_rough(Material m, float3 n, int front, float3 wi,
     float scale = radiance_mode ? 1.0f / (eta * eta) : 1.0f;
     return f3(m.transmit) * fabs(scale * (1.0f - F) * D * G * eta * eta * ci * co / (i.z * denom * denom));
 }
+
+/* The density (solid angle) with which material_scatter_sampled and choose_lobe send the viewer's
+   wo to wi (arguments as material_eval_rough's): the visible normal h that maps wo to wi, the
+   Jacobian of that map, and the choice of h's reflection or refraction lobe in proportion to
+   their weights at h. The path tracer's multiple importance sampling reads it. */
+CS_INLINE float material_pdf_rough(Material m, float3 n, int front, float3 wo, float3 wi, int radiance_mode) {
+    float alpha = m.diffuse.w;
+    float3 o = to_local_frame(wo, n), i = to_local_frame(wi, n);
+    if (o.z <= 0.0f || i.z == 0.0f) return 0.0f;
+    if (m.type == MAT_ROUGHCONDUCTOR) {
+        if (i.z <= 0.0f || !(front || m.twosided)) return 0.0f;
+        float3 h = normalize(o + i);
+        float co = dot(o, h);
+        return co > 0.0f ? ggx_visible_pdf(o, h, alpha) / (4.0f * co) : 0.0f;
+    }
+    if (m.type != MAT_ROUGHDIELECTRIC) return 0.0f;
+    int reflect = i.z > 0.0f;
+    float eta = front ? m.int_ior / m.ext_ior : m.ext_ior / m.int_ior;
+    float3 h = normalize(reflect ? o + i : o + i * eta);
+    if (h.z < 0.0f) h = -h;
+    float co = dot(o, h), ci = dot(i, h);
+    if (co <= 0.0f || ci * i.z <= 0.0f) return 0.0f;
+    float cos_t;
+    float F = fresnel_dielectric(co, eta, &cos_t);
+    /* both lobes' weights about h, as material_scatter_u gives them */
+    float3 wr = reflect_dir(o, h);
+    float pr = wr.z > 0.0f ? f3_luminance(f3(m.specular)) * F * ggx_g1(wr, h, alpha) : 0.0f, pt = 0.0f;
+    if (F < 1.0f) {
+        float3 wt = refract_dir(o, h, eta, cos_t);
+        float scale = radiance_mode ? 1.0f / (eta * eta) : 1.0f;
+        pt = wt.z < 0.0f ? f3_luminance(f3(m.transmit)) * (1.0f - F) * ggx_g1(wt, h, alpha) * scale : 0.0f;
+    }
+    float total = pr + pt;
+    if (!(total > 0.0f)) return 0.0f;
+    float pm = ggx_visible_pdf(o, h, alpha);
+    if (reflect) return pm * (pr / total) / (4.0f * co);
+    float denom = co + eta * ci;
+    return pm * (pt / total) * eta * eta * fabs(ci) / (denom * denom);
+}
 #endif
 
 /* The lobe choice of the path tracer and the photon tracer's Russian roulette: in proportion to

@@ -209,6 +209,20 @@ TEST_CASE("rough Cornell box: path, ptracer and sppm agree; whitted and pm see t
     CHECK(mean_value(sppm) == Approx(mean_value(path)).epsilon(0.02));
     CHECK(w_pt < 0.06);
     CHECK(w_sppm < 0.06);
+    // a point light instead of the lamp: only light sampling finds it at the rough surfaces (the
+    // path tracer's rough_direct_light), the light tracer connects through the evaluation
+    Scene spot = s;
+    for (auto& sh : spot.shapes) sh.emitter = false;
+    add_point_light(spot, {0.0, 0.8, 0.2}, glm::vec3(2.0f));
+    Image pl_path = render_image(test_device(), spot, settings("path", 2048, 6)),
+          pl_path2 = render_image(test_device(), spot, settings("path", 2048, 7)),
+          pl_pt = render_image(test_device(), spot, settings("ptracer", 2048, 8));
+    ref = block_means(pl_path, 8);
+    double pl_noise = worst(pl_path2), pl_w = worst(pl_pt);
+    INFO("point light: largest block difference from path: path (seed 7) " << pl_noise << ", ptracer " << pl_w << "; means "
+                                                                            << mean_value(pl_path) << " / " << mean_value(pl_pt));
+    CHECK(mean_value(pl_pt) == Approx(mean_value(pl_path)).epsilon(0.02));
+    CHECK(pl_w < 0.06);
     // the smooth counterparts: the same scene with a mirror and glass renders the same image
     Scene smooth = s;
     for (auto& m : smooth.materials) {

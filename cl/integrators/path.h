@@ -53,6 +53,46 @@ CS_INLINE int path_next_phase(int phase, int diffuse) {
 /* max_depth < 0: unlimited; rr_depth: the first depth at which Russian roulette may stop a path.
    nan_period > 0 (tests only): every sample whose stream key is a multiple of it gets a NaN
    throughput, which the caller must discard and count. */
+#if CS_FEATURE_ROUGH
+/* Light sampling at a rough surface (n the shading normal on the viewer's side wo, front that
+   side's being the outside): one area light, weighted against the BSDF's own sampling by the power
+   heuristic, and every delta light (which only light sampling can find). */
+CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Material m, float3 n, int front, float3 wo,
+                                    RngStream rs, int b, uint32_t *rays) {
+    float3 L = f3s(0.0f);
+#if CS_FEATURE_AREA_LIGHT
+    if (info.num_area_lights > 0) {
+        int li = sample_cdf(sr.light_cdf, info.num_area_lights, rng_bounce(rs, b, DIM_LIGHT_SELECT));
+        float prob = light_pick_prob(sr.light_cdf, li);
+        LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, li, s.p, rng_bounce(rs, b, DIM_LIGHT_U),
+                                      rng_bounce(rs, b, DIM_LIGHT_V));
+        /* the shading and geometric normals must agree about the light's side */
+        if (ls.valid && prob > 0.0f && dot(ls.wi, n) * dot(ls.wi, s.ng) * dot(n, s.ng) > 0.0f) {
+            float3 fc = material_eval_rough(m, n, front, wo, ls.wi, 1);
+            if (!f3_is_black(fc)) {
+                ++*rays;
+                if (light_visible(sr, s, ls)) {
+                    float w = power_heuristic(prob * ls.pdf, material_pdf_rough(m, n, front, wo, ls.wi, 1));
+                    L += fc * ls.value * (w / prob);
+                }
+            }
+        }
+    }
+#endif
+#if CS_FEATURE_DELTA_LIGHT
+    for (int j = info.num_area_lights; j < info.num_lights; ++j) {
+        LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, j, s.p, 0.0f, 0.0f);
+        if (!ls.valid || dot(ls.wi, n) * dot(ls.wi, s.ng) * dot(n, s.ng) <= 0.0f) continue;
+        float3 fc = material_eval_rough(m, n, front, wo, ls.wi, 1);
+        if (f3_is_black(fc)) continue;
+        ++*rays;
+        if (light_visible(sr, s, ls)) L += fc * ls.value;
+    }
+#endif
+    return L;
+}
+#endif
+
 CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream rs, uint32_t *rays,
                                int max_depth, int rr_depth, uint32_t nan_period) {
     float3 L = f3s(0.0f), beta = f3s(1.0f);
@@ -86,9 +126,16 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
         if (max_depth >= 0 && depth >= max_depth) break;
         int b = depth - 1;
         Material m = sr.materials[sh.material];
-        /* a rough surface's lobes about a sampled visible normal (no light sampling there: its
-           sampled lobe finds the lights, counted in full like a specular one's) */
+        /* a rough surface's lobes about a sampled visible normal; its lights sampled too, each
+           kind of sample weighted against the other (rough_direct_light, and prev_pdf below) */
         Scattering sc = material_scatter_sampled(m, s, wo, 1, rng_bounce(rs, b, DIM_MICROFACET_U), rng_bounce(rs, b, DIM_MICROFACET_V));
+        int rough = 0;
+        (void)rough;
+#if CS_FEATURE_ROUGH
+        rough = m.type == MAT_ROUGHCONDUCTOR || m.type == MAT_ROUGHDIELECTRIC;
+        if (rough && COMPONENT_ON(path_nee_class(phase)))
+            L += beta * rough_direct_light(sr, info, s, m, sc.n, dot(wo, s.ng) > 0.0f, wo, rs, b, rays);
+#endif
         float pd = f3_luminance(sc.diffuse);
         float total = pd;
         for (int i = 0; i < sc.count; ++i) total += f3_luminance(sc.lobe[i].weight);
@@ -132,6 +179,13 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
             beta *= sc.lobe[lobe].weight * (1.0f / lobe_prob);
             eta2 *= sc.lobe[lobe].eta2;
             specular = 1;
+#if CS_FEATURE_ROUGH
+            if (rough) {
+                /* a lobe of a rough surface: the light it finds is weighed against light sampling */
+                prev_pdf = material_pdf_rough(m, sc.n, dot(wo, s.ng) > 0.0f, wo, wi, 1);
+                specular = !(prev_pdf > 0.0f);
+            }
+#endif
             phase = path_next_phase(phase, 0);
         }
         if (nan_period > 0u && depth == 1 && rs.key % nan_period == 0u) beta *= cs_as_float(0x7fc00000u);

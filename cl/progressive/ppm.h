@@ -74,13 +74,15 @@ CS_KERNEL ppm_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *po
 
 /* Photon paths [item_offset, item_offset + item_count) of one pass, deposited at the hit
    points, through the work-group's slots where `aggregate` (ppm_deposit.h). totals[0] gets the
-   rays traced, totals[1] the paths emitted again (TRACE_RESHOOT): 64-bit, a render may pass 4e9. */
+   rays traced, totals[1] the paths emitted again (TRACE_RESHOOT): 64-bit, a render may pass 4e9.
+   The pass index is an argument, not a field uploaded with the parameters: an upload waits for
+   the queue, and a pass must not wait for the host. */
 CS_KERNEL ppm_photons(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_GLOBAL const PhotonTraceParams *params,
                       CS_GLOBAL const uint4 *h_pos, CS_GLOBAL const uint32_t *h_index, CS_GLOBAL const uint32_t *h_cells,
                       CS_GLOBAL const uint32_t *h_counters, CS_GLOBAL const KdNode *h_kd, CS_GLOBAL const PhotonMapInfo *h_info,
                       CS_GLOBAL const HitPoint *points, CS_GLOBAL const float *radius2, CS_GLOBAL uint64_t *acc,
                       CS_GLOBAL uint64_t *totals, uint32_t lookup, uint32_t per_pixel, uint32_t pixels, uint32_t aggregate,
-                      STAGE_RANGE) {
+                      uint32_t pass, STAGE_RANGE) {
     CS_SHARED uint32_t wg_key[PPM_WG_SLOTS];
     CS_SHARED uint64_t wg_acc[4u * PPM_WG_SLOTS];
     STAGE_ITEM_ALL(path, active);
@@ -94,6 +96,7 @@ CS_KERNEL ppm_photons(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
         cs_barrier();
     }
     PhotonTraceParams tp = *params;
+    tp.pass = pass;
     if (active && path < tp.num_paths) {
         PhotonSink sink;
         sink.kind = PHOTON_SINK_HIT_POINTS;

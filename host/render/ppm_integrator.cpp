@@ -208,6 +208,7 @@ void PpmIntegrator::bind_photons() {
     photons_.u32(stochastic_ ? 1u : 0u);                        // a statistic per pixel (sppm)
     photons_.u32((uint32_t)((size_t)ctx_.settings.width * ctx_.settings.height));
     photons_.u32(ctx_.param_choice("aggregate") == 0 ? 1u : 0u);
+    photons_pass_slot_ = photons_.u32((uint32_t)passes_);  // each pass its own photons
 }
 
 // The update over the statistics (sppm), or over the hit points' records, whose radii it keeps
@@ -328,10 +329,7 @@ bool PpmIntegrator::photon_chunk() {
         next_path_ = photons_per_pass_;
         return true;
     }
-    if (next_path_ == 0) {
-        trace_params_.pass = (uint32_t)passes_;  // each pass its own photons
-        ctx_.device.upload(*params_, &trace_params_, sizeof trace_params_);
-    }
+    if (next_path_ == 0) photons_.set_u32(photons_pass_slot_, (uint32_t)passes_);  // an argument: no upload, no wait
     uint32_t n = std::min(paths_per_launch_, photons_per_pass_ - next_path_);
     photons_.launch(n, next_path_);
     next_path_ += n;

@@ -63,7 +63,7 @@ private:
         params_, totals_;
     Stage eye_stage_, init_, photons_, update_;
     mutable Stage resolve_;
-    int resolve_passes_slot_ = 0, resolve_eye_slot_ = 0, eye_sample_slot_ = 0, init_max_r_slot_ = 0;
+    int resolve_passes_slot_ = 0, resolve_eye_slot_ = 0, eye_sample_slot_ = 0, init_max_r_slot_ = 0, photons_pass_slot_ = 0;
     float max_r_ = 0;
     Pass setup_, pass_;
     bool set_up_ = false;
