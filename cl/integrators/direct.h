@@ -33,6 +33,16 @@ CS_INLINE float3 add_delta_lights(SceneRefs sr, SceneInfo info, Surface s, float
     return acc;
 }
 
+#if CS_FEATURE_AREA_LIGHT
+/* Light sampling at p: one area light chosen by power (*prob the choice's probability) and a
+   point on it, with bounce b's dimensions. */
+CS_INLINE LightSample sample_one_area_light(SceneRefs sr, SceneInfo info, float3 p, RngStream rs, int b, float *prob) {
+    int i = sample_cdf(sr.light_cdf, info.num_area_lights, rng_bounce(rs, b, DIM_LIGHT_SELECT));
+    *prob = light_pick_prob(sr.light_cdf, i);
+    return sample_light(sr.lights, sr.prims, sr.shapes, i, p, rng_bounce(rs, b, DIM_LIGHT_U), rng_bounce(rs, b, DIM_LIGHT_V));
+}
+#endif
+
 /* Returns the estimate of the integral of Li cos(theta) over the hemisphere about n. */
 CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, float3 n, RngStream rs, int bounce,
                                    uint32_t *rays) {
@@ -40,11 +50,8 @@ CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, floa
     float side = dot(n, s.ng) >= 0.0f ? 1.0f : -1.0f; /* geometric side the light must be on */
 #if CS_FEATURE_AREA_LIGHT
     if (info.num_area_lights > 0) {
-        float u = rng_bounce(rs, bounce, DIM_LIGHT_SELECT);
-        int i = sample_cdf(sr.light_cdf, info.num_area_lights, u);
-        float prob = light_pick_prob(sr.light_cdf, i);
-        LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, i, s.p,
-                                      rng_bounce(rs, bounce, DIM_LIGHT_U), rng_bounce(rs, bounce, DIM_LIGHT_V));
+        float prob;
+        LightSample ls = sample_one_area_light(sr, info, s.p, rs, bounce, &prob);
         float c = dot(n, ls.wi);
         if (ls.valid && prob > 0.0f && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f && (++*rays, light_visible(sr, s, ls)))
             sum += ls.value * (c / prob);

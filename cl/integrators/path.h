@@ -62,10 +62,8 @@ CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Mat
     float3 L = f3s(0.0f);
 #if CS_FEATURE_AREA_LIGHT
     if (info.num_area_lights > 0) {
-        int li = sample_cdf(sr.light_cdf, info.num_area_lights, rng_bounce(rs, b, DIM_LIGHT_SELECT));
-        float prob = light_pick_prob(sr.light_cdf, li);
-        LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, li, s.p, rng_bounce(rs, b, DIM_LIGHT_U),
-                                      rng_bounce(rs, b, DIM_LIGHT_V));
+        float prob;
+        LightSample ls = sample_one_area_light(sr, info, s.p, rs, b, &prob);
         /* the shading and geometric normals must agree about the light's side */
         if (ls.valid && prob > 0.0f && dot(ls.wi, n) * dot(ls.wi, s.ng) * dot(n, s.ng) > 0.0f) {
             float3 fc = material_eval_rough(m, n, front, wo, ls.wi, 1);
@@ -146,10 +144,8 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
             float3 f = sc.diffuse * CS_INV_PI;
 #if CS_FEATURE_AREA_LIGHT
             if (info.num_area_lights > 0) {
-                int li = sample_cdf(sr.light_cdf, info.num_area_lights, rng_bounce(rs, b, DIM_LIGHT_SELECT));
-                float prob = light_pick_prob(sr.light_cdf, li);
-                LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, li, s.p, rng_bounce(rs, b, DIM_LIGHT_U),
-                                              rng_bounce(rs, b, DIM_LIGHT_V));
+                float prob;
+                LightSample ls = sample_one_area_light(sr, info, s.p, rs, b, &prob);
                 float c = dot(sc.n, ls.wi);
                 if (ls.valid && prob > 0.0f && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f) {
                     ++*rays;
