@@ -343,3 +343,27 @@ TEST_CASE("ppm and sppm: light_vertex=on estimates an area light's radiance from
             CHECK(sum / n == Approx(1.0).epsilon(std::string(lv) == "on" ? 0.01 : 1e-6));
         }
 }
+
+TEST_CASE("sppm: depth of field converges to the path tracer's (a thin lens on cornell-box)", "[ppm]") {
+    // the eye pass's new lens sample every pass is what lets sppm blur; ppm's one sample cannot
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    s.camera.thin_lens = true;
+    s.camera.aperture_radius = 0.15;
+    s.camera.focus_distance = 2.5;  // the tall box sharp, the front of the small one and the walls blurred
+    RenderSettings path = ppm_settings(32, 1, 0, 2);
+    path.algo = "path";
+    path.spp = 1024;
+    RenderSettings sppm = ppm_settings(32, 256, 20000, 3);
+    sppm.algo = "sppm";
+    Image ref = render_image(test_device(), s, path), img = render_image(test_device(), s, sppm);
+    RefError e = reference_error(img, ref);
+    INFO("sppm with a thin lens against path: mean ratio " << e.mean_ratio << ", relMSE " << e.relmse);
+    CHECK(e.mean_ratio == Approx(1.0).epsilon(0.02));
+    CHECK(e.relmse < 0.01);
+    // the control: the same sppm through a pinhole is far from the blurred reference
+    Scene pinhole = s;
+    pinhole.camera.thin_lens = false;
+    RefError sharp = reference_error(render_image(test_device(), pinhole, sppm), ref);
+    INFO("sppm through a pinhole against the thin lens's path: relMSE " << sharp.relmse);
+    CHECK(sharp.relmse > 3 * e.relmse);
+}
