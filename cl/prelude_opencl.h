@@ -29,6 +29,7 @@ typedef long int64_t;
 #define cs_fmul_rn(a, b) ((a) * (b))
 #define cs_atomic_add_u32(p, v) atomic_add((volatile __global uint *)(p), (v))
 #define cs_atomic_inc_u32(p) atomic_inc((volatile __global uint *)(p))
+#define cs_atomic_max_u32(p, v) atomic_max((volatile __global uint *)(p), (v))
 /* 64-bit integer atomics (fixed-point sums): PoCL and NVIDIA both offer the extension */
 #pragma OPENCL EXTENSION cl_khr_int64_base_atomics : enable
 #define cs_atomic_add_u64(p, v) atom_add((volatile __global ulong *)(p), (ulong)(v))

@@ -28,6 +28,7 @@ typedef unsigned int uint;
 #define cs_fmul_rn(a, b) __fmul_rn((a), (b))
 #define cs_atomic_add_u32(p, v) atomicAdd((p), (v))
 #define cs_atomic_inc_u32(p) atomicAdd((p), 1u)
+#define cs_atomic_max_u32(p, v) atomicMax((unsigned int *)(p), (v))
 #define cs_atomic_add_u64(p, v) atomicAdd((unsigned long long *)(p), (unsigned long long)(v))
 #define CS_SHARED __shared__
 #define CS_LOCAL

@@ -37,14 +37,17 @@ RenderSettings ppm_settings(int size, uint32_t passes, uint64_t photons, uint32_
 }
 
 // One pass of photons traced, not folded: the per-pass sums of every statistic.
-std::vector<uint64_t> one_pass_sums(const Scene& s, const char* algo, const char* structure, const char* aggregate = "on") {
-    RenderSettings rs = ppm_settings(24, 1, 20000);
+// After `before` whole passes (the radii shrunk, the lookups bounded by the pass's largest).
+std::vector<uint64_t> one_pass_sums(const Scene& s, const char* algo, const char* structure, const char* aggregate = "on",
+                                    uint32_t before = 0) {
+    RenderSettings rs = ppm_settings(24, before + 1, 20000);
     rs.algo = algo;
     rs.params["structure"] = structure;
     rs.params["aggregate"] = aggregate;
     RenderSession session(test_device(), s, rs, "");
     session.prepare();
     auto& ppm = dynamic_cast<PpmIntegrator&>(session.integrator());
+    while (ppm.progress().passes < before) ppm.iterate();
     ppm.trace_pass_only();
     return ppm.pass_sums();
 }
@@ -64,12 +67,15 @@ struct Model {
 }  // namespace
 
 TEST_CASE("ppm and sppm: the grid, the hash grid and the KD-tree give the per-pass sums of brute force, photon for photon", "[ppm]") {
-    // brute force without the work-group's sums (aggregate=off) is the reference
+    // brute force without the work-group's sums (aggregate=off) is the reference; the first pass,
+    // and the sixth (after five have shrunk the radii: the lookups narrowed to the largest)
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
-    for (const char* algo : {"ppm", "sppm"}) {
-    std::vector<uint64_t> grid = one_pass_sums(s, algo, "grid"), hash = one_pass_sums(s, algo, "hashgrid"),
-                          kd = one_pass_sums(s, algo, "kdtree"), brute = one_pass_sums(s, algo, "brute_photons", "off"),
-                          aggregated = one_pass_sums(s, algo, "brute_photons");
+    for (const char* algo : {"ppm", "sppm"})
+    for (uint32_t before : {0u, 5u}) {
+    std::vector<uint64_t> grid = one_pass_sums(s, algo, "grid", "on", before), hash = one_pass_sums(s, algo, "hashgrid", "on", before),
+                          kd = one_pass_sums(s, algo, "kdtree", "on", before),
+                          brute = one_pass_sums(s, algo, "brute_photons", "off", before),
+                          aggregated = one_pass_sums(s, algo, "brute_photons", "on", before);
     REQUIRE(grid.size() == brute.size());
     REQUIRE(hash.size() == brute.size());
     REQUIRE(kd.size() == brute.size());
@@ -81,7 +87,7 @@ TEST_CASE("ppm and sppm: the grid, the hash grid and the KD-tree give the per-pa
             differ += (grid[i + c] != brute[i + c]) + (hash[i + c] != brute[i + c]) + (kd[i + c] != brute[i + c]) +
                       (aggregated[i + c] != brute[i + c]);
     }
-    INFO(algo << ": " << photons << " photon deposits by brute force, " << differ << " sums differ");
+    INFO(algo << ", pass " << before + 1 << ": " << photons << " photon deposits by brute force, " << differ << " sums differ");
     CHECK(photons > 1000);
     CHECK(differ == 0);  // fixed-point sums: exact in any order
     }

@@ -50,8 +50,8 @@ CS_INLINE PpmStat ppm_start(float r) {
    (position; index and packed normal). Items: pixels. */
 CS_KERNEL ppm_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count,
                    uint32_t slots, float initial_radius, float footprint, CS_GLOBAL PpmStat *stats, CS_GLOBAL float *radius2,
-                   CS_GLOBAL uint64_t *acc, CS_GLOBAL float4 *grid_points, CS_GLOBAL uint2 *grid_payload,
-                   CS_GLOBAL uint32_t *grid_counters, STAGE_RANGE) {
+                   CS_GLOBAL uint64_t *acc, CS_GLOBAL uint32_t *bound, CS_GLOBAL float4 *grid_points,
+                   CS_GLOBAL uint2 *grid_payload, CS_GLOBAL uint32_t *grid_counters, STAGE_RANGE) {
     STAGE_ITEM(id);
     SceneInfo sc = *info;
     uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
@@ -68,6 +68,7 @@ CS_KERNEL ppm_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *po
         float r = ppm_initial_radius(sc, hit_point_position(h), initial_radius, footprint);
         stats[idx] = ppm_start(r);
         radius2[idx] = r * r;
+        atomic_max_positive_f32(bound, r * r);
         ppm_grid_add(grid_points, grid_payload, grid_counters, h, idx, r * r);
     }
 }
@@ -81,8 +82,8 @@ CS_KERNEL ppm_photons(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
                       CS_GLOBAL const uint4 *h_pos, CS_GLOBAL const uint32_t *h_index, CS_GLOBAL const uint32_t *h_cells,
                       CS_GLOBAL const uint32_t *h_counters, CS_GLOBAL const KdNode *h_kd, CS_GLOBAL const PhotonMapInfo *h_info,
                       CS_GLOBAL const HitPoint *points, CS_GLOBAL const float *radius2, CS_GLOBAL uint64_t *acc,
-                      CS_GLOBAL uint64_t *totals, uint32_t lookup, uint32_t per_pixel, uint32_t pixels, uint32_t aggregate,
-                      uint32_t pass, STAGE_RANGE) {
+                      CS_GLOBAL uint64_t *totals, CS_GLOBAL const uint32_t *bound, uint32_t lookup, uint32_t per_pixel,
+                      uint32_t pixels, uint32_t aggregate, uint32_t pass, STAGE_RANGE) {
     CS_SHARED uint32_t wg_key[PPM_WG_SLOTS];
     CS_SHARED uint64_t wg_acc[4u * PPM_WG_SLOTS];
     STAGE_ITEM_ALL(path, active);
@@ -108,6 +109,7 @@ CS_KERNEL ppm_photons(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
         sink.ppm.points = points;
         sink.ppm.radius2 = radius2;
         sink.ppm.acc = acc;
+        sink.ppm.max_r2 = cs_as_float(bound[0]);
         sink.ppm.wg_key = wg_key;
         sink.ppm.wg_acc = wg_acc;
         sink.ppm.lookup = lookup;
@@ -150,21 +152,26 @@ CS_INLINE float ppm_update_one(CS_GLOBAL PpmStat *stats, CS_GLOBAL uint64_t *acc
     return (float)st.r2;
 }
 
-/* sppm: items are the statistics (pixels); their hit points' records are new every pass. */
-CS_KERNEL ppm_update(CS_GLOBAL PpmStat *stats, CS_GLOBAL uint64_t *acc, CS_GLOBAL float *radius2, float alpha, float min_r2,
-                     STAGE_RANGE) {
+/* sppm: items are the statistics (pixels); their hit points' records are new every pass. bound
+   (cleared before) gets the largest squared radius after the update, for the next pass's
+   lookups. */
+CS_KERNEL ppm_update(CS_GLOBAL PpmStat *stats, CS_GLOBAL uint64_t *acc, CS_GLOBAL float *radius2, CS_GLOBAL uint32_t *bound,
+                     float alpha, float min_r2, STAGE_RANGE) {
     STAGE_ITEM(idx);
     ppm_update_one(stats, acc, radius2, idx, alpha, min_r2);
+    atomic_max_positive_f32(bound, radius2[idx]);
 }
 
 /* ppm: items are the hit points' records (built once), each its own statistic; the record's
    radius follows the statistic's. */
 CS_KERNEL ppm_update_records(CS_GLOBAL uint4 *h_pos, CS_GLOBAL const uint32_t *h_index, CS_GLOBAL const uint32_t *h_counters,
                              uint32_t capacity, CS_GLOBAL PpmStat *stats, CS_GLOBAL uint64_t *acc, CS_GLOBAL float *radius2,
-                             float alpha, float min_r2, STAGE_RANGE) {
+                             CS_GLOBAL uint32_t *bound, float alpha, float min_r2, STAGE_RANGE) {
     STAGE_ITEM(j);
     if (j >= point_count(h_counters, capacity)) return;
-    float r2 = ppm_update_one(stats, acc, radius2, h_index[j], alpha, min_r2);
+    uint32_t idx = h_index[j];
+    float r2 = ppm_update_one(stats, acc, radius2, idx, alpha, min_r2);
+    atomic_max_positive_f32(bound, r2 < 0.0f ? radius2[idx] : r2);
     if (r2 < 0.0f) return;
     uint4 rec = h_pos[j];
     rec.w = (rec.w & 0xffffu) | (ppm_record_radius_bits(r2) << 16);
@@ -245,7 +252,7 @@ CS_KERNEL ppm_gather_photons(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const fl
    unsorted arrays. Items: pixels. */
 CS_KERNEL sppm_pass_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count,
                          CS_GLOBAL const float4 *eye, CS_GLOBAL float4 *eye_sum, float initial_radius, float footprint, float max_r,
-                         CS_GLOBAL PpmStat *stats, CS_GLOBAL float *radius2, CS_GLOBAL float4 *grid_points,
+                         CS_GLOBAL PpmStat *stats, CS_GLOBAL float *radius2, CS_GLOBAL uint32_t *bound, CS_GLOBAL float4 *grid_points,
                          CS_GLOBAL uint2 *grid_payload, CS_GLOBAL uint32_t *grid_counters, STAGE_RANGE) {
     STAGE_ITEM(id);
     SceneInfo sc = *info;
@@ -261,6 +268,7 @@ CS_KERNEL sppm_pass_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoi
             if (max_r > 0.0f) r = f_min(r, max_r);
             stats[id] = ppm_start(r);
             radius2[id] = r * r;
+            atomic_max_positive_f32(bound, r * r);
         }
         ppm_grid_add(grid_points, grid_payload, grid_counters, h, idx, radius2[id]);
     }

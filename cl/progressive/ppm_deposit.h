@@ -5,8 +5,11 @@
    points are found on the photon-map grid built over them (one implementation, two uses): each
    grid record is a hit point's position with its normal packed where a photon's direction
    would be, and its index (slot * pixels + pixel) where a photon's flux would be. The grid's
-   cells are at least as large as the largest radius, so the 27 cells around a photon hold every
-   hit point that can take it; `brute` visits all of them instead (the reference). */
+   cells are at least as large as the largest first radius, so the 27 cells around a photon hold
+   every hit point that can take it; as the radii shrink, the largest radius of the pass (max_r2,
+   found by the update on the device) narrows that to the cells the photon's ball reaches, the
+   hash grid's 8 likewise, and bounds the KD-tree's descent. `brute` visits every hit point (the
+   reference). */
 #ifndef CS_PPM_DEPOSIT_H
 #define CS_PPM_DEPOSIT_H
 
@@ -36,6 +39,7 @@ typedef struct {
     CS_GLOBAL uint64_t *acc;          /* per statistic: photons, then flux r, g, b (FIXED_SCALE) */
     CS_LOCAL uint32_t *wg_key;        /* the work-group's slots: the statistic, or PPM_WG_FREE */
     CS_LOCAL uint64_t *wg_acc;        /* and its sums, 4 a slot (as acc) */
+    float max_r2;                     /* the largest squared radius of any statistic this pass */
     uint32_t lookup;                  /* PPM_LOOKUP_* */
     uint32_t aggregate;               /* 1: through the work-group's slots */
     /* ppm: a statistic per hit point (W applied when the pixel is resolved); sppm (per_pixel): a
@@ -93,7 +97,7 @@ CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux, int emit
     }
     if (g.flags & MAP_KDTREE) {
         /* the KD-tree over the hit points: every leaf whose box may lie within the largest
-           radius (max_radius2) of x */
+           radius (max_r2) of x */
         uint32_t stack[KD_STACK];
         int top = 0;
         uint32_t node = 0u;
@@ -102,7 +106,7 @@ CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux, int emit
             while (nd.axis != KD_LEAF) {
                 float delta = f3_get(x, (int)nd.axis) - nd.split;
                 uint32_t near_child = delta < 0.0f ? nd.a : nd.b, far_child = delta < 0.0f ? nd.b : nd.a;
-                if (delta * delta < g.max_radius2 && top < KD_STACK) stack[top++] = far_child;
+                if (delta * delta < r.max_r2 && top < KD_STACK) stack[top++] = far_child;
                 nd = r.hits.kd_nodes[near_child];
             }
             for (uint32_t j = nd.a; j < nd.b; ++j) ppm_take(r, j, x, wi, flux, emitted);
@@ -111,15 +115,18 @@ CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux, int emit
         }
         return;
     }
+    /* the cells the ball of the largest radius around x reaches, per axis (a hit point within it
+       is in one of them: its cell is the floor of its own coordinate, at most rr cells away) */
+    float rr = sqrt(r.max_r2) * g.inv_cell * 1.0001f;
+    float fx = (x.x - g.lo.x) * g.inv_cell, fy = (x.y - g.lo.y) * g.inv_cell, fz = (x.z - g.lo.z) * g.inv_cell;
+    int x0 = (int)floor(fx - rr), x1 = (int)floor(fx + rr), y0 = (int)floor(fy - rr), y1 = (int)floor(fy + rr);
+    int z0 = (int)floor(fz - rr), z1 = (int)floor(fz + rr);
     if (g.flags & MAP_HASHGRID) {
-        /* cells of at least twice the largest radius: the 8 cells the ball can reach; a bucket
-           may hold other cells' hit points (skipped), each hit point is seen once */
-        float fx = (x.x - g.lo.x) * g.inv_cell, fy = (x.y - g.lo.y) * g.inv_cell, fz = (x.z - g.lo.z) * g.inv_cell;
-        int bx = (int)floor(fx - 0.5f), by = (int)floor(fy - 0.5f), bz = (int)floor(fz - 0.5f);
-        for (int dz = 0; dz < 2; ++dz)
-            for (int dy = 0; dy < 2; ++dy)
-                for (int dx = 0; dx < 2; ++dx) {
-                    int hx = bx + dx, hy = by + dy, hz = bz + dz;
+        /* cells of at least twice the largest radius: 8 at most; a bucket may hold other cells'
+           hit points (skipped), each hit point is seen once */
+        for (int hz = z0; hz <= z1; ++hz)
+            for (int hy = y0; hy <= y1; ++hy)
+                for (int hx = x0; hx <= x1; ++hx) {
                     uint32_t b = hash_bucket(g, hx, hy, hz);
                     uint32_t end = r.hits.cell_start[b + 1u];
                     for (uint32_t j = r.hits.cell_start[b]; j < end; ++j) {
@@ -132,14 +139,14 @@ CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux, int emit
                 }
         return;
     }
-    int cx = grid_axis_cell(x.x, g.lo.x, g.inv_cell, g.dim_x);
-    int cy = grid_axis_cell(x.y, g.lo.y, g.inv_cell, g.dim_y);
-    int cz = grid_axis_cell(x.z, g.lo.z, g.inv_cell, g.dim_z);
-    for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-                int ax = cx + dx, ay = cy + dy, az = cz + dz;
-                if (ax < 0 || ay < 0 || az < 0 || ax >= (int)g.dim_x || ay >= (int)g.dim_y || az >= (int)g.dim_z) continue;
+    /* the grid clamps points outside it into its edge cells: clamping the range the same way
+       keeps every such hit point in it */
+    x0 = i_max(0, i_min(x0, (int)g.dim_x - 1)); x1 = i_max(0, i_min(x1, (int)g.dim_x - 1));
+    y0 = i_max(0, i_min(y0, (int)g.dim_y - 1)); y1 = i_max(0, i_min(y1, (int)g.dim_y - 1));
+    z0 = i_max(0, i_min(z0, (int)g.dim_z - 1)); z1 = i_max(0, i_min(z1, (int)g.dim_z - 1));
+    for (int az = z0; az <= z1; ++az)
+        for (int ay = y0; ay <= y1; ++ay)
+            for (int ax = x0; ax <= x1; ++ax) {
                 uint32_t c = grid_cell_index(g, ax, ay, az);
                 uint32_t end = r.hits.cell_start[c + 1u];
                 for (uint32_t j = r.hits.cell_start[c]; j < end; ++j) ppm_take(r, j, x, wi, flux, emitted);

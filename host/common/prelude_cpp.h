@@ -30,6 +30,7 @@ inline float cs_fmul_rn(float a, float b) { volatile float p = a * b; return p; 
 // host code calls the kernels' helpers from one thread: plain read-modify-write
 inline uint32_t cs_atomic_add_u32(uint32_t* p, uint32_t v) { uint32_t o = *p; *p = o + v; return o; }
 inline uint32_t cs_atomic_inc_u32(uint32_t* p) { return cs_atomic_add_u32(p, 1u); }
+inline uint32_t cs_atomic_max_u32(uint32_t* p, uint32_t v) { uint32_t o = *p; if (v > o) *p = v; return o; }
 inline void cs_atomic_add_u64(uint64_t* p, uint64_t v) { *p += v; }
 #define CS_HAS_FP64 1
 

@@ -50,6 +50,7 @@ void PpmIntegrator::prepare() {
     radius2_ = dev.alloc(nstat * sizeof(float));
     acc_ = dev.alloc(nstat * 4 * sizeof(uint64_t));
     totals_ = dev.alloc(2 * sizeof(uint64_t));
+    bound_ = dev.alloc(sizeof(uint32_t));
 
     // the statistics are doubles: a device without them cannot run ppm
     try {
@@ -108,6 +109,7 @@ void PpmIntegrator::prepare() {
         init_.buffer(*stats_);
         init_.buffer(*radius2_);
         init_.buffer(*acc_);
+        init_.buffer(*bound_);
     } else {
         init_ = Stage(prog, "sppm_pass_init");
         init_.buffer(ctx_.dscene.info());
@@ -120,6 +122,7 @@ void PpmIntegrator::prepare() {
         init_max_r_slot_ = init_.f32(0.0f);  // set once the grid's cells are
         init_.buffer(*stats_);
         init_.buffer(*radius2_);
+        init_.buffer(*bound_);
     }
     grid_->bind_points(init_);
     init_.warm_up();
@@ -204,6 +207,7 @@ void PpmIntegrator::bind_photons() {
     photons_.buffer(*radius2_);
     photons_.buffer(*acc_);
     photons_.buffer(*totals_);
+    photons_.buffer(*bound_);
     photons_.u32(ctx_.param_choice("structure") == 1 ? 1u : 0u);  // PPM_LOOKUP_BRUTE, else the (hash) grid
     photons_.u32(stochastic_ ? 1u : 0u);                        // a statistic per pixel (sppm)
     photons_.u32((uint32_t)((size_t)ctx_.settings.width * ctx_.settings.height));
@@ -219,6 +223,7 @@ void PpmIntegrator::bind_update() {
     update_.buffer(*stats_);
     update_.buffer(*acc_);
     update_.buffer(*radius2_);
+    update_.buffer(*bound_);
     update_.f32(alpha_);
     update_.f32(min_r2_);
 }
@@ -271,6 +276,7 @@ void PpmIntegrator::reset(ResetScope) {
     pass_.rewind();
     ctx_.device.fill_zero(*rays_);
     ctx_.device.fill_zero(*totals_);
+    ctx_.device.fill_zero(*bound_);
     ctx_.device.fill_zero(*dropped_);
 }
 
@@ -337,6 +343,7 @@ bool PpmIntegrator::photon_chunk() {
 }
 
 void PpmIntegrator::update() {
+    ctx_.device.fill_zero(*bound_);  // the update finds the new largest radius
     update_.launch(stochastic_ ? statistic_count() : (size_t)hit_point_count_);
     next_path_ = 0;
     ++passes_;

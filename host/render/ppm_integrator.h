@@ -60,7 +60,8 @@ private:
     Pass pass_map_build_;
     Stage gather_;
     std::unique_ptr<Buffer> hit_points_, point_count_, dropped_, eye_, eye_sum_, rays_, stats_, radius2_, acc_, out_, emitters_,
-        params_, totals_;
+        params_, totals_,
+        bound_;  // the largest squared radius of any statistic (float bits), found on the device each pass
     Stage eye_stage_, init_, photons_, update_;
     mutable Stage resolve_;
     int resolve_passes_slot_ = 0, resolve_eye_slot_ = 0, eye_sample_slot_ = 0, init_max_r_slot_ = 0, photons_pass_slot_ = 0;
