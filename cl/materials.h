@@ -63,16 +63,15 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
         return sc;
     }
 #if CS_FEATURE_ROUGH
-    /* the visible microfacet normal, where it is asked for (mf: the facet the lobes are about) */
-    float3 mf = n;
+    /* the visible microfacet normal, where it is asked for: the lobes are worked out in the
+       frame (t, b, n), wo as wl and the facet as ml, and turned back to world once each */
     float alpha = m.diffuse.w;
     int sampled = rough && (m.type == MAT_ROUGHCONDUCTOR || m.type == MAT_ROUGHDIELECTRIC);
+    float3 t = n, b = n, wl = n, ml = n;
     if (sampled) {
-        float3 t, b;
         make_basis(n, &t, &b);
-        float3 wl = MAKE_FLOAT3(dot(wo, t), dot(wo, b), f_max(dot(wo, n), 1e-6f));
-        float3 ml = ggx_sample_visible(normalize(wl), alpha, u1, u2);
-        mf = t * ml.x + b * ml.y + n * ml.z;
+        wl = normalize(MAKE_FLOAT3(dot(wo, t), dot(wo, b), f_max(dot(wo, n), 1e-6f)));
+        ml = ggx_sample_visible(wl, alpha, u1, u2);
     }
 #else
     (void)rough; (void)u1; (void)u2;
@@ -82,9 +81,9 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
     if (m.type == MAT_ROUGHCONDUCTOR && sampled) {
         /* F = 1 (material "none"), the sample's weight G1(wi) (separable Smith, visible normals) */
         if (front || twosided) {
-            float3 wi = reflect_dir(wo, mf);
-            float g = dot(wi, n) > 0.0f ? ggx_g1(to_local_frame(wi, n), to_local_frame(mf, n), alpha) : 0.0f;
-            sc.lobe[0].dir = wi;
+            float3 rl = reflect_dir(wl, ml);
+            float g = rl.z > 0.0f ? ggx_g1(rl, ml, alpha) : 0.0f;
+            sc.lobe[0].dir = t * rl.x + b * rl.y + n * rl.z;
             sc.lobe[0].weight = f3(m.specular) * g;
             sc.lobe[0].transmit = 0;
             sc.lobe[0].eta2 = 1.0f;
@@ -108,24 +107,22 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
     if (m.type == MAT_ROUGHDIELECTRIC && sampled) {
         /* Fresnel on the microfacet; each lobe valid on its own side of the surface, weighted by
            G1 of its direction (Walter et al. 2007 with visible-normal sampling) */
-        float cos_i = f_min(dot(wo, mf), 1.0f);
+        float cos_i = f_min(dot(wl, ml), 1.0f);
         float eta = front ? m.int_ior / m.ext_ior : m.ext_ior / m.int_ior;
         float cos_t;
         float F = cos_i > 0.0f ? fresnel_dielectric(cos_i, eta, &cos_t) : 1.0f;
-        float3 ml = to_local_frame(mf, n);
-        float3 wr = reflect_dir(wo, mf);
-        float gr = dot(wr, n) > 0.0f ? ggx_g1(to_local_frame(wr, n), ml, alpha) : 0.0f;
-        sc.lobe[0].dir = wr;
+        float3 rl = reflect_dir(wl, ml);
+        float gr = rl.z > 0.0f ? ggx_g1(rl, ml, alpha) : 0.0f;
+        sc.lobe[0].dir = t * rl.x + b * rl.y + n * rl.z;
         sc.lobe[0].weight = f3(m.specular) * (F * gr);
         sc.lobe[0].transmit = 0;
         sc.lobe[0].eta2 = 1.0f;
         sc.count = 1;
         if (F < 1.0f) {
-            float3 wt = refract_dir(wo, mf, eta, cos_t);
-            float3 wtl = to_local_frame(wt, n);
-            float gt = wtl.z < 0.0f ? ggx_g1(wtl, ml, alpha) : 0.0f;
+            float3 tl = refract_dir(wl, ml, eta, cos_t);
+            float gt = tl.z < 0.0f ? ggx_g1(tl, ml, alpha) : 0.0f;
             float scale = radiance_mode ? 1.0f / (eta * eta) : 1.0f;
-            sc.lobe[1].dir = wt;
+            sc.lobe[1].dir = t * tl.x + b * tl.y + n * tl.z;
             sc.lobe[1].weight = f3(m.transmit) * ((1.0f - F) * gt * scale);
             sc.lobe[1].transmit = 1;
             sc.lobe[1].eta2 = 1.0f / scale;
@@ -223,17 +220,24 @@ CS_INLINE Scattering material_scatter_sampled(Material m, Surface s, float3 wo, 
 /* A rough material's BSDF times |cos| of wo, for light arriving from wi and leaving towards wo
    (both away from the surface; n the shading normal on the side of wi, front whether that side is
    the outside): Mitsuba 3's roughconductor and roughdielectric evaluation. radiance_mode scales
-   refraction by (eta_i / eta_t)^2 as material_scatter does. The light tracer's connections to
-   the camera read it (importance: radiance_mode 0). */
-CS_INLINE float3 material_eval_rough(Material m, float3 n, int front, float3 wi, float3 wo, int radiance_mode) {
+   refraction by (eta_i / eta_t)^2 as material_scatter does. And in *pdf the density (solid
+   angle) with which material_scatter_sampled and choose_lobe, given the viewer wo := wi, draw the
+   direction wo: the visible normal h that maps one to the other, the Jacobian of that map, and
+   the choice of h's reflection or refraction lobe in proportion to their weights at h. The light
+   tracer's camera connections read the value (importance: radiance_mode 0), the path tracer's
+   light sampling both (multiple importance sampling). */
+CS_INLINE float3 material_eval_pdf_rough(Material m, float3 n, int front, float3 wi, float3 wo, int radiance_mode, float *pdf) {
+    *pdf = 0.0f;
     float alpha = m.diffuse.w;
     float3 i = to_local_frame(wi, n), o = to_local_frame(wo, n);
     if (i.z <= 0.0f || o.z == 0.0f) return f3s(0.0f);
     if (m.type == MAT_ROUGHCONDUCTOR) {
         if (o.z <= 0.0f || !(front || m.twosided)) return f3s(0.0f);
         float3 h = normalize(i + o);
-        float g = ggx_g1(i, h, alpha) * ggx_g1(o, h, alpha);
-        return f3(m.specular) * (ggx_d(h, alpha) * g / (4.0f * i.z));
+        float D = ggx_d(h, alpha), gi = ggx_g1(i, h, alpha);
+        float ci = dot(i, h);
+        if (ci > 0.0f) *pdf = gi * ci * D / i.z / (4.0f * ci);
+        return f3(m.specular) * (D * gi * ggx_g1(o, h, alpha) / (4.0f * i.z));
     }
     if (m.type != MAT_ROUGHDIELECTRIC) return f3s(0.0f);
     int reflect = o.z > 0.0f;
@@ -244,50 +248,32 @@ CS_INLINE float3 material_eval_rough(Material m, float3 n, int front, float3 wi,
     if (ci * i.z <= 0.0f || co * o.z <= 0.0f) return f3s(0.0f);
     float cos_t;
     float F = fresnel_dielectric(ci, eta, &cos_t);
-    float D = ggx_d(h, alpha), G = ggx_g1(i, h, alpha) * ggx_g1(o, h, alpha);
-    if (reflect) return f3(m.specular) * (F * D * G / (4.0f * i.z));
-    float denom = ci + eta * co;
+    float D = ggx_d(h, alpha), gi = ggx_g1(i, h, alpha), G = gi * ggx_g1(o, h, alpha);
     float scale = radiance_mode ? 1.0f / (eta * eta) : 1.0f;
+    /* both lobes' choice weights about h, as material_scatter_u gives them */
+    float3 rl = reflect_dir(i, h);
+    float pr = rl.z > 0.0f ? f3_luminance(f3(m.specular)) * F * ggx_g1(rl, h, alpha) : 0.0f, pt = 0.0f;
+    if (F < 1.0f) {
+        float3 tl = refract_dir(i, h, eta, cos_t);
+        pt = tl.z < 0.0f ? f3_luminance(f3(m.transmit)) * (1.0f - F) * ggx_g1(tl, h, alpha) * scale : 0.0f;
+    }
+    float visible = gi * ci * D / i.z, total = pr + pt;
+    if (reflect) {
+        if (total > 0.0f) *pdf = visible * (pr / total) / (4.0f * ci);
+        return f3(m.specular) * (F * D * G / (4.0f * i.z));
+    }
+    float denom = ci + eta * co;
+    if (total > 0.0f) *pdf = visible * (pt / total) * eta * eta * fabs(co) / (denom * denom);
     return f3(m.transmit) * fabs(scale * (1.0f - F) * D * G * eta * eta * ci * co / (i.z * denom * denom));
 }
-
-/* The density (solid angle) with which material_scatter_sampled and choose_lobe send the viewer's
-   wo to wi (arguments as material_eval_rough's): the visible normal h that maps wo to wi, the
-   Jacobian of that map, and the choice of h's reflection or refraction lobe in proportion to
-   their weights at h. The path tracer's multiple importance sampling reads it. */
-CS_INLINE float material_pdf_rough(Material m, float3 n, int front, float3 wo, float3 wi, int radiance_mode) {
-    float alpha = m.diffuse.w;
-    float3 o = to_local_frame(wo, n), i = to_local_frame(wi, n);
-    if (o.z <= 0.0f || i.z == 0.0f) return 0.0f;
-    if (m.type == MAT_ROUGHCONDUCTOR) {
-        if (i.z <= 0.0f || !(front || m.twosided)) return 0.0f;
-        float3 h = normalize(o + i);
-        float co = dot(o, h);
-        return co > 0.0f ? ggx_visible_pdf(o, h, alpha) / (4.0f * co) : 0.0f;
-    }
-    if (m.type != MAT_ROUGHDIELECTRIC) return 0.0f;
-    int reflect = i.z > 0.0f;
-    float eta = front ? m.int_ior / m.ext_ior : m.ext_ior / m.int_ior;
-    float3 h = normalize(reflect ? o + i : o + i * eta);
-    if (h.z < 0.0f) h = -h;
-    float co = dot(o, h), ci = dot(i, h);
-    if (co <= 0.0f || ci * i.z <= 0.0f) return 0.0f;
-    float cos_t;
-    float F = fresnel_dielectric(co, eta, &cos_t);
-    /* both lobes' weights about h, as material_scatter_u gives them */
-    float3 wr = reflect_dir(o, h);
-    float pr = wr.z > 0.0f ? f3_luminance(f3(m.specular)) * F * ggx_g1(wr, h, alpha) : 0.0f, pt = 0.0f;
-    if (F < 1.0f) {
-        float3 wt = refract_dir(o, h, eta, cos_t);
-        float scale = radiance_mode ? 1.0f / (eta * eta) : 1.0f;
-        pt = wt.z < 0.0f ? f3_luminance(f3(m.transmit)) * (1.0f - F) * ggx_g1(wt, h, alpha) * scale : 0.0f;
-    }
-    float total = pr + pt;
-    if (!(total > 0.0f)) return 0.0f;
-    float pm = ggx_visible_pdf(o, h, alpha);
-    if (reflect) return pm * (pr / total) / (4.0f * co);
-    float denom = co + eta * ci;
-    return pm * (pt / total) * eta * eta * fabs(ci) / (denom * denom);
+CS_INLINE float3 material_eval_rough(Material m, float3 n, int front, float3 wi, float3 wo, int radiance_mode) {
+    float pdf;
+    return material_eval_pdf_rough(m, n, front, wi, wo, radiance_mode, &pdf);
+}
+CS_INLINE float material_pdf_rough(Material m, float3 n, int front, float3 wi, float3 wo, int radiance_mode) {
+    float pdf;
+    material_eval_pdf_rough(m, n, front, wi, wo, radiance_mode, &pdf);
+    return pdf;
 }
 #endif
 

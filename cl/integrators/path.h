@@ -66,11 +66,12 @@ CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Mat
         LightSample ls = sample_one_area_light(sr, info, s.p, rs, b, &prob);
         /* the shading and geometric normals must agree about the light's side */
         if (ls.valid && prob > 0.0f && dot(ls.wi, n) * dot(ls.wi, s.ng) * dot(n, s.ng) > 0.0f) {
-            float3 fc = material_eval_rough(m, n, front, wo, ls.wi, 1);
+            float bsdf_pdf;
+            float3 fc = material_eval_pdf_rough(m, n, front, wo, ls.wi, 1, &bsdf_pdf);
             if (!f3_is_black(fc)) {
                 ++*rays;
                 if (light_visible(sr, s, ls)) {
-                    float w = power_heuristic(prob * ls.pdf, material_pdf_rough(m, n, front, wo, ls.wi, 1));
+                    float w = power_heuristic(prob * ls.pdf, bsdf_pdf);
                     L += fc * ls.value * (w / prob);
                 }
             }

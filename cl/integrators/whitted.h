@@ -72,8 +72,8 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
         /* DIFFUSE_SAMPLE_ROUGH (sppm's eye pass): a rough surface's lobes about a visible normal
            drawn for this branch; otherwise its smooth counterpart's */
         Scattering sc = (diffuse_mode & DIFFUSE_SAMPLE_ROUGH)
-                            ? material_scatter_sampled(m, s, wo, 1, rng_uniform(brs, DIM_BOUNCE_BASE + DIM_MICROFACET_U),
-                                                       rng_uniform(brs, DIM_BOUNCE_BASE + DIM_MICROFACET_V))
+                            ? material_scatter_sampled(m, s, wo, 1, rng_bounce(brs, 0, DIM_MICROFACET_U),
+                                                       rng_bounce(brs, 0, DIM_MICROFACET_V))
                             : material_scatter(m, s, wo, 1);
         if (emits && !((diffuse_mode & DIFFUSE_EMISSION_BY_PHOTONS) && !f3_is_black(sc.diffuse)))
             L += e.throughput * f3(sh.radiance);

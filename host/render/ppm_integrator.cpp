@@ -141,8 +141,15 @@ void PpmIntegrator::prepare() {
     const SceneInfo& si = ctx_.gpu.info;
     double diag = std::sqrt(std::pow(si.bounds_max.x - si.bounds_min.x, 2.0) + std::pow(si.bounds_max.y - si.bounds_min.y, 2.0) +
                             std::pow(si.bounds_max.z - si.bounds_min.z, 2.0));
-    min_r2_ = (float)std::pow(1e-6 * diag, 2.0);  // the radius floor: a millionth of the scene
-    bind_update();
+    // the update over the statistics (sppm), or over the hit points' records, whose radii it keeps
+    // (ppm); its stage was made above, where a device without doubles is refused
+    if (!stochastic_) grid_->bind_records(update_);
+    update_.buffer(*stats_);
+    update_.buffer(*acc_);
+    update_.buffer(*radius2_);
+    update_.buffer(*bound_);
+    update_.f32(alpha_);
+    update_.f32((float)std::pow(1e-6 * diag, 2.0));  // the radius floor: a millionth of the scene
     update_.warm_up();
 
     if (!stochastic_) {
@@ -215,19 +222,6 @@ void PpmIntegrator::bind_photons() {
     photons_pass_slot_ = photons_.u32((uint32_t)passes_);  // each pass its own photons
 }
 
-// The update over the statistics (sppm), or over the hit points' records, whose radii it keeps
-// (ppm: the grid's buffers, bound anew with them).
-void PpmIntegrator::bind_update() {
-    update_ = Stage(*program_, stochastic_ ? "ppm_update" : "ppm_update_records");
-    if (!stochastic_) grid_->bind_records(update_);
-    update_.buffer(*stats_);
-    update_.buffer(*acc_);
-    update_.buffer(*radius2_);
-    update_.buffer(*bound_);
-    update_.f32(alpha_);
-    update_.f32(min_r2_);
-}
-
 uint64_t PpmIntegrator::reshot_paths() const {
     uint64_t t[2] = {0, 0};
     ctx_.device.download(*totals_, t, sizeof t);
@@ -263,8 +257,7 @@ void PpmIntegrator::fit_grid() {
         max_r_ = grid_->info().lo.w;  // the cell side: no radius may exceed it
     }
     if (stochastic_) init_.set_f32(init_max_r_slot_, max_r_);
-    bind_photons();  // the grid's buffers are new
-    bind_update();
+    bind_photons();  // the grid's cell buffers are new (the update reads only its records: unchanged)
 }
 
 void PpmIntegrator::reset(ResetScope) {

@@ -45,7 +45,6 @@ private:
     void fit_grid();
     void build_structure();
     void bind_photons();
-    void bind_update();
     uint64_t reshot_paths() const;
     size_t statistic_count() const;
     bool photon_chunk();
@@ -70,7 +69,7 @@ private:
     bool set_up_ = false;
     uint32_t slots_ = 4, photons_per_pass_ = 0, next_path_ = 0, paths_per_launch_ = 0;
     uint64_t passes_ = 0, hit_point_count_ = 0;
-    float alpha_ = 0.7f, min_r2_ = 0;
+    float alpha_ = 0.7f;
     mutable double mean_radius_ = 0;
     mutable uint64_t rays_read_ = 0;
     mutable uint64_t mean_radius_pass_ = ~0ull;
