@@ -142,13 +142,16 @@ CS_INLINE void knn_scan(PhotonMapRefs pm, Knn *q, float3 x, float3 n, uint32_t b
     }
 }
 
+/* Distance from x to the slab of cells number c along one axis (0 inside it). */
+CS_INLINE float slab_distance(float x, float lo, float cell, int c) {
+    float a = lo + (float)c * cell;
+    return f_max(f_max(a - x, x - (a + cell)), 0.0f);
+}
+
 /* Squared distance from x to cell (cx, cy, cz)'s box. */
 CS_INLINE float cell_distance2(PhotonMapInfo g, float3 x, int cx, int cy, int cz) {
     float c = g.lo.w;
-    float3 lo = MAKE_FLOAT3(g.lo.x + (float)cx * c, g.lo.y + (float)cy * c, g.lo.z + (float)cz * c);
-    float dx = f_max(f_max(lo.x - x.x, x.x - (lo.x + c)), 0.0f);
-    float dy = f_max(f_max(lo.y - x.y, x.y - (lo.y + c)), 0.0f);
-    float dz = f_max(f_max(lo.z - x.z, x.z - (lo.z + c)), 0.0f);
+    float dx = slab_distance(x.x, g.lo.x, c, cx), dy = slab_distance(x.y, g.lo.y, c, cy), dz = slab_distance(x.z, g.lo.z, c, cz);
     return dx * dx + dy * dy + dz * dz;
 }
 
@@ -185,18 +188,39 @@ CS_INLINE void knn_grid(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
     PhotonMapInfo g = pm.info;
     GridRings gr = grid_rings(g, x);
     int cx = gr.cx, cy = gr.cy, cz = gr.cz, rmax = gr.rmax;
-    float inner = gr.inner;
+    float inner = gr.inner, c = g.lo.w;
     int block = (g.flags & MAP_EXPAND_BLOCK) != 0u;
     for (int r = 0; r <= rmax; ++r) {
         if (block) knn_restart(q); /* the cube is searched again from scratch */
-        for (int dz = -r; dz <= r; ++dz)
-            for (int dy = -r; dy <= r; ++dy)
-                for (int dx = -r; dx <= r; ++dx) {
-                    int ring = i_max(abs(dx), i_max(abs(dy), abs(dz)));
-                    if (!block && ring != r) continue;
-                    knn_cell(pm, q, x, n, cx + dx, cy + dy, cz + dz);
+        /* ring r's cells, in the order z, y, x; a row of cells along x is skipped whole when its
+           y and z distances alone reach the bound (every cell in it would be), and cells outside
+           the grid are never visited. Inside the ring's faces in y and z a row has only its two
+           end cells on the ring. */
+        int z0 = i_max(cz - r, 0), z1 = i_min(cz + r, (int)g.dim_z - 1);
+        int y0 = i_max(cy - r, 0), y1 = i_min(cy + r, (int)g.dim_y - 1);
+        for (int z = z0; z <= z1; ++z) {
+            float hz = slab_distance(x.z, g.lo.z, c, z);
+            if (hz * hz >= knn_bound(q)) continue;
+            for (int y = y0; y <= y1; ++y) {
+                float hy = slab_distance(x.y, g.lo.y, c, y);
+                if (hy * hy + hz * hz >= knn_bound(q)) continue;
+                if (block || abs(z - cz) == r || abs(y - cy) == r) {
+                    /* the row's cells within the bound lie next to each other, and so do their
+                       photons: one scan from the first to the last */
+                    float rest = knn_bound(q) - (hy * hy + hz * hz);
+                    int x0 = i_max(cx - r, 0), x1 = i_min(cx + r, (int)g.dim_x - 1);
+                    while (x0 <= x1 && slab_distance(x.x, g.lo.x, c, x0) * slab_distance(x.x, g.lo.x, c, x0) >= rest) ++x0;
+                    while (x1 >= x0 && slab_distance(x.x, g.lo.x, c, x1) * slab_distance(x.x, g.lo.x, c, x1) >= rest) --x1;
+                    if (x0 > x1) continue;
+                    uint32_t row = grid_cell_index(g, 0, y, z);
+                    knn_scan(pm, q, x, n, pm.cell_start[row + (uint32_t)x0], pm.cell_start[row + (uint32_t)x1 + 1u]);
+                } else {
+                    knn_cell(pm, q, x, n, cx - r, y, z);
+                    if (r > 0) knn_cell(pm, q, x, n, cx + r, y, z);
                 }
-        float reach = (float)r * g.lo.w + inner;
+            }
+        }
+        float reach = (float)r * c + inner;
         if (reach * reach >= knn_bound(q)) break;
     }
 }

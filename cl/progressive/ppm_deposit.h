@@ -144,13 +144,13 @@ CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux, int emit
     x0 = i_max(0, i_min(x0, (int)g.dim_x - 1)); x1 = i_max(0, i_min(x1, (int)g.dim_x - 1));
     y0 = i_max(0, i_min(y0, (int)g.dim_y - 1)); y1 = i_max(0, i_min(y1, (int)g.dim_y - 1));
     z0 = i_max(0, i_min(z0, (int)g.dim_z - 1)); z1 = i_max(0, i_min(z1, (int)g.dim_z - 1));
+    /* a row of cells along x holds its hit points next to each other: one range per row */
     for (int az = z0; az <= z1; ++az)
-        for (int ay = y0; ay <= y1; ++ay)
-            for (int ax = x0; ax <= x1; ++ax) {
-                uint32_t c = grid_cell_index(g, ax, ay, az);
-                uint32_t end = r.hits.cell_start[c + 1u];
-                for (uint32_t j = r.hits.cell_start[c]; j < end; ++j) ppm_take(r, j, x, wi, flux, emitted);
-            }
+        for (int ay = y0; ay <= y1; ++ay) {
+            uint32_t row = grid_cell_index(g, 0, ay, az);
+            uint32_t end = r.hits.cell_start[row + (uint32_t)x1 + 1u];
+            for (uint32_t j = r.hits.cell_start[row + (uint32_t)x0]; j < end; ++j) ppm_take(r, j, x, wi, flux, emitted);
+        }
 }
 
 #endif
