@@ -59,7 +59,9 @@ public:
           << p.spp << " spp  " << (p.photons ? std::to_string(p.photons) + " photons  " : std::string())
           << (p.stage.empty() ? std::string() : p.stage + "  ") << std::fixed;
         s.precision(1);
-        s << elapsed << " s, ETA " << eta << " s  " << human_rate(elapsed > 0 ? p.rays / elapsed : 0) << "rays/s";
+        s << elapsed << " s, ETA " << eta << " s";
+        // no rate before a tenth of a second: the first launches' rays over almost no time
+        if (elapsed >= 0.1) s << "  " << human_rate(p.rays / elapsed) << "rays/s";
         std::cerr << (tty_ ? "\r\033[K" : "") << s.str() << (tty_ ? "" : "\n") << std::flush;
     }
     void done() { if (!quiet_ && tty_) std::cerr << "\n"; }
