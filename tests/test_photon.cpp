@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstring>
 #include <glm/gtc/matrix_transform.hpp>
 #include <random>
 
@@ -274,6 +275,76 @@ TEST_CASE("a median-split KD-tree is balanced", "[photon][unit]") {
     // 10,000 photons halved at every level: leaves of one photon at depth 13 or 14
     CHECK(st.max_depth <= 14);
     CHECK(st.leaves == 10000);
+}
+
+// Walks the tree: every leaf's photons lie on the right side of every split above it, and the
+// leaves in order cover the photons once. Returns the leaves seen.
+static uint32_t check_kd_subtree(const std::vector<KdNode>& nodes, const std::vector<Photon>& ph, uint32_t id, float3 lo,
+                                 float3 hi, uint32_t* next_photon, int* bad) {
+    const KdNode& nd = nodes[id];
+    if (nd.axis == KD_LEAF) {
+        if (nd.a != *next_photon || nd.b < nd.a) ++*bad;
+        for (uint32_t i = nd.a; i < nd.b && i < ph.size(); ++i) {
+            float3 p = photon_position(ph[i]);
+            for (int ax = 0; ax < 3; ++ax)
+                if (f3_get(p, ax) < f3_get(lo, ax) || f3_get(p, ax) > f3_get(hi, ax)) ++*bad;
+        }
+        *next_photon = nd.b;
+        return 1;
+    }
+    if (nd.a <= id || nd.b <= id || nd.a >= nodes.size() || nd.b >= nodes.size()) { ++*bad; return 0; }
+    float3 left_hi = hi, right_lo = lo;
+    if (nd.axis == 0) { left_hi.x = nd.split; right_lo.x = nd.split; }
+    else if (nd.axis == 1) { left_hi.y = nd.split; right_lo.y = nd.split; }
+    else { left_hi.z = nd.split; right_lo.z = nd.split; }
+    return check_kd_subtree(nodes, ph, nd.a, lo, left_hi, next_photon, bad) +
+           check_kd_subtree(nodes, ph, nd.b, right_lo, hi, next_photon, bad);
+}
+
+TEST_CASE("a KD-tree built on several threads is valid and the same every time", "[photon][unit]") {
+    // 400,000 photons on three walls: the top levels are built apart (over 65,536 a node)
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    std::vector<Photon> ph(400000);
+    for (size_t i = 0; i < ph.size(); ++i) {
+        Photon& p = ph[i];
+        p.x = i % 3 == 0 ? 0.0f : u(rng); p.y = i % 3 == 1 ? 0.0f : u(rng); p.z = i % 3 == 2 ? 0.0f : u(rng);
+        p.flux = (uint32_t)i;
+    }
+    for (auto split : {KdBuildOptions::Median, KdBuildOptions::Average, KdBuildOptions::Centre}) {
+        KdBuildOptions o;
+        o.split = split;
+        o.max_nodes = (uint32_t)(2 * ph.size() + 3);
+        std::vector<Photon> a = ph, b = ph;
+        KdTreeStats sa, sb;
+        std::vector<KdNode> na = build_kdtree(a, float3{0, 0, 0}, float3{1, 1, 1}, o, &sa);
+        std::vector<KdNode> nb = build_kdtree(b, float3{0, 0, 0}, float3{1, 1, 1}, o, &sb);
+        INFO("split " << (int)split);
+        REQUIRE(na.size() == nb.size());
+        CHECK(std::memcmp(na.data(), nb.data(), na.size() * sizeof(KdNode)) == 0);
+        CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(Photon)) == 0);
+        CHECK(sa.nodes == na.size());
+        uint32_t next = 0;
+        int bad = 0;
+        uint32_t leaves = check_kd_subtree(na, a, 0, float3{0, 0, 0}, float3{1, 1, 1}, &next, &bad);
+        CHECK(bad == 0);
+        CHECK(next == a.size());
+        CHECK(leaves == sa.leaves);
+        std::vector<bool> seen(ph.size(), false);
+        for (const Photon& p : a) seen[p.flux] = true;
+        CHECK(std::count(seen.begin(), seen.end(), true) == (long)ph.size());
+    }
+    // a node budget far below what the photons need: the tree stops within it, still valid
+    KdBuildOptions o;
+    o.max_nodes = 1001;
+    std::vector<Photon> c = ph;
+    std::vector<KdNode> nc = build_kdtree(c, float3{0, 0, 0}, float3{1, 1, 1}, o);
+    CHECK(nc.size() <= 1001);
+    uint32_t next = 0;
+    int bad = 0;
+    check_kd_subtree(nc, c, 0, float3{0, 0, 0}, float3{1, 1, 1}, &next, &bad);
+    CHECK(bad == 0);
+    CHECK(next == c.size());
 }
 
 TEST_CASE("an empty and a one-photon map work", "[photon][kernels]") {
