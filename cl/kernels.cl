@@ -116,22 +116,27 @@ CS_KERNEL eye_hit_points(SCENE_PARAMS, CS_GLOBAL HitPoint *points, CS_GLOBAL uin
 
 /* pm and pm_direct, stage 2 (and pm_accurate's caustic map): the photon map's radiance estimate
    at each hit point of pixel id, weighted by the path's throughput and added to out[id]. Items:
-   pixels. */
+   pixels; a launch takes the hit points slot_begin .. slot_end - 1 of each pixel, so that the
+   few pixels behind glass, with several hit points, do not hold the rest of their warps (the
+   host launches the first slots one by one). */
 CS_KERNEL hit_point_estimate(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const uint4 *photon_pos,
                              CS_GLOBAL const uint32_t *photon_flux, CS_GLOBAL const uint32_t *cell_start, CS_GLOBAL const uint32_t *counters,
                              CS_GLOBAL const KdNode *kd_nodes, CS_GLOBAL const PhotonMapInfo *map_info,
                              CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count,
-                             CS_GLOBAL float4 *out, STAGE_RANGE) {
+                             CS_GLOBAL float4 *out, uint32_t slot_begin, uint32_t slot_end, STAGE_RANGE) {
     STAGE_ITEM(id);
-    uint32_t n = point_count[id];
-    if (n == 0u) return;
+    uint32_t n = point_count[id] < slot_end ? point_count[id] : slot_end;
+    if (n <= slot_begin) return;
+    /* the pixel's one sample (the eye pass wrote it), discarded by an earlier slot's launch,
+       stays discarded */
+    if (slot_begin > 0u && out[id].w != 0.0f) return;
     SceneInfo sc = *info;
     uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
     PhotonMapRefs pm;
     pm.photon_pos = photon_pos; pm.photon_flux = photon_flux; pm.cell_start = cell_start; pm.counters = counters; pm.kd_nodes = kd_nodes;
     pm.info = *map_info;
     float3 L = f3s(0.0f);
-    for (uint32_t s = 0; s < n; ++s) {
+    for (uint32_t s = slot_begin; s < n; ++s) {
         HitPoint h = points[s * stride + id];
 #if COMPONENTS != COMPONENTS_ALL
         /* pm_accurate's caustic map: a hit point of the camera ray's own hit is its caustic part */

@@ -154,12 +154,13 @@ void PhotonMapIntegrator::prepare() {
     gather_pass_.add("eye_hit_points", [this] { sampler_->begin_chunk(); return true; });
     if (caustic_)
         gather_pass_.add("caustic_estimate", [this] {
-            caustic_estimate_.launch((size_t)ctx_.settings.width * ctx_.settings.height);
+            launch_estimate(caustic_estimate_);
             return true;
         });
     gather_pass_.add(gathers() ? "final_gather" : "hit_point_estimate", [this] {
         if (gather_sample_slot_ >= 0) estimate_.set_u32(gather_sample_slot_, (uint32_t)sampler_->film().samples_per_pixel());
-        estimate_.launch((size_t)ctx_.settings.width * ctx_.settings.height);
+        if (gathers()) estimate_.launch((size_t)ctx_.settings.width * ctx_.settings.height);
+        else launch_estimate(estimate_);
         sampler_->end_chunk();
         return true;
     });
@@ -210,6 +211,28 @@ bool PhotonMapIntegrator::build_irradiance() {
     return irradiance_->build_grid();
 }
 
+// A density estimate over every pixel's hit points: the first ones slot by slot, where a pixel
+// of one hit point waits for none with several, the rest in one launch (there are few).
+void PhotonMapIntegrator::launch_estimate(Stage& st) {
+    size_t pixels = (size_t)ctx_.settings.width * ctx_.settings.height;
+    uint32_t slots = (uint32_t)ctx_.param_int("max_hit_points_per_pixel");
+    static const uint32_t apart = [] {
+        const char* e = std::getenv("CAUSTIC_ESTIMATE_SLOTS_APART");  // tuning experiments
+        return e ? (uint32_t)std::atoi(e) : 3u;
+    }();
+    uint32_t s = 0;
+    for (; s < slots && s < apart; ++s) {
+        st.set_u32(estimate_slot_begin_, s);
+        st.set_u32(estimate_slot_begin_ + 1, s + 1);
+        st.launch(pixels);
+    }
+    if (s < slots) {
+        st.set_u32(estimate_slot_begin_, s);
+        st.set_u32(estimate_slot_begin_ + 1, slots);
+        st.launch(pixels);
+    }
+}
+
 // The estimate stages read the maps' buffers: bound again whenever a map reallocates them.
 void PhotonMapIntegrator::bind_estimate() {
     // the density estimate at the hit points: pm's and pm_direct's map, pm_accurate's caustic map
@@ -220,6 +243,8 @@ void PhotonMapIntegrator::bind_estimate() {
         st.buffer(*hit_points_);
         st.buffer(*point_count_);
         st.buffer(sampler_->film().sums());
+        estimate_slot_begin_ = st.u32(0);
+        st.u32(1);
         st.warm_up();
         return st;
     };

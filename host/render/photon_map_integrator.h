@@ -55,6 +55,7 @@ public:
     PhotonMap* irradiance_map() { return irradiance_.get(); }  // pm_accurate with gather_lookup=precomputed
 private:
     void bind_estimate();
+    void launch_estimate(Stage& st);
     void make_irradiance_map();   // the map and its stage, over the global map's current buffers
     bool build_irradiance();      // its points from the global map, then its grid
     RenderContext& ctx_;
@@ -67,6 +68,7 @@ private:
     Stage irradiance_stage_;
     std::unique_ptr<Buffer> no_map_;  // bound where a map is absent (never read there)
     int gather_sample_slot_ = -1;
+    int estimate_slot_begin_ = -1;  // hit_point_estimate's slot_begin argument; slot_end follows
     std::unique_ptr<PixelSampler> sampler_;
     Program* program_ = nullptr;
     Stage eye_, estimate_, caustic_estimate_;
