@@ -6,6 +6,8 @@
 #   tables    bench tables --algo ppm --tables 9,10,11 on cornell-spheres at 1024^2: seconds to
 #             each tenth of 1e8 photons, passes of 1e7 (brute force left out at this size)
 #   sppm      sppm at 512^2, 262,144 photons a pass: passes per second, grid and hash grid
+#             ($SPPM_STRUCTURES)
+#   sppmprof  Nsight Systems' kernel summary of 500 sppm passes (512^2, grid), when nsys is there
 #   onepoint  5e9 photons into one hit point, the work-group's sums on and off
 #   memory    ppm at 512^2 to 1e7 and to 1e10 photons: device buffers and resident memory
 #   sppmref   the spot-lit glass bunny's reference: a long sppm run at 512^2 (no path tracer
@@ -29,10 +31,16 @@ for step in $steps; do
     run timeout 300 "$b/caustic" bench tables scenes/cornell-spheres.xml --algo ppm --backend cuda --tables 9,10,11 \
       --width 1024 --height 1024 --photons 10000000 --max-photons 100000000 --csv "$r/ppm-tables-1024.csv" ;;
   sppm)
-    for st in grid hashgrid; do
-      run timeout 120 "$b/caustic" render scenes/cornell-spheres.xml --algo sppm --backend cuda --width 512 --height 512 \
+    for st in ${SPPM_STRUCTURES:-grid hashgrid}; do
+      run timeout 60 "$b/caustic" render scenes/cornell-spheres.xml --algo sppm --backend cuda --width 512 --height 512 \
         --photons 262144 --passes 2000 -D structure=$st -o "$r/sppm-$st.png" --quiet
     done ;;
+  sppmprof)
+    nsys=$(command -v nsys || ls /usr/local/cuda/bin/nsys /opt/nvidia/nsight-systems/*/bin/nsys 2>/dev/null | head -1)
+    if [ -n "$nsys" ]; then
+      run timeout 200 "$nsys" profile --stats=true --force-overwrite true -o /tmp/sppm-prof "$b/caustic" render scenes/cornell-spheres.xml \
+        --algo sppm --backend cuda --width 512 --height 512 --photons 262144 --passes 500 -o /tmp/sppm-prof.png --quiet
+    else echo "no nsys" >>"$log"; fi ;;
   onepoint)
     for ag in on off; do
       run timeout 120 "$b/caustic" render tests/data/one-hit-point.xml --backend cuda --photons 67108864 --passes 75 \
