@@ -155,12 +155,18 @@ CS_INLINE float cell_distance2(PhotonMapInfo g, float3 x, int cx, int cy, int cz
     return dx * dx + dy * dy + dz * dz;
 }
 
-CS_INLINE void knn_cell(PhotonMapRefs pm, Knn *q, float3 x, float3 n, int cx, int cy, int cz) {
+/* Cells x0 .. x1 of the row (y, z) along x, h2 the row's squared distance in y and z: those of
+   them within the bound lie next to each other, and so do their photons, scanned as one range. */
+CS_INLINE void knn_row(PhotonMapRefs pm, Knn *q, float3 x, float3 n, int x0, int x1, int y, int z, float h2) {
     PhotonMapInfo g = pm.info;
-    if (cx < 0 || cy < 0 || cz < 0 || cx >= (int)g.dim_x || cy >= (int)g.dim_y || cz >= (int)g.dim_z) return;
-    if (cell_distance2(g, x, cx, cy, cz) >= knn_bound(q)) return;
-    uint32_t c = grid_cell_index(g, cx, cy, cz);
-    knn_scan(pm, q, x, n, pm.cell_start[c], pm.cell_start[c + 1u]);
+    float c = g.lo.w, rest = knn_bound(q) - h2, d;
+    x0 = i_max(x0, 0);
+    x1 = i_min(x1, (int)g.dim_x - 1);
+    for (; x0 <= x1; ++x0) { d = slab_distance(x.x, g.lo.x, c, x0); if (d * d < rest) break; }
+    for (; x1 >= x0; --x1) { d = slab_distance(x.x, g.lo.x, c, x1); if (d * d < rest) break; }
+    if (x0 > x1) return;
+    uint32_t row = grid_cell_index(g, 0, y, z);
+    knn_scan(pm, q, x, n, pm.cell_start[row + (uint32_t)x0], pm.cell_start[row + (uint32_t)x1 + 1u]);
 }
 
 /* A ring-by-ring search of the uniform grid around x: x's cell; `inner`, x's distance to its own
@@ -203,20 +209,13 @@ CS_INLINE void knn_grid(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
             if (hz * hz >= knn_bound(q)) continue;
             for (int y = y0; y <= y1; ++y) {
                 float hy = slab_distance(x.y, g.lo.y, c, y);
-                if (hy * hy + hz * hz >= knn_bound(q)) continue;
+                float h2 = hy * hy + hz * hz;
+                if (h2 >= knn_bound(q)) continue;
                 if (block || abs(z - cz) == r || abs(y - cy) == r) {
-                    /* the row's cells within the bound lie next to each other, and so do their
-                       photons: one scan from the first to the last */
-                    float rest = knn_bound(q) - (hy * hy + hz * hz);
-                    int x0 = i_max(cx - r, 0), x1 = i_min(cx + r, (int)g.dim_x - 1);
-                    while (x0 <= x1 && slab_distance(x.x, g.lo.x, c, x0) * slab_distance(x.x, g.lo.x, c, x0) >= rest) ++x0;
-                    while (x1 >= x0 && slab_distance(x.x, g.lo.x, c, x1) * slab_distance(x.x, g.lo.x, c, x1) >= rest) --x1;
-                    if (x0 > x1) continue;
-                    uint32_t row = grid_cell_index(g, 0, y, z);
-                    knn_scan(pm, q, x, n, pm.cell_start[row + (uint32_t)x0], pm.cell_start[row + (uint32_t)x1 + 1u]);
+                    knn_row(pm, q, x, n, cx - r, cx + r, y, z, h2);
                 } else {
-                    knn_cell(pm, q, x, n, cx - r, y, z);
-                    if (r > 0) knn_cell(pm, q, x, n, cx + r, y, z);
+                    knn_row(pm, q, x, n, cx - r, cx - r, y, z, h2); /* r > 0 here */
+                    knn_row(pm, q, x, n, cx + r, cx + r, y, z, h2);
                 }
             }
         }
