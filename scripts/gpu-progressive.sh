@@ -14,6 +14,7 @@
 #             converges there), under seeds 1 and 2
 #   conv      bench convergence at 512^2 of ALGOS on SCENES against the references in $REFDIR
 #             (path-traced, build-gpu/refs), glass-bunny against the sppmref step's
+#             (or $SPPM_REF, one made by an earlier run)
 set -u
 out=${1:?output folder}
 . "$(dirname "$0")/gpu-env.sh"
@@ -60,7 +61,7 @@ for step in $steps; do
   conv)
     for S in $scenes; do
       ref=$refdir/$S-512-s1.exr
-      [ $S = glass-bunny ] && ref=$r/glass-bunny-512-s1.exr
+      [ $S = glass-bunny ] && ref=${SPPM_REF:-$r/glass-bunny-512-s1.exr}
       run timeout 300 "$b/caustic" bench convergence scenes/$S.xml --backend cuda --algos $algos --time ${CONV_TIME:-6} \
         --reference "$ref" --seed 7 ${SAVE_IMAGES---save-images} --out "$r/conv-$S-512"
     done ;;
