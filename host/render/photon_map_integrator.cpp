@@ -113,6 +113,8 @@ void PhotonMapIntegrator::prepare() {
     sampler_ = std::make_unique<PixelSampler>(ctx_, prog);
     int slots = ctx_.param_int("max_hit_points_per_pixel");
     if (slots < 1 || slots > 64) throw InputError("integrator", 0, "max_hit_points_per_pixel must be 1 .. 64");
+    // without a specular surface a pixel has one hit point at most: one estimate launch a frame
+    estimate_slots_ = (ctx_.gpu.features & specular) ? (uint32_t)slots : 1u;
     size_t pixels = (size_t)s.width * s.height;
     hit_points_ = ctx_.device.alloc(pixels * (size_t)slots * sizeof(HitPoint));
     point_count_ = ctx_.device.alloc(pixels * sizeof(uint32_t));
@@ -215,7 +217,7 @@ bool PhotonMapIntegrator::build_irradiance() {
 // of one hit point waits for none with several, the rest in one launch (there are few).
 void PhotonMapIntegrator::launch_estimate(Stage& st) {
     size_t pixels = (size_t)ctx_.settings.width * ctx_.settings.height;
-    uint32_t slots = (uint32_t)ctx_.param_int("max_hit_points_per_pixel");
+    uint32_t slots = estimate_slots_;
     static const uint32_t apart = [] {
         const char* e = std::getenv("CAUSTIC_ESTIMATE_SLOTS_APART");  // tuning experiments
         return e ? (uint32_t)std::atoi(e) : 3u;

@@ -69,6 +69,7 @@ private:
     std::unique_ptr<Buffer> no_map_;  // bound where a map is absent (never read there)
     int gather_sample_slot_ = -1;
     int estimate_slot_begin_ = -1;  // hit_point_estimate's slot_begin argument; slot_end follows
+    uint32_t estimate_slots_ = 1;   // hit points a pixel can have: max_hit_points_per_pixel, 1 without specular surfaces
     std::unique_ptr<PixelSampler> sampler_;
     Program* program_ = nullptr;
     Stage eye_, estimate_, caustic_estimate_;
