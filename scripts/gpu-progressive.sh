@@ -10,6 +10,7 @@
 #   sppmprof  Nsight Systems' kernel summary of 500 sppm passes (512^2, grid), when nsys is there
 #   onepoint  5e9 photons into one hit point, the work-group's sums on and off
 #   memory    ppm at 512^2 to 1e7 and to 1e10 photons: device buffers and resident memory
+#             ($MEMORY_DEFINES, e.g. "-D photon_end=terminate" to reach 1e10 sooner)
 #   sppmref   the spot-lit glass bunny's reference: a long sppm run at 512^2 (no path tracer
 #             converges there), under seeds 1 and 2
 #   conv      bench convergence at 512^2 of ALGOS on SCENES against the references in $REFDIR
@@ -49,9 +50,9 @@ for step in $steps; do
     done ;;
   memory)
     run timeout 60 "$b/caustic" render scenes/cornell-spheres.xml --algo ppm --backend cuda --width 512 --height 512 \
-      --photons 10000000 --passes 1 -o /tmp/mem-1e7.png --quiet
+      --photons 10000000 --passes 1 ${MEMORY_DEFINES:-} -o /tmp/mem-1e7.png --quiet
     run timeout 400 "$b/caustic" render scenes/cornell-spheres.xml --algo ppm --backend cuda --width 512 --height 512 \
-      --photons 10000000 --passes 1000 --time ${MEMORY_TIME:-300} -o /tmp/mem-1e10.png --quiet ;;
+      --photons 10000000 --passes 1000 --time ${MEMORY_TIME:-300} ${MEMORY_DEFINES:-} -o /tmp/mem-1e10.png --quiet ;;
   sppmref)
     for seed in 1 2; do
       run timeout 200 "$b/caustic" render scenes/glass-bunny.xml --algo sppm --backend cuda --width 512 --height 512 \
