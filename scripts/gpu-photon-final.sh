@@ -8,7 +8,7 @@ out=${1:?output folder}
 . "$(dirname "$0")/gpu-env.sh"
 S=scenes/cornell-spheres.xml
 { date -u; nvidia-smi -L; } >>"$log" 2>&1
-for bin in caustic-base caustic; do
+for bin in ${PF_BINARIES:-caustic-base caustic}; do
   [ -x "$b/$bin" ] || continue
   run timeout 60 "$b/$bin" bench tables $S --backend cuda --tables 6 --csv "$out/$bin-512.csv"
   run timeout 90 "$b/$bin" bench tables $S --backend cuda --tables 6 --width 1024 --height 1024 --k 100 --photons 2097152 --csv "$out/$bin-1024.csv"
