@@ -12,7 +12,7 @@
 #   ref     the spot-lit glass bunny's sppm reference (two seeds), which conv then uses
 #   conv    the error against time at 512^2 of the seven methods on cornell-spheres and both bunnies
 #   prof    Nsight Systems' kernel summary of 500 sppm passes
-#   ab      pm table 6 with CAUSTIC_ESTIMATE_SLOTS_APART=0 (one estimate launch a frame)
+#   ab      pf's runs of the current binary with CAUSTIC_ESTIMATE_SLOTS_APART=0 (one estimate launch a frame)
 #   tests   the CUDA-vs-OpenCL tests of the photon mappers, with the time left
 # Usage (through the device tool, build-gpu carried): BUDGET=500 bash scripts/gpu-owed.sh
 set -u
@@ -39,11 +39,7 @@ step() {
     [ -f $w/ref/x/r/glass-bunny-512-s1.exr ] && export SPPM_REF=$w/ref/x/r/glass-bunny-512-s1.exr
     SAVE_IMAGES=" " CONV_TIME=${CONV_TIME:-3} progressive conv conv ;;
   prof) progressive sppmprof prof ;;
-  ab)
-    ( out=$w/ab; . scripts/gpu-env.sh; S=scenes/cornell-spheres.xml
-      run env CAUSTIC_ESTIMATE_SLOTS_APART=0 timeout 40 $b/caustic bench tables $S --backend cuda --tables 6 --csv $out/apart0-512.csv
-      run env CAUSTIC_ESTIMATE_SLOTS_APART=0 timeout 60 $b/caustic bench tables $S --backend cuda --tables 6 --width 1024 --height 1024 \
-        --k 100 --photons 2097152 --csv $out/apart0-1024.csv ) ;;
+  ab) mkdir -p $w/ab; CAUSTIC_ESTIMATE_SLOTS_APART=0 PF_BINARIES=caustic bash scripts/gpu-photon-final.sh $w/ab > $w/ab/summary.txt 2>&1 ;;
   tests)
     sed -i "s/timeout 500/timeout $((BUDGET - SECONDS - 15))/" scripts/gpu-progressive.sh  # the machine's copy only
     progressive tests tests ;;
@@ -51,7 +47,7 @@ step() {
 }
 # the seconds a step needs before it starts (at least)
 need() { case $1 in pf) echo 60 ;; sppm) echo 20 ;; mem) echo 90 ;; tables) echo 120 ;; ref) echo 200 ;; conv) echo 150 ;;
-  prof) echo 60 ;; ab) echo 50 ;; tests) echo 40 ;; esac; }
+  prof) echo 60 ;; ab) echo 60 ;; tests) echo 40 ;; esac; }
 for s in $ORDER; do
   [ $((BUDGET - SECONDS)) -gt $(need $s) ] || { echo "$s skipped at $SECONDS s" >> $OUT/times.txt; continue; }
   step $s
