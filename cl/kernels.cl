@@ -355,6 +355,16 @@ CS_KERNEL atomics_probe(CS_GLOBAL uint64_t *sum, CS_GLOBAL uint32_t *count, STAG
     atomic_inc_u32(count);
 }
 
+/* Work-group reservation probe for the tests: item i takes i % 5 slots of one counter through
+   wg_reserve_u32 and writes i into each; threads past the range take none. */
+CS_KERNEL reserve_probe(CS_GLOBAL uint32_t *counter, CS_GLOBAL uint32_t *slots, STAGE_RANGE) {
+    CS_SHARED uint32_t reserve[2];
+    STAGE_ITEM_ALL(i, active);
+    uint32_t n = active ? i % 5u : 0u;
+    uint32_t first = wg_reserve_u32(counter, n, reserve);
+    for (uint32_t s = 0; s < n; ++s) slots[first + s] = i;
+}
+
 /* Sizes of the host-shared structs as this compiler lays them out (checked against the host). */
 CS_KERNEL layout_probe(CS_GLOBAL uint32_t *out) {
     if (cs_global_id() != 0u) return;

@@ -41,6 +41,7 @@ typedef long int64_t;
 #define cs_local_size() ((uint32_t)get_local_size(0))
 #define cs_barrier() barrier(CLK_LOCAL_MEM_FENCE)
 #define cs_local_cmpxchg_u32(p, cmp, v) atomic_cmpxchg((volatile __local uint *)(p), (cmp), (v))
+#define cs_local_add_u32(p, v) atomic_add((volatile __local uint *)(p), (v))
 #define cs_local_add_u64(p, v) atom_add((volatile __local ulong *)(p), (ulong)(v))
 /* doubles for the device film where the device has them (host/render/device_film.cpp falls back
    to folding on the host otherwise) */

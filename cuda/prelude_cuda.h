@@ -36,6 +36,7 @@ typedef unsigned int uint;
 #define cs_local_size() ((uint32_t)blockDim.x)
 #define cs_barrier() __syncthreads()
 #define cs_local_cmpxchg_u32(p, cmp, v) atomicCAS((unsigned int *)(p), (cmp), (v))
+#define cs_local_add_u32(p, v) atomicAdd((unsigned int *)(p), (v))
 #define cs_local_add_u64(p, v) atomicAdd((unsigned long long *)(p), (unsigned long long)(v))
 #define CS_HAS_FP64 1
 

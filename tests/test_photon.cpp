@@ -563,3 +563,33 @@ TEST_CASE("device buffer copy and 64-bit atomics", "[photon][kernels]") {
     CHECK(c32 == n);
     CHECK(s64 == n * (1ull << 33) + n * (n - 1) / 2);
 }
+
+TEST_CASE("work-group slot reservation hands every thread its own range", "[photon][kernels]") {
+    // item i asks for i % 5 slots; a range that is not a multiple of the work-group's size and
+    // starts at an offset leaves threads without items, which must take none
+    Device& dev = test_device();
+    const uint32_t offset = 37, items = 100003;
+    uint64_t want = 0;
+    for (uint32_t i = offset; i < offset + items; ++i) want += i % 5u;
+    auto counter = dev.alloc(4), slots = dev.alloc(want * 4);
+    dev.fill_zero(*counter);
+    Stage probe(test_program(FEATURE_ALL), "reserve_probe");
+    probe.buffer(*counter);
+    probe.buffer(*slots);
+    probe.launch(items, offset);
+    uint32_t got = 0;
+    dev.download(*counter, &got, 4);
+    REQUIRE(got == want);
+    std::vector<uint32_t> v(want);
+    dev.download(*slots, v.data(), want * 4);
+    std::vector<uint32_t> seen(offset + items, 0);
+    bool in_range = true;
+    for (uint32_t x : v) {
+        in_range = in_range && x >= offset && x < offset + items;
+        if (x < seen.size()) ++seen[x];
+    }
+    CHECK(in_range);
+    bool each = true;
+    for (uint32_t i = offset; i < offset + items; ++i) each = each && seen[i] == i % 5u;
+    CHECK(each);
+}

@@ -27,11 +27,10 @@ CS_INLINE float ppm_initial_radius(SceneInfo sc, float3 p, float initial_radius,
     return footprint * pixel * sqrt(dot(v, v));
 }
 
-/* Hit point idx into the grid's unsorted arrays: its position; its index, and its packed normal
-   with its squared radius r2 (the record of ppm_deposit.h). */
-CS_INLINE void ppm_grid_add(CS_GLOBAL float4 *grid_points, CS_GLOBAL uint2 *grid_payload, CS_GLOBAL uint32_t *grid_counters,
+/* Hit point idx into slot `slot` of the grid's unsorted arrays: its position; its index, and its
+   packed normal with its squared radius r2 (the record of ppm_deposit.h). */
+CS_INLINE void ppm_grid_add(CS_GLOBAL float4 *grid_points, CS_GLOBAL uint2 *grid_payload, uint32_t slot,
                             HitPoint h, uint32_t idx, float r2) {
-    uint32_t slot = atomic_inc_u32(grid_counters);
     grid_points[slot] = f4(hit_point_position(h), 0.0f);
     uint2 pl;
     pl.x = idx;
@@ -52,10 +51,13 @@ CS_KERNEL ppm_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *po
                    uint32_t slots, float initial_radius, float footprint, CS_GLOBAL PpmStat *stats, CS_GLOBAL float *radius2,
                    CS_GLOBAL uint64_t *acc, CS_GLOBAL uint32_t *bound, CS_GLOBAL float4 *grid_points,
                    CS_GLOBAL uint2 *grid_payload, CS_GLOBAL uint32_t *grid_counters, STAGE_RANGE) {
-    STAGE_ITEM(id);
+    CS_SHARED uint32_t reserve[2];
+    STAGE_ITEM_ALL(id, active);
+    uint32_t n = active ? point_count[id] : 0u;
+    uint32_t slot = wg_reserve_u32(grid_counters, n, reserve);
+    if (!active) return;
     SceneInfo sc = *info;
     uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
-    uint32_t n = point_count[id];
     for (uint32_t s = 0; s < slots; ++s) {
         uint32_t idx = s * stride + id;
         for (int c = 0; c < 4; ++c) acc[4u * idx + (uint32_t)c] = (uint64_t)0;
@@ -69,7 +71,7 @@ CS_KERNEL ppm_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *po
         stats[idx] = ppm_start(r);
         radius2[idx] = r * r;
         atomic_max_positive_f32(bound, r * r);
-        ppm_grid_add(grid_points, grid_payload, grid_counters, h, idx, r * r);
+        ppm_grid_add(grid_points, grid_payload, slot + s, h, idx, r * r);
     }
 }
 
@@ -254,12 +256,15 @@ CS_KERNEL sppm_pass_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoi
                          CS_GLOBAL const float4 *eye, CS_GLOBAL float4 *eye_sum, float initial_radius, float footprint, float max_r,
                          CS_GLOBAL PpmStat *stats, CS_GLOBAL float *radius2, CS_GLOBAL uint32_t *bound, CS_GLOBAL float4 *grid_points,
                          CS_GLOBAL uint2 *grid_payload, CS_GLOBAL uint32_t *grid_counters, STAGE_RANGE) {
-    STAGE_ITEM(id);
+    CS_SHARED uint32_t reserve[2];
+    STAGE_ITEM_ALL(id, active);
+    uint32_t n = active ? point_count[id] : 0u;
+    uint32_t slot = wg_reserve_u32(grid_counters, n, reserve);
+    if (!active) return;
     SceneInfo sc = *info;
     uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
     float4 e = eye[id], es = eye_sum[id];
     eye_sum[id] = MAKE_FLOAT4(es.x + e.x, es.y + e.y, es.z + e.z, es.w + e.w);
-    uint32_t n = point_count[id];
     for (uint32_t s = 0; s < n; ++s) {
         uint32_t idx = s * stride + id;
         HitPoint h = points[idx];
@@ -270,7 +275,7 @@ CS_KERNEL sppm_pass_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoi
             radius2[id] = r * r;
             atomic_max_positive_f32(bound, r * r);
         }
-        ppm_grid_add(grid_points, grid_payload, grid_counters, h, idx, radius2[id]);
+        ppm_grid_add(grid_points, grid_payload, slot + s, h, idx, radius2[id]);
     }
 }
 
