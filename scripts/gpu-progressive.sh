@@ -6,7 +6,8 @@
 #   tables    bench tables --algo ppm --tables 9,10,11 on cornell-spheres at 1024^2: seconds to
 #             each tenth of 1e8 photons, passes of 1e7 (brute force left out at this size)
 #   sppm      sppm at 512^2, 262,144 photons a pass: passes per second, grid and hash grid
-#             ($SPPM_STRUCTURES), and the grid with the work-group sums off
+#             ($SPPM_STRUCTURES), the grid with the work-group sums off, and the grid with
+#             $b/caustic-base (the commit compared against) where it is there
 #   sppmprof  Nsight Systems' kernel summary of 500 sppm passes (512^2, grid), when nsys is there
 #   onepoint  5e9 photons into one hit point, the work-group's sums on and off
 #   memory    ppm at 512^2 to 1e7 and to 1e10 photons: device buffers and resident memory
@@ -39,7 +40,10 @@ for step in $steps; do
     done
     # the work-group sums off (they pay where photons crowd into few statistics; here they spread)
     run timeout 60 "$b/caustic" render scenes/cornell-spheres.xml --algo sppm --backend cuda --width 512 --height 512 \
-      --photons 262144 --passes 2000 -D aggregate=off -o "$r/sppm-grid-noagg.png" --quiet ;;
+      --photons 262144 --passes 2000 -D aggregate=off -o "$r/sppm-grid-noagg.png" --quiet
+    # the commit compared against (build-gpu/caustic-base, if there), on the same card
+    [ -x "$b/caustic-base" ] && run timeout 60 "$b/caustic-base" render scenes/cornell-spheres.xml --algo sppm --backend cuda \
+      --width 512 --height 512 --photons 262144 --passes 2000 -o "$r/sppm-grid-base.png" --quiet ;;
   sppmprof)
     nsys=$(command -v nsys || ls /usr/local/cuda/bin/nsys /opt/nvidia/nsight-systems/*/bin/nsys 2>/dev/null | head -1)
     if [ -n "$nsys" ]; then
