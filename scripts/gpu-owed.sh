@@ -13,7 +13,7 @@
 #   conv    the error against time at 512^2 of the seven methods on cornell-spheres and both bunnies
 #   prof    Nsight Systems' kernel summary of 500 sppm passes
 #   ab      pf's runs of the current binary with CAUSTIC_ESTIMATE_SLOTS_APART=0 (one estimate launch a frame)
-#   tests   the CUDA-vs-OpenCL tests of the photon mappers, with the time left
+#   tests   the CUDA-vs-OpenCL tests of the photon mappers, for the time left or $TESTS_TIME (150 s)
 # Usage (through the device tool, build-gpu carried): BUDGET=500 bash scripts/gpu-owed.sh
 set -u
 BUDGET=${BUDGET:-570}
@@ -41,7 +41,8 @@ step() {
   prof) progressive sppmprof prof ;;
   ab) mkdir -p $w/ab; CAUSTIC_ESTIMATE_SLOTS_APART=0 PF_BINARIES=caustic bash scripts/gpu-photon-final.sh $w/ab > $w/ab/summary.txt 2>&1 ;;
   tests)
-    sed -i "s/timeout 500/timeout $((BUDGET - SECONDS - 15))/" scripts/gpu-progressive.sh  # the machine's copy only
+    local left=$((BUDGET - SECONDS - 15)) cap=${TESTS_TIME:-150}
+    sed -i "s/timeout 500/timeout $((left < cap ? left : cap))/" scripts/gpu-progressive.sh  # the machine's copy only
     progressive tests tests ;;
   esac
 }
