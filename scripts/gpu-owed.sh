@@ -42,8 +42,7 @@ step() {
   ab) mkdir -p $w/ab; CAUSTIC_ESTIMATE_SLOTS_APART=0 PF_BINARIES=caustic bash scripts/gpu-photon-final.sh $w/ab > $w/ab/summary.txt 2>&1 ;;
   tests)
     local left=$((BUDGET - SECONDS - 15)) cap=${TESTS_TIME:-150}
-    sed -i "s/timeout 500/timeout $((left < cap ? left : cap))/" scripts/gpu-progressive.sh  # the machine's copy only
-    progressive tests tests ;;
+    TESTS_TIMEOUT=$((left < cap ? left : cap)) progressive tests tests ;;
   esac
 }
 # the seconds a step needs before it starts (at least)

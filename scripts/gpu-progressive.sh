@@ -3,6 +3,7 @@
 # folder $1, packed as $1/results.tgz (the device returns few files). Steps ($STEPS, default
 # "tests tables sppm onepoint"):
 #   tests     the CUDA-vs-OpenCL tests of the progressive family and the 5e9-photon test
+#             (within $TESTS_TIMEOUT seconds, default 500)
 #   tables    bench tables --algo ppm --tables 9,10,11 on cornell-spheres at 1024^2: seconds to
 #             each tenth of 1e8 photons, passes of 1e7 (brute force left out at this size)
 #   sppm      sppm at 512^2, 262,144 photons a pass: passes per second, grid and hash grid
@@ -29,7 +30,7 @@ r=$out/r
 mkdir -p "$r"
 for step in $steps; do
   case $step in
-  tests) (cd "$b/tests" && run timeout 500 ./caustic_tests "${CUDA_TESTS:-CUDA and OpenCL agree on the photon mappers*,ppm on the GPU*}" --durations yes) ;;
+  tests) (cd "$b/tests" && run timeout ${TESTS_TIMEOUT:-500} ./caustic_tests "${CUDA_TESTS:-CUDA and OpenCL agree on the photon mappers*,ppm on the GPU*}" --durations yes) ;;
   tables)
     run timeout 300 "$b/caustic" bench tables scenes/cornell-spheres.xml --algo ppm --backend cuda --tables 9,10,11 \
       --width 1024 --height 1024 --photons 10000000 --max-photons 100000000 --csv "$r/ppm-tables-1024.csv" ;;
