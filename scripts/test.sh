@@ -8,4 +8,6 @@ bash scripts/build.sh -DCAUSTIC_CUDA=ON -DCAUSTIC_GUI=ON
 # a fresh PoCL kernel cache unless the caller chose one: never a stale kernel from an earlier run
 export POCL_CACHE_DIR="${POCL_CACHE_DIR:-$(mktemp -d)}"
 cd build
-ctest --output-on-failure "$@"
+# one label per core: PoCL compiles a kernel on one thread, so two labels compiling overlap
+# (on 2 cores the suite took 554 s this way against 959 s one label at a time, fresh caches)
+ctest --output-on-failure -j "$(nproc)" "$@"
