@@ -9,5 +9,5 @@ bash scripts/build.sh -DCAUSTIC_CUDA=ON -DCAUSTIC_GUI=ON
 export POCL_CACHE_DIR="${POCL_CACHE_DIR:-$(mktemp -d)}"
 cd build
 # one label per core: PoCL compiles a kernel on one thread, so two labels compiling overlap
-# (on 2 cores the suite took 554 s this way against 959 s one label at a time, fresh caches)
+# (docs/benchmarks.md, "Test suite time")
 ctest --output-on-failure -j "$(nproc)" "$@"
