@@ -30,8 +30,9 @@ void CameraIntegrator::prepare() {
     heatmap_ = Stage(prog, "bvh_heatmap");
     heatmap_.scene(ctx_.dscene);
     heatmap_.buffer(sampler_->film().sums());
-    render_.warm_up();
-    heatmap_.warm_up();
+    size_t pixels = (size_t)s.width * s.height;  // every launch of both: the film
+    render_.warm_up(pixels, pixels);
+    heatmap_.warm_up(pixels, pixels);
 }
 
 bool CameraIntegrator::iterate() {

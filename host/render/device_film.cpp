@@ -20,7 +20,7 @@ DeviceFilm::DeviceFilm(Device& device, Program& program, int width, int height)
         accumulate_.buffer(*kept_);
         accumulate_.buffer(*sums_);
         samples_slot_ = accumulate_.u32(0);
-        accumulate_.warm_up();
+        accumulate_.warm_up(pixels_, pixels_);
     } else {
         host_ = Film(width, height);
     }

@@ -184,7 +184,7 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
     if (settings_.max_depth < 1 || settings_.max_depth > 64) throw InputError("integrator", 0, "max_photon_depth must be 1 .. 64");
     if (settings_.kd.max_depth < 1 || settings_.kd.max_depth > 60) throw InputError("integrator", 0, "kd_max_depth must be 1 .. 60");
     if (settings_.kd.min_leaf < 1) throw InputError("integrator", 0, "kd_min_leaf must be at least 1");
-    if (settings_.paths_per_launch == 0) settings_.paths_per_launch = dev.info().is_gpu ? settings_.paths : (1u << 16);
+    if (settings_.paths_per_launch == 0) settings_.paths_per_launch = dev.info().is_gpu ? settings_.paths : kCpuPathsPerLaunch;
     if (!settings_.derived) emission_ = plan_photon_emission(ctx.gpu, settings_.paths);
     else emission_.flux_scale = settings_.flux_scale;
 
@@ -236,7 +236,6 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
     cell_fill_ = dev.alloc((size_t)info_.num_cells * sizeof(uint32_t));
     total_ = dev.alloc(sizeof(uint32_t));
     scan_ = std::make_unique<PrefixSum>(dev, program);
-    scan_->warm_up();
 
     program_ = &program;
     bind_stages();
@@ -311,7 +310,12 @@ void PhotonMap::bind_stages() {
     reorder_.buffer(*payload_);
     reorder_.buffer(*photon_pos_);
     reorder_.buffer(*photon_flux_);
-    for (Stage* st : {&trace_, &count_, &scatter_, &reorder_}) st->warm_up();
+    // the launches' sizes: trace_chunk()'s chunks (the last one the rest), build_grid()'s capacity
+    uint32_t chunk = std::min(settings_.paths_per_launch, settings_.paths);
+    uint32_t rest = chunk ? settings_.paths % chunk : 0u;
+    trace_.warm_up(rest ? rest : chunk, chunk);
+    for (Stage* st : {&count_, &scatter_, &reorder_}) st->warm_up(settings_.capacity, settings_.capacity);
+    scan_->warm_up(info_.num_cells + 1);
 }
 
 PhotonMap::Refit PhotonMap::refit_after_first_build() {

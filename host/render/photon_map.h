@@ -35,7 +35,7 @@ struct PhotonMapSettings {
     uint32_t map_flags = MAP_NORMAL_FILTER | MAP_HEAP;  // MAP_* (the structure bits included)
     KdBuildOptions kd;                 // with MAP_KDTREE
     uint32_t hash_table_size = 0;      // with MAP_HASHGRID; 0: twice the photon paths
-    uint32_t paths_per_launch = 0;  // 0: all at once (GPU) or 2^16 (CPU)
+    uint32_t paths_per_launch = 0;  // 0: all at once (GPU) or kCpuPathsPerLaunch (CPU, stage.h)
     // A map over points that another stage writes (bind_points), not traced photons: the
     // precomputed irradiance of pm_accurate. paths is then the expected point count (for the
     // automatic grid), capacity must be set, and flux_scale is the unit of the stored values.

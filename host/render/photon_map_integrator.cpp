@@ -134,7 +134,7 @@ void PhotonMapIntegrator::prepare() {
     eye_.u32(global ? DIFFUSE_HIT_POINTS : DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS);
     eye_.u32((uint32_t)slots);
     sampler_->bind(&eye_, first);
-    eye_.warm_up();
+    eye_.warm_up(pixels, pixels);
     bind_estimate();
 
     if (mode_ == PhotonMapMode::Probabilistic) {
@@ -204,7 +204,7 @@ void PhotonMapIntegrator::make_irradiance_map() {
     irradiance_stage_.u32((uint32_t)stride);
     irradiance_stage_.u32(m.capacity);
     irradiance_stage_.f32((float)(1.0 / m.flux_scale));
-    irradiance_stage_.warm_up();
+    irradiance_stage_.warm_up(map_->capacity(), map_->capacity());  // build_irradiance()'s launch
 }
 
 bool PhotonMapIntegrator::build_irradiance() {
@@ -237,8 +237,9 @@ void PhotonMapIntegrator::launch_estimate(Stage& st) {
 
 // The estimate stages read the maps' buffers: bound again whenever a map reallocates them.
 void PhotonMapIntegrator::bind_estimate() {
+    size_t pixels = (size_t)ctx_.settings.width * ctx_.settings.height;  // every estimate launch
     // the density estimate at the hit points: pm's and pm_direct's map, pm_accurate's caustic map
-    auto density_estimate = [this](PhotonMap& m) {
+    auto density_estimate = [this, pixels](PhotonMap& m) {
         Stage st(*program_, "hit_point_estimate");
         st.buffer(ctx_.dscene.info());
         m.bind_lookup(st);
@@ -247,7 +248,7 @@ void PhotonMapIntegrator::bind_estimate() {
         st.buffer(sampler_->film().sums());
         estimate_slot_begin_ = st.u32(0);
         st.u32(1);
-        st.warm_up();
+        st.warm_up(pixels, pixels);
         return st;
     };
     if (!gathers()) {
@@ -279,7 +280,7 @@ void PhotonMapIntegrator::bind_estimate() {
     float min_dist = mode_ == PhotonMapMode::Accurate ? (float)ctx_.param_float("gather_min_dist") : 0.0f;
     if (!(min_dist >= 0.0f)) throw InputError("integrator", 0, "gather_min_dist must not be negative");
     estimate_.f32(min_dist);
-    estimate_.warm_up();
+    estimate_.warm_up(pixels, pixels);
 }
 
 bool PhotonMapIntegrator::iterate() {

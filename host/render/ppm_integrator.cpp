@@ -76,7 +76,7 @@ void PpmIntegrator::prepare() {
     if (stochastic_) eye_mode |= DIFFUSE_SAMPLE_ROUGH;
     eye_stage_.u32(eye_mode);
     eye_stage_.u32(slots_);
-    eye_stage_.warm_up();
+    eye_stage_.warm_up(pixels, pixels);
 
     // the grid over the hit points: a derived photon map (its resolution set once the radii are)
     PhotonMapSettings m;
@@ -125,7 +125,7 @@ void PpmIntegrator::prepare() {
         init_.buffer(*bound_);
     }
     grid_->bind_points(init_);
-    init_.warm_up();
+    init_.warm_up(pixels, pixels);
 
     emission_ = plan_photon_emission(ctx_.gpu, photons_per_pass_);
     uint32_t flags = TRACE_STORE_DIRECT;
@@ -136,7 +136,7 @@ void PpmIntegrator::prepare() {
     trace_params_ = make_trace_params(ctx_.gpu, emission_, photons_per_pass_, flags, s.seed, photon_depth, 0u);
     emitters_ = dev.upload_new(emission_.emitters.data(), emission_.emitters.size() * sizeof(PhotonEmitter));
     params_ = dev.upload_new(&trace_params_, sizeof trace_params_);
-    paths_per_launch_ = dev.info().is_gpu ? photons_per_pass_ : std::min<uint32_t>(photons_per_pass_, 1u << 16);
+    paths_per_launch_ = dev.info().is_gpu ? photons_per_pass_ : std::min<uint32_t>(photons_per_pass_, kCpuPathsPerLaunch);
 
     const SceneInfo& si = ctx_.gpu.info;
     double diag = std::sqrt(std::pow(si.bounds_max.x - si.bounds_min.x, 2.0) + std::pow(si.bounds_max.y - si.bounds_min.y, 2.0) +
@@ -150,7 +150,9 @@ void PpmIntegrator::prepare() {
     update_.buffer(*bound_);
     update_.f32(alpha_);
     update_.f32((float)std::pow(1e-6 * diag, 2.0));  // the radius floor: a millionth of the scene
-    update_.warm_up();
+    // sppm: every statistic; ppm: the hit points there are, up to every slot
+    if (stochastic_) update_.warm_up(nstat, nstat);
+    else update_.warm_up(1, nstat);
 
     if (!stochastic_) {
         resolve_ = Stage(prog, "ppm_resolve");
@@ -168,10 +170,12 @@ void PpmIntegrator::prepare() {
     resolve_passes_slot_ = resolve_.f32(0.0f);
     resolve_.f32((float)emission_.flux_scale);
     if (stochastic_) resolve_eye_slot_ = resolve_.f32(0.0f);
-    resolve_.warm_up();
+    resolve_.warm_up(pixels, pixels);
 
     bind_photons();
-    photons_.warm_up();
+    // photon_chunk()'s launches: chunks of paths_per_launch_, the last one the rest
+    uint32_t rest = photons_per_pass_ % paths_per_launch_;
+    photons_.warm_up(rest ? rest : paths_per_launch_, paths_per_launch_);
 
     if (ctx_.param_choice("structure") == 3) {
         // brute_hitpoints: the pass's photons into a photon map's arrays, then every hit point
@@ -194,7 +198,7 @@ void PpmIntegrator::prepare() {
         gather_.buffer(*radius2_);
         gather_.buffer(*acc_);
         gather_.u32(stochastic_ ? 1u : 0u);
-        gather_.warm_up();
+        gather_.warm_up(pixels, pixels);
     }
     setup_.add(stochastic_ ? "sppm_start" : "eye_hit_points", [this] { return setup_chunk(); });
     if (stochastic_) pass_.add("eye_hit_points", [this] { return sppm_eye_chunk(); });

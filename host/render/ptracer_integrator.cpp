@@ -27,9 +27,10 @@ void PtracerIntegrator::prepare() {
     trace_.buffer(*film_);
     trace_.buffer(*counters_);
     pass_slot_ = trace_.u32(0);
-    trace_.warm_up();
     // a GPU takes a pass in one launch; PoCL in launches of 2^16 paths (preview frames)
-    paths_per_launch_ = dev.info().is_gpu ? paths_ : std::min<uint32_t>(paths_, 1u << 16);
+    paths_per_launch_ = dev.info().is_gpu ? paths_ : std::min<uint32_t>(paths_, kCpuPathsPerLaunch);
+    uint32_t rest = paths_ % paths_per_launch_;  // trace_chunk()'s last launch
+    trace_.warm_up(rest ? rest : paths_per_launch_, paths_per_launch_);
     pass_.add("light_trace", [this] { return trace_chunk(); });
     reset(ResetScope::Scene);
 }

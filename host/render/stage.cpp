@@ -1,35 +1,42 @@
 #include "stage.h"
 
+#include <algorithm>
 #include <atomic>
 #include <mutex>
 #include <set>
+#include <tuple>
 
 namespace caustic {
 
 namespace {
 std::mutex g_launch_mutex;
-std::set<std::pair<const void*, std::string>> g_launched;
+std::set<std::tuple<const void*, std::string, bool>> g_launched;  // program, kernel, small grid
 std::atomic<uint64_t> g_cold{0};
 }  // namespace
 
-void record_launch(const void* program, const std::string& kernel, bool warm_up) {
+void record_launch(const void* program, const std::string& kernel, size_t items, bool warm_up) {
     std::lock_guard<std::mutex> lock(g_launch_mutex);
-    if (g_launched.insert({program, kernel}).second && !warm_up) ++g_cold;
+    if (g_launched.insert({program, kernel, pocl_small_grid(items)}).second && !warm_up) ++g_cold;
 }
 uint64_t cold_launches() { return g_cold; }
 
 Stage::Stage(Program& program, const std::string& entry_point)
     : program_(&program), kernel_(program.kernel(entry_point)), name_(entry_point) {}
 
-void Stage::warm_up() {
+void Stage::warm_up(size_t fewest, size_t most) {
     kernel_->set_u32(next_, 0u);
     kernel_->set_u32(next_ + 1, 0u);
-    // every thread past the (empty) range, in one work-group and in many: PoCL compiles a
-    // "small grid" work-group function and a generic one, chosen by the launch's size, and a
-    // first large launch otherwise compiled in the first frame (0.8 s of a 512^2 render)
-    kernel_->launch(1);
-    kernel_->launch(kWarmUpLargeGrid);
-    record_launch(program_, name_, true);
+    // every thread past the (empty) range; a launch of each grid class the stage will use, the
+    // large one no wider than it needs to be to be large
+    fewest = std::max<size_t>(fewest, 1);
+    most = std::max(most, fewest);
+    kernel_->launch(fewest);
+    record_launch(program_, name_, fewest, true);
+    if (pocl_small_grid(fewest) != pocl_small_grid(most)) {
+        size_t large = std::min(most, kWarmUpLargeGrid);
+        kernel_->launch(large);
+        record_launch(program_, name_, large, true);
+    }
 }
 
 int Stage::scene(DeviceScene& ds) {
@@ -48,7 +55,7 @@ void Stage::launch(size_t count, size_t offset) {
     kernel_->set_u32(next_ + 1, (uint32_t)count);
     kernel_->launch(count);
     ++launches_;
-    record_launch(program_, name_, false);
+    record_launch(program_, name_, count, false);
 }
 
 }  // namespace caustic

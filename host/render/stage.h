@@ -11,6 +11,15 @@
 
 namespace caustic {
 
+// PoCL (on a CPU, 64 items a work-group) compiles a kernel's "small grid" work-group function
+// for launches narrower than 65,535 items and a generic one for wider launches.
+inline bool pocl_small_grid(size_t items) { return (items + 63) / 64 * 64 < 65535; }
+// Photon and light paths a launch on a CPU (a GPU takes a pass in one launch): a preview frame's
+// worth.
+constexpr uint32_t kCpuPathsPerLaunch = 1u << 16;
+// A launch this large gets PoCL's generic work-group function.
+constexpr size_t kWarmUpLargeGrid = size_t(1) << 20;
+
 class Stage {
 public:
     Stage() = default;
@@ -31,9 +40,13 @@ public:
     // Runs items [offset, offset + count).
     void launch(size_t count, size_t offset = 0);
     uint64_t launches() const { return launches_; }
-    // Launches over no item: the device compiles what it compiles at a kernel's first launch
-    // (PoCL its work-group functions) now, in prepare(), not inside the first timed frame.
-    void warm_up();
+    // Launches over no item, so that the device compiles now, in prepare(), what it compiles at a
+    // kernel's first launch, not inside the first timed frame. PoCL compiles a work-group
+    // function for each grid class (pocl_small_grid) a kernel is launched with: fewest and most
+    // are the smallest and largest launches this stage will make, so that only the classes it
+    // uses are compiled (about 40% of a cold build at test sizes, docs/benchmarks.md). The default
+    // covers any size.
+    void warm_up(size_t fewest = 1, size_t most = kWarmUpLargeGrid);
 
 private:
     const void* program_ = nullptr;
@@ -43,12 +56,10 @@ private:
     uint64_t launches_ = 0;
 };
 
-// A launch this large gets PoCL's generic (not "small grid") work-group function.
-constexpr size_t kWarmUpLargeGrid = size_t(1) << 20;
-
-// Which kernels of which program have been launched, and how many launched before any warm-up:
-// the test that prepare() warms up every kernel a render uses reads it.
-void record_launch(const void* program, const std::string& kernel, bool warm_up);
-uint64_t cold_launches();  // first launches of a kernel that no warm-up preceded
+// Which kernels of which program have been launched with which grid class, and how many such
+// launches came before any warm-up: the test that prepare() warms up every kernel a render uses
+// reads it.
+void record_launch(const void* program, const std::string& kernel, size_t items, bool warm_up);
+uint64_t cold_launches();  // first launches of a kernel in a grid class that no warm-up preceded
 
 }  // namespace caustic
