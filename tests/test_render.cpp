@@ -432,14 +432,16 @@ TEST_CASE("--time: adaptive launches grow under their target, and none is planne
 
 TEST_CASE("prepare() launches every kernel a render then uses", "[render]") {
     // in each of PoCL's grid classes it will use (stage.h): 20,000 photons make a photon map of
-    // a large grid's capacity, 70,000 photon paths a pass two launches (kCpuPathsPerLaunch)
+    // a large grid's capacity, 70,000 photon paths a pass two launches (kCpuPathsPerLaunch), and
+    // at 512^2 sppm's grid over the hit points, fitted after the first pass, has a large scan
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-spheres.xml");
-    struct Case { const char* algo; const char* structure; uint32_t photons; uint32_t passes; };
-    for (Case c : {Case{"whitted", "", 0, 0}, Case{"path", "", 0, 0}, Case{"pm", "grid", 5000, 0}, Case{"pm", "grid", 20000, 0},
-                   Case{"pm", "kdtree", 5000, 0}, Case{"pm_direct", "hashgrid", 5000, 0}, Case{"pm_accurate", "grid", 5000, 0},
-                   Case{"ppm", "grid", 70000, 2}, Case{"sppm", "hashgrid", 5000, 2}, Case{"pppm", "grid", 5000, 2},
-                   Case{"ptracer", "", 0, 0}, Case{"ptracer", "", 70000, 0}}) {
-        RenderSettings rs = settings(16, 16, 2);
+    struct Case { const char* algo; const char* structure; uint32_t photons; uint32_t passes; int size; };
+    for (Case c : {Case{"whitted", "", 0, 0, 16}, Case{"path", "", 0, 0, 16}, Case{"pm", "grid", 5000, 0, 16},
+                   Case{"pm", "grid", 20000, 0, 16}, Case{"pm", "kdtree", 5000, 0, 16}, Case{"pm_direct", "hashgrid", 5000, 0, 16},
+                   Case{"pm_accurate", "grid", 5000, 0, 16}, Case{"ppm", "grid", 70000, 2, 16}, Case{"sppm", "hashgrid", 5000, 2, 16},
+                   Case{"sppm", "grid", 1000, 1, 512}, Case{"pppm", "grid", 5000, 2, 16}, Case{"ptracer", "", 0, 0, 16},
+                   Case{"ptracer", "", 70000, 0, 16}}) {
+        RenderSettings rs = settings(c.size, c.size, 2);
         rs.algo = c.algo;
         if (c.photons) rs.photons = c.photons;
         if (c.passes) rs.passes = c.passes;
@@ -447,10 +449,10 @@ TEST_CASE("prepare() launches every kernel a render then uses", "[render]") {
         if (rs.algo == "pm_accurate") rs.params["final_gather_rays"] = "4";
         RenderSession session(test_device(), s, rs, "");
         session.prepare();
-        uint64_t before = cold_launches();
+        size_t before = kernel_classes_launched();
         while (session.integrator().iterate()) {}
         session.integrator().image();
-        INFO(c.algo << " " << c.structure << " " << c.photons << " photons");
-        CHECK(cold_launches() == before);  // no kernel launched for the first time after prepare()
+        INFO(c.algo << " " << c.structure << " " << c.photons << " photons at " << c.size << "^2");
+        CHECK(kernel_classes_launched() == before);  // nothing launched for the first time after prepare()
     }
 }

@@ -236,6 +236,7 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
     cell_fill_ = dev.alloc((size_t)info_.num_cells * sizeof(uint32_t));
     total_ = dev.alloc(sizeof(uint32_t));
     scan_ = std::make_unique<PrefixSum>(dev, program);
+    scan_->warm_up();
 
     program_ = &program;
     bind_stages();
@@ -310,12 +311,14 @@ void PhotonMap::bind_stages() {
     reorder_.buffer(*payload_);
     reorder_.buffer(*photon_pos_);
     reorder_.buffer(*photon_flux_);
-    // the launches' sizes: trace_chunk()'s chunks (the last one the rest), build_grid()'s capacity
-    uint32_t chunk = std::min(settings_.paths_per_launch, settings_.paths);
-    uint32_t rest = chunk ? settings_.paths % chunk : 0u;
-    trace_.warm_up(rest ? rest : chunk, chunk);
+    // the launches' sizes: trace_chunk()'s chunks (the last one the rest; a derived map is never
+    // traced), build_grid()'s capacity
+    if (!settings_.derived) {
+        uint32_t chunk = std::min(settings_.paths_per_launch, settings_.paths);
+        uint32_t rest = chunk ? settings_.paths % chunk : 0u;
+        trace_.warm_up(rest ? rest : chunk, chunk);
+    }
     for (Stage* st : {&count_, &scatter_, &reorder_}) st->warm_up(settings_.capacity, settings_.capacity);
-    scan_->warm_up(info_.num_cells + 1);
 }
 
 PhotonMap::Refit PhotonMap::refit_after_first_build() {

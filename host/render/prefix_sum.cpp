@@ -1,7 +1,5 @@
 #include "prefix_sum.h"
 
-#include <algorithm>
-
 #include "cl/util/scan_chunk.h"
 #include "stage.h"
 
@@ -13,25 +11,22 @@ PrefixSum::PrefixSum(Device& device, Program& program)
     scratch_total_ = device.alloc(sizeof(uint32_t));
 }
 
-void PrefixSum::warm_up(uint32_t most) {
+void PrefixSum::warm_up() {
     Buffer& b = *scratch_total_;
-    // a launch of each grid class (stage.h) that scans of up to `most` values make: the chunk
-    // kernels run one item a chunk, from the top level's chunks down to a few
-    size_t chunks = std::max<size_t>(1, (most + SCAN_CHUNK - 1) / SCAN_CHUNK);
-    std::vector<size_t> sizes{1};
-    if (!pocl_small_grid(chunks)) sizes.push_back(std::min(chunks, kWarmUpLargeGrid));
+    // both grid classes (stage.h): a photon map's cells, and so the scan's size, may change after
+    // the first pass (fitted to the photons or hit points there are); the kernels are small
     sums_->set_buffer(0, b); sums_->set_buffer(1, b); sums_->set_u32(2, 0u);
     apply_->set_buffer(0, b); apply_->set_buffer(1, b); apply_->set_buffer(2, b); apply_->set_u32(3, 0u);
     apply_->set_u32(4, 0u); apply_->set_buffer(5, b);
-    for (size_t n : sizes) {
+    for (size_t n : {size_t(1), kWarmUpLargeGrid}) {
         sums_->launch(n);
         apply_->launch(n);
-        record_launch(program_, "scan_chunk_sums", n, true);
-        record_launch(program_, "scan_chunk_apply", n, true);
+        record_launch(program_, "scan_chunk_sums", n);
+        record_launch(program_, "scan_chunk_apply", n);
     }
     serial_->set_buffer(0, b); serial_->set_u32(1, 0u); serial_->set_buffer(2, b);
     serial_->launch(1);
-    record_launch(program_, "scan_serial", 1, true);
+    record_launch(program_, "scan_serial", 1);
 }
 
 void PrefixSum::run(Buffer& data, uint32_t n, Buffer& total) {
@@ -48,7 +43,7 @@ void PrefixSum::scan_level(Buffer& data, uint32_t n, Buffer& total, size_t level
         serial_->set_u32(1, n);
         serial_->set_buffer(2, total);
         serial_->launch(1);
-        record_launch(program_, "scan_serial", 1, false);
+        record_launch(program_, "scan_serial", 1);
         return;
     }
     uint32_t chunks = (n + SCAN_CHUNK - 1) / SCAN_CHUNK;
@@ -60,7 +55,7 @@ void PrefixSum::scan_level(Buffer& data, uint32_t n, Buffer& total, size_t level
     sums_->set_buffer(1, sums);
     sums_->set_u32(2, n);
     sums_->launch(chunks);
-    record_launch(program_, "scan_chunk_sums", chunks, false);
+    record_launch(program_, "scan_chunk_sums", chunks);
     scan_level(sums, chunks, *scratch_total_, level + 1);  // the chunk offsets
     apply_->set_buffer(0, data);
     apply_->set_buffer(1, sums);
@@ -69,7 +64,7 @@ void PrefixSum::scan_level(Buffer& data, uint32_t n, Buffer& total, size_t level
     apply_->set_u32(4, 1u);
     apply_->set_buffer(5, total);
     apply_->launch(chunks);
-    record_launch(program_, "scan_chunk_apply", chunks, false);
+    record_launch(program_, "scan_chunk_apply", chunks);
 }
 
 }  // namespace caustic

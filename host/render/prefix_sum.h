@@ -14,9 +14,7 @@ public:
     PrefixSum(Device& device, Program& program);
     // data[0..n) becomes its exclusive prefix sum; total[0] gets the sum of all n values.
     void run(Buffer& data, uint32_t n, Buffer& total);
-    // each kernel launched over nothing in the grid classes that scans of up to `most` values
-    // use (see Stage::warm_up)
-    void warm_up(uint32_t most);
+    void warm_up();  // each kernel launched over nothing, in both grid classes (see Stage::warm_up)
 private:
     void scan_level(Buffer& data, uint32_t n, Buffer& total, size_t level);
     Device& device_;

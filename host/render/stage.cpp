@@ -1,7 +1,6 @@
 #include "stage.h"
 
 #include <algorithm>
-#include <atomic>
 #include <mutex>
 #include <set>
 #include <tuple>
@@ -11,14 +10,16 @@ namespace caustic {
 namespace {
 std::mutex g_launch_mutex;
 std::set<std::tuple<const void*, std::string, bool>> g_launched;  // program, kernel, small grid
-std::atomic<uint64_t> g_cold{0};
 }  // namespace
 
-void record_launch(const void* program, const std::string& kernel, size_t items, bool warm_up) {
+void record_launch(const void* program, const std::string& kernel, size_t items) {
     std::lock_guard<std::mutex> lock(g_launch_mutex);
-    if (g_launched.insert({program, kernel, pocl_small_grid(items)}).second && !warm_up) ++g_cold;
+    g_launched.insert({program, kernel, pocl_small_grid(items)});
 }
-uint64_t cold_launches() { return g_cold; }
+size_t kernel_classes_launched() {
+    std::lock_guard<std::mutex> lock(g_launch_mutex);
+    return g_launched.size();
+}
 
 Stage::Stage(Program& program, const std::string& entry_point)
     : program_(&program), kernel_(program.kernel(entry_point)), name_(entry_point) {}
@@ -31,11 +32,11 @@ void Stage::warm_up(size_t fewest, size_t most) {
     fewest = std::max<size_t>(fewest, 1);
     most = std::max(most, fewest);
     kernel_->launch(fewest);
-    record_launch(program_, name_, fewest, true);
+    record_launch(program_, name_, fewest);
     if (pocl_small_grid(fewest) != pocl_small_grid(most)) {
         size_t large = std::min(most, kWarmUpLargeGrid);
         kernel_->launch(large);
-        record_launch(program_, name_, large, true);
+        record_launch(program_, name_, large);
     }
 }
 
@@ -55,7 +56,7 @@ void Stage::launch(size_t count, size_t offset) {
     kernel_->set_u32(next_ + 1, (uint32_t)count);
     kernel_->launch(count);
     ++launches_;
-    record_launch(program_, name_, count, false);
+    record_launch(program_, name_, count);
 }
 
 }  // namespace caustic

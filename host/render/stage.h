@@ -56,10 +56,10 @@ private:
     uint64_t launches_ = 0;
 };
 
-// Which kernels of which program have been launched with which grid class, and how many such
-// launches came before any warm-up: the test that prepare() warms up every kernel a render uses
-// reads it.
-void record_launch(const void* program, const std::string& kernel, size_t items, bool warm_up);
-uint64_t cold_launches();  // first launches of a kernel in a grid class that no warm-up preceded
+// Which kernels of which program have been launched (warm-ups included) in which grid class: a
+// render that launches a new one after prepare() compiles inside its timed frames, which the
+// test that prepare() warms up every kernel a render uses looks for.
+void record_launch(const void* program, const std::string& kernel, size_t items);
+size_t kernel_classes_launched();  // distinct (program, kernel, grid class) so far
 
 }  // namespace caustic
