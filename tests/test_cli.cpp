@@ -233,6 +233,29 @@ TEST_CASE("integrator parameters are checked against the registry; pm reports it
     CHECK(out.find("ptracer") != std::string::npos);
 }
 
+TEST_CASE("bad integrator parameters are refused before any kernel is compiled", "[cli]") {
+    // each integrator checks every parameter before its kernel build (20 s on PoCL), so a typo
+    // costs nothing: exit 2, the parameter named, no "compiling kernels", the kernel cache empty
+    std::string cache = test_temp_dir() + "/bad-param-cache";
+    fs::remove_all(cache);
+    for (const char* args : {"--algo path -D rr_depth=0", "--algo ptracer -D max_photon_depth=0", "--algo pm -D k=5000",
+                             "--algo pm -D k=30 -D knn_max_k=20", "--algo pm -D ellipsoid=0.5", "--algo pm_direct -D kd_min_leaf=0",
+                             "--algo pm_accurate -D final_gather_rays=0", "--algo pm_accurate -D caustic_photons=-1",
+                             "--algo pm_accurate -D irradiance_stride=0", "--algo fg1 -D gather_sampling=importance",
+                             "--algo pppm -D alpha=1.5", "--algo ppm -D footprint=0",
+                             "--algo ppm -D light_vertex=on -D structure=brute_hitpoints", "--algo sppm -D max_hit_points_per_pixel=0"}) {
+        std::string out;
+        int rc = run_caustic("render " + scene("cornell-box.xml") + " --width 8 --height 8 --spp 1 --kernel-cache " + cache + " " + args +
+                                 " -o " + test_temp_dir() + "/bad-param.png",
+                             &out);
+        INFO(args << ": " << out);
+        CHECK(rc == 2);
+        CHECK(out.find("error: integrator: ") != std::string::npos);
+        CHECK(out.find("compiling kernels") == std::string::npos);
+        CHECK((!fs::exists(cache) || fs::is_empty(cache)));
+    }
+}
+
 TEST_CASE("an output that cannot be written costs no other output", "[cli]") {
     std::string dir = test_temp_dir() + "/partial";
     fs::create_directories(dir);

@@ -170,20 +170,25 @@ PhotonTraceParams make_trace_params(const GpuScene& gpu, const PhotonEmission& e
     return tp;
 }
 
+void PhotonMap::check(const PhotonMapSettings& s) {
+    if (s.paths == 0) throw InputError("integrator", 0, "photon_count must be positive");
+    // 4 stored photons a path fill 2^28 slots (5 GB of photon records) at 2^26 paths
+    if (s.paths > (1u << 26)) throw InputError("integrator", 0, "photon_count is at most 67108864 per map");
+    if (s.grid_cells > 512) throw InputError("integrator", 0, "grid_cells must be 0 (auto) .. 512");
+    if (s.max_depth < 1 || s.max_depth > 64) throw InputError("integrator", 0, "max_photon_depth must be 1 .. 64");
+    if (s.kd.max_depth < 1 || s.kd.max_depth > 60) throw InputError("integrator", 0, "kd_max_depth must be 1 .. 60");
+    if (s.kd.min_leaf < 1) throw InputError("integrator", 0, "kd_min_leaf must be at least 1");
+    if (!(s.ellipsoid >= 1.0f)) throw InputError("integrator", 0, "ellipsoid must be at least 1");
+}
+
 PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettings& settings)
     : ctx_(ctx), settings_(settings) {
     Device& dev = ctx.device;
-    if (settings_.paths == 0) throw InputError("integrator", 0, "photon_count must be positive");
-    // 4 stored photons a path fill 2^28 slots (5 GB of photon records) at 2^26 paths
-    if (settings_.paths > (1u << 26)) throw InputError("integrator", 0, "photon_count is at most 67108864 per map");
+    check(settings_);
     if (settings_.derived && settings_.capacity == 0) throw DeviceError("PhotonMap: a derived map needs a capacity");
     if (settings_.capacity == 0) settings_.capacity = (uint32_t)std::min<uint64_t>(4ull * settings_.paths, 1ull << 28);
-    if (settings_.grid_cells > 512) throw InputError("integrator", 0, "grid_cells must be 0 (auto) .. 512");
     auto_cells_ = settings_.grid_cells == 0 && !(settings_.map_flags & (MAP_HASHGRID | MAP_KDTREE | MAP_BRUTE));
     if (settings_.grid_cells == 0) settings_.grid_cells = auto_grid_cells(ctx.gpu, settings_.paths, settings_.k);
-    if (settings_.max_depth < 1 || settings_.max_depth > 64) throw InputError("integrator", 0, "max_photon_depth must be 1 .. 64");
-    if (settings_.kd.max_depth < 1 || settings_.kd.max_depth > 60) throw InputError("integrator", 0, "kd_max_depth must be 1 .. 60");
-    if (settings_.kd.min_leaf < 1) throw InputError("integrator", 0, "kd_min_leaf must be at least 1");
     if (settings_.paths_per_launch == 0) settings_.paths_per_launch = dev.info().is_gpu ? settings_.paths : kCpuPathsPerLaunch;
     if (!settings_.derived) emission_ = plan_photon_emission(ctx.gpu, settings_.paths);
     else emission_.flux_scale = settings_.flux_scale;
@@ -217,7 +222,6 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
         cell = hc;
     }
     info_.cone_k = settings_.cone_k;
-    if (!(settings_.ellipsoid >= 1.0f)) throw InputError("integrator", 0, "ellipsoid must be at least 1");
     info_.flatten2 = settings_.ellipsoid * settings_.ellipsoid - 1.0f;
     info_.flux_scale = (float)emission_.flux_scale;
     if (!(settings_.map_flags & MAP_HASHGRID)) info_.inv_cell = 1.0f / cell;

@@ -74,6 +74,9 @@ struct PhotonMapStats {
 class PhotonMap {
 public:
     PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettings& settings);
+    // The settings' bad input (InputError), which the constructor refuses too: integrators check
+    // before they compile kernels, so that bad input costs no compile.
+    static void check(const PhotonMapSettings& settings);
     // Appends this map's build steps to a pass.
     void add_build_steps(Pass& pass);
     void reset();  // the next build starts from the first path again

@@ -92,8 +92,36 @@ std::function<std::unique_ptr<Integrator>(RenderContext&)> make_photon_map_integ
     return [mode](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PhotonMapIntegrator>(ctx, mode); };
 }
 
+// Every parameter's bad input, before prepare() compiles anything: a mistyped value costs no
+// kernel build (20 s on PoCL).
+void PhotonMapIntegrator::check_parameters() const {
+    if (mode_ != PhotonMapMode::OneBounce) PhotonMap::check(photon_map_settings(ctx_, mode_));
+    if (mode_ == PhotonMapMode::Accurate) PhotonMap::check(caustic_map_settings(ctx_));
+    int slots = ctx_.param_int("max_hit_points_per_pixel");
+    if (slots < 1 || slots > 64) throw InputError("integrator", 0, "max_hit_points_per_pixel must be 1 .. 64");
+    if (mode_ == PhotonMapMode::Accurate && ctx_.param_choice("gather_lookup") == 0) {
+        int stride = ctx_.param_int("irradiance_stride");
+        if (stride < 1 || stride > 1024) throw InputError("integrator", 0, "irradiance_stride must be 1 .. 1024");
+    }
+    if (mode_ == PhotonMapMode::Probabilistic) {
+        if (!(ctx_.param_float("initial_radius") >= 0))
+            throw InputError("integrator", 0, "initial_radius must not be negative (0: from k and the photon count)");
+        double alpha = ctx_.param_float("alpha");
+        if (!(alpha > 0 && alpha < 1)) throw InputError("integrator", 0, "alpha must be in (0, 1)");
+    }
+    if (gathers()) {
+        int rays = ctx_.param_int("final_gather_rays");
+        if (rays < 1 || rays > 65536) throw InputError("integrator", 0, "final_gather_rays must be 1 .. 65536");
+        if (ctx_.param_choice("gather_sampling") >= 3 && mode_ == PhotonMapMode::OneBounce)
+            throw InputError("integrator", 0, "gather_sampling=importance needs a photon map: pm_accurate, not fg1");
+        if (mode_ == PhotonMapMode::Accurate && !(ctx_.param_float("gather_min_dist") >= 0.0))
+            throw InputError("integrator", 0, "gather_min_dist must not be negative");
+    }
+}
+
 void PhotonMapIntegrator::prepare() {
     const auto& s = ctx_.settings;
+    check_parameters();
     // the candidate heap's size is a compile-time bound
     std::vector<std::string> defines = ctx_.defines();
     defines.push_back("KNN_MAX_K=" + std::to_string(mode_ == PhotonMapMode::OneBounce ? 1 : knn_max_k(ctx_)));
@@ -112,7 +140,6 @@ void PhotonMapIntegrator::prepare() {
     ctx_.device.fill_zero(*no_map_);
     sampler_ = std::make_unique<PixelSampler>(ctx_, prog);
     int slots = ctx_.param_int("max_hit_points_per_pixel");
-    if (slots < 1 || slots > 64) throw InputError("integrator", 0, "max_hit_points_per_pixel must be 1 .. 64");
     // without a specular surface a pixel has one hit point at most: one estimate launch a frame
     estimate_slots_ = (ctx_.gpu.features & specular) ? (uint32_t)slots : 1u;
     size_t pixels = (size_t)s.width * s.height;
@@ -141,9 +168,6 @@ void PhotonMapIntegrator::prepare() {
         // the first radius: initial_radius, or the one that would hold k photons were one photon of
         // each path spread evenly over the scene's surfaces
         double r0 = ctx_.param_float("initial_radius");
-        if (!(r0 >= 0)) throw InputError("integrator", 0, "initial_radius must not be negative (0: from k and the photon count)");
-        double alpha = ctx_.param_float("alpha");
-        if (!(alpha > 0 && alpha < 1)) throw InputError("integrator", 0, "alpha must be in (0, 1)");
         double area = scene_surface_area(ctx_.gpu);
         if (r0 == 0 && area > 0) r0 = std::sqrt(ctx_.param_int("k") * area / (CS_PI * (double)map_->info().capacity / 4.0));
         if (!(r0 > 0)) r0 = std::sqrt((double)map_->info().max_radius2);
@@ -172,7 +196,6 @@ void PhotonMapIntegrator::prepare() {
 // global map in irradiance_stride, the nearest of them read per gather ray.
 void PhotonMapIntegrator::make_irradiance_map() {
     int stride = ctx_.param_int("irradiance_stride");
-    if (stride < 1 || stride > 1024) throw InputError("integrator", 0, "irradiance_stride must be 1 .. 1024");
     const PhotonMapInfo& g = map_->info();
     PhotonMapSettings m;
     m.derived = true;
@@ -257,9 +280,7 @@ void PhotonMapIntegrator::bind_estimate() {
     }
     if (caustic_) caustic_estimate_ = density_estimate(*caustic_);
     int rays = ctx_.param_int("final_gather_rays");
-    if (rays < 1 || rays > 65536) throw InputError("integrator", 0, "final_gather_rays must be 1 .. 65536");
     uint32_t sampling = (uint32_t)ctx_.param_choice("gather_sampling");  // GATHER_* order
-    if (sampling >= 3 && !map_) throw InputError("integrator", 0, "gather_sampling=importance needs a photon map: pm_accurate, not fg1");
     // the kernel with a k-nearest search only where one is run: per-ray estimates, importance
     bool search = (mode_ == PhotonMapMode::Accurate && !irradiance_) || sampling >= 3;
     estimate_ = Stage(*program_, search ? "final_gather_search" : "final_gather");
@@ -278,7 +299,6 @@ void PhotonMapIntegrator::bind_estimate() {
     estimate_.u32(sampling);
     estimate_.u32(mode_ == PhotonMapMode::Accurate ? 0u : 1u);      // GATHER_MAP, GATHER_DIRECT
     float min_dist = mode_ == PhotonMapMode::Accurate ? (float)ctx_.param_float("gather_min_dist") : 0.0f;
-    if (!(min_dist >= 0.0f)) throw InputError("integrator", 0, "gather_min_dist must not be negative");
     estimate_.f32(min_dist);
     estimate_.warm_up(pixels, pixels);
 }

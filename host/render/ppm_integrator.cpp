@@ -19,8 +19,6 @@ void PpmIntegrator::prepare() {
     Device& dev = ctx_.device;
     std::vector<std::string> defines = ctx_.defines();
     if (s.max_depth >= 1 && s.max_depth < 24) defines.push_back("WHITTED_STACK=" + std::to_string(s.max_depth + 2));
-    program_ = &ctx_.programs.get(defines);
-    Program& prog = *program_;
     alpha_ = (float)ctx_.param_float("alpha");
     if (!(alpha_ > 0.0f && alpha_ < 1.0f)) throw InputError("integrator", 0, "alpha must be in (0, 1)");
     int slots = ctx_.param_int("max_hit_points_per_pixel");
@@ -37,6 +35,12 @@ void PpmIntegrator::prepare() {
     uint32_t photon_depth = (uint32_t)max_depth;
     // a photon at its (d+1)-th hit ends a path of d + 2 segments when seen directly (as pm)
     if (s.max_depth > 1) photon_depth = std::min<uint32_t>(photon_depth, (uint32_t)s.max_depth - 1);
+    const bool light_vertex = ctx_.param_choice("light_vertex") == 1;
+    if (light_vertex && ctx_.param_choice("structure") == 3)
+        throw InputError("integrator", 0, "light_vertex=on needs a structure over the hit points, not brute_hitpoints");
+    // after the parameters' checks: bad input costs no compile
+    program_ = &ctx_.programs.get(defines);
+    Program& prog = *program_;
 
     size_t pixels = (size_t)s.width * s.height, n = pixels * slots_, nstat = statistic_count();
     hit_points_ = dev.alloc(n * sizeof(HitPoint));
@@ -68,9 +72,6 @@ void PpmIntegrator::prepare() {
     eye_stage_.buffer(*rays_);
     eye_sample_slot_ = eye_stage_.u32(0);  // ppm: one sample, the hit points stored once; sppm: the pass
     eye_stage_.u32(s.seed);
-    const bool light_vertex = ctx_.param_choice("light_vertex") == 1;
-    if (light_vertex && ctx_.param_choice("structure") == 3)
-        throw InputError("integrator", 0, "light_vertex=on needs a structure over the hit points, not brute_hitpoints");
     // sppm samples rough surfaces afresh every pass (exact); ppm takes their smooth lobes
     uint32_t eye_mode = light_vertex ? DIFFUSE_HIT_POINTS | DIFFUSE_EMISSION_BY_PHOTONS : DIFFUSE_HIT_POINTS;
     if (stochastic_) eye_mode |= DIFFUSE_SAMPLE_ROUGH;
