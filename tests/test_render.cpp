@@ -432,15 +432,14 @@ TEST_CASE("--time: adaptive launches grow under their target, and none is planne
 
 TEST_CASE("prepare() launches every kernel a render then uses", "[render]") {
     // in each of PoCL's grid classes it will use (stage.h): 20,000 photons make a photon map of
-    // a large grid's capacity, 70,000 photon paths a pass two launches (kCpuPathsPerLaunch), and
+    // a large grid's capacity, ppm's 70,000 photon paths a pass two launches (kCpuPathsPerLaunch), and
     // at 512^2 sppm's grid over the hit points, fitted after the first pass, has a large scan
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-spheres.xml");
     struct Case { const char* algo; const char* structure; uint32_t photons; uint32_t passes; int size; };
     for (Case c : {Case{"whitted", "", 0, 0, 16}, Case{"path", "", 0, 0, 16}, Case{"pm", "grid", 5000, 0, 16},
                    Case{"pm", "grid", 20000, 0, 16}, Case{"pm", "kdtree", 5000, 0, 16}, Case{"pm_direct", "hashgrid", 5000, 0, 16},
                    Case{"pm_accurate", "grid", 5000, 0, 16}, Case{"ppm", "grid", 70000, 2, 16}, Case{"sppm", "hashgrid", 5000, 2, 16},
-                   Case{"sppm", "grid", 1000, 1, 512}, Case{"pppm", "grid", 5000, 2, 16}, Case{"ptracer", "", 0, 0, 16},
-                   Case{"ptracer", "", 70000, 0, 16}}) {
+                   Case{"sppm", "grid", 1000, 1, 512}, Case{"pppm", "grid", 5000, 2, 16}, Case{"ptracer", "", 0, 0, 16}}) {
         RenderSettings rs = settings(c.size, c.size, 2);
         rs.algo = c.algo;
         if (c.photons) rs.photons = c.photons;

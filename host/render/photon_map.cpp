@@ -317,11 +317,7 @@ void PhotonMap::bind_stages() {
     reorder_.buffer(*photon_flux_);
     // the launches' sizes: trace_chunk()'s chunks (the last one the rest; a derived map is never
     // traced), build_grid()'s capacity
-    if (!settings_.derived) {
-        uint32_t chunk = std::min(settings_.paths_per_launch, settings_.paths);
-        uint32_t rest = chunk ? settings_.paths % chunk : 0u;
-        trace_.warm_up(rest ? rest : chunk, chunk);
-    }
+    if (!settings_.derived) trace_.warm_up_chunks(settings_.paths, settings_.paths_per_launch);
     for (Stage* st : {&count_, &scatter_, &reorder_}) st->warm_up(settings_.capacity, settings_.capacity);
 }
 

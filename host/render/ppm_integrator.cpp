@@ -174,9 +174,7 @@ void PpmIntegrator::prepare() {
     resolve_.warm_up(pixels, pixels);
 
     bind_photons();
-    // photon_chunk()'s launches: chunks of paths_per_launch_, the last one the rest
-    uint32_t rest = photons_per_pass_ % paths_per_launch_;
-    photons_.warm_up(rest ? rest : paths_per_launch_, paths_per_launch_);
+    photons_.warm_up_chunks(photons_per_pass_, paths_per_launch_);  // photon_chunk()'s launches
 
     if (ctx_.param_choice("structure") == 3) {
         // brute_hitpoints: the pass's photons into a photon map's arrays, then every hit point

@@ -29,8 +29,7 @@ void PtracerIntegrator::prepare() {
     pass_slot_ = trace_.u32(0);
     // a GPU takes a pass in one launch; PoCL in launches of 2^16 paths (preview frames)
     paths_per_launch_ = dev.info().is_gpu ? paths_ : std::min<uint32_t>(paths_, kCpuPathsPerLaunch);
-    uint32_t rest = paths_ % paths_per_launch_;  // trace_chunk()'s last launch
-    trace_.warm_up(rest ? rest : paths_per_launch_, paths_per_launch_);
+    trace_.warm_up_chunks(paths_, paths_per_launch_);  // trace_chunk()'s launches
     pass_.add("light_trace", [this] { return trace_chunk(); });
     reset(ResetScope::Scene);
 }

@@ -40,6 +40,12 @@ void Stage::warm_up(size_t fewest, size_t most) {
     }
 }
 
+void Stage::warm_up_chunks(uint32_t total, uint32_t per_launch) {
+    uint32_t chunk = std::min(per_launch, total);
+    uint32_t rest = chunk ? total % chunk : 0u;
+    warm_up(rest ? rest : chunk, chunk);
+}
+
 int Stage::scene(DeviceScene& ds) {
     int first = next_;
     next_ = ds.bind(*kernel_, next_);

@@ -47,6 +47,9 @@ public:
     // uses are compiled (about 40% of a cold build at test sizes, docs/benchmarks.md). The default
     // covers any size.
     void warm_up(size_t fewest = 1, size_t most = kWarmUpLargeGrid);
+    // The warm-up of a stage that runs `total` items in launches of `per_launch`, the last one
+    // the rest (photon and light tracing on a CPU).
+    void warm_up_chunks(uint32_t total, uint32_t per_launch);
 
 private:
     const void* program_ = nullptr;
