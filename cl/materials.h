@@ -109,7 +109,7 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
            G1 of its direction (Walter et al. 2007 with visible-normal sampling) */
         float cos_i = f_min(dot(wl, ml), 1.0f);
         float eta = front ? m.int_ior / m.ext_ior : m.ext_ior / m.int_ior;
-        float cos_t;
+        float cos_t = 0.0f;  /* set whenever F < 1 */
         float F = cos_i > 0.0f ? fresnel_dielectric(cos_i, eta, &cos_t) : 1.0f;
         float3 rl = reflect_dir(wl, ml);
         float gr = rl.z > 0.0f ? ggx_g1(rl, ml, alpha) : 0.0f;

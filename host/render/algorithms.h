@@ -19,7 +19,7 @@ struct ParamSpec {
     Type type = Int;
     std::string def;                   // default, as a user would write it
     std::string doc;
-    std::vector<std::string> choices;  // Choice only
+    std::vector<std::string> choices = {};  // Choice only
 };
 
 struct AlgorithmInfo {

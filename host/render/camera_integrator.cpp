@@ -16,8 +16,7 @@ void CameraIntegrator::prepare() {
 
     render_ = Stage(prog, "render_camera");
     render_.scene(ctx_.dscene);
-    render_.buffer(sampler_->film().sums());
-    render_.buffer(sampler_->ray_counter());
+    render_.buffers(sampler_->film().sums(), sampler_->ray_counter());
     int first = render_.u32(0);
     int count = render_.u32(1);
     render_.u32(s.seed);

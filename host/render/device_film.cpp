@@ -16,9 +16,7 @@ DeviceFilm::DeviceFilm(Device& device, Program& program, int width, int height)
     if (accumulate_.valid()) {
         film_ = device.alloc(pixels_ * 3 * sizeof(double));
         kept_ = device.alloc(pixels_ * sizeof(uint32_t));
-        accumulate_.buffer(*film_);
-        accumulate_.buffer(*kept_);
-        accumulate_.buffer(*sums_);
+        accumulate_.buffers(*film_, *kept_, *sums_);
         samples_slot_ = accumulate_.u32(0);
         accumulate_.warm_up(pixels_, pixels_);
     } else {

@@ -106,9 +106,7 @@ Image PhotonMapIntegrator::gather_view(const Image& base) {
     st.scene(ctx_.dscene);
     if (map_) map_->bind_lookup(st);
     else for (int i = 0; i < 6; ++i) st.buffer(*no_map_);
-    st.buffer(*hit_points_);
-    st.buffer(*point_count_);
-    st.buffer(*seg);
+    st.buffers(*hit_points_, *point_count_, *seg);
     st.u32(pixel);
     st.u32(spp > 0 ? spp - 1 : 0);  // the hit points and gathers of the last sample
     st.u32(ctx_.settings.seed);
@@ -180,10 +178,7 @@ Image PhotonMapIntegrator::debug_view(int index) {
         auto found = dev.alloc(pixels * sizeof(uint32_t));
         Stage probe(*program_, "knn_probe");
         map_->bind_lookup(probe);
-        probe.buffer(*qb);
-        probe.buffer(*nb);
-        probe.buffer(*d2);
-        probe.buffer(*found);
+        probe.buffers(*qb, *nb, *d2, *found);
         probe.launch(pixels);
         std::vector<uint32_t> n(pixels);
         dev.download(*found, n.data(), pixels * sizeof(uint32_t));

@@ -289,32 +289,13 @@ void PhotonMap::bind_stages() {
     RenderContext& ctx = ctx_;
     trace_ = Stage(program, "photon_trace");
     trace_.scene(ctx.dscene);
-    trace_.buffer(*emitters_);
-    trace_.buffer(*params_);
-    trace_.buffer(*points_);
-    trace_.buffer(*payload_);
-    trace_.buffer(*counters_);
+    trace_.buffers(*emitters_, *params_, *points_, *payload_, *counters_);
     count_ = Stage(program, "grid_count");
-    count_.buffer(*info_buf_);
-    count_.buffer(*points_);
-    count_.buffer(*counters_);
-    count_.buffer(*cell_of_);
-    count_.buffer(*cell_start_);
+    count_.buffers(*info_buf_, *points_, *counters_, *cell_of_, *cell_start_);
     scatter_ = Stage(program, "grid_scatter");
-    scatter_.buffer(*info_buf_);
-    scatter_.buffer(*counters_);
-    scatter_.buffer(*cell_of_);
-    scatter_.buffer(*cell_start_);
-    scatter_.buffer(*cell_fill_);
-    scatter_.buffer(*order_);
+    scatter_.buffers(*info_buf_, *counters_, *cell_of_, *cell_start_, *cell_fill_, *order_);
     reorder_ = Stage(program, "photon_reorder");
-    reorder_.buffer(*info_buf_);
-    reorder_.buffer(*counters_);
-    reorder_.buffer(*order_);
-    reorder_.buffer(*points_);
-    reorder_.buffer(*payload_);
-    reorder_.buffer(*photon_pos_);
-    reorder_.buffer(*photon_flux_);
+    reorder_.buffers(*info_buf_, *counters_, *order_, *points_, *payload_, *photon_pos_, *photon_flux_);
     // the launches' sizes: trace_chunk()'s chunks (the last one the rest; a derived map is never
     // traced), build_grid()'s capacity
     if (!settings_.derived) trace_.warm_up_chunks(settings_.paths, settings_.paths_per_launch);
@@ -433,26 +414,17 @@ bool PhotonMap::build_kdtree_step() {
 }
 
 void PhotonMap::bind_points(Stage& stage) {
-    stage.buffer(*points_);
-    stage.buffer(*payload_);
-    stage.buffer(*counters_);
+    stage.buffers(*points_, *payload_, *counters_);
 }
 
 void PhotonMap::bind_point_positions(Stage& stage) { stage.buffer(*points_); }
 
 void PhotonMap::bind_lookup(Stage& stage) {
-    stage.buffer(*photon_pos_);
-    stage.buffer(*photon_flux_);
-    stage.buffer(*cell_start_);
-    stage.buffer(*counters_);
-    stage.buffer(*kd_nodes_);
-    stage.buffer(*info_buf_);
+    stage.buffers(*photon_pos_, *photon_flux_, *cell_start_, *counters_, *kd_nodes_, *info_buf_);
 }
 
 void PhotonMap::bind_records(Stage& stage) {
-    stage.buffer(*photon_pos_);
-    stage.buffer(*photon_flux_);
-    stage.buffer(*counters_);
+    stage.buffers(*photon_pos_, *photon_flux_, *counters_);
     stage.u32(settings_.capacity);
 }
 

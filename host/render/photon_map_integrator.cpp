@@ -150,11 +150,7 @@ void PhotonMapIntegrator::prepare() {
 
     eye_ = Stage(prog, "eye_hit_points");
     eye_.scene(ctx_.dscene);
-    eye_.buffer(*hit_points_);
-    eye_.buffer(*point_count_);
-    eye_.buffer(*dropped_);
-    eye_.buffer(sampler_->film().sums());
-    eye_.buffer(sampler_->ray_counter());
+    eye_.buffers(*hit_points_, *point_count_, *dropped_, sampler_->film().sums(), sampler_->ray_counter());
     int first = eye_.u32(0);
     eye_.u32(s.seed);
     bool global = mode_ == PhotonMapMode::Global || mode_ == PhotonMapMode::Probabilistic;
@@ -266,9 +262,7 @@ void PhotonMapIntegrator::bind_estimate() {
         Stage st(*program_, "hit_point_estimate");
         st.buffer(ctx_.dscene.info());
         m.bind_lookup(st);
-        st.buffer(*hit_points_);
-        st.buffer(*point_count_);
-        st.buffer(sampler_->film().sums());
+        st.buffers(*hit_points_, *point_count_, sampler_->film().sums());
         estimate_slot_begin_ = st.u32(0);
         st.u32(1);
         st.warm_up(pixels, pixels);
@@ -289,10 +283,7 @@ void PhotonMapIntegrator::bind_estimate() {
         if (m) m->bind_lookup(estimate_);
         else for (int i = 0; i < 6; ++i) estimate_.buffer(*no_map_);
     }
-    estimate_.buffer(*hit_points_);
-    estimate_.buffer(*point_count_);
-    estimate_.buffer(sampler_->film().sums());
-    estimate_.buffer(sampler_->ray_counter());
+    estimate_.buffers(*hit_points_, *point_count_, sampler_->film().sums(), sampler_->ray_counter());
     gather_sample_slot_ = estimate_.u32(0);
     estimate_.u32(ctx_.settings.seed);
     estimate_.u32((uint32_t)rays);

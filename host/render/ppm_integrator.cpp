@@ -65,11 +65,7 @@ void PpmIntegrator::prepare() {
 
     eye_stage_ = Stage(prog, "eye_hit_points");
     eye_stage_.scene(ctx_.dscene);
-    eye_stage_.buffer(*hit_points_);
-    eye_stage_.buffer(*point_count_);
-    eye_stage_.buffer(*dropped_);
-    eye_stage_.buffer(*eye_);
-    eye_stage_.buffer(*rays_);
+    eye_stage_.buffers(*hit_points_, *point_count_, *dropped_, *eye_, *rays_);
     eye_sample_slot_ = eye_stage_.u32(0);  // ppm: one sample, the hit points stored once; sppm: the pass
     eye_stage_.u32(s.seed);
     // sppm samples rough surfaces afresh every pass (exact); ppm takes their smooth lobes
@@ -101,29 +97,18 @@ void PpmIntegrator::prepare() {
 
     if (!stochastic_) {
         init_ = Stage(prog, "ppm_init");
-        init_.buffer(ctx_.dscene.info());
-        init_.buffer(*hit_points_);
-        init_.buffer(*point_count_);
+        init_.buffers(ctx_.dscene.info(), *hit_points_, *point_count_);
         init_.u32(slots_);
         init_.f32(initial_radius);
         init_.f32(footprint);
-        init_.buffer(*stats_);
-        init_.buffer(*radius2_);
-        init_.buffer(*acc_);
-        init_.buffer(*bound_);
+        init_.buffers(*stats_, *radius2_, *acc_, *bound_);
     } else {
         init_ = Stage(prog, "sppm_pass_init");
-        init_.buffer(ctx_.dscene.info());
-        init_.buffer(*hit_points_);
-        init_.buffer(*point_count_);
-        init_.buffer(*eye_);
-        init_.buffer(*eye_sum_);
+        init_.buffers(ctx_.dscene.info(), *hit_points_, *point_count_, *eye_, *eye_sum_);
         init_.f32(initial_radius);
         init_.f32(footprint);
         init_max_r_slot_ = init_.f32(0.0f);  // set once the grid's cells are
-        init_.buffer(*stats_);
-        init_.buffer(*radius2_);
-        init_.buffer(*bound_);
+        init_.buffers(*stats_, *radius2_, *bound_);
     }
     grid_->bind_points(init_);
     init_.warm_up(pixels, pixels);
@@ -145,10 +130,7 @@ void PpmIntegrator::prepare() {
     // the update over the statistics (sppm), or over the hit points' records, whose radii it keeps
     // (ppm); its stage was made above, where a device without doubles is refused
     if (!stochastic_) grid_->bind_records(update_);
-    update_.buffer(*stats_);
-    update_.buffer(*acc_);
-    update_.buffer(*radius2_);
-    update_.buffer(*bound_);
+    update_.buffers(*stats_, *acc_, *radius2_, *bound_);
     update_.f32(alpha_);
     update_.f32((float)std::pow(1e-6 * diag, 2.0));  // the radius floor: a millionth of the scene
     // sppm: every statistic; ppm: the hit points there are, up to every slot
@@ -157,15 +139,10 @@ void PpmIntegrator::prepare() {
 
     if (!stochastic_) {
         resolve_ = Stage(prog, "ppm_resolve");
-        resolve_.buffer(ctx_.dscene.info());
-        resolve_.buffer(*hit_points_);
-        resolve_.buffer(*point_count_);
-        resolve_.buffer(*stats_);
-        resolve_.buffer(*eye_);
+        resolve_.buffers(ctx_.dscene.info(), *hit_points_, *point_count_, *stats_, *eye_);
     } else {
         resolve_ = Stage(prog, "sppm_resolve");
-        resolve_.buffer(*stats_);
-        resolve_.buffer(*eye_sum_);
+        resolve_.buffers(*stats_, *eye_sum_);
     }
     resolve_.buffer(*out_);
     resolve_passes_slot_ = resolve_.f32(0.0f);
@@ -192,10 +169,7 @@ void PpmIntegrator::prepare() {
         gather_.buffer(ctx_.dscene.info());
         pass_map_->bind_points(gather_);
         gather_.u32(pass_map_->capacity());
-        gather_.buffer(*hit_points_);
-        gather_.buffer(*point_count_);
-        gather_.buffer(*radius2_);
-        gather_.buffer(*acc_);
+        gather_.buffers(*hit_points_, *point_count_, *radius2_, *acc_);
         gather_.u32(stochastic_ ? 1u : 0u);
         gather_.warm_up(pixels, pixels);
     }
@@ -210,14 +184,9 @@ void PpmIntegrator::prepare() {
 void PpmIntegrator::bind_photons() {
     photons_ = Stage(*program_, "ppm_photons");
     photons_.scene(ctx_.dscene);
-    photons_.buffer(*emitters_);
-    photons_.buffer(*params_);
+    photons_.buffers(*emitters_, *params_);
     grid_->bind_lookup(photons_);
-    photons_.buffer(*hit_points_);
-    photons_.buffer(*radius2_);
-    photons_.buffer(*acc_);
-    photons_.buffer(*totals_);
-    photons_.buffer(*bound_);
+    photons_.buffers(*hit_points_, *radius2_, *acc_, *totals_, *bound_);
     photons_.u32(ctx_.param_choice("structure") == 1 ? 1u : 0u);  // PPM_LOOKUP_BRUTE, else the (hash) grid
     photons_.u32(stochastic_ ? 1u : 0u);                        // a statistic per pixel (sppm)
     photons_.u32((uint32_t)((size_t)ctx_.settings.width * ctx_.settings.height));

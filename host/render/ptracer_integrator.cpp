@@ -22,10 +22,7 @@ void PtracerIntegrator::prepare() {
     counters_ = dev.alloc(4 * sizeof(uint32_t));
     trace_ = Stage(prog, "light_trace");
     trace_.scene(ctx_.dscene);
-    trace_.buffer(*emitters_);
-    trace_.buffer(*params_);
-    trace_.buffer(*film_);
-    trace_.buffer(*counters_);
+    trace_.buffers(*emitters_, *params_, *film_, *counters_);
     pass_slot_ = trace_.u32(0);
     // a GPU takes a pass in one launch; PoCL in launches of 2^16 paths (preview frames)
     paths_per_launch_ = dev.info().is_gpu ? paths_ : std::min<uint32_t>(paths_, kCpuPathsPerLaunch);

@@ -31,6 +31,8 @@ public:
     // between launches can be set again with set_*().
     int scene(DeviceScene& ds);  // SCENE_PARAMS: the SceneInfo and every scene array
     int buffer(Buffer& b);
+    template <class... Buffers>
+    void buffers(Buffers&... b) { (buffer(b), ...); }  // several in a row, in the kernel's order
     int u32(uint32_t v);
     int f32(float v);
     void set_buffer(int slot, Buffer& b) { kernel_->set_buffer(slot, b); }
