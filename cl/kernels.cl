@@ -140,7 +140,7 @@ CS_KERNEL hit_point_estimate(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const ui
         HitPoint h = points[s * stride + id];
 #if COMPONENTS != COMPONENTS_ALL
         /* pm_accurate's caustic map: a hit point of the camera ray's own hit is its caustic part */
-        if (!hit_point_through_specular(h) && !COMPONENT_ON(COMPONENT_CAUSTIC)) continue;
+        if (!COMPONENT_ON(COMPONENT_CAUSTIC) && !hit_point_through_specular(h)) continue;
 #endif
         uint32_t found;
         L += hit_point_weight(h) * photon_radiance(pm, hit_point_position(h), hit_point_normal(h), hit_point_albedo(h), &found);
@@ -170,7 +170,7 @@ CS_INLINE void final_gather_pixel(SceneRefs sr, SceneInfo sc, PhotonMapRefs gm, 
         HitPoint h = points[s * stride + id];
 #if COMPONENTS != COMPONENTS_ALL
         /* a hit point seen through a specular lobe belongs to the specular component whole */
-        if (!hit_point_through_specular(h) && !COMPONENT_ON(COMPONENT_INDIRECT)) continue;
+        if (!COMPONENT_ON(COMPONENT_INDIRECT) && !hit_point_through_specular(h)) continue;
 #endif
         L += hit_point_weight(h) *
              final_gather_radiance(sr, sc, gm, im, h, gather_rays, sampling, mode, min_dist, rng_branch(rs, s + 1u), &rays, search);
