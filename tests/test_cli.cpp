@@ -222,7 +222,7 @@ TEST_CASE("integrator parameters are checked against the registry; pm reports it
     CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "--algo pm -D k=30 -D knn_max_k=20 -o " + dir + "/c.png", &out) == 2);
     CHECK(out.find("k=30 must be 1 .. knn_max_k (20)") != std::string::npos);
     CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "--algo pm -D k=5000 -o " + dir + "/c.png", &out) == 2);
-    CHECK(out.find("knn_max_k must be 0 (k) or 1 .. 1024") != std::string::npos);
+    CHECK(out.find("parameter k=5000 for pm must be 1 .. 1024") != std::string::npos);
     // pm: the summary names the map, the EXR records the photons
     CHECK(run_caustic("render " + scene("cornell-box.xml") + " --width 24 --height 24 --spp 2 --kernel-cache " + test_temp_dir() +
                           "/cli-cache --algo pm --photons 20000 -o " + dir + "/d.exr",

@@ -3,11 +3,15 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "common/prelude_cpp.h"
 #include "test_support.h"
+#include "render/algorithms.h"
 #include "render/metrics.h"
+#include "common/input_error.h"
 #include "app/image_fit.h"
 #include "app/overlay_text.h"
 #include "cl/features.h"
@@ -259,4 +263,50 @@ TEST_CASE("the preview's image fit: centred, aspect kept, the cursor's pixel fou
     CHECK((px == 199 && py == 99));
     CHECK(!caustic::window_to_pixel(f, 200, 100, 400, 50, &px, &py));  // on the bar above
     CHECK(!caustic::window_to_pixel(f, 200, 100, 400, 550, &px, &py));
+}
+
+namespace {
+// The InputError's text of check_params, or "" when the values pass.
+std::string param_error(const std::string& algo, const std::map<std::string, std::string>& params) {
+    try {
+        caustic::check_params(*caustic::find_algorithm(algo), params);
+    } catch (const caustic::InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+}  // namespace
+
+TEST_CASE("the registry's parameter ranges: defaults inside, bounds inclusive or not as written, ints within int", "[unit]") {
+    using namespace caustic;
+    // every default is a value its own range takes (so a parameter left out never throws)
+    for (const auto& a : algorithms())
+        for (const auto& p : a.params) {
+            INFO(a.name << " " << p.name << "=" << p.def);
+            if (p.type == ParamSpec::Int) CHECK_NOTHROW(param_int(a, {}, p.name));
+            if (p.type == ParamSpec::Float) CHECK_NOTHROW(param_float(a, {}, p.name));
+            if (p.type == ParamSpec::Choice) CHECK_NOTHROW(param_choice(a, {}, p.name));
+        }
+    CHECK(param_error("ppm", {{"alpha", "0.999"}, {"max_hit_points_per_pixel", "64"}, {"footprint", "1e-6"}}).empty());
+    CHECK(param_error("ppm", {{"alpha", "1"}}) == "integrator: parameter alpha=1 for ppm must be in (0, 1)");
+    CHECK(param_error("pppm", {{"alpha", "0"}}) == "integrator: parameter alpha=0 for pppm must be in (0, 1)");
+    CHECK(param_error("sppm", {{"max_hit_points_per_pixel", "65"}}) ==
+          "integrator: parameter max_hit_points_per_pixel=65 for sppm must be 1 .. 64");
+    CHECK(param_error("ppm", {{"footprint", "0"}}) == "integrator: parameter footprint=0 for ppm must be positive");
+    CHECK(param_error("pm", {{"max_radius", "-0.5"}}) == "integrator: parameter max_radius=-0.5 for pm must not be negative");
+    CHECK(param_error("pm", {{"ellipsoid", "0.9"}}) == "integrator: parameter ellipsoid=0.9 for pm must be at least 1");
+    CHECK(param_error("pm", {{"photon_count", "67108865"}}) ==
+          "integrator: parameter photon_count=67108865 for pm must be 1 .. 67108864");
+    CHECK(param_error("path", {{"max_depth", "-2"}}) == "integrator: parameter max_depth=-2 for path must be at least -1");
+    // an Int past int is refused, not wrapped (param_int returns int)
+    CHECK(param_error("pm", {{"hash_table_size", "4294967297"}}) == "integrator: parameter hash_table_size='4294967297' is out of range");
+    CHECK(param_error("path", {{"rr_depth", "99999999999999999999"}}) == "integrator: parameter rr_depth='99999999999999999999' is out of range");
+    // a flag that sets a parameter is held to its range, named as the flag
+    CHECK_THROWS_WITH(check_range(*find_algorithm("sppm"), "photon_count", 1e8, "--photons"),
+                      "--photons: photon_count=100000000 for sppm must be 1 .. 67108864");
+    CHECK_NOTHROW(check_range(*find_algorithm("path"), "photon_count", 1e8, "--photons"));  // path has none
+    CHECK(strictly_between(0, 1).requirement() == "be in (0, 1)");
+    CHECK(ParamRange{0, 2.5, false, true}.requirement() == "be in [0, 2.5)");
+    CHECK(ParamRange{-HUGE_VAL, 3, false, false}.requirement() == "be at most 3");
+    CHECK(above(0.25).requirement() == "be greater than 0.25");
 }

@@ -81,15 +81,10 @@ PreparedRender prepare_render(const RenderCommand& cmd) {
     if (cmd.photons == 0 || cmd.photons < -1) throw InputError("--photons", 0, "the photon count must be positive");
     if (cmd.photons > 0) {
         if (!algo.param("photon_count")) scene.warnings.push_back("warning: --photons is not used by " + algo.name);
+        check_range(algo, "photon_count", (double)cmd.photons, "--photons");
         scene.integrator_params["photon_count"] = std::to_string(cmd.photons);
-        if (cmd.photons > 0xffffffffll) throw InputError("--photons", 0, "at most 4294967295 photons per map");
     }
-    if (const ParamSpec* pc = algo.param("photon_count")) {
-        auto it = scene.integrator_params.find("photon_count");
-        long long n = std::strtoll((it == scene.integrator_params.end() ? pc->def : it->second).c_str(), nullptr, 10);
-        if (n <= 0 || n > 0xffffffffll) throw InputError("integrator", 0, "photon_count must be 1 .. 4294967295");
-        settings.photons = (uint64_t)n;
-    }
+    if (algo.param("photon_count")) settings.photons = (uint64_t)param_int(algo, scene.integrator_params, "photon_count");
     settings.specialise = !cmd.all_features;
     settings.params = scene.integrator_params;
     if (cmd.error_log.empty() != cmd.reference.empty())

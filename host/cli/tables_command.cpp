@@ -102,6 +102,7 @@ int run_tables(const TablesCommand& cmd) {
     const AlgorithmInfo& algo = require_algorithm(cmd.algo);
     if (algo.param("photon_end")) return run_progressive_tables(cmd);
     if (!algo.param("structure")) throw InputError("--algo", 0, "bench tables sweeps photon maps: use pm, pm_direct, pm_accurate, ppm or sppm");
+    check_range(algo, "photon_count", (double)cmd.photons, "--photons");
     auto rows = table_rows(cmd.tables, (uint64_t)cmd.photons);
     if (rows.empty()) throw InputError("--tables", 0, "no table among '" + cmd.tables + "' (1 .. 10)");
     for (const auto& r : rows)
@@ -193,6 +194,7 @@ int run_progressive_tables(const TablesCommand& cmd) {
     if (!cmd.csv.empty()) check_output_path(cmd.csv);
     Scene scene = load_bench_scene(cmd);
     const AlgorithmInfo& algo = require_algorithm(cmd.algo);
+    check_range(algo, "photon_count", (double)cmd.photons, "--photons");
     struct Row { std::string table, label; std::map<std::string, std::string> params; };
     std::vector<Row> rows;
     auto want = [&](const std::string& t) { return cmd.tables.empty() || ("," + cmd.tables + ",").find("," + t + ",") != std::string::npos; };

@@ -1,7 +1,10 @@
 #include "algorithms.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <climits>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include "camera_integrator.h"
@@ -18,22 +21,22 @@ using P = ParamSpec;
 // The parameters of the photon-map family (pm, pm_direct; later pm_accurate), one table.
 std::vector<ParamSpec> photon_map_params() {
     return {
-        {"photon_count", P::Int, "262144", "emitted photon paths (--photons sets the same)"},
-        {"k", P::Int, "50", "photons per density estimate (at most knn_max_k)"},
-        {"knn_max_k", P::Int, "0", "compile-time bound of k, the size of the candidate heap (0: k itself)"},
-        {"max_hit_points_per_pixel", P::Int, "4", "diffuse hits of a pixel sample's specular tree kept for the estimate (1..64)"},
-        {"max_radius", P::Float, "0", "search radius bound; 0: 1/20 of the scene's bounding-box diagonal"},
+        P{"photon_count", P::Int, "262144", "emitted photon paths (--photons sets the same)"}.in(between(1, kMaxPathsPerMap)),
+        P{"k", P::Int, "50", "photons per density estimate (at most knn_max_k)"}.in(between(1, kMaxKnnK)),
+        P{"knn_max_k", P::Int, "0", "compile-time bound of k, the size of the candidate heap (0: k itself)"}.in(between(0, kMaxKnnK)),
+        P{"max_hit_points_per_pixel", P::Int, "4", "diffuse hits of a pixel sample's specular tree kept for the estimate"}.in(between(1, kMaxHitPointsPerPixel)),
+        P{"max_radius", P::Float, "0", "search radius bound; 0: 1/20 of the scene's bounding-box diagonal"}.in(at_least(0)),
         {"structure", P::Choice, "grid", "photon map structure", {"grid", "brute", "kdtree", "hashgrid"}},
         {"filter", P::Choice, "none", "density estimation kernel", {"none", "cone", "gaussian"}},
-        {"cone_k", P::Float, "1.1", "the cone filter's constant k >= 1"},
-        {"ellipsoid", P::Float, "1", "search sphere flattened along the normal by this factor (1: off; 3-5 against corner bleeding)"},
-        {"normal_filter", P::Int, "1", "skip photons arriving from behind the query's surface (1) or not (0)"},
+        P{"cone_k", P::Float, "1.1", "the cone filter's constant k"}.in(at_least(1)),
+        P{"ellipsoid", P::Float, "1", "search sphere flattened along the normal by this factor (1: off; 3-5 against corner bleeding)"}.in(at_least(1)),
+        P{"normal_filter", P::Int, "1", "skip photons arriving from behind the query's surface (1) or not (0)"}.in(between(0, 1)),
         {"store", P::Choice, "every_hit", "which diffuse hits store a photon", {"every_hit", "absorbed"}},
         {"flux", P::Choice, "incoming", "stored flux before or after the surface's reflectance", {"incoming", "outgoing"}},
         {"photon_sampling", P::Choice, "random", "directions at the light and the first diffuse bounce",
          {"random", "linear"}},
-        {"max_photon_depth", P::Int, "32", "photon path vertices at most (1..64)"},
-        {"grid_cells", P::Int, "0", "uniform grid cells per dimension (1..512; 0: fitted to the stored photons and k)"},
+        P{"max_photon_depth", P::Int, "32", "photon path vertices at most"}.in(between(1, kMaxPhotonDepth)),
+        P{"grid_cells", P::Int, "0", "uniform grid cells per dimension (0: fitted to the stored photons and k)"}.in(between(0, kMaxGridCells)),
         {"grid_expand", P::Choice, "neighbour", "kNN search growth on the grid", {"neighbour", "block"}},
         {"knn_heap", P::Choice, "on", "max-heap of candidates (on) or a sorted list (off)", {"on", "off"}},
         {"knn_sum", P::Choice, "auto", "estimate from the candidates' indices, or from a second search within the k-th distance "
@@ -41,12 +44,12 @@ std::vector<ParamSpec> photon_map_params() {
         {"kd_split_axis", P::Choice, "photons", "longest extent of the node's box (the source's old rule) or of its photons (new)",
          {"node", "photons"}},
         {"kd_split", P::Choice, "median", "where a KD-tree node is split", {"center", "average", "median"}},
-        {"kd_min_leaf", P::Int, "8", "KD-tree leaves hold at most this many photons"},
-        {"kd_max_depth", P::Int, "32", "KD-tree depth bound (1..60)"},
+        P{"kd_min_leaf", P::Int, "8", "KD-tree leaves hold at most this many photons"}.in(at_least(1)),
+        P{"kd_max_depth", P::Int, "32", "KD-tree depth bound"}.in(between(1, kMaxKdDepth)),
         {"kd_range_check", P::Choice, "on", "re-test a popped KD node against the current k-th distance", {"on", "off"}},
         {"hash_cell", P::Choice, "2r", "hash grid cell side: r (27-cell query) or 2r (8-cell query), r = max_radius",
          {"r", "2r"}},
-        {"hash_table_size", P::Int, "0", "hash grid buckets; 0: twice the photon count"},
+        P{"hash_table_size", P::Int, "0", "hash grid buckets; 0: twice the photon count"}.in(between(0, 4.0 * kMaxPathsPerMap)),
     };
 }
 
@@ -61,7 +64,7 @@ ParamSpec components_param() {
 // What final gathering adds (pm_accurate, fg1).
 std::vector<ParamSpec> gather_params() {
     return {components_param(),
-        {"final_gather_rays", P::Int, "64", "gather rays per hit point (1..65536)"},
+        P{"final_gather_rays", P::Int, "64", "gather rays per hit point"}.in(between(1, 65536)),
         {"gather_sampling", P::Choice, "random", "gather directions: random (cosine), stratified (jittered grid, one random shift per gather), "
          "linear (the same grid every time: biased, for comparison), importance / importance_weighted (from the nearest photons' "
          "directions, mixed half and half with the cosine pdf; pm_accurate only)",
@@ -72,37 +75,37 @@ std::vector<ParamSpec> gather_params() {
 std::vector<ParamSpec> accurate_params() {
     std::vector<ParamSpec> p = photon_map_params();
     for (auto& g : gather_params()) p.push_back(g);
-    p.push_back({"caustic_photons", P::Int, "0", "photon paths of the caustic map (0: photon_count)"});
+    p.push_back(P{"caustic_photons", P::Int, "0", "photon paths of the caustic map (0: photon_count)"}.in(between(0, kMaxPathsPerMap)));
     p.push_back({"caustic_projection", P::Choice, "on", "aim the caustic map's photons at the specular objects' bounding spheres "
                  "(a projection map; point, spot and area lights)", {"on", "off"}});
-    p.push_back({"gather_min_dist", P::Float, "0", "gather rays shorter than this use one path-traced bounce instead of the map (corners)"});
+    p.push_back(P{"gather_min_dist", P::Float, "0", "gather rays shorter than this use one path-traced bounce instead of the map (corners)"}.in(at_least(0)));
     p.push_back({"debug_map", P::Choice, "global", "the map the photons debug view draws", {"global", "caustic"}});
     p.push_back({"gather_lookup", P::Choice, "precomputed", "what a gather ray reads at its diffuse hit: the radiance precomputed "
                  "at one stored photon in irradiance_stride (the nearest on the ray's side), or a k-nearest estimate of its own",
                  {"precomputed", "estimate"}});
-    p.push_back({"irradiance_stride", P::Int, "4", "precomputed irradiance at every N-th stored global photon (1..1024)"});
+    p.push_back(P{"irradiance_stride", P::Int, "4", "precomputed irradiance at every N-th stored global photon"}.in(between(1, 1024)));
     return p;
 }
 
 std::vector<ParamSpec> fg1_params() {
     std::vector<ParamSpec> p = gather_params();
-    p.push_back({"max_hit_points_per_pixel", P::Int, "4", "diffuse hits of a pixel sample's specular tree kept for the gather (1..64)"});
+    p.push_back(P{"max_hit_points_per_pixel", P::Int, "4", "diffuse hits of a pixel sample's specular tree kept for the gather"}.in(between(1, kMaxHitPointsPerPixel)));
     return p;
 }
 
 // Progressive photon mapping's parameters (SCENES.md names).
 std::vector<ParamSpec> ppm_params() {
     return {
-        {"photon_count", P::Int, "262144", "photon paths per pass (--photons sets the same)"},
-        {"alpha", P::Float, "0.7", "the share of a pass's photons a hit point keeps (0..1): its radius shrinks by it"},
-        {"initial_radius", P::Float, "0", "every hit point's first radius; 0: footprint pixels at its distance"},
-        {"footprint", P::Float, "2", "the first radius in pixels' widths at the hit point's distance (initial_radius 0)"},
+        P{"photon_count", P::Int, "262144", "photon paths per pass (--photons sets the same)"}.in(between(1, kMaxPathsPerMap)),
+        P{"alpha", P::Float, "0.7", "the share of a pass's photons a hit point keeps: its radius shrinks by it"}.in(strictly_between(0, 1)),
+        P{"initial_radius", P::Float, "0", "every hit point's first radius; 0: footprint pixels at its distance"}.in(at_least(0)),
+        P{"footprint", P::Float, "2", "the first radius in pixels' widths at the hit point's distance (initial_radius 0)"}.in(above(0)),
         {"structure", P::Choice, "grid", "hit-point lookup: a uniform grid over the hit points (cells >= the largest radius, 27 "
          "a photon), every hit point per photon, a hash grid (cells of twice the largest radius, 8 a photon), or the pass's "
          "photons stored and every photon per hit point, or a KD-tree over the hit points (split on their own extent, at the "
          "median)", {"grid", "brute_photons", "hashgrid", "brute_hitpoints", "kdtree"}},
-        {"max_hit_points_per_pixel", P::Int, "4", "diffuse hits of a pixel's specular tree kept as hit points (1..64)"},
-        {"max_photon_depth", P::Int, "32", "photon path vertices at most (1..64)"},
+        P{"max_hit_points_per_pixel", P::Int, "4", "diffuse hits of a pixel's specular tree kept as hit points"}.in(between(1, kMaxHitPointsPerPixel)),
+        P{"max_photon_depth", P::Int, "32", "photon path vertices at most"}.in(between(1, kMaxPhotonDepth)),
         {"photon_end", P::Choice, "terminate", "a photon path that stores nothing (absorbed, or gone before a diffuse surface): "
          "ends, or is emitted again up to 8 times (every emission counted)", {"terminate", "reshoot"}},
         {"store", P::Choice, "every_hit", "where a photon is deposited: at every diffuse hit, or only where Russian roulette "
@@ -117,8 +120,8 @@ std::vector<ParamSpec> ppm_params() {
 // Probabilistic PPM: pm's photon maps, every photon within the pass's radius.
 std::vector<ParamSpec> pppm_params() {
     std::vector<ParamSpec> p = photon_map_params();
-    p.push_back({"alpha", P::Float, "0.7", "the radius sequence r_{i+1}^2 = r_i^2 (i + alpha) / (i + 1) (0..1)"});
-    p.push_back({"initial_radius", P::Float, "0", "the first pass's radius; 0: the radius that would hold k photons spread evenly"});
+    p.push_back(P{"alpha", P::Float, "0.7", "the radius sequence r_{i+1}^2 = r_i^2 (i + alpha) / (i + 1)"}.in(strictly_between(0, 1)));
+    p.push_back(P{"initial_radius", P::Float, "0", "the first pass's radius; 0: the radius that would hold k photons spread evenly"}.in(at_least(0)));
     return p;
 }
 
@@ -130,8 +133,8 @@ std::vector<AlgorithmInfo> build_registry() {
     r.push_back({"whitted", {}, "Whitted ray tracing: direct light, specular reflection and refraction", 8, '1', {},
                  camera(CameraIntegrator::Whitted)});
     r.push_back({"path", {"pt"}, "unbiased path tracer with next-event estimation and MIS (the reference)", -1, '2',
-                 {{"rr_depth", P::Int, "5", "first depth at which Russian roulette may end a path"},
-                  {"debug_nan_period", P::Int, "0", "tests only: poison every N-th sample with NaN"}, components_param()},
+                 {P{"rr_depth", P::Int, "5", "first depth at which Russian roulette may end a path"}.in(at_least(1)),
+                  P{"debug_nan_period", P::Int, "0", "tests only: poison every N-th sample with NaN"}.in(at_least(0)), components_param()},
                  camera(CameraIntegrator::Path)});
     r.push_back({"pm", {"photonmapper"}, "photon map visualised at the first diffuse hit (specular by ray tracing)", 8, '3',
                  photon_map_params(), make_photon_map_integrator(PhotonMapMode::Global)});
@@ -148,7 +151,7 @@ std::vector<AlgorithmInfo> build_registry() {
     r.push_back({"pppm", {}, "probabilistic progressive photon mapping: independent photon-map passes, a shrinking radius, averaged",
                  8, '9', pppm_params(), make_photon_map_integrator(PhotonMapMode::Probabilistic)});
     r.push_back({"ptracer", {"lighttracer"}, "light tracer: light paths connected to the camera (unbiased)", -1, '0',
-                 {{"max_photon_depth", P::Int, "1024", "light path vertices at most (Russian roulette ends paths)"}},
+                 {P{"max_photon_depth", P::Int, "1024", "light path vertices at most (Russian roulette ends paths)"}.in(between(1, 1024))},
                  [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PtracerIntegrator>(ctx); }});
     return r;
 }
@@ -190,14 +193,25 @@ std::string value_of(const ParamSpec& p, const std::map<std::string, std::string
     return it == params.end() ? p.def : it->second;
 }
 
+// A bound as a user writes it: integers without a decimal point.
+std::string number_text(double x) {
+    char buf[32];
+    if (x == std::floor(x) && std::fabs(x) < 1e15) std::snprintf(buf, sizeof buf, "%lld", (long long)x);
+    else std::snprintf(buf, sizeof buf, "%g", x);
+    return buf;
+}
+
 void check_value(const std::string& algo, const ParamSpec& p, const std::string& v) {
     char* e = nullptr;
+    double x = 0;
     if (p.type == P::Int) {
-        long x = std::strtol(v.c_str(), &e, 10);
-        (void)x;
+        errno = 0;
+        x = (double)std::strtoll(v.c_str(), &e, 10);
         if (v.empty() || *e != '\0') throw InputError("integrator", 0, "parameter " + p.name + "='" + v + "' is not an integer");
+        if (errno == ERANGE || x < INT_MIN || x > INT_MAX)
+            throw InputError("integrator", 0, "parameter " + p.name + "='" + v + "' is out of range");
     } else if (p.type == P::Float) {
-        double x = std::strtod(v.c_str(), &e);
+        x = std::strtod(v.c_str(), &e);
         if (v.empty() || *e != '\0' || !std::isfinite(x))
             throw InputError("integrator", 0, "parameter " + p.name + "='" + v + "' is not a finite number");
     } else {
@@ -206,10 +220,25 @@ void check_value(const std::string& algo, const ParamSpec& p, const std::string&
             for (const auto& c : p.choices) list += (list.empty() ? "" : ", ") + c;
             throw InputError("integrator", 0, "parameter " + p.name + "='" + v + "' for " + algo + " is not one of " + list);
         }
+        return;
     }
+    if (!p.range.contains(x))
+        throw InputError("integrator", 0, "parameter " + p.name + "=" + v + " for " + algo + " must " + p.range.requirement());
 }
 
 }  // namespace
+
+std::string ParamRange::requirement() const {
+    bool no_hi = std::isinf(hi), no_lo = std::isinf(lo);
+    if (no_hi && no_lo) return "be finite";
+    if (no_hi) {
+        if (lo == 0) return lo_open ? "be positive" : "not be negative";
+        return (lo_open ? "be greater than " : "be at least ") + number_text(lo);
+    }
+    if (no_lo) return (hi_open ? "be less than " : "be at most ") + number_text(hi);
+    if (!lo_open && !hi_open) return "be " + number_text(lo) + " .. " + number_text(hi);
+    return std::string("be in ") + (lo_open ? "(" : "[") + number_text(lo) + ", " + number_text(hi) + (hi_open ? ")" : "]");
+}
 
 const ParamSpec* AlgorithmInfo::param(const std::string& n) const {
     for (const auto& p : params)
@@ -224,7 +253,7 @@ const std::vector<AlgorithmInfo>& algorithms() {
 
 const std::vector<ParamSpec>& common_params() {
     static const std::vector<ParamSpec> p = {
-        {"max_depth", P::Int, "", "path vertices at most, -1 unlimited (default per algorithm)"},
+        P{"max_depth", P::Int, "", "path vertices at most, -1 unlimited (default per algorithm; 0 is refused)"}.in(at_least(-1)),
     };
     return p;
 }
@@ -290,11 +319,17 @@ std::vector<std::string> check_params(const AlgorithmInfo& algo, const std::map<
     return warnings;
 }
 
+void check_range(const AlgorithmInfo& algo, const std::string& name, double value, const std::string& source) {
+    const ParamSpec* p = find_param(algo, name);
+    if (p && !p->range.contains(value))
+        throw InputError(source, 0, name + "=" + number_text(value) + " for " + algo.name + " must " + p->range.requirement());
+}
+
 int param_int(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params, const std::string& name) {
     const ParamSpec& p = spec_or_throw(algo, name);
     std::string v = value_of(p, params);
     check_value(algo.name, p, v);
-    return (int)std::strtol(v.c_str(), nullptr, 10);
+    return (int)std::strtoll(v.c_str(), nullptr, 10);  // check_value: within int
 }
 
 double param_float(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params, const std::string& name) {

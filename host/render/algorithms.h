@@ -2,6 +2,7 @@
 // types and defaults, the default max_depth, the preview key, and the factory. The CLI, the
 // preview window, the benchmarks and `caustic info` read it; nothing else spells the list.
 #pragma once
+#include <cmath>
 #include <functional>
 #include <map>
 #include <memory>
@@ -13,6 +14,19 @@ namespace caustic {
 class Integrator;
 struct RenderContext;
 
+// The values a numeric parameter takes: checked once, where every value is read (check_params
+// before an integrator is made, and each typed read), so integrators hold no range checks.
+struct ParamRange {
+    double lo = -HUGE_VAL, hi = HUGE_VAL;
+    bool lo_open = false, hi_open = false;  // (lo, ...) and (..., hi)
+    bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
+    std::string requirement() const;  // what follows "must": "be 1 .. 64", "be in (0, 1)", "not be negative"
+};
+inline ParamRange between(double lo, double hi) { return {lo, hi, false, false}; }
+inline ParamRange strictly_between(double lo, double hi) { return {lo, hi, true, true}; }
+inline ParamRange at_least(double lo) { return {lo, HUGE_VAL, false, false}; }
+inline ParamRange above(double lo) { return {lo, HUGE_VAL, true, false}; }
+
 struct ParamSpec {
     enum Type { Int, Float, Choice };
     std::string name;
@@ -20,6 +34,8 @@ struct ParamSpec {
     std::string def;                   // default, as a user would write it
     std::string doc;
     std::vector<std::string> choices = {};  // Choice only
+    ParamRange range = {};             // Int and Float; an Int is also within int
+    ParamSpec in(ParamRange r) const { ParamSpec p = *this; p.range = r; return p; }
 };
 
 struct AlgorithmInfo {
@@ -50,7 +66,12 @@ std::string algorithm_list(bool implemented_only = true);
 // other algorithms read is a warning, returned.
 std::vector<std::string> check_params(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params);
 
-// Typed access with the registry's default: throws InputError on a bad value.
+// A value given elsewhere than as the parameter (a flag such as --photons) against the
+// parameter's range: an InputError naming `source` when outside it; nothing when the algorithm
+// has no such parameter.
+void check_range(const AlgorithmInfo& algo, const std::string& name, double value, const std::string& source);
+
+// Typed access with the registry's default: throws InputError on a bad value or one out of range.
 int param_int(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params, const std::string& name);
 double param_float(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params, const std::string& name);
 // A Choice parameter: the index of its value among the choices.

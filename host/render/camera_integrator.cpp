@@ -2,14 +2,12 @@
 
 #include <algorithm>
 
-#include "common/input_error.h"
 
 namespace caustic {
 
 void CameraIntegrator::prepare() {
     const auto& s = ctx_.settings;
     int rr_depth = kind_ == Path ? ctx_.param_int("rr_depth") : 5;
-    if (rr_depth < 1) throw InputError("integrator", 0, "rr_depth must be at least 1");
     uint32_t nan_period = kind_ == Path ? (uint32_t)ctx_.param_int("debug_nan_period") : 0u;
     Program& prog = ctx_.program();  // after the parameters' checks: bad input costs no compile
     sampler_ = std::make_unique<PixelSampler>(ctx_, prog);

@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-
-#include "common/input_error.h"
+#include <stdexcept>
 
 namespace caustic {
 namespace {
@@ -171,14 +170,11 @@ PhotonTraceParams make_trace_params(const GpuScene& gpu, const PhotonEmission& e
 }
 
 void PhotonMap::check(const PhotonMapSettings& s) {
-    if (s.paths == 0) throw InputError("integrator", 0, "photon_count must be positive");
-    // 4 stored photons a path fill 2^28 slots (5 GB of photon records) at 2^26 paths
-    if (s.paths > (1u << 26)) throw InputError("integrator", 0, "photon_count is at most 67108864 per map");
-    if (s.grid_cells > 512) throw InputError("integrator", 0, "grid_cells must be 0 (auto) .. 512");
-    if (s.max_depth < 1 || s.max_depth > 64) throw InputError("integrator", 0, "max_photon_depth must be 1 .. 64");
-    if (s.kd.max_depth < 1 || s.kd.max_depth > 60) throw InputError("integrator", 0, "kd_max_depth must be 1 .. 60");
-    if (s.kd.min_leaf < 1) throw InputError("integrator", 0, "kd_min_leaf must be at least 1");
-    if (!(s.ellipsoid >= 1.0f)) throw InputError("integrator", 0, "ellipsoid must be at least 1");
+    bool ok = s.paths >= 1 && s.paths <= kMaxPathsPerMap && s.grid_cells <= kMaxGridCells && s.max_depth >= 1 &&
+              s.max_depth <= kMaxPhotonDepth && s.kd.max_depth >= 1 && s.kd.max_depth <= kMaxKdDepth && s.kd.min_leaf >= 1 &&
+              s.ellipsoid >= 1.0f && s.k >= 1 && s.k <= kMaxKnnK;
+    if (!ok) throw std::invalid_argument("PhotonMapSettings out of bounds (paths " + std::to_string(s.paths) + ", depth " +
+                                         std::to_string(s.max_depth) + ", k " + std::to_string(s.k) + ")");
 }
 
 PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettings& settings)

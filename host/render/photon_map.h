@@ -20,6 +20,14 @@
 
 namespace caustic {
 
+// A map's bounds, which the registry's parameter ranges (algorithms.cpp) are made of.
+constexpr uint32_t kMaxPathsPerMap = 1u << 26;  // 4 stored photons a path fill 2^28 slots (5 GB)
+constexpr uint32_t kMaxPhotonDepth = 64;
+constexpr uint32_t kMaxGridCells = 512;
+constexpr uint32_t kMaxKdDepth = 60;            // the traversal's stack (KD_STACK)
+constexpr uint32_t kMaxKnnK = 1024;             // the largest candidate heap compiled
+constexpr uint32_t kMaxHitPointsPerPixel = 64;  // an eye sample's diffuse hits kept (pm, fg1, ppm)
+
 struct PhotonMapSettings {
     uint32_t paths = 262144;        // emitted photon paths
     uint32_t capacity = 0;          // stored photons at most (0: 4 per path; see grow_after_overflow)
@@ -74,8 +82,8 @@ struct PhotonMapStats {
 class PhotonMap {
 public:
     PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettings& settings);
-    // The settings' bad input (InputError), which the constructor refuses too: integrators check
-    // before they compile kernels, so that bad input costs no compile.
+    // Settings out of the bounds above are a caller's bug (std::invalid_argument): a user's
+    // values were checked against the registry's ranges as they were read.
     static void check(const PhotonMapSettings& settings);
     // Appends this map's build steps to a pass.
     void add_build_steps(Pass& pass);

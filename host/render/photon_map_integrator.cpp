@@ -31,20 +31,16 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mo
     // bright against a max_depth 8 reference: the light of 9-segment paths)
     if (mode == PhotonMapMode::Accurate && ctx.settings.max_depth > 2)
         m.max_depth = std::min<uint32_t>(m.max_depth, (uint32_t)ctx.settings.max_depth - 2);
-    int cells = ctx.param_int("grid_cells");
-    if (cells < 0) throw InputError("integrator", 0, "grid_cells must be 0 (auto) .. 512");
-    m.grid_cells = (uint32_t)cells;
+    // each value's range is the registry's (checked as it is read); what is left, how they go together
+    m.grid_cells = (uint32_t)ctx.param_int("grid_cells");
     int k = ctx.param_int("k"), kmax = knn_max_k(ctx);
-    if (kmax < 1 || kmax > 1024) throw InputError("integrator", 0, "knn_max_k must be 0 (k) or 1 .. 1024");
-    if (k < 1 || k > kmax)
+    if (k > kmax)
         throw InputError("integrator", 0, "k=" + std::to_string(k) + " must be 1 .. knn_max_k (" + std::to_string(kmax) + ")");
     m.k = (uint32_t)k;
     m.max_radius = (float)ctx.param_float("max_radius");
-    if (m.max_radius < 0) throw InputError("integrator", 0, "max_radius must not be negative");
     m.filter = (uint32_t)ctx.param_choice("filter");  // none, cone, gaussian: FILTER_* order
     m.cone_k = (float)ctx.param_float("cone_k");
     m.ellipsoid = (float)ctx.param_float("ellipsoid");
-    if (m.filter == FILTER_CONE && m.cone_k < 1.0f) throw InputError("integrator", 0, "cone_k must be at least 1");
     m.trace_flags = 0;
     if (mode == PhotonMapMode::Global || mode == PhotonMapMode::Accurate || mode == PhotonMapMode::Probabilistic)
         m.trace_flags |= TRACE_STORE_DIRECT;
@@ -67,20 +63,17 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mo
     if (mode == PhotonMapMode::Probabilistic) m.map_flags = (m.map_flags | MAP_FIXED_RADIUS) & ~MAP_RESCAN;
     m.kd.axis = ctx.param_choice("kd_split_axis") == 0 ? KdBuildOptions::NodeBox : KdBuildOptions::PhotonBox;
     m.kd.split = (KdBuildOptions::Split)ctx.param_choice("kd_split");
-    m.kd.min_leaf = (uint32_t)std::max(0, ctx.param_int("kd_min_leaf"));
-    m.kd.max_depth = (uint32_t)std::max(0, ctx.param_int("kd_max_depth"));
+    m.kd.min_leaf = (uint32_t)ctx.param_int("kd_min_leaf");
+    m.kd.max_depth = (uint32_t)ctx.param_int("kd_max_depth");
     if (ctx.param_choice("kd_range_check") == 0) m.map_flags |= MAP_KD_RANGE_CHECK;
     if (ctx.param_choice("hash_cell") == 0) m.map_flags |= MAP_HASH_27;
-    int table = ctx.param_int("hash_table_size");
-    if (table < 0) throw InputError("integrator", 0, "hash_table_size must not be negative");
-    m.hash_table_size = (uint32_t)table;
+    m.hash_table_size = (uint32_t)ctx.param_int("hash_table_size");
     return m;
 }
 
 PhotonMapSettings caustic_map_settings(const RenderContext& ctx) {
     PhotonMapSettings m = photon_map_settings(ctx, PhotonMapMode::Direct);
     int n = ctx.param_int("caustic_photons");
-    if (n < 0) throw InputError("integrator", 0, "caustic_photons must not be negative");
     if (n > 0) m.paths = (uint32_t)n;
     m.trace_flags = (m.trace_flags & ~TRACE_STORE_DIRECT) | TRACE_CAUSTIC_ONLY;
     if (ctx.param_choice("caustic_projection") == 0) m.trace_flags |= TRACE_PROJECTION;  // aimed at the specular objects
@@ -92,31 +85,13 @@ std::function<std::unique_ptr<Integrator>(RenderContext&)> make_photon_map_integ
     return [mode](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PhotonMapIntegrator>(ctx, mode); };
 }
 
-// Every parameter's bad input, before prepare() compiles anything: a mistyped value costs no
-// kernel build (20 s on PoCL).
+// Bad input before prepare() compiles anything, so a mistyped value costs no kernel build (20 s
+// on PoCL): the registry's ranges (check_params) and, here, the parameters that go together.
 void PhotonMapIntegrator::check_parameters() const {
-    if (mode_ != PhotonMapMode::OneBounce) PhotonMap::check(photon_map_settings(ctx_, mode_));
-    if (mode_ == PhotonMapMode::Accurate) PhotonMap::check(caustic_map_settings(ctx_));
-    int slots = ctx_.param_int("max_hit_points_per_pixel");
-    if (slots < 1 || slots > 64) throw InputError("integrator", 0, "max_hit_points_per_pixel must be 1 .. 64");
-    if (mode_ == PhotonMapMode::Accurate && ctx_.param_choice("gather_lookup") == 0) {
-        int stride = ctx_.param_int("irradiance_stride");
-        if (stride < 1 || stride > 1024) throw InputError("integrator", 0, "irradiance_stride must be 1 .. 1024");
-    }
-    if (mode_ == PhotonMapMode::Probabilistic) {
-        if (!(ctx_.param_float("initial_radius") >= 0))
-            throw InputError("integrator", 0, "initial_radius must not be negative (0: from k and the photon count)");
-        double alpha = ctx_.param_float("alpha");
-        if (!(alpha > 0 && alpha < 1)) throw InputError("integrator", 0, "alpha must be in (0, 1)");
-    }
-    if (gathers()) {
-        int rays = ctx_.param_int("final_gather_rays");
-        if (rays < 1 || rays > 65536) throw InputError("integrator", 0, "final_gather_rays must be 1 .. 65536");
-        if (ctx_.param_choice("gather_sampling") >= 3 && mode_ == PhotonMapMode::OneBounce)
-            throw InputError("integrator", 0, "gather_sampling=importance needs a photon map: pm_accurate, not fg1");
-        if (mode_ == PhotonMapMode::Accurate && !(ctx_.param_float("gather_min_dist") >= 0.0))
-            throw InputError("integrator", 0, "gather_min_dist must not be negative");
-    }
+    if (mode_ != PhotonMapMode::OneBounce) (void)photon_map_settings(ctx_, mode_);  // k against knn_max_k
+    if (mode_ == PhotonMapMode::Accurate) (void)caustic_map_settings(ctx_);
+    if (gathers() && ctx_.param_choice("gather_sampling") >= 3 && mode_ == PhotonMapMode::OneBounce)
+        throw InputError("integrator", 0, "gather_sampling=importance needs a photon map: pm_accurate, not fg1");
 }
 
 void PhotonMapIntegrator::prepare() {

@@ -19,20 +19,13 @@ void PpmIntegrator::prepare() {
     Device& dev = ctx_.device;
     std::vector<std::string> defines = ctx_.defines();
     if (s.max_depth >= 1 && s.max_depth < 24) defines.push_back("WHITTED_STACK=" + std::to_string(s.max_depth + 2));
+    // each value's range is the registry's (checked as it is read); what is left, how they go together
     alpha_ = (float)ctx_.param_float("alpha");
-    if (!(alpha_ > 0.0f && alpha_ < 1.0f)) throw InputError("integrator", 0, "alpha must be in (0, 1)");
-    int slots = ctx_.param_int("max_hit_points_per_pixel");
-    if (slots < 1 || slots > 64) throw InputError("integrator", 0, "max_hit_points_per_pixel must be 1 .. 64");
-    slots_ = (uint32_t)slots;
+    slots_ = (uint32_t)ctx_.param_int("max_hit_points_per_pixel");
     float initial_radius = (float)ctx_.param_float("initial_radius");
-    if (!(initial_radius >= 0.0f)) throw InputError("integrator", 0, "initial_radius must not be negative (0: from the pixel footprint)");
     float footprint = (float)ctx_.param_float("footprint");
-    if (!(footprint > 0.0f)) throw InputError("integrator", 0, "footprint must be positive");
-    photons_per_pass_ = (uint32_t)std::min<uint64_t>(s.photons ? s.photons : (uint64_t)ctx_.param_int("photon_count"), 1u << 26);
-    if (photons_per_pass_ == 0) throw InputError("integrator", 0, "photon_count must be positive");
-    int max_depth = ctx_.param_int("max_photon_depth");
-    if (max_depth < 1 || max_depth > 64) throw InputError("integrator", 0, "max_photon_depth must be 1 .. 64");
-    uint32_t photon_depth = (uint32_t)max_depth;
+    photons_per_pass_ = s.photons ? (uint32_t)s.photons : (uint32_t)ctx_.param_int("photon_count");  // bench tables set s.photons
+    uint32_t photon_depth = (uint32_t)ctx_.param_int("max_photon_depth");
     // a photon at its (d+1)-th hit ends a path of d + 2 segments when seen directly (as pm)
     if (s.max_depth > 1) photon_depth = std::min<uint32_t>(photon_depth, (uint32_t)s.max_depth - 1);
     const bool light_vertex = ctx_.param_choice("light_vertex") == 1;

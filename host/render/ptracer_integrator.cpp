@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "common/input_error.h"
 
 namespace caustic {
 
@@ -11,8 +10,7 @@ void PtracerIntegrator::prepare() {
     const auto& s = ctx_.settings;
     Device& dev = ctx_.device;
     paths_ = (uint32_t)std::min<uint64_t>((uint64_t)s.width * s.height, 1u << 26);
-    int max_photon_depth = ctx_.param_int("max_photon_depth");
-    if (max_photon_depth < 1 || max_photon_depth > 1024) throw InputError("integrator", 0, "max_photon_depth must be 1 .. 1024");
+    int max_photon_depth = ctx_.param_int("max_photon_depth");  // 1 .. 1024: the registry's range
     Program& prog = ctx_.program();  // after the parameters' checks: bad input costs no compile
     emission_ = plan_photon_emission(ctx_.gpu, paths_);
     PhotonTraceParams tp = make_trace_params(ctx_.gpu, emission_, paths_, 0u, s.seed, (uint32_t)max_photon_depth, 0u);

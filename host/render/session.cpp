@@ -22,7 +22,7 @@ int resolve_max_depth(const AlgorithmInfo& algo, const std::map<std::string, std
     auto it = params.find("max_depth");
     if (it == params.end()) return algo.default_max_depth;
     int d = param_int(algo, params, "max_depth");
-    if (d == 0 || d < -1) throw InputError("integrator", 0, "max_depth must be -1 (unlimited) or positive");
+    if (d == 0) throw InputError("integrator", 0, "max_depth must be -1 (unlimited) or positive");  // < -1: the registry's
     return d;
 }
 
