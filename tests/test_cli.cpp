@@ -231,6 +231,14 @@ TEST_CASE("integrator parameters are checked against the registry; pm reports it
     CHECK(read_exr_metadata(dir + "/d.exr")["caustic.photons"] == "20000");
     CHECK(run_caustic("info " + scene("cornell-box.xml"), &out) == 0);
     CHECK(out.find("ptracer") != std::string::npos);
+    // info lists an algorithm's parameters: the value given (marked), what it takes, the default
+    CHECK(run_caustic("info " + scene("cornell-box.xml") + " --algo sppm -D alpha=0.5", &out) == 0);
+    CHECK(out.find("parameters  of sppm") != std::string::npos);
+    CHECK(out.find("alpha                    0.5*       number (0, 1);") != std::string::npos);
+    CHECK(out.find("max_hit_points_per_pixel 4          integer 1 .. 64;") != std::string::npos);
+    CHECK(out.find("structure                grid       grid|brute_photons|hashgrid|brute_hitpoints|kdtree;") != std::string::npos);
+    CHECK(run_caustic("info " + scene("cornell-box.xml") + " --algo pm -D k=2000", &out) == 2);
+    CHECK(out.find("parameter k=2000 for pm must be 1 .. 1024") != std::string::npos);
 }
 
 TEST_CASE("bad integrator parameters are refused before any kernel is compiled", "[cli]") {

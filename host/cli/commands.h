@@ -12,7 +12,9 @@ namespace caustic {
 int run_render(const RenderCommand& cmd);
 
 int run_devices();
-int run_info(const std::string& scene, const std::vector<std::string>& defines);
+// What a scene holds and skips, the algorithms, and one algorithm's parameters (algo; "": the
+// scene's integrator) with the values the scene and -D give.
+int run_info(const std::string& scene, const std::vector<std::string>& defines, const std::string& algo);
 
 struct BenchCommand {
     std::string kind, scene;

@@ -1,6 +1,7 @@
 // info_command.cpp - `caustic devices` and `caustic info`.
 #include <cstdio>
 #include <iostream>
+#include <map>
 
 #include "backend.h"
 #include "commands.h"
@@ -21,8 +22,15 @@ int run_devices() {
     return 0;
 }
 
-int run_info(const std::string& path, const std::vector<std::string>& defines) {
-    Scene scene = load_scene(path, parse_defines(defines));
+int run_info(const std::string& path, const std::vector<std::string>& define_args, const std::string& algo_name) {
+    auto defines = parse_defines(define_args);
+    Scene scene = load_scene(path, defines);
+    // the parameters as a render would take them: the scene's, then -D keys that are not <default>s
+    const AlgorithmInfo& algo = require_algorithm(algo_name.empty() ? scene.integrator : algo_name);
+    std::map<std::string, std::string> params = scene.integrator_params;
+    for (const auto& kv : defines)
+        if (!scene.default_names.count(kv.first)) params[kv.first] = kv.second;
+    for (const auto& w : check_params(algo, params)) scene.warnings.push_back(w);
     for (const auto& w : scene.warnings) std::cerr << w << "\n";
     GpuScene g = build_gpu_scene(scene, scene.width, scene.height, 8);
     size_t meshes = 0, spheres = 0, disks = 0;
@@ -71,6 +79,13 @@ int run_info(const std::string& path, const std::vector<std::string>& defines) {
         printf("%s%-12s %s (max_depth %s)%s\n", first_algo ? "" : "            ", a.name.c_str(), a.summary.c_str(),
                depth.c_str(), a.implemented() ? "" : " [not implemented yet]");
         first_algo = false;
+    }
+    printf("parameters  of %s (-D name=value; * set by the scene or -D)\n", algo.name.c_str());
+    for (const ParamSpec* p : params_of(algo)) {
+        auto it = params.find(p->name);
+        std::string value = it != params.end() && !it->second.empty() ? it->second + "*" : p->def;
+        if (p->name == "max_depth" && value.empty()) value = std::to_string(algo.default_max_depth);
+        printf("            %-24s %-10s %s; %s\n", p->name.c_str(), value.c_str(), p->values().c_str(), p->doc.c_str());
     }
     return 0;
 }

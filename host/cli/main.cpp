@@ -22,7 +22,9 @@ int main(int argc, char** argv) {
     std::vector<std::string> info_defines;
     auto* info = app.add_subcommand("info", "What a scene holds, its feature mask and the passes it skips");
     info->add_option("SCENE", info_scene, "scene .xml or .obj")->required();
-    info->add_option("-D", info_defines, "key=value: override a <default>");
+    std::string info_algo;
+    info->add_option("-D", info_defines, "key=value: override a <default> or set an integrator parameter");
+    info->add_option("--algo", info_algo, "list this algorithm's parameters (default: the scene's integrator)");
 
     RenderCommand rc;
     auto* render = app.add_subcommand("render", "Render a scene to images");
@@ -83,7 +85,7 @@ int main(int argc, char** argv) {
 
     try {
         if (*devices) return run_devices();
-        if (*info) return run_info(info_scene, info_defines);
+        if (*info) return run_info(info_scene, info_defines, info_algo);
         if (*render) return run_render(rc);
         if (*compare) return run_compare(cmp_image, cmp_ref, cmp_map, cmp_peak);
         if (*bench && bc.kind == "convergence") {

@@ -240,6 +240,32 @@ std::string ParamRange::requirement() const {
     return std::string("be in ") + (lo_open ? "(" : "[") + number_text(lo) + ", " + number_text(hi) + (hi_open ? ")" : "]");
 }
 
+std::string ParamRange::text() const {
+    bool no_hi = std::isinf(hi), no_lo = std::isinf(lo);
+    if (no_hi && no_lo) return "";
+    if (no_hi) return (lo_open ? "> " : ">= ") + number_text(lo);
+    if (no_lo) return (hi_open ? "< " : "<= ") + number_text(hi);
+    if (!lo_open && !hi_open) return number_text(lo) + " .. " + number_text(hi);
+    return (lo_open ? "(" : "[") + number_text(lo) + ", " + number_text(hi) + (hi_open ? ")" : "]");
+}
+
+std::string ParamSpec::values() const {
+    if (type == Choice) {
+        std::string list;
+        for (const auto& c : choices) list += (list.empty() ? "" : "|") + c;
+        return list;
+    }
+    std::string r = range.text();
+    return r.empty() ? (type == Int ? "integer" : "number") : (type == Int ? "integer " : "number ") + r;
+}
+
+std::vector<const ParamSpec*> params_of(const AlgorithmInfo& algo) {
+    std::vector<const ParamSpec*> list;
+    for (const auto& p : common_params()) list.push_back(&p);
+    for (const auto& p : algo.params) list.push_back(&p);
+    return list;
+}
+
 const ParamSpec* AlgorithmInfo::param(const std::string& n) const {
     for (const auto& p : params)
         if (p.name == n) return &p;

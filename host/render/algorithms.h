@@ -21,6 +21,7 @@ struct ParamRange {
     bool lo_open = false, hi_open = false;  // (lo, ...) and (..., hi)
     bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
     std::string requirement() const;  // what follows "must": "be 1 .. 64", "be in (0, 1)", "not be negative"
+    std::string text() const;         // as a listing shows it: "1 .. 64", "(0, 1)", ">= 0"; "" when unbounded
 };
 inline ParamRange between(double lo, double hi) { return {lo, hi, false, false}; }
 inline ParamRange strictly_between(double lo, double hi) { return {lo, hi, true, true}; }
@@ -29,6 +30,7 @@ inline ParamRange above(double lo) { return {lo, HUGE_VAL, true, false}; }
 
 struct ParamSpec {
     enum Type { Int, Float, Choice };
+    std::string values() const;        // what it takes, for listings: "1 .. 64", "grid|brute", "number"
     std::string name;
     Type type = Int;
     std::string def;                   // default, as a user would write it
@@ -58,6 +60,8 @@ const std::vector<ParamSpec>& common_params();
 const AlgorithmInfo* find_algorithm(const std::string& name);
 // The implemented algorithm of that name, or an InputError naming the choices.
 const AlgorithmInfo& require_algorithm(const std::string& name);
+// The parameters an algorithm reads, the common ones first.
+std::vector<const ParamSpec*> params_of(const AlgorithmInfo& algo);
 // "path (pt), whitted, ...": the implemented ones, for messages and --help.
 std::string algorithm_list(bool implemented_only = true);
 
