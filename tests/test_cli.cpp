@@ -2,6 +2,7 @@
 // messages that name the file and line, --time, Ctrl-C.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -239,6 +240,35 @@ TEST_CASE("integrator parameters are checked against the registry; pm reports it
     CHECK(out.find("structure                grid       grid|brute_photons|hashgrid|brute_hitpoints|kdtree;") != std::string::npos);
     CHECK(run_caustic("info " + scene("cornell-box.xml") + " --algo pm -D k=2000", &out) == 2);
     CHECK(out.find("parameter k=2000 for pm must be 1 .. 1024") != std::string::npos);
+}
+
+TEST_CASE("a scene's integrator parameter is checked with its file and line; -D takes its place", "[cli]") {
+    std::string dir = test_temp_dir() + "/param-lines";
+    fs::create_directories(dir);
+    std::ifstream in(scene("cornell-box.xml"));
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string xml = text.str(), depth = "<integer name=\"max_depth\" value=\"8\"/>";
+    REQUIRE(xml.find(depth) != std::string::npos);
+    // the alpha element goes on the line after max_depth's
+    int line = 1 + (int)std::count(xml.begin(), xml.begin() + (long)xml.find(depth), '\n') + 1;
+    xml.replace(xml.find(depth), depth.size(), depth + "\n        <float name=\"alpha\" value=\"1.5\"/>");
+    std::string file = dir + "/bad-alpha.xml";
+    std::ofstream(file) << xml;
+    std::string out, at = file + ":" + std::to_string(line) + ": ";
+    CHECK(run_caustic("info " + file + " --algo ppm", &out) == 2);
+    CHECK(out.find(at + "parameter alpha=1.5 for ppm must be in (0, 1)") != std::string::npos);
+    CHECK(run_caustic("render " + file + " --algo sppm --width 8 --height 8 --spp 1 -o " + dir + "/a.png", &out) == 2);
+    CHECK(out.find(at + "parameter alpha=1.5 for sppm must be in (0, 1)") != std::string::npos);
+    CHECK(!fs::exists(dir + "/a.png"));
+    // read by others only: a warning at the same place
+    CHECK(run_caustic("info " + file + " --algo path", &out) == 0);
+    CHECK(out.find(at + "warning: integrator parameter 'alpha' is read by ppm, sppm, pppm, not by path: ignored") != std::string::npos);
+    // a -D value replaces the file's, and a bad one is the command line's, not the file's line
+    CHECK(run_caustic("info " + file + " --algo ppm -D alpha=0.5", &out) == 0);
+    CHECK(out.find("alpha                    0.5*") != std::string::npos);
+    CHECK(run_caustic("info " + file + " --algo ppm -D alpha=2", &out) == 2);
+    CHECK(out.find("integrator: parameter alpha=2 for ppm must be in (0, 1)") != std::string::npos);
 }
 
 TEST_CASE("bad integrator parameters are refused before any kernel is compiled", "[cli]") {

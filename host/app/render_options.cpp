@@ -38,22 +38,29 @@ void check_output_path(const std::string& o) {
         throw InputError(o, 0, "the output folder " + d + " cannot be written: " + std::strerror(errno));
 }
 
+Scene load_scene_with_defines(const std::string& path, const std::vector<std::string>& define_args) {
+    auto defines = parse_defines(define_args);
+    Scene scene = load_scene(path, defines);
+    for (const auto& kv : defines)
+        if (!scene.default_names.count(kv.first)) {
+            scene.integrator_params[kv.first] = kv.second;
+            scene.integrator_param_lines.erase(kv.first);
+        }
+    return scene;
+}
+
 PreparedRender prepare_render(const RenderCommand& cmd) {
     if (!std::isfinite(cmd.exposure) || std::fabs(cmd.exposure) > 64)
         throw InputError("--exposure", 0, "the exposure must be a finite number of stops (-64 .. 64)");
-    auto defines = parse_defines(cmd.defines);
     PreparedRender pr;
-    pr.scene = load_scene(cmd.scene, defines);
+    pr.scene = load_scene_with_defines(cmd.scene, cmd.defines);
     Scene& scene = pr.scene;
-    // -D keys that are not the file's <default>s set integrator parameters
-    for (const auto& kv : defines)
-        if (!scene.default_names.count(kv.first)) scene.integrator_params[kv.first] = kv.second;
     if (!cmd.camera.empty()) apply_camera_override(scene, cmd.camera);
 
     RenderSettings& settings = pr.settings;
     const AlgorithmInfo& algo = require_algorithm(cmd.algo.empty() ? scene.integrator : cmd.algo);
     settings.algo = algo.name;
-    for (auto& w : check_params(algo, scene.integrator_params)) scene.warnings.push_back(w);
+    for (auto& w : check_params(algo, scene.integrator_params, scene.integrator_param_lines)) scene.warnings.push_back(w);
     settings.width = cmd.width > 0 ? cmd.width : scene.width;
     settings.height = cmd.height > 0 ? cmd.height : scene.height;
     if (cmd.width == 0 || cmd.height == 0 || cmd.width < -1 || cmd.height < -1)

@@ -50,6 +50,9 @@ void check_output_path(const std::string& path);
 
 // -D key=value list -> map; throws InputError on a malformed entry.
 std::map<std::string, std::string> parse_defines(const std::vector<std::string>& defines);
+// The scene with its -D values: a key the file declares as a <default> is substituted there, any
+// other sets an integrator parameter (over the file's, whose line is then forgotten).
+Scene load_scene_with_defines(const std::string& path, const std::vector<std::string>& defines);
 // --kernel-cache: a folder, "off", or empty for the user cache folder.
 std::string resolve_cache_dir(const std::string& flag);
 

@@ -111,17 +111,14 @@ int run_convergence(const ConvergenceCommand& cmd) {
     if (meta.count("caustic.seed") && meta["caustic.seed"] == std::to_string(cmd.seed))
         std::cerr << "caustic: warning: the reference was rendered with the same seed (" << cmd.seed
                   << "): its samples are the ones being measured; render it with another --seed\n";
-    auto defines = parse_defines(cmd.defines);
-    Scene scene = load_scene(cmd.scene, defines);
-    for (const auto& kv : defines)
-        if (!scene.default_names.count(kv.first)) scene.integrator_params[kv.first] = kv.second;
+    Scene scene = load_scene_with_defines(cmd.scene, cmd.defines);
     std::vector<std::string> algos;
     std::stringstream ss(cmd.algos);
     std::string a;
     while (std::getline(ss, a, ','))
         if (!a.empty()) {
             const AlgorithmInfo& info = require_algorithm(a);
-            for (const auto& w : check_params(info, scene.integrator_params)) std::cerr << w << "\n";
+            for (const auto& w : check_params(info, scene.integrator_params, scene.integrator_param_lines)) std::cerr << w << "\n";
             algos.push_back(info.name);
         }
     if (algos.empty()) throw InputError("--algos", 0, "name at least one algorithm");

@@ -23,14 +23,10 @@ int run_devices() {
 }
 
 int run_info(const std::string& path, const std::vector<std::string>& define_args, const std::string& algo_name) {
-    auto defines = parse_defines(define_args);
-    Scene scene = load_scene(path, defines);
-    // the parameters as a render would take them: the scene's, then -D keys that are not <default>s
+    Scene scene = load_scene_with_defines(path, define_args);  // the parameters as a render takes them
     const AlgorithmInfo& algo = require_algorithm(algo_name.empty() ? scene.integrator : algo_name);
-    std::map<std::string, std::string> params = scene.integrator_params;
-    for (const auto& kv : defines)
-        if (!scene.default_names.count(kv.first)) params[kv.first] = kv.second;
-    for (const auto& w : check_params(algo, params)) scene.warnings.push_back(w);
+    const auto& params = scene.integrator_params;
+    for (const auto& w : check_params(algo, params, scene.integrator_param_lines)) scene.warnings.push_back(w);
     for (const auto& w : scene.warnings) std::cerr << w << "\n";
     GpuScene g = build_gpu_scene(scene, scene.width, scene.height, 8);
     size_t meshes = 0, spheres = 0, disks = 0;

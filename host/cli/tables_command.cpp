@@ -67,11 +67,7 @@ std::vector<TableRow> table_rows(const std::string& which, uint64_t photons) {
 
 // The scene with the -D values: scene defaults, the rest integrator parameters.
 Scene load_bench_scene(const TablesCommand& cmd) {
-    auto defines = parse_defines(cmd.defines);
-    Scene scene = load_scene(cmd.scene, defines);
-    for (const auto& kv : defines)
-        if (!scene.default_names.count(kv.first)) scene.integrator_params[kv.first] = kv.second;
-    return scene;
+    return load_scene_with_defines(cmd.scene, cmd.defines);
 }
 
 SessionOptions session_options(const TablesCommand& cmd) {

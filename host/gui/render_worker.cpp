@@ -112,7 +112,8 @@ void RenderWorker::run() {
                     // default unless the scene or -D set one
                     settings_.algo = a->name;
                     settings_.max_depth = resolve_max_depth(*a, settings_.params);
-                    for (const auto& w : check_params(*a, settings_.params)) std::fprintf(stderr, "%s\n", w.c_str());
+                    for (const auto& w : check_params(*a, settings_.params, scene_.integrator_param_lines))
+                        std::fprintf(stderr, "%s\n", w.c_str());
                     {
                         std::lock_guard<std::mutex> l(mutex_);
                         frame_.status = "preparing " + a->name + " ...";

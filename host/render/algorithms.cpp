@@ -201,29 +201,32 @@ std::string number_text(double x) {
     return buf;
 }
 
-void check_value(const std::string& algo, const ParamSpec& p, const std::string& v) {
+// A value against its spec; the error names `file` and `line` (the parameter's element, or
+// "integrator" when it has none).
+void check_value(const std::string& algo, const ParamSpec& p, const std::string& v, const std::string& file = "integrator",
+                 int line = 0) {
     char* e = nullptr;
     double x = 0;
     if (p.type == P::Int) {
         errno = 0;
         x = (double)std::strtoll(v.c_str(), &e, 10);
-        if (v.empty() || *e != '\0') throw InputError("integrator", 0, "parameter " + p.name + "='" + v + "' is not an integer");
+        if (v.empty() || *e != '\0') throw InputError(file, line, "parameter " + p.name + "='" + v + "' is not an integer");
         if (errno == ERANGE || x < INT_MIN || x > INT_MAX)
-            throw InputError("integrator", 0, "parameter " + p.name + "='" + v + "' is out of range");
+            throw InputError(file, line, "parameter " + p.name + "='" + v + "' is out of range");
     } else if (p.type == P::Float) {
         x = std::strtod(v.c_str(), &e);
         if (v.empty() || *e != '\0' || !std::isfinite(x))
-            throw InputError("integrator", 0, "parameter " + p.name + "='" + v + "' is not a finite number");
+            throw InputError(file, line, "parameter " + p.name + "='" + v + "' is not a finite number");
     } else {
         if (std::find(p.choices.begin(), p.choices.end(), v) == p.choices.end()) {
             std::string list;
             for (const auto& c : p.choices) list += (list.empty() ? "" : ", ") + c;
-            throw InputError("integrator", 0, "parameter " + p.name + "='" + v + "' for " + algo + " is not one of " + list);
+            throw InputError(file, line, "parameter " + p.name + "='" + v + "' for " + algo + " is not one of " + list);
         }
         return;
     }
     if (!p.range.contains(x))
-        throw InputError("integrator", 0, "parameter " + p.name + "=" + v + " for " + algo + " must " + p.range.requirement());
+        throw InputError(file, line, "parameter " + p.name + "=" + v + " for " + algo + " must " + p.range.requirement());
 }
 
 }  // namespace
@@ -313,11 +316,15 @@ const AlgorithmInfo& require_algorithm(const std::string& name) {
     return *a;
 }
 
-std::vector<std::string> check_params(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params) {
+std::vector<std::string> check_params(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params,
+                                      const ParamLines& lines) {
     std::vector<std::string> warnings;
     for (const auto& kv : params) {
+        auto at = lines.find(kv.first);
+        std::string file = at == lines.end() ? "integrator" : at->second.first;
+        int line = at == lines.end() ? 0 : at->second.second;
         if (const ParamSpec* p = find_param(algo, kv.first)) {
-            if (!(p->name == "max_depth" && kv.second.empty())) check_value(algo.name, *p, kv.second);
+            if (!(p->name == "max_depth" && kv.second.empty())) check_value(algo.name, *p, kv.second, file, line);
             continue;
         }
         std::vector<std::string> users;
@@ -326,7 +333,8 @@ std::vector<std::string> check_params(const AlgorithmInfo& algo, const std::map<
         if (!users.empty()) {
             std::string list;
             for (const auto& u : users) list += (list.empty() ? "" : ", ") + u;
-            warnings.push_back("warning: integrator parameter '" + kv.first + "' is read by " + list + ", not by " +
+            std::string where = at == lines.end() ? "" : InputError::format(file, line, "");
+            warnings.push_back(where + "warning: integrator parameter '" + kv.first + "' is read by " + list + ", not by " +
                                algo.name + ": ignored");
             continue;
         }
@@ -339,7 +347,7 @@ std::vector<std::string> check_params(const AlgorithmInfo& algo, const std::map<
         for (const auto& p : common_params()) consider(p.name);
         for (const auto& a : algorithms())
             for (const auto& p : a.params) consider(p.name);
-        throw InputError("integrator", 0, "unknown parameter '" + kv.first + "' for " + algo.name +
+        throw InputError(file, line, "unknown parameter '" + kv.first + "' for " + algo.name +
                                               (best.empty() ? std::string() : "; did you mean '" + best + "'?"));
     }
     return warnings;

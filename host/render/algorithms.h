@@ -65,10 +65,16 @@ std::vector<const ParamSpec*> params_of(const AlgorithmInfo& algo);
 // "path (pt), whitted, ...": the implemented ones, for messages and --help.
 std::string algorithm_list(bool implemented_only = true);
 
+// Where each parameter was written: name -> (file, line); a name left out is reported as
+// "integrator" (a -D value, a benchmark's row).
+using ParamLines = std::map<std::string, std::pair<std::string, int>>;
+
 // Checks integrator parameters against the running algorithm: a name no algorithm knows is an
-// InputError ("did you mean ...?"); a value of the wrong type is an InputError; a name that only
-// other algorithms read is a warning, returned.
-std::vector<std::string> check_params(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params);
+// InputError ("did you mean ...?"); a value of the wrong type or outside its range is an
+// InputError; a name that only other algorithms read is a warning, returned. Errors and warnings
+// name the file and line that `lines` gives.
+std::vector<std::string> check_params(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params,
+                                      const ParamLines& lines = {});
 
 // A value given elsewhere than as the parameter (a flag such as --photons) against the
 // parameter's range: an InputError naming `source` when outside it; nothing when the algorithm

@@ -64,6 +64,8 @@ struct Scene {
     int spp = 16;
     std::string integrator = "whitted";
     std::map<std::string, std::string> integrator_params;  // name -> value as written
+    // name -> (file, line) of the element that wrote it, for errors; absent for -D values
+    std::map<std::string, std::pair<std::string, int>> integrator_param_lines;
     std::set<std::string> default_names;  // the <default>s the file declares (-D may set them)
     SceneCamera camera;
     std::vector<SceneMaterial> materials;

@@ -780,6 +780,7 @@ private:
             if (q.tag == "transform" || q.tag == "point" || q.tag == "vector" || q.tag == "rgb")
                 fail(f, q.node, "integrator parameter '" + q.name + "' must be a number, boolean or string");
             scene_.integrator_params[q.name] = attr(f, q.node, "value");
+            scene_.integrator_param_lines[q.name] = {f.path, f.line_at(q.node.offset_debug())};
             q.used = true;
         }
     }
