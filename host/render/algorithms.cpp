@@ -1,7 +1,6 @@
 #include "algorithms.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -208,11 +207,8 @@ void check_value(const std::string& algo, const ParamSpec& p, const std::string&
     char* e = nullptr;
     double x = 0;
     if (p.type == P::Int) {
-        errno = 0;
-        x = (double)std::strtoll(v.c_str(), &e, 10);
+        x = (double)std::strtoll(v.c_str(), &e, 10);  // past long long: its limit, outside every range below
         if (v.empty() || *e != '\0') throw InputError(file, line, "parameter " + p.name + "='" + v + "' is not an integer");
-        if (errno == ERANGE || x < INT_MIN || x > INT_MAX)
-            throw InputError(file, line, "parameter " + p.name + "='" + v + "' is out of range");
     } else if (p.type == P::Float) {
         x = std::strtod(v.c_str(), &e);
         if (v.empty() || *e != '\0' || !std::isfinite(x))
@@ -225,8 +221,10 @@ void check_value(const std::string& algo, const ParamSpec& p, const std::string&
         }
         return;
     }
-    if (!p.range.contains(x))
-        throw InputError(file, line, "parameter " + p.name + "=" + v + " for " + algo + " must " + p.range.requirement());
+    // an Int is read as an int: within the registry's range and int's
+    ParamRange r = p.range;
+    if (p.type == P::Int) r = {std::max(r.lo, (double)INT_MIN), std::min(r.hi, (double)INT_MAX), r.lo_open, r.hi_open};
+    if (!r.contains(x)) throw InputError(file, line, "parameter " + p.name + "=" + v + " for " + algo + " must " + r.requirement());
 }
 
 }  // namespace
