@@ -324,6 +324,7 @@ TEST_CASE("host and device agree on the layout of shared structs", "[kernels]") 
 
 TEST_CASE("compiled kernels are cached on disk and reused", "[kernels]") {
     std::string dir = test_temp_dir() + "/kcache";
+    std::filesystem::remove_all(dir);  // counted below: nothing of an earlier run
     BuildOptions o;
     o.cache_dir = dir;
     o.defines = feature_defines(FEATURE_AREA_LIGHT);

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <stdexcept>
 #include <unistd.h>
 
 using namespace caustic;
@@ -24,13 +25,25 @@ std::string test_source_dir() {
     return env && *env ? env : CAUSTIC_SOURCE_DIR;
 }
 
+// mkdtemp, not the pid: a pid comes back on a machine that has run many test processes, and a
+// folder named by it still held the files of the earlier one (a kernel cache test counted them).
+// Removed when the process ends, unless CAUSTIC_KEEP_TEST_FILES is set.
 std::string test_temp_dir() {
-    static std::string dir = [] {
-        std::string d = (std::filesystem::temp_directory_path() / ("caustic-test-" + std::to_string(getpid()))).string();
-        std::filesystem::create_directories(d);
-        return d;
-    }();
-    return dir;
+    struct TempDir {
+        std::string path;
+        TempDir() {
+            std::string pattern = (std::filesystem::temp_directory_path() / "caustic-test-XXXXXX").string();
+            if (!mkdtemp(pattern.data())) throw std::runtime_error("cannot create a folder for the tests' files: " + pattern);
+            path = pattern;
+        }
+        ~TempDir() {
+            const char* keep = std::getenv("CAUSTIC_KEEP_TEST_FILES");
+            std::error_code ec;
+            if (!(keep && *keep)) std::filesystem::remove_all(path, ec);
+        }
+    };
+    static TempDir dir;
+    return dir.path;
 }
 
 #include <array>
