@@ -30,7 +30,6 @@ inline ParamRange above(double lo) { return {lo, HUGE_VAL, true, false}; }
 
 struct ParamSpec {
     enum Type { Int, Float, Choice };
-    std::string values() const;        // what it takes, for listings: "1 .. 64", "grid|brute", "number"
     std::string name;
     Type type = Int;
     std::string def;                   // default, as a user would write it
@@ -38,6 +37,7 @@ struct ParamSpec {
     std::vector<std::string> choices = {};  // Choice only
     ParamRange range = {};             // Int and Float; an Int is also within int
     ParamSpec in(ParamRange r) const { ParamSpec p = *this; p.range = r; return p; }
+    std::string values() const;        // what it takes, for listings: "integer 1 .. 64", "grid|brute", "number"
 };
 
 struct AlgorithmInfo {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-
 namespace caustic {
 
 void CameraIntegrator::prepare() {

@@ -31,11 +31,9 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mo
     // bright against a max_depth 8 reference: the light of 9-segment paths)
     if (mode == PhotonMapMode::Accurate && ctx.settings.max_depth > 2)
         m.max_depth = std::min<uint32_t>(m.max_depth, (uint32_t)ctx.settings.max_depth - 2);
-    // each value's range is the registry's (checked as it is read); what is left, how they go together
+    // each value's range is the registry's (checked as it is read), k against knn_max_k in check_parameters
     m.grid_cells = (uint32_t)ctx.param_int("grid_cells");
-    int k = ctx.param_int("k"), kmax = knn_max_k(ctx);
-    if (k > kmax)
-        throw InputError("integrator", 0, "k=" + std::to_string(k) + " must be 1 .. knn_max_k (" + std::to_string(kmax) + ")");
+    int k = ctx.param_int("k");
     m.k = (uint32_t)k;
     m.max_radius = (float)ctx.param_float("max_radius");
     m.filter = (uint32_t)ctx.param_choice("filter");  // none, cone, gaussian: FILTER_* order
@@ -88,8 +86,11 @@ std::function<std::unique_ptr<Integrator>(RenderContext&)> make_photon_map_integ
 // Bad input before prepare() compiles anything, so a mistyped value costs no kernel build (20 s
 // on PoCL): the registry's ranges (check_params) and, here, the parameters that go together.
 void PhotonMapIntegrator::check_parameters() const {
-    if (mode_ != PhotonMapMode::OneBounce) (void)photon_map_settings(ctx_, mode_);  // k against knn_max_k
-    if (mode_ == PhotonMapMode::Accurate) (void)caustic_map_settings(ctx_);
+    if (mode_ != PhotonMapMode::OneBounce) {
+        int k = ctx_.param_int("k"), kmax = knn_max_k(ctx_);
+        if (k > kmax)
+            throw InputError("integrator", 0, "k=" + std::to_string(k) + " must be 1 .. knn_max_k (" + std::to_string(kmax) + ")");
+    }
     if (gathers() && ctx_.param_choice("gather_sampling") >= 3 && mode_ == PhotonMapMode::OneBounce)
         throw InputError("integrator", 0, "gather_sampling=importance needs a photon map: pm_accurate, not fg1");
 }
