@@ -269,6 +269,17 @@ TEST_CASE("a scene's integrator parameter is checked with its file and line; -D 
     CHECK(out.find("alpha                    0.5*") != std::string::npos);
     CHECK(run_caustic("info " + file + " --algo ppm -D alpha=2", &out) == 2);
     CHECK(out.find("integrator: parameter alpha=2 for ppm must be in (0, 1)") != std::string::npos);
+    // parameters that do not go together: the line of the rule's first parameter the file wrote
+    std::string pair = xml, alpha = "<float name=\"alpha\" value=\"1.5\"/>";
+    pair.replace(pair.find(alpha), alpha.size(),
+                 "<integer name=\"knn_max_k\" value=\"20\"/>\n        <integer name=\"k\" value=\"30\"/>");
+    std::string pair_file = dir + "/k-past-heap.xml";
+    std::ofstream(pair_file) << pair;
+    CHECK(run_caustic("info " + pair_file + " --algo pm", &out) == 2);
+    CHECK(out.find(pair_file + ":" + std::to_string(line + 1) + ": k=30 must be 1 .. knn_max_k (20)") != std::string::npos);
+    CHECK(run_caustic("info " + pair_file + " --algo pm -D k=10", &out) == 0);
+    CHECK(run_caustic("info " + pair_file + " --algo pm -D k=40", &out) == 2);
+    CHECK(out.find(pair_file + ":" + std::to_string(line) + ": k=40 must be 1 .. knn_max_k (20)") != std::string::npos);
 }
 
 TEST_CASE("bad integrator parameters are refused before any kernel is compiled", "[cli]") {

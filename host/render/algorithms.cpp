@@ -124,6 +124,15 @@ std::vector<ParamSpec> pppm_params() {
     return p;
 }
 
+// The photon-map family: k within the compile-time heap it asks for.
+ParamRule k_within_heap() {
+    return {{"k", "knn_max_k"}, [](const AlgorithmInfo& a, const Params& p) -> std::string {
+                int k = param_int(a, p, "k"), kmax = param_int(a, p, "knn_max_k");
+                if (kmax == 0 || k <= kmax) return "";
+                return "k=" + std::to_string(k) + " must be 1 .. knn_max_k (" + std::to_string(kmax) + ")";
+            }};
+}
+
 std::vector<AlgorithmInfo> build_registry() {
     std::vector<AlgorithmInfo> r;
     auto camera = [](CameraIntegrator::Kind k) {
@@ -143,12 +152,23 @@ std::vector<AlgorithmInfo> build_registry() {
                  8, '5', accurate_params(), make_photon_map_integrator(PhotonMapMode::Accurate)});
     r.push_back({"fg1", {}, "final gathering's rays as one path-traced bounce with next-event estimation (no photon map)", 8, '6',
                  fg1_params(), make_photon_map_integrator(PhotonMapMode::OneBounce)});
+    r.back().rules = {{{"gather_sampling"}, [](const AlgorithmInfo& a, const Params& p) -> std::string {
+        return param_choice(a, p, "gather_sampling") >= 3 ? "gather_sampling=importance needs a photon map: pm_accurate, not fg1" : "";
+    }}};
     r.push_back({"ppm", {}, "progressive photon mapping: hit points stored once, photon passes shrink their radii", 8, '7',
                  ppm_params(), [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PpmIntegrator>(ctx, false); }});
     r.push_back({"sppm", {}, "stochastic progressive photon mapping: the eye pass every pass, a statistic per pixel", 8, '8',
                  ppm_params(), [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PpmIntegrator>(ctx, true); }});
+    // a light's photon deposited at the hit points around it: a structure over the hit points
+    for (auto* progressive : {&r[r.size() - 2], &r.back()})
+        progressive->rules = {{{"light_vertex", "structure"}, [](const AlgorithmInfo& a, const Params& p) -> std::string {
+            return param_choice(a, p, "light_vertex") == 1 && param_choice(a, p, "structure") == 3
+                       ? "light_vertex=on needs a structure over the hit points, not brute_hitpoints" : "";
+        }}};
     r.push_back({"pppm", {}, "probabilistic progressive photon mapping: independent photon-map passes, a shrinking radius, averaged",
                  8, '9', pppm_params(), make_photon_map_integrator(PhotonMapMode::Probabilistic)});
+    for (auto& a : r)
+        if (a.param("knn_max_k")) a.rules.push_back(k_within_heap());
     r.push_back({"ptracer", {"lighttracer"}, "light tracer: light paths connected to the camera (unbiased)", -1, '0',
                  {P{"max_photon_depth", P::Int, "1024", "light path vertices at most (Russian roulette ends paths)"}.in(between(1, 1024))},
                  [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PtracerIntegrator>(ctx); }});
@@ -285,6 +305,17 @@ const std::vector<ParamSpec>& common_params() {
     return p;
 }
 
+const std::vector<ParamRule>& common_rules() {
+    static const std::vector<ParamRule> r = {
+        {{"max_depth"}, [](const AlgorithmInfo& a, const Params& p) -> std::string {  // < -1: the range's
+             auto it = p.find("max_depth");
+             return it != p.end() && !it->second.empty() && param_int(a, p, "max_depth") == 0
+                        ? "max_depth must be -1 (unlimited) or positive" : "";
+         }},
+    };
+    return r;
+}
+
 const AlgorithmInfo* find_algorithm(const std::string& name) {
     std::string n = canonical(name);
     for (const auto& a : algorithms()) {
@@ -348,7 +379,22 @@ std::vector<std::string> check_params(const AlgorithmInfo& algo, const std::map<
         throw InputError(file, line, "unknown parameter '" + kv.first + "' for " + algo.name +
                                               (best.empty() ? std::string() : "; did you mean '" + best + "'?"));
     }
+    check_rules(algo, params, lines);
     return warnings;
+}
+
+void check_rules(const AlgorithmInfo& algo, const Params& params, const ParamLines& lines) {
+    auto check = [&](const ParamRule& rule) {
+        std::string broken = rule.broken(algo, params);
+        if (broken.empty()) return;
+        for (const auto& n : rule.names) {
+            auto at = lines.find(n);
+            if (params.count(n) && at != lines.end()) throw InputError(at->second.first, at->second.second, broken);
+        }
+        throw InputError("integrator", 0, broken);
+    };
+    for (const auto& rule : common_rules()) check(rule);
+    for (const auto& rule : algo.rules) check(rule);
 }
 
 void check_range(const AlgorithmInfo& algo, const std::string& name, double value, const std::string& source) {

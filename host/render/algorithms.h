@@ -12,6 +12,7 @@
 namespace caustic {
 
 class Integrator;
+struct AlgorithmInfo;
 struct RenderContext;
 
 // The values a numeric parameter takes: checked once, where every value is read (check_params
@@ -40,6 +41,16 @@ struct ParamSpec {
     std::string values() const;        // what it takes, for listings: "integer 1 .. 64", "grid|brute", "number"
 };
 
+using Params = std::map<std::string, std::string>;
+
+// What one range cannot say: how parameters go together (k at most knn_max_k), or a value that
+// is refused for one algorithm alone. `broken` returns what is wrong, "" when nothing is; the
+// error names the file and line of the first of `names` that was written.
+struct ParamRule {
+    std::vector<std::string> names;
+    std::function<std::string(const AlgorithmInfo&, const Params&)> broken;
+};
+
 struct AlgorithmInfo {
     std::string name;                  // canonical CLI name
     std::vector<std::string> aliases;
@@ -48,13 +59,15 @@ struct AlgorithmInfo {
     char preview_key = 0;              // caustic-view key ('1'..'9', '0')
     std::vector<ParamSpec> params;     // beside the common ones (max_depth)
     std::function<std::unique_ptr<Integrator>(RenderContext&)> make;  // empty: not implemented yet
+    std::vector<ParamRule> rules = {};  // beside the common ones (max_depth)
     bool implemented() const { return (bool)make; }
     const ParamSpec* param(const std::string& name) const;
 };
 
 const std::vector<AlgorithmInfo>& algorithms();
-// Parameters every algorithm takes (max_depth).
+// Parameters every algorithm takes (max_depth), and their rules.
 const std::vector<ParamSpec>& common_params();
+const std::vector<ParamRule>& common_rules();
 
 // Lower-cases, accepts '-' for '_', resolves aliases; nullptr when unknown.
 const AlgorithmInfo* find_algorithm(const std::string& name);
@@ -75,6 +88,11 @@ using ParamLines = std::map<std::string, std::pair<std::string, int>>;
 // name the file and line that `lines` gives.
 std::vector<std::string> check_params(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params,
                                       const ParamLines& lines = {});
+
+// The rules alone (check_params ends with them; an integrator's prepare runs them again for the
+// callers that set parameters without check_params): an InputError at the rule's first written
+// parameter, "integrator" when none has a line.
+void check_rules(const AlgorithmInfo& algo, const Params& params, const ParamLines& lines = {});
 
 // A value given elsewhere than as the parameter (a flag such as --photons) against the
 // parameter's range: an InputError naming `source` when outside it; nothing when the algorithm

@@ -1,6 +1,5 @@
 #include "photon_map_integrator.h"
 
-#include "common/input_error.h"
 #include "cl/features.h"
 #include "cl/types.h"
 #include "cl/ray.h"
@@ -31,7 +30,7 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx, PhotonMapMode mo
     // bright against a max_depth 8 reference: the light of 9-segment paths)
     if (mode == PhotonMapMode::Accurate && ctx.settings.max_depth > 2)
         m.max_depth = std::min<uint32_t>(m.max_depth, (uint32_t)ctx.settings.max_depth - 2);
-    // each value's range is the registry's (checked as it is read), k against knn_max_k in check_parameters
+    // each value's range is the registry's (checked as it is read), k against knn_max_k by the registry's rules
     m.grid_cells = (uint32_t)ctx.param_int("grid_cells");
     int k = ctx.param_int("k");
     m.k = (uint32_t)k;
@@ -83,21 +82,11 @@ std::function<std::unique_ptr<Integrator>(RenderContext&)> make_photon_map_integ
     return [mode](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PhotonMapIntegrator>(ctx, mode); };
 }
 
-// Bad input before prepare() compiles anything, so a mistyped value costs no kernel build (20 s
-// on PoCL): the registry's ranges (check_params) and, here, the parameters that go together.
-void PhotonMapIntegrator::check_parameters() const {
-    if (mode_ != PhotonMapMode::OneBounce) {
-        int k = ctx_.param_int("k"), kmax = knn_max_k(ctx_);
-        if (k > kmax)
-            throw InputError("integrator", 0, "k=" + std::to_string(k) + " must be 1 .. knn_max_k (" + std::to_string(kmax) + ")");
-    }
-    if (gathers() && ctx_.param_choice("gather_sampling") >= 3 && mode_ == PhotonMapMode::OneBounce)
-        throw InputError("integrator", 0, "gather_sampling=importance needs a photon map: pm_accurate, not fg1");
-}
-
 void PhotonMapIntegrator::prepare() {
     const auto& s = ctx_.settings;
-    check_parameters();
+    // bad input before anything compiles (20 s on PoCL): the ranges are checked as each value is
+    // read, the registry's rules between them here
+    check_rules(ctx_.algorithm, ctx_.settings.params);
     // the candidate heap's size is a compile-time bound
     std::vector<std::string> defines = ctx_.defines();
     defines.push_back("KNN_MAX_K=" + std::to_string(mode_ == PhotonMapMode::OneBounce ? 1 : knn_max_k(ctx_)));

@@ -54,7 +54,6 @@ public:
     PhotonMap* caustic_map() { return caustic_.get(); }  // pm_accurate in a scene with specular surfaces
     PhotonMap* irradiance_map() { return irradiance_.get(); }  // pm_accurate with gather_lookup=precomputed
 private:
-    void check_parameters() const;  // every parameter's bad input, before any compile
     void bind_estimate();
     void launch_estimate(Stage& st);
     void make_irradiance_map();   // the map and its stage, over the global map's current buffers

@@ -29,8 +29,7 @@ void PpmIntegrator::prepare() {
     // a photon at its (d+1)-th hit ends a path of d + 2 segments when seen directly (as pm)
     if (s.max_depth > 1) photon_depth = std::min<uint32_t>(photon_depth, (uint32_t)s.max_depth - 1);
     const bool light_vertex = ctx_.param_choice("light_vertex") == 1;
-    if (light_vertex && ctx_.param_choice("structure") == 3)
-        throw InputError("integrator", 0, "light_vertex=on needs a structure over the hit points, not brute_hitpoints");
+    check_rules(ctx_.algorithm, ctx_.settings.params);  // how they go together
     // after the parameters' checks: bad input costs no compile
     program_ = &ctx_.programs.get(defines);
     Program& prog = *program_;

@@ -1,6 +1,5 @@
 #include "session.h"
 
-#include "common/input_error.h"
 
 namespace caustic {
 
@@ -21,9 +20,8 @@ RenderSession::~RenderSession() = default;
 int resolve_max_depth(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params) {
     auto it = params.find("max_depth");
     if (it == params.end()) return algo.default_max_depth;
-    int d = param_int(algo, params, "max_depth");
-    if (d == 0) throw InputError("integrator", 0, "max_depth must be -1 (unlimited) or positive");  // < -1: the registry's
-    return d;
+    check_rules(algo, params);  // 0 is refused
+    return param_int(algo, params, "max_depth");
 }
 
 void RenderSession::init(const RenderSettings& s, const std::string& cache_dir) {
