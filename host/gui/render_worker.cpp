@@ -111,9 +111,9 @@ void RenderWorker::run() {
                     // a new integrator on the uploaded scene, with that algorithm's own max_depth
                     // default unless the scene or -D set one
                     settings_.algo = a->name;
-                    settings_.max_depth = resolve_max_depth(*a, settings_.params);
                     for (const auto& w : check_params(*a, settings_.params, scene_.integrator_param_lines))
                         std::fprintf(stderr, "%s\n", w.c_str());
+                    settings_.max_depth = resolve_max_depth(*a, settings_.params);
                     {
                         std::lock_guard<std::mutex> l(mutex_);
                         frame_.status = "preparing " + a->name + " ...";

@@ -151,20 +151,21 @@ std::vector<AlgorithmInfo> build_registry() {
     r.push_back({"pm_accurate", {}, "direct light sampled, caustics from a caustic map, indirect light by final gathering (Jensen's accurate mode)",
                  8, '5', accurate_params(), make_photon_map_integrator(PhotonMapMode::Accurate)});
     r.push_back({"fg1", {}, "final gathering's rays as one path-traced bounce with next-event estimation (no photon map)", 8, '6',
-                 fg1_params(), make_photon_map_integrator(PhotonMapMode::OneBounce)});
-    r.back().rules = {{{"gather_sampling"}, [](const AlgorithmInfo& a, const Params& p) -> std::string {
-        return param_choice(a, p, "gather_sampling") >= 3 ? "gather_sampling=importance needs a photon map: pm_accurate, not fg1" : "";
-    }}};
-    r.push_back({"ppm", {}, "progressive photon mapping: hit points stored once, photon passes shrink their radii", 8, '7',
-                 ppm_params(), [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PpmIntegrator>(ctx, false); }});
-    r.push_back({"sppm", {}, "stochastic progressive photon mapping: the eye pass every pass, a statistic per pixel", 8, '8',
-                 ppm_params(), [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PpmIntegrator>(ctx, true); }});
+                 fg1_params(), make_photon_map_integrator(PhotonMapMode::OneBounce),
+                 {{{"gather_sampling"}, [](const AlgorithmInfo& a, const Params& p) -> std::string {
+                     return param_choice(a, p, "gather_sampling") >= 3 ? "gather_sampling=importance needs a photon map: pm_accurate, not fg1" : "";
+                 }}}});
     // a light's photon deposited at the hit points around it: a structure over the hit points
-    for (auto* progressive : {&r[r.size() - 2], &r.back()})
-        progressive->rules = {{{"light_vertex", "structure"}, [](const AlgorithmInfo& a, const Params& p) -> std::string {
-            return param_choice(a, p, "light_vertex") == 1 && param_choice(a, p, "structure") == 3
-                       ? "light_vertex=on needs a structure over the hit points, not brute_hitpoints" : "";
-        }}};
+    const ParamRule light_vertex_lookup = {{"light_vertex", "structure"}, [](const AlgorithmInfo& a, const Params& p) -> std::string {
+        return param_choice(a, p, "light_vertex") == 1 && param_choice(a, p, "structure") == 3
+                   ? "light_vertex=on needs a structure over the hit points, not brute_hitpoints" : "";
+    }};
+    r.push_back({"ppm", {}, "progressive photon mapping: hit points stored once, photon passes shrink their radii", 8, '7',
+                 ppm_params(), [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PpmIntegrator>(ctx, false); },
+                 {light_vertex_lookup}});
+    r.push_back({"sppm", {}, "stochastic progressive photon mapping: the eye pass every pass, a statistic per pixel", 8, '8',
+                 ppm_params(), [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PpmIntegrator>(ctx, true); },
+                 {light_vertex_lookup}});
     r.push_back({"pppm", {}, "probabilistic progressive photon mapping: independent photon-map passes, a shrinking radius, averaged",
                  8, '9', pppm_params(), make_photon_map_integrator(PhotonMapMode::Probabilistic)});
     for (auto& a : r)

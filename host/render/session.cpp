@@ -1,6 +1,5 @@
 #include "session.h"
 
-
 namespace caustic {
 
 RenderSession::RenderSession(const Scene& scene, const RenderSettings& settings, const SessionOptions& options)
