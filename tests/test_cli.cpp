@@ -232,6 +232,10 @@ TEST_CASE("integrator parameters are checked against the registry; pm reports it
     CHECK(read_exr_metadata(dir + "/d.exr")["caustic.photons"] == "20000");
     CHECK(run_caustic("info " + scene("cornell-box.xml"), &out) == 0);
     CHECK(out.find("ptracer") != std::string::npos);
+    // ptracer: --photons counts its light paths in all, in place of --spp
+    CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "--algo ptracer --photons 1500 -o " + dir + "/e.exr", &out) == 0);
+    CHECK(out.find("--spp is not used by ptracer when photon_count (--photons) is set") != std::string::npos);
+    CHECK(read_exr_metadata(dir + "/e.exr")["caustic.photons"] == "1500");
     // info lists an algorithm's parameters: the value given (marked), what it takes, the default
     CHECK(run_caustic("info " + scene("cornell-box.xml") + " --algo sppm -D alpha=0.5", &out) == 0);
     CHECK(out.find("parameters  of sppm") != std::string::npos);

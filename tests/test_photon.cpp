@@ -497,6 +497,42 @@ TEST_CASE("ptracer equals path on cornell-box within noise", "[photon][render]")
     CHECK(e.relmse < 0.02);
 }
 
+TEST_CASE("ptracer --photons: N light paths in all, in whole stratified passes", "[photon][render]") {
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    int max_depth = std::atoi(s.integrator_params["max_depth"].c_str());
+    auto render = [&](uint32_t spp, uint64_t photons, int size, uint64_t* traced, uint64_t* passes) {
+        RenderSettings rs = pm_settings("ptracer", size, size, spp, photons, 1);
+        rs.max_depth = max_depth;
+        RenderSession session(test_device(), s, rs, "");
+        session.prepare();
+        while (session.integrator().iterate()) {}
+        if (traced) *traced = session.integrator().progress().photons;
+        if (passes) *passes = session.integrator().progress().passes;
+        return session.integrator().image();
+    };
+    uint64_t traced = 0, passes = 0;
+    // whole passes of the film: the same paths and the same image as --spp
+    Image by_photons = render(0, 8 * 32 * 32, 32, &traced, &passes);
+    CHECK(by_photons.rgb == render(8, 0, 32, nullptr, nullptr).rgb);
+    CHECK(traced == 8192u);
+    CHECK(passes == 8u);
+    // 150,001 paths at 64^2 (4,096 a full pass): 37 passes, three of 4,055 paths and 34 of 4,054,
+    // exactly the paths asked for, and the image unbiased
+    Image uneven = render(0, 150001, 64, &traced, &passes);
+    CHECK(traced == 150001u);
+    CHECK(passes == 37u);
+    RefError e = reference_error(uneven, read_image(test_source_dir() + "/scenes/refs/cornell-box-64.exr"));
+    INFO("150,001 paths: mean ratio " << e.mean_ratio << ", relMSE " << e.relmse);
+    // the mean is known to about 0.7% at 150,001 paths (0.5% at 262,144); relMSE measured 0.014
+    // to 0.0154 over seeds 1-4, as 36 whole passes (147,456 paths) give, and 0.0082-0.0088 at 64
+    CHECK(e.mean_ratio == Approx(1.0).epsilon(0.02));
+    CHECK(e.relmse < 0.025);
+    // fewer paths than a pass: one short pass
+    render(0, 1000, 64, &traced, &passes);
+    CHECK(traced == 1000u);
+    CHECK(passes == 1u);
+}
+
 TEST_CASE("ptracer renders the spot-lit glass bunny's floor caustic that path cannot", "[photon][render]") {
     Scene s = load_scene(test_source_dir() + "/scenes/glass-bunny.xml");
     auto render = [&](const char* algo) {

@@ -171,7 +171,8 @@ std::vector<AlgorithmInfo> build_registry() {
     for (auto& a : r)
         if (a.param("knn_max_k")) a.rules.push_back(k_within_heap());
     r.push_back({"ptracer", {"lighttracer"}, "light tracer: light paths connected to the camera (unbiased)", -1, '0',
-                 {P{"max_photon_depth", P::Int, "1024", "light path vertices at most (Russian roulette ends paths)"}.in(between(1, 1024))},
+                 {P{"photon_count", P::Int, "0", "light paths in all (--photons sets the same); 0: --spp passes of width x height"}.in(between(0, 2147483647)),
+                  P{"max_photon_depth", P::Int, "1024", "light path vertices at most (Russian roulette ends paths)"}.in(between(1, 1024))},
                  [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PtracerIntegrator>(ctx); }});
     return r;
 }

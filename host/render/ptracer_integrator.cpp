@@ -6,25 +6,49 @@
 
 namespace caustic {
 
+// N light paths go in P = ceil(N / full pass) passes, the first N mod P of them one path longer,
+// so that each pass is a whole emission plan (every light its exact share: a pass cut short
+// would give its first lights all the paths). A pass of n paths scales its photons' flux by
+// n / full pass: the film over (paths so far / full pass) is then the mean over every path, and
+// with --spp (every pass full) nothing is scaled.
+PtracerIntegrator::PassPlan PtracerIntegrator::make_plan(uint32_t paths, int max_photon_depth) {
+    PhotonEmission emission = plan_photon_emission(ctx_.gpu, paths);
+    double share = (double)paths / full_pass_;
+    if (share != 1.0)
+        for (auto& e : emission.emitters) e.flux = float4{(float)(e.flux.x * share), (float)(e.flux.y * share), (float)(e.flux.z * share), 0.0f};
+    PhotonTraceParams tp = make_trace_params(ctx_.gpu, emission, paths, 0u, ctx_.settings.seed, (uint32_t)max_photon_depth, 0u);
+    PassPlan plan;
+    plan.paths = paths;
+    plan.emitters = ctx_.device.upload_new(emission.emitters.data(), emission.emitters.size() * sizeof(PhotonEmitter));
+    plan.params = ctx_.device.upload_new(&tp, sizeof tp);
+    return plan;
+}
+
 void PtracerIntegrator::prepare() {
     const auto& s = ctx_.settings;
     Device& dev = ctx_.device;
-    paths_ = (uint32_t)std::min<uint64_t>((uint64_t)s.width * s.height, 1u << 26);
+    full_pass_ = (uint32_t)std::min<uint64_t>((uint64_t)s.width * s.height, 1u << 26);
     int max_photon_depth = ctx_.param_int("max_photon_depth");  // 1 .. 1024: the registry's range
+    uint64_t total_paths = s.photons ? s.photons : (uint64_t)s.spp * full_pass_;
     Program& prog = ctx_.program();  // after the parameters' checks: bad input costs no compile
-    emission_ = plan_photon_emission(ctx_.gpu, paths_);
-    PhotonTraceParams tp = make_trace_params(ctx_.gpu, emission_, paths_, 0u, s.seed, (uint32_t)max_photon_depth, 0u);
-    emitters_ = dev.upload_new(emission_.emitters.data(), emission_.emitters.size() * sizeof(PhotonEmitter));
-    params_ = dev.upload_new(&tp, sizeof tp);
+    total_passes_ = (total_paths + full_pass_ - 1) / full_pass_;
+    uint32_t short_pass = (uint32_t)(total_paths / total_passes_);
+    long_passes_ = total_paths % total_passes_;
+    plans_.clear();
+    if (long_passes_) plans_.push_back(make_plan(short_pass + 1u, max_photon_depth));
+    plans_.push_back(make_plan(short_pass, max_photon_depth));
     film_ = dev.alloc((size_t)s.width * s.height * 3 * sizeof(uint64_t));
     counters_ = dev.alloc(4 * sizeof(uint32_t));
     trace_ = Stage(prog, "light_trace");
     trace_.scene(ctx_.dscene);
-    trace_.buffers(*emitters_, *params_, *film_, *counters_);
+    emitters_slot_ = trace_.buffer(*plans_.front().emitters);
+    params_slot_ = trace_.buffer(*plans_.front().params);
+    trace_.buffers(*film_, *counters_);
     pass_slot_ = trace_.u32(0);
     // a GPU takes a pass in one launch; PoCL in launches of 2^16 paths (preview frames)
-    paths_per_launch_ = dev.info().is_gpu ? paths_ : std::min<uint32_t>(paths_, kCpuPathsPerLaunch);
-    trace_.warm_up_chunks(paths_, paths_per_launch_);  // trace_chunk()'s launches
+    uint32_t longest = plans_.front().paths;
+    paths_per_launch_ = dev.info().is_gpu ? longest : std::min<uint32_t>(longest, kCpuPathsPerLaunch);
+    for (const auto& p : plans_) trace_.warm_up_chunks(p.paths, paths_per_launch_);  // trace_chunk()'s launches
     pass_.add("light_trace", [this] { return trace_chunk(); });
     reset(ResetScope::Scene);
 }
@@ -33,18 +57,25 @@ void PtracerIntegrator::reset(ResetScope) {
     ctx_.device.fill_zero(*film_);
     ctx_.device.fill_zero(*counters_);
     passes_ = 0;
+    traced_paths_ = 0;
     next_path_ = 0;
     pass_.rewind();
 }
 
 bool PtracerIntegrator::trace_chunk() {
-    uint32_t n = std::min(paths_per_launch_, paths_ - next_path_);
+    const PassPlan& plan = plan_of(passes_);
+    uint32_t n = std::min(paths_per_launch_, plan.paths - next_path_);
+    if (next_path_ == 0 && plans_.size() > 1) {
+        trace_.set_buffer(emitters_slot_, *plan.emitters);
+        trace_.set_buffer(params_slot_, *plan.params);
+    }
     trace_.set_u32(pass_slot_, (uint32_t)passes_);
     trace_.launch(n, next_path_);
     next_path_ += n;
-    if (next_path_ < paths_) return false;
+    if (next_path_ < plan.paths) return false;
     next_path_ = 0;
     ++passes_;
+    traced_paths_ += plan.paths;
     return true;
 }
 
@@ -61,7 +92,8 @@ Image PtracerIntegrator::image() const {
     ctx_.device.download(*film_, fixed.data(), n * sizeof(uint64_t));
     Image img{s.width, s.height, std::vector<float>(n, 0.0f)};
     if (passes_ == 0) return img;
-    double scale = 1.0 / (4294967296.0 * (double)passes_);  // FIXED_SCALE of cl/util/atomics.h
+    // FIXED_SCALE of cl/util/atomics.h; full passes so far (passes_ exactly when all are full)
+    double scale = 1.0 / (4294967296.0 * ((double)traced_paths_ / full_pass_));
     for (size_t i = 0; i < n; ++i) {
         double v = (double)fixed[i] * scale;
         img.rgb[i] = std::isfinite(v) ? (float)std::min(v, 3.0e38) : 0.0f;
@@ -74,9 +106,9 @@ Progress PtracerIntegrator::progress() const {
     p.stage = pass_.current();
     p.spp = passes_;
     p.passes = passes_;
-    p.target_spp = ctx_.settings.spp;
-    p.photons = passes_ * paths_ + next_path_;
-    p.fraction = p.target_spp ? (double)passes_ / p.target_spp : 1.0;
+    p.target_spp = total_passes_;
+    p.photons = traced_paths_ + next_path_;
+    p.fraction = total_passes_ ? (double)passes_ / total_passes_ : 1.0;
     uint32_t c[4];
     ctx_.device.download(*counters_, c, sizeof c);
     p.rays = (uint64_t)c[0] | ((uint64_t)c[1] << 32);

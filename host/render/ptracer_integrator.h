@@ -1,6 +1,7 @@
-// ptracer_integrator.h - the light tracer (--algo ptracer): each pass traces width x height
-// light paths (light_trace) that splat onto a 64-bit fixed-point film on the device; --spp
-// counts passes, so a pass costs about what a sample per pixel of the path tracer does.
+// ptracer_integrator.h - the light tracer (--algo ptracer): light paths (light_trace) splat onto
+// a 64-bit fixed-point film on the device. A run traces photon_count light paths (--photons) or,
+// when that is 0, --spp passes of width x height, so a pass costs about what a sample per pixel
+// of the path tracer does.
 #pragma once
 #include "integrator.h"
 #include "pass.h"
@@ -15,21 +16,30 @@ public:
     std::string name() const override { return "ptracer"; }
     void prepare() override;
     bool iterate() override;
-    bool done() const override { return passes_ >= ctx_.settings.spp; }
+    bool done() const override { return passes_ >= total_passes_; }
     void reset(ResetScope) override;
     Image image() const override;
     Progress progress() const override;
     uint64_t discarded_samples() const override;
 private:
+    // One pass size's emission: its stratified emitters (fluxes scaled by paths / full_pass_) and
+    // trace parameters.
+    struct PassPlan {
+        uint32_t paths = 0;
+        std::unique_ptr<Buffer> emitters, params;
+    };
+    PassPlan make_plan(uint32_t paths, int max_photon_depth);
+    const PassPlan& plan_of(uint64_t pass) const { return pass < long_passes_ ? plans_.front() : plans_.back(); }
     bool trace_chunk();
     RenderContext& ctx_;
-    PhotonEmission emission_;
-    std::unique_ptr<Buffer> emitters_, params_, film_, counters_;
+    std::vector<PassPlan> plans_;  // one size, or two: the first long_passes_ passes one path longer
+    std::unique_ptr<Buffer> film_, counters_;
     Stage trace_;
     Pass pass_;
-    int pass_slot_ = 0;
-    uint32_t paths_ = 0, next_path_ = 0, paths_per_launch_ = 0;
-    uint64_t passes_ = 0;
+    int pass_slot_ = 0, emitters_slot_ = 0, params_slot_ = 0;
+    uint32_t full_pass_ = 0, next_path_ = 0, paths_per_launch_ = 0;
+    uint64_t total_passes_ = 0, long_passes_ = 0;
+    uint64_t passes_ = 0, traced_paths_ = 0;  // whole passes so far and their paths
 };
 
 }  // namespace caustic
