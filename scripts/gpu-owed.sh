@@ -13,6 +13,7 @@
 #   conv    the error against time at 512^2 of the seven methods on cornell-spheres and both bunnies
 #   prof    Nsight Systems' kernel summary of 500 sppm passes
 #   ab      pf's runs of the current binary with CAUSTIC_ESTIMATE_SLOTS_APART=0 (one estimate launch a frame)
+#   photons caustic bench photons on cornell-spheres, 262,144 to 2 M paths, grid, KD-tree, hash grid
 #   tests   the CUDA-vs-OpenCL tests of the photon mappers, for the time left or $TESTS_TIME (150 s)
 # Usage (through the device tool, build-gpu carried): BUDGET=500 bash scripts/gpu-owed.sh
 set -u
@@ -40,6 +41,11 @@ step() {
     SAVE_IMAGES=" " CONV_TIME=${CONV_TIME:-3} progressive conv conv ;;
   prof) progressive sppmprof prof ;;
   ab) mkdir -p $w/ab; CAUSTIC_ESTIMATE_SLOTS_APART=0 PF_BINARIES=caustic bash scripts/gpu-photon-final.sh $w/ab > $w/ab/summary.txt 2>&1 ;;
+  photons)
+    # the photon maps alone (caustic bench photons): 262,144 to 2 M paths, the three structures
+    ( out=$w/photons; . scripts/gpu-env.sh
+      run timeout 120 "$b/caustic" bench photons scenes/cornell-spheres.xml --backend cuda --photons 262144 \
+        --max-photons 2097152 --csv "$out/photons.csv" ) ;;
   tests)
     local left=$((BUDGET - SECONDS - 15)) cap=${TESTS_TIME:-150}
     TESTS_TIMEOUT=$((left < cap ? left : cap)) progressive tests tests ;;
@@ -47,7 +53,7 @@ step() {
 }
 # the seconds a step needs before it starts (at least)
 need() { case $1 in pf) echo 60 ;; sppm) echo 20 ;; mem) echo 90 ;; tables) echo 120 ;; ref) echo 200 ;; conv) echo 150 ;;
-  prof) echo 60 ;; ab) echo 60 ;; tests) echo 40 ;; esac; }
+  prof) echo 60 ;; ab) echo 60 ;; tests) echo 40 ;; photons) echo 30 ;; esac; }
 for s in $ORDER; do
   [ $((BUDGET - SECONDS)) -gt $(need $s) ] || { echo "$s skipped at $SECONDS s" >> $OUT/times.txt; continue; }
   step $s

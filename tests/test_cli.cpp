@@ -203,6 +203,45 @@ TEST_CASE("compare, error logs and the convergence benchmark", "[cli]") {
     CHECK(run_caustic("bench convergence " + scene_file + " --algos magic --time 1 --reference " + dir + "/ref.exr", &out) == 2);
 }
 
+TEST_CASE("bench photons: the photon maps alone, the same photons as a render's", "[cli]") {
+    std::string dir = test_temp_dir() + "/bench-photons";
+    fs::create_directories(dir);
+    std::string cache = " --kernel-cache " + test_temp_dir() + "/cli-cache";
+    std::string out;
+    REQUIRE(run_caustic("bench photons " + scene("cornell-spheres.xml") + " --photons 10000 --max-photons 20000 --structures grid,kdtree --repeats 1 --csv " +
+                            dir + "/p.csv" + cache,
+                        &out) == 0);
+    INFO(out);
+    CHECK(out.find("bench photons:") != std::string::npos);
+    // a row per structure and count (10,000 and 20,000 paths), each map's photons as pm's render stores them
+    CHECK(run_caustic("render " + scene("cornell-spheres.xml") + quick() + "--algo pm --photons 20000 -o " + dir + "/a.png", &out) == 0);
+    auto at = out.find("photon map: 20000 paths, ");
+    REQUIRE(at != std::string::npos);
+    std::string stored = out.substr(at + 25, out.find(' ', at + 25) - at - 25);
+    std::ifstream csv(dir + "/p.csv");
+    std::string line;
+    std::getline(csv, line);
+    CHECK(line.rfind("algorithm,structure,paths,map_ms,paths_per_s,trace_ms,build_ms,stored,", 0) == 0);
+    std::vector<std::string> rows;
+    while (std::getline(csv, line)) rows.push_back(line);
+    REQUIRE(rows.size() == 4);
+    CHECK(rows[0].rfind("pm,grid,10000,", 0) == 0);
+    CHECK(rows[3].rfind("pm,kdtree,20000,", 0) == 0);
+    for (int r : {1, 3}) {
+        std::vector<std::string> f;
+        std::stringstream ss(rows[r]);
+        for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+        REQUIRE(f.size() >= 10);
+        CHECK(f[7] == stored);  // the same seed stores the same photons, whatever the structure
+        CHECK(f[9] == "0");     // no overflow
+        CHECK(std::stod(f[3]) > 0);
+    }
+    // what it cannot time is bad input
+    CHECK(run_caustic("bench photons " + scene("cornell-spheres.xml") + " --structures octree" + cache, &out) == 2);
+    CHECK(out.find("'octree' is not a structure of pm (grid, brute, kdtree, hashgrid)") != std::string::npos);
+    CHECK(run_caustic("bench photons " + scene("cornell-spheres.xml") + " --algo sppm" + cache, &out) == 2);
+}
+
 TEST_CASE("integrator parameters are checked against the registry; pm reports its photon map", "[cli]") {
     std::string dir = test_temp_dir() + "/params";
     fs::create_directories(dir);

@@ -44,6 +44,18 @@ int run_tables(const TablesCommand& cmd);
 // tenths ... of max_photons, by structure and photon policy.
 int run_progressive_tables(const TablesCommand& cmd);
 
+// `caustic bench photons`: photon tracing and map building alone, by structure and photon
+// count (host/cli/photons_command.cpp).
+struct PhotonsBenchCommand {
+    std::string scene, algo = "pm", backend = "auto", structures = "grid,kdtree,hashgrid", csv, kernel_cache;
+    int device = -1, repeats = 5;
+    long long photons = 262144;
+    long long max_photons = 0;  // 0: --photons alone; else counts doubling from --photons to it
+    bool all_features = false;
+    std::vector<std::string> defines;
+};
+int run_photons_bench(const PhotonsBenchCommand& cmd);
+
 struct ConvergenceCommand {
     std::string scene, algos = "path,whitted", reference, output, title;
     bool replot = false, save_images = false;

@@ -41,11 +41,16 @@ int main(int argc, char** argv) {
 
     BenchCommand bc;
     auto* bench = app.add_subcommand("bench", "Benchmarks (never a pass/fail test)");
-    bench->add_option("KIND", bc.kind, "rays | convergence | tables")->required()->check(CLI::IsMember({"rays", "convergence", "tables"}));
+    bench->add_option("KIND", bc.kind, "rays | photons | convergence | tables")
+        ->required()
+        ->check(CLI::IsMember({"rays", "photons", "convergence", "tables"}));
     TablesCommand tc;
-    bench->add_option("--algo", tc.algo, "tables: pm (default), pm_direct, pm_accurate, ppm or sppm");
-    bench->add_option("--max-photons", tc.max_photons, "tables, ppm/sppm: photons each row runs to (default 100000000)");
-    bench->add_option("--photons", tc.photons, "tables: photon paths per map (default 262144; table 8 sweeps its own)");
+    bench->add_option("--algo", tc.algo, "tables: pm (default), pm_direct, pm_accurate, ppm or sppm; photons: pm, pm_direct, pm_accurate");
+    bench->add_option("--max-photons", tc.max_photons,
+                      "tables, ppm/sppm: photons each row runs to (default 100000000); photons: counts double from --photons to it");
+    bench->add_option("--photons", tc.photons, "tables, photons: photon paths per map (default 262144; table 8 sweeps its own)");
+    PhotonsBenchCommand pc;
+    bench->add_option("--structures", pc.structures, "photons: comma-separated structures (default grid,kdtree,hashgrid)");
     bench->add_option("--k", tc.k, "tables: photons per estimate (default 20)");
     bench->add_option("--tables", tc.tables, "tables: which, e.g. 1,6,8 (default 1..8; 9: grid resolution x knn_sum)");
     bench->add_flag("--all-features", tc.all_features, "tables: compile every feature, not only what the scene needs");
@@ -107,6 +112,20 @@ int main(int argc, char** argv) {
             if (bench->get_option("--height")->count()) tc.height = bc.height;
             if (bench->get_option("--repeats")->count()) tc.repeats = bc.repeats;
             return run_tables(tc);
+        }
+        if (*bench && bc.kind == "photons") {
+            pc.scene = bc.scene;
+            pc.algo = tc.algo;
+            pc.backend = bc.backend == "all" ? "auto" : bc.backend;
+            pc.device = bc.device;
+            pc.kernel_cache = bc.kernel_cache;
+            pc.defines = bc.defines;
+            pc.csv = bc.csv;
+            pc.photons = tc.photons;
+            pc.all_features = tc.all_features;
+            if (bench->get_option("--max-photons")->count()) pc.max_photons = tc.max_photons;
+            if (bench->get_option("--repeats")->count()) pc.repeats = bc.repeats;
+            return run_photons_bench(pc);
         }
         if (*bench) return run_bench(bc);
         std::cout << app.help();

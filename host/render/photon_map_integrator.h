@@ -50,6 +50,8 @@ public:
     // gather (pm_accurate, fg1): the last sample's gather rays of this pixel's first hit point,
     // coloured by what each met (green diffuse, yellow specular, red an emitter, grey nothing)
     void set_debug_pixel(int x, int y) override { debug_x_ = x; debug_y_ = y; }
+    // Whether this reset's maps are built (the build pass ran; the gather pass comes next).
+    bool maps_built() const { return map_built_; }
     PhotonMap& photon_map() { return *map_; }  // not for fg1
     PhotonMap* caustic_map() { return caustic_.get(); }  // pm_accurate in a scene with specular surfaces
     PhotonMap* irradiance_map() { return irradiance_.get(); }  // pm_accurate with gather_lookup=precomputed
