@@ -11,6 +11,17 @@
 
 using namespace caustic;
 
+// The bench options every kind reads, from where the flags put them (rays' "all" devices is
+// "auto" for the kinds that run on one device).
+template <class Command>
+void copy_shared_bench_options(const BenchCommand& bc, Command& c) {
+    c.scene = bc.scene;
+    c.backend = bc.backend == "all" ? "auto" : bc.backend;
+    c.device = bc.device;
+    c.kernel_cache = bc.kernel_cache;
+    c.defines = bc.defines;
+}
+
 int main(int argc, char** argv) {
     CLI::App app{"caustic - a photon-mapping renderer for CUDA and OpenCL devices"};
     app.require_subcommand(0, 1);
@@ -94,19 +105,11 @@ int main(int argc, char** argv) {
         if (*render) return run_render(rc);
         if (*compare) return run_compare(cmp_image, cmp_ref, cmp_map, cmp_peak);
         if (*bench && bc.kind == "convergence") {
-            cc.scene = bc.scene;
-            cc.backend = bc.backend == "all" ? "auto" : bc.backend;
-            cc.device = bc.device;
-            cc.kernel_cache = bc.kernel_cache;
-            cc.defines = bc.defines;
+            copy_shared_bench_options(bc, cc);
             return run_convergence(cc);
         }
         if (*bench && bc.kind == "tables") {
-            tc.scene = bc.scene;
-            tc.backend = bc.backend == "all" ? "auto" : bc.backend;
-            tc.device = bc.device;
-            tc.kernel_cache = bc.kernel_cache;
-            tc.defines = bc.defines;
+            copy_shared_bench_options(bc, tc);
             tc.csv = bc.csv;
             if (bench->get_option("--width")->count()) tc.width = bc.width;
             if (bench->get_option("--height")->count()) tc.height = bc.height;
@@ -114,12 +117,8 @@ int main(int argc, char** argv) {
             return run_tables(tc);
         }
         if (*bench && bc.kind == "photons") {
-            pc.scene = bc.scene;
+            copy_shared_bench_options(bc, pc);
             pc.algo = tc.algo;
-            pc.backend = bc.backend == "all" ? "auto" : bc.backend;
-            pc.device = bc.device;
-            pc.kernel_cache = bc.kernel_cache;
-            pc.defines = bc.defines;
             pc.csv = bc.csv;
             pc.photons = tc.photons;
             pc.all_features = tc.all_features;
