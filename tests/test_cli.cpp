@@ -242,6 +242,31 @@ TEST_CASE("bench photons: the photon maps alone, the same photons as a render's"
     CHECK(run_caustic("bench photons " + scene("cornell-spheres.xml") + " --algo sppm" + cache, &out) == 2);
 }
 
+TEST_CASE("a light too dim for a single path of the pass is named in the summary", "[cli]") {
+    std::string dir = test_temp_dir() + "/dim-light";
+    fs::create_directories(dir);
+    std::ifstream in(scene("cornell-box.xml"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string xml = ss.str();
+    // a point light of 1e-9 of the area light's power: no path of 10,000 is its share
+    xml.insert(xml.rfind("</scene>"), "    <emitter type=\"point\"><point name=\"position\" x=\"0\" y=\"0\" z=\"0\"/>"
+                                       "<rgb name=\"intensity\" value=\"1e-9\"/></emitter>\n");
+    std::ofstream(dir + "/dim.xml") << xml;
+    std::string out;
+    for (const char* algo : {"pm", "ptracer"}) {
+        CHECK(run_caustic("render " + dir + "/dim.xml --width 24 --height 24 --quiet --kernel-cache " + test_temp_dir() +
+                              "/cli-cache --algo " + algo + " --photons 10000 -o " + dir + "/a.png",
+                          &out) == 0);
+        INFO(algo << ": " << out);
+        // pm: of the map's 10,000 paths; ptracer: of a pass's (10,000 at 24^2 are 18 passes of 555 or 556)
+        std::string paths = std::string(algo) == "pm" ? "10000" : "555";
+        CHECK(out.find("warning: light 2 gets no path of " + paths + " (its power share is too small): its light is missing") !=
+              std::string::npos);
+    }
+    CHECK(out.find("light paths: 10000 in 18 passes of 555-556") != std::string::npos);
+}
+
 TEST_CASE("integrator parameters are checked against the registry; pm reports its photon map", "[cli]") {
     std::string dir = test_temp_dir() + "/params";
     fs::create_directories(dir);

@@ -69,8 +69,8 @@ PhotonEmission plan_photon_emission(const GpuScene& gpu, uint32_t paths) {
         glm::dvec3 f = count ? s.flux_basis / (double)count : glm::dvec3(0.0);
         e.flux = float4{(float)f.x, (float)f.y, (float)f.z, 0.0f};
         if (count == 0 && share > 0)
-            em.notes.push_back("light " + std::to_string(s.light) + " gets no photon of " + std::to_string(paths) +
-                               " (its power share is too small): its light is missing from the photon map");
+            em.notes.push_back("light " + std::to_string(s.light) + " gets no path of " + std::to_string(paths) +
+                               " (its power share is too small): its light is missing");
         em.emitters.push_back(e);
         em.power.push_back(s.power);
     }

@@ -13,6 +13,7 @@ namespace caustic {
 // with --spp (every pass full) nothing is scaled.
 PtracerIntegrator::PassPlan PtracerIntegrator::make_plan(uint32_t paths, int max_photon_depth) {
     PhotonEmission emission = plan_photon_emission(ctx_.gpu, paths);
+    notes_ = emission.notes;  // the shorter plan's, made last: a light the longer one misses it misses too
     double share = (double)paths / full_pass_;
     if (share != 1.0)
         for (auto& e : emission.emitters) e.flux = float4{(float)(e.flux.x * share), (float)(e.flux.y * share), (float)(e.flux.z * share), 0.0f};
@@ -113,6 +114,14 @@ Progress PtracerIntegrator::progress() const {
     ctx_.device.download(*counters_, c, sizeof c);
     p.rays = (uint64_t)c[0] | ((uint64_t)c[1] << 32);
     return p;
+}
+
+std::vector<std::string> PtracerIntegrator::summary() const {
+    std::vector<std::string> out;
+    out.push_back("light paths: " + std::to_string(traced_paths_ + next_path_) + " in " + std::to_string(passes_) + " passes of " +
+                  (plans_.size() > 1 ? std::to_string(plans_.back().paths) + "-" : std::string()) + std::to_string(plans_.front().paths));
+    for (const auto& n : notes_) out.push_back("warning: " + n);
+    return out;
 }
 
 uint64_t PtracerIntegrator::discarded_samples() const {

@@ -21,6 +21,8 @@ public:
     Image image() const override;
     Progress progress() const override;
     uint64_t discarded_samples() const override;
+    // the light paths, in how many passes; a light whose share rounds to no path of a pass
+    std::vector<std::string> summary() const override;
 private:
     // One pass size's emission: its stratified emitters (fluxes scaled by paths / full_pass_) and
     // trace parameters.
@@ -33,6 +35,7 @@ private:
     bool trace_chunk();
     RenderContext& ctx_;
     std::vector<PassPlan> plans_;  // one size, or two: the first long_passes_ passes one path longer
+    std::vector<std::string> notes_;  // the plans' lights without a path (their light is missing)
     std::unique_ptr<Buffer> film_, counters_;
     Stage trace_;
     Pass pass_;
