@@ -4,13 +4,12 @@
 // second run of the same maps with a wait after every stage splits the time by stage. The map's
 // content is printed beside it: photons stored per path, overflow, photon rays.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <map>
 #include <sstream>
 
 #include "commands.h"
+#include "staged_timing.h"
 #include "render/photon_map_integrator.h"
 #include "render/session.h"
 #include "common/input_error.h"
@@ -24,10 +23,6 @@ std::vector<std::string> split_list(const std::string& s) {
     for (std::string item; std::getline(ss, item, ',');)
         if (!item.empty()) out.push_back(item);
     return out;
-}
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace
@@ -88,37 +83,13 @@ int run_photons_bench(const PhotonsBenchCommand& cmd) {
             }
             session.prepare();
             auto& integ = dynamic_cast<PhotonMapIntegrator&>(session.integrator());
-            auto build = [&] {
-                integ.reset(ResetScope::Scene);
-                while (!integ.maps_built()) integ.iterate();
-            };
-            auto t0 = std::chrono::steady_clock::now();
-            build();  // warm-up: first launches, and the map's capacity check (it may build again)
-            dev.finish();
-            double warm_ms = ms_since(t0);
-            int maps = std::max(1, std::min(200, std::max(cmd.repeats, (int)(300.0 / std::max(warm_ms, 1e-3)))));
-            if (warm_ms > 1000.0) maps = 1;
-            t0 = std::chrono::steady_clock::now();
-            for (int r = 0; r < maps; ++r) build();
-            dev.finish();
-            double ms = ms_since(t0) / maps;
-            std::map<std::string, double> stage_ms;  // the same maps with a wait after each step
-            for (int r = 0; r < maps; ++r) {
-                integ.reset(ResetScope::Scene);
-                while (!integ.maps_built()) {
-                    std::string stage = integ.progress().stage;
-                    auto s0 = std::chrono::steady_clock::now();
-                    integ.iterate();
-                    dev.finish();
-                    stage_ms[stage] += ms_since(s0) / maps;
-                }
-            }
-            double trace = stage_ms["photon_trace"], build_ms = 0;
-            std::string stages;
-            for (const auto& kv : stage_ms) {
+            StagedTiming t = time_staged_runs(dev, integ, cmd.repeats, [&] {
+                integ.iterate();
+                return !integ.maps_built();
+            });
+            double ms = t.run_ms, trace = t.stage_ms["photon_trace"], build_ms = 0;
+            for (const auto& kv : t.stage_ms)
                 if (kv.first != "photon_trace") build_ms += kv.second;
-                stages += (stages.empty() ? "" : ";") + kv.first + "=" + std::to_string(kv.second);
-            }
             // pm_accurate: the caustic map's paths, photons and rays count too
             PhotonMapStats total;
             uint64_t paths = 0;
@@ -138,7 +109,7 @@ int run_photons_bench(const PhotonsBenchCommand& cmd) {
             if (csv)
                 csv << algo.name << "," << st << "," << paths << "," << ms << "," << paths / (ms * 1e-3) << "," << trace << ","
                     << build_ms << "," << total.stored << "," << per_path << "," << total.overflow << "," << total.rays << ",\""
-                    << stages << "\"\n";
+                    << t.stages_cell() << "\"\n";
         }
     return 0;
 }

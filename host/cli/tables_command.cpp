@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "staged_timing.h"
 #include "render/session.h"
 #include "common/input_error.h"
 
@@ -131,40 +132,13 @@ int run_tables(const TablesCommand& cmd) {
         }
         session.prepare();
         Integrator& integ = session.integrator();
-        auto frame = [&] {
-            integ.reset(ResetScope::Scene);
-            while (integ.iterate()) {}
-        };
-        auto f0 = std::chrono::steady_clock::now();
-        frame();  // warm-up: first launches, and the map's capacity check
-        dev.finish();
-        double warm_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - f0).count();
-        // at least --repeats frames and about 0.3 s of them (GPU frames of a few ms timed five at a
-        // time varied by 30% between identical rows); slow rows (the 2-cell grid) get one
-        int frames = std::max(1, std::min(200, std::max(cmd.repeats, (int)(300.0 / std::max(warm_ms, 1e-3)))));
-        if (warm_ms > 1000.0) frames = 1;
-        auto t0 = std::chrono::steady_clock::now();
-        for (int r = 0; r < frames; ++r) frame();
-        dev.finish();
-        double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / frames;
-        // the same frames with a wait after each step: where the time goes
-        std::map<std::string, double> stage_ms;
-        for (int r = 0; r < frames; ++r) {
-            integ.reset(ResetScope::Scene);
-            for (bool more = true; more;) {
-                std::string stage = integ.progress().stage;
-                auto s0 = std::chrono::steady_clock::now();
-                more = integ.iterate();
-                dev.finish();
-                stage_ms[stage] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s0).count() / frames;
-            }
-        }
+        StagedTiming t = time_staged_runs(dev, integ, cmd.repeats, [&] { return integ.iterate(); });
+        double ms = t.run_ms;
+        std::map<std::string, double>& stage_ms = t.stage_ms;
         // (pm_accurate's two maps both add to photon_trace and grid_build)
         double trace = stage_ms["photon_trace"], eye = stage_ms["eye_hit_points"];
         double gather = eye + stage_ms["hit_point_estimate"] + stage_ms["caustic_estimate"] + stage_ms["final_gather"];
         double build = stage_ms["grid_build"] + stage_ms["kdtree_build"] + stage_ms["photon_irradiance"];
-        std::string stages;
-        for (const auto& kv : stage_ms) stages += (stages.empty() ? "" : ";") + kv.first + "=" + std::to_string(kv.second);
         std::string stored = "?";
         for (const auto& line : integ.summary()) {
             auto p = line.find(" photons stored");
@@ -176,7 +150,7 @@ int run_tables(const TablesCommand& cmd) {
         if (csv)
             csv << row.table << ",\"" << row.label << "\"," << row.photons << "," << cmd.k << "," << cmd.width << "," << cmd.height << ","
                 << ms << "," << 1000.0 / ms << "," << trace << "," << build << "," << gather << "," << stored << "," << eye << ",\""
-                << stages << "\"\n";
+                << t.stages_cell() << "\"\n";
     }
     return 0;
 }
