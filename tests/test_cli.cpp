@@ -242,6 +242,78 @@ TEST_CASE("bench photons: the photon maps alone, the same photons as a render's"
     CHECK(run_caustic("bench photons " + scene("cornell-spheres.xml") + " --algo sppm" + cache, &out) == 2);
 }
 
+namespace {
+std::vector<std::string> csv_fields(const std::string& line) {
+    std::vector<std::string> f;
+    std::string cell;
+    bool quoted = false;
+    for (char c : line) {
+        if (c == '"') quoted = !quoted;
+        else if (c == ',' && !quoted) { f.push_back(cell); cell.clear(); }
+        else cell += c;
+    }
+    f.push_back(cell);
+    return f;
+}
+}  // namespace
+
+TEST_CASE("bench tables: whole frames of pm by configuration, and ppm's seconds to each tenth", "[cli]") {
+    std::string dir = test_temp_dir() + "/bench-tables";
+    fs::create_directories(dir);
+    std::string cache = " --kernel-cache " + test_temp_dir() + "/cli-cache";
+    std::string out;
+    // table 6: the four k-nearest-neighbour variants of the grid, one photon map each frame
+    REQUIRE(run_caustic("bench tables " + scene("cornell-spheres.xml") + " --algo pm --tables 6 --width 16 --height 16 --photons 10000 --repeats 1 --csv " +
+                            dir + "/t6.csv" + cache,
+                        &out) == 0);
+    INFO(out);
+    CHECK(out.find("bench tables:") != std::string::npos);
+    std::ifstream csv(dir + "/t6.csv");
+    std::string line;
+    std::getline(csv, line);
+    CHECK(line == "table,configuration,photons,k,width,height,frame_ms,fps,trace_ms,build_ms,gather_ms,stored,eye_ms,stages");
+    std::vector<std::vector<std::string>> rows;
+    while (std::getline(csv, line)) rows.push_back(csv_fields(line));
+    REQUIRE(rows.size() == 4);
+    for (const auto& f : rows) {
+        REQUIRE(f.size() == 14);
+        CHECK(f[0] == "6");
+        CHECK(f[2] == "10000");
+        CHECK(f[11] == rows[0][11]);  // the heap and the expansion change the search, not the map
+        double frame = std::stod(f[6]), trace = std::stod(f[8]), build = std::stod(f[9]), gather = std::stod(f[10]);
+        CHECK(frame > 0);
+        CHECK(std::stod(f[7]) == Approx(1000.0 / frame).epsilon(1e-3));
+        CHECK(trace > 0);
+        CHECK(build > 0);
+        CHECK(gather > 0);
+        // the staged split: the stages it names, each timed
+        for (const char* stage : {"photon_trace=", "grid_build=", "eye_hit_points="}) CHECK(f[13].find(stage) != std::string::npos);
+    }
+    CHECK(rows[0][1] == "grid heap=on expand=neighbour");
+    CHECK(rows[3][1] == "grid heap=off expand=block");
+    // the progressive tables: table 10, three structures, the seconds at each tenth of 20,000
+    // photons traced in passes of 5,000 (a tenth is reached by the pass that passes it)
+    REQUIRE(run_caustic("bench tables " + scene("cornell-spheres.xml") + " --algo sppm --tables 10 --width 16 --height 16 --photons 5000 --max-photons 20000 --csv " +
+                            dir + "/t10.csv" + cache,
+                        &out) == 0);
+    std::ifstream csv10(dir + "/t10.csv");
+    std::getline(csv10, line);
+    CHECK(line == "table,configuration,photons_per_pass,width,height,photons,seconds");
+    rows.clear();
+    while (std::getline(csv10, line)) rows.push_back(csv_fields(line));
+    REQUIRE(rows.size() == 30);
+    for (size_t i = 0; i < rows.size(); ++i) {
+        CHECK(rows[i][0] == "10");
+        CHECK(std::stoll(rows[i][5]) == 2000 * (long long)(i % 10 + 1));
+        if (i % 10) CHECK(std::stod(rows[i][6]) >= std::stod(rows[i - 1][6]));
+    }
+    CHECK(rows[0][1] == "grid terminate absorbed");
+    CHECK(rows[29][1] == "hashgrid terminate absorbed");
+    // a table the algorithm has not is bad input
+    CHECK(run_caustic("bench tables " + scene("cornell-spheres.xml") + " --algo pm --tables 10" + cache, &out) == 2);
+    CHECK(out.find("pm_accurate") != std::string::npos);
+}
+
 TEST_CASE("a light too dim for a single path of the pass is named in the summary", "[cli]") {
     std::string dir = test_temp_dir() + "/dim-light";
     fs::create_directories(dir);
