@@ -337,6 +337,7 @@ TEST_CASE("a light too dim for a single path of the pass is named in the summary
               std::string::npos);
     }
     CHECK(out.find("light paths: 10000 in 18 passes of 555-556") != std::string::npos);
+    CHECK(out.find(", ptracer, 18 spp, 10000 photon paths on ") != std::string::npos);  // the summary's first line
 }
 
 TEST_CASE("integrator parameters are checked against the registry; pm reports its photon map", "[cli]") {

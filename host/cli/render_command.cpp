@@ -201,7 +201,8 @@ int run_render(const RenderCommand& cmd) {
     sum.setf(std::ios::fixed);
     sum.precision(3);
     sum << "caustic render: " << scene.name << " " << settings.width << "x" << settings.height << ", " << integ.name()
-        << ", " << p.spp << " spp on " << backend_name(dev.backend) << " / " << dev.name << "\n"
+        << ", " << p.spp << " spp" << (p.photons ? ", " + std::to_string(p.photons) + " photon paths" : std::string()) << " on "
+        << backend_name(dev.backend) << " / " << dev.name << "\n"
         << "  setup (scene, BVH, upload) " << session.setup_seconds << " s (BVH " << session.gpu().bvh_build_seconds << " s, "
         << session.gpu().prims.size() << " primitives)\n"
         << "  kernel build               " << session.compile_seconds << " s (features: " << describe_features(session.gpu().features) << ")\n"
