@@ -93,8 +93,8 @@ PreparedRender prepare_render(const RenderCommand& cmd) {
     }
     if (algo.param("photon_count")) settings.photons = (uint64_t)param_int(algo, scene.integrator_params, "photon_count");
     // the light tracer counts its paths by --photons or by --spp passes of the film, not both
-    if (algo.name == "ptracer" && settings.photons && cmd.spp > 0)
-        scene.warnings.push_back("warning: --spp is not used by ptracer when photon_count (--photons) is set");
+    if (algo.photons_replace_spp && settings.photons && cmd.spp > 0)
+        scene.warnings.push_back("warning: --spp is not used by " + algo.name + " when photon_count (--photons) is set");
     settings.specialise = !cmd.all_features;
     settings.params = scene.integrator_params;
     if (cmd.error_log.empty() != cmd.reference.empty())

@@ -174,6 +174,7 @@ std::vector<AlgorithmInfo> build_registry() {
                  {P{"photon_count", P::Int, "0", "light paths in all (--photons sets the same); 0: --spp passes of width x height"}.in(between(0, 2147483647)),
                   P{"max_photon_depth", P::Int, "1024", "light path vertices at most (Russian roulette ends paths)"}.in(between(1, 1024))},
                  [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PtracerIntegrator>(ctx); }});
+    r.back().photons_replace_spp = true;
     return r;
 }
 

@@ -60,6 +60,7 @@ struct AlgorithmInfo {
     std::vector<ParamSpec> params;     // beside the common ones (max_depth)
     std::function<std::unique_ptr<Integrator>(RenderContext&)> make;  // empty: not implemented yet
     std::vector<ParamRule> rules = {};  // beside the common ones (max_depth)
+    bool photons_replace_spp = false;  // a set photon_count counts every path (ptracer): --spp is unused
     bool implemented() const { return (bool)make; }
     const ParamSpec* param(const std::string& name) const;
 };
