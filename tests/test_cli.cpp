@@ -203,6 +203,21 @@ TEST_CASE("compare, error logs and the convergence benchmark", "[cli]") {
     CHECK(run_caustic("bench convergence " + scene_file + " --algos magic --time 1 --reference " + dir + "/ref.exr", &out) == 2);
 }
 
+namespace {
+std::vector<std::string> csv_fields(const std::string& line) {
+    std::vector<std::string> f;
+    std::string cell;
+    bool quoted = false;
+    for (char c : line) {
+        if (c == '"') quoted = !quoted;
+        else if (c == ',' && !quoted) { f.push_back(cell); cell.clear(); }
+        else cell += c;
+    }
+    f.push_back(cell);
+    return f;
+}
+}  // namespace
+
 TEST_CASE("bench photons: the photon maps alone, the same photons as a render's", "[cli]") {
     std::string dir = test_temp_dir() + "/bench-photons";
     fs::create_directories(dir);
@@ -228,9 +243,7 @@ TEST_CASE("bench photons: the photon maps alone, the same photons as a render's"
     CHECK(rows[0].rfind("pm,grid,10000,", 0) == 0);
     CHECK(rows[3].rfind("pm,kdtree,20000,", 0) == 0);
     for (int r : {1, 3}) {
-        std::vector<std::string> f;
-        std::stringstream ss(rows[r]);
-        for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+        std::vector<std::string> f = csv_fields(rows[r]);
         REQUIRE(f.size() >= 10);
         CHECK(f[7] == stored);  // the same seed stores the same photons, whatever the structure
         CHECK(f[9] == "0");     // no overflow
@@ -241,21 +254,6 @@ TEST_CASE("bench photons: the photon maps alone, the same photons as a render's"
     CHECK(out.find("'octree' is not a structure of pm (grid, brute, kdtree, hashgrid)") != std::string::npos);
     CHECK(run_caustic("bench photons " + scene("cornell-spheres.xml") + " --algo sppm" + cache, &out) == 2);
 }
-
-namespace {
-std::vector<std::string> csv_fields(const std::string& line) {
-    std::vector<std::string> f;
-    std::string cell;
-    bool quoted = false;
-    for (char c : line) {
-        if (c == '"') quoted = !quoted;
-        else if (c == ',' && !quoted) { f.push_back(cell); cell.clear(); }
-        else cell += c;
-    }
-    f.push_back(cell);
-    return f;
-}
-}  // namespace
 
 TEST_CASE("bench tables: whole frames of pm by configuration, and ppm's seconds to each tenth", "[cli]") {
     std::string dir = test_temp_dir() + "/bench-tables";
