@@ -197,14 +197,16 @@ bool PhotonMapIntegrator::build_irradiance() {
     return irradiance_->build_grid();
 }
 
-// A density estimate over every pixel's hit points: the first ones slot by slot, where a pixel
-// of one hit point waits for none with several, the rest in one launch (there are few).
+// A density estimate over every pixel's hit points, in one launch. CAUSTIC_ESTIMATE_SLOTS_APART=N
+// gives the first N slots a launch each (a pixel of one hit point then waits for none with several
+// in its warp): on the H100 that cost 23% of the frame rate at 512^2 (the extra launches cost more than the
+// divergence they save), on PoCL neutral, so it stays a tuning experiment.
 void PhotonMapIntegrator::launch_estimate(Stage& st) {
     size_t pixels = (size_t)ctx_.settings.width * ctx_.settings.height;
     uint32_t slots = estimate_slots_;
     static const uint32_t apart = [] {
         const char* e = std::getenv("CAUSTIC_ESTIMATE_SLOTS_APART");  // tuning experiments
-        return e ? (uint32_t)std::atoi(e) : 3u;
+        return e ? (uint32_t)std::atoi(e) : 0u;
     }();
     uint32_t s = 0;
     for (; s < slots && s < apart; ++s) {
