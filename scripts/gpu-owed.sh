@@ -12,7 +12,7 @@
 #   ref     the spot-lit glass bunny's sppm reference (two seeds), which conv then uses
 #   conv    the error against time at 512^2 of the seven methods on cornell-spheres and both bunnies
 #   prof    Nsight Systems' kernel summary of 500 sppm passes
-#   ab      pf's runs of the current binary with CAUSTIC_ESTIMATE_SLOTS_APART=0 (one estimate launch a frame)
+#   ab      pf's runs of the current binary with CAUSTIC_ESTIMATE_SLOTS_APART=3 (a launch per slot, against pf's one)
 #   photons caustic bench photons on cornell-spheres, 262,144 to 2 M paths, grid, KD-tree, hash grid
 #   tests   the CUDA-vs-OpenCL tests of the photon mappers, for the time left or $TESTS_TIME (150 s)
 # Usage (through the device tool, build-gpu carried): BUDGET=500 bash scripts/gpu-owed.sh
@@ -40,7 +40,7 @@ step() {
     [ -f $w/ref/x/r/glass-bunny-512-s1.exr ] && export SPPM_REF=$w/ref/x/r/glass-bunny-512-s1.exr
     SAVE_IMAGES=" " CONV_TIME=${CONV_TIME:-3} progressive conv conv ;;
   prof) progressive sppmprof prof ;;
-  ab) mkdir -p $w/ab; CAUSTIC_ESTIMATE_SLOTS_APART=0 PF_BINARIES=caustic bash scripts/gpu-photon-final.sh $w/ab > $w/ab/summary.txt 2>&1 ;;
+  ab) mkdir -p $w/ab; CAUSTIC_ESTIMATE_SLOTS_APART=3 PF_BINARIES=caustic bash scripts/gpu-photon-final.sh $w/ab > $w/ab/summary.txt 2>&1 ;;
   photons)
     # the photon maps alone (caustic bench photons): 262,144 to 2 M paths, the three structures
     ( out=$w/photons; . scripts/gpu-env.sh

@@ -199,8 +199,8 @@ bool PhotonMapIntegrator::build_irradiance() {
 
 // A density estimate over every pixel's hit points, in one launch. CAUSTIC_ESTIMATE_SLOTS_APART=N
 // gives the first N slots a launch each (a pixel of one hit point then waits for none with several
-// in its warp): on the H100 that cost 23% of the frame rate at 512^2 (the extra launches cost more than the
-// divergence they save), on PoCL neutral, so it stays a tuning experiment.
+// in its warp): on the H100 that cost 23% of the 512^2 frame rate (the extra launches cost more
+// than the divergence they save), on PoCL it was neutral, so it stays a tuning experiment.
 void PhotonMapIntegrator::launch_estimate(Stage& st) {
     size_t pixels = (size_t)ctx_.settings.width * ctx_.settings.height;
     uint32_t slots = estimate_slots_;
