@@ -14,7 +14,11 @@
 #   prof    Nsight Systems' kernel summary of 500 sppm passes
 #   ab      pf's runs of the current binary with CAUSTIC_ESTIMATE_SLOTS_APART=3 (a launch per slot, against pf's one)
 #   photons caustic bench photons on cornell-spheres, 262,144 to 2 M paths, grid, KD-tree, hash grid
-#   tests   the CUDA-vs-OpenCL tests of the photon mappers, for the time left or $TESTS_TIME (150 s)
+#   tests   the CUDA-vs-OpenCL tests of the photon mappers, for the time left or $TESTS_TIME (400 s)
+#   sweep   table 9 (grid resolution x how the estimate sums) at 512^2/k 20 and 1024^2/2 M/k 100
+#   pathrefs the path-traced references conv reads (build-gpu/refs)
+#   occ     table 6 with the estimate kernel's registers capped (CAUSTIC_ESTIMATE_MIN_BLOCKS)
+#   ncu     Nsight Compute's sections for the pm gather kernel at 512^2/k 20 and 1024^2/2 M/k 100
 # Usage (through the device tool, build-gpu carried): BUDGET=500 bash scripts/gpu-owed.sh
 set -u
 BUDGET=${BUDGET:-570}
@@ -41,19 +45,51 @@ step() {
     SAVE_IMAGES=" " CONV_TIME=${CONV_TIME:-3} progressive conv conv ;;
   prof) progressive sppmprof prof ;;
   ab) mkdir -p $w/ab; CAUSTIC_ESTIMATE_SLOTS_APART=3 PF_BINARIES=caustic bash scripts/gpu-photon-final.sh $w/ab > $w/ab/summary.txt 2>&1 ;;
+  sweep)
+    ( out=$w/sweep; . scripts/gpu-env.sh
+      run timeout 120 "$b/caustic" bench tables scenes/cornell-spheres.xml --backend cuda --tables 9 --csv "$out/t9-512.csv"
+      run timeout 200 "$b/caustic" bench tables scenes/cornell-spheres.xml --backend cuda --tables 9 --width 1024 --height 1024 \
+        --k 100 --photons 2097152 --csv "$out/t9-1024.csv" ) ;;
+  pathrefs) progressive pathrefs pathrefs ;;
+  occ)
+    # the pm frame (table 6) with the estimate kernel's registers capped so that N blocks of 128
+    # fit an SM ($OCC_BLOCKS; 0: no cap, the default)
+    ( out=$w/occ; . scripts/gpu-env.sh
+      for mb in ${OCC_BLOCKS:-0 10 12 16}; do
+        export CAUSTIC_ESTIMATE_MIN_BLOCKS=$mb
+        run timeout 60 "$b/caustic" bench tables scenes/cornell-spheres.xml --backend cuda --tables 6 --csv "$out/occ$mb-512.csv"
+        run timeout 90 "$b/caustic" bench tables scenes/cornell-spheres.xml --backend cuda --tables 6 --width 1024 --height 1024 \
+          --k 100 --photons 2097152 --csv "$out/occ$mb-1024.csv"
+      done
+      for f in "$out"/occ*.csv; do echo "## $(basename $f)"; cut -d, -f2,7,8,9,10,11 "$f" | head -2; done >"$out/summary.txt" ) ;;
+  ncu)
+    # Nsight Compute on the pm gather (hit_point_estimate) at both frame targets' sizes: how far
+    # it is from the memory bandwidth limit, its occupancy, where its loads hit
+    ( out=$w/ncu; . scripts/gpu-env.sh
+      ncu=$(command -v ncu || ls /usr/local/cuda/bin/ncu /opt/nvidia/nsight-compute/*/ncu /usr/local/cuda-*/bin/ncu 2>/dev/null | head -1)
+      [ -n "$ncu" ] || { echo "no ncu" >>"$log"; exit 0; }
+      for cfg in "512 262144 20" "1024 2097152 100"; do
+        set -- $cfg
+        # past prepare()'s warm-up launches (over no item), onto one of the four frames' own
+        run timeout 150 "$ncu" --kernel-name hit_point_estimate --launch-skip 2 --launch-count 1 --section SpeedOfLight \
+          --section MemoryWorkloadAnalysis --section Occupancy --section LaunchStats --section ComputeWorkloadAnalysis \
+          --section SchedulerStats --section WarpStateStats --section SourceCounters --section MemoryWorkloadAnalysis_Tables \
+          "$b/caustic" render scenes/cornell-spheres.xml --algo pm \
+          --backend cuda --width $1 --height $1 --photons $2 -D k=$3 --spp 4 -o /tmp/ncu.png --quiet
+      done ) ;;
   photons)
     # the photon maps alone (caustic bench photons): 262,144 to 2 M paths, the three structures
     ( out=$w/photons; . scripts/gpu-env.sh
       run timeout 120 "$b/caustic" bench photons scenes/cornell-spheres.xml --backend cuda --photons 262144 \
         --max-photons 2097152 --csv "$out/photons.csv" ) ;;
   tests)
-    local left=$((BUDGET - SECONDS - 15)) cap=${TESTS_TIME:-150}
+    local left=$((BUDGET - SECONDS - 15)) cap=${TESTS_TIME:-400}
     TESTS_TIMEOUT=$((left < cap ? left : cap)) progressive tests tests ;;
   esac
 }
 # the seconds a step needs before it starts (at least)
 need() { case $1 in pf) echo 60 ;; sppm) echo 20 ;; mem) echo 90 ;; tables) echo 120 ;; ref) echo 200 ;; conv) echo 150 ;;
-  prof) echo 60 ;; ab) echo 60 ;; tests) echo 40 ;; photons) echo 30 ;; esac; }
+  prof) echo 60 ;; ab) echo 60 ;; tests) echo 40 ;; photons) echo 30 ;; sweep) echo 100 ;; pathrefs) echo 150 ;; ncu) echo 60 ;; occ) echo 120 ;; esac; }
 for s in $ORDER; do
   [ $((BUDGET - SECONDS)) -gt $(need $s) ] || { echo "$s skipped at $SECONDS s" >> $OUT/times.txt; continue; }
   step $s

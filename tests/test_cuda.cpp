@@ -3,7 +3,10 @@
 // Without a CUDA device these tests print SKIP: and ctest counts them as skipped.
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 
 #include <iostream>
@@ -31,6 +34,31 @@ Agreement compare(const Image& a, const Image& b) {
     for (int c = 0; c < 3; ++c) r.max_mean_diff = std::max(r.max_mean_diff, std::fabs(ma[c] - mb[c]) / mb[c]);
     r.relmse = s / (3.0 * n);
     return r;
+}
+
+// A render through one kernel cache for the whole process: cases that build the same program
+// (the same integrator on the same scene, another structure or setting) compile it once per
+// backend, where render_image compiles it for every case (one CUDA build takes about 20 s, and
+// sixteen cases on three backends outlasted a device call). *seconds: the wall time it took.
+Image render_cached(Device& device, const Scene& scene, const RenderSettings& rs, double* seconds) {
+    static const std::string cache = test_temp_dir() + "/kernel-cache";
+    auto t0 = std::chrono::steady_clock::now();
+    RenderSession session(device, scene, rs, cache);
+    session.prepare();
+    while (session.integrator().iterate()) {}
+    Image img = session.integrator().image();
+    *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return img;
+}
+
+// CAUSTIC_TEST_SHARD=i/n: this process takes the i-th of n runs of consecutive cases of a list
+// of `count` (the GPU machine runs n processes side by side: the kernel builds are
+// single-threaded and it has 16 cores; neighbours in the list share programs). Unset: every case.
+bool in_shard(size_t index, size_t count) {
+    const char* env = std::getenv("CAUSTIC_TEST_SHARD");
+    unsigned i = 0, n = 1;
+    if (!env || std::sscanf(env, "%u/%u", &i, &n) != 2 || n == 0 || i >= n) return true;
+    return index * n / count == i;
 }
 
 }  // namespace
@@ -75,8 +103,10 @@ TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[
         return;
     }
     std::unique_ptr<Device> cu = cuda_open(0);
+    std::vector<std::pair<std::string, std::unique_ptr<Device>>> others;
+    for (const auto& d : opencl_devices(nullptr)) others.emplace_back(d.name, opencl_open(d.index));
     struct Case { const char* scene; const char* algo; const char* structure; std::map<std::string, std::string> params; };
-    for (Case c : {Case{"cornell-spheres.xml", "pm", "grid", {}}, Case{"cornell-spheres.xml", "pm", "kdtree", {}},
+    const std::vector<Case> cases = {Case{"cornell-spheres.xml", "pm", "grid", {}}, Case{"cornell-spheres.xml", "pm", "kdtree", {}},
                    Case{"cornell-spheres.xml", "pm", "hashgrid", {}}, Case{"cornell-box.xml", "pm_direct", "grid", {}},
                    Case{"cornell-spheres.xml", "ptracer", "", {}}, Case{"glass-bunny.xml", "ptracer", "", {}},
                    Case{"cornell-spheres.xml", "pm_accurate", "grid", {{"final_gather_rays", "16"}}},
@@ -86,7 +116,10 @@ TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[
                    Case{"cornell-spheres.xml", "ppm", "grid", {}}, Case{"cornell-spheres.xml", "ppm", "kdtree", {}},
                    Case{"cornell-spheres.xml", "ppm", "hashgrid", {{"photon_end", "reshoot"}}},
                    Case{"cornell-spheres.xml", "sppm", "grid", {}}, Case{"glass-bunny.xml", "sppm", "hashgrid", {}},
-                   Case{"cornell-spheres.xml", "sppm", "brute_hitpoints", {}}, Case{"cornell-spheres.xml", "pppm", "grid", {}}}) {
+                   Case{"cornell-spheres.xml", "sppm", "brute_hitpoints", {}}, Case{"cornell-spheres.xml", "pppm", "grid", {}}};
+    for (size_t index = 0; index < cases.size(); ++index) {
+        if (!in_shard(index, cases.size())) continue;
+        const Case& c = cases[index];
         Scene s = load_scene(test_source_dir() + "/scenes/" + c.scene);
         RenderSettings rs;
         rs.algo = c.algo;
@@ -99,16 +132,17 @@ TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[
             rs.params["structure"] = c.structure;
         }
         for (const auto& kv : c.params) rs.params[kv.first] = kv.second;
-        Image on_cuda = render_image(*cu, s, rs);
-        std::vector<std::pair<std::string, std::unique_ptr<Device>>> others;
-        for (const auto& d : opencl_devices(nullptr)) others.emplace_back(d.name, opencl_open(d.index));
+        double cuda_s = 0, other_s = 0;
+        Image on_cuda = render_cached(*cu, s, rs, &cuda_s);
         for (auto& o : others) {
-            Image on_ocl = render_image(*o.second, s, rs);
+            Image on_ocl = render_cached(*o.second, s, rs, &other_s);
             Agreement a = compare(on_ocl, on_cuda);
             std::string extra;
             for (const auto& kv : c.params) extra += " " + kv.first + "=" + kv.second;
+            // flushed: a device call that runs out of time still returns the cases done
             std::cout << c.scene << " " << c.algo << " " << c.structure << extra << ": CUDA vs OpenCL on " << o.first
-                      << ": max |mean diff| / mean = " << a.max_mean_diff << ", relMSE = " << a.relmse << "\n";
+                      << ": max |mean diff| / mean = " << a.max_mean_diff << ", relMSE = " << a.relmse << " (" << cuda_s
+                      << " s, " << other_s << " s)" << std::endl;
             CHECK(a.max_mean_diff < 1e-3);
             CHECK(a.relmse < 1e-3);
         }

@@ -92,17 +92,19 @@ double scene_surface_area(const GpuScene& gpu) {
 }
 
 uint32_t auto_grid_cells(const GpuScene& gpu, uint64_t photons, uint32_t k) {
-    // cells about as large as the radius that holds k photons if the photons spread evenly over
-    // the scene's surfaces, so a query searches about 3^3 cells; finer for large k, where a
-    // scanned photon costs more than a visited cell (on the H100 the best grid for k = 20 had
-    // cells of about that radius, for k = 100 of 0.55 times it: docs/benchmarks.md, table 9)
+    // cells somewhat smaller than the radius that holds k photons if the photons spread evenly
+    // over the scene's surfaces: a query visits more cells and scans fewer photons. On the H100
+    // (docs/benchmarks.md, table 9, 2026-12-21) the best grid for k = 20 had cells of 0.75 times
+    // that radius (128 cells a side on cornell-spheres at 262,144 paths: 512 frames/s, against
+    // 497 at the radius itself), for k = 100 of 0.55 times it, and finer still cost more in the
+    // build than it saved in the search
     const SceneInfo& si = gpu.info;
     double extent = std::max({(double)si.bounds_max.x - si.bounds_min.x, (double)si.bounds_max.y - si.bounds_min.y,
                               (double)si.bounds_max.z - si.bounds_min.z});
     double area = scene_surface_area(gpu);
     if (!(area > 0) || !(extent > 0) || photons == 0) return 64;
     double r = std::sqrt(k * area / (M_PI * (double)photons));
-    double finer = std::max(1.0, std::sqrt(k / 32.0));
+    double finer = std::max(4.0 / 3.0, std::sqrt(k / 32.0));
     return (uint32_t)std::max(2.0, std::min(256.0, std::round(finer * extent / r)));
 }
 

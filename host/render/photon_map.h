@@ -65,7 +65,7 @@ PhotonEmission plan_photon_emission(const GpuScene& gpu, uint32_t paths);
 // The area of every surface of the scene (the hash grid's default radius).
 double scene_surface_area(const GpuScene& gpu);
 // The uniform grid's resolution for grid_cells = 0 over a given number of stored photons: cells
-// about the size of the k-photon radius (finer for k > 32).
+// of 0.75 times the k-photon radius (finer for k > 57).
 uint32_t auto_grid_cells(const GpuScene& gpu, uint64_t photons, uint32_t k);
 // The projection map's targets: a bounding sphere per specular shape (conductor, dielectric,
 // mixture with a specular part), or one around all of them when they are more than
