@@ -220,8 +220,9 @@ TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[pho
         };
         for (uint32_t k : {1u, 10u, 64u}) {
             for (uint32_t grid_cells : {1u, 7u, 32u})
+                // MAP_HEAP | MAP_RESCAN: the heap without indices (the rescan's first search)
                 for (uint32_t flags : {MAP_HEAP, 0u, MAP_HEAP | MAP_EXPAND_BLOCK, MAP_EXPAND_BLOCK, MAP_HEAP | MAP_NORMAL_FILTER,
-                                       MAP_BRUTE | MAP_HEAP}) {
+                                       MAP_BRUTE | MAP_HEAP, MAP_HEAP | MAP_RESCAN, MAP_HEAP | MAP_RESCAN | MAP_EXPAND_BLOCK}) {
                     PhotonMapSettings ms;
                     ms.grid_cells = grid_cells;
                     ms.k = k;
@@ -229,7 +230,8 @@ TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[pho
                     INFO(cloud.name << ", grid " << grid_cells << ", flags " << flags << ", k " << k);
                     CHECK(mismatches(ms) == 0);
                 }
-            for (uint32_t flags : {MAP_HEAP, MAP_KDTREE | MAP_HEAP | MAP_KD_RANGE_CHECK, MAP_HASHGRID | MAP_HEAP}) {
+            for (uint32_t flags : {MAP_HEAP, MAP_KDTREE | MAP_HEAP | MAP_KD_RANGE_CHECK, MAP_HASHGRID | MAP_HEAP,
+                                   MAP_KDTREE | MAP_HEAP | MAP_KD_RANGE_CHECK | MAP_RESCAN, MAP_HASHGRID | MAP_HEAP | MAP_RESCAN}) {
                 PhotonMapSettings ms;  // the flattened search on every structure
                 ms.k = k;
                 ms.map_flags = flags;
@@ -568,6 +570,27 @@ TEST_CASE("same seed, same image: pm on every structure, and ptracer", "[photon]
     }
     RenderSettings lt = pm_settings("ptracer", 32, 32, 4, 0, 9);
     CHECK(render_image(test_device(), s, lt).rgb == render_image(test_device(), s, lt).rgb);
+}
+
+TEST_CASE("the estimate's two sums agree: the candidates' indices and a rescan within the k-th distance", "[photon][render]") {
+    // knn_sum=rescan's first search keeps only distances; its k-th distance, and so the photons
+    // it sums, must be those of knn_sum=indices. Only a photon at exactly the k-th distance may
+    // tell them apart (the rim is left out).
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-spheres.xml");
+    for (const char* structure : {"grid", "kdtree", "hashgrid"}) {
+        RenderSettings rs = pm_settings("pm", 32, 32, 2, 30000, 9);
+        rs.params["structure"] = structure;
+        rs.params["knn_sum"] = "indices";
+        Image a = render_image(test_device(), s, rs);
+        rs.params["knn_sum"] = "rescan";
+        Image b = render_image(test_device(), s, rs);
+        size_t differ = 0;
+        for (size_t i = 0; i < a.rgb.size(); ++i)
+            if (std::fabs(a.rgb[i] - b.rgb[i]) > 1e-5f * std::max(1.0f, std::fabs(a.rgb[i]))) ++differ;
+        INFO(structure << ": " << differ << " of " << a.rgb.size() << " values differ");
+        CHECK(differ <= 3);
+        CHECK(mean_value(a) > 0.0);
+    }
 }
 
 TEST_CASE("device buffer copy and 64-bit atomics", "[photon][kernels]") {
