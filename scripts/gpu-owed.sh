@@ -17,8 +17,8 @@
 #   tests   the CUDA-vs-OpenCL tests of the photon mappers, for the time left or $TESTS_TIME (400 s)
 #   sweep   table 9 (grid resolution x how the estimate sums) at 512^2/k 20 and 1024^2/2 M/k 100
 #   pathrefs the path-traced references conv reads (build-gpu/refs)
-#   occ     table 6 with the estimate kernel's registers capped (CAUSTIC_ESTIMATE_MIN_BLOCKS)
 #   defs    table 6 for kernel variants: each NAME=VALUE of $DEFS through CAUSTIC_KERNEL_DEFINES
+#           (default: the estimate kernel's registers capped, ESTIMATE_MIN_BLOCKS=0 10 12 16)
 #   ncu     Nsight Compute's sections for the pm gather kernel at 512^2/k 20 and 1024^2/2 M/k 100
 # Usage (through the device tool, build-gpu carried): BUDGET=500 bash scripts/gpu-owed.sh
 set -u
@@ -52,27 +52,16 @@ step() {
       run timeout 200 "$b/caustic" bench tables scenes/cornell-spheres.xml --backend cuda --tables 9 --width 1024 --height 1024 \
         --k 100 --photons 2097152 --csv "$out/t9-1024.csv" ) ;;
   pathrefs) progressive pathrefs pathrefs ;;
-  occ)
-    # the pm frame (table 6) with the estimate kernel's registers capped so that N blocks of 128
-    # fit an SM ($OCC_BLOCKS; 0: no cap, the default)
-    ( out=$w/occ; . scripts/gpu-env.sh
-      for mb in ${OCC_BLOCKS:-0 10 12 16}; do
-        export CAUSTIC_ESTIMATE_MIN_BLOCKS=$mb
-        run timeout 60 "$b/caustic" bench tables scenes/cornell-spheres.xml --backend cuda --tables 6 --csv "$out/occ$mb-512.csv"
-        run timeout 90 "$b/caustic" bench tables scenes/cornell-spheres.xml --backend cuda --tables 6 --width 1024 --height 1024 \
-          --k 100 --photons 2097152 --csv "$out/occ$mb-1024.csv"
-      done
-      for f in "$out"/occ*.csv; do echo "## $(basename $f)"; cut -d, -f2,7,8,9,10,11 "$f" | head -2; done >"$out/summary.txt" ) ;;
   defs)
-    # table 6 at 1024^2/2 M/k 100 (and at 512^2/k 20) for each kernel variant of $DEFS, NAME=VALUE
-    # entries passed through CAUSTIC_KERNEL_DEFINES (e.g. "KNN_SELECT=0 KNN_SELECT=4"; 512^2 for those
-    # of $DEFS_512)
+    # table 6 at 1024^2/2 M/k 100 and at 512^2/k 20 for each kernel variant of $DEFS, NAME=VALUE
+    # entries passed through CAUSTIC_KERNEL_DEFINES (512^2 only for those of $DEFS_512 if set)
     ( out=$w/defs; . scripts/gpu-env.sh
-      for d in ${DEFS:-KNN_SELECT=0 KNN_SELECT=4}; do
+      defs=${DEFS:-ESTIMATE_MIN_BLOCKS=0 ESTIMATE_MIN_BLOCKS=10 ESTIMATE_MIN_BLOCKS=12 ESTIMATE_MIN_BLOCKS=16}
+      for d in $defs; do
         export CAUSTIC_KERNEL_DEFINES=$d
         run timeout 90 "$b/caustic" bench tables scenes/cornell-spheres.xml --backend cuda --tables 6 --width 1024 --height 1024 \
           --k 100 --photons 2097152 --csv "$out/$d-1024.csv"
-        case " ${DEFS_512-KNN_SELECT=0 KNN_SELECT=4} " in *" $d "*)
+        case " ${DEFS_512-$defs} " in *" $d "*)
           run timeout 60 "$b/caustic" bench tables scenes/cornell-spheres.xml --backend cuda --tables 6 --csv "$out/$d-512.csv" ;;
         esac
       done
@@ -104,7 +93,7 @@ step() {
 }
 # the seconds a step needs before it starts (at least)
 need() { case $1 in pf) echo 60 ;; sppm) echo 20 ;; mem) echo 90 ;; tables) echo 120 ;; ref) echo 200 ;; conv) echo 150 ;;
-  prof) echo 60 ;; ab) echo 60 ;; tests) echo 40 ;; photons) echo 30 ;; sweep) echo 100 ;; pathrefs) echo 150 ;; ncu) echo 60 ;; occ) echo 120 ;; defs) echo 100 ;; esac; }
+  prof) echo 60 ;; ab) echo 60 ;; tests) echo 40 ;; photons) echo 30 ;; sweep) echo 100 ;; pathrefs) echo 150 ;; ncu) echo 60 ;; defs) echo 100 ;; esac; }
 for s in $ORDER; do
   [ $((BUDGET - SECONDS)) -gt $(need $s) ] || { echo "$s skipped at $SECONDS s" >> $OUT/times.txt; continue; }
   step $s

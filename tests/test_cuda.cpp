@@ -38,15 +38,12 @@ Agreement compare(const Image& a, const Image& b) {
 
 // A render through one kernel cache for the whole process: cases that build the same program
 // (the same integrator on the same scene, another structure or setting) compile it once per
-// backend, where render_image compiles it for every case (one CUDA build takes about 20 s, and
-// sixteen cases on three backends outlasted a device call). *seconds: the wall time it took.
+// backend, where render_image without a cache compiles it for every case (one CUDA build takes
+// about 20 s, and sixteen cases on three backends outlasted a device call). *seconds: its time.
 Image render_cached(Device& device, const Scene& scene, const RenderSettings& rs, double* seconds) {
     static const std::string cache = test_temp_dir() + "/kernel-cache";
     auto t0 = std::chrono::steady_clock::now();
-    RenderSession session(device, scene, rs, cache);
-    session.prepare();
-    while (session.integrator().iterate()) {}
-    Image img = session.integrator().image();
+    Image img = render_image(device, scene, rs, nullptr, cache);
     *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return img;
 }

@@ -93,10 +93,6 @@ void PhotonMapIntegrator::prepare() {
     // the eye's specular stack sized to max_depth (max_depth + 2 entries suffice): less private
     // memory for eye_hit_points than the 26 entries of an unbounded depth
     if (s.max_depth >= 1 && s.max_depth < 24) defines.push_back("WHITTED_STACK=" + std::to_string(s.max_depth + 2));
-    // tuning experiments: CAUSTIC_ESTIMATE_MIN_BLOCKS=N caps the estimate kernel's registers on
-    // CUDA so that N blocks of 128 threads fit an SM (needs the default block of 128)
-    if (const char* e = std::getenv("CAUSTIC_ESTIMATE_MIN_BLOCKS"); e && std::atoi(e) > 0)
-        defines.push_back("ESTIMATE_MIN_BLOCKS=" + std::to_string(std::atoi(e)));
     Program& prog = ctx_.programs.get(defines);
     program_ = &prog;
     if (mode_ != PhotonMapMode::OneBounce) map_ = std::make_unique<PhotonMap>(ctx_, prog, photon_map_settings(ctx_, mode_));

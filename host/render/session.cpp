@@ -66,8 +66,9 @@ void RenderSession::set_camera(const SceneCamera& camera) {
     integrator_->reset(ResetScope::Camera);
 }
 
-Image render_image(Device& device, const Scene& scene, const RenderSettings& settings, uint64_t* discarded) {
-    RenderSession session(device, scene, settings, "");
+Image render_image(Device& device, const Scene& scene, const RenderSettings& settings, uint64_t* discarded,
+                   const std::string& cache_dir) {
+    RenderSession session(device, scene, settings, cache_dir);
     session.prepare();
     while (session.integrator().iterate()) {}
     if (discarded) *discarded = session.integrator().discarded_samples();

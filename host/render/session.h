@@ -55,7 +55,9 @@ private:
 // The max_depth a render uses: the parameter if given, else the algorithm's default.
 int resolve_max_depth(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params);
 
-// Renders to completion on the test device (or any): the mean image. For tests and tools.
-Image render_image(Device& device, const Scene& scene, const RenderSettings& settings, uint64_t* discarded = nullptr);
+// Renders to completion on the test device (or any): the mean image. For tests and tools;
+// cache_dir: a kernel cache folder ("": none, every call builds its program).
+Image render_image(Device& device, const Scene& scene, const RenderSettings& settings, uint64_t* discarded = nullptr,
+                   const std::string& cache_dir = "");
 
 }  // namespace caustic
