@@ -54,11 +54,12 @@ step() {
   pathrefs) progressive pathrefs pathrefs ;;
   defs)
     # table 6 at 1024^2/2 M/k 100 and at 512^2/k 20 for each kernel variant of $DEFS, NAME=VALUE
-    # entries passed through CAUSTIC_KERNEL_DEFINES (512^2 only for those of $DEFS_512 if set)
+    # entries passed through CAUSTIC_KERNEL_DEFINES (512^2 only for those of $DEFS_512 if set); an
+    # entry NAME=V,NAME2=W sets both
     ( out=$w/defs; . scripts/gpu-env.sh
       defs=${DEFS:-ESTIMATE_MIN_BLOCKS=0 ESTIMATE_MIN_BLOCKS=10 ESTIMATE_MIN_BLOCKS=12 ESTIMATE_MIN_BLOCKS=16}
       for d in $defs; do
-        export CAUSTIC_KERNEL_DEFINES=$d
+        export CAUSTIC_KERNEL_DEFINES=${d//,/ }
         run timeout 90 "$b/caustic" bench tables scenes/cornell-spheres.xml --backend cuda --tables 6 --width 1024 --height 1024 \
           --k 100 --photons 2097152 --csv "$out/$d-1024.csv"
         case " ${DEFS_512-$defs} " in *" $d "*)

@@ -2,6 +2,7 @@
 // very code the kernels run.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
@@ -22,6 +23,7 @@
 #include "cl/ray.h"
 #include "cl/intersect.h"
 #include "cl/surface.h"
+#include "cl/util/pixel_tiles.h"
 #include "cl/microfacet.h"
 #include "cl/materials.h"
 
@@ -313,4 +315,28 @@ TEST_CASE("the registry's parameter ranges: defaults inside, bounds inclusive or
     CHECK(ParamRange{0, 2.5, false, true}.requirement() == "be in [0, 2.5)");
     CHECK(ParamRange{-HUGE_VAL, 3, false, false}.requirement() == "be at most 3");
     CHECK(above(0.25).requirement() == "be greater than 0.25");
+}
+
+TEST_CASE("tiled pixel order: every pixel once, a warp's 32 items one 8 x 4 tile, any image size", "[unit]") {
+    for (auto [w, h] : std::vector<std::pair<uint32_t, uint32_t>>{{64, 64}, {1024, 1024}, {13, 7}, {7, 3}, {8, 4}, {1, 1}, {100, 37}, {3, 100}}) {
+        std::vector<int> seen(w * h, 0);
+        for (uint32_t i = 0; i < w * h; ++i) {
+            uint32_t p = tiled_pixel(i, w, h);
+            REQUIRE(p < w * h);
+            ++seen[p];
+        }
+        for (int s : seen) REQUIRE(s == 1);
+    }
+    // item 32 t .. 32 t + 31 of a 64-wide image: one tile, 8 columns by 4 rows
+    for (uint32_t t = 0; t < 32; ++t) {
+        uint32_t x0 = 64, y0 = 64, x1 = 0, y1 = 0;
+        for (uint32_t i = 32 * t; i < 32 * t + 32; ++i) {
+            uint32_t p = tiled_pixel(i, 64, 64), x = p % 64, y = p / 64;
+            x0 = std::min(x0, x); x1 = std::max(x1, x); y0 = std::min(y0, y); y1 = std::max(y1, y);
+        }
+        REQUIRE(x1 - x0 == PIXEL_TILE_W - 1);
+        REQUIRE(y1 - y0 == PIXEL_TILE_H - 1);
+        REQUIRE(x0 % PIXEL_TILE_W == 0);
+        REQUIRE(y0 % PIXEL_TILE_H == 0);
+    }
 }

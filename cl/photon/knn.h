@@ -61,13 +61,22 @@ CS_INLINE void knn_restart(Knn *q) {
     q->sx = 0; q->sy = 0; q->sz = 0;
 }
 
+/* The heap's arity: each node has KNN_HEAP_ARITY children (i's at D i + 1 .. D i + D), so a
+   replacement sinks through log_D k levels; a 4-ary heap halves the levels of a binary one, and
+   the four children it compares per level are loaded side by side rather than one after another
+   (what a GPU thread, waiting on each load of its heap, spends most of a search on). */
+#ifndef KNN_HEAP_ARITY
+#define KNN_HEAP_ARITY 4
+#endif
+
 CS_INLINE void knn_insert(Knn *q, float d2, uint32_t idx) {
     if (q->heap) {
+        const uint32_t D = (uint32_t)KNN_HEAP_ARITY;
         uint32_t i;
         if (q->n < q->k) {
             i = q->n++;
             while (i > 0u) { /* sift up */
-                uint32_t p = (i - 1u) >> 1;
+                uint32_t p = (i - 1u) / D;
                 if (q->d2[p] >= d2) break;
                 q->d2[i] = q->d2[p];
                 if (q->keep_idx) q->idx[i] = q->idx[p];
@@ -75,14 +84,19 @@ CS_INLINE void knn_insert(Knn *q, float d2, uint32_t idx) {
             }
         } else {
             i = 0u;
-            for (;;) { /* replace the root, sift down */
-                uint32_t c = 2u * i + 1u;
+            for (;;) { /* replace the root, sift down past every child farther than d2 */
+                uint32_t c = D * i + 1u;
                 if (c >= q->n) break;
-                if (c + 1u < q->n && q->d2[c + 1u] > q->d2[c]) ++c;
-                if (q->d2[c] <= d2) break;
-                q->d2[i] = q->d2[c];
-                if (q->keep_idx) q->idx[i] = q->idx[c];
-                i = c;
+                uint32_t last = c + D < q->n ? c + D : q->n, m = c;
+                float dm = q->d2[c];
+                for (uint32_t j = c + 1u; j < last; ++j) {
+                    float dj = q->d2[j];
+                    if (dj > dm) { dm = dj; m = j; }
+                }
+                if (dm <= d2) break;
+                q->d2[i] = dm;
+                if (q->keep_idx) q->idx[i] = q->idx[m];
+                i = m;
             }
         }
         q->d2[i] = d2;
