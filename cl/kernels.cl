@@ -119,12 +119,9 @@ CS_KERNEL eye_hit_points(SCENE_PARAMS, CS_GLOBAL HitPoint *points, CS_GLOBAL uin
    at each hit point of pixel id, weighted by the path's throughput and added to out[id]. Items:
    pixels; a launch takes the hit points slot_begin .. slot_end - 1 of each pixel, so that the
    few pixels behind glass, with several hit points, do not hold the rest of their warps (the
-   host launches the first slots one by one). With ESTIMATE_TILES a warp's pixels are a tile of
-   the image (util/pixel_tiles.h). ESTIMATE_MIN_BLOCKS > 0 (CUDA): blocks of 128 threads
+   host launches the first slots one by one). A warp's pixels are a tile of the image
+   (util/pixel_tiles.h). ESTIMATE_MIN_BLOCKS > 0 (CUDA): blocks of 128 threads
    that must fit that many to an SM, which caps the registers a thread gets (tuning). */
-#ifndef ESTIMATE_TILES
-#define ESTIMATE_TILES 1
-#endif
 #if defined(ESTIMATE_MIN_BLOCKS) && ESTIMATE_MIN_BLOCKS > 0
 CS_KERNEL_OCCUPANCY(128, ESTIMATE_MIN_BLOCKS) hit_point_estimate(
 #else
@@ -137,11 +134,7 @@ CS_KERNEL hit_point_estimate(
                              CS_GLOBAL float4 *out, uint32_t slot_begin, uint32_t slot_end, STAGE_RANGE) {
     STAGE_ITEM(item);
     SceneInfo sc = *info;
-#if ESTIMATE_TILES
     uint32_t id = tiled_pixel(item, (uint32_t)sc.width, (uint32_t)sc.height);
-#else
-    uint32_t id = item;
-#endif
     uint32_t n = point_count[id] < slot_end ? point_count[id] : slot_end;
     if (n <= slot_begin) return;
     /* the pixel's one sample (the eye pass wrote it), discarded by an earlier slot's launch,

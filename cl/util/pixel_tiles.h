@@ -7,7 +7,8 @@
 #ifndef CS_PIXEL_TILES_H
 #define CS_PIXEL_TILES_H
 
-#ifndef PIXEL_TILE_W /* overridable for tuning runs */
+/* overridable for tuning runs; 1 x 1 is plain row order */
+#ifndef PIXEL_TILE_W
 #define PIXEL_TILE_W 8u
 #endif
 #ifndef PIXEL_TILE_H
