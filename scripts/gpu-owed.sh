@@ -12,7 +12,6 @@
 #   ref     the spot-lit glass bunny's sppm reference (two seeds), which conv then uses
 #   conv    the error against time at 512^2 of the seven methods on cornell-spheres and both bunnies
 #   prof    Nsight Systems' kernel summary of 500 sppm passes
-#   ab      pf's runs of the current binary with CAUSTIC_ESTIMATE_SLOTS_APART=3 (a launch per slot, against pf's one)
 #   photons caustic bench photons on cornell-spheres, 262,144 to 2 M paths, grid, KD-tree, hash grid
 #   tests   the CUDA-vs-OpenCL tests of the photon mappers, for the time left or $TESTS_TIME (400 s)
 #   sweep   table 9 (grid resolution x how the estimate sums) at 512^2/k 20 and 1024^2/2 M/k 100
@@ -23,7 +22,7 @@
 # Usage (through the device tool, build-gpu carried): BUDGET=500 bash scripts/gpu-owed.sh
 set -u
 BUDGET=${BUDGET:-570}
-ORDER=${ORDER:-pf sppm mem tables ref conv prof ab tests}
+ORDER=${ORDER:-pf sppm mem tables ref conv prof tests}
 OUT=${OUT:?set by the device tool: the folder whose files come back}
 w=/tmp/owed; rm -rf $w; mkdir -p $w
 nvidia-smi > $OUT/smi.txt 2>&1
@@ -45,7 +44,6 @@ step() {
     [ -f $w/ref/x/r/glass-bunny-512-s1.exr ] && export SPPM_REF=$w/ref/x/r/glass-bunny-512-s1.exr
     SAVE_IMAGES=" " CONV_TIME=${CONV_TIME:-3} progressive conv conv ;;
   prof) progressive sppmprof prof ;;
-  ab) mkdir -p $w/ab; CAUSTIC_ESTIMATE_SLOTS_APART=3 PF_BINARIES=caustic bash scripts/gpu-photon-final.sh $w/ab > $w/ab/summary.txt 2>&1 ;;
   sweep)
     ( out=$w/sweep; . scripts/gpu-env.sh
       run timeout 120 "$b/caustic" bench tables scenes/cornell-spheres.xml --backend cuda --tables 9 --csv "$out/t9-512.csv"
@@ -94,7 +92,7 @@ step() {
 }
 # the seconds a step needs before it starts (at least)
 need() { case $1 in pf) echo 60 ;; sppm) echo 20 ;; mem) echo 90 ;; tables) echo 120 ;; ref) echo 200 ;; conv) echo 150 ;;
-  prof) echo 60 ;; ab) echo 60 ;; tests) echo 40 ;; photons) echo 30 ;; sweep) echo 100 ;; pathrefs) echo 150 ;; ncu) echo 60 ;; defs) echo 100 ;; esac; }
+  prof) echo 60 ;; tests) echo 40 ;; photons) echo 30 ;; sweep) echo 100 ;; pathrefs) echo 150 ;; ncu) echo 60 ;; defs) echo 100 ;; esac; }
 for s in $ORDER; do
   [ $((BUDGET - SECONDS)) -gt $(need $s) ] || { echo "$s skipped at $SECONDS s" >> $OUT/times.txt; continue; }
   step $s

@@ -458,14 +458,14 @@ TEST_CASE("an output that cannot be written costs no other output", "[cli]") {
     CHECK(out.find(dir + "/none/m.png: the output folder does not exist") != std::string::npos);
     CHECK(run_caustic("bench rays " + scene("cornell-box.xml") + " --csv " + dir + "/none/r.csv", &out) == 2);
     CHECK(run_caustic("bench tables " + scene("cornell-box.xml") + " --csv " + dir + "/none/t.csv", &out) == 2);
-    // a folder that accepts the check but not the file (sysfs): the other output is written, the
-    // failed one is named with the OS's reason, exit 1
+    // a folder whose permission bits allow the file but whose file system does not (sysfs): found
+    // by making the temporary file, before rendering; nothing written (tests/test_stop.cpp has the rest)
     if (FILE* f = std::fopen("/sys/caustic-probe.png", "wb")) {
         std::fclose(f);  // writable here: nothing to test
     } else {
-        CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "-o /sys/a.png -o " + dir + "/c.png", &out) == 1);
-        CHECK(out.find("cannot write /sys/a.png: ") != std::string::npos);
-        CHECK(fs::exists(dir + "/c.png"));
+        CHECK(run_caustic("render " + scene("cornell-box.xml") + quick() + "-o " + dir + "/c.png -o /sys/a.png", &out) == 2);
+        CHECK(out.find("/sys/a.png: cannot be written: ") != std::string::npos);
+        CHECK(!fs::exists(dir + "/c.png"));
     }
 }
 

@@ -433,8 +433,9 @@ TEST_CASE("--time: adaptive launches grow under their target, and none is planne
 
 TEST_CASE("prepare() launches every kernel a render then uses", "[render]") {
     // in each of PoCL's grid classes it will use (stage.h): 20,000 photons make a photon map of
-    // a large grid's capacity, ppm's 70,000 photon paths a pass two launches (kCpuPathsPerLaunch), and
-    // at 512^2 sppm's grid over the hit points, fitted after the first pass, has a large scan
+    // a large grid's capacity, ppm's 70,000 photon paths a pass several chunked launches
+    // (chunked_launch.h, each at most kCpuMaxItemsPerLaunch), and at 512^2 sppm's grid over the
+    // hit points, fitted after the first pass, has a large scan
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-spheres.xml");
     struct Case { const char* algo; const char* structure; uint32_t photons; uint32_t passes; int size; };
     for (Case c : {Case{"whitted", "", 0, 0, 16}, Case{"path", "", 0, 0, 16}, Case{"pm", "grid", 5000, 0, 16},

@@ -3,7 +3,9 @@
 // BVH heat map debug view shows the traversal cost.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <stb_image.h>
 
@@ -124,5 +126,43 @@ TEST_CASE("caustic-view refuses a reference of another size", "[gui]") {
                        &out);
     CHECK(rc == 2);
     CHECK(out.find("the reference is 64x64, the render 32x32") != std::string::npos);
+#endif
+}
+
+TEST_CASE("the preview stays responsive with every algorithm: frame intervals at 256^2 on PoCL (Xvfb)", "[gui]") {
+#ifndef CAUSTIC_VIEW_BINARY
+    std::cout << "SKIP: caustic-view was not built (CAUSTIC_GUI=OFF)\n";
+#else
+    // a frame is one launch of about 30 ms (a chunk of pixels or photon paths): what the window
+    // waits for before it sees a camera move. The bound is loose (a busy machine); the figures go
+    // to docs/benchmarks.md. A whole pass per frame took seconds here.
+    std::string dir = test_temp_dir() + "/view-frames";
+    std::filesystem::create_directories(dir);
+    std::string scene = test_source_dir() + "/scenes/cornell-spheres.xml";
+    for (const char* algo : {"whitted", "path", "pm", "pm_direct", "pm_accurate", "fg1", "ptracer", "ppm", "sppm", "pppm"}) {
+        std::string log = dir + "/" + algo + ".csv", out;
+        int rc = run_shell("xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(CAUSTIC_VIEW_BINARY) + " " + scene +
+                               " --backend opencl --algo " + algo + " --width 256 --height 256 --spp 100000 --passes 100000" +
+                               " --frames 24 --frame-log " + log + " --no-warnings --kernel-cache " + test_temp_dir() + "/view-cache",
+                           &out);
+        INFO(algo << ": " << out);
+        REQUIRE(rc == 0);
+        std::ifstream in(log);
+        std::string line;
+        std::getline(in, line);
+        CHECK(line == "frame,seconds,interval_ms,stage");
+        std::vector<double> intervals;
+        while (std::getline(in, line)) {
+            auto b = line.find(',', line.find(',') + 1);
+            double ms = std::atof(line.substr(b + 1).c_str());
+            if (std::atoi(line.c_str()) > 0) intervals.push_back(ms);
+        }
+        REQUIRE(intervals.size() >= 20);
+        std::sort(intervals.begin(), intervals.end());
+        double p95 = intervals[(size_t)(0.95 * intervals.size())];
+        WARN(algo << ": 95th percentile of " << intervals.size() << " frame intervals " << p95 << " ms, median "
+                  << intervals[intervals.size() / 2] << " ms");
+        CHECK(p95 < 250.0);
+    }
 #endif
 }

@@ -118,6 +118,15 @@ CS_INLINE void connect_rough_and_splat(SceneRefs sr, SceneInfo sc, Surface s, Ma
 }
 #endif
 
+/* A pass's splats, gathered in a fixed-point film of their own, added to the film and cleared for
+   the next pass: a pass cut short (a stop between its launches) leaves the film as the whole
+   passes made it. Items: the film's values, three a pixel. */
+CS_KERNEL light_film_fold(CS_GLOBAL uint64_t *film, CS_GLOBAL uint64_t *pass_film, STAGE_RANGE) {
+    STAGE_ITEM(i);
+    film[i] += pass_film[i];
+    pass_film[i] = (uint64_t)0;
+}
+
 /* Light paths [item_offset, item_offset + item_count) of pass `pass`. counters[0..1]: rays traced
    (one 64-bit count), counters[2]: discarded (non-finite) splats. */
 CS_KERNEL light_trace(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_GLOBAL const PhotonTraceParams *params,

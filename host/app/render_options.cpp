@@ -29,14 +29,7 @@ std::string resolve_cache_dir(const std::string& flag) {
     return default_kernel_cache_dir();
 }
 
-void check_output_path(const std::string& o) {
-    auto dir = std::filesystem::path(o).parent_path();
-    if (!dir.empty() && !std::filesystem::is_directory(dir)) throw InputError(o, 0, "the output folder does not exist");
-    // refuse before the work, not after: a folder that cannot be written
-    std::string d = dir.empty() ? "." : dir.string();
-    if (access(d.c_str(), W_OK | X_OK) != 0)
-        throw InputError(o, 0, "the output folder " + d + " cannot be written: " + std::strerror(errno));
-}
+void check_output_path(const std::string& o) { OutputFile probe(o); }
 
 Scene load_scene_with_defines(const std::string& path, const std::vector<std::string>& define_args) {
     auto defines = parse_defines(define_args);
@@ -103,10 +96,9 @@ PreparedRender prepare_render(const RenderCommand& cmd) {
     std::vector<std::string>& outputs = pr.outputs;
     outputs = cmd.outputs;
     if (outputs.empty()) outputs = {scene.name + ".png", scene.name + ".exr"};
-    for (const auto& o : outputs) {
+    for (const auto& o : outputs)
         if (!is_supported_output(o)) throw InputError(o, 0, "unknown output format (use .exr, .pfm or .png)");
-        check_output_path(o);
-    }
+    for (const auto& o : outputs) pr.claimed.emplace_back(o);  // before any work: a place that cannot be written is bad input
 
     return pr;
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/output_file.h"
 #include "render/integrator.h"
 #include "scene/scene.h"
 
@@ -39,13 +40,15 @@ struct RenderCommand {
 struct PreparedRender {
     Scene scene;
     RenderSettings settings;
-    std::vector<std::string> outputs;  // validated (extension, folder)
+    std::vector<std::string> outputs;  // validated (extension)
+    std::vector<OutputFile> claimed;   // the outputs, claimed in that order (their temporary files made)
 };
 // Loads the scene and applies -D, --camera, --algo, --spp, ... Throws InputError.
 PreparedRender prepare_render(const RenderCommand& cmd);
 
-// An output path whose folder exists and can be written: else an InputError naming the path and
-// the reason. Every command checks its outputs with it before doing the work.
+// An output path that can be written, found by making its temporary file (and removing it): else
+// an InputError naming the path and the reason. A command that writes later claims its outputs
+// instead (OutputFile), before doing the work.
 void check_output_path(const std::string& path);
 
 // -D key=value list -> map; throws InputError on a malformed entry.

@@ -7,10 +7,12 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <sstream>
 
 #include "commands.h"
 #include "render/session.h"
 #include "common/input_error.h"
+#include "common/output_file.h"
 
 namespace caustic {
 namespace {
@@ -101,7 +103,8 @@ int run_bench(const BenchCommand& cmd) {
         throw InputError("bench", 0, "width, height, spp and repeats must be positive");
     if ((double)cmd.width * cmd.height * cmd.spp > 2.0e8)
         throw InputError("bench", 0, "at most 2e8 rays per launch (width x height x spp)");
-    if (!cmd.csv.empty()) check_output_path(cmd.csv);
+    OutputFile csv_file;
+    if (!cmd.csv.empty()) csv_file = OutputFile(cmd.csv);  // claimed before any work
     Scene scene = load_scene(cmd.scene, parse_defines(cmd.defines));
     if (!cmd.camera.empty()) apply_camera_override(scene, cmd.camera);
     std::string cache = resolve_cache_dir(cmd.kernel_cache);
@@ -127,14 +130,15 @@ int run_bench(const BenchCommand& cmd) {
         printf("%-7s %-40.40s %16.1f %6.1f%% %16.1f %6.1f%% %17.2f %16.1f\n", r.backend.c_str(), r.device.c_str(),
                r.primary / 1e6, r.hit_primary * 100, r.diffuse / 1e6, r.hit_diffuse * 100, r.frame_ms,
                r.frame_rays / (r.frame_ms * 1e-3) / 1e6);
-    if (!cmd.csv.empty()) {
-        std::ofstream out(cmd.csv);
+    if (csv_file.claimed()) {
+        std::ostringstream out;
         out << "backend,device,width,height,spp,triangles,primary_rays_per_s,primary_hit_fraction,diffuse_rays_per_s,"
                "diffuse_hit_fraction,whitted_frame_ms,whitted_rays_per_frame\n";
         for (const auto& r : rows)
             out << r.backend << ",\"" << r.device << "\"," << cmd.width << "," << cmd.height << "," << cmd.spp << "," << tris
                 << "," << r.primary << "," << r.hit_primary << "," << r.diffuse << "," << r.hit_diffuse << "," << r.frame_ms << ","
                 << r.frame_rays << "\n";
+        csv_file.write_text(out.str());
     }
     return 0;
 }

@@ -41,8 +41,8 @@ struct TablesCommand {
 };
 int run_tables(const TablesCommand& cmd);
 // The progressive photon mappers' tables (tables_command.cpp): seconds to reach a tenth, two
-// tenths ... of max_photons, by structure and photon policy.
-int run_progressive_tables(const TablesCommand& cmd);
+// tenths ... of max_photons, by structure and photon policy; csv: --csv, claimed by run_tables.
+int run_progressive_tables(const TablesCommand& cmd, OutputStream& csv);
 
 // `caustic bench photons`: photon tracing and map building alone, by structure and photon
 // count (host/cli/photons_command.cpp).

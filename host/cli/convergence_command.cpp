@@ -17,6 +17,7 @@
 #include "render/image_io.h"
 #include "render/session.h"
 #include "common/input_error.h"
+#include "common/output_file.h"
 
 namespace caustic {
 
@@ -45,11 +46,17 @@ std::string plot_title(const std::string& title, size_t width = 72) {
     return out;
 }
 
-// Draws PREFIX.svg and PREFIX.png from the CSV (algorithm, seconds, ..., relmse in column 8).
-bool plot_convergence(const std::string& csv_path, const std::string& prefix, const std::string& title,
-                      const std::vector<std::string>& algos, double t0_ref, double e0_ref) {
+// The plot's two files, PREFIX.svg and PREFIX.png, claimed before any work.
+struct PlotFiles {
+    explicit PlotFiles(const std::string& prefix) : svg(prefix + ".svg"), png(prefix + ".png"), script(prefix + ".gp") {}
+    OutputFile svg, png, script;  // the gnuplot script is never committed: removed at the end
+};
+
+// Draws the plot files from the CSV (algorithm, seconds, ..., relmse in column 8).
+bool plot_convergence(const std::string& csv_path, PlotFiles& files, const std::string& title, const std::vector<std::string>& algos,
+                      double t0_ref, double e0_ref) {
     // the plot: one data block per algorithm, selected by a column filter
-    std::string gp = prefix + ".gp";
+    const std::string& gp = files.script.temp_path();
     {
         std::ofstream g(gp);
         g << "set datafile separator ','\nset logscale xy\nset key top right\nset grid\nset format x '%g'\nset format y '%g'\n"
@@ -59,8 +66,8 @@ bool plot_convergence(const std::string& csv_path, const std::string& prefix, co
         g << "t0 = " << (t0_ref > 0 ? t0_ref : 1.0) << "; e0 = " << (e0_ref > 0 ? e0_ref : 1.0) << "\n";
         g << "f1(x) = e0 * (x / t0)**(-1.0)\nf23(x) = e0 * (x / t0)**(-2.0/3.0)\n";
         for (const char* term : {"svg size 800,560 dynamic background rgb 'white'", "pngcairo size 800,560"}) {
-            std::string ext = std::string(term).rfind("svg", 0) == 0 ? ".svg" : ".png";
-            g << "set terminal " << term << "\nset output '" << prefix << ext << "'\nplot ";
+            const OutputFile& f = std::string(term).rfind("svg", 0) == 0 ? files.svg : files.png;
+            g << "set terminal " << term << "\nset output '" << f.temp_path() << "'\nplot ";
             for (size_t i = 0; i < algos.size(); ++i)
                 g << "'" << csv_path << "' using 2:(strcol(1) eq '" << algos[i] << "' ? $8 : 1/0) with linespoints title '" << algos[i] << "' noenhanced, ";
             g << "f1(x) with lines dashtype 2 lc rgb 'gray40' title 'N^{-1}', f23(x) with lines dashtype 3 lc rgb 'gray60' title 'N^{-2/3}'\n";
@@ -71,13 +78,15 @@ bool plot_convergence(const std::string& csv_path, const std::string& prefix, co
         std::cerr << "caustic: error: gnuplot failed (installed by scripts/install-deps.sh as gnuplot-nox)\n";
         return false;
     }
-    std::remove(gp.c_str());
+    files.svg.commit();
+    files.png.commit();
     return true;
 }
 
 // --replot: the plot of an existing CSV (e.g. one made on a machine without gnuplot).
 int replot(const ConvergenceCommand& cmd) {
     std::string csv_path = cmd.output + ".csv";
+    PlotFiles files(cmd.output);
     std::ifstream in(csv_path);
     if (!in) throw InputError(csv_path, 0, "cannot read (--replot draws PREFIX.csv given by --out PREFIX)");
     std::string line;
@@ -95,7 +104,7 @@ int replot(const ConvergenceCommand& cmd) {
         if (row++ == 1) { t0 = std::atof(f[1].c_str()); e0 = std::atof(f[7].c_str()); }
     }
     std::string title = cmd.title.empty() ? cmd.output : cmd.title;
-    if (!plot_convergence(csv_path, cmd.output, title, algos, t0, e0)) return 1;
+    if (!plot_convergence(csv_path, files, title, algos, t0, e0)) return 1;
     printf("wrote %s.svg, %s.png\n", cmd.output.c_str(), cmd.output.c_str());
     return 0;
 }
@@ -123,9 +132,19 @@ int run_convergence(const ConvergenceCommand& cmd) {
         }
     if (algos.empty()) throw InputError("--algos", 0, "name at least one algorithm");
     std::string prefix = cmd.output.empty() ? scene.name + "-convergence" : cmd.output;
-    if (cmd.save_images) write_image(prefix + "-reference.png", ref, {}, 0);  // beside the equal-time images
+    // every file written, claimed before any work
     std::string csv_path = prefix + ".csv";
-    std::ofstream all(csv_path);
+    OutputFile csv_file(csv_path);
+    PlotFiles plot_files(prefix);
+    OutputFile reference_png;
+    std::map<std::string, std::vector<OutputFile>> images;  // --save-images: each algorithm's .exr and .png
+    if (cmd.save_images) {
+        reference_png = OutputFile(prefix + "-reference.png");  // beside the equal-time images
+        for (const auto& algo : algos)
+            for (const char* ext : {".exr", ".png"}) images[algo].emplace_back(prefix + "-" + algo + ext);
+    }
+    if (cmd.save_images) write_image(reference_png, ref, {}, 0);
+    std::ofstream all(csv_file.temp_path());
     if (!all) throw InputError(csv_path, 0, "cannot write");
     all << "algorithm,seconds,passes,photons,spp,radius,rmse,relmse,mape,smape\n";
     SessionOptions so;
@@ -166,14 +185,16 @@ int run_convergence(const ConvergenceCommand& cmd) {
             Progress p = integ.progress();
             std::map<std::string, std::string> meta = {{"caustic.algorithm", algo}, {"caustic.spp", std::to_string(p.spp)},
                                                        {"caustic.seconds", std::to_string(log.rows().back().seconds)}};
-            for (const char* ext : {".exr", ".png"}) write_image(prefix + "-" + algo + ext, integ.image(), meta, 0);
+            for (OutputFile& f : images[algo]) write_image(f, integ.image(), meta, 0);
         }
         const auto& last = log.rows().back();
         printf("%-10s %8.3f s  %8llu spp  relMSE %.6g  rmse %.6g\n", algo.c_str(), last.seconds, (unsigned long long)last.p.spp,
                last.m.relmse, last.m.rmse);
     }
     all.close();
-    if (!plot_convergence(csv_path, prefix, scene.name + ": relMSE against time on " + device_name, algos, t0_ref, e0_ref)) return 1;
+    if (!all) throw std::runtime_error("cannot write " + csv_path);
+    csv_file.commit();
+    if (!plot_convergence(csv_path, plot_files, scene.name + ": relMSE against time on " + device_name, algos, t0_ref, e0_ref)) return 1;
     printf("wrote %s, %s.svg, %s.png\n", csv_path.c_str(), prefix.c_str(), prefix.c_str());
     return 0;
 }

@@ -13,6 +13,7 @@
 #include "render/photon_map_integrator.h"
 #include "render/session.h"
 #include "common/input_error.h"
+#include "common/output_file.h"
 
 namespace caustic {
 namespace {
@@ -31,7 +32,7 @@ int run_photons_bench(const PhotonsBenchCommand& cmd) {
     if (cmd.repeats <= 0 || cmd.photons <= 0 || cmd.max_photons < 0)
         throw InputError("bench photons", 0, "photons and repeats must be positive");
     if (cmd.max_photons && cmd.max_photons < cmd.photons) throw InputError("--max-photons", 0, "must be at least --photons");
-    if (!cmd.csv.empty()) check_output_path(cmd.csv);
+    OutputStream csv(cmd.csv);  // --csv, claimed before any work
     const AlgorithmInfo& algo = require_algorithm(cmd.algo);
     const ParamSpec* structure = algo.param("structure");
     if (!structure || !algo.param("k") || algo.param("photon_end"))
@@ -52,12 +53,7 @@ int run_photons_bench(const PhotonsBenchCommand& cmd) {
     so.backend = cmd.backend;
     so.device = cmd.device;
     so.cache_dir = resolve_cache_dir(cmd.kernel_cache);
-    std::ofstream csv;
-    if (!cmd.csv.empty()) {
-        csv.open(cmd.csv);
-        if (!csv) throw InputError(cmd.csv, 0, "cannot write");
-        csv << "algorithm,structure,paths,map_ms,paths_per_s,trace_ms,build_ms,stored,stored_per_path,overflow,photon_rays,stages\n";
-    }
+    csv << "algorithm,structure,paths,map_ms,paths_per_s,trace_ms,build_ms,stored,stored_per_path,overflow,photon_rays,stages\n";
     bool header = false;
     for (const auto& st : structures)
         for (uint64_t n : counts) {
@@ -106,11 +102,11 @@ int run_photons_bench(const PhotonsBenchCommand& cmd) {
                    paths / (ms * 1e3), trace, build_ms, (unsigned long long)total.stored, per_path,
                    (unsigned long long)total.overflow, (unsigned long long)total.rays);
             fflush(stdout);
-            if (csv)
-                csv << algo.name << "," << st << "," << paths << "," << ms << "," << paths / (ms * 1e-3) << "," << trace << ","
+            csv << algo.name << "," << st << "," << paths << "," << ms << "," << paths / (ms * 1e-3) << "," << trace << ","
                     << build_ms << "," << total.stored << "," << per_path << "," << total.overflow << "," << total.rays << ",\""
                     << t.stages_cell() << "\"\n";
         }
+    csv.close();
     return 0;
 }
 

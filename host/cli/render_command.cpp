@@ -20,6 +20,7 @@
 #include "render/image_io.h"
 #include "render/session.h"
 #include "common/input_error.h"
+#include "common/output_file.h"
 
 namespace caustic {
 namespace {
@@ -83,7 +84,7 @@ std::string json_escape(const std::string& s) {
 }  // namespace
 
 int run_render(const RenderCommand& cmd) {
-    PreparedRender pr = prepare_render(cmd);
+    PreparedRender pr = prepare_render(cmd);  // claims the -o outputs
     // voronoi: every photon's cell, by a two-photon estimate with the cone filter (the source's
     // picture of a map); the other views come from the integrator after the render
     const bool voronoi = cmd.debug_view == "voronoi";
@@ -97,16 +98,20 @@ int run_render(const RenderCommand& cmd) {
     Scene& scene = pr.scene;
     RenderSettings& settings = pr.settings;
     std::vector<std::string>& outputs = pr.outputs;
-    // --quiet silences the progress line only; --no-warnings the warnings
-    if (!cmd.no_warnings)
-        for (const auto& w : scene.warnings) std::cerr << w << "\n";
-
+    if (cmd.write_every < 0) throw InputError("--write-every", 0, "the pass interval must not be negative");
+    // every file written, claimed before any device work: a place that cannot be written is bad input
+    OutputFile stats_file;
+    if (!cmd.stats_json.empty()) stats_file = OutputFile(cmd.stats_json);
     std::unique_ptr<ErrorLog> error_log;
     if (!cmd.reference.empty()) {
         Image ref = read_image(cmd.reference);
         check_reference_size(ref, cmd.reference, settings.width, settings.height);
         error_log = std::make_unique<ErrorLog>(ref, cmd.error_log);
     }
+    // --quiet silences the progress line only; --no-warnings the warnings
+    if (!cmd.no_warnings)
+        for (const auto& w : scene.warnings) std::cerr << w << "\n";
+
     SessionOptions so;
     so.backend = cmd.backend;
     so.device = cmd.device;
@@ -134,10 +139,9 @@ int run_render(const RenderCommand& cmd) {
         }
         debug_index = (int)(it - views.begin());
     }
-    if (cmd.write_every < 0) throw InputError("--write-every", 0, "the pass interval must not be negative");
-    // the outputs with what has accumulated (each written beside, then renamed over the old one);
-    // the error of any that cannot be written
-    auto write_outputs = [&](double seconds, std::vector<std::string>& failed) {
+    // the outputs with what has accumulated (each written beside, then renamed over the old one;
+    // `again`: claimed anew for a later write); the error of any that cannot be written
+    auto write_outputs = [&](double seconds, bool again, std::vector<std::string>& failed) {
         Progress p = integ.progress();
         Image img = debug_index ? integ.debug_view(debug_index) : integ.image();
         std::map<std::string, std::string> meta = {
@@ -148,9 +152,13 @@ int run_render(const RenderCommand& cmd) {
             {"caustic.version", std::string(CAUSTIC_VERSION) + " (" + CAUSTIC_COMMIT + ")"},
             {"caustic.device", std::string(backend_name(dev.backend)) + ": " + dev.name}};
         // every output is tried: one that cannot be written does not cost the others
-        for (const auto& o : outputs) {
+        for (OutputFile& o : pr.claimed) {
+            if (!o.claimed()) {  // --write-every could not claim it again
+                failed.push_back("cannot write " + o.path() + ": its temporary file could not be made again");
+                continue;
+            }
             try {
-                write_image(o, img, meta, cmd.exposure);
+                write_image(o, img, meta, cmd.exposure, again);
             } catch (const std::exception& e) {
                 failed.push_back(e.what());
             }
@@ -159,31 +167,45 @@ int run_render(const RenderCommand& cmd) {
     std::vector<uint64_t> written_at;  // the passes after which --write-every wrote
     uint64_t next_write = cmd.write_every > 0 ? (uint64_t)cmd.write_every : ~0ull;
     auto t0 = std::chrono::steady_clock::now();
-    if (cmd.time_limit > 0) session.set_deadline(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                          std::chrono::duration<double>(cmd.time_limit)));
+    auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(cmd.time_limit));
+    if (cmd.time_limit > 0) session.set_deadline(deadline);
+    // From here no launch is enqueued once the time is up or Ctrl-C came (launch_window.h): the
+    // one asked for throws LaunchCancelled, and at most two launches are in flight, so the render
+    // ends within a launch of the stop.
+    LaunchWindow& window = session.device().launches();
+    window.reset_stats();
+    const bool timed = cmd.time_limit > 0;
+    window.set_stop([&] { return g_interrupted.load() || (timed && std::chrono::steady_clock::now() >= deadline); });
     double elapsed = 0;
-    for (int iteration = 0; iteration == 0 || !g_interrupted; ++iteration) {
-        bool more = integ.iterate();
-        elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (error_log) {
-            session.device().finish();
-            error_log->maybe_log(elapsed - error_log->excluded_seconds(), integ);
+    try {
+        for (;;) {
+            if (g_interrupted) break;
+            bool more = integ.iterate();
             elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            if (error_log) {
+                session.device().finish();
+                error_log->maybe_log(elapsed - error_log->excluded_seconds(), integ);
+                elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            }
+            elapsed -= error_log ? error_log->excluded_seconds() : 0.0;
+            progress.update(integ.progress(), elapsed, cmd.time_limit);
+            if (more && integ.progress().passes >= next_write) {
+                std::vector<std::string> failed;
+                write_outputs(elapsed, true, failed);
+                written_at.push_back(integ.progress().passes);
+                // the render goes on; the end's write reports (and fails on) what still cannot be written
+                if (!failed.empty() && !cmd.quiet) progress.message("--write-every: " + failed.front());
+                while (next_write <= integ.progress().passes) next_write += (uint64_t)cmd.write_every;
+            }
+            if (!more) break;
+            if (timed && elapsed >= cmd.time_limit) break;
         }
-        elapsed -= error_log ? error_log->excluded_seconds() : 0.0;
-        progress.update(integ.progress(), elapsed, cmd.time_limit);
-        if (more && integ.progress().passes >= next_write) {
-            std::vector<std::string> failed;
-            write_outputs(elapsed, failed);
-            written_at.push_back(integ.progress().passes);
-            // the render goes on; the end's write reports (and fails on) what still cannot be written
-            if (!failed.empty() && !cmd.quiet) progress.message("--write-every: " + failed.front());
-            while (next_write <= integ.progress().passes) next_write += (uint64_t)cmd.write_every;
-        }
-        if (!more) break;
-        if (cmd.time_limit > 0 && elapsed >= cmd.time_limit) break;
+    } catch (const LaunchCancelled&) {
+        // the stop came between two launches of a step: what the steps completed stands
     }
+    window.set_stop(nullptr);
     session.device().finish();
+    const LaunchStats launches = window.stats();
     elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() -
               (error_log ? error_log->excluded_seconds() : 0.0);
     if (error_log) error_log->maybe_log(elapsed, integ, true);
@@ -194,7 +216,14 @@ int run_render(const RenderCommand& cmd) {
 
     Progress p = integ.progress();
     std::vector<std::string> failed;
-    write_outputs(elapsed, failed);
+    write_outputs(elapsed, false, failed);
+    if (error_log) {
+        try {
+            error_log->finish();
+        } catch (const std::exception& e) {
+            failed.push_back(e.what());
+        }
+    }
 
     double rays_per_s = elapsed > 0 ? p.rays / elapsed : 0;
     std::ostringstream sum;
@@ -207,6 +236,9 @@ int run_render(const RenderCommand& cmd) {
         << session.gpu().prims.size() << " primitives)\n"
         << "  kernel build               " << session.compile_seconds << " s (features: " << describe_features(session.gpu().features) << ")\n"
         << "  render                     " << elapsed << " s, " << p.rays << " rays, " << human_rate(rays_per_s) << "rays/s\n"
+        << "  launches                   " << launches.launches << ", the longest " << launches.longest_seconds << " s, at most "
+        << launches.max_in_flight << " in flight" << (timed || g_interrupted ? ", " + std::to_string(launches.after_stop) + " after the stop" : std::string())
+        << "\n"
         << "  device memory              " << session.device().memory_in_use() / 1048576.0 << " MiB in buffers, at most "
         << session.device().memory_peak() / 1048576.0 << " (scene " << session.device_scene().bytes() / 1048576.0 << ")\n"
         << "  host memory                " << (process_memory_kib("VmHWM") >= 0 ? std::to_string(process_memory_kib("VmHWM") / 1024) + " MiB resident at most" : std::string("unknown")) << "\n"
@@ -224,9 +256,8 @@ int run_render(const RenderCommand& cmd) {
         if (!bad) sum << "  wrote " << o << "\n";
     }
     std::cout << sum.str();
-    for (const auto& f : failed) std::cerr << "caustic: error: " << f << "\n";
 
-    if (!cmd.stats_json.empty()) {
+    if (stats_file.claimed()) {
         std::ostringstream j;
         j << "{\n  \"scene\": \"" << json_escape(cmd.scene) << "\",\n  \"algorithm\": \"" << integ.name() << "\",\n"
           << "  \"backend\": \"" << backend_name(dev.backend) << "\",\n  \"device\": \"" << json_escape(dev.name) << "\",\n"
@@ -236,15 +267,22 @@ int run_render(const RenderCommand& cmd) {
           << "  \"setup_seconds\": " << session.setup_seconds << ",\n  \"compile_seconds\": " << session.compile_seconds << ",\n"
           << "  \"rays\": " << p.rays << ",\n  \"rays_per_second\": " << rays_per_s << ",\n"
           << "  \"discarded_samples\": " << integ.discarded_samples() << ",\n"
+          << "  \"launches\": " << launches.launches << ",\n"
+          << "  \"longest_launch_seconds\": " << launches.longest_seconds << ",\n"
+          << "  \"launches_after_deadline\": " << launches.after_stop << ",\n"
+          << "  \"max_in_flight\": " << launches.max_in_flight << ",\n"
           << "  \"features\": \"" << describe_features(session.gpu().features) << "\",\n"
           << "  \"interrupted\": " << (g_interrupted ? "true" : "false") << ",\n"
           << "  \"outputs\": [";
         for (size_t i = 0; i < outputs.size(); ++i) j << (i ? ", " : "") << "\"" << json_escape(outputs[i]) << "\"";
         j << "]\n}\n";
-        std::string tmp = cmd.stats_json + ".tmp";
-        { std::ofstream out(tmp); out << j.str(); }
-        std::filesystem::rename(tmp, cmd.stats_json);
+        try {
+            stats_file.write_text(j.str());
+        } catch (const std::exception& e) {
+            failed.push_back(e.what());
+        }
     }
+    for (const auto& f : failed) std::cerr << "caustic: error: " << f << "\n";
     if (!failed.empty()) return 1;
     return g_interrupted ? 130 : 0;
 }

@@ -13,6 +13,7 @@
 #include "staged_timing.h"
 #include "render/session.h"
 #include "common/input_error.h"
+#include "common/output_file.h"
 
 namespace caustic {
 namespace {
@@ -79,25 +80,16 @@ SessionOptions session_options(const TablesCommand& cmd) {
     return so;
 }
 
-// --csv's file with its header line, or a closed stream without --csv.
-std::ofstream open_csv(const TablesCommand& cmd, const std::string& header) {
-    std::ofstream csv;
-    if (cmd.csv.empty()) return csv;
-    csv.open(cmd.csv);
-    if (!csv) throw InputError(cmd.csv, 0, "cannot write");
-    csv << header << "\n";
-    return csv;
-}
 
 }  // namespace
 
 int run_tables(const TablesCommand& cmd) {
     if (cmd.width <= 0 || cmd.height <= 0 || cmd.repeats <= 0 || cmd.photons <= 0 || cmd.k <= 0)
         throw InputError("bench tables", 0, "width, height, photons, k and repeats must be positive");
-    if (!cmd.csv.empty()) check_output_path(cmd.csv);
+    OutputStream csv(cmd.csv);  // --csv, claimed before any work
     Scene scene = load_bench_scene(cmd);
     const AlgorithmInfo& algo = require_algorithm(cmd.algo);
-    if (algo.param("photon_end")) return run_progressive_tables(cmd);
+    if (algo.param("photon_end")) return run_progressive_tables(cmd, csv);
     if (!algo.param("structure")) throw InputError("--algo", 0, "bench tables sweeps photon maps: use pm, pm_direct, pm_accurate, ppm or sppm");
     check_range(algo, "photon_count", (double)cmd.photons, "--photons");
     auto rows = table_rows(cmd.tables, (uint64_t)cmd.photons);
@@ -105,7 +97,7 @@ int run_tables(const TablesCommand& cmd) {
     for (const auto& r : rows)
         if (r.table == "10" && algo.name != "pm_accurate") throw InputError("--tables", 0, "table 10 is pm_accurate's (--algo pm_accurate)");
     SessionOptions so = session_options(cmd);
-    std::ofstream csv = open_csv(cmd, "table,configuration,photons,k,width,height,frame_ms,fps,trace_ms,build_ms,gather_ms,stored,eye_ms,stages");
+    csv << "table,configuration,photons,k,width,height,frame_ms,fps,trace_ms,build_ms,gather_ms,stored,eye_ms,stages\n";
     std::string device_name;
     for (size_t i = 0; i < rows.size(); ++i) {
         const TableRow& row = rows[i];
@@ -147,21 +139,20 @@ int run_tables(const TablesCommand& cmd) {
         printf("%-5s %-48.48s %9llu %10.3f %8.1f %9.3f %9.3f %9.3f %10s\n", row.table.c_str(), row.label.c_str(),
                (unsigned long long)row.photons, ms, 1000.0 / ms, trace, build, gather, stored.c_str());
         fflush(stdout);
-        if (csv)
-            csv << row.table << ",\"" << row.label << "\"," << row.photons << "," << cmd.k << "," << cmd.width << "," << cmd.height << ","
+        csv << row.table << ",\"" << row.label << "\"," << row.photons << "," << cmd.k << "," << cmd.width << "," << cmd.height << ","
                 << ms << "," << 1000.0 / ms << "," << trace << "," << build << "," << gather << "," << stored << "," << eye << ",\""
                 << t.stages_cell() << "\"\n";
     }
+    csv.close();
     return 0;
 }
 
 // The source's progressive tables (its tables 9-11): per row a structure and photon policy, the
 // seconds (kernel compilation excluded, the eye pass included) until a tenth, two tenths, ... of
 // max_photons have been traced, passes of --photons photon paths, a wait after every pass.
-int run_progressive_tables(const TablesCommand& cmd) {
+int run_progressive_tables(const TablesCommand& cmd, OutputStream& csv) {
     if (cmd.width <= 0 || cmd.height <= 0 || cmd.photons <= 0 || cmd.max_photons < cmd.photons)
         throw InputError("bench tables", 0, "width, height and photons must be positive, --max-photons at least --photons");
-    if (!cmd.csv.empty()) check_output_path(cmd.csv);
     Scene scene = load_bench_scene(cmd);
     const AlgorithmInfo& algo = require_algorithm(cmd.algo);
     check_range(algo, "photon_count", (double)cmd.photons, "--photons");
@@ -186,7 +177,7 @@ int run_progressive_tables(const TablesCommand& cmd) {
             rows.push_back({"11", std::string(st) + " terminate every_hit light", {{"structure", st}, {"photon_end", "terminate"}, {"store", "every_hit"}, {"light_vertex", "on"}}});
     if (rows.empty()) throw InputError("--tables", 0, "no table among '" + cmd.tables + "' (9, 10, 11 for " + algo.name + ")");
     SessionOptions so = session_options(cmd);
-    std::ofstream csv = open_csv(cmd, "table,configuration,photons_per_pass,width,height,photons,seconds");
+    csv << "table,configuration,photons_per_pass,width,height,photons,seconds\n";
     uint64_t per_pass = (uint64_t)cmd.photons, passes = ((uint64_t)cmd.max_photons + per_pass - 1) / per_pass;
     bool header = false;
     for (const Row& row : rows) {
@@ -230,7 +221,7 @@ int run_progressive_tables(const TablesCommand& cmd) {
                 char b[32];
                 snprintf(b, sizeof b, " %8.3f", sec);
                 line += b;
-                if (csv) csv << row.table << ",\"" << row.label << "\"," << per_pass << "," << cmd.width << "," << cmd.height << "," << at << "," << sec << "\n";
+                csv << row.table << ",\"" << row.label << "\"," << per_pass << "," << cmd.width << "," << cmd.height << "," << at << "," << sec << "\n";
                 ++next;
             }
             if (integ.done()) break;
@@ -238,6 +229,7 @@ int run_progressive_tables(const TablesCommand& cmd) {
         printf("%-5s %-36s %s\n", row.table.c_str(), row.label.c_str(), line.c_str());
         fflush(stdout);
     }
+    csv.close();
     return 0;
 }
 

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "launch_window.h"
+
 namespace caustic {
 
 // A device-side failure (build error, out of memory, launch failure): exit code 1.
@@ -57,14 +59,19 @@ public:
     virtual void set_bytes(int index, const void* data, size_t bytes) = 0;
     void set_u32(int index, uint32_t v) { set_bytes(index, &v, sizeof v); }
     void set_f32(int index, float v) { set_bytes(index, &v, sizeof v); }
-    // One thread per item; the local size is fixed per device.
-    virtual void launch(size_t items) = 0;
+    // One thread per item; the local size is fixed per device. Goes through the device's launch
+    // window (launch_window.h): may wait for an earlier launch, or throw LaunchCancelled. Returns
+    // the launch's id (0: no launch, for no item).
+    virtual uint64_t launch(size_t items) = 0;
 };
+
+class Device;
 
 class Program {
 public:
     virtual ~Program() = default;
     virtual std::unique_ptr<Kernel> kernel(const std::string& name) = 0;
+    virtual Device& device() = 0;  // the device it was built for
 };
 
 struct BuildOptions {
@@ -86,6 +93,9 @@ public:
     // Builds the kernel program (cl/kernels.cl with this backend's prelude), using the cache.
     virtual std::unique_ptr<Program> build(const BuildOptions& options) = 0;
     virtual void finish() = 0;  // waits for every launch and copy
+    // Every kernel launch of this device goes through this window: at most two in flight, their
+    // device times, the stop condition.
+    LaunchWindow& launches() { return window_; }
     // Device memory in buffers now, and the most there has been since the device was opened.
     size_t memory_in_use() const { return memory_->live; }
     size_t memory_peak() const { return memory_->peak; }
@@ -103,6 +113,7 @@ protected:
         memory_->peak = std::max(memory_->peak, memory_->live);
         return b;
     }
+    LaunchWindow window_;
 private:
     std::shared_ptr<MemoryCount> memory_ = std::make_shared<MemoryCount>();
 };

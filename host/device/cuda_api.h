@@ -10,12 +10,15 @@ namespace caustic {
 using CUresult = int;
 constexpr CUresult CUDA_SUCCESS = 0;
 constexpr CUresult CUDA_ERROR_OUT_OF_MEMORY = 2;
+constexpr CUresult CUDA_ERROR_NOT_READY = 600;
 using CUdevice = int;
 using CUdeviceptr = unsigned long long;  // 64-bit since CUDA 3.2 (the _v2 API)
 using CUcontext = struct CUctx_st*;
 using CUmodule = struct CUmod_st*;
 using CUfunction = struct CUfunc_st*;
 using CUstream = struct CUstream_st*;
+using CUevent = struct CUevent_st*;
+constexpr unsigned int CU_EVENT_DEFAULT = 0;
 using CUdevice_attribute = int;
 constexpr CUdevice_attribute CU_DEVICE_ATTRIBUTE_MULTIPROCESSOR_COUNT = 16;
 constexpr CUdevice_attribute CU_DEVICE_ATTRIBUTE_COMPUTE_CAPABILITY_MAJOR = 75;
@@ -51,6 +54,12 @@ using cuModuleGetFunction = CUresult (*)(CUfunction*, CUmodule, const char*);
 using cuLaunchKernel = CUresult (*)(CUfunction, unsigned int, unsigned int, unsigned int, unsigned int, unsigned int,
                                     unsigned int, unsigned int, CUstream, void**, void**);
 using cuGetErrorString = CUresult (*)(CUresult, const char**);
+using cuEventCreate = CUresult (*)(CUevent*, unsigned int);
+using cuEventDestroy = CUresult (*)(CUevent);
+using cuEventRecord = CUresult (*)(CUevent, CUstream);
+using cuEventQuery = CUresult (*)(CUevent);
+using cuEventSynchronize = CUresult (*)(CUevent);
+using cuEventElapsedTime = CUresult (*)(float*, CUevent, CUevent);
 
 using nvrtcVersion = nvrtcResult (*)(int*, int*);
 using nvrtcCreateProgram = nvrtcResult (*)(nvrtcProgram*, const char*, const char*, int, const char* const*,

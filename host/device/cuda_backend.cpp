@@ -55,9 +55,45 @@ public:
     CUdeviceptr ptr;
 };
 
+// Events recorded around launches, kept for reuse (creating one costs more than recording it).
+class CuEventPool {
+public:
+    ~CuEventPool() { for (CUevent e : free_) cuda_driver().cuEventDestroy(e); }
+    CUevent take() {
+        if (free_.empty()) {
+            CUevent e;
+            check(cuda_driver().cuEventCreate(&e, CU_EVENT_DEFAULT), "cuEventCreate");
+            return e;
+        }
+        CUevent e = free_.back();
+        free_.pop_back();
+        return e;
+    }
+    void give(CUevent e) { free_.push_back(e); }
+private:
+    std::vector<CUevent> free_;
+};
+
+// A launch between two events of the default stream: complete when the second is, its device
+// time the time between them.
+class CuLaunchEvent : public LaunchEvent {
+public:
+    CuLaunchEvent(CuEventPool& pool, CUevent start, CUevent end) : pool_(pool), start_(start), end_(end) {}
+    ~CuLaunchEvent() override { pool_.give(start_); pool_.give(end_); }
+    bool complete() override { return cuda_driver().cuEventQuery(end_) != CUDA_ERROR_NOT_READY; }
+    void wait() override { cuda_driver().cuEventSynchronize(end_); }
+    double seconds() override {
+        float ms = 0.0f;
+        return cuda_driver().cuEventElapsedTime(&ms, start_, end_) == CUDA_SUCCESS ? ms * 1e-3 : 0.0;
+    }
+private:
+    CuEventPool& pool_;
+    CUevent start_, end_;
+};
+
 class CuKernel : public Kernel {
 public:
-    explicit CuKernel(CUfunction f) : fn_(f) {}
+    CuKernel(CUfunction f, LaunchWindow& window, CuEventPool& events) : fn_(f), window_(window), events_(events) {}
     void set_buffer(int index, Buffer& buffer) override {
         CUdeviceptr p = static_cast<CuBuffer&>(buffer).ptr;
         set_bytes(index, &p, sizeof p);
@@ -66,8 +102,9 @@ public:
         if ((int)args_.size() <= index) args_.resize(index + 1);
         args_[index].assign(static_cast<const unsigned char*>(data), static_cast<const unsigned char*>(data) + bytes);
     }
-    void launch(size_t items) override {
-        if (items == 0) return;
+    uint64_t launch(size_t items) override {
+        if (items == 0) return 0;
+        window_.before_launch();
         std::vector<void*> ptrs;
         for (auto& a : args_) ptrs.push_back(a.data());
         // threads per block: 128, or CAUSTIC_CUDA_BLOCK for tuning experiments
@@ -77,25 +114,35 @@ public:
             return v >= 32 && v <= 1024 ? (unsigned)v : 128u;
         }();
         unsigned grid = (unsigned)((items + block - 1) / block);
-        check(cuda_driver().cuLaunchKernel(fn_, grid, 1, 1, block, 1, 1, 0, nullptr, ptrs.data(), nullptr),
-              "cuLaunchKernel");
+        const CudaDriver& cu = cuda_driver();
+        CUevent start = events_.take(), end = events_.take();
+        auto event = std::make_unique<CuLaunchEvent>(events_, start, end);  // gives both back, whatever happens
+        check(cu.cuEventRecord(start, nullptr), "cuEventRecord");
+        check(cu.cuLaunchKernel(fn_, grid, 1, 1, block, 1, 1, 0, nullptr, ptrs.data(), nullptr), "cuLaunchKernel");
+        check(cu.cuEventRecord(end, nullptr), "cuEventRecord");
+        return window_.after_launch(std::move(event));
     }
 private:
     CUfunction fn_;
+    LaunchWindow& window_;
+    CuEventPool& events_;
     std::vector<std::vector<unsigned char>> args_;
 };
 
 class CuProgram : public Program {
 public:
-    explicit CuProgram(CUmodule m) : module_(m) {}
+    CuProgram(CUmodule m, Device& device, CuEventPool& events) : module_(m), device_(device), events_(events) {}
     ~CuProgram() override { cuda_driver().cuModuleUnload(module_); }
     std::unique_ptr<Kernel> kernel(const std::string& name) override {
         CUfunction f;
         check(cuda_driver().cuModuleGetFunction(&f, module_, name.c_str()), ("cuModuleGetFunction(" + name + ")").c_str());
-        return std::make_unique<CuKernel>(f);
+        return std::make_unique<CuKernel>(f, device_.launches(), events_);
     }
+    Device& device() override { return device_; }
 private:
     CUmodule module_;
+    Device& device_;
+    CuEventPool& events_;
 };
 
 class CuDevice : public Device {
@@ -112,6 +159,8 @@ public:
     }
     ~CuDevice() override {
         cuda_driver().cuCtxSynchronize();
+        window_.retire_all();
+        events_.reset();  // the events before their context
         cuda_driver().cuDevicePrimaryCtxRelease(dev_);
     }
     const DeviceInfo& info() const override { return info_; }
@@ -138,7 +187,10 @@ public:
                                          static_cast<CuBuffer&>(src).ptr + src_offset, bytes),
               "cuMemcpyDtoD");
     }
-    void finish() override { check(cuda_driver().cuCtxSynchronize(), "cuCtxSynchronize"); }
+    void finish() override {
+        check(cuda_driver().cuCtxSynchronize(), "cuCtxSynchronize");
+        window_.retire_all();
+    }
 
     std::unique_ptr<Program> build(const BuildOptions& options) override {
         std::string source = kernel_program_source(Dialect::CUDA);
@@ -149,16 +201,17 @@ public:
         std::string blob;
         CUmodule module = nullptr;
         if (cache.load(key, blob) && cuda_driver().cuModuleLoadDataEx(&module, blob.data(), 0, nullptr, nullptr) == CUDA_SUCCESS)
-            return std::make_unique<CuProgram>(module);
+            return std::make_unique<CuProgram>(module, *this, *events_);
         if (options.before_compile) options.before_compile();
         blob = nvrtc_compile(source, arch_, options.defines);
         check(cuda_driver().cuModuleLoadDataEx(&module, blob.data(), 0, nullptr, nullptr), "cuModuleLoadDataEx");
         cache.store(key, blob);
-        return std::make_unique<CuProgram>(module);
+        return std::make_unique<CuProgram>(module, *this, *events_);
     }
 
 private:
     DeviceInfo info_;
+    std::unique_ptr<CuEventPool> events_ = std::make_unique<CuEventPool>();
     CUdevice dev_ = 0;
     CUcontext ctx_ = nullptr;
     std::string arch_;

@@ -63,6 +63,12 @@ const CudaDriver& cuda_driver() {
         ok &= bind(lib, "cuModuleGetFunction", c.cuModuleGetFunction, c.error);
         ok &= bind(lib, "cuLaunchKernel", c.cuLaunchKernel, c.error);
         ok &= bind(lib, "cuGetErrorString", c.cuGetErrorString, c.error);
+        ok &= bind(lib, "cuEventCreate", c.cuEventCreate, c.error);
+        ok &= bind(lib, "cuEventDestroy_v2", c.cuEventDestroy, c.error);
+        ok &= bind(lib, "cuEventRecord", c.cuEventRecord, c.error);
+        ok &= bind(lib, "cuEventQuery", c.cuEventQuery, c.error);
+        ok &= bind(lib, "cuEventSynchronize", c.cuEventSynchronize, c.error);
+        ok &= bind(lib, "cuEventElapsedTime", c.cuEventElapsedTime, c.error);
         if (!ok) return c;
         CUresult r = c.cuInit(0);
         if (r != CUDA_SUCCESS) {

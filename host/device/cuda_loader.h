@@ -16,6 +16,8 @@ struct CudaDriver {
     CS_CU_FN(cuCtxSynchronize) CS_CU_FN(cuMemAlloc) CS_CU_FN(cuMemFree) CS_CU_FN(cuMemcpyHtoD)
     CS_CU_FN(cuMemcpyDtoH) CS_CU_FN(cuMemcpyDtoD) CS_CU_FN(cuMemsetD8) CS_CU_FN(cuModuleLoadDataEx) CS_CU_FN(cuModuleUnload)
     CS_CU_FN(cuModuleGetFunction) CS_CU_FN(cuLaunchKernel) CS_CU_FN(cuGetErrorString)
+    CS_CU_FN(cuEventCreate) CS_CU_FN(cuEventDestroy) CS_CU_FN(cuEventRecord) CS_CU_FN(cuEventQuery)
+    CS_CU_FN(cuEventSynchronize) CS_CU_FN(cuEventElapsedTime)
 #undef CS_CU_FN
     bool ok = false;
     std::string error;  // why it is not available

@@ -100,9 +100,32 @@ public:
     cl_mem mem;
 };
 
+// A launch's event: its status, and its device time from the queue's profiling counters.
+class ClLaunchEvent : public LaunchEvent {
+public:
+    explicit ClLaunchEvent(cl_event e) : event_(e) {}
+    ~ClLaunchEvent() override { clReleaseEvent(event_); }
+    bool complete() override {
+        cl_int status = CL_COMPLETE;
+        clGetEventInfo(event_, CL_EVENT_COMMAND_EXECUTION_STATUS, sizeof status, &status, nullptr);
+        return status == CL_COMPLETE || status < 0;  // a failed launch is over too (its error comes at the next call)
+    }
+    void wait() override { clWaitForEvents(1, &event_); }
+    double seconds() override {
+        cl_ulong start = 0, end = 0;
+        if (clGetEventProfilingInfo(event_, CL_PROFILING_COMMAND_START, sizeof start, &start, nullptr) != CL_SUCCESS ||
+            clGetEventProfilingInfo(event_, CL_PROFILING_COMMAND_END, sizeof end, &end, nullptr) != CL_SUCCESS || end < start)
+            return 0.0;
+        return (double)(end - start) * 1e-9;
+    }
+private:
+    cl_event event_;
+};
+
 class ClKernel : public Kernel {
 public:
-    ClKernel(cl_kernel k, cl_command_queue q, size_t local) : kernel_(k), queue_(q), local_(local) {}
+    ClKernel(cl_kernel k, cl_command_queue q, size_t local, LaunchWindow& window)
+        : kernel_(k), queue_(q), local_(local), window_(window) {}
     ~ClKernel() override { clReleaseKernel(kernel_); }
     void set_buffer(int index, Buffer& buffer) override {
         cl_mem m = static_cast<ClBuffer&>(buffer).mem;
@@ -111,32 +134,39 @@ public:
     void set_bytes(int index, const void* data, size_t bytes) override {
         check(clSetKernelArg(kernel_, (cl_uint)index, bytes, data), "clSetKernelArg");
     }
-    void launch(size_t items) override {
-        if (items == 0) return;
+    uint64_t launch(size_t items) override {
+        if (items == 0) return 0;
+        window_.before_launch();
         size_t global = (items + local_ - 1) / local_ * local_;
-        check(clEnqueueNDRangeKernel(queue_, kernel_, 1, nullptr, &global, &local_, 0, nullptr, nullptr),
+        cl_event event = nullptr;
+        check(clEnqueueNDRangeKernel(queue_, kernel_, 1, nullptr, &global, &local_, 0, nullptr, &event),
               "clEnqueueNDRangeKernel");
+        return window_.after_launch(std::make_unique<ClLaunchEvent>(event));
     }
 private:
     cl_kernel kernel_;
     cl_command_queue queue_;
     size_t local_;
+    LaunchWindow& window_;
 };
 
 class ClProgram : public Program {
 public:
-    ClProgram(cl_program p, cl_command_queue q, size_t local) : program_(p), queue_(q), local_(local) {}
+    ClProgram(cl_program p, cl_command_queue q, size_t local, Device& device)
+        : program_(p), queue_(q), local_(local), device_(device) {}
     ~ClProgram() override { clReleaseProgram(program_); }
     std::unique_ptr<Kernel> kernel(const std::string& name) override {
         cl_int e;
         cl_kernel k = clCreateKernel(program_, name.c_str(), &e);
         check(e, ("clCreateKernel(" + name + ")").c_str());
-        return std::make_unique<ClKernel>(k, queue_, local_);
+        return std::make_unique<ClKernel>(k, queue_, local_, device_.launches());
     }
+    Device& device() override { return device_; }
 private:
     cl_program program_;
     cl_command_queue queue_;
     size_t local_;
+    Device& device_;
 };
 
 class ClDevice : public Device {
@@ -146,7 +176,8 @@ public:
         cl_context_properties props[] = {CL_CONTEXT_PLATFORM, (cl_context_properties)ref.platform, 0};
         context_ = clCreateContext(props, 1, &ref.device, nullptr, nullptr, &e);
         check(e, "clCreateContext");
-        queue_ = clCreateCommandQueue(context_, ref.device, 0, &e);
+        // profiling: each launch's device time (launch_window.h)
+        queue_ = clCreateCommandQueue(context_, ref.device, CL_QUEUE_PROFILING_ENABLE, &e);
         check(e, "clCreateCommandQueue");
         local_ = ref.info.is_gpu ? 128 : 64;
         size_t max_wg = 0;
@@ -155,6 +186,7 @@ public:
     }
     ~ClDevice() override {
         clFinish(queue_);
+        window_.retire_all();
         clReleaseCommandQueue(queue_);
         clReleaseContext(context_);
     }
@@ -193,7 +225,10 @@ public:
                                   dst_offset, bytes, 0, nullptr, nullptr),
               "clEnqueueCopyBuffer");
     }
-    void finish() override { check(clFinish(queue_), "clFinish"); }
+    void finish() override {
+        check(clFinish(queue_), "clFinish");
+        window_.retire_all();
+    }
 
     std::unique_ptr<Program> build(const BuildOptions& options) override {
         std::string source = kernel_program_source(Dialect::OpenCL);
@@ -204,21 +239,28 @@ public:
         if (!ref_.info.is_gpu) flags += " -cl-denorms-are-zero";
         for (const auto& d : options.defines) flags += " -D" + d;
         KernelCache cache(options.cache_dir);
-        std::string key = content_hash("opencl\n" + source + "\n" + flags + "\n" + ref_.info.platform + "\n" +
-                                       ref_.info.name + "\n" + ref_.info.driver);
+        // PoCL keeps what it compiles in a cache of its own (POCL_CACHE_DIR), and asking it for the
+        // program's binary compiles every kernel of the program for every launch shape: 12 of the
+        // 14.5 s of a first 512^2 whitted render (docs/benchmarks.md). So on PoCL caustic's cache
+        // keeps only a stamp that says the program was built here before (no "compiling" notice
+        // then), and the build goes to PoCL's cache.
+        const bool pocl = ref_.info.platform.find("Portable Computing Language") != std::string::npos;
+        std::string key = content_hash(std::string(pocl ? "opencl-pocl-stamp\n" : "opencl\n") + source + "\n" + flags + "\n" +
+                                       ref_.info.platform + "\n" + ref_.info.name + "\n" + ref_.info.driver);
         cl_int e;
         std::string blob;
-        if (cache.load(key, blob)) {
+        const bool built_before = cache.load(key, blob);
+        if (built_before && !pocl) {
             const unsigned char* bin = reinterpret_cast<const unsigned char*>(blob.data());
             size_t len = blob.size();
             cl_int status;
             cl_program p = clCreateProgramWithBinary(context_, 1, &ref_.device, &len, &bin, &status, &e);
             if (e == CL_SUCCESS && status == CL_SUCCESS &&
                 clBuildProgram(p, 1, &ref_.device, flags.c_str(), nullptr, nullptr) == CL_SUCCESS)
-                return std::make_unique<ClProgram>(p, queue_, local_);
+                return std::make_unique<ClProgram>(p, queue_, local_, *this);
             if (p) clReleaseProgram(p);  // a stale or foreign binary: rebuild from source
         }
-        if (options.before_compile) options.before_compile();
+        if (options.before_compile && !(pocl && built_before)) options.before_compile();  // a compile from source
         const char* src = source.c_str();
         size_t len = source.size();
         cl_program p = clCreateProgramWithSource(context_, 1, &src, &len, &e);
@@ -232,7 +274,9 @@ public:
             clReleaseProgram(p);
             throw DeviceError("OpenCL: kernel build failed on " + ref_.info.name + " (" + flags + "):\n" + log);
         }
-        if (cache.enabled()) {
+        if (cache.enabled() && pocl) {
+            if (!built_before) cache.store(key, "built by PoCL, which keeps the binary in its own cache\n");
+        } else if (cache.enabled()) {
             size_t bin_size = 0;
             clGetProgramInfo(p, CL_PROGRAM_BINARY_SIZES, sizeof bin_size, &bin_size, nullptr);
             if (bin_size) {
@@ -242,7 +286,7 @@ public:
                     cache.store(key, bin);
             }
         }
-        return std::make_unique<ClProgram>(p, queue_, local_);
+        return std::make_unique<ClProgram>(p, queue_, local_, *this);
     }
 
 private:

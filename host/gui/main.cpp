@@ -5,6 +5,7 @@
 #include <GLFW/glfw3.h>
 #include <epoxy/gl.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -18,6 +19,7 @@
 #include "app/overlay_text.h"
 #include "render_worker.h"
 #include "common/input_error.h"
+#include "common/output_file.h"
 #include <stb_image_write.h>
 
 using namespace caustic;
@@ -104,6 +106,30 @@ std::string fmt(double v, int prec = 2) {
     return o.str();
 }
 
+// --frame-log: each rendered frame's time (from the first), the interval since the one before and
+// the stage its iteration ran, and a line on stdout with the median, 95th percentile and longest interval.
+int write_frame_log(OutputFile& file, const std::vector<RenderWorker::FrameTime>& times) {
+    std::ostringstream csv;
+    csv << "frame,seconds,interval_ms,stage\n";
+    std::vector<double> intervals;
+    for (size_t i = 0; i < times.size(); ++i) {
+        double ms = i ? (times[i].seconds - times[i - 1].seconds) * 1e3 : 0.0;
+        if (i) intervals.push_back(ms);
+        csv << i << "," << times[i].seconds - times[0].seconds << "," << ms << "," << times[i].stage << "\n";
+    }
+    try {
+        file.write_text(csv.str());
+    } catch (const std::exception& e) {
+        std::cerr << "caustic-view: error: " << e.what() << "\n";
+        return 1;
+    }
+    std::sort(intervals.begin(), intervals.end());
+    auto at = [&](double q) { return intervals.empty() ? 0.0 : intervals[std::min(intervals.size() - 1, (size_t)(q * intervals.size()))]; };
+    std::cout << "frame intervals: " << intervals.size() << ", median " << fmt(at(0.5), 1) << " ms, 95th percentile " << fmt(at(0.95), 1)
+              << " ms, longest " << fmt(intervals.empty() ? 0.0 : intervals.back(), 1) << " ms\n";
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -116,6 +142,9 @@ int main(int argc, char** argv) {
     app.add_option("--frames", frames, "render N frames (integrator iterations), then exit (with --screenshot)");
     app.add_option("--screenshot", screenshot, "save what the window shows as PNG after --frames");
     app.add_flag("--overlay", overlay_in_screenshot, "keep the stats overlay on in --frames mode");
+    std::string frame_log;
+    app.add_option("--frame-log", frame_log,
+                   "at exit, write FILE.csv: when each rendered frame was ready and the interval since the one before (ms)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -128,9 +157,11 @@ int main(int argc, char** argv) {
     rc.reference.clear();  // the window shows the error itself; --error-log is the CLI's
     PreparedRender pr;
     Image reference;
+    OutputFile screenshot_file, frame_log_file;  // claimed before any work
     try {
         if (!screenshot.empty() && frames <= 0) throw InputError("--screenshot", 0, "needs --frames N (N > 0)");
-        if (!screenshot.empty()) check_output_path(screenshot);
+        if (!screenshot.empty()) screenshot_file = OutputFile(screenshot);
+        if (!frame_log.empty()) frame_log_file = OutputFile(frame_log);
         pr = prepare_render(rc);
         if (!reference_path.empty()) {
             reference = read_image(reference_path);
@@ -243,12 +274,18 @@ int main(int argc, char** argv) {
                     status = 1;
                     break;
                 }
-                // --frames: N integrator iterations (or the integrator finishing), then exit
+                // --frames: N integrator iterations (or the integrator finishing), then exit once the
+                // frame shown is the last one published
+                if (frame.ready && frames > 0 && frame.iterations >= (uint64_t)frames) worker.hold();
                 if (frame.ready && (frame.iterations >= (uint64_t)frames || frame.done) && !fresh) {
                     if (!screenshot.empty()) {
                         auto px = view.read_pixels(fbw, fbh);
-                        if (!stbi_write_png(screenshot.c_str(), fbw, fbh, 3, px.data(), fbw * 3)) {
-                            std::cerr << "caustic-view: error: cannot write " << screenshot << "\n";
+                        try {
+                            if (!stbi_write_png(screenshot_file.temp_path().c_str(), fbw, fbh, 3, px.data(), fbw * 3))
+                                throw std::runtime_error("cannot write " + screenshot);
+                            screenshot_file.commit();
+                        } catch (const std::exception& e) {
+                            std::cerr << "caustic-view: error: " << e.what() << "\n";
                             status = 1;
                         }
                     }
@@ -257,6 +294,7 @@ int main(int argc, char** argv) {
             }
             glfwSwapBuffers(window);
         }
+        if (frame_log_file.claimed() && write_frame_log(frame_log_file, worker.frame_times()) != 0) status = 1;
     }
     glfwDestroyWindow(window);
     glfwTerminate();

@@ -1,5 +1,6 @@
 #include "render_worker.h"
 
+#include <chrono>
 #include <cstdio>
 
 #include "render/metrics.h"
@@ -33,12 +34,18 @@ void RenderWorker::set_debug_pixel(int x, int y) {
     pending_pixel_ = std::make_pair(x, y);
     wake_.notify_all();
 }
+void RenderWorker::hold() { std::lock_guard<std::mutex> l(mutex_); held_ = true; wake_.notify_all(); }
 void RenderWorker::restart() { std::lock_guard<std::mutex> l(mutex_); pending_restart_ = true; wake_.notify_all(); }
 void RenderWorker::save(const std::string& stem, double exposure) {
     std::lock_guard<std::mutex> l(mutex_);
     pending_save_ = stem;
     pending_save_exposure_ = exposure;
     wake_.notify_all();
+}
+
+std::vector<RenderWorker::FrameTime> RenderWorker::frame_times() {
+    std::lock_guard<std::mutex> l(mutex_);
+    return frame_times_;
 }
 
 bool RenderWorker::take_frame(PublishedFrame& out) {
@@ -87,8 +94,8 @@ void RenderWorker::run() {
             std::unique_lock<std::mutex> lock(mutex_);
             // sleep while there is nothing to do: the image is complete and no request is waiting
             wake_.wait(lock, [&] {
-                return quit_ || pending_camera_ || pending_algo_ || pending_save_ || pending_debug_ || pending_restart_ ||
-                       pending_pixel_ || !idle_;
+                return quit_ || (!held_ && (pending_camera_ || pending_algo_ || pending_save_ || pending_debug_ || pending_restart_ ||
+                                            pending_pixel_ || !idle_));
             });
             if (quit_) return;
             std::swap(cam, pending_camera_);
@@ -138,9 +145,13 @@ void RenderWorker::run() {
             if (pixel) integ.set_debug_pixel(pixel->first, pixel->second);
             auto views = integ.debug_views();
             if (debug && !views.empty()) debug_view_ = (debug_view_ + 1) % (int)views.size();
+            bool rendered = false;
+            std::string stage;
             if (!integ.done()) {
+                stage = integ.progress().stage;
                 integ.iterate();
                 ++iterations_;
+                rendered = true;
             }
             idle_ = integ.done();
             Image img = debug_view_ == 0 ? integ.image() : integ.debug_view(debug_view_);
@@ -165,6 +176,8 @@ void RenderWorker::run() {
             frame_.done = idle_;
             frame_.status = save ? "saved " + *save + ".exr and .png" : (idle_ ? "done" : "rendering");
             frame_dirty_ = true;
+            if (rendered)
+                frame_times_.push_back({std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(), stage});
         } catch (const std::exception& e) {
             std::lock_guard<std::mutex> l(mutex_);
             frame_.error = e.what();

@@ -37,10 +37,16 @@ public:
     void cycle_debug_view();
     void set_debug_pixel(int x, int y);  // the pixel the gather view looks at
     void restart();
+    // No more iterations (--frames reached its count): the frame published last stays.
+    void hold();
     void save(const std::string& stem, double exposure);  // stem.exr and stem.png
     // Copies the newest frame if it changed since the last call; returns whether it did.
     bool take_frame(PublishedFrame& out);
     uint64_t iterations() const { return iterations_; }
+    // When each rendered frame (an iteration and its published image) was ready, in seconds of the
+    // steady clock: the preview's responsiveness (--frame-log).
+    struct FrameTime { double seconds; std::string stage; };  // the stage the frame's iteration ran
+    std::vector<FrameTime> frame_times();
     bool idle() const { return idle_; }  // ready, and the integrator has finished its target
 private:
     void run();
@@ -53,7 +59,7 @@ private:
     std::thread thread_;
     std::mutex mutex_;
     std::condition_variable wake_;
-    bool quit_ = false, frame_dirty_ = false;
+    bool quit_ = false, frame_dirty_ = false, held_ = false;
     std::optional<SceneCamera> pending_camera_;
     std::optional<std::string> pending_algo_, pending_save_;
     std::optional<std::pair<int, int>> pending_pixel_;
@@ -61,6 +67,7 @@ private:
     bool pending_debug_ = false, pending_restart_ = false;
     int debug_view_ = 0;
     PublishedFrame frame_;
+    std::vector<FrameTime> frame_times_;
     std::atomic<uint64_t> iterations_{0};
     std::atomic<bool> idle_{false};
 };

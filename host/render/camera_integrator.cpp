@@ -23,12 +23,7 @@ void CameraIntegrator::prepare() {
     sampler_->bind(&render_, first, count);
     pass_.add("render_camera", [this] { return sampler_->run_chunk(); });
 
-    heatmap_ = Stage(prog, "bvh_heatmap");
-    heatmap_.scene(ctx_.dscene);
-    heatmap_.buffer(sampler_->film().sums());
-    size_t pixels = (size_t)s.width * s.height;  // every launch of both: the film
-    render_.warm_up(pixels, pixels);
-    heatmap_.warm_up(pixels, pixels);
+    sampler_->warm_up();  // the pass's chunks of pixels; the heat map's kernel is built when first shown
 }
 
 bool CameraIntegrator::iterate() {
@@ -48,6 +43,11 @@ Image CameraIntegrator::debug_view(int index) {
     if (index == 0) return image();
     const auto& s = ctx_.settings;
     size_t pixels = (size_t)s.width * s.height;
+    if (!heatmap_.valid()) {
+        heatmap_ = Stage(ctx_.program(), "bvh_heatmap");
+        heatmap_.scene(ctx_.dscene);
+        heatmap_.buffer(sampler_->film().sums());
+    }
     heatmap_.launch(pixels);
     std::vector<float4> visits(pixels);
     ctx_.device.download(sampler_->film().sums(), visits.data(), pixels * sizeof(float4));

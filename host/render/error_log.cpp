@@ -8,11 +8,12 @@ ErrorLog::ErrorLog(const Image& reference, const std::string& csv_path, const st
                    const std::string& row_prefix)
     : reference_(reference), row_prefix_(row_prefix) {
     if (!csv_path.empty()) {
-        csv_.open(csv_path);
-        if (!csv_) throw InputError(csv_path, 0, "cannot write the error log");
+        csv_ = OutputStream(csv_path);  // claimed now, before the render
         csv_ << header_prefix << "seconds,passes,photons,spp,radius,rmse,relmse,mape,smape\n";
     }
 }
+
+void ErrorLog::finish() { csv_.close(); }
 
 void ErrorLog::maybe_log(double seconds, Integrator& integ, bool force) {
     if (!force && seconds < next_) return;
@@ -20,10 +21,9 @@ void ErrorLog::maybe_log(double seconds, Integrator& integ, bool force) {
     Progress p = integ.progress();
     ErrorMetrics m = compute_metrics(integ.image(), reference_);
     rows_.push_back({seconds, p, m});
-    if (csv_.is_open()) {
+    if (csv_) {
         csv_ << row_prefix_ << seconds << "," << p.passes << "," << p.photons << "," << p.spp << "," << p.radius << ","
              << m.rmse << "," << m.relmse << "," << m.mape << "," << m.smape << "\n";
-        csv_.flush();
     }
     next_ = std::max(seconds * 1.2, seconds + 0.05);
     excluded_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

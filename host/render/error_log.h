@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "common/output_file.h"
 #include "integrator.h"
 #include "metrics.h"
 
@@ -14,17 +15,19 @@ namespace caustic {
 
 class ErrorLog {
 public:
-    // csv_path may be empty (keep the rows in memory only); prefix: extra leading columns.
+    // csv_path may be empty (keep the rows in memory only), else it is claimed at once and written
+    // by finish(); prefix: extra leading columns.
     ErrorLog(const Image& reference, const std::string& csv_path, const std::string& header_prefix = "",
              const std::string& row_prefix = "");
     // Call after every iteration with the render clock (errors excluded); logs when due.
     void maybe_log(double seconds, Integrator& integ, bool force = false);
     double excluded_seconds() const { return excluded_; }
+    void finish();  // the CSV complete: renamed into place
     struct Row { double seconds; Progress p; ErrorMetrics m; };
     const std::vector<Row>& rows() const { return rows_; }
 private:
     Image reference_;
-    std::ofstream csv_;
+    OutputStream csv_;
     std::string row_prefix_;
     double next_ = 0, excluded_ = 0;
     std::vector<Row> rows_;

@@ -1,5 +1,7 @@
 #include "image_io.h"
 
+#include "common/output_file.h"
+
 #include <cerrno>
 
 #include <tinyexr.h>
@@ -107,29 +109,19 @@ static void write_png(const std::string& path, const Image& img, double ev) {
         throw std::runtime_error("cannot write " + path);
 }
 
+void write_image(OutputFile& out, const Image& img, const std::map<std::string, std::string>& meta, double ev, bool again) {
+    std::string ext = extension(out.path());
+    const std::string& tmp = out.temp_path();
+    if (ext == ".exr") write_exr(tmp, img, meta);
+    else if (ext == ".pfm") write_pfm(tmp, img);
+    else if (ext == ".png") write_png(tmp, img, ev);
+    else throw std::runtime_error("unknown image format '" + ext + "' (use .exr, .pfm or .png)");
+    out.commit(again);
+}
+
 void write_image(const std::string& path, const Image& img, const std::map<std::string, std::string>& meta, double ev) {
-    std::string ext = extension(path);
-    fs::path final_path(path);
-    std::string tmp = (final_path.parent_path() / ("." + final_path.filename().string() + ".tmp" + std::to_string(getpid()) + ext)).string();
-    {
-        // the reason a file cannot be made, in the OS's words, before any encoder runs
-        FILE* probe = std::fopen(tmp.c_str(), "wb");
-        if (!probe) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-        std::fclose(probe);
-    }
-    try {
-        if (ext == ".exr") write_exr(tmp, img, meta);
-        else if (ext == ".pfm") write_pfm(tmp, img);
-        else if (ext == ".png") write_png(tmp, img, ev);
-        else throw std::runtime_error("unknown image format '" + ext + "' (use .exr, .pfm or .png)");
-        std::error_code rc;
-        fs::rename(tmp, final_path, rc);
-        if (rc) throw std::runtime_error("cannot write " + path + ": " + rc.message());
-    } catch (...) {
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        throw;
-    }
+    OutputFile out(path);  // the reason a file cannot be made, in the OS's words, before any encoder runs
+    write_image(out, img, meta, ev, false);
 }
 
 static Image read_pfm(const std::string& path) {

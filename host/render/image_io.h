@@ -13,7 +13,14 @@ struct Image {
     std::vector<float> rgb;  // 3 floats per pixel, top row first
 };
 
-// Writes by extension (.exr, .pfm, .png). metadata: EXR string attributes. exposure: PNG only.
+class OutputFile;
+
+// Writes by extension (.exr, .pfm, .png) into a claimed output (common/output_file.h) and commits
+// it (with `again`, claimed anew for a later version). metadata: EXR string attributes. exposure:
+// PNG only. Throws std::runtime_error naming the file.
+void write_image(OutputFile& out, const Image& image, const std::map<std::string, std::string>& metadata, double exposure_ev,
+                 bool again = false);
+// Claims path, writes and commits it.
 void write_image(const std::string& path, const Image& image, const std::map<std::string, std::string>& metadata,
                  double exposure_ev);
 Image read_image(const std::string& path);  // .exr or .pfm; throws InputError

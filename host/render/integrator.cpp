@@ -2,6 +2,19 @@
 
 namespace caustic {
 
+LaunchPolicy RenderContext::launch_policy() const {
+    LaunchPolicy p;
+    p.target_seconds = settings.launch_target_ms * 1e-3;
+    p.fixed_items = settings.launch_items;
+    if (device.info().is_gpu) {
+        p.first_items = size_t(1) << 22;  // a frame's stages at 1024^2 or a pass of 4 M photons in one launch
+    } else {
+        p.first_items = 1024;
+        p.max_items = kCpuMaxItemsPerLaunch;
+    }
+    return p;
+}
+
 std::vector<std::string> RenderContext::defines() const {
     std::vector<std::string> d = feature_defines(settings.specialise ? gpu.features : FEATURE_ALL);
     // one component of the rendering equation alone (cl/integrators/components.h): its own build

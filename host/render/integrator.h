@@ -13,6 +13,7 @@
 
 #include "algorithms.h"
 #include "backend.h"
+#include "chunked_launch.h"
 #include "device_scene.h"
 #include "image_io.h"
 #include "program_cache.h"
@@ -29,13 +30,16 @@ struct RenderSettings {
     uint32_t seed = 0;
     int max_depth = 8;
     bool specialise = true;   // compile only the features the scene needs
-    // Work per launch. Deterministic by default: the samples per launch double from 1 up to a
-    // cap set by the device type and film size, so the same seed gives the same image bit for bit
-    // (per-launch float sums are folded into double, so the split must not depend on timing).
-    // The preview sets adaptive_launches and a target of ~30 ms per launch instead.
+    // Work per launch. A stage over many pixels or photon paths runs in chunks of about
+    // launch_target_ms each (chunked_launch.h), which leaves the image as it is. The samples a
+    // pass over the film takes are deterministic by default: they double from 1 up to a cap set
+    // by the device type and film size, so the same seed gives the same image bit for bit
+    // (per-pass float sums are folded into double, so that split must not depend on timing).
+    // The preview sets adaptive_launches (the samples follow the time too) and 30 ms.
     bool adaptive_launches = false;
-    double launch_target_ms = 30.0;
+    double launch_target_ms = 50.0;
     uint32_t max_samples_per_launch = 0;  // 0: 2^24 samples (GPU) or 2^20 (CPU) over the film
+    size_t launch_items = 0;              // nonzero: every chunked launch this many items (tests)
     // --time: launches adapt to launch_target_ms, and none is planned past the deadline (set by
     // the caller when the clock starts: RenderSession::set_deadline)
     bool has_deadline = false;
@@ -89,6 +93,8 @@ struct RenderContext {
     const AlgorithmInfo& algorithm;
     std::vector<std::string> defines() const;  // feature -D flags (all on when !specialise)
     Program& program() const { return programs.get(defines()); }
+    // How the chunked stages size their launches on this device.
+    LaunchPolicy launch_policy() const;
     int param_int(const std::string& name) const { return caustic::param_int(algorithm, settings.params, name); }
     double param_float(const std::string& name) const { return caustic::param_float(algorithm, settings.params, name); }
     int param_choice(const std::string& name) const { return caustic::param_choice(algorithm, settings.params, name); }

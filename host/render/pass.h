@@ -22,6 +22,12 @@ public:
         return true;
     }
     void rewind() { cursor_ = 0; }
+    // Back to the step of that name (the steps before it stand as they are).
+    void rewind_to(const std::string& name) {
+        for (size_t i = 0; i < steps_.size(); ++i)
+            if (steps_[i].name == name) { cursor_ = i; return; }
+        cursor_ = 0;
+    }
     bool at_start() const { return cursor_ == 0; }
     const std::string& current() const { static const std::string none; return steps_.empty() ? none : steps_[cursor_].name; }
 private:

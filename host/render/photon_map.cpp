@@ -187,7 +187,6 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
     if (settings_.capacity == 0) settings_.capacity = (uint32_t)std::min<uint64_t>(4ull * settings_.paths, 1ull << 28);
     auto_cells_ = settings_.grid_cells == 0 && !(settings_.map_flags & (MAP_HASHGRID | MAP_KDTREE | MAP_BRUTE));
     if (settings_.grid_cells == 0) settings_.grid_cells = auto_grid_cells(ctx.gpu, settings_.paths, settings_.k);
-    if (settings_.paths_per_launch == 0) settings_.paths_per_launch = dev.info().is_gpu ? settings_.paths : kCpuPathsPerLaunch;
     if (!settings_.derived) emission_ = plan_photon_emission(ctx.gpu, settings_.paths);
     else emission_.flux_scale = settings_.flux_scale;
 
@@ -241,6 +240,7 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
     scan_->warm_up();
 
     program_ = &program;
+    trace_chunks_ = ChunkedLaunch(trace_, ctx.launch_policy());
     bind_stages();
     reset();
 }
@@ -294,9 +294,9 @@ void PhotonMap::bind_stages() {
     scatter_.buffers(*info_buf_, *counters_, *cell_of_, *cell_start_, *cell_fill_, *order_);
     reorder_ = Stage(program, "photon_reorder");
     reorder_.buffers(*info_buf_, *counters_, *order_, *points_, *payload_, *photon_pos_, *photon_flux_);
-    // the launches' sizes: trace_chunk()'s chunks (the last one the rest; a derived map is never
-    // traced), build_grid()'s capacity
-    if (!settings_.derived) trace_.warm_up_chunks(settings_.paths, settings_.paths_per_launch);
+    // the launches' sizes: trace_chunk()'s chunks (a derived map is never traced), build_grid()'s
+    // capacity
+    if (!settings_.derived) trace_chunks_.warm_up(settings_.paths);
     for (Stage* st : {&count_, &scatter_, &reorder_}) st->warm_up(settings_.capacity, settings_.capacity);
 }
 
@@ -357,6 +357,7 @@ void PhotonMap::set_hash_cell(float side) {
 
 void PhotonMap::reset() {
     next_path_ = 0;
+    trace_chunks_.rewind();
     ctx_.device.fill_zero(*counters_);
 }
 
@@ -380,11 +381,10 @@ void PhotonMap::add_build_steps(Pass& pass) {
 }
 
 bool PhotonMap::trace_chunk() {
-    if (next_path_ == 0) ctx_.device.fill_zero(*counters_);
-    uint32_t n = std::min(settings_.paths_per_launch, settings_.paths - next_path_);
-    trace_.launch(n, next_path_);
-    next_path_ += n;
-    return next_path_ >= settings_.paths;
+    if (trace_chunks_.at_start()) ctx_.device.fill_zero(*counters_);
+    bool done = trace_chunks_.step(settings_.paths);
+    next_path_ = done ? settings_.paths : (uint32_t)trace_chunks_.position();
+    return done;
 }
 
 bool PhotonMap::build_grid() {

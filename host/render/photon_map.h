@@ -12,6 +12,7 @@
 #include "pass.h"
 #include "prefix_sum.h"
 #include "stage.h"
+#include "chunked_launch.h"
 #include "kdtree_build.h"
 #include "common/prelude_cpp.h"
 #include "cl/math.h"
@@ -43,7 +44,6 @@ struct PhotonMapSettings {
     uint32_t map_flags = MAP_NORMAL_FILTER | MAP_HEAP;  // MAP_* (the structure bits included)
     KdBuildOptions kd;                 // with MAP_KDTREE
     uint32_t hash_table_size = 0;      // with MAP_HASHGRID; 0: twice the photon paths
-    uint32_t paths_per_launch = 0;  // 0: all at once (GPU) or kCpuPathsPerLaunch (CPU, stage.h)
     // A map over points that another stage writes (bind_points), not traced photons: the
     // precomputed irradiance of pm_accurate. paths is then the expected point count (for the
     // automatic grid), capacity must be set, and flux_scale is the unit of the stored values.
@@ -124,6 +124,7 @@ public:
     const PhotonMapInfo& info() const { return info_; }
     const PhotonEmission& emission() const { return emission_; }
     uint32_t paths_traced() const { return next_path_; }
+    uint32_t paths() const { return settings_.paths; }  // a whole build's photon paths
     uint32_t capacity() const { return settings_.capacity; }
     // The stored photons in grid order (tests and the debug views).
     std::vector<Photon> download_photons() const;
@@ -145,6 +146,7 @@ private:
     std::unique_ptr<Buffer> emitters_, params_, points_, payload_, counters_, cell_of_, cell_start_, cell_fill_, order_,
         photon_pos_, photon_flux_, info_buf_, total_, kd_nodes_;
     Stage trace_, count_, scatter_, reorder_;
+    ChunkedLaunch trace_chunks_;  // photon_trace in chunks of paths
     std::unique_ptr<PrefixSum> scan_;
     uint32_t next_path_ = 0;
     bool auto_cells_ = false;  // grid_cells = 0: refit once the stored count is known

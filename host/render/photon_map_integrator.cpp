@@ -83,6 +83,8 @@ std::function<std::unique_ptr<Integrator>(RenderContext&)> make_photon_map_integ
 }
 
 void PhotonMapIntegrator::prepare() {
+    // pppm's samples are its passes: --passes counts them where it is given (else --spp)
+    if (mode_ == PhotonMapMode::Probabilistic && ctx_.settings.passes) ctx_.settings.spp = ctx_.settings.passes;
     const auto& s = ctx_.settings;
     // bad input before anything compiles (20 s on PoCL): the ranges are checked as each value is
     // read, the registry's rules between them here
@@ -122,7 +124,9 @@ void PhotonMapIntegrator::prepare() {
     eye_.u32(global ? DIFFUSE_HIT_POINTS : DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS);
     eye_.u32((uint32_t)slots);
     sampler_->bind(&eye_, first);
-    eye_.warm_up(pixels, pixels);
+    sampler_->warm_up();
+    estimate_chunks_ = ChunkedLaunch(estimate_, ctx_.launch_policy());
+    caustic_chunks_ = ChunkedLaunch(caustic_estimate_, ctx_.launch_policy());
     bind_estimate();
 
     if (mode_ == PhotonMapMode::Probabilistic) {
@@ -138,16 +142,14 @@ void PhotonMapIntegrator::prepare() {
     if (map_) map_->add_build_steps(build_);
     if (caustic_) caustic_->add_build_steps(build_);
     if (irradiance_) build_.add("photon_irradiance", [this] { return build_irradiance(); });
-    gather_pass_.add("eye_hit_points", [this] { sampler_->begin_chunk(); return true; });
-    if (caustic_)
-        gather_pass_.add("caustic_estimate", [this] {
-            launch_estimate(caustic_estimate_);
-            return true;
-        });
+    // a sample of every pixel: its eye pass, the caustic map's estimate, the estimate or the gather,
+    // each in chunks of pixels, then the fold into the film
+    gather_pass_.add("eye_hit_points", [this] { return sampler_->launch_step(); });
+    if (caustic_) gather_pass_.add("caustic_estimate", [this] { return caustic_chunks_.step(this->pixels()); });
     gather_pass_.add(gathers() ? "final_gather" : "hit_point_estimate", [this] {
-        if (gather_sample_slot_ >= 0) estimate_.set_u32(gather_sample_slot_, (uint32_t)sampler_->film().samples_per_pixel());
-        if (gathers()) estimate_.launch((size_t)ctx_.settings.width * ctx_.settings.height);
-        else launch_estimate(estimate_);
+        if (gather_sample_slot_ >= 0 && estimate_chunks_.at_start())
+            estimate_.set_u32(gather_sample_slot_, (uint32_t)sampler_->film().samples_per_pixel());
+        if (!estimate_chunks_.step(this->pixels())) return false;
         sampler_->end_chunk();
         return true;
     });
@@ -188,51 +190,31 @@ void PhotonMapIntegrator::make_irradiance_map() {
     irradiance_stage_.u32((uint32_t)stride);
     irradiance_stage_.u32(m.capacity);
     irradiance_stage_.f32((float)(1.0 / m.flux_scale));
-    irradiance_stage_.warm_up(map_->capacity(), map_->capacity());  // build_irradiance()'s launch
+    irradiance_chunks_ = ChunkedLaunch(irradiance_stage_, ctx_.launch_policy());
+    irradiance_chunks_.warm_up(map_->capacity());  // build_irradiance()'s launches
 }
 
+// The irradiance at one stored photon in irradiance_stride, in chunks of the global map's
+// photons, then its grid.
 bool PhotonMapIntegrator::build_irradiance() {
-    irradiance_->reset();
-    irradiance_stage_.launch(map_->capacity());
+    if (irradiance_chunks_.at_start()) irradiance_->reset();
+    if (!irradiance_chunks_.step(map_->capacity())) return false;
     return irradiance_->build_grid();
-}
-
-// A density estimate over every pixel's hit points, in one launch. CAUSTIC_ESTIMATE_SLOTS_APART=N
-// gives the first N slots a launch each (a pixel of one hit point then waits for none with several
-// in its warp): on the H100 that cost 23% of the 512^2 frame rate (the extra launches cost more
-// than the divergence they save), on PoCL it was neutral, so it stays a tuning experiment.
-void PhotonMapIntegrator::launch_estimate(Stage& st) {
-    size_t pixels = (size_t)ctx_.settings.width * ctx_.settings.height;
-    uint32_t slots = estimate_slots_;
-    static const uint32_t apart = [] {
-        const char* e = std::getenv("CAUSTIC_ESTIMATE_SLOTS_APART");  // tuning experiments
-        return e ? (uint32_t)std::atoi(e) : 0u;
-    }();
-    uint32_t s = 0;
-    for (; s < slots && s < apart; ++s) {
-        st.set_u32(estimate_slot_begin_, s);
-        st.set_u32(estimate_slot_begin_ + 1, s + 1);
-        st.launch(pixels);
-    }
-    if (s < slots) {
-        st.set_u32(estimate_slot_begin_, s);
-        st.set_u32(estimate_slot_begin_ + 1, slots);
-        st.launch(pixels);
-    }
 }
 
 // The estimate stages read the maps' buffers: bound again whenever a map reallocates them.
 void PhotonMapIntegrator::bind_estimate() {
-    size_t pixels = (size_t)ctx_.settings.width * ctx_.settings.height;  // every estimate launch
-    // the density estimate at the hit points: pm's and pm_direct's map, pm_accurate's caustic map
+    size_t pixels = this->pixels();
+    // the density estimate at every hit point of a pixel (up to estimate_slots_): pm's and
+    // pm_direct's map, pm_accurate's caustic map
     auto density_estimate = [this, pixels](PhotonMap& m) {
         Stage st(*program_, "hit_point_estimate");
         st.buffer(ctx_.dscene.info());
         m.bind_lookup(st);
         st.buffers(*hit_points_, *point_count_, sampler_->film().sums());
-        estimate_slot_begin_ = st.u32(0);
-        st.u32(1);
-        st.warm_up(pixels, pixels);
+        st.u32(0);
+        st.u32(estimate_slots_);
+        st.warm_up(1, estimate_chunks_.most_items(pixels));  // the launch sizes of its chunks
         return st;
     };
     if (!gathers()) {
@@ -258,7 +240,7 @@ void PhotonMapIntegrator::bind_estimate() {
     estimate_.u32(mode_ == PhotonMapMode::Accurate ? 0u : 1u);      // GATHER_MAP, GATHER_DIRECT
     float min_dist = mode_ == PhotonMapMode::Accurate ? (float)ctx_.param_float("gather_min_dist") : 0.0f;
     estimate_.f32(min_dist);
-    estimate_.warm_up(pixels, pixels);
+    estimate_chunks_.warm_up(pixels);
 }
 
 bool PhotonMapIntegrator::iterate() {
@@ -277,9 +259,13 @@ bool PhotonMapIntegrator::iterate() {
                 retrace |= refit == PhotonMap::Refit::Retrace;
             }
             if (irradiance_ && rebind) {
-                // over the global map's new buffers; computed again now unless all is retraced
+                // over the global map's new buffers; computed again (its build step once more) unless
+                // all is retraced
                 make_irradiance_map();
-                if (!retrace) build_irradiance();
+                if (!retrace) {
+                    build_.rewind_to("photon_irradiance");
+                    map_built_ = false;
+                }
             }
             if (rebind) bind_estimate();
             if (retrace) {
@@ -328,10 +314,11 @@ Progress PhotonMapIntegrator::progress() const {
     Progress p;
     p.stage = map_built_ ? gather_pass_.current() : build_.current();
     sampler_->fill_progress(p);
-    p.photons = map_ ? map_->paths_traced() : 0;
+    // the photon paths traced (both maps of pm_accurate); pppm's whole passes' maps
+    p.photons = (map_ ? map_->paths_traced() : 0u) + (caustic_ ? caustic_->paths_traced() : 0u);
     if (mode_ == PhotonMapMode::Probabilistic) {
         p.passes = sampler_->film().samples_per_pixel();
-        p.photons = p.passes * (uint64_t)map_->paths_traced();
+        p.photons = p.passes * (uint64_t)map_->paths();
         p.radius = pppm_radius(p.passes);
     }
     if (!map_built_) p.fraction = 0;

@@ -57,7 +57,7 @@ public:
     PhotonMap* irradiance_map() { return irradiance_.get(); }  // pm_accurate with gather_lookup=precomputed
 private:
     void bind_estimate();
-    void launch_estimate(Stage& st);
+    size_t pixels() const { return (size_t)ctx_.settings.width * ctx_.settings.height; }
     void make_irradiance_map();   // the map and its stage, over the global map's current buffers
     bool build_irradiance();      // its points from the global map, then its grid
     RenderContext& ctx_;
@@ -69,12 +69,13 @@ private:
     std::unique_ptr<PhotonMap> map_, caustic_, irradiance_;
     Stage irradiance_stage_;
     std::unique_ptr<Buffer> no_map_;  // bound where a map is absent (never read there)
+    ChunkedLaunch irradiance_chunks_;
     int gather_sample_slot_ = -1;
-    int estimate_slot_begin_ = -1;  // hit_point_estimate's slot_begin argument; slot_end follows
     uint32_t estimate_slots_ = 1;   // hit points a pixel can have: max_hit_points_per_pixel, 1 without specular surfaces
     std::unique_ptr<PixelSampler> sampler_;
     Program* program_ = nullptr;
     Stage eye_, estimate_, caustic_estimate_;
+    ChunkedLaunch estimate_chunks_, caustic_chunks_;  // the estimate stages in chunks of pixels
     std::unique_ptr<Buffer> hit_points_, point_count_, dropped_;
     Pass build_, gather_pass_;
     bool map_built_ = false, capacity_checked_ = false;

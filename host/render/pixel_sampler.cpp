@@ -21,6 +21,7 @@ void PixelSampler::bind(Stage* stage, int first_sample_slot, int sample_count_sl
     first_slot_ = first_sample_slot;
     count_slot_ = sample_count_slot;
     if (count_slot_ < 0) chunk_cap_ = chunk_ = 1;
+    chunks_ = ChunkedLaunch(*stage, ctx_.launch_policy());
 }
 
 void PixelSampler::reset() {
@@ -28,24 +29,33 @@ void PixelSampler::reset() {
     ctx_.device.fill_zero(*rays_buf_);
     chunk_ = 1;
     pending_ = 0;
+    chunks_.rewind();
 }
 
-bool PixelSampler::begin_chunk() {
+bool PixelSampler::launch_step() {
     const auto& s = ctx_.settings;
-    uint32_t have = (uint32_t)film_->samples_per_pixel();
-    if (have >= s.spp) return false;
-    uint32_t n = std::min(chunk_, s.spp - have);
-    started_ = std::chrono::steady_clock::now();
-    if (s.has_deadline && last_ms_per_sample_ > 0) {
-        // the last launch's cost per sample tells how many fit before the deadline (one at least)
-        double left_ms = std::chrono::duration<double, std::milli>(s.deadline - started_).count();
-        n = (uint32_t)std::max(1.0, std::min((double)n, std::floor(left_ms / last_ms_per_sample_)));
+    if (pending_ == 0) {  // a new pass
+        uint32_t have = (uint32_t)film_->samples_per_pixel();
+        if (have >= s.spp) return true;
+        uint32_t n = std::min(chunk_, s.spp - have);
+        started_ = std::chrono::steady_clock::now();
+        if (s.has_deadline && last_ms_per_sample_ > 0) {
+            // the last pass's cost per sample tells how many fit before the deadline (one at least)
+            double left_ms = std::chrono::duration<double, std::milli>(s.deadline - started_).count();
+            n = (uint32_t)std::max(1.0, std::min((double)n, std::floor(left_ms / last_ms_per_sample_)));
+        }
+        stage_->set_u32(first_slot_, have);
+        if (count_slot_ >= 0) stage_->set_u32(count_slot_, n);
+        chunks_.rewind();
+        // a cancelled first chunk leaves no pass begun
+        if (chunks_.step((size_t)s.width * s.height)) {
+            pending_ = n;
+            return true;
+        }
+        pending_ = n;
+        return false;
     }
-    stage_->set_u32(first_slot_, have);
-    if (count_slot_ >= 0) stage_->set_u32(count_slot_, n);
-    stage_->launch((size_t)s.width * s.height);
-    pending_ = n;
-    return true;
+    return chunks_.step((size_t)s.width * s.height);
 }
 
 void PixelSampler::end_chunk() {

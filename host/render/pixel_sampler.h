@@ -1,10 +1,11 @@
 // pixel_sampler.h - the host side of a per-pixel estimator stage (render_camera, or
-// eye_hit_points followed by other stages over the same pixels): launches it over the film a few
-// samples per pixel at a time and folds each launch into the device film. The samples per launch
-// double from 1 up to a cap set by the device and the film size (deterministic, so the same seed
-// gives the same image bit for bit), or adapt to a target launch time in the preview. A stage
-// that takes one sample per launch (no count argument) is launched one sample at a time. The
-// host waits for a launch only when it needs its time (a deadline, adaptive launches); the ray
+// eye_hit_points followed by other stages over the same pixels): runs it over the film a few
+// samples per pixel at a time (a "pass" of the film) and folds each pass into the device film. A
+// pass is launched in chunks of pixels (chunked_launch.h), one chunk a call. The samples per
+// pass double from 1 up to a cap set by the device and the film size (deterministic, so the same
+// seed gives the same image bit for bit), or adapt to the time in the preview and under a
+// deadline. A stage that takes one sample per launch (no count argument) runs one sample a pass.
+// The host waits for a pass only when it needs its time (a deadline, adaptive launches); the ray
 // counter is read when progress is asked for.
 #pragma once
 #include <chrono>
@@ -25,12 +26,20 @@ public:
     // The stage to launch and its argument slots of the first sample and the sample count (-1:
     // the stage takes one sample a launch).
     void bind(Stage* stage, int first_sample_slot, int sample_count_slot = -1);
-    // One launch of the stage and its accumulation; true (a pass step that is always complete).
-    bool run_chunk() { if (begin_chunk()) end_chunk(); return true; }
-    // The two halves, for an integrator that launches stages of its own in between: the launch
-    // (false when every sample is done), then the fold into the film.
-    bool begin_chunk();
+    // The next chunk of the pass, and the fold once the pass is launched whole: true when it was
+    // (a pass step, complete then).
+    bool run_chunk() {
+        if (!launch_step()) return false;
+        end_chunk();
+        return true;
+    }
+    // The two halves, for an integrator that launches stages of its own in between: the next
+    // chunk of pixels of the pass (a new pass begins when none is under way; true once the whole
+    // film is launched, or when every sample is done and nothing was), then the fold.
+    bool launch_step();
     void end_chunk();
+    // The warm-up of the bound stage: the launch sizes a pass uses.
+    void warm_up() { chunks_.warm_up((size_t)ctx_.settings.width * ctx_.settings.height); }
     bool done() const { return film_->samples_per_pixel() >= ctx_.settings.spp; }
     void reset();
     uint32_t samples_per_launch() const { return chunk_; }  // of the next launch, before the deadline cap
@@ -43,7 +52,8 @@ private:
     Stage* stage_ = nullptr;
     int first_slot_ = 0, count_slot_ = 0;
     uint32_t chunk_ = 1, chunk_cap_ = 1;
-    uint32_t pending_ = 0;  // samples of the launch begun
+    uint32_t pending_ = 0;  // samples of the pass begun
+    ChunkedLaunch chunks_;
     std::chrono::steady_clock::time_point started_;
     double last_ms_per_sample_ = 0;
 };

@@ -46,6 +46,7 @@ void PpmIntegrator::prepare() {
     radius2_ = dev.alloc(nstat * sizeof(float));
     acc_ = dev.alloc(nstat * 4 * sizeof(uint64_t));
     totals_ = dev.alloc(2 * sizeof(uint64_t));
+    committed_totals_ = dev.alloc(2 * sizeof(uint64_t));
     bound_ = dev.alloc(sizeof(uint32_t));
 
     // the statistics are doubles: a device without them cannot run ppm
@@ -65,7 +66,8 @@ void PpmIntegrator::prepare() {
     if (stochastic_) eye_mode |= DIFFUSE_SAMPLE_ROUGH;
     eye_stage_.u32(eye_mode);
     eye_stage_.u32(slots_);
-    eye_stage_.warm_up(pixels, pixels);
+    eye_chunks_ = ChunkedLaunch(eye_stage_, ctx_.launch_policy());
+    eye_chunks_.warm_up(pixels);
 
     // the grid over the hit points: a derived photon map (its resolution set once the radii are)
     PhotonMapSettings m;
@@ -114,7 +116,6 @@ void PpmIntegrator::prepare() {
     trace_params_ = make_trace_params(ctx_.gpu, emission_, photons_per_pass_, flags, s.seed, photon_depth, 0u);
     emitters_ = dev.upload_new(emission_.emitters.data(), emission_.emitters.size() * sizeof(PhotonEmitter));
     params_ = dev.upload_new(&trace_params_, sizeof trace_params_);
-    paths_per_launch_ = dev.info().is_gpu ? photons_per_pass_ : std::min<uint32_t>(photons_per_pass_, kCpuPathsPerLaunch);
 
     const SceneInfo& si = ctx_.gpu.info;
     double diag = std::sqrt(std::pow(si.bounds_max.x - si.bounds_min.x, 2.0) + std::pow(si.bounds_max.y - si.bounds_min.y, 2.0) +
@@ -142,8 +143,9 @@ void PpmIntegrator::prepare() {
     if (stochastic_) resolve_eye_slot_ = resolve_.f32(0.0f);
     resolve_.warm_up(pixels, pixels);
 
+    photon_chunks_ = ChunkedLaunch(photons_, ctx_.launch_policy());
     bind_photons();
-    photons_.warm_up_chunks(photons_per_pass_, paths_per_launch_);  // photon_chunk()'s launches
+    photon_chunks_.warm_up(photons_per_pass_);  // photon_chunk()'s launches
 
     if (ctx_.param_choice("structure") == 3) {
         // brute_hitpoints: the pass's photons into a photon map's arrays, then every hit point
@@ -163,7 +165,9 @@ void PpmIntegrator::prepare() {
         gather_.u32(pass_map_->capacity());
         gather_.buffers(*hit_points_, *point_count_, *radius2_, *acc_);
         gather_.u32(stochastic_ ? 1u : 0u);
-        gather_.warm_up(pixels, pixels);
+        gather_chunks_ = ChunkedLaunch(gather_, ctx_.launch_policy());
+        gather_chunks_.warm_up(pixels);
+        pass_map_->add_build_steps(pass_map_build_);
     }
     setup_.add(stochastic_ ? "sppm_start" : "eye_hit_points", [this] { return setup_chunk(); });
     if (stochastic_) pass_.add("eye_hit_points", [this] { return sppm_eye_chunk(); });
@@ -186,9 +190,9 @@ void PpmIntegrator::bind_photons() {
     photons_pass_slot_ = photons_.u32((uint32_t)passes_);  // each pass its own photons
 }
 
-uint64_t PpmIntegrator::reshot_paths() const {
+uint64_t PpmIntegrator::reshot_paths(bool committed) const {
     uint64_t t[2] = {0, 0};
-    ctx_.device.download(*totals_, t, sizeof t);
+    ctx_.device.download(committed ? *committed_totals_ : *totals_, t, sizeof t);
     return t[1];
 }
 
@@ -226,8 +230,12 @@ void PpmIntegrator::fit_grid() {
 
 void PpmIntegrator::reset(ResetScope) {
     passes_ = 0;
+    eye_passes_ = 0;
     next_path_ = 0;
     set_up_ = false;
+    pass_map_started_ = pass_map_ready_ = false;
+    pass_map_build_.rewind();
+    for (ChunkedLaunch* c : {&eye_chunks_, &photon_chunks_, &gather_chunks_}) c->rewind();
     mean_radius_pass_ = ~0ull;
     setup_.rewind();
     pass_.rewind();
@@ -235,10 +243,11 @@ void PpmIntegrator::reset(ResetScope) {
     ctx_.device.fill_zero(*totals_);
     ctx_.device.fill_zero(*bound_);
     ctx_.device.fill_zero(*dropped_);
+    ctx_.device.fill_zero(*committed_totals_);
 }
 
-// ppm: the eye pass, the hit points' start and their grid, in one step. sppm: the statistics
-// start empty (each pixel's radius is set by its first hit point).
+// ppm: the eye pass (in chunks of pixels), then the hit points' start and their grid. sppm: the
+// statistics start empty (each pixel's radius is set by its first hit point).
 bool PpmIntegrator::setup_chunk() {
     const auto& s = ctx_.settings;
     Device& dev = ctx_.device;
@@ -249,7 +258,7 @@ bool PpmIntegrator::setup_chunk() {
         set_up_ = true;
         return true;
     }
-    eye_stage_.launch(pixels);
+    if (!eye_chunks_.step(pixels)) return false;
     grid_->reset();
     init_.launch(pixels);
     hit_point_count_ = grid_->stats().stored;
@@ -265,13 +274,15 @@ void PpmIntegrator::build_structure() {
     if (grid_->info().flags & MAP_KDTREE) grid_->build_kdtree_step();
 }
 
-// sppm, each pass: new hit points (the pass's pixel positions), their grid.
+// sppm, each pass: new hit points (the pass's pixel positions, in chunks of pixels), then their
+// statistics' start and their grid.
 bool PpmIntegrator::sppm_eye_chunk() {
     size_t pixels = (size_t)ctx_.settings.width * ctx_.settings.height;
-    eye_stage_.set_u32(eye_sample_slot_, (uint32_t)passes_);
-    eye_stage_.launch(pixels);
+    if (eye_chunks_.at_start()) eye_stage_.set_u32(eye_sample_slot_, (uint32_t)passes_);
+    if (!eye_chunks_.step(pixels)) return false;
     grid_->reset();
     init_.launch(pixels);
+    ++eye_passes_;  // eye_sum_ holds this pass's emission now, whether or not its photons follow
     if (passes_ == 0) {
         hit_point_count_ = grid_->stats().stored;
         fit_grid();
@@ -281,34 +292,43 @@ bool PpmIntegrator::sppm_eye_chunk() {
 }
 
 bool PpmIntegrator::photon_chunk() {
+    size_t pixels = (size_t)ctx_.settings.width * ctx_.settings.height;
     if (pass_map_) {
-        // brute_hitpoints: trace and store the whole pass, then gather it per pixel
-        pass_map_->set_pass((uint32_t)passes_);
-        pass_map_->reset();
-        Pass build;
-        pass_map_->add_build_steps(build);
-        while (!build.run_next()) {}
-        gather_.launch((size_t)ctx_.settings.width * ctx_.settings.height);
+        // brute_hitpoints: trace and store the whole pass (its build steps), then gather it per
+        // pixel in chunks of pixels
+        if (!pass_map_ready_) {
+            if (!pass_map_started_) {
+                pass_map_->set_pass((uint32_t)passes_);
+                pass_map_->reset();
+                pass_map_started_ = true;
+            }
+            pass_map_ready_ = pass_map_build_.run_next();
+            return false;
+        }
+        if (!gather_chunks_.step(pixels)) return false;
+        pass_map_started_ = pass_map_ready_ = false;
         next_path_ = photons_per_pass_;
         return true;
     }
-    if (next_path_ == 0) photons_.set_u32(photons_pass_slot_, (uint32_t)passes_);  // an argument: no upload, no wait
-    uint32_t n = std::min(paths_per_launch_, photons_per_pass_ - next_path_);
-    photons_.launch(n, next_path_);
-    next_path_ += n;
-    return next_path_ >= photons_per_pass_;
+    if (photon_chunks_.at_start()) photons_.set_u32(photons_pass_slot_, (uint32_t)passes_);  // an argument: no upload, no wait
+    bool done = photon_chunks_.step(photons_per_pass_);
+    next_path_ = done ? photons_per_pass_ : (uint32_t)photon_chunks_.position();
+    return done;
 }
 
 void PpmIntegrator::update() {
     ctx_.device.fill_zero(*bound_);  // the update finds the new largest radius
     update_.launch(stochastic_ ? statistic_count() : (size_t)hit_point_count_);
+    // the paths emitted again up to this pass, which the image's normalisation counts (a pass cut
+    // short by a stop must not count its own): a copy in queue order, after the update
+    ctx_.device.copy(*totals_, *committed_totals_, sizeof(uint64_t) * 2);
     next_path_ = 0;
     ++passes_;
 }
 
 void PpmIntegrator::trace_pass_only() {
-    if (!set_up_) setup_.run_next();
-    if (stochastic_) sppm_eye_chunk();
+    while (!set_up_) setup_.run_next();
+    if (stochastic_) while (!sppm_eye_chunk()) {}
     while (!photon_chunk()) {}
     next_path_ = 0;
 }
@@ -340,8 +360,8 @@ Image PpmIntegrator::image() const {
     Image img{s.width, s.height, std::vector<float>(pixels * 3, 0.0f)};
     if (!set_up_) return img;
     // every path emitted counts, the reshot ones too: in passes' worth of photons
-    resolve_.set_f32(resolve_passes_slot_, (float)((double)passes_ + (double)reshot_paths() / photons_per_pass_));
-    if (stochastic_) resolve_.set_f32(resolve_eye_slot_, (float)passes_);
+    resolve_.set_f32(resolve_passes_slot_, (float)((double)passes_ + (double)reshot_paths(true) / photons_per_pass_));
+    if (stochastic_) resolve_.set_f32(resolve_eye_slot_, (float)eye_passes_);
     resolve_.launch(pixels);
     std::vector<float4> px(pixels);
     ctx_.device.download(*out_, px.data(), pixels * sizeof(float4));
@@ -360,7 +380,7 @@ Progress PpmIntegrator::progress() const {
     p.spp = passes_;
     p.target_passes = target_passes();
     p.target_spp = p.target_passes;
-    p.photons = passes_ * photons_per_pass_ + next_path_;  // emitted in order; reshot ones in the summary
+    p.photons = passes_ * photons_per_pass_;  // the whole passes' (in the image); reshot ones in the summary
     p.fraction = p.target_passes ? (double)passes_ / (double)p.target_passes : 1.0;
     // what lives on the device (rays, the mean radius over the hit points) is read back (a wait,
     // and a copy of every radius) at most every quarter second, and once more when done: a
@@ -402,7 +422,7 @@ std::vector<std::string> PpmIntegrator::summary() const {
                    : ctx_.param_choice("structure") == 4 ? ", KD-tree"
                                                          : ", uniform grid"));
     if (trace_params_.flags & TRACE_RESHOOT)
-        out.push_back("photon paths emitted again (photon_end=reshoot): " + std::to_string(reshot_paths()));
+        out.push_back("photon paths emitted again (photon_end=reshoot): " + std::to_string(reshot_paths(false)));
     for (const auto& n : emission_.notes) out.push_back("warning: " + n);
     uint32_t dropped = 0;
     ctx_.device.download(*dropped_, &dropped, sizeof dropped);

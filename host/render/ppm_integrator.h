@@ -45,7 +45,8 @@ private:
     void fit_grid();
     void build_structure();
     void bind_photons();
-    uint64_t reshot_paths() const;
+    // the paths emitted again: so far, or up to the last complete pass (committed)
+    uint64_t reshot_paths(bool committed) const;
     size_t statistic_count() const;
     bool photon_chunk();
     void update();
@@ -59,16 +60,19 @@ private:
     Pass pass_map_build_;
     Stage gather_;
     std::unique_ptr<Buffer> hit_points_, point_count_, dropped_, eye_, eye_sum_, rays_, stats_, radius2_, acc_, out_, emitters_,
-        params_, totals_,
+        params_, totals_, committed_totals_,
         bound_;  // the largest squared radius of any statistic (float bits), found on the device each pass
     Stage eye_stage_, init_, photons_, update_;
+    ChunkedLaunch eye_chunks_, photon_chunks_, gather_chunks_;  // pixels, photon paths, pixels (brute_hitpoints)
+    bool pass_map_started_ = false, pass_map_ready_ = false;    // brute_hitpoints: the pass's photons stored
     mutable Stage resolve_;
     int resolve_passes_slot_ = 0, resolve_eye_slot_ = 0, eye_sample_slot_ = 0, init_max_r_slot_ = 0, photons_pass_slot_ = 0;
     float max_r_ = 0;
     Pass setup_, pass_;
     bool set_up_ = false;
-    uint32_t slots_ = 4, photons_per_pass_ = 0, next_path_ = 0, paths_per_launch_ = 0;
+    uint32_t slots_ = 4, photons_per_pass_ = 0, next_path_ = 0;
     uint64_t passes_ = 0, hit_point_count_ = 0;
+    uint64_t eye_passes_ = 0;  // sppm: the eye passes summed in eye_sum_ (one more than passes_ while a pass is under way)
     float alpha_ = 0.7f;
     mutable double mean_radius_ = 0;
     mutable uint64_t rays_read_ = 0;

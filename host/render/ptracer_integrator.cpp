@@ -38,24 +38,30 @@ void PtracerIntegrator::prepare() {
     plans_.clear();
     if (long_passes_) plans_.push_back(make_plan(short_pass + 1u, max_photon_depth));
     plans_.push_back(make_plan(short_pass, max_photon_depth));
-    film_ = dev.alloc((size_t)s.width * s.height * 3 * sizeof(uint64_t));
+    size_t values = (size_t)s.width * s.height * 3;
+    film_ = dev.alloc(values * sizeof(uint64_t));
+    pass_film_ = dev.alloc(values * sizeof(uint64_t));
     counters_ = dev.alloc(4 * sizeof(uint32_t));
     trace_ = Stage(prog, "light_trace");
     trace_.scene(ctx_.dscene);
     emitters_slot_ = trace_.buffer(*plans_.front().emitters);
     params_slot_ = trace_.buffer(*plans_.front().params);
-    trace_.buffers(*film_, *counters_);
+    trace_.buffers(*pass_film_, *counters_);
     pass_slot_ = trace_.u32(0);
-    // a GPU takes a pass in one launch; PoCL in launches of 2^16 paths (preview frames)
-    uint32_t longest = plans_.front().paths;
-    paths_per_launch_ = dev.info().is_gpu ? longest : std::min<uint32_t>(longest, kCpuPathsPerLaunch);
-    for (const auto& p : plans_) trace_.warm_up_chunks(p.paths, paths_per_launch_);  // trace_chunk()'s launches
+    // a pass in chunks of paths (the GPU takes a usual pass in one), then its fold into the film
+    chunks_ = ChunkedLaunch(trace_, ctx_.launch_policy());
+    chunks_.warm_up(plans_.front().paths);  // trace_chunk()'s launches: the longer plan's are the largest
+    fold_ = Stage(prog, "light_film_fold");
+    fold_.buffers(*film_, *pass_film_);
+    fold_.warm_up(values, values);
     pass_.add("light_trace", [this] { return trace_chunk(); });
     reset(ResetScope::Scene);
 }
 
 void PtracerIntegrator::reset(ResetScope) {
     ctx_.device.fill_zero(*film_);
+    ctx_.device.fill_zero(*pass_film_);
+    chunks_.rewind();
     ctx_.device.fill_zero(*counters_);
     passes_ = 0;
     traced_paths_ = 0;
@@ -64,16 +70,19 @@ void PtracerIntegrator::reset(ResetScope) {
 }
 
 bool PtracerIntegrator::trace_chunk() {
+    const auto& s = ctx_.settings;
     const PassPlan& plan = plan_of(passes_);
-    uint32_t n = std::min(paths_per_launch_, plan.paths - next_path_);
-    if (next_path_ == 0 && plans_.size() > 1) {
-        trace_.set_buffer(emitters_slot_, *plan.emitters);
-        trace_.set_buffer(params_slot_, *plan.params);
+    if (chunks_.at_start()) {
+        if (plans_.size() > 1) {
+            trace_.set_buffer(emitters_slot_, *plan.emitters);
+            trace_.set_buffer(params_slot_, *plan.params);
+        }
+        trace_.set_u32(pass_slot_, (uint32_t)passes_);
     }
-    trace_.set_u32(pass_slot_, (uint32_t)passes_);
-    trace_.launch(n, next_path_);
-    next_path_ += n;
-    if (next_path_ < plan.paths) return false;
+    bool traced = chunks_.step(plan.paths);
+    next_path_ = traced ? plan.paths : (uint32_t)chunks_.position();
+    if (!traced) return false;
+    fold_.launch((size_t)s.width * s.height * 3);
     next_path_ = 0;
     ++passes_;
     traced_paths_ += plan.paths;
@@ -108,7 +117,7 @@ Progress PtracerIntegrator::progress() const {
     p.spp = passes_;
     p.passes = passes_;
     p.target_spp = total_passes_;
-    p.photons = traced_paths_ + next_path_;
+    p.photons = traced_paths_;  // the whole passes' (in the image)
     p.fraction = total_passes_ ? (double)passes_ / total_passes_ : 1.0;
     uint32_t c[4];
     ctx_.device.download(*counters_, c, sizeof c);

@@ -36,11 +36,12 @@ private:
     RenderContext& ctx_;
     std::vector<PassPlan> plans_;  // one size, or two: the first long_passes_ passes one path longer
     std::vector<std::string> notes_;  // the plans' lights without a path (their light is missing)
-    std::unique_ptr<Buffer> film_, counters_;
-    Stage trace_;
+    std::unique_ptr<Buffer> film_, pass_film_, counters_;  // the whole passes' splats; the pass under way's
+    Stage trace_, fold_;
+    ChunkedLaunch chunks_;  // light_trace in chunks of paths
     Pass pass_;
     int pass_slot_ = 0, emitters_slot_ = 0, params_slot_ = 0;
-    uint32_t full_pass_ = 0, next_path_ = 0, paths_per_launch_ = 0;
+    uint32_t full_pass_ = 0, next_path_ = 0;
     uint64_t total_passes_ = 0, long_passes_ = 0;
     uint64_t passes_ = 0, traced_paths_ = 0;  // whole passes so far and their paths
 };

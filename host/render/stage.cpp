@@ -40,12 +40,6 @@ void Stage::warm_up(size_t fewest, size_t most) {
     }
 }
 
-void Stage::warm_up_chunks(uint32_t total, uint32_t per_launch) {
-    uint32_t chunk = std::min(per_launch, total);
-    uint32_t rest = chunk ? total % chunk : 0u;
-    warm_up(rest ? rest : chunk, chunk);
-}
-
 int Stage::scene(DeviceScene& ds) {
     int first = next_;
     next_ = ds.bind(*kernel_, next_);
@@ -55,14 +49,15 @@ int Stage::buffer(Buffer& b) { kernel_->set_buffer(next_, b); return next_++; }
 int Stage::u32(uint32_t v) { kernel_->set_u32(next_, v); return next_++; }
 int Stage::f32(float v) { kernel_->set_f32(next_, v); return next_++; }
 
-void Stage::launch(size_t count, size_t offset) {
-    if (count == 0) return;
+uint64_t Stage::launch(size_t count, size_t offset) {
+    if (count == 0) return 0;
     if (offset + count > 0xffffffffull) throw DeviceError("stage " + name_ + ": item range beyond 2^32");
     kernel_->set_u32(next_, (uint32_t)offset);
     kernel_->set_u32(next_ + 1, (uint32_t)count);
-    kernel_->launch(count);
+    uint64_t id = kernel_->launch(count);
     ++launches_;
     record_launch(program_, name_, count);
+    return id;
 }
 
 }  // namespace caustic

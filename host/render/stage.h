@@ -14,9 +14,10 @@ namespace caustic {
 // PoCL (on a CPU, 64 items a work-group) compiles a kernel's "small grid" work-group function
 // for launches narrower than 65,535 items and a generic one for wider launches.
 inline bool pocl_small_grid(size_t items) { return (items + 63) / 64 * 64 < 65535; }
-// Photon and light paths a launch on a CPU (a GPU takes a pass in one launch): a preview frame's
-// worth.
-constexpr uint32_t kCpuPathsPerLaunch = 1u << 16;
+// The most items a chunked launch takes on a CPU (chunked_launch.h): the widest launch of PoCL's
+// small grid class (a multiple of its 64-item work-groups), so that a chunked stage needs that
+// class alone, whatever its total.
+constexpr size_t kCpuMaxItemsPerLaunch = 65472;
 // A launch this large gets PoCL's generic work-group function.
 constexpr size_t kWarmUpLargeGrid = size_t(1) << 20;
 
@@ -39,8 +40,10 @@ public:
     void set_u32(int slot, uint32_t v) { kernel_->set_u32(slot, v); }
     void set_f32(int slot, float v) { kernel_->set_f32(slot, v); }
 
-    // Runs items [offset, offset + count).
-    void launch(size_t count, size_t offset = 0);
+    // Runs items [offset, offset + count) in one launch; returns its id (Device::launches()), 0
+    // for no item.
+    uint64_t launch(size_t count, size_t offset = 0);
+    Device& device() const { return program_->device(); }
     uint64_t launches() const { return launches_; }
     // Launches over no item, so that the device compiles now, in prepare(), what it compiles at a
     // kernel's first launch, not inside the first timed frame. PoCL compiles a work-group
@@ -49,12 +52,9 @@ public:
     // uses are compiled (about 40% of a cold build at test sizes, docs/benchmarks.md). The default
     // covers any size.
     void warm_up(size_t fewest = 1, size_t most = kWarmUpLargeGrid);
-    // The warm-up of a stage that runs `total` items in launches of `per_launch`, the last one
-    // the rest (photon and light tracing on a CPU).
-    void warm_up_chunks(uint32_t total, uint32_t per_launch);
 
 private:
-    const void* program_ = nullptr;
+    Program* program_ = nullptr;
     std::unique_ptr<Kernel> kernel_;
     std::string name_;
     int next_ = 0;

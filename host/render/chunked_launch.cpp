@@ -1,0 +1,60 @@
+#include "chunked_launch.h"
+
+#include <algorithm>
+
+namespace caustic {
+
+size_t ChunkedLaunch::most_items(size_t total) const {
+    if (policy_.fixed_items) return std::min(total, policy_.fixed_items);
+    return std::min(total, policy_.max_items);
+}
+
+void ChunkedLaunch::warm_up(size_t total) {
+    size_t most = std::max<size_t>(1, most_items(total));
+    stage_->warm_up(1, most);
+}
+
+size_t ChunkedLaunch::chunk_items(size_t remaining) {
+    if (policy_.fixed_items) return std::min(remaining, policy_.fixed_items);
+    // the newest of the recent launches whose device time is known gives the time per item
+    LaunchWindow& window = stage_->device().launches();
+    for (size_t k = 0; k < recent_.size(); ++k) {
+        size_t i = (launches_ + recent_.size() - 1 - k) % recent_.size();
+        Timed& t = recent_[i];
+        if (!t.id) continue;
+        double s = window.seconds(t.id);
+        if (s < 0) continue;
+        if (s > 0 && t.items > 0) seconds_per_item_ = s / (double)t.items;
+        for (Timed& older : recent_) if (older.id && older.id <= t.id) older = Timed{};  // read
+        break;
+    }
+    size_t want = chunk_ ? chunk_ : policy_.first_items;
+    if (seconds_per_item_ > 0) {
+        double fit = policy_.target_seconds / seconds_per_item_;
+        // grow by at most 8 times a launch: a short launch's time is mostly overhead
+        double most = chunk_ ? 8.0 * (double)chunk_ : fit;
+        want = (size_t)std::max(1.0, std::min({fit, most, 1e15}));
+    }
+    const size_t group = 64;  // whole work-groups
+    if (want > group) want -= want % group;
+    want = std::clamp<size_t>(want, 1, policy_.max_items);
+    chunk_ = want;
+    return std::min(remaining, want);
+}
+
+bool ChunkedLaunch::step(size_t total, size_t base) {
+    if (next_ >= total) {  // nothing (left) to launch
+        next_ = 0;
+        return true;
+    }
+    size_t n = chunk_items(total - next_);
+    uint64_t id = stage_->launch(n, base + next_);
+    recent_[launches_ % recent_.size()] = Timed{id, n};
+    ++launches_;
+    next_ += n;
+    if (next_ < total) return false;
+    next_ = 0;
+    return true;
+}
+
+}  // namespace caustic
