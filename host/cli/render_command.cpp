@@ -44,6 +44,10 @@ public:
         if (quiet_) return;
         std::cerr << (tty_ ? "\r\033[K" : "") << m << (tty_ ? "" : "\n") << std::flush;
     }
+    // Whether a line is due: the progress is read only then (reading it waits for the device).
+    bool due() const {
+        return !quiet_ && std::chrono::duration<double>(std::chrono::steady_clock::now() - last_).count() >= (tty_ ? 0.2 : 5.0);
+    }
     void update(const Progress& p, double elapsed, double time_limit, bool force = false) {
         if (quiet_) return;
         auto now = std::chrono::steady_clock::now();
@@ -188,8 +192,9 @@ int run_render(const RenderCommand& cmd) {
                 elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             }
             elapsed -= error_log ? error_log->excluded_seconds() : 0.0;
-            progress.update(integ.progress(), elapsed, cmd.time_limit);
-            if (more && integ.progress().passes >= next_write) {
+            // the progress is read back from the device: only when a line is due or passes are counted
+            if (progress.due()) progress.update(integ.progress(), elapsed, cmd.time_limit);
+            if (more && cmd.write_every > 0 && integ.progress().passes >= next_write) {
                 std::vector<std::string> failed;
                 write_outputs(elapsed, true, failed);
                 written_at.push_back(integ.progress().passes);

@@ -39,7 +39,13 @@ size_t ChunkedLaunch::chunk_items(size_t remaining) {
     if (want > group) want -= want % group;
     want = std::clamp<size_t>(want, 1, policy_.max_items);
     chunk_ = want;
-    return std::min(remaining, want);
+    if (remaining <= want) return remaining;
+    // the rest in launches of equal size, not full ones and a sliver: each launch ends with some
+    // of the device idle (its last work-groups), so fewer and even launches waste least
+    size_t launches = (remaining + want - 1) / want;
+    size_t even = (remaining + launches - 1) / launches;
+    even = (even + group - 1) / group * group;
+    return std::min({even, want, remaining});
 }
 
 bool ChunkedLaunch::step(size_t total, size_t base) {

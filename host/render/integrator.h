@@ -31,13 +31,15 @@ struct RenderSettings {
     int max_depth = 8;
     bool specialise = true;   // compile only the features the scene needs
     // Work per launch. A stage over many pixels or photon paths runs in chunks of about
-    // launch_target_ms each (chunked_launch.h), which leaves the image as it is. The samples a
+    // launch_target_ms each (chunked_launch.h), which leaves the image as it is: 100 ms, so that
+    // a deadline or Ctrl-C waits for little, and launches are few (each ends with part of a CPU
+    // idle). The samples a
     // pass over the film takes are deterministic by default: they double from 1 up to a cap set
     // by the device type and film size, so the same seed gives the same image bit for bit
     // (per-pass float sums are folded into double, so that split must not depend on timing).
     // The preview sets adaptive_launches (the samples follow the time too) and 30 ms.
     bool adaptive_launches = false;
-    double launch_target_ms = 50.0;
+    double launch_target_ms = 100.0;
     uint32_t max_samples_per_launch = 0;  // 0: 2^24 samples (GPU) or 2^20 (CPU) over the film
     size_t launch_items = 0;              // nonzero: every chunked launch this many items (tests)
     // --time: launches adapt to launch_target_ms, and none is planned past the deadline (set by
