@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# A fresh Debian 12 machine to a rendered image: installs the packages, builds, and renders the
-# default scene (scenes/cornell-spheres.xml) to cornell-spheres.png and .exr, on the GPU if one is
-# usable, else on the CPU through PoCL.
+# A fresh Debian 12 machine to a rendered image: installs the packages, builds the two programs
+# (caustic and caustic-view; not the tests), and renders the default scene
+# (scenes/cornell-spheres.xml) with probabilistic progressive photon mapping for 20 seconds, on
+# the GPU if one is usable, else on the CPU through PoCL: cornell-spheres.png and .exr, the
+# caustic under the glass sphere plain to see.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh
-./build/caustic render scenes/cornell-spheres.xml -o cornell-spheres.png -o cornell-spheres.exr
+BUILD_TARGETS="caustic caustic-view" bash scripts/build.sh
+./build/caustic render scenes/cornell-spheres.xml --algo pppm --time 20 -o cornell-spheres.png -o cornell-spheres.exr
