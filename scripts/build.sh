@@ -6,8 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
 targets=()
+known=$(cmake --build build --target help)
 for t in ${BUILD_TARGETS:-}; do
-  if [ "$t" = caustic-view ] && ! cmake --build build --target help | grep -q "caustic-view"; then continue; fi
-  targets+=(--target "$t")
+  case "$known" in *" $t"*) targets+=(--target "$t") ;; esac  # caustic-view only where it is configured
 done
 cmake --build build -j "$(nproc)" "${targets[@]}"
