@@ -1,11 +1,19 @@
 #include "integrator.h"
 
+#include <cstdlib>
+
 namespace caustic {
 
 LaunchPolicy RenderContext::launch_policy() const {
     LaunchPolicy p;
     p.target_seconds = settings.launch_target_ms * 1e-3;
     p.fixed_items = settings.launch_items;
+    // tuning runs: CAUSTIC_LAUNCH_ITEMS=N, every chunked launch N items (the image does not change)
+    static const size_t env_items = [] {
+        const char* e = std::getenv("CAUSTIC_LAUNCH_ITEMS");
+        return e ? (size_t)std::strtoull(e, nullptr, 10) : size_t(0);
+    }();
+    if (env_items) p.fixed_items = env_items;
     if (device.info().is_gpu) {
         p.first_items = size_t(1) << 22;  // a frame's stages at 1024^2 or a pass of 4 M photons in one launch
     } else {
