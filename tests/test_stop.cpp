@@ -122,6 +122,41 @@ TEST_CASE("a stage split into chunks gives the image of one launch, bit for bit"
     }
 }
 
+TEST_CASE("a reset in the middle of a chunked stage starts the sample over (the preview's camera moved)", "[stop]") {
+    // stop in the middle of the stage named, reset the camera, render to the end: the image of a
+    // render that was never reset
+    Scene scene = load_scene(scene_path("cornell-spheres.xml"), {});
+    struct Case { const char* algo; const char* stage; };
+    for (const Case& c : {Case{"path", "render_camera"}, Case{"pm", "hit_point_estimate"}, Case{"pm_accurate", "final_gather"},
+                          Case{"pm_accurate", "caustic_estimate"}, Case{"sppm", "ppm_photons"}, Case{"ptracer", "light_trace"}}) {
+        RenderSettings s;
+        s.algo = c.algo;
+        s.width = s.height = 24;
+        s.spp = 2;
+        s.passes = 2;
+        s.photons = 3000;
+        if (std::string(c.algo) == "pm_accurate") s.params["final_gather_rays"] = "4";
+        s.max_depth = resolve_max_depth(require_algorithm(c.algo), s.params);
+        s.launch_items = 64;
+        std::string cache = test_temp_dir() + "/stop-chunk-cache";
+        Image straight = render_image(test_device(), scene, s, nullptr, cache);
+        RenderSession session(test_device(), scene, s, cache);
+        session.prepare();
+        Integrator& integ = session.integrator();
+        bool reached = false;
+        for (int i = 0; i < 10000 && !reached; ++i) {
+            reached = integ.progress().stage == c.stage;
+            integ.iterate();  // the stage's first chunk, when reached
+        }
+        INFO(c.algo << " at " << c.stage);
+        REQUIRE(reached);
+        integ.iterate();  // a second chunk: the stage is under way
+        integ.reset(ResetScope::Camera);
+        while (integ.iterate()) {}
+        CHECK(integ.image().rgb == straight.rgb);
+    }
+}
+
 TEST_CASE("a place that cannot be written is refused before any kernel is built or launched", "[stop]") {
     std::string dir = test_temp_dir() + "/stop-unwritable";
     fs::create_directories(dir);

@@ -291,7 +291,10 @@ bool PhotonMapIntegrator::iterate() {
 void PhotonMapIntegrator::reset(ResetScope scope) {
     sampler_->reset();
     gather_pass_.rewind();
+    // a sample cut short (the preview's camera moved) starts again at its first pixel
+    for (ChunkedLaunch* c : {&estimate_chunks_, &caustic_chunks_}) c->rewind();
     if (scope == ResetScope::Scene || mode_ == PhotonMapMode::Probabilistic) {
+        irradiance_chunks_.rewind();
         if (mode_ == PhotonMapMode::Probabilistic) {  // from pass 0 again
             map_->set_pass(0);
             map_->set_max_radius((float)pppm_radius(0));
