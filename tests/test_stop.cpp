@@ -157,6 +157,71 @@ TEST_CASE("a reset in the middle of a chunked stage starts the sample over (the 
     }
 }
 
+TEST_CASE("a render cut short by a stop is the render of the samples and passes it completed, bit for bit", "[stop]") {
+    // what is written after a stop must be what a render of the completed samples or passes writes:
+    // no part of a pass cut short counts
+    Scene scene = load_scene(scene_path("cornell-spheres.xml"), {});
+    std::string cache = test_temp_dir() + "/stop-chunk-cache";
+    for (const char* algo : kAlgorithms) {
+        RenderSettings s;
+        s.algo = algo;
+        s.width = s.height = 24;
+        s.spp = 4;
+        s.passes = 4;
+        s.photons = 3000;
+        if (std::string(algo) == "pm_accurate" || std::string(algo) == "fg1") s.params["final_gather_rays"] = "4";
+        if (std::string(algo) == "ptracer") s.photons = 0;  // --spp passes of the film
+        s.max_depth = resolve_max_depth(require_algorithm(algo), s.params);
+        s.launch_items = 64;
+        // once the first sample or pass is in, a stop some launches later: inside the next one,
+        // early (its first stage) or later (photons traced, an estimate under way)
+        for (uint64_t later : {3u, 15u, 30u}) {
+            RenderSession cut(test_device(), scene, s, cache);
+            cut.prepare();
+            LaunchWindow& window = cut.device().launches();
+            window.reset_stats();
+            uint64_t stop_at = ~0ull;
+            window.set_stop([&] { return window.stats().launches >= stop_at; });
+            bool cancelled = false;
+            try {
+                while (cut.integrator().iterate())
+                    if (stop_at == ~0ull && cut.integrator().progress().spp >= 1) stop_at = window.stats().launches + later;
+            } catch (const LaunchCancelled&) {
+                cancelled = true;
+            }
+            window.set_stop(nullptr);
+            Progress p = cut.integrator().progress();
+            Image image = cut.integrator().image();
+            INFO(algo << ": stopped after " << window.stats().launches << " launches, " << p.spp << " spp, " << p.passes << " passes");
+            if (!cancelled) continue;  // the render ended first: nothing cut
+            CHECK(window.stats().after_stop <= 1);  // the launch that made the count stops the next
+            REQUIRE(p.spp > 0);
+            REQUIRE(p.spp < 4);
+            RenderSettings done = s;
+            done.spp = (uint32_t)p.spp;
+            done.passes = p.passes ? (uint32_t)p.passes : 0u;
+            Image same = render_image(test_device(), scene, done, nullptr, cache);
+            CHECK(image.rgb == same.rgb);
+        }
+    }
+}
+
+TEST_CASE("a debug view between two chunks leaves the image as it is", "[stop]") {
+    Scene scene = load_scene(scene_path("cornell-spheres.xml"), {});
+    RenderSettings s;
+    s.algo = "path";
+    s.width = s.height = 24;
+    s.spp = 2;
+    s.max_depth = resolve_max_depth(require_algorithm("path"), s.params);
+    s.launch_items = 64;
+    std::string cache = test_temp_dir() + "/stop-chunk-cache";
+    Image straight = render_image(test_device(), scene, s, nullptr, cache);
+    RenderSession session(test_device(), scene, s, cache);
+    session.prepare();
+    while (session.integrator().iterate()) session.integrator().debug_view(1);  // the BVH heat map
+    CHECK(session.integrator().image().rgb == straight.rgb);
+}
+
 TEST_CASE("a place that cannot be written is refused before any kernel is built or launched", "[stop]") {
     std::string dir = test_temp_dir() + "/stop-unwritable";
     fs::create_directories(dir);
@@ -204,11 +269,12 @@ TEST_CASE("a place that cannot be written is refused before any kernel is built 
 
 namespace {
 
-// Runs `args` in the background, sends SIGINT after `after` seconds and waits: the exit code and
-// the seconds from the signal to the exit.
-std::pair<int, double> interrupt_after(const std::string& args, double after, std::string* out) {
-    std::string script = caustic_binary() + " " + args + " & pid=$!; sleep " + std::to_string(after) +
-                         "; s=$(date +%s%N); kill -INT $pid; wait $pid; rc=$?; e=$(date +%s%N); echo \"rc=$rc ns=$((e - s))\"";
+// Runs `args` in the background (with `env` in front), sends the signal after `after` seconds and
+// waits: the exit code and the seconds from the signal to the exit.
+std::pair<int, double> interrupt_after(const std::string& args, double after, std::string* out, const std::string& signal = "INT",
+                                       const std::string& env = "") {
+    std::string script = "exec 2>&1; " + env + caustic_binary() + " " + args + " & pid=$!; sleep " + std::to_string(after) +
+                         "; s=$(date +%s%N); kill -" + signal + " $pid; wait $pid; rc=$?; e=$(date +%s%N); echo \"rc=$rc ns=$((e - s))\"";
     run_shell(script, out);
     auto at = out->rfind("rc=");
     if (at == std::string::npos) return {-1, 1e9};
@@ -245,4 +311,43 @@ TEST_CASE("--time and Ctrl-C end a render promptly, one algorithm of each family
         CHECK(json_number(stats, "max_in_flight") <= 2);
         CHECK(finite_image(read_image(exr)));
     }
+    // SIGTERM: the process ends at once, and the files it had claimed leave no temporary behind
+    std::string out, term = dir + "/term";
+    fs::create_directories(term);
+    auto [code, seconds] = interrupt_after("render " + scene_path("cornell-spheres.xml") + " --width 64 --height 64 --quiet --time 600" +
+                                               cache_flag() + " -o " + term + "/x.png --stats-json " + term + "/x.json",
+                                           2.0, &out, "TERM");
+    CHECK(code == 143);
+    CHECK(seconds < 5.0);
+    CHECK(fs::is_empty(term));
+    // Ctrl-C while the kernels compile: nothing has accumulated, so nothing is written, and an
+    // earlier image of that name stays as it was
+    std::string keep = dir + "/keep.png";
+    {
+        std::ofstream f(keep);
+        f << "an earlier image";
+    }
+    std::tie(code, seconds) = interrupt_after("render " + scene_path("cornell-box.xml") + " --width 16 --height 16 --kernel-cache off -o " +
+                                                  keep,
+                                              0.3, &out, "INT", "POCL_CACHE_DIR=$(mktemp -d) ");
+    INFO(out);
+    CHECK(code == 130);
+    CHECK(out.find("no output written") != std::string::npos);
+    CHECK(read_file(keep) == "an earlier image");
+}
+
+TEST_CASE("--time with an error log renders for the time given, the errors' time left out", "[stop]") {
+    std::string dir = test_temp_dir() + "/stop-errorlog";
+    fs::create_directories(dir);
+    std::string ref = dir + "/ref.exr", json = dir + "/s.json", out;
+    write_image(ref, Image{128, 128, std::vector<float>(128 * 128 * 3, 0.5f)}, {}, 0.0);
+    int rc = run_caustic("render " + scene_path("cornell-box.xml") + " --width 128 --height 128 --algo path --time 1 --quiet --reference " +
+                             ref + " --error-log " + dir + "/e.csv --stats-json " + json + " -o " + dir + "/x.png" + cache_flag(),
+                         &out);
+    INFO(out);
+    REQUIRE(rc == 0);
+    std::string stats = read_file(json);
+    CHECK(json_number(stats, "seconds") >= 1.0);
+    CHECK(json_number(stats, "launches_after_deadline") <= 1);
+    CHECK(read_file(dir + "/e.csv").rfind("seconds,passes", 0) == 0);
 }

@@ -156,12 +156,15 @@ CS_INLINE float ppm_update_one(CS_GLOBAL PpmStat *stats, CS_GLOBAL uint64_t *acc
 
 /* sppm: items are the statistics (pixels); their hit points' records are new every pass. bound
    (cleared before) gets the largest squared radius after the update, for the next pass's
-   lookups. */
+   lookups. The emission the pass's eye pass saw joins the pixel's sum here, at the pass's end,
+   so that a pass cut short by a stop leaves the image as the whole passes made it. */
 CS_KERNEL ppm_update(CS_GLOBAL PpmStat *stats, CS_GLOBAL uint64_t *acc, CS_GLOBAL float *radius2, CS_GLOBAL uint32_t *bound,
-                     float alpha, float min_r2, STAGE_RANGE) {
+                     CS_GLOBAL const float4 *eye, CS_GLOBAL float4 *eye_sum, float alpha, float min_r2, STAGE_RANGE) {
     STAGE_ITEM(idx);
     ppm_update_one(stats, acc, radius2, idx, alpha, min_r2);
     atomic_max_positive_f32(bound, radius2[idx]);
+    float4 e = eye[idx], es = eye_sum[idx];
+    eye_sum[idx] = MAKE_FLOAT4(es.x + e.x, es.y + e.y, es.z + e.z, es.w + e.w);
 }
 
 /* ppm: items are the hit points' records (built once), each its own statistic; the record's
@@ -248,14 +251,14 @@ CS_KERNEL ppm_gather_photons(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const fl
     }
 }
 
-/* sppm, every pass after its eye pass (Hachisuka and Jensen 2009): a statistic per pixel. The
-   pixel's emission is summed over passes; a pixel seen for the first time gets its radius from its
-   first hit point (at most max_r: the grid's cells); the pass's hit points go to the grid's
-   unsorted arrays. Items: pixels. */
+/* sppm, every pass after its eye pass (Hachisuka and Jensen 2009): a statistic per pixel. A
+   pixel seen for the first time gets its radius from its first hit point (at most max_r: the
+   grid's cells); the pass's hit points go to the grid's unsorted arrays. (The pixel's emission is
+   summed over the passes by ppm_update.) Items: pixels. */
 CS_KERNEL sppm_pass_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count,
-                         CS_GLOBAL const float4 *eye, CS_GLOBAL float4 *eye_sum, float initial_radius, float footprint, float max_r,
-                         CS_GLOBAL PpmStat *stats, CS_GLOBAL float *radius2, CS_GLOBAL uint32_t *bound, CS_GLOBAL float4 *grid_points,
-                         CS_GLOBAL uint2 *grid_payload, CS_GLOBAL uint32_t *grid_counters, STAGE_RANGE) {
+                         float initial_radius, float footprint, float max_r, CS_GLOBAL PpmStat *stats, CS_GLOBAL float *radius2,
+                         CS_GLOBAL uint32_t *bound, CS_GLOBAL float4 *grid_points, CS_GLOBAL uint2 *grid_payload,
+                         CS_GLOBAL uint32_t *grid_counters, STAGE_RANGE) {
     CS_SHARED uint32_t reserve[2];
     STAGE_ITEM_ALL(id, active);
     uint32_t n = active ? point_count[id] : 0u;
@@ -263,8 +266,6 @@ CS_KERNEL sppm_pass_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoi
     if (!active) return;
     SceneInfo sc = *info;
     uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
-    float4 e = eye[id], es = eye_sum[id];
-    eye_sum[id] = MAKE_FLOAT4(es.x + e.x, es.y + e.y, es.z + e.z, es.w + e.w);
     for (uint32_t s = 0; s < n; ++s) {
         uint32_t idx = s * stride + id;
         HitPoint h = points[idx];

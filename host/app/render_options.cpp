@@ -2,10 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
-#include <unistd.h>
 
 #include "device/kernel_cache.h"
 #include "render/image_io.h"
@@ -28,8 +25,6 @@ std::string resolve_cache_dir(const std::string& flag) {
     if (!flag.empty()) return flag;
     return default_kernel_cache_dir();
 }
-
-void check_output_path(const std::string& o) { OutputFile probe(o); }
 
 Scene load_scene_with_defines(const std::string& path, const std::vector<std::string>& define_args) {
     auto defines = parse_defines(define_args);
@@ -98,7 +93,6 @@ PreparedRender prepare_render(const RenderCommand& cmd) {
     if (outputs.empty()) outputs = {scene.name + ".png", scene.name + ".exr"};
     for (const auto& o : outputs)
         if (!is_supported_output(o)) throw InputError(o, 0, "unknown output format (use .exr, .pfm or .png)");
-    for (const auto& o : outputs) pr.claimed.emplace_back(o);  // before any work: a place that cannot be written is bad input
 
     return pr;
 }

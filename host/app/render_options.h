@@ -6,7 +6,6 @@
 #include <string>
 #include <vector>
 
-#include "common/output_file.h"
 #include "render/integrator.h"
 #include "scene/scene.h"
 
@@ -40,16 +39,10 @@ struct RenderCommand {
 struct PreparedRender {
     Scene scene;
     RenderSettings settings;
-    std::vector<std::string> outputs;  // validated (extension)
-    std::vector<OutputFile> claimed;   // the outputs, claimed in that order (their temporary files made)
+    std::vector<std::string> outputs;  // validated (extension); the CLI claims them (common/output_file.h)
 };
 // Loads the scene and applies -D, --camera, --algo, --spp, ... Throws InputError.
 PreparedRender prepare_render(const RenderCommand& cmd);
-
-// An output path that can be written, found by making its temporary file (and removing it): else
-// an InputError naming the path and the reason. A command that writes later claims its outputs
-// instead (OutputFile), before doing the work.
-void check_output_path(const std::string& path);
 
 // -D key=value list -> map; throws InputError on a malformed entry.
 std::map<std::string, std::string> parse_defines(const std::vector<std::string>& defines);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "app/render_options.h"
+#include "common/output_file.h"
 
 namespace caustic {
 

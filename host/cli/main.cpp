@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "app/render_flags.h"
 #include "common/input_error.h"
+#include "common/output_file.h"
 
 using namespace caustic;
 
@@ -23,6 +24,7 @@ void copy_shared_bench_options(const BenchCommand& bc, Command& c) {
 }
 
 int main(int argc, char** argv) {
+    remove_claimed_files_on_signals();  // a signal leaves no temporary output file behind
     CLI::App app{"caustic - a photon-mapping renderer for CUDA and OpenCL devices"};
     app.require_subcommand(0, 1);
     app.set_version_flag("--version", std::string("caustic ") + CAUSTIC_VERSION + " (commit " + CAUSTIC_COMMIT + ")");

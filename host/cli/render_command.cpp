@@ -88,7 +88,7 @@ std::string json_escape(const std::string& s) {
 }  // namespace
 
 int run_render(const RenderCommand& cmd) {
-    PreparedRender pr = prepare_render(cmd);  // claims the -o outputs
+    PreparedRender pr = prepare_render(cmd);
     // voronoi: every photon's cell, by a two-photon estimate with the cone filter (the source's
     // picture of a map); the other views come from the integrator after the render
     const bool voronoi = cmd.debug_view == "voronoi";
@@ -104,6 +104,13 @@ int run_render(const RenderCommand& cmd) {
     std::vector<std::string>& outputs = pr.outputs;
     if (cmd.write_every < 0) throw InputError("--write-every", 0, "the pass interval must not be negative");
     // every file written, claimed before any device work: a place that cannot be written is bad input
+    std::vector<OutputFile> claimed;
+    for (size_t i = 0; i < outputs.size(); ++i) {
+        for (size_t j = 0; j < i; ++j)
+            if (std::filesystem::absolute(outputs[i]).lexically_normal() == std::filesystem::absolute(outputs[j]).lexically_normal())
+                throw InputError(outputs[i], 0, "given twice as an output");
+        claimed.emplace_back(outputs[i]);
+    }
     OutputFile stats_file;
     if (!cmd.stats_json.empty()) stats_file = OutputFile(cmd.stats_json);
     std::unique_ptr<ErrorLog> error_log;
@@ -156,7 +163,7 @@ int run_render(const RenderCommand& cmd) {
             {"caustic.version", std::string(CAUSTIC_VERSION) + " (" + CAUSTIC_COMMIT + ")"},
             {"caustic.device", std::string(backend_name(dev.backend)) + ": " + dev.name}};
         // every output is tried: one that cannot be written does not cost the others
-        for (OutputFile& o : pr.claimed) {
+        for (OutputFile& o : claimed) {
             if (!o.claimed()) {  // --write-every could not claim it again
                 failed.push_back("cannot write " + o.path() + ": its temporary file could not be made again");
                 continue;
@@ -179,17 +186,21 @@ int run_render(const RenderCommand& cmd) {
     LaunchWindow& window = session.device().launches();
     window.reset_stats();
     const bool timed = cmd.time_limit > 0;
-    window.set_stop([&] { return g_interrupted.load() || (timed && std::chrono::steady_clock::now() >= deadline); });
+    // the render's clock leaves out the time the error log spends on its errors, and so does the stop
+    auto excluded = [&] { return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(error_log ? error_log->excluded_seconds() : 0.0)); };
+    window.set_stop([&] { return g_interrupted.load() || (timed && std::chrono::steady_clock::now() >= deadline + excluded()); });
     double elapsed = 0;
     try {
         for (;;) {
             if (g_interrupted) break;
             bool more = integ.iterate();
             elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            if (error_log) {
+            if (error_log && error_log->due(elapsed - error_log->excluded_seconds())) {
                 session.device().finish();
                 error_log->maybe_log(elapsed - error_log->excluded_seconds(), integ);
                 elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                if (timed) session.set_deadline(deadline + excluded());  // the passes' planning too
             }
             elapsed -= error_log ? error_log->excluded_seconds() : 0.0;
             // the progress is read back from the device: only when a line is due or passes are counted
@@ -217,10 +228,19 @@ int run_render(const RenderCommand& cmd) {
     progress.update(integ.progress(), elapsed, cmd.time_limit, true);
     progress.done();
     std::signal(SIGINT, old_handler);
-    if (g_interrupted && !cmd.quiet) std::cerr << "interrupted: writing what has accumulated\n";
 
     Progress p = integ.progress();
     std::vector<std::string> failed;
+    // Ctrl-C before the first sample or pass (while the kernels compiled, say): nothing to write,
+    // and a user's earlier image is not replaced by an empty one
+    const bool nothing = p.spp == 0 && p.passes == 0;
+    if (nothing && g_interrupted) {
+        if (!cmd.quiet) std::cerr << "interrupted before the first sample: no output written\n";
+        return 130;
+    }
+    if (g_interrupted && !cmd.quiet) std::cerr << "interrupted: writing what has accumulated\n";
+    if (nothing && !cmd.no_warnings)
+        std::cerr << "warning: no sample or pass was complete within --time " << cmd.time_limit << " s: the image is empty\n";
     write_outputs(elapsed, false, failed);
     if (error_log) {
         try {

@@ -2,17 +2,58 @@
 
 #include <unistd.h>
 
+#include <csignal>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <stdexcept>
 
 #include "common/input_error.h"
 
 namespace caustic {
 namespace fs = std::filesystem;
+
+namespace {
+// The temporary files claimed now, for a signal handler to remove: fixed slots and unlink(), which
+// a handler may call (a file past the slots or the length is left to the destructors).
+constexpr int kTempSlots = 64;
+constexpr size_t kTempPathMax = 4096;
+char g_temp_paths[kTempSlots][kTempPathMax];
+volatile std::sig_atomic_t g_temp_used[kTempSlots];
+std::mutex g_temp_mutex;  // claims from two threads (the preview's saves)
+
+int register_temp(const std::string& path) {
+    if (path.size() >= kTempPathMax) return -1;
+    std::lock_guard<std::mutex> lock(g_temp_mutex);
+    for (int i = 0; i < kTempSlots; ++i)
+        if (!g_temp_used[i]) {
+            std::memcpy(g_temp_paths[i], path.c_str(), path.size() + 1);
+            g_temp_used[i] = 1;
+            return i;
+        }
+    return -1;
+}
+
+void unregister_temp(int slot) {
+    if (slot < 0) return;
+    std::lock_guard<std::mutex> lock(g_temp_mutex);
+    g_temp_used[slot] = 0;
+}
+
+extern "C" void remove_claimed_and_die(int sig) {
+    for (int i = 0; i < kTempSlots; ++i)
+        if (g_temp_used[i]) unlink(g_temp_paths[i]);
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+}
+}  // namespace
+
+void remove_claimed_files_on_signals() {
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, remove_claimed_and_die);
+}
 
 OutputFile::OutputFile(const std::string& path) : path_(path) {
     fs::path p(path);
@@ -38,8 +79,10 @@ OutputFile& OutputFile::operator=(OutputFile&& o) noexcept {
         remove_temp();
         path_ = std::move(o.path_);
         temp_ = std::move(o.temp_);
+        slot_ = o.slot_;
         o.path_.clear();
         o.temp_.clear();
+        o.slot_ = -1;
     }
     return *this;
 }
@@ -50,6 +93,8 @@ void OutputFile::remove_temp() {
     if (temp_.empty()) return;
     std::error_code ec;
     fs::remove(temp_, ec);
+    unregister_temp(slot_);
+    slot_ = -1;
     temp_.clear();
 }
 
@@ -57,12 +102,15 @@ void OutputFile::create_temp() {
     FILE* f = std::fopen(temp_.c_str(), "wb");
     if (!f) throw std::runtime_error(std::string("cannot be written: ") + std::strerror(errno));
     std::fclose(f);
+    slot_ = register_temp(temp_);
 }
 
 void OutputFile::commit(bool again) {
     std::error_code ec;
     fs::rename(temp_, path_, ec);
     if (ec) throw std::runtime_error("cannot write " + path_ + ": " + ec.message());
+    unregister_temp(slot_);
+    slot_ = -1;
     if (!again) {
         temp_.clear();
         return;

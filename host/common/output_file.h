@@ -4,7 +4,7 @@
 // passes every permission check of a folder, but not the file's creation in /proc). The content
 // is written to the temporary file and renamed over the final name when complete: a reader never
 // sees half a file, and a command that fails leaves nothing (the destructor removes the
-// temporary file).
+// temporary file; a signal, remove_claimed_files_on_signals()).
 #pragma once
 #include <fstream>
 #include <string>
@@ -35,7 +35,13 @@ private:
     void create_temp();
     void remove_temp();
     std::string path_, temp_;
+    int slot_ = -1;  // in the list a signal handler removes
 };
+
+// SIGINT, SIGTERM and SIGHUP remove every claimed temporary file and end the process as the
+// signal would (the render puts its own SIGINT handler in place while it renders: Ctrl-C there
+// writes what has accumulated). Called first thing by the programs.
+void remove_claimed_files_on_signals();
 
 // A text file written line by line (a CSV) into a claimed output, renamed into place by close():
 // false (writes nothing) when no path was given.

@@ -115,7 +115,13 @@ public:
         }();
         unsigned grid = (unsigned)((items + block - 1) / block);
         const CudaDriver& cu = cuda_driver();
-        CUevent start = events_.take(), end = events_.take();
+        CUevent start = events_.take(), end = nullptr;
+        try {
+            end = events_.take();
+        } catch (...) {
+            events_.give(start);
+            throw;
+        }
         auto event = std::make_unique<CuLaunchEvent>(events_, start, end);  // gives both back, whatever happens
         check(cu.cuEventRecord(start, nullptr), "cuEventRecord");
         check(cu.cuLaunchKernel(fn_, grid, 1, 1, block, 1, 1, 0, nullptr, ptrs.data(), nullptr), "cuLaunchKernel");

@@ -52,7 +52,6 @@ public:
     void set_stop(std::function<bool()> stop) { stop_ = std::move(stop); }
     const LaunchStats& stats() const { return stats_; }
     void reset_stats() { stats_ = LaunchStats{}; }
-    size_t in_flight() const { return in_flight_.size(); }
 private:
     void retire_front();
     static constexpr size_t kRemembered = 64;

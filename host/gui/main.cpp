@@ -133,6 +133,7 @@ int write_frame_log(OutputFile& file, const std::vector<RenderWorker::FrameTime>
 }  // namespace
 
 int main(int argc, char** argv) {
+    remove_claimed_files_on_signals();  // a signal leaves no temporary output file behind
     CLI::App app{"caustic-view - the interactive preview of caustic"};
     RenderCommand rc;
     add_render_options(app, rc);
@@ -207,7 +208,7 @@ int main(int argc, char** argv) {
         so.backend = rc.backend;
         so.device = rc.device;
         so.cache_dir = resolve_cache_dir(rc.kernel_cache);
-        RenderWorker worker(pr.scene, pr.settings, so, reference_path.empty() ? nullptr : &reference);
+        RenderWorker worker(pr.scene, pr.settings, so, reference_path.empty() ? nullptr : &reference, frame_log_file.claimed());
         ViewState vs;
         vs.camera = &camera;
         vs.worker = &worker;

@@ -9,8 +9,8 @@
 namespace caustic {
 
 RenderWorker::RenderWorker(const Scene& scene, const RenderSettings& settings, const SessionOptions& options,
-                           const Image* reference)
-    : scene_(scene), settings_(settings), options_(options) {
+                           const Image* reference, bool record_frames)
+    : scene_(scene), settings_(settings), options_(options), record_frames_(record_frames) {
     if (reference) reference_ = *reference;
     frame_.status = "preparing ...";
     frame_.algo = settings.algo;
@@ -176,7 +176,7 @@ void RenderWorker::run() {
             frame_.done = idle_;
             frame_.status = save ? "saved " + *save + ".exr and .png" : (idle_ ? "done" : "rendering");
             frame_dirty_ = true;
-            if (rendered)
+            if (rendered && record_frames_)
                 frame_times_.push_back({std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(), stage});
         } catch (const std::exception& e) {
             std::lock_guard<std::mutex> l(mutex_);

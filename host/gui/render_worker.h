@@ -30,7 +30,9 @@ struct PublishedFrame {
 
 class RenderWorker {
 public:
-    RenderWorker(const Scene& scene, const RenderSettings& settings, const SessionOptions& options, const Image* reference);
+    // record_frames: keep each rendered frame's time for frame_times() (--frame-log)
+    RenderWorker(const Scene& scene, const RenderSettings& settings, const SessionOptions& options, const Image* reference,
+                 bool record_frames = false);
     ~RenderWorker();
     void set_camera(const SceneCamera& camera);
     void set_algorithm(const std::string& algo);
@@ -59,7 +61,7 @@ private:
     std::thread thread_;
     std::mutex mutex_;
     std::condition_variable wake_;
-    bool quit_ = false, frame_dirty_ = false, held_ = false;
+    bool quit_ = false, frame_dirty_ = false, held_ = false, record_frames_ = false;
     std::optional<SceneCamera> pending_camera_;
     std::optional<std::string> pending_algo_, pending_save_;
     std::optional<std::pair<int, int>> pending_pixel_;

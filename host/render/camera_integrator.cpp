@@ -44,13 +44,15 @@ Image CameraIntegrator::debug_view(int index) {
     const auto& s = ctx_.settings;
     size_t pixels = (size_t)s.width * s.height;
     if (!heatmap_.valid()) {
+        // a buffer of its own: the film's pass sums may hold a pass under way
+        heatmap_out_ = ctx_.device.alloc(pixels * sizeof(float4));
         heatmap_ = Stage(ctx_.program(), "bvh_heatmap");
         heatmap_.scene(ctx_.dscene);
-        heatmap_.buffer(sampler_->film().sums());
+        heatmap_.buffer(*heatmap_out_);
     }
     heatmap_.launch(pixels);
     std::vector<float4> visits(pixels);
-    ctx_.device.download(sampler_->film().sums(), visits.data(), pixels * sizeof(float4));
+    ctx_.device.download(*heatmap_out_, visits.data(), pixels * sizeof(float4));
     float mx = 1.0f;
     for (const auto& v : visits) mx = std::max(mx, v.x);
     Image img{s.width, s.height, std::vector<float>(pixels * 3)};

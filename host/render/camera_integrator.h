@@ -28,6 +28,7 @@ private:
     Kind kind_;
     std::unique_ptr<PixelSampler> sampler_;
     Stage render_, heatmap_;
+    std::unique_ptr<Buffer> heatmap_out_;
     Pass pass_;
 };
 

@@ -21,6 +21,7 @@ public:
              const std::string& row_prefix = "");
     // Call after every iteration with the render clock (errors excluded); logs when due.
     void maybe_log(double seconds, Integrator& integ, bool force = false);
+    bool due(double seconds) const { return seconds >= next_; }  // a row is due at this time
     double excluded_seconds() const { return excluded_; }
     void finish();  // the CSV complete: renamed into place
     struct Row { double seconds; Progress p; ErrorMetrics m; };

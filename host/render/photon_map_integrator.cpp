@@ -317,8 +317,9 @@ Progress PhotonMapIntegrator::progress() const {
     Progress p;
     p.stage = map_built_ ? gather_pass_.current() : build_.current();
     sampler_->fill_progress(p);
-    // the photon paths traced (both maps of pm_accurate); pppm's whole passes' maps
-    p.photons = (map_ ? map_->paths_traced() : 0u) + (caustic_ ? caustic_->paths_traced() : 0u);
+    // the photon paths whose light is in the image: the maps' (both of pm_accurate's) once a sample
+    // has read them; pppm's whole passes' maps
+    if (p.spp > 0) p.photons = (map_ ? map_->paths_traced() : 0u) + (caustic_ ? caustic_->paths_traced() : 0u);
     if (mode_ == PhotonMapMode::Probabilistic) {
         p.passes = sampler_->film().samples_per_pixel();
         p.photons = p.passes * (uint64_t)map_->paths();

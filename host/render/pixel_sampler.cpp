@@ -47,15 +47,11 @@ bool PixelSampler::launch_step() {
         stage_->set_u32(first_slot_, have);
         if (count_slot_ >= 0) stage_->set_u32(count_slot_, n);
         chunks_.rewind();
-        // a cancelled first chunk leaves no pass begun
-        if (chunks_.step((size_t)s.width * s.height)) {
-            pending_ = n;
-            return true;
-        }
-        pending_ = n;
-        return false;
+        bool whole = chunks_.step((size_t)s.width * s.height, 0, n);
+        pending_ = n;  // after the first chunk: a cancelled one (it throws) leaves no pass begun
+        return whole;
     }
-    return chunks_.step((size_t)s.width * s.height);
+    return chunks_.step((size_t)s.width * s.height, 0, pending_);
 }
 
 void PixelSampler::end_chunk() {

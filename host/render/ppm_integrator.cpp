@@ -98,7 +98,7 @@ void PpmIntegrator::prepare() {
         init_.buffers(*stats_, *radius2_, *acc_, *bound_);
     } else {
         init_ = Stage(prog, "sppm_pass_init");
-        init_.buffers(ctx_.dscene.info(), *hit_points_, *point_count_, *eye_, *eye_sum_);
+        init_.buffers(ctx_.dscene.info(), *hit_points_, *point_count_);
         init_.f32(initial_radius);
         init_.f32(footprint);
         init_max_r_slot_ = init_.f32(0.0f);  // set once the grid's cells are
@@ -124,6 +124,7 @@ void PpmIntegrator::prepare() {
     // (ppm); its stage was made above, where a device without doubles is refused
     if (!stochastic_) grid_->bind_records(update_);
     update_.buffers(*stats_, *acc_, *radius2_, *bound_);
+    if (stochastic_) update_.buffers(*eye_, *eye_sum_);  // the pass's emission, summed at its end
     update_.f32(alpha_);
     update_.f32((float)std::pow(1e-6 * diag, 2.0));  // the radius floor: a millionth of the scene
     // sppm: every statistic; ppm: the hit points there are, up to every slot
@@ -230,7 +231,6 @@ void PpmIntegrator::fit_grid() {
 
 void PpmIntegrator::reset(ResetScope) {
     passes_ = 0;
-    eye_passes_ = 0;
     next_path_ = 0;
     set_up_ = false;
     pass_map_started_ = pass_map_ready_ = false;
@@ -282,7 +282,6 @@ bool PpmIntegrator::sppm_eye_chunk() {
     if (!eye_chunks_.step(pixels)) return false;
     grid_->reset();
     init_.launch(pixels);
-    ++eye_passes_;  // eye_sum_ holds this pass's emission now, whether or not its photons follow
     if (passes_ == 0) {
         hit_point_count_ = grid_->stats().stored;
         fit_grid();
@@ -361,7 +360,7 @@ Image PpmIntegrator::image() const {
     if (!set_up_) return img;
     // every path emitted counts, the reshot ones too: in passes' worth of photons
     resolve_.set_f32(resolve_passes_slot_, (float)((double)passes_ + (double)reshot_paths(true) / photons_per_pass_));
-    if (stochastic_) resolve_.set_f32(resolve_eye_slot_, (float)eye_passes_);
+    if (stochastic_) resolve_.set_f32(resolve_eye_slot_, (float)passes_);
     resolve_.launch(pixels);
     std::vector<float4> px(pixels);
     ctx_.device.download(*out_, px.data(), pixels * sizeof(float4));

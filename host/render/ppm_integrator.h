@@ -72,7 +72,6 @@ private:
     bool set_up_ = false;
     uint32_t slots_ = 4, photons_per_pass_ = 0, next_path_ = 0;
     uint64_t passes_ = 0, hit_point_count_ = 0;
-    uint64_t eye_passes_ = 0;  // sppm: the eye passes summed in eye_sum_ (one more than passes_ while a pass is under way)
     float alpha_ = 0.7f;
     mutable double mean_radius_ = 0;
     mutable uint64_t rays_read_ = 0;
