@@ -10,11 +10,19 @@ endif()
 add_dependencies(caustic_tests caustic)
 
 # One ctest entry per Catch2 tag group, so ctest labels select them (-L unit, -L render, ...).
-# A test that cannot run here (no GPU) prints a line starting with SKIP: and counts as skipped.
-function(caustic_test name tags labels)
-  add_test(NAME ${name} COMMAND caustic_tests "${tags}" --durations yes)
-  set_tests_properties(${name} PROPERTIES LABELS "${labels}" SKIP_REGULAR_EXPRESSION "SKIP:"
+# A case that cannot run everywhere (no GPU, no preview window, no /proc) prints a line starting
+# with SKIP: and returns. It is tagged [may-skip] and a tag of its own, and it is a ctest entry of
+# its own whose SKIP: marks it alone as skipped: a label's entry runs its other cases and takes no
+# SKIP: for a skip, so a skip can never hide a failure beside it (the [unit] test "every case that
+# can skip has a ctest entry of its own" checks the tags against this file).
+function(caustic_test name spec labels)
+  add_test(NAME ${name} COMMAND caustic_tests "${spec}" --durations yes)
+  set_tests_properties(${name} PROPERTIES LABELS "${labels}"
     ENVIRONMENT "CAUSTIC_TEST_DATA=${CMAKE_SOURCE_DIR}/tests/data" TIMEOUT 1500)
+endfunction()
+function(caustic_skippable_test name tag labels)
+  caustic_test(${name} "${tag}" "${labels}")
+  set_tests_properties(${name} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP:")
 endfunction()
 caustic_test(unit "[unit]" "unit")
 caustic_test(scene "[scene]" "scene")
@@ -23,10 +31,17 @@ caustic_test(geometry "[geometry]" "geometry")
 caustic_test(kernels "[kernels]" "kernels")
 caustic_test(render "[render]" "render")
 caustic_test(cli "[cli]" "cli")
-caustic_test(gui "[gui]" "gui")
+caustic_test(gui "[gui]~[may-skip]" "gui")
+caustic_skippable_test(gui-window "[gui-window]" "gui")
+caustic_skippable_test(gui-keys "[gui-keys]" "gui")
+caustic_skippable_test(gui-reference "[gui-reference]" "gui")
+caustic_skippable_test(gui-frames "[gui-frames]" "gui")
 caustic_test(stress "[stress]" "stress")
 caustic_test(photon "[photon]" "photon")
-caustic_test(ppm "[ppm]" "ppm")
+caustic_test(ppm "[ppm]~[may-skip]" "ppm")
+caustic_skippable_test(ppm-memory "[ppm-memory]" "ppm")
 caustic_test(stop "[stop]" "stop")
-caustic_test(nvrtc "[nvrtc]" "nvrtc")
-caustic_test(cuda "[cuda]" "cuda;gpu")
+caustic_skippable_test(nvrtc "[nvrtc-build]" "nvrtc")
+caustic_skippable_test(cuda-render "[cuda-render]" "cuda;gpu")
+caustic_skippable_test(cuda-photon "[cuda-photon]" "cuda;gpu")
+caustic_skippable_test(cuda-ppm "[cuda-ppm]" "cuda;gpu")

@@ -60,7 +60,7 @@ bool in_shard(size_t index, size_t count) {
 
 }  // namespace
 
-TEST_CASE("CUDA and OpenCL render the same image from the same seed", "[cuda]") {
+TEST_CASE("CUDA and OpenCL render the same image from the same seed", "[cuda][may-skip][cuda-render]") {
     auto cuda = cuda_devices(nullptr);
     if (cuda.empty()) {
         std::cout << "SKIP: no CUDA device here (runs on the GPU machine)\n";
@@ -93,7 +93,7 @@ TEST_CASE("CUDA and OpenCL render the same image from the same seed", "[cuda]") 
     }
 }
 
-TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[cuda]") {
+TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[cuda][may-skip][cuda-photon]") {
     auto cuda = cuda_devices(nullptr);
     if (cuda.empty()) {
         std::cout << "SKIP: no CUDA device here (runs on the GPU machine)\n";
@@ -146,7 +146,7 @@ TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[
     }
 }
 
-TEST_CASE("ppm on the GPU: 5e9 photons into one hit point keep tau = N f within 1e-6", "[cuda]") {
+TEST_CASE("ppm on the GPU: 5e9 photons into one hit point keep tau = N f within 1e-6", "[cuda][may-skip][cuda-ppm]") {
     auto cuda = cuda_devices(nullptr);
     if (cuda.empty()) {
         std::cout << "SKIP: no CUDA device here (runs on the GPU machine)\n";

@@ -24,7 +24,7 @@ TEST_CASE("the kernel program builds on OpenCL with every feature and with none"
     REQUIRE_NOTHROW(dev.build(none));
 }
 
-TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[nvrtc]") {
+TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[nvrtc][may-skip][nvrtc-build]") {
 #ifdef CAUSTIC_HAVE_CUDA
     const Nvrtc& nv = nvrtc();
     if (!nv.ok) { std::cout << "SKIP: " << nv.error << "\n"; return; }

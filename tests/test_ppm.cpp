@@ -276,7 +276,7 @@ namespace {
 long resident_kib() { return process_memory_kib(); }
 }  // namespace
 
-TEST_CASE("ppm: memory stays bounded from 1e6 to 1e8 photons", "[ppm]") {
+TEST_CASE("ppm: memory stays bounded from 1e6 to 1e8 photons", "[ppm][may-skip][ppm-memory]") {
     // a lit square seen from above: photon paths of one or two rays, so 1e8 of them take seconds
     // on PoCL, whose device memory is this process's memory: what the resident size does not
     // gain, the device did not allocate

@@ -16,7 +16,7 @@
 
 using namespace caustic;
 
-TEST_CASE("the preview window shows what the CLI renders (Xvfb)", "[gui]") {
+TEST_CASE("the preview window shows what the CLI renders (Xvfb)", "[gui][may-skip][gui-window]") {
 #ifndef CAUSTIC_VIEW_BINARY
     std::cout << "SKIP: caustic-view was not built (CAUSTIC_GUI=OFF)\n";
 #else
@@ -96,7 +96,7 @@ TEST_CASE("whitted offers the BVH heat map as a debug view", "[render]") {
     CHECK(lo < 0.5f);           // and cheap ones are not
 }
 
-TEST_CASE("the preview answers its keys and mouse: orbit, V, 2, 3, 0, P saves, Esc quits (Xvfb + xdotool)", "[gui]") {
+TEST_CASE("the preview answers its keys and mouse: orbit, V, 2, 3, 0, P saves, Esc quits (Xvfb + xdotool)", "[gui][may-skip][gui-keys]") {
 #ifndef CAUSTIC_VIEW_BINARY
     std::cout << "SKIP: caustic-view was not built (CAUSTIC_GUI=OFF)\n";
 #else
@@ -116,7 +116,7 @@ TEST_CASE("the preview answers its keys and mouse: orbit, V, 2, 3, 0, P saves, E
 #endif
 }
 
-TEST_CASE("caustic-view refuses a reference of another size", "[gui]") {
+TEST_CASE("caustic-view refuses a reference of another size", "[gui][may-skip][gui-reference]") {
 #ifndef CAUSTIC_VIEW_BINARY
     std::cout << "SKIP: caustic-view was not built (CAUSTIC_GUI=OFF)\n";
 #else
@@ -129,7 +129,7 @@ TEST_CASE("caustic-view refuses a reference of another size", "[gui]") {
 #endif
 }
 
-TEST_CASE("the preview stays responsive with every algorithm: frame intervals at 256^2 on PoCL (Xvfb)", "[gui]") {
+TEST_CASE("the preview stays responsive with every algorithm: frame intervals at 256^2 on PoCL (Xvfb)", "[gui][may-skip][gui-frames]") {
 #ifndef CAUSTIC_VIEW_BINARY
     std::cout << "SKIP: caustic-view was not built (CAUSTIC_GUI=OFF)\n";
 #else
