@@ -46,13 +46,6 @@ CS_INLINE void bvh_test_children(CS_GLOBAL const BvhNode *nodes, int ref, Ray r,
     *right = cs_as_int(rmin.w);
 }
 
-/* CS_BVH_WHILE_WHILE=1 (Aila & Laine 2009): descend through interior nodes until the ray holds a
-   leaf, then test leaves, so a warp tests leaves together instead of whenever one of its rays meets
-   one. Off by default: on an H200 it traced the cave's camera rays 10% slower than this single loop
-   (docs/benchmarks.md); kept as a switch for other GPUs. */
-#ifndef CS_BVH_WHILE_WHILE
-#define CS_BVH_WHILE_WHILE 0
-#endif
 /* One interior step: tests the children of node ref and moves ref to the nearer child entered,
    deferring the other, or pops a deferred child. Returns 0 when nothing is left. */
 CS_INLINE int bvh_step(CS_GLOBAL const BvhNode *nodes, Ray r, RayPre pre, int *ref, int *stack, int *top) {
@@ -85,17 +78,11 @@ CS_INLINE int bvh_closest_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Pr
     int found = 0;
     int visits = 0;
     for (;;) {
-#if CS_BVH_WHILE_WHILE
-        int more = 1;
-        while (ref >= 0 && more) { more = bvh_step(nodes, r, pre, &ref, stack, &top); ++visits; }
-        if (!more) break;
-#else
         if (ref >= 0) {
             ++visits;
             if (!bvh_step(nodes, r, pre, &ref, stack, &top)) break;
             continue;
         }
-#endif
         int first = bvh_leaf_first(ref), count = bvh_leaf_count(ref);
         for (int i = 0; i < count; ++i) found |= intersect_prim(prims, first + i, &r, &pre, hit);
         if (top == 0) break;
@@ -113,16 +100,10 @@ CS_INLINE int bvh_any_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *
     int ref = 0;
     Hit hit;
     for (;;) {
-#if CS_BVH_WHILE_WHILE
-        int more = 1;
-        while (ref >= 0 && more) more = bvh_step(nodes, r, pre, &ref, stack, &top);
-        if (!more) break;
-#else
         if (ref >= 0) {
             if (!bvh_step(nodes, r, pre, &ref, stack, &top)) break;
             continue;
         }
-#endif
         int first = bvh_leaf_first(ref), count = bvh_leaf_count(ref);
         for (int i = 0; i < count; ++i)
             if (intersect_prim(prims, first + i, &r, &pre, &hit)) return 1;

@@ -120,13 +120,8 @@ CS_KERNEL eye_hit_points(SCENE_PARAMS, CS_GLOBAL HitPoint *points, CS_GLOBAL uin
    pixels; a launch takes the hit points slot_begin .. slot_end - 1 of each pixel, so that the
    few pixels behind glass, with several hit points, do not hold the rest of their warps (the
    host launches the first slots one by one). A warp's pixels are a tile of the image
-   (util/pixel_tiles.h). ESTIMATE_MIN_BLOCKS > 0 (CUDA): blocks of 128 threads
-   that must fit that many to an SM, which caps the registers a thread gets (tuning). */
-#if defined(ESTIMATE_MIN_BLOCKS) && ESTIMATE_MIN_BLOCKS > 0
-CS_KERNEL_OCCUPANCY(128, ESTIMATE_MIN_BLOCKS) hit_point_estimate(
-#else
+   (util/pixel_tiles.h). */
 CS_KERNEL hit_point_estimate(
-#endif
                              CS_GLOBAL const SceneInfo *info, CS_GLOBAL const uint4 *photon_pos,
                              CS_GLOBAL const uint32_t *photon_flux, CS_GLOBAL const uint32_t *cell_start, CS_GLOBAL const uint32_t *counters,
                              CS_GLOBAL const KdNode *kd_nodes, CS_GLOBAL const PhotonMapInfo *map_info,

@@ -6,7 +6,6 @@
 
 #define CS_OPENCL 1
 #define CS_KERNEL __kernel void
-#define CS_KERNEL_OCCUPANCY(threads, blocks) __kernel void /* CUDA's register budget only */
 #define CS_GLOBAL __global
 #define CS_CONSTANT __constant
 #define CS_INLINE static inline

@@ -9,7 +9,6 @@
 #define CS_KERNEL extern "C" __global__ void
 /* a kernel whose blocks of at most `threads` must fit `blocks` to an SM (the register budget
    follows: 65536 / (threads * blocks) a thread) */
-#define CS_KERNEL_OCCUPANCY(threads, blocks) extern "C" __global__ void __launch_bounds__(threads, blocks)
 #define CS_GLOBAL
 #define CS_CONSTANT __constant__
 #define CS_INLINE static __forceinline__

@@ -17,7 +17,7 @@
 #   sweep   table 9 (grid resolution x how the estimate sums) at 512^2/k 20 and 1024^2/2 M/k 100
 #   pathrefs the path-traced references conv reads (build-gpu/refs)
 #   defs    table 6 for kernel variants: each NAME=VALUE of $DEFS through CAUSTIC_KERNEL_DEFINES
-#           (default: the estimate kernel's registers capped, ESTIMATE_MIN_BLOCKS=0 10 12 16)
+#           (default: the candidate heap's arity, KNN_HEAP_ARITY=2 and 4)
 #   ncu     Nsight Compute's sections for the pm gather kernel at 512^2/k 20 and 1024^2/2 M/k 100
 # Usage (through the device tool, build-gpu carried): BUDGET=500 bash scripts/gpu-owed.sh
 set -u
@@ -55,7 +55,7 @@ step() {
     # entries passed through CAUSTIC_KERNEL_DEFINES (512^2 only for those of $DEFS_512 if set); an
     # entry NAME=V,NAME2=W sets both
     ( out=$w/defs; . scripts/gpu-env.sh
-      defs=${DEFS:-ESTIMATE_MIN_BLOCKS=0 ESTIMATE_MIN_BLOCKS=10 ESTIMATE_MIN_BLOCKS=12 ESTIMATE_MIN_BLOCKS=16}
+      defs=${DEFS:-KNN_HEAP_ARITY=2 KNN_HEAP_ARITY=4}
       for d in $defs; do
         export CAUSTIC_KERNEL_DEFINES=${d//,/ }
         run timeout 90 "$b/caustic" bench tables scenes/cornell-spheres.xml --backend cuda --tables 6 --width 1024 --height 1024 \

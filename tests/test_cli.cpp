@@ -109,11 +109,11 @@ TEST_CASE("-D overrides defaults; --camera and --algo aliases work", "[cli]") {
 TEST_CASE("CAUSTIC_KERNEL_DEFINES builds kernel variants that render the same image", "[cli]") {
     std::string dir = test_temp_dir() + "/variants";
     fs::create_directories(dir);
-    std::string args = " render " + scene("cornell-spheres.xml") + quick() + "--seed 3 -o ";
+    std::string args = " render " + scene("cornell-spheres.xml") + quick() + "--algo pm --photons 5000 --seed 3 -o ";
     std::string out;
     REQUIRE(run_caustic(args + dir + "/default.exr", &out) == 0);
-    // the while-while traversal loop
-    REQUIRE(run_shell("CAUSTIC_KERNEL_DEFINES='CS_BVH_WHILE_WHILE=1' " + caustic_binary() + args + dir + "/variant.exr", &out) == 0);
+    // the density estimate's pixels in row order instead of 8x4 tiles
+    REQUIRE(run_shell("CAUSTIC_KERNEL_DEFINES='PIXEL_TILE_W=1u PIXEL_TILE_H=1u' " + caustic_binary() + args + dir + "/variant.exr", &out) == 0);
     REQUIRE(run_caustic("compare " + dir + "/default.exr " + dir + "/variant.exr", &out) == 0);
     CHECK(out.find("rmse 0\n") != std::string::npos);
 }

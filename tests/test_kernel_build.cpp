@@ -34,8 +34,8 @@ TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[nvrtc][
     CHECK(ptx.find(".entry render_camera") != std::string::npos);
     CHECK(ptx.find(".entry trace_rays") != std::string::npos);
     std::string cubin;
-    // with the estimate kernel's occupancy bound too (its __launch_bounds__ spelling)
-    REQUIRE_NOTHROW(cubin = nvrtc_compile(src, "sm_90", {"CS_FEATURE_DIELECTRIC=0", "CS_FEATURE_ANALYTIC=0", "ESTIMATE_MIN_BLOCKS=12"}));
+    // a CUBIN for the device's own architecture, as the backend builds it
+    REQUIRE_NOTHROW(cubin = nvrtc_compile(src, "sm_90", {"CS_FEATURE_DIELECTRIC=0", "CS_FEATURE_ANALYTIC=0"}));
     CHECK(cubin.size() > 1000);
 #else
     std::cout << "SKIP: built without the CUDA backend\n";

@@ -8,7 +8,6 @@
 
 #define CS_HOST 1
 #define CS_KERNEL void
-#define CS_KERNEL_OCCUPANCY(threads, blocks) void
 #define CS_GLOBAL
 #define CS_CONSTANT
 #define CS_INLINE static inline
