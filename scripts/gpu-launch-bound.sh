@@ -9,8 +9,10 @@
 #   stop   the [stop] tests with the CLI on CUDA (the in-process ones on PoCL)
 #   nvcl   every algorithm under --time 0.5 at 64^2 on NVIDIA's OpenCL: launches after the
 #          deadline and in flight (--stats-json)
-# Usage (through the device tool, .gpu carried): STEPS="ab stop nvcl" bash scripts/gpu-launch-bound.sh
+# Usage (through the device tool, .gpu carried): STEPS="ab stop nvcl" BUDGET=540 bash scripts/gpu-launch-bound.sh
+# (a step starts only while 60 s of BUDGET are left; the tests get what remains)
 set -u
+BUDGET=${BUDGET:-540}
 OUT=${OUT:?set by the device tool: the folder whose files come back}
 g=$PWD/.gpu
 res=/tmp/launch-bound
@@ -25,6 +27,7 @@ pack() { tar czf $OUT/results.tgz -C $res .; }
 nvidia-smi > $res/smi.txt 2>&1
 $g/caustic devices > $res/devices.txt 2>&1
 for step in ${STEPS:-ab stop nvcl}; do
+  [ $((BUDGET - SECONDS)) -gt 60 ] || { echo "$step skipped at $SECONDS s" >> $log; continue; }
   case $step in
   ab)
     for i in 1 2; do
@@ -36,7 +39,7 @@ for step in ${STEPS:-ab stop nvcl}; do
           --stats-json $res/sppm-$b-$i.json -o /tmp/sppm.exr
       done
     done ;;
-  stop) run timeout 300 $g/caustic_tests "[stop]" --durations yes ;;
+  stop) run timeout $((BUDGET - SECONDS - 30)) $g/caustic_tests "[stop]" --durations yes ;;
   nvcl)
     dev=$(awk '$2 == "opencl" && /NVIDIA/ {print $1; exit}' $res/devices.txt)
     for a in whitted path pm pm_direct pm_accurate fg1 ptracer ppm sppm pppm; do
@@ -45,5 +48,6 @@ for step in ${STEPS:-ab stop nvcl}; do
         --time 0.5 $extra --quiet --stats-json $res/nvcl-$a.json -o $res/nvcl-$a.exr
     done ;;
   esac
+  echo "$step done at $SECONDS s" >> $log
   pack
 done
