@@ -7,6 +7,12 @@
 #ifndef CS_BVH_H
 #define CS_BVH_H
 
+#include "features.h"
+#include "intersect.h"
+#include "math.h"
+#include "ray.h"
+#include "types.h"
+
 #define BVH_STACK_SIZE 64
 
 /* Tests one primitive; on a hit closer than r->tmax, shrinks r->tmax and fills hit. */

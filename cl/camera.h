@@ -3,6 +3,12 @@
 #ifndef CS_CAMERA_H
 #define CS_CAMERA_H
 
+#include "features.h"
+#include "math.h"
+#include "ray.h"
+#include "sampling.h"
+#include "types.h"
+
 /* (fx, fy) in [0,1)^2: film position (0,0) = top left; (lu, lw): lens sample. */
 CS_INLINE Ray camera_ray(SceneInfo sc, float fx, float fy, float lu, float lw) {
     float3 lv = MAKE_FLOAT3((1.0f - 2.0f * fx) * sc.cam_params.x, (1.0f - 2.0f * fy) * sc.cam_params.y, 1.0f);

@@ -6,6 +6,9 @@
 #ifndef CS_FILM_H
 #define CS_FILM_H
 
+#include "math.h"
+#include "stage.h"
+
 /* A pixel's radiance is kept when finite and non-negative; otherwise it is a discarded sample. */
 CS_INLINE int radiance_ok(float3 L) { return f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f; }
 /* What a per-pixel stage writes: (L, w), or (0, 1) for a discarded sample (the film counts w). */

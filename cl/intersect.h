@@ -3,6 +3,9 @@
 #ifndef CS_INTERSECT_H
 #define CS_INTERSECT_H
 
+#include "math.h"
+#include "ray.h"
+
 /* Per-ray constants of the watertight test: the axis permutation and the shear. */
 typedef struct {
     int kx, ky, kz;

@@ -3,6 +3,12 @@
 #ifndef CS_LIGHTS_H
 #define CS_LIGHTS_H
 
+#include "features.h"
+#include "math.h"
+#include "ray.h"
+#include "sampling.h"
+#include "types.h"
+
 typedef struct {
     float3 wi;        /* unit direction towards the light */
     float3 target;    /* the point to aim the shadow ray at (offset off the light's surface) */

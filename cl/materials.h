@@ -11,6 +11,11 @@
 #ifndef CS_MATERIALS_H
 #define CS_MATERIALS_H
 
+#include "microfacet.h"
+#include "ray.h"
+#include "surface.h"
+#include "types.h"
+
 /* Unpolarised Fresnel reflectance at a smooth interface. cos_i > 0 on the incident side; eta is
    n_transmitted / n_incident. Returns 1 on total internal reflection; *cos_t gets cos theta_t. */
 CS_INLINE float fresnel_dielectric(float cos_i, float eta, float *cos_t) {

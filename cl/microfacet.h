@@ -6,6 +6,8 @@
 #ifndef CS_MICROFACET_H
 #define CS_MICROFACET_H
 
+#include "math.h"
+
 /* D(m): the density of microfacet normals m (|m| = 1) per unit projected area. */
 CS_INLINE float ggx_d(float3 m, float alpha) {
     if (m.z <= 0.0f) return 0.0f;

@@ -2,6 +2,8 @@
 #ifndef CS_SAMPLING_H
 #define CS_SAMPLING_H
 
+#include "math.h"
+
 /* Shirley-Chiu concentric map of the unit square onto the unit disk. */
 CS_INLINE void sample_concentric_disk(float u1, float u2, float *x, float *y) {
     float a = 2.0f * u1 - 1.0f, b = 2.0f * u2 - 1.0f;

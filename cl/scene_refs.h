@@ -5,6 +5,8 @@
 #ifndef CS_SCENE_REFS_H
 #define CS_SCENE_REFS_H
 
+#include "types.h"
+
 /* X(element type, name): every array after the SceneInfo, in binding order */
 #define CS_SCENE_ARRAYS(X)                  \
     X(BvhNode, nodes)                       \

@@ -2,6 +2,11 @@
 #ifndef CS_SURFACE_H
 #define CS_SURFACE_H
 
+#include "features.h"
+#include "math.h"
+#include "ray.h"
+#include "types.h"
+
 typedef struct {
     float3 p;      /* hit position, recomputed from the surface parameters, not o + t d */
     float3 err;    /* absolute error bound of p per axis */

@@ -37,6 +37,14 @@ TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[nvrtc][
     // a CUBIN for the device's own architecture, as the backend builds it
     REQUIRE_NOTHROW(cubin = nvrtc_compile(src, "sm_90", {"CS_FEATURE_DIELECTRIC=0", "CS_FEATURE_ANALYTIC=0"}));
     CHECK(cubin.size() > 1000);
+    // every cl/ header alone after the CUDA prelude: each includes what it uses (the build checks
+    // the same as host C++, the header_check target)
+    for (const std::string& name : embedded_source_names()) {
+        if (name.rfind("cl/", 0) != 0 || name.size() < 2 || name.compare(name.size() - 2, 2, ".h") != 0 || name == "cl/prelude_opencl.h")
+            continue;
+        INFO(name);
+        CHECK_NOTHROW(nvrtc_compile(expand_embedded("cuda/prelude_cuda.h") + expand_embedded(name), "compute_90", {}));
+    }
 #else
     std::cout << "SKIP: built without the CUDA backend\n";
 #endif

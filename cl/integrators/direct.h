@@ -3,6 +3,13 @@
 #ifndef CS_DIRECT_H
 #define CS_DIRECT_H
 
+#include "../bvh.h"
+#include "../lights.h"
+#include "../rng.h"
+#include "../scene_refs.h"
+#include "../surface.h"
+#include "../types.h"
+
 CS_INLINE int light_visible(SceneRefs sr, Surface s, LightSample ls) {
     if (ls.infinite) {
         Ray r = spawn_ray(s, ls.wi);

@@ -15,6 +15,19 @@
 #ifndef CS_FINAL_GATHER_H
 #define CS_FINAL_GATHER_H
 
+#include "direct.h"
+#include "gather_sampling.h"
+#include "../bvh.h"
+#include "../materials.h"
+#include "../photon/hit_point.h"
+#include "../photon/irradiance.h"
+#include "../photon/knn.h"
+#include "../ray.h"
+#include "../rng.h"
+#include "../scene_refs.h"
+#include "../surface.h"
+#include "../types.h"
+
 #define GATHER_MAP 0u
 #define GATHER_DIRECT 1u
 

@@ -5,6 +5,9 @@
 #ifndef CS_GATHER_SAMPLING_H
 #define CS_GATHER_SAMPLING_H
 
+#include "../math.h"
+#include "../rng.h"
+
 #define GATHER_RANDOM 0u
 #define GATHER_STRATIFIED 1u
 #define GATHER_LINEAR 2u

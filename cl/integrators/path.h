@@ -7,6 +7,17 @@
 #ifndef CS_PATH_H
 #define CS_PATH_H
 
+#include "components.h"
+#include "direct.h"
+#include "../bvh.h"
+#include "../lights.h"
+#include "../materials.h"
+#include "../ray.h"
+#include "../rng.h"
+#include "../scene_refs.h"
+#include "../surface.h"
+#include "../types.h"
+
 CS_INLINE float power_heuristic(float a, float b) {
     float a2 = a * a, b2 = b * b;
     return a2 + b2 > 0.0f ? a2 / (a2 + b2) : 0.0f;

@@ -11,6 +11,17 @@
 #ifndef CS_PTRACER_H
 #define CS_PTRACER_H
 
+#include "../bvh.h"
+#include "../math.h"
+#include "../photon/photon_types.h"
+#include "../photon/trace.h"
+#include "../rng.h"
+#include "../scene_refs.h"
+#include "../stage.h"
+#include "../surface.h"
+#include "../types.h"
+#include "../util/atomics.h"
+
 #define DIM_PT_LENS_U 12u
 #define DIM_PT_LENS_V 13u
 

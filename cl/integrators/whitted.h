@@ -15,6 +15,16 @@
 #ifndef CS_WHITTED_H
 #define CS_WHITTED_H
 
+#include "components.h"
+#include "direct.h"
+#include "../bvh.h"
+#include "../materials.h"
+#include "../photon/hit_point.h"
+#include "../ray.h"
+#include "../rng.h"
+#include "../scene_refs.h"
+#include "../types.h"
+
 #define WHITTED_MAX_DEPTH 24
 /* Depth-first, each level pushes at most two branches: max_depth + 2 entries always suffice. An
    integrator that knows its max_depth may compile a smaller stack (-DWHITTED_STACK=N); a deeper

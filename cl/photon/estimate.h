@@ -12,6 +12,9 @@
 #ifndef CS_ESTIMATE_H
 #define CS_ESTIMATE_H
 
+#include "knn.h"
+#include "photon_types.h"
+
 /* Reflected radiance at x (shading normal n on the viewer's side) of a Lambertian surface of
    albedo rho, from the photon map. *found gets the number of photons used. */
 CS_INLINE float3 photon_radiance(PhotonMapRefs pm, float3 x, float3 n, float3 rho, uint32_t *found) {

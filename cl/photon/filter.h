@@ -6,6 +6,9 @@
 #ifndef CS_FILTER_H
 #define CS_FILTER_H
 
+#include "photon_types.h"
+#include "../math.h"
+
 #define GAUSS_ALPHA 0.918f
 #define GAUSS_BETA 1.953f
 

@@ -9,6 +9,11 @@
 #ifndef CS_GRID_H
 #define CS_GRID_H
 
+#include "photon_types.h"
+#include "../math.h"
+#include "../stage.h"
+#include "../util/atomics.h"
+
 CS_INLINE uint32_t point_count(CS_GLOBAL const uint32_t *counters, uint32_t capacity) {
     uint32_t n = counters[0];
     return n < capacity ? n : capacity;

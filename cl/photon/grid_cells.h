@@ -3,6 +3,9 @@
 #ifndef CS_GRID_CELLS_H
 #define CS_GRID_CELLS_H
 
+#include "photon_types.h"
+#include "../math.h"
+
 CS_INLINE int grid_axis_cell(float x, float lo, float inv_cell, uint32_t dim) {
     int c = (int)floor((x - lo) * inv_cell);
     return i_max(0, i_min(c, (int)dim - 1));

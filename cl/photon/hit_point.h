@@ -9,6 +9,11 @@
 #ifndef CS_HIT_POINT_H
 #define CS_HIT_POINT_H
 
+#include "../math.h"
+#include "../ray.h"
+#include "../surface.h"
+#include "../types.h"
+
 /* What the eye's specular tree does at a diffuse hit (cl/integrators/whitted.h; bits): sample
    direct light, store a hit point. The host passes them to eye_hit_points. */
 #define DIFFUSE_DIRECT 1u

@@ -12,6 +12,12 @@
 #ifndef CS_IRRADIANCE_H
 #define CS_IRRADIANCE_H
 
+#include "estimate.h"
+#include "knn.h"
+#include "photon_types.h"
+#include "../rng.h"
+#include "../stage.h"
+
 /* Whether the photon at p is one of the 1-in-stride whose irradiance is precomputed: chosen by a
    hash of its position, not by its slot, which the trace's atomics make differ from run to run
    (the same seed must give the same image). */

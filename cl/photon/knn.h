@@ -6,6 +6,14 @@
 #ifndef CS_KNN_H
 #define CS_KNN_H
 
+#include "filter.h"
+#include "grid.h"
+#include "grid_cells.h"
+#include "photon.h"
+#include "photon_types.h"
+#include "../math.h"
+#include "../util/atomics.h"
+
 #ifndef KNN_MAX_K
 #define KNN_MAX_K 64
 #endif

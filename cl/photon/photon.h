@@ -12,6 +12,8 @@
 #ifndef CS_PHOTON_H
 #define CS_PHOTON_H
 
+#include "../math.h"
+
 typedef struct {
     float x, y, z;
     uint32_t flux;       /* rgb9e5 of flux / flux_scale */

@@ -7,6 +7,16 @@
 #ifndef CS_PHOTON_TRACE_H
 #define CS_PHOTON_TRACE_H
 
+#include "photon.h"
+#include "photon_types.h"
+#include "../lights.h"
+#include "../materials.h"
+#include "../math.h"
+#include "../rng.h"
+#include "../sampling.h"
+#include "../scene_refs.h"
+#include "../util/atomics.h"
+
 /* photon dimensions of the rng: emission first, then the bounce blocks of rng.h */
 #define DIM_EMIT_POS_U 0u
 #define DIM_EMIT_POS_V 1u

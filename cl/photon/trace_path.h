@@ -5,6 +5,13 @@
 #ifndef CS_TRACE_PATH_H
 #define CS_TRACE_PATH_H
 
+#include "knn.h"
+#include "trace.h"
+#include "../bvh.h"
+#include "../progressive/ppm_deposit.h"
+#include "../rng.h"
+#include "../scene_refs.h"
+
 #define PHOTON_SINK_MAP 0
 #define PHOTON_SINK_HIT_POINTS 1
 

@@ -13,6 +13,17 @@
 #ifndef CS_PPM_H
 #define CS_PPM_H
 
+#include "ppm_deposit.h"
+#include "ppm_types.h"
+#include "../film.h"
+#include "../math.h"
+#include "../photon/hit_point.h"
+#include "../photon/knn.h"
+#include "../photon/photon.h"
+#include "../photon/trace_path.h"
+#include "../scene_refs.h"
+#include "../types.h"
+
 #if CS_HAS_FP64
 
 #include "ppm_fold.h"

@@ -13,6 +13,10 @@
 #ifndef CS_PPM_DEPOSIT_H
 #define CS_PPM_DEPOSIT_H
 
+#include "../photon/filter.h"
+#include "../photon/hit_point.h"
+#include "../photon/knn.h"
+
 #define PPM_LOOKUP_GRID 0u
 #define PPM_LOOKUP_BRUTE 1u
 

@@ -3,6 +3,8 @@
 #ifndef CS_PPM_FOLD_H
 #define CS_PPM_FOLD_H
 
+#include "ppm_types.h"
+
 /* The recurrence of one hit point after a pass (tests/test_ppm.cpp checks it against the source's
    recurrence in long double over a million passes). */
 CS_INLINE PpmStat ppm_fold(PpmStat st, double m, double phi_r, double phi_g, double phi_b, double alpha) {

@@ -33,6 +33,18 @@ inline uint32_t cs_atomic_inc_u32(uint32_t* p) { return cs_atomic_add_u32(p, 1u)
 inline uint32_t cs_atomic_max_u32(uint32_t* p, uint32_t v) { uint32_t o = *p; if (v > o) *p = v; return o; }
 inline void cs_atomic_add_u64(uint64_t* p, uint64_t v) { *p += v; }
 #define CS_HAS_FP64 1
+// The work-item vocabulary, so that host code can include a header that holds kernels (a kernel
+// is a plain function here, as if run by one work-item of a group of one: the tests call the
+// helpers, not the kernels). Every cl/ header compiles alone through this prelude (tested).
+#define CS_SHARED static
+#define CS_LOCAL
+inline uint32_t cs_global_id() { return 0; }
+inline uint32_t cs_local_id() { return 0; }
+inline uint32_t cs_local_size() { return 1; }
+inline void cs_barrier() {}
+inline uint32_t cs_local_cmpxchg_u32(uint32_t* p, uint32_t cmp, uint32_t v) { uint32_t o = *p; if (o == cmp) *p = v; return o; }
+inline uint32_t cs_local_add_u32(uint32_t* p, uint32_t v) { uint32_t o = *p; *p = o + v; return o; }
+inline void cs_local_add_u64(uint64_t* p, uint64_t v) { *p += v; }
 
 inline float3 operator+(float3 a, float3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 inline float3 operator-(float3 a, float3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
