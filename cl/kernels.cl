@@ -122,10 +122,7 @@ CS_KERNEL eye_hit_points(SCENE_PARAMS, CS_GLOBAL HitPoint *points, CS_GLOBAL uin
    host launches the first slots one by one). A warp's pixels are a tile of the image
    (util/pixel_tiles.h). */
 CS_KERNEL hit_point_estimate(
-                             CS_GLOBAL const SceneInfo *info, CS_GLOBAL const uint4 *photon_pos,
-                             CS_GLOBAL const uint32_t *photon_flux, CS_GLOBAL const uint32_t *cell_start, CS_GLOBAL const uint32_t *counters,
-                             CS_GLOBAL const KdNode *kd_nodes, CS_GLOBAL const PhotonMapInfo *map_info,
-                             CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count,
+                             CS_GLOBAL const SceneInfo *info, PHOTON_MAP_PARAMS(m), CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count,
                              CS_GLOBAL float4 *out, uint32_t slot_begin, uint32_t slot_end, STAGE_RANGE) {
     STAGE_ITEM(item);
     SceneInfo sc = *info;
@@ -136,9 +133,7 @@ CS_KERNEL hit_point_estimate(
        stays discarded */
     if (slot_begin > 0u && out[id].w != 0.0f) return;
     uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
-    PhotonMapRefs pm;
-    pm.photon_pos = photon_pos; pm.photon_flux = photon_flux; pm.cell_start = cell_start; pm.counters = counters; pm.kd_nodes = kd_nodes;
-    pm.info = *map_info;
+    PhotonMapRefs pm = PHOTON_MAP_REFS(m);
     float3 L = f3s(0.0f);
     for (uint32_t s = slot_begin; s < n; ++s) {
         HitPoint h = points[s * stride + id];
@@ -183,21 +178,14 @@ CS_INLINE void final_gather_pixel(SceneRefs sr, SceneInfo sc, PhotonMapRefs gm, 
     cs_atomic_add_u64(ray_count, (uint64_t)rays);
 }
 
-#define FINAL_GATHER_PARAMS SCENE_PARAMS, CS_GLOBAL const uint4 *g_pos, CS_GLOBAL const uint32_t *g_flux, \
-    CS_GLOBAL const uint32_t *g_cells, CS_GLOBAL const uint32_t *g_counters, CS_GLOBAL const KdNode *g_kd, \
-    CS_GLOBAL const PhotonMapInfo *g_info, CS_GLOBAL const uint4 *i_pos, CS_GLOBAL const uint32_t *i_flux, \
-    CS_GLOBAL const uint32_t *i_cells, CS_GLOBAL const uint32_t *i_counters, CS_GLOBAL const KdNode *i_kd, \
-    CS_GLOBAL const PhotonMapInfo *i_info, CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count, \
+#define FINAL_GATHER_PARAMS SCENE_PARAMS, PHOTON_MAP_PARAMS(g), PHOTON_MAP_PARAMS(i), \
+    CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count, \
     CS_GLOBAL float4 *out, CS_GLOBAL uint64_t *ray_count, uint32_t sample, uint32_t seed, uint32_t gather_rays, \
     uint32_t sampling, uint32_t mode, float min_dist, STAGE_RANGE
 /* The maps as the gather reads them: the global map (its search, importance histograms) and the
    precomputed irradiance (info.k = 0 when there is none). */
 #define FINAL_GATHER_MAPS \
-    PhotonMapRefs gm, im; \
-    gm.photon_pos = g_pos; gm.photon_flux = g_flux; gm.cell_start = g_cells; gm.counters = g_counters; gm.kd_nodes = g_kd; \
-    gm.info = *g_info; \
-    im.photon_pos = i_pos; im.photon_flux = i_flux; im.cell_start = i_cells; im.counters = i_counters; im.kd_nodes = i_kd; \
-    im.info = *i_info
+    PhotonMapRefs gm = PHOTON_MAP_REFS(g), im = PHOTON_MAP_REFS(i)
 
 CS_KERNEL final_gather(FINAL_GATHER_PARAMS) {
     STAGE_ITEM(id);
@@ -223,9 +211,7 @@ CS_KERNEL final_gather_search(FINAL_GATHER_PARAMS) {
    sample `sample`, drawn as final_gather drew them (the same stream and directions). seg[2j]:
    ray j's origin (w 1: the ray exists), seg[2j + 1]: where it first hit (or a scene's length
    away), w: GATHER_SEEN_*. Items: 1. */
-CS_KERNEL gather_debug_rays(SCENE_PARAMS, CS_GLOBAL const uint4 *g_pos, CS_GLOBAL const uint32_t *g_flux,
-                            CS_GLOBAL const uint32_t *g_cells, CS_GLOBAL const uint32_t *g_counters, CS_GLOBAL const KdNode *g_kd,
-                            CS_GLOBAL const PhotonMapInfo *g_info, CS_GLOBAL const HitPoint *points,
+CS_KERNEL gather_debug_rays(SCENE_PARAMS, PHOTON_MAP_PARAMS(g), CS_GLOBAL const HitPoint *points,
                             CS_GLOBAL const uint32_t *point_count, CS_GLOBAL float4 *seg, uint32_t pixel, uint32_t sample,
                             uint32_t seed, uint32_t gather_rays, uint32_t sampling, STAGE_RANGE) {
     STAGE_ITEM(id);
@@ -234,9 +220,7 @@ CS_KERNEL gather_debug_rays(SCENE_PARAMS, CS_GLOBAL const uint4 *g_pos, CS_GLOBA
     SceneRefs sr = SCENE_REFS;
     for (uint32_t j = 0; j < gather_rays; ++j) seg[2u * j] = f4(f3s(0.0f), 0.0f);
     if (point_count[pixel] == 0u) return;
-    PhotonMapRefs gm;
-    gm.photon_pos = g_pos; gm.photon_flux = g_flux; gm.cell_start = g_cells; gm.counters = g_counters; gm.kd_nodes = g_kd;
-    gm.info = *g_info;
+    PhotonMapRefs gm = PHOTON_MAP_REFS(g);
     HitPoint h = points[pixel];
     RngStream rs = rng_branch(rng_branch(rng_stream(seed, pixel, sample), 0x6a7u), 1u);
     float3 n = hit_point_normal(h);
@@ -338,13 +322,10 @@ CS_KERNEL bvh_heatmap(SCENE_PARAMS, CS_GLOBAL float4 *out, STAGE_RANGE) {
 
 /* kNN probe for the tests: the k nearest photons of each query (normal in normals[i]); out_d2
    gets their squared distances (in heap or list order, KNN_MAX_K per query), out_n how many. */
-CS_KERNEL knn_probe(CS_GLOBAL const uint4 *photon_pos, CS_GLOBAL const uint32_t *photon_flux, CS_GLOBAL const uint32_t *cell_start, CS_GLOBAL const uint32_t *counters,
-                    CS_GLOBAL const KdNode *kd_nodes, CS_GLOBAL const PhotonMapInfo *map_info, CS_GLOBAL const float4 *queries, CS_GLOBAL const float4 *normals,
+CS_KERNEL knn_probe(PHOTON_MAP_PARAMS(m), CS_GLOBAL const float4 *queries, CS_GLOBAL const float4 *normals,
                     CS_GLOBAL float *out_d2, CS_GLOBAL uint32_t *out_n, STAGE_RANGE) {
     STAGE_ITEM(i);
-    PhotonMapRefs pm;
-    pm.photon_pos = photon_pos; pm.photon_flux = photon_flux; pm.cell_start = cell_start; pm.counters = counters; pm.kd_nodes = kd_nodes;
-    pm.info = *map_info;
+    PhotonMapRefs pm = PHOTON_MAP_REFS(m);
     Knn q;
     knn_search(pm, &q, f3(queries[i]), f3(normals[i]));
     for (uint32_t j = 0; j < q.n; ++j) out_d2[i * (uint32_t)KNN_MAX_K + j] = q.d2[j];

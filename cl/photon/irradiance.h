@@ -29,15 +29,11 @@ CS_INLINE int irradiance_chosen(float3 p, uint32_t stride) {
 /* Items: the global map's stored photons. g_points: its unsorted points (w: the packed normal,
    trace.h). The chosen ones go to points/payload (x: radiance / the irradiance map's flux_scale
    in rgb9e5; y: the packed normal), their count to counters[0]. */
-CS_KERNEL photon_irradiance(CS_GLOBAL const uint4 *g_pos, CS_GLOBAL const uint32_t *g_flux, CS_GLOBAL const uint32_t *g_cells,
-                            CS_GLOBAL const uint32_t *g_counters, CS_GLOBAL const KdNode *g_kd, CS_GLOBAL const PhotonMapInfo *g_info,
-                            CS_GLOBAL const float4 *g_points, CS_GLOBAL float4 *points, CS_GLOBAL uint2 *payload,
+CS_KERNEL photon_irradiance(PHOTON_MAP_PARAMS(g), CS_GLOBAL const float4 *g_points, CS_GLOBAL float4 *points, CS_GLOBAL uint2 *payload,
                             CS_GLOBAL uint32_t *counters, uint32_t stride, uint32_t capacity, float inv_scale, STAGE_RANGE) {
     STAGE_ITEM(i);
-    PhotonMapRefs gm;
-    gm.photon_pos = g_pos; gm.photon_flux = g_flux; gm.cell_start = g_cells; gm.counters = g_counters; gm.kd_nodes = g_kd;
-    gm.info = *g_info;
-    if (i >= point_count(g_counters, gm.info.capacity)) return;
+    PhotonMapRefs gm = PHOTON_MAP_REFS(g);
+    if (i >= point_count(gm.counters, gm.info.capacity)) return;
     float4 p = g_points[i];
     if (!irradiance_chosen(f3(p), stride)) return;
     uint32_t nbits = cs_as_uint(p.w) & 0xffffu;

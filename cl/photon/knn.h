@@ -18,15 +18,39 @@
 #define KNN_MAX_K 64
 #endif
 
-/* A photon map as the lookups see it. */
+/* A photon map's arrays as the lookups read them, listed once: X(element type, prefix, name), in
+   the host's binding order (PhotonMap::bind_lookup expands the same list), the map's info after
+   them. The kernel parameters of a map (PHOTON_MAP_PARAMS(g): g_photon_pos, ..., g_info), the
+   struct the lookups take (PhotonMapRefs) and the call that fills it (PHOTON_MAP_REFS(g)) are
+   expanded from it, so they cannot disagree. */
+#define CS_PHOTON_MAP_ARRAYS(X, p)                                                             \
+    X(uint4, p, photon_pos)    /* in grid order: position bits, dir_flags (photon.h) */        \
+    X(uint32_t, p, photon_flux) /* rgb9e5 (a derived map: what its points carry) */           \
+    X(uint32_t, p, cell_start) /* num_cells + 1 entries */                                    \
+    X(uint32_t, p, counters)   /* [0]: photons stored (may exceed the capacity) */            \
+    X(KdNode, p, kd_nodes)     /* with MAP_KDTREE */
+
+#define CS_PM_FIELD_(T, p, name) CS_GLOBAL const T *name;
+#define CS_PM_PARAM_(T, p, name) CS_GLOBAL const T *p##_##name,
+#define CS_PM_ARG_(T, p, name) p##_##name,
+#define CS_PM_ASSIGN_(T, p, name) m.name = p##_##name;
+
 typedef struct {
-    CS_GLOBAL const uint4 *photon_pos;   /* in grid order: position bits, dir_flags (photon.h) */
-    CS_GLOBAL const uint32_t *photon_flux;
-    CS_GLOBAL const uint32_t *cell_start; /* num_cells + 1 entries */
-    CS_GLOBAL const uint32_t *counters;   /* [0]: photons stored (may exceed the capacity) */
-    CS_GLOBAL const KdNode *kd_nodes;     /* with MAP_KDTREE */
+    CS_PHOTON_MAP_ARRAYS(CS_PM_FIELD_, unused)
     PhotonMapInfo info;
 } PhotonMapRefs;
+
+/* The parameters of one map in an entry point: CS_KERNEL k(..., PHOTON_MAP_PARAMS(g), ...) */
+#define PHOTON_MAP_PARAMS(p) CS_PHOTON_MAP_ARRAYS(CS_PM_PARAM_, p) CS_GLOBAL const PhotonMapInfo *p##_info
+
+CS_INLINE PhotonMapRefs photon_map_refs(PHOTON_MAP_PARAMS(a)) {
+    PhotonMapRefs m;
+    CS_PHOTON_MAP_ARRAYS(CS_PM_ASSIGN_, a)
+    m.info = *a_info;
+    return m;
+}
+/* Inside an entry point declared with PHOTON_MAP_PARAMS(p): that map's PhotonMapRefs. */
+#define PHOTON_MAP_REFS(p) photon_map_refs(CS_PHOTON_MAP_ARRAYS(CS_PM_ARG_, p) p##_info)
 
 /* The search's state. It either collects candidates (d2, and idx unless the estimate will search
    again) or, on the second search of MAP_RESCAN, sums the filtered flux of every photon closer

@@ -92,9 +92,7 @@ CS_KERNEL ppm_init(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *po
    The pass index is an argument, not a field uploaded with the parameters: an upload waits for
    the queue, and a pass must not wait for the host. */
 CS_KERNEL ppm_photons(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_GLOBAL const PhotonTraceParams *params,
-                      CS_GLOBAL const uint4 *h_pos, CS_GLOBAL const uint32_t *h_index, CS_GLOBAL const uint32_t *h_cells,
-                      CS_GLOBAL const uint32_t *h_counters, CS_GLOBAL const KdNode *h_kd, CS_GLOBAL const PhotonMapInfo *h_info,
-                      CS_GLOBAL const HitPoint *points, CS_GLOBAL const float *radius2, CS_GLOBAL uint64_t *acc,
+                      PHOTON_MAP_PARAMS(h), CS_GLOBAL const HitPoint *points, CS_GLOBAL const float *radius2, CS_GLOBAL uint64_t *acc,
                       CS_GLOBAL uint64_t *totals, CS_GLOBAL const uint32_t *bound, uint32_t lookup, uint32_t per_pixel,
                       uint32_t pixels, uint32_t aggregate, uint32_t pass, STAGE_RANGE) {
     CS_SHARED uint32_t wg_key[PPM_WG_SLOTS];
@@ -117,8 +115,7 @@ CS_KERNEL ppm_photons(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
         sink.points = 0;
         sink.payload = 0;
         sink.counters = 0;
-        sink.ppm.hits.photon_pos = h_pos; sink.ppm.hits.photon_flux = h_index; sink.ppm.hits.cell_start = h_cells;
-        sink.ppm.hits.counters = h_counters; sink.ppm.hits.kd_nodes = h_kd; sink.ppm.hits.info = *h_info;
+        sink.ppm.hits = PHOTON_MAP_REFS(h);  /* the grid over the hit points: photon_flux holds their indices */
         sink.ppm.points = points;
         sink.ppm.radius2 = radius2;
         sink.ppm.acc = acc;

@@ -7,7 +7,7 @@
 #include <cstring>
 
 #define CS_HOST 1
-#define CS_KERNEL void
+#define CS_KERNEL inline void  // a header with kernels may be included by several host files
 #define CS_GLOBAL
 #define CS_CONSTANT
 #define CS_INLINE static inline

@@ -105,7 +105,7 @@ Image PhotonMapIntegrator::gather_view(const Image& base) {
     Stage st(*program_, "gather_debug_rays");
     st.scene(ctx_.dscene);
     if (map_) map_->bind_lookup(st);
-    else for (int i = 0; i < 6; ++i) st.buffer(*no_map_);
+    else PhotonMap::bind_none(st, *no_map_);
     st.buffers(*hit_points_, *point_count_, *seg);
     st.u32(pixel);
     st.u32(spp > 0 ? spp - 1 : 0);  // the hit points and gathers of the last sample

@@ -417,8 +417,18 @@ void PhotonMap::bind_points(Stage& stage) {
 
 void PhotonMap::bind_point_positions(Stage& stage) { stage.buffer(*points_); }
 
+// The arrays in the kernels' order (CS_PHOTON_MAP_ARRAYS of cl/photon/knn.h: these members share
+// its names), then the info.
+#define CS_PM_BIND_(T, p, name) stage.buffer(*name##_);
 void PhotonMap::bind_lookup(Stage& stage) {
-    stage.buffers(*photon_pos_, *photon_flux_, *cell_start_, *counters_, *kd_nodes_, *info_buf_);
+    CS_PHOTON_MAP_ARRAYS(CS_PM_BIND_, unused)
+    stage.buffer(*info_buf_);
+}
+
+#define CS_PM_BIND_NONE_(T, p, name) stage.buffer(none);
+void PhotonMap::bind_none(Stage& stage, Buffer& none) {
+    CS_PHOTON_MAP_ARRAYS(CS_PM_BIND_NONE_, unused)
+    stage.buffer(none);
 }
 
 void PhotonMap::bind_records(Stage& stage) {

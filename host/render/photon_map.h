@@ -18,6 +18,7 @@
 #include "cl/math.h"
 #include "cl/photon/photon_types.h"
 #include "cl/photon/photon.h"
+#include "cl/photon/knn.h"
 
 namespace caustic {
 
@@ -110,6 +111,8 @@ public:
     // Binds the lookup arguments (photon positions, fluxes, cell_start, counters, KD nodes, info)
     // to a stage, in that order.
     void bind_lookup(Stage& stage);
+    // Binds `none` (a zeroed PhotonMapInfo's worth) where a stage's map is absent (never read there).
+    static void bind_none(Stage& stage, Buffer& none);
     // The sorted records, writable (a derived map whose records change: ppm's radii), the point
     // count and the capacity.
     void bind_records(Stage& stage);

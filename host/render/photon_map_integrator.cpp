@@ -230,7 +230,7 @@ void PhotonMapIntegrator::bind_estimate() {
     estimate_.scene(ctx_.dscene);
     for (PhotonMap* m : {map_.get(), irradiance_.get()}) {
         if (m) m->bind_lookup(estimate_);
-        else for (int i = 0; i < 6; ++i) estimate_.buffer(*no_map_);
+        else PhotonMap::bind_none(estimate_, *no_map_);
     }
     estimate_.buffers(*hit_points_, *point_count_, sampler_->film().sums(), sampler_->ray_counter());
     gather_sample_slot_ = estimate_.u32(0);
