@@ -68,10 +68,10 @@ if(caustic_have_cuda)
   target_compile_definitions(caustic_core PUBLIC CAUSTIC_HAVE_CUDA=1 CAUSTIC_NVRTC_DIR="${CMAKE_BINARY_DIR}/nvrtc")
 endif()
 
-# ---- every cl/ header compiles alone (it includes what it uses), as host C++ through the C++
+# ---- every cl/ header and program root compiles alone (it includes what it uses), as host C++ through the C++
 # prelude, -Wundef making a feature flag read before features.h an error: one tiny translation
 # unit per header, built with everything else (the nvrtc test does the same through NVRTC)
-file(GLOB_RECURSE cl_headers RELATIVE "${CMAKE_SOURCE_DIR}" CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/cl/*.h")
+file(GLOB_RECURSE cl_headers RELATIVE "${CMAKE_SOURCE_DIR}" CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/cl/*.h" "${CMAKE_SOURCE_DIR}/cl/*.cl")
 list(REMOVE_ITEM cl_headers "cl/prelude_opencl.h")
 set(header_check_sources)
 foreach(h IN LISTS cl_headers)

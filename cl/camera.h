@@ -6,6 +6,7 @@
 #include "features.h"
 #include "math.h"
 #include "ray.h"
+#include "rng.h"
 #include "sampling.h"
 #include "types.h"
 
@@ -31,6 +32,14 @@ CS_INLINE Ray camera_ray(SceneInfo sc, float fx, float fy, float lu, float lw) {
     /* the clip planes are at camera-space z = near_clip and z = far_clip */
     float tmin = sc.cam_params.z / dl.z;
     return make_ray(o, normalize(d), tmin, sc.cam_params2.z / dl.z);
+}
+
+/* The camera ray of one pixel sample: jittered film position, lens sample. */
+CS_INLINE Ray pixel_sample_ray(SceneInfo sc, uint32_t pixel, RngStream rs) {
+    uint32_t px = pixel % (uint32_t)sc.width, py = pixel / (uint32_t)sc.width;
+    float fx = ((float)px + rng_uniform(rs, DIM_PIXEL_X)) / (float)sc.width;
+    float fy = ((float)py + rng_uniform(rs, DIM_PIXEL_Y)) / (float)sc.height;
+    return camera_ray(sc, fx, fy, rng_uniform(rs, DIM_LENS_U), rng_uniform(rs, DIM_LENS_V));
 }
 
 #endif

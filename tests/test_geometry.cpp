@@ -30,7 +30,7 @@ std::vector<Hit> trace_on_device(DeviceScene& ds, const std::vector<RayRecord>& 
     auto rb = dev.alloc(rays.size() * sizeof(RayRecord));
     auto hb = dev.alloc(rays.size() * sizeof(Hit));
     dev.upload(*rb, rays.data(), rays.size() * sizeof(RayRecord));
-    auto k = test_program(FEATURE_ALL).kernel("trace_rays");
+    auto k = test_program(FEATURE_ALL, kBenchRaysProgram).kernel("trace_rays");
     k->set_buffer(0, ds.nodes());
     k->set_buffer(1, ds.prims());
     k->set_buffer(2, *rb);
@@ -52,7 +52,7 @@ void bounce_on_device(DeviceScene& ds, std::vector<RayRecord> rays, bool inward,
     auto rb = dev.alloc(n * sizeof(RayRecord));
     auto hb = dev.alloc(n * sizeof(Hit));
     dev.upload(*rb, rays.data(), n * sizeof(RayRecord));
-    Program& prog = test_program(FEATURE_ALL);
+    Program& prog = test_program(FEATURE_ALL, kBenchRaysProgram);
     auto trace = prog.kernel("trace_rays");
     trace->set_buffer(0, ds.nodes());
     trace->set_buffer(1, ds.prims());

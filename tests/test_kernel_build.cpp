@@ -22,6 +22,13 @@ TEST_CASE("the kernel program builds on OpenCL with every feature and with none"
                           "ANALYTIC", "VERTEX_NORMALS"})
         none.defines.push_back(std::string("CS_FEATURE_") + f + "=0");
     REQUIRE_NOTHROW(dev.build(none));
+    // the tests' probes and the ray benchmark's stages, programs of their own
+    for (const char* program : {kProbeProgram, kBenchRaysProgram}) {
+        BuildOptions o;
+        o.program = program;
+        INFO(program);
+        CHECK_NOTHROW(dev.build(o));
+    }
 }
 
 TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[nvrtc][may-skip][nvrtc-build]") {
@@ -32,7 +39,12 @@ TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[nvrtc][
     std::string ptx;
     REQUIRE_NOTHROW(ptx = nvrtc_compile(src, "compute_90", {}));
     CHECK(ptx.find(".entry render_camera") != std::string::npos);
-    CHECK(ptx.find(".entry trace_rays") != std::string::npos);
+    CHECK(ptx.find(".entry light_trace") != std::string::npos);
+    CHECK(ptx.find(".entry trace_rays") == std::string::npos);  // the benchmark's and the tests' programs are their own
+    for (const char* program : {kProbeProgram, kBenchRaysProgram}) {
+        INFO(program);
+        CHECK_NOTHROW(nvrtc_compile(kernel_program_source(Dialect::CUDA, program), "compute_90", {}));
+    }
     std::string cubin;
     // a CUBIN for the device's own architecture, as the backend builds it
     REQUIRE_NOTHROW(cubin = nvrtc_compile(src, "sm_90", {"CS_FEATURE_DIELECTRIC=0", "CS_FEATURE_ANALYTIC=0"}));

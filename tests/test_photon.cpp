@@ -609,7 +609,7 @@ TEST_CASE("device buffer copy and 64-bit atomics", "[photon][kernels]") {
     auto sum = dev.alloc(8), count = dev.alloc(4);
     dev.fill_zero(*sum);
     dev.fill_zero(*count);
-    Stage probe(test_program(FEATURE_ALL), "atomics_probe");
+    Stage probe(test_program(FEATURE_ALL, kProbeProgram), "atomics_probe");
     probe.buffer(*sum);
     probe.buffer(*count);
     const uint64_t n = 1 << 20;
@@ -632,7 +632,7 @@ TEST_CASE("work-group slot reservation hands every thread its own range", "[phot
     for (uint32_t i = offset; i < offset + items; ++i) want += i % 5u;
     auto counter = dev.alloc(4), slots = dev.alloc(want * 4);
     dev.fill_zero(*counter);
-    Stage probe(test_program(FEATURE_ALL), "reserve_probe");
+    Stage probe(test_program(FEATURE_ALL, kProbeProgram), "reserve_probe");
     probe.buffer(*counter);
     probe.buffer(*slots);
     probe.launch(items, offset);

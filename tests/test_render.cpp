@@ -302,7 +302,7 @@ TEST_CASE("no NaN and no negative pixel in the shipped scenes", "[render]") {
 TEST_CASE("host and device agree on the layout of shared structs", "[kernels]") {
     Device& dev = test_device();
     auto out = dev.alloc(16 * sizeof(uint32_t));
-    auto k = test_program(FEATURE_ALL).kernel("layout_probe");
+    auto k = test_program(FEATURE_ALL, kProbeProgram).kernel("layout_probe");
     k->set_buffer(0, *out);
     k->launch(1);
     uint32_t sizes[16];

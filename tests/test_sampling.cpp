@@ -23,7 +23,7 @@ double chi2(const std::vector<double>& observed, const std::vector<double>& expe
 std::vector<float4> probe(const GpuScene& g, uint32_t which, uint32_t n, glm::vec3 p, uint32_t material) {
     DeviceScene ds(test_device(), g);
     auto out = test_device().alloc(n * sizeof(float4));
-    auto k = test_program(FEATURE_ALL).kernel("sampling_probe");
+    auto k = test_program(FEATURE_ALL, kProbeProgram).kernel("sampling_probe");
     int a = ds.bind(*k);
     k->set_buffer(a, *out);
     k->set_u32(a + 1, n);

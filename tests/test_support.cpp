@@ -170,9 +170,9 @@ int run_shell(const std::string& command, std::string* output) {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-caustic::Program& test_program(uint32_t features) {
+caustic::Program& test_program(uint32_t features, const char* program) {
     static caustic::ProgramCache cache(test_device(), "");
-    return cache.get(caustic::feature_defines(features));
+    return cache.get(caustic::feature_defines(features), program);
 }
 
 caustic::Scene photon_furnace_scene() {

@@ -32,8 +32,9 @@ int run_caustic(const std::string& args, std::string* output);
 int run_shell(const std::string& command, std::string* output);
 
 #include "render/device_scene.h"
-// The kernel program for a feature mask on the test device (built once per process).
-caustic::Program& test_program(uint32_t features);
+// A kernel program for a feature mask on the test device (built once per process): the render
+// program, or kProbeProgram (the probes), kBenchRaysProgram (trace-only stages).
+caustic::Program& test_program(uint32_t features, const char* program = caustic::kRenderProgram);
 
 // An image against a reference of the same size: the ratio of their means and the relMSE of
 // docs/cli.md (mean of (x - r)^2 / (r^2 + 0.01) over pixels and channels).

@@ -12,8 +12,13 @@
 #ifndef CS_ESTIMATE_H
 #define CS_ESTIMATE_H
 
+#include "hit_point.h"
 #include "knn.h"
 #include "photon_types.h"
+#include "../film.h"
+#include "../integrators/components.h"
+#include "../types.h"
+#include "../util/pixel_tiles.h"
 
 /* Reflected radiance at x (shading normal n on the viewer's side) of a Lambertian surface of
    albedo rho, from the photon map. *found gets the number of photons used. */
@@ -67,6 +72,50 @@ CS_INLINE float3 photon_radiance(PhotonMapRefs pm, float3 x, float3 n, float3 rh
     float3 sum = MAKE_FLOAT3((float)q.sx * inv_fixed, (float)q.sy * inv_fixed, (float)q.sz * inv_fixed);
     float scale = g.flux_scale / (CS_PI * r2 * photon_filter_norm(g)) * CS_INV_PI;
     return (g.flags & MAP_FLUX_OUTGOING) ? sum * scale : sum * rho * scale;
+}
+
+/* pm and pm_direct, stage 2 (and pm_accurate's caustic map): the photon map's radiance estimate
+   at each hit point of pixel id, weighted by the path's throughput and added to out[id]. Items:
+   pixels; a launch takes the hit points slot_begin .. slot_end - 1 of each pixel, so that the
+   few pixels behind glass, with several hit points, do not hold the rest of their warps (the
+   host launches the first slots one by one). A warp's pixels are a tile of the image
+   (util/pixel_tiles.h). */
+CS_KERNEL hit_point_estimate(
+                             CS_GLOBAL const SceneInfo *info, PHOTON_MAP_PARAMS(m), CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count,
+                             CS_GLOBAL float4 *out, uint32_t slot_begin, uint32_t slot_end, STAGE_RANGE) {
+    STAGE_ITEM(item);
+    SceneInfo sc = *info;
+    uint32_t id = tiled_pixel(item, (uint32_t)sc.width, (uint32_t)sc.height);
+    uint32_t n = point_count[id] < slot_end ? point_count[id] : slot_end;
+    if (n <= slot_begin) return;
+    /* the pixel's one sample (the eye pass wrote it), discarded by an earlier slot's launch,
+       stays discarded */
+    if (slot_begin > 0u && out[id].w != 0.0f) return;
+    uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
+    PhotonMapRefs pm = PHOTON_MAP_REFS(m);
+    float3 L = f3s(0.0f);
+    for (uint32_t s = slot_begin; s < n; ++s) {
+        HitPoint h = points[s * stride + id];
+#if COMPONENTS != COMPONENTS_ALL
+        /* pm_accurate's caustic map: a hit point of the camera ray's own hit is its caustic part */
+        if (!COMPONENT_ON(COMPONENT_CAUSTIC) && !hit_point_through_specular(h)) continue;
+#endif
+        uint32_t found;
+        L += hit_point_weight(h) * photon_radiance(pm, hit_point_position(h), hit_point_normal(h), hit_point_albedo(h), &found);
+    }
+    pixel_add(out, id, L);
+}
+
+/* kNN probe for the tests: the k nearest photons of each query (normal in normals[i]); out_d2
+   gets their squared distances (in heap or list order, KNN_MAX_K per query), out_n how many. */
+CS_KERNEL knn_probe(PHOTON_MAP_PARAMS(m), CS_GLOBAL const float4 *queries, CS_GLOBAL const float4 *normals,
+                    CS_GLOBAL float *out_d2, CS_GLOBAL uint32_t *out_n, STAGE_RANGE) {
+    STAGE_ITEM(i);
+    PhotonMapRefs pm = PHOTON_MAP_REFS(m);
+    Knn q;
+    knn_search(pm, &q, f3(queries[i]), f3(normals[i]));
+    for (uint32_t j = 0; j < q.n; ++j) out_d2[i * (uint32_t)KNN_MAX_K + j] = q.d2[j];
+    out_n[i] = q.n;
 }
 
 #endif

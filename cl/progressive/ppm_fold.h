@@ -5,6 +5,8 @@
 
 #include "ppm_types.h"
 
+#if CS_HAS_FP64  /* a device without doubles runs no progressive photon mapping */
+
 /* The recurrence of one hit point after a pass (tests/test_ppm.cpp checks it against the source's
    recurrence in long double over a million passes). */
 CS_INLINE PpmStat ppm_fold(PpmStat st, double m, double phi_r, double phi_g, double phi_b, double alpha) {
@@ -17,5 +19,7 @@ CS_INLINE PpmStat ppm_fold(PpmStat st, double m, double phi_r, double phi_g, dou
     st.r2 = st.r2 * ratio;
     return st;
 }
+
+#endif
 
 #endif

@@ -49,7 +49,7 @@ Row bench_device(Device& dev, const Scene& scene, const BenchCommand& cmd, const
     session.programs().set_compile_notice(
         [&] { std::fprintf(stderr, "compiling kernels for %s / %s ...\n", backend_name(dev.info().backend), dev.info().name.c_str()); });
     session.prepare();
-    Program& prog = session.programs().get(session.defines());
+    Program& prog = session.programs().get(session.defines(), kBenchRaysProgram);
     auto gen = prog.kernel("generate_camera_rays");
     auto trace = prog.kernel("trace_rays");
     auto bounce = prog.kernel("generate_diffuse_rays");

@@ -74,7 +74,14 @@ public:
     virtual Device& device() = 0;  // the device it was built for
 };
 
+// The programs a device builds, each a root file of cl/ and what it includes: the render program
+// (every entry point a render launches), the tests' probes, and the ray benchmark's stages.
+constexpr const char* kRenderProgram = "cl/kernels.cl";
+constexpr const char* kProbeProgram = "cl/probes.cl";
+constexpr const char* kBenchRaysProgram = "cl/bench_rays.cl";
+
 struct BuildOptions {
+    std::string program = kRenderProgram;  // the root file
     std::vector<std::string> defines;  // "NAME=VALUE", given to both compilers as -D
     std::string cache_dir;             // empty: no on-disk cache
     std::function<void()> before_compile;  // called when the program is compiled (not on a cache hit)
@@ -90,7 +97,7 @@ public:
     virtual void fill_zero(Buffer& buffer) = 0;
     // Device-side copy of bytes from src (at src_offset) to dst (at dst_offset), in queue order.
     virtual void copy(Buffer& src, Buffer& dst, size_t bytes, size_t src_offset = 0, size_t dst_offset = 0) = 0;
-    // Builds the kernel program (cl/kernels.cl with this backend's prelude), using the cache.
+    // Builds a kernel program (options.program with this backend's prelude), using the cache.
     virtual std::unique_ptr<Program> build(const BuildOptions& options) = 0;
     virtual void finish() = 0;  // waits for every launch and copy
     // Every kernel launch of this device goes through this window: at most two in flight, their

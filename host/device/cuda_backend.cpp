@@ -199,7 +199,7 @@ public:
     }
 
     std::unique_ptr<Program> build(const BuildOptions& options) override {
-        std::string source = kernel_program_source(Dialect::CUDA);
+        std::string source = kernel_program_source(Dialect::CUDA, options.program);
         std::string flags;
         for (const auto& d : options.defines) flags += " -D" + d;
         KernelCache cache(options.cache_dir);

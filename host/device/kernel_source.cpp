@@ -58,9 +58,9 @@ std::string expand_embedded(const std::string& path) {
     return out;
 }
 
-std::string kernel_program_source(Dialect dialect) {
+std::string kernel_program_source(Dialect dialect, const std::string& program) {
     std::string prelude = dialect == Dialect::OpenCL ? "cl/prelude_opencl.h" : "cuda/prelude_cuda.h";
-    return expand_embedded(prelude) + expand_embedded("cl/kernels.cl");
+    return expand_embedded(prelude) + expand_embedded(program);
 }
 
 const std::vector<std::string>& embedded_source_names() {

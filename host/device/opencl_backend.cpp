@@ -231,7 +231,7 @@ public:
     }
 
     std::unique_ptr<Program> build(const BuildOptions& options) override {
-        std::string source = kernel_program_source(Dialect::OpenCL);
+        std::string source = kernel_program_source(Dialect::OpenCL, options.program);
         std::string flags = "-cl-std=CL1.2";
         // On a CPU, float denormals cost about a hundred cycles an operation: flushing them to zero
         // made the path tracer 1.56 times faster on PoCL (docs/benchmarks.md). GPUs handle them at

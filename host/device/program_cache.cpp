@@ -17,12 +17,13 @@ std::vector<std::string> extra_kernel_defines() {
 }
 }  // namespace
 
-Program& ProgramCache::get(const std::vector<std::string>& defines) {
-    std::string key;
+Program& ProgramCache::get(const std::vector<std::string>& defines, const std::string& program) {
+    std::string key = program + ";";
     for (const auto& d : defines) key += d + ";";
     auto& slot = programs_[key];
     if (!slot) {
         BuildOptions o;
+        o.program = program;
         o.defines = defines;
         static const std::vector<std::string> extra = extra_kernel_defines();
         o.defines.insert(o.defines.end(), extra.begin(), extra.end());

@@ -1,5 +1,6 @@
-/* ppm.h - progressive photon mapping's stages (Hachisuka, Ogaki and Jensen 2008). The eye pass
-   (eye_hit_points) stores each pixel's hit points once; then, pass after pass:
+/* progressive.h - progressive photon mapping's entry points, ppm and sppm (Hachisuka, Ogaki and
+   Jensen 2008; cl/progressive/ holds their deposit and fold). The eye pass (eye_hit_points)
+   stores each pixel's hit points once; then, pass after pass:
      ppm_photons  photon paths, each photon deposited at the hit points around it (ppm_deposit.h)
      ppm_update   per hit point, with M the photons it received in the pass and Phi_M their
                   summed f_r * flux: N' = N + alpha M, R'^2 = R^2 (N + alpha M) / (N + M),
@@ -10,23 +11,22 @@
    aliasing) with one statistic per pixel, its hit points' W applied at deposit time.
    The statistics need doubles (N passes 1e8; tau sums as many photons): the stages are compiled
    where the device has them (CS_HAS_FP64), and the host refuses ppm otherwise. */
-#ifndef CS_PPM_H
-#define CS_PPM_H
+#ifndef CS_PROGRESSIVE_H
+#define CS_PROGRESSIVE_H
 
-#include "ppm_deposit.h"
-#include "ppm_types.h"
 #include "../film.h"
 #include "../math.h"
 #include "../photon/hit_point.h"
 #include "../photon/knn.h"
 #include "../photon/photon.h"
 #include "../photon/trace_path.h"
+#include "../progressive/ppm_deposit.h"
+#include "../progressive/ppm_fold.h"
+#include "../progressive/ppm_types.h"
 #include "../scene_refs.h"
 #include "../types.h"
 
 #if CS_HAS_FP64
-
-#include "ppm_fold.h"
 
 /* The radius a hit point starts with: initial_radius, or by default `footprint` pixels' width at
    its distance from the camera (a specular chain's length is not known here: the straight
@@ -110,24 +110,33 @@ CS_KERNEL ppm_photons(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
     PhotonTraceParams tp = *params;
     tp.pass = pass;
     if (active && path < tp.num_paths) {
-        PhotonSink sink;
-        sink.kind = PHOTON_SINK_HIT_POINTS;
-        sink.points = 0;
-        sink.payload = 0;
-        sink.counters = 0;
-        sink.ppm.hits = PHOTON_MAP_REFS(h);  /* the grid over the hit points: photon_flux holds their indices */
-        sink.ppm.points = points;
-        sink.ppm.radius2 = radius2;
-        sink.ppm.acc = acc;
-        sink.ppm.max_r2 = cs_as_float(bound[0]);
-        sink.ppm.wg_key = wg_key;
-        sink.ppm.wg_acc = wg_acc;
-        sink.ppm.lookup = lookup;
-        sink.ppm.aggregate = aggregate;
-        sink.ppm.per_pixel = per_pixel;
-        sink.ppm.pixels = pixels;
-        uint32_t reshot;
-        uint32_t rays = photon_trace_path(SCENE_REFS, tp, emitters, path, sink, &reshot);
+        PpmRefs refs;
+        refs.hits = PHOTON_MAP_REFS(h); /* the grid over the hit points: photon_flux holds their indices */
+        refs.points = points;
+        refs.radius2 = radius2;
+        refs.acc = acc;
+        refs.max_r2 = cs_as_float(bound[0]);
+        refs.wg_key = wg_key;
+        refs.wg_acc = wg_acc;
+        refs.lookup = lookup;
+        refs.aggregate = aggregate;
+        refs.per_pixel = per_pixel;
+        refs.pixels = pixels;
+        SceneRefs sr = SCENE_REFS;
+        /* the path, and with TRACE_RESHOOT the path again while it stores nothing, up to
+           PHOTON_MAX_RESHOOTS times (every emission counted: the estimate divides by them) */
+        uint32_t rays = 0u, reshot = 0u;
+        for (uint32_t attempt = 0u;; ++attempt) {
+            PhotonWalk w;
+            PhotonVertex v;
+            if (photon_walk_start(sr, tp, emitters, path, photon_path_stream(tp, path, attempt), &w, &v) == PHOTON_WALK_LIGHT_VERTEX)
+                ppm_deposit(refs, v.p, v.wo, v.flux, 1);
+            while (w.alive)
+                if (photon_walk_step(sr, tp, &w, &v)) ppm_deposit(refs, v.p, v.wo, v.flux, 0);
+            rays += w.rays;
+            if (w.stored_any || !(tp.flags & TRACE_RESHOOT) || attempt >= (uint32_t)PHOTON_MAX_RESHOOTS) break;
+            ++reshot;
+        }
         cs_atomic_add_u64(totals, (uint64_t)rays);
         if (reshot) cs_atomic_add_u64(totals + 1, (uint64_t)reshot); /* rarely: no contention on the common path */
     }

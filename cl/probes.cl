@@ -1,0 +1,87 @@
+/* probes.cl - the tests' program: device probes of helpers that the renders use (atomics, a
+   work-group's slots, the host-shared structs' layout, the samplers for the chi-square tests). */
+#include "lights.h"
+#include "materials.h"
+#include "rng.h"
+#include "sampling.h"
+#include "scene_refs.h"
+#include "stage.h"
+#include "types.h"
+#include "photon/photon_types.h"
+#include "photon/photon.h"
+#include "util/atomics.h"
+
+/* Atomics probe for the tests: every item adds 2^33 + item to one 64-bit sum and increments a
+   32-bit counter. */
+CS_KERNEL atomics_probe(CS_GLOBAL uint64_t *sum, CS_GLOBAL uint32_t *count, STAGE_RANGE) {
+    STAGE_ITEM(i);
+    atomic_add_u64(sum, ((uint64_t)1 << 33) + (uint64_t)i);
+    atomic_inc_u32(count);
+}
+
+/* Work-group reservation probe for the tests: item i takes i % 5 slots of one counter through
+   wg_reserve_u32 and writes i into each; threads past the range take none. */
+CS_KERNEL reserve_probe(CS_GLOBAL uint32_t *counter, CS_GLOBAL uint32_t *slots, STAGE_RANGE) {
+    CS_SHARED uint32_t reserve[2];
+    STAGE_ITEM_ALL(i, active);
+    uint32_t n = active ? i % 5u : 0u;
+    uint32_t first = wg_reserve_u32(counter, n, reserve);
+    for (uint32_t s = 0; s < n; ++s) slots[first + s] = i;
+}
+
+/* Sizes of the host-shared structs as this compiler lays them out (checked against the host). */
+CS_KERNEL layout_probe(CS_GLOBAL uint32_t *out) {
+    if (cs_global_id() != 0u) return;
+    out[0] = (uint32_t)sizeof(BvhNode);
+    out[1] = (uint32_t)sizeof(Prim);
+    out[2] = (uint32_t)sizeof(PrimNormals);
+    out[3] = (uint32_t)sizeof(Shape);
+    out[4] = (uint32_t)sizeof(Material);
+    out[5] = (uint32_t)sizeof(Light);
+    out[6] = (uint32_t)sizeof(SceneInfo);
+    out[7] = (uint32_t)sizeof(Hit);
+    out[8] = (uint32_t)sizeof(RayRecord);
+    out[9] = (uint32_t)sizeof(Photon);
+    out[10] = (uint32_t)sizeof(PhotonEmitter);
+    out[11] = (uint32_t)sizeof(PhotonTraceParams);
+    out[12] = (uint32_t)sizeof(PhotonMapInfo);
+}
+
+/* Sampling probes for the chi-square tests, run on the device: n samples of one routine.
+   which 0: cosine hemisphere about +z, out = (direction, pdf);
+   which 1: area-light sampling from point p as the integrators do it (light chosen by power,
+            point uniform by area), out = (direction, solid-angle pdf with the choice), w = 0
+            when the sample is invalid;
+   which 2: the path tracer's lobe choice for material `material` seen from direction p (unit,
+            above the +z surface), out = (lobe index: -1 diffuse, 0 or 1 specular, its probability). */
+CS_KERNEL sampling_probe(SCENE_PARAMS, CS_GLOBAL float4 *out, uint32_t n, uint32_t which, float px, float py, float pz,
+                         uint32_t material) {
+    uint32_t id = cs_global_id();
+    if (id >= n) return;
+    SceneRefs sr = SCENE_REFS;
+    SceneInfo sc = *info;
+    RngStream rs = rng_stream(77u, id, which);
+    float3 p = MAKE_FLOAT3(px, py, pz);
+    float4 r = MAKE_FLOAT4(0.0f, 0.0f, 0.0f, 0.0f);
+    if (which == 0u) {
+        float3 d = sample_cosine_hemisphere(rng_uniform(rs, 0), rng_uniform(rs, 1));
+        r = f4(d, cosine_hemisphere_pdf(d.z));
+    } else if (which == 1u) {
+#if CS_FEATURE_AREA_LIGHT
+        int li = sample_cdf(sr.light_cdf, sc.num_area_lights, rng_uniform(rs, 0));
+        float prob = light_pick_prob(sr.light_cdf, li);
+        LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, li, p, rng_uniform(rs, 1), rng_uniform(rs, 2));
+        r = f4(ls.wi, ls.valid ? prob * ls.pdf : 0.0f);
+#endif
+    } else {
+        Surface s;
+        s.p = f3s(0.0f); s.err = f3s(0.0f);
+        s.ng = MAKE_FLOAT3(0.0f, 0.0f, 1.0f); s.ns = s.ng;
+        s.shape = 0; s.prim_id = 0;
+        Scattering scat = material_scatter(sr.materials[material], s, p, 1);
+        float prob;
+        int lobe = choose_lobe(scat, rng_uniform(rs, 0), &prob);
+        r = MAKE_FLOAT4((float)lobe, prob, 0.0f, 0.0f);
+    }
+    out[id] = r;
+}
