@@ -136,7 +136,7 @@ TEST_CASE("NaN injected into the throughput: no NaN pixel, every injected sample
     Scene s = furnace(1.0, {0, 0, 0});
     RenderSettings rs = path_settings(16, 16, 8, 5);
     const uint32_t period = 7;
-    rs.params["debug_nan_period"] = std::to_string(period);
+    rs.kernel_defines.push_back("CS_TEST_NAN_PERIOD=" + std::to_string(period));
     uint64_t discarded = 0;
     Image img = render_image(test_device(), s, rs, &discarded);
     uint64_t expected = 0;

@@ -305,8 +305,6 @@ TEST_CASE("the registry's parameter ranges: defaults inside, bounds inclusive or
           "integrator: parameter hash_table_size=4294967297 for pm must be 0 .. 268435456");
     CHECK(param_error("path", {{"rr_depth", "99999999999999999999"}}) ==
           "integrator: parameter rr_depth=99999999999999999999 for path must be 1 .. 2147483647");
-    CHECK(param_error("path", {{"debug_nan_period", "-99999999999999999999"}}) ==
-          "integrator: parameter debug_nan_period=-99999999999999999999 for path must be 0 .. 2147483647");
     // a flag that sets a parameter is held to its range, named as the flag
     CHECK_THROWS_WITH(check_range(*find_algorithm("sppm"), "photon_count", 1e8, "--photons"),
                       "--photons: photon_count=100000000 for sppm must be 1 .. 67108864");

@@ -37,11 +37,11 @@
 /* whitted and path. ray_count gets the rays traced. Items: pixels. */
 CS_KERNEL render_camera(SCENE_PARAMS, CS_GLOBAL float4 *out, CS_GLOBAL uint64_t *ray_count,
                         uint32_t sample_begin, uint32_t sample_count, uint32_t seed, uint32_t integrator,
-                        int rr_depth, uint32_t nan_period, STAGE_RANGE) {
+                        int rr_depth, STAGE_RANGE) {
     STAGE_ITEM(id);
     SceneInfo sc = *info;
     SceneRefs sr = SCENE_REFS;
-    PIXEL_SAMPLES(integrator == INTEGRATOR_PATH ? path_radiance(sr, sc, r, rs, &rays, sc.max_depth, rr_depth, nan_period)
+    PIXEL_SAMPLES(integrator == INTEGRATOR_PATH ? path_radiance(sr, sc, r, rs, &rays, sc.max_depth, rr_depth)
                                                 : whitted_radiance(sr, sc, r, rs, &rays));
 }
 

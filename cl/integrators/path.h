@@ -62,8 +62,11 @@ CS_INLINE int path_next_phase(int phase, int diffuse) {
 }
 
 /* max_depth < 0: unlimited; rr_depth: the first depth at which Russian roulette may stop a path.
-   nan_period > 0 (tests only): every sample whose stream key is a multiple of it gets a NaN
-   throughput, which the caller must discard and count. */
+   CS_TEST_NAN_PERIOD > 0 (a define of the tests alone): every sample whose stream key is a
+   multiple of it gets a NaN throughput, which the caller must discard and count. */
+#ifndef CS_TEST_NAN_PERIOD
+#define CS_TEST_NAN_PERIOD 0
+#endif
 #if CS_FEATURE_ROUGH
 /* Light sampling at a rough surface (n the shading normal on the viewer's side wo, front that
    side's being the outside): one area light, weighted against the BSDF's own sampling by the power
@@ -104,7 +107,7 @@ CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Mat
 #endif
 
 CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream rs, uint32_t *rays,
-                               int max_depth, int rr_depth, uint32_t nan_period) {
+                               int max_depth, int rr_depth) {
     float3 L = f3s(0.0f), beta = f3s(1.0f);
     /* the product of (eta_t / eta_i)^2 over the refractions so far: radiance is scaled down
        entering glass and back up leaving it, and Russian roulette on beta alone would end
@@ -196,7 +199,9 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
 #endif
             phase = path_next_phase(phase, 0);
         }
-        if (nan_period > 0u && depth == 1 && rs.key % nan_period == 0u) beta *= cs_as_float(0x7fc00000u);
+#if CS_TEST_NAN_PERIOD > 0
+        if (depth == 1 && rs.key % (uint32_t)CS_TEST_NAN_PERIOD == 0u) beta *= cs_as_float(0x7fc00000u);
+#endif
         if (!f3_is_finite(beta)) return beta;
         prev_p = s.p;
         ray = spawn_ray(s, wi);

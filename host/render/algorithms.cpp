@@ -141,8 +141,7 @@ std::vector<AlgorithmInfo> build_registry() {
     r.push_back({"whitted", {}, "Whitted ray tracing: direct light, specular reflection and refraction", 8, '1', {},
                  camera(CameraIntegrator::Whitted)});
     r.push_back({"path", {"pt"}, "unbiased path tracer with next-event estimation and MIS (the reference)", -1, '2',
-                 {P{"rr_depth", P::Int, "5", "first depth at which Russian roulette may end a path"}.in(at_least(1)),
-                  P{"debug_nan_period", P::Int, "0", "tests only: poison every N-th sample with NaN"}.in(at_least(0)), components_param()},
+                 {P{"rr_depth", P::Int, "5", "first depth at which Russian roulette may end a path"}.in(at_least(1)), components_param()},
                  camera(CameraIntegrator::Path)});
     r.push_back({"pm", {"photonmapper"}, "photon map visualised at the first diffuse hit (specular by ray tracing)", 8, '3',
                  photon_map_params(), make_photon_map_integrator(PhotonMapMode::Global)});

@@ -7,7 +7,6 @@ namespace caustic {
 void CameraIntegrator::prepare() {
     const auto& s = ctx_.settings;
     int rr_depth = kind_ == Path ? ctx_.param_int("rr_depth") : 5;
-    uint32_t nan_period = kind_ == Path ? (uint32_t)ctx_.param_int("debug_nan_period") : 0u;
     Program& prog = ctx_.program();  // after the parameters' checks: bad input costs no compile
     sampler_ = std::make_unique<PixelSampler>(ctx_, prog);
 
@@ -19,7 +18,6 @@ void CameraIntegrator::prepare() {
     render_.u32(s.seed);
     render_.u32((uint32_t)kind_);
     render_.u32((uint32_t)rr_depth);
-    render_.u32(nan_period);
     sampler_->bind(&render_, first, count);
     pass_.add("render_camera", [this] { return sampler_->run_chunk(); });
 

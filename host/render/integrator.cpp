@@ -25,6 +25,7 @@ LaunchPolicy RenderContext::launch_policy() const {
 
 std::vector<std::string> RenderContext::defines() const {
     std::vector<std::string> d = feature_defines(settings.specialise ? gpu.features : FEATURE_ALL);
+    d.insert(d.end(), settings.kernel_defines.begin(), settings.kernel_defines.end());
     // one component of the rendering equation alone (cl/integrators/components.h): its own build
     if (algorithm.param("components")) {
         int c = param_choice("components");  // all, direct, specular, caustic, indirect

@@ -47,6 +47,7 @@ struct RenderSettings {
     bool has_deadline = false;
     std::chrono::steady_clock::time_point deadline{};
     std::map<std::string, std::string> params;  // integrator parameters as written
+    std::vector<std::string> kernel_defines;    // -D flags beside the feature mask's (the tests' CS_TEST_*)
 };
 
 struct Progress {
