@@ -50,7 +50,8 @@ add_custom_target(caustic_version
   BYPRODUCTS ${version_h} COMMENT "Stamping the commit")
 
 file(GLOB core_sources CONFIGURE_DEPENDS
-  host/device/*.cpp host/scene/*.cpp host/render/*.cpp host/common/*.cpp host/app/*.cpp)
+  host/device/*.cpp host/scene/*.cpp host/render/*.cpp host/render/photon/*.cpp host/render/integrators/*.cpp
+  host/common/*.cpp host/app/*.cpp)
 if(NOT caustic_have_cuda)
   list(FILTER core_sources EXCLUDE REGEX "host/device/cuda_.*\\.cpp$")
 endif()

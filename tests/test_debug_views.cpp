@@ -6,7 +6,7 @@
 
 #include "common/prelude_cpp.h"
 #include "render/image_io.h"
-#include "render/photon_map_integrator.h"
+#include "render/photon/photon_mapper.h"
 #include "render/session.h"
 #include "test_support.h"
 

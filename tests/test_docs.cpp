@@ -22,13 +22,6 @@ bool is_placeholder(const std::string& p) {
            std::regex_search(p, std::regex("(^|/)[A-Z][A-Z_]+([./-]|$)"));
 }
 
-std::string read_text(const fs::path& file) {
-    std::ifstream in(file);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
 std::vector<std::string> missing_paths(const fs::path& file, const fs::path& root) {
     std::string text = read_text(file);
     std::vector<std::string> missing;

@@ -8,7 +8,7 @@
 
 #include "common/prelude_cpp.h"
 #include "render/image_io.h"
-#include "render/photon_map_integrator.h"
+#include "render/integrators/accurate.h"
 #include "cl/photon/photon.h"
 #include "cl/math.h"
 #include "cl/rng.h"
@@ -92,7 +92,7 @@ TEST_CASE("pm_accurate builds a caustic map only where something is specular, an
     RenderSession spheres(test_device(), load_scene(test_source_dir() + "/scenes/cornell-spheres.xml"), rs, "");
     spheres.prepare();
     while (spheres.integrator().iterate()) {}
-    auto& integ = dynamic_cast<PhotonMapIntegrator&>(spheres.integrator());
+    auto& integ = dynamic_cast<AccurateIntegrator&>(spheres.integrator());
     REQUIRE(integ.caustic_map() != nullptr);
     auto photons = integ.caustic_map()->download_photons();
     REQUIRE(photons.size() > 100);
@@ -327,7 +327,7 @@ TEST_CASE("precomputed irradiance keeps the gather's accuracy (cornell-box)", "[
     RenderSession session(test_device(), s, gather_settings("pm_accurate", 16, 1, 20000, 4), "");
     session.prepare();
     while (session.integrator().iterate()) {}
-    auto& integ = dynamic_cast<PhotonMapIntegrator&>(session.integrator());
+    auto& integ = dynamic_cast<AccurateIntegrator&>(session.integrator());
     REQUIRE(integ.irradiance_map() != nullptr);
     uint64_t stored = integ.photon_map().stats().stored, points = integ.irradiance_map()->stats().stored;
     // 1 in 4 by a hash of the position: binomial, within 4 standard deviations

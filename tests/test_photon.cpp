@@ -9,7 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <random>
 
-#include "render/photon_map_integrator.h"
+#include "render/photon/photon_mapper.h"
 #include "render/prefix_sum.h"
 #include "render/session.h"
 #include "test_support.h"

@@ -12,7 +12,7 @@
 #include "common/prelude_cpp.h"
 #include "common/process_memory.h"
 #include "render/image_io.h"
-#include "render/ppm_integrator.h"
+#include "render/integrators/progressive.h"
 #include "render/session.h"
 #include "cl/math.h"
 #include "cl/progressive/ppm_types.h"

@@ -11,15 +11,6 @@
 
 namespace fs = std::filesystem;
 
-namespace {
-std::string read_text(const fs::path& file) {
-    std::ifstream in(file);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-}  // namespace
-
 TEST_CASE("every case that can skip has a ctest entry of its own", "[unit]") {
     fs::path dir = fs::path(test_source_dir()) / "tests";
     std::string cmake = read_text(dir / "CMakeLists.txt");

@@ -2,6 +2,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -20,6 +22,13 @@ Device& test_device() {
 
 // The checkout the tests read scenes from; CAUSTIC_SOURCE_DIR in the environment overrides the
 // build-time path (the test binary is copied to the GPU machine and run there).
+std::string read_text(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
 std::string test_source_dir() {
     const char* env = std::getenv("CAUSTIC_SOURCE_DIR");
     return env && *env ? env : CAUSTIC_SOURCE_DIR;
@@ -51,7 +60,7 @@ std::string test_temp_dir() {
 #include <fstream>
 #include <glm/gtc/matrix_transform.hpp>
 #include <chrono>
-#include "render/ppm_integrator.h"
+#include "render/integrators/progressive.h"
 #include "render/session.h"
 
 using caustic::Scene;

@@ -1,6 +1,7 @@
 // test_support.h - shared helpers: the OpenCL test device (PoCL in CI), one program per feature
 // set per process, and small scene builders.
 #pragma once
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -9,6 +10,8 @@
 
 caustic::Device& test_device();  // the first OpenCL CPU device, else any OpenCL device
 std::string test_source_dir();
+// A text file's contents ("" when it cannot be read).
+std::string read_text(const std::filesystem::path& path);
 std::string test_temp_dir();     // a fresh folder per test process
 
 #include "scene/scene.h"

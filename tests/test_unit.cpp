@@ -287,7 +287,7 @@ TEST_CASE("the registry's parameter ranges: defaults inside, bounds inclusive or
             INFO(a.name << " " << p.name << "=" << p.def);
             if (p.type == ParamSpec::Int) CHECK_NOTHROW(param_int(a, {}, p.name));
             if (p.type == ParamSpec::Float) CHECK_NOTHROW(param_float(a, {}, p.name));
-            if (p.type == ParamSpec::Choice) CHECK_NOTHROW(param_choice(a, {}, p.name));
+            if (p.type == ParamSpec::Choice) CHECK_NOTHROW(param_choice_index(a, {}, p.name, p.choices));
         }
     CHECK(param_error("ppm", {{"alpha", "0.999"}, {"max_hit_points_per_pixel", "64"}, {"footprint", "1e-6"}}).empty());
     CHECK(param_error("ppm", {{"alpha", "1"}}) == "integrator: parameter alpha=1 for ppm must be in (0, 1)");

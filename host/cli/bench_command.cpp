@@ -121,11 +121,13 @@ int run_bench(const BenchCommand& cmd) {
         auto dev = d.backend == BackendKind::CUDA ? cuda_open(d.index) : opencl_open(d.index);
         rows.push_back(bench_device(*dev, scene, cmd, cache));
     }
+    // the frame column: a frame of the default algorithm (what RenderSettings renders unset)
+    const std::string frame_algo = require_algorithm("").name;
     printf("bench rays: %s, %zu triangles, %dx%d x %d spp = %zu rays per launch, mean of %d launches\n",
            cmd.scene.c_str(), tris, cmd.width, cmd.height, cmd.spp,
            (size_t)cmd.width * cmd.height * cmd.spp, cmd.repeats);
     printf("%-7s %-40s %16s %7s %16s %7s %17s %16s\n", "backend", "device", "primary Mrays/s", "hit", "diffuse Mrays/s", "hit",
-           "whitted frame ms", "frame Mrays/s");
+           (frame_algo + " frame ms").c_str(), "frame Mrays/s");
     for (const auto& r : rows)
         printf("%-7s %-40.40s %16.1f %6.1f%% %16.1f %6.1f%% %17.2f %16.1f\n", r.backend.c_str(), r.device.c_str(),
                r.primary / 1e6, r.hit_primary * 100, r.diffuse / 1e6, r.hit_diffuse * 100, r.frame_ms,
@@ -133,7 +135,7 @@ int run_bench(const BenchCommand& cmd) {
     if (csv_file.claimed()) {
         std::ostringstream out;
         out << "backend,device,width,height,spp,triangles,primary_rays_per_s,primary_hit_fraction,diffuse_rays_per_s,"
-               "diffuse_hit_fraction,whitted_frame_ms,whitted_rays_per_frame\n";
+               "diffuse_hit_fraction," << frame_algo << "_frame_ms," << frame_algo << "_rays_per_frame\n";
         for (const auto& r : rows)
             out << r.backend << ",\"" << r.device << "\"," << cmd.width << "," << cmd.height << "," << cmd.spp << "," << tris
                 << "," << r.primary << "," << r.hit_primary << "," << r.diffuse << "," << r.hit_diffuse << "," << r.frame_ms << ","

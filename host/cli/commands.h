@@ -32,7 +32,7 @@ int run_bench(const BenchCommand& cmd);
 
 // `caustic bench tables`: the source's photon-map tables (host/cli/tables_command.cpp).
 struct TablesCommand {
-    std::string scene, algo = "pm", backend = "auto", tables, csv, kernel_cache;
+    std::string scene, algo, backend = "auto", tables, csv, kernel_cache;  // algo "": the first bench_tables_takes
     int device = -1;
     int width = 512, height = 512, k = 20, repeats = 5;
     long long photons = 262144;
@@ -41,6 +41,8 @@ struct TablesCommand {
     std::vector<std::string> defines;
 };
 int run_tables(const TablesCommand& cmd);
+// The algorithms bench tables sweeps: those with a photon-map or hit-point structure.
+bool bench_tables_takes(const AlgorithmInfo& algo);
 // The progressive photon mappers' tables (tables_command.cpp): seconds to reach a tenth, two
 // tenths ... of max_photons, by structure and photon policy; csv: --csv, claimed by run_tables.
 int run_progressive_tables(const TablesCommand& cmd, OutputStream& csv);
@@ -48,7 +50,7 @@ int run_progressive_tables(const TablesCommand& cmd, OutputStream& csv);
 // `caustic bench photons`: photon tracing and map building alone, by structure and photon
 // count (host/cli/photons_command.cpp).
 struct PhotonsBenchCommand {
-    std::string scene, algo = "pm", backend = "auto", structures = "grid,kdtree,hashgrid", csv, kernel_cache;
+    std::string scene, algo, backend = "auto", structures = "grid,kdtree,hashgrid", csv, kernel_cache;  // algo "": the first bench_photons_takes
     int device = -1, repeats = 5;
     long long photons = 262144;
     long long max_photons = 0;  // 0: --photons alone; else counts doubling from --photons to it
@@ -56,9 +58,11 @@ struct PhotonsBenchCommand {
     std::vector<std::string> defines;
 };
 int run_photons_bench(const PhotonsBenchCommand& cmd);
+// The algorithms bench photons times: those that build photon maps for a k-nearest search.
+bool bench_photons_takes(const AlgorithmInfo& algo);
 
 struct ConvergenceCommand {
-    std::string scene, algos = "path,whitted", reference, output, title;
+    std::string scene, algos, reference, output, title;  // algos "": the reference and the default algorithm
     bool replot = false, save_images = false;
     double seconds = 10;
     std::string backend = "auto";

@@ -39,7 +39,7 @@ int run_info(const std::string& path, const std::vector<std::string>& define_arg
     scene.bounds(lo, hi);
     const char* mat_names[] = {"diffuse", "conductor", "dielectric", "thindielectric", "mixture"};
     printf("scene       %s\n", path.c_str());
-    printf("film        %d x %d, %d spp, integrator %s\n", scene.width, scene.height, scene.spp, scene.integrator.c_str());
+    printf("film        %d x %d, %d spp, integrator %s\n", scene.width, scene.height, scene.spp, require_algorithm(scene.integrator).name.c_str());
     printf("shapes      %zu (%zu meshes, %zu spheres, %zu disks)\n", scene.shapes.size(), meshes, spheres, disks);
     printf("triangles   %zu\n", scene.triangle_count());
     printf("lights      %d area (emitting primitives), %zu point/spot/directional%s\n", g.info.num_area_lights,
@@ -72,8 +72,7 @@ int run_info(const std::string& path, const std::vector<std::string>& define_arg
     bool first_algo = true;
     for (const auto& a : algorithms()) {
         std::string depth = a.default_max_depth < 0 ? "unlimited" : std::to_string(a.default_max_depth);
-        printf("%s%-12s %s (max_depth %s)%s\n", first_algo ? "" : "            ", a.name.c_str(), a.summary.c_str(),
-               depth.c_str(), a.implemented() ? "" : " [not implemented yet]");
+        printf("%s%-12s %s (max_depth %s)\n", first_algo ? "" : "            ", a.name.c_str(), a.summary.c_str(), depth.c_str());
         first_algo = false;
     }
     printf("parameters  of %s (-D name=value; * set by the scene or -D)\n", algo.name.c_str());

@@ -58,9 +58,11 @@ int main(int argc, char** argv) {
         ->required()
         ->check(CLI::IsMember({"rays", "photons", "convergence", "tables"}));
     TablesCommand tc;
-    bench->add_option("--algo", tc.algo, "tables: pm (default), pm_direct, pm_accurate, ppm or sppm; photons: pm, pm_direct, pm_accurate");
+    bench->add_option("--algo", tc.algo, "tables: " + algorithm_names(bench_tables_takes) + " (default " +
+                                             first_algorithm(bench_tables_takes).name + "); photons: " + algorithm_names(bench_photons_takes));
     bench->add_option("--max-photons", tc.max_photons,
-                      "tables, ppm/sppm: photons each row runs to (default 100000000); photons: counts double from --photons to it");
+                      "tables, " + algorithm_names([](const AlgorithmInfo& a) { return a.param("photon_end") != nullptr; }) +
+                          ": photons each row runs to (default 100000000); photons: counts double from --photons to it");
     bench->add_option("--photons", tc.photons, "tables, photons: photon paths per map (default 262144; table 8 sweeps its own)");
     PhotonsBenchCommand pc;
     bench->add_option("--structures", pc.structures, "photons: comma-separated structures (default grid,kdtree,hashgrid)");
@@ -68,7 +70,9 @@ int main(int argc, char** argv) {
     bench->add_option("--tables", tc.tables, "tables: which, e.g. 1,6,8 (default 1..8; 9: grid resolution x knn_sum)");
     bench->add_flag("--all-features", tc.all_features, "tables: compile every feature, not only what the scene needs");
     ConvergenceCommand cc;
-    bench->add_option("--algos", cc.algos, "convergence: comma-separated algorithms (default path,whitted)");
+    bench->add_option("--algos", cc.algos, "convergence: comma-separated algorithms (default: the reference, " +
+                                               first_algorithm([](const AlgorithmInfo& a) { return a.is_reference; }).name +
+                                               ", and the default, " + require_algorithm("").name + ")");
     bench->add_option("--time", cc.seconds, "convergence: seconds per algorithm (default 10)");
     bench->add_option("--reference", cc.reference, "convergence: reference .exr/.pfm (its size is the film's)");
     bench->add_option("--out", cc.output, "convergence: output prefix (default <scene>-convergence): .csv, .svg, .png");

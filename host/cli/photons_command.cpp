@@ -10,7 +10,7 @@
 
 #include "commands.h"
 #include "staged_timing.h"
-#include "render/photon_map_integrator.h"
+#include "render/photon/photon_mapper.h"
 #include "render/session.h"
 #include "common/input_error.h"
 #include "common/output_file.h"
@@ -28,15 +28,19 @@ std::vector<std::string> split_list(const std::string& s) {
 
 }  // namespace
 
+bool bench_photons_takes(const AlgorithmInfo& algo) {
+    return algo.param("structure") && algo.param("k") && !algo.param("photon_end");
+}
+
 int run_photons_bench(const PhotonsBenchCommand& cmd) {
     if (cmd.repeats <= 0 || cmd.photons <= 0 || cmd.max_photons < 0)
         throw InputError("bench photons", 0, "photons and repeats must be positive");
     if (cmd.max_photons && cmd.max_photons < cmd.photons) throw InputError("--max-photons", 0, "must be at least --photons");
     OutputStream csv(cmd.csv);  // --csv, claimed before any work
-    const AlgorithmInfo& algo = require_algorithm(cmd.algo);
+    const AlgorithmInfo& algo = cmd.algo.empty() ? first_algorithm(bench_photons_takes) : require_algorithm(cmd.algo);
     const ParamSpec* structure = algo.param("structure");
-    if (!structure || !algo.param("k") || algo.param("photon_end"))
-        throw InputError("--algo", 0, "bench photons times photon maps: use pm, pm_direct or pm_accurate");
+    if (!bench_photons_takes(algo))
+        throw InputError("--algo", 0, "bench photons times photon maps: use " + algorithm_names(bench_photons_takes));
     std::vector<std::string> structures = split_list(cmd.structures);
     if (structures.empty()) throw InputError("--structures", 0, "no structure given");
     for (const auto& s : structures)
@@ -78,7 +82,7 @@ int run_photons_bench(const PhotonsBenchCommand& cmd) {
                        "build ms", "stored", "per path", "overflow", "photon rays");
             }
             session.prepare();
-            auto& integ = dynamic_cast<PhotonMapIntegrator&>(session.integrator());
+            auto& integ = dynamic_cast<PhotonMapper&>(session.integrator());
             StagedTiming t = time_staged_runs(dev, integ, cmd.repeats, [&] {
                 integ.iterate();
                 return !integ.maps_built();
@@ -89,7 +93,7 @@ int run_photons_bench(const PhotonsBenchCommand& cmd) {
             // pm_accurate: the caustic map's paths, photons and rays count too
             PhotonMapStats total;
             uint64_t paths = 0;
-            for (PhotonMap* m : {&integ.photon_map(), integ.caustic_map()}) {
+            for (PhotonMap* m : integ.traced_maps()) {
                 if (!m) continue;
                 PhotonMapStats ms_ = m->stats();
                 total.stored += ms_.stored;

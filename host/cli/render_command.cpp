@@ -94,7 +94,9 @@ int run_render(const RenderCommand& cmd) {
     const bool voronoi = cmd.debug_view == "voronoi";
     if (voronoi) {
         const AlgorithmInfo* a = find_algorithm(pr.settings.algo);
-        if (!a || !a->param("k")) throw InputError("--debug-view", 0, "voronoi needs a photon map algorithm (pm, pm_direct, pm_accurate), not " + pr.settings.algo);
+        auto searches = [](const AlgorithmInfo& x) { return x.param("k") != nullptr; };
+        if (!a || !searches(*a))
+            throw InputError("--debug-view", 0, "voronoi needs a photon map algorithm (" + algorithm_names(searches) + "), not " + pr.settings.algo);
         pr.settings.params["k"] = "2";
         pr.settings.params["knn_max_k"] = "2";
         pr.settings.params["filter"] = "cone";

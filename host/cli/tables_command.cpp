@@ -83,19 +83,26 @@ SessionOptions session_options(const TablesCommand& cmd) {
 
 }  // namespace
 
+bool bench_tables_takes(const AlgorithmInfo& algo) { return algo.param("structure") != nullptr; }
+
+// Table 10 sweeps what a gather ray reads: the algorithms with a precomputed irradiance.
+static bool has_table_10(const AlgorithmInfo& algo) { return algo.param("gather_lookup") != nullptr; }
+
 int run_tables(const TablesCommand& cmd) {
     if (cmd.width <= 0 || cmd.height <= 0 || cmd.repeats <= 0 || cmd.photons <= 0 || cmd.k <= 0)
         throw InputError("bench tables", 0, "width, height, photons, k and repeats must be positive");
     OutputStream csv(cmd.csv);  // --csv, claimed before any work
     Scene scene = load_bench_scene(cmd);
-    const AlgorithmInfo& algo = require_algorithm(cmd.algo);
+    const AlgorithmInfo& algo = cmd.algo.empty() ? first_algorithm(bench_tables_takes) : require_algorithm(cmd.algo);
     if (algo.param("photon_end")) return run_progressive_tables(cmd, csv);
-    if (!algo.param("structure")) throw InputError("--algo", 0, "bench tables sweeps photon maps: use pm, pm_direct, pm_accurate, ppm or sppm");
+    if (!bench_tables_takes(algo))
+        throw InputError("--algo", 0, "bench tables sweeps photon maps: use " + algorithm_names(bench_tables_takes));
     check_range(algo, "photon_count", (double)cmd.photons, "--photons");
     auto rows = table_rows(cmd.tables, (uint64_t)cmd.photons);
     if (rows.empty()) throw InputError("--tables", 0, "no table among '" + cmd.tables + "' (1 .. 10)");
     for (const auto& r : rows)
-        if (r.table == "10" && algo.name != "pm_accurate") throw InputError("--tables", 0, "table 10 is pm_accurate's (--algo pm_accurate)");
+        if (r.table == "10" && !has_table_10(algo))
+            throw InputError("--tables", 0, "table 10 is " + algorithm_names(has_table_10) + "'s (--algo " + first_algorithm(has_table_10).name + ")");
     SessionOptions so = session_options(cmd);
     csv << "table,configuration,photons,k,width,height,frame_ms,fps,trace_ms,build_ms,gather_ms,stored,eye_ms,stages\n";
     std::string device_name;
@@ -154,7 +161,7 @@ int run_progressive_tables(const TablesCommand& cmd, OutputStream& csv) {
     if (cmd.width <= 0 || cmd.height <= 0 || cmd.photons <= 0 || cmd.max_photons < cmd.photons)
         throw InputError("bench tables", 0, "width, height and photons must be positive, --max-photons at least --photons");
     Scene scene = load_bench_scene(cmd);
-    const AlgorithmInfo& algo = require_algorithm(cmd.algo);
+    const AlgorithmInfo& algo = cmd.algo.empty() ? first_algorithm(bench_tables_takes) : require_algorithm(cmd.algo);
     check_range(algo, "photon_count", (double)cmd.photons, "--photons");
     struct Row { std::string table, label; std::map<std::string, std::string> params; };
     std::vector<Row> rows;

@@ -110,9 +110,9 @@ void RenderWorker::run() {
         try {
             if (algo) {
                 const AlgorithmInfo* a = find_algorithm(*algo);
-                if (!a || !a->implemented()) {
+                if (!a) {
                     std::lock_guard<std::mutex> l(mutex_);
-                    frame_.status = "algorithm '" + *algo + "' is not implemented yet";
+                    frame_.status = "unknown algorithm '" + *algo + "'";
                     frame_dirty_ = true;
                 } else if (a->name != settings_.algo) {
                     // a new integrator on the uploaded scene, with that algorithm's own max_depth

@@ -6,176 +6,13 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "camera_integrator.h"
 #include "common/input_error.h"
-#include "photon_map_integrator.h"
-#include "ppm_integrator.h"
-#include "ptracer_integrator.h"
+#include "render/integrators/families.h"
 
 namespace caustic {
 namespace {
 
 using P = ParamSpec;
-
-// The parameters of the photon-map family (pm, pm_direct; later pm_accurate), one table.
-std::vector<ParamSpec> photon_map_params() {
-    return {
-        P{"photon_count", P::Int, "262144", "emitted photon paths (--photons sets the same)"}.in(between(1, kMaxPathsPerMap)),
-        P{"k", P::Int, "50", "photons per density estimate (at most knn_max_k)"}.in(between(1, kMaxKnnK)),
-        P{"knn_max_k", P::Int, "0", "compile-time bound of k, the size of the candidate heap (0: k itself)"}.in(between(0, kMaxKnnK)),
-        P{"max_hit_points_per_pixel", P::Int, "4", "diffuse hits of a pixel sample's specular tree kept for the estimate"}.in(between(1, kMaxHitPointsPerPixel)),
-        P{"max_radius", P::Float, "0", "search radius bound; 0: 1/20 of the scene's bounding-box diagonal"}.in(at_least(0)),
-        {"structure", P::Choice, "grid", "photon map structure", {"grid", "brute", "kdtree", "hashgrid"}},
-        {"filter", P::Choice, "none", "density estimation kernel", {"none", "cone", "gaussian"}},
-        P{"cone_k", P::Float, "1.1", "the cone filter's constant k"}.in(at_least(1)),
-        P{"ellipsoid", P::Float, "1", "search sphere flattened along the normal by this factor (1: off; 3-5 against corner bleeding)"}.in(at_least(1)),
-        P{"normal_filter", P::Int, "1", "skip photons arriving from behind the query's surface (1) or not (0)"}.in(between(0, 1)),
-        {"store", P::Choice, "every_hit", "which diffuse hits store a photon", {"every_hit", "absorbed"}},
-        {"flux", P::Choice, "incoming", "stored flux before or after the surface's reflectance", {"incoming", "outgoing"}},
-        {"photon_sampling", P::Choice, "random", "directions at the light and the first diffuse bounce",
-         {"random", "linear"}},
-        P{"max_photon_depth", P::Int, "32", "photon path vertices at most"}.in(between(1, kMaxPhotonDepth)),
-        P{"grid_cells", P::Int, "0", "uniform grid cells per dimension (0: fitted to the stored photons and k)"}.in(between(0, kMaxGridCells)),
-        {"grid_expand", P::Choice, "neighbour", "kNN search growth on the grid", {"neighbour", "block"}},
-        {"knn_heap", P::Choice, "on", "max-heap of candidates (on) or a sorted list (off)", {"on", "off"}},
-        {"knn_sum", P::Choice, "auto", "estimate from the candidates' indices, or from a second search within the k-th distance "
-         "(less state per thread); auto: rescan for k > 32", {"auto", "indices", "rescan"}},
-        {"kd_split_axis", P::Choice, "photons", "longest extent of the node's box (the source's old rule) or of its photons (new)",
-         {"node", "photons"}},
-        {"kd_split", P::Choice, "median", "where a KD-tree node is split", {"center", "average", "median"}},
-        P{"kd_min_leaf", P::Int, "8", "KD-tree leaves hold at most this many photons"}.in(at_least(1)),
-        P{"kd_max_depth", P::Int, "32", "KD-tree depth bound"}.in(between(1, kMaxKdDepth)),
-        {"kd_range_check", P::Choice, "on", "re-test a popped KD node against the current k-th distance", {"on", "off"}},
-        {"hash_cell", P::Choice, "2r", "hash grid cell side: r (27-cell query) or 2r (8-cell query), r = max_radius",
-         {"r", "2r"}},
-        P{"hash_table_size", P::Int, "0", "hash grid buckets; 0: twice the photon count"}.in(between(0, 4.0 * kMaxPathsPerMap)),
-    };
-}
-
-// The parts of the rendering equation (cl/integrators/components.h), by the eye's first vertex x.
-ParamSpec components_param() {
-    return {"components", P::Choice, "all",
-            "render one part alone: direct (emission and direct light at x), specular (all seen through x's specular lobes), "
-            "caustic (E D S+ L), indirect (light reflected diffusely again before x); the four add up to all",
-            {"all", "direct", "specular", "caustic", "indirect"}};
-}
-
-// What final gathering adds (pm_accurate, fg1).
-std::vector<ParamSpec> gather_params() {
-    return {components_param(),
-        P{"final_gather_rays", P::Int, "64", "gather rays per hit point"}.in(between(1, 65536)),
-        {"gather_sampling", P::Choice, "random", "gather directions: random (cosine), stratified (jittered grid, one random shift per gather), "
-         "linear (the same grid every time: biased, for comparison), importance / importance_weighted (from the nearest photons' "
-         "directions, mixed half and half with the cosine pdf; pm_accurate only)",
-         {"random", "stratified", "linear", "importance", "importance_weighted"}},
-    };
-}
-
-std::vector<ParamSpec> accurate_params() {
-    std::vector<ParamSpec> p = photon_map_params();
-    for (auto& g : gather_params()) p.push_back(g);
-    p.push_back(P{"caustic_photons", P::Int, "0", "photon paths of the caustic map (0: photon_count)"}.in(between(0, kMaxPathsPerMap)));
-    p.push_back({"caustic_projection", P::Choice, "on", "aim the caustic map's photons at the specular objects' bounding spheres "
-                 "(a projection map; point, spot and area lights)", {"on", "off"}});
-    p.push_back(P{"gather_min_dist", P::Float, "0", "gather rays shorter than this use one path-traced bounce instead of the map (corners)"}.in(at_least(0)));
-    p.push_back({"debug_map", P::Choice, "global", "the map the photons debug view draws", {"global", "caustic"}});
-    p.push_back({"gather_lookup", P::Choice, "precomputed", "what a gather ray reads at its diffuse hit: the radiance precomputed "
-                 "at one stored photon in irradiance_stride (the nearest on the ray's side), or a k-nearest estimate of its own",
-                 {"precomputed", "estimate"}});
-    p.push_back(P{"irradiance_stride", P::Int, "4", "precomputed irradiance at every N-th stored global photon"}.in(between(1, 1024)));
-    return p;
-}
-
-std::vector<ParamSpec> fg1_params() {
-    std::vector<ParamSpec> p = gather_params();
-    p.push_back(P{"max_hit_points_per_pixel", P::Int, "4", "diffuse hits of a pixel sample's specular tree kept for the gather"}.in(between(1, kMaxHitPointsPerPixel)));
-    return p;
-}
-
-// Progressive photon mapping's parameters (SCENES.md names).
-std::vector<ParamSpec> ppm_params() {
-    return {
-        P{"photon_count", P::Int, "262144", "photon paths per pass (--photons sets the same)"}.in(between(1, kMaxPathsPerMap)),
-        P{"alpha", P::Float, "0.7", "the share of a pass's photons a hit point keeps: its radius shrinks by it"}.in(strictly_between(0, 1)),
-        P{"initial_radius", P::Float, "0", "every hit point's first radius; 0: footprint pixels at its distance"}.in(at_least(0)),
-        P{"footprint", P::Float, "2", "the first radius in pixels' widths at the hit point's distance (initial_radius 0)"}.in(above(0)),
-        {"structure", P::Choice, "grid", "hit-point lookup: a uniform grid over the hit points (cells >= the largest radius, 27 "
-         "a photon), every hit point per photon, a hash grid (cells of twice the largest radius, 8 a photon), or the pass's "
-         "photons stored and every photon per hit point, or a KD-tree over the hit points (split on their own extent, at the "
-         "median)", {"grid", "brute_photons", "hashgrid", "brute_hitpoints", "kdtree"}},
-        P{"max_hit_points_per_pixel", P::Int, "4", "diffuse hits of a pixel's specular tree kept as hit points"}.in(between(1, kMaxHitPointsPerPixel)),
-        P{"max_photon_depth", P::Int, "32", "photon path vertices at most"}.in(between(1, kMaxPhotonDepth)),
-        {"photon_end", P::Choice, "terminate", "a photon path that stores nothing (absorbed, or gone before a diffuse surface): "
-         "ends, or is emitted again up to 8 times (every emission counted)", {"terminate", "reshoot"}},
-        {"store", P::Choice, "every_hit", "where a photon is deposited: at every diffuse hit, or only where Russian roulette "
-         "absorbs it (flux / P(absorbed))", {"every_hit", "absorbed"}},
-        {"light_vertex", P::Choice, "off", "a photon also deposited where an area light emits it, its density there "
-         "estimating the light's radiance (which the eye pass then leaves out where it stores a hit point)", {"off", "on"}},
-        {"aggregate", P::Choice, "on", "a work-group's deposits to one hit point summed in shared memory before the global "
-         "atomics (many photons into few hit points)", {"on", "off"}},
-    };
-}
-
-// Probabilistic PPM: pm's photon maps, every photon within the pass's radius.
-std::vector<ParamSpec> pppm_params() {
-    std::vector<ParamSpec> p = photon_map_params();
-    p.push_back(P{"alpha", P::Float, "0.7", "the radius sequence r_{i+1}^2 = r_i^2 (i + alpha) / (i + 1)"}.in(strictly_between(0, 1)));
-    p.push_back(P{"initial_radius", P::Float, "0", "the first pass's radius; 0: the radius that would hold k photons spread evenly"}.in(at_least(0)));
-    return p;
-}
-
-// The photon-map family: k within the compile-time heap it asks for.
-ParamRule k_within_heap() {
-    return {{"k", "knn_max_k"}, [](const AlgorithmInfo& a, const Params& p) -> std::string {
-                int k = param_int(a, p, "k"), kmax = param_int(a, p, "knn_max_k");
-                if (kmax == 0 || k <= kmax) return "";
-                return "k=" + std::to_string(k) + " must be 1 .. knn_max_k (" + std::to_string(kmax) + ")";
-            }};
-}
-
-std::vector<AlgorithmInfo> build_registry() {
-    std::vector<AlgorithmInfo> r;
-    auto camera = [](CameraIntegrator::Kind k) {
-        return [k](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<CameraIntegrator>(ctx, k); };
-    };
-    r.push_back({"whitted", {}, "Whitted ray tracing: direct light, specular reflection and refraction", 8, '1', {},
-                 camera(CameraIntegrator::Whitted)});
-    r.push_back({"path", {"pt"}, "unbiased path tracer with next-event estimation and MIS (the reference)", -1, '2',
-                 {P{"rr_depth", P::Int, "5", "first depth at which Russian roulette may end a path"}.in(at_least(1)), components_param()},
-                 camera(CameraIntegrator::Path)});
-    r.push_back({"pm", {"photonmapper"}, "photon map visualised at the first diffuse hit (specular by ray tracing)", 8, '3',
-                 photon_map_params(), make_photon_map_integrator(PhotonMapMode::Global)});
-    r.push_back({"pm_direct", {}, "direct light by ray tracing, indirect from the photon map", 8, '4', photon_map_params(),
-                 make_photon_map_integrator(PhotonMapMode::Direct)});
-    r.push_back({"pm_accurate", {}, "direct light sampled, caustics from a caustic map, indirect light by final gathering (Jensen's accurate mode)",
-                 8, '5', accurate_params(), make_photon_map_integrator(PhotonMapMode::Accurate)});
-    r.push_back({"fg1", {}, "final gathering's rays as one path-traced bounce with next-event estimation (no photon map)", 8, '6',
-                 fg1_params(), make_photon_map_integrator(PhotonMapMode::OneBounce),
-                 {{{"gather_sampling"}, [](const AlgorithmInfo& a, const Params& p) -> std::string {
-                     return param_choice(a, p, "gather_sampling") >= 3 ? "gather_sampling=importance needs a photon map: pm_accurate, not fg1" : "";
-                 }}}});
-    // a light's photon deposited at the hit points around it: a structure over the hit points
-    const ParamRule light_vertex_lookup = {{"light_vertex", "structure"}, [](const AlgorithmInfo& a, const Params& p) -> std::string {
-        return param_choice(a, p, "light_vertex") == 1 && param_choice(a, p, "structure") == 3
-                   ? "light_vertex=on needs a structure over the hit points, not brute_hitpoints" : "";
-    }};
-    r.push_back({"ppm", {}, "progressive photon mapping: hit points stored once, photon passes shrink their radii", 8, '7',
-                 ppm_params(), [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PpmIntegrator>(ctx, false); },
-                 {light_vertex_lookup}});
-    r.push_back({"sppm", {}, "stochastic progressive photon mapping: the eye pass every pass, a statistic per pixel", 8, '8',
-                 ppm_params(), [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PpmIntegrator>(ctx, true); },
-                 {light_vertex_lookup}});
-    r.push_back({"pppm", {}, "probabilistic progressive photon mapping: independent photon-map passes, a shrinking radius, averaged",
-                 8, '9', pppm_params(), make_photon_map_integrator(PhotonMapMode::Probabilistic)});
-    for (auto& a : r)
-        if (a.param("knn_max_k")) a.rules.push_back(k_within_heap());
-    r.push_back({"ptracer", {"lighttracer"}, "light tracer: light paths connected to the camera (unbiased)", -1, '0',
-                 {P{"photon_count", P::Int, "0", "light paths in all (--photons sets the same); 0: --spp passes of width x height"}.in(between(0, 2147483647)),
-                  P{"max_photon_depth", P::Int, "1024", "light path vertices at most (Russian roulette ends paths)"}.in(between(1, 1024))},
-                 [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PtracerIntegrator>(ctx); }});
-    r.back().photons_replace_spp = true;
-    return r;
-}
 
 std::string canonical(const std::string& name) {
     std::string n = name;
@@ -296,7 +133,12 @@ const ParamSpec* AlgorithmInfo::param(const std::string& n) const {
 }
 
 const std::vector<AlgorithmInfo>& algorithms() {
-    static const std::vector<AlgorithmInfo> r = build_registry();
+    static const std::vector<AlgorithmInfo> r = [] {
+        std::vector<AlgorithmInfo> all;
+        for (AlgorithmFamily family : algorithm_families())
+            for (AlgorithmInfo& a : family()) all.push_back(std::move(a));
+        return all;
+    }();
     return r;
 }
 
@@ -321,29 +163,41 @@ const std::vector<ParamRule>& common_rules() {
 const AlgorithmInfo* find_algorithm(const std::string& name) {
     std::string n = canonical(name);
     for (const auto& a : algorithms()) {
-        if (a.name == n) return &a;
+        if (a.name == n || (n.empty() && a.is_default)) return &a;
         for (const auto& al : a.aliases)
             if (al == n) return &a;
     }
     return nullptr;
 }
 
-std::string algorithm_list(bool implemented_only) {
+std::string algorithm_list() {
     std::string list;
     for (const auto& a : algorithms()) {
-        if (implemented_only && !a.implemented()) continue;
         list += (list.empty() ? "" : ", ") + a.name;
         if (!a.aliases.empty()) list += " (" + a.aliases.front() + ")";
     }
     return list;
 }
 
+std::string algorithm_names(const std::function<bool(const AlgorithmInfo&)>& which) {
+    std::vector<std::string> names;
+    for (const auto& a : algorithms())
+        if (which(a)) names.push_back(a.name);
+    std::string list;
+    for (size_t i = 0; i < names.size(); ++i)
+        list += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+    return list;
+}
+
+const AlgorithmInfo& first_algorithm(const std::function<bool(const AlgorithmInfo&)>& which) {
+    for (const auto& a : algorithms())
+        if (which(a)) return a;
+    throw InputError("--algo", 0, "no algorithm fits");
+}
+
 const AlgorithmInfo& require_algorithm(const std::string& name) {
     const AlgorithmInfo* a = find_algorithm(name);
-    if (!a) throw InputError("--algo", 0, "unknown algorithm '" + name + "' (one of " + algorithm_list(false) + ")");
-    if (!a->implemented())
-        throw InputError("--algo", 0, "algorithm '" + a->name + "' is not implemented yet in this version (available: " +
-                                          algorithm_list() + ")");
+    if (!a) throw InputError("--algo", 0, "unknown algorithm '" + name + "' (one of " + algorithm_list() + ")");
     return *a;
 }
 
@@ -419,11 +273,28 @@ double param_float(const AlgorithmInfo& algo, const std::map<std::string, std::s
     return std::strtod(v.c_str(), nullptr);
 }
 
-int param_choice(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params, const std::string& name) {
+int param_choice_index(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params, const std::string& name,
+                       const std::vector<std::string>& names) {
     const ParamSpec& p = spec_or_throw(algo, name);
+    if (p.type != P::Choice || p.choices != names)
+        throw std::logic_error("integrator parameter '" + name + "' of " + algo.name + " is not read as the choices it lists");
     std::string v = value_of(p, params);
     check_value(algo.name, p, v);
     return (int)(std::find(p.choices.begin(), p.choices.end(), v) - p.choices.begin());
+}
+
+bool param_on(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params, const std::string& name) {
+    const ParamSpec& p = spec_or_throw(algo, name);
+    if (p.type != P::Choice || p.choices.size() != 2 || p.choices[0] == p.choices[1] ||
+        (p.choices[0] != "on" && p.choices[0] != "off") || (p.choices[1] != "on" && p.choices[1] != "off"))
+        throw std::logic_error("integrator parameter '" + name + "' of " + algo.name + " is not an on/off switch");
+    std::string v = value_of(p, params);
+    check_value(algo.name, p, v);
+    return v == "on";
+}
+
+ParamSpec switch_param(const std::string& name, bool def, const std::string& doc) {
+    return {name, P::Choice, def ? "on" : "off", doc, def ? std::vector<std::string>{"on", "off"} : std::vector<std::string>{"off", "on"}};
 }
 
 }  // namespace caustic

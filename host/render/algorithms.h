@@ -1,5 +1,7 @@
 // algorithms.h - the one registry of rendering algorithms: name, aliases, parameters with their
-// types and defaults, the default max_depth, the preview key, and the factory. The CLI, the
+// types and defaults, the default max_depth, the preview key, and the factory. Each family's
+// entry, with its parameter table, is at the top of its own file (host/render/integrators/);
+// the registry lists the families (integrators/families.h) and nothing else. The CLI, the
 // preview window, the benchmarks and `caustic info` read it; nothing else spells the list.
 #pragma once
 #include <cmath>
@@ -8,6 +10,8 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "choices.h"
 
 namespace caustic {
 
@@ -58,10 +62,11 @@ struct AlgorithmInfo {
     int default_max_depth = 8;         // -1: unlimited
     char preview_key = 0;              // caustic-view key ('1'..'9', '0')
     std::vector<ParamSpec> params;     // beside the common ones (max_depth)
-    std::function<std::unique_ptr<Integrator>(RenderContext&)> make;  // empty: not implemented yet
+    std::function<std::unique_ptr<Integrator>(RenderContext&)> make;
     std::vector<ParamRule> rules = {};  // beside the common ones (max_depth)
     bool photons_replace_spp = false;  // a set photon_count counts every path (ptracer): --spp is unused
-    bool implemented() const { return (bool)make; }
+    bool is_default = false;           // what a scene without <integrator> renders (one entry)
+    bool is_reference = false;         // the unbiased reference the others are measured against (one entry)
     const ParamSpec* param(const std::string& name) const;
 };
 
@@ -70,14 +75,18 @@ const std::vector<AlgorithmInfo>& algorithms();
 const std::vector<ParamSpec>& common_params();
 const std::vector<ParamRule>& common_rules();
 
-// Lower-cases, accepts '-' for '_', resolves aliases; nullptr when unknown.
+// Lower-cases, accepts '-' for '_', resolves aliases; nullptr when unknown. "": the default.
 const AlgorithmInfo* find_algorithm(const std::string& name);
-// The implemented algorithm of that name, or an InputError naming the choices.
+// The algorithm of that name, or an InputError naming the choices.
 const AlgorithmInfo& require_algorithm(const std::string& name);
 // The parameters an algorithm reads, the common ones first.
 std::vector<const ParamSpec*> params_of(const AlgorithmInfo& algo);
-// "path (pt), whitted, ...": the implemented ones, for messages and --help.
-std::string algorithm_list(bool implemented_only = true);
+// Every name with its first alias, comma-separated: for messages and --help.
+std::string algorithm_list();
+// The names of the algorithms that `which` takes, as a message lists them ("a, b or c").
+std::string algorithm_names(const std::function<bool(const AlgorithmInfo&)>& which);
+// The first algorithm that `which` takes (a command's default), or an InputError.
+const AlgorithmInfo& first_algorithm(const std::function<bool(const AlgorithmInfo&)>& which);
 
 // Where each parameter was written: name -> (file, line); a name left out is reported as
 // "integrator" (a -D value, a benchmark's row).
@@ -103,7 +112,25 @@ void check_range(const AlgorithmInfo& algo, const std::string& name, double valu
 // Typed access with the registry's default: throws InputError on a bad value or one out of range.
 int param_int(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params, const std::string& name);
 double param_float(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params, const std::string& name);
-// A Choice parameter: the index of its value among the choices.
-int param_choice(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params, const std::string& name);
+// A Choice parameter as its enum (choices.h); a logic_error when the table's choices are not the
+// enum's names in its order.
+template <class Enum>
+Enum param_enum(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params, const std::string& name) {
+    return static_cast<Enum>(param_choice_index(algo, params, name, choice_names(Enum{})));
+}
+// An on/off switch (switch_param) as a bool.
+bool param_on(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params, const std::string& name);
+// The index of a Choice parameter's value, its choices checked against `names` (param_enum's).
+int param_choice_index(const AlgorithmInfo& algo, const std::map<std::string, std::string>& params, const std::string& name,
+                       const std::vector<std::string>& names);
+
+// Parameter tables' shorthands: a Choice parameter whose values are an enum's (choices.h), and
+// an on/off switch (its default listed first).
+template <class Enum>
+ParamSpec choice_param(const std::string& name, Enum def, const std::string& doc) {
+    std::vector<std::string> names = choice_names(Enum{});
+    return {name, ParamSpec::Choice, names[(size_t)def], doc, names};
+}
+ParamSpec switch_param(const std::string& name, bool def, const std::string& doc);
 
 }  // namespace caustic

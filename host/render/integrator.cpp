@@ -2,6 +2,8 @@
 
 #include <cstdlib>
 
+#include "components.h"
+
 namespace caustic {
 
 LaunchPolicy RenderContext::launch_policy() const {
@@ -28,7 +30,8 @@ std::vector<std::string> RenderContext::defines() const {
     d.insert(d.end(), settings.kernel_defines.begin(), settings.kernel_defines.end());
     // one component of the rendering equation alone (cl/integrators/components.h): its own build
     if (algorithm.param("components")) {
-        int c = param_choice("components");  // all, direct, specular, caustic, indirect
+        // COMPONENT_DIRECT = 1, SPECULAR = 2, CAUSTIC = 4, INDIRECT = 8: the enum's order after All
+        int c = (int)param_enum<Component>("components");
         if (c > 0) d.push_back("COMPONENTS=" + std::to_string(1u << (c - 1)) + "u");
     }
     return d;

@@ -22,7 +22,7 @@
 namespace caustic {
 
 struct RenderSettings {
-    std::string algo = "whitted";
+    std::string algo;         // the registry's name; empty: its default (default_algorithm())
     int width = 0, height = 0;
     uint32_t spp = 16;        // whitted, path, pm*, fg1
     uint64_t photons = 0;     // photon mappers: emitted photon paths (0: the algorithm's default)
@@ -100,7 +100,9 @@ struct RenderContext {
     LaunchPolicy launch_policy() const;
     int param_int(const std::string& name) const { return caustic::param_int(algorithm, settings.params, name); }
     double param_float(const std::string& name) const { return caustic::param_float(algorithm, settings.params, name); }
-    int param_choice(const std::string& name) const { return caustic::param_choice(algorithm, settings.params, name); }
+    template <class Enum>
+    Enum param_enum(const std::string& name) const { return caustic::param_enum<Enum>(algorithm, settings.params, name); }
+    bool param_on(const std::string& name) const { return caustic::param_on(algorithm, settings.params, name); }
 };
 
 }  // namespace caustic

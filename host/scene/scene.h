@@ -62,7 +62,7 @@ struct Scene {
     std::string name;  // file stem: default output names
     int width = 768, height = 576;
     int spp = 16;
-    std::string integrator = "whitted";
+    std::string integrator;  // <integrator type>; empty: the registry's default algorithm
     std::map<std::string, std::string> integrator_params;  // name -> value as written
     // name -> (file, line) of the element that wrote it, for errors; absent for -D values
     std::map<std::string, std::pair<std::string, int>> integrator_param_lines;

@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "integrator.h"
-#include "pass.h"
-#include "prefix_sum.h"
-#include "stage.h"
-#include "chunked_launch.h"
-#include "kdtree_build.h"
+#include "render/chunked_launch.h"
+#include "render/integrator.h"
+#include "render/pass.h"
+#include "render/photon/kdtree_build.h"
+#include "render/prefix_sum.h"
+#include "render/stage.h"
 #include "common/prelude_cpp.h"
 #include "cl/math.h"
 #include "cl/photon/photon_types.h"
@@ -22,7 +22,7 @@
 
 namespace caustic {
 
-// A map's bounds, which the registry's parameter ranges (algorithms.cpp) are made of.
+// A map's bounds, which the parameter tables' ranges (photon_params.cpp, the families') are made of.
 constexpr uint32_t kMaxPathsPerMap = 1u << 26;  // 4 stored photons a path fill 2^28 slots (5 GB)
 constexpr uint32_t kMaxPhotonDepth = 64;
 constexpr uint32_t kMaxGridCells = 512;

@@ -1,4 +1,4 @@
-#include "photon_map.h"
+#include "render/photon/photon_map.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,8 +1,30 @@
-#include "camera_integrator.h"
+// camera.cpp - whitted and path: their registry entries and parameters, then the integrator.
+#include "camera.h"
 
 #include <algorithm>
 
+#include "families.h"
+#include "render/components.h"
+
 namespace caustic {
+
+std::vector<AlgorithmInfo> camera_algorithms() {
+    using P = ParamSpec;
+    auto make = [](CameraIntegrator::Kind k) {
+        return [k](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<CameraIntegrator>(ctx, k); };
+    };
+    AlgorithmInfo whitted{"whitted", {}, "Whitted ray tracing: direct light, specular reflection and refraction", 8, '1', {},
+                          make(CameraIntegrator::Whitted)};
+    whitted.is_default = true;
+    AlgorithmInfo path{"path", {"pt"}, "unbiased path tracer with next-event estimation and MIS (the reference)", -1, '2',
+                       {
+                           P{"rr_depth", P::Int, "5", "first depth at which Russian roulette may end a path"}.in(at_least(1)),
+                           components_param(),
+                       },
+                       make(CameraIntegrator::Path)};
+    path.is_reference = true;
+    return {whitted, path};
+}
 
 void CameraIntegrator::prepare() {
     const auto& s = ctx_.settings;

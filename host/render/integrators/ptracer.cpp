@@ -1,10 +1,26 @@
-#include "ptracer_integrator.h"
+// ptracer.cpp - the light tracer: its registry entry and parameters, then the integrator.
+#include "ptracer.h"
 
 #include <algorithm>
 #include <cmath>
 
+#include "families.h"
 
 namespace caustic {
+
+std::vector<AlgorithmInfo> ptracer_algorithms() {
+    using P = ParamSpec;
+    AlgorithmInfo ptracer{
+        "ptracer", {"lighttracer"}, "light tracer: light paths connected to the camera (unbiased)", -1, '0',
+        {
+            P{"photon_count", P::Int, "0", "light paths in all (--photons sets the same); 0: --spp passes of width x height"}
+                .in(between(0, 2147483647)),
+            P{"max_photon_depth", P::Int, "1024", "light path vertices at most (Russian roulette ends paths)"}.in(between(1, 1024)),
+        },
+        [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PtracerIntegrator>(ctx); }};
+    ptracer.photons_replace_spp = true;
+    return {ptracer};
+}
 
 // N light paths go in P = ceil(N / full pass) passes, the first N mod P of them one path longer,
 // so that each pass is a whole emission plan (every light its exact share: a pass cut short

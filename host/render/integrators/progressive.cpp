@@ -1,10 +1,13 @@
-#include "ppm_integrator.h"
+// progressive.cpp - ppm and sppm: their registry entries and parameters (SCENES.md names), then
+// the passes.
+#include "progressive.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
 
+#include "families.h"
 #include "common/input_error.h"
 #include "cl/features.h"
 #include "cl/types.h"
@@ -13,6 +16,54 @@
 #include "cl/photon/hit_point.h"
 
 namespace caustic {
+
+namespace {
+
+std::vector<ParamSpec> progressive_params() {
+    using P = ParamSpec;
+    return {
+        P{"photon_count", P::Int, "262144", "photon paths per pass (--photons sets the same)"}.in(between(1, kMaxPathsPerMap)),
+        P{"alpha", P::Float, "0.7", "the share of a pass's photons a hit point keeps: its radius shrinks by it"}.in(strictly_between(0, 1)),
+        P{"initial_radius", P::Float, "0", "every hit point's first radius; 0: footprint pixels at its distance"}.in(at_least(0)),
+        P{"footprint", P::Float, "2", "the first radius in pixels' widths at the hit point's distance (initial_radius 0)"}.in(above(0)),
+        choice_param("structure", HitPointLookup::Grid,
+                     "hit-point lookup: a uniform grid over the hit points (cells >= the largest radius, 27 a photon), every hit "
+                     "point per photon, a hash grid (cells of twice the largest radius, 8 a photon), or the pass's photons stored "
+                     "and every photon per hit point, or a KD-tree over the hit points (split on their own extent, at the median)"),
+        P{"max_hit_points_per_pixel", P::Int, "4", "diffuse hits of a pixel's specular tree kept as hit points"}.in(between(1, kMaxHitPointsPerPixel)),
+        P{"max_photon_depth", P::Int, "32", "photon path vertices at most"}.in(between(1, kMaxPhotonDepth)),
+        choice_param("photon_end", PhotonEnd::Terminate,
+                     "a photon path that stores nothing (absorbed, or gone before a diffuse surface): ends, or is emitted again up "
+                     "to 8 times (every emission counted)"),
+        choice_param("store", PhotonStore::EveryHit,
+                     "where a photon is deposited: at every diffuse hit, or only where Russian roulette absorbs it (flux / P(absorbed))"),
+        switch_param("light_vertex", false,
+                     "a photon also deposited where an area light emits it, its density there estimating the light's radiance "
+                     "(which the eye pass then leaves out where it stores a hit point)"),
+        switch_param("aggregate", true,
+                     "a work-group's deposits to one hit point summed in shared memory before the global atomics (many photons "
+                     "into few hit points)"),
+    };
+}
+
+}  // namespace
+
+std::vector<AlgorithmInfo> progressive_algorithms() {
+    auto make = [](bool stochastic) {
+        return [stochastic](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PpmIntegrator>(ctx, stochastic); };
+    };
+    // a light's photon deposited at the hit points around it: a structure over the hit points
+    const ParamRule light_vertex_lookup = {{"light_vertex", "structure"}, [](const AlgorithmInfo& a, const Params& p) -> std::string {
+        return param_on(a, p, "light_vertex") && param_enum<HitPointLookup>(a, p, "structure") == HitPointLookup::BruteHitPoints
+                   ? "light_vertex=on needs a structure over the hit points, not brute_hitpoints" : "";
+    }};
+    return {
+        {"ppm", {}, "progressive photon mapping: hit points stored once, photon passes shrink their radii", 8, '7', progressive_params(),
+         make(false), {light_vertex_lookup}},
+        {"sppm", {}, "stochastic progressive photon mapping: the eye pass every pass, a statistic per pixel", 8, '8', progressive_params(),
+         make(true), {light_vertex_lookup}},
+    };
+}
 
 void PpmIntegrator::prepare() {
     const auto& s = ctx_.settings;
@@ -28,7 +79,8 @@ void PpmIntegrator::prepare() {
     uint32_t photon_depth = (uint32_t)ctx_.param_int("max_photon_depth");
     // a photon at its (d+1)-th hit ends a path of d + 2 segments when seen directly (as pm)
     if (s.max_depth > 1) photon_depth = std::min<uint32_t>(photon_depth, (uint32_t)s.max_depth - 1);
-    const bool light_vertex = ctx_.param_choice("light_vertex") == 1;
+    const bool light_vertex = ctx_.param_on("light_vertex");
+    structure_ = ctx_.param_enum<HitPointLookup>("structure");
     check_rules(ctx_.algorithm, ctx_.settings.params);  // how they go together
     // after the parameters' checks: bad input costs no compile
     program_ = &ctx_.programs.get(defines);
@@ -77,12 +129,12 @@ void PpmIntegrator::prepare() {
     m.k = 1;
     m.grid_cells = 1;
     m.map_flags = MAP_HEAP;
-    if (ctx_.param_choice("structure") == 4) {  // kdtree: the source's "new" split axis, median splits
+    if (structure_ == HitPointLookup::KdTree) {  // the source's "new" split axis, median splits
         m.map_flags |= MAP_KDTREE;
         m.kd.axis = KdBuildOptions::PhotonBox;
         m.kd.split = KdBuildOptions::Median;
     }
-    if (ctx_.param_choice("structure") == 2) {  // hashgrid: twice as many buckets as hit points
+    if (structure_ == HitPointLookup::HashGrid) {  // twice as many buckets as hit points
         m.map_flags |= MAP_HASHGRID;
         m.hash_table_size = (uint32_t)std::min<size_t>(2 * n, 1u << 28);
     }
@@ -109,8 +161,8 @@ void PpmIntegrator::prepare() {
 
     emission_ = plan_photon_emission(ctx_.gpu, photons_per_pass_);
     uint32_t flags = TRACE_STORE_DIRECT;
-    if (ctx_.param_choice("store") == 1) flags |= TRACE_STORE_ABSORBED;  // every_hit, absorbed
-    if (ctx_.param_choice("photon_end") == 1) flags |= TRACE_RESHOOT;    // terminate, reshoot
+    if (ctx_.param_enum<PhotonStore>("store") == PhotonStore::Absorbed) flags |= TRACE_STORE_ABSORBED;
+    if (ctx_.param_enum<PhotonEnd>("photon_end") == PhotonEnd::Reshoot) flags |= TRACE_RESHOOT;
     if (light_vertex) flags |= TRACE_LIGHT_VERTEX;
     if (stochastic_) flags |= TRACE_SAMPLE_ROUGH;
     trace_params_ = make_trace_params(ctx_.gpu, emission_, photons_per_pass_, flags, s.seed, photon_depth, 0u);
@@ -148,7 +200,7 @@ void PpmIntegrator::prepare() {
     bind_photons();
     photon_chunks_.warm_up(photons_per_pass_);  // photon_chunk()'s launches
 
-    if (ctx_.param_choice("structure") == 3) {
+    if (structure_ == HitPointLookup::BruteHitPoints) {
         // brute_hitpoints: the pass's photons into a photon map's arrays, then every hit point
         // over all of them (no grid over the hit points is read)
         PhotonMapSettings pm;
@@ -184,10 +236,10 @@ void PpmIntegrator::bind_photons() {
     photons_.buffers(*emitters_, *params_);
     grid_->bind_lookup(photons_);
     photons_.buffers(*hit_points_, *radius2_, *acc_, *totals_, *bound_);
-    photons_.u32(ctx_.param_choice("structure") == 1 ? 1u : 0u);  // PPM_LOOKUP_BRUTE, else the (hash) grid
+    photons_.u32(structure_ == HitPointLookup::BrutePhotons ? 1u : 0u);  // PPM_LOOKUP_BRUTE, else the (hash) grid
     photons_.u32(stochastic_ ? 1u : 0u);                        // a statistic per pixel (sppm)
     photons_.u32((uint32_t)((size_t)ctx_.settings.width * ctx_.settings.height));
-    photons_.u32(ctx_.param_choice("aggregate") == 0 ? 1u : 0u);
+    photons_.u32(ctx_.param_on("aggregate") ? 1u : 0u);
     photons_pass_slot_ = photons_.u32((uint32_t)passes_);  // each pass its own photons
 }
 
@@ -415,11 +467,11 @@ std::vector<std::string> PpmIntegrator::summary() const {
                   std::to_string(passes_) + " passes of " + std::to_string(photons_per_pass_) + " photon paths, " +
                   std::to_string(hit_point_count_) + (stochastic_ ? " hit points in the first pass" : " hit points") + ", alpha " +
                   std::to_string(alpha_) +
-                  (ctx_.param_choice("structure") == 1   ? ", brute force over the hit points"
-                   : ctx_.param_choice("structure") == 2 ? ", hash grid"
-                   : ctx_.param_choice("structure") == 3 ? ", brute force over the stored photons"
-                   : ctx_.param_choice("structure") == 4 ? ", KD-tree"
-                                                         : ", uniform grid"));
+                  (structure_ == HitPointLookup::BrutePhotons ? ", brute force over the hit points"
+                   : structure_ == HitPointLookup::HashGrid     ? ", hash grid"
+                   : structure_ == HitPointLookup::BruteHitPoints ? ", brute force over the stored photons"
+                   : structure_ == HitPointLookup::KdTree       ? ", KD-tree"
+                                                                : ", uniform grid"));
     if (trace_params_.flags & TRACE_RESHOOT)
         out.push_back("photon paths emitted again (photon_end=reshoot): " + std::to_string(reshot_paths(false)));
     for (const auto& n : emission_.notes) out.push_back("warning: " + n);

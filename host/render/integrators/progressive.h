@@ -1,5 +1,5 @@
-// ppm_integrator.h - progressive photon mapping (--algo ppm) and its stochastic form (--algo sppm;
-// cl/progressive/ppm.h). The eye pass
+// progressive.h - the progressive family: progressive photon mapping (ppm) and its stochastic
+// form (sppm); kernels in cl/integrators/progressive.h and cl/progressive/. The eye pass
 // stores each pixel's hit points once (the same eye_hit_points stage as pm: up to
 // max_hit_points_per_pixel diffuse hits of the eye's specular tree); ppm_init starts their
 // statistics and a uniform grid is built over them (a derived photon map: the photon-map grid,
@@ -10,19 +10,30 @@
 // every pass (new pixel positions and lens samples) into a statistic per pixel.
 #pragma once
 #include <chrono>
-#include "integrator.h"
-#include "pass.h"
-#include "photon_map.h"
-#include "stage.h"
+#include "render/integrator.h"
+#include "render/pass.h"
+#include "render/photon/photon_map.h"
+#include "render/photon/photon_params.h"
+#include "render/stage.h"
 #include "cl/progressive/ppm_types.h"
 
 namespace caustic {
+
+// What finds the hit points around a photon: a uniform grid over them, every hit point per
+// photon (brute_photons), a hash grid, the pass's photons stored and every photon per hit point
+// (brute_hitpoints), a KD-tree.
+#define CS_HIT_POINT_LOOKUPS(X) \
+    X(Grid, "grid") X(BrutePhotons, "brute_photons") X(HashGrid, "hashgrid") X(BruteHitPoints, "brute_hitpoints") X(KdTree, "kdtree")
+CS_CHOICES(HitPointLookup, CS_HIT_POINT_LOOKUPS)
+// A photon path that stores nothing: ends, or is emitted again.
+#define CS_PHOTON_ENDS(X) X(Terminate, "terminate") X(Reshoot, "reshoot")
+CS_CHOICES(PhotonEnd, CS_PHOTON_ENDS)
 
 class PpmIntegrator : public Integrator {
 public:
     // stochastic: sppm (the eye pass every pass, a statistic per pixel)
     PpmIntegrator(RenderContext& ctx, bool stochastic) : ctx_(ctx), stochastic_(stochastic) {}
-    std::string name() const override { return stochastic_ ? "sppm" : "ppm"; }
+    std::string name() const override { return ctx_.algorithm.name; }
     void prepare() override;
     bool iterate() override;
     bool done() const override { return passes_ >= target_passes(); }
@@ -52,6 +63,7 @@ private:
     void update();
     RenderContext& ctx_;
     bool stochastic_ = false;
+    HitPointLookup structure_ = HitPointLookup::Grid;
     Program* program_ = nullptr;
     PhotonEmission emission_;
     PhotonTraceParams trace_params_{};

@@ -1,4 +1,4 @@
-#include "kdtree_build.h"
+#include "render/photon/kdtree_build.h"
 
 #include <algorithm>
 #include <future>

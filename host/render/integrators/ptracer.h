@@ -1,19 +1,19 @@
-// ptracer_integrator.h - the light tracer (--algo ptracer): light paths (light_trace) splat onto
+// ptracer.h - the light tracer family (ptracer): light paths (light_trace, cl/integrators/ptracer.h) splat onto
 // a 64-bit fixed-point film on the device. A run traces photon_count light paths (--photons) or,
 // when that is 0, --spp passes of width x height, so a pass costs about what a sample per pixel
 // of the path tracer does.
 #pragma once
-#include "integrator.h"
-#include "pass.h"
-#include "photon_map.h"
-#include "stage.h"
+#include "render/integrator.h"
+#include "render/pass.h"
+#include "render/photon/photon_map.h"
+#include "render/stage.h"
 
 namespace caustic {
 
 class PtracerIntegrator : public Integrator {
 public:
     explicit PtracerIntegrator(RenderContext& ctx) : ctx_(ctx) {}
-    std::string name() const override { return "ptracer"; }
+    std::string name() const override { return ctx_.algorithm.name; }
     void prepare() override;
     bool iterate() override;
     bool done() const override { return passes_ >= total_passes_; }

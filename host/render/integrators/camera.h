@@ -1,19 +1,20 @@
-// camera_integrator.h - the host side of the integrators that estimate each pixel from
-// independent camera samples: whitted and path (the unbiased reference). Its pass is one stage,
-// render_camera, run by a PixelSampler.
+// camera.h - the camera family: each pixel estimated from independent camera samples, whitted
+// (deterministic: direct light, perfect reflection and refraction) and path (the unbiased
+// reference: next-event estimation and MIS). Its pass is one stage, render_camera
+// (cl/integrators/camera.h), run by a PixelSampler. The parameters: camera.cpp's table.
 #pragma once
-#include "integrator.h"
-#include "pass.h"
-#include "pixel_sampler.h"
-#include "stage.h"
+#include "render/integrator.h"
+#include "render/pass.h"
+#include "render/pixel_sampler.h"
+#include "render/stage.h"
 
 namespace caustic {
 
 class CameraIntegrator : public Integrator {
 public:
-    enum Kind { Whitted = 0, Path = 1 };  // INTEGRATOR_* of cl/kernels.cl
+    enum Kind { Whitted = 0, Path = 1 };  // INTEGRATOR_* of cl/integrators/camera.h
     CameraIntegrator(RenderContext& ctx, Kind kind) : ctx_(ctx), kind_(kind) {}
-    std::string name() const override { return kind_ == Path ? "path" : "whitted"; }
+    std::string name() const override { return ctx_.algorithm.name; }
     void prepare() override;
     bool iterate() override;
     bool done() const override { return sampler_->done(); }

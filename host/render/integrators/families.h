@@ -1,0 +1,25 @@
+// families.h - the algorithm families, one file each in this folder (host side) and in
+// cl/integrators/ (kernel side). Each family's file starts with its registry entries: names,
+// summaries, parameter tables, factories. The registry (render/algorithms.cpp) lists the families
+// here and knows nothing else of them. Adding a family: a file pair here, its function below and
+// in algorithm_families(), its kernels in cl/integrators/ (docs/architecture.md, "Adding an
+// integrator").
+#pragma once
+#include <vector>
+
+#include "render/algorithms.h"
+
+namespace caustic {
+
+std::vector<AlgorithmInfo> camera_algorithms();       // camera.cpp: whitted, path
+std::vector<AlgorithmInfo> photon_map_algorithms();   // photon_map.cpp: pm, pm_direct
+std::vector<AlgorithmInfo> accurate_algorithms();     // accurate.cpp: pm_accurate, fg1
+std::vector<AlgorithmInfo> progressive_algorithms();  // progressive.cpp: ppm, sppm
+std::vector<AlgorithmInfo> pppm_algorithms();         // pppm.cpp: pppm
+std::vector<AlgorithmInfo> ptracer_algorithms();      // ptracer.cpp: ptracer
+
+using AlgorithmFamily = std::vector<AlgorithmInfo> (*)();
+// In the order listings show them (and the preview's keys run).
+const std::vector<AlgorithmFamily>& algorithm_families();
+
+}  // namespace caustic
