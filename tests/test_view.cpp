@@ -9,6 +9,7 @@
 #include <iostream>
 #include <stb_image.h>
 
+#include "render/algorithms.h"
 #include "render/camera_control.h"
 #include "render/image_io.h"
 #include "render/session.h"
@@ -96,7 +97,7 @@ TEST_CASE("whitted offers the BVH heat map as a debug view", "[render]") {
     CHECK(lo < 0.5f);           // and cheap ones are not
 }
 
-TEST_CASE("the preview answers its keys and mouse: orbit, V, 2, 3, 0, P saves, Esc quits (Xvfb + xdotool)", "[gui][may-skip][gui-keys]") {
+TEST_CASE("the preview answers its keys and mouse: orbit, V, 2, 3, 0, ], [, P saves, Esc quits (Xvfb + xdotool)", "[gui][may-skip][gui-keys]") {
 #ifndef CAUSTIC_VIEW_BINARY
     std::cout << "SKIP: caustic-view was not built (CAUSTIC_GUI=OFF)\n";
 #else
@@ -113,6 +114,9 @@ TEST_CASE("the preview answers its keys and mouse: orbit, V, 2, 3, 0, P saves, E
     CHECK(meta["caustic.algorithm"] == "path");  // key 2 switched the algorithm before P saved
     CHECK(read_exr_metadata(dir + "/cornell-spheres-view-2.exr")["caustic.algorithm"] == "pm");       // key 3
     CHECK(read_exr_metadata(dir + "/cornell-spheres-view-3.exr")["caustic.algorithm"] == "ptracer");  // key 0
+    // ] after the last of the registry's order wraps to the first, [ back to the last
+    CHECK(read_exr_metadata(dir + "/cornell-spheres-view-4.exr")["caustic.algorithm"] == caustic::algorithms().front().name);
+    CHECK(read_exr_metadata(dir + "/cornell-spheres-view-5.exr")["caustic.algorithm"] == caustic::algorithms().back().name);
 #endif
 }
 

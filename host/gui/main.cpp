@@ -29,7 +29,8 @@ namespace {
 const char* kHelp[] = {
     "left drag: orbit    right drag: pan    wheel: zoom    shift+wheel: field of view",
     "W A S D: fly forward/left/back/right    Q E: down/up",
-    "+ / -: exposure    R: reset camera and restart    0-9: algorithm    V: debug view (gather: move the mouse)",
+    "+ / -: exposure    R: reset camera and restart    0-9: algorithm    [ ]: previous/next algorithm",
+    "V: debug view (gather: move the mouse)",
     "P: save EXR + PNG    Tab: stats on/off    H: this help    Esc: quit"};
 
 
@@ -44,8 +45,19 @@ struct ViewState {
     bool gather_view = false;     // the view shows the gather rays of the pixel under the cursor
     int image_w = 0, image_h = 0;  // the published image's size
     std::string scene_name;
+    std::string algo;  // what the last published frame rendered
     int saves = 0;
 };
+
+// The algorithm `step` places from `current` in the registry's order, wrapping: [ and ] reach
+// every algorithm, those without a digit key too.
+std::string neighbour_algorithm(const std::string& current, int step) {
+    const auto& all = algorithms();
+    int n = (int)all.size(), at = 0;
+    for (int i = 0; i < n; ++i)
+        if (all[i].name == current) at = i;
+    return all[(size_t)(((at + step) % n + n) % n)].name;
+}
 
 ViewState* state(GLFWwindow* w) { return static_cast<ViewState*>(glfwGetWindowUserPointer(w)); }
 
@@ -61,6 +73,8 @@ void on_key(GLFWwindow* w, int key, int, int action, int) {
     case GLFW_KEY_R: s->camera->reset(); s->camera_moved = true; break;
     case GLFW_KEY_V: s->worker->cycle_debug_view(); break;
     case GLFW_KEY_P: s->worker->save(s->scene_name + "-view-" + std::to_string(++s->saves), s->exposure); break;
+    case GLFW_KEY_LEFT_BRACKET: s->worker->set_algorithm(neighbour_algorithm(s->algo, -1)); break;
+    case GLFW_KEY_RIGHT_BRACKET: s->worker->set_algorithm(neighbour_algorithm(s->algo, +1)); break;
     default:
         if (key >= GLFW_KEY_0 && key <= GLFW_KEY_9)
             for (const auto& a : algorithms())  // the registry says which key runs which algorithm
@@ -236,6 +250,7 @@ int main(int argc, char** argv) {
             if (fx || fy || fz) { camera.fly(fx, fy, fz, dt); vs.camera_moved = true; }
             if (vs.camera_moved) { worker.set_camera(camera.camera()); vs.camera_moved = false; }
             bool fresh = worker.take_frame(frame);
+            vs.algo = frame.algo;
             if (fresh || vs.exposure_changed) {
                 if (frame.ready) view.set_image(frame.image, vs.exposure);
                 vs.image_w = frame.image.width;
