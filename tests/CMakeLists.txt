@@ -45,3 +45,16 @@ caustic_skippable_test(nvrtc "[nvrtc-build]" "nvrtc")
 caustic_skippable_test(cuda-render "[cuda-render]" "cuda;gpu")
 caustic_skippable_test(cuda-photon "[cuda-photon]" "cuda;gpu")
 caustic_skippable_test(cuda-ppm "[cuda-ppm]" "cuda;gpu")
+
+# The longest entries first (ctest -j runs higher COST first; a fresh clone has no timings of
+# its own yet): seconds of a clean CI run on two cores, so the last entries to start are short
+# and the two cores finish together.
+set_tests_properties(render PROPERTIES COST 160)
+set_tests_properties(ppm PROPERTIES COST 140)
+set_tests_properties(nvrtc PROPERTIES COST 60)
+set_tests_properties(cli PROPERTIES COST 47)
+set_tests_properties(photon PROPERTIES COST 42)
+set_tests_properties(stop PROPERTIES COST 41)
+set_tests_properties(stress PROPERTIES COST 23)
+set_tests_properties(kernels PROPERTIES COST 19)
+set_tests_properties(gui-frames PROPERTIES COST 11)

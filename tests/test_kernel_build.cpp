@@ -35,27 +35,26 @@ TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[nvrtc][
 #ifdef CAUSTIC_HAVE_CUDA
     const Nvrtc& nv = nvrtc();
     if (!nv.ok) { std::cout << "SKIP: " << nv.error << "\n"; return; }
-    std::string src = kernel_program_source(Dialect::CUDA);
-    std::string ptx;
-    REQUIRE_NOTHROW(ptx = nvrtc_compile(src, "compute_90", {}));
-    CHECK(ptx.find(".entry render_camera") != std::string::npos);
-    CHECK(ptx.find(".entry light_trace") != std::string::npos);
-    CHECK(ptx.find(".entry trace_rays") == std::string::npos);  // the benchmark's and the tests' programs are their own
+    // the render program as the backend builds it, a CUBIN for the device's own architecture,
+    // with every feature; its entry points' names are in the CUBIN's string table
+    std::string cubin;
+    REQUIRE_NOTHROW(cubin = nvrtc_compile(kernel_program_source(Dialect::CUDA), "sm_90", {}));
+    CHECK(cubin.find("render_camera") != std::string::npos);
+    CHECK(cubin.find("light_trace") != std::string::npos);
+    CHECK(cubin.find("trace_rays") == std::string::npos);  // the benchmark's and the tests' programs are their own
     for (const char* program : {kProbeProgram, kBenchRaysProgram}) {
         INFO(program);
         CHECK_NOTHROW(nvrtc_compile(kernel_program_source(Dialect::CUDA, program), "compute_90", {}));
     }
-    std::string cubin;
-    // a CUBIN for the device's own architecture, as the backend builds it
-    REQUIRE_NOTHROW(cubin = nvrtc_compile(src, "sm_90", {"CS_FEATURE_DIELECTRIC=0", "CS_FEATURE_ANALYTIC=0"}));
-    CHECK(cubin.size() > 1000);
     // every cl/ header alone after the CUDA prelude: each includes what it uses (the build checks
-    // the same as host C++, the header_check target)
+    // the same as host C++, the header_check target). The front end's checks are what matter:
+    // code generation for the family headers' entry points took 28 s of the 30
+    std::vector<std::string> syntax_only = {"-fdevice-syntax-only"};
     for (const std::string& name : embedded_source_names()) {
         if (name.rfind("cl/", 0) != 0 || name.size() < 2 || name.compare(name.size() - 2, 2, ".h") != 0 || name == "cl/prelude_opencl.h")
             continue;
         INFO(name);
-        CHECK_NOTHROW(nvrtc_compile(expand_embedded("cuda/prelude_cuda.h") + expand_embedded(name), "compute_90", {}));
+        CHECK_NOTHROW(nvrtc_compile(expand_embedded("cuda/prelude_cuda.h") + expand_embedded(name), "compute_90", {}, syntax_only));
     }
 #else
     std::cout << "SKIP: built without the CUDA backend\n";

@@ -1,5 +1,7 @@
 #include "cuda_loader.h"
 
+#include <algorithm>
+
 #include <dlfcn.h>
 #include <vector>
 
@@ -137,7 +139,7 @@ const Nvrtc& nvrtc() {
 }
 
 std::string nvrtc_compile(const std::string& source, const std::string& arch,
-                          const std::vector<std::string>& defines) {
+                          const std::vector<std::string>& defines, const std::vector<std::string>& options) {
     const Nvrtc& nv = nvrtc();
     if (!nv.ok) throw DeviceError("CUDA: " + nv.error);
     nvrtcProgram prog;
@@ -146,6 +148,8 @@ std::string nvrtc_compile(const std::string& source, const std::string& arch,
     std::vector<std::string> opts = {"--gpu-architecture=" + arch, "--device-as-default-execution-space",
                                      "--std=c++17"};
     for (const auto& d : defines) opts.push_back("-D" + d);
+    opts.insert(opts.end(), options.begin(), options.end());
+    bool syntax_only = std::find(options.begin(), options.end(), "-fdevice-syntax-only") != options.end();
     std::vector<const char*> argv;
     for (auto& o : opts) argv.push_back(o.c_str());
     r = nv.nvrtcCompileProgram(prog, (int)argv.size(), argv.data());
@@ -159,7 +163,8 @@ std::string nvrtc_compile(const std::string& source, const std::string& arch,
     }
     std::string out;
     size_t n = 0;
-    if (arch.rfind("sm_", 0) == 0) {
+    if (syntax_only) {
+    } else if (arch.rfind("sm_", 0) == 0) {
         nv.nvrtcGetCUBINSize(prog, &n);
         out.resize(n);
         nv.nvrtcGetCUBIN(prog, out.data());

@@ -39,8 +39,9 @@ const CudaDriver& cuda_driver();  // loaded once
 const Nvrtc& nvrtc();             // loaded once
 
 // Compiles the kernel program with NVRTC for the given architecture ("sm_90" gives a CUBIN,
-// "compute_90" PTX). Throws DeviceError with NVRTC's log on failure. No GPU needed.
+// "compute_90" PTX). Throws DeviceError with NVRTC's log on failure. No GPU needed. options:
+// more of NVRTC's flags (-fdevice-syntax-only: the front end's checks alone, nothing returned).
 std::string nvrtc_compile(const std::string& source, const std::string& arch,
-                          const std::vector<std::string>& defines);
+                          const std::vector<std::string>& defines, const std::vector<std::string>& options = {});
 
 }  // namespace caustic
