@@ -49,7 +49,7 @@
 #define CS_FEATURE_VERTEX_NORMALS 1
 #endif
 
-/* specular surfaces of any kind: eye rays may branch (and, later, caustic photons exist) */
+/* specular surfaces of any kind: eye rays may branch, and caustic photons exist */
 #define CS_FEATURE_SPECULAR (CS_FEATURE_DIELECTRIC || CS_FEATURE_CONDUCTOR || CS_FEATURE_MIXTURE)
 
 #endif

@@ -9,6 +9,8 @@
 #   stop   the [stop] tests with the CLI on CUDA (the in-process ones on PoCL)
 #   nvcl   every algorithm under --time 0.5 at 64^2 on NVIDIA's OpenCL: launches after the
 #          deadline and in flight (--stats-json)
+#   cmp    every algorithm at 64^2 on CUDA, base and new: caustic compare (rmse 0 expected)
+#   cuda   the CUDA cases of the suite ([cuda-render], [cuda-photon], [cuda-ppm])
 # Usage (through the device tool, .gpu carried): STEPS="ab stop nvcl" BUDGET=540 bash scripts/gpu-launch-bound.sh
 # (a step starts only while 60 s of BUDGET are left; the tests get what remains)
 set -u
@@ -47,6 +49,18 @@ for step in ${STEPS:-ab stop nvcl}; do
       run $g/caustic render scenes/cornell-spheres.xml --backend opencl --device "$dev" --algo $a --width 64 --height 64 \
         --time 0.5 $extra --quiet --stats-json $res/nvcl-$a.json -o $res/nvcl-$a.exr
     done ;;
+  cmp)
+    for a in whitted path pm pm_direct pm_accurate fg1 ptracer ppm sppm pppm; do
+      args="--algo $a --width 64 --height 64 --spp 4 --passes 4 --photons 20000 -D final_gather_rays=8 --quiet --no-warnings"
+      [ $a = pppm ] && args="--algo $a --width 64 --height 64 --spp 4 --photons 20000 --quiet"
+      [ $a = ptracer ] && args="--algo $a --width 64 --height 64 --spp 4 --quiet"
+      for b in caustic-base caustic; do
+        $g/$b render scenes/cornell-spheres.xml --backend cuda $args -o $res/cmp-$a-$b.exr >/dev/null 2>&1
+      done
+      echo "cmp $a: $($g/caustic compare $res/cmp-$a-caustic.exr $res/cmp-$a-caustic-base.exr 2>&1 | head -1)" >> $log
+    done
+    rm -f $res/cmp-*.exr ;;
+  cuda) run timeout $((BUDGET - SECONDS - 30)) $g/caustic_tests "[cuda-render],[cuda-photon],[cuda-ppm]" --durations yes ;;
   esac
   echo "$step done at $SECONDS s" >> $log
   pack

@@ -64,7 +64,8 @@ TEST_CASE("README and docs name only paths that exist in the repository", "[unit
 
 TEST_CASE("every integrator parameter is documented; the docs' tables give the registry's defaults", "[unit]") {
     fs::path root = test_source_dir();
-    std::string docs = read_text(root / "README.md") + read_text(root / "docs/cli.md") + read_text(root / "docs/photon-mapping.md");
+    std::string docs = read_text(root / "README.md") + read_text(root / "docs/cli.md") + read_text(root / "docs/photon-mapping.md") +
+                       read_text(root / "docs/algorithms.md");
     for (const auto& a : caustic::algorithms())
         for (const auto* p : caustic::params_of(a)) {
             INFO(a.name << "'s parameter " << p->name);

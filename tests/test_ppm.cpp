@@ -52,7 +52,7 @@ std::vector<uint64_t> one_pass_sums(const Scene& s, const char* algo, const char
     return ppm.pass_sums();
 }
 
-// The recurrence as the source states it, in long double, for one hit point.
+// The recurrence as the thesis states it, in long double, for one hit point.
 struct Model {
     long double r2, n = 0, tau = 0;
     void pass(long double m, long double phi, long double alpha) {

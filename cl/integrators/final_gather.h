@@ -11,7 +11,7 @@
    With cosine sampling f cos / pdf = albedo, so the indirect radiance is albedo x the mean of what
    the rays bring back. Directions: random; stratified (cell centres of a near-square grid, moved
    by one random toroidal shift per gather); linear (the same cell centres every time: the
-   source's fixed pattern, biased, for comparison only). */
+   thesis's fixed pattern, biased, for comparison only). */
 #ifndef CS_FINAL_GATHER_H
 #define CS_FINAL_GATHER_H
 

@@ -1,7 +1,7 @@
 /* gather_sampling.h - the final gather's directions, as points of [0,1)^2 that the cosine map
    turns into directions: random; stratified (the cell centres of a near-square grid of n cells,
    moved by one random toroidal shift per gather, so each gather covers every cell once); linear
-   (the same cell centres every time: the source's fixed pattern, biased, for comparison only). */
+   (the same cell centres every time: the thesis's fixed pattern, biased, for comparison only). */
 #ifndef CS_GATHER_SAMPLING_H
 #define CS_GATHER_SAMPLING_H
 

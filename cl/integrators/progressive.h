@@ -226,7 +226,7 @@ CS_KERNEL ppm_resolve(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint 
     out[id] = pixel_value(L, e.w);
 }
 
-/* structure=brute_hitpoints (the source's second brute force): the pass's photons were stored
+/* structure=brute_hitpoints (the thesis's second brute force): the pass's photons were stored
    (a photon map's unsorted arrays: position, flux in rgb9e5, direction); each pixel's hit points
    then run over all of them. One item a pixel writes its statistics' sums: no atomics. */
 CS_KERNEL ppm_gather_photons(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const float4 *photon_points,

@@ -1,4 +1,4 @@
-/* grid.h - the uniform grid over a point set (photons now, hit points later): cubic cells, built
+/* grid.h - the uniform grid over a point set (photons, or ppm's hit points): cubic cells, built
    on the device by a counting sort. Stages, in order:
      grid_count       cell of every point, points per cell (atomic counts)
      (prefix sum)     cell_start = exclusive scan of the counts (cl/util/scan.h)

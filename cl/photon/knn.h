@@ -1,6 +1,6 @@
 /* knn.h - the k nearest photons of a query point, within a maximum radius: candidates kept in a
-   max-heap (the farthest on top, replaced in O(log k)) or, for the source's comparison, a sorted
-   list; searched on the uniform grid ring by ring of neighbouring cells (the source's "parallel
+   max-heap (the farthest on top, replaced in O(log k)) or, for the thesis's comparison, a sorted
+   list; searched on the uniform grid ring by ring of neighbouring cells (the thesis's "parallel
    range expansion") or by growing a cube of cells from scratch, or over every photon (the
    reference). Photons arriving from behind the query's surface can be skipped (normal filter). */
 #ifndef CS_KNN_H

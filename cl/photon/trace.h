@@ -34,7 +34,7 @@ CS_INLINE uint32_t find_emitter(CS_GLOBAL const PhotonEmitter *em, uint32_t n, u
 }
 
 /* The fixed stratified pattern of "linear deterministic" sampling: the j-th of n points of a
-   ceil(sqrt(n))^2 lattice, at cell centres. Biased on purpose (the source compares it). */
+   ceil(sqrt(n))^2 lattice, at cell centres. Biased on purpose (the thesis compares it). */
 CS_INLINE void lattice_point(uint32_t j, uint32_t n, float *u, float *v) {
     uint32_t s = (uint32_t)ceil(sqrt((float)(n > 0u ? n : 1u)));
     if (s == 0u) s = 1u;

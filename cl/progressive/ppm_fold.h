@@ -7,7 +7,7 @@
 
 #if CS_HAS_FP64  /* a device without doubles runs no progressive photon mapping */
 
-/* The recurrence of one hit point after a pass (tests/test_ppm.cpp checks it against the source's
+/* The recurrence of one hit point after a pass (tests/test_ppm.cpp checks it against the thesis's
    recurrence in long double over a million passes). */
 CS_INLINE PpmStat ppm_fold(PpmStat st, double m, double phi_r, double phi_g, double phi_b, double alpha) {
     if (!(m > 0.0)) return st;

@@ -1,4 +1,4 @@
-// render_flags.h - the render options of shared/CLI.md as CLI11 flags, shared by `caustic
+// render_flags.h - the render options of docs/cli.md as CLI11 flags, shared by `caustic
 // render` and `caustic-view`, so both spell every option the same way.
 #pragma once
 #include <CLI/CLI.hpp>

@@ -1,4 +1,4 @@
-// render_options.h - the render options of the CLI and the preview window (shared/CLI.md), and
+// render_options.h - the render options of the CLI and the preview window (docs/cli.md), and
 // their validation into a scene and render settings: bad values are InputErrors (exit 2), found
 // before any device work.
 #pragma once

@@ -30,7 +30,7 @@ struct BenchCommand {
 };
 int run_bench(const BenchCommand& cmd);
 
-// `caustic bench tables`: the source's photon-map tables (host/cli/tables_command.cpp).
+// `caustic bench tables`: the thesis's photon-map tables (host/cli/tables_command.cpp).
 struct TablesCommand {
     std::string scene, algo, backend = "auto", tables, csv, kernel_cache;  // algo "": the first bench_tables_takes
     int device = -1;

@@ -8,14 +8,12 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "caustic_version.h"
 #include "commands.h"
 #include "common/process_memory.h"
-#include "kernel_cache.h"
 #include "render/error_log.h"
 #include "render/image_io.h"
 #include "render/session.h"
@@ -89,7 +87,7 @@ std::string json_escape(const std::string& s) {
 
 int run_render(const RenderCommand& cmd) {
     PreparedRender pr = prepare_render(cmd);
-    // voronoi: every photon's cell, by a two-photon estimate with the cone filter (the source's
+    // voronoi: every photon's cell, by a two-photon estimate with the cone filter (the thesis's
     // picture of a map); the other views come from the integrator after the render
     const bool voronoi = cmd.debug_view == "voronoi";
     if (voronoi) {

@@ -1,4 +1,4 @@
-// tables_command.cpp - `caustic bench tables SCENE --algo pm`: the source thesis's photon-map
+// tables_command.cpp - `caustic bench tables SCENE --algo pm`: the thesis's photon-map
 // tables on today's hardware. Every row is a whole-frame rate: a new photon map (shoot + build)
 // and one gather sample per pixel, frames back to back with no read-back inside a frame; a second
 // run of the same frames with a wait after every stage splits the time by stage.
@@ -50,7 +50,7 @@ std::vector<TableRow> table_rows(const std::string& which, uint64_t photons) {
     for (uint64_t n : {32768ull, 65536ull, 131072ull, 262144ull, 524288ull, 1048576ull, 2097152ull})
         for (const char* st : {"grid", "kdtree", "hashgrid"})
             add("8", std::string(st) + " photons=" + std::to_string(n), {{"structure", st}}, n);
-    // table 9 (caustic's, not the source's): the grid's resolution (0: fitted to the stored
+    // table 9 (caustic's, not the thesis's): the grid's resolution (0: fitted to the stored
     // photons) against how the estimate is summed, at the photon count given
     for (int cells : {0, 64, 96, 128, 192, 256, 384})
         for (const char* sum : {"indices", "rescan"})
@@ -154,7 +154,7 @@ int run_tables(const TablesCommand& cmd) {
     return 0;
 }
 
-// The source's progressive tables (its tables 9-11): per row a structure and photon policy, the
+// The thesis's progressive tables (its tables 9-11): per row a structure and photon policy, the
 // seconds (kernel compilation excluded, the eye pass included) until a tenth, two tenths, ... of
 // max_photons have been traced, passes of --photons photon paths, a wait after every pass.
 int run_progressive_tables(const TablesCommand& cmd, OutputStream& csv) {
@@ -166,7 +166,7 @@ int run_progressive_tables(const TablesCommand& cmd, OutputStream& csv) {
     struct Row { std::string table, label; std::map<std::string, std::string> params; };
     std::vector<Row> rows;
     auto want = [&](const std::string& t) { return cmd.tables.empty() || ("," + cmd.tables + ",").find("," + t + ",") != std::string::npos; };
-    // 9: the structures with the source's first policies (reshoot, one photon a path where it is
+    // 9: the structures with the thesis's first policies (reshoot, one photon a path where it is
     // absorbed); 10: terminate instead; 11: terminate, a photon at every diffuse hit and at the
     // light
     // brute force pairs every photon of a pass with every hit point: past 1e12 pairs a pass

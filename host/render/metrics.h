@@ -1,4 +1,4 @@
-// metrics.h - image error metrics exactly as shared/CLI.md defines them (over all pixels and
+// metrics.h - image error metrics exactly as docs/cli.md defines them (over all pixels and
 // the three channels; x the image, r the reference).
 #pragma once
 #include "image_io.h"

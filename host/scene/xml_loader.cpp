@@ -1,4 +1,4 @@
-// xml_loader.cpp - the Mitsuba 3 scene-XML subset of shared/SCENES.md (0.6 camelCase names
+// xml_loader.cpp - the Mitsuba 3 scene-XML subset of docs/scene-format.md (0.6 camelCase names
 // accepted too). Every element and parameter is either understood, in the short list that warns
 // and falls back, or an error naming the file, the line and the element.
 #include <pugixml.hpp>

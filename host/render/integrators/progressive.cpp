@@ -1,4 +1,4 @@
-// progressive.cpp - ppm and sppm: their registry entries and parameters (SCENES.md names), then
+// progressive.cpp - ppm and sppm: their registry entries and parameters (the names of docs/photon-mapping.md), then
 // the passes.
 #include "progressive.h"
 
@@ -129,7 +129,7 @@ void PpmIntegrator::prepare() {
     m.k = 1;
     m.grid_cells = 1;
     m.map_flags = MAP_HEAP;
-    if (structure_ == HitPointLookup::KdTree) {  // the source's "new" split axis, median splits
+    if (structure_ == HitPointLookup::KdTree) {  // the thesis's "new" split axis, median splits
         m.map_flags |= MAP_KDTREE;
         m.kd.axis = KdBuildOptions::PhotonBox;
         m.kd.split = KdBuildOptions::Median;

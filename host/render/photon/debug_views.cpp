@@ -1,4 +1,4 @@
-// debug_views.cpp - the photon mappers' debug views (Jensen's and the source's pictures of
+// debug_views.cpp - the photon mappers' debug views (Jensen's and the thesis's pictures of
 // a photon map), drawn on the host from what the device holds after a frame: the stored photons,
 // the first hit point of each pixel (the eye pass's slot 0), the grid's cell counts and the
 // KD-tree's nodes. The views read the device; they never change the render's state.

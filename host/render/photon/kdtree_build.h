@@ -1,7 +1,7 @@
 // kdtree_build.h - the KD-tree over a photon map, built on the host, top-down, the two halves of
 // each large node on threads of their own (the same tree as one thread builds: node order and
 // photon order included).
-// Split axis: the longest extent of the node's box (the source's "old" rule) or of the photons
+// Split axis: the longest extent of the node's box (the thesis's "old" rule) or of the photons
 // inside it ("new"); split position: the box's centre, the photons' average or their median.
 #pragma once
 #include <cstdint>

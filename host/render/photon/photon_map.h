@@ -90,7 +90,7 @@ public:
     void add_build_steps(Pass& pass);
     void reset();  // the next build starts from the first path again
     // Builds the map over given points instead of traced photons (w: the sort key as bits; the
-    // tests, and later the hit points of PPM). Runs the grid build at once.
+    // tests). Runs the grid build at once.
     void load_points(const std::vector<float4>& points, const std::vector<uint2>& payload);
     // Binds the unsorted point arrays (points, payload, counters) to a stage that writes them
     // (derived maps).

@@ -30,7 +30,7 @@ std::vector<ParamSpec> photon_map_params() {
         switch_param("knn_heap", true, "max-heap of candidates (on) or a sorted list (off)"),
         choice_param("knn_sum", KnnSum::Auto, "estimate from the candidates' indices, or from a second search within the k-th distance "
                                               "(less state per thread); auto: rescan for k > 32"),
-        choice_param("kd_split_axis", KdSplitAxis::PhotonBox, "longest extent of the node's box (the source's old rule) or of its photons (new)"),
+        choice_param("kd_split_axis", KdSplitAxis::PhotonBox, "longest extent of the node's box (the thesis's old rule) or of its photons (new)"),
         choice_param("kd_split", KdSplit::Median, "where a KD-tree node is split"),
         P{"kd_min_leaf", P::Int, "8", "KD-tree leaves hold at most this many photons"}.in(at_least(1)),
         P{"kd_max_depth", P::Int, "32", "KD-tree depth bound"}.in(between(1, kMaxKdDepth)),
