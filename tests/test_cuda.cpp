@@ -69,11 +69,7 @@ TEST_CASE("CUDA and OpenCL render the same image from the same seed", "[cuda][ma
     std::unique_ptr<Device> cu = cuda_open(0);
     for (const char* name : {"cornell-spheres.xml", "glass-bunny.xml"}) {
         Scene s = load_scene(test_source_dir() + "/scenes/" + name);
-        RenderSettings rs;
-        rs.width = 64;
-        rs.height = 64;
-        rs.spp = 64;
-        rs.max_depth = 8;
+        RenderSettings rs = render_settings("whitted").size(64).spp(64);
         Image on_cuda = render_image(*cu, s, rs);
         Image on_pocl = render_image(test_device(), s, rs);
         Agreement a = compare(on_pocl, on_cuda);
@@ -118,12 +114,7 @@ TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[
         if (!in_shard(index, cases.size())) continue;
         const Case& c = cases[index];
         Scene s = load_scene(test_source_dir() + "/scenes/" + c.scene);
-        RenderSettings rs;
-        rs.algo = c.algo;
-        rs.width = 64;
-        rs.height = 64;
-        rs.spp = 16;
-        rs.max_depth = 8;
+        RenderSettings rs = render_settings(c.algo).size(64).spp(16);
         if (std::string(c.algo) != "ptracer" && std::string(c.algo) != "fg1") {
             rs.photons = 100000;
             rs.params["structure"] = c.structure;

@@ -18,12 +18,7 @@ namespace {
 // pixel (x, y) where the view has one; the image itself in *image).
 Image view_of(const std::string& algo, const std::string& view, std::map<std::string, std::string> params, int x = -1,
               int y = -1, Image* image = nullptr) {
-    RenderSettings s;
-    s.algo = algo;
-    s.width = s.height = 48;
-    s.spp = 1;
-    s.photons = 20000;
-    s.max_depth = 8;
+    RenderSettings s = render_settings(algo).size(48).spp(1).photons(20000);
     s.params = params;
     bool gathers = algo == "pm_accurate" || algo == "fg1";
     if (gathers && !s.params.count("final_gather_rays")) s.params["final_gather_rays"] = "4";

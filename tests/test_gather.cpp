@@ -22,15 +22,8 @@ namespace {
 
 RenderSettings gather_settings(const std::string& algo, int size, uint32_t spp, uint64_t photons, uint32_t rays,
                                uint32_t seed = 1) {
-    RenderSettings s;
-    s.algo = algo;
-    s.width = size;
-    s.height = size;
-    s.spp = spp;
-    s.photons = photons;
-    s.seed = seed;
-    s.max_depth = 8;
-    if (rays) s.params["final_gather_rays"] = std::to_string(rays);
+    RenderSettingsBuilder s = render_settings(algo).size(size).spp(spp).photons(photons).seed(seed);
+    if (rays) s.param("final_gather_rays", std::to_string(rays));
     return s;
 }
 

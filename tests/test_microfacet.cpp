@@ -180,16 +180,9 @@ TEST_CASE("rough Cornell box: path, ptracer and sppm agree; whitted and pm see t
     using namespace caustic;
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-rough.xml");
     auto settings = [](const char* algo, uint32_t spp, uint32_t seed) {
-        RenderSettings rs;
-        rs.algo = algo;
-        rs.width = 32;
-        rs.height = 32;
-        rs.spp = spp;
-        rs.passes = spp;
-        rs.seed = seed;
-        rs.max_depth = 8;
-        if (std::string(algo) == "sppm") rs.photons = 20000;
-        return rs;
+        RenderSettingsBuilder rs = render_settings(algo).size(32).passes(spp).seed(seed);
+        if (std::string(algo) == "sppm") rs.photons(20000);
+        return (RenderSettings)rs;
     };
     Image path = render_image(test_device(), s, settings("path", 2048, 1)), path2 = render_image(test_device(), s, settings("path", 2048, 2));
     Image pt = render_image(test_device(), s, settings("ptracer", 2048, 3)), sppm = render_image(test_device(), s, settings("sppm", 512, 4));

@@ -16,14 +16,7 @@ using namespace caustic;
 namespace {
 
 RenderSettings path_settings(int w, int h, uint32_t spp, uint32_t seed = 0) {
-    RenderSettings s;
-    s.algo = "path";
-    s.width = w;
-    s.height = h;
-    s.spp = spp;
-    s.seed = seed;
-    s.max_depth = -1;
-    return s;
+    return render_settings("path").size(w, h).spp(spp).seed(seed).max_depth(-1);
 }
 
 // A closed sphere, diffuse albedo 0.8, emitting 0.2 inwards: every path sees L = 0.2 / (1 - 0.8) = 1.
@@ -100,13 +93,8 @@ TEST_CASE("path tracing agrees with whitted where whitted is exact", "[render]")
     last_shape(s).emitter = true;
     last_shape(s).radiance = glm::vec3(4.0f);
     add_point_light(s, {0.5, 0.0, 1.0}, glm::vec3(1.0f));
-    RenderSettings w;
-    w.width = 32;
-    w.height = 32;
-    w.spp = 64;
-    w.max_depth = 2;
-    RenderSettings p = w;
-    p.algo = "path";
+    RenderSettings w = render_settings("whitted").size(32).spp(64).max_depth(2);
+    RenderSettings p = render_settings("path").size(32).spp(64).max_depth(2);
     Image iw = render_image(test_device(), s, w), ip = render_image(test_device(), s, p);
     double sw = 0, sp = 0;
     for (size_t i = 0; i < iw.rgb.size(); ++i) { sw += iw.rgb[i]; sp += ip.rgb[i]; }

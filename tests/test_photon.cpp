@@ -19,15 +19,7 @@ using namespace caustic;
 namespace {
 
 RenderSettings pm_settings(const std::string& algo, int w, int h, uint32_t spp, uint64_t photons, uint32_t seed = 0) {
-    RenderSettings s;
-    s.algo = algo;
-    s.width = w;
-    s.height = h;
-    s.spp = spp;
-    s.photons = photons;
-    s.seed = seed;
-    s.max_depth = 8;
-    return s;
+    return render_settings(algo).size(w, h).spp(spp).photons(photons).seed(seed);
 }
 
 // A session on the test device for scene s, and a PhotonMap built over given points with it.

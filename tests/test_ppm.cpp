@@ -24,16 +24,7 @@ using namespace caustic;
 namespace {
 
 RenderSettings ppm_settings(int size, uint32_t passes, uint64_t photons, uint32_t seed = 1) {
-    RenderSettings s;
-    s.algo = "ppm";
-    s.width = size;
-    s.height = size;
-    s.spp = passes;
-    s.passes = passes;
-    s.photons = photons;
-    s.seed = seed;
-    s.max_depth = 8;
-    return s;
+    return render_settings("ppm").size(size).passes(passes).photons(photons).seed(seed);
 }
 
 // One pass of photons traced, not folded: the per-pass sums of every statistic.

@@ -41,13 +41,7 @@ double rel_mse(const Image& a, const Image& b) {
 }
 
 RenderSettings settings(int w, int h, uint32_t spp) {
-    RenderSettings s;
-    s.algo = "whitted";
-    s.width = w;
-    s.height = h;
-    s.spp = spp;
-    s.max_depth = 8;
-    return s;
+    return render_settings("whitted").size(w, h).spp(spp);
 }
 
 // The point of z = 0 seen through film position (fx, fy), by the camera model of cl/camera.h.

@@ -103,14 +103,7 @@ TEST_CASE("a stage split into chunks gives the image of one launch, bit for bit"
     struct Case { const char* algo; std::map<std::string, std::string> params; };
     for (const Case& c : {Case{"path", {}}, Case{"pm", {}}, Case{"pm_accurate", {{"final_gather_rays", "8"}}}, Case{"ppm", {}},
                           Case{"sppm", {}}, Case{"pppm", {}}, Case{"ptracer", {}}}) {
-        RenderSettings s;
-        s.algo = c.algo;
-        s.width = s.height = 24;
-        s.spp = 2;
-        s.passes = 2;
-        s.photons = 3000;
-        s.params = c.params;
-        s.max_depth = resolve_max_depth(require_algorithm(c.algo), s.params);
+        RenderSettings s = render_settings(c.algo).size(24).passes(2).photons(3000).params(c.params).default_depth();
         s.launch_items = 1u << 30;
         Image whole = render_image(test_device(), scene, s, nullptr, test_temp_dir() + "/stop-chunk-cache");
         s.launch_items = 100;
@@ -129,14 +122,9 @@ TEST_CASE("a reset in the middle of a chunked stage starts the sample over (the 
     struct Case { const char* algo; const char* stage; };
     for (const Case& c : {Case{"path", "render_camera"}, Case{"pm", "hit_point_estimate"}, Case{"pm_accurate", "final_gather"},
                           Case{"pm_accurate", "caustic_estimate"}, Case{"sppm", "ppm_photons"}, Case{"ptracer", "light_trace"}}) {
-        RenderSettings s;
-        s.algo = c.algo;
-        s.width = s.height = 24;
-        s.spp = 2;
-        s.passes = 2;
-        s.photons = 3000;
-        if (std::string(c.algo) == "pm_accurate") s.params["final_gather_rays"] = "4";
-        s.max_depth = resolve_max_depth(require_algorithm(c.algo), s.params);
+        RenderSettingsBuilder b = render_settings(c.algo).size(24).passes(2).photons(3000);
+        if (std::string(c.algo) == "pm_accurate") b.param("final_gather_rays", "4");
+        RenderSettings s = b.default_depth();
         s.launch_items = 64;
         std::string cache = test_temp_dir() + "/stop-chunk-cache";
         Image straight = render_image(test_device(), scene, s, nullptr, cache);
@@ -163,15 +151,10 @@ TEST_CASE("a render cut short by a stop is the render of the samples and passes 
     Scene scene = load_scene(scene_path("cornell-spheres.xml"), {});
     std::string cache = test_temp_dir() + "/stop-chunk-cache";
     for (const char* algo : kAlgorithms) {
-        RenderSettings s;
-        s.algo = algo;
-        s.width = s.height = 24;
-        s.spp = 4;
-        s.passes = 4;
-        s.photons = 3000;
-        if (std::string(algo) == "pm_accurate" || std::string(algo) == "fg1") s.params["final_gather_rays"] = "4";
-        if (std::string(algo) == "ptracer") s.photons = 0;  // --spp passes of the film
-        s.max_depth = resolve_max_depth(require_algorithm(algo), s.params);
+        RenderSettingsBuilder b = render_settings(algo).size(24).passes(4).photons(3000);
+        if (std::string(algo) == "pm_accurate" || std::string(algo) == "fg1") b.param("final_gather_rays", "4");
+        if (std::string(algo) == "ptracer") b.photons(0);  // --spp passes of the film
+        RenderSettings s = b.default_depth();
         s.launch_items = 64;
         // once the first sample or pass is in, a stop some launches later: inside the next one,
         // early (its first stage) or later (photons traced, an estimate under way)
@@ -208,11 +191,7 @@ TEST_CASE("a render cut short by a stop is the render of the samples and passes 
 
 TEST_CASE("a debug view between two chunks leaves the image as it is", "[stop]") {
     Scene scene = load_scene(scene_path("cornell-spheres.xml"), {});
-    RenderSettings s;
-    s.algo = "path";
-    s.width = s.height = 24;
-    s.spp = 2;
-    s.max_depth = resolve_max_depth(require_algorithm("path"), s.params);
+    RenderSettings s = render_settings("path").size(24).spp(2).default_depth();
     s.launch_items = 64;
     std::string cache = test_temp_dir() + "/stop-chunk-cache";
     Image straight = render_image(test_device(), scene, s, nullptr, cache);

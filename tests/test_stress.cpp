@@ -12,13 +12,7 @@ using namespace caustic;
 namespace {
 
 RenderSettings rs(const std::string& algo, int w, int h, uint32_t spp) {
-    RenderSettings s;
-    s.algo = algo;
-    s.width = w;
-    s.height = h;
-    s.spp = spp;
-    s.max_depth = 8;
-    return s;
+    return render_settings(algo).size(w, h).spp(spp);
 }
 
 int non_finite(const Image& im) {

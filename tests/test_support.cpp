@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include "render/session.h"
+
 using namespace caustic;
 
 Device& test_device() {
@@ -22,6 +24,18 @@ Device& test_device() {
 
 // The checkout the tests read scenes from; CAUSTIC_SOURCE_DIR in the environment overrides the
 // build-time path (the test binary is copied to the GPU machine and run there).
+RenderSettingsBuilder& RenderSettingsBuilder::default_depth() {
+    settings.max_depth = caustic::resolve_max_depth(caustic::require_algorithm(settings.algo), settings.params);
+    return *this;
+}
+
+RenderSettingsBuilder render_settings(const std::string& algo) {
+    RenderSettingsBuilder b;
+    b.settings.algo = algo;
+    b.settings.max_depth = 8;
+    return b;
+}
+
 std::string read_text(const std::filesystem::path& path) {
     std::ifstream in(path);
     std::stringstream ss;
@@ -215,17 +229,10 @@ RefError reference_error(const caustic::Image& img, const caustic::Image& ref) {
 OnePointResult ppm_one_hit_point(caustic::Device& device, uint64_t photons, uint32_t per_pass, bool aggregate) {
     using namespace caustic;
     Scene s = load_scene(test_source_dir() + "/tests/data/one-hit-point.xml");
-    RenderSettings rs;
-    rs.algo = "ppm";
-    rs.width = 1;
-    rs.height = 1;
-    rs.max_depth = 4;
-    rs.photons = std::min<uint64_t>(photons, per_pass);
-    rs.passes = (uint32_t)((photons + rs.photons - 1) / rs.photons);
-    rs.spp = rs.passes;
-    rs.params["initial_radius"] = "100";
-    rs.params["alpha"] = "0.7";
-    rs.params["aggregate"] = aggregate ? "on" : "off";
+    uint64_t pass_photons = std::min<uint64_t>(photons, per_pass);
+    RenderSettings rs = render_settings("ppm").size(1).max_depth(4).photons(pass_photons)
+                            .passes((uint32_t)((photons + pass_photons - 1) / pass_photons))
+                            .param("initial_radius", "100").param("alpha", "0.7").param("aggregate", aggregate ? "on" : "off");
     // f: one pass's sums, traced and not folded (every deposit the same: the sum divides exactly)
     double f[3] = {0, 0, 0};
     {

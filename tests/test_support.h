@@ -34,6 +34,27 @@ std::string caustic_binary();  // the caustic executable under test (CAUSTIC_BIN
 int run_caustic(const std::string& args, std::string* output);
 int run_shell(const std::string& command, std::string* output);
 
+#include "render/integrator.h"
+// A test render's settings, in one expression, from an algorithm's name: a square or w x h film,
+// samples, passes, photons, seed, max_depth (8 unless set), integrator parameters:
+//     RenderSettings s = render_settings("pm").size(64).spp(4).photons(20000).param("k", "30");
+struct RenderSettingsBuilder {
+    caustic::RenderSettings settings;
+    RenderSettingsBuilder& size(int w, int h = 0) { settings.width = w; settings.height = h ? h : w; return *this; }
+    RenderSettingsBuilder& spp(uint32_t n) { settings.spp = n; return *this; }
+    // the progressive algorithms' passes (--passes), counted by spp where passes is not read
+    RenderSettingsBuilder& passes(uint32_t n) { settings.passes = n; settings.spp = n; return *this; }
+    RenderSettingsBuilder& photons(uint64_t n) { settings.photons = n; return *this; }
+    RenderSettingsBuilder& seed(uint32_t n) { settings.seed = n; return *this; }
+    RenderSettingsBuilder& max_depth(int d) { settings.max_depth = d; return *this; }
+    RenderSettingsBuilder& param(const std::string& name, const std::string& value) { settings.params[name] = value; return *this; }
+    RenderSettingsBuilder& params(const std::map<std::string, std::string>& p) { settings.params = p; return *this; }
+    // the algorithm's own default max_depth, as the CLI gives it (after the parameters are set)
+    RenderSettingsBuilder& default_depth();
+    operator caustic::RenderSettings() const { return settings; }
+};
+RenderSettingsBuilder render_settings(const std::string& algo);
+
 #include "render/device_scene.h"
 // A kernel program for a feature mask on the test device (built once per process): the render
 // program, or kProbeProgram (the probes), kBenchRaysProgram (trace-only stages).

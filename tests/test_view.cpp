@@ -81,10 +81,7 @@ TEST_CASE("camera controls: orbit keeps the distance, pan moves along the image 
 
 TEST_CASE("whitted offers the BVH heat map as a debug view", "[render]") {
     Scene s = load_scene(test_source_dir() + "/scenes/glass-bunny.xml");
-    RenderSettings rs;
-    rs.width = 32;
-    rs.height = 24;
-    rs.spp = 1;
+    RenderSettings rs = render_settings("whitted").size(32, 24).spp(1);
     RenderSession session(test_device(), s, rs, "");
     session.prepare();
     auto views = session.integrator().debug_views();
