@@ -16,7 +16,8 @@ add_dependencies(caustic_tests caustic)
 # SKIP: for a skip, so a skip can never hide a failure beside it (the [unit] test "every case that
 # can skip has a ctest entry of its own" checks the tags against this file).
 function(caustic_test name spec labels)
-  add_test(NAME ${name} COMMAND caustic_tests "${spec}" --durations yes)
+  # -#: each file's name is a tag too ([#test_gather]), so a label can be split by file
+  add_test(NAME ${name} COMMAND caustic_tests "${spec}" "-#" --durations yes)
   set_tests_properties(${name} PROPERTIES LABELS "${labels}"
     ENVIRONMENT "CAUSTIC_TEST_DATA=${CMAKE_SOURCE_DIR}/tests/data" TIMEOUT 1500)
 endfunction()
@@ -29,7 +30,9 @@ caustic_test(scene "[scene]" "scene")
 caustic_test(badinput "[badinput]" "badinput")
 caustic_test(geometry "[geometry]" "geometry")
 caustic_test(kernels "[kernels]" "kernels")
-caustic_test(render "[render]" "render")
+# the render label in two entries of about equal time, so that two cores share it
+caustic_test(render "[render]~[#test_microfacet]~[#test_gather]" "render")
+caustic_test(render-gather "[render][#test_microfacet],[render][#test_gather]" "render")
 caustic_test(cli "[cli]" "cli")
 caustic_test(gui "[gui]~[may-skip]" "gui")
 caustic_skippable_test(gui-window "[gui-window]" "gui")
@@ -49,7 +52,8 @@ caustic_skippable_test(cuda-ppm "[cuda-ppm]" "cuda;gpu")
 # The longest entries first (ctest -j runs higher COST first; a fresh clone has no timings of
 # its own yet): seconds of a clean CI run on two cores, so the last entries to start are short
 # and the two cores finish together.
-set_tests_properties(render PROPERTIES COST 160)
+set_tests_properties(render PROPERTIES COST 100)
+set_tests_properties(render-gather PROPERTIES COST 90)
 set_tests_properties(ppm PROPERTIES COST 140)
 set_tests_properties(nvrtc PROPERTIES COST 60)
 set_tests_properties(cli PROPERTIES COST 47)
