@@ -98,10 +98,10 @@ g=$root/.gpu
 export LD_LIBRARY_PATH=$g/lib:${LD_LIBRARY_PATH:-}
 export CAUSTIC_SOURCE_DIR=$root CAUSTIC_BINARY=$g/caustic CAUSTIC_TEST_DATA=$root/tests/data
 export XDG_CACHE_HOME=$(mktemp -d) POCL_CACHE_DIR=$(mktemp -d)
-res=/tmp/caustic-gpu            # what comes back, packed
+res=$(mktemp -d)                # what comes back, packed
 tmp=$(mktemp -d)                # what does not
 refdir=${REFDIR:-$root/out/gpu-refs}
-rm -rf "$res"; mkdir -p "$res" "$refdir"
+mkdir -p "$refdir"
 log=$res/log.txt
 step_refs=()                    # the references the step made, packed apart (refs-STEP.tgz)
 S=scenes/cornell-spheres.xml
@@ -147,7 +147,7 @@ path_refs() {
       --spp $spp --seed $seed -o "$refdir/$1-$2-s$seed.exr" --quiet
   done
   run "$g/caustic" compare "$refdir/$1-$2-s1.exr" "$refdir/$1-$2-s2.exr"
-  step_refs+=("$1-$2-s1.exr")
+  [ -f "$refdir/$1-$2-s1.exr" ] && step_refs+=("$1-$2-s1.exr")
 }
 { date -u; nvidia-smi -L; nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv; } >>"$log" 2>&1
 nvidia-smi >"$res/smi.txt" 2>&1
@@ -220,7 +220,7 @@ for step in "$@"; do
     # every program the runs need, built first, eight at a time, into the kernel cache they share
     # (the builds are single-threaded: one after the other they took most of a device call)
     for s in $scenes; do for a in ${algos//,/ }; do
-      "$g/caustic" render scenes/$s.xml --algo $a --backend cuda --width 64 --height 64 --time 0.01 \
+      timeout "$(cap 120)" "$g/caustic" render scenes/$s.xml --algo $a --backend cuda --width 64 --height 64 --time 0.01 \
         -o "$tmp/warm-$s-$a.png" --quiet >/dev/null 2>&1 &
       [ "$(jobs -r | wc -l)" -ge 8 ] && wait -n
     done; done; wait
@@ -303,7 +303,8 @@ for step in "$@"; do
   cmp)
     if [ ! -x "$g/caustic-base" ]; then echo "cmp: no .gpu/caustic-base: skipped" >>"$log"
     else for a in $all_algos; do
-      # small and short, every family's parameters set (pppm takes no --passes, ptracer no photons)
+      # small and short, every family's parameters set; pppm by --spp alone (a base older than
+      # its --passes counted its passes so), ptracer without --photons (--spp passes of the film)
       args="--width 64 --height 64 --spp 4 --passes 4 --photons 20000 -D final_gather_rays=8 --quiet --no-warnings"
       [ $a = pppm ] && args="--width 64 --height 64 --spp 4 --photons 20000 --quiet"
       [ $a = ptracer ] && args="--width 64 --height 64 --spp 4 --quiet"

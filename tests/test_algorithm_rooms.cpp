@@ -1,8 +1,9 @@
 // The house's rules, checked on the source tree: an algorithm is a room of its own. Its name (and
 // its aliases) is spelled in a string only by its own family's files (host/render/integrators/
-// <family>.h/.cpp, cl/integrators/<family>.h); the CLI, the benchmarks, the preview and the
-// shared machinery ask the registry instead. And a Choice parameter is read typed (param_enum,
-// param_on), never by the index of its value.
+// <family>.h/.cpp, and cl/integrators/<family>.h where the family has entry points of its own);
+// the CLI, the benchmarks, the preview and the shared machinery ask the registry instead. And a
+// Choice parameter is read through param_enum / param_on, never by the index of its value (the
+// enum's order against a kernel's constants is the static_asserts' job, beside each cast).
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -95,4 +96,26 @@ TEST_CASE("a choice parameter is read typed, never by its index", "[unit]") {
         INFO(f);
         CHECK_FALSE(std::regex_search(read_text(root / f), by_index));
     }
+}
+
+TEST_CASE("the registry names one default and one reference, and lists names as a message does", "[unit]") {
+    int defaults = 0, references = 0;
+    for (const AlgorithmInfo& a : algorithms()) {
+        defaults += a.is_default;
+        references += a.is_reference;
+    }
+    CHECK(defaults == 1);
+    CHECK(references == 1);
+    CHECK(default_algorithm().is_default);
+    CHECK(reference_algorithm().is_reference);
+    CHECK(&algorithm_or_default("") == &default_algorithm());
+    CHECK(find_algorithm("") == nullptr);  // an empty name is no algorithm: only a scene without <integrator> means the default
+    CHECK_THROWS(require_algorithm(""));
+    const std::string first = algorithms()[0].name, second = algorithms()[1].name, third = algorithms()[2].name;
+    CHECK(algorithm_names([&](const AlgorithmInfo& a) { return a.name == first; }) == first);
+    CHECK(algorithm_names([&](const AlgorithmInfo& a) { return a.name == first || a.name == second; }) == first + " or " + second);
+    CHECK(algorithm_names([&](const AlgorithmInfo& a) { return a.name == first || a.name == second || a.name == third; }) ==
+          first + ", " + second + " or " + third);
+    CHECK(&first_algorithm([&](const AlgorithmInfo& a) { return a.name == second; }) == &algorithms()[1]);
+    CHECK_THROWS_AS(first_algorithm([](const AlgorithmInfo&) { return false; }), std::logic_error);
 }

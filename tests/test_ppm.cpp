@@ -104,7 +104,7 @@ TEST_CASE("ppm and sppm: the pass's photons stored and gathered per hit point gi
 }
 
 TEST_CASE("ppm: the statistics follow the double-precision recurrence", "[ppm]") {
-    // the device's fold (cl/progressive/ppm.h, compiled here by the host prelude) over 1e6
+    // the device's fold (cl/progressive/ppm_fold.h, compiled here by the host prelude) over 1e6
     // passes of random photon counts against the same recurrence in long double
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> flux(0.0, 2.0);

@@ -22,8 +22,6 @@ Device& test_device() {
     return *dev;
 }
 
-// The checkout the tests read scenes from; CAUSTIC_SOURCE_DIR in the environment overrides the
-// build-time path (the test binary is copied to the GPU machine and run there).
 RenderSettingsBuilder& RenderSettingsBuilder::default_depth() {
     settings.max_depth = caustic::resolve_max_depth(caustic::require_algorithm(settings.algo), settings.params);
     return *this;
@@ -43,6 +41,8 @@ std::string read_text(const std::filesystem::path& path) {
     return ss.str();
 }
 
+// The checkout the tests read scenes from; CAUSTIC_SOURCE_DIR in the environment overrides the
+// build-time path (the test binary is copied to the GPU machine and run there).
 std::string test_source_dir() {
     const char* env = std::getenv("CAUSTIC_SOURCE_DIR");
     return env && *env ? env : CAUSTIC_SOURCE_DIR;

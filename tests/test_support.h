@@ -42,7 +42,8 @@ struct RenderSettingsBuilder {
     caustic::RenderSettings settings;
     RenderSettingsBuilder& size(int w, int h = 0) { settings.width = w; settings.height = h ? h : w; return *this; }
     RenderSettingsBuilder& spp(uint32_t n) { settings.spp = n; return *this; }
-    // the progressive algorithms' passes (--passes), counted by spp where passes is not read
+    // the progressive algorithms' passes (--passes); sets spp too (spp counts passes where
+    // passes is not read), so call spp() after it for another sample count
     RenderSettingsBuilder& passes(uint32_t n) { settings.passes = n; settings.spp = n; return *this; }
     RenderSettingsBuilder& photons(uint64_t n) { settings.photons = n; return *this; }
     RenderSettingsBuilder& seed(uint32_t n) { settings.seed = n; return *this; }

@@ -1,7 +1,7 @@
 /* scan.h - a device prefix sum (exclusive) over uint32, in the portable dialect: no local
    memory, no barriers, no warp intrinsics, so PoCL, NVIDIA OpenCL and CUDA run the same code.
    Reduce-then-scan by chunks: each thread sums one chunk of SCAN_CHUNK values (scan_chunk_sums),
-   the chunk sums are scanned recursively by the host's driver (host/device/prefix_sum.cpp), and
+   the chunk sums are scanned recursively by the host's driver (host/render/prefix_sum.cpp), and
    each thread rescans its chunk from its offset (scan_chunk_apply). Deterministic: integer sums
    in a fixed order. */
 #ifndef CS_SCAN_H

@@ -46,7 +46,7 @@ PreparedRender prepare_render(const RenderCommand& cmd) {
     if (!cmd.camera.empty()) apply_camera_override(scene, cmd.camera);
 
     RenderSettings& settings = pr.settings;
-    const AlgorithmInfo& algo = require_algorithm(cmd.algo.empty() ? scene.integrator : cmd.algo);
+    const AlgorithmInfo& algo = algorithm_or_default(cmd.algo.empty() ? scene.integrator : cmd.algo);
     settings.algo = algo.name;
     for (auto& w : check_params(algo, scene.integrator_params, scene.integrator_param_lines)) scene.warnings.push_back(w);
     settings.width = cmd.width > 0 ? cmd.width : scene.width;

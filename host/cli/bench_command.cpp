@@ -122,7 +122,7 @@ int run_bench(const BenchCommand& cmd) {
         rows.push_back(bench_device(*dev, scene, cmd, cache));
     }
     // the frame column: a frame of the default algorithm (what RenderSettings renders unset)
-    const std::string frame_algo = require_algorithm("").name;
+    const std::string frame_algo = default_algorithm().name;
     printf("bench rays: %s, %zu triangles, %dx%d x %d spp = %zu rays per launch, mean of %d launches\n",
            cmd.scene.c_str(), tris, cmd.width, cmd.height, cmd.spp,
            (size_t)cmd.width * cmd.height * cmd.spp, cmd.repeats);

@@ -1,4 +1,4 @@
-// commands.h - the `caustic` subcommands (shared/CLI.md). Each returns the process exit code:
+// commands.h - the `caustic` subcommands (docs/cli.md). Each returns the process exit code:
 // 0 success, 1 runtime failure (device), 2 bad input or usage.
 #pragma once
 #include <map>

@@ -122,9 +122,7 @@ int run_convergence(const ConvergenceCommand& cmd) {
                   << "): its samples are the ones being measured; render it with another --seed\n";
     Scene scene = load_scene_with_defines(cmd.scene, cmd.defines);
     std::vector<std::string> algos;
-    std::stringstream ss(cmd.algos.empty() ? first_algorithm([](const AlgorithmInfo& x) { return x.is_reference; }).name + "," +
-                                                 first_algorithm([](const AlgorithmInfo& x) { return x.is_default; }).name
-                                           : cmd.algos);
+    std::stringstream ss(cmd.algos.empty() ? reference_algorithm().name + "," + default_algorithm().name : cmd.algos);
     std::string a;
     while (std::getline(ss, a, ','))
         if (!a.empty()) {

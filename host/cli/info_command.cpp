@@ -24,7 +24,7 @@ int run_devices() {
 
 int run_info(const std::string& path, const std::vector<std::string>& define_args, const std::string& algo_name) {
     Scene scene = load_scene_with_defines(path, define_args);  // the parameters as a render takes them
-    const AlgorithmInfo& algo = require_algorithm(algo_name.empty() ? scene.integrator : algo_name);
+    const AlgorithmInfo& algo = algorithm_or_default(algo_name.empty() ? scene.integrator : algo_name);
     const auto& params = scene.integrator_params;
     for (const auto& w : check_params(algo, params, scene.integrator_param_lines)) scene.warnings.push_back(w);
     for (const auto& w : scene.warnings) std::cerr << w << "\n";
@@ -39,7 +39,7 @@ int run_info(const std::string& path, const std::vector<std::string>& define_arg
     scene.bounds(lo, hi);
     const char* mat_names[] = {"diffuse", "conductor", "dielectric", "thindielectric", "mixture"};
     printf("scene       %s\n", path.c_str());
-    printf("film        %d x %d, %d spp, integrator %s\n", scene.width, scene.height, scene.spp, require_algorithm(scene.integrator).name.c_str());
+    printf("film        %d x %d, %d spp, integrator %s\n", scene.width, scene.height, scene.spp, (scene.integrator.empty() ? default_algorithm().name + " (the default)" : scene.integrator).c_str());
     printf("shapes      %zu (%zu meshes, %zu spheres, %zu disks)\n", scene.shapes.size(), meshes, spheres, disks);
     printf("triangles   %zu\n", scene.triangle_count());
     printf("lights      %d area (emitting primitives), %zu point/spot/directional%s\n", g.info.num_area_lights,

@@ -1,4 +1,4 @@
-// main.cpp - the `caustic` command line (shared/CLI.md).
+// main.cpp - the `caustic` command line (docs/cli.md).
 #include <CLI/CLI.hpp>
 
 #include <iostream>
@@ -71,8 +71,7 @@ int main(int argc, char** argv) {
     bench->add_flag("--all-features", tc.all_features, "tables: compile every feature, not only what the scene needs");
     ConvergenceCommand cc;
     bench->add_option("--algos", cc.algos, "convergence: comma-separated algorithms (default: the reference, " +
-                                               first_algorithm([](const AlgorithmInfo& a) { return a.is_reference; }).name +
-                                               ", and the default, " + require_algorithm("").name + ")");
+                                               reference_algorithm().name + ", and the default, " + default_algorithm().name + ")");
     bench->add_option("--time", cc.seconds, "convergence: seconds per algorithm (default 10)");
     bench->add_option("--reference", cc.reference, "convergence: reference .exr/.pfm (its size is the film's)");
     bench->add_option("--out", cc.output, "convergence: output prefix (default <scene>-convergence): .csv, .svg, .png");

@@ -45,7 +45,7 @@ struct ViewState {
     bool gather_view = false;     // the view shows the gather rays of the pixel under the cursor
     int image_w = 0, image_h = 0;  // the published image's size
     std::string scene_name;
-    std::string algo;  // what the last published frame rendered
+    std::string algo;  // the algorithm asked for last (the first frame's until a key asks)
     int saves = 0;
 };
 
@@ -73,12 +73,15 @@ void on_key(GLFWwindow* w, int key, int, int action, int) {
     case GLFW_KEY_R: s->camera->reset(); s->camera_moved = true; break;
     case GLFW_KEY_V: s->worker->cycle_debug_view(); break;
     case GLFW_KEY_P: s->worker->save(s->scene_name + "-view-" + std::to_string(++s->saves), s->exposure); break;
-    case GLFW_KEY_LEFT_BRACKET: s->worker->set_algorithm(neighbour_algorithm(s->algo, -1)); break;
-    case GLFW_KEY_RIGHT_BRACKET: s->worker->set_algorithm(neighbour_algorithm(s->algo, +1)); break;
+    case GLFW_KEY_LEFT_BRACKET: s->algo = neighbour_algorithm(s->algo, -1); s->worker->set_algorithm(s->algo); break;
+    case GLFW_KEY_RIGHT_BRACKET: s->algo = neighbour_algorithm(s->algo, +1); s->worker->set_algorithm(s->algo); break;
     default:
         if (key >= GLFW_KEY_0 && key <= GLFW_KEY_9)
             for (const auto& a : algorithms())  // the registry says which key runs which algorithm
-                if (a.preview_key == (char)('0' + (key - GLFW_KEY_0))) s->worker->set_algorithm(a.name);
+                if (a.preview_key == (char)('0' + (key - GLFW_KEY_0))) {
+                    s->algo = a.name;
+                    s->worker->set_algorithm(a.name);
+                }
     }
 }
 
@@ -250,7 +253,7 @@ int main(int argc, char** argv) {
             if (fx || fy || fz) { camera.fly(fx, fy, fz, dt); vs.camera_moved = true; }
             if (vs.camera_moved) { worker.set_camera(camera.camera()); vs.camera_moved = false; }
             bool fresh = worker.take_frame(frame);
-            vs.algo = frame.algo;
+            if (vs.algo.empty()) vs.algo = frame.algo;  // the render's own, until a key asks for another
             if (fresh || vs.exposure_changed) {
                 if (frame.ready) view.set_image(frame.image, vs.exposure);
                 vs.image_w = frame.image.width;

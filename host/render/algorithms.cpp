@@ -163,7 +163,7 @@ const std::vector<ParamRule>& common_rules() {
 const AlgorithmInfo* find_algorithm(const std::string& name) {
     std::string n = canonical(name);
     for (const auto& a : algorithms()) {
-        if (a.name == n || (n.empty() && a.is_default)) return &a;
+        if (a.name == n) return &a;
         for (const auto& al : a.aliases)
             if (al == n) return &a;
     }
@@ -192,8 +192,12 @@ std::string algorithm_names(const std::function<bool(const AlgorithmInfo&)>& whi
 const AlgorithmInfo& first_algorithm(const std::function<bool(const AlgorithmInfo&)>& which) {
     for (const auto& a : algorithms())
         if (which(a)) return a;
-    throw InputError("--algo", 0, "no algorithm fits");
+    throw std::logic_error("no registered algorithm has the capability asked for");
 }
+
+const AlgorithmInfo& default_algorithm() { return first_algorithm([](const AlgorithmInfo& a) { return a.is_default; }); }
+const AlgorithmInfo& reference_algorithm() { return first_algorithm([](const AlgorithmInfo& a) { return a.is_reference; }); }
+const AlgorithmInfo& algorithm_or_default(const std::string& name) { return name.empty() ? default_algorithm() : require_algorithm(name); }
 
 const AlgorithmInfo& require_algorithm(const std::string& name) {
     const AlgorithmInfo* a = find_algorithm(name);

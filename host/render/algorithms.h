@@ -75,17 +75,23 @@ const std::vector<AlgorithmInfo>& algorithms();
 const std::vector<ParamSpec>& common_params();
 const std::vector<ParamRule>& common_rules();
 
-// Lower-cases, accepts '-' for '_', resolves aliases; nullptr when unknown. "": the default.
+// Lower-cases, accepts '-' for '_', resolves aliases; nullptr when unknown.
 const AlgorithmInfo* find_algorithm(const std::string& name);
 // The algorithm of that name, or an InputError naming the choices.
 const AlgorithmInfo& require_algorithm(const std::string& name);
+// What a scene without <integrator> renders (is_default), and the unbiased reference the others
+// are measured against (is_reference).
+const AlgorithmInfo& default_algorithm();
+const AlgorithmInfo& reference_algorithm();
+// The name given, or the default's when it is empty (a scene without <integrator>).
+const AlgorithmInfo& algorithm_or_default(const std::string& name);
 // The parameters an algorithm reads, the common ones first.
 std::vector<const ParamSpec*> params_of(const AlgorithmInfo& algo);
 // Every name with its first alias, comma-separated: for messages and --help.
 std::string algorithm_list();
 // The names of the algorithms that `which` takes, as a message lists them ("a, b or c").
 std::string algorithm_names(const std::function<bool(const AlgorithmInfo&)>& which);
-// The first algorithm that `which` takes (a command's default), or an InputError.
+// The first algorithm that `which` takes (a command's default); a logic_error when none does.
 const AlgorithmInfo& first_algorithm(const std::function<bool(const AlgorithmInfo&)>& which);
 
 // Where each parameter was written: name -> (file, line); a name left out is reported as

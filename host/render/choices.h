@@ -1,11 +1,11 @@
 // choices.h - a Choice parameter's values listed once: the enum the code compares and the names
 // the registry shows users (and checks values against) expand from the same list, in its order,
 // so that `structure` means one thing to the code and to the user:
-//     #define MAP_STRUCTURES(X) X(Grid, "grid") X(KdTree, "kdtree")
-//     CS_CHOICES(MapStructure, MAP_STRUCTURES)   // enum class MapStructure, choice_names(MapStructure)
-// The parameter table takes the names (choice_names(MapStructure{})), and an integrator reads the
-// value typed: ctx.param_enum<MapStructure>("structure") (algorithms.h checks that the table's
-// choices are the enum's).
+//     #define CS_FRUITS(X) X(Apple, "apple") X(Pear, "pear")
+//     CS_CHOICES(Fruit, CS_FRUITS)   // enum class Fruit { Apple, Pear }, choice_names(Fruit)
+// The parameter table takes the names (choice_param("fruit", Fruit::Apple, "...")), and an
+// integrator reads the value typed: ctx.param_enum<Fruit>("fruit"), which throws a logic_error
+// at the first read when the table's choices are not the enum's names in its order.
 #pragma once
 #include <string>
 #include <vector>

@@ -3,8 +3,14 @@
 #include <cstdlib>
 
 #include "components.h"
+#include "common/prelude_cpp.h"
+#include "cl/integrators/components.h"
 
 namespace caustic {
+
+static_assert(COMPONENT_DIRECT == 1u << ((int)Component::Direct - 1) && COMPONENT_SPECULAR == 1u << ((int)Component::Specular - 1) &&
+                  COMPONENT_CAUSTIC == 1u << ((int)Component::Caustic - 1) && COMPONENT_INDIRECT == 1u << ((int)Component::Indirect - 1),
+              "the components' choices after all are in COMPONENT_* bit order");
 
 LaunchPolicy RenderContext::launch_policy() const {
     LaunchPolicy p;

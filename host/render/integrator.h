@@ -22,7 +22,7 @@
 namespace caustic {
 
 struct RenderSettings {
-    std::string algo;         // the registry's name; empty: its default (default_algorithm())
+    std::string algo;         // the registry's name; empty: default_algorithm()
     int width = 0, height = 0;
     uint32_t spp = 16;        // whitted, path, pm*, fg1
     uint64_t photons = 0;     // photon mappers: emitted photon paths (0: the algorithm's default)

@@ -19,13 +19,17 @@
 #include "cl/integrators/gather_sampling.h"
 
 namespace caustic {
+
+using namespace debug_drawing;
 namespace {
 
 #define CS_GATHER_SAMPLINGS(X) \
     X(Random, "random") X(Stratified, "stratified") X(Linear, "linear") X(Importance, "importance") X(ImportanceWeighted, "importance_weighted")
 CS_CHOICES(GatherSampling, CS_GATHER_SAMPLINGS)  // GATHER_* order
-static_assert((uint32_t)GatherSampling::Linear == GATHER_LINEAR && (uint32_t)GatherSampling::ImportanceWeighted == GATHER_IMPORTANCE_WEIGHTED,
-              "gather_sampling's choices are in GATHER_* order");
+static_assert((uint32_t)GatherSampling::Random == GATHER_RANDOM && (uint32_t)GatherSampling::Stratified == GATHER_STRATIFIED &&
+                  (uint32_t)GatherSampling::Linear == GATHER_LINEAR && (uint32_t)GatherSampling::Importance == GATHER_IMPORTANCE &&
+                  (uint32_t)GatherSampling::ImportanceWeighted == GATHER_IMPORTANCE_WEIGHTED,
+              "gather_sampling's choices are in GATHER_* order (the importance ones last: >= Importance tests them)");
 #define CS_DEBUG_MAPS(X) X(Global, "global") X(Caustic, "caustic")
 CS_CHOICES(DebugMap, CS_DEBUG_MAPS)
 #define CS_GATHER_LOOKUPS(X) X(Precomputed, "precomputed") X(Estimate, "estimate")

@@ -13,7 +13,7 @@ class AccurateIntegrator : public PhotonMapper {
 public:
     // one_bounce: fg1
     AccurateIntegrator(RenderContext& ctx, bool one_bounce) : PhotonMapper(ctx), one_bounce_(one_bounce) {}
-    std::vector<PhotonMap*> traced_maps() override { return {map_.get(), caustic_.get()}; }
+    std::vector<PhotonMap*> traced_maps() const override { return {map_.get(), caustic_.get()}; }
     PhotonMap* caustic_map() { return caustic_.get(); }        // in a scene with specular surfaces
     PhotonMap* irradiance_map() { return irradiance_.get(); }  // with gather_lookup=precomputed
     // gather: the last sample's gather rays of this pixel's first hit point, coloured by what each

@@ -1,8 +1,9 @@
-// families.h - the algorithm families, one file each in this folder (host side) and in
-// cl/integrators/ (kernel side). Each family's file starts with its registry entries: names,
-// summaries, parameter tables, factories. The registry (render/algorithms.cpp) lists the families
-// here and knows nothing else of them. Adding a family: a file pair here, its function below and
-// in algorithm_families(), its kernels in cl/integrators/ (docs/architecture.md, "Adding an
+// families.h - the algorithm families, a file pair each in this folder; a family with entry
+// points of its own has its kernel file in cl/integrators/ (pm, pm_direct and pppm run the shared
+// stages of cl/photon/). Each family's .cpp starts with its registry entries: names, summaries,
+// parameter tables, factories. The registry (render/algorithms.cpp) lists the families here and
+// knows nothing else of them. Adding a family: a file pair here, its function below and in
+// algorithm_families(), its kernels in cl/integrators/ (docs/architecture.md, "Adding an
 // integrator").
 #pragma once
 #include <vector>

@@ -55,11 +55,9 @@ void PppmIntegrator::after_prepare() {
 // the next sample is a pass of its own: new photons, a smaller radius
 void PppmIntegrator::after_sample() {
     uint64_t pass = sampler_->film().samples_per_pixel();
-    map_->reset();
     map_->set_pass((uint32_t)pass);
     map_->set_max_radius((float)radius(pass));
-    build_.rewind();
-    map_built_ = false;
+    restart_build();
 }
 
 void PppmIntegrator::on_reset(ResetScope) {

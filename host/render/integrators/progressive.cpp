@@ -467,6 +467,8 @@ std::vector<std::string> PpmIntegrator::summary() const {
                   std::to_string(passes_) + " passes of " + std::to_string(photons_per_pass_) + " photon paths, " +
                   std::to_string(hit_point_count_) + (stochastic_ ? " hit points in the first pass" : " hit points") + ", alpha " +
                   std::to_string(alpha_) +
+                  // brute_photons: each photon runs over every hit point; brute_hitpoints: each hit
+                  // point over the pass's stored photons
                   (structure_ == HitPointLookup::BrutePhotons ? ", brute force over the hit points"
                    : structure_ == HitPointLookup::HashGrid     ? ", hash grid"
                    : structure_ == HitPointLookup::BruteHitPoints ? ", brute force over the stored photons"

@@ -13,6 +13,7 @@
 #include "cl/surface.h"
 
 namespace caustic {
+namespace debug_drawing {
 
 // The film pixel that device-space point p projects to (the pinhole of camera_ray), or false.
 inline bool project(const SceneInfo& si, float3 p, int* px, int* py) {
@@ -60,4 +61,5 @@ inline void draw_segment(Image& img, const SceneInfo& si, float3 a, float3 b, fl
     }
 }
 
+}  // namespace debug_drawing
 }  // namespace caustic

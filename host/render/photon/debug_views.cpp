@@ -19,6 +19,8 @@
 
 namespace caustic {
 
+using namespace debug_drawing;
+
 std::vector<HitPointHost> PhotonMapper::first_hit_points() const {
     const auto& s = ctx_.settings;
     size_t pixels = (size_t)s.width * s.height;

@@ -129,7 +129,7 @@ Progress PhotonMapper::progress() const {
     sampler_->fill_progress(p);
     // the photon paths whose light is in the image: the maps' once a sample has read them
     if (p.spp > 0)
-        for (PhotonMap* m : const_cast<PhotonMapper*>(this)->traced_maps())
+        for (PhotonMap* m : traced_maps())
             if (m) p.photons += m->paths_traced();
     add_progress(p);
     if (!map_built_) p.fraction = 0;

@@ -44,7 +44,7 @@ public:
     PhotonMap& photon_map() { return *map_; }  // the global map (none for fg1)
     // The maps that trace photons (the global map, pm_accurate's caustic map): what a rebuild
     // starts over and bench photons counts.
-    virtual std::vector<PhotonMap*> traced_maps() { return {map_.get()}; }
+    virtual std::vector<PhotonMap*> traced_maps() const { return {map_.get()}; }
 
 protected:
     // --- a family's hooks, in the order prepare() and iterate() call them
@@ -53,7 +53,7 @@ protected:
     // the maps, over the program: by default the global map of map_settings()
     virtual void make_maps(Program& prog) { map_ = std::make_unique<PhotonMap>(ctx_, prog, map_settings()); }
     virtual PhotonMapSettings map_settings() const = 0;
-    // what eye_hit_points does at a diffuse hit (DIFFUSE_* of cl/photon/eye_pass.h)
+    // what eye_hit_points does at a diffuse hit (DIFFUSE_* of cl/photon/hit_point.h)
     virtual uint32_t eye_mode() const = 0;
     // the estimate stage(s) over the maps' current buffers (again after a refit reallocates them):
     // by default the density estimate of the global map at every hit point
@@ -63,7 +63,8 @@ protected:
     virtual void add_build_steps() { map_->add_build_steps(build_); }
     // the sample's stages after eye_hit_points: by default hit_point_estimate (estimate_step)
     virtual void add_sample_steps() { gather_pass_.add("hit_point_estimate", [this] { return estimate_step(); }); }
-    // the first build's refit changed buffers (rebind) or will trace again (retrace)
+    // the first build's refit changed buffers (rebind) or will trace again (retrace); called
+    // before the estimate is bound again (bind_estimate) and the build restarted (restart_build)
     virtual void after_refit(bool rebind, bool retrace) { (void)rebind; (void)retrace; }
     // a sample of every pixel is in the film and more are to come
     virtual void after_sample() {}

@@ -1,5 +1,6 @@
 // photon_params.h - the photon map's parameters, one table for every family that builds a map
-// and reads it with a k-nearest search (pm, pm_direct, pm_accurate, pppm), their typed values
+// and reads it at the eye's hit points (pm, pm_direct, pm_accurate; pppm, which reads every
+// photon within a fixed radius instead of the k nearest), their typed values
 // (choices.h) and what they set in a PhotonMapSettings. A family appends its own parameters to
 // this table and adjusts the settings for its use of the map (which photons it stores, how deep).
 #pragma once
