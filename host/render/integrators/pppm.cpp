@@ -71,6 +71,13 @@ void PppmIntegrator::add_progress(Progress& p) const {
     p.radius = radius(p.passes);
 }
 
+void PppmIntegrator::map_lines(std::vector<std::string>& out) const {
+    uint64_t passes = sampler_->film().samples_per_pixel();
+    out.push_back("probabilistic progressive photon mapping: " + std::to_string(passes) + " passes of " + std::to_string(map_->paths()) +
+                  " photon paths in the image, radius " + std::to_string(radius(passes == 0 ? 0 : passes - 1)) + " in the last");
+    describe_map("the latest pass's photon map", *map_, out);
+}
+
 // r_pass^2 = r_0^2 prod_{i=1..pass} (i + alpha) / (i + 1) = r_0^2 Gamma(pass + 1 + alpha) / (Gamma(1 + alpha) (pass + 1)!):
 // in closed form, so a million passes cost no more than one.
 double PppmIntegrator::radius(uint64_t pass) const {

@@ -20,6 +20,8 @@ protected:
     void on_reset(ResetScope scope) override;
     bool rebuilds_on_reset(ResetScope) const override { return true; }  // from pass 0 again
     void add_progress(Progress& p) const override;
+    // the passes in the image, then the map of the latest pass (one cut short by a stop among them)
+    void map_lines(std::vector<std::string>& out) const override;
 
 private:
     // the radius of pass i, in closed form
