@@ -32,7 +32,7 @@ RenderSettings ppm_settings(int size, uint32_t passes, uint64_t photons, uint32_
 std::vector<uint64_t> one_pass_sums(const Scene& s, const char* algo, const char* structure, const char* aggregate = "on",
                                     uint32_t before = 0) {
     RenderSettings rs = ppm_settings(24, before + 1, 20000);
-    rs.algo = algo;
+    rs.set_algorithm(algo);
     rs.params["structure"] = structure;
     rs.params["aggregate"] = aggregate;
     RenderSession session(test_device(), s, rs, "");
@@ -166,7 +166,7 @@ TEST_CASE("ppm and sppm give L = 1 in the white furnace, with every photon polic
                    Case{"sppm", "reshoot", "every_hit", "off"}, Case{"sppm", "terminate", "absorbed", "off"},
                    Case{"ppm", "terminate", "every_hit", "on"}}) {
         RenderSettings rs = ppm_settings(16, 32, 20000);
-        rs.algo = c.algo;
+        rs.set_algorithm(c.algo);
         rs.max_depth = -1;
         rs.params["photon_end"] = c.end;
         rs.params["store"] = c.store;
@@ -184,7 +184,7 @@ TEST_CASE("sppm: reshooting keeps the image of terminating where paths are lost 
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
     auto render = [&](const char* end) {
         RenderSettings rs = ppm_settings(32, 32, 16384, 3);
-        rs.algo = "sppm";
+        rs.set_algorithm("sppm");
         rs.params["photon_end"] = end;
         return render_image(test_device(), s, rs);
     };
@@ -202,7 +202,7 @@ TEST_CASE("sppm converges on cornell-box: relMSE falls with passes at a steady l
     std::vector<double> err;
     for (uint32_t passes : {16u, 64u, 256u}) {
         RenderSettings rs = ppm_settings(64, passes, 16384, 3);
-        rs.algo = "sppm";
+        rs.set_algorithm("sppm");
         rs.params["alpha"] = "0.6667";
         err.push_back(reference_error(render_image(test_device(), s, rs), ref).relmse);
     }
@@ -237,7 +237,7 @@ TEST_CASE("ppm: a back-lit thin plane's unlit side stays black and its radii do 
 
 TEST_CASE("pppm: L = 1 in the furnace, error falls with passes, a pass depends on its index alone", "[ppm]") {
     RenderSettings fs = ppm_settings(16, 16, 20000);
-    fs.algo = "pppm";
+    fs.set_algorithm("pppm");
     fs.max_depth = -1;
     Image furnace_img = render_image(test_device(), photon_furnace_scene(), fs);
     INFO("furnace mean " << mean_value(furnace_img));
@@ -248,7 +248,7 @@ TEST_CASE("pppm: L = 1 in the furnace, error falls with passes, a pass depends o
     Image ref = read_image(test_source_dir() + "/scenes/refs/cornell-box-64.exr");
     auto render = [&](uint32_t passes, uint32_t seed) {
         RenderSettings rs = ppm_settings(64, passes, 16384, seed);
-        rs.algo = "pppm";
+        rs.set_algorithm("pppm");
         rs.params["alpha"] = "0.6667";
         return render_image(test_device(), s, rs);
     };
@@ -329,7 +329,7 @@ TEST_CASE("ppm and sppm: light_vertex=on estimates an area light's radiance from
     for (const char* algo : {"ppm", "sppm"})
         for (const char* lv : {"off", "on"}) {
             RenderSettings rs = ppm_settings(24, 8, 100000);
-            rs.algo = algo;
+            rs.set_algorithm(algo);
             rs.params["light_vertex"] = lv;
             Image img = render_image(test_device(), s, rs);
             double sum = 0, n = 0;
@@ -348,10 +348,10 @@ TEST_CASE("sppm: depth of field converges to the path tracer's (a thin lens on c
     s.camera.aperture_radius = 0.15;
     s.camera.focus_distance = 2.5;  // the tall box sharp, the front of the small one and the walls blurred
     RenderSettings path = ppm_settings(32, 1, 0, 2);
-    path.algo = "path";
+    path.set_algorithm("path");
     path.spp = 1024;
     RenderSettings sppm = ppm_settings(32, 256, 20000, 3);
-    sppm.algo = "sppm";
+    sppm.set_algorithm("sppm");
     Image ref = render_image(test_device(), s, path), img = render_image(test_device(), s, sppm);
     RefError e = reference_error(img, ref);
     INFO("sppm with a thin lens against path: mean ratio " << e.mean_ratio << ", relMSE " << e.relmse);

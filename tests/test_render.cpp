@@ -365,7 +365,7 @@ TEST_CASE("a thin lens focused on a plane sees it as the pinhole does", "[render
 TEST_CASE("pm on a plane under an area light: the central half's mean within 2% of E rho / pi", "[photon][render]") {
     AreaLitPlane p = area_lit_plane(0.7, glm::vec3(3.0f), 64, 64);
     RenderSettings rs = settings(64, 64, 4);
-    rs.algo = "pm";
+    rs.set_algorithm("pm");
     rs.photons = 1000000;
     rs.params["max_radius"] = "0.2";
     Image img = render_image(test_device(), p.scene, rs);
@@ -437,11 +437,11 @@ TEST_CASE("prepare() launches every kernel a render then uses", "[render]") {
                    Case{"pm_accurate", "grid", 5000, 0, 16}, Case{"ppm", "grid", 70000, 2, 16}, Case{"sppm", "hashgrid", 5000, 2, 16},
                    Case{"sppm", "grid", 1000, 1, 512}, Case{"pppm", "grid", 5000, 2, 16}, Case{"ptracer", "", 0, 0, 16}}) {
         RenderSettings rs = settings(c.size, c.size, 2);
-        rs.algo = c.algo;
+        rs.set_algorithm(c.algo);
         if (c.photons) rs.photons = c.photons;
         if (c.passes) rs.passes = c.passes;
         if (*c.structure) rs.params["structure"] = c.structure;
-        if (rs.algo == "pm_accurate") rs.params["final_gather_rays"] = "4";
+        if (rs.algo().name == "pm_accurate") rs.params["final_gather_rays"] = "4";
         RenderSession session(test_device(), s, rs, "");
         session.prepare();
         size_t before = kernel_classes_launched();

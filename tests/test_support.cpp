@@ -23,13 +23,13 @@ Device& test_device() {
 }
 
 RenderSettingsBuilder& RenderSettingsBuilder::default_depth() {
-    settings.max_depth = caustic::resolve_max_depth(caustic::require_algorithm(settings.algo), settings.params);
+    settings.max_depth = caustic::resolve_max_depth(settings.algo(), settings.params);
     return *this;
 }
 
 RenderSettingsBuilder render_settings(const std::string& algo) {
     RenderSettingsBuilder b;
-    b.settings.algo = algo;
+    b.settings.set_algorithm(algo);
     b.settings.max_depth = 8;
     return b;
 }

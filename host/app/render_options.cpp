@@ -47,7 +47,7 @@ PreparedRender prepare_render(const RenderCommand& cmd) {
 
     RenderSettings& settings = pr.settings;
     const AlgorithmInfo& algo = algorithm_or_default(cmd.algo.empty() ? scene.integrator : cmd.algo);
-    settings.algo = algo.name;
+    settings.algorithm = &algo;
     for (auto& w : check_params(algo, scene.integrator_params, scene.integrator_param_lines)) scene.warnings.push_back(w);
     settings.width = cmd.width > 0 ? cmd.width : scene.width;
     settings.height = cmd.height > 0 ? cmd.height : scene.height;

@@ -155,13 +155,13 @@ int run_convergence(const ConvergenceCommand& cmd) {
     double t0_ref = 0, e0_ref = 0;
     for (const auto& algo : algos) {
         RenderSettings s;
-        s.algo = algo;
+        s.set_algorithm(algo);
         s.width = ref.width;
         s.height = ref.height;
         s.spp = 1u << 30;
         s.seed = cmd.seed;
         s.params = scene.integrator_params;
-        s.max_depth = resolve_max_depth(*find_algorithm(algo), scene.integrator_params);
+        s.max_depth = resolve_max_depth(s.algo(), scene.integrator_params);
         RenderSession session(scene, s, so);
         device_name = std::string(backend_name(session.device().info().backend)) + " / " + session.device().info().name;
         std::cerr << "bench convergence: " << algo << " on " << device_name << " for " << cmd.seconds << " s\n";

@@ -62,7 +62,7 @@ int run_photons_bench(const PhotonsBenchCommand& cmd) {
     for (const auto& st : structures)
         for (uint64_t n : counts) {
             RenderSettings s;
-            s.algo = algo.name;
+            s.algorithm = &algo;
             s.width = s.height = 16;  // the eye side is not timed: a small film
             s.spp = 1;
             s.photons = n;

@@ -91,10 +91,10 @@ int run_render(const RenderCommand& cmd) {
     // picture of a map); the other views come from the integrator after the render
     const bool voronoi = cmd.debug_view == "voronoi";
     if (voronoi) {
-        const AlgorithmInfo* a = find_algorithm(pr.settings.algo);
+        const AlgorithmInfo* a = &pr.settings.algo();
         auto searches = [](const AlgorithmInfo& x) { return x.param("k") != nullptr; };
         if (!a || !searches(*a))
-            throw InputError("--debug-view", 0, "voronoi needs a photon map algorithm (" + algorithm_names(searches) + "), not " + pr.settings.algo);
+            throw InputError("--debug-view", 0, "voronoi needs a photon map algorithm (" + algorithm_names(searches) + "), not " + a->name);
         pr.settings.params["k"] = "2";
         pr.settings.params["knn_max_k"] = "2";
         pr.settings.params["filter"] = "cone";

@@ -109,7 +109,7 @@ int run_tables(const TablesCommand& cmd) {
     for (size_t i = 0; i < rows.size(); ++i) {
         const TableRow& row = rows[i];
         RenderSettings s;
-        s.algo = algo.name;
+        s.algorithm = &algo;
         s.width = cmd.width;
         s.height = cmd.height;
         s.spp = 1;
@@ -189,7 +189,7 @@ int run_progressive_tables(const TablesCommand& cmd, OutputStream& csv) {
     bool header = false;
     for (const Row& row : rows) {
         RenderSettings s;
-        s.algo = algo.name;
+        s.algorithm = &algo;
         s.width = cmd.width;
         s.height = cmd.height;
         s.photons = per_pass;

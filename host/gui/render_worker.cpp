@@ -13,7 +13,7 @@ RenderWorker::RenderWorker(const Scene& scene, const RenderSettings& settings, c
     : scene_(scene), settings_(settings), options_(options), record_frames_(record_frames) {
     if (reference) reference_ = *reference;
     frame_.status = "preparing ...";
-    frame_.algo = settings.algo;
+    frame_.algo = settings.algo().name;
     thread_ = std::thread([this] { run(); });
 }
 
@@ -68,7 +68,7 @@ void RenderWorker::start_session() {
     // the status says "compiling" only when a program is compiled, not when it comes from a cache
     session_->programs().set_compile_notice([this] {
         std::lock_guard<std::mutex> l(mutex_);
-        frame_.status = "compiling kernels for " + settings_.algo + " on " + frame_.device + " ...";
+        frame_.status = "compiling kernels for " + settings_.algo().name + " on " + frame_.device + " ...";
         frame_dirty_ = true;
     });
     session_->prepare();
@@ -114,10 +114,10 @@ void RenderWorker::run() {
                     std::lock_guard<std::mutex> l(mutex_);
                     frame_.status = "unknown algorithm '" + *algo + "'";
                     frame_dirty_ = true;
-                } else if (a->name != settings_.algo) {
+                } else if (a != &settings_.algo()) {
                     // a new integrator on the uploaded scene, with that algorithm's own max_depth
                     // default unless the scene or -D set one
-                    settings_.algo = a->name;
+                    settings_.algorithm = a;
                     for (const auto& w : check_params(*a, settings_.params, scene_.integrator_param_lines))
                         std::fprintf(stderr, "%s\n", w.c_str());
                     settings_.max_depth = resolve_max_depth(*a, settings_.params);

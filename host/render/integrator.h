@@ -22,7 +22,10 @@
 namespace caustic {
 
 struct RenderSettings {
-    std::string algo;         // the registry's name; empty: default_algorithm()
+    // The algorithm by its name or alias (an InputError when unknown); "" for the default.
+    void set_algorithm(const std::string& name) { algorithm = &algorithm_or_default(name); }
+    const AlgorithmInfo& algo() const { return algorithm ? *algorithm : default_algorithm(); }
+    const AlgorithmInfo* algorithm = nullptr;  // the registry's entry, resolved once; null: default_algorithm()
     int width = 0, height = 0;
     uint32_t spp = 16;        // whitted, path, pm*, fg1
     uint64_t photons = 0;     // photon mappers: emitted photon paths (0: the algorithm's default)

@@ -28,8 +28,8 @@ void RenderSession::init(const RenderSettings& s, const std::string& cache_dir) 
     RenderSettings settings = s;
     if (settings.width <= 0) settings.width = scene_.width;
     if (settings.height <= 0) settings.height = scene_.height;
-    const AlgorithmInfo& algo = algorithm_or_default(settings.algo);
-    settings.algo = algo.name;
+    const AlgorithmInfo& algo = settings.algo();
+    settings.algorithm = &algo;
     gpu_ = build_gpu_scene(scene_, settings.width, settings.height, settings.max_depth);
     programs_ = std::make_unique<ProgramCache>(*device_, cache_dir);
     dscene_ = std::make_unique<DeviceScene>(*device_, gpu_);
@@ -43,8 +43,8 @@ void RenderSession::set_integrator(const RenderSettings& s) {
     RenderSettings settings = s;
     settings.width = ctx_->settings.width;
     settings.height = ctx_->settings.height;
-    const AlgorithmInfo& algo = algorithm_or_default(settings.algo);
-    settings.algo = algo.name;
+    const AlgorithmInfo& algo = settings.algo();
+    settings.algorithm = &algo;
     integrator_.reset();
     if (gpu_.info.max_depth != settings.max_depth) {  // the only per-algorithm part of the scene
         gpu_.info.max_depth = settings.max_depth;

@@ -25,7 +25,7 @@ public:
     RenderSession(Device& device, const Scene& scene, const RenderSettings& settings, const std::string& cache_dir);
     ~RenderSession();
     void prepare();  // kernel build (untimed), buffers
-    // A new integrator on the uploaded scene (settings.algo and params may differ); prepare() again.
+    // A new integrator on the uploaded scene (settings.algorithm and params may differ); prepare() again.
     void set_integrator(const RenderSettings& settings);
     Integrator& integrator() { return *integrator_; }
     Device& device() { return *device_; }
