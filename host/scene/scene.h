@@ -99,6 +99,18 @@ struct ObjMesh {
 };
 ObjMesh read_obj(const std::string& path, bool with_materials);
 
+// Reads a PLY mesh (ply_loader.cpp: ASCII or binary of either byte order; polygons fanned into
+// triangles). Throws InputError naming the file and the header line, data line (ASCII) or byte
+// (binary) of the problem.
+struct PlyMesh {
+    std::vector<glm::dvec3> positions;  // as in the file
+    std::vector<glm::vec3> normals;     // per position, empty when the file has none
+    std::vector<glm::vec2> uvs;         // per position, empty when the file has none
+    std::vector<glm::uvec3> triangles;
+    std::vector<std::string> notes;     // what was read past (colours, other elements, fanned faces)
+};
+PlyMesh read_ply(const std::string& path);
+
 // Checks what every loader must: finite numbers, shapes representable in float32, a light and
 // something to see. Drops degenerate triangles (with a warning). Throws InputError.
 void validate_scene(Scene& scene);

@@ -581,13 +581,24 @@ private:
             }
         }
         if (s.material < 0) s.material = default_material();
-        if (type == "obj") {
+        if (type == "obj" || type == "ply") {
             std::string file = get_string(f, p, "filename", "");
-            if (file.empty()) fail(f, n, "obj shape needs <string name=\"filename\" value=\"...\"/>");
+            if (file.empty()) fail(f, n, type + " shape needs <string name=\"filename\" value=\"...\"/>");
             bool face_normals = get_bool(f, p, "face_normals", false);
+            // texture coordinates are read but nothing uses them yet: the flag is accepted
+            if (type == "ply") get_bool(f, p, "flip_tex_coords", false);
             std::string path = (fs::path(f.path).parent_path() / file).lexically_normal().string();
             if (!fs::exists(path)) fail(f, n, "mesh file not found: " + path);
-            ObjMesh mesh = read_obj(path, false);
+            ObjMesh mesh;
+            if (type == "obj") {
+                mesh = read_obj(path, false);
+            } else {
+                PlyMesh ply = read_ply(path);
+                mesh.positions = std::move(ply.positions);
+                mesh.normals = std::move(ply.normals);
+                mesh.triangles = std::move(ply.triangles);
+                for (auto& note : ply.notes) mesh.warnings.push_back(path + ": note: " + note);
+            }
             for (auto& w : mesh.warnings) scene_.warnings.push_back(w);
             s.kind = SceneShape::Mesh;
             for (auto& v : mesh.positions) s.positions.push_back(glm::dvec3(m * glm::dvec4(v, 1.0)));
@@ -635,7 +646,7 @@ private:
             // a mirroring transform flips the disk's normal, as it would the mesh's winding
             if (glm::determinant(glm::dmat3(m)) < 0) s.flip_normals = !s.flip_normals;
         } else {
-            fail(f, n, "unknown shape type '" + type + "' (obj, rectangle, cube, sphere, disk)");
+            fail(f, n, "unknown shape type '" + type + "' (obj, ply, rectangle, cube, sphere, disk)");
         }
         check_unused(f, p, owner);
         if (s.kind == SceneShape::Mesh && glm::determinant(glm::dmat3(m)) < 0) {

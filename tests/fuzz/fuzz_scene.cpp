@@ -1,5 +1,5 @@
-// libFuzzer target for the scene loaders: the input is written to a file (XML or OBJ, chosen at
-// build time by CAUSTIC_FUZZ_OBJ) and loaded. Bad input must end in an InputError; anything else
+// libFuzzer target for the scene loaders: the input is written to a file (XML, OBJ or PLY, chosen
+// at build time by CAUSTIC_FUZZ_OBJ / CAUSTIC_FUZZ_PLY) and loaded. Bad input must end in an InputError; anything else
 // - a crash, a sanitizer report, another exception, a hang - is a bug. Run with scripts/fuzz.sh.
 #include <cstdint>
 #include <cstdio>
@@ -14,8 +14,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         char tmpl[] = "/tmp/caustic-fuzz-XXXXXX";
         return std::string(mkdtemp(tmpl));
     }();
-#ifdef CAUSTIC_FUZZ_OBJ
+#if defined(CAUSTIC_FUZZ_OBJ)
     const std::string path = dir + "/input.obj";
+#elif defined(CAUSTIC_FUZZ_PLY)
+    const std::string path = dir + "/input.ply";
 #else
     const std::string path = dir + "/input.xml";
 #endif
@@ -24,9 +26,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         out.write(reinterpret_cast<const char*>(data), (std::streamsize)size);
     }
     try {
-#ifdef CAUSTIC_FUZZ_OBJ
+#if defined(CAUSTIC_FUZZ_OBJ)
         caustic::read_obj(path, true);
         caustic::load_scene(path);
+#elif defined(CAUSTIC_FUZZ_PLY)
+        caustic::read_ply(path);
 #else
         caustic::load_scene(path);
 #endif
