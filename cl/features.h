@@ -17,6 +17,9 @@
 #define FEATURE_ROUGH          (1u << 9) /* roughconductor, roughdielectric (GGX) */
 #define FEATURE_COUNT 10
 #define FEATURE_ALL ((1u << FEATURE_COUNT) - 1u)
+/* specular surfaces of any kind: an eye path may branch into several hit points, and a caustic
+   map has photons (the host's test; CS_FEATURE_SPECULAR below is the kernels') */
+#define FEATURE_SPECULAR_ANY (FEATURE_DIELECTRIC | FEATURE_CONDUCTOR | FEATURE_MIXTURE)
 
 #ifndef CS_FEATURE_DIELECTRIC
 #define CS_FEATURE_DIELECTRIC 1

@@ -48,11 +48,10 @@ std::vector<std::string> string_literals(const std::string& text) {
 }
 
 // Whether a literal names the algorithm: is the name, or has it as a word (names that are also
-// English words, path and pt, only as the whole literal).
-bool names(const std::string& literal, const std::string& name) {
+// English words, path and pt, only as the whole literal). word: the name as a word, made once.
+bool names(const std::string& literal, const std::string& name, const std::regex& word) {
     if (literal == name) return true;
     if (name == "path" || name == "pt") return false;
-    std::regex word("(^|[^A-Za-z0-9_])" + name + "([^A-Za-z0-9_]|$)");
     return std::regex_search(literal, word);
 }
 
@@ -77,13 +76,13 @@ TEST_CASE("an algorithm's name is spelled only in its own family's files", "[uni
                                      "cl/integrators/" + family + ".h"};
         std::vector<std::string> spellings = a.aliases;
         spellings.push_back(a.name);
+        std::vector<std::regex> words;
+        for (const auto& n : spellings) words.emplace_back("(^|[^A-Za-z0-9_])" + n + "([^A-Za-z0-9_]|$)");
         for (const auto& f : files) {
             if (own.count(f)) continue;
             for (const auto& lit : literals[f])
-                for (const auto& n : spellings) {
-                    INFO(f << " spells \"" << n << "\" in \"" << lit << "\"");
-                    CHECK_FALSE(names(lit, n));
-                }
+                for (size_t i = 0; i < spellings.size(); ++i)
+                    if (names(lit, spellings[i], words[i])) FAIL_CHECK(f << " spells \"" << spellings[i] << "\" in \"" << lit << "\"");
         }
     }
 }

@@ -54,7 +54,7 @@ int run_info(const std::string& path, const std::vector<std::string>& define_arg
     printf("bounds      (%g, %g, %g) - (%g, %g, %g)\n", lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
     printf("bvh         %zu nodes, built in %.3f s\n", g.nodes.size(), g.bvh_build_seconds);
     printf("features    %s\n", describe_features(g.features).c_str());
-    bool specular = g.features & (FEATURE_DIELECTRIC | FEATURE_CONDUCTOR | FEATURE_MIXTURE);
+    bool specular = g.features & FEATURE_SPECULAR_ANY;
     printf("skipped     ");
     std::vector<std::string> skip;
     if (!specular) skip.push_back("caustic photon map and caustic photon pass (no specular surface)");

@@ -13,7 +13,7 @@
 namespace caustic {
 
 bool scene_has_specular(const RenderContext& ctx) {
-    return (ctx.gpu.features & (FEATURE_DIELECTRIC | FEATURE_CONDUCTOR | FEATURE_MIXTURE)) != 0;
+    return (ctx.gpu.features & FEATURE_SPECULAR_ANY) != 0;
 }
 
 void PhotonMapper::prepare() {
