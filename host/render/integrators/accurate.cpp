@@ -92,6 +92,18 @@ std::vector<AlgorithmInfo> accurate_algorithms() {
     return {accurate, fg1};
 }
 
+void AccurateIntegrator::read_params() {
+    rays_ = (uint32_t)ctx_.param_int("final_gather_rays");
+    sampling_ = (uint32_t)ctx_.param_enum<GatherSampling>("gather_sampling");
+    if (one_bounce_) return;  // fg1 reads no map
+    min_dist_ = (float)ctx_.param_float("gather_min_dist");
+    precomputed_ = ctx_.param_enum<GatherLookup>("gather_lookup") == GatherLookup::Precomputed;
+    debug_caustic_ = ctx_.param_enum<DebugMap>("debug_map") == DebugMap::Caustic;
+    caustic_photons_ = (uint32_t)ctx_.param_int("caustic_photons");
+    caustic_projection_ = ctx_.param_on("caustic_projection");
+    irradiance_stride_ = (uint32_t)ctx_.param_int("irradiance_stride");
+}
+
 PhotonMapSettings AccurateIntegrator::map_settings() const {
     PhotonMapSettings m = photon_map_settings(ctx_);
     m.trace_flags |= TRACE_STORE_DIRECT;
@@ -105,10 +117,9 @@ PhotonMapSettings AccurateIntegrator::map_settings() const {
 // The caustic map: only L S+ D photons, caustic_photons paths (0: photon_count).
 PhotonMapSettings AccurateIntegrator::caustic_map_settings() const {
     PhotonMapSettings m = photon_map_settings(ctx_);
-    int n = ctx_.param_int("caustic_photons");
-    if (n > 0) m.paths = (uint32_t)n;
+    if (caustic_photons_ > 0) m.paths = caustic_photons_;
     m.trace_flags |= TRACE_CAUSTIC_ONLY;
-    if (ctx_.param_on("caustic_projection")) m.trace_flags |= TRACE_PROJECTION;  // aimed at the specular objects
+    if (caustic_projection_) m.trace_flags |= TRACE_PROJECTION;  // aimed at the specular objects
     m.seed = ctx_.settings.seed ^ 0x5bd1e995u;  // its own photons, not the global map's first ones
     return m;
 }
@@ -120,14 +131,14 @@ void AccurateIntegrator::make_maps(Program& prog) {
     map_ = std::make_unique<PhotonMap>(ctx_, prog, map_settings());
     // the caustic map only where something is specular
     if (scene_has_specular(ctx_)) caustic_ = std::make_unique<PhotonMap>(ctx_, prog, caustic_map_settings());
-    if (ctx_.param_enum<GatherLookup>("gather_lookup") == GatherLookup::Precomputed) make_irradiance_map();
+    if (precomputed_) make_irradiance_map();
     caustic_chunks_ = ChunkedLaunch(caustic_estimate_, ctx_.launch_policy());
 }
 
 // The precomputed irradiance (cl/photon/irradiance.h): a derived map of one stored photon of the
 // global map in irradiance_stride, the nearest of them read per gather ray.
 void AccurateIntegrator::make_irradiance_map() {
-    int stride = ctx_.param_int("irradiance_stride");
+    int stride = (int)irradiance_stride_;
     const PhotonMapInfo& g = map_->info();
     PhotonMapSettings m;
     m.derived = true;
@@ -173,8 +184,7 @@ bool AccurateIntegrator::build_irradiance() {
 
 void AccurateIntegrator::bind_estimate() {
     if (caustic_) caustic_estimate_ = density_estimate(*caustic_);
-    int rays = ctx_.param_int("final_gather_rays");
-    uint32_t sampling = (uint32_t)ctx_.param_enum<GatherSampling>("gather_sampling");
+    const uint32_t sampling = sampling_;
     // the kernel with a k-nearest search only where one is run: per-ray estimates, importance
     bool search = (!one_bounce_ && !irradiance_) || sampling >= GATHER_IMPORTANCE;
     estimate_ = Stage(*program_, search ? "final_gather_search" : "final_gather");
@@ -186,11 +196,10 @@ void AccurateIntegrator::bind_estimate() {
     estimate_.buffers(*hit_points_, *point_count_, sampler_->film().sums(), sampler_->ray_counter());
     gather_sample_slot_ = estimate_.u32(0);
     estimate_.u32(ctx_.settings.seed);
-    estimate_.u32((uint32_t)rays);
+    estimate_.u32(rays_);
     estimate_.u32(sampling);
     estimate_.u32(one_bounce_ ? 1u : 0u);  // GATHER_MAP, GATHER_DIRECT
-    float min_dist = one_bounce_ ? 0.0f : (float)ctx_.param_float("gather_min_dist");
-    estimate_.f32(min_dist);
+    estimate_.f32(min_dist_);
     estimate_chunks_.warm_up(pixels());
 }
 
@@ -225,13 +234,13 @@ void AccurateIntegrator::map_lines(std::vector<std::string>& out) const {
     if (map_) describe_map("global photon map", *map_, out);
     if (caustic_) describe_map("caustic photon map", *caustic_, out);
     else if (!one_bounce_) out.push_back("caustic photon map: none (nothing in the scene is specular)");
-    out.push_back("final gather: " + std::to_string(ctx_.param_int("final_gather_rays")) + " rays per hit point (" +
+    out.push_back("final gather: " + std::to_string(rays_) + " rays per hit point (" +
                   (one_bounce_ ? "one path-traced bounce" : "global map at their hits") + ")");
 }
 
 // debug_map: the global map or the caustic map
 PhotonMap* AccurateIntegrator::debug_photon_map() {
-    if (ctx_.param_enum<DebugMap>("debug_map") == DebugMap::Global) return map_.get();
+    if (!debug_caustic_) return map_.get();
     if (!caustic_) throw InputError("--debug-view", 0, "photons of the caustic map: this scene has none (nothing is specular)");
     return caustic_.get();
 }
@@ -253,7 +262,7 @@ Image AccurateIntegrator::gather_view(const Image& base) {
     int x = debug_x_ >= 0 && debug_x_ < si.width ? debug_x_ : si.width / 2;
     int y = debug_y_ >= 0 && debug_y_ < si.height ? debug_y_ : si.height / 2;
     uint32_t pixel = (uint32_t)y * si.width + x;
-    uint32_t rays = (uint32_t)ctx_.param_int("final_gather_rays");
+    uint32_t rays = rays_;
     uint32_t spp = (uint32_t)sampler_->film().samples_per_pixel();
     Device& dev = ctx_.device;
     auto seg = dev.alloc((size_t)rays * 2 * sizeof(float4));
@@ -266,7 +275,7 @@ Image AccurateIntegrator::gather_view(const Image& base) {
     st.u32(spp > 0 ? spp - 1 : 0);  // the hit points and gathers of the last sample
     st.u32(ctx_.settings.seed);
     st.u32(rays);
-    st.u32((uint32_t)ctx_.param_enum<GatherSampling>("gather_sampling"));
+    st.u32(sampling_);
     st.launch(1);
     std::vector<float4> s((size_t)rays * 2);
     dev.download(*seg, s.data(), s.size() * sizeof(float4));

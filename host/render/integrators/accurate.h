@@ -23,6 +23,7 @@ public:
 
 protected:
     int knn_heap_size() const override { return one_bounce_ ? 1 : PhotonMapper::knn_heap_size(); }
+    void read_params() override;
     void make_maps(Program& prog) override;
     PhotonMapSettings map_settings() const override;
     uint32_t eye_mode() const override;
@@ -40,6 +41,11 @@ private:
     bool build_irradiance();     // its points from the global map, then its grid
     Image gather_view(const Image& base);
     bool one_bounce_;
+    // the family's parameters (accurate.cpp's table), read once; the map's are pm_accurate's only
+    uint32_t rays_ = 64, sampling_ = 0;        // final_gather_rays; gather_sampling as GATHER_*
+    float min_dist_ = 0.0f;                    // gather_min_dist
+    bool precomputed_ = true, debug_caustic_ = false, caustic_projection_ = true;  // gather_lookup, debug_map
+    uint32_t caustic_photons_ = 0, irradiance_stride_ = 4;
     std::unique_ptr<PhotonMap> caustic_, irradiance_;
     Stage caustic_estimate_, irradiance_stage_;
     ChunkedLaunch caustic_chunks_, irradiance_chunks_;

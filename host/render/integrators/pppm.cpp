@@ -41,12 +41,18 @@ PhotonMapSettings PppmIntegrator::map_settings() const {
 
 uint32_t PppmIntegrator::eye_mode() const { return DIFFUSE_HIT_POINTS; }
 
+void PppmIntegrator::read_params() {
+    alpha_ = ctx_.param_float("alpha");
+    initial_radius_ = ctx_.param_float("initial_radius");
+    k_ = ctx_.param_int("k");
+}
+
 void PppmIntegrator::after_prepare() {
     // the first radius: initial_radius, or the one that would hold k photons were one photon of
     // each path spread evenly over the scene's surfaces
-    double r0 = ctx_.param_float("initial_radius");
+    double r0 = initial_radius_;
     double area = scene_surface_area(ctx_.gpu);
-    if (r0 == 0 && area > 0) r0 = std::sqrt(ctx_.param_int("k") * area / (CS_PI * (double)map_->info().capacity / 4.0));
+    if (r0 == 0 && area > 0) r0 = std::sqrt(k_ * area / (CS_PI * (double)map_->info().capacity / 4.0));
     if (!(r0 > 0)) r0 = std::sqrt((double)map_->info().max_radius2);
     r0_ = r0;
     map_->set_max_radius((float)radius(0));
@@ -81,7 +87,7 @@ void PppmIntegrator::map_lines(std::vector<std::string>& out) const {
 // r_pass^2 = r_0^2 prod_{i=1..pass} (i + alpha) / (i + 1) = r_0^2 Gamma(pass + 1 + alpha) / (Gamma(1 + alpha) (pass + 1)!):
 // in closed form, so a million passes cost no more than one.
 double PppmIntegrator::radius(uint64_t pass) const {
-    double alpha = ctx_.param_float("alpha"), n = (double)pass;
+    double alpha = alpha_, n = (double)pass;
     double log_ratio = std::lgamma(n + 1.0 + alpha) - std::lgamma(1.0 + alpha) - std::lgamma(n + 2.0);
     return r0_ * std::exp(0.5 * log_ratio);
 }

@@ -15,6 +15,7 @@ public:
 protected:
     PhotonMapSettings map_settings() const override;
     uint32_t eye_mode() const override;
+    void read_params() override;
     void after_prepare() override;
     void after_sample() override;
     void on_reset(ResetScope scope) override;
@@ -27,6 +28,8 @@ private:
     // the radius of pass i, in closed form
     double radius(uint64_t pass) const;
     double r0_ = 0;
+    double alpha_ = 0.7, initial_radius_ = 0;  // alpha, initial_radius
+    int k_ = 50;
 };
 
 }  // namespace caustic

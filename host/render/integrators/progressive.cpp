@@ -81,6 +81,9 @@ void PpmIntegrator::prepare() {
     if (s.max_depth > 1) photon_depth = std::min<uint32_t>(photon_depth, (uint32_t)s.max_depth - 1);
     const bool light_vertex = ctx_.param_on("light_vertex");
     structure_ = ctx_.param_enum<HitPointLookup>("structure");
+    aggregate_ = ctx_.param_on("aggregate");
+    const bool absorbed = ctx_.param_enum<PhotonStore>("store") == PhotonStore::Absorbed;
+    const bool reshoot = ctx_.param_enum<PhotonEnd>("photon_end") == PhotonEnd::Reshoot;
     check_rules(ctx_.algorithm, ctx_.settings.params);  // how they go together
     // after the parameters' checks: bad input costs no compile
     program_ = &ctx_.programs.get(defines);
@@ -161,8 +164,8 @@ void PpmIntegrator::prepare() {
 
     emission_ = plan_photon_emission(ctx_.gpu, photons_per_pass_);
     uint32_t flags = TRACE_STORE_DIRECT;
-    if (ctx_.param_enum<PhotonStore>("store") == PhotonStore::Absorbed) flags |= TRACE_STORE_ABSORBED;
-    if (ctx_.param_enum<PhotonEnd>("photon_end") == PhotonEnd::Reshoot) flags |= TRACE_RESHOOT;
+    if (absorbed) flags |= TRACE_STORE_ABSORBED;
+    if (reshoot) flags |= TRACE_RESHOOT;
     if (light_vertex) flags |= TRACE_LIGHT_VERTEX;
     if (stochastic_) flags |= TRACE_SAMPLE_ROUGH;
     trace_params_ = make_trace_params(ctx_.gpu, emission_, photons_per_pass_, flags, s.seed, photon_depth, 0u);
@@ -239,7 +242,7 @@ void PpmIntegrator::bind_photons() {
     photons_.u32(structure_ == HitPointLookup::BrutePhotons ? 1u : 0u);  // PPM_LOOKUP_BRUTE, else the (hash) grid
     photons_.u32(stochastic_ ? 1u : 0u);                        // a statistic per pixel (sppm)
     photons_.u32((uint32_t)((size_t)ctx_.settings.width * ctx_.settings.height));
-    photons_.u32(ctx_.param_on("aggregate") ? 1u : 0u);
+    photons_.u32(aggregate_ ? 1u : 0u);
     photons_pass_slot_ = photons_.u32((uint32_t)passes_);  // each pass its own photons
 }
 

@@ -64,6 +64,7 @@ private:
     RenderContext& ctx_;
     bool stochastic_ = false;
     HitPointLookup structure_ = HitPointLookup::Grid;
+    bool aggregate_ = true;
     Program* program_ = nullptr;
     PhotonEmission emission_;
     PhotonTraceParams trace_params_{};

@@ -21,6 +21,8 @@ void PhotonMapper::prepare() {
     // bad input before anything compiles (20 s on PoCL): the ranges are checked as each value is
     // read, the registry's rules between them here
     check_rules(ctx_.algorithm, ctx_.settings.params);
+    slots_ = (uint32_t)ctx_.param_int("max_hit_points_per_pixel");
+    read_params();
     // the candidate heap's size is a compile-time bound
     std::vector<std::string> defines = ctx_.defines();
     defines.push_back("KNN_MAX_K=" + std::to_string(knn_heap_size()));
@@ -33,10 +35,9 @@ void PhotonMapper::prepare() {
     no_map_ = ctx_.device.alloc(sizeof(PhotonMapInfo));
     ctx_.device.fill_zero(*no_map_);
     sampler_ = std::make_unique<PixelSampler>(ctx_, prog);
-    int slots = ctx_.param_int("max_hit_points_per_pixel");
     // without a specular surface a pixel has one hit point at most: one estimate launch a frame
-    estimate_slots_ = scene_has_specular(ctx_) ? (uint32_t)slots : 1u;
-    hit_points_ = ctx_.device.alloc(pixels() * (size_t)slots * sizeof(HitPoint));
+    estimate_slots_ = scene_has_specular(ctx_) ? slots_ : 1u;
+    hit_points_ = ctx_.device.alloc(pixels() * (size_t)slots_ * sizeof(HitPoint));
     point_count_ = ctx_.device.alloc(pixels() * sizeof(uint32_t));
     dropped_ = ctx_.device.alloc(sizeof(uint32_t));
     ctx_.device.fill_zero(*dropped_);
@@ -47,7 +48,7 @@ void PhotonMapper::prepare() {
     int first = eye_.u32(0);
     eye_.u32(s.seed);
     eye_.u32(eye_mode());
-    eye_.u32((uint32_t)slots);
+    eye_.u32(slots_);
     sampler_->bind(&eye_, first);
     sampler_->warm_up();
     estimate_chunks_ = ChunkedLaunch(estimate_, ctx_.launch_policy());
@@ -165,7 +166,7 @@ std::vector<std::string> PhotonMapper::summary() const {
     ctx_.device.download(*dropped_, &dropped, sizeof dropped);
     if (dropped)
         out.push_back("note: " + std::to_string(dropped) + " diffuse hits of glass pixels exceeded max_hit_points_per_pixel (" +
-                      std::to_string(ctx_.param_int("max_hit_points_per_pixel")) + ") and the least important were dropped");
+                      std::to_string(slots_) + ") and the least important were dropped");
     return out;
 }
 

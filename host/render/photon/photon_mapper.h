@@ -48,6 +48,9 @@ public:
 
 protected:
     // --- a family's hooks, in the order prepare() and iterate() call them
+    // the family's own parameters into typed members, once, before anything compiles (the
+    // registry checks each value as it is read: bad input costs no compile)
+    virtual void read_params() {}
     // the k-nearest search's candidate heap, compiled (KNN_MAX_K): knn_max_k
     virtual int knn_heap_size() const;
     // the maps, over the program: by default the global map of map_settings()
@@ -95,7 +98,8 @@ protected:
     Stage eye_, estimate_;
     ChunkedLaunch estimate_chunks_;  // the estimate in chunks of pixels
     int gather_sample_slot_ = -1;    // the estimate's sample argument, when it takes one
-    uint32_t estimate_slots_ = 1;    // hit points a pixel can have: max_hit_points_per_pixel, 1 without specular surfaces
+    uint32_t slots_ = 4;             // max_hit_points_per_pixel
+    uint32_t estimate_slots_ = 1;    // hit points a pixel can have: slots_, 1 without specular surfaces
     std::unique_ptr<Buffer> hit_points_, point_count_, dropped_;
     Pass build_, gather_pass_;
     bool map_built_ = false, capacity_checked_ = false;
