@@ -114,16 +114,20 @@ TEST_CASE("the device prefix sum equals the host's for every length", "[photon][
     Device& dev = test_device();
     PrefixSum scan(dev, test_program(FEATURE_ALL));
     std::mt19937 rng(3);
-    for (uint32_t n : {1u, 5u, 31u, 32u, 33u, 1000u, 1024u, 1025u, 70000u}) {
+    // around one thread's run of values (PoCL: 64, GPUs: 32) and one tile (4096), and three
+    // levels of tile totals (more than 4096^2 values)
+    for (uint32_t n : {1u, 5u, 31u, 32u, 33u, 64u, 65u, 1000u, 4095u, 4096u, 4097u, 70000u, 200001u, 16777217u}) {
         std::vector<uint32_t> v(n);
         for (auto& x : v) x = rng() % 17;
         auto buf = dev.alloc(n * sizeof(uint32_t));
+        auto copy = dev.alloc(n * sizeof(uint32_t));
         auto total = dev.alloc(sizeof(uint32_t));
         dev.upload(*buf, v.data(), n * sizeof(uint32_t));
-        scan.run(*buf, n, *total);
-        std::vector<uint32_t> got(n);
+        scan.run(*buf, n, *total, n % 2 ? copy.get() : nullptr);
+        std::vector<uint32_t> got(n), got_copy(n);
         uint32_t t = 0;
         dev.download(*buf, got.data(), n * sizeof(uint32_t));
+        dev.download(*copy, got_copy.data(), n * sizeof(uint32_t));
         dev.download(*total, &t, sizeof t);
         uint32_t s = 0;
         bool same = true;
@@ -131,6 +135,7 @@ TEST_CASE("the device prefix sum equals the host's for every length", "[photon][
         INFO("n = " << n);
         CHECK(same);
         CHECK(t == s);
+        if (n % 2) CHECK(got_copy == got);
     }
 }
 

@@ -1,9 +1,9 @@
 /* grid.h - the uniform grid over a point set (photons, or ppm's hit points): cubic cells, built
    on the device by a counting sort. Stages, in order:
      grid_count       cell of every point, points per cell (atomic counts)
-     (prefix sum)     cell_start = exclusive scan of the counts (cl/util/scan.h)
-     grid_scatter     every point's index into its cell's range (in whatever order the atomics
-                      run: lookups must not depend on the order within a cell, see estimate.h)
+     (prefix sum)     cell_start = exclusive scan of the counts (cl/util/scan.h), and a copy
+                      of it: the cells' fill counters
+     grid_scatter     every point's record into its cell's range
    The number of points is read on the device (counters[0], clipped to the capacity), so the
    build needs no read-back. */
 #ifndef CS_GRID_H
@@ -31,23 +31,15 @@ CS_KERNEL grid_count(CS_GLOBAL const PhotonMapInfo *info, CS_GLOBAL const float4
     atomic_inc_u32(cell_counts + c);
 }
 
+/* Each point's record in its cell's range (the cells' fill counters start at cell_start: the
+   scan's copy), in whatever order the atomics run: lookups must not depend on the order within a
+   cell (see estimate.h). A record is the point's 20 bytes in the two arrays of photon.h. */
 CS_KERNEL grid_scatter(CS_GLOBAL const PhotonMapInfo *info, CS_GLOBAL const uint32_t *counters, CS_GLOBAL const uint32_t *cell_of,
-                       CS_GLOBAL const uint32_t *cell_start, CS_GLOBAL uint32_t *cell_fill, CS_GLOBAL uint32_t *order,
-                       STAGE_RANGE) {
+                       CS_GLOBAL uint32_t *cell_fill, CS_GLOBAL const float4 *points, CS_GLOBAL const uint2 *payload,
+                       CS_GLOBAL uint4 *sorted_pos, CS_GLOBAL uint32_t *sorted_flux, STAGE_RANGE) {
     STAGE_ITEM(i);
     if (i >= point_count(counters, info->capacity)) return;
-    uint32_t c = cell_of[i];
-    order[cell_start[c] + atomic_inc_u32(cell_fill + c)] = i;
-}
-
-/* The photons in grid order: record j = the photon of order[j], its 20 bytes in the two arrays
-   of photon.h. */
-CS_KERNEL photon_reorder(CS_GLOBAL const PhotonMapInfo *info, CS_GLOBAL const uint32_t *counters, CS_GLOBAL const uint32_t *order,
-                         CS_GLOBAL const float4 *points, CS_GLOBAL const uint2 *payload, CS_GLOBAL uint4 *sorted_pos,
-                         CS_GLOBAL uint32_t *sorted_flux, STAGE_RANGE) {
-    STAGE_ITEM(j);
-    if (j >= point_count(counters, info->capacity)) return;
-    uint32_t i = order[j];
+    uint32_t j = atomic_inc_u32(cell_fill + cell_of[i]);
     float4 p = points[i];
     uint2 pl = payload[i];
     uint4 r;

@@ -63,6 +63,9 @@ public:
     // window (launch_window.h): may wait for an earlier launch, or throw LaunchCancelled. Returns
     // the launch's id (0: no launch, for no item).
     virtual uint64_t launch(size_t items) = 0;
+    // The threads of a work-group (a CUDA block) that launch() runs: kernels that share work
+    // within a group (cl/util/scan.h) need it to size their launches.
+    virtual size_t local_size() const = 0;
 };
 
 class Device;

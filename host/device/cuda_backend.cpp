@@ -2,6 +2,7 @@
 // The kernels are the same cl/ sources as OpenCL's, with cuda/prelude_cuda.h in front, compiled
 // by NVRTC at run time to a CUBIN for the device's own architecture and cached on disk.
 #include <cstdlib>
+#include <memory>
 #include <vector>
 
 #include "backend.h"
@@ -56,20 +57,27 @@ public:
 };
 
 // Events recorded around launches, kept for reuse (creating one costs more than recording it).
+// An event is shared: a launch's end event is also the start of the launch enqueued behind it
+// while it runs (the device goes from one to the next), so a launch costs one record, not two.
 class CuEventPool {
 public:
-    ~CuEventPool() { for (CUevent e : free_) cuda_driver().cuEventDestroy(e); }
-    CUevent take() {
-        if (free_.empty()) {
-            CUevent e;
-            check(cuda_driver().cuEventCreate(&e, CU_EVENT_DEFAULT), "cuEventCreate");
-            return e;
-        }
-        CUevent e = free_.back();
-        free_.pop_back();
-        return e;
+    using Event = std::shared_ptr<CUevent_st>;
+    ~CuEventPool() {
+        last_end_.reset();
+        for (CUevent e : free_) cuda_driver().cuEventDestroy(e);
     }
-    void give(CUevent e) { free_.push_back(e); }
+    Event take() {
+        CUevent e;
+        if (free_.empty()) {
+            check(cuda_driver().cuEventCreate(&e, CU_EVENT_DEFAULT), "cuEventCreate");
+        } else {
+            e = free_.back();
+            free_.pop_back();
+        }
+        return Event(e, [this](CUevent done) { free_.push_back(done); });
+    }
+    // the end event of the most recent launch
+    Event last_end_;
 private:
     std::vector<CUevent> free_;
 };
@@ -78,17 +86,15 @@ private:
 // time the time between them.
 class CuLaunchEvent : public LaunchEvent {
 public:
-    CuLaunchEvent(CuEventPool& pool, CUevent start, CUevent end) : pool_(pool), start_(start), end_(end) {}
-    ~CuLaunchEvent() override { pool_.give(start_); pool_.give(end_); }
-    bool complete() override { return cuda_driver().cuEventQuery(end_) != CUDA_ERROR_NOT_READY; }
-    void wait() override { cuda_driver().cuEventSynchronize(end_); }
+    CuLaunchEvent(CuEventPool::Event start, CuEventPool::Event end) : start_(std::move(start)), end_(std::move(end)) {}
+    bool complete() override { return cuda_driver().cuEventQuery(end_.get()) != CUDA_ERROR_NOT_READY; }
+    void wait() override { cuda_driver().cuEventSynchronize(end_.get()); }
     double seconds() override {
         float ms = 0.0f;
-        return cuda_driver().cuEventElapsedTime(&ms, start_, end_) == CUDA_SUCCESS ? ms * 1e-3 : 0.0;
+        return cuda_driver().cuEventElapsedTime(&ms, start_.get(), end_.get()) == CUDA_SUCCESS ? ms * 1e-3 : 0.0;
     }
 private:
-    CuEventPool& pool_;
-    CUevent start_, end_;
+    CuEventPool::Event start_, end_;
 };
 
 class CuKernel : public Kernel {
@@ -107,26 +113,31 @@ public:
         window_.before_launch();
         std::vector<void*> ptrs;
         for (auto& a : args_) ptrs.push_back(a.data());
-        // threads per block: 128, or CAUSTIC_CUDA_BLOCK for tuning experiments
+        unsigned block = (unsigned)local_size();
+        unsigned grid = (unsigned)((items + block - 1) / block);
+        const CudaDriver& cu = cuda_driver();
+        // behind a launch still in flight this one starts when that one ends (in order, one
+        // stream): its end event is this one's start
+        CuEventPool::Event start = window_.in_flight() > 0 ? events_.last_end_ : nullptr;
+        if (!start) {
+            start = events_.take();
+            check(cu.cuEventRecord(start.get(), nullptr), "cuEventRecord");
+        }
+        CuEventPool::Event end = events_.take();
+        check(cu.cuLaunchKernel(fn_, grid, 1, 1, block, 1, 1, 0, nullptr, ptrs.data(), nullptr), "cuLaunchKernel");
+        check(cu.cuEventRecord(end.get(), nullptr), "cuEventRecord");
+        events_.last_end_ = end;
+        auto event = std::make_unique<CuLaunchEvent>(std::move(start), std::move(end));
+        return window_.after_launch(std::move(event));
+    }
+    // threads per block: 128, or CAUSTIC_CUDA_BLOCK for tuning experiments
+    size_t local_size() const override {
         static const unsigned block = [] {
             const char* e = std::getenv("CAUSTIC_CUDA_BLOCK");
             int v = e ? std::atoi(e) : 0;
             return v >= 32 && v <= 1024 ? (unsigned)v : 128u;
         }();
-        unsigned grid = (unsigned)((items + block - 1) / block);
-        const CudaDriver& cu = cuda_driver();
-        CUevent start = events_.take(), end = nullptr;
-        try {
-            end = events_.take();
-        } catch (...) {
-            events_.give(start);
-            throw;
-        }
-        auto event = std::make_unique<CuLaunchEvent>(events_, start, end);  // gives both back, whatever happens
-        check(cu.cuEventRecord(start, nullptr), "cuEventRecord");
-        check(cu.cuLaunchKernel(fn_, grid, 1, 1, block, 1, 1, 0, nullptr, ptrs.data(), nullptr), "cuLaunchKernel");
-        check(cu.cuEventRecord(end, nullptr), "cuEventRecord");
-        return window_.after_launch(std::move(event));
+        return block;
     }
 private:
     CUfunction fn_;

@@ -50,6 +50,8 @@ public:
     double seconds(uint64_t id);
     // The stop condition (empty: none). Checked before and after every enqueue.
     void set_stop(std::function<bool()> stop) { stop_ = std::move(stop); }
+    // Launches queued or running, as far as the last check found (before_launch checks).
+    size_t in_flight() const { return in_flight_.size(); }
     const LaunchStats& stats() const { return stats_; }
     void reset_stats() { stats_ = LaunchStats{}; }
 private:

@@ -143,6 +143,7 @@ public:
               "clEnqueueNDRangeKernel");
         return window_.after_launch(std::make_unique<ClLaunchEvent>(event));
     }
+    size_t local_size() const override { return local_; }
 private:
     cl_kernel kernel_;
     cl_command_queue queue_;

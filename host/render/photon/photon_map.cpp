@@ -234,7 +234,7 @@ PhotonMap::PhotonMap(RenderContext& ctx, Program& program, const PhotonMapSettin
     counters_ = dev.alloc(4 * sizeof(uint32_t));
     allocate(settings_.capacity);
     cell_start_ = dev.alloc(((size_t)info_.num_cells + 1) * sizeof(uint32_t));
-    cell_fill_ = dev.alloc((size_t)info_.num_cells * sizeof(uint32_t));
+    cell_fill_ = dev.alloc(((size_t)info_.num_cells + 1) * sizeof(uint32_t));
     total_ = dev.alloc(sizeof(uint32_t));
     scan_ = std::make_unique<PrefixSum>(dev, program);
     scan_->warm_up();
@@ -272,7 +272,6 @@ void PhotonMap::allocate(uint32_t capacity) {
     points_ = dev.alloc(cap * sizeof(float4));
     payload_ = dev.alloc(cap * sizeof(uint2));
     cell_of_ = dev.alloc(cap * sizeof(uint32_t));
-    order_ = dev.alloc(cap * sizeof(uint32_t));
     photon_pos_ = dev.alloc(cap * sizeof(uint4));
     photon_flux_ = dev.alloc(cap * sizeof(uint32_t));
     // a KD-tree over n photons has at most 2n + 1 nodes when no leaf is empty; the budget makes
@@ -291,13 +290,11 @@ void PhotonMap::bind_stages() {
     count_ = Stage(program, "grid_count");
     count_.buffers(*info_buf_, *points_, *counters_, *cell_of_, *cell_start_);
     scatter_ = Stage(program, "grid_scatter");
-    scatter_.buffers(*info_buf_, *counters_, *cell_of_, *cell_start_, *cell_fill_, *order_);
-    reorder_ = Stage(program, "photon_reorder");
-    reorder_.buffers(*info_buf_, *counters_, *order_, *points_, *payload_, *photon_pos_, *photon_flux_);
+    scatter_.buffers(*info_buf_, *counters_, *cell_of_, *cell_fill_, *points_, *payload_, *photon_pos_, *photon_flux_);
     // the launches' sizes: trace_chunk()'s chunks (a derived map is never traced), build_grid()'s
     // capacity
     if (!settings_.derived) trace_chunks_.warm_up(settings_.paths);
-    for (Stage* st : {&count_, &scatter_, &reorder_}) st->warm_up(settings_.capacity, settings_.capacity);
+    for (Stage* st : {&count_, &scatter_}) st->warm_up(settings_.capacity, settings_.capacity);
 }
 
 PhotonMap::Refit PhotonMap::refit_after_first_build() {
@@ -335,7 +332,7 @@ void PhotonMap::regrid(uint32_t cells) {
     set_grid_cells(cells);
     ctx_.device.upload(*info_buf_, &info_, sizeof info_);
     cell_start_ = ctx_.device.alloc(((size_t)info_.num_cells + 1) * sizeof(uint32_t));
-    cell_fill_ = ctx_.device.alloc((size_t)info_.num_cells * sizeof(uint32_t));
+    cell_fill_ = ctx_.device.alloc(((size_t)info_.num_cells + 1) * sizeof(uint32_t));
     bind_stages();
 }
 
@@ -391,11 +388,10 @@ bool PhotonMap::build_grid() {
     Device& dev = ctx_.device;
     size_t cap = settings_.capacity, cells = info_.num_cells;
     dev.fill_zero(*cell_start_);
-    dev.fill_zero(*cell_fill_);
     count_.launch(cap);
-    scan_->run(*cell_start_, (uint32_t)cells + 1, *total_);  // the extra zero count: cell_start[cells] = total
+    // the extra zero count: cell_start[cells] = total; the copy: the fill counters' start
+    scan_->run(*cell_start_, (uint32_t)cells + 1, *total_, cell_fill_.get());
     scatter_.launch(cap);
-    reorder_.launch(cap);
     return true;
 }
 

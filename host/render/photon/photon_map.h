@@ -1,6 +1,6 @@
 // photon_map.h - one photon map on the device, and the stages that make it: photon_trace (in
-// chunks of paths), then the uniform grid's counting sort (grid_count, prefix sum, grid_scatter,
-// photon_reorder). Nothing is read back while it is built; stats() reads the
+// chunks of paths), then the uniform grid's counting sort (grid_count, prefix sum, grid_scatter:
+// cl/photon/grid.h). Nothing is read back while it is built; stats() reads the
 // counters when a caller wants them. The caustic map of the accurate mode is a second instance
 // with TRACE_CAUSTIC_ONLY.
 #pragma once
@@ -146,9 +146,9 @@ private:
     PhotonMapInfo info_{};
     PhotonTraceParams trace_params_{};
     Program* program_ = nullptr;
-    std::unique_ptr<Buffer> emitters_, params_, points_, payload_, counters_, cell_of_, cell_start_, cell_fill_, order_,
+    std::unique_ptr<Buffer> emitters_, params_, points_, payload_, counters_, cell_of_, cell_start_, cell_fill_,
         photon_pos_, photon_flux_, info_buf_, total_, kd_nodes_;
-    Stage trace_, count_, scatter_, reorder_;
+    Stage trace_, count_, scatter_;
     ChunkedLaunch trace_chunks_;  // photon_trace in chunks of paths
     std::unique_ptr<PrefixSum> scan_;
     uint32_t next_path_ = 0;
