@@ -26,6 +26,7 @@ find_path(TINYEXR_INCLUDE_DIR tinyexr.h REQUIRED)
 find_library(TINYEXR_LIBRARY tinyexr REQUIRED)
 find_package(Threads REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # ---- CUDA: no toolkit needed to build; the driver (libcuda.so.1) and NVRTC are dlopen'ed at run
 # time, their few types and entry points declared in host/device/cuda_api.h
@@ -63,7 +64,7 @@ target_include_directories(caustic_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(caustic_core PUBLIC CAUSTIC_VERSION="${PROJECT_VERSION}"
   CL_TARGET_OPENCL_VERSION=120 GLM_FORCE_XYZW_ONLY)
 target_link_libraries(caustic_core PUBLIC OpenCL::OpenCL pugixml::pugixml tinyobjloader::tinyobjloader
-  ${STB_LIBRARY} ${TINYEXR_LIBRARY} Threads::Threads ${CMAKE_DL_LIBS})
+  ${STB_LIBRARY} ${TINYEXR_LIBRARY} ZLIB::ZLIB Threads::Threads ${CMAKE_DL_LIBS})
 if(caustic_have_cuda)
   # where scripts/install-deps.sh puts NVRTC from PyPI for machines without a CUDA toolkit
   target_compile_definitions(caustic_core PUBLIC CAUSTIC_HAVE_CUDA=1 CAUSTIC_NVRTC_DIR="${CMAKE_BINARY_DIR}/nvrtc")

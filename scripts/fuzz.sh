@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# Fuzzes a scene loader with libFuzzer for a bounded time: bash scripts/fuzz.sh xml|obj|ply [SECONDS]
+# Fuzzes a scene loader with libFuzzer for a bounded time: bash scripts/fuzz.sh xml|obj|ply|serialized [SECONDS]
 # (default 60). Needs clang (scripts/install-deps.sh --fuzz installs it). The corpus grows in
 # build-fuzz/corpus-KIND, seeded from tests/fuzz/corpus/KIND; a crash leaves crash-* files in
 # build-fuzz/: copy each into tests/data/fuzz/ and the badinput tests load it ever after.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-kind=${1:?xml, obj or ply}
+kind=${1:?xml, obj, ply or serialized}
 seconds=${2:-60}
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCAUSTIC_FUZZ=ON -DCAUSTIC_CUDA=OFF -DCAUSTIC_GUI=OFF -DCAUSTIC_TESTS=OFF >/dev/null

@@ -5,7 +5,7 @@ packages=(
   build-essential cmake pkg-config git
   ocl-icd-opencl-dev opencl-headers pocl-opencl-icd clinfo
   libglm-dev libtinyobjloader-dev libpugixml-dev libstb-dev libtinyexr-dev
-  catch2 libcli11-dev
+  catch2 libcli11-dev zlib1g-dev
   libglfw3-dev libepoxy-dev xvfb xauth libgl1-mesa-dri xdotool
   gnuplot-nox python3-pip
 )

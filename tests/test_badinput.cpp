@@ -163,7 +163,8 @@ TEST_CASE("inputs the fuzzers found: no crash, a clear error or a scene", "[badi
         std::string p = e.path().string();
         INFO(p);
         try {
-            if (e.path().extension() == ".ply") read_ply(p);  // the PLY reader's own finds
+            if (e.path().extension() == ".ply") read_ply(p);  // the mesh readers' own finds
+            else if (e.path().extension() == ".serialized") for (int i : {0, 1}) read_serialized(p, i);
             else load_scene(p);
         } catch (const InputError& err) {
             CHECK(std::string(err.what()).find(e.path().filename().string()) != std::string::npos);

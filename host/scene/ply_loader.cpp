@@ -162,7 +162,7 @@ int find_property(const Element& e, std::initializer_list<const char*> names) {
 
 }  // namespace
 
-PlyMesh read_ply(const std::string& path) {
+MeshFile read_ply(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, 0, "cannot open the PLY file");
     std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -265,7 +265,7 @@ PlyMesh read_ply(const std::string& path) {
                                              " bytes of data can hold");
     }
 
-    PlyMesh mesh;
+    MeshFile mesh;
     DataReader reader(path, data, pos, format, line + 1);
     const uint64_t kMaxVertices = 1ull << 31, kMaxFaces = 1ull << 31;
     bool have_vertices = false;

@@ -99,17 +99,29 @@ struct ObjMesh {
 };
 ObjMesh read_obj(const std::string& path, bool with_materials);
 
-// Reads a PLY mesh (ply_loader.cpp: ASCII or binary of either byte order; polygons fanned into
-// triangles). Throws InputError naming the file and the header line, data line (ASCII) or byte
-// (binary) of the problem.
-struct PlyMesh {
+// A triangle mesh as a mesh file holds it (PLY, Mitsuba's serialized format), before to_world.
+struct MeshFile {
     std::vector<glm::dvec3> positions;  // as in the file
     std::vector<glm::vec3> normals;     // per position, empty when the file has none
     std::vector<glm::vec2> uvs;         // per position, empty when the file has none
     std::vector<glm::uvec3> triangles;
     std::vector<std::string> notes;     // what was read past (colours, other elements, fanned faces)
 };
-PlyMesh read_ply(const std::string& path);
+// Reads a PLY mesh (ply_loader.cpp: ASCII or binary of either byte order; polygons fanned into
+// triangles). Throws InputError naming the file and the header line, data line (ASCII) or byte
+// (binary) of the problem.
+MeshFile read_ply(const std::string& path);
+// Reads mesh shape_index of a Mitsuba serialized file (serialized_loader.cpp: versions 3 and 4,
+// each mesh a zlib stream, float32 or float64). Throws InputError naming the file, the mesh and
+// the byte of the problem.
+MeshFile read_serialized(const std::string& path, int shape_index);
+
+// Smooth vertex normals for a mesh without them, Mitsuba 3's way (vertex_normals.cpp): unit face
+// normals weighted by the corner angles, over the given (world-space) positions; a vertex with
+// nothing to average gets (1, 0, 0) and is counted in zero_normals (which may be null; unused
+// vertices count too).
+std::vector<glm::vec3> angle_weighted_normals(const std::vector<glm::dvec3>& positions,
+                                              const std::vector<glm::uvec3>& triangles, size_t* zero_normals);
 
 // Checks what every loader must: finite numbers, shapes representable in float32, a light and
 // something to see. Drops degenerate triangles (with a warning). Throws InputError.

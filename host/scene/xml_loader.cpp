@@ -581,23 +581,25 @@ private:
             }
         }
         if (s.material < 0) s.material = default_material();
-        if (type == "obj" || type == "ply") {
+        if (type == "obj" || type == "ply" || type == "serialized") {
             std::string file = get_string(f, p, "filename", "");
             if (file.empty()) fail(f, n, type + " shape needs <string name=\"filename\" value=\"...\"/>");
             bool face_normals = get_bool(f, p, "face_normals", false);
             // texture coordinates are read but nothing uses them yet: the flag is accepted
             if (type == "ply") get_bool(f, p, "flip_tex_coords", false);
+            int shape_index = type == "serialized" ? get_int(f, p, "shape_index", 0) : 0;
+            if (shape_index < 0) fail(f, n, "serialized: shape_index must be 0 or more (got " + std::to_string(shape_index) + ")");
             std::string path = (fs::path(f.path).parent_path() / file).lexically_normal().string();
             if (!fs::exists(path)) fail(f, n, "mesh file not found: " + path);
             ObjMesh mesh;
             if (type == "obj") {
                 mesh = read_obj(path, false);
             } else {
-                PlyMesh ply = read_ply(path);
-                mesh.positions = std::move(ply.positions);
-                mesh.normals = std::move(ply.normals);
-                mesh.triangles = std::move(ply.triangles);
-                for (auto& note : ply.notes) mesh.warnings.push_back(path + ": note: " + note);
+                MeshFile data = type == "ply" ? read_ply(path) : read_serialized(path, shape_index);
+                mesh.positions = std::move(data.positions);
+                mesh.normals = std::move(data.normals);
+                mesh.triangles = std::move(data.triangles);
+                for (auto& note : data.notes) mesh.warnings.push_back(path + ": note: " + note);
             }
             for (auto& w : mesh.warnings) scene_.warnings.push_back(w);
             s.kind = SceneShape::Mesh;
@@ -612,6 +614,17 @@ private:
             }
             s.triangles = mesh.triangles;
             if (s.triangles.empty()) fail(f, n, "mesh " + path + " has no faces");
+            if (!face_normals && mesh.normals.empty()) {
+                // Mitsuba smooths a mesh file without normals unless face_normals is set
+                size_t zero = 0;
+                s.normals = angle_weighted_normals(s.positions, s.triangles, &zero);
+                std::vector<char> used(s.positions.size(), 0);
+                for (auto& t : s.triangles) used[t.x] = used[t.y] = used[t.z] = 1;
+                size_t unused = s.positions.size() - std::count(used.begin(), used.end(), 1);
+                if (zero > unused)
+                    warn(f, n, path + ": " + std::to_string(zero - unused) +
+                                   " vertices lie only on degenerate or cancelling triangles: their normal is (1, 0, 0), as in Mitsuba");
+            }
         } else if (type == "rectangle") {
             s.kind = SceneShape::Mesh;
             add_quad(s, m, {-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0});
@@ -646,7 +659,7 @@ private:
             // a mirroring transform flips the disk's normal, as it would the mesh's winding
             if (glm::determinant(glm::dmat3(m)) < 0) s.flip_normals = !s.flip_normals;
         } else {
-            fail(f, n, "unknown shape type '" + type + "' (obj, ply, rectangle, cube, sphere, disk)");
+            fail(f, n, "unknown shape type '" + type + "' (obj, ply, serialized, rectangle, cube, sphere, disk)");
         }
         check_unused(f, p, owner);
         if (s.kind == SceneShape::Mesh && glm::determinant(glm::dmat3(m)) < 0) {

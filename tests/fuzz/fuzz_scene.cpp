@@ -1,5 +1,5 @@
-// libFuzzer target for the scene loaders: the input is written to a file (XML, OBJ or PLY, chosen
-// at build time by CAUSTIC_FUZZ_OBJ / CAUSTIC_FUZZ_PLY) and loaded. Bad input must end in an InputError; anything else
+// libFuzzer target for the scene loaders: the input is written to a file (XML, OBJ, PLY or Mitsuba
+// serialized, chosen at build time by CAUSTIC_FUZZ_OBJ / _PLY / _SERIALIZED) and loaded. Bad input must end in an InputError; anything else
 // - a crash, a sanitizer report, another exception, a hang - is a bug. Run with scripts/fuzz.sh.
 #include <cstdint>
 #include <cstdio>
@@ -18,6 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string path = dir + "/input.obj";
 #elif defined(CAUSTIC_FUZZ_PLY)
     const std::string path = dir + "/input.ply";
+#elif defined(CAUSTIC_FUZZ_SERIALIZED)
+    const std::string path = dir + "/input.serialized";
 #else
     const std::string path = dir + "/input.xml";
 #endif
@@ -31,6 +33,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         caustic::load_scene(path);
 #elif defined(CAUSTIC_FUZZ_PLY)
         caustic::read_ply(path);
+#elif defined(CAUSTIC_FUZZ_SERIALIZED)
+        for (int index : {0, 1}) {
+            try {
+                caustic::read_serialized(path, index);
+            } catch (const caustic::InputError&) {
+            }
+        }
 #else
         caustic::load_scene(path);
 #endif
