@@ -15,7 +15,8 @@
 #define FEATURE_ANALYTIC       (1u << 7) /* sphere and disk primitives beside triangles */
 #define FEATURE_VERTEX_NORMALS (1u << 8) /* interpolated shading normals */
 #define FEATURE_ROUGH          (1u << 9) /* roughconductor, roughdielectric (GGX) */
-#define FEATURE_COUNT 10
+#define FEATURE_TEXTURES       (1u << 10) /* textured reflectance, texture coordinates */
+#define FEATURE_COUNT 11
 #define FEATURE_ALL ((1u << FEATURE_COUNT) - 1u)
 /* specular surfaces of any kind: an eye path may branch into several hit points, and a caustic
    map has photons (the host's test; CS_FEATURE_SPECULAR below is the kernels') */
@@ -50,6 +51,9 @@
 #endif
 #ifndef CS_FEATURE_VERTEX_NORMALS
 #define CS_FEATURE_VERTEX_NORMALS 1
+#endif
+#ifndef CS_FEATURE_TEXTURES
+#define CS_FEATURE_TEXTURES 1
 #endif
 
 /* specular surfaces of any kind: eye rays may branch, and caustic photons exist */

@@ -12,11 +12,14 @@
     X(BvhNode, nodes)                       \
     X(Prim, prims)                          \
     X(PrimNormals, normals)                 \
+    X(PrimUVs, uvs)         /* texture coordinates, by primitive id (FEATURE_TEXTURES) */ \
     X(Shape, shapes)                        \
     X(Material, materials)                  \
     X(Light, lights)                        \
     X(float, light_cdf)     /* inclusive cdf over the area lights, by power */ \
-    X(int, light_of_prim)   /* area light index of each primitive (leaf order), or -1 */
+    X(int, light_of_prim)   /* area light index of each primitive (leaf order), or -1 */ \
+    X(Texture, textures)                    \
+    X(uint32_t, texels)     /* the bitmaps' texels (Texture.offset) */
 
 #define CS_SCENE_FIELD_(T, name) CS_GLOBAL const T *name;
 #define CS_SCENE_PARAM_(T, name) , CS_GLOBAL const T *name

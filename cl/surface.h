@@ -14,6 +14,8 @@ typedef struct {
     float3 ns;     /* shading normal (unit), on the same side as ng */
     int shape;
     int prim_id;   /* id in load order */
+    float u, v;    /* texture coordinates as Mitsuba 3 defines them (scene_surface fills a mesh's
+                      stored ones; surface_from_hit the rest) */
 } Surface;
 
 CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const Shape *shapes,
@@ -25,7 +27,7 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
     Shape sh = shapes[s.shape];
     int kind = cs_as_int(pr.b.w);
 #if CS_FEATURE_ANALYTIC
-    if (kind == PRIM_SPHERE) {
+    if (kind == PRIM_SPHERE && (shapes[s.shape].flags & SHAPE_UVS)) {
         float3 c = f3(pr.a);
         float radius = pr.b.x;
         float3 lv = r.o + r.d * h.t - c;
@@ -36,6 +38,9 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
         s.err = fabs(lv) * cs_gamma(5) + fabs(s.p) * cs_gamma(2);
         s.ng = lv * (1.0f / radius);
         s.ng = normalize(s.ng);
+        /* scene_surface gives the uv, in the sphere's object frame */
+        s.u = 0.0f;
+        s.v = 0.0f;
         if (sh.flags & SHAPE_FLIP_NORMALS) s.ng = -s.ng;
         s.ns = s.ng;
         return s;
@@ -46,6 +51,10 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
         s.p = c + su + sv;
         s.err = (fabs(c) + fabs(su) + fabs(sv)) * cs_gamma(4);
         s.ng = normalize(cross(U, V));
+        /* Mitsuba's disk: u the radius, v the angle from the object's +x, over 2 pi, in [0, 1) */
+        s.u = sqrt(h.u * h.u + h.v * h.v);
+        s.v = atan2(h.v, h.u) * (0.5f * CS_INV_PI);
+        if (s.v < 0.0f) s.v += 1.0f;
         if (sh.flags & SHAPE_FLIP_NORMALS) s.ng = -s.ng;
         s.ns = s.ng;
         return s;
@@ -61,6 +70,8 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
     s.err = fabs(s.p) * cs_gamma(2) + (fabs(q1) + fabs(q2)) * cs_gamma(5);
     s.ng = normalize(cross(v1 - v0, v2 - v0));
     s.ns = s.ng;
+    s.u = b1;  /* a mesh without texture coordinates: barycentric, as in Mitsuba */
+    s.v = b2;
 #if CS_FEATURE_VERTEX_NORMALS
     if (sh.flags & SHAPE_VERTEX_NORMALS) {
         PrimNormals pn = normals[s.prim_id];
@@ -73,6 +84,38 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
     }
 #else
     (void)normals;
+#endif
+    return s;
+}
+
+/* What a ray of the scene hit, with the texture coordinates a mesh stores (PrimUVs) and a sphere's
+   in its object frame. */
+CS_INLINE Surface scene_surface(CS_GLOBAL const Prim *prims, CS_GLOBAL const Shape *shapes, CS_GLOBAL const PrimNormals *normals,
+                                CS_GLOBAL const PrimUVs *uvs, Ray r, Hit h) {
+    Surface s = surface_from_hit(prims, shapes, normals, r, h);
+#if CS_FEATURE_TEXTURES
+    int kind = cs_as_int(prims[h.prim].b.w);
+    if (kind == PRIM_TRIANGLE && (shapes[s.shape].flags & SHAPE_UVS)) {
+        PrimUVs t = uvs[s.prim_id];
+        float b0 = 1.0f - h.u - h.v;
+        s.u = t.uv01.x * b0 + t.uv01.z * h.u + t.uv2.x * h.v;
+        s.v = t.uv01.y * b0 + t.uv01.w * h.u + t.uv2.y * h.v;
+    }
+#if CS_FEATURE_ANALYTIC
+    if (kind == PRIM_SPHERE && (shapes[s.shape].flags & SHAPE_UVS)) {
+        /* Mitsuba's sphere: u = phi / 2 pi from the object's +x towards +y, v = theta / pi from +z */
+        PrimUVs t = uvs[s.prim_id];
+        float3 X = f3(t.uv01), Y = f3(t.uv2), Z = cross(X, Y) * t.uv01.w;
+        float3 d = s.p - f3(prims[h.prim].a);
+        float x = dot(d, X), y = dot(d, Y), z = dot(d, Z), len = sqrt(x * x + y * y + z * z);
+        float phi = atan2(y, x);
+        if (phi < 0.0f) phi += 2.0f * CS_PI;
+        s.u = phi * (0.5f * CS_INV_PI);
+        s.v = len > 0.0f ? acos(fmin(1.0f, fmax(-1.0f, z / len))) * CS_INV_PI : 0.0f;
+    }
+#endif
+#else
+    (void)uvs;
 #endif
     return s;
 }

@@ -29,8 +29,16 @@ typedef struct {
     float4 n0, n1, n2;
 } PrimNormals;
 
+/* Per-triangle texture coordinates, indexed by primitive id (only with FEATURE_TEXTURES):
+   uv01 = (u0, v0, u1, v1), uv2 = (u2, v2, 0, 0). */
+typedef struct {
+    float4 uv01, uv2;
+} PrimUVs;
+
 #define SHAPE_FLIP_NORMALS 1
 #define SHAPE_VERTEX_NORMALS 2
+#define SHAPE_UVS 4 /* uvs[] holds the shape's entries: a mesh's texture coordinates (without them
+                       a triangle's uv is (b1, b2)), a sphere's object frame; only with textures */
 typedef struct {
     int material;
     int flags;
@@ -54,7 +62,24 @@ typedef struct {
     float4 diffuse;  /* diffuse reflectance; mixture: rho_d; rough types: w = GGX alpha */
     float4 specular; /* conductor / dielectric specular reflectance; mixture: rho_s */
     float4 transmit; /* dielectric specular transmittance; mixture: rho_t */
+    int reflectance_texture; /* diffuse: the textures[] entry of the reflectance, or -1 */
+    int pad0, pad1, pad2;
 } Material;
+
+#define TEX_BITMAP 0
+#define TEX_CHECKERBOARD 1
+#define TEX_WRAP_REPEAT 0
+#define TEX_WRAP_MIRROR 1
+#define TEX_WRAP_CLAMP 2
+/* A texture (Mitsuba 3's bitmap and checkerboard), looked up at uv' = (to_u . (u, v, 1),
+   to_v . (u, v, 1)). A bitmap's texels start at texels[offset], top row first: one word a texel
+   (RGBA8) when rgba8, else four (RGBA float32 bits). */
+typedef struct {
+    int type, width, height, offset;
+    int rgba8, srgb, bilinear, wrap;
+    float4 to_u, to_v;
+    float4 color0, color1; /* checkerboard */
+} Texture;
 
 #define LIGHT_AREA 0
 #define LIGHT_POINT 1

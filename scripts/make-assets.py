@@ -2,14 +2,23 @@
 """The assets of the scenes that compare caustic with Mitsuba 3 on real scene files
 (docs/accuracy.md, "Scene files against Mitsuba 3"), made from files in the repository:
 
-    python3 scripts/make-assets.py        (writes scenes/meshes/bunny.ply, bunny.serialized)
+    python3 scripts/make-assets.py    (writes scenes/meshes/bunny.ply, bunny.serialized, sign.obj
+                                       and scenes/textures/letter-f.png, letter-f.exr)
 
-Standard library only, deterministic: running it again writes the same bytes.
+Standard library only, deterministic: running it again writes the same bytes (with the same
+zlib: the compressed parts depend on its version).
 - bunny.ply         scenes/meshes/bunny-closed.obj as binary little-endian PLY: float positions
                     and texture coordinates (a planar projection along z: u from x, v from y, the
                     bunny's head at the top of the image), no normals (the renderers smooth it)
 - bunny.serialized  the same mesh twice in Mitsuba's serialized format (version 4, zlib): shape 0
                     float32 with normals and texture coordinates, shape 1 float64 positions only
+- sign.obj          a unit quad with texture coordinates in OBJ's convention (v up): through
+                    Mitsuba's default flip_tex_coords an image on it stands upright
+- letter-f.png      a 64 x 48 8-bit RGB image: a dark red letter F on a pale yellow ground with
+                    a blue bar along the bottom, so that a texture turned, mirrored or flipped
+                    shows it (the F's bars point right, the blue bar is at the bottom)
+- letter-f.exr      the same image as linear float RGB (uncompressed OpenEXR), the F a light grey
+                    (0.9) instead: a float texture that is not a copy of the PNG
 """
 import math
 import os
@@ -113,6 +122,72 @@ def write_serialized(path, meshes):
         f.write(bytes(data))
 
 
+def letter_f():
+    """rows top first of (r, g, b) bytes"""
+    w, h = 64, 48
+    ground, ink, bar = (235, 225, 150), (150, 20, 30), (40, 70, 200)
+    rows = []
+    for y in range(h):
+        row = []
+        for x in range(w):
+            c = ground
+            if 6 <= y < 36 and 16 <= x < 24:
+                c = ink  # the stem
+            if 6 <= y < 12 and 16 <= x < 46:
+                c = ink  # the top bar
+            if 18 <= y < 24 and 16 <= x < 38:
+                c = ink  # the middle bar
+            if y >= 42:
+                c = bar
+            row.append(c)
+        rows.append(row)
+    return rows
+
+
+def write_png(path, rows):
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+    h, w = len(rows), len(rows[0])
+    raw = b"".join(b"\0" + bytes(v for c in row for v in c) for row in rows)
+    png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+    png += chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b"")
+    with open(path, "wb") as f:
+        f.write(png)
+
+
+def srgb_to_linear(c):
+    c /= 255.0
+    return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+
+
+def write_exr(path, rows, scale_ink):
+    """uncompressed scanline OpenEXR, channels B, G, R as float32"""
+    h, w = len(rows), len(rows[0])
+    def attr(name, kind, data):
+        return name.encode() + b"\0" + kind.encode() + b"\0" + struct.pack("<i", len(data)) + data
+    chlist = b"".join(c.encode() + b"\0" + struct.pack("<iB3xii", 2, 0, 1, 1) for c in "BGR") + b"\0"
+    box = struct.pack("<iiii", 0, 0, w - 1, h - 1)
+    header = struct.pack("<ii", 20000630, 2)
+    header += attr("channels", "chlist", chlist) + attr("compression", "compression", b"\0")
+    header += attr("dataWindow", "box2i", box) + attr("displayWindow", "box2i", box)
+    header += attr("lineOrder", "lineOrder", b"\0") + attr("pixelAspectRatio", "float", struct.pack("<f", 1.0))
+    header += attr("screenWindowCenter", "v2f", struct.pack("<ff", 0, 0)) + attr("screenWindowWidth", "float", struct.pack("<f", 1.0))
+    header += b"\0"
+    lines = []
+    for y, row in enumerate(rows):
+        lin = [tuple(srgb_to_linear(v) for v in c) for c in row]
+        lin = [(0.9, 0.9, 0.9) if c0 == (150, 20, 30) and scale_ink else c for c, c0 in zip(lin, row)]
+        data = b"".join(struct.pack("<%df" % w, *[c[k] for c in lin]) for k in (2, 1, 0))  # B, G, R
+        lines.append(struct.pack("<ii", y, len(data)) + data)
+    offset = len(header) + 8 * h
+    table = b""
+    for line in lines:
+        table += struct.pack("<Q", offset)
+        offset += len(line)
+    with open(path, "wb") as f:
+        f.write(header + table + b"".join(lines))
+
+
 def main():
     positions, triangles = read_obj(os.path.join(MESHES, "bunny-closed.obj"))
     uvs = planar_uvs(positions)
@@ -121,7 +196,15 @@ def main():
     write_serialized(os.path.join(MESHES, "bunny.serialized"),
                      [serialized_mesh("bunny", positions, normals, uvs, triangles, False),
                       serialized_mesh("bunny-double", positions, None, None, triangles, True)])
-    print("wrote scenes/meshes/bunny.ply and bunny.serialized")
+    with open(os.path.join(MESHES, "sign.obj"), "w") as f:
+        f.write("# made by scripts/make-assets.py: a unit quad in z = 0, uvs in OBJ's convention (v up)\n"
+                "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\n"
+                "f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n")
+    textures = os.path.join(ROOT, "scenes", "textures")
+    os.makedirs(textures, exist_ok=True)
+    write_png(os.path.join(textures, "letter-f.png"), letter_f())
+    write_exr(os.path.join(textures, "letter-f.exr"), letter_f(), True)
+    print("wrote scenes/meshes/bunny.ply, bunny.serialized, sign.obj and scenes/textures/letter-f.png, letter-f.exr")
 
 
 if __name__ == "__main__":

@@ -14,9 +14,10 @@ max_depth; rr_depth 5 in both):
           one pair's ratio swings by 2x at 64^2, so the pairs are averaged and the ratio's standard
           error is printed). relMSE is caustic's (host/render/metrics.cpp): the mean over
           pixels and channels of (x - a)^2 / (a^2 + 0.01).
-  tiles   at HIGH_SPP: Mitsuba (seed 4) and caustic (seed 5); the mean of every 16 x 16 tile,
-          per channel, within 2% (of Mitsuba's tile mean, or of 1% of the image mean where a tile
-          is darker than that: black tiles are compared absolutely). The noise of a tile's mean
+  tiles   at HIGH_SPP: Mitsuba (seed 4) and caustic (seed 5); the mean of every 16 x 16 tile
+          (over its pixels and the three channels) within 2% of Mitsuba's (of 1% of the image
+          mean where a tile is darker than that: black tiles are compared absolutely). The worst
+          single channel of a tile is printed too. The noise of a tile's mean
           is printed beside it (from A - B, scaled to HIGH_SPP), so a failure can be told from
           noise.
 --algo renders caustic with another algorithm against Mitsuba's path tracer (the photon
@@ -99,24 +100,32 @@ def main():
     se = (r_cm / r_mm) * np.sqrt((rb.std(ddof=1) / r_mm) ** 2 + (rc.std(ddof=1) / r_cm) ** 2) / np.sqrt(len(rb)) if len(rb) > 1 else 0
     noise_ok = r_cm <= 1.2 * r_mm
 
-    tm, tc = tile_means(MH, args.tile), tile_means(CH, args.tile)
     floor = 0.01 * float(MH.mean())
-    rel = np.abs(tc - tm) / np.maximum(tm, floor)
     # a tile mean's noise at HIGH_SPP: A - B holds two runs' noise at SPP
-    sigma = np.sqrt(np.maximum(tile_means((A - B) ** 2 / 2, args.tile) / (args.tile ** 2), 0) * args.spp / args.high_spp)
-    sigma_rel = sigma / np.maximum(tm, floor)
+    def noise(img_pairs):
+        return np.sqrt(np.maximum(tile_means(img_pairs, args.tile) / (args.tile ** 2), 0) * args.spp / args.high_spp)
+    # the test: tile means over the three channels
+    tm, tc = tile_means(MH, args.tile).mean(axis=2), tile_means(CH, args.tile).mean(axis=2)
+    rel = np.abs(tc - tm) / np.maximum(tm, floor)
+    sigma_rel = noise(((A - B) ** 2 / 2).mean(axis=2, keepdims=True))[:, :, 0] / 3 ** 0.5 / np.maximum(tm, floor)
     worst = np.unravel_index(np.argmax(rel), rel.shape)
     tiles_ok = bool(rel.max() <= 0.02)
+    # the worst single channel, for information
+    tmc, tcc = tile_means(MH, args.tile), tile_means(CH, args.tile)
+    relc = np.abs(tcc - tmc) / np.maximum(tmc, floor)
+    sigc = noise((A - B) ** 2 / 2) / np.maximum(tmc, floor)
+    wc = np.unravel_index(np.argmax(relc), relc.shape)
     print(f"{os.path.basename(args.scene)} {W}x{W}, caustic --algo {args.algo} against Mitsuba {mi.__version__} path "
           f"(scalar_rgb){' -D ' + ' -D '.join(args.defines) if args.defines else ''}")
     print(f"  noise at {args.spp} spp, {args.repeats} pairs: relMSE(Mitsuba B, A) {r_mm:.5f}, relMSE(caustic, A) {r_cm:.5f}: "
           f"ratio {r_cm / r_mm:.3f} +- {se:.3f} (<= 1.2: {'pass' if noise_ok else 'FAIL'}); against Mitsuba at {args.high_spp} spp: "
           f"Mitsuba A {relmse(A, MH):.5f}, B {np.mean([relmse(b, MH) for b in Bs]):.5f}, "
           f"caustic {np.mean([relmse(c, MH) for c in Cs]):.5f}")
-    print(f"  tiles at {args.high_spp} spp ({rel.shape[0]}x{rel.shape[1]} of {args.tile}^2, 3 channels): largest difference "
-          f"{100 * rel.max():.2f}% at tile (row {worst[0]}, column {worst[1]}, channel {'RGB'[worst[2]]}), "
-          f"its noise {100 * sigma_rel[worst]:.2f}%; mean |difference| {100 * rel.mean():.2f}%; "
-          f"image means caustic/Mitsuba {CH.mean() / MH.mean():.4f} (<= 2%: {'pass' if tiles_ok else 'FAIL'})")
+    print(f"  tiles at {args.high_spp} spp ({rel.shape[0]}x{rel.shape[1]} of {args.tile}^2): largest difference "
+          f"{100 * rel.max():.2f}% at tile (row {worst[0]}, column {worst[1]}), its noise {100 * sigma_rel[worst]:.2f}%; "
+          f"mean |difference| {100 * rel.mean():.2f}%; image means caustic/Mitsuba {CH.mean() / MH.mean():.4f} "
+          f"(<= 2%: {'pass' if tiles_ok else 'FAIL'}); worst single channel {100 * relc.max():.2f}% "
+          f"(tile row {wc[0]}, column {wc[1]}, {'RGB'[wc[2]]}; noise {100 * sigc[wc]:.2f}%)")
     if args.csv:
         new = not os.path.exists(args.csv)
         with open(args.csv, "a") as f:

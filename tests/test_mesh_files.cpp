@@ -310,3 +310,32 @@ TEST_CASE("serialized: version 3 files, several meshes, and what is refused", "[
     // tangents: Mitsuba 3 misreads them, caustic refuses
     CHECK_THAT(serialized_error("tangents.serialized", serialized_mesh(4, 0x1004, p, t), 0), Catch::Contains("tangents"));
 }
+
+TEST_CASE("OBJ texture coordinates: a vertex per distinct (v, vt, vn) as Mitsuba makes them, and flip_tex_coords", "[scene]") {
+    // two triangles sharing the edge 1-3, whose vertex 3 has two texture coordinates (a seam)
+    write_temp_file("seam.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\n"
+                                "f 1/1 2/2 3/3\nf 1/1 3/5 4/4\n");
+    auto scene_with = [&](const std::string& extra, const std::string& name) {
+        return write_temp_file(name, "<scene version=\"3.0.0\">\n"
+                                     "  <sensor type=\"perspective\"><transform name=\"to_world\"><lookat origin=\"0.5,0.5,3\" target=\"0.5,0.5,0\" up=\"0,1,0\"/></transform></sensor>\n"
+                                     "  <shape type=\"obj\"><string name=\"filename\" value=\"seam.obj\"/>" + extra + "</shape>\n"
+                                     "  <emitter type=\"constant\"/>\n</scene>\n");
+    };
+    Scene flipped = load_scene(scene_with("", "seam-a.xml"));
+    const SceneShape& s = flipped.shapes[0];
+    REQUIRE(s.positions.size() == 5);  // vertex 3 twice, once per texture coordinate
+    REQUIRE(s.uvs.size() == 5);
+    CHECK(s.uvs[1] == glm::vec2(1, 1));          // vt 1 0, v flipped (Mitsuba's obj default)
+    CHECK(s.uvs[3] == glm::vec2(0.5f, 0.5f));
+    Scene kept = load_scene(scene_with("<boolean name=\"flip_tex_coords\" value=\"false\"/>", "seam-b.xml"));
+    CHECK(kept.shapes[0].uvs[1] == glm::vec2(1, 0));
+    // without texture coordinates the vertices stay shared
+    write_temp_file("plain.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n");
+    std::string plain = write_temp_file("seam-c.xml", "<scene version=\"3.0.0\">\n"
+                                        "  <sensor type=\"perspective\"><transform name=\"to_world\"><lookat origin=\"0.5,0.5,3\" target=\"0.5,0.5,0\" up=\"0,1,0\"/></transform></sensor>\n"
+                                        "  <shape type=\"obj\"><string name=\"filename\" value=\"plain.obj\"/></shape>\n"
+                                        "  <emitter type=\"constant\"/>\n</scene>\n");
+    Scene shared = load_scene(plain);
+    CHECK(shared.shapes[0].positions.size() == 4);
+    CHECK(shared.shapes[0].uvs.empty());
+}

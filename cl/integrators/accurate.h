@@ -4,6 +4,7 @@
 #ifndef CS_INTEGRATORS_ACCURATE_H
 #define CS_INTEGRATORS_ACCURATE_H
 
+#include "../textures.h"
 #include "components.h"
 #include "final_gather.h"
 #include "gather_sampling.h"
@@ -106,9 +107,9 @@ CS_KERNEL gather_debug_rays(SCENE_PARAMS, PHOTON_MAP_PARAMS(g), CS_GLOBAL const 
         float3 end = r.o + wi * far;
         float seen = GATHER_SEEN_NOTHING;
         if (bvh_closest_hit(sr.nodes, sr.prims, r, &hit, 0)) {
-            Surface s = surface_from_hit(sr.prims, sr.shapes, sr.normals, r, hit);
+            Surface s = scene_hit_surface(sr, r, hit);
             Shape shp = sr.shapes[s.shape];
-            Scattering scat = material_scatter(sr.materials[shp.material], s, -wi, 1);
+            Scattering scat = material_scatter(surface_material(sr, s), s, -wi, 1);
             end = s.p;
             seen = shp.light_first >= 0 ? GATHER_SEEN_EMITTER
                  : !f3_is_black(scat.diffuse) ? GATHER_SEEN_DIFFUSE : GATHER_SEEN_SPECULAR;

@@ -15,6 +15,7 @@
 #ifndef CS_FINAL_GATHER_H
 #define CS_FINAL_GATHER_H
 
+#include "../textures.h"
 #include "direct.h"
 #include "gather_sampling.h"
 #include "../bvh.h"
@@ -44,10 +45,10 @@ CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs
         Hit h;
         ++*rays;
         if (!bvh_closest_hit(sr.nodes, sr.prims, ray, &h, 0)) return f3s(0.0f);
-        Surface s = surface_from_hit(sr.prims, sr.shapes, sr.normals, ray, h);
+        Surface s = scene_hit_surface(sr, ray, h);
         Shape sh = sr.shapes[s.shape];
         float3 wo = -ray.d;
-        Material m = sr.materials[sh.material];
+        Material m = surface_material(sr, s);
         Scattering sc = material_scatter(m, s, wo, 1);
         if (!f3_is_black(sc.diffuse)) {
             if (mode == GATHER_MAP && !(v == 0 && h.t < min_dist)) {

@@ -7,6 +7,7 @@
 #ifndef CS_PATH_H
 #define CS_PATH_H
 
+#include "../textures.h"
 #include "components.h"
 #include "direct.h"
 #include "../bvh.h"
@@ -127,7 +128,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
 #endif
             break;
         }
-        Surface s = surface_from_hit(sr.prims, sr.shapes, sr.normals, ray, h);
+        Surface s = scene_hit_surface(sr, ray, h);
         Shape sh = sr.shapes[s.shape];
         float3 wo = -ray.d;
 #if CS_FEATURE_AREA_LIGHT
@@ -138,7 +139,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
 #endif
         if (max_depth >= 0 && depth >= max_depth) break;
         int b = depth - 1;
-        Material m = sr.materials[sh.material];
+        Material m = surface_material(sr, s);
         /* a rough surface's lobes about a sampled visible normal; its lights sampled too, each
            kind of sample weighted against the other (rough_direct_light, and prev_pdf below) */
         Scattering sc = material_scatter_sampled(m, s, wo, 1, rng_bounce(rs, b, DIM_MICROFACET_U), rng_bounce(rs, b, DIM_MICROFACET_V));

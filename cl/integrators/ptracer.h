@@ -11,6 +11,7 @@
 #ifndef CS_PTRACER_H
 #define CS_PTRACER_H
 
+#include "../textures.h"
 #include "../bvh.h"
 #include "../math.h"
 #include "../photon/photon_types.h"
@@ -164,8 +165,8 @@ CS_KERNEL light_trace(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
         Hit h;
         ++rays;
         if (!bvh_closest_hit(sr.nodes, sr.prims, ray, &h, 0)) break;
-        Surface s = surface_from_hit(sr.prims, sr.shapes, sr.normals, ray, h);
-        Material m = sr.materials[sr.shapes[s.shape].material];
+        Surface s = scene_hit_surface(sr, ray, h);
+        Material m = surface_material(sr, s);
         float3 wo = -ray.d;
         Scattering scat = material_scatter_sampled(m, s, wo, 0, rng_bounce(rs, (int)depth, DIM_MICROFACET_U),
                                                    rng_bounce(rs, (int)depth, DIM_MICROFACET_V));

@@ -15,6 +15,7 @@
 #ifndef CS_WHITTED_H
 #define CS_WHITTED_H
 
+#include "../textures.h"
 #include "components.h"
 #include "direct.h"
 #include "../bvh.h"
@@ -63,7 +64,7 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
 #endif
             continue;
         }
-        Surface s = surface_from_hit(sr.prims, sr.shapes, sr.normals, e.ray, h);
+        Surface s = scene_hit_surface(sr, e.ray, h);
         Shape sh = sr.shapes[s.shape];
         float3 wo = -e.ray.d;
         /* the class of what this vertex adds by itself (emission, direct light) */
@@ -78,7 +79,7 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
             continue;
         }
         RngStream brs = e.key == 0u ? rs : rng_branch(rs, e.key);
-        Material m = sr.materials[sh.material];
+        Material m = surface_material(sr, s);
         /* DIFFUSE_SAMPLE_ROUGH (sppm's eye pass): a rough surface's lobes about a visible normal
            drawn for this branch; otherwise its smooth counterpart's */
         Scattering sc = (diffuse_mode & DIFFUSE_SAMPLE_ROUGH)

@@ -3,6 +3,7 @@
 #ifndef CS_TRACE_PATH_H
 #define CS_TRACE_PATH_H
 
+#include "../textures.h"
 #include "trace.h"
 #include "../bvh.h"
 #include "../rng.h"
@@ -78,8 +79,8 @@ CS_INLINE int photon_walk_step(SceneRefs sr, PhotonTraceParams tp, PhotonWalk *w
         w->alive = 0;
         return 0;
     }
-    Surface s = surface_from_hit(sr.prims, sr.shapes, sr.normals, w->ray, h);
-    Material m = sr.materials[sr.shapes[s.shape].material];
+    Surface s = scene_hit_surface(sr, w->ray, h);
+    Material m = surface_material(sr, s);
     float3 wo = -w->ray.d;
     /* sppm samples rough surfaces (TRACE_SAMPLE_ROUGH); the pm family takes their smooth lobes */
     Scattering sc = (tp.flags & TRACE_SAMPLE_ROUGH)

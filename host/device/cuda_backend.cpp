@@ -117,7 +117,8 @@ public:
         unsigned grid = (unsigned)((items + block - 1) / block);
         const CudaDriver& cu = cuda_driver();
         // behind a launch still in flight this one starts when that one ends (in order, one
-        // stream): its end event is this one's start
+        // stream): its end event is this one's start. A copy or memset queued between the two
+        // counts towards this launch's time (a few microseconds, and sizing only errs short)
         CuEventPool::Event start = window_.in_flight() > 0 ? events_.last_end_ : nullptr;
         if (!start) {
             start = events_.take();

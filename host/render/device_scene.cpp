@@ -27,6 +27,9 @@ DeviceScene::DeviceScene(Device& device, const GpuScene& s) : device_(device) {
         if (n == "nodes") return upload_vector(device, s.nodes, bytes_);
         if (n == "prims") return upload_vector(device, s.prims, bytes_);
         if (n == "normals") return upload_vector(device, s.normals, bytes_);
+        if (n == "uvs") return upload_vector(device, s.uvs, bytes_);
+        if (n == "textures") return upload_vector(device, s.textures, bytes_);
+        if (n == "texels") return upload_vector(device, s.texels, bytes_);
         if (n == "shapes") return upload_vector(device, s.shapes, bytes_);
         if (n == "materials") return upload_vector(device, s.materials, bytes_);
         if (n == "lights") return upload_vector(device, lights, bytes_);

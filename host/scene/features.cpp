@@ -4,7 +4,8 @@
 namespace caustic {
 
 static const char* kFeatureNames[FEATURE_COUNT] = {"DIELECTRIC", "CONDUCTOR", "MIXTURE", "AREA_LIGHT", "DELTA_LIGHT",
-                                                   "ENV_LIGHT", "THINLENS", "ANALYTIC", "VERTEX_NORMALS", "ROUGH"};
+                                                   "ENV_LIGHT", "THINLENS", "ANALYTIC", "VERTEX_NORMALS", "ROUGH",
+                                                   "TEXTURES"};
 
 uint32_t analyse_features(const Scene& scene) {
     uint32_t m = 0;
@@ -18,6 +19,7 @@ uint32_t analyse_features(const Scene& scene) {
     for (size_t i = 0; i < scene.materials.size(); ++i) {
         if (!used[i]) continue;
         const auto& mat = scene.materials[i];
+        if (mat.reflectance_texture >= 0) m |= FEATURE_TEXTURES;
         switch (mat.type) {
         case SceneMaterial::Conductor: m |= FEATURE_CONDUCTOR; break;
         // the rough ones are their smooth counterparts where an integrator treats them so

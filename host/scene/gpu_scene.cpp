@@ -4,6 +4,8 @@
 
 #include "gpu_scene.h"
 
+#include "common/input_error.h"
+
 namespace caustic {
 namespace {
 
@@ -56,14 +58,49 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         if (m.type == SceneMaterial::RoughConductor || m.type == SceneMaterial::RoughDielectric) mm.diffuse = {0, 0, 0, m.alpha};
         mm.specular = v4(m.specular);
         mm.transmit = v4(m.transmit);
+        mm.reflectance_texture = m.reflectance_texture;
         g.materials.push_back(mm);
     }
     bool any_normals = (g.features & FEATURE_VERTEX_NORMALS) != 0;
+    bool any_textures = (g.features & FEATURE_TEXTURES) != 0;
+    for (const SceneTexture& t : scene.textures) {
+        Texture d{};
+        d.type = t.type == SceneTexture::Bitmap ? TEX_BITMAP : TEX_CHECKERBOARD;
+        d.width = t.width;
+        d.height = t.height;
+        d.offset = (int)g.texels.size();
+        d.rgba8 = t.rgba8.empty() ? 0 : 1;
+        d.srgb = t.srgb ? 1 : 0;
+        d.bilinear = t.bilinear ? 1 : 0;
+        d.wrap = t.wrap == SceneTexture::Repeat ? TEX_WRAP_REPEAT : t.wrap == SceneTexture::Mirror ? TEX_WRAP_MIRROR : TEX_WRAP_CLAMP;
+        d.to_u = float4{(float)t.to_uv[0][0], (float)t.to_uv[1][0], (float)t.to_uv[2][0], 0.0f};
+        d.to_v = float4{(float)t.to_uv[0][1], (float)t.to_uv[1][1], (float)t.to_uv[2][1], 0.0f};
+        d.color0 = v4(t.color0);
+        d.color1 = v4(t.color1);
+        // the kernels index texels in 32 bits
+        size_t words = t.rgba8.empty() ? t.rgba32f.size() : t.rgba8.size() / 4;
+        if (g.texels.size() + words > (size_t(1) << 31))
+            throw InputError(t.origin, 0, "the scene's textures hold more than 2^31 words of texels (8 GiB): too many or too large");
+        if (!t.rgba8.empty()) {
+            for (size_t i = 0; i < t.rgba8.size(); i += 4)
+                g.texels.push_back((uint32_t)t.rgba8[i] | (uint32_t)t.rgba8[i + 1] << 8 | (uint32_t)t.rgba8[i + 2] << 16 |
+                                   (uint32_t)t.rgba8[i + 3] << 24);
+        } else {
+            for (float v : t.rgba32f) g.texels.push_back((uint32_t)cs_as_int(v));
+        }
+        g.textures.push_back(d);
+    }
+    if (g.textures.empty()) g.textures.push_back(Texture{});
+    if (g.texels.empty()) g.texels.push_back(0u);
     for (size_t si = 0; si < scene.shapes.size(); ++si) {
         const SceneShape& s = scene.shapes[si];
         Shape sh{};
         sh.material = s.material;
-        sh.flags = (s.flip_normals ? SHAPE_FLIP_NORMALS : 0) | (!s.normals.empty() ? SHAPE_VERTEX_NORMALS : 0);
+        // SHAPE_UVS: uvs[] holds the shape's entries (a mesh's coordinates, a sphere's frame), which
+        // it does only in a scene with textures
+        bool uv_entries = any_textures && ((s.kind == SceneShape::Mesh && !s.uvs.empty()) || s.kind == SceneShape::Sphere);
+        sh.flags = (s.flip_normals ? SHAPE_FLIP_NORMALS : 0) | (!s.normals.empty() ? SHAPE_VERTEX_NORMALS : 0) |
+                   (uv_entries ? SHAPE_UVS : 0);
         sh.light_first = -1;
         sh.radiance = v4(s.emitter ? s.radiance : glm::vec3(0.0f));
         g.shapes.push_back(sh);
@@ -88,6 +125,16 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
                     }
                     g.normals.push_back(pn);
                 }
+                if (any_textures) {
+                    PrimUVs pu{};
+                    if (!s.uvs.empty()) {
+                        // in the primitive's vertex order (tt)
+                        glm::vec2 a = s.uvs[tt.x], b = s.uvs[tt.y], c = s.uvs[tt.z];
+                        pu.uv01 = float4{a.x, a.y, b.x, b.y};
+                        pu.uv2 = float4{c.x, c.y, 0.0f, 0.0f};
+                    }
+                    g.uvs.push_back(pu);
+                }
             }
         } else {
             int32_t id = (int32_t)g.prims.size();
@@ -102,9 +149,19 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
             }
             g.prims.push_back(p);
             if (any_normals) g.normals.push_back(PrimNormals{});
+            if (any_textures) {
+                // a sphere's object frame (its texture coordinates are angles in it)
+                PrimUVs pu{};
+                if (s.kind == SceneShape::Sphere) {
+                    pu.uv01 = v4(s.axis_u, s.mirrored ? -1.0f : 1.0f);
+                    pu.uv2 = v4(s.axis_v, 0.0f);
+                }
+                g.uvs.push_back(pu);
+            }
         }
     }
     if (g.normals.empty()) g.normals.push_back(PrimNormals{});
+    if (g.uvs.empty()) g.uvs.push_back(PrimUVs{});
 
     auto t0 = std::chrono::steady_clock::now();
     build_bvh(g.prims, g.nodes);

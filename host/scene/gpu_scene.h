@@ -17,11 +17,14 @@ struct GpuScene {
     std::vector<BvhNode> nodes;
     std::vector<Prim> prims;          // BVH leaf order
     std::vector<PrimNormals> normals; // by primitive id (one dummy entry when unused)
+    std::vector<PrimUVs> uvs;         // by primitive id (one dummy entry without FEATURE_TEXTURES)
     std::vector<Shape> shapes;
     std::vector<Material> materials;
     std::vector<Light> lights;        // area lights first, then point/spot/directional
     std::vector<float> light_cdf;     // over the area lights, by power (one dummy entry when none)
     std::vector<int32_t> light_of_prim; // area light of each primitive (leaf order), -1 for none
+    std::vector<Texture> textures;    // one dummy entry when none
+    std::vector<uint32_t> texels;     // the bitmaps' texels (one dummy word when none)
     uint32_t features = 0;
     double bvh_build_seconds = 0;
     // Every position the kernels see is relative to this point: the camera's position when the

@@ -172,12 +172,29 @@ ObjMesh read_obj(const std::string& path, bool with_materials) {
     // tinyobjloader and the check above must agree on every index: a line they read differently
     // (e.g. "v" followed by a vertical tab) must not turn into an out-of-range access
     const long long nverts = (long long)attrib.vertices.size() / 3, nnormals = (long long)attrib.normals.size() / 3;
+    const long long nuvs = (long long)attrib.texcoords.size() / 2;
+    bool has_uvs = nuvs > 0;
     for (const auto& shape : reader.GetShapes())
         for (const auto& idx : shape.mesh.indices)
-            if (idx.vertex_index < 0 || idx.vertex_index >= nverts || idx.normal_index >= nnormals || idx.normal_index < -1)
-                throw InputError(path, 0, "a face refers to a vertex or normal that does not exist (lines tinyobjloader "
-                                          "could not read as vertices?)");
-    std::unordered_map<long long, uint32_t> remap;
+            if (idx.vertex_index < 0 || idx.vertex_index >= nverts || idx.normal_index >= nnormals || idx.normal_index < -1 ||
+                idx.texcoord_index >= nuvs || idx.texcoord_index < -1)
+                throw InputError(path, 0, "a face refers to a vertex, normal or texture coordinate that does not exist (lines "
+                                          "tinyobjloader could not read as vertices?)");
+    // a vertex for each distinct (position, texture coordinate, normal) of the faces, as Mitsuba's
+    // obj shape makes them: a position on a seam of either becomes several vertices
+    struct Key {
+        int v, t, n;
+        bool operator==(const Key& o) const { return v == o.v && t == o.t && n == o.n; }
+    };
+    struct KeyHash {
+        size_t operator()(const Key& k) const {
+            uint64_t h = (uint64_t)(uint32_t)k.v * 0x9E3779B97F4A7C15ull;
+            h ^= ((uint64_t)(uint32_t)k.t + 0x632BE59BD9B4E019ull) * 0xC2B2AE3D27D4EB4Full;
+            h ^= ((uint64_t)(uint32_t)k.n + 0x85EBCA77C2B2AE63ull) * 0x165667B19E3779F9ull;
+            return (size_t)(h ^ (h >> 29));
+        }
+    };
+    std::unordered_map<Key, uint32_t, KeyHash> remap;
     for (const auto& shape : reader.GetShapes()) {
         const auto& m = shape.mesh;
         size_t offset = 0;
@@ -189,7 +206,7 @@ ObjMesh read_obj(const std::string& path, bool with_materials) {
             for (unsigned k = 0; k < 3; ++k) if (m.indices[offset + k].normal_index < 0) use_normals = false;
             for (unsigned k = 0; k < 3; ++k) {
                 const auto& idx = m.indices[offset + k];
-                long long key = (long long)idx.vertex_index * 4294967296ll + (use_normals ? idx.normal_index + 1 : 0);
+                Key key{idx.vertex_index, has_uvs ? idx.texcoord_index : -1, use_normals ? idx.normal_index : -1};
                 auto it = remap.find(key);
                 if (it == remap.end()) {
                     uint32_t id = (uint32_t)mesh.positions.size();
@@ -202,6 +219,14 @@ ObjMesh read_obj(const std::string& path, bool with_materials) {
                             n = glm::vec3(nn[0], nn[1], nn[2]);
                         }
                         mesh.normals.push_back(n);
+                    }
+                    if (has_uvs) {
+                        glm::vec2 uv(0.0f);  // a face corner without one (Mitsuba leaves it undefined)
+                        if (idx.texcoord_index >= 0) {
+                            const float* t = &attrib.texcoords[2 * (size_t)idx.texcoord_index];
+                            uv = glm::vec2(t[0], t[1]);
+                        }
+                        mesh.uvs.push_back(uv);
                     }
                     it = remap.emplace(key, id).first;
                 }

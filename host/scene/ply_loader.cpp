@@ -300,6 +300,8 @@ MeshFile read_ply(const std::string& path) {
                     }
                     values[k] = reader.scalar(p.value, "a vertex property");
                 }
+                if (uvs && (!std::isfinite((float)values[u]) || !std::isfinite((float)values[v])))
+                    reader.fail("a texture coordinate is not finite (float32)");
                 reader.end_item();
                 mesh.positions[i] = glm::dvec3(values[x], values[y], values[z]);
                 if (normals) mesh.normals[i] = glm::vec3((float)values[nx], (float)values[ny], (float)values[nz]);

@@ -18,6 +18,24 @@ struct SceneMaterial {
     glm::vec3 diffuse{0.5f}, specular{1.0f}, transmit{1.0f};
     float int_ior = 1.5046f, ext_ior = 1.000277f;
     float alpha = 0.1f;  // roughconductor, roughdielectric: GGX roughness (Mitsuba's alpha)
+    int reflectance_texture = -1;  // diffuse: Scene::textures index of the reflectance, or -1
+};
+
+// A texture as Mitsuba 3's `bitmap` and `checkerboard` define it, over a shape's uv coordinates.
+struct SceneTexture {
+    enum Type { Bitmap, Checkerboard } type = Bitmap;
+    std::string origin;  // "file:line" of its element
+    // to_uv: uv' = to_uv * (u, v, 1), a 2D affine map (rows 0 and 1 of a 3x3)
+    glm::dmat3 to_uv{1.0};
+    // bitmap: width x height texels, top row first (uv (0, 0) is the image's top-left corner)
+    int width = 0, height = 0;
+    std::vector<uint8_t> rgba8;   // 8-bit images, RGBA per texel (alpha unused)
+    std::vector<float> rgba32f;   // float images (EXR, HDR), RGBA per texel
+    bool srgb = false;            // 8-bit values are sRGB-encoded: decoded per texel, before filtering
+    bool bilinear = true;         // filter_type bilinear (else nearest)
+    enum Wrap { Repeat, Mirror, Clamp } wrap = Repeat;
+    // checkerboard: color0 where frac(u') and frac(v') are on the same side of 0.5
+    glm::vec3 color0{0.4f}, color1{0.2f};
 };
 
 struct SceneShape {
@@ -28,14 +46,19 @@ struct SceneShape {
     bool flip_normals = false;
     bool emitter = false;
     glm::vec3 radiance{0.0f};
-    // Mesh: world-space positions, optional normals (one per position), triangles
+    // Mesh: world-space positions, optional normals and texture coordinates (one per position),
+    // triangles
     std::vector<glm::dvec3> positions;
     std::vector<glm::vec3> normals;
+    std::vector<glm::vec2> uvs;
     std::vector<glm::uvec3> triangles;
     // Sphere: centre, radius; Disk: centre + s U + t V
     glm::dvec3 centre{0.0};
     double radius = 1.0;
     glm::dvec3 axis_u{1, 0, 0}, axis_v{0, 1, 0};
+    // Sphere: its object frame's x and y axes (unit, world space) and whether to_world mirrors,
+    // for Mitsuba's texture coordinates
+    bool mirrored = false;
 };
 
 struct SceneLight {
@@ -69,6 +92,7 @@ struct Scene {
     std::set<std::string> default_names;  // the <default>s the file declares (-D may set them)
     SceneCamera camera;
     std::vector<SceneMaterial> materials;
+    std::vector<SceneTexture> textures;
     std::vector<SceneShape> shapes;
     std::vector<SceneLight> lights;
     glm::vec3 env_radiance{0.0f};
@@ -91,6 +115,7 @@ Scene load_obj_scene(const std::string& path);
 struct ObjMesh {
     std::vector<glm::dvec3> positions;
     std::vector<glm::vec3> normals;  // per position, empty when the file has none
+    std::vector<glm::vec2> uvs;      // per position (vt as written), empty when the file has none
     std::vector<glm::uvec3> triangles;
     std::vector<int> material_ids;   // per triangle, -1 = none
     struct Material { std::string name; glm::vec3 kd{0.5f}, ks{0.0f}, ke{0.0f}; float ni = 1.5f, d = 1.0f; int illum = 2; };
@@ -115,6 +140,11 @@ MeshFile read_ply(const std::string& path);
 // each mesh a zlib stream, float32 or float64). Throws InputError naming the file, the mesh and
 // the byte of the problem.
 MeshFile read_serialized(const std::string& path, int shape_index);
+
+// Reads an image file into a bitmap texture's texels (texture_image.cpp): PNG, JPEG, BMP, TGA
+// (8-bit, stb_image: sRGB-encoded unless raw), EXR (tinyexr) and HDR (float, linear). Throws
+// InputError naming the file.
+void read_texture_image(const std::string& path, bool raw, SceneTexture& texture);
 
 // Smooth vertex normals for a mesh without them, Mitsuba 3's way (vertex_normals.cpp): unit face
 // normals weighted by the corner angles, over the given (world-space) positions; a vertex with

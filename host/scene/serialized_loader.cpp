@@ -34,8 +34,8 @@ public:
         : path_(path), mesh_(mesh), file_(file) {
         std::memset(&z_, 0, sizeof z_);
         if (inflateInit(&z_) != Z_OK) fail_file(start, "zlib cannot start");
-        z_.next_in = (Bytef*)file_.data() + start;
-        z_.avail_in = (uInt)std::min<size_t>(file_.size() - start, 1u << 30);
+        next_ = start;
+        refill();
         compressed_ = file_.size() - start;
     }
     ~MeshStream() { inflateEnd(&z_); }
@@ -53,7 +53,7 @@ public:
             int r = inflate(&z_, Z_NO_FLUSH);
             if (r == Z_STREAM_END) ended_ = true;
             else if (r != Z_OK) fail(std::string("the compressed data is corrupt (zlib: ") + (z_.msg ? z_.msg : "error") + ")");
-            else if (z_.avail_in == 0 && z_.avail_out > 0) fail("the file ends inside the mesh's compressed data");
+            else if (z_.avail_in == 0 && z_.avail_out > 0 && !refill()) fail("the file ends inside the mesh's compressed data");
         }
         pos_ += n;
     }
@@ -66,8 +66,18 @@ public:
     uint64_t capacity() const { return compressed_ * kMaxInflateRatio; }
     uint64_t position() const { return pos_; }
 private:
+    // hands zlib the next part of the file (zlib counts its input in 32 bits); false at the end
+    bool refill() {
+        size_t n = std::min<size_t>(file_.size() - next_, 1u << 30);
+        if (n == 0) return false;
+        z_.next_in = (Bytef*)file_.data() + next_;
+        z_.avail_in = (uInt)n;
+        next_ += n;
+        return true;
+    }
     std::string path_;
     int mesh_;
+    size_t next_ = 0;
     const std::string& file_;
     z_stream z_;
     uint64_t pos_ = 0, compressed_ = 0;

@@ -83,6 +83,7 @@ private:
     Scene& scene_;
     std::map<std::string, std::string> overrides_, defaults_;
     std::map<std::string, int> bsdf_ids_;
+    std::map<std::string, int> texture_ids_;
     std::vector<std::unique_ptr<SourceFile>> files_;
     std::vector<std::string> include_stack_;
     std::set<std::string> used_defaults_;
@@ -217,6 +218,11 @@ private:
             }
         }
         return p;
+    }
+    // whether a value parameter of this name is there (without marking it used)
+    bool find_unmarked(Props& p, const std::string& name) {
+        for (auto& q : p.items) if (q.name == name) return true;
+        return false;
     }
     Prop* find(Props& p, const std::string& name) {
         for (auto& q : p.items) if (q.name == name) { q.used = true; return &q; }
@@ -435,6 +441,11 @@ private:
                 if (id.empty()) fail(f, c, "a top-level <bsdf> needs an id, to be used by <ref id=\"...\"/>");
                 if (bsdf_ids_.count(id)) fail(f, c, "a <bsdf> with id '" + id + "' exists already");
                 bsdf_ids_[id] = parse_bsdf(f, c);
+            } else if (tag == "texture") {
+                std::string id = attr(f, c, "id");
+                if (id.empty()) fail(f, c, "a top-level <texture> needs an id, to be used by <ref name=\"...\" id=\"...\"/>");
+                if (texture_ids_.count(id)) fail(f, c, "a <texture> with id '" + id + "' exists already");
+                texture_ids_[id] = parse_texture(f, c);
             } else if (tag == "shape") {
                 parse_shape(f, c);
             } else if (tag == "emitter") {
@@ -465,9 +476,55 @@ private:
                 scene_children(inc, r);
                 include_stack_.pop_back();
             } else {
-                fail(f, c, "unknown element <" + tag + "> (expected default, bsdf, shape, emitter, sensor, integrator, include)");
+                fail(f, c, "unknown element <" + tag + "> (expected default, bsdf, texture, shape, emitter, sensor, integrator, include)");
             }
         }
+    }
+
+    // <texture type="bitmap|checkerboard">: Mitsuba 3's parameters and defaults
+    int parse_texture(const SourceFile& f, const pugi::xml_node& n) {
+        std::string type = attr(f, n, "type");
+        Props p = collect(f, n);
+        std::string owner = "<texture type=\"" + type + "\">";
+        for (auto& c : p.nested) fail(f, c, "<" + std::string(c.name()) + "> is not allowed in " + owner);
+        SceneTexture t;
+        t.origin = f.path + ":" + std::to_string(f.line_at(n.offset_debug()));
+        // a 4x4 to_uv acts on (u, v) by its upper-left 2x2 and the translation (as Mitsuba reduces it)
+        glm::dmat4 m = get_transform(f, p, "to_uv");
+        t.to_uv = glm::dmat3(1.0);
+        for (int r = 0; r < 2; ++r) {
+            t.to_uv[0][r] = m[0][r];
+            t.to_uv[1][r] = m[1][r];
+            t.to_uv[2][r] = m[3][r];
+        }
+        if (type == "bitmap") {
+            t.type = SceneTexture::Bitmap;
+            std::string file = get_string(f, p, "filename", "");
+            if (file.empty()) fail(f, n, "bitmap texture needs <string name=\"filename\" value=\"...\"/>");
+            std::string filter = get_string(f, p, "filter_type", "bilinear");
+            if (filter != "bilinear" && filter != "nearest") fail(f, n, "bitmap: filter_type '" + filter + "' (bilinear, nearest)");
+            t.bilinear = filter == "bilinear";
+            std::string wrap = get_string(f, p, "wrap_mode", "repeat");
+            if (wrap == "repeat") t.wrap = SceneTexture::Repeat;
+            else if (wrap == "mirror") t.wrap = SceneTexture::Mirror;
+            else if (wrap == "clamp") t.wrap = SceneTexture::Clamp;
+            else fail(f, n, "bitmap: wrap_mode '" + wrap + "' (repeat, mirror, clamp)");
+            bool raw = get_bool(f, p, "raw", false);
+            std::string path = (fs::path(f.path).parent_path() / file).lexically_normal().string();
+            if (!fs::exists(path)) fail(f, n, "texture file not found: " + path);
+            read_texture_image(path, raw, t);
+            check_unused(f, p, owner, {"accel", "format"});
+        } else if (type == "checkerboard") {
+            t.type = SceneTexture::Checkerboard;
+            // a reflectance's colours: in [0, 1], as a constant reflectance
+            t.color0 = get_reflectance(f, p, "color0", glm::vec3(0.4f));
+            t.color1 = get_reflectance(f, p, "color1", glm::vec3(0.2f));
+            check_unused(f, p, owner);
+        } else {
+            fail(f, n, "unknown texture type '" + type + "' (bitmap, checkerboard)");
+        }
+        scene_.textures.push_back(std::move(t));
+        return (int)scene_.textures.size() - 1;
     }
 
     int parse_bsdf(const SourceFile& f, const pugi::xml_node& n) {
@@ -492,10 +549,25 @@ private:
             scene_.materials.push_back(m);
             return (int)scene_.materials.size() - 1;
         }
-        for (auto& c : p.nested) fail(f, c, "<" + std::string(c.name()) + "> is not allowed in " + owner);
+        // textures, nested or by <ref name="..." id="..."/>, by the parameter they stand for
+        std::map<std::string, int> textures;
+        for (auto& c : p.nested) {
+            std::string tag = c.name();
+            std::string id = c.attribute("id").value();
+            if (tag == "ref" && !texture_ids_.count(id))
+                fail(f, c, "<ref id=\"" + id + "\"/> in " + owner + " names no <texture> declared before it");
+            if (tag != "texture" && tag != "ref") fail(f, c, "<" + tag + "> is not allowed in " + owner);
+            std::string name = canonical_name(attr(f, c, "name"));
+            if (name.empty()) fail(f, c, "a texture in " + owner + " needs the name of the parameter it gives");
+            if (type != "diffuse" || name != "reflectance")
+                fail(f, c, owner + ": '" + name + "' cannot be a texture in caustic yet (a diffuse bsdf's reflectance can)");
+            if (textures.count(name) || find_unmarked(p, name)) fail(f, c, "parameter '" + name + "' is given twice");
+            textures[name] = tag == "texture" ? parse_texture(f, c) : texture_ids_[id];
+        }
         if (type == "diffuse") {
             m.type = SceneMaterial::Diffuse;
             m.diffuse = get_reflectance(f, p, "reflectance", glm::vec3(0.5f));
+            if (textures.count("reflectance")) m.reflectance_texture = textures["reflectance"];
         } else if (type == "conductor" || type == "roughconductor") {
             m.type = type == "conductor" ? SceneMaterial::Conductor : SceneMaterial::RoughConductor;
             if (m.type == SceneMaterial::RoughConductor) m.alpha = get_roughness(f, n, p, owner);
@@ -545,9 +617,25 @@ private:
         return bsdf_ids_[key] = (int)scene_.materials.size() - 1;
     }
 
+    // Mitsuba's texture coordinates of its rectangle and cube, by the object-space position: the
+    // rectangle ((x + 1) / 2, (y + 1) / 2); each face of the cube its own map (src/shapes/cube.cpp)
+    static glm::vec2 builtin_uv(glm::dvec3 p, glm::dvec3 n) {
+        auto h = [](double x) { return (float)((x + 1.0) * 0.5); };
+        if (n.y < -0.5) return {h(p.z), h(p.x)};
+        if (n.y > 0.5) return {h(-p.x), h(-p.z)};
+        if (n.x > 0.5) return {h(p.y), h(-p.z)};
+        if (n.x < -0.5) return {h(p.y), h(p.z)};
+        if (n.z < -0.5) return {h(-p.y), h(p.x)};
+        if (n.z > 0.5 && p.z > 0.5) return {h(p.y), h(p.x)};  // the cube's +z face
+        return {h(p.x), h(p.y)};                                 // the rectangle
+    }
     static void add_quad(SceneShape& s, const glm::dmat4& m, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c, glm::dvec3 d) {
         uint32_t base = (uint32_t)s.positions.size();
-        for (auto v : {a, b, c, d}) s.positions.push_back(glm::dvec3(m * glm::dvec4(v, 1.0)));
+        glm::dvec3 n = glm::normalize(glm::cross(b - a, c - a));
+        for (auto v : {a, b, c, d}) {
+            s.positions.push_back(glm::dvec3(m * glm::dvec4(v, 1.0)));
+            s.uvs.push_back(builtin_uv(v, n));
+        }
         s.triangles.push_back({base, base + 1, base + 2});
         s.triangles.push_back({base, base + 2, base + 3});
     }
@@ -585,8 +673,8 @@ private:
             std::string file = get_string(f, p, "filename", "");
             if (file.empty()) fail(f, n, type + " shape needs <string name=\"filename\" value=\"...\"/>");
             bool face_normals = get_bool(f, p, "face_normals", false);
-            // texture coordinates are read but nothing uses them yet: the flag is accepted
-            if (type == "ply") get_bool(f, p, "flip_tex_coords", false);
+            // Mitsuba's defaults: obj true (v = 1 - v), ply false; serialized has no such flag
+            bool flip_uv = type == "serialized" ? false : get_bool(f, p, "flip_tex_coords", type == "obj");
             int shape_index = type == "serialized" ? get_int(f, p, "shape_index", 0) : 0;
             if (shape_index < 0) fail(f, n, "serialized: shape_index must be 0 or more (got " + std::to_string(shape_index) + ")");
             std::string path = (fs::path(f.path).parent_path() / file).lexically_normal().string();
@@ -594,8 +682,12 @@ private:
             ObjMesh mesh;
             if (type == "obj") {
                 mesh = read_obj(path, false);
+                s.uvs = mesh.uvs;
+                if (flip_uv) for (auto& uv : s.uvs) uv.y = 1.0f - uv.y;
             } else {
                 MeshFile data = type == "ply" ? read_ply(path) : read_serialized(path, shape_index);
+                s.uvs = std::move(data.uvs);
+                if (flip_uv) for (auto& uv : s.uvs) uv.y = 1.0f - uv.y;
                 mesh.positions = std::move(data.positions);
                 mesh.normals = std::move(data.normals);
                 mesh.triangles = std::move(data.triangles);
@@ -651,6 +743,9 @@ private:
                 fail(f, n, "sphere: to_world may not scale non-uniformly or shear");
             s.centre = glm::dvec3(m * glm::dvec4(c, 1.0));
             s.radius = r * sx;
+            s.axis_u = cx / sx;
+            s.axis_v = cy / sy;
+            s.mirrored = glm::determinant(glm::dmat3(m)) < 0;
         } else if (type == "disk") {
             s.kind = SceneShape::Disk;
             s.centre = glm::dvec3(m * glm::dvec4(0, 0, 0, 1));

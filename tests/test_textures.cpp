@@ -1,0 +1,190 @@
+// Textures: a textured plane under a uniform sky renders as its texture, each lookup as Mitsuba 3
+// defines it (a reference written here from the definitions: sRGB decoded per texel, texel
+// centres at (i + 1/2) / size, repeat / mirror / clamp, nearest, to_uv, the checkerboard); every
+// algorithm reads the same textured reflectance; bad textures are refused with file and line.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+
+#include "common/input_error.h"
+#include "render/algorithms.h"
+#include "render/session.h"
+#include "scene/scene.h"
+#include "test_support.h"
+
+using namespace caustic;
+
+namespace {
+
+// The texture's reference value at (u, v): Mitsuba's definitions, written out independently of
+// cl/textures.h.
+struct RefTexture {
+    const SceneTexture& t;
+    static double decode(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
+    glm::dvec3 texel(int x, int y) const {
+        auto wrap = [&](int i, int n) {
+            if (t.wrap == SceneTexture::Clamp) return std::min(std::max(i, 0), n - 1);
+            if (t.wrap == SceneTexture::Repeat) return ((i % n) + n) % n;
+            int r = ((i % (2 * n)) + 2 * n) % (2 * n);
+            return r < n ? r : 2 * n - 1 - r;
+        };
+        x = wrap(x, t.width);
+        y = wrap(y, t.height);
+        size_t i = ((size_t)y * t.width + x) * 4;
+        if (!t.rgba8.empty()) {
+            glm::dvec3 c(t.rgba8[i] / 255.0, t.rgba8[i + 1] / 255.0, t.rgba8[i + 2] / 255.0);
+            return t.srgb ? glm::dvec3(decode(c.x), decode(c.y), decode(c.z)) : c;
+        }
+        return glm::dvec3(t.rgba32f[i], t.rgba32f[i + 1], t.rgba32f[i + 2]);
+    }
+    glm::dvec3 operator()(double u0, double v0) const {
+        glm::dvec3 uv = t.to_uv * glm::dvec3(u0, v0, 1.0);
+        double u = uv.x, v = uv.y;
+        if (t.type == SceneTexture::Checkerboard)
+            return (u - std::floor(u) > 0.5) == (v - std::floor(v) > 0.5) ? glm::dvec3(t.color0) : glm::dvec3(t.color1);
+        if (!t.bilinear) return texel((int)std::floor(u * t.width), (int)std::floor(v * t.height));
+        double px = u * t.width - 0.5, py = v * t.height - 0.5, fx = std::floor(px), fy = std::floor(py);
+        double wx = px - fx, wy = py - fy;
+        int x = (int)fx, y = (int)fy;
+        return (texel(x, y) * (1 - wx) + texel(x + 1, y) * wx) * (1 - wy) + (texel(x, y + 1) * (1 - wx) + texel(x + 1, y + 1) * wx) * wy;
+    }
+};
+
+// A 2 x 2 rectangle at z = 0 filling a W x W film from (0, 0, 3) under a constant sky of 1: a
+// pixel's value is its texture's mean over the pixel (rectangle uv = ((x + 1) / 2, (y + 1) / 2),
+// the image's top row at v = 1).
+std::string plane_scene(const std::string& name, const std::string& texture, int size) {
+    double fov = 2.0 * std::atan(1.0 / 3.0) * 180.0 / M_PI;
+    std::string assets = test_source_dir() + "/scenes/textures/";
+    std::string tex = texture;
+    for (size_t p; (p = tex.find("$T/")) != std::string::npos;) tex.replace(p, 3, assets);
+    return write_temp_file(name, "<scene version=\"3.0.0\">\n"
+                                 "  <sensor type=\"perspective\"><float name=\"fov\" value=\"" + std::to_string(fov) + "\"/>\n"
+                                 "    <transform name=\"to_world\"><lookat origin=\"0,0,3\" target=\"0,0,0\" up=\"0,1,0\"/></transform>\n"
+                                 "    <film type=\"hdrfilm\"><integer name=\"width\" value=\"" + std::to_string(size) +
+                                 "\"/><integer name=\"height\" value=\"" + std::to_string(size) + "\"/></film></sensor>\n"
+                                 "  <shape type=\"rectangle\"><bsdf type=\"diffuse\">" + tex + "</bsdf></shape>\n"
+                                 "  <emitter type=\"constant\"><rgb name=\"radiance\" value=\"1\"/></emitter>\n</scene>\n");
+}
+
+// Each b x b block's mean of the image, and of the reference over the block's uv square
+// (16 x 16 points a pixel).
+void compare_blocks(const Image& img, const RefTexture& ref, int b, double tolerance) {
+    int n = img.width;
+    double worst = 0;
+    for (int by = 0; by < n; by += b)
+        for (int bx = 0; bx < n; bx += b) {
+            glm::dvec3 got(0), want(0);
+            for (int y = by; y < by + b; ++y)
+                for (int x = bx; x < bx + b; ++x) {
+                    const float* px = &img.rgb[((size_t)y * n + x) * 3];
+                    got += glm::dvec3(px[0], px[1], px[2]);
+                    for (int sy = 0; sy < 16; ++sy)
+                        for (int sx = 0; sx < 16; ++sx)
+                            want += ref((x + (sx + 0.5) / 16) / n, 1.0 - (y + (sy + 0.5) / 16) / n) / 256.0;
+                }
+            for (int c = 0; c < 3; ++c) {
+                double d = std::fabs(got[c] - want[c]) / (b * b);
+                worst = std::max(worst, d);
+                INFO("block (" << bx << ", " << by << ") channel " << c << ": " << got[c] / (b * b) << " against " << want[c] / (b * b));
+                CHECK(d <= tolerance);
+            }
+        }
+    INFO("worst block difference " << worst);
+    CHECK(worst <= tolerance);
+}
+
+}  // namespace
+
+TEST_CASE("a textured plane under a uniform sky renders as its texture: bitmaps, filters, wraps, to_uv, checkerboard", "[render]") {
+    struct Case { const char* name; std::string texture; };
+    const Case cases[] = {
+        {"png, bilinear, repeat, 3 x 2 periods", "<texture type=\"bitmap\" name=\"reflectance\"><string name=\"filename\" value=\"$T/letter-f.png\"/>"
+                                                "<transform name=\"to_uv\"><scale x=\"3\" y=\"2\"/></transform></texture>"},
+        {"png, nearest, mirror", "<texture type=\"bitmap\" name=\"reflectance\"><string name=\"filename\" value=\"$T/letter-f.png\"/>"
+                                 "<string name=\"filter_type\" value=\"nearest\"/><string name=\"wrap_mode\" value=\"mirror\"/>"
+                                 "<transform name=\"to_uv\"><scale x=\"2.5\" y=\"-1.5\"/></transform></texture>"},
+        {"png raw, clamp, shifted", "<texture type=\"bitmap\" name=\"reflectance\"><string name=\"filename\" value=\"$T/letter-f.png\"/>"
+                                    "<boolean name=\"raw\" value=\"true\"/><string name=\"wrap_mode\" value=\"clamp\"/>"
+                                    "<transform name=\"to_uv\"><scale value=\"1.6\"/><translate x=\"-0.3\" y=\"-0.2\"/></transform></texture>"},
+        {"exr (float, linear)", "<texture type=\"bitmap\" name=\"reflectance\"><string name=\"filename\" value=\"$T/letter-f.exr\"/></texture>"},
+        {"checkerboard, turned", "<texture type=\"checkerboard\" name=\"reflectance\"><rgb name=\"color0\" value=\"0.9, 0.5, 0.1\"/>"
+                                 "<rgb name=\"color1\" value=\"0.05, 0.2, 0.6\"/><transform name=\"to_uv\"><rotate z=\"1\" angle=\"30\"/>"
+                                 "<scale value=\"3\"/></transform></texture>"},
+    };
+    int i = 0;
+    for (const Case& c : cases) {
+        INFO(c.name);
+        Scene scene = load_scene(plane_scene("plane-" + std::to_string(i++) + ".xml", c.texture, 32));
+        REQUIRE(scene.textures.size() == 1);
+        Image img = render_image(test_device(), scene, render_settings(reference_algorithm().name).size(32).spp(64).max_depth(2));
+        // 8 x 8 blocks of 64 spp: the sky's estimate is exact but for the jitter inside pixels
+        compare_blocks(img, RefTexture{scene.textures[0]}, 8, 0.01);
+    }
+}
+
+TEST_CASE("every algorithm reads the textured reflectance: a checkerboard's squares under a uniform sky", "[render]") {
+    // two squares across the plane (1 period), dark and bright: a flat grey would be 50% off
+    Scene scene = load_scene(plane_scene("plane-all.xml", "<texture type=\"checkerboard\" name=\"reflectance\">"
+                                                          "<rgb name=\"color0\" value=\"0.8\"/><rgb name=\"color1\" value=\"0.2\"/></texture>", 16));
+    for (const AlgorithmInfo& a : algorithms()) {
+        const std::string algo = a.name;
+        INFO(algo);
+        Image img = render_image(test_device(), scene, render_settings(algo).size(16).spp(16).passes(16).photons(40000).max_depth(2));
+        // the four 8 x 8 quadrants: color0 where u and v are on the same side of 1/2 (top-left
+        // u < 1/2, v > 1/2: color1)
+        for (int q = 0; q < 4; ++q) {
+            int qx = q % 2, qy = q / 2;
+            double sum = 0;
+            for (int y = qy * 8; y < qy * 8 + 8; ++y)
+                for (int x = qx * 8; x < qx * 8 + 8; ++x) sum += img.rgb[((size_t)y * 16 + x) * 3 + 1];
+            double want = (qx == 1) != (qy == 0) ? 0.2 : 0.8;
+            INFO("quadrant " << q << ": " << sum / 64 << " against " << want);
+            CHECK(sum / 64 == Approx(want).epsilon(0.1));
+        }
+    }
+}
+
+TEST_CASE("bad textures are refused with the file, the line and the problem", "[badinput]") {
+    auto error_of = [](const std::string& name, const std::string& texture) {
+        try {
+            load_scene(plane_scene(name, texture, 8));
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    CHECK_THAT(error_of("t1.xml", "<texture type=\"bitmap\" name=\"reflectance\"><string name=\"filename\" value=\"nowhere.png\"/></texture>"),
+               Catch::Contains("t1.xml:5") && Catch::Contains("texture file not found"));
+    std::string not_png = write_temp_file("not-an-image.png", "hello");
+    CHECK_THAT(error_of("t2.xml", "<texture type=\"bitmap\" name=\"reflectance\"><string name=\"filename\" value=\"" + not_png + "\"/></texture>"),
+               Catch::Contains("not-an-image.png") && Catch::Contains("cannot read the texture image"));
+    CHECK_THAT(error_of("t3.xml", "<texture type=\"bitmap\" name=\"reflectance\"><string name=\"filename\" value=\"$T/letter-f.png\"/>"
+                                  "<string name=\"wrap_mode\" value=\"spiral\"/></texture>"),
+               Catch::Contains("wrap_mode 'spiral'"));
+    CHECK_THAT(error_of("t4.xml", "<texture type=\"noise\" name=\"reflectance\"/>"), Catch::Contains("unknown texture type 'noise'"));
+    CHECK_THAT(error_of("t5.xml", "<rgb name=\"reflectance\" value=\"0.5\"/><texture type=\"checkerboard\" name=\"reflectance\"/>"),
+               Catch::Contains("given twice"));
+    CHECK_THAT(error_of("t6.xml", "<ref name=\"reflectance\" id=\"nothing\"/>"), Catch::Contains("names no <texture>"));
+    CHECK_THAT(error_of("t7.xml", "<texture type=\"checkerboard\" name=\"reflectance\"><rgb name=\"color0\" value=\"1.5\"/></texture>"),
+               Catch::Contains("must lie in [0, 1]"));
+}
+
+TEST_CASE("to_uv acts on (u, v) by its 4x4's upper-left 2x2 and translation, in document order", "[scene]") {
+    // scale, then translate (each tag multiplies from the left): (u, v) -> (3u + 0.5, 2v + 0.25);
+    // a rotation about z turns uv; z parts are dropped
+    Scene scene = load_scene(plane_scene("to-uv.xml", "<texture type=\"checkerboard\" name=\"reflectance\"><transform name=\"to_uv\">"
+                                                      "<scale x=\"3\" y=\"2\" z=\"7\"/><translate x=\"0.5\" y=\"0.25\" z=\"9\"/>"
+                                                      "</transform></texture>", 8));
+    REQUIRE(scene.textures.size() == 1);
+    glm::dvec3 uv = scene.textures[0].to_uv * glm::dvec3(1.0, 1.0, 1.0);
+    CHECK(uv.x == Approx(3.5));
+    CHECK(uv.y == Approx(2.25));
+    CHECK(uv.z == Approx(1.0));
+    Scene turned = load_scene(plane_scene("to-uv-r.xml", "<texture type=\"checkerboard\" name=\"reflectance\"><transform name=\"to_uv\">"
+                                                         "<rotate z=\"1\" angle=\"90\"/></transform></texture>", 8));
+    glm::dvec3 r = turned.textures[0].to_uv * glm::dvec3(1.0, 0.0, 1.0);
+    CHECK(r.x == Approx(0.0).margin(1e-12));
+    CHECK(r.y == Approx(1.0));
+}
