@@ -14,8 +14,9 @@ typedef struct {
     float3 ns;     /* shading normal (unit), on the same side as ng */
     int shape;
     int prim_id;   /* id in load order */
-    float u, v;    /* texture coordinates as Mitsuba 3 defines them (scene_surface fills a mesh's
-                      stored ones; surface_from_hit the rest) */
+    float u, v;    /* texture coordinates as Mitsuba 3 defines them: surface_from_hit gives a
+                      triangle's barycentric ones and a disk's; scene_surface a mesh's stored
+                      ones and a sphere's */
 } Surface;
 
 CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const Shape *shapes,
@@ -27,7 +28,7 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
     Shape sh = shapes[s.shape];
     int kind = cs_as_int(pr.b.w);
 #if CS_FEATURE_ANALYTIC
-    if (kind == PRIM_SPHERE && (shapes[s.shape].flags & SHAPE_UVS)) {
+    if (kind == PRIM_SPHERE) {
         float3 c = f3(pr.a);
         float radius = pr.b.x;
         float3 lv = r.o + r.d * h.t - c;

@@ -4,7 +4,8 @@ Mitsuba 3"). The reference renderer is pinned: Mitsuba 3.9.1, variant scalar_rgb
 
     python3 -m venv ~/mitsuba && ~/mitsuba/bin/pip install mitsuba==3.9.1 numpy
     ~/mitsuba/bin/python scripts/mitsuba-compare.py SCENE [--size 64] [--spp 64] [--high-spp 1024]
-        [--algo path] [-D name=value ...] [--csv FILE] [--keep DIR]
+        [--repeats 16] [--tile 16] [--algo path] [-D name=value ...] [--csv FILE] [--keep DIR]
+        [--any-version]
 
 Two tests, both at SIZE x SIZE with Mitsuba's and caustic's `path` integrators (the scene's
 max_depth; rr_depth 5 in both):
@@ -23,10 +24,12 @@ max_depth; rr_depth 5 in both):
 --algo renders caustic with another algorithm against Mitsuba's path tracer (the photon
 algorithms' bias: the tiles' differences are then what to read). -D is given to both renderers
 (Mitsuba: a <default> of the scene; caustic: -D). Set CAUSTIC to the binary (default
-build/caustic). Exit status 0 when both tests pass, 1 otherwise.
+build/caustic). Exit status 0 when both tests pass (with --algo other than path: the tiles
+test alone), 1 otherwise.
 """
 import argparse
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -141,7 +144,8 @@ def main():
         stem = os.path.splitext(os.path.basename(args.scene))[0]
         for name, img in (("mitsuba-A", A), ("caustic", C), ("mitsuba-high", MH), ("caustic-high", CH)):
             mi.Bitmap(img.astype(np.float32)).write(os.path.join(args.keep, f"{stem}-{name}.exr"))
-    sys.exit(0 if noise_ok and tiles_ok else 1)
+    shutil.rmtree(tmp, ignore_errors=True)
+    sys.exit(0 if (noise_ok or args.algo != "path") and tiles_ok else 1)
 
 
 if __name__ == "__main__":

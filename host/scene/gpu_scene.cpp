@@ -90,7 +90,11 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         }
         g.textures.push_back(d);
     }
-    if (g.textures.empty()) g.textures.push_back(Texture{});
+    if (g.textures.empty()) {
+        Texture none{};  // never read (no material names it), but a 1 x 1 bitmap if it were
+        none.width = none.height = 1;
+        g.textures.push_back(none);
+    }
     if (g.texels.empty()) g.texels.push_back(0u);
     for (size_t si = 0; si < scene.shapes.size(); ++si) {
         const SceneShape& s = scene.shapes[si];

@@ -130,7 +130,7 @@ MeshFile read_serialized(const std::string& path, int shape_index) {
     }
     MeshStream z(path, shape_index, file, start);
     uint32_t flags = z.get<uint32_t>();
-    if (flags & kHasTangents) z.fail("the mesh stores tangents (flag 0x0004), which Mitsuba 3 cannot read either");
+    if (flags & kHasTangents) z.fail("the mesh stores tangents (flag 0x0004), which Mitsuba 3 misreads (it does not skip them)");
     std::string name;
     if (version == 4)
         for (char c; (c = z.get<char>()) != 0;) {
