@@ -1,4 +1,4 @@
-// Textures: a textured plane under a uniform sky renders as its texture, each lookup as Mitsuba 3
+// Textures: a textured plane (and a sphere) under a uniform sky renders as its texture, each lookup as Mitsuba 3
 // defines it (a reference written here from the definitions: sRGB decoded per texel, texel
 // centres at (i + 1/2) / size, repeat / mirror / clamp, nearest, to_uv, the checkerboard); every
 // algorithm reads the same textured reflectance; bad textures are refused with file and line.
@@ -187,4 +187,44 @@ TEST_CASE("to_uv acts on (u, v) by its 4x4's upper-left 2x2 and translation, in 
     glm::dvec3 r = turned.textures[0].to_uv * glm::dvec3(1.0, 0.0, 1.0);
     CHECK(r.x == Approx(0.0).margin(1e-12));
     CHECK(r.y == Approx(1.0));
+}
+
+TEST_CASE("a sphere's texture coordinates are Mitsuba's angles in its object frame, turned with its to_world", "[render]") {
+    // A diffuse unit sphere under a uniform sky is its reflectance. A checkerboard of 2 x 1
+    // periods (to_uv scale x 2): on the hemisphere facing +z (v = theta / pi < 1/2) color1 where
+    // phi / 2 pi lies in (1/4, 1/2) or (3/4, 1): the quadrants x < 0 < y and y < 0 < x of the
+    // object frame; a quarter turn about z swaps the quadrants.
+    auto sphere_scene = [](const std::string& name, const std::string& turn) {
+        return write_temp_file(name, "<scene version=\"3.0.0\">\n"
+                                     "  <sensor type=\"perspective\"><float name=\"fov\" value=\"32\"/>\n"
+                                     "    <transform name=\"to_world\"><lookat origin=\"0,0,4\" target=\"0,0,0\" up=\"0,1,0\"/></transform>\n"
+                                     "    <film type=\"hdrfilm\"><integer name=\"width\" value=\"32\"/><integer name=\"height\" value=\"32\"/></film></sensor>\n"
+                                     "  <shape type=\"sphere\"><transform name=\"to_world\">" + turn + "</transform>\n"
+                                     "    <bsdf type=\"diffuse\"><texture type=\"checkerboard\" name=\"reflectance\">"
+                                     "<rgb name=\"color0\" value=\"0.8\"/><rgb name=\"color1\" value=\"0.2\"/>"
+                                     "<transform name=\"to_uv\"><scale x=\"2\"/></transform></texture></bsdf></shape>\n"
+                                     "  <emitter type=\"constant\"><rgb name=\"radiance\" value=\"1\"/></emitter>\n</scene>\n");
+    };
+    for (int turned = 0; turned < 2; ++turned) {
+        Scene scene = load_scene(sphere_scene("sphere-uv-" + std::to_string(turned) + ".xml",
+                                              turned ? "<rotate z=\"1\" angle=\"90\"/>" : ""));
+        Image img = render_image(test_device(), scene, render_settings(reference_algorithm().name).size(32).spp(32).max_depth(2));
+        // the image's quadrants, away from the axes and the silhouette (image x grows with world x)
+        double sum[2][2] = {{0, 0}, {0, 0}};
+        int count[2][2] = {{0, 0}, {0, 0}};
+        for (int y = 0; y < 32; ++y)
+            for (int x = 0; x < 32; ++x) {
+                double px = (x + 0.5) / 16 - 1, py = 1 - (y + 0.5) / 16, r = std::sqrt(px * px + py * py);
+                if (r > 0.7 || std::fabs(px) < 0.15 || std::fabs(py) < 0.15) continue;
+                sum[py > 0][px > 0] += img.rgb[((size_t)y * 32 + x) * 3];
+                ++count[py > 0][px > 0];
+            }
+        for (int top = 0; top < 2; ++top)
+            for (int right = 0; right < 2; ++right) {
+                bool dark = (top != right) != (turned == 1);  // x < 0 < y or y < 0 < x: color1, unless turned
+                double mean = sum[top][right] / count[top][right];
+                INFO("turned " << turned << ", quadrant top " << top << " right " << right << ": " << mean);
+                CHECK(mean == Approx(dark ? 0.2 : 0.8).epsilon(0.05));
+            }
+    }
 }
