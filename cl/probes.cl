@@ -45,6 +45,12 @@ CS_KERNEL layout_probe(CS_GLOBAL uint32_t *out) {
     out[10] = (uint32_t)sizeof(PhotonEmitter);
     out[11] = (uint32_t)sizeof(PhotonTraceParams);
     out[12] = (uint32_t)sizeof(PhotonMapInfo);
+    out[13] = (uint32_t)sizeof(PrimUVs);
+    out[14] = (uint32_t)sizeof(Texture);
+    /* the one field after Material's float4s, where a layout could differ (no offsetof in
+       OpenCL C: the distance between two addresses of one struct) */
+    Material m;
+    out[15] = (uint32_t)((char *)&m.reflectance_texture - (char *)&m);
 }
 
 /* Sampling probes for the chi-square tests, run on the device: n samples of one routine.

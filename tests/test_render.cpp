@@ -314,6 +314,9 @@ TEST_CASE("host and device agree on the layout of shared structs", "[kernels]") 
     CHECK(sizes[10] == sizeof(PhotonEmitter));
     CHECK(sizes[11] == sizeof(PhotonTraceParams));
     CHECK(sizes[12] == sizeof(PhotonMapInfo));
+    CHECK(sizes[13] == sizeof(PrimUVs));
+    CHECK(sizes[14] == sizeof(Texture));
+    CHECK(sizes[15] == offsetof(Material, reflectance_texture));
 }
 
 TEST_CASE("compiled kernels are cached on disk and reused", "[kernels]") {

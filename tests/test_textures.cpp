@@ -167,6 +167,14 @@ TEST_CASE("bad textures are refused with the file, the line and the problem", "[
     CHECK_THAT(error_of("t5.xml", "<rgb name=\"reflectance\" value=\"0.5\"/><texture type=\"checkerboard\" name=\"reflectance\"/>"),
                Catch::Contains("given twice"));
     CHECK_THAT(error_of("t6.xml", "<ref name=\"reflectance\" id=\"nothing\"/>"), Catch::Contains("names no <texture>"));
+    // a top-level texture that nothing names warns
+    std::string unused = write_temp_file("t8.xml", "<scene version=\"3.0.0\">\n<texture type=\"checkerboard\" id=\"spare\"/>\n"
+                                                   "<sensor type=\"perspective\"><transform name=\"to_world\"><lookat origin=\"0,0,5\" target=\"0,0,0\" up=\"0,1,0\"/></transform></sensor>\n"
+                                                   "<shape type=\"sphere\"/>\n<emitter type=\"constant\"/>\n</scene>\n");
+    Scene with_unused = load_scene(unused);
+    bool warned = false;
+    for (const auto& w : with_unused.warnings) warned |= w.find("t8.xml:2") != std::string::npos && w.find("never referenced") != std::string::npos;
+    CHECK(warned);
     CHECK_THAT(error_of("t7.xml", "<texture type=\"checkerboard\" name=\"reflectance\"><rgb name=\"color0\" value=\"1.5\"/></texture>"),
                Catch::Contains("must lie in [0, 1]"));
 }

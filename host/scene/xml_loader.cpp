@@ -77,6 +77,10 @@ public:
         // a <default> that nothing reads is most likely a typo in a $name or a -D
         for (const auto& d : default_nodes_)
             if (!used_defaults_.count(d.first)) warn(*d.second.first, d.second.second, "<default name=\"" + d.first + "\"> is never referenced");
+        // a texture that no bsdf names was read and uploaded for nothing
+        for (const auto& t : texture_nodes_)
+            if (!used_textures_.count(t.first))
+                warn(*t.second.first, t.second.second, "<texture id=\"" + t.first + "\"> is never referenced");
     }
 
 private:
@@ -84,6 +88,8 @@ private:
     std::map<std::string, std::string> overrides_, defaults_;
     std::map<std::string, int> bsdf_ids_;
     std::map<std::string, int> texture_ids_;
+    std::map<std::string, std::pair<const SourceFile*, pugi::xml_node>> texture_nodes_;  // top-level, by id
+    std::set<std::string> used_textures_;
     std::vector<std::unique_ptr<SourceFile>> files_;
     std::vector<std::string> include_stack_;
     std::set<std::string> used_defaults_;
@@ -446,6 +452,7 @@ private:
                 if (id.empty()) fail(f, c, "a top-level <texture> needs an id, to be used by <ref name=\"...\" id=\"...\"/>");
                 if (texture_ids_.count(id)) fail(f, c, "a <texture> with id '" + id + "' exists already");
                 texture_ids_[id] = parse_texture(f, c);
+                texture_nodes_.emplace(id, std::make_pair(&f, c));
             } else if (tag == "shape") {
                 parse_shape(f, c);
             } else if (tag == "emitter") {
@@ -562,6 +569,7 @@ private:
             if (type != "diffuse" || name != "reflectance")
                 fail(f, c, owner + ": '" + name + "' cannot be a texture in caustic yet (a diffuse bsdf's reflectance can)");
             if (textures.count(name) || find_unmarked(p, name)) fail(f, c, "parameter '" + name + "' is given twice");
+            if (tag == "ref") used_textures_.insert(id);
             textures[name] = tag == "texture" ? parse_texture(f, c) : texture_ids_[id];
         }
         if (type == "diffuse") {
