@@ -145,7 +145,8 @@ MeshFile read_serialized(const std::string& path, int shape_index) {
         z.fail("the mesh claims " + std::to_string(nv) + " vertices and " + std::to_string(nt) +
                " triangles, more than its compressed data can hold");
     MeshFile m;
-    auto reals = [&](size_t n, double* out) {
+    // n reals of one vertex (float32 or float64 in the file), finite unless skipped
+    auto reals = [&](size_t n, double* out, const char* what) {
         if (dbl) {
             z.read(out, n * 8);
         } else {
@@ -153,37 +154,31 @@ MeshFile read_serialized(const std::string& path, int shape_index) {
             z.read(f, n * 4);
             for (size_t i = 0; i < n; ++i) out[i] = f[i];
         }
+        for (size_t i = 0; what && i < n; ++i)
+            if (!std::isfinite(out[i])) z.fail(std::string("a ") + what + " is not finite");
     };
+    double v[3];
     m.positions.resize(nv);
     for (auto& p : m.positions) {
-        double v[3];
-        reals(3, v);
-        if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) z.fail("a position is not finite");
+        reals(3, v, "position");
         p = glm::dvec3(v[0], v[1], v[2]);
     }
     if (flags & kHasNormals) {
         m.normals.resize(nv);
         for (auto& n : m.normals) {
-            double v[3];
-            reals(3, v);
-            if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) z.fail("a normal is not finite");
+            reals(3, v, "normal");
             n = glm::vec3(v[0], v[1], v[2]);
         }
     }
     if (flags & kHasTexcoords) {
         m.uvs.resize(nv);
         for (auto& uv : m.uvs) {
-            double v[3];
-            reals(2, v);
-            if (!std::isfinite(v[0]) || !std::isfinite(v[1])) z.fail("a texture coordinate is not finite");
+            reals(2, v, "texture coordinate");
             uv = glm::vec2(v[0], v[1]);
         }
     }
     if (flags & kHasColors) {
-        for (uint64_t i = 0; i < nv; ++i) {
-            double v[3];
-            reals(3, v);
-        }
+        for (uint64_t i = 0; i < nv; ++i) reals(3, v, nullptr);  // read past
         m.notes.push_back("vertex colours ignored (as Mitsuba's shapes ignore them)");
     }
     m.triangles.resize(nt);
