@@ -11,11 +11,6 @@
 #include "surface.h"
 
 #if CS_FEATURE_TEXTURES
-/* sRGB to linear, as Mitsuba decodes an 8-bit texel (the exact curve, not a fit) */
-CS_INLINE float srgb_to_linear(float x) {
-    return x <= 0.04045f ? x * (1.0f / 12.92f) : pow((x + 0.055f) * (1.0f / 1.055f), 2.4f);
-}
-
 /* A texel index wrapped into [0, n) as Mitsuba wraps each axis */
 CS_INLINE int texel_wrap(int i, int n, int mode) {
     if (mode == TEX_WRAP_CLAMP) return i < 0 ? 0 : (i >= n ? n - 1 : i);
@@ -34,9 +29,10 @@ CS_INLINE float3 texel_fetch(Texture t, CS_GLOBAL const uint32_t *texels, int x,
     uint32_t i = (uint32_t)y * (uint32_t)t.width + (uint32_t)x;
     if (t.rgba8) {
         uint32_t w = texels[(uint32_t)t.offset + i];
-        float3 c = MAKE_FLOAT3((float)(w & 255u), (float)((w >> 8) & 255u), (float)((w >> 16) & 255u)) * (1.0f / 255.0f);
-        if (t.srgb) c = MAKE_FLOAT3(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z));
-        return c;
+        uint32_t r = w & 255u, g = (w >> 8) & 255u, b = (w >> 16) & 255u;
+        if (t.srgb) /* the decode table at the start of texels (cl/types.h) */
+            return MAKE_FLOAT3(cs_as_float(texels[r]), cs_as_float(texels[g]), cs_as_float(texels[b]));
+        return MAKE_FLOAT3((float)r, (float)g, (float)b) * (1.0f / 255.0f);
     }
     CS_GLOBAL const uint32_t *p = texels + (uint32_t)t.offset + 4u * i;
     return MAKE_FLOAT3(cs_as_float(p[0]), cs_as_float(p[1]), cs_as_float(p[2]));

@@ -80,10 +80,15 @@
 #                              1024^2/2 M/k 100: of the kernel NCU_KERNEL (hit_point_estimate; empty:
 #                              every kernel), NCU_COUNT (1) launches after NCU_SKIP (2: prepare()'s warm-ups)
 # nsys            CUDA, nsys   Nsight Systems' kernel summary of 500 sppm passes on S at 512^2
+# textures        CUDA         path at 1024^2, TEX_SPP (64) spp, on scenes/textures.xml and its copy with
+#                              constant reflectances (scripts/untextured.py), alternating, ROUNDS (1) times:
+#                              rays/s with and without textures (--stats-json)
+# bigmesh         python3      a 10 M-triangle PLY (scripts/make-big-mesh.py): caustic info (load and BVH
+#                              build on this machine's cores), then a 1024^2 path render of it on CUDA
 set -u
 [ $# -gt 0 ] || { sed -n '2,/^set -u/p' "$0" | sed '$d'; exit 2; }
 steps=" tests stop rays refs128 refs sppmref conv floor tables defs tables-ocl allfeat tables-ppm tables-accurate "
-steps+="sppm onepoint memory photons cmp nvcl ncu nsys "
+steps+="sppm onepoint memory photons cmp nvcl ncu nsys textures bigmesh "
 for step in "$@"; do
   case "$steps" in *" $step "*) ;; *) echo "gpu.sh: no step '$step' (bash scripts/gpu.sh lists them)" >&2; exit 2 ;; esac
 done
@@ -338,6 +343,18 @@ for step in "$@"; do
     [ -n "$nsys" ] && run timeout "$(cap 200)" "$nsys" profile --stats=true --force-overwrite true -o "$tmp/sppm-prof" \
       "$g/caustic" render $S --algo sppm --backend cuda --width 512 --height 512 --photons 262144 --passes 500 \
       -o "$tmp/sppm-prof.png" --quiet ;;
+  textures)
+    python3 scripts/untextured.py scenes/textures.xml >scenes/textures-untextured.xml
+    for r in $(seq "${ROUNDS:-1}"); do for f in textures textures-untextured; do
+      run timeout "$(cap 120)" "$g/caustic" render scenes/$f.xml --backend cuda --algo path --width 1024 --height 1024 \
+        --spp "${TEX_SPP:-64}" --quiet --stats-json "$d/$f-$r.json" -o "$d/$f-$r.png"
+    done; done ;;
+  bigmesh)
+    python3 scripts/make-big-mesh.py "$tmp/big" >>"$log" 2>&1 || echo "bigmesh: no python3: skipped" >>"$log"
+    [ -f "$tmp/big/big.xml" ] && { t0=$(date +%s.%N); run timeout "$(cap 120)" "$g/caustic" info "$tmp/big/big.xml"
+      echo "bigmesh: caustic info took $(awk "BEGIN {print $(date +%s.%N) - $t0}") s on $(nproc) cores" >>"$log"
+      run timeout "$(cap 200)" "$g/caustic" render "$tmp/big/big.xml" --backend cuda --width 1024 --height 1024 --spp 16 \
+        --stats-json "$d/big-render.json" -o "$d/big.png"; } ;;
   esac
   echo "$step done at $SECONDS s" | tee -a "$log"
   pack

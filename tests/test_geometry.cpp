@@ -3,6 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
+#include <array>
+#include <cmath>
+#include <cstring>
 #include <random>
 
 #include "common/prelude_cpp.h"
@@ -107,6 +110,9 @@ TEST_CASE("BVH closest hits equal brute force, on the host and on the device", "
         rays.push_back(record(o, t - o));
     }
     DeviceScene ds(test_device(), g);
+    size_t reported = 0;  // what `caustic info` says a device holds is what DeviceScene uploaded
+    for (const auto& a : scene_device_bytes(g)) reported += a.bytes;
+    CHECK(reported == ds.bytes());
     std::vector<Hit> dev_hits = trace_on_device(ds, rays);
     int mismatches = 0, host_mismatches = 0, hits = 0;
     for (size_t i = 0; i < rays.size(); ++i) {
@@ -249,6 +255,41 @@ TEST_CASE("the BVH stays within the traversal stack on degenerate input", "[geom
     Hit h{CS_INF, 0, 0, -1};
     CHECK(bvh_closest_hit(nodes.data(), prims.data(), r, &h, nullptr) == 1);
     CHECK(h.t == Approx(1.0f));
+}
+
+TEST_CASE("the BVH is the same tree whatever number of threads builds it", "[geometry]") {
+    // a rippled grid of 2 x 600 x 600 triangles: big enough that nodes are binned in parts and
+    // subtrees are built on threads of their own
+    std::vector<Prim> prims;
+    const int n = 600;
+    auto at = [&](int i, int j) {
+        float x = i / float(n), y = j / float(n);
+        return float4{x, y, 0.05f * std::sin(40.0f * x) * std::cos(33.0f * y), 0.0f};
+    };
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            float4 a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+            for (auto [p, q, r] : {std::array<float4, 3>{a, b, c}, std::array<float4, 3>{a, c, d}}) {
+                int32_t id = (int32_t)prims.size();
+                p.w = cs_as_float(0); q.w = cs_as_float((int32_t)PRIM_TRIANGLE); r.w = cs_as_float(id);
+                prims.push_back(Prim{p, q, r});
+            }
+        }
+    std::vector<Prim> one = prims;
+    std::vector<BvhNode> one_nodes;
+    BvhStats one_stats = build_bvh(one, one_nodes, 1);
+    for (int threads : {2, 3, 8}) {
+        std::vector<Prim> many = prims;
+        std::vector<BvhNode> many_nodes;
+        BvhStats st = build_bvh(many, many_nodes, threads);
+        INFO(threads << " threads");
+        CHECK(st.nodes == one_stats.nodes);
+        CHECK(st.leaves == one_stats.leaves);
+        CHECK(st.max_depth == one_stats.max_depth);
+        REQUIRE(many_nodes.size() == one_nodes.size());
+        CHECK(std::memcmp(many_nodes.data(), one_nodes.data(), one_nodes.size() * sizeof(BvhNode)) == 0);
+        CHECK(std::memcmp(many.data(), one.data(), one.size() * sizeof(Prim)) == 0);
+    }
 }
 
 TEST_CASE("a BVH of one leaf, or of nothing: the unreachable sibling box is never entered", "[geometry]") {

@@ -1,4 +1,5 @@
 // info_command.cpp - `caustic devices` and `caustic info`.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -53,6 +54,17 @@ int run_info(const std::string& path, const std::vector<std::string>& define_arg
     printf("\n");
     printf("bounds      (%g, %g, %g) - (%g, %g, %g)\n", lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
     printf("bvh         %zu nodes, built in %.3f s\n", g.nodes.size(), g.bvh_build_seconds);
+    // the scene's arrays on a device, largest first, and per triangle where there are many
+    auto arrays = scene_device_bytes(g);
+    size_t device_total = 0;
+    for (const auto& a : arrays) device_total += a.bytes;
+    std::stable_sort(arrays.begin(), arrays.end(), [](const auto& a, const auto& b) { return a.bytes > b.bytes; });
+    printf("device      %.1f MiB", device_total / 1048576.0);
+    if (scene.triangle_count() > 0) printf(", %.1f bytes per triangle", (double)device_total / scene.triangle_count());
+    printf(" (");
+    for (size_t i = 0; i < arrays.size() && i < 4; ++i)
+        printf("%s%s %.1f MiB", i ? ", " : "", arrays[i].name, arrays[i].bytes / 1048576.0);
+    printf("%s)\n", arrays.size() > 4 ? ", ..." : "");
     printf("features    %s\n", describe_features(g.features).c_str());
     bool specular = g.features & FEATURE_SPECULAR_ANY;
     printf("skipped     ");

@@ -20,9 +20,7 @@ public:
     Buffer& info() { return *info_; }
     Buffer& nodes() { return *arrays_[0]; }
     Buffer& prims() { return *arrays_[1]; }
-    Buffer& normals() { return *arrays_[2]; }
-    Buffer& shapes() { return *arrays_[3]; }
-    size_t bytes() const { return bytes_; }
+    size_t bytes() const { return bytes_; }  // scene_device_bytes(scene)'s total
     void update_info(const SceneInfo& info);  // e.g. the camera moved
 private:
     Device& device_;

@@ -1,10 +1,12 @@
 // gpu_scene.cpp - flattening the scene model into the kernels' arrays.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "gpu_scene.h"
 
 #include "common/input_error.h"
+#include "cl/scene_refs.h"
 
 namespace caustic {
 namespace {
@@ -63,6 +65,14 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
     }
     bool any_normals = (g.features & FEATURE_VERTEX_NORMALS) != 0;
     bool any_textures = (g.features & FEATURE_TEXTURES) != 0;
+    if (!scene.textures.empty()) {
+        // the sRGB decode table the kernels look 8-bit texels up in (cl/types.h): the exact curve
+        for (int code = 0; code < TEXEL_SRGB_TABLE_SIZE; ++code) {
+            double x = code / 255.0;
+            double linear = x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4);
+            g.texels.push_back((uint32_t)cs_as_int((float)linear));
+        }
+    }
     for (const SceneTexture& t : scene.textures) {
         Texture d{};
         d.type = t.type == SceneTexture::Bitmap ? TEX_BITMAP : TEX_CHECKERBOARD;
@@ -96,6 +106,11 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         g.textures.push_back(none);
     }
     if (g.texels.empty()) g.texels.push_back(0u);
+    size_t prim_count = 0;
+    for (const auto& s : scene.shapes) prim_count += s.kind == SceneShape::Mesh ? s.triangles.size() : 1;
+    g.prims.reserve(prim_count);
+    if (any_normals) g.normals.reserve(prim_count);
+    if (any_textures) g.uvs.reserve(prim_count);
     for (size_t si = 0; si < scene.shapes.size(); ++si) {
         const SceneShape& s = scene.shapes[si];
         Shape sh{};
@@ -248,6 +263,16 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
     info.max_depth = max_depth;
     info.total_light_power = (float)(area_power + delta_power);
     return g;
+}
+
+std::vector<SceneArrayBytes> scene_device_bytes(const GpuScene& g) {
+    std::vector<SceneArrayBytes> out{{"info", sizeof(SceneInfo)}};
+#define CS_ARRAY_BYTES_(T, name)                                                            \
+    static_assert(sizeof(T) == sizeof(g.name[0]), "GpuScene::" #name " holds the kernel's type"); \
+    out.push_back({#name, std::max<size_t>(g.name.size(), 1) * sizeof(T)});
+    CS_SCENE_ARRAYS(CS_ARRAY_BYTES_)
+#undef CS_ARRAY_BYTES_
+    return out;
 }
 
 }  // namespace caustic

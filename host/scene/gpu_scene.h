@@ -50,8 +50,15 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
 // world_offset (GpuScene).
 void fill_camera(const SceneCamera& camera, int width, int height, glm::dvec3 world_offset, SceneInfo& info);
 
-// Binned SAH BVH over primitive bounds; reorders prims into leaf order. Exposed for tests.
+// What a device holds of the scene: the SceneInfo, then each array of CS_SCENE_ARRAYS
+// (cl/scene_refs.h) in its order, at least one element each (DeviceScene uploads these).
+struct SceneArrayBytes { const char* name; size_t bytes; };
+std::vector<SceneArrayBytes> scene_device_bytes(const GpuScene& g);
+
+// Binned SAH BVH over primitive bounds; reorders prims into leaf order. Exposed for tests. Big
+// nodes are binned, and big subtrees built, on `threads` threads (0: one per core); the tree is
+// the same for any number of them.
 struct BvhStats { int nodes = 0, leaves = 0, max_depth = 0, max_leaf = 0; };
-BvhStats build_bvh(std::vector<Prim>& prims, std::vector<BvhNode>& nodes);
+BvhStats build_bvh(std::vector<Prim>& prims, std::vector<BvhNode>& nodes, int threads = 0);
 
 }  // namespace caustic

@@ -703,16 +703,18 @@ private:
             }
             for (auto& w : mesh.warnings) scene_.warnings.push_back(w);
             s.kind = SceneShape::Mesh;
+            s.positions.reserve(mesh.positions.size());
             for (auto& v : mesh.positions) s.positions.push_back(glm::dvec3(m * glm::dvec4(v, 1.0)));
             if (!face_normals && !mesh.normals.empty()) {
                 glm::dmat3 nm = glm::transpose(glm::inverse(glm::dmat3(m)));
+                s.normals.reserve(mesh.normals.size());
                 for (auto& nn : mesh.normals) {
                     glm::dvec3 w = nm * glm::dvec3(nn);
                     double l = glm::length(w);
                     s.normals.push_back(l > 0 ? glm::vec3(w / l) : glm::vec3(0.0f));
                 }
             }
-            s.triangles = mesh.triangles;
+            s.triangles = std::move(mesh.triangles);
             if (s.triangles.empty()) fail(f, n, "mesh " + path + " has no faces");
             if (!face_normals && mesh.normals.empty()) {
                 // Mitsuba smooths a mesh file without normals unless face_normals is set
