@@ -16,7 +16,8 @@
 #define FEATURE_VERTEX_NORMALS (1u << 8) /* interpolated shading normals */
 #define FEATURE_ROUGH          (1u << 9) /* roughconductor, roughdielectric (GGX) */
 #define FEATURE_TEXTURES       (1u << 10) /* textured reflectance, texture coordinates */
-#define FEATURE_COUNT 11
+#define FEATURE_NORMAL_MAPS    (1u << 11) /* normalmap bsdfs: shading normals from a texture */
+#define FEATURE_COUNT 12
 #define FEATURE_ALL ((1u << FEATURE_COUNT) - 1u)
 /* specular surfaces of any kind: an eye path may branch into several hit points, and a caustic
    map has photons (the host's test; CS_FEATURE_SPECULAR below is the kernels') */
@@ -54,6 +55,12 @@
 #endif
 #ifndef CS_FEATURE_TEXTURES
 #define CS_FEATURE_TEXTURES 1
+#endif
+#ifndef CS_FEATURE_NORMAL_MAPS
+#define CS_FEATURE_NORMAL_MAPS 1
+#endif
+#if CS_FEATURE_NORMAL_MAPS && !CS_FEATURE_TEXTURES
+#error "FEATURE_NORMAL_MAPS reads its normals through the texture code (FEATURE_TEXTURES)"
 #endif
 
 /* specular surfaces of any kind: eye rays may branch, and caustic photons exist */

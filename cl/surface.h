@@ -17,6 +17,11 @@ typedef struct {
     float u, v;    /* texture coordinates as Mitsuba 3 defines them: surface_from_hit gives a
                       triangle's barycentric ones and a disk's; scene_surface a mesh's stored
                       ones and a sphere's */
+#if CS_FEATURE_NORMAL_MAPS
+    float3 dpdu;   /* the tangent along u (not unit): a normal map's x axis (Mitsuba's dp/du) */
+    float3 ns0;    /* the shading normal before a normal map replaced ns (= ns without one) */
+    float shadow_a2; /* the normal map's shadowing term's alpha^2, 0 for none (normal_map_factor) */
+#endif
 } Surface;
 
 CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const Shape *shapes,
@@ -44,6 +49,11 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
         s.v = 0.0f;
         if (sh.flags & SHAPE_FLIP_NORMALS) s.ng = -s.ng;
         s.ns = s.ng;
+#if CS_FEATURE_NORMAL_MAPS
+        s.dpdu = f3s(0.0f); /* scene_surface: from the sphere's object frame */
+        s.ns0 = s.ns;
+        s.shadow_a2 = 0.0f;
+#endif
         return s;
     }
     if (kind == PRIM_DISK) {
@@ -58,6 +68,11 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
         if (s.v < 0.0f) s.v += 1.0f;
         if (sh.flags & SHAPE_FLIP_NORMALS) s.ng = -s.ng;
         s.ns = s.ng;
+#if CS_FEATURE_NORMAL_MAPS
+        s.dpdu = su + sv; /* Mitsuba's disk: dp/du along the radius */
+        s.ns0 = s.ns;
+        s.shadow_a2 = 0.0f;
+#endif
         return s;
     }
 #endif
@@ -86,6 +101,11 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
 #else
     (void)normals;
 #endif
+#if CS_FEATURE_NORMAL_MAPS
+    s.dpdu = v1 - v0; /* barycentric uvs: u along the first edge; scene_surface: from stored uvs */
+    s.ns0 = s.ns;
+    s.shadow_a2 = 0.0f;
+#endif
     return s;
 }
 
@@ -101,6 +121,16 @@ CS_INLINE Surface scene_surface(CS_GLOBAL const Prim *prims, CS_GLOBAL const Sha
         float b0 = 1.0f - h.u - h.v;
         s.u = t.uv01.x * b0 + t.uv01.z * h.u + t.uv2.x * h.v;
         s.v = t.uv01.y * b0 + t.uv01.w * h.u + t.uv2.y * h.v;
+#if CS_FEATURE_NORMAL_MAPS
+        /* Mitsuba's dp/du from the triangle's uv differences; a triangle whose uvs span no area
+           falls back to an arbitrary tangent (zero here: textures.h picks one) */
+        Prim pr = prims[h.prim];
+        float3 dp0 = f3(pr.b) - f3(pr.a), dp1 = f3(pr.c) - f3(pr.a);
+        float du0 = t.uv01.z - t.uv01.x, dv0 = t.uv01.w - t.uv01.y;
+        float du1 = t.uv2.x - t.uv01.x, dv1 = t.uv2.y - t.uv01.y;
+        float det = du0 * dv1 - dv0 * du1;
+        s.dpdu = det != 0.0f ? (dp0 * dv1 - dp1 * dv0) * (1.0f / det) : f3s(0.0f);
+#endif
     }
 #if CS_FEATURE_ANALYTIC
     if (kind == PRIM_SPHERE && (shapes[s.shape].flags & SHAPE_UVS)) {
@@ -113,12 +143,61 @@ CS_INLINE Surface scene_surface(CS_GLOBAL const Prim *prims, CS_GLOBAL const Sha
         if (phi < 0.0f) phi += 2.0f * CS_PI;
         s.u = phi * (0.5f * CS_INV_PI);
         s.v = len > 0.0f ? acos(fmin(1.0f, fmax(-1.0f, z / len))) * CS_INV_PI : 0.0f;
+#if CS_FEATURE_NORMAL_MAPS
+        s.dpdu = (Y * x - X * y) * (2.0f * CS_PI); /* Mitsuba's sphere: zero at the poles */
+#endif
     }
 #endif
 #else
     (void)uvs;
 #endif
     return s;
+}
+
+/* What a normal map does to light arriving along l (towards the light) at s, beside its new
+   normal: nothing unless l is on the same side of the normal before and after (Mitsuba's
+   test), and then Estevez et al.'s shadowing term (Ray Tracing Gems, 2019)
+   G = 2 / (1 + sqrt(1 + alpha^2 tan^2 theta_l)), theta_l l's angle to the normal before. It
+   multiplies the BSDF for the light's direction alone: every integrator applies it to the
+   direction light comes from (a camera path's light sample or sampled direction; a photon's or
+   light path's arrival), so that light and camera paths see one BSDF. */
+CS_INLINE float normal_map_factor(Surface s, float3 l) {
+#if CS_FEATURE_NORMAL_MAPS
+    float c0 = dot(l, s.ns0);
+    if (c0 * dot(l, s.ns) <= 0.0f) return 0.0f;
+    if (!(s.shadow_a2 > 0.0f)) return 1.0f;
+    float z2 = c0 * c0;
+    float tan2 = f_max(1.0f - z2, 0.0f) / z2;
+    return 2.0f / (1.0f + sqrt(1.0f + s.shadow_a2 * tan2));
+#else
+    (void)s; (void)l;
+    return 1.0f;
+#endif
+}
+
+/* Shading normals (interpolated or normal-mapped) in light paths: the flux per unit of geometric
+   area that arrives along l (towards the light) lights the surface by |l.ns| / |l.ng| of it
+   (shading_arrival), and Veach's adjoint BSDF carries light from l out along w with
+   |l.ns| |w.ng| / (|l.ng| |w.ns|) on top of the BSDF (shading_adjoint). 1 without such normals. */
+#define CS_SHADING_NORMALS (CS_FEATURE_VERTEX_NORMALS || CS_FEATURE_NORMAL_MAPS)
+CS_INLINE float shading_arrival(Surface s, float3 l) {
+#if CS_SHADING_NORMALS
+    float den = fabs(dot(l, s.ng));
+    return den > 0.0f ? fabs(dot(l, s.ns)) / den : 0.0f;
+#else
+    (void)s; (void)l;
+    return 1.0f;
+#endif
+}
+CS_INLINE float shading_adjoint(Surface s, float3 l, float3 w) {
+#if CS_SHADING_NORMALS
+    float num = fabs(dot(l, s.ns)) * fabs(dot(w, s.ng));
+    float den = fabs(dot(l, s.ng)) * fabs(dot(w, s.ns));
+    return den > 0.0f ? num / den : 1.0f;
+#else
+    (void)s; (void)l; (void)w;
+    return 1.0f;
+#endif
 }
 
 CS_INLINE Ray spawn_ray(Surface s, float3 dir) {

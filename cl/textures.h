@@ -67,6 +67,22 @@ CS_INLINE float3 texture_eval(Texture t, CS_GLOBAL const uint32_t *texels, float
 }
 #endif
 
+#if CS_FEATURE_TEXTURES
+/* A one-channel parameter's value at (u, v), as Mitsuba 3.9.1's eval_1 gives it: a bitmap's
+   luminance, and a checkerboard's colour with the two colours swapped (its eval_1 picks color1
+   where its eval picks color0: measured on the PyPI build; matched, since the same file must give
+   the same image). */
+CS_INLINE float texture_eval_1(Texture t, CS_GLOBAL const uint32_t *texels, float u, float v) {
+    if (t.type == TEX_CHECKERBOARD) {
+        float4 c0 = t.color0;
+        t.color0 = t.color1;
+        t.color1 = c0;
+    }
+    float3 c = texture_eval(t, texels, u, v);
+    return 0.212671f * c.x + 0.715160f * c.y + 0.072169f * c.z;
+}
+#endif
+
 /* The material at a surface point, its textured parameters looked up there. */
 CS_INLINE Material surface_material(SceneRefs sr, Surface s) {
     Material m = sr.materials[sr.shapes[s.shape].material];
@@ -75,6 +91,69 @@ CS_INLINE Material surface_material(SceneRefs sr, Surface s) {
         float3 c = texture_eval(sr.textures[m.reflectance_texture], sr.texels, s.u, s.v);
         m.diffuse = MAKE_FLOAT4(c.x, c.y, c.z, m.diffuse.w);
     }
+    if (m.specular_texture >= 0) {
+        float3 c = texture_eval(sr.textures[m.specular_texture], sr.texels, s.u, s.v);
+        m.specular = MAKE_FLOAT4(c.x, c.y, c.z, m.specular.w);
+    }
+    if (m.transmit_texture >= 0) {
+        float3 c = texture_eval(sr.textures[m.transmit_texture], sr.texels, s.u, s.v);
+        m.transmit = MAKE_FLOAT4(c.x, c.y, c.z, m.transmit.w);
+    }
+    if (m.alpha_texture >= 0) {
+        /* clamped as Mitsuba clamps every microfacet alpha */
+        m.diffuse.w = f_max(texture_eval_1(sr.textures[m.alpha_texture], sr.texels, s.u, s.v), 1e-4f);
+    }
+#endif
+    return m;
+}
+
+/* The material at *s seen from direction wo (towards where the ray came from), with s's shading
+   normal replaced by the material's normal map where it has one (Mitsuba 3.9.1's normalmap): the
+   texel's 2 c - 1 in the frame (t, b, ns), t the part of dp/du across ns; with
+   NORMAL_MAP_FLIP_INVALID a normal that wo sees from behind, relative to ns, is mirrored about ns
+   (its x and y negated). ns0 keeps the normal before, and shadow_a2 the shadowing term's
+   alpha^2 (normal_map_factor). Every integrator fetches its materials through here. */
+CS_INLINE Material surface_shade(SceneRefs sr, Surface *s, float3 wo) {
+    Material m = surface_material(sr, *s);
+#if CS_FEATURE_NORMAL_MAPS
+    if (m.normal_texture >= 0) {
+        float3 nl = texture_eval(sr.textures[m.normal_texture], sr.texels, s->u, s->v) * 2.0f - f3s(1.0f);
+        float3 n0 = s->ns, t, b;
+        t = s->dpdu - n0 * dot(n0, s->dpdu);
+        float lt = length(t);
+        if (lt > 0.0f) {
+            t = t * (1.0f / lt);
+            b = cross(n0, t);
+        } else {
+            make_basis(n0, &t, &b);  /* no tangent (no uv area, a sphere's pole): any frame */
+        }
+        if (m.normal_flags & NORMAL_MAP_FLIP_INVALID) {
+            float wz = dot(wo, n0);
+            if (wz * (dot(wo, t) * nl.x + dot(wo, b) * nl.y + wz * nl.z) <= 0.0f) {
+                nl.x = -nl.x;
+                nl.y = -nl.y;
+            }
+        }
+        float ln = length(nl);
+        if (ln > 0.0f) {
+            nl = nl * (1.0f / ln);
+            s->ns = normalize(t * nl.x + b * nl.y + n0 * nl.z);
+            s->ns0 = n0;
+            if (m.normal_flags & NORMAL_MAP_SHADOWING) {
+                float z2 = nl.z * nl.z;
+                s->shadow_a2 = z2 > 0.0f ? f_min(0.125f * f_max(1.0f - z2, 0.0f) / z2, 1.0f) : 1.0f;
+            }
+            /* wo behind the new normal but not the old one: Mitsuba's reflecting BSDFs give
+               nothing there (material_scatter would fall back to the geometric normal) */
+            if (dot(wo, s->ns) * dot(wo, n0) <= 0.0f && m.type != MAT_DIELECTRIC && m.type != MAT_THINDIELECTRIC &&
+                m.type != MAT_ROUGHDIELECTRIC) {
+                m.type = MAT_DIFFUSE;
+                m.diffuse = MAKE_FLOAT4(0.0f, 0.0f, 0.0f, 0.0f);
+            }
+        }
+    }
+#else
+    (void)wo;
 #endif
     return m;
 }

@@ -62,9 +62,20 @@ typedef struct {
     float4 diffuse;  /* diffuse reflectance; mixture: rho_d; rough types: w = GGX alpha */
     float4 specular; /* conductor / dielectric specular reflectance; mixture: rho_s */
     float4 transmit; /* dielectric specular transmittance; mixture: rho_t */
-    int reflectance_texture; /* diffuse: the textures[] entry of the reflectance, or -1 */
-    int pad0, pad1, pad2;
+    /* textured parameters: textures[] entries, or -1 for the constant above */
+    int reflectance_texture; /* diffuse: the reflectance (diffuse.xyz) */
+    int specular_texture;    /* conductor, dielectric: specular_reflectance (specular) */
+    int transmit_texture;    /* dielectric: specular_transmittance (transmit) */
+    int alpha_texture;       /* rough types: alpha (diffuse.w), from the texture's luminance */
+    /* normalmap (Mitsuba 3's, wrapping this material): the textures[] entry of its tangent-space
+       normals, or -1, and NORMAL_MAP_* flags */
+    int normal_texture;
+    int normal_flags;
+    int pad0, pad1;
 } Material;
+
+#define NORMAL_MAP_FLIP_INVALID 1 /* flip_invalid_normals: mirror a normal the viewer is behind */
+#define NORMAL_MAP_SHADOWING 2    /* use_shadowing_function: Estevez et al.'s shadowing term */
 
 #define TEX_BITMAP 0
 #define TEX_CHECKERBOARD 1

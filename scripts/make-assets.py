@@ -3,7 +3,7 @@
 (docs/accuracy.md, "Scene files against Mitsuba 3"), made from files in the repository:
 
     python3 scripts/make-assets.py    (writes scenes/meshes/bunny.ply, bunny.serialized, sign.obj
-                                       and scenes/textures/letter-f.png, letter-f.exr)
+                                       and scenes/textures/letter-f.png, letter-f.exr, normal-bumps.png)
 
 Standard library only, deterministic: running it again writes the same bytes (with the same
 zlib: the compressed parts depend on its version).
@@ -19,6 +19,8 @@ zlib: the compressed parts depend on its version).
                     shows it (the F's bars point right, the blue bar is at the bottom)
 - letter-f.exr      the same image as linear float RGB (uncompressed OpenEXR), the F a light grey
                     (0.9) instead: a float texture that is not a copy of the PNG
+- normal-bumps.png  a 64 x 64 tangent-space normal map (to be read raw): domes off the centres of
+                    4 x 4 cells on a tilted ground
 """
 import math
 import os
@@ -144,6 +146,28 @@ def letter_f():
     return rows
 
 
+def normal_bumps():
+    """rows top first of (r, g, b) bytes: a tangent-space normal map (x right, y down the image,
+    z out; c = (n + 1) / 2) of 4 x 4 cells of 16 x 16 texels, each a dome off the cell's centre
+    (towards -x) on a ground tilted towards +x, so that a map turned or mirrored shows it"""
+    w = h = 64
+    rows = []
+    for y in range(h):
+        row = []
+        for x in range(w):
+            cx, cy = x % 16 + 0.5, y % 16 + 0.5
+            dx, dy, r = cx - 6.0, cy - 8.0, 5.5
+            if dx * dx + dy * dy < r * r:
+                hz = math.sqrt(r * r - dx * dx - dy * dy)
+                n = (dx / r, dy / r, hz / r)  # the dome's normal
+            else:
+                n = (0.3, 0.0, 1.0)
+            length = math.sqrt(n[0] ** 2 + n[1] ** 2 + n[2] ** 2)
+            row.append(tuple(int(round((c / length + 1.0) * 0.5 * 255.0)) for c in n))
+        rows.append(row)
+    return rows
+
+
 def write_png(path, rows):
     def chunk(kind, data):
         return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
@@ -204,7 +228,9 @@ def main():
     os.makedirs(textures, exist_ok=True)
     write_png(os.path.join(textures, "letter-f.png"), letter_f())
     write_exr(os.path.join(textures, "letter-f.exr"), letter_f(), True)
-    print("wrote scenes/meshes/bunny.ply, bunny.serialized, sign.obj and scenes/textures/letter-f.png, letter-f.exr")
+    write_png(os.path.join(textures, "normal-bumps.png"), normal_bumps())
+    print("wrote scenes/meshes/bunny.ply, bunny.serialized, sign.obj and scenes/textures/letter-f.png, letter-f.exr, "
+          "normal-bumps.png")
 
 
 if __name__ == "__main__":

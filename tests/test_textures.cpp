@@ -54,17 +54,23 @@ struct RefTexture {
 // A 2 x 2 rectangle at z = 0 filling a W x W film from (0, 0, 3) under a constant sky of 1: a
 // pixel's value is its texture's mean over the pixel (rectangle uv = ((x + 1) / 2, (y + 1) / 2),
 // the image's top row at v = 1).
+std::string plane_scene_with(const std::string& name, const std::string& bsdf, int size);
 std::string plane_scene(const std::string& name, const std::string& texture, int size) {
+    return plane_scene_with(name, "<bsdf type=\"diffuse\">" + texture + "</bsdf>", size);
+}
+
+// The same plane with a bsdf of its own (texture paths "$T/" as above).
+std::string plane_scene_with(const std::string& name, const std::string& bsdf, int size) {
     double fov = 2.0 * std::atan(1.0 / 3.0) * 180.0 / M_PI;
     std::string assets = test_source_dir() + "/scenes/textures/";
-    std::string tex = texture;
+    std::string tex = bsdf;
     for (size_t p; (p = tex.find("$T/")) != std::string::npos;) tex.replace(p, 3, assets);
     return write_temp_file(name, "<scene version=\"3.0.0\">\n"
                                  "  <sensor type=\"perspective\"><float name=\"fov\" value=\"" + std::to_string(fov) + "\"/>\n"
                                  "    <transform name=\"to_world\"><lookat origin=\"0,0,3\" target=\"0,0,0\" up=\"0,1,0\"/></transform>\n"
                                  "    <film type=\"hdrfilm\"><integer name=\"width\" value=\"" + std::to_string(size) +
                                  "\"/><integer name=\"height\" value=\"" + std::to_string(size) + "\"/></film></sensor>\n"
-                                 "  <shape type=\"rectangle\"><bsdf type=\"diffuse\">" + tex + "</bsdf></shape>\n"
+                                 "  <shape type=\"rectangle\">" + tex + "</shape>\n"
                                  "  <emitter type=\"constant\"><rgb name=\"radiance\" value=\"1\"/></emitter>\n</scene>\n");
 }
 
@@ -143,6 +149,67 @@ TEST_CASE("every algorithm reads the textured reflectance: a checkerboard's squa
             INFO("quadrant " << q << ": " << sum / 64 << " against " << want);
             CHECK(sum / 64 == Approx(want).epsilon(0.1));
         }
+    }
+}
+
+TEST_CASE("textured specular reflectance, transmittance and roughness: each square as the constant it holds", "[render]") {
+    // A checkerboard of two values over the plane (one period: four 16 x 16 quadrants of a 32 x 32
+    // film) against the same plane with each value as a constant, same seed: every quadrant of the
+    // textured image equals that quadrant of the constant one it holds. The response need not be
+    // linear (a roughness is not), and the same seed makes the comparison nearly noise-free.
+    struct Case { const char* name; std::string bsdf; const char* a; const char* b; };
+    const Case cases[] = {
+        {"conductor specular_reflectance", "<bsdf type=\"conductor\">$P</bsdf>", "specular_reflectance|0.9, 0.5, 0.1", "specular_reflectance|0.05, 0.2, 0.6"},
+        {"roughconductor alpha", "<bsdf type=\"roughconductor\"><string name=\"distribution\" value=\"ggx\"/>$P</bsdf>", "alpha|0.05", "alpha|0.8"},
+        {"roughdielectric specular_transmittance", "<bsdf type=\"roughdielectric\"><string name=\"distribution\" value=\"ggx\"/>"
+                                                     "<float name=\"alpha\" value=\"0.3\"/>$P</bsdf>",
+         "specular_transmittance|0.9, 0.8, 0.2", "specular_transmittance|0.1, 0.3, 0.7"},
+        {"thindielectric specular_reflectance", "<bsdf type=\"thindielectric\">$P</bsdf>", "specular_reflectance|1, 0.6, 0.2", "specular_reflectance|0.1, 0.2, 0.9"},
+    };
+    const int n = 32;
+    int index = 0;
+    for (const Case& c : cases) {
+        INFO(c.name);
+        auto split = [](const std::string& s) { size_t bar = s.find('|'); return std::make_pair(s.substr(0, bar), s.substr(bar + 1)); };
+        auto [param, a] = split(c.a);
+        std::string b = split(c.b).second;
+        auto with = [&](const std::string& props) { std::string x = c.bsdf; x.replace(x.find("$P"), 2, props); return x; };
+        auto value = [&](const std::string& v) { return (param == "alpha" ? "<float name=\"" + param + "\" value=\"" : "<rgb name=\"" + param + "\" value=\"") + v + "\"/>"; };
+        auto rgb = [](const std::string& v) { return "<rgb value=\"" + v + "\"/>"; };
+        std::string checker = "<texture type=\"checkerboard\" name=\"" + param + "\">" + rgb(a).insert(5, "name=\"color0\" ") +
+                              rgb(b).insert(5, "name=\"color1\" ") + "</texture>";
+        std::string tag = std::to_string(index++);
+        Scene textured = load_scene(plane_scene_with("spec-t" + tag + ".xml", with(checker), n));
+        REQUIRE(textured.textures.size() == 1);
+        RenderSettings rs = render_settings(reference_algorithm().name).size(n).spp(64).max_depth(4);
+        Image img = render_image(test_device(), textured, rs);
+        Image img_a = render_image(test_device(), load_scene(plane_scene_with("spec-a" + tag + ".xml", with(value(a)), n)), rs);
+        Image img_b = render_image(test_device(), load_scene(plane_scene_with("spec-b" + tag + ".xml", with(value(b)), n)), rs);
+        // quadrants: color0 where u and v are on the same side of 1/2 (image top = v 1)
+        double spread = 0;
+        for (int q = 0; q < 4; ++q) {
+            int qx = q % 2, qy = q / 2;
+            // a one-channel parameter (alpha) reads a checkerboard's colours swapped, as Mitsuba
+            // 3.9.1's eval_1 does
+            bool color0 = ((qx == 1) == (qy == 0)) != (param == "alpha");
+            const Image& want = color0 ? img_a : img_b;
+            const Image& other = color0 ? img_b : img_a;
+            for (int ch = 0; ch < 3; ++ch) {
+                double got = 0, expect = 0, off = 0;
+                for (int y = qy * 16; y < qy * 16 + 16; ++y)
+                    for (int x = qx * 16; x < qx * 16 + 16; ++x) {
+                        size_t i = ((size_t)y * n + x) * 3 + ch;
+                        got += img.rgb[i];
+                        expect += want.rgb[i];
+                        off += other.rgb[i];
+                    }
+                spread = std::max(spread, std::fabs(off - expect) / expect);
+                INFO("quadrant " << q << " channel " << ch << ": " << got / 256 << " against " << expect / 256 << " (the other value gives "
+                                 << off / 256 << ")");
+                CHECK(got == Approx(expect).epsilon(0.01));
+            }
+        }
+        CHECK(spread > 0.05);  // the two values differ visibly: a texture read as either one fails
     }
 }
 

@@ -109,7 +109,7 @@ CS_KERNEL gather_debug_rays(SCENE_PARAMS, PHOTON_MAP_PARAMS(g), CS_GLOBAL const 
         if (bvh_closest_hit(sr.nodes, sr.prims, r, &hit, 0)) {
             Surface s = scene_hit_surface(sr, r, hit);
             Shape shp = sr.shapes[s.shape];
-            Scattering scat = material_scatter(surface_material(sr, s), s, -wi, 1);
+            Scattering scat = material_scatter(surface_shade(sr, &s, -wi), s, -wi, 1);
             end = s.p;
             seen = shp.light_first >= 0 ? GATHER_SEEN_EMITTER
                  : !f3_is_black(scat.diffuse) ? GATHER_SEEN_DIFFUSE : GATHER_SEEN_SPECULAR;

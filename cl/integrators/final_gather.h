@@ -48,7 +48,7 @@ CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs
         Surface s = scene_hit_surface(sr, ray, h);
         Shape sh = sr.shapes[s.shape];
         float3 wo = -ray.d;
-        Material m = surface_material(sr, s);
+        Material m = surface_shade(sr, &s, wo);
         Scattering sc = material_scatter(m, s, wo, 1);
         if (!f3_is_black(sc.diffuse)) {
             if (mode == GATHER_MAP && !(v == 0 && h.t < min_dist)) {
@@ -65,7 +65,7 @@ CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs
         float prob;
         int lobe = choose_lobe(sc, rng_uniform(rs, 2u + (uint32_t)v), &prob);
         if (lobe < 0 || !(prob > 0.0f)) return f3s(0.0f);
-        beta *= sc.lobe[lobe].weight * (1.0f / prob);
+        beta *= sc.lobe[lobe].weight * (normal_map_factor(s, sc.lobe[lobe].dir) / prob);
         ray = spawn_ray(s, sc.lobe[lobe].dir);
     }
     return f3s(0.0f);

@@ -87,7 +87,7 @@ CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Mat
                 ++*rays;
                 if (light_visible(sr, s, ls)) {
                     float w = power_heuristic(prob * ls.pdf, bsdf_pdf);
-                    L += fc * ls.value * (w / prob);
+                    L += fc * ls.value * (w / prob * normal_map_factor(s, ls.wi));
                 }
             }
         }
@@ -100,7 +100,7 @@ CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Mat
         float3 fc = material_eval_rough(m, n, front, wo, ls.wi, 1);
         if (f3_is_black(fc)) continue;
         ++*rays;
-        if (light_visible(sr, s, ls)) L += fc * ls.value;
+        if (light_visible(sr, s, ls)) L += fc * ls.value * normal_map_factor(s, ls.wi);
     }
 #endif
     return L;
@@ -139,7 +139,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
 #endif
         if (max_depth >= 0 && depth >= max_depth) break;
         int b = depth - 1;
-        Material m = surface_material(sr, s);
+        Material m = surface_shade(sr, &s, wo);
         /* a rough surface's lobes about a sampled visible normal; its lights sampled too, each
            kind of sample weighted against the other (rough_direct_light, and prev_pdf below) */
         Scattering sc = material_scatter_sampled(m, s, wo, 1, rng_bounce(rs, b, DIM_MICROFACET_U), rng_bounce(rs, b, DIM_MICROFACET_V));
@@ -167,7 +167,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
                     ++*rays;
                     if (light_visible(sr, s, ls)) {
                         float w = power_heuristic(prob * ls.pdf, sel_d * c * CS_INV_PI);
-                        L += beta * f * ls.value * (c * w / prob);
+                        L += beta * f * ls.value * (c * w / prob * normal_map_factor(s, ls.wi));
                     }
                 }
             }
@@ -182,13 +182,14 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
             float3 lv = sample_cosine_hemisphere(rng_bounce(rs, b, DIM_BSDF_U), rng_bounce(rs, b, DIM_BSDF_V));
             wi = to_world_frame(lv, sc.n);
             if (side * dot(s.ng, wi) <= 0.0f || lv.z <= 0.0f) break;
-            beta *= sc.diffuse * (1.0f / sel_d);
+            beta *= sc.diffuse * (normal_map_factor(s, wi) / sel_d);
             prev_pdf = sel_d * lv.z * CS_INV_PI;
             specular = 0;
             phase = path_next_phase(phase, 1);
         } else {
             wi = sc.lobe[lobe].dir;
             beta *= sc.lobe[lobe].weight * (1.0f / lobe_prob);
+            beta *= normal_map_factor(s, wi);
             eta2 *= sc.lobe[lobe].eta2;
             specular = 1;
 #if CS_FEATURE_ROUGH

@@ -79,7 +79,7 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
             continue;
         }
         RngStream brs = e.key == 0u ? rs : rng_branch(rs, e.key);
-        Material m = surface_material(sr, s);
+        Material m = surface_shade(sr, &s, wo);
         /* DIFFUSE_SAMPLE_ROUGH (sppm's eye pass): a rough surface's lobes about a visible normal
            drawn for this branch; otherwise its smooth counterpart's */
         Scattering sc = (diffuse_mode & DIFFUSE_SAMPLE_ROUGH)
@@ -99,7 +99,7 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
         }
         if (!COMPONENT_ON(COMPONENT_SPECULAR) && e.depth == 1) continue; /* nothing through the lobes is wanted */
         for (int i = sc.count - 1; i >= 0; --i) {
-            float3 t = e.throughput * sc.lobe[i].weight;
+            float3 t = e.throughput * sc.lobe[i].weight * normal_map_factor(s, sc.lobe[i].dir);
             if (f3_is_black(t) || top >= WHITTED_STACK) continue;
             stack[top].ray = spawn_ray(s, sc.lobe[i].dir);
             stack[top].throughput = t;

@@ -248,15 +248,7 @@ CS_INLINE int photon_continue(Scattering sc, Surface s, float3 wo, Roulette rr, 
         wi = sc.lobe[rr.choice].dir;
         *flux = *flux * sc.lobe[rr.choice].weight * (1.0f / (rr.choice == 0 ? rr.p0 : rr.p1));
     }
-#if CS_FEATURE_VERTEX_NORMALS
-    {
-        float num = fabs(dot(wo, s.ns)) * fabs(dot(wi, s.ng));
-        float den = fabs(dot(wo, s.ng)) * fabs(dot(wi, s.ns));
-        if (den > 0.0f) *flux = *flux * (num / den);
-    }
-#else
-    (void)wo;
-#endif
+    *flux = *flux * shading_adjoint(s, wo, wi);
     if (!f3_is_finite(*flux) || f3_is_black(*flux)) return 0;
     *ray = spawn_ray(s, wi);
     return 1;

@@ -80,8 +80,9 @@ CS_INLINE int photon_walk_step(SceneRefs sr, PhotonTraceParams tp, PhotonWalk *w
         return 0;
     }
     Surface s = scene_hit_surface(sr, w->ray, h);
-    Material m = surface_material(sr, s);
     float3 wo = -w->ray.d;
+    Material m = surface_shade(sr, &s, wo);
+    w->flux *= normal_map_factor(s, wo); /* a normal map's term for the light's direction */
     /* sppm samples rough surfaces (TRACE_SAMPLE_ROUGH); the pm family takes their smooth lobes */
     Scattering sc = (tp.flags & TRACE_SAMPLE_ROUGH)
                         ? material_scatter_sampled(m, s, wo, 0, rng_bounce(w->rs, (int)depth, DIM_MICROFACET_U),
@@ -102,7 +103,7 @@ CS_INLINE int photon_walk_step(SceneRefs sr, PhotonTraceParams tp, PhotonWalk *w
             v->p = s.p;
             v->wo = wo;
             v->n = sc.n;
-            v->flux = stored;
+            v->flux = stored * shading_arrival(s, wo);
             v->diffuse = sc.diffuse;
             v->flags = (depth > 0u ? PHOTON_BOUNCED : 0u) | (depth > 0u && w->specular_only ? PHOTON_CAUSTIC : 0u);
             store = 1;

@@ -61,6 +61,11 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         mm.specular = v4(m.specular);
         mm.transmit = v4(m.transmit);
         mm.reflectance_texture = m.reflectance_texture;
+        mm.specular_texture = m.specular_texture;
+        mm.transmit_texture = m.transmit_texture;
+        mm.alpha_texture = m.alpha_texture;
+        mm.normal_texture = m.normal_texture;
+        mm.normal_flags = (m.normal_flip_invalid ? NORMAL_MAP_FLIP_INVALID : 0) | (m.normal_shadowing ? NORMAL_MAP_SHADOWING : 0);
         g.materials.push_back(mm);
     }
     bool any_normals = (g.features & FEATURE_VERTEX_NORMALS) != 0;

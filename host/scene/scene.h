@@ -18,7 +18,12 @@ struct SceneMaterial {
     glm::vec3 diffuse{0.5f}, specular{1.0f}, transmit{1.0f};
     float int_ior = 1.5046f, ext_ior = 1.000277f;
     float alpha = 0.1f;  // roughconductor, roughdielectric: GGX roughness (Mitsuba's alpha)
-    int reflectance_texture = -1;  // diffuse: Scene::textures index of the reflectance, or -1
+    // textured parameters (Scene::textures indices, -1: the constant above): diffuse's reflectance,
+    // specular_reflectance, specular_transmittance, and the rough types' alpha
+    int reflectance_texture = -1, specular_texture = -1, transmit_texture = -1, alpha_texture = -1;
+    // normalmap wrapping this material: its texture (-1: none) and options (Mitsuba 3.9.1's defaults)
+    int normal_texture = -1;
+    bool normal_flip_invalid = true, normal_shadowing = true;
 };
 
 // A texture as Mitsuba 3's `bitmap` and `checkerboard` define it, over a shape's uv coordinates.

@@ -534,6 +534,28 @@ private:
         return (int)scene_.textures.size() - 1;
     }
 
+    // The parameters of a bsdf type that take a texture, as Mitsuba 3 takes them (roughplastic's
+    // alpha is a float there; plastic is not read yet).
+    static std::vector<std::string> texture_parameter_list(const std::string& type) {
+        if (type == "diffuse") return {"reflectance"};
+        if (type == "conductor") return {"specular_reflectance"};
+        if (type == "roughconductor") return {"specular_reflectance", "alpha", "alpha_u", "alpha_v"};
+        if (type == "dielectric" || type == "thindielectric") return {"specular_reflectance", "specular_transmittance"};
+        if (type == "roughdielectric") return {"specular_reflectance", "specular_transmittance", "alpha", "alpha_u", "alpha_v"};
+        return {};
+    }
+    static bool texture_parameter(const std::string& type, const std::string& name) {
+        auto list = texture_parameter_list(type);
+        return std::find(list.begin(), list.end(), name) != list.end();
+    }
+    static std::string texture_parameters(const std::string& type) {
+        auto list = texture_parameter_list(type);
+        if (list.empty()) return "a " + type + " bsdf takes none";
+        std::string out = "a " + type + " bsdf's textures: ";
+        for (size_t i = 0; i < list.size(); ++i) out += (i ? ", " : "") + list[i];
+        return out;
+    }
+
     int parse_bsdf(const SourceFile& f, const pugi::xml_node& n) {
         std::string type = attr(f, n, "type");
         Props p = collect(f, n);
@@ -556,8 +578,10 @@ private:
             scene_.materials.push_back(m);
             return (int)scene_.materials.size() - 1;
         }
+        if (type == "normalmap") return parse_normalmap(f, n, p, owner);
         // textures, nested or by <ref name="..." id="..."/>, by the parameter they stand for
         std::map<std::string, int> textures;
+        std::map<std::string, pugi::xml_node> texture_nodes;
         for (auto& c : p.nested) {
             std::string tag = c.name();
             std::string id = c.attribute("id").value();
@@ -566,16 +590,27 @@ private:
             if (tag != "texture" && tag != "ref") fail(f, c, "<" + tag + "> is not allowed in " + owner);
             std::string name = canonical_name(attr(f, c, "name"));
             if (name.empty()) fail(f, c, "a texture in " + owner + " needs the name of the parameter it gives");
-            if (type != "diffuse" || name != "reflectance")
-                fail(f, c, owner + ": '" + name + "' cannot be a texture in caustic yet (a diffuse bsdf's reflectance can)");
+            if (!texture_parameter(type, name))
+                fail(f, c, owner + ": '" + name + "' cannot be a texture (" + texture_parameters(type) + ")");
             if (textures.count(name) || find_unmarked(p, name)) fail(f, c, "parameter '" + name + "' is given twice");
             if (tag == "ref") used_textures_.insert(id);
             textures[name] = tag == "texture" ? parse_texture(f, c) : texture_ids_[id];
+            texture_nodes[name] = c;
+        }
+        auto texture_of = [&](const char* name) { return textures.count(name) ? textures[name] : -1; };
+        // a rough type's roughness as a texture: alpha, or alpha_u and alpha_v naming one texture
+        int alpha_texture = texture_of("alpha");
+        if (textures.count("alpha_u") || textures.count("alpha_v")) {
+            const pugi::xml_node& at = texture_nodes[textures.count("alpha_u") ? "alpha_u" : "alpha_v"];
+            if (alpha_texture >= 0) fail(f, at, owner + ": give alpha, or alpha_u and alpha_v, not both");
+            if (!textures.count("alpha_u") || !textures.count("alpha_v") || textures["alpha_u"] != textures["alpha_v"])
+                fail(f, at, owner + ": anisotropic roughness (alpha_u and alpha_v not one texture) is not supported");
+            alpha_texture = textures["alpha_u"];
         }
         if (type == "diffuse") {
             m.type = SceneMaterial::Diffuse;
             m.diffuse = get_reflectance(f, p, "reflectance", glm::vec3(0.5f));
-            if (textures.count("reflectance")) m.reflectance_texture = textures["reflectance"];
+            m.reflectance_texture = texture_of("reflectance");
         } else if (type == "conductor" || type == "roughconductor") {
             m.type = type == "conductor" ? SceneMaterial::Conductor : SceneMaterial::RoughConductor;
             if (m.type == SceneMaterial::RoughConductor) m.alpha = get_roughness(f, n, p, owner);
@@ -585,6 +620,8 @@ private:
             if (has_eta || find(p, "k")) fail(f, n, "conductor: only the perfect mirror (material=\"none\") is supported, not eta/k");
             if (material != "none") fail(f, n, "conductor: only material=\"none\" (a perfect mirror) is supported, not '" + material + "'");
             m.specular = get_reflectance(f, p, "specular_reflectance", glm::vec3(1.0f));
+            m.specular_texture = texture_of("specular_reflectance");
+            m.alpha_texture = alpha_texture;
         } else if (type == "dielectric" || type == "thindielectric" || type == "roughdielectric") {
             m.type = type == "dielectric" ? SceneMaterial::Dielectric : type == "thindielectric" ? SceneMaterial::ThinDielectric : SceneMaterial::RoughDielectric;
             if (m.type == SceneMaterial::RoughDielectric) m.alpha = get_roughness(f, n, p, owner);
@@ -592,6 +629,9 @@ private:
             m.ext_ior = get_ior(f, p, "ext_ior", 1.000277f);
             m.specular = get_reflectance(f, p, "specular_reflectance", glm::vec3(1.0f));
             m.transmit = get_reflectance(f, p, "specular_transmittance", glm::vec3(1.0f));
+            m.specular_texture = texture_of("specular_reflectance");
+            m.transmit_texture = texture_of("specular_transmittance");
+            m.alpha_texture = alpha_texture;
         } else if (type == "mixture") {
             m.type = SceneMaterial::Mixture;
             m.diffuse = get_reflectance(f, p, "diffuse", glm::vec3(0.5f));
@@ -603,8 +643,48 @@ private:
             for (int i = 0; i < 3; ++i)
                 if (sum[i] > 1.0f + 1e-6f) fail(f, n, "mixture: diffuse + reflect + transmit exceeds 1 (channel " + std::to_string(i) + ")");
         } else {
-            fail(f, n, "unknown bsdf type '" + type + "' (diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, twosided, mixture)");
+            fail(f, n, "unknown bsdf type '" + type + "' (diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, twosided, normalmap, mixture)");
         }
+        check_unused(f, p, owner);
+        scene_.materials.push_back(m);
+        return (int)scene_.materials.size() - 1;
+    }
+
+    // Mitsuba 3's normalmap: one nested bsdf (or a <ref id>) and a texture named "normalmap" whose
+    // RGB in [0, 1] is a tangent-space normal (2 c - 1): x along dp/du, z the shading normal.
+    int parse_normalmap(const SourceFile& f, const pugi::xml_node& n, Props& p, const std::string& owner) {
+        int inner = -1, count = 0, texture = -1;
+        const pugi::xml_node* texture_node = nullptr;
+        for (auto& c : p.nested) {
+            std::string tag = c.name();
+            std::string name = c.attribute("name").value();
+            if (tag == "bsdf" || (tag == "ref" && name.empty())) {
+                inner = tag == "bsdf" ? parse_bsdf(f, c) : resolve_ref(f, c);
+                ++count;
+            } else if ((tag == "texture" || tag == "ref") && canonical_name(name) == "normalmap") {
+                if (texture >= 0) fail(f, c, owner + ": parameter 'normalmap' is given twice");
+                std::string id = c.attribute("id").value();
+                if (tag == "ref" && !texture_ids_.count(id)) fail(f, c, "<ref id=\"" + id + "\"/> in " + owner + " names no <texture> declared before it");
+                if (tag == "ref") used_textures_.insert(id);
+                texture = tag == "texture" ? parse_texture(f, c) : texture_ids_[id];
+                texture_node = &c;
+            } else {
+                fail(f, c, "<" + tag + (name.empty() ? "" : " name=\"" + name + "\"") + "> is not allowed in " + owner +
+                               " (a bsdf and a texture named normalmap)");
+            }
+        }
+        if (count != 1) fail(f, n, owner + " wraps exactly one bsdf");
+        if (texture < 0) fail(f, n, owner + " needs <texture type=\"bitmap\" name=\"normalmap\"> (the tangent-space normals)");
+        SceneMaterial m = scene_.materials[inner];
+        if (m.normal_texture >= 0) fail(f, n, owner + " wraps a bsdf that has a normal map already");
+        if (m.type == SceneMaterial::Mixture) fail(f, n, owner + " cannot wrap caustic's mixture bsdf");
+        const SceneTexture& t = scene_.textures[texture];
+        if (t.type == SceneTexture::Bitmap && t.srgb)
+            warn(f, *texture_node, owner + ": the normal map's texels are sRGB-decoded before use (raw is false), as Mitsuba "
+                                           "does; normal maps are linear data: give the bitmap <boolean name=\"raw\" value=\"true\"/>");
+        m.normal_texture = texture;
+        m.normal_flip_invalid = get_bool(f, p, "flip_invalid_normals", true);
+        m.normal_shadowing = get_bool(f, p, "use_shadowing_function", true);
         check_unused(f, p, owner);
         scene_.materials.push_back(m);
         return (int)scene_.materials.size() - 1;

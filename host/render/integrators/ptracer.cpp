@@ -19,6 +19,7 @@ std::vector<AlgorithmInfo> ptracer_algorithms() {
         },
         [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PtracerIntegrator>(ctx); }};
     ptracer.photons_replace_spp = true;
+    ptracer.light_paths_to_camera = true;
     return {ptracer};
 }
 
