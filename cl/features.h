@@ -16,7 +16,7 @@
 #define FEATURE_VERTEX_NORMALS (1u << 8) /* interpolated shading normals */
 #define FEATURE_ROUGH          (1u << 9) /* roughconductor, roughdielectric (GGX) */
 #define FEATURE_TEXTURES       (1u << 10) /* textured reflectance, texture coordinates */
-#define FEATURE_NORMAL_MAPS    (1u << 11) /* normalmap bsdfs: shading normals from a texture */
+#define FEATURE_NORMAL_MAPS    (1u << 11) /* normalmap and bumpmap bsdfs: shading normals from a texture */
 #define FEATURE_COUNT 12
 #define FEATURE_ALL ((1u << FEATURE_COUNT) - 1u)
 /* specular surfaces of any kind: an eye path may branch into several hit points, and a caustic

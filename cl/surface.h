@@ -18,7 +18,9 @@ typedef struct {
                       triangle's barycentric ones and a disk's; scene_surface a mesh's stored
                       ones and a sphere's */
 #if CS_FEATURE_NORMAL_MAPS
-    float3 dpdu;   /* the tangent along u (not unit): a normal map's x axis (Mitsuba's dp/du) */
+    float3 dpdu, dpdv; /* the surface's derivatives along u and v (not unit; Mitsuba's dp/du and
+                          dp/dv): a normal map's x axis, a bump map's surface; zero where the
+                          uvs span no area (textures.h picks a frame then) */
     float3 ns0;    /* the shading normal before a normal map replaced ns (= ns without one) */
     float shadow_a2; /* the normal map's shadowing term's alpha^2, 0 for none (normal_map_factor) */
 #endif
@@ -50,7 +52,7 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
         if (sh.flags & SHAPE_FLIP_NORMALS) s.ng = -s.ng;
         s.ns = s.ng;
 #if CS_FEATURE_NORMAL_MAPS
-        s.dpdu = f3s(0.0f); /* scene_surface: from the sphere's object frame */
+        s.dpdu = s.dpdv = f3s(0.0f); /* scene_surface: from the sphere's object frame */
         s.ns0 = s.ns;
         s.shadow_a2 = 0.0f;
 #endif
@@ -69,7 +71,9 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
         if (sh.flags & SHAPE_FLIP_NORMALS) s.ng = -s.ng;
         s.ns = s.ng;
 #if CS_FEATURE_NORMAL_MAPS
-        s.dpdu = su + sv; /* Mitsuba's disk: dp/du along the radius */
+        /* Mitsuba's disk: u the radius (dp/du along it, unit in the disk's own scale), v the angle */
+        s.dpdu = s.u > 0.0f ? (su + sv) * (1.0f / s.u) : U;
+        s.dpdv = (V * h.u - U * h.v) * (2.0f * CS_PI);
         s.ns0 = s.ns;
         s.shadow_a2 = 0.0f;
 #endif
@@ -103,6 +107,7 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
 #endif
 #if CS_FEATURE_NORMAL_MAPS
     s.dpdu = v1 - v0; /* barycentric uvs: u along the first edge; scene_surface: from stored uvs */
+    s.dpdv = v2 - v0;
     s.ns0 = s.ns;
     s.shadow_a2 = 0.0f;
 #endif
@@ -130,6 +135,7 @@ CS_INLINE Surface scene_surface(CS_GLOBAL const Prim *prims, CS_GLOBAL const Sha
         float du1 = t.uv2.x - t.uv01.x, dv1 = t.uv2.y - t.uv01.y;
         float det = du0 * dv1 - dv0 * du1;
         s.dpdu = det != 0.0f ? (dp0 * dv1 - dp1 * dv0) * (1.0f / det) : f3s(0.0f);
+        s.dpdv = det != 0.0f ? (dp1 * du0 - dp0 * du1) * (1.0f / det) : f3s(0.0f);
 #endif
     }
 #if CS_FEATURE_ANALYTIC
@@ -145,6 +151,8 @@ CS_INLINE Surface scene_surface(CS_GLOBAL const Prim *prims, CS_GLOBAL const Sha
         s.v = len > 0.0f ? acos(fmin(1.0f, fmax(-1.0f, z / len))) * CS_INV_PI : 0.0f;
 #if CS_FEATURE_NORMAL_MAPS
         s.dpdu = (Y * x - X * y) * (2.0f * CS_PI); /* Mitsuba's sphere: zero at the poles */
+        float rd = sqrt(x * x + y * y);
+        s.dpdv = rd > 0.0f ? (X * (z * x / rd) + Y * (z * y / rd) - Z * rd) * CS_PI : X * (CS_PI * len);
 #endif
     }
 #endif

@@ -81,6 +81,32 @@ CS_INLINE float texture_eval_1(Texture t, CS_GLOBAL const uint32_t *texels, floa
     float3 c = texture_eval(t, texels, u, v);
     return 0.212671f * c.x + 0.715160f * c.y + 0.072169f * c.z;
 }
+
+#if CS_FEATURE_NORMAL_MAPS
+/* The gradient (d/du, d/dv) of a bitmap's luminance at (u, v), as Mitsuba 3.9.1's eval_1_grad
+   gives it: the derivative of the bilinear interpolation of the four texels around the point
+   (zero for nearest filtering), through to_uv: *gu, *gv. A bump map's slope. */
+CS_INLINE void texture_gradient(Texture t, CS_GLOBAL const uint32_t *texels, float u0, float v0, float *gu, float *gv) {
+    *gu = *gv = 0.0f;
+    if (t.type != TEX_BITMAP || !t.bilinear) return;
+    float u = fmin(fmax(t.to_u.x * u0 + t.to_u.y * v0 + t.to_u.z, -1.0e4f), 1.0e4f);
+    float v = fmin(fmax(t.to_v.x * u0 + t.to_v.y * v0 + t.to_v.z, -1.0e4f), 1.0e4f);
+    float px = u * (float)t.width - 0.5f, py = v * (float)t.height - 0.5f;
+    float fx = floor(px), fy = floor(py);
+    float wx = px - fx, wy = py - fy;
+    int x0 = (int)fx, y0 = (int)fy;
+    int xa = texel_wrap(x0, t.width, t.wrap), xb = texel_wrap(x0 + 1, t.width, t.wrap);
+    int ya = texel_wrap(y0, t.height, t.wrap), yb = texel_wrap(y0 + 1, t.height, t.wrap);
+    float3 lum = MAKE_FLOAT3(0.212671f, 0.715160f, 0.072169f);
+    float f00 = dot(texel_fetch(t, texels, xa, ya), lum), f10 = dot(texel_fetch(t, texels, xb, ya), lum);
+    float f01 = dot(texel_fetch(t, texels, xa, yb), lum), f11 = dot(texel_fetch(t, texels, xb, yb), lum);
+    /* per texel, then per unit of the transformed uv, then of the surface's uv */
+    float dx = ((1.0f - wy) * (f10 - f00) + wy * (f11 - f01)) * (float)t.width;
+    float dy = ((1.0f - wx) * (f01 - f00) + wx * (f11 - f10)) * (float)t.height;
+    *gu = dx * t.to_u.x + dy * t.to_v.x;
+    *gv = dx * t.to_u.y + dy * t.to_v.y;
+}
+#endif
 #endif
 
 /* The material at a surface point, its textured parameters looked up there. */
@@ -108,8 +134,9 @@ CS_INLINE Material surface_material(SceneRefs sr, Surface s) {
 }
 
 /* The material at *s seen from direction wo (towards where the ray came from), with s's shading
-   normal replaced by the material's normal map where it has one (Mitsuba 3.9.1's normalmap): the
-   texel's 2 c - 1 in the frame (t, b, ns), t the part of dp/du across ns; with
+   normal replaced by the material's normal or bump map where it has one (Mitsuba 3.9.1's
+   normalmap: the texel's 2 c - 1 in the frame (t, b, ns), t the part of dp/du across ns;
+   bumpmap: the normal of the surface displaced by the heights, in the same frame); with
    NORMAL_MAP_FLIP_INVALID a normal that wo sees from behind, relative to ns, is mirrored about ns
    (its x and y negated). ns0 keeps the normal before, and shadow_a2 the shadowing term's
    alpha^2 (normal_map_factor). Every integrator fetches its materials through here. */
@@ -117,7 +144,7 @@ CS_INLINE Material surface_shade(SceneRefs sr, Surface *s, float3 wo) {
     Material m = surface_material(sr, *s);
 #if CS_FEATURE_NORMAL_MAPS
     if (m.normal_texture >= 0) {
-        float3 nl = texture_eval(sr.textures[m.normal_texture], sr.texels, s->u, s->v) * 2.0f - f3s(1.0f);
+        Texture tex = sr.textures[m.normal_texture];
         float3 n0 = s->ns, t, b;
         t = s->dpdu - n0 * dot(n0, s->dpdu);
         float lt = length(t);
@@ -126,6 +153,22 @@ CS_INLINE Material surface_shade(SceneRefs sr, Surface *s, float3 wo) {
             b = cross(n0, t);
         } else {
             make_basis(n0, &t, &b);  /* no tangent (no uv area, a sphere's pole): any frame */
+        }
+        float3 nl;
+        if (m.normal_flags & NORMAL_MAP_BUMP) {
+            /* Mitsuba's bumpmap: the surface displaced along n0 by scale x height, its new
+               derivatives dp/du + n0 (dh/du - n0.dp/du) and likewise in v, their cross product
+               the normal, on the geometric normal's side; then in the frame above */
+            float3 du = s->dpdu, dv = s->dpdv;
+            if (!(dot(du, du) > 0.0f) || !(dot(dv, dv) > 0.0f)) { du = t; dv = b; }
+            float gu, gv;
+            texture_gradient(tex, sr.texels, s->u, s->v, &gu, &gv);
+            float3 pu = du + n0 * (gu * m.bump_scale - dot(n0, du)), pv = dv + n0 * (gv * m.bump_scale - dot(n0, dv));
+            float3 nw = cross(pu, pv);
+            if (dot(nw, s->ng) < 0.0f) nw = -nw;
+            nl = MAKE_FLOAT3(dot(nw, t), dot(nw, b), dot(nw, n0));
+        } else {
+            nl = texture_eval(tex, sr.texels, s->u, s->v) * 2.0f - f3s(1.0f);
         }
         if (m.normal_flags & NORMAL_MAP_FLIP_INVALID) {
             float wz = dot(wo, n0);

@@ -67,15 +67,17 @@ typedef struct {
     int specular_texture;    /* conductor, dielectric: specular_reflectance (specular) */
     int transmit_texture;    /* dielectric: specular_transmittance (transmit) */
     int alpha_texture;       /* rough types: alpha (diffuse.w), from the texture's luminance */
-    /* normalmap (Mitsuba 3's, wrapping this material): the textures[] entry of its tangent-space
-       normals, or -1, and NORMAL_MAP_* flags */
+    /* normalmap or bumpmap (Mitsuba 3's, wrapping this material): the textures[] entry of its
+       tangent-space normals or of its heights, or -1; NORMAL_MAP_* flags; a bump map's scale */
     int normal_texture;
     int normal_flags;
-    int pad0, pad1;
+    float bump_scale;
+    int pad0;
 } Material;
 
 #define NORMAL_MAP_FLIP_INVALID 1 /* flip_invalid_normals: mirror a normal the viewer is behind */
 #define NORMAL_MAP_SHADOWING 2    /* use_shadowing_function: Estevez et al.'s shadowing term */
+#define NORMAL_MAP_BUMP 4         /* the texture holds heights (bumpmap), not normals */
 
 #define TEX_BITMAP 0
 #define TEX_CHECKERBOARD 1

@@ -1,9 +1,10 @@
 <?xml version="1.0" encoding="utf-8"?>
-<!-- Normal maps as Mitsuba 3.9.1 defines them (docs/accuracy.md compares the two renderers on
+<!-- Normal and bump maps as Mitsuba 3.9.1 defines them (docs/accuracy.md compares the two renderers on
      this file): Mitsuba's Cornell box with textures/normal-bumps.png (raw) under a normalmap bsdf
        floor       a diffuse floor, the map 4 x 4 times across its uvs
        sphere      a diffuse sphere, 8 x 4 times over its (phi, theta) uvs
        cube        a rough conductor (GGX, alpha 0.25) on each face's uvs
+     and a bumpmap on the back wall: textures/bump-heights.png (raw), scale 0.02, twice across
      with Mitsuba's defaults: flip_invalid_normals and use_shadowing_function on. The map is made
      by scripts/make-assets.py. -->
 <scene version="3.0.0">
@@ -86,7 +87,15 @@
         <transform name="to_world">
             <translate x="0" y="0" z="-1"/>
         </transform>
-        <ref id="white"/>
+        <bsdf type="bumpmap">
+            <texture type="bitmap" name="heights">
+                <string name="filename" value="textures/bump-heights.png"/>
+                <boolean name="raw" value="true"/>
+                <transform name="to_uv"><scale x="2" y="2"/></transform>
+            </texture>
+            <float name="scale" value="0.02"/>
+            <bsdf type="diffuse"><rgb name="reflectance" value="0.885809, 0.698859, 0.666422"/></bsdf>
+        </bsdf>
     </shape>
 
     <shape type="rectangle" id="green-wall">

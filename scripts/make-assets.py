@@ -3,7 +3,8 @@
 (docs/accuracy.md, "Scene files against Mitsuba 3"), made from files in the repository:
 
     python3 scripts/make-assets.py    (writes scenes/meshes/bunny.ply, bunny.serialized, sign.obj
-                                       and scenes/textures/letter-f.png, letter-f.exr, normal-bumps.png)
+                                       and scenes/textures/letter-f.png, letter-f.exr, normal-bumps.png,
+                                       bump-heights.png)
 
 Standard library only, deterministic: running it again writes the same bytes (with the same
 zlib: the compressed parts depend on its version).
@@ -21,6 +22,8 @@ zlib: the compressed parts depend on its version).
                     (0.9) instead: a float texture that is not a copy of the PNG
 - normal-bumps.png  a 64 x 64 tangent-space normal map (to be read raw): domes off the centres of
                     4 x 4 cells on a tilted ground
+- bump-heights.png  a 64 x 64 grey height map (to be read raw): a sawtooth along x under ripples
+                    along y
 """
 import math
 import os
@@ -168,6 +171,21 @@ def normal_bumps():
     return rows
 
 
+def bump_heights():
+    """rows top first of grey (r = g = b) bytes: a 64 x 64 height map (to be read raw) of a
+    sawtooth rising along x, 4 teeth, under ripples along y, so that a map turned or mirrored
+    shows it"""
+    rows = []
+    for y in range(64):
+        row = []
+        for x in range(64):
+            h = 0.6 * ((x % 16) / 15.0) + 0.4 * (0.5 + 0.5 * math.sin(2.0 * math.pi * y / 21.0))
+            v = int(round(h * 255.0))
+            row.append((v, v, v))
+        rows.append(row)
+    return rows
+
+
 def write_png(path, rows):
     def chunk(kind, data):
         return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
@@ -229,8 +247,9 @@ def main():
     write_png(os.path.join(textures, "letter-f.png"), letter_f())
     write_exr(os.path.join(textures, "letter-f.exr"), letter_f(), True)
     write_png(os.path.join(textures, "normal-bumps.png"), normal_bumps())
+    write_png(os.path.join(textures, "bump-heights.png"), bump_heights())
     print("wrote scenes/meshes/bunny.ply, bunny.serialized, sign.obj and scenes/textures/letter-f.png, letter-f.exr, "
-          "normal-bumps.png")
+          "normal-bumps.png, bump-heights.png")
 
 
 if __name__ == "__main__":

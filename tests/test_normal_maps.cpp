@@ -1,7 +1,8 @@
-// Normal maps (Mitsuba 3.9.1's normalmap bsdf): a normal-mapped plane under a directional light
-// renders as the formula written here from Mitsuba's definitions (the texel's 2 c - 1 in the frame
-// of dp/du and the normal, the flip of normals the viewer sees from behind, the shadowing term);
-// the light tracer and every photon algorithm see what the path tracer sees; bad normalmaps are
+// Normal and bump maps (Mitsuba 3.9.1's normalmap and bumpmap bsdfs): a normal- or bump-mapped
+// plane under a directional light renders as the formula written here from Mitsuba's definitions
+// (the texel's 2 c - 1 in the frame of dp/du and the normal, the displaced surface's normal from
+// the heights' gradient, the flip of normals the viewer sees from behind, the shadowing term);
+// the light tracer and every photon algorithm see what the path tracer sees; bad ones are
 // refused with file and line.
 #include <catch2/catch.hpp>
 
@@ -9,6 +10,7 @@
 
 #include "common/input_error.h"
 #include "render/algorithms.h"
+#include "render/image_io.h"
 #include "render/session.h"
 #include "scene/scene.h"
 #include "test_support.h"
@@ -20,11 +22,10 @@ namespace {
 const double kAlbedo = 0.8, kIrradiance = 3.0;
 const glm::dvec3 kToLight = glm::normalize(glm::dvec3(2.0, 0.0, 1.0));
 
-// A 2 x 2 diffuse rectangle at z = 0 filling a size x size film from (0, 0, 3) (its u along +x,
-// so dp/du is +x), normal-mapped by a constant texel `texel` (a checkerboard of one colour; of
-// two with texel1), lit by a directional light from kToLight; nothing else.
-std::string normal_mapped_plane(const std::string& name, const std::string& texel, const std::string& options, int size,
-                                const std::string& texel1 = "") {
+// A 2 x 2 rectangle at z = 0 filling a size x size film from (0, 0, 3) (its u along +x, so dp/du
+// is +x, and dp/dv +y, each of length 2), of the bsdf `bsdf`, lit by a directional light from
+// kToLight; nothing else.
+std::string lit_plane(const std::string& name, const std::string& bsdf, int size) {
     double fov = 2.0 * std::atan(1.0 / 3.0) * 180.0 / M_PI;
     glm::dvec3 d = -kToLight;
     return write_temp_file(name, "<scene version=\"3.0.0\">\n"
@@ -32,21 +33,35 @@ std::string normal_mapped_plane(const std::string& name, const std::string& texe
                                  "    <transform name=\"to_world\"><lookat origin=\"0,0,3\" target=\"0,0,0\" up=\"0,1,0\"/></transform>\n"
                                  "    <film type=\"hdrfilm\"><integer name=\"width\" value=\"" + std::to_string(size) +
                                  "\"/><integer name=\"height\" value=\"" + std::to_string(size) + "\"/></film></sensor>\n"
-                                 "  <shape type=\"rectangle\"><bsdf type=\"normalmap\">" + options +
-                                 "<texture type=\"checkerboard\" name=\"normalmap\"><rgb name=\"color0\" value=\"" + texel +
-                                 "\"/><rgb name=\"color1\" value=\"" + (texel1.empty() ? texel : texel1) + "\"/></texture>"
-                                 "<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"" + std::to_string(kAlbedo) + "\"/></bsdf>"
-                                 "</bsdf></shape>\n"
+                                 "  <shape type=\"rectangle\">" + bsdf + "</shape>\n"
                                  "  <emitter type=\"directional\"><vector name=\"direction\" value=\"" + std::to_string(d.x) + "," +
                                  std::to_string(d.y) + "," + std::to_string(d.z) + "\"/><rgb name=\"irradiance\" value=\"" +
                                  std::to_string(kIrradiance) + "\"/></emitter>\n</scene>\n");
 }
 
-// The radiance towards the camera from plane point (x, y), from Mitsuba's definitions.
-double reference_radiance(glm::dvec3 texel, bool flip, bool shadowing, double x, double y) {
-    const glm::dvec3 n0(0, 0, 1);
+std::string diffuse_bsdf() { return "<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"" + std::to_string(kAlbedo) + "\"/></bsdf>"; }
+
+// The plane normal-mapped by a constant texel `texel` (a checkerboard of one colour; of two with
+// texel1) over a diffuse bsdf.
+std::string normal_mapped_plane(const std::string& name, const std::string& texel, const std::string& options, int size,
+                                const std::string& texel1 = "") {
+    return lit_plane(name, "<bsdf type=\"normalmap\">" + options + "<texture type=\"checkerboard\" name=\"normalmap\"><rgb name=\"color0\" value=\"" +
+                               texel + "\"/><rgb name=\"color1\" value=\"" + (texel1.empty() ? texel : texel1) + "\"/></texture>" +
+                               diffuse_bsdf() + "</bsdf>", size);
+}
+
+// The mean of channel 1 over a block of pixels.
+double block_mean(const Image& img, int x0, int y0, int w, int h) {
+    double sum = 0;
+    for (int y = y0; y < y0 + h; ++y)
+        for (int x = x0; x < x0 + w; ++x) sum += img.rgb[((size_t)y * img.width + x) * 3 + 1];
+    return sum / (w * h);
+}
+
+// The radiance towards the camera from plane point (x, y) whose normal map gives nl (in the
+// frame (+x, +y, +z): dp/du is +x here), from Mitsuba's definitions.
+double reference_radiance_of(glm::dvec3 nl, bool flip, bool shadowing, double x, double y) {
     glm::dvec3 wo = glm::normalize(glm::dvec3(0, 0, 3) - glm::dvec3(x, y, 0));
-    glm::dvec3 nl = texel * 2.0 - 1.0;  // in the frame (+x, +y, +z): dp/du is +x here
     if (flip && wo.z * glm::dot(wo, nl) <= 0) nl = glm::dvec3(-nl.x, -nl.y, nl.z);
     nl = glm::normalize(nl);
     if (glm::dot(wo, nl) * wo.z <= 0) return 0.0;  // the viewer behind the new normal
@@ -60,13 +75,32 @@ double reference_radiance(glm::dvec3 texel, bool flip, bool shadowing, double x,
     }
     return kAlbedo / M_PI * kIrradiance * c * g;
 }
+double reference_radiance(glm::dvec3 texel, bool flip, bool shadowing, double x, double y) {
+    return reference_radiance_of(texel * 2.0 - 1.0, flip, shadowing, x, y);
+}
 
-// The mean of channel 1 over a block of pixels.
-double block_mean(const Image& img, int x0, int y0, int w, int h) {
-    double sum = 0;
-    for (int y = y0; y < y0 + h; ++y)
-        for (int x = x0; x < x0 + w; ++x) sum += img.rgb[((size_t)y * img.width + x) * 3 + 1];
-    return sum / (w * h);
+// The mean of the reference over each b x b block of an n x n film (8 x 8 points a pixel) against
+// the image's channel 1: every block within 1% (of 0.2 at least) plus 2e-3. Returns the brightest.
+template <class Ref>
+double compare_to_reference(const Image& img, int n, int b, Ref ref) {
+    double brightest = 0, worst = 0;
+    for (int by = 0; by < n; by += b)
+        for (int bx = 0; bx < n; bx += b) {
+            double want = 0;
+            for (int y = by; y < by + b; ++y)
+                for (int x = bx; x < bx + b; ++x)
+                    for (int sy = 0; sy < 8; ++sy)
+                        for (int sx = 0; sx < 8; ++sx) want += ref((x + (sx + 0.5) / 8) / n * 2 - 1, 1 - (y + (sy + 0.5) / 8) / n * 2);
+            want /= b * b * 64;
+            double got = block_mean(img, bx, by, b, b);
+            brightest = std::max(brightest, want);
+            worst = std::max(worst, std::fabs(got - want));
+            INFO("block (" << bx << ", " << by << "): " << got << " against " << want);
+            CHECK(std::fabs(got - want) <= 0.01 * std::max(want, 0.2) + 2e-3);
+        }
+    INFO("worst block difference " << worst);
+    CHECK(worst < 1.0);
+    return brightest;
 }
 
 }  // namespace
@@ -90,25 +124,38 @@ TEST_CASE("a normal-mapped plane under a directional light: Mitsuba's frame, fli
         Image img = render_image(test_device(), scene, render_settings(reference_algorithm().name).size(n).spp(16).max_depth(2));
         glm::dvec3 texel;
         REQUIRE(std::sscanf(c.texel, "%lf, %lf, %lf", &texel.x, &texel.y, &texel.z) == 3);
-        double worst = 0, brightest = 0;
-        for (int by = 0; by < n; by += b)
-            for (int bx = 0; bx < n; bx += b) {
-                double want = 0;  // the formula over 8 x 8 points a pixel
-                for (int y = by; y < by + b; ++y)
-                    for (int x = bx; x < bx + b; ++x)
-                        for (int sy = 0; sy < 8; ++sy)
-                            for (int sx = 0; sx < 8; ++sx)
-                                want += reference_radiance(texel, c.flip, c.shadowing, (x + (sx + 0.5) / 8) / n * 2 - 1,
-                                                           1 - (y + (sy + 0.5) / 8) / n * 2);
-                want /= b * b * 64;
-                double got = block_mean(img, bx, by, b, b);
-                brightest = std::max(brightest, want);
-                worst = std::max(worst, std::fabs(got - want));
-                INFO("block (" << bx << ", " << by << "): " << got << " against " << want);
-                CHECK(std::fabs(got - want) <= 0.01 * std::max(want, 0.2) + 2e-3);
-            }
-        INFO("worst block difference " << worst);
+        double brightest = compare_to_reference(img, n, b, [&](double x, double y) {
+            return reference_radiance(texel, c.flip, c.shadowing, x, y);
+        });
         if (c.flip) CHECK(brightest > 0.3);  // lit somewhere: the test sees the light
+    }
+}
+
+TEST_CASE("a bump-mapped plane: a ramp of heights tilts the normal as Mitsuba's bumpmap does", "[render]") {
+    // heights 0, 1/7, ..., 1 in 8 texels along u (a float EXR, clamped): between the first and
+    // last texel centres (|x| < 7/8 on the plane) the bilinear heights rise by 8/7 per unit of u,
+    // so scale -1.75 gives dh/du = -2 and, with dp/du = (2, 0, 0) and dp/dv = (0, 2, 0), the
+    // displaced surface's normal (1, 0, 1) / sqrt 2; beyond, the clamped ends are flat
+    Image ramp;
+    ramp.width = 8;
+    ramp.height = 1;
+    for (int i = 0; i < 8; ++i)
+        for (int c = 0; c < 3; ++c) ramp.rgb.push_back(i / 7.0f);
+    std::string exr = test_temp_dir() + "/ramp.exr";
+    write_image(exr, ramp, {}, 0.0);
+    const int n = 32;
+    for (bool shadowing : {true, false}) {
+        INFO("shadowing " << shadowing);
+        std::string bsdf = std::string("<bsdf type=\"bumpmap\"><float name=\"scale\" value=\"-1.75\"/><boolean name=\"use_shadowing_function\" value=\"") +
+                           (shadowing ? "true" : "false") + "\"/><texture type=\"bitmap\" name=\"heights\"><string name=\"filename\" value=\"" + exr +
+                           "\"/><string name=\"wrap_mode\" value=\"clamp\"/></texture>" + diffuse_bsdf() + "</bsdf>";
+        Scene scene = load_scene(lit_plane(std::string("bump-") + (shadowing ? "s" : "n") + ".xml", bsdf, n));
+        Image img = render_image(test_device(), scene, render_settings(reference_algorithm().name).size(n).spp(16).max_depth(2));
+        double brightest = compare_to_reference(img, n, 8, [&](double x, double) {
+            glm::dvec3 nl = std::fabs(x) < 0.875 ? glm::dvec3(1, 0, 1) : glm::dvec3(0, 0, 1);
+            return reference_radiance_of(nl, true, shadowing, x, 0.0);
+        });
+        CHECK(brightest > 0.5);
     }
 }
 
@@ -151,7 +198,7 @@ TEST_CASE("the light tracer and every photon algorithm see the normal map the pa
     }
 }
 
-TEST_CASE("bad normalmaps are refused with the file, the line and the problem", "[badinput]") {
+TEST_CASE("bad normalmaps and bumpmaps are refused with the file, the line and the problem", "[badinput]") {
     auto error_of = [](const std::string& name, const std::string& body) {
         std::string path = write_temp_file(name, "<scene version=\"3.0.0\">\n<shape type=\"sphere\">\n" + body +
                                                      "\n</shape>\n<emitter type=\"constant\"/>\n</scene>\n");
@@ -168,9 +215,12 @@ TEST_CASE("bad normalmaps are refused with the file, the line and the problem", 
                Catch::Contains("nm2.xml:3") && Catch::Contains("needs <texture type=\"bitmap\" name=\"normalmap\">"));
     CHECK_THAT(error_of("nm3.xml", "<bsdf type=\"normalmap\">" + tex + "<bsdf type=\"normalmap\">" + tex +
                                        "<bsdf type=\"diffuse\"/></bsdf></bsdf>"),
-               Catch::Contains("has a normal map already"));
+               Catch::Contains("has a normal or bump map already"));
     CHECK_THAT(error_of("nm4.xml", "<bsdf type=\"normalmap\"><texture type=\"checkerboard\" name=\"bumps\"/><bsdf type=\"diffuse\"/></bsdf>"),
                Catch::Contains("<texture name=\"bumps\"> is not allowed"));
     CHECK_THAT(error_of("nm5.xml", "<bsdf type=\"normalmap\">" + tex + "<bsdf type=\"diffuse\"/><float name=\"scale\" value=\"2\"/></bsdf>"),
                Catch::Contains("scale"));
+    CHECK_THAT(error_of("nm6.xml", "<bsdf type=\"bumpmap\"><texture type=\"checkerboard\"/><bsdf type=\"diffuse\"/></bsdf>"),
+               Catch::Contains("nm6.xml:3") && Catch::Contains("the heights must be a bitmap"));
+    CHECK_THAT(error_of("nm7.xml", "<bsdf type=\"bumpmap\"><bsdf type=\"diffuse\"/></bsdf>"), Catch::Contains("needs a <texture type=\"bitmap\"> of heights"));
 }

@@ -65,7 +65,9 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         mm.transmit_texture = m.transmit_texture;
         mm.alpha_texture = m.alpha_texture;
         mm.normal_texture = m.normal_texture;
-        mm.normal_flags = (m.normal_flip_invalid ? NORMAL_MAP_FLIP_INVALID : 0) | (m.normal_shadowing ? NORMAL_MAP_SHADOWING : 0);
+        mm.normal_flags = (m.normal_flip_invalid ? NORMAL_MAP_FLIP_INVALID : 0) | (m.normal_shadowing ? NORMAL_MAP_SHADOWING : 0) |
+                          (m.bump ? NORMAL_MAP_BUMP : 0);
+        mm.bump_scale = m.bump_scale;
         g.materials.push_back(mm);
     }
     bool any_normals = (g.features & FEATURE_VERTEX_NORMALS) != 0;

@@ -21,8 +21,11 @@ struct SceneMaterial {
     // textured parameters (Scene::textures indices, -1: the constant above): diffuse's reflectance,
     // specular_reflectance, specular_transmittance, and the rough types' alpha
     int reflectance_texture = -1, specular_texture = -1, transmit_texture = -1, alpha_texture = -1;
-    // normalmap wrapping this material: its texture (-1: none) and options (Mitsuba 3.9.1's defaults)
+    // normalmap or bumpmap wrapping this material: its texture (-1: none), whether it holds heights
+    // (bumpmap) and their scale, and the options (Mitsuba 3.9.1's defaults)
     int normal_texture = -1;
+    bool bump = false;
+    float bump_scale = 1.0f;
     bool normal_flip_invalid = true, normal_shadowing = true;
 };
 

@@ -578,7 +578,7 @@ private:
             scene_.materials.push_back(m);
             return (int)scene_.materials.size() - 1;
         }
-        if (type == "normalmap") return parse_normalmap(f, n, p, owner);
+        if (type == "normalmap" || type == "bumpmap") return parse_normalmap(f, n, p, owner, type == "bumpmap");
         // textures, nested or by <ref name="..." id="..."/>, by the parameter they stand for
         std::map<std::string, int> textures;
         std::map<std::string, pugi::xml_node> texture_nodes;
@@ -643,7 +643,7 @@ private:
             for (int i = 0; i < 3; ++i)
                 if (sum[i] > 1.0f + 1e-6f) fail(f, n, "mixture: diffuse + reflect + transmit exceeds 1 (channel " + std::to_string(i) + ")");
         } else {
-            fail(f, n, "unknown bsdf type '" + type + "' (diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, twosided, normalmap, mixture)");
+            fail(f, n, "unknown bsdf type '" + type + "' (diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, twosided, normalmap, bumpmap, mixture)");
         }
         check_unused(f, p, owner);
         scene_.materials.push_back(m);
@@ -651,8 +651,10 @@ private:
     }
 
     // Mitsuba 3's normalmap: one nested bsdf (or a <ref id>) and a texture named "normalmap" whose
-    // RGB in [0, 1] is a tangent-space normal (2 c - 1): x along dp/du, z the shading normal.
-    int parse_normalmap(const SourceFile& f, const pugi::xml_node& n, Props& p, const std::string& owner) {
+    // RGB in [0, 1] is a tangent-space normal (2 c - 1): x along dp/du, z the shading normal. Its
+    // bumpmap (bump): one nested texture of any name, heights (their luminance) in units of the
+    // surface's parameterisation, times `scale`.
+    int parse_normalmap(const SourceFile& f, const pugi::xml_node& n, Props& p, const std::string& owner, bool bump) {
         int inner = -1, count = 0, texture = -1;
         const pugi::xml_node* texture_node = nullptr;
         for (auto& c : p.nested) {
@@ -661,8 +663,8 @@ private:
             if (tag == "bsdf" || (tag == "ref" && name.empty())) {
                 inner = tag == "bsdf" ? parse_bsdf(f, c) : resolve_ref(f, c);
                 ++count;
-            } else if ((tag == "texture" || tag == "ref") && canonical_name(name) == "normalmap") {
-                if (texture >= 0) fail(f, c, owner + ": parameter 'normalmap' is given twice");
+            } else if ((tag == "texture" || tag == "ref") && (bump || canonical_name(name) == "normalmap")) {
+                if (texture >= 0) fail(f, c, owner + (bump ? ": takes one texture" : ": parameter 'normalmap' is given twice"));
                 std::string id = c.attribute("id").value();
                 if (tag == "ref" && !texture_ids_.count(id)) fail(f, c, "<ref id=\"" + id + "\"/> in " + owner + " names no <texture> declared before it");
                 if (tag == "ref") used_textures_.insert(id);
@@ -670,19 +672,26 @@ private:
                 texture_node = &c;
             } else {
                 fail(f, c, "<" + tag + (name.empty() ? "" : " name=\"" + name + "\"") + "> is not allowed in " + owner +
-                               " (a bsdf and a texture named normalmap)");
+                               (bump ? " (a bsdf and a texture)" : " (a bsdf and a texture named normalmap)"));
             }
         }
         if (count != 1) fail(f, n, owner + " wraps exactly one bsdf");
-        if (texture < 0) fail(f, n, owner + " needs <texture type=\"bitmap\" name=\"normalmap\"> (the tangent-space normals)");
+        if (texture < 0)
+            fail(f, n, owner + (bump ? " needs a <texture type=\"bitmap\"> of heights"
+                                     : " needs <texture type=\"bitmap\" name=\"normalmap\"> (the tangent-space normals)"));
         SceneMaterial m = scene_.materials[inner];
-        if (m.normal_texture >= 0) fail(f, n, owner + " wraps a bsdf that has a normal map already");
+        if (m.normal_texture >= 0) fail(f, n, owner + " wraps a bsdf that has a normal or bump map already");
         if (m.type == SceneMaterial::Mixture) fail(f, n, owner + " cannot wrap caustic's mixture bsdf");
         const SceneTexture& t = scene_.textures[texture];
+        if (bump && t.type != SceneTexture::Bitmap) fail(f, *texture_node, owner + ": the heights must be a bitmap (its gradient is read)");
+        if (bump && !t.bilinear)
+            warn(f, *texture_node, owner + ": a nearest-filtered height map has no gradient: the surface stays flat, as in Mitsuba");
         if (t.type == SceneTexture::Bitmap && t.srgb)
-            warn(f, *texture_node, owner + ": the normal map's texels are sRGB-decoded before use (raw is false), as Mitsuba "
-                                           "does; normal maps are linear data: give the bitmap <boolean name=\"raw\" value=\"true\"/>");
+            warn(f, *texture_node, owner + ": the map's texels are sRGB-decoded before use (raw is false), as Mitsuba "
+                                           "does; normals and heights are linear data: give the bitmap <boolean name=\"raw\" value=\"true\"/>");
         m.normal_texture = texture;
+        m.bump = bump;
+        m.bump_scale = bump ? (float)get_float(f, p, "scale", 1.0) : 1.0f;
         m.normal_flip_invalid = get_bool(f, p, "flip_invalid_normals", true);
         m.normal_shadowing = get_bool(f, p, "use_shadowing_function", true);
         check_unused(f, p, owner);
