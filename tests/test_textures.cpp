@@ -174,17 +174,22 @@ TEST_CASE("textured specular reflectance, transmittance and roughness: each squa
         auto [param, a] = split(c.a);
         std::string b = split(c.b).second;
         auto with = [&](const std::string& props) { std::string x = c.bsdf; x.replace(x.find("$P"), 2, props); return x; };
-        auto value = [&](const std::string& v) { return (param == "alpha" ? "<float name=\"" + param + "\" value=\"" : "<rgb name=\"" + param + "\" value=\"") + v + "\"/>"; };
         auto rgb = [](const std::string& v) { return "<rgb value=\"" + v + "\"/>"; };
-        std::string checker = "<texture type=\"checkerboard\" name=\"" + param + "\">" + rgb(a).insert(5, "name=\"color0\" ") +
-                              rgb(b).insert(5, "name=\"color1\" ") + "</texture>";
+        // a checkerboard of colours c0 and c1; one of one colour stands for the constant (it
+        // compiles the same program as the textured plane, once; Mitsuba gives the two the same
+        // image)
+        auto checkerboard = [&](const std::string& c0, const std::string& c1) {
+            return "<texture type=\"checkerboard\" name=\"" + param + "\">" + rgb(c0).insert(5, "name=\"color0\" ") +
+                   rgb(c1).insert(5, "name=\"color1\" ") + "</texture>";
+        };
+        std::string checker = checkerboard(a, b);
         std::string tag = std::to_string(index++);
         Scene textured = load_scene(plane_scene_with("spec-t" + tag + ".xml", with(checker), n));
         REQUIRE(textured.textures.size() == 1);
         RenderSettings rs = render_settings(reference_algorithm().name).size(n).spp(64).max_depth(4);
         Image img = render_image(test_device(), textured, rs);
-        Image img_a = render_image(test_device(), load_scene(plane_scene_with("spec-a" + tag + ".xml", with(value(a)), n)), rs);
-        Image img_b = render_image(test_device(), load_scene(plane_scene_with("spec-b" + tag + ".xml", with(value(b)), n)), rs);
+        Image img_a = render_image(test_device(), load_scene(plane_scene_with("spec-a" + tag + ".xml", with(checkerboard(a, a)), n)), rs);
+        Image img_b = render_image(test_device(), load_scene(plane_scene_with("spec-b" + tag + ".xml", with(checkerboard(b, b)), n)), rs);
         // quadrants: color0 where u and v are on the same side of 1/2 (image top = v 1)
         double spread = 0;
         for (int q = 0; q < 4; ++q) {
