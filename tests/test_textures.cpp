@@ -6,6 +6,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <vector>
+
+#include <zlib.h>
 
 #include "common/input_error.h"
 #include "render/algorithms.h"
@@ -218,6 +221,57 @@ TEST_CASE("textured specular reflectance, transmittance and roughness: each squa
     }
 }
 
+// A 16-bit RGB PNG of w x h texels, row by row (written here: stb writes only 8-bit PNGs).
+static void write_png16(const std::string& path, int w, int h, const std::vector<uint16_t>& rgb) {
+    auto be32 = [](std::string& out, uint32_t v) { for (int s = 24; s >= 0; s -= 8) out += (char)(v >> s); };
+    auto chunk = [&](std::string& out, const char* type, const std::string& data) {
+        be32(out, (uint32_t)data.size());
+        std::string body = std::string(type, 4) + data;
+        out += body;
+        be32(out, (uint32_t)crc32(0, (const Bytef*)body.data(), (uInt)body.size()));
+    };
+    std::string ihdr;
+    be32(ihdr, (uint32_t)w);
+    be32(ihdr, (uint32_t)h);
+    ihdr += std::string("\x10\x02\x00\x00\x00", 5);  // 16 bits, RGB, deflate, no filter, no interlace
+    std::string raw;
+    for (int y = 0; y < h; ++y) {
+        raw += '\0';
+        for (int i = 0; i < w * 3; ++i) { raw += (char)(rgb[(size_t)y * w * 3 + i] >> 8); raw += (char)(rgb[(size_t)y * w * 3 + i] & 255); }
+    }
+    std::vector<Bytef> z(compressBound((uLong)raw.size()));
+    uLongf zn = (uLongf)z.size();
+    REQUIRE(compress(z.data(), &zn, (const Bytef*)raw.data(), (uLong)raw.size()) == Z_OK);
+    std::string png = "\x89PNG\r\n\x1a\n";
+    chunk(png, "IHDR", ihdr);
+    chunk(png, "IDAT", std::string((const char*)z.data(), zn));
+    chunk(png, "IEND", "");
+    std::ofstream(path, std::ios::binary) << png;
+}
+
+TEST_CASE("a 16-bit PNG keeps its 16 bits, decoded from sRGB unless raw", "[scene]") {
+    // two texels that one 8-bit value would merge: 0x8000 and 0x80ff
+    std::string png = test_temp_dir() + "/deep.png";
+    write_png16(png, 2, 1, {0x8000, 0x8000, 0x8000, 0x80ff, 0x1234, 0xffff});
+    for (bool raw : {false, true}) {
+        INFO("raw " << raw);
+        Scene scene = load_scene(plane_scene(std::string("deep-") + (raw ? "r" : "s") + ".xml",
+                                             "<texture type=\"bitmap\" name=\"reflectance\"><string name=\"filename\" value=\"" + png + "\"/>" +
+                                                 "<boolean name=\"raw\" value=\"" + (raw ? "true" : "false") + "\"/></texture>", 8));
+        REQUIRE(scene.textures.size() == 1);
+        const SceneTexture& t = scene.textures[0];
+        REQUIRE(t.rgba8.empty());
+        REQUIRE(t.rgba32f.size() == 8);
+        const uint16_t want[6] = {0x8000, 0x8000, 0x8000, 0x80ff, 0x1234, 0xffff};
+        for (int i = 0; i < 6; ++i) {
+            double c = want[i] / 65535.0;
+            if (!raw) c = RefTexture::decode(c);
+            CHECK(t.rgba32f[(i / 3) * 4 + i % 3] == Approx(c).epsilon(1e-6));
+        }
+        CHECK(t.rgba32f[0] != t.rgba32f[4]);  // the low byte is kept
+    }
+}
+
 TEST_CASE("bad textures are refused with the file, the line and the problem", "[badinput]") {
     auto error_of = [](const std::string& name, const std::string& texture) {
         try {
@@ -249,6 +303,14 @@ TEST_CASE("bad textures are refused with the file, the line and the problem", "[
     CHECK(warned);
     CHECK_THAT(error_of("t7.xml", "<texture type=\"checkerboard\" name=\"reflectance\"><rgb name=\"color0\" value=\"1.5\"/></texture>"),
                Catch::Contains("must lie in [0, 1]"));
+    // 65,536 texels wide, and none at all
+    std::string wide = test_temp_dir() + "/wide.png", empty = test_temp_dir() + "/empty.png";
+    write_png16(wide, 65536, 1, std::vector<uint16_t>(65536 * 3, 0x4000));
+    write_png16(empty, 0, 0, {});
+    CHECK_THAT(error_of("t9.xml", "<texture type=\"bitmap\" name=\"reflectance\"><string name=\"filename\" value=\"" + wide + "\"/></texture>"),
+               Catch::Contains("wide.png") && Catch::Contains("65536 x 1 texels (1 to 32768 a side)"));
+    CHECK_THAT(error_of("t10.xml", "<texture type=\"bitmap\" name=\"reflectance\"><string name=\"filename\" value=\"" + empty + "\"/></texture>"),
+               Catch::Contains("empty.png") && Catch::Contains("texture"));
 }
 
 TEST_CASE("to_uv acts on (u, v) by its 4x4's upper-left 2x2 and translation, in document order", "[scene]") {

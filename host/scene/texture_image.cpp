@@ -1,6 +1,6 @@
 // texture_image.cpp - the texels of a bitmap texture, read as Mitsuba 3 reads them: 8-bit images
 // kept as bytes and (unless raw) decoded from sRGB per texel when looked up, as Mitsuba 3.9 does;
-// float images (EXR, Radiance HDR) linear. Grey images are spread to RGB; alpha is read but no
+// 16-bit PNGs as floats, decoded when read; float images (EXR, Radiance HDR) linear. Grey images are spread to RGB; alpha is read but no
 // texture uses it (Mitsuba drops it too).
 #include <stb_image.h>
 #include <tinyexr.h>
@@ -40,6 +40,23 @@ void read_texture_image(const std::string& path, bool raw, SceneTexture& t) {
         t.height = h;
         t.rgba32f.assign(px, px + (size_t)w * h * 4);
         stbi_image_free(px);
+    } else if (stbi_is_16_bit(path.c_str())) {
+        // 16-bit PNG: kept at 16 bits as Mitsuba keeps it, as linear floats (decoded from sRGB
+        // here unless raw: Mitsuba decodes wider-than-8-bit images when it loads them)
+        int w = 0, h = 0, n = 0;
+        stbi_us* px = stbi_load_16(path.c_str(), &w, &h, &n, 4);
+        if (!px) throw InputError(path, 0, std::string("cannot read the texture image: ") + stbi_failure_reason());
+        t.width = w;
+        t.height = h;
+        if (w > 0 && h > 0 && (size_t)w * h <= (size_t(1) << 28)) {
+            t.rgba32f.resize((size_t)w * h * 4);
+            for (size_t i = 0; i < t.rgba32f.size(); ++i) {
+                double c = px[i] / 65535.0;
+                if (!raw && i % 4 != 3) c = c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+                t.rgba32f[i] = (float)c;
+            }
+        }
+        stbi_image_free(px);
     } else {
         int w = 0, h = 0, n = 0;
         unsigned char* px = stbi_load(path.c_str(), &w, &h, &n, 4);  // grey spread to RGB, alpha 255 when absent
@@ -53,7 +70,7 @@ void read_texture_image(const std::string& path, bool raw, SceneTexture& t) {
     if (t.width <= 0 || t.height <= 0 || t.width > kMaxSide || t.height > kMaxSide)
         throw InputError(path, 0, "a texture of " + std::to_string(t.width) + " x " + std::to_string(t.height) +
                                       " texels (1 to 32768 a side)");
-    if (!t.rgba32f.empty() && (size_t)t.width * t.height > (size_t(1) << 28))
+    if ((!t.rgba32f.empty() || t.rgba8.empty()) && (size_t)t.width * t.height > (size_t(1) << 28))
         throw InputError(path, 0, "a float texture of more than 2^28 texels (16384 x 16384)");
     for (size_t i = 0; i < t.rgba32f.size(); ++i)
         if (!std::isfinite(t.rgba32f[i]) || (t.rgba32f[i] < 0 && i % 4 != 3))
