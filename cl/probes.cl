@@ -84,6 +84,7 @@ CS_KERNEL sampling_probe(SCENE_PARAMS, CS_GLOBAL float4 *out, uint32_t n, uint32
         s.p = f3s(0.0f); s.err = f3s(0.0f);
         s.ng = MAKE_FLOAT3(0.0f, 0.0f, 1.0f); s.ns = s.ng;
         s.shape = 0; s.prim_id = 0; s.u = 0.0f; s.v = 0.0f;
+        surface_unmapped(&s);
         Scattering scat = material_scatter(sr.materials[material], s, p, 1);
         float prob;
         int lobe = choose_lobe(scat, rng_uniform(rs, 0), &prob);

@@ -11,7 +11,8 @@ typedef struct {
     float3 p;      /* hit position, recomputed from the surface parameters, not o + t d */
     float3 err;    /* absolute error bound of p per axis */
     float3 ng;     /* geometric normal (unit), pointing to the shape's outside/front side */
-    float3 ns;     /* shading normal (unit), on the same side as ng */
+    float3 ns;     /* shading normal (unit): on the same side as ng as surface_from_hit makes it; a
+                      normal or bump map (surface_shade) may tilt it past ng's horizon */
     int shape;
     int prim_id;   /* id in load order */
     float u, v;    /* texture coordinates as Mitsuba 3 defines them: surface_from_hit gives a
@@ -21,10 +22,22 @@ typedef struct {
     float3 dpdu, dpdv; /* the surface's derivatives along u and v (not unit; Mitsuba's dp/du and
                           dp/dv): a normal map's x axis, a bump map's surface; zero where the
                           uvs span no area (textures.h picks a frame then) */
-    float3 ns0;    /* the shading normal before a normal map replaced ns (= ns without one) */
-    float shadow_a2; /* the normal map's shadowing term's alpha^2, 0 for none (normal_map_factor) */
+    float3 ns_unmapped;    /* the shading normal before a normal map replaced ns (= ns without one) */
+    float shadow_a2; /* the normal map's shadowing term's alpha^2, 0 for none (normal_map_light_term) */
 #endif
 } Surface;
+
+/* The normal-map fields of a Surface that no map has touched (its normals ng and ns set): what
+   normal_map_light_term reads. Every Surface that is not made by surface_from_hit sets them so. */
+CS_INLINE void surface_unmapped(Surface *s) {
+#if CS_FEATURE_NORMAL_MAPS
+    s->dpdu = s->dpdv = f3s(0.0f);
+    s->ns_unmapped = s->ns;
+    s->shadow_a2 = 0.0f;
+#else
+    (void)s;
+#endif
+}
 
 CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const Shape *shapes,
                                    CS_GLOBAL const PrimNormals *normals, Ray r, Hit h) {
@@ -53,7 +66,7 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
         s.ns = s.ng;
 #if CS_FEATURE_NORMAL_MAPS
         s.dpdu = s.dpdv = f3s(0.0f); /* scene_surface: from the sphere's object frame */
-        s.ns0 = s.ns;
+        s.ns_unmapped = s.ns;
         s.shadow_a2 = 0.0f;
 #endif
         return s;
@@ -71,10 +84,12 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
         if (sh.flags & SHAPE_FLIP_NORMALS) s.ng = -s.ng;
         s.ns = s.ng;
 #if CS_FEATURE_NORMAL_MAPS
-        /* Mitsuba's disk: u the radius (dp/du along it, unit in the disk's own scale), v the angle */
+        /* Mitsuba's disk: u the radius, v the angle; dp/du and dp/dv the object's radial and
+           tangential unit directions (cos phi, sin phi, 0) and (-sin phi, cos phi, 0) mapped by
+           to_world */
         s.dpdu = s.u > 0.0f ? (su + sv) * (1.0f / s.u) : U;
-        s.dpdv = (V * h.u - U * h.v) * (2.0f * CS_PI);
-        s.ns0 = s.ns;
+        s.dpdv = s.u > 0.0f ? (V * h.u - U * h.v) * (1.0f / s.u) : V;
+        s.ns_unmapped = s.ns;
         s.shadow_a2 = 0.0f;
 #endif
         return s;
@@ -108,7 +123,7 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
 #if CS_FEATURE_NORMAL_MAPS
     s.dpdu = v1 - v0; /* barycentric uvs: u along the first edge; scene_surface: from stored uvs */
     s.dpdv = v2 - v0;
-    s.ns0 = s.ns;
+    s.ns_unmapped = s.ns;
     s.shadow_a2 = 0.0f;
 #endif
     return s;
@@ -169,9 +184,9 @@ CS_INLINE Surface scene_surface(CS_GLOBAL const Prim *prims, CS_GLOBAL const Sha
    multiplies the BSDF for the light's direction alone: every integrator applies it to the
    direction light comes from (a camera path's light sample or sampled direction; a photon's or
    light path's arrival), so that light and camera paths see one BSDF. */
-CS_INLINE float normal_map_factor(Surface s, float3 l) {
+CS_INLINE float normal_map_light_term(Surface s, float3 l) {
 #if CS_FEATURE_NORMAL_MAPS
-    float c0 = dot(l, s.ns0);
+    float c0 = dot(l, s.ns_unmapped);
     if (c0 * dot(l, s.ns) <= 0.0f) return 0.0f;
     if (!(s.shadow_a2 > 0.0f)) return 1.0f;
     float z2 = c0 * c0;

@@ -1,8 +1,8 @@
 /* textures.h - Mitsuba 3's bitmap and checkerboard textures, and the material a surface point
-   sees: its material with the textured parameters looked up at the point's uv. Every
-   integrator fetches materials through surface_material, so the path tracer, the light tracer,
-   the photon tracer (albedo, Russian roulette) and the hit points of the photon mappers (the
-   estimate's f_r) read the same textured values. */
+   sees: its material with the textured parameters looked up at the point's uv, and its shading
+   normal replaced by a normal or bump map. Every integrator fetches materials through
+   surface_shade, so the path tracer, the light tracer, the photon tracer (albedo, Russian
+   roulette) and the hit points of the photon mappers (the estimate's f_r) read the same values. */
 #ifndef CS_TEXTURES_H
 #define CS_TEXTURES_H
 
@@ -38,14 +38,41 @@ CS_INLINE float3 texel_fetch(Texture t, CS_GLOBAL const uint32_t *texels, int x,
     return MAKE_FLOAT3(cs_as_float(p[0]), cs_as_float(p[1]), cs_as_float(p[2]));
 }
 
+/* Mitsuba's luminance of a linear RGB colour (its one-channel view of a texture) */
+CS_INLINE float texture_luminance(float3 c) { return 0.212671f * c.x + 0.715160f * c.y + 0.072169f * c.z; }
+
+/* (u, v) through the texture's to_uv, kept where a texel index is an int (far outside [0, 1] a
+   float has no fraction left anyway) */
+CS_INLINE void texture_uv(Texture t, float u0, float v0, float *u, float *v) {
+    *u = fmin(fmax(t.to_u.x * u0 + t.to_u.y * v0 + t.to_u.z, -1.0e4f), 1.0e4f);
+    *v = fmin(fmax(t.to_v.x * u0 + t.to_v.y * v0 + t.to_v.z, -1.0e4f), 1.0e4f);
+}
+
+/* The four texels a bilinear lookup at (u, v) (after to_uv) reads, wrapped, and the weights of
+   the second column and row: texel centres sit at (i + 1/2) / size. */
+typedef struct {
+    int xa, xb, ya, yb;
+    float wx, wy;
+} TexelFootprint;
+CS_INLINE TexelFootprint texel_footprint(Texture t, float u, float v) {
+    TexelFootprint f;
+    float px = u * (float)t.width - 0.5f, py = v * (float)t.height - 0.5f;
+    float fx = floor(px), fy = floor(py);
+    f.wx = px - fx;
+    f.wy = py - fy;
+    int x0 = (int)fx, y0 = (int)fy;
+    f.xa = texel_wrap(x0, t.width, t.wrap);
+    f.xb = texel_wrap(x0 + 1, t.width, t.wrap);
+    f.ya = texel_wrap(y0, t.height, t.wrap);
+    f.yb = texel_wrap(y0 + 1, t.height, t.wrap);
+    return f;
+}
+
 /* The texture's value at (u, v): uv (0, 0) is a bitmap's top-left corner; bilinear filtering
-   puts texel centres at (i + 1/2) / size, interpolating decoded (linear) values. */
+   interpolates decoded (linear) values. */
 CS_INLINE float3 texture_eval(Texture t, CS_GLOBAL const uint32_t *texels, float u0, float v0) {
-    float u = t.to_u.x * u0 + t.to_u.y * v0 + t.to_u.z;
-    float v = t.to_v.x * u0 + t.to_v.y * v0 + t.to_v.z;
-    /* far outside [0, 1] a float has no fraction left: keep the texel index an int */
-    u = fmin(fmax(u, -1.0e4f), 1.0e4f);
-    v = fmin(fmax(v, -1.0e4f), 1.0e4f);
+    float u, v;
+    texture_uv(t, u0, v0, &u, &v);
     if (t.type == TEX_CHECKERBOARD) {
         int mu = u - floor(u) > 0.5f, mv = v - floor(v) > 0.5f;
         return mu == mv ? f3(t.color0) : f3(t.color1);
@@ -55,15 +82,10 @@ CS_INLINE float3 texture_eval(Texture t, CS_GLOBAL const uint32_t *texels, float
         int y = texel_wrap((int)floor(v * (float)t.height), t.height, t.wrap);
         return texel_fetch(t, texels, x, y);
     }
-    float px = u * (float)t.width - 0.5f, py = v * (float)t.height - 0.5f;
-    float fx = floor(px), fy = floor(py);
-    float wx = px - fx, wy = py - fy;
-    int x0 = (int)fx, y0 = (int)fy;
-    int xa = texel_wrap(x0, t.width, t.wrap), xb = texel_wrap(x0 + 1, t.width, t.wrap);
-    int ya = texel_wrap(y0, t.height, t.wrap), yb = texel_wrap(y0 + 1, t.height, t.wrap);
-    float3 c00 = texel_fetch(t, texels, xa, ya), c10 = texel_fetch(t, texels, xb, ya);
-    float3 c01 = texel_fetch(t, texels, xa, yb), c11 = texel_fetch(t, texels, xb, yb);
-    return (c00 * (1.0f - wx) + c10 * wx) * (1.0f - wy) + (c01 * (1.0f - wx) + c11 * wx) * wy;
+    TexelFootprint f = texel_footprint(t, u, v);
+    float3 c00 = texel_fetch(t, texels, f.xa, f.ya), c10 = texel_fetch(t, texels, f.xb, f.ya);
+    float3 c01 = texel_fetch(t, texels, f.xa, f.yb), c11 = texel_fetch(t, texels, f.xb, f.yb);
+    return (c00 * (1.0f - f.wx) + c10 * f.wx) * (1.0f - f.wy) + (c01 * (1.0f - f.wx) + c11 * f.wx) * f.wy;
 }
 #endif
 
@@ -78,8 +100,7 @@ CS_INLINE float texture_eval_1(Texture t, CS_GLOBAL const uint32_t *texels, floa
         t.color0 = t.color1;
         t.color1 = c0;
     }
-    float3 c = texture_eval(t, texels, u, v);
-    return 0.212671f * c.x + 0.715160f * c.y + 0.072169f * c.z;
+    return texture_luminance(texture_eval(t, texels, u, v));
 }
 
 #if CS_FEATURE_NORMAL_MAPS
@@ -89,17 +110,12 @@ CS_INLINE float texture_eval_1(Texture t, CS_GLOBAL const uint32_t *texels, floa
 CS_INLINE void texture_gradient(Texture t, CS_GLOBAL const uint32_t *texels, float u0, float v0, float *gu, float *gv) {
     *gu = *gv = 0.0f;
     if (t.type != TEX_BITMAP || !t.bilinear) return;
-    float u = fmin(fmax(t.to_u.x * u0 + t.to_u.y * v0 + t.to_u.z, -1.0e4f), 1.0e4f);
-    float v = fmin(fmax(t.to_v.x * u0 + t.to_v.y * v0 + t.to_v.z, -1.0e4f), 1.0e4f);
-    float px = u * (float)t.width - 0.5f, py = v * (float)t.height - 0.5f;
-    float fx = floor(px), fy = floor(py);
-    float wx = px - fx, wy = py - fy;
-    int x0 = (int)fx, y0 = (int)fy;
-    int xa = texel_wrap(x0, t.width, t.wrap), xb = texel_wrap(x0 + 1, t.width, t.wrap);
-    int ya = texel_wrap(y0, t.height, t.wrap), yb = texel_wrap(y0 + 1, t.height, t.wrap);
-    float3 lum = MAKE_FLOAT3(0.212671f, 0.715160f, 0.072169f);
-    float f00 = dot(texel_fetch(t, texels, xa, ya), lum), f10 = dot(texel_fetch(t, texels, xb, ya), lum);
-    float f01 = dot(texel_fetch(t, texels, xa, yb), lum), f11 = dot(texel_fetch(t, texels, xb, yb), lum);
+    float u, v;
+    texture_uv(t, u0, v0, &u, &v);
+    TexelFootprint f = texel_footprint(t, u, v);
+    float f00 = texture_luminance(texel_fetch(t, texels, f.xa, f.ya)), f10 = texture_luminance(texel_fetch(t, texels, f.xb, f.ya));
+    float f01 = texture_luminance(texel_fetch(t, texels, f.xa, f.yb)), f11 = texture_luminance(texel_fetch(t, texels, f.xb, f.yb));
+    float wx = f.wx, wy = f.wy;
     /* per texel, then per unit of the transformed uv, then of the surface's uv */
     float dx = ((1.0f - wy) * (f10 - f00) + wy * (f11 - f01)) * (float)t.width;
     float dy = ((1.0f - wx) * (f01 - f00) + wx * (f11 - f10)) * (float)t.height;
@@ -138,8 +154,8 @@ CS_INLINE Material surface_material(SceneRefs sr, Surface s) {
    normalmap: the texel's 2 c - 1 in the frame (t, b, ns), t the part of dp/du across ns;
    bumpmap: the normal of the surface displaced by the heights, in the same frame); with
    NORMAL_MAP_FLIP_INVALID a normal that wo sees from behind, relative to ns, is mirrored about ns
-   (its x and y negated). ns0 keeps the normal before, and shadow_a2 the shadowing term's
-   alpha^2 (normal_map_factor). Every integrator fetches its materials through here. */
+   (its x and y negated). ns_unmapped keeps the normal before, and shadow_a2 the shadowing term's
+   alpha^2 (normal_map_light_term). Every integrator fetches its materials through here. */
 CS_INLINE Material surface_shade(SceneRefs sr, Surface *s, float3 wo) {
     Material m = surface_material(sr, *s);
 #if CS_FEATURE_NORMAL_MAPS
@@ -181,7 +197,7 @@ CS_INLINE Material surface_shade(SceneRefs sr, Surface *s, float3 wo) {
         if (ln > 0.0f) {
             nl = nl * (1.0f / ln);
             s->ns = normalize(t * nl.x + b * nl.y + n0 * nl.z);
-            s->ns0 = n0;
+            s->ns_unmapped = n0;
             if (m.normal_flags & NORMAL_MAP_SHADOWING) {
                 float z2 = nl.z * nl.z;
                 s->shadow_a2 = z2 > 0.0f ? f_min(0.125f * f_max(1.0f - z2, 0.0f) / z2, 1.0f) : 1.0f;

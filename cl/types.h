@@ -86,9 +86,9 @@ typedef struct {
 #define TEX_WRAP_CLAMP 2
 /* A texture (Mitsuba 3's bitmap and checkerboard), looked up at uv' = (to_u . (u, v, 1),
    to_v . (u, v, 1)). A bitmap's texels start at texels[offset], top row first: one word a texel
-   (RGBA8) when rgba8, else four (RGBA float32 bits). The texels array opens with
-   TEXEL_SRGB_TABLE_SIZE words: the linear value of each 8-bit sRGB code (float bits), so that a
-   kernel decodes a texel by a lookup, not three pow()s. */
+   (RGBA8) when rgba8, else four (RGBA float32 bits). In a scene with textures the texels array
+   opens with TEXEL_SRGB_TABLE_SIZE words: the linear value of each 8-bit sRGB code (float bits),
+   so that a kernel decodes a texel by a lookup, not three pow()s. */
 #define TEXEL_SRGB_TABLE_SIZE 256
 typedef struct {
     int type, width, height, offset;

@@ -344,13 +344,15 @@ for step in "$@"; do
       "$g/caustic" render $S --algo sppm --backend cuda --width 512 --height 512 --photons 262144 --passes 500 \
       -o "$tmp/sppm-prof.png" --quiet ;;
   textures)
+    # the copy beside the scene (its paths are relative), removed after
     python3 scripts/untextured.py scenes/textures.xml >scenes/textures-untextured.xml
     for r in $(seq "${ROUNDS:-1}"); do for f in textures textures-untextured; do
       run timeout "$(cap 120)" "$g/caustic" render scenes/$f.xml --backend cuda --algo path --width 1024 --height 1024 \
         --spp "${TEX_SPP:-64}" --quiet --stats-json "$d/$f-$r.json" -o "$d/$f-$r.png"
-    done; done ;;
+    done; done
+    rm -f scenes/textures-untextured.xml ;;
   bigmesh)
-    python3 scripts/make-big-mesh.py "$tmp/big" >>"$log" 2>&1 || echo "bigmesh: no python3: skipped" >>"$log"
+    python3 scripts/make-big-mesh.py "$tmp/big" >>"$log" 2>&1 || echo "bigmesh: scripts/make-big-mesh.py failed (above): skipped" >>"$log"
     [ -f "$tmp/big/big.xml" ] && { t0=$(date +%s.%N); run timeout "$(cap 120)" "$g/caustic" info "$tmp/big/big.xml"
       echo "bigmesh: caustic info took $(awk "BEGIN {print $(date +%s.%N) - $t0}") s on $(nproc) cores" >>"$log"
       run timeout "$(cap 200)" "$g/caustic" render "$tmp/big/big.xml" --backend cuda --width 1024 --height 1024 --spp 16 \

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""A copy of a scene with every texture replaced by a constant, for measuring what textures cost
-(docs/benchmarks.md, "Textures"):
+"""A copy of a scene with every colour texture replaced by a constant, for measuring what
+textures cost (docs/benchmarks.md, "What textures cost"); for scenes whose textures are colours
+(reflectances, transmittances), not roughnesses or normal maps:
 
     python3 scripts/untextured.py SCENE.xml > OUT.xml    (write OUT beside SCENE: its paths are relative)
 

@@ -278,7 +278,7 @@ TEST_CASE("the BVH is the same tree whatever number of threads builds it", "[geo
     std::vector<Prim> one = prims;
     std::vector<BvhNode> one_nodes;
     BvhStats one_stats = build_bvh(one, one_nodes, 1);
-    for (int threads : {2, 3, 8}) {
+    for (int threads : {2, 3, 7, 8}) {  // 7 does not divide the count: parts of unequal size
         std::vector<Prim> many = prims;
         std::vector<BvhNode> many_nodes;
         BvhStats st = build_bvh(many, many_nodes, threads);

@@ -212,7 +212,7 @@ TEST_CASE("bad normalmaps and bumpmaps are refused with the file, the line and t
     const std::string tex = "<texture type=\"checkerboard\" name=\"normalmap\"/>";
     CHECK_THAT(error_of("nm1.xml", "<bsdf type=\"normalmap\">" + tex + "</bsdf>"), Catch::Contains("nm1.xml:3") && Catch::Contains("exactly one bsdf"));
     CHECK_THAT(error_of("nm2.xml", "<bsdf type=\"normalmap\"><bsdf type=\"diffuse\"/></bsdf>"),
-               Catch::Contains("nm2.xml:3") && Catch::Contains("needs <texture type=\"bitmap\" name=\"normalmap\">"));
+               Catch::Contains("nm2.xml:3") && Catch::Contains("needs <texture name=\"normalmap\">"));
     CHECK_THAT(error_of("nm3.xml", "<bsdf type=\"normalmap\">" + tex + "<bsdf type=\"normalmap\">" + tex +
                                        "<bsdf type=\"diffuse\"/></bsdf></bsdf>"),
                Catch::Contains("has a normal or bump map already"));
@@ -222,5 +222,15 @@ TEST_CASE("bad normalmaps and bumpmaps are refused with the file, the line and t
                Catch::Contains("scale"));
     CHECK_THAT(error_of("nm6.xml", "<bsdf type=\"bumpmap\"><texture type=\"checkerboard\"/><bsdf type=\"diffuse\"/></bsdf>"),
                Catch::Contains("nm6.xml:3") && Catch::Contains("the heights must be a bitmap"));
+    // a bumpmap's texture by a <ref id> of no name, its bsdf by another: both found
+    std::string refs = write_temp_file("nm8.xml", "<scene version=\"3.0.0\">\n<texture type=\"bitmap\" id=\"h\"><string name=\"filename\" value=\"" +
+                                                      test_source_dir() + "/scenes/textures/bump-heights.png\"/></texture>\n"
+                                                      "<bsdf type=\"diffuse\" id=\"d\"/>\n<shape type=\"sphere\"><bsdf type=\"bumpmap\"><ref id=\"h\"/><ref id=\"d\"/></bsdf></shape>\n"
+                                                      "<sensor type=\"perspective\"><transform name=\"to_world\"><lookat origin=\"0,0,5\" target=\"0,0,0\" up=\"0,1,0\"/></transform></sensor>\n"
+                                                      "<emitter type=\"constant\"/>\n</scene>\n");
+    Scene with_refs = load_scene(refs);
+    REQUIRE(with_refs.materials.size() >= 2);
+    CHECK(with_refs.materials[with_refs.shapes[0].material].normal_texture == 0);
+    CHECK(with_refs.materials[with_refs.shapes[0].material].bump);
     CHECK_THAT(error_of("nm7.xml", "<bsdf type=\"bumpmap\"><bsdf type=\"diffuse\"/></bsdf>"), Catch::Contains("needs a <texture type=\"bitmap\"> of heights"));
 }

@@ -31,7 +31,7 @@ CS_INLINE float3 add_delta_lights(SceneRefs sr, SceneInfo info, Surface s, float
         float c = dot(n, ls.wi);
         if (ls.valid && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f) {
             ++*rays;
-            if (light_visible(sr, s, ls)) acc += weight * ls.value * (c * normal_map_factor(s, ls.wi));
+            if (light_visible(sr, s, ls)) acc += weight * ls.value * (c * normal_map_light_term(s, ls.wi));
         }
     }
 #else
@@ -61,7 +61,7 @@ CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, floa
         LightSample ls = sample_one_area_light(sr, info, s.p, rs, bounce, &prob);
         float c = dot(n, ls.wi);
         if (ls.valid && prob > 0.0f && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f && (++*rays, light_visible(sr, s, ls)))
-            sum += ls.value * (c / prob * normal_map_factor(s, ls.wi));
+            sum += ls.value * (c / prob * normal_map_light_term(s, ls.wi));
     }
 #endif
     sum = add_delta_lights(sr, info, s, n, side, f3s(1.0f), sum, rays);
@@ -72,7 +72,7 @@ CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, floa
         if (side * dot(s.ng, wi) > 0.0f) {
             Ray r = spawn_ray(s, wi);
             ++*rays;
-            if (!bvh_any_hit(sr.nodes, sr.prims, r)) sum += f3(info.env_radiance) * (CS_PI * normal_map_factor(s, wi));
+            if (!bvh_any_hit(sr.nodes, sr.prims, r)) sum += f3(info.env_radiance) * (CS_PI * normal_map_light_term(s, wi));
         }
     }
 #endif

@@ -65,7 +65,7 @@ CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs
         float prob;
         int lobe = choose_lobe(sc, rng_uniform(rs, 2u + (uint32_t)v), &prob);
         if (lobe < 0 || !(prob > 0.0f)) return f3s(0.0f);
-        beta *= sc.lobe[lobe].weight * (normal_map_factor(s, sc.lobe[lobe].dir) / prob);
+        beta *= sc.lobe[lobe].weight * (normal_map_light_term(s, sc.lobe[lobe].dir) / prob);
         ray = spawn_ray(s, sc.lobe[lobe].dir);
     }
     return f3s(0.0f);

@@ -87,7 +87,7 @@ CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Mat
                 ++*rays;
                 if (light_visible(sr, s, ls)) {
                     float w = power_heuristic(prob * ls.pdf, bsdf_pdf);
-                    L += fc * ls.value * (w / prob * normal_map_factor(s, ls.wi));
+                    L += fc * ls.value * (w / prob * normal_map_light_term(s, ls.wi));
                 }
             }
         }
@@ -100,7 +100,7 @@ CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Mat
         float3 fc = material_eval_rough(m, n, front, wo, ls.wi, 1);
         if (f3_is_black(fc)) continue;
         ++*rays;
-        if (light_visible(sr, s, ls)) L += fc * ls.value * normal_map_factor(s, ls.wi);
+        if (light_visible(sr, s, ls)) L += fc * ls.value * normal_map_light_term(s, ls.wi);
     }
 #endif
     return L;
@@ -167,7 +167,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
                     ++*rays;
                     if (light_visible(sr, s, ls)) {
                         float w = power_heuristic(prob * ls.pdf, sel_d * c * CS_INV_PI);
-                        L += beta * f * ls.value * (c * w / prob * normal_map_factor(s, ls.wi));
+                        L += beta * f * ls.value * (c * w / prob * normal_map_light_term(s, ls.wi));
                     }
                 }
             }
@@ -182,14 +182,14 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
             float3 lv = sample_cosine_hemisphere(rng_bounce(rs, b, DIM_BSDF_U), rng_bounce(rs, b, DIM_BSDF_V));
             wi = to_world_frame(lv, sc.n);
             if (side * dot(s.ng, wi) <= 0.0f || lv.z <= 0.0f) break;
-            beta *= sc.diffuse * (normal_map_factor(s, wi) / sel_d);
+            beta *= sc.diffuse * (normal_map_light_term(s, wi) / sel_d);
             prev_pdf = sel_d * lv.z * CS_INV_PI;
             specular = 0;
             phase = path_next_phase(phase, 1);
         } else {
             wi = sc.lobe[lobe].dir;
             beta *= sc.lobe[lobe].weight * (1.0f / lobe_prob);
-            beta *= normal_map_factor(s, wi);
+            beta *= normal_map_light_term(s, wi);
             eta2 *= sc.lobe[lobe].eta2;
             specular = 1;
 #if CS_FEATURE_ROUGH

@@ -170,7 +170,7 @@ CS_KERNEL light_trace(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
         Surface s = scene_hit_surface(sr, ray, h);
         float3 wo = -ray.d;
         Material m = surface_shade(sr, &s, wo);
-        flux *= normal_map_factor(s, wo); /* a normal map's term for the light's direction */
+        flux *= normal_map_light_term(s, wo); /* a normal map's term for the light's direction */
         Scattering scat = material_scatter_sampled(m, s, wo, 0, rng_bounce(rs, (int)depth, DIM_MICROFACET_U),
                                                    rng_bounce(rs, (int)depth, DIM_MICROFACET_V));
         /* path vertices so far, the camera's included, as the path tracer's max_depth counts them */

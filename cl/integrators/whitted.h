@@ -99,7 +99,7 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
         }
         if (!COMPONENT_ON(COMPONENT_SPECULAR) && e.depth == 1) continue; /* nothing through the lobes is wanted */
         for (int i = sc.count - 1; i >= 0; --i) {
-            float3 t = e.throughput * sc.lobe[i].weight * normal_map_factor(s, sc.lobe[i].dir);
+            float3 t = e.throughput * sc.lobe[i].weight * normal_map_light_term(s, sc.lobe[i].dir);
             if (f3_is_black(t) || top >= WHITTED_STACK) continue;
             stack[top].ray = spawn_ray(s, sc.lobe[i].dir);
             stack[top].throughput = t;

@@ -138,6 +138,8 @@ CS_INLINE int emit_photon_vertex(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL c
         *ray = make_ray(offset_ray_origin(p, err, n, d), d, 0.0f, CS_INF);
         origin->p = p; origin->err = err; origin->ng = n; origin->ns = n;
         origin->shape = cs_as_int(pr.a.w); origin->prim_id = cs_as_int(pr.c.w);
+        origin->u = 0.0f; origin->v = 0.0f;
+        surface_unmapped(origin);
         *on_surface = 1;
         return 1;
     }

@@ -82,7 +82,7 @@ CS_INLINE int photon_walk_step(SceneRefs sr, PhotonTraceParams tp, PhotonWalk *w
     Surface s = scene_hit_surface(sr, w->ray, h);
     float3 wo = -w->ray.d;
     Material m = surface_shade(sr, &s, wo);
-    w->flux *= normal_map_factor(s, wo); /* a normal map's term for the light's direction */
+    w->flux *= normal_map_light_term(s, wo); /* a normal map's term for the light's direction */
     /* sppm samples rough surfaces (TRACE_SAMPLE_ROUGH); the pm family takes their smooth lobes */
     Scattering sc = (tp.flags & TRACE_SAMPLE_ROUGH)
                         ? material_scatter_sampled(m, s, wo, 0, rng_bounce(w->rs, (int)depth, DIM_MICROFACET_U),

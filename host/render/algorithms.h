@@ -66,7 +66,8 @@ struct AlgorithmInfo {
     std::vector<ParamRule> rules = {};  // beside the common ones (max_depth)
     bool photons_replace_spp = false;  // a set photon_count counts every path (ptracer): --spp is unused
     bool light_paths_to_camera = false;  // every path starts at a light and ends at the camera (ptracer):
-                                         // a normal map's flip is decided from the light's side
+                                         // its BSDFs are seen from the light's side, so a view-dependent
+                                         // rule (a normal map's flip) is decided from there
     bool is_default = false;           // what a scene without <integrator> renders (one entry)
     bool is_reference = false;         // the unbiased reference the others are measured against (one entry)
     const ParamSpec* param(const std::string& name) const;

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <atomic>
+#include <exception>
+#include <system_error>
 #include <cstdlib>
 #include <new>
 #include <stdexcept>
@@ -63,6 +65,34 @@ Box prim_box(const Prim& p) {
         b.hi[i] = std::nextafter(b.hi[i], INFINITY);
     }
     return b;
+}
+
+// Runs task(0) here and task(1) .. task(parts - 1) on threads of their own, and returns when all
+// are done, also when one throws: the first exception is rethrown then (an exception may not leave
+// a thread, nor a thread be left running). A task whose thread cannot be started runs here.
+template <class Task>
+void run_parts(int parts, Task task) {
+    std::vector<std::exception_ptr> errors(parts);
+    auto guarded = [&](int p) {
+        try {
+            task(p);
+        } catch (...) {
+            errors[p] = std::current_exception();
+        }
+    };
+    std::vector<std::thread> pool;
+    pool.reserve(parts);
+    for (int p = 1; p < parts; ++p) {
+        try {
+            pool.emplace_back(guarded, p);
+        } catch (const std::system_error&) {
+            guarded(p);
+        }
+    }
+    guarded(0);
+    for (auto& t : pool) t.join();
+    for (auto& e : errors)
+        if (e) std::rethrow_exception(e);
 }
 
 // The bins of one node: a box and a count per bin on each axis, filled from a range of items.
@@ -187,15 +217,15 @@ public:
             for (int i = begin; i < mid; ++i) left_centroids.grow(items_[i].centroid);
             for (int i = mid; i < end; ++i) right_centroids.grow(items_[i].centroid);
         }
-        int l = -1, r;
+        int l = -1, r = -1;
         if (mid - begin >= kParallelSubtree && take_idle(1)) {
-            std::thread t([&] {
-                l = build(begin, mid, depth + 1, left_centroids);
-                idle_.fetch_add(1);  // this core is free again
+            // the left subtree on the idle core, the right one here; each side gives its core
+            // back when it is done (this one only until the other side is done too)
+            run_parts(2, [&](int part) {
+                if (part == 1) l = build(begin, mid, depth + 1, left_centroids);
+                else r = build(mid, end, depth + 1, right_centroids);
+                idle_.fetch_add(1);
             });
-            r = build(mid, end, depth + 1, right_centroids);
-            idle_.fetch_add(1);  // lent while this thread waits
-            t.join();
             idle_.fetch_sub(1);
         } else {
             l = build(begin, mid, depth + 1, left_centroids);
@@ -207,8 +237,9 @@ public:
     }
 
 private:
-    static constexpr int kParallelSubtree = 1 << 14;  // items below which a subtree stays on its thread
-    static constexpr int kParallelPass = 1 << 18;     // items below which a node's passes stay serial
+    static constexpr int kParallelSubtree = 1 << 14;  // a left subtree of fewer items stays on this thread
+    static constexpr int kParallelBins = 1 << 18;     // a node of fewer items is binned on this thread alone
+    static constexpr int kMaxParts = 16;              // threads that bin one node at most
 
     static void atomic_max(std::atomic<int>& a, int v) {
         int cur = a.load(std::memory_order_relaxed);
@@ -229,18 +260,18 @@ private:
     // could take; returns the number of parts.
     template <class Body>
     int parallel_parts(int begin, int end, Body body) {
-        int extra = end - begin >= kParallelPass ? take_idle(kMaxParts - 1) : 0;
+        int extra = end - begin >= kParallelBins ? take_idle(kMaxParts - 1) : 0;
         int parts = 1 + extra;
-        std::vector<std::thread> pool;
-        for (int p = 1; p < parts; ++p)
-            pool.emplace_back([&, p] { body(begin + (int)((int64_t)(end - begin) * p / parts),
-                                           begin + (int)((int64_t)(end - begin) * (p + 1) / parts), p); });
-        body(begin, begin + (int)((int64_t)(end - begin) / parts), 0);
-        for (auto& t : pool) t.join();
-        if (extra) idle_.fetch_add(extra);
+        auto bound = [&](int p) { return begin + (int)((int64_t)(end - begin) * p / parts); };
+        try {
+            run_parts(parts, [&](int p) { body(bound(p), bound(p + 1), p); });
+        } catch (...) {
+            idle_.fetch_add(extra);
+            throw;
+        }
+        idle_.fetch_add(extra);
         return parts;
     }
-    static constexpr int kMaxParts = 16;
 
     // Hoare's partition of [begin, end) into the items on the left side and the rest (the order it
     // leaves is that of libstdc++'s std::partition), growing each side's centroid bounds as it
@@ -274,7 +305,7 @@ private:
     }
 
     void fill_bins(int begin, int end, const Box& centroids, const glm::vec3& scale, Bins& bins) {
-        if (end - begin < kParallelPass) { bins.add(items_, begin, end, centroids, scale); return; }
+        if (end - begin < kParallelBins) { bins.add(items_, begin, end, centroids, scale); return; }
         std::vector<Bins> part(kMaxParts);
         int parts = parallel_parts(begin, end, [&](int lo, int hi, int p) { part[p].add(items_, lo, hi, centroids, scale); });
         for (int p = 0; p < parts; ++p) bins.merge(part[p]);
@@ -326,14 +357,12 @@ BvhStats build_bvh(std::vector<Prim>& prims, std::vector<BvhNode>& nodes, int th
         throw std::length_error("more primitives than a BVH leaf reference can address (2^28)");
     if (threads <= 0) threads = (int)std::max(1u, std::thread::hardware_concurrency());
     std::vector<Item> items(prims.size());
-    auto for_parts = [&](auto body) {  // body(begin, end) over the primitives, a part per thread
-        size_t parts = prims.size() >= (1u << 19) ? (size_t)threads : 1;
-        std::vector<std::thread> pool;
-        for (size_t p = 1; p < parts; ++p) pool.emplace_back(body, prims.size() * p / parts, prims.size() * (p + 1) / parts);
-        body(size_t(0), prims.size() / parts);
-        for (auto& t : pool) t.join();
+    // body(begin, end, part) over the primitives, a part a thread where there are many
+    int parts = prims.size() >= (1u << 19) ? threads : 1;
+    auto for_parts = [&](auto body) {
+        run_parts(parts, [&](int p) { body(prims.size() * p / parts, prims.size() * (p + 1) / parts, p); });
     };
-    for_parts([&](size_t lo, size_t hi) {
+    for_parts([&](size_t lo, size_t hi, int) {
         for (size_t i = lo; i < hi; ++i) {
             items[i].box = prim_box(prims[i]);
             items[i].centroid = (items[i].box.lo + items[i].box.hi) * 0.5f;
@@ -344,17 +373,16 @@ BvhStats build_bvh(std::vector<Prim>& prims, std::vector<BvhNode>& nodes, int th
     Builder b(items, pool, threads);
     nodes.clear();
     if (!items.empty()) {
-        std::vector<Box> part(threads);
-        for_parts([&](size_t lo, size_t hi) {
-            Box& c = part[lo * threads / items.size()];
-            for (size_t i = lo; i < hi; ++i) c.grow(items[i].centroid);
+        std::vector<Box> part(parts);
+        for_parts([&](size_t lo, size_t hi, int p) {
+            for (size_t i = lo; i < hi; ++i) part[p].grow(items[i].centroid);
         });
         Box centroids;
         for (const Box& c : part) centroids.grow(c);
         b.build(0, (int)items.size(), 0, centroids);
     }
     std::vector<Prim> ordered(prims.size());
-    for_parts([&](size_t lo, size_t hi) { for (size_t i = lo; i < hi; ++i) ordered[i] = prims[items[i].prim]; });
+    for_parts([&](size_t lo, size_t hi, int) { for (size_t i = lo; i < hi; ++i) ordered[i] = prims[items[i].prim]; });
     prims.swap(ordered);
     BvhStats stats = b.stats();
     if (pool.used == 0 || pool[0].left < 0) {

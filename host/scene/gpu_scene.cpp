@@ -75,9 +75,7 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
     if (!scene.textures.empty()) {
         // the sRGB decode table the kernels look 8-bit texels up in (cl/types.h): the exact curve
         for (int code = 0; code < TEXEL_SRGB_TABLE_SIZE; ++code) {
-            double x = code / 255.0;
-            double linear = x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4);
-            g.texels.push_back((uint32_t)cs_as_int((float)linear));
+            g.texels.push_back((uint32_t)cs_as_int((float)srgb_to_linear(code / 255.0)));
         }
     }
     for (const SceneTexture& t : scene.textures) {

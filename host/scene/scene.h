@@ -153,6 +153,8 @@ MeshFile read_serialized(const std::string& path, int shape_index);
 // (8-bit, stb_image: sRGB-encoded unless raw), EXR (tinyexr) and HDR (float, linear). Throws
 // InputError naming the file.
 void read_texture_image(const std::string& path, bool raw, SceneTexture& texture);
+// The sRGB curve's linear value of c in [0, 1] (the exact curve, as Mitsuba decodes texels).
+double srgb_to_linear(double c);
 
 // Smooth vertex normals for a mesh without them, Mitsuba 3's way (vertex_normals.cpp): unit face
 // normals weighted by the corner angles, over the given (world-space) positions; a vertex with

@@ -1,6 +1,6 @@
 // texture_image.cpp - the texels of a bitmap texture, read as Mitsuba 3 reads them: 8-bit images
 // kept as bytes and (unless raw) decoded from sRGB per texel when looked up, as Mitsuba 3.9 does;
-// 16-bit PNGs as floats, decoded when read; float images (EXR, Radiance HDR) linear. Grey images are spread to RGB; alpha is read but no
+// 16-bit PNGs as floats, decoded at load; float images (EXR, Radiance HDR) linear. Grey images are spread to RGB; alpha is read but no
 // texture uses it (Mitsuba drops it too).
 #include <stb_image.h>
 #include <tinyexr.h>
@@ -14,6 +14,8 @@
 #include "scene.h"
 
 namespace caustic {
+
+double srgb_to_linear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
 
 void read_texture_image(const std::string& path, bool raw, SceneTexture& t) {
     std::string ext = std::filesystem::path(path).extension().string();
@@ -40,6 +42,10 @@ void read_texture_image(const std::string& path, bool raw, SceneTexture& t) {
         t.height = h;
         t.rgba32f.assign(px, px + (size_t)w * h * 4);
         stbi_image_free(px);
+    } else if (int w = 0, h = 0, n = 0; stbi_info(path.c_str(), &w, &h, &n) && (w > kMaxSide || h > kMaxSide)) {
+        // refused before its texels are read (a 32768-square 16-bit image would take 8 GiB)
+        t.width = w;
+        t.height = h;
     } else if (stbi_is_16_bit(path.c_str())) {
         // 16-bit PNG: kept at 16 bits as Mitsuba keeps it, as linear floats (decoded from sRGB
         // here unless raw: Mitsuba decodes wider-than-8-bit images when it loads them)
@@ -52,7 +58,7 @@ void read_texture_image(const std::string& path, bool raw, SceneTexture& t) {
             t.rgba32f.resize((size_t)w * h * 4);
             for (size_t i = 0; i < t.rgba32f.size(); ++i) {
                 double c = px[i] / 65535.0;
-                if (!raw && i % 4 != 3) c = c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+                if (!raw && i % 4 != 3) c = srgb_to_linear(c);
                 t.rgba32f[i] = (float)c;
             }
         }

@@ -534,8 +534,7 @@ private:
         return (int)scene_.textures.size() - 1;
     }
 
-    // The parameters of a bsdf type that take a texture, as Mitsuba 3 takes them (roughplastic's
-    // alpha is a float there; plastic is not read yet).
+    // The parameters of a bsdf type that take a texture, as Mitsuba 3 takes them.
     static std::vector<std::string> texture_parameter_list(const std::string& type) {
         if (type == "diffuse") return {"reflectance"};
         if (type == "conductor") return {"specular_reflectance"};
@@ -660,10 +659,15 @@ private:
         for (auto& c : p.nested) {
             std::string tag = c.name();
             std::string name = c.attribute("name").value();
-            if (tag == "bsdf" || (tag == "ref" && name.empty())) {
+            // a bumpmap's texture may come by a <ref id> of no name, as its bsdf may
+            bool texture_ref = tag == "ref" && bump && texture_ids_.count(c.attribute("id").value());
+            if (tag == "bsdf" || (tag == "ref" && name.empty() && !texture_ref)) {
                 inner = tag == "bsdf" ? parse_bsdf(f, c) : resolve_ref(f, c);
                 ++count;
-            } else if ((tag == "texture" || tag == "ref") && (bump || canonical_name(name) == "normalmap")) {
+            } else if (tag == "texture" || texture_ref || (tag == "ref" && canonical_name(name) == "normalmap") ||
+                       (tag == "ref" && bump)) {
+                if (tag == "texture" && !bump && canonical_name(name) != "normalmap")
+                    fail(f, c, "<texture name=\"" + name + "\"> is not allowed in " + owner + " (a bsdf and a texture named normalmap)");
                 if (texture >= 0) fail(f, c, owner + (bump ? ": takes one texture" : ": parameter 'normalmap' is given twice"));
                 std::string id = c.attribute("id").value();
                 if (tag == "ref" && !texture_ids_.count(id)) fail(f, c, "<ref id=\"" + id + "\"/> in " + owner + " names no <texture> declared before it");
@@ -678,7 +682,7 @@ private:
         if (count != 1) fail(f, n, owner + " wraps exactly one bsdf");
         if (texture < 0)
             fail(f, n, owner + (bump ? " needs a <texture type=\"bitmap\"> of heights"
-                                     : " needs <texture type=\"bitmap\" name=\"normalmap\"> (the tangent-space normals)"));
+                                     : " needs <texture name=\"normalmap\"> (the tangent-space normals, a bitmap as a rule)"));
         SceneMaterial m = scene_.materials[inner];
         if (m.normal_texture >= 0) fail(f, n, owner + " wraps a bsdf that has a normal or bump map already");
         if (m.type == SceneMaterial::Mixture) fail(f, n, owner + " cannot wrap caustic's mixture bsdf");
