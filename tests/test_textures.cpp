@@ -331,6 +331,51 @@ TEST_CASE("to_uv acts on (u, v) by its 4x4's upper-left 2x2 and translation, in 
     CHECK(r.y == Approx(1.0));
 }
 
+TEST_CASE("a disk's texture coordinates are Mitsuba's radius and angle over 2 pi", "[render]") {
+    // a unit disk at z = 0 filling the film from (0, 0, 3), a checkerboard of 2 x 4 periods over
+    // its (r, phi / 2 pi), under a sky of 1: a pixel shows the checker colour it holds, the sky
+    // outside the disk
+    const int n = 32;
+    double fov = 2.0 * std::atan(1.0 / 3.0) * 180.0 / M_PI;
+    std::string path = write_temp_file("disk-uv.xml", "<scene version=\"3.0.0\">\n"
+        "  <sensor type=\"perspective\"><float name=\"fov\" value=\"" + std::to_string(fov) + "\"/>\n"
+        "    <transform name=\"to_world\"><lookat origin=\"0,0,3\" target=\"0,0,0\" up=\"0,1,0\"/></transform>\n"
+        "    <film type=\"hdrfilm\"><integer name=\"width\" value=\"32\"/><integer name=\"height\" value=\"32\"/></film></sensor>\n"
+        "  <shape type=\"disk\"><bsdf type=\"diffuse\"><texture type=\"checkerboard\" name=\"reflectance\">"
+        "<rgb name=\"color0\" value=\"0.8\"/><rgb name=\"color1\" value=\"0.1\"/>"
+        "<transform name=\"to_uv\"><scale x=\"2\" y=\"4\"/></transform></texture></bsdf></shape>\n"
+        "  <emitter type=\"constant\"><rgb name=\"radiance\" value=\"1\"/></emitter>\n</scene>\n");
+    Scene scene = load_scene(path);
+    Image img = render_image(test_device(), scene, render_settings(reference_algorithm().name).size(n).spp(64).max_depth(2));
+    auto reference = [](double x, double y) {
+        double r = std::sqrt(x * x + y * y);
+        if (r > 1.0) return 1.0;  // the sky
+        double phi = std::atan2(y, x);
+        if (phi < 0) phi += 2.0 * M_PI;
+        double u = 2.0 * r, v = 4.0 * phi / (2.0 * M_PI);
+        return (u - std::floor(u) > 0.5) == (v - std::floor(v) > 0.5) ? 0.8 : 0.1;
+    };
+    double worst = 0;
+    for (int by = 0; by < n; by += 8)
+        for (int bx = 0; bx < n; bx += 8) {
+            double got = 0, want = 0;
+            for (int y = by; y < by + 8; ++y)
+                for (int x = bx; x < bx + 8; ++x) {
+                    got += img.rgb[((size_t)y * n + x) * 3 + 1];
+                    for (int sy = 0; sy < 8; ++sy)
+                        for (int sx = 0; sx < 8; ++sx)
+                            want += reference((x + (sx + 0.5) / 8) / n * 2 - 1, 1 - (y + (sy + 0.5) / 8) / n * 2) / 64.0;
+                }
+            got /= 64;
+            want /= 64;
+            worst = std::max(worst, std::fabs(got - want));
+            INFO("block (" << bx << ", " << by << "): " << got << " against " << want);
+            CHECK(std::fabs(got - want) <= 0.02);
+        }
+    INFO("worst block " << worst);
+    CHECK(worst <= 0.02);
+}
+
 TEST_CASE("a sphere's texture coordinates are Mitsuba's angles in its object frame, turned with its to_world", "[render]") {
     // A diffuse unit sphere under a uniform sky is its reflectance. A checkerboard of 2 x 1
     // periods (to_uv scale x 2): on the hemisphere facing +z (v = theta / pi < 1/2) color1 where
