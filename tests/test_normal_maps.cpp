@@ -26,17 +26,11 @@ const glm::dvec3 kToLight = glm::normalize(glm::dvec3(2.0, 0.0, 1.0));
 // is +x, and dp/dv +y, each of length 2), of the bsdf `bsdf`, lit by a directional light from
 // kToLight; nothing else.
 std::string lit_plane(const std::string& name, const std::string& bsdf, int size) {
-    double fov = 2.0 * std::atan(1.0 / 3.0) * 180.0 / M_PI;
     glm::dvec3 d = -kToLight;
-    return write_temp_file(name, "<scene version=\"3.0.0\">\n"
-                                 "  <sensor type=\"perspective\"><float name=\"fov\" value=\"" + std::to_string(fov) + "\"/>\n"
-                                 "    <transform name=\"to_world\"><lookat origin=\"0,0,3\" target=\"0,0,0\" up=\"0,1,0\"/></transform>\n"
-                                 "    <film type=\"hdrfilm\"><integer name=\"width\" value=\"" + std::to_string(size) +
-                                 "\"/><integer name=\"height\" value=\"" + std::to_string(size) + "\"/></film></sensor>\n"
-                                 "  <shape type=\"rectangle\">" + bsdf + "</shape>\n"
-                                 "  <emitter type=\"directional\"><vector name=\"direction\" value=\"" + std::to_string(d.x) + "," +
-                                 std::to_string(d.y) + "," + std::to_string(d.z) + "\"/><rgb name=\"irradiance\" value=\"" +
-                                 std::to_string(kIrradiance) + "\"/></emitter>\n</scene>\n");
+    return write_top_down_scene(name, "  <shape type=\"rectangle\">" + bsdf + "</shape>\n"
+                                      "  <emitter type=\"directional\"><vector name=\"direction\" value=\"" + std::to_string(d.x) + "," +
+                                      std::to_string(d.y) + "," + std::to_string(d.z) + "\"/><rgb name=\"irradiance\" value=\"" +
+                                      std::to_string(kIrradiance) + "\"/></emitter>", size);
 }
 
 std::string diffuse_bsdf() { return "<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"" + std::to_string(kAlbedo) + "\"/></bsdf>"; }

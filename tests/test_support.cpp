@@ -1,5 +1,6 @@
 #include "test_support.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -162,6 +163,16 @@ std::string write_temp_file(const std::string& name, const std::string& text) {
     std::filesystem::create_directories(std::filesystem::path(path).parent_path());
     std::ofstream(path, std::ios::binary) << text;
     return path;
+}
+
+std::string write_top_down_scene(const std::string& name, const std::string& body, int size) {
+    double fov = 2.0 * std::atan(1.0 / 3.0) * 180.0 / M_PI;  // half-angle atan(1 / 3): [-1, 1] at 3 away
+    return write_temp_file(name, "<scene version=\"3.0.0\">\n"
+                                 "  <sensor type=\"perspective\"><float name=\"fov\" value=\"" + std::to_string(fov) + "\"/>\n"
+                                 "    <transform name=\"to_world\"><lookat origin=\"0,0,3\" target=\"0,0,0\" up=\"0,1,0\"/></transform>\n"
+                                 "    <film type=\"hdrfilm\"><integer name=\"width\" value=\"" + std::to_string(size) +
+                                 "\"/><integer name=\"height\" value=\"" + std::to_string(size) + "\"/></film></sensor>\n" + body +
+                                 "\n</scene>\n");
 }
 
 SceneLight& add_point_light(Scene& s, glm::dvec3 position, glm::vec3 intensity) {

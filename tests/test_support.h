@@ -29,6 +29,10 @@ caustic::SceneShape& last_shape(caustic::Scene& s);
 caustic::SceneLight& add_point_light(caustic::Scene& s, glm::dvec3 position, glm::vec3 intensity);
 // Writes text to a file in the test temp folder; returns its path.
 std::string write_temp_file(const std::string& name, const std::string& text);
+// Writes a scene file of `body` (its shapes and emitters) seen from (0, 0, 3) towards the origin,
+// y up, by a size x size film whose view spans exactly [-1, 1]^2 at z = 0 (image right is +x,
+// the top row y = 1); returns its path.
+std::string write_top_down_scene(const std::string& name, const std::string& body, int size);
 std::string caustic_binary();  // the caustic executable under test (CAUSTIC_BINARY overrides)
 // Runs the caustic binary; returns the exit code, with stdout+stderr in *output.
 int run_caustic(const std::string& args, std::string* output);

@@ -64,17 +64,11 @@ std::string plane_scene(const std::string& name, const std::string& texture, int
 
 // The same plane with a bsdf of its own (texture paths "$T/" as above).
 std::string plane_scene_with(const std::string& name, const std::string& bsdf, int size) {
-    double fov = 2.0 * std::atan(1.0 / 3.0) * 180.0 / M_PI;
     std::string assets = test_source_dir() + "/scenes/textures/";
     std::string tex = bsdf;
     for (size_t p; (p = tex.find("$T/")) != std::string::npos;) tex.replace(p, 3, assets);
-    return write_temp_file(name, "<scene version=\"3.0.0\">\n"
-                                 "  <sensor type=\"perspective\"><float name=\"fov\" value=\"" + std::to_string(fov) + "\"/>\n"
-                                 "    <transform name=\"to_world\"><lookat origin=\"0,0,3\" target=\"0,0,0\" up=\"0,1,0\"/></transform>\n"
-                                 "    <film type=\"hdrfilm\"><integer name=\"width\" value=\"" + std::to_string(size) +
-                                 "\"/><integer name=\"height\" value=\"" + std::to_string(size) + "\"/></film></sensor>\n"
-                                 "  <shape type=\"rectangle\">" + tex + "</shape>\n"
-                                 "  <emitter type=\"constant\"><rgb name=\"radiance\" value=\"1\"/></emitter>\n</scene>\n");
+    return write_top_down_scene(name, "  <shape type=\"rectangle\">" + tex + "</shape>\n"
+                                      "  <emitter type=\"constant\"><rgb name=\"radiance\" value=\"1\"/></emitter>", size);
 }
 
 // Each b x b block's mean of the image, and of the reference over the block's uv square
@@ -336,15 +330,10 @@ TEST_CASE("a disk's texture coordinates are Mitsuba's radius and angle over 2 pi
     // its (r, phi / 2 pi), under a sky of 1: a pixel shows the checker colour it holds, the sky
     // outside the disk
     const int n = 32;
-    double fov = 2.0 * std::atan(1.0 / 3.0) * 180.0 / M_PI;
-    std::string path = write_temp_file("disk-uv.xml", "<scene version=\"3.0.0\">\n"
-        "  <sensor type=\"perspective\"><float name=\"fov\" value=\"" + std::to_string(fov) + "\"/>\n"
-        "    <transform name=\"to_world\"><lookat origin=\"0,0,3\" target=\"0,0,0\" up=\"0,1,0\"/></transform>\n"
-        "    <film type=\"hdrfilm\"><integer name=\"width\" value=\"32\"/><integer name=\"height\" value=\"32\"/></film></sensor>\n"
-        "  <shape type=\"disk\"><bsdf type=\"diffuse\"><texture type=\"checkerboard\" name=\"reflectance\">"
+    std::string path = write_top_down_scene("disk-uv.xml", "  <shape type=\"disk\"><bsdf type=\"diffuse\"><texture type=\"checkerboard\" name=\"reflectance\">"
         "<rgb name=\"color0\" value=\"0.8\"/><rgb name=\"color1\" value=\"0.1\"/>"
         "<transform name=\"to_uv\"><scale x=\"2\" y=\"4\"/></transform></texture></bsdf></shape>\n"
-        "  <emitter type=\"constant\"><rgb name=\"radiance\" value=\"1\"/></emitter>\n</scene>\n");
+        "  <emitter type=\"constant\"><rgb name=\"radiance\" value=\"1\"/></emitter>", n);
     Scene scene = load_scene(path);
     Image img = render_image(test_device(), scene, render_settings(reference_algorithm().name).size(n).spp(64).max_depth(2));
     auto reference = [](double x, double y) {
