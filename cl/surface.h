@@ -28,7 +28,7 @@ typedef struct {
 } Surface;
 
 /* The normal-map fields of a Surface that no map has touched (its normals ng and ns set): what
-   normal_map_light_term reads. Every Surface that is not made by surface_from_hit sets them so. */
+   normal_map_light_term reads. Every Surface is made so (surface_from_hit, and by hand). */
 CS_INLINE void surface_unmapped(Surface *s) {
 #if CS_FEATURE_NORMAL_MAPS
     s->dpdu = s->dpdv = f3s(0.0f);
@@ -64,11 +64,7 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
         s.v = 0.0f;
         if (sh.flags & SHAPE_FLIP_NORMALS) s.ng = -s.ng;
         s.ns = s.ng;
-#if CS_FEATURE_NORMAL_MAPS
-        s.dpdu = s.dpdv = f3s(0.0f); /* scene_surface: from the sphere's object frame */
-        s.ns_unmapped = s.ns;
-        s.shadow_a2 = 0.0f;
-#endif
+        surface_unmapped(&s); /* scene_surface: dp/du and dp/dv from the sphere's object frame */
         return s;
     }
     if (kind == PRIM_DISK) {
@@ -83,14 +79,13 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
         if (s.v < 0.0f) s.v += 1.0f;
         if (sh.flags & SHAPE_FLIP_NORMALS) s.ng = -s.ng;
         s.ns = s.ng;
+        surface_unmapped(&s);
 #if CS_FEATURE_NORMAL_MAPS
         /* Mitsuba's disk: u the radius, v the angle; dp/du and dp/dv the object's radial and
            tangential unit directions (cos phi, sin phi, 0) and (-sin phi, cos phi, 0) mapped by
            to_world */
         s.dpdu = s.u > 0.0f ? (su + sv) * (1.0f / s.u) : U;
         s.dpdv = s.u > 0.0f ? (V * h.u - U * h.v) * (1.0f / s.u) : V;
-        s.ns_unmapped = s.ns;
-        s.shadow_a2 = 0.0f;
 #endif
         return s;
     }
@@ -120,11 +115,10 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
 #else
     (void)normals;
 #endif
+    surface_unmapped(&s);
 #if CS_FEATURE_NORMAL_MAPS
     s.dpdu = v1 - v0; /* barycentric uvs: u along the first edge; scene_surface: from stored uvs */
     s.dpdv = v2 - v0;
-    s.ns_unmapped = s.ns;
-    s.shadow_a2 = 0.0f;
 #endif
     return s;
 }

@@ -659,17 +659,17 @@ private:
         for (auto& c : p.nested) {
             std::string tag = c.name();
             std::string name = c.attribute("name").value();
-            // a bumpmap's texture may come by a <ref id> of no name, as its bsdf may
-            bool texture_ref = tag == "ref" && bump && texture_ids_.count(c.attribute("id").value());
-            if (tag == "bsdf" || (tag == "ref" && name.empty() && !texture_ref)) {
+            std::string id = c.attribute("id").value();
+            // what the child gives: normalmap's texture is named "normalmap"; bumpmap's may have
+            // any name, or be a <ref id> of no name that names a texture (as its bsdf's may)
+            bool is_texture = (tag == "texture" || tag == "ref") &&
+                              (bump ? !name.empty() || tag == "texture" || texture_ids_.count(id) : canonical_name(name) == "normalmap");
+            bool is_bsdf = tag == "bsdf" || (tag == "ref" && name.empty() && !is_texture);
+            if (is_bsdf) {
                 inner = tag == "bsdf" ? parse_bsdf(f, c) : resolve_ref(f, c);
                 ++count;
-            } else if (tag == "texture" || texture_ref || (tag == "ref" && canonical_name(name) == "normalmap") ||
-                       (tag == "ref" && bump)) {
-                if (tag == "texture" && !bump && canonical_name(name) != "normalmap")
-                    fail(f, c, "<texture name=\"" + name + "\"> is not allowed in " + owner + " (a bsdf and a texture named normalmap)");
+            } else if (is_texture) {
                 if (texture >= 0) fail(f, c, owner + (bump ? ": takes one texture" : ": parameter 'normalmap' is given twice"));
-                std::string id = c.attribute("id").value();
                 if (tag == "ref" && !texture_ids_.count(id)) fail(f, c, "<ref id=\"" + id + "\"/> in " + owner + " names no <texture> declared before it");
                 if (tag == "ref") used_textures_.insert(id);
                 texture = tag == "texture" ? parse_texture(f, c) : texture_ids_[id];
