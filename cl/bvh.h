@@ -11,12 +11,25 @@
 #include "intersect.h"
 #include "math.h"
 #include "ray.h"
+#include "scene_refs.h"
 #include "types.h"
+#if CS_FEATURE_MASKS
+#include "masks.h"
+#else
+typedef struct { int on; } MaskPass; /* masks.h's, when a scene has no masks: none to pass */
+#endif
 
 #define BVH_STACK_SIZE 64
 
-/* Tests one primitive; on a hit closer than r->tmax, shrinks r->tmax and fills hit. */
-CS_INLINE int intersect_prim(CS_GLOBAL const Prim *prims, int index, Ray *r, RayPre *pre, Hit *hit) {
+CS_INLINE MaskPass mask_pass_none(void) {
+    MaskPass mp;
+    mp.on = 0;
+    return mp;
+}
+
+/* Tests one primitive; on a hit closer than r->tmax that the masks let the ray meet (mp), shrinks
+   r->tmax and fills hit. */
+CS_INLINE int intersect_prim(CS_GLOBAL const Prim *prims, int index, Ray *r, RayPre *pre, Hit *hit, MaskPass mp) {
     Prim pr = prims[index];
     float t, u, v;
 #if CS_FEATURE_ANALYTIC
@@ -24,6 +37,15 @@ CS_INLINE int intersect_prim(CS_GLOBAL const Prim *prims, int index, Ray *r, Ray
     if (kind == PRIM_SPHERE) {
         if (!intersect_sphere(*r, f3(pr.a), pr.b.x, &t)) return 0;
         u = 0.0f; v = 0.0f;
+#if CS_FEATURE_MASKS
+        if (mp.on && !mask_meets(mp, index, 0u, *r, t, u, v)) {
+            /* through the near side: the far side, with a draw of its own (the same ray with tmin
+               at the near root finds exactly the far one) */
+            Ray far = *r;
+            far.tmin = t;
+            if (!intersect_sphere(far, f3(pr.a), pr.b.x, &t) || !mask_meets(mp, index, 1u, *r, t, u, v)) return 0;
+        }
+#endif
     } else if (kind == PRIM_DISK) {
         if (!intersect_disk(*r, f3(pr.a), f3(pr.b), f3(pr.c), &t, &u, &v)) return 0;
     } else
@@ -31,6 +53,12 @@ CS_INLINE int intersect_prim(CS_GLOBAL const Prim *prims, int index, Ray *r, Ray
     {
         if (!intersect_triangle(*r, *pre, f3(pr.a), f3(pr.b), f3(pr.c), &t, &u, &v)) return 0;
     }
+#if CS_FEATURE_MASKS
+    /* a sphere decided above; a flat primitive is crossed once */
+    if (mp.on && !(CS_FEATURE_ANALYTIC && cs_as_int(pr.b.w) == PRIM_SPHERE) && !mask_meets(mp, index, 0u, *r, t, u, v)) return 0;
+#else
+    (void)mp;
+#endif
     r->tmax = t;
     hit->t = t; hit->u = u; hit->v = v; hit->prim = index;
     return 1;
@@ -73,10 +101,10 @@ CS_INLINE int bvh_step(CS_GLOBAL const BvhNode *nodes, Ray r, RayPre pre, int *r
     return 1;
 }
 
-/* Closest hit along r (within r.tmin, r.tmax). Returns 1 on a hit. steps, if not null, counts
-   node visits (for the BVH heat map). */
-CS_INLINE int bvh_closest_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, Ray r,
-                              Hit *hit, int *steps) {
+/* Closest hit along r (within r.tmin, r.tmax) that the masks let the ray meet (mp). Returns 1
+   on a hit. steps, if not null, counts node visits (for the BVH heat map). */
+CS_INLINE int bvh_closest_hit_masked(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, Ray r,
+                                     Hit *hit, int *steps, MaskPass mp) {
     RayPre pre = ray_precompute(r);
     int stack[BVH_STACK_SIZE];
     int top = 0;
@@ -90,7 +118,7 @@ CS_INLINE int bvh_closest_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Pr
             continue;
         }
         int first = bvh_leaf_first(ref), count = bvh_leaf_count(ref);
-        for (int i = 0; i < count; ++i) found |= intersect_prim(prims, first + i, &r, &pre, hit);
+        for (int i = 0; i < count; ++i) found |= intersect_prim(prims, first + i, &r, &pre, hit, mp);
         if (top == 0) break;
         ref = stack[--top];
     }
@@ -98,12 +126,21 @@ CS_INLINE int bvh_closest_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Pr
     return found;
 }
 
-/* Any hit within (r.tmin, r.tmax): the visibility query of shadow rays. */
-CS_INLINE int bvh_any_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, Ray r) {
+/* Geometry alone: the ray benchmark's query. */
+CS_INLINE int bvh_closest_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, Ray r, Hit *hit, int *steps) {
+    return bvh_closest_hit_masked(nodes, prims, r, hit, steps, mask_pass_none());
+}
+
+/* The fraction of light that passes along r within (r.tmin, r.tmax), the query of shadow rays: 0
+   at the first opaque surface found, else the product of (1 - opacity) over the masked surfaces
+   crossed (mp). A product does not care about order, so the traversal never shrinks r and visits
+   every surface on the segment once; without masks it ends at the first hit. */
+CS_INLINE float bvh_transmittance(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, Ray r, MaskPass mp) {
     RayPre pre = ray_precompute(r);
     int stack[BVH_STACK_SIZE];
     int top = 0;
     int ref = 0;
+    float pass = 1.0f;
     Hit hit;
     for (;;) {
         if (ref >= 0) {
@@ -111,12 +148,40 @@ CS_INLINE int bvh_any_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *
             continue;
         }
         int first = bvh_leaf_first(ref), count = bvh_leaf_count(ref);
-        for (int i = 0; i < count; ++i)
-            if (intersect_prim(prims, first + i, &r, &pre, &hit)) return 1;
+        for (int i = 0; i < count; ++i) {
+            Ray probe = r;
+            if (!intersect_prim(prims, first + i, &probe, &pre, &hit, mask_pass_none())) continue;
+#if CS_FEATURE_MASKS
+            if (mp.on) {
+                pass *= mask_transmission(mp, first + i, r, hit);
+                if (pass > 0.0f) continue;
+            }
+#else
+            (void)mp;
+#endif
+            return 0.0f;
+        }
         if (top == 0) break;
         ref = stack[--top];
     }
-    return 0;
+    return pass;
+}
+
+/* The queries of the integrators, in a scene with its masks: the closest hit a ray meets (key: the
+   ray's random bits for its draws at masked surfaces, rng_key) and what passes along a shadow ray. */
+CS_INLINE MaskPass scene_mask_pass(SceneRefs sr, uint32_t key) {
+#if CS_FEATURE_MASKS
+    return mask_pass(sr, key);
+#else
+    (void)sr; (void)key;
+    return mask_pass_none();
+#endif
+}
+CS_INLINE int scene_closest_hit(SceneRefs sr, Ray r, Hit *hit, uint32_t key) {
+    return bvh_closest_hit_masked(sr.nodes, sr.prims, r, hit, 0, scene_mask_pass(sr, key));
+}
+CS_INLINE float scene_transmittance(SceneRefs sr, Ray r) {
+    return bvh_transmittance(sr.nodes, sr.prims, r, scene_mask_pass(sr, 0u));
 }
 
 #endif

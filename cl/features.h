@@ -17,7 +17,8 @@
 #define FEATURE_ROUGH          (1u << 9) /* roughconductor, roughdielectric (GGX) */
 #define FEATURE_TEXTURES       (1u << 10) /* textured reflectance, texture coordinates */
 #define FEATURE_NORMAL_MAPS    (1u << 11) /* normalmap and bumpmap bsdfs: shading normals from a texture */
-#define FEATURE_COUNT 12
+#define FEATURE_MASKS          (1u << 12) /* mask bsdfs: surfaces rays pass through with probability 1 - opacity */
+#define FEATURE_COUNT 13
 #define FEATURE_ALL ((1u << FEATURE_COUNT) - 1u)
 /* specular surfaces of any kind: an eye path may branch into several hit points, and a caustic
    map has photons (the host's test; CS_FEATURE_SPECULAR below is the kernels') */
@@ -58,6 +59,9 @@
 #endif
 #ifndef CS_FEATURE_NORMAL_MAPS
 #define CS_FEATURE_NORMAL_MAPS 1
+#endif
+#ifndef CS_FEATURE_MASKS
+#define CS_FEATURE_MASKS 1
 #endif
 #if CS_FEATURE_NORMAL_MAPS && !CS_FEATURE_TEXTURES
 #error "FEATURE_NORMAL_MAPS reads its normals through the texture code (FEATURE_TEXTURES)"

@@ -49,10 +49,17 @@ CS_INLINE float rng_uniform(RngStream s, uint32_t dim) {
 #define DIM_ENV_V 8u
 #define DIM_MICROFACET_U 9u /* a rough material's visible normal */
 #define DIM_MICROFACET_V 10u
+#define DIM_MASK 11u /* the key of a ray's draws at masked surfaces (masks.h) */
 #define DIM_DEBUG 15u
 
 CS_INLINE float rng_bounce(RngStream s, int bounce, uint32_t which) {
     return rng_uniform(s, DIM_BOUNCE_BASE + (uint32_t)bounce * DIMS_PER_BOUNCE + which);
+}
+/* 32 random bits of dimension dim: a key from which further numbers are hashed (a ray's draws at
+   the masked surfaces it meets, masks.h) */
+CS_INLINE uint32_t rng_key(RngStream s, uint32_t dim) { return rng_hash(s.key + rng_hash(dim ^ 0x9e3779b9u)); }
+CS_INLINE uint32_t rng_bounce_key(RngStream s, int bounce, uint32_t which) {
+    return rng_key(s, DIM_BOUNCE_BASE + (uint32_t)bounce * DIMS_PER_BOUNCE + which);
 }
 
 #endif

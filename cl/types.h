@@ -72,7 +72,11 @@ typedef struct {
     int normal_texture;
     int normal_flags;
     float bump_scale;
-    int pad0;
+    /* mask (Mitsuba 3's, wrapping this material): the surface is there with probability opacity,
+       from opacity_texture's luminance when that is >= 0; 1 and -1 without a mask (cl/masks.h) */
+    float opacity;
+    int opacity_texture;
+    int pad0, pad1, pad2;
 } Material;
 
 #define NORMAL_MAP_FLIP_INVALID 1 /* flip_invalid_normals: mirror a normal the viewer is behind */

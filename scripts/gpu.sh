@@ -30,10 +30,11 @@
 # Knobs (environment) in parentheses, with their defaults. S = scenes/cornell-spheres.xml.
 #
 # step            needs        what it runs
-# tests           CUDA, NVCL*  the CUDA-vs-OpenCL agreement tests: [cuda-photon] split over TEST_SHARDS (4)
-#                              processes side by side (CAUSTIC_TEST_SHARD=i/n: the kernel builds are
-#                              single-threaded), TESTS_OTHER ([cuda-render],[cuda-ppm],[nvrtc]) in one
-#                              more; for TESTS_TIME (400) s or what the budget leaves
+# tests           CUDA, NVCL*  the CUDA-vs-OpenCL agreement tests: TESTS_SHARDED ([cuda-photon]; [cuda-render]
+#                              shards too) split over TEST_SHARDS (4) processes side by side
+#                              (CAUSTIC_TEST_SHARD=i/n: the kernel builds are single-threaded),
+#                              TESTS_OTHER ([cuda-render],[cuda-ppm],[nvrtc]) in one more; for TESTS_TIME
+#                              (400) s or what the budget leaves
 # stop            CUDA         the [stop] tests: the CLI on CUDA, the in-process cases on PoCL
 # rays            CUDA, NVCL*  bench rays on every backend: tinybvh's set-up (bunny box, cave262k, cave;
 #                              480x320 x 16 spp) and S at 1024^2 x 16 spp -> rays.csv
@@ -82,7 +83,8 @@
 # nsys            CUDA, nsys   Nsight Systems' kernel summary of 500 sppm passes on S at 512^2
 # textures        CUDA         path at 1024^2, TEX_SPP (64) spp, on scenes/textures.xml and its copy with
 #                              constant reflectances (scripts/untextured.py), alternating, ROUNDS (1) times:
-#                              rays/s with and without textures (--stats-json)
+#                              rays/s with and without textures (--stats-json); and the textured one for each
+#                              kernel variant in TEX_DEFS (e.g. TEXEL_SRGB_DECODE=1, through CAUSTIC_KERNEL_DEFINES)
 # bigmesh         python3      a 10 M-triangle PLY (scripts/make-big-mesh.py): caustic info (load and BVH
 #                              build on this machine's cores), then a 1024^2 path render of it on CUDA
 set -u
@@ -174,7 +176,7 @@ for step in "$@"; do
     n=${TEST_SHARDS:-4} t=$(cap "${TESTS_TIME:-400}")
     for i in $(seq 0 $((n - 1))) other; do
       if [ $i = other ]; then filter=${TESTS_OTHER-[cuda-render],[cuda-ppm],[nvrtc]} shard=
-      else filter="[cuda-photon]" shard=$i/$n; fi
+      else filter=${TESTS_SHARDED-[cuda-photon]} shard=$i/$n; fi
       [ -n "$filter" ] || continue
       ( CAUSTIC_TEST_SHARD=$shard timeout $t stdbuf -oL "$g/caustic_tests" "$filter" --durations yes >"$d/tests-$i.txt" 2>&1
         echo "(exit $?)" >>"$d/tests-$i.txt" ) &
@@ -349,7 +351,12 @@ for step in "$@"; do
     for r in $(seq "${ROUNDS:-1}"); do for f in textures textures-untextured; do
       run timeout "$(cap 120)" "$g/caustic" render scenes/$f.xml --backend cuda --algo path --width 1024 --height 1024 \
         --spp "${TEX_SPP:-64}" --quiet --stats-json "$d/$f-$r.json" -o "$d/$f-$r.png"
-    done; done
+    done
+      for v in ${TEX_DEFS:-}; do
+        ( export CAUSTIC_KERNEL_DEFINES=${v//,/ }; run timeout "$(cap 120)" "$g/caustic" render scenes/textures.xml --backend cuda \
+          --algo path --width 1024 --height 1024 --spp "${TEX_SPP:-64}" --quiet --stats-json "$d/textures-$v-$r.json" -o "$d/textures-$v-$r.png" )
+      done
+    done
     rm -f scenes/textures-untextured.xml ;;
   bigmesh)
     python3 scripts/make-big-mesh.py "$tmp/big" >>"$log" 2>&1 || echo "bigmesh: scripts/make-big-mesh.py failed (above): skipped" >>"$log"

@@ -4,7 +4,7 @@
 
     python3 scripts/make-assets.py    (writes scenes/meshes/bunny.ply, bunny.serialized, sign.obj
                                        and scenes/textures/letter-f.png, letter-f.exr, normal-bumps.png,
-                                       bump-heights.png)
+                                       bump-heights.png, leaf-mask.png)
 
 Standard library only, deterministic: running it again writes the same bytes (with the same
 zlib: the compressed parts depend on its version).
@@ -24,6 +24,7 @@ zlib: the compressed parts depend on its version).
                     4 x 4 cells on a tilted ground
 - bump-heights.png  a 64 x 64 grey height map (to be read raw): a sawtooth along x under ripples
                     along y
+- leaf-mask.png     a 64 x 64 grey opacity mask: a leaf with a stem and three holes on one side
 """
 import math
 import os
@@ -186,6 +187,36 @@ def bump_heights():
     return rows
 
 
+def leaf_mask():
+    """rows top first of grey (r = g = b) bytes: a 64 x 64 opacity mask of a leaf (white) on
+    nothing (black): a pointed blade from the lower left to the upper right with a stem, and
+    three holes on its upper side only, so that a mask turned or mirrored shows it; edges
+    antialiased (4 x 4 samples a texel)"""
+    def inside(x, y):  # x, y in [0, 1], y down
+        v, u = (x - y) * 0.7071, (x + y - 1.0) * 0.7071  # v along the blade, u across it (< 0: upper side)
+        if -0.62 < v < -0.42 and abs(u) < 0.025:
+            return True  # the stem, at the lower left
+        t = (v + 0.42) / 0.98  # 0 at the blade's base, 1 at its tip
+        if not 0.0 <= t <= 1.0:
+            return False
+        half = 0.26 * math.sin(math.pi * t) ** 0.8
+        if abs(u) >= half:
+            return False
+        for hx, hy, r in ((0.375, 0.484, 0.05), (0.52, 0.35, 0.04), (0.652, 0.248, 0.03)):
+            if (x - hx) ** 2 + (y - hy) ** 2 < r * r:
+                return False  # holes eaten into the upper side
+        return True
+    rows = []
+    for y in range(64):
+        row = []
+        for x in range(64):
+            cover = sum(inside((x + (i + 0.5) / 4) / 64, (y + (j + 0.5) / 4) / 64) for i in range(4) for j in range(4))
+            v = int(round(cover / 16 * 255.0))
+            row.append((v, v, v))
+        rows.append(row)
+    return rows
+
+
 def write_png(path, rows):
     def chunk(kind, data):
         return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
@@ -248,8 +279,9 @@ def main():
     write_exr(os.path.join(textures, "letter-f.exr"), letter_f(), True)
     write_png(os.path.join(textures, "normal-bumps.png"), normal_bumps())
     write_png(os.path.join(textures, "bump-heights.png"), bump_heights())
+    write_png(os.path.join(textures, "leaf-mask.png"), leaf_mask())
     print("wrote scenes/meshes/bunny.ply, bunny.serialized, sign.obj and scenes/textures/letter-f.png, letter-f.exr, "
-          "normal-bumps.png, bump-heights.png")
+          "normal-bumps.png, bump-heights.png, leaf-mask.png")
 
 
 if __name__ == "__main__":

@@ -21,6 +21,8 @@ max_depth; rr_depth 5 in both):
           single channel of a tile is printed too. The noise of a tile's mean
           is printed beside it (from A - B, scaled to HIGH_SPP), so a failure can be told from
           noise.
+--mitsuba-integrator volpath renders Mitsuba's side with its volumetric path tracer, which samples
+masks well (its path tracer lets no light through a mask to a light sample: docs/accuracy.md).
 --algo renders caustic with another algorithm against Mitsuba's path tracer (the photon
 algorithms' bias: the tiles' differences are then what to read). -D is given to both renderers
 (Mitsuba: a <default> of the scene; caustic: -D). Set CAUSTIC to the binary (default
@@ -61,6 +63,8 @@ def main():
     ap.add_argument("--tile", type=int, default=16)
     ap.add_argument("--repeats", type=int, default=16)
     ap.add_argument("--algo", default="path")
+    ap.add_argument("--mitsuba-integrator", default="path",
+                    help="Mitsuba's integrator (volpath for scenes with masks, as its docs advise)")
     ap.add_argument("-D", dest="defines", action="append", default=[])
     ap.add_argument("--csv", help="append one row of results to this file")
     ap.add_argument("--keep", help="write the four images (EXR) into this folder")
@@ -75,7 +79,7 @@ def main():
     W = args.size
 
     def mitsuba(spp, seed):
-        scene = mi.load_file(args.scene, **{"resx": W, "resy": W, "spp": spp, "integrator": "path", **defines})
+        scene = mi.load_file(args.scene, **{"resx": W, "resy": W, "spp": spp, "integrator": args.mitsuba_integrator, **defines})
         return np.array(mi.render(scene, seed=seed), dtype=np.float64)[:, :, :3]
 
     tmp = tempfile.mkdtemp(prefix="mitsuba-compare-")
@@ -118,7 +122,7 @@ def main():
     relc = np.abs(tcc - tmc) / np.maximum(tmc, floor)
     sigc = noise((A - B) ** 2 / 2) / np.maximum(tmc, floor)
     wc = np.unravel_index(np.argmax(relc), relc.shape)
-    print(f"{os.path.basename(args.scene)} {W}x{W}, caustic --algo {args.algo} against Mitsuba {mi.__version__} path "
+    print(f"{os.path.basename(args.scene)} {W}x{W}, caustic --algo {args.algo} against Mitsuba {mi.__version__} {args.mitsuba_integrator} "
           f"(scalar_rgb){' -D ' + ' -D '.join(args.defines) if args.defines else ''}")
     print(f"  noise at {args.spp} spp, {args.repeats} pairs: relMSE(Mitsuba B, A) {r_mm:.5f}, relMSE(caustic, A) {r_cm:.5f}: "
           f"ratio {r_cm / r_mm:.3f} +- {se:.3f} (<= 1.2: {'pass' if noise_ok else 'FAIL'}); against Mitsuba at {args.high_spp} spp: "

@@ -67,8 +67,12 @@ TEST_CASE("CUDA and OpenCL render the same image from the same seed", "[cuda][ma
         return;
     }
     std::unique_ptr<Device> cu = cuda_open(0);
-    for (const char* name : {"cornell-spheres.xml", "glass-bunny.xml", "textures.xml", "mesh-files.xml", "textured-materials.xml",
-                             "normal-maps.xml"}) {
+    const char* scenes[] = {"cornell-spheres.xml", "glass-bunny.xml", "textures.xml", "mesh-files.xml", "textured-materials.xml",
+                            "normal-maps.xml", "masks.xml"};
+    const int count = (int)(sizeof(scenes) / sizeof(scenes[0]));
+    for (int index = 0; index < count; ++index) {
+        if (!in_shard(index, count)) continue;
+        const char* name = scenes[index];
         Scene s = load_scene(test_source_dir() + "/scenes/" + name);
         RenderSettings rs = render_settings("whitted").size(64).spp(64);
         Image on_cuda = render_image(*cu, s, rs);

@@ -120,7 +120,7 @@ TEST_CASE("BVH closest hits equal brute force, on the host and on the device", "
         RayPre pre = ray_precompute(r);
         Hit brute{CS_INF, 0, 0, -1};
         Ray rb = r;
-        for (int p = 0; p < (int)g.prims.size(); ++p) intersect_prim(g.prims.data(), p, &rb, &pre, &brute);
+        for (int p = 0; p < (int)g.prims.size(); ++p) intersect_prim(g.prims.data(), p, &rb, &pre, &brute, mask_pass_none());
         Hit bvh{CS_INF, 0, 0, -1};
         int found = bvh_closest_hit(g.nodes.data(), g.prims.data(), r, &bvh, nullptr);
         hits += brute.prim >= 0;
@@ -314,7 +314,7 @@ TEST_CASE("a BVH of one leaf, or of nothing: the unreachable sibling box is neve
                     Ray r = make_ray(MAKE_FLOAT3(0.0f, 0.0f, 0.0f) - d * 2.0f, d, 0.0f, tmax);
                     Hit h{CS_INF, 0, 0, -1};
                     bool hit = bvh_closest_hit(nodes.data(), one.data(), r, &h, nullptr) == 1;
-                    bool any = bvh_any_hit(nodes.data(), one.data(), r) == 1;
+                    bool any = bvh_transmittance(nodes.data(), one.data(), r, mask_pass_none()) == 0.0f;
                     CHECK(hit == any);
                     // the ray passes through the origin, inside the triangle, unless it runs in its plane
                     bool expect = d.z != 0.0f;
@@ -323,7 +323,7 @@ TEST_CASE("a BVH of one leaf, or of nothing: the unreachable sibling box is neve
                     (hit ? hits : misses)++;
                     Hit e{CS_INF, 0, 0, -1};
                     empty_hits += bvh_closest_hit(empty_nodes.data(), none.data(), r, &e, nullptr);
-                    empty_hits += bvh_any_hit(empty_nodes.data(), none.data(), r);
+                    empty_hits += bvh_transmittance(empty_nodes.data(), none.data(), r, mask_pass_none()) == 0.0f;
                 }
             }
     CHECK(hits > 100);

@@ -6,6 +6,7 @@
 
 #include "../textures.h"
 #include "components.h"
+#include "../bvh.h"
 #include "final_gather.h"
 #include "gather_sampling.h"
 #include "../film.h"
@@ -106,7 +107,7 @@ CS_KERNEL gather_debug_rays(SCENE_PARAMS, PHOTON_MAP_PARAMS(g), CS_GLOBAL const 
         Hit hit;
         float3 end = r.o + wi * far;
         float seen = GATHER_SEEN_NOTHING;
-        if (bvh_closest_hit(sr.nodes, sr.prims, r, &hit, 0)) {
+        if (scene_closest_hit(sr, r, &hit, rng_key(rng_branch(rs, 0x3a5c0u + j), DIM_MASK))) {
             Surface s = scene_hit_surface(sr, r, hit);
             Shape shp = sr.shapes[s.shape];
             Scattering scat = material_scatter(surface_shade(sr, &s, -wi), s, -wi, 1);

@@ -10,14 +10,12 @@
 #include "../surface.h"
 #include "../types.h"
 
-CS_INLINE int light_visible(SceneRefs sr, Surface s, LightSample ls) {
-    if (ls.infinite) {
-        Ray r = spawn_ray(s, ls.wi);
-        return !bvh_any_hit(sr.nodes, sr.prims, r);
-    }
+/* What passes from s to the light sample: 1 in the open, 0 behind an opaque surface, the
+   product of (1 - opacity) through masks (scene_transmittance). */
+CS_INLINE float light_transmittance(SceneRefs sr, Surface s, LightSample ls) {
+    if (ls.infinite) return scene_transmittance(sr, spawn_ray(s, ls.wi));
     float dist;
-    Ray r = spawn_ray_to(s, ls.target, &dist);
-    return !bvh_any_hit(sr.nodes, sr.prims, r);
+    return scene_transmittance(sr, spawn_ray_to(s, ls.target, &dist));
 }
 
 /* Adds weight * (the irradiance from every visible point, spot and directional light at s, about
@@ -31,7 +29,8 @@ CS_INLINE float3 add_delta_lights(SceneRefs sr, SceneInfo info, Surface s, float
         float c = dot(n, ls.wi);
         if (ls.valid && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f) {
             ++*rays;
-            if (light_visible(sr, s, ls)) acc += weight * ls.value * (c * normal_map_light_term(s, ls.wi));
+            float pass = light_transmittance(sr, s, ls);
+            if (pass > 0.0f) acc += weight * ls.value * (c * pass * normal_map_light_term(s, ls.wi));
         }
     }
 #else
@@ -60,8 +59,11 @@ CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, floa
         float prob;
         LightSample ls = sample_one_area_light(sr, info, s.p, rs, bounce, &prob);
         float c = dot(n, ls.wi);
-        if (ls.valid && prob > 0.0f && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f && (++*rays, light_visible(sr, s, ls)))
-            sum += ls.value * (c / prob * normal_map_light_term(s, ls.wi));
+        if (ls.valid && prob > 0.0f && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f) {
+            ++*rays;
+            float pass = light_transmittance(sr, s, ls);
+            if (pass > 0.0f) sum += ls.value * (c * pass / prob * normal_map_light_term(s, ls.wi));
+        }
     }
 #endif
     sum = add_delta_lights(sr, info, s, n, side, f3s(1.0f), sum, rays);
@@ -72,7 +74,8 @@ CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, floa
         if (side * dot(s.ng, wi) > 0.0f) {
             Ray r = spawn_ray(s, wi);
             ++*rays;
-            if (!bvh_any_hit(sr.nodes, sr.prims, r)) sum += f3(info.env_radiance) * (CS_PI * normal_map_light_term(s, wi));
+            float pass = scene_transmittance(sr, r);
+            if (pass > 0.0f) sum += f3(info.env_radiance) * (CS_PI * pass * normal_map_light_term(s, wi));
         }
     }
 #endif

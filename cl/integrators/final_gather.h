@@ -44,7 +44,7 @@ CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs
     for (int v = 0; v <= GATHER_MAX_SPECULAR; ++v) {
         Hit h;
         ++*rays;
-        if (!bvh_closest_hit(sr.nodes, sr.prims, ray, &h, 0)) return f3s(0.0f);
+        if (!scene_closest_hit(sr, ray, &h, rng_key(rng_branch(rs, 0x3a5c0u + (uint32_t)v), DIM_MASK))) return f3s(0.0f);
         Surface s = scene_hit_surface(sr, ray, h);
         Shape sh = sr.shapes[s.shape];
         float3 wo = -ray.d;

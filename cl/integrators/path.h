@@ -85,9 +85,10 @@ CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Mat
             float3 fc = material_eval_pdf_rough(m, n, front, wo, ls.wi, 1, &bsdf_pdf);
             if (!f3_is_black(fc)) {
                 ++*rays;
-                if (light_visible(sr, s, ls)) {
+                float pass = light_transmittance(sr, s, ls);
+                if (pass > 0.0f) {
                     float w = power_heuristic(prob * ls.pdf, bsdf_pdf);
-                    L += fc * ls.value * (w / prob * normal_map_light_term(s, ls.wi));
+                    L += fc * ls.value * (w * pass / prob * normal_map_light_term(s, ls.wi));
                 }
             }
         }
@@ -100,7 +101,8 @@ CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Mat
         float3 fc = material_eval_rough(m, n, front, wo, ls.wi, 1);
         if (f3_is_black(fc)) continue;
         ++*rays;
-        if (light_visible(sr, s, ls)) L += fc * ls.value * normal_map_light_term(s, ls.wi);
+        float pass = light_transmittance(sr, s, ls);
+        if (pass > 0.0f) L += fc * ls.value * (pass * normal_map_light_term(s, ls.wi));
     }
 #endif
     return L;
@@ -122,7 +124,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
     for (int depth = 1;; ++depth) {
         Hit h;
         ++*rays;
-        if (!bvh_closest_hit(sr.nodes, sr.prims, ray, &h, 0)) {
+        if (!scene_closest_hit(sr, ray, &h, rng_bounce_key(rs, depth, DIM_MASK))) {
 #if CS_FEATURE_ENV_LIGHT
             if (COMPONENT_ON(path_emission_class(phase, depth))) L += beta * f3(info.env_radiance);
 #endif
@@ -165,9 +167,10 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
                 float c = dot(sc.n, ls.wi);
                 if (ls.valid && prob > 0.0f && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f) {
                     ++*rays;
-                    if (light_visible(sr, s, ls)) {
+                    float pass = light_transmittance(sr, s, ls);
+                    if (pass > 0.0f) {
                         float w = power_heuristic(prob * ls.pdf, sel_d * c * CS_INV_PI);
-                        L += beta * f * ls.value * (c * w / prob * normal_map_light_term(s, ls.wi));
+                        L += beta * f * ls.value * (c * w * pass / prob * normal_map_light_term(s, ls.wi));
                     }
                 }
             }

@@ -106,9 +106,10 @@ CS_INLINE void connect_and_splat(SceneRefs sr, SceneInfo sc, Surface s, float3 n
     float dist;
     Ray r = spawn_ray_to(s, cc.lens, &dist);
     ++*rays;
-    if (bvh_any_hit(sr.nodes, sr.prims, r)) return;
+    float pass = scene_transmittance(sr, r);
+    if (!(pass > 0.0f)) return;
     float adjoint = dot(wl, wl) > 0.0f ? shading_adjoint(s, wl, cc.wc) : 1.0f;
-    splat(film, counters, cc.pixel, flux * f * (cos_x * cc.weight * adjoint));
+    splat(film, counters, cc.pixel, flux * f * (cos_x * cc.weight * adjoint * pass));
 }
 
 #if CS_FEATURE_ROUGH
@@ -127,8 +128,9 @@ CS_INLINE void connect_rough_and_splat(SceneRefs sr, SceneInfo sc, Surface s, Ma
     float dist;
     Ray r = spawn_ray_to(s, cc.lens, &dist);
     ++*rays;
-    if (bvh_any_hit(sr.nodes, sr.prims, r)) return;
-    splat(film, counters, cc.pixel, flux * fc * (cc.weight * shading_adjoint(s, wi, cc.wc)));
+    float pass = scene_transmittance(sr, r);
+    if (!(pass > 0.0f)) return;
+    splat(film, counters, cc.pixel, flux * fc * (cc.weight * shading_adjoint(s, wi, cc.wc) * pass));
 }
 #endif
 
@@ -166,7 +168,7 @@ CS_KERNEL light_trace(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
     for (uint32_t depth = 0u; depth < tp.max_depth; ++depth) {
         Hit h;
         ++rays;
-        if (!bvh_closest_hit(sr.nodes, sr.prims, ray, &h, 0)) break;
+        if (!scene_closest_hit(sr, ray, &h, rng_bounce_key(rs, (int)depth, DIM_MASK))) break;
         Surface s = scene_hit_surface(sr, ray, h);
         float3 wo = -ray.d;
         Material m = surface_shade(sr, &s, wo);

@@ -58,7 +58,8 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
         WhittedEntry e = stack[--top];
         Hit h;
         ++*rays;
-        if (!bvh_closest_hit(sr.nodes, sr.prims, e.ray, &h, 0)) {
+        RngStream brs = e.key == 0u ? rs : rng_branch(rs, e.key);
+        if (!scene_closest_hit(sr, e.ray, &h, rng_bounce_key(brs, e.depth, DIM_MASK))) {
 #if CS_FEATURE_ENV_LIGHT
             if (COMPONENT_ON(e.depth == 1 ? COMPONENT_DIRECT : COMPONENT_SPECULAR)) L += e.throughput * f3(info.env_radiance);
 #endif
@@ -78,7 +79,6 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
             if (emits) L += e.throughput * f3(sh.radiance);
             continue;
         }
-        RngStream brs = e.key == 0u ? rs : rng_branch(rs, e.key);
         Material m = surface_shade(sr, &s, wo);
         /* DIFFUSE_SAMPLE_ROUGH (sppm's eye pass): a rough surface's lobes about a visible normal
            drawn for this branch; otherwise its smooth counterpart's */

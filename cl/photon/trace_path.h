@@ -75,7 +75,7 @@ CS_INLINE int photon_walk_step(SceneRefs sr, PhotonTraceParams tp, PhotonWalk *w
     }
     Hit h;
     ++w->rays;
-    if (!bvh_closest_hit(sr.nodes, sr.prims, w->ray, &h, 0)) { /* left the scene */
+    if (!scene_closest_hit(sr, w->ray, &h, rng_bounce_key(w->rs, (int)depth, DIM_MASK))) { /* left the scene */
         w->alive = 0;
         return 0;
     }
@@ -99,6 +99,12 @@ CS_INLINE int photon_walk_step(SceneRefs sr, PhotonTraceParams tp, PhotonWalk *w
             /* storing only absorbed photons keeps the estimate unbiased when each carries
                1 / P(absorbed) of the flux that arrived */
             if (tp.flags & TRACE_STORE_ABSORBED) stored = stored * (1.0f / (1.0f - rr.total));
+#if CS_FEATURE_MASKS
+            /* a masked surface meets only the fraction opacity of the photons arriving at it, so
+               those it meets stand for all: the density is then the irradiance there, and a camera
+               or gather ray that meets the surface (as often) reads it */
+            stored = stored * (1.0f / mask_opacity(sr, h.prim, w->ray, h.t, h.u, h.v));
+#endif
             w->stored_any = 1;
             v->p = s.p;
             v->wo = wo;

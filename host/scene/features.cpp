@@ -5,7 +5,7 @@ namespace caustic {
 
 static const char* kFeatureNames[FEATURE_COUNT] = {"DIELECTRIC", "CONDUCTOR", "MIXTURE", "AREA_LIGHT", "DELTA_LIGHT",
                                                    "ENV_LIGHT", "THINLENS", "ANALYTIC", "VERTEX_NORMALS", "ROUGH",
-                                                   "TEXTURES", "NORMAL_MAPS"};
+                                                   "TEXTURES", "NORMAL_MAPS", "MASKS"};
 
 uint32_t analyse_features(const Scene& scene) {
     uint32_t m = 0;
@@ -22,6 +22,8 @@ uint32_t analyse_features(const Scene& scene) {
         if (mat.reflectance_texture >= 0 || mat.specular_texture >= 0 || mat.transmit_texture >= 0 || mat.alpha_texture >= 0)
             m |= FEATURE_TEXTURES;
         if (mat.normal_texture >= 0) m |= FEATURE_TEXTURES | FEATURE_NORMAL_MAPS;
+        if (mat.masked()) m |= FEATURE_MASKS;
+        if (mat.opacity_texture >= 0) m |= FEATURE_TEXTURES;
         switch (mat.type) {
         case SceneMaterial::Conductor: m |= FEATURE_CONDUCTOR; break;
         // the rough ones are their smooth counterparts where an integrator treats them so

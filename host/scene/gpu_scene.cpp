@@ -68,6 +68,8 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         mm.normal_flags = (m.normal_flip_invalid ? NORMAL_MAP_FLIP_INVALID : 0) | (m.normal_shadowing ? NORMAL_MAP_SHADOWING : 0) |
                           (m.bump ? NORMAL_MAP_BUMP : 0);
         mm.bump_scale = m.bump_scale;
+        mm.opacity = m.opacity;
+        mm.opacity_texture = m.opacity_texture;
         g.materials.push_back(mm);
     }
     bool any_normals = (g.features & FEATURE_VERTEX_NORMALS) != 0;

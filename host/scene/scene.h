@@ -27,6 +27,11 @@ struct SceneMaterial {
     bool bump = false;
     float bump_scale = 1.0f;
     bool normal_flip_invalid = true, normal_shadowing = true;
+    // mask wrapping this material: present with probability opacity (its texture's luminance when
+    // opacity_texture >= 0); 1 without a mask
+    float opacity = 1.0f;
+    int opacity_texture = -1;
+    bool masked() const { return opacity < 1.0f || opacity_texture >= 0; }
 };
 
 // A texture as Mitsuba 3's `bitmap` and `checkerboard` define it, over a shape's uv coordinates.

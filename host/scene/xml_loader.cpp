@@ -578,6 +578,7 @@ private:
             return (int)scene_.materials.size() - 1;
         }
         if (type == "normalmap" || type == "bumpmap") return parse_normalmap(f, n, p, owner, type == "bumpmap");
+        if (type == "mask") return parse_mask(f, n, p, owner);
         // textures, nested or by <ref name="..." id="..."/>, by the parameter they stand for
         std::map<std::string, int> textures;
         std::map<std::string, pugi::xml_node> texture_nodes;
@@ -642,7 +643,7 @@ private:
             for (int i = 0; i < 3; ++i)
                 if (sum[i] > 1.0f + 1e-6f) fail(f, n, "mixture: diffuse + reflect + transmit exceeds 1 (channel " + std::to_string(i) + ")");
         } else {
-            fail(f, n, "unknown bsdf type '" + type + "' (diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, twosided, normalmap, bumpmap, mixture)");
+            fail(f, n, "unknown bsdf type '" + type + "' (diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, twosided, normalmap, bumpmap, mask, mixture)");
         }
         check_unused(f, p, owner);
         scene_.materials.push_back(m);
@@ -698,6 +699,40 @@ private:
         m.bump_scale = bump ? (float)get_float(f, p, "scale", 1.0) : 1.0f;
         m.normal_flip_invalid = get_bool(f, p, "flip_invalid_normals", true);
         m.normal_shadowing = get_bool(f, p, "use_shadowing_function", true);
+        check_unused(f, p, owner);
+        scene_.materials.push_back(m);
+        return (int)scene_.materials.size() - 1;
+    }
+
+    // Mitsuba 3's mask: one nested bsdf (or a <ref id>) that is there with probability `opacity`
+    // (default 0.5): a <float>, an <rgb> (its luminance) or a texture named opacity (its luminance,
+    // clipped to [0, 1]); elsewhere rays pass as if the surface were not there.
+    int parse_mask(const SourceFile& f, const pugi::xml_node& n, Props& p, const std::string& owner) {
+        int inner = -1, count = 0, texture = -1;
+        for (auto& c : p.nested) {
+            std::string tag = c.name();
+            std::string name = canonical_name(c.attribute("name").value());
+            std::string id = c.attribute("id").value();
+            bool is_texture = (tag == "texture" || tag == "ref") && name == "opacity";
+            if (tag == "bsdf" || (tag == "ref" && name.empty())) {
+                inner = tag == "bsdf" ? parse_bsdf(f, c) : resolve_ref(f, c);
+                ++count;
+            } else if (is_texture) {
+                if (texture >= 0 || find_unmarked(p, "opacity")) fail(f, c, "parameter 'opacity' is given twice");
+                if (tag == "ref" && !texture_ids_.count(id)) fail(f, c, "<ref id=\"" + id + "\"/> in " + owner + " names no <texture> declared before it");
+                if (tag == "ref") used_textures_.insert(id);
+                texture = tag == "texture" ? parse_texture(f, c) : texture_ids_[id];
+            } else {
+                fail(f, c, "<" + tag + (name.empty() ? "" : " name=\"" + name + "\"") + "> is not allowed in " + owner +
+                               " (a bsdf, and the opacity as a value or a texture named opacity)");
+            }
+        }
+        if (count != 1) fail(f, n, owner + " wraps exactly one bsdf");
+        SceneMaterial m = scene_.materials[inner];
+        if (m.masked()) fail(f, n, owner + " wraps a bsdf that has a mask already");
+        glm::vec3 rgb = get_reflectance(f, p, "opacity", glm::vec3(0.5f));
+        m.opacity = texture >= 0 ? 1.0f : 0.212671f * rgb.x + 0.715160f * rgb.y + 0.072169f * rgb.z;
+        m.opacity_texture = texture;
         check_unused(f, p, owner);
         scene_.materials.push_back(m);
         return (int)scene_.materials.size() - 1;
@@ -770,6 +805,9 @@ private:
             }
         }
         if (s.material < 0) s.material = default_material();
+        // a light seen through its own mask would have to shine where its surface is absent
+        if (s.emitter && scene_.materials[s.material].masked())
+            fail(f, n, owner + ": an area light with a mask bsdf is not supported");
         if (type == "obj" || type == "ply" || type == "serialized") {
             std::string file = get_string(f, p, "filename", "");
             if (file.empty()) fail(f, n, type + " shape needs <string name=\"filename\" value=\"...\"/>");

@@ -1,0 +1,84 @@
+/* masks.h - Mitsuba 3's mask bsdf, decided while a ray traverses the BVH (FEATURE_MASKS).
+   A masked surface is there with probability alpha, its opacity (a value, or a texture's
+   luminance at the hit clipped to [0, 1]), and otherwise not at all. A ray that looks for its
+   closest hit meets a masked candidate unless its draw for that primitive is alpha or more, so a
+   camera, photon or gather ray meets the wrapped material with probability alpha and what lies
+   behind it otherwise: in expectation Mitsuba's null lobe, with no bounce spent on the crossing
+   (as in its volpath, which its docs recommend for masks). A shadow ray instead carries the
+   product of (1 - alpha) over the masked surfaces it crosses (volpath's transmittance), which has
+   no noise of its own. Crossing costs no new ray and no offset: the traversal goes on past the
+   candidate, so nothing behind it is missed and nothing in front is hit twice. */
+#ifndef CS_MASKS_H
+#define CS_MASKS_H
+
+#include "features.h"
+#include "intersect.h"
+#include "math.h"
+#include "ray.h"
+#include "rng.h"
+#include "scene_refs.h"
+#include "surface.h"
+#include "textures.h"
+#include "types.h"
+
+/* What a traversal passes masked surfaces with: the scene to look their opacity up in and the
+   ray's key, from which it draws one number a primitive. on = 0: no masks (a geometric query,
+   such as the ray benchmark's). */
+typedef struct {
+    SceneRefs sr;
+    uint32_t key;
+    int on;
+} MaskPass;
+
+CS_INLINE MaskPass mask_pass(SceneRefs sr, uint32_t key) {
+    MaskPass mp;
+    mp.sr = sr;
+    mp.key = key;
+    mp.on = 1;
+    return mp;
+}
+
+/* The opacity of primitive `index` (leaf order) where r meets it at (t, u, v): 1 unless its
+   material is masked. */
+CS_INLINE float mask_opacity(SceneRefs sr, int index, Ray r, float t, float u, float v) {
+    int material = sr.shapes[cs_as_int(sr.prims[index].a.w)].material;
+    int texture = sr.materials[material].opacity_texture;
+#if CS_FEATURE_TEXTURES
+    if (texture >= 0) {
+        Hit h;
+        h.t = t; h.u = u; h.v = v; h.prim = index;
+        Surface s = scene_hit_surface(sr, r, h);
+        return f_min(f_max(texture_eval_1(sr.textures[texture], sr.texels, s.u, s.v), 0.0f), 1.0f);
+    }
+#else
+    (void)texture; (void)r; (void)t; (void)u; (void)v;
+#endif
+    return sr.materials[material].opacity;
+}
+
+/* Whether the ray meets primitive `index` at (t, u, v); crossing: 0 for a primitive's first
+   crossing, 1 for a sphere's far side (its own draw). */
+CS_INLINE int mask_meets(MaskPass mp, int index, uint32_t crossing, Ray r, float t, float u, float v) {
+    float alpha = mask_opacity(mp.sr, index, r, t, u, v);
+    if (alpha >= 1.0f) return 1;
+    uint32_t h = rng_hash(mp.key ^ rng_hash((uint32_t)index * 2u + crossing));
+    return (float)(h >> 8) * (1.0f / 16777216.0f) < alpha;
+}
+
+/* What passes primitive `index`, which r crosses at hit: 1 - alpha, times 1 - alpha of a
+   sphere's far side where that is inside r too. 0 for an opaque primitive. */
+CS_INLINE float mask_transmission(MaskPass mp, int index, Ray r, Hit hit) {
+    float pass = 1.0f - mask_opacity(mp.sr, index, r, hit.t, hit.u, hit.v);
+#if CS_FEATURE_ANALYTIC
+    Prim pr = mp.sr.prims[index];
+    if (pass > 0.0f && cs_as_int(pr.b.w) == PRIM_SPHERE) {
+        Ray far = r;
+        far.tmin = hit.t; /* the same ray: the near root is exactly hit.t again, and refused */
+        float t;
+        if (intersect_sphere(far, f3(pr.a), pr.b.x, &t)) pass *= 1.0f - mask_opacity(mp.sr, index, r, t, 0.0f, 0.0f);
+    }
+#endif
+    return pass;
+}
+
+#endif
