@@ -1,6 +1,7 @@
 /* bench_rays.cl - the program of `caustic bench rays` (and the geometry tests): trace-only stages
    with no shading, camera rays in tinybvh's order and a diffuse bounce from their hits. */
 #include "bvh.h"
+#include "textures.h"
 #include "camera.h"
 #include "ray.h"
 #include "rng.h"
@@ -30,15 +31,15 @@ CS_KERNEL generate_camera_rays(CS_GLOBAL const SceneInfo *info, CS_GLOBAL RayRec
     rays[id].d = f4(r.d, r.tmax);
 }
 
-CS_KERNEL trace_rays(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims,
+CS_KERNEL trace_rays(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, CS_GLOBAL const Instance *instances,
                      CS_GLOBAL const RayRecord *rays, CS_GLOBAL Hit *hits, uint32_t count) {
     uint32_t id = cs_global_id();
     if (id >= count) return;
     RayRecord rr = rays[id];
     Ray r = make_ray(f3(rr.o), f3(rr.d), rr.o.w, rr.d.w);
     Hit h;
-    h.t = CS_INF; h.u = 0.0f; h.v = 0.0f; h.prim = -1;
-    bvh_closest_hit(nodes, prims, r, &h, 0);
+    h.t = CS_INF; h.u = 0.0f; h.v = 0.0f; h.prim = -1; h.inst = -1;
+    bvh_closest_hit(nodes, prims, instances, r, &h, 0);
     hits[id] = h;
 }
 
@@ -54,7 +55,7 @@ CS_KERNEL generate_diffuse_rays(SCENE_PARAMS, CS_GLOBAL RayRecord *rays, CS_GLOB
     if (h.prim < 0) return;
     RayRecord rr = rays[id];
     Ray r = make_ray(f3(rr.o), f3(rr.d), rr.o.w, rr.d.w);
-    Surface s = surface_from_hit(prims, shapes, normals, r, h);
+    Surface s = scene_hit_surface(SCENE_REFS, r, h);
     float3 n = dot(s.ng, r.d) < 0.0f ? s.ng : -s.ng;
     if (flags & 1u) n = -n;
     RngStream rs = rng_stream(seed, id, 0x5eedu);

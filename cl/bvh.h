@@ -1,13 +1,17 @@
-/* bvh.h - stack-based BVH traversal: closest hit and any hit (shadow rays).
+/* bvh.h - stack-based BVH traversal: closest hit and transmittance (shadow rays).
    The BVH is built on the host (host/scene/bvh_build.cpp); a node holds both children's boxes and
    a reference to each child that is either another node or a leaf's primitive range (cl/types.h),
    so a leaf costs no fetch of its own. One loop, one copy of each test: a step either tests the
    two boxes of a node (going on with the nearer child hit, pushing the other) or the primitives
-   of a leaf; keeping the loop body small keeps registers low and warps converged. */
+   of a leaf; keeping the loop body small keeps registers low and warps converged. With
+   instances (FEATURE_INSTANCES) the same loop walks two levels: an instance primitive in a leaf
+   pushes an entry that, popped, moves the ray into the instance's group space and goes on at the
+   group's root, above a marker that brings it back to the world. */
 #ifndef CS_BVH_H
 #define CS_BVH_H
 
 #include "features.h"
+#include "instances.h"
 #include "intersect.h"
 #include "math.h"
 #include "ray.h"
@@ -19,7 +23,16 @@
 typedef struct { int on; } MaskPass; /* masks.h's, when a scene has no masks: none to pass */
 #endif
 
+#if CS_FEATURE_INSTANCES
+#define BVH_STACK_SIZE 96 /* the pending entries of both levels */
+#else
 #define BVH_STACK_SIZE 64
+#endif
+/* stack entries above the node references (fewer than 2^30 nodes): enter the instance primitive
+   prims[ref - BVH_REF_INSTANCE]; leave the group for the world */
+#define BVH_REF_INSTANCE 0x40000000
+#define BVH_REF_EXIT 0x7fffffff
+#define BVH_LOOP_END (-1 - BVH_REF_EXIT) /* below every leaf reference: the traversal is over */
 
 CS_INLINE MaskPass mask_pass_none(void) {
     MaskPass mp;
@@ -101,68 +114,161 @@ CS_INLINE int bvh_step(CS_GLOBAL const BvhNode *nodes, Ray r, RayPre pre, int *r
     return 1;
 }
 
+/* What a traversal is in: the world, or an instance's group space (masks.h draws anew there). */
+typedef struct {
+    Ray r;
+    RayPre pre;
+    float scale; /* the space's units per world unit along the ray */
+    int inst;    /* the instance, or -1 */
+    MaskPass mp;
+} BvhSpace;
+
+CS_INLINE BvhSpace bvh_world_space(Ray r, MaskPass mp) {
+    BvhSpace sp;
+    sp.r = r;
+    sp.pre = ray_precompute(r);
+    sp.scale = 1.0f;
+    sp.inst = -1;
+    sp.mp = mp;
+    return sp;
+}
+
+#if CS_FEATURE_INSTANCES
+/* The space of instance primitive p for the world ray `world`, its interval ending at tmax
+   (world units); *root: where its group's BVH starts. */
+CS_INLINE BvhSpace bvh_instance_space(CS_GLOBAL const Prim *prims, CS_GLOBAL const Instance *instances, int p, Ray world,
+                                      float tmax, MaskPass mp, int *root) {
+    BvhSpace sp;
+    sp.inst = cs_as_int(prims[p].c.w);
+    CS_GLOBAL const Instance *inst = instances + sp.inst;
+    world.tmax = tmax;
+    sp.r = instance_ray(inst, world, &sp.scale);
+    sp.pre = ray_precompute(sp.r);
+    sp.mp = mp;
+#if CS_FEATURE_MASKS
+    sp.mp.key = rng_hash(mp.key ^ rng_hash((uint32_t)sp.inst + 0x1b873593u)); /* each instance its own draws */
+#endif
+    *root = inst->root;
+    return sp;
+}
+#endif
+
+/* Moves *ref to the next entry of the stack: 0 when it is empty. */
+CS_INLINE int bvh_pop(int *ref, int *stack, int *top) {
+    if (*top == 0) return 0;
+    *ref = stack[--(*top)];
+    return 1;
+}
+
+/* Handles a stack entry above the node references (instances): enters an instance (pushing the
+   way back) or returns to the world. tmax: the closest hit so far, in world units. */
+CS_INLINE void bvh_switch_space(CS_GLOBAL const Prim *prims, CS_GLOBAL const Instance *instances, Ray world, float tmax,
+                                MaskPass world_mp, BvhSpace *sp, int *ref, int *stack, int *top) {
+#if CS_FEATURE_INSTANCES
+    if (*ref == BVH_REF_EXIT) {
+        world.tmax = tmax;
+        *sp = bvh_world_space(world, world_mp);
+        if (!bvh_pop(ref, stack, top)) *ref = BVH_LOOP_END; /* nothing left */
+        return;
+    }
+    *sp = bvh_instance_space(prims, instances, *ref - BVH_REF_INSTANCE, world, tmax, world_mp, ref);
+    if (*top < BVH_STACK_SIZE) stack[(*top)++] = BVH_REF_EXIT;
+#else
+    (void)prims; (void)instances; (void)world; (void)tmax; (void)world_mp; (void)sp; (void)stack; (void)top;
+    *ref = BVH_LOOP_END; /* no such entries without instances */
+#endif
+}
+
+/* A leaf's instance primitive: its entry pushed (1), to be entered after the leaf. */
+CS_INLINE int bvh_defer_instance(CS_GLOBAL const Prim *prims, int p, int *stack, int *top) {
+#if CS_FEATURE_INSTANCES
+    if (cs_as_int(prims[p].b.w) != PRIM_INSTANCE) return 0;
+    if (*top < BVH_STACK_SIZE) stack[(*top)++] = BVH_REF_INSTANCE + p;
+    return 1;
+#else
+    (void)prims; (void)p; (void)stack; (void)top;
+    return 0;
+#endif
+}
+
 /* Closest hit along r (within r.tmin, r.tmax) that the masks let the ray meet (mp). Returns 1
    on a hit. steps, if not null, counts node visits (for the BVH heat map). */
-CS_INLINE int bvh_closest_hit_masked(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, Ray r,
-                                     Hit *hit, int *steps, MaskPass mp) {
-    RayPre pre = ray_precompute(r);
+CS_INLINE int bvh_closest_hit_masked(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims,
+                                     CS_GLOBAL const Instance *instances, Ray r, Hit *hit, int *steps, MaskPass mp) {
+    BvhSpace sp = bvh_world_space(r, mp);
     int stack[BVH_STACK_SIZE];
     int top = 0;
     int ref = 0;
     int found = 0;
     int visits = 0;
     for (;;) {
+        if (ref >= BVH_REF_INSTANCE) {
+            bvh_switch_space(prims, instances, r, found ? hit->t : r.tmax, mp, &sp, &ref, stack, &top);
+            if (ref == BVH_LOOP_END) break;
+            continue;
+        }
         if (ref >= 0) {
             ++visits;
-            if (!bvh_step(nodes, r, pre, &ref, stack, &top)) break;
+            if (!bvh_step(nodes, sp.r, sp.pre, &ref, stack, &top)) break;
             continue;
         }
         int first = bvh_leaf_first(ref), count = bvh_leaf_count(ref);
-        for (int i = 0; i < count; ++i) found |= intersect_prim(prims, first + i, &r, &pre, hit, mp);
-        if (top == 0) break;
-        ref = stack[--top];
+        for (int i = 0; i < count; ++i) {
+            if (bvh_defer_instance(prims, first + i, stack, &top)) continue;
+            if (intersect_prim(prims, first + i, &sp.r, &sp.pre, hit, sp.mp)) {
+                found = 1;
+                hit->inst = sp.inst;
+                if (sp.inst >= 0) hit->t = hit->t / sp.scale;
+            }
+        }
+        if (!bvh_pop(&ref, stack, &top)) break;
     }
     if (steps) *steps = visits;
     return found;
 }
 
 /* Geometry alone: the ray benchmark's query. */
-CS_INLINE int bvh_closest_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, Ray r, Hit *hit, int *steps) {
-    return bvh_closest_hit_masked(nodes, prims, r, hit, steps, mask_pass_none());
+CS_INLINE int bvh_closest_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, CS_GLOBAL const Instance *instances,
+                              Ray r, Hit *hit, int *steps) {
+    return bvh_closest_hit_masked(nodes, prims, instances, r, hit, steps, mask_pass_none());
 }
 
 /* The fraction of light that passes along r within (r.tmin, r.tmax), the query of shadow rays: 0
    at the first opaque surface found, else the product of (1 - opacity) over the masked surfaces
    crossed (mp). A product does not care about order, so the traversal never shrinks r and visits
    every surface on the segment once; without masks it ends at the first hit. */
-CS_INLINE float bvh_transmittance(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims, Ray r, MaskPass mp) {
-    RayPre pre = ray_precompute(r);
+CS_INLINE float bvh_transmittance(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims,
+                                  CS_GLOBAL const Instance *instances, Ray r, MaskPass mp) {
+    BvhSpace sp = bvh_world_space(r, mp);
     int stack[BVH_STACK_SIZE];
     int top = 0;
     int ref = 0;
     float pass = 1.0f;
     Hit hit;
     for (;;) {
+        if (ref >= BVH_REF_INSTANCE) {
+            bvh_switch_space(prims, instances, r, r.tmax, mp, &sp, &ref, stack, &top);
+            if (ref == BVH_LOOP_END) break;
+            continue;
+        }
         if (ref >= 0) {
-            if (!bvh_step(nodes, r, pre, &ref, stack, &top)) break;
+            if (!bvh_step(nodes, sp.r, sp.pre, &ref, stack, &top)) break;
             continue;
         }
         int first = bvh_leaf_first(ref), count = bvh_leaf_count(ref);
         for (int i = 0; i < count; ++i) {
-            Ray probe = r;
-            if (!intersect_prim(prims, first + i, &probe, &pre, &hit, mask_pass_none())) continue;
+            if (bvh_defer_instance(prims, first + i, stack, &top)) continue;
+            Ray probe = sp.r;
+            if (!intersect_prim(prims, first + i, &probe, &sp.pre, &hit, mask_pass_none())) continue;
 #if CS_FEATURE_MASKS
-            if (mp.on) {
-                pass *= mask_transmission(mp, first + i, r, hit);
+            if (sp.mp.on) {
+                pass *= mask_transmission(sp.mp, first + i, sp.r, hit);
                 if (pass > 0.0f) continue;
             }
-#else
-            (void)mp;
 #endif
             return 0.0f;
         }
-        if (top == 0) break;
-        ref = stack[--top];
+        if (!bvh_pop(&ref, stack, &top)) break;
     }
     return pass;
 }
@@ -178,10 +284,10 @@ CS_INLINE MaskPass scene_mask_pass(SceneRefs sr, uint32_t key) {
 #endif
 }
 CS_INLINE int scene_closest_hit(SceneRefs sr, Ray r, Hit *hit, uint32_t key) {
-    return bvh_closest_hit_masked(sr.nodes, sr.prims, r, hit, 0, scene_mask_pass(sr, key));
+    return bvh_closest_hit_masked(sr.nodes, sr.prims, sr.instances, r, hit, 0, scene_mask_pass(sr, key));
 }
 CS_INLINE float scene_transmittance(SceneRefs sr, Ray r) {
-    return bvh_transmittance(sr.nodes, sr.prims, r, scene_mask_pass(sr, 0u));
+    return bvh_transmittance(sr.nodes, sr.prims, sr.instances, r, scene_mask_pass(sr, 0u));
 }
 
 #endif

@@ -18,7 +18,8 @@
 #define FEATURE_TEXTURES       (1u << 10) /* textured reflectance, texture coordinates */
 #define FEATURE_NORMAL_MAPS    (1u << 11) /* normalmap and bumpmap bsdfs: shading normals from a texture */
 #define FEATURE_MASKS          (1u << 12) /* mask bsdfs: surfaces rays pass through with probability 1 - opacity */
-#define FEATURE_COUNT 13
+#define FEATURE_INSTANCES      (1u << 13) /* shapegroups and their instances: a two-level BVH */
+#define FEATURE_COUNT 14
 #define FEATURE_ALL ((1u << FEATURE_COUNT) - 1u)
 /* specular surfaces of any kind: an eye path may branch into several hit points, and a caustic
    map has photons (the host's test; CS_FEATURE_SPECULAR below is the kernels') */
@@ -59,6 +60,9 @@
 #endif
 #ifndef CS_FEATURE_NORMAL_MAPS
 #define CS_FEATURE_NORMAL_MAPS 1
+#endif
+#ifndef CS_FEATURE_INSTANCES
+#define CS_FEATURE_INSTANCES 1
 #endif
 #ifndef CS_FEATURE_MASKS
 #define CS_FEATURE_MASKS 1

@@ -12,6 +12,7 @@
 #define CS_MASKS_H
 
 #include "features.h"
+#include "instances.h"
 #include "intersect.h"
 #include "math.h"
 #include "ray.h"
@@ -38,8 +39,8 @@ CS_INLINE MaskPass mask_pass(SceneRefs sr, uint32_t key) {
     return mp;
 }
 
-/* The opacity of primitive `index` (leaf order) where r meets it at (t, u, v): 1 unless its
-   material is masked. */
+/* The opacity of primitive `index` (leaf order) where r, in the primitive's own space (an
+   instance's group's for its primitives), meets it at (t, u, v): 1 unless its material is masked. */
 CS_INLINE float mask_opacity(SceneRefs sr, int index, Ray r, float t, float u, float v) {
     int material = sr.shapes[cs_as_int(sr.prims[index].a.w)].material;
     int texture = sr.materials[material].opacity_texture;
@@ -47,13 +48,25 @@ CS_INLINE float mask_opacity(SceneRefs sr, int index, Ray r, float t, float u, f
     if (texture >= 0) {
         Hit h;
         h.t = t; h.u = u; h.v = v; h.prim = index;
-        Surface s = scene_hit_surface(sr, r, h);
-        return f_min(f_max(texture_eval_1(sr.textures[texture], sr.texels, s.u, s.v), 0.0f), 1.0f);
+        Surface s = scene_surface(sr.prims, sr.shapes, sr.normals, sr.uvs, r, h);
+        return f_min(f_max(texture_eval_1(sr.textures + texture, sr.texels, s.u, s.v), 0.0f), 1.0f);
     }
 #else
     (void)texture; (void)r; (void)t; (void)u; (void)v;
 #endif
     return sr.materials[material].opacity;
+}
+
+/* The opacity where the world ray r has hit h. */
+CS_INLINE float mask_opacity_at_hit(SceneRefs sr, Ray r, Hit h) {
+#if CS_FEATURE_INSTANCES
+    if (h.inst >= 0) {
+        float scale;
+        r = instance_ray(sr.instances + h.inst, r, &scale);
+        h.t *= scale;
+    }
+#endif
+    return mask_opacity(sr, h.prim, r, h.t, h.u, h.v);
 }
 
 /* Whether the ray meets primitive `index` at (t, u, v); crossing: 0 for a primitive's first
@@ -65,7 +78,7 @@ CS_INLINE int mask_meets(MaskPass mp, int index, uint32_t crossing, Ray r, float
     return (float)(h >> 8) * (1.0f / 16777216.0f) < alpha;
 }
 
-/* What passes primitive `index`, which r crosses at hit: 1 - alpha, times 1 - alpha of a
+/* What passes primitive `index`, which r (in its space) crosses at hit: 1 - alpha, times 1 - alpha of a
    sphere's far side where that is inside r too. 0 for an opaque primitive. */
 CS_INLINE float mask_transmission(MaskPass mp, int index, Ray r, Hit hit) {
     float pass = 1.0f - mask_opacity(mp.sr, index, r, hit.t, hit.u, hit.v);

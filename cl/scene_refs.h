@@ -19,7 +19,8 @@
     X(float, light_cdf)     /* inclusive cdf over the area lights, by power */ \
     X(int, light_of_prim)   /* area light index of each primitive (leaf order), or -1 */ \
     X(Texture, textures)                    \
-    X(uint32_t, texels)     /* the bitmaps' texels (Texture.offset) */
+    X(uint32_t, texels)     /* the bitmaps' texels (Texture.offset) */ \
+    X(Instance, instances)  /* shapegroup instances (FEATURE_INSTANCES) */
 
 #define CS_SCENE_FIELD_(T, name) CS_GLOBAL const T *name;
 #define CS_SCENE_PARAM_(T, name) , CS_GLOBAL const T *name

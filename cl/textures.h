@@ -6,6 +6,7 @@
 #ifndef CS_TEXTURES_H
 #define CS_TEXTURES_H
 
+#include "instances.h"
 #include "math.h"
 #include "scene_refs.h"
 #include "surface.h"
@@ -31,13 +32,13 @@ CS_INLINE int texel_wrap(int i, int n, int mode) {
     return r < n ? r : 2 * n - 1 - r;
 }
 
-CS_INLINE float3 texel_fetch(Texture t, CS_GLOBAL const uint32_t *texels, int x, int y) {
+CS_INLINE float3 texel_fetch(CS_GLOBAL const Texture *t, CS_GLOBAL const uint32_t *texels, int x, int y) {
     /* 32-bit unsigned: the host keeps every texture's words below 2^31 */
-    uint32_t i = (uint32_t)y * (uint32_t)t.width + (uint32_t)x;
-    if (t.rgba8) {
-        uint32_t w = texels[(uint32_t)t.offset + i];
+    uint32_t i = (uint32_t)y * (uint32_t)t->width + (uint32_t)x;
+    if (t->rgba8) {
+        uint32_t w = texels[(uint32_t)t->offset + i];
         uint32_t r = w & 255u, g = (w >> 8) & 255u, b = (w >> 16) & 255u;
-        if (t.srgb) {
+        if (t->srgb) {
 #if TEXEL_SRGB_DECODE == 1 /* A/B measurement: the curve computed (pow) */
             float3 c = MAKE_FLOAT3((float)r, (float)g, (float)b) * (1.0f / 255.0f);
             return MAKE_FLOAT3(srgb_decode(c.x), srgb_decode(c.y), srgb_decode(c.z));
@@ -49,7 +50,7 @@ CS_INLINE float3 texel_fetch(Texture t, CS_GLOBAL const uint32_t *texels, int x,
         }
         return MAKE_FLOAT3((float)r, (float)g, (float)b) * (1.0f / 255.0f);
     }
-    CS_GLOBAL const uint32_t *p = texels + (uint32_t)t.offset + 4u * i;
+    CS_GLOBAL const uint32_t *p = texels + (uint32_t)t->offset + 4u * i;
     return MAKE_FLOAT3(cs_as_float(p[0]), cs_as_float(p[1]), cs_as_float(p[2]));
 }
 
@@ -58,9 +59,9 @@ CS_INLINE float texture_luminance(float3 c) { return 0.212671f * c.x + 0.715160f
 
 /* (u, v) through the texture's to_uv, kept where a texel index is an int (far outside [0, 1] a
    float has no fraction left anyway) */
-CS_INLINE void texture_uv(Texture t, float u0, float v0, float *u, float *v) {
-    *u = fmin(fmax(t.to_u.x * u0 + t.to_u.y * v0 + t.to_u.z, -1.0e4f), 1.0e4f);
-    *v = fmin(fmax(t.to_v.x * u0 + t.to_v.y * v0 + t.to_v.z, -1.0e4f), 1.0e4f);
+CS_INLINE void texture_uv(CS_GLOBAL const Texture *t, float u0, float v0, float *u, float *v) {
+    *u = fmin(fmax(t->to_u.x * u0 + t->to_u.y * v0 + t->to_u.z, -1.0e4f), 1.0e4f);
+    *v = fmin(fmax(t->to_v.x * u0 + t->to_v.y * v0 + t->to_v.z, -1.0e4f), 1.0e4f);
 }
 
 /* The four texels a bilinear lookup at (u, v) (after to_uv) reads, wrapped, and the weights of
@@ -69,32 +70,33 @@ typedef struct {
     int xa, xb, ya, yb;
     float wx, wy;
 } TexelFootprint;
-CS_INLINE TexelFootprint texel_footprint(Texture t, float u, float v) {
+CS_INLINE TexelFootprint texel_footprint(CS_GLOBAL const Texture *t, float u, float v) {
     TexelFootprint f;
-    float px = u * (float)t.width - 0.5f, py = v * (float)t.height - 0.5f;
+    float px = u * (float)t->width - 0.5f, py = v * (float)t->height - 0.5f;
     float fx = floor(px), fy = floor(py);
     f.wx = px - fx;
     f.wy = py - fy;
     int x0 = (int)fx, y0 = (int)fy;
-    f.xa = texel_wrap(x0, t.width, t.wrap);
-    f.xb = texel_wrap(x0 + 1, t.width, t.wrap);
-    f.ya = texel_wrap(y0, t.height, t.wrap);
-    f.yb = texel_wrap(y0 + 1, t.height, t.wrap);
+    f.xa = texel_wrap(x0, t->width, t->wrap);
+    f.xb = texel_wrap(x0 + 1, t->width, t->wrap);
+    f.ya = texel_wrap(y0, t->height, t->wrap);
+    f.yb = texel_wrap(y0 + 1, t->height, t->wrap);
     return f;
 }
 
+/* Whether a checkerboard shows color0 at (u, v) (after to_uv): where the fractional parts of u and
+   v lie on the same side of 1/2. */
+CS_INLINE int checker_first(float u, float v) { return (u - floor(u) > 0.5f) == (v - floor(v) > 0.5f); }
+
 /* The texture's value at (u, v): uv (0, 0) is a bitmap's top-left corner; bilinear filtering
    interpolates decoded (linear) values. */
-CS_INLINE float3 texture_eval(Texture t, CS_GLOBAL const uint32_t *texels, float u0, float v0) {
+CS_INLINE float3 texture_eval(CS_GLOBAL const Texture *t, CS_GLOBAL const uint32_t *texels, float u0, float v0) {
     float u, v;
     texture_uv(t, u0, v0, &u, &v);
-    if (t.type == TEX_CHECKERBOARD) {
-        int mu = u - floor(u) > 0.5f, mv = v - floor(v) > 0.5f;
-        return mu == mv ? f3(t.color0) : f3(t.color1);
-    }
-    if (!t.bilinear) {
-        int x = texel_wrap((int)floor(u * (float)t.width), t.width, t.wrap);
-        int y = texel_wrap((int)floor(v * (float)t.height), t.height, t.wrap);
+    if (t->type == TEX_CHECKERBOARD) return checker_first(u, v) ? f3(t->color0) : f3(t->color1);
+    if (!t->bilinear) {
+        int x = texel_wrap((int)floor(u * (float)t->width), t->width, t->wrap);
+        int y = texel_wrap((int)floor(v * (float)t->height), t->height, t->wrap);
         return texel_fetch(t, texels, x, y);
     }
     TexelFootprint f = texel_footprint(t, u, v);
@@ -109,22 +111,22 @@ CS_INLINE float3 texture_eval(Texture t, CS_GLOBAL const uint32_t *texels, float
    luminance, and a checkerboard's colour with the two colours swapped (its eval_1 picks color1
    where its eval picks color0: measured on the PyPI build; matched, since the same file must give
    the same image). */
-CS_INLINE float texture_eval_1(Texture t, CS_GLOBAL const uint32_t *texels, float u, float v) {
-    if (t.type == TEX_CHECKERBOARD) {
-        float4 c0 = t.color0;
-        t.color0 = t.color1;
-        t.color1 = c0;
+CS_INLINE float texture_eval_1(CS_GLOBAL const Texture *t, CS_GLOBAL const uint32_t *texels, float u0, float v0) {
+    if (t->type == TEX_CHECKERBOARD) {
+        float u, v;
+        texture_uv(t, u0, v0, &u, &v);
+        return texture_luminance(checker_first(u, v) ? f3(t->color1) : f3(t->color0));
     }
-    return texture_luminance(texture_eval(t, texels, u, v));
+    return texture_luminance(texture_eval(t, texels, u0, v0));
 }
 
 #if CS_FEATURE_NORMAL_MAPS
 /* The gradient (d/du, d/dv) of a bitmap's luminance at (u, v), as Mitsuba 3.9.1's eval_1_grad
    gives it: the derivative of the bilinear interpolation of the four texels around the point
    (zero for nearest filtering), through to_uv: *gu, *gv. A bump map's slope. */
-CS_INLINE void texture_gradient(Texture t, CS_GLOBAL const uint32_t *texels, float u0, float v0, float *gu, float *gv) {
+CS_INLINE void texture_gradient(CS_GLOBAL const Texture *t, CS_GLOBAL const uint32_t *texels, float u0, float v0, float *gu, float *gv) {
     *gu = *gv = 0.0f;
-    if (t.type != TEX_BITMAP || !t.bilinear) return;
+    if (t->type != TEX_BITMAP || !t->bilinear) return;
     float u, v;
     texture_uv(t, u0, v0, &u, &v);
     TexelFootprint f = texel_footprint(t, u, v);
@@ -132,10 +134,10 @@ CS_INLINE void texture_gradient(Texture t, CS_GLOBAL const uint32_t *texels, flo
     float f01 = texture_luminance(texel_fetch(t, texels, f.xa, f.yb)), f11 = texture_luminance(texel_fetch(t, texels, f.xb, f.yb));
     float wx = f.wx, wy = f.wy;
     /* per texel, then per unit of the transformed uv, then of the surface's uv */
-    float dx = ((1.0f - wy) * (f10 - f00) + wy * (f11 - f01)) * (float)t.width;
-    float dy = ((1.0f - wx) * (f01 - f00) + wx * (f11 - f10)) * (float)t.height;
-    *gu = dx * t.to_u.x + dy * t.to_v.x;
-    *gv = dx * t.to_u.y + dy * t.to_v.y;
+    float dx = ((1.0f - wy) * (f10 - f00) + wy * (f11 - f01)) * (float)t->width;
+    float dy = ((1.0f - wx) * (f01 - f00) + wx * (f11 - f10)) * (float)t->height;
+    *gu = dx * t->to_u.x + dy * t->to_v.x;
+    *gv = dx * t->to_u.y + dy * t->to_v.y;
 }
 #endif
 #endif
@@ -145,20 +147,20 @@ CS_INLINE Material surface_material(SceneRefs sr, Surface s) {
     Material m = sr.materials[sr.shapes[s.shape].material];
 #if CS_FEATURE_TEXTURES
     if (m.reflectance_texture >= 0) {
-        float3 c = texture_eval(sr.textures[m.reflectance_texture], sr.texels, s.u, s.v);
+        float3 c = texture_eval(sr.textures + m.reflectance_texture, sr.texels, s.u, s.v);
         m.diffuse = MAKE_FLOAT4(c.x, c.y, c.z, m.diffuse.w);
     }
     if (m.specular_texture >= 0) {
-        float3 c = texture_eval(sr.textures[m.specular_texture], sr.texels, s.u, s.v);
+        float3 c = texture_eval(sr.textures + m.specular_texture, sr.texels, s.u, s.v);
         m.specular = MAKE_FLOAT4(c.x, c.y, c.z, m.specular.w);
     }
     if (m.transmit_texture >= 0) {
-        float3 c = texture_eval(sr.textures[m.transmit_texture], sr.texels, s.u, s.v);
+        float3 c = texture_eval(sr.textures + m.transmit_texture, sr.texels, s.u, s.v);
         m.transmit = MAKE_FLOAT4(c.x, c.y, c.z, m.transmit.w);
     }
     if (m.alpha_texture >= 0) {
         /* clamped as Mitsuba clamps every microfacet alpha */
-        m.diffuse.w = f_max(texture_eval_1(sr.textures[m.alpha_texture], sr.texels, s.u, s.v), 1e-4f);
+        m.diffuse.w = f_max(texture_eval_1(sr.textures + m.alpha_texture, sr.texels, s.u, s.v), 1e-4f);
     }
 #endif
     return m;
@@ -175,7 +177,7 @@ CS_INLINE Material surface_shade(SceneRefs sr, Surface *s, float3 wo) {
     Material m = surface_material(sr, *s);
 #if CS_FEATURE_NORMAL_MAPS
     if (m.normal_texture >= 0) {
-        Texture tex = sr.textures[m.normal_texture];
+        CS_GLOBAL const Texture *tex = sr.textures + m.normal_texture;
         float3 n0 = s->ns, t, b;
         t = s->dpdu - n0 * dot(n0, s->dpdu);
         float lt = length(t);
@@ -232,8 +234,17 @@ CS_INLINE Material surface_shade(SceneRefs sr, Surface *s, float3 wo) {
     return m;
 }
 
-/* What a ray hit, texture coordinates included. */
+/* What a ray hit, texture coordinates included, in the world (an instance's hit carried there). */
 CS_INLINE Surface scene_hit_surface(SceneRefs sr, Ray r, Hit h) {
+#if CS_FEATURE_INSTANCES
+    if (h.inst >= 0) {
+        CS_GLOBAL const Instance *inst = sr.instances + h.inst;
+        float scale;
+        Ray group_ray = instance_ray(inst, r, &scale);
+        h.t *= scale;
+        return surface_to_world(inst, scene_surface(sr.prims, sr.shapes, sr.normals, sr.uvs, group_ray, h));
+    }
+#endif
     return scene_surface(sr.prims, sr.shapes, sr.normals, sr.uvs, r, h);
 }
 

@@ -16,10 +16,14 @@ typedef struct {
 #define PRIM_TRIANGLE 0
 #define PRIM_SPHERE 1
 #define PRIM_DISK 2
+#define PRIM_INSTANCE 3
 /* One primitive in BVH leaf order, 48 bytes.
    triangle: a, b, c = the vertices;  sphere: a = centre, b.x = radius;
    disk: a = centre, b = U axis, c = V axis (the disk is centre + s U + t V, s^2 + t^2 <= 1).
-   a.w = shape index, b.w = PRIM_* kind, c.w = the primitive's id in load order (all int bits). */
+   a.w = shape index, b.w = PRIM_* kind, c.w = the primitive's id in load order (all int bits).
+   instance (FEATURE_INSTANCES, in the top-level BVH only): a, b = its box's corners, a.w = -1,
+   c.w = its index in instances[]. A shapegroup's primitives follow the top level's, in their own
+   space, under their own BVH (Instance.root). */
 typedef struct {
     float4 a, b, c;
 } Prim;
@@ -39,6 +43,7 @@ typedef struct {
 #define SHAPE_VERTEX_NORMALS 2
 #define SHAPE_UVS 4 /* uvs[] holds the shape's entries: a mesh's texture coordinates (without them
                        a triangle's uv is (b1, b2)), a sphere's object frame; only with textures */
+#define SHAPE_IN_GROUP 8 /* a shapegroup's member: its primitives lie in the group's space */
 typedef struct {
     int material;
     int flags;
@@ -135,11 +140,22 @@ typedef struct {
     float total_light_power, pad0, pad1, pad2;
 } SceneInfo;
 
-/* A closest hit: t, the primitive (leaf order) and its parametric coordinates. */
+/* A closest hit: t, the primitive (leaf order) and its parametric coordinates, and the instance
+   whose group holds the primitive (-1: none). */
 typedef struct {
     float t, u, v;
     int prim;
+    int inst;
 } Hit;
+
+/* An instance of a shapegroup (FEATURE_INSTANCES): the rows of its world-to-group transform
+   (x_group = (row . (x, 1)) per row) and of its group-to-world one, and the group's BVH root. */
+typedef struct {
+    float4 to_group[3];
+    float4 to_world[3];
+    int root;
+    int pad0, pad1, pad2;
+} Instance;
 
 /* A ray in a buffer (the ray benchmark): o.w = tmin, d.w = tmax. */
 typedef struct {

@@ -84,7 +84,8 @@
 # textures        CUDA         path at 1024^2, TEX_SPP (64) spp, on scenes/textures.xml and its copy with
 #                              constant reflectances (scripts/untextured.py), alternating, ROUNDS (1) times:
 #                              rays/s with and without textures (--stats-json); and the textured one for each
-#                              kernel variant in TEX_DEFS (e.g. TEXEL_SRGB_DECODE=1, through CAUSTIC_KERNEL_DEFINES)
+#                              kernel variant in TEX_DEFS (e.g. TEXEL_SRGB_DECODE=1, through CAUSTIC_KERNEL_DEFINES),
+#                              the untextured one for each in TEX_UNTEXTURED_DEFS (e.g. CS_FEATURE_TEXTURES=1)
 # bigmesh         python3      a 10 M-triangle PLY (scripts/make-big-mesh.py): caustic info (load and BVH
 #                              build on this machine's cores), then a 1024^2 path render of it on CUDA
 set -u
@@ -355,6 +356,11 @@ for step in "$@"; do
       for v in ${TEX_DEFS:-}; do
         ( export CAUSTIC_KERNEL_DEFINES=${v//,/ }; run timeout "$(cap 120)" "$g/caustic" render scenes/textures.xml --backend cuda \
           --algo path --width 1024 --height 1024 --spp "${TEX_SPP:-64}" --quiet --stats-json "$d/textures-$v-$r.json" -o "$d/textures-$v-$r.png" )
+      done
+      for v in ${TEX_UNTEXTURED_DEFS:-}; do
+        ( export CAUSTIC_KERNEL_DEFINES=${v//,/ }; run timeout "$(cap 120)" "$g/caustic" render scenes/textures-untextured.xml \
+          --backend cuda --algo path --width 1024 --height 1024 --spp "${TEX_SPP:-64}" --quiet \
+          --stats-json "$d/textures-untextured-$v-$r.json" -o "$d/textures-untextured-$v-$r.png" )
       done
     done
     rm -f scenes/textures-untextured.xml ;;

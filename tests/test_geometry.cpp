@@ -36,9 +36,10 @@ std::vector<Hit> trace_on_device(DeviceScene& ds, const std::vector<RayRecord>& 
     auto k = test_program(FEATURE_ALL, kBenchRaysProgram).kernel("trace_rays");
     k->set_buffer(0, ds.nodes());
     k->set_buffer(1, ds.prims());
-    k->set_buffer(2, *rb);
-    k->set_buffer(3, *hb);
-    k->set_u32(4, (uint32_t)rays.size());
+    k->set_buffer(2, ds.instances());
+    k->set_buffer(3, *rb);
+    k->set_buffer(4, *hb);
+    k->set_u32(5, (uint32_t)rays.size());
     k->launch(rays.size());
     std::vector<Hit> hits(rays.size());
     dev.download(*hb, hits.data(), hits.size() * sizeof(Hit));
@@ -59,9 +60,10 @@ void bounce_on_device(DeviceScene& ds, std::vector<RayRecord> rays, bool inward,
     auto trace = prog.kernel("trace_rays");
     trace->set_buffer(0, ds.nodes());
     trace->set_buffer(1, ds.prims());
-    trace->set_buffer(2, *rb);
-    trace->set_buffer(3, *hb);
-    trace->set_u32(4, (uint32_t)n);
+    trace->set_buffer(2, ds.instances());
+    trace->set_buffer(3, *rb);
+    trace->set_buffer(4, *hb);
+    trace->set_u32(5, (uint32_t)n);
     trace->launch(n);
     first.resize(n);
     dev.download(*hb, first.data(), n * sizeof(Hit));
@@ -122,7 +124,7 @@ TEST_CASE("BVH closest hits equal brute force, on the host and on the device", "
         Ray rb = r;
         for (int p = 0; p < (int)g.prims.size(); ++p) intersect_prim(g.prims.data(), p, &rb, &pre, &brute, mask_pass_none());
         Hit bvh{CS_INF, 0, 0, -1};
-        int found = bvh_closest_hit(g.nodes.data(), g.prims.data(), r, &bvh, nullptr);
+        int found = bvh_closest_hit(g.nodes.data(), g.prims.data(), g.instances.data(), r, &bvh, nullptr);
         hits += brute.prim >= 0;
         if (found != (brute.prim >= 0) || bvh.t != brute.t) ++host_mismatches;
         const Hit& d = dev_hits[i];
@@ -143,12 +145,21 @@ TEST_CASE("spawned rays never re-hit their own surface, from 1e-4 to 1e4 and 1e5
     configs.push_back({10.0, {1e5, -1e5, 1e5}});
     const int n = 100000;
     for (const auto& cfg : configs) {
-        for (int shape = 0; shape < 2; ++shape) {
+        // a sphere, a box, and the box as an instance of a group holding a unit box (the ray then
+        // meets it in the group's space, through the instance's transform and back)
+        for (int shape = 0; shape < 3; ++shape) {
             Scene s = test_scene(16, 16, cfg.centre + glm::dvec3(0, 0, 4 * cfg.size), cfg.centre, 40);
             int m = add_diffuse(s, glm::vec3(0.5f));
+            glm::dmat4 box = glm::translate(glm::dmat4(1.0), cfg.centre) * glm::rotate(glm::dmat4(1.0), 0.3, glm::dvec3(1, 2, 3)) *
+                             glm::scale(glm::dmat4(1.0), glm::dvec3(cfg.size));
             if (shape == 0) add_sphere(s, cfg.centre, cfg.size, m);
-            else add_cube(s, glm::translate(glm::dmat4(1.0), cfg.centre) * glm::rotate(glm::dmat4(1.0), 0.3, glm::dvec3(1, 2, 3)) *
-                                 glm::scale(glm::dmat4(1.0), glm::dvec3(cfg.size)), m);
+            else if (shape == 1) add_cube(s, box, m);
+            else {
+                add_cube(s, glm::rotate(glm::dmat4(1.0), 0.7, glm::dvec3(0, 1, 0)), m);
+                s.shapes.back().group = 0;
+                s.groups.push_back(SceneGroup{"box", "box", {(int)s.shapes.size() - 1}});
+                s.instances.push_back(SceneInstance{0, box * glm::rotate(glm::dmat4(1.0), -0.7, glm::dvec3(0, 1, 0)), "instance"});
+            }
             GpuScene g = build_gpu_scene(s, 16, 16, 8, glm::dvec3(0.0));
             DeviceScene ds(test_device(), g);
             std::mt19937 rng(11);
@@ -181,17 +192,18 @@ TEST_CASE("spawned rays never re-hit their own surface, from 1e-4 to 1e4 and 1e5
                         same_face += a == b;
                     }
                 }
-                INFO((shape ? "cube" : "sphere") << " of size " << cfg.size << " at (" << cfg.centre.x << ", " << cfg.centre.y
+                INFO((shape == 2 ? "instanced cube" : shape ? "cube" : "sphere") << " of size " << cfg.size << " at (" << cfg.centre.x << ", " << cfg.centre.y
                                                  << ", " << cfg.centre.z << "), " << (inward ? "inward" : "outward")
                                                  << ": " << leaked << " leaked, " << same_face << " met their own face");
                 CHECK(spawned > n / 4);
                 CHECK(bad - leaked == 0);  // self-hits: none anywhere
                 // Leaks of rays spawned into a box near its edges: none, except where the box is
                 // only ~2^8 float steps wide (size 1 at 1e5), where a spawned origin can only sit on
-                // a grid of 0.008 and a few in 10^4 land outside the neighbouring face.
+                // a grid of 0.008 and a few in 10^4 land outside the neighbouring face (the instance,
+                // whose rays go into its group's space and back, a few in 10^3).
                 double far = glm::length(cfg.centre) / cfg.size;
                 if (far < 1e4) CHECK(leaked == 0);
-                else CHECK(leaked <= spawned / 1000);
+                else CHECK(leaked <= spawned / (shape == 2 ? 400 : 1000));
             }
         }
     }
@@ -253,7 +265,7 @@ TEST_CASE("the BVH stays within the traversal stack on degenerate input", "[geom
     CHECK(st.max_leaf <= 8);
     Ray r = make_ray(MAKE_FLOAT3(0.2f, 0.2f, 1.0f), MAKE_FLOAT3(0, 0, -1), 0.0f, CS_INF);
     Hit h{CS_INF, 0, 0, -1};
-    CHECK(bvh_closest_hit(nodes.data(), prims.data(), r, &h, nullptr) == 1);
+    CHECK(bvh_closest_hit(nodes.data(), prims.data(), nullptr, r, &h, nullptr) == 1);
     CHECK(h.t == Approx(1.0f));
 }
 
@@ -313,8 +325,8 @@ TEST_CASE("a BVH of one leaf, or of nothing: the unreachable sibling box is neve
                 for (float tmax : {CS_INF, 100.0f}) {
                     Ray r = make_ray(MAKE_FLOAT3(0.0f, 0.0f, 0.0f) - d * 2.0f, d, 0.0f, tmax);
                     Hit h{CS_INF, 0, 0, -1};
-                    bool hit = bvh_closest_hit(nodes.data(), one.data(), r, &h, nullptr) == 1;
-                    bool any = bvh_transmittance(nodes.data(), one.data(), r, mask_pass_none()) == 0.0f;
+                    bool hit = bvh_closest_hit(nodes.data(), one.data(), nullptr, r, &h, nullptr) == 1;
+                    bool any = bvh_transmittance(nodes.data(), one.data(), nullptr, r, mask_pass_none()) == 0.0f;
                     CHECK(hit == any);
                     // the ray passes through the origin, inside the triangle, unless it runs in its plane
                     bool expect = d.z != 0.0f;
@@ -322,8 +334,8 @@ TEST_CASE("a BVH of one leaf, or of nothing: the unreachable sibling box is neve
                     if (hit) CHECK(h.t == Approx(2.0f));
                     (hit ? hits : misses)++;
                     Hit e{CS_INF, 0, 0, -1};
-                    empty_hits += bvh_closest_hit(empty_nodes.data(), none.data(), r, &e, nullptr);
-                    empty_hits += bvh_transmittance(empty_nodes.data(), none.data(), r, mask_pass_none()) == 0.0f;
+                    empty_hits += bvh_closest_hit(empty_nodes.data(), none.data(), nullptr, r, &e, nullptr);
+                    empty_hits += bvh_transmittance(empty_nodes.data(), none.data(), nullptr, r, mask_pass_none()) == 0.0f;
                 }
             }
     CHECK(hits > 100);

@@ -54,7 +54,7 @@ CS_KERNEL bvh_heatmap(SCENE_PARAMS, CS_GLOBAL float4 *out, STAGE_RANGE) {
     Ray r = camera_ray(sc, ((float)px + 0.5f) / (float)sc.width, ((float)py + 0.5f) / (float)sc.height, 0.5f, 0.5f);
     Hit h;
     int steps = 0;
-    bvh_closest_hit(nodes, prims, r, &h, &steps);
+    bvh_closest_hit(nodes, prims, instances, r, &h, &steps);
     out[id] = MAKE_FLOAT4((float)steps, 0.0f, 0.0f, 0.0f);
 }
 

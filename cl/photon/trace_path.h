@@ -103,7 +103,7 @@ CS_INLINE int photon_walk_step(SceneRefs sr, PhotonTraceParams tp, PhotonWalk *w
             /* a masked surface meets only the fraction opacity of the photons arriving at it, so
                those it meets stand for all: the density is then the irradiance there, and a camera
                or gather ray that meets the surface (as often) reads it */
-            stored = stored * (1.0f / mask_opacity(sr, h.prim, w->ray, h.t, h.u, h.v));
+            stored = stored * (1.0f / mask_opacity_at_hit(sr, w->ray, h));
 #endif
             w->stored_any = 1;
             v->p = s.p;

@@ -64,9 +64,10 @@ Row bench_device(Device& dev, const Scene& scene, const BenchCommand& cmd, const
     gen->launch(n);
     trace->set_buffer(0, ds.nodes());
     trace->set_buffer(1, ds.prims());
-    trace->set_buffer(2, *rays);
-    trace->set_buffer(3, *hits);
-    trace->set_u32(4, (uint32_t)n);
+    trace->set_buffer(2, ds.instances());
+    trace->set_buffer(3, *rays);
+    trace->set_buffer(4, *hits);
+    trace->set_u32(5, (uint32_t)n);
     trace->launch(n);  // warm-up
     Row row;
     row.backend = backend_name(dev.info().backend);

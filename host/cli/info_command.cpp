@@ -43,6 +43,12 @@ int run_info(const std::string& path, const std::vector<std::string>& define_arg
     printf("film        %d x %d, %d spp, integrator %s\n", scene.width, scene.height, scene.spp, (scene.integrator.empty() ? default_algorithm().name + " (the default)" : scene.integrator).c_str());
     printf("shapes      %zu (%zu meshes, %zu spheres, %zu disks)\n", scene.shapes.size(), meshes, spheres, disks);
     printf("triangles   %zu\n", scene.triangle_count());
+    if (!scene.groups.empty()) {
+        size_t members = 0;
+        for (const auto& gr : scene.groups) members += gr.shapes.size();
+        printf("instances   %zu of %zu shapegroups (%zu of the shapes above, stored once)\n", scene.instances.size(), scene.groups.size(),
+               members);
+    }
     printf("lights      %d area (emitting primitives), %zu point/spot/directional%s\n", g.info.num_area_lights,
            scene.lights.size(), glm::length(scene.env_radiance) > 0 ? ", constant environment" : "");
     printf("materials   ");

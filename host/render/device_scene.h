@@ -20,6 +20,7 @@ public:
     Buffer& info() { return *info_; }
     Buffer& nodes() { return *arrays_[0]; }
     Buffer& prims() { return *arrays_[1]; }
+    Buffer& instances() { return *arrays_.back(); }  // the last of CS_SCENE_ARRAYS
     size_t bytes() const { return bytes_; }  // scene_device_bytes(scene)'s total
     void update_info(const SceneInfo& info);  // e.g. the camera moved
 private:

@@ -56,6 +56,9 @@ Box prim_box(const Prim& p) {
         glm::vec3 e = glm::abs(bb) + glm::abs(c);
         b.lo = a - e;
         b.hi = a + e;
+    } else if (kind == PRIM_INSTANCE) {
+        b.lo = a;  // its box's corners
+        b.hi = bb;
     } else {
         b.grow(a); b.grow(bb); b.grow(c);
     }

@@ -5,7 +5,7 @@ namespace caustic {
 
 static const char* kFeatureNames[FEATURE_COUNT] = {"DIELECTRIC", "CONDUCTOR", "MIXTURE", "AREA_LIGHT", "DELTA_LIGHT",
                                                    "ENV_LIGHT", "THINLENS", "ANALYTIC", "VERTEX_NORMALS", "ROUGH",
-                                                   "TEXTURES", "NORMAL_MAPS", "MASKS"};
+                                                   "TEXTURES", "NORMAL_MAPS", "MASKS", "INSTANCES"};
 
 uint32_t analyse_features(const Scene& scene) {
     uint32_t m = 0;
@@ -39,6 +39,7 @@ uint32_t analyse_features(const Scene& scene) {
         default: break;
         }
     }
+    if (!scene.instances.empty()) m |= FEATURE_INSTANCES;
     if (!scene.lights.empty()) m |= FEATURE_DELTA_LIGHT;
     if (glm::length(scene.env_radiance) > 0) m |= FEATURE_ENV_LIGHT;
     if (scene.camera.thin_lens && scene.camera.aperture_radius > 0) m |= FEATURE_THINLENS;

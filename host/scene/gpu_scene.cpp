@@ -5,6 +5,8 @@
 
 #include "gpu_scene.h"
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "common/input_error.h"
 #include "cl/scene_refs.h"
 
@@ -38,6 +40,15 @@ void fill_camera(const SceneCamera& cam, int width, int height, glm::dvec3 world
 
 GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_depth) {
     return build_gpu_scene(scene, width, height, max_depth, scene.camera.origin);
+}
+
+double prim_area(const Prim& p) {
+    int kind = cs_as_int(p.b.w);
+    glm::dvec3 a(p.a.x, p.a.y, p.a.z), b(p.b.x, p.b.y, p.b.z), c(p.c.x, p.c.y, p.c.z);
+    if (kind == PRIM_INSTANCE) return 0.0;  // GpuScene::instance_area
+    if (kind == PRIM_SPHERE) return 4.0 * M_PI * (double)p.b.x * p.b.x;
+    if (kind == PRIM_DISK) return M_PI * glm::length(glm::cross(b, c));
+    return 0.5 * glm::length(glm::cross(b - a, c - a));
 }
 
 GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_depth, glm::dvec3 world_offset) {
@@ -115,32 +126,41 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
     if (g.texels.empty()) g.texels.push_back(0u);
     size_t prim_count = 0;
     for (const auto& s : scene.shapes) prim_count += s.kind == SceneShape::Mesh ? s.triangles.size() : 1;
-    g.prims.reserve(prim_count);
+    g.prims.reserve(prim_count + scene.instances.size());
     if (any_normals) g.normals.reserve(prim_count);
     if (any_textures) g.uvs.reserve(prim_count);
-    for (size_t si = 0; si < scene.shapes.size(); ++si) {
-        const SceneShape& s = scene.shapes[si];
+    for (const auto& s : scene.shapes) {
         Shape sh{};
         sh.material = s.material;
         // SHAPE_UVS: uvs[] holds the shape's entries (a mesh's coordinates, a sphere's frame), which
-        // it does only in a scene with textures
-        bool uv_entries = any_textures && ((s.kind == SceneShape::Mesh && !s.uvs.empty()) || s.kind == SceneShape::Sphere);
+        // it does only in a scene with textures, and they are read only where the material reads a
+        // texture (a hit elsewhere fetches none)
+        const SceneMaterial& sm = scene.materials[s.material];
+        bool textured = sm.reflectance_texture >= 0 || sm.specular_texture >= 0 || sm.transmit_texture >= 0 ||
+                        sm.alpha_texture >= 0 || sm.normal_texture >= 0 || sm.opacity_texture >= 0;
+        bool uv_entries = any_textures && textured && ((s.kind == SceneShape::Mesh && !s.uvs.empty()) || s.kind == SceneShape::Sphere);
         sh.flags = (s.flip_normals ? SHAPE_FLIP_NORMALS : 0) | (!s.normals.empty() ? SHAPE_VERTEX_NORMALS : 0) |
-                   (uv_entries ? SHAPE_UVS : 0);
+                   (uv_entries ? SHAPE_UVS : 0) | (s.group >= 0 ? SHAPE_IN_GROUP : 0);
         sh.light_first = -1;
         sh.radiance = v4(s.emitter ? s.radiance : glm::vec3(0.0f));
         g.shapes.push_back(sh);
+    }
+    // The primitives of shape si into out, relative to `origin` (the camera for the world's shapes,
+    // none for a group's), their ids (load order: normals[] and uvs[] are indexed by them) counted on.
+    int32_t next_id = 0;
+    auto add_primitives = [&](int si, glm::dvec3 origin, std::vector<Prim>& out) {
+        const SceneShape& s = scene.shapes[si];
         float shape_bits = cs_as_float((int32_t)si);
         if (s.kind == SceneShape::Mesh) {
             for (const auto& t : s.triangles) {
-                int32_t id = (int32_t)g.prims.size();
+                int32_t id = next_id++;
                 glm::uvec3 tt = t;
                 if (s.flip_normals) std::swap(tt.y, tt.z);
                 Prim p;
-                p.a = v4(s.positions[tt.x] - off, shape_bits);
-                p.b = v4(s.positions[tt.y] - off, cs_as_float((int32_t)PRIM_TRIANGLE));
-                p.c = v4(s.positions[tt.z] - off, cs_as_float(id));
-                g.prims.push_back(p);
+                p.a = v4(s.positions[tt.x] - origin, shape_bits);
+                p.b = v4(s.positions[tt.y] - origin, cs_as_float((int32_t)PRIM_TRIANGLE));
+                p.c = v4(s.positions[tt.z] - origin, cs_as_float(id));
+                out.push_back(p);
                 if (any_normals) {
                     PrimNormals pn{};
                     if (!s.normals.empty()) {
@@ -163,9 +183,9 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
                 }
             }
         } else {
-            int32_t id = (int32_t)g.prims.size();
+            int32_t id = next_id++;
             Prim p;
-            p.a = v4(s.centre - off, shape_bits);
+            p.a = v4(s.centre - origin, shape_bits);
             if (s.kind == SceneShape::Sphere) {
                 p.b = float4{(float)s.radius, 0, 0, cs_as_float((int32_t)PRIM_SPHERE)};
                 p.c = float4{0, 0, 0, cs_as_float(id)};
@@ -173,7 +193,7 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
                 p.b = v4(s.axis_u, cs_as_float((int32_t)PRIM_DISK));
                 p.c = v4(s.axis_v, cs_as_float(id));
             }
-            g.prims.push_back(p);
+            out.push_back(p);
             if (any_normals) g.normals.push_back(PrimNormals{});
             if (any_textures) {
                 // a sphere's object frame (its texture coordinates are angles in it)
@@ -185,13 +205,69 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
                 g.uvs.push_back(pu);
             }
         }
+    };
+    for (size_t si = 0; si < scene.shapes.size(); ++si)
+        if (scene.shapes[si].group < 0) add_primitives((int)si, off, g.prims);
+    // an instance is one primitive of the top level: its box
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        glm::dvec3 lo, hi;
+        instance_bounds(scene, scene.instances[i], lo, hi);
+        Prim p{};
+        p.a = v4(lo - off, cs_as_float((int32_t)-1));
+        p.b = v4(hi - off, cs_as_float((int32_t)PRIM_INSTANCE));
+        p.c = float4{0, 0, 0, cs_as_float((int32_t)i)};
+        g.prims.push_back(p);
     }
-    if (g.normals.empty()) g.normals.push_back(PrimNormals{});
-    if (g.uvs.empty()) g.uvs.push_back(PrimUVs{});
 
     auto t0 = std::chrono::steady_clock::now();
     build_bvh(g.prims, g.nodes);
+    // each shapegroup's primitives after the top level's, under a BVH of their own after its nodes
+    std::vector<int> group_root(scene.groups.size(), 0);
+    std::vector<double> group_area(scene.groups.size(), 0.0);
+    for (size_t gi = 0; gi < scene.groups.size(); ++gi) {
+        std::vector<Prim> prims;
+        std::vector<BvhNode> nodes;
+        for (int si : scene.groups[gi].shapes) add_primitives(si, glm::dvec3(0.0), prims);
+        for (const Prim& p : prims) group_area[gi] += prim_area(p);
+        build_bvh(prims, nodes);
+        int node_base = (int)g.nodes.size(), prim_base = (int)g.prims.size();
+        auto move_ref = [&](float& w) {
+            int ref = cs_as_int(w);
+            ref = ref >= 0 ? ref + node_base : ~((((~ref) >> BVH_LEAF_COUNT_BITS) + prim_base) << BVH_LEAF_COUNT_BITS |
+                                                 ((~ref) & ((1 << BVH_LEAF_COUNT_BITS) - 1)));
+            w = cs_as_float(ref);
+        };
+        for (BvhNode& n : nodes) {
+            move_ref(n.lmin.w);
+            move_ref(n.rmin.w);
+        }
+        group_root[gi] = node_base;
+        g.nodes.insert(g.nodes.end(), nodes.begin(), nodes.end());
+        g.prims.insert(g.prims.end(), prims.begin(), prims.end());
+    }
+    if (g.prims.size() >= (size_t(1) << (31 - BVH_LEAF_COUNT_BITS)))
+        throw InputError(scene.path, 0, "the scene has more primitives than a BVH can address (2^28), shapegroups included");
     g.bvh_build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (g.normals.empty()) g.normals.push_back(PrimNormals{});
+    if (g.uvs.empty()) g.uvs.push_back(PrimUVs{});
+    for (const auto& in : scene.instances) {
+        // relative to the camera as every position the kernels see: to_world then - off
+        glm::dmat4 to_world = glm::translate(glm::dmat4(1.0), -off) * in.to_world, to_group = glm::inverse(to_world);
+        Instance d{};
+        for (int r = 0; r < 3; ++r) {
+            d.to_world[r] = float4{(float)to_world[0][r], (float)to_world[1][r], (float)to_world[2][r], (float)to_world[3][r]};
+            d.to_group[r] = float4{(float)to_group[0][r], (float)to_group[1][r], (float)to_group[2][r], (float)to_group[3][r]};
+        }
+        d.root = group_root[in.group];
+        g.instances.push_back(d);
+        // the group's area through the transform: exact for a rotation, mirror and uniform scale
+        g.instance_area.push_back(group_area[in.group] * std::pow(std::fabs(glm::determinant(glm::dmat3(in.to_world))), 2.0 / 3.0));
+        g.instance_specular.push_back(0);
+        for (int si : scene.groups[in.group].shapes) {
+            const SceneMaterial& m = scene.materials[scene.shapes[si].material];
+            g.instance_specular.back() |= m.type != SceneMaterial::Diffuse;
+        }
+    }
 
     // area lights: one per emitting primitive, in leaf order
     double area_power = 0;
@@ -199,16 +275,9 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
     for (size_t i = 0; i < g.prims.size(); ++i) {
         const Prim& p = g.prims[i];
         int si = cs_as_int(p.a.w);
+        if (si < 0 || !scene.shapes[si].emitter) continue;  // an instance's box, or no light
         const SceneShape& s = scene.shapes[si];
-        if (!s.emitter) continue;
-        int kind = cs_as_int(p.b.w);
-        double area;
-        if (kind == PRIM_SPHERE) area = 4.0 * M_PI * (double)p.b.x * p.b.x;
-        else if (kind == PRIM_DISK) area = M_PI * glm::length(glm::cross(glm::dvec3(p.b.x, p.b.y, p.b.z), glm::dvec3(p.c.x, p.c.y, p.c.z)));
-        else {
-            glm::dvec3 a(p.a.x, p.a.y, p.a.z), b(p.b.x, p.b.y, p.b.z), c(p.c.x, p.c.y, p.c.z);
-            area = 0.5 * glm::length(glm::cross(b - a, c - a));
-        }
+        double area = prim_area(p);
         Light l{};
         l.type = LIGHT_AREA;
         l.prim = (int)i;

@@ -25,6 +25,9 @@ struct GpuScene {
     std::vector<int32_t> light_of_prim; // area light of each primitive (leaf order), -1 for none
     std::vector<Texture> textures;    // one dummy entry when none
     std::vector<uint32_t> texels;     // the bitmaps' texels (one dummy word when none)
+    std::vector<Instance> instances;  // shapegroup instances (empty when none: a dummy is uploaded)
+    std::vector<char> instance_specular; // per instance: whether its group holds a specular shape
+    std::vector<double> instance_area;   // per instance: its surface area (its group's, scaled)
     uint32_t features = 0;
     double bvh_build_seconds = 0;
     // Every position the kernels see is relative to this point: the camera's position when the
@@ -33,6 +36,9 @@ struct GpuScene {
     // camera move (the preview) keeps it.
     glm::dvec3 world_offset{0.0};
 };
+
+// A primitive's surface area (0 for an instance's box).
+double prim_area(const Prim& p);
 
 // What the scene needs (FEATURE_* bits of cl/features.h).
 uint32_t analyse_features(const Scene& scene);

@@ -72,6 +72,21 @@ struct SceneShape {
     // Sphere: its object frame's x and y axes (unit, world space) and whether to_world mirrors,
     // for Mitsuba's texture coordinates
     bool mirrored = false;
+    // the shapegroup holding it (its coordinates are then the group's, and only instances show
+    // it), or -1
+    int group = -1;
+};
+
+// Mitsuba 3's shapegroup: shapes (Scene::shapes indices) that only its instances show.
+struct SceneGroup {
+    std::string id, origin;
+    std::vector<int> shapes;
+};
+// An instance: group `group` placed by to_world (camera-independent world coordinates).
+struct SceneInstance {
+    int group = 0;
+    glm::dmat4 to_world{1.0};
+    std::string origin;
 };
 
 struct SceneLight {
@@ -107,12 +122,14 @@ struct Scene {
     std::vector<SceneMaterial> materials;
     std::vector<SceneTexture> textures;
     std::vector<SceneShape> shapes;
+    std::vector<SceneGroup> groups;
+    std::vector<SceneInstance> instances;
     std::vector<SceneLight> lights;
     glm::vec3 env_radiance{0.0f};
     std::vector<std::string> warnings;
 
-    size_t triangle_count() const;
-    void bounds(glm::dvec3& lo, glm::dvec3& hi) const;
+    size_t triangle_count() const;  // as stored: a group's once, however many instances show it
+    void bounds(glm::dvec3& lo, glm::dvec3& hi) const;  // of what the scene shows, instances included
 };
 
 // Film limits: a film beyond these is bad input, refused while parsing.
@@ -167,6 +184,10 @@ double srgb_to_linear(double c);
 // vertices count too).
 std::vector<glm::vec3> angle_weighted_normals(const std::vector<glm::dvec3>& positions,
                                               const std::vector<glm::uvec3>& triangles, size_t* zero_normals);
+
+// The box of a shapegroup's shapes (its own coordinates), and of an instance of it (the world's).
+void group_bounds(const Scene& scene, int group, glm::dvec3& lo, glm::dvec3& hi);
+void instance_bounds(const Scene& scene, const SceneInstance& in, glm::dvec3& lo, glm::dvec3& hi);
 
 // Checks what every loader must: finite numbers, shapes representable in float32, a light and
 // something to see. Drops degenerate triangles (with a warning). Throws InputError.

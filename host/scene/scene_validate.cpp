@@ -28,14 +28,52 @@ static void shape_bounds(const SceneShape& s, glm::dvec3& lo, glm::dvec3& hi) {
     }
 }
 
+// The box of the 8 corners of [lo, hi] through m.
+static void transform_bounds(const glm::dmat4& m, glm::dvec3& lo, glm::dvec3& hi) {
+    glm::dvec3 a(INFINITY), b(-INFINITY);
+    for (int k = 0; k < 8; ++k) {
+        glm::dvec3 c(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
+        glm::dvec3 w = glm::dvec3(m * glm::dvec4(c, 1.0));
+        a = glm::min(a, w);
+        b = glm::max(b, w);
+    }
+    lo = a;
+    hi = b;
+}
+
+void group_bounds(const Scene& scene, int group, glm::dvec3& lo, glm::dvec3& hi) {
+    lo = glm::dvec3(INFINITY);
+    hi = glm::dvec3(-INFINITY);
+    for (int si : scene.groups[group].shapes) {
+        glm::dvec3 a, b;
+        shape_bounds(scene.shapes[si], a, b);
+        lo = glm::min(lo, a);
+        hi = glm::max(hi, b);
+    }
+}
+
+void instance_bounds(const Scene& scene, const SceneInstance& in, glm::dvec3& lo, glm::dvec3& hi) {
+    group_bounds(scene, in.group, lo, hi);
+    transform_bounds(in.to_world, lo, hi);
+}
+
 void Scene::bounds(glm::dvec3& lo, glm::dvec3& hi) const {
     lo = glm::dvec3(INFINITY);
     hi = glm::dvec3(-INFINITY);
-    for (const auto& s : shapes) {
-        glm::dvec3 a, b;
-        shape_bounds(s, a, b);
+    auto grow = [&](glm::dvec3 a, glm::dvec3 b) {
         lo = glm::min(lo, a);
         hi = glm::max(hi, b);
+    };
+    for (const auto& s : shapes) {
+        if (s.group >= 0) continue;
+        glm::dvec3 a, b;
+        shape_bounds(s, a, b);
+        grow(a, b);
+    }
+    for (const auto& in : instances) {
+        glm::dvec3 a, b;
+        instance_bounds(*this, in, a, b);
+        grow(a, b);
     }
 }
 
@@ -44,9 +82,21 @@ void check_float32_extents(Scene& scene, bool warn) {
     // must span at least 64 float steps at its distance from the camera, or its surface cannot
     // be told apart from rounding (e.g. 1e-4 wide at 1e5 away)
     const glm::dvec3 eye = scene.camera.origin;
+    struct Extent { std::string type, origin; glm::dvec3 lo, hi; };
+    std::vector<Extent> extents;
     for (const auto& s : scene.shapes) {
-        glm::dvec3 lo, hi;
-        shape_bounds(s, lo, hi);
+        if (s.group >= 0) continue;  // seen through its instances
+        Extent e{s.type, s.origin, {}, {}};
+        shape_bounds(s, e.lo, e.hi);
+        extents.push_back(e);
+    }
+    for (const auto& in : scene.instances) {
+        Extent e{"instance", in.origin, {}, {}};
+        instance_bounds(scene, in, e.lo, e.hi);
+        extents.push_back(e);
+    }
+    for (const auto& s : extents) {
+        glm::dvec3 lo = s.lo, hi = s.hi;
         lo -= eye;
         hi -= eye;
         double extent = glm::length(hi - lo);
@@ -70,7 +120,9 @@ void check_float32_extents(Scene& scene, bool warn) {
 }
 
 void validate_scene(Scene& scene) {
-    if (scene.shapes.empty()) throw InputError(scene.path, 0, "empty scene: it has no shapes");
+    bool shown = !scene.instances.empty();
+    for (const auto& s : scene.shapes) shown |= s.group < 0;
+    if (!shown) throw InputError(scene.path, 0, "empty scene: it has no shapes");
     for (auto& s : scene.shapes) {
         if (s.kind == SceneShape::Mesh) {
             // zero-area triangles can never be hit reliably and have no normal: drop them

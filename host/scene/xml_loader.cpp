@@ -88,6 +88,7 @@ private:
     std::map<std::string, std::string> overrides_, defaults_;
     std::map<std::string, int> bsdf_ids_;
     std::map<std::string, int> texture_ids_;
+    std::map<std::string, int> group_ids_;  // shapegroup id -> Scene::groups index
     std::map<std::string, std::pair<const SourceFile*, pugi::xml_node>> texture_nodes_;  // top-level, by id
     std::set<std::string> used_textures_;
     std::vector<std::unique_ptr<SourceFile>> files_;
@@ -776,13 +777,69 @@ private:
         s.triangles.push_back({base, base + 2, base + 3});
     }
 
-    void parse_shape(const SourceFile& f, const pugi::xml_node& n) {
+    // Mitsuba 3's shapegroup (an id, its shapes: no emitters, no groups or instances inside) and
+    // instance (one <ref> of a group declared before it, and to_world).
+    void parse_shapegroup(const SourceFile& f, const pugi::xml_node& n, const std::string& owner) {
+        std::string id = attr(f, n, "id");
+        if (id.empty()) fail(f, n, "a shapegroup needs an id, for its instances' <ref id=\"...\"/>");
+        if (group_ids_.count(id)) fail(f, n, "a shapegroup with id '" + id + "' exists already");
+        int g = (int)scene_.groups.size();
+        scene_.groups.push_back(SceneGroup{id, f.path + ":" + std::to_string(f.line_at(n.offset_debug())), {}});
+        for (pugi::xml_node c = n.first_child(); c; c = c.next_sibling()) {
+            if (c.type() != pugi::node_element) continue;
+            std::string tag = c.name();
+            if (tag != "shape") fail(f, c, "<" + tag + "> is not allowed in " + owner + " (shapes only)");
+            std::string type = attr(f, c, "type");
+            if (type == "shapegroup") fail(f, c, "a shapegroup inside a shapegroup is not permitted (as in Mitsuba)");
+            if (type == "instance") fail(f, c, "an instance inside a shapegroup is not permitted: nested instancing (as in Mitsuba)");
+            parse_shape(f, c, g);
+            if (scene_.shapes.back().emitter) fail(f, c, "instancing of emitters is not supported (as in Mitsuba): an area light cannot be in a shapegroup");
+            scene_.groups[g].shapes.push_back((int)scene_.shapes.size() - 1);
+        }
+        if (scene_.groups[g].shapes.empty()) fail(f, n, owner + " holds no shapes");
+        group_ids_[id] = g;
+    }
+    void parse_instance(const SourceFile& f, const pugi::xml_node& n, Props& p, const std::string& owner) {
+        SceneInstance in;
+        in.origin = f.path + ":" + std::to_string(f.line_at(n.offset_debug()));
+        in.to_world = get_transform(f, p, "to_world");
+        int refs = 0;
+        for (auto& c : p.nested) {
+            std::string tag = c.name(), id = c.attribute("id").value();
+            if (tag != "ref") fail(f, c, "<" + tag + "> is not allowed in " + owner + " (one <ref id=\"...\"/> of a shapegroup)");
+            if (!group_ids_.count(id)) fail(f, c, "<ref id=\"" + id + "\"/> in " + owner + " names no shapegroup declared before it");
+            in.group = group_ids_[id];
+            ++refs;
+        }
+        if (refs != 1) fail(f, n, owner + " takes exactly one <ref id=\"...\"/> of a shapegroup");
+        check_unused(f, p, owner);
+        glm::dmat3 m(in.to_world);
+        if (glm::determinant(m) == 0.0) fail(f, n, owner + ": to_world is singular");
+        // spheres stay spheres only under a similarity (rotation, mirror, uniform scale)
+        glm::dmat3 mtm = glm::transpose(m) * m;
+        double s2 = (mtm[0][0] + mtm[1][1] + mtm[2][2]) / 3.0;
+        bool similar = true;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) similar &= std::fabs(mtm[i][j] - (i == j ? s2 : 0.0)) <= 1e-6 * s2;
+        for (int si : scene_.groups[in.group].shapes)
+            if (scene_.shapes[si].kind == SceneShape::Sphere && !similar)
+                fail(f, n, owner + ": its shapegroup holds a sphere, and to_world scales non-uniformly or shears (a sphere takes a uniform scale only)");
+        scene_.instances.push_back(in);
+    }
+
+    void parse_shape(const SourceFile& f, const pugi::xml_node& n, int group = -1) {
         std::string type = attr(f, n, "type");
+        std::string owner = "<shape type=\"" + type + "\">";
+        if (type == "shapegroup") {
+            if (group >= 0) fail(f, n, "a shapegroup inside a shapegroup is not permitted (as in Mitsuba)");
+            return parse_shapegroup(f, n, owner);
+        }
         Props p = collect(f, n);
+        if (type == "instance") return parse_instance(f, n, p, owner);
         SceneShape s;
         s.type = type;
+        s.group = group;
         s.origin = f.path + ":" + std::to_string(f.line_at(n.offset_debug()));
-        std::string owner = "<shape type=\"" + type + "\">";
         glm::dmat4 m = get_transform(f, p, "to_world");
         s.flip_normals = get_bool(f, p, "flip_normals", false);
         s.material = -1;
@@ -895,7 +952,7 @@ private:
             // a mirroring transform flips the disk's normal, as it would the mesh's winding
             if (glm::determinant(glm::dmat3(m)) < 0) s.flip_normals = !s.flip_normals;
         } else {
-            fail(f, n, "unknown shape type '" + type + "' (obj, ply, serialized, rectangle, cube, sphere, disk)");
+            fail(f, n, "unknown shape type '" + type + "' (obj, ply, serialized, rectangle, cube, sphere, disk, shapegroup, instance)");
         }
         check_unused(f, p, owner);
         if (s.kind == SceneShape::Mesh && glm::determinant(glm::dmat3(m)) < 0) {

@@ -79,15 +79,15 @@ PhotonEmission plan_photon_emission(const GpuScene& gpu, uint32_t paths) {
 }
 
 double scene_surface_area(const GpuScene& gpu) {
+    // the world's primitives and every instance's (a group's own, in its space, not as such)
     double area = 0;
     for (const Prim& p : gpu.prims) {
-        int kind;
-        std::memcpy(&kind, &p.b.w, sizeof kind);
-        glm::dvec3 a(p.a.x, p.a.y, p.a.z), b(p.b.x, p.b.y, p.b.z), c(p.c.x, p.c.y, p.c.z);
-        if (kind == PRIM_SPHERE) area += 4.0 * M_PI * p.b.x * p.b.x;
-        else if (kind == PRIM_DISK) area += M_PI * glm::length(glm::cross(b, c));
-        else area += 0.5 * glm::length(glm::cross(b - a, c - a));
+        int shape;
+        std::memcpy(&shape, &p.a.w, sizeof shape);
+        if (shape >= 0 && (gpu.shapes[shape].flags & SHAPE_IN_GROUP)) continue;
+        area += prim_area(p);
     }
+    for (double a : gpu.instance_area) area += a;
     return area;
 }
 
@@ -117,11 +117,24 @@ std::vector<float4> projection_targets(const GpuScene& gpu) {
         if (m.type == MAT_CONDUCTOR || m.type == MAT_DIELECTRIC || m.type == MAT_THINDIELECTRIC) return true;
         return m.type == MAT_MIXTURE && (m.specular.x + m.specular.y + m.specular.z + m.transmit.x + m.transmit.y + m.transmit.z) > 0;
     };
+    // and of every instance whose group holds one (its group's primitives, in the group's space,
+    // are skipped: an instance's box is the world's)
+    std::vector<Box> instance_boxes(gpu.instances.size());
+    auto in_group = [&](int shape) { return (gpu.shapes[shape].flags & SHAPE_IN_GROUP) != 0; };
     for (const Prim& p : gpu.prims) {
-        int shape, kind;
+        int shape, kind, index;
         std::memcpy(&shape, &p.a.w, sizeof shape);
         std::memcpy(&kind, &p.b.w, sizeof kind);
-        if (shape < 0 || shape >= (int)boxes.size() || !specular(shape)) continue;
+        std::memcpy(&index, &p.c.w, sizeof index);
+        if (kind == PRIM_INSTANCE) {
+            if (index < 0 || index >= (int)instance_boxes.size() || !gpu.instance_specular[index]) continue;
+            Box& b = instance_boxes[index];
+            b.lo = glm::dvec3(p.a.x, p.a.y, p.a.z);
+            b.hi = glm::dvec3(p.b.x, p.b.y, p.b.z);
+            b.prims = 2;
+            continue;
+        }
+        if (shape < 0 || shape >= (int)boxes.size() || !specular(shape) || in_group(shape)) continue;
         Box& b = boxes[shape];
         glm::dvec3 a(p.a.x, p.a.y, p.a.z), u(p.b.x, p.b.y, p.b.z), v(p.c.x, p.c.y, p.c.z);
         auto grow = [&](glm::dvec3 q, double r) { b.lo = glm::min(b.lo, q - r); b.hi = glm::max(b.hi, q + r); };
@@ -130,6 +143,7 @@ std::vector<float4> projection_targets(const GpuScene& gpu) {
         else { grow(a, 0); grow(u, 0); grow(v, 0); }
         ++b.prims;
     }
+    boxes.insert(boxes.end(), instance_boxes.begin(), instance_boxes.end());
     std::vector<float4> out;
     glm::dvec3 all_lo(1e300), all_hi(-1e300);
     for (const Box& b : boxes) {
