@@ -23,8 +23,11 @@
 typedef struct { int on; } MaskPass; /* masks.h's, when a scene has no masks: none to pass */
 #endif
 
+/* the builder caps a BVH's depth at 60 (host/scene/bvh_build.cpp), so a traversal's pending
+   entries stay below 64; with instances both levels' do, plus a leaf's deferred instances (at
+   most 8) and the marker between them */
 #if CS_FEATURE_INSTANCES
-#define BVH_STACK_SIZE 96 /* the pending entries of both levels */
+#define BVH_STACK_SIZE 136
 #else
 #define BVH_STACK_SIZE 64
 #endif
@@ -37,41 +40,44 @@ typedef struct { int on; } MaskPass; /* masks.h's, when a scene has no masks: no
 CS_INLINE MaskPass mask_pass_none(void) {
     MaskPass mp;
     mp.on = 0;
+#if CS_FEATURE_MASKS
+    mp.key = 0u; /* hashed per instance all the same (bvh_instance_space); its scene is never read */
+#endif
     return mp;
 }
 
-/* Tests one primitive; on a hit closer than r->tmax that the masks let the ray meet (mp), shrinks
-   r->tmax and fills hit. */
-CS_INLINE int intersect_prim(CS_GLOBAL const Prim *prims, int index, Ray *r, RayPre *pre, Hit *hit, MaskPass mp) {
-    Prim pr = prims[index];
-    float t, u, v;
+/* The geometric test of one primitive against r: 1 with its distance and parameters. */
+CS_INLINE int prim_test(Prim pr, Ray r, RayPre pre, float *t, float *u, float *v) {
 #if CS_FEATURE_ANALYTIC
     int kind = cs_as_int(pr.b.w);
     if (kind == PRIM_SPHERE) {
-        if (!intersect_sphere(*r, f3(pr.a), pr.b.x, &t)) return 0;
-        u = 0.0f; v = 0.0f;
-#if CS_FEATURE_MASKS
-        if (mp.on && !mask_meets(mp, index, 0u, *r, t, u, v)) {
-            /* through the near side: the far side, with a draw of its own (the same ray with tmin
-               at the near root finds exactly the far one) */
-            Ray far = *r;
-            far.tmin = t;
-            if (!intersect_sphere(far, f3(pr.a), pr.b.x, &t) || !mask_meets(mp, index, 1u, *r, t, u, v)) return 0;
-        }
-#endif
-    } else if (kind == PRIM_DISK) {
-        if (!intersect_disk(*r, f3(pr.a), f3(pr.b), f3(pr.c), &t, &u, &v)) return 0;
-    } else
-#endif
-    {
-        if (!intersect_triangle(*r, *pre, f3(pr.a), f3(pr.b), f3(pr.c), &t, &u, &v)) return 0;
+        *u = 0.0f;
+        *v = 0.0f;
+        return intersect_sphere(r, f3(pr.a), pr.b.x, t);
     }
-#if CS_FEATURE_MASKS
-    /* a sphere decided above; a flat primitive is crossed once */
-    if (mp.on && !(CS_FEATURE_ANALYTIC && cs_as_int(pr.b.w) == PRIM_SPHERE) && !mask_meets(mp, index, 0u, *r, t, u, v)) return 0;
-#else
-    (void)mp;
+    if (kind == PRIM_DISK) return intersect_disk(r, f3(pr.a), f3(pr.b), f3(pr.c), t, u, v);
 #endif
+    return intersect_triangle(r, pre, f3(pr.a), f3(pr.b), f3(pr.c), t, u, v);
+}
+
+/* Tests one primitive; on a hit closer than r->tmax that the masks let the ray meet (mp), shrinks
+   r->tmax and fills hit. A sphere let through on its near side is tested again on its far side
+   (the same ray with tmin at the near root finds exactly the far one), with a draw of its own. */
+CS_INLINE int intersect_prim(CS_GLOBAL const Prim *prims, int index, Ray *r, RayPre *pre, Hit *hit, MaskPass mp) {
+    Prim pr = prims[index];
+    float t, u, v;
+    Ray probe = *r;
+    for (uint32_t crossing = 0u;; ++crossing) {
+        if (!prim_test(pr, probe, *pre, &t, &u, &v)) return 0;
+#if CS_FEATURE_MASKS
+        if (!mp.on || mask_meets(mp, index, crossing, *r, t, u, v)) break;
+        if (crossing == 1u || !(CS_FEATURE_ANALYTIC && cs_as_int(pr.b.w) == PRIM_SPHERE)) return 0;
+        probe.tmin = t;
+#else
+        (void)mp; (void)crossing;
+        break;
+#endif
+    }
     r->tmax = t;
     hit->t = t; hit->u = u; hit->v = v; hit->prim = index;
     return 1;

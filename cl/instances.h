@@ -22,7 +22,7 @@ CS_INLINE float3 rows_abs(CS_GLOBAL const float4 *m, float3 v) {
     return MAKE_FLOAT3(dot(fabs(f3(m[0])), v), dot(fabs(f3(m[1])), v), dot(fabs(f3(m[2])), v));
 }
 
-/* The world ray r in instance `in`'s group space, its direction made unit (as the sphere test
+/* The world ray r in instance inst's group space, its direction made unit (as the sphere test
    wants) and its interval scaled with it; *scale: group units per world unit along the ray. */
 CS_INLINE Ray instance_ray(CS_GLOBAL const Instance *inst, Ray r, float *scale) {
     float3 d = rows_vector(inst->to_group, r.d);
@@ -33,17 +33,17 @@ CS_INLINE Ray instance_ray(CS_GLOBAL const Instance *inst, Ray r, float *scale) 
 
 /* A surface found in the group's space, in the world's. */
 CS_INLINE Surface surface_to_world(CS_GLOBAL const Instance *inst, Surface s) {
-    float3 p = s.p;
-    s.p = rows_point(inst->to_world, p);
+    float3 p_group = s.p;
+    s.p = rows_point(inst->to_world, p_group);
     /* the bound carried through, plus the rounding of the transform here (a 4-term sum a row:
        gamma(4) (|M| |p| + |t|)), and of the one back into the group that a ray spawned here will
        take: its evaluation (gamma(3)) and the two float matrices not being exact inverses of each
-       other (each entry rounded once: gamma(2)). Without the last two a new ray's origin may land
+       other (each entry rounded once: gamma(2)), together gamma(5). Without the last two a new ray's origin may land
        behind the surface it leaves, in the group's space, and meet it again. */
     float3 tw = MAKE_FLOAT3(inst->to_world[0].w, inst->to_world[1].w, inst->to_world[2].w);
     float3 tg = MAKE_FLOAT3(inst->to_group[0].w, inst->to_group[1].w, inst->to_group[2].w);
     float3 back = (rows_abs(inst->to_group, fabs(s.p)) + fabs(tg)) * cs_gamma(5);
-    s.err = rows_abs(inst->to_world, s.err + back) + (rows_abs(inst->to_world, fabs(p)) + fabs(tw)) * cs_gamma(4);
+    s.err = rows_abs(inst->to_world, s.err + back) + (rows_abs(inst->to_world, fabs(p_group)) + fabs(tw)) * cs_gamma(4);
     /* normals by the inverse transpose: the columns of the world-to-group rows */
     float3 c0 = MAKE_FLOAT3(inst->to_group[0].x, inst->to_group[1].x, inst->to_group[2].x);
     float3 c1 = MAKE_FLOAT3(inst->to_group[0].y, inst->to_group[1].y, inst->to_group[2].y);

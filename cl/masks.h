@@ -46,10 +46,9 @@ CS_INLINE float mask_opacity(SceneRefs sr, int index, Ray r, float t, float u, f
     int texture = sr.materials[material].opacity_texture;
 #if CS_FEATURE_TEXTURES
     if (texture >= 0) {
-        Hit h;
-        h.t = t; h.u = u; h.v = v; h.prim = index;
-        Surface s = scene_surface(sr.prims, sr.shapes, sr.normals, sr.uvs, r, h);
-        return f_min(f_max(texture_eval_1(sr.textures + texture, sr.texels, s.u, s.v), 0.0f), 1.0f);
+        float tu, tv;
+        hit_uv(sr.prims, sr.shapes, sr.uvs, index, r.o + r.d * t, u, v, &tu, &tv);
+        return f_min(f_max(texture_eval_1(sr.textures + texture, sr.texels, tu, tv), 0.0f), 1.0f);
     }
 #else
     (void)texture; (void)r; (void)t; (void)u; (void)v;
@@ -81,17 +80,16 @@ CS_INLINE int mask_meets(MaskPass mp, int index, uint32_t crossing, Ray r, float
 /* What passes primitive `index`, which r (in its space) crosses at hit: 1 - alpha, times 1 - alpha of a
    sphere's far side where that is inside r too. 0 for an opaque primitive. */
 CS_INLINE float mask_transmission(MaskPass mp, int index, Ray r, Hit hit) {
-    float pass = 1.0f - mask_opacity(mp.sr, index, r, hit.t, hit.u, hit.v);
-#if CS_FEATURE_ANALYTIC
+    float pass = 1.0f, t = hit.t, u = hit.u, v = hit.v;
     Prim pr = mp.sr.prims[index];
-    if (pass > 0.0f && cs_as_int(pr.b.w) == PRIM_SPHERE) {
-        Ray far = r;
-        far.tmin = hit.t; /* the same ray: the near root is exactly hit.t again, and refused */
-        float t;
-        if (intersect_sphere(far, f3(pr.a), pr.b.x, &t)) pass *= 1.0f - mask_opacity(mp.sr, index, r, t, 0.0f, 0.0f);
+    Ray far = r;
+    for (int crossing = 0;; ++crossing) {
+        pass *= 1.0f - mask_opacity(mp.sr, index, r, t, u, v);
+        if (!(pass > 0.0f) || crossing == 1 || !(CS_FEATURE_ANALYTIC && cs_as_int(pr.b.w) == PRIM_SPHERE)) return pass;
+        far.tmin = t; /* the same ray: the near root is exactly t again, and refused */
+        if (!intersect_sphere(far, f3(pr.a), pr.b.x, &t)) return pass;
+        u = v = 0.0f;
     }
-#endif
-    return pass;
 }
 
 #endif

@@ -39,6 +39,26 @@ CS_INLINE void surface_unmapped(Surface *s) {
 #endif
 }
 
+/* Mitsuba's disk's texture coordinates at c + s U + t V: u the radius, v the angle from the
+   object's +x, over 2 pi, in [0, 1) */
+CS_INLINE void disk_uv(float s, float t, float *u, float *v) {
+    *u = sqrt(s * s + t * t);
+    *v = atan2(t, s) * (0.5f * CS_INV_PI);
+    if (*v < 0.0f) *v += 1.0f;
+}
+
+/* Mitsuba's sphere's texture coordinates of direction d from its centre in its object frame
+   (PrimUVs: x and y axes, and whether to_world mirrors): u = phi / 2 pi from +x towards +y, v =
+   theta / pi from +z. */
+CS_INLINE void sphere_uv(PrimUVs frame, float3 d, float *u, float *v) {
+    float3 X = f3(frame.uv01), Y = f3(frame.uv2), Z = cross(X, Y) * frame.uv01.w;
+    float x = dot(d, X), y = dot(d, Y), z = dot(d, Z), len = sqrt(x * x + y * y + z * z);
+    float phi = atan2(y, x);
+    if (phi < 0.0f) phi += 2.0f * CS_PI;
+    *u = phi * (0.5f * CS_INV_PI);
+    *v = len > 0.0f ? acos(fmin(1.0f, fmax(-1.0f, z / len))) * CS_INV_PI : 0.0f;
+}
+
 CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const Shape *shapes,
                                    CS_GLOBAL const PrimNormals *normals, Ray r, Hit h) {
     Surface s;
@@ -73,10 +93,7 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
         s.p = c + su + sv;
         s.err = (fabs(c) + fabs(su) + fabs(sv)) * cs_gamma(4);
         s.ng = normalize(cross(U, V));
-        /* Mitsuba's disk: u the radius, v the angle from the object's +x, over 2 pi, in [0, 1) */
-        s.u = sqrt(h.u * h.u + h.v * h.v);
-        s.v = atan2(h.v, h.u) * (0.5f * CS_INV_PI);
-        if (s.v < 0.0f) s.v += 1.0f;
+        disk_uv(h.u, h.v, &s.u, &s.v);
         if (sh.flags & SHAPE_FLIP_NORMALS) s.ng = -s.ng;
         s.ns = s.ng;
         surface_unmapped(&s);
@@ -123,21 +140,51 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
     return s;
 }
 
+#if CS_FEATURE_TEXTURES
+/* The texture coordinates, as Mitsuba 3 defines them, where primitive `index` is hit at p with
+   parameters (b1, b2) (a triangle's barycentrics, a disk's (s, t)): a mesh's stored ones, else
+   the barycentric (b1, b2); a sphere's angles in its object frame; a disk's radius and angle.
+   scene_surface's, and all a mask's opacity needs (masks.h). */
+CS_INLINE void hit_uv(CS_GLOBAL const Prim *prims, CS_GLOBAL const Shape *shapes, CS_GLOBAL const PrimUVs *uvs, int index,
+                      float3 p, float b1, float b2, float *u, float *v) {
+    Prim pr = prims[index];
+    int stored = shapes[cs_as_int(pr.a.w)].flags & SHAPE_UVS;
+    *u = b1;
+    *v = b2;
+#if CS_FEATURE_ANALYTIC
+    int kind = cs_as_int(pr.b.w);
+    if (kind == PRIM_DISK) {
+        disk_uv(b1, b2, u, v);
+        return;
+    }
+    if (kind == PRIM_SPHERE) {
+        *u = *v = 0.0f;
+        if (stored) sphere_uv(uvs[cs_as_int(pr.c.w)], p - f3(pr.a), u, v);
+        return;
+    }
+#endif
+    if (stored) {
+        PrimUVs t = uvs[cs_as_int(pr.c.w)];
+        float b0 = 1.0f - b1 - b2;
+        *u = t.uv01.x * b0 + t.uv01.z * b1 + t.uv2.x * b2;
+        *v = t.uv01.y * b0 + t.uv01.w * b1 + t.uv2.y * b2;
+    }
+}
+#endif
+
 /* What a ray of the scene hit, with the texture coordinates a mesh stores (PrimUVs) and a sphere's
    in its object frame. */
 CS_INLINE Surface scene_surface(CS_GLOBAL const Prim *prims, CS_GLOBAL const Shape *shapes, CS_GLOBAL const PrimNormals *normals,
                                 CS_GLOBAL const PrimUVs *uvs, Ray r, Hit h) {
     Surface s = surface_from_hit(prims, shapes, normals, r, h);
 #if CS_FEATURE_TEXTURES
+    hit_uv(prims, shapes, uvs, h.prim, s.p, h.u, h.v, &s.u, &s.v);
+#if CS_FEATURE_NORMAL_MAPS
     int kind = cs_as_int(prims[h.prim].b.w);
     if (kind == PRIM_TRIANGLE && (shapes[s.shape].flags & SHAPE_UVS)) {
-        PrimUVs t = uvs[s.prim_id];
-        float b0 = 1.0f - h.u - h.v;
-        s.u = t.uv01.x * b0 + t.uv01.z * h.u + t.uv2.x * h.v;
-        s.v = t.uv01.y * b0 + t.uv01.w * h.u + t.uv2.y * h.v;
-#if CS_FEATURE_NORMAL_MAPS
         /* Mitsuba's dp/du from the triangle's uv differences; a triangle whose uvs span no area
            falls back to an arbitrary tangent (zero here: textures.h picks one) */
+        PrimUVs t = uvs[s.prim_id];
         Prim pr = prims[h.prim];
         float3 dp0 = f3(pr.b) - f3(pr.a), dp1 = f3(pr.c) - f3(pr.a);
         float du0 = t.uv01.z - t.uv01.x, dv0 = t.uv01.w - t.uv01.y;
@@ -145,25 +192,19 @@ CS_INLINE Surface scene_surface(CS_GLOBAL const Prim *prims, CS_GLOBAL const Sha
         float det = du0 * dv1 - dv0 * du1;
         s.dpdu = det != 0.0f ? (dp0 * dv1 - dp1 * dv0) * (1.0f / det) : f3s(0.0f);
         s.dpdv = det != 0.0f ? (dp1 * du0 - dp0 * du1) * (1.0f / det) : f3s(0.0f);
-#endif
     }
 #if CS_FEATURE_ANALYTIC
     if (kind == PRIM_SPHERE && (shapes[s.shape].flags & SHAPE_UVS)) {
-        /* Mitsuba's sphere: u = phi / 2 pi from the object's +x towards +y, v = theta / pi from +z */
+        /* Mitsuba's sphere's derivatives along its (phi, theta) in its object frame: zero at the poles */
         PrimUVs t = uvs[s.prim_id];
         float3 X = f3(t.uv01), Y = f3(t.uv2), Z = cross(X, Y) * t.uv01.w;
         float3 d = s.p - f3(prims[h.prim].a);
         float x = dot(d, X), y = dot(d, Y), z = dot(d, Z), len = sqrt(x * x + y * y + z * z);
-        float phi = atan2(y, x);
-        if (phi < 0.0f) phi += 2.0f * CS_PI;
-        s.u = phi * (0.5f * CS_INV_PI);
-        s.v = len > 0.0f ? acos(fmin(1.0f, fmax(-1.0f, z / len))) * CS_INV_PI : 0.0f;
-#if CS_FEATURE_NORMAL_MAPS
-        s.dpdu = (Y * x - X * y) * (2.0f * CS_PI); /* Mitsuba's sphere: zero at the poles */
+        s.dpdu = (Y * x - X * y) * (2.0f * CS_PI);
         float rd = sqrt(x * x + y * y);
         s.dpdv = rd > 0.0f ? (X * (z * x / rd) + Y * (z * y / rd) - Z * rd) * CS_PI : X * (CS_PI * len);
-#endif
     }
+#endif
 #endif
 #else
     (void)uvs;

@@ -12,13 +12,6 @@
 #include "surface.h"
 
 #if CS_FEATURE_TEXTURES
-/* how 8-bit sRGB texels are decoded: 0 by the table (the default), 1 by the curve, 2 not at all
-   (the last two for A/B measurements through CAUSTIC_KERNEL_DEFINES) */
-#ifndef TEXEL_SRGB_DECODE
-#define TEXEL_SRGB_DECODE 0
-#endif
-CS_INLINE float srgb_decode(float c) { return c <= 0.04045f ? c * (1.0f / 12.92f) : pow((c + 0.055f) * (1.0f / 1.055f), 2.4f); }
-
 /* A texel index wrapped into [0, n) as Mitsuba wraps each axis */
 CS_INLINE int texel_wrap(int i, int n, int mode) {
     if (mode == TEX_WRAP_CLAMP) return i < 0 ? 0 : (i >= n ? n - 1 : i);
@@ -38,16 +31,8 @@ CS_INLINE float3 texel_fetch(CS_GLOBAL const Texture *t, CS_GLOBAL const uint32_
     if (t->rgba8) {
         uint32_t w = texels[(uint32_t)t->offset + i];
         uint32_t r = w & 255u, g = (w >> 8) & 255u, b = (w >> 16) & 255u;
-        if (t->srgb) {
-#if TEXEL_SRGB_DECODE == 1 /* A/B measurement: the curve computed (pow) */
-            float3 c = MAKE_FLOAT3((float)r, (float)g, (float)b) * (1.0f / 255.0f);
-            return MAKE_FLOAT3(srgb_decode(c.x), srgb_decode(c.y), srgb_decode(c.z));
-#elif TEXEL_SRGB_DECODE == 2 /* A/B measurement only, wrong colours: no decode at all */
-            return MAKE_FLOAT3((float)r, (float)g, (float)b) * (1.0f / 255.0f);
-#else /* the decode table at the start of texels (cl/types.h) */
+        if (t->srgb) /* the decode table at the start of texels (cl/types.h) */
             return MAKE_FLOAT3(cs_as_float(texels[r]), cs_as_float(texels[g]), cs_as_float(texels[b]));
-#endif
-        }
         return MAKE_FLOAT3((float)r, (float)g, (float)b) * (1.0f / 255.0f);
     }
     CS_GLOBAL const uint32_t *p = texels + (uint32_t)t->offset + 4u * i;

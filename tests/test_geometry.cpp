@@ -120,10 +120,10 @@ TEST_CASE("BVH closest hits equal brute force, on the host and on the device", "
     for (size_t i = 0; i < rays.size(); ++i) {
         Ray r = make_ray(f3(rays[i].o), f3(rays[i].d), 0.0f, CS_INF);
         RayPre pre = ray_precompute(r);
-        Hit brute{CS_INF, 0, 0, -1};
+        Hit brute{CS_INF, 0, 0, -1, -1};
         Ray rb = r;
         for (int p = 0; p < (int)g.prims.size(); ++p) intersect_prim(g.prims.data(), p, &rb, &pre, &brute, mask_pass_none());
-        Hit bvh{CS_INF, 0, 0, -1};
+        Hit bvh{CS_INF, 0, 0, -1, -1};
         int found = bvh_closest_hit(g.nodes.data(), g.prims.data(), g.instances.data(), r, &bvh, nullptr);
         hits += brute.prim >= 0;
         if (found != (brute.prim >= 0) || bvh.t != brute.t) ++host_mismatches;
@@ -264,7 +264,7 @@ TEST_CASE("the BVH stays within the traversal stack on degenerate input", "[geom
     CHECK(st.max_depth < BVH_STACK_SIZE);
     CHECK(st.max_leaf <= 8);
     Ray r = make_ray(MAKE_FLOAT3(0.2f, 0.2f, 1.0f), MAKE_FLOAT3(0, 0, -1), 0.0f, CS_INF);
-    Hit h{CS_INF, 0, 0, -1};
+    Hit h{CS_INF, 0, 0, -1, -1};
     CHECK(bvh_closest_hit(nodes.data(), prims.data(), nullptr, r, &h, nullptr) == 1);
     CHECK(h.t == Approx(1.0f));
 }
@@ -324,7 +324,7 @@ TEST_CASE("a BVH of one leaf, or of nothing: the unreachable sibling box is neve
                 float3 d = normalize(MAKE_FLOAT3(dx, dy, dz));
                 for (float tmax : {CS_INF, 100.0f}) {
                     Ray r = make_ray(MAKE_FLOAT3(0.0f, 0.0f, 0.0f) - d * 2.0f, d, 0.0f, tmax);
-                    Hit h{CS_INF, 0, 0, -1};
+                    Hit h{CS_INF, 0, 0, -1, -1};
                     bool hit = bvh_closest_hit(nodes.data(), one.data(), nullptr, r, &h, nullptr) == 1;
                     bool any = bvh_transmittance(nodes.data(), one.data(), nullptr, r, mask_pass_none()) == 0.0f;
                     CHECK(hit == any);
@@ -333,7 +333,7 @@ TEST_CASE("a BVH of one leaf, or of nothing: the unreachable sibling box is neve
                     CHECK(hit == expect);
                     if (hit) CHECK(h.t == Approx(2.0f));
                     (hit ? hits : misses)++;
-                    Hit e{CS_INF, 0, 0, -1};
+                    Hit e{CS_INF, 0, 0, -1, -1};
                     empty_hits += bvh_closest_hit(empty_nodes.data(), none.data(), nullptr, r, &e, nullptr);
                     empty_hits += bvh_transmittance(empty_nodes.data(), none.data(), nullptr, r, mask_pass_none()) == 0.0f;
                 }

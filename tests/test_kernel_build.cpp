@@ -9,6 +9,8 @@
 #include "test_support.h"
 #ifdef CAUSTIC_HAVE_CUDA
 #include "cuda_loader.h"
+#include "scene/gpu_scene.h"
+#include "scene/scene.h"
 #endif
 
 using namespace caustic;
@@ -35,13 +37,18 @@ TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[nvrtc][
 #ifdef CAUSTIC_HAVE_CUDA
     const Nvrtc& nv = nvrtc();
     if (!nv.ok) { std::cout << "SKIP: " << nv.error << "\n"; return; }
-    // the render program as the backend builds it, a CUBIN for the device's own architecture,
-    // with every feature; its entry points' names are in the CUBIN's string table
+    // the render program as the backend builds it for the default scene, a CUBIN for the
+    // device's own architecture (its entry points' names are in the CUBIN's string table), and
+    // with every feature as PTX (NVVM's work; ptxas on every feature took as long again, 2026-12-24)
     std::string cubin;
-    REQUIRE_NOTHROW(cubin = nvrtc_compile(kernel_program_source(Dialect::CUDA), "sm_90", {}));
+    uint32_t features = analyse_features(load_scene(test_source_dir() + "/scenes/cornell-spheres.xml"));
+    REQUIRE_NOTHROW(cubin = nvrtc_compile(kernel_program_source(Dialect::CUDA), "sm_90", feature_defines(features)));
     CHECK(cubin.find("render_camera") != std::string::npos);
     CHECK(cubin.find("light_trace") != std::string::npos);
     CHECK(cubin.find("trace_rays") == std::string::npos);  // the benchmark's and the tests' programs are their own
+    std::string ptx;
+    REQUIRE_NOTHROW(ptx = nvrtc_compile(kernel_program_source(Dialect::CUDA), "compute_90", {}));
+    CHECK(ptx.find("render_camera") != std::string::npos);
     for (const char* program : {kProbeProgram, kBenchRaysProgram}) {
         INFO(program);
         CHECK_NOTHROW(nvrtc_compile(kernel_program_source(Dialect::CUDA, program), "compute_90", {}));

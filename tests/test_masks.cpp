@@ -76,6 +76,16 @@ TEST_CASE("a shadow through a mask carries 1 - opacity of the light: a plane, a 
         // the same camera samples, the light scaled: pixel for pixel
         for (size_t i = 0; i < img.rgb.size(); ++i) REQUIRE(img.rgb[i] == Approx(c.pass * open.rgb[i]).margin(1e-6));
     }
+    // the plane as an instance of a shapegroup: the shadow ray crosses it in the group's space
+    for (const std::string& opacity : {float_opacity(0.3), checker_opacity(0.3, 0.3, 4)}) {
+        std::string grouped = "  <shape type=\"shapegroup\" id=\"plane\"><shape type=\"rectangle\">" + mask(opacity) + "</shape></shape>\n"
+                              "  <shape type=\"instance\"><ref id=\"plane\"/><transform name=\"to_world\"><scale x=\"1.5\" y=\"2\"/>"
+                              "<translate x=\"2.5\" y=\"0\" z=\"1\"/></transform></shape>\n";
+        Image img = render(write_top_down_scene("mask-instance-" + std::to_string(index++) + ".xml", std::string(kFloor) + kLight + grouped, n),
+                           "path", n);
+        INFO("in an instance: " << opacity);
+        for (size_t i = 0; i < img.rgb.size(); ++i) REQUIRE(img.rgb[i] == Approx(0.7 * open.rgb[i]).margin(1e-6));
+    }
     // a masked sphere of opacity 0.4 over the floor, the light straight down: under it the light
     // crosses the sphere twice, 0.6^2 passing; beside it all
     std::string sphere = "  <shape type=\"sphere\"><point name=\"center\" value=\"0, 0, 1.2\"/><float name=\"radius\" value=\"0.5\"/>" +

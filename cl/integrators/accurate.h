@@ -107,7 +107,8 @@ CS_KERNEL gather_debug_rays(SCENE_PARAMS, PHOTON_MAP_PARAMS(g), CS_GLOBAL const 
         Hit hit;
         float3 end = r.o + wi * far;
         float seen = GATHER_SEEN_NOTHING;
-        if (scene_closest_hit(sr, r, &hit, rng_key(rng_branch(rs, 0x3a5c0u + j), DIM_MASK))) {
+        /* the first vertex's draws at masks as the render's gather ray takes them */
+        if (scene_closest_hit(sr, r, &hit, gather_mask_key(gather_ray_stream(rs, j), 0))) {
             Surface s = scene_hit_surface(sr, r, hit);
             Shape shp = sr.shapes[s.shape];
             Scattering scat = material_scatter(surface_shade(sr, &s, -wi), s, -wi, 1);

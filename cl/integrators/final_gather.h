@@ -37,6 +37,13 @@
 /* specular vertices a gather ray follows at most before it gives up */
 #define GATHER_MAX_SPECULAR 8
 
+/* The key of gather ray vertex v's draws at masked surfaces (masks.h), from the ray's stream. */
+CS_INLINE uint32_t gather_mask_key(RngStream gather_stream, int v) {
+    return rng_key(rng_branch(gather_stream, 0x3a5c0u + (uint32_t)v), DIM_MASK);
+}
+/* The stream of gather ray j of a hit point whose stream is rs. */
+CS_INLINE RngStream gather_ray_stream(RngStream rs, uint32_t j) { return rng_branch(rs, 0x10000u + j); }
+
 /* What one gather ray brings back (radiance towards the hit point). */
 CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs gmap, PhotonMapRefs imap, Ray ray,
                                      uint32_t mode, float min_dist, RngStream rs, uint32_t *rays, int search) {
@@ -44,7 +51,7 @@ CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs
     for (int v = 0; v <= GATHER_MAX_SPECULAR; ++v) {
         Hit h;
         ++*rays;
-        if (!scene_closest_hit(sr, ray, &h, rng_key(rng_branch(rs, 0x3a5c0u + (uint32_t)v), DIM_MASK))) return f3s(0.0f);
+        if (!scene_closest_hit(sr, ray, &h, gather_mask_key(rs, v))) return f3s(0.0f);
         Surface s = scene_hit_surface(sr, ray, h);
         Shape sh = sr.shapes[s.shape];
         float3 wo = -ray.d;
@@ -137,7 +144,7 @@ CS_INLINE float3 final_gather_radiance(SceneRefs sr, SceneInfo info, PhotonMapRe
         float3 wi;
         float ratio;
         if (!gather_direction(hp, n, j, gather_rays, pattern, cell_w, total, rs, &wi, &ratio)) continue;
-        RngStream gs = rng_branch(rs, 0x10000u + j);
+        RngStream gs = gather_ray_stream(rs, j);
         sum += gather_ray_radiance(sr, info, gmap, imap, hit_point_ray(hp, wi), mode, min_dist, gs, rays, search) * (1.0f / ratio);
     }
     return hit_point_albedo(hp) * sum * (1.0f / (float)(gather_rays > 0u ? gather_rays : 1u));

@@ -103,7 +103,8 @@ CS_INLINE int photon_walk_step(SceneRefs sr, PhotonTraceParams tp, PhotonWalk *w
             /* a masked surface meets only the fraction opacity of the photons arriving at it, so
                those it meets stand for all: the density is then the irradiance there, and a camera
                or gather ray that meets the surface (as often) reads it */
-            stored = stored * (1.0f / mask_opacity_at_hit(sr, w->ray, h));
+            float opacity = mask_opacity_at_hit(sr, w->ray, h);
+            if (opacity > 0.0f) stored = stored * (1.0f / opacity); /* 0 only where a lookup again lands past a cut edge */
 #endif
             w->stored_any = 1;
             v->p = s.p;

@@ -1,6 +1,6 @@
 // bvh_build.cpp - binned SAH BVH (Wald 2007): 32 bins per axis over primitive centroids, all three
 // axes tried, leaves of at most 8 primitives, and depth capped so traversal's fixed stack
-// (cl/bvh.h, 64 entries) can never overflow. Flattened into nodes that hold both children's boxes.
+// (cl/bvh.h: 64 entries a level) can never overflow. Flattened into nodes that hold both children's boxes.
 #include <algorithm>
 #include <cmath>
 #include <atomic>

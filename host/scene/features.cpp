@@ -19,11 +19,9 @@ uint32_t analyse_features(const Scene& scene) {
     for (size_t i = 0; i < scene.materials.size(); ++i) {
         if (!used[i]) continue;
         const auto& mat = scene.materials[i];
-        if (mat.reflectance_texture >= 0 || mat.specular_texture >= 0 || mat.transmit_texture >= 0 || mat.alpha_texture >= 0)
-            m |= FEATURE_TEXTURES;
-        if (mat.normal_texture >= 0) m |= FEATURE_TEXTURES | FEATURE_NORMAL_MAPS;
+        if (mat.reads_texture()) m |= FEATURE_TEXTURES;
+        if (mat.normal_texture >= 0) m |= FEATURE_NORMAL_MAPS;
         if (mat.masked()) m |= FEATURE_MASKS;
-        if (mat.opacity_texture >= 0) m |= FEATURE_TEXTURES;
         switch (mat.type) {
         case SceneMaterial::Conductor: m |= FEATURE_CONDUCTOR; break;
         // the rough ones are their smooth counterparts where an integrator treats them so

@@ -42,6 +42,11 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
     return build_gpu_scene(scene, width, height, max_depth, scene.camera.origin);
 }
 
+bool material_is_specular(const Material& m) {
+    if (m.type == MAT_CONDUCTOR || m.type == MAT_DIELECTRIC || m.type == MAT_THINDIELECTRIC) return true;
+    return m.type == MAT_MIXTURE && (m.specular.x + m.specular.y + m.specular.z + m.transmit.x + m.transmit.y + m.transmit.z) > 0;
+}
+
 double prim_area(const Prim& p) {
     int kind = cs_as_int(p.b.w);
     glm::dvec3 a(p.a.x, p.a.y, p.a.z), b(p.b.x, p.b.y, p.b.z), c(p.c.x, p.c.y, p.c.z);
@@ -135,10 +140,7 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         // SHAPE_UVS: uvs[] holds the shape's entries (a mesh's coordinates, a sphere's frame), which
         // it does only in a scene with textures, and they are read only where the material reads a
         // texture (a hit elsewhere fetches none)
-        const SceneMaterial& sm = scene.materials[s.material];
-        bool textured = sm.reflectance_texture >= 0 || sm.specular_texture >= 0 || sm.transmit_texture >= 0 ||
-                        sm.alpha_texture >= 0 || sm.normal_texture >= 0 || sm.opacity_texture >= 0;
-        bool uv_entries = any_textures && textured && ((s.kind == SceneShape::Mesh && !s.uvs.empty()) || s.kind == SceneShape::Sphere);
+        bool uv_entries = any_textures && scene.materials[s.material].reads_texture() && ((s.kind == SceneShape::Mesh && !s.uvs.empty()) || s.kind == SceneShape::Sphere);
         sh.flags = (s.flip_normals ? SHAPE_FLIP_NORMALS : 0) | (!s.normals.empty() ? SHAPE_VERTEX_NORMALS : 0) |
                    (uv_entries ? SHAPE_UVS : 0) | (s.group >= 0 ? SHAPE_IN_GROUP : 0);
         sh.light_first = -1;
@@ -263,10 +265,8 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         // the group's area through the transform: exact for a rotation, mirror and uniform scale
         g.instance_area.push_back(group_area[in.group] * std::pow(std::fabs(glm::determinant(glm::dmat3(in.to_world))), 2.0 / 3.0));
         g.instance_specular.push_back(0);
-        for (int si : scene.groups[in.group].shapes) {
-            const SceneMaterial& m = scene.materials[scene.shapes[si].material];
-            g.instance_specular.back() |= m.type != SceneMaterial::Diffuse;
-        }
+        for (int si : scene.groups[in.group].shapes)
+            g.instance_specular.back() |= material_is_specular(g.materials[scene.shapes[si].material]);
     }
 
     // area lights: one per emitting primitive, in leaf order

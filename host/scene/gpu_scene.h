@@ -37,6 +37,10 @@ struct GpuScene {
     glm::dvec3 world_offset{0.0};
 };
 
+// Whether a material reflects or transmits specularly (a mirror, glass, a mixture with a specular
+// part): what the caustic photons aim at (photon_map.cpp's projection targets).
+bool material_is_specular(const Material& m);
+
 // A primitive's surface area (0 for an instance's box).
 double prim_area(const Prim& p);
 

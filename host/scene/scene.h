@@ -32,6 +32,11 @@ struct SceneMaterial {
     float opacity = 1.0f;
     int opacity_texture = -1;
     bool masked() const { return opacity < 1.0f || opacity_texture >= 0; }
+    // whether any parameter is a texture (its shapes' hits then read texture coordinates)
+    bool reads_texture() const {
+        return reflectance_texture >= 0 || specular_texture >= 0 || transmit_texture >= 0 || alpha_texture >= 0 ||
+               normal_texture >= 0 || opacity_texture >= 0;
+    }
 };
 
 // A texture as Mitsuba 3's `bitmap` and `checkerboard` define it, over a shape's uv coordinates.

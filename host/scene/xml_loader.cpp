@@ -805,8 +805,9 @@ private:
         in.to_world = get_transform(f, p, "to_world");
         int refs = 0;
         for (auto& c : p.nested) {
-            std::string tag = c.name(), id = c.attribute("id").value();
+            std::string tag = c.name();
             if (tag != "ref") fail(f, c, "<" + tag + "> is not allowed in " + owner + " (one <ref id=\"...\"/> of a shapegroup)");
+            std::string id = attr(f, c, "id");
             if (!group_ids_.count(id)) fail(f, c, "<ref id=\"" + id + "\"/> in " + owner + " names no shapegroup declared before it");
             in.group = group_ids_[id];
             ++refs;
@@ -814,7 +815,10 @@ private:
         if (refs != 1) fail(f, n, owner + " takes exactly one <ref id=\"...\"/> of a shapegroup");
         check_unused(f, p, owner);
         glm::dmat3 m(in.to_world);
-        if (glm::determinant(m) == 0.0) fail(f, n, owner + ": to_world is singular");
+        // singular, or so nearly that its inverse (the way into the group) is not representable
+        double scale = glm::length(m[0]) * glm::length(m[1]) * glm::length(m[2]);
+        if (!(std::fabs(glm::determinant(m)) > 1e-9 * scale) || !(scale > 1e-30 && scale < 1e30))
+            fail(f, n, owner + ": to_world is singular, or nearly");
         // spheres stay spheres only under a similarity (rotation, mirror, uniform scale)
         glm::dmat3 mtm = glm::transpose(m) * m;
         double s2 = (mtm[0][0] + mtm[1][1] + mtm[2][2]) / 3.0;
@@ -830,10 +834,7 @@ private:
     void parse_shape(const SourceFile& f, const pugi::xml_node& n, int group = -1) {
         std::string type = attr(f, n, "type");
         std::string owner = "<shape type=\"" + type + "\">";
-        if (type == "shapegroup") {
-            if (group >= 0) fail(f, n, "a shapegroup inside a shapegroup is not permitted (as in Mitsuba)");
-            return parse_shapegroup(f, n, owner);
-        }
+        if (type == "shapegroup") return parse_shapegroup(f, n, owner);  // (parse_shapegroup refuses one inside)
         Props p = collect(f, n);
         if (type == "instance") return parse_instance(f, n, p, owner);
         SceneShape s;

@@ -112,11 +112,7 @@ std::vector<float4> projection_targets(const GpuScene& gpu) {
     // the box of every specular shape's primitives (a lone sphere primitive: its own sphere)
     struct Box { glm::dvec3 lo{1e300}, hi{-1e300}; int prims = 0; bool sphere = false; float4 exact{}; };
     std::vector<Box> boxes(gpu.shapes.size());
-    auto specular = [&](int shape) {
-        const Material& m = gpu.materials[gpu.shapes[shape].material];
-        if (m.type == MAT_CONDUCTOR || m.type == MAT_DIELECTRIC || m.type == MAT_THINDIELECTRIC) return true;
-        return m.type == MAT_MIXTURE && (m.specular.x + m.specular.y + m.specular.z + m.transmit.x + m.transmit.y + m.transmit.z) > 0;
-    };
+    auto specular = [&](int shape) { return material_is_specular(gpu.materials[gpu.shapes[shape].material]); };
     // and of every instance whose group holds one (its group's primitives, in the group's space,
     // are skipped: an instance's box is the world's)
     std::vector<Box> instance_boxes(gpu.instances.size());
@@ -131,7 +127,7 @@ std::vector<float4> projection_targets(const GpuScene& gpu) {
             Box& b = instance_boxes[index];
             b.lo = glm::dvec3(p.a.x, p.a.y, p.a.z);
             b.hi = glm::dvec3(p.b.x, p.b.y, p.b.z);
-            b.prims = 2;
+            b.prims = 1;  // a box (not a sphere: no exact target)
             continue;
         }
         if (shape < 0 || shape >= (int)boxes.size() || !specular(shape) || in_group(shape)) continue;
