@@ -42,7 +42,9 @@ const char* kInstances[] = {
 };
 
 // A closed box with a disk light (one primitive: a light's primitives are listed in the BVH's leaf
-// order, which differs between the two copies and would change which one a sample picks).
+// order, which differs between the two copies and would change which one a sample picks), and a
+// small glass ball and mirror in a corner outside any group, so that every variant of the test
+// compiles the same kernels (their features: a build per algorithm, not four).
 std::string box_scene(const std::string& name, const std::string& shapes, int size) {
     return write_temp_file(name, "<scene version=\"3.0.0\">\n"
                                  "<sensor type=\"perspective\"><float name=\"fov\" value=\"80\"/><transform name=\"to_world\">"
@@ -52,7 +54,11 @@ std::string box_scene(const std::string& name, const std::string& shapes, int si
                                  "<shape type=\"cube\"><boolean name=\"flip_normals\" value=\"true\"/><transform name=\"to_world\"><scale value=\"1.01\"/></transform>"
                                  "<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0.6\"/></bsdf></shape>\n"
                                  "<shape type=\"disk\"><transform name=\"to_world\"><scale value=\"0.3\"/><rotate x=\"1\" angle=\"90\"/>"
-                                 "<translate y=\"0.99\"/></transform><emitter type=\"area\"><rgb name=\"radiance\" value=\"15\"/></emitter></shape>\n" +
+                                 "<translate y=\"0.99\"/></transform><emitter type=\"area\"><rgb name=\"radiance\" value=\"15\"/></emitter></shape>\n"
+                                 "<shape type=\"sphere\"><point name=\"center\" x=\"0.85\" y=\"0.85\" z=\"-0.85\"/><float name=\"radius\" value=\"0.1\"/>"
+                                 "<bsdf type=\"dielectric\"/></shape>\n"
+                                 "<shape type=\"disk\"><transform name=\"to_world\"><scale value=\"0.1\"/><translate x=\"-0.85\" y=\"0.85\" z=\"-1\"/></transform>"
+                                 "<bsdf type=\"conductor\"/></shape>\n" +
                                  shapes + "</scene>\n");
 }
 
@@ -90,8 +96,8 @@ TEST_CASE("an instanced scene renders as its flattened copy, mirrored instances 
         REQUIRE(a.instances.size() == 4);
         REQUIRE(b.instances.empty());
         // the group's shapes are stored once
-        CHECK(a.shapes.size() == 2 + 3);
-        CHECK(b.shapes.size() == 2 + 12);
+        CHECK(a.shapes.size() == 4 + 3);
+        CHECK(b.shapes.size() == 4 + 12);
         for (const AlgorithmInfo& alg : algorithms()) {
             INFO(alg.name);
             RenderSettings s = render_settings(alg.name).size(n).spp(8).passes(8).photons(20000).max_depth(6);
