@@ -42,7 +42,9 @@ CS_INLINE MaskPass mask_pass(SceneRefs sr, uint32_t key) {
 /* The opacity of primitive `index` (leaf order) where r, in the primitive's own space (an
    instance's group's for its primitives), meets it at (t, u, v): 1 unless its material is masked. */
 CS_INLINE float mask_opacity(SceneRefs sr, int index, Ray r, float t, float u, float v) {
-    int material = sr.shapes[cs_as_int(sr.prims[index].a.w)].material;
+    Shape sh = sr.shapes[cs_as_int(sr.prims[index].a.w)];
+    if (!(sh.flags & SHAPE_MASKED)) return 1.0f; /* the common case: one load */
+    int material = sh.material;
     int texture = sr.materials[material].opacity_texture;
 #if CS_FEATURE_TEXTURES
     if (texture >= 0) {

@@ -44,6 +44,7 @@ typedef struct {
 #define SHAPE_UVS 4 /* uvs[] holds the shape's entries: a mesh's texture coordinates (without them
                        a triangle's uv is (b1, b2)), a sphere's object frame; only with textures */
 #define SHAPE_IN_GROUP 8 /* a shapegroup's member: its primitives lie in the group's space */
+#define SHAPE_MASKED 16  /* its material has a mask (cl/masks.h): a traversal reads its opacity */
 typedef struct {
     int material;
     int flags;

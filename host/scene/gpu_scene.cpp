@@ -142,7 +142,8 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         // texture (a hit elsewhere fetches none)
         bool uv_entries = any_textures && scene.materials[s.material].reads_texture() && ((s.kind == SceneShape::Mesh && !s.uvs.empty()) || s.kind == SceneShape::Sphere);
         sh.flags = (s.flip_normals ? SHAPE_FLIP_NORMALS : 0) | (!s.normals.empty() ? SHAPE_VERTEX_NORMALS : 0) |
-                   (uv_entries ? SHAPE_UVS : 0) | (s.group >= 0 ? SHAPE_IN_GROUP : 0);
+                   (uv_entries ? SHAPE_UVS : 0) | (s.group >= 0 ? SHAPE_IN_GROUP : 0) |
+                   (scene.materials[s.material].masked() ? SHAPE_MASKED : 0);
         sh.light_first = -1;
         sh.radiance = v4(s.emitter ? s.radiance : glm::vec3(0.0f));
         g.shapes.push_back(sh);
