@@ -31,6 +31,16 @@ CS_INLINE Ray instance_ray(CS_GLOBAL const Instance *inst, Ray r, float *scale) 
     return make_ray(rows_point(inst->to_group, r.o), d * (1.0f / len), r.tmin * len, r.tmax * len);
 }
 
+/* A world ray's hit h in its primitive's own space: the ray in instance h.inst's group space and
+   h.t in its units (both as they were when h.inst < 0). */
+CS_INLINE Ray hit_ray_in_own_space(CS_GLOBAL const Instance *instances, Ray r, Hit *h) {
+    if (h->inst < 0) return r;
+    float scale;
+    Ray g = instance_ray(instances + h->inst, r, &scale);
+    h->t *= scale;
+    return g;
+}
+
 /* A surface found in the group's space, in the world's. */
 CS_INLINE Surface surface_to_world(CS_GLOBAL const Instance *inst, Surface s) {
     float3 p_group = s.p;

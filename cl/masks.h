@@ -61,11 +61,7 @@ CS_INLINE float mask_opacity(SceneRefs sr, int index, Ray r, float t, float u, f
 /* The opacity where the world ray r has hit h. */
 CS_INLINE float mask_opacity_at_hit(SceneRefs sr, Ray r, Hit h) {
 #if CS_FEATURE_INSTANCES
-    if (h.inst >= 0) {
-        float scale;
-        r = instance_ray(sr.instances + h.inst, r, &scale);
-        h.t *= scale;
-    }
+    r = hit_ray_in_own_space(sr.instances, r, &h);
 #endif
     return mask_opacity(sr, h.prim, r, h.t, h.u, h.v);
 }

@@ -25,11 +25,11 @@ CS_INLINE RngStream rng_branch(RngStream s, uint32_t branch) {
     c.key = rng_hash(s.key ^ rng_hash(branch + 0x632be5abu));
     return c;
 }
-/* A uniform float in [0, 1): 24 random bits. */
-CS_INLINE float rng_uniform(RngStream s, uint32_t dim) {
-    uint32_t h = rng_hash(s.key + rng_hash(dim ^ 0x9e3779b9u));
-    return (float)(h >> 8) * (1.0f / 16777216.0f);
-}
+/* 32 random bits of dimension dim: a key from which further numbers are hashed (a ray's draws at
+   the masked surfaces it meets, masks.h) */
+CS_INLINE uint32_t rng_key(RngStream s, uint32_t dim) { return rng_hash(s.key + rng_hash(dim ^ 0x9e3779b9u)); }
+/* A uniform float in [0, 1): 24 of those bits. */
+CS_INLINE float rng_uniform(RngStream s, uint32_t dim) { return (float)(rng_key(s, dim) >> 8) * (1.0f / 16777216.0f); }
 
 /* Fixed dimension ids. Camera dimensions first, then a block per bounce. */
 #define DIM_PIXEL_X 0u
@@ -55,9 +55,6 @@ CS_INLINE float rng_uniform(RngStream s, uint32_t dim) {
 CS_INLINE float rng_bounce(RngStream s, int bounce, uint32_t which) {
     return rng_uniform(s, DIM_BOUNCE_BASE + (uint32_t)bounce * DIMS_PER_BOUNCE + which);
 }
-/* 32 random bits of dimension dim: a key from which further numbers are hashed (a ray's draws at
-   the masked surfaces it meets, masks.h) */
-CS_INLINE uint32_t rng_key(RngStream s, uint32_t dim) { return rng_hash(s.key + rng_hash(dim ^ 0x9e3779b9u)); }
 CS_INLINE uint32_t rng_bounce_key(RngStream s, int bounce, uint32_t which) {
     return rng_key(s, DIM_BOUNCE_BASE + (uint32_t)bounce * DIMS_PER_BOUNCE + which);
 }

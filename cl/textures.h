@@ -223,11 +223,8 @@ CS_INLINE Material surface_shade(SceneRefs sr, Surface *s, float3 wo) {
 CS_INLINE Surface scene_hit_surface(SceneRefs sr, Ray r, Hit h) {
 #if CS_FEATURE_INSTANCES
     if (h.inst >= 0) {
-        CS_GLOBAL const Instance *inst = sr.instances + h.inst;
-        float scale;
-        Ray group_ray = instance_ray(inst, r, &scale);
-        h.t *= scale;
-        return surface_to_world(inst, scene_surface(sr.prims, sr.shapes, sr.normals, sr.uvs, group_ray, h));
+        Ray group_ray = hit_ray_in_own_space(sr.instances, r, &h);
+        return surface_to_world(sr.instances + h.inst, scene_surface(sr.prims, sr.shapes, sr.normals, sr.uvs, group_ray, h));
     }
 #endif
     return scene_surface(sr.prims, sr.shapes, sr.normals, sr.uvs, r, h);
