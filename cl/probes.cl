@@ -1,5 +1,6 @@
 /* probes.cl - the tests' program: device probes of helpers that the renders use (atomics, a
    work-group's slots, the host-shared structs' layout, the samplers for the chi-square tests). */
+#include "bvh.h"
 #include "lights.h"
 #include "materials.h"
 #include "rng.h"
@@ -59,7 +60,12 @@ CS_KERNEL layout_probe(CS_GLOBAL uint32_t *out) {
             point uniform by area), out = (direction, solid-angle pdf with the choice), w = 0
             when the sample is invalid;
    which 2: the path tracer's lobe choice for material `material` seen from direction p (unit,
-            above the +z surface), out = (lobe index: -1 diffuse, 0 or 1 specular, its probability). */
+            above the +z surface), out = (lobe index: -1 diffuse, 0 or 1 specular, its probability);
+   which 3: an area-light sample from p as in 1, and the ray from p along it traced to the light:
+            out = (the sample point's pdf per unit area with the light's choice, the one
+            area_light_position_pdf finds at the hit (the path tracer's MIS weight's), the
+            luminance of the radiance the sample carries (value x pdf), of the radiance the hit
+            sees), all 0 when the sample is invalid or the ray hits another primitive. */
 CS_KERNEL sampling_probe(SCENE_PARAMS, CS_GLOBAL float4 *out, uint32_t n, uint32_t which, float px, float py, float pz,
                          uint32_t material) {
     uint32_t id = cs_global_id();
@@ -76,8 +82,22 @@ CS_KERNEL sampling_probe(SCENE_PARAMS, CS_GLOBAL float4 *out, uint32_t n, uint32
 #if CS_FEATURE_AREA_LIGHT
         int li = sample_cdf(sr.light_cdf, sc.num_area_lights, rng_uniform(rs, 0));
         float prob = light_pick_prob(sr.light_cdf, li);
-        LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, li, p, rng_uniform(rs, 1), rng_uniform(rs, 2));
+        LightSample ls = sample_light(sr, li, p, rng_uniform(rs, 1), rng_uniform(rs, 2));
         r = f4(ls.wi, ls.valid ? prob * ls.pdf : 0.0f);
+#endif
+    } else if (which == 3u) {
+#if CS_FEATURE_AREA_LIGHT
+        int li = sample_cdf(sr.light_cdf, sc.num_area_lights, rng_uniform(rs, 0));
+        float prob = light_pick_prob(sr.light_cdf, li);
+        LightSample ls = sample_light(sr, li, p, rng_uniform(rs, 1), rng_uniform(rs, 2));
+        Hit h;
+        if (ls.valid && scene_closest_hit(sr, make_ray(p, ls.wi, 0.0f, CS_INF), &h, 0u) && h.prim == sr.lights[li].prim) {
+            Surface s = scene_hit_surface(sr, make_ray(p, ls.wi, 0.0f, CS_INF), h);
+            float3 seen = surface_emission(sr, sr.shapes[s.shape], s);
+            Light l = sr.lights[li];
+            float hit_pdf_area = area_light_position_pdf(sr, l, sr.prims[h.prim], s.p, h.u, h.v);
+            r = MAKE_FLOAT4(prob * ls.pdf_area, prob * hit_pdf_area, texture_luminance(ls.value * ls.pdf), texture_luminance(seen));
+        }
 #endif
     } else {
         Surface s;

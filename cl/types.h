@@ -49,7 +49,7 @@ typedef struct {
     int material;
     int flags;
     int light_first; /* index of the shape's first area light, or -1 when it emits nothing */
-    int pad;
+    int radiance_texture; /* textures[] entry of its emitted radiance, or -1 for radiance below */
     float4 radiance; /* area emission (front side only) */
 } Shape;
 
@@ -111,7 +111,9 @@ typedef struct {
 #define LIGHT_POINT 1
 #define LIGHT_SPOT 2
 #define LIGHT_DIRECTIONAL 3
-/* A light. Area lights: one entry per emitting primitive (prim = its index in leaf order).
+/* A light. Area lights: one entry per emitting primitive (prim = its index in leaf order); one
+   whose radiance is a texture may have a sampling grid (cl/lights.h): grid_n^2 cells of its
+   sample space whose tables start at light_cdf[grid], or grid = -1 (sampled uniformly by area).
    point/spot: position; spot: axis = beam direction, params = (cos cutoff, cutoff, beam width);
    directional: axis = direction of travel. power: for the light-selection cdf. */
 typedef struct {
@@ -119,9 +121,13 @@ typedef struct {
     int prim;
     float area;
     float power;
+    int grid;
+    int grid_n;
+    int pad0, pad1;
     float4 position;
     float4 axis;
-    float4 intensity; /* W/sr (point, spot), W/m^2 (directional), radiance (area) */
+    float4 intensity; /* W/sr (point, spot), W/m^2 (directional), radiance (area; a textured
+                         light's mean over its primitive) */
     float4 params;
 } Light;
 

@@ -4,7 +4,7 @@
 
     python3 scripts/make-assets.py    (writes scenes/meshes/bunny.ply, bunny.serialized, sign.obj
                                        and scenes/textures/letter-f.png, letter-f.exr, normal-bumps.png,
-                                       bump-heights.png, leaf-mask.png)
+                                       bump-heights.png, leaf-mask.png, glow-f.exr)
 
 Standard library only, deterministic: running it again writes the same bytes (with the same
 zlib: the compressed parts depend on its version).
@@ -25,6 +25,8 @@ zlib: the compressed parts depend on its version).
 - bump-heights.png  a 64 x 64 grey height map (to be read raw): a sawtooth along x under ripples
                     along y
 - leaf-mask.png     a 64 x 64 grey opacity mask: a leaf with a stem and three holes on one side
+- glow-f.exr        letter-f.png's drawing as the radiance of a light (linear float RGB): a warm F
+                    of radiance about 5 and a blue bar on a ground fifty times dimmer
 """
 import math
 import os
@@ -233,8 +235,9 @@ def srgb_to_linear(c):
     return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
 
 
-def write_exr(path, rows, scale_ink):
-    """uncompressed scanline OpenEXR, channels B, G, R as float32"""
+def write_exr(path, rows):
+    """uncompressed scanline OpenEXR, channels B, G, R as float32, of rows (top first) of linear
+    (r, g, b) floats"""
     h, w = len(rows), len(rows[0])
     def attr(name, kind, data):
         return name.encode() + b"\0" + kind.encode() + b"\0" + struct.pack("<i", len(data)) + data
@@ -248,9 +251,7 @@ def write_exr(path, rows, scale_ink):
     header += b"\0"
     lines = []
     for y, row in enumerate(rows):
-        lin = [tuple(srgb_to_linear(v) for v in c) for c in row]
-        lin = [(0.9, 0.9, 0.9) if c0 == (150, 20, 30) and scale_ink else c for c, c0 in zip(lin, row)]
-        data = b"".join(struct.pack("<%df" % w, *[c[k] for c in lin]) for k in (2, 1, 0))  # B, G, R
+        data = b"".join(struct.pack("<%df" % w, *[c[k] for c in row]) for k in (2, 1, 0))  # B, G, R
         lines.append(struct.pack("<ii", y, len(data)) + data)
     offset = len(header) + 8 * h
     table = b""
@@ -259,6 +260,17 @@ def write_exr(path, rows, scale_ink):
         offset += len(line)
     with open(path, "wb") as f:
         f.write(header + table + b"".join(lines))
+
+
+def letter_f_linear():
+    """letter_f decoded to linear, the F a light grey (0.9): letter-f.exr"""
+    return [[(0.9, 0.9, 0.9) if c == (150, 20, 30) else tuple(srgb_to_linear(v) for v in c) for c in row] for row in letter_f()]
+
+
+def glow_f():
+    """letter_f's drawing as a light's radiance, linear: glow-f.exr"""
+    radiance = {(235, 225, 150): (0.1, 0.09, 0.06), (150, 20, 30): (6.0, 4.5, 2.5), (40, 70, 200): (0.6, 1.2, 5.0)}
+    return [[radiance[c] for c in row] for row in letter_f()]
 
 
 def main():
@@ -276,12 +288,13 @@ def main():
     textures = os.path.join(ROOT, "scenes", "textures")
     os.makedirs(textures, exist_ok=True)
     write_png(os.path.join(textures, "letter-f.png"), letter_f())
-    write_exr(os.path.join(textures, "letter-f.exr"), letter_f(), True)
+    write_exr(os.path.join(textures, "letter-f.exr"), letter_f_linear())
+    write_exr(os.path.join(textures, "glow-f.exr"), glow_f())
     write_png(os.path.join(textures, "normal-bumps.png"), normal_bumps())
     write_png(os.path.join(textures, "bump-heights.png"), bump_heights())
     write_png(os.path.join(textures, "leaf-mask.png"), leaf_mask())
     print("wrote scenes/meshes/bunny.ply, bunny.serialized, sign.obj and scenes/textures/letter-f.png, letter-f.exr, "
-          "normal-bumps.png, bump-heights.png, leaf-mask.png")
+          "normal-bumps.png, bump-heights.png, leaf-mask.png, glow-f.exr")
 
 
 if __name__ == "__main__":

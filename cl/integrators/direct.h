@@ -25,7 +25,7 @@ CS_INLINE float3 add_delta_lights(SceneRefs sr, SceneInfo info, Surface s, float
                                   float3 acc, uint32_t *rays) {
 #if CS_FEATURE_DELTA_LIGHT
     for (int j = info.num_area_lights; j < info.num_lights; ++j) {
-        LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, j, s.p, 0.0f, 0.0f);
+        LightSample ls = sample_light(sr, j, s.p, 0.0f, 0.0f);
         float c = dot(n, ls.wi);
         if (ls.valid && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f) {
             ++*rays;
@@ -45,7 +45,7 @@ CS_INLINE float3 add_delta_lights(SceneRefs sr, SceneInfo info, Surface s, float
 CS_INLINE LightSample sample_one_area_light(SceneRefs sr, SceneInfo info, float3 p, RngStream rs, int b, float *prob) {
     int i = sample_cdf(sr.light_cdf, info.num_area_lights, rng_bounce(rs, b, DIM_LIGHT_SELECT));
     *prob = light_pick_prob(sr.light_cdf, i);
-    return sample_light(sr.lights, sr.prims, sr.shapes, i, p, rng_bounce(rs, b, DIM_LIGHT_U), rng_bounce(rs, b, DIM_LIGHT_V));
+    return sample_light(sr, i, p, rng_bounce(rs, b, DIM_LIGHT_U), rng_bounce(rs, b, DIM_LIGHT_V));
 }
 #endif
 

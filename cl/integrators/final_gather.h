@@ -53,7 +53,6 @@ CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs
         ++*rays;
         if (!scene_closest_hit(sr, ray, &h, gather_mask_key(rs, v))) return f3s(0.0f);
         Surface s = scene_hit_surface(sr, ray, h);
-        Shape sh = sr.shapes[s.shape];
         float3 wo = -ray.d;
         Material m = surface_shade(sr, &s, wo);
         Scattering sc = material_scatter(m, s, wo, 1);

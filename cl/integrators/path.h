@@ -24,19 +24,6 @@ CS_INLINE float power_heuristic(float a, float b) {
     return a2 + b2 > 0.0f ? a2 / (a2 + b2) : 0.0f;
 }
 
-/* The solid-angle pdf with which next-event estimation picks point q (normal nq) of primitive
-   prim when shading point p, light selection included. */
-CS_INLINE float area_light_pdf(SceneRefs sr, SceneInfo info, int prim, float3 p, float3 q, float3 nq) {
-    int li = sr.light_of_prim[prim];
-    if (li < 0 || info.num_area_lights == 0) return 0.0f;
-    float prob = light_pick_prob(sr.light_cdf, li);
-    float3 d = q - p;
-    float dist2 = dot(d, d);
-    float cos_l = fabs(dot(nq, d)) / sqrt(dist2);
-    float area = sr.lights[li].area;
-    return cos_l > 0.0f && area > 0.0f ? prob * dist2 / (cos_l * area) : 0.0f;
-}
-
 /* The phase of a path, for COMPONENTS: nothing scattered yet; the first vertex (x) scattered
    diffusely and only specular vertices since; x diffuse and another diffuse vertex since; x
    specular. */
@@ -96,7 +83,7 @@ CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Mat
 #endif
 #if CS_FEATURE_DELTA_LIGHT
     for (int j = info.num_area_lights; j < info.num_lights; ++j) {
-        LightSample ls = sample_light(sr.lights, sr.prims, sr.shapes, j, s.p, 0.0f, 0.0f);
+        LightSample ls = sample_light(sr, j, s.p, 0.0f, 0.0f);
         if (!ls.valid || dot(ls.wi, n) * dot(ls.wi, s.ng) * dot(n, s.ng) <= 0.0f) continue;
         float3 fc = material_eval_rough(m, n, front, wo, ls.wi, 1);
         if (f3_is_black(fc)) continue;
@@ -135,8 +122,8 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
         float3 wo = -ray.d;
 #if CS_FEATURE_AREA_LIGHT
         if (sh.light_first >= 0 && dot(wo, s.ng) > 0.0f && COMPONENT_ON(path_emission_class(phase, depth))) {
-            float w = specular ? 1.0f : power_heuristic(prev_pdf, area_light_pdf(sr, info, h.prim, prev_p, s.p, s.ng));
-            L += beta * f3(sh.radiance) * w;
+            float w = specular ? 1.0f : power_heuristic(prev_pdf, area_light_pdf(sr, info, h, prev_p, s.p, s.ng));
+            L += beta * surface_emission(sr, sh, s) * w;
         }
 #endif
         if (max_depth >= 0 && depth >= max_depth) break;

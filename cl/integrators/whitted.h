@@ -76,7 +76,7 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
         emits = sh.light_first >= 0 && dot(wo, s.ng) > 0.0f && COMPONENT_ON(own);
 #endif
         if (e.depth >= max_depth) {
-            if (emits) L += e.throughput * f3(sh.radiance);
+            if (emits) L += e.throughput * surface_emission(sr, sh, s);
             continue;
         }
         Material m = surface_shade(sr, &s, wo);
@@ -87,7 +87,7 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
                                                        rng_bounce(brs, 0, DIM_MICROFACET_V))
                             : material_scatter(m, s, wo, 1);
         if (emits && !((diffuse_mode & DIFFUSE_EMISSION_BY_PHOTONS) && !f3_is_black(sc.diffuse)))
-            L += e.throughput * f3(sh.radiance);
+            L += e.throughput * surface_emission(sr, sh, s);
         if (!f3_is_black(sc.diffuse)) {
             if ((diffuse_mode & DIFFUSE_DIRECT) && COMPONENT_ON(own)) {
                 float3 E = direct_irradiance(sr, info, s, sc.n, brs, e.depth - 1, rays);

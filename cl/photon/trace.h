@@ -125,8 +125,21 @@ CS_INLINE int emit_photon_vertex(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL c
         Prim pr = sr.prims[l.prim];
         Shape sh = sr.shapes[cs_as_int(pr.a.w)];
         float3 p, err, n;
-        float area;
-        sample_prim_area(pr, sh.flags, pu, pv, &p, &err, &n, &area);
+        float area, hu, hv;
+#if CS_FEATURE_TEXTURES
+        /* a textured light: a point by its grid, and the photon's flux = the radiance there over
+           the point's density per unit of sample space (the host's flux is pi area / paths) */
+        float density = l.grid >= 0 ? light_grid_sample(sr.light_cdf + l.grid, l.grid_n, &pu, &pv) : 1.0f;
+#endif
+        sample_prim_area(pr, sh.flags, pu, pv, &p, &err, &n, &area, &hu, &hv);
+#if CS_FEATURE_TEXTURES
+        if (sh.radiance_texture >= 0) {
+            if (!(density > 0.0f)) return 0;
+            float u, v;
+            hit_uv(sr.prims, sr.shapes, sr.uvs, l.prim, p, hu, hv, &u, &v);
+            *flux = *flux * shape_radiance(sr, sh, u, v) * (1.0f / density);
+        }
+#endif
         float3 d = to_world_frame(sample_cosine_hemisphere(du, dv), n);
         float pdf;
         if ((tp.flags & TRACE_PROJECTION) && projection_direction(tp, p, rng_uniform(rs, DIM_EMIT_TARGET), du, dv, &d, &pdf)) {
@@ -140,6 +153,7 @@ CS_INLINE int emit_photon_vertex(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL c
         origin->shape = cs_as_int(pr.a.w); origin->prim_id = cs_as_int(pr.c.w);
         origin->u = 0.0f; origin->v = 0.0f;
         surface_unmapped(origin);
+        (void)hu; (void)hv;
         *on_surface = 1;
         return 1;
     }

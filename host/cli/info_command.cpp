@@ -1,6 +1,7 @@
 // info_command.cpp - `caustic devices` and `caustic info`.
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <map>
 
@@ -51,6 +52,22 @@ int run_info(const std::string& path, const std::vector<std::string>& define_arg
     }
     printf("lights      %d area (emitting primitives), %zu point/spot/directional%s\n", g.info.num_area_lights,
            scene.lights.size(), glm::length(scene.env_radiance) > 0 ? ", constant environment" : "");
+    int textured = 0;
+    size_t cells = 0, floats = 0;
+    for (int i = 0; i < g.info.num_area_lights; ++i) {
+        const Light& l = g.lights[i];
+        int shape;
+        std::memcpy(&shape, &g.prims[l.prim].a.w, sizeof shape);
+        if (g.shapes[shape].radiance_texture < 0) continue;
+        ++textured;
+        if (l.grid >= 0) {
+            cells += (size_t)l.grid_n * l.grid_n;
+            floats += (size_t)l.grid_n * l.grid_n + l.grid_n;  // the cells' and the rows' cdfs
+        }
+    }
+    if (textured)
+        printf("            %d of them textured: their points drawn by %zu grid cells (%.1f MiB)\n", textured, cells,
+               floats * sizeof(float) / 1048576.0);
     printf("materials   ");
     int counts[5] = {0};
     for (const auto& m : scene.materials) counts[m.type]++;

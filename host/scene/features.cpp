@@ -13,6 +13,7 @@ uint32_t analyse_features(const Scene& scene) {
     for (const auto& s : scene.shapes) {
         used[s.material] = true;
         if (s.emitter) m |= FEATURE_AREA_LIGHT;
+        if (s.emitter && s.radiance_texture >= 0) m |= FEATURE_TEXTURES;
         if (s.kind != SceneShape::Mesh) m |= FEATURE_ANALYTIC;
         if (s.kind == SceneShape::Mesh && !s.normals.empty()) m |= FEATURE_VERTEX_NORMALS;
     }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "gpu_scene.h"
+#include "textured_lights.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -140,12 +141,13 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         // SHAPE_UVS: uvs[] holds the shape's entries (a mesh's coordinates, a sphere's frame), which
         // it does only in a scene with textures, and they are read only where the material reads a
         // texture (a hit elsewhere fetches none)
-        bool uv_entries = any_textures && scene.materials[s.material].reads_texture() && ((s.kind == SceneShape::Mesh && !s.uvs.empty()) || s.kind == SceneShape::Sphere);
+        bool uv_entries = any_textures && s.reads_texture(scene.materials) && ((s.kind == SceneShape::Mesh && !s.uvs.empty()) || s.kind == SceneShape::Sphere);
         sh.flags = (s.flip_normals ? SHAPE_FLIP_NORMALS : 0) | (!s.normals.empty() ? SHAPE_VERTEX_NORMALS : 0) |
                    (uv_entries ? SHAPE_UVS : 0) | (s.group >= 0 ? SHAPE_IN_GROUP : 0) |
                    (scene.materials[s.material].masked() ? SHAPE_MASKED : 0);
         sh.light_first = -1;
         sh.radiance = v4(s.emitter ? s.radiance : glm::vec3(0.0f));
+        sh.radiance_texture = s.emitter ? s.radiance_texture : -1;
         g.shapes.push_back(sh);
     }
     // The primitives of shape si into out, relative to `origin` (the camera for the world's shapes,
@@ -282,6 +284,7 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         Light l{};
         l.type = LIGHT_AREA;
         l.prim = (int)i;
+        l.grid = -1;
         l.area = (float)area;
         l.power = (float)(lum(s.radiance) * area * M_PI);
         l.intensity = v4(s.radiance);
@@ -291,6 +294,34 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         g.lights.push_back(l);
     }
     int num_area = (int)g.lights.size();
+    // textured lights: their mean radiance and power integrated over the texture, and their
+    // sampling grids after the cdf (light_cdf[num_area...]), all within 2^22 cells
+    std::vector<int> textured, side;
+    double cells = 0;
+    for (int i = 0; i < num_area; ++i)
+        if (g.shapes[cs_as_int(g.prims[g.lights[i].prim].a.w)].radiance_texture >= 0) {
+            textured.push_back(i);
+            side.push_back(textured_light_grid_side(g, i));
+            cells += (double)side.back() * side.back();
+        }
+    const double max_cells = double(1 << 22);
+    double shrink = cells > max_cells ? std::sqrt(max_cells / cells) : 1.0;
+    std::vector<float> grids;
+    for (size_t t = 0; t < textured.size(); ++t) {
+        Light& l = g.lights[textured[t]];
+        int n = std::max(1, (int)std::floor(side[t] * shrink));
+        TexturedLightTables tl = integrate_textured_light(g, textured[t], n);
+        area_power -= l.power;
+        l.intensity = v4(tl.mean_radiance);
+        l.power = (float)(lum(glm::vec3(tl.mean_radiance)) * l.area * M_PI);
+        area_power += l.power;
+        l.grid = -1;
+        if (!tl.tables.empty()) {
+            l.grid = num_area + (int)grids.size();
+            l.grid_n = n;
+            grids.insert(grids.end(), tl.tables.begin(), tl.tables.end());
+        }
+    }
     for (int i = 0; i < num_area; ++i) {
         double prev = i ? g.light_cdf.back() : 0.0;
         double p = area_power > 0 ? g.lights[i].power / area_power : 1.0 / num_area;
@@ -298,6 +329,7 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
     }
     if (!g.light_cdf.empty()) g.light_cdf.back() = 1.0f;
     if (g.light_cdf.empty()) g.light_cdf.push_back(1.0f);
+    g.light_cdf.insert(g.light_cdf.end(), grids.begin(), grids.end());
 
     glm::dvec3 lo, hi;
     scene.bounds(lo, hi);
@@ -306,6 +338,7 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
     for (const auto& sl : scene.lights) {
         Light l{};
         l.prim = -1;
+        l.grid = -1;
         l.intensity = v4(sl.intensity);
         l.position = v4(sl.position - off);
         l.axis = v4(sl.axis);

@@ -64,6 +64,11 @@ struct SceneShape {
     bool flip_normals = false;
     bool emitter = false;
     glm::vec3 radiance{0.0f};
+    int radiance_texture = -1;  // Scene::textures entry of a textured radiance, or -1 for radiance
+    // whether its hits read texture coordinates (its material's textures, or its radiance's)
+    bool reads_texture(const std::vector<SceneMaterial>& materials) const {
+        return materials[material].reads_texture() || (emitter && radiance_texture >= 0);
+    }
     // Mesh: world-space positions, optional normals and texture coordinates (one per position),
     // triangles
     std::vector<glm::dvec3> positions;

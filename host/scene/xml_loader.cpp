@@ -524,7 +524,8 @@ private:
             check_unused(f, p, owner, {"accel", "format"});
         } else if (type == "checkerboard") {
             t.type = SceneTexture::Checkerboard;
-            // a reflectance's colours: in [0, 1], as a constant reflectance
+            // in [0, 1] wherever it is used, a radiance too: Mitsuba 3.9.1 reads the colours as
+            // reflectances
             t.color0 = get_reflectance(f, p, "color0", glm::vec3(0.4f));
             t.color1 = get_reflectance(f, p, "color1", glm::vec3(0.2f));
             check_unused(f, p, owner);
@@ -854,8 +855,19 @@ private:
                 if (et != "area") fail(f, c, "only an area emitter can be nested in a shape (got '" + et + "')");
                 if (s.emitter) fail(f, c, owner + " has more than one emitter");
                 Props ep = collect(f, c);
-                for (auto& cc : ep.nested) fail(f, cc, "<" + std::string(cc.name()) + "> is not allowed in an area emitter");
                 s.emitter = true;
+                // the radiance as a texture, nested or by <ref name="radiance" id="..."/>
+                for (auto& cc : ep.nested) {
+                    std::string ctag = cc.name(), id = cc.attribute("id").value();
+                    if (ctag != "texture" && ctag != "ref") fail(f, cc, "<" + ctag + "> is not allowed in an area emitter");
+                    if (ctag == "ref" && !texture_ids_.count(id))
+                        fail(f, cc, "<ref id=\"" + id + "\"/> in an area emitter names no <texture> declared before it");
+                    std::string pname = canonical_name(attr(f, cc, "name"));
+                    if (pname != "radiance") fail(f, cc, "an area emitter's texture must be its 'radiance' (got '" + pname + "')");
+                    if (s.radiance_texture >= 0 || find_unmarked(ep, "radiance")) fail(f, cc, "parameter 'radiance' is given twice");
+                    if (ctag == "ref") used_textures_.insert(id);
+                    s.radiance_texture = ctag == "texture" ? parse_texture(f, cc) : texture_ids_[id];
+                }
                 s.radiance = get_emission(f, ep, "radiance", glm::vec3(1.0f));
                 check_unused(f, ep, "<emitter type=\"area\">");
             } else {

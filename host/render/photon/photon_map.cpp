@@ -38,7 +38,14 @@ PhotonEmission plan_photon_emission(const GpuScene& gpu, uint32_t paths) {
         const Light& l = gpu.lights[i];
         glm::dvec3 I = rgb(l.intensity);
         glm::dvec3 power(0.0), basis(0.0);
-        if (l.type == LIGHT_AREA) power = basis = I * (double)l.area * M_PI;
+        if (l.type == LIGHT_AREA) {
+            power = basis = I * (double)l.area * M_PI;
+            // a textured radiance (I its mean): the device multiplies in the radiance at each
+            // photon's point over the point's density (cl/photon/trace.h)
+            int shape;
+            std::memcpy(&shape, &gpu.prims[l.prim].a.w, sizeof shape);
+            if (gpu.shapes[shape].radiance_texture >= 0) basis = glm::dvec3((double)l.area * M_PI);
+        }
         else if (l.type == LIGHT_POINT) power = basis = I * (4.0 * M_PI);
         else if (l.type == LIGHT_SPOT) {
             // sampled uniformly in the cone: each photon is scaled by the fall-off on the device
