@@ -9,6 +9,7 @@
 #define CS_GLOBAL __global
 #define CS_CONSTANT __constant
 #define CS_INLINE static inline
+#define CS_NOINLINE static inline /* out of line on CUDA alone (its prelude) */
 
 typedef uint uint32_t;
 typedef int int32_t;

@@ -74,8 +74,9 @@ CS_INLINE TexelFootprint texel_footprint(CS_GLOBAL const Texture *t, float u, fl
 CS_INLINE int checker_first(float u, float v) { return (u - floor(u) > 0.5f) == (v - floor(v) > 0.5f); }
 
 /* The texture's value at (u, v): uv (0, 0) is a bitmap's top-left corner; bilinear filtering
-   interpolates decoded (linear) values. */
-CS_INLINE float3 texture_eval(CS_GLOBAL const Texture *t, CS_GLOBAL const uint32_t *texels, float u0, float v0) {
+   interpolates decoded (linear) values. Out of line on CUDA (its prelude): a material's four
+   textured parameters, each integrator's surfaces and the lights call it. */
+CS_NOINLINE float3 texture_eval(CS_GLOBAL const Texture *t, CS_GLOBAL const uint32_t *texels, float u0, float v0) {
     float u, v;
     texture_uv(t, u0, v0, &u, &v);
     if (t->type == TEX_CHECKERBOARD) return checker_first(u, v) ? f3(t->color0) : f3(t->color1);

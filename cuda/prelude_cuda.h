@@ -12,6 +12,18 @@
 #define CS_GLOBAL
 #define CS_CONSTANT __constant__
 #define CS_INLINE static __forceinline__
+/* a function kept out of line: one copy of code that many call sites would otherwise repeat
+   (NVRTC inlines every call; a kernel's code is read through an instruction cache of its own:
+   a texture lookup inlined at each of its call sites doubled render_camera's code). Set
+   CS_OUT_OF_LINE=0 to inline these too. */
+#ifndef CS_OUT_OF_LINE
+#define CS_OUT_OF_LINE 1
+#endif
+#if CS_OUT_OF_LINE
+#define CS_NOINLINE static __noinline__
+#else
+#define CS_NOINLINE static __forceinline__
+#endif
 
 typedef unsigned int uint32_t;
 typedef int int32_t;

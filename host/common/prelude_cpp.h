@@ -11,6 +11,7 @@
 #define CS_GLOBAL
 #define CS_CONSTANT
 #define CS_INLINE static inline
+#define CS_NOINLINE static inline /* out of line on CUDA alone (its prelude) */
 
 struct float3 { float x, y, z; };
 struct alignas(16) float4 { float x, y, z, w; };
