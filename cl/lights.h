@@ -5,8 +5,8 @@
    A textured area light (Mitsuba's area emitter with a texture as its radiance) emits the texture's
    value at the point's uv. Its points are drawn through a grid over the primitive's sample space
    (the unit square sample_prim_area maps onto the surface uniformly by area): grid_n^2 cells,
-   each as likely as the radiance the host integrated over it (gpu_scene.cpp), a point uniform
-   within its cell. The density of a point is then its cell's probability x grid_n^2 per unit of
+   each as likely as the luminance the host integrated over it, floored at 1% of the light's mean
+   (host/scene/textured_lights.cpp), a point uniform within its cell. The density of a point is then its cell's probability x grid_n^2 per unit of
    sample space, and that / area per unit area; prim_sample_coords inverts the map, so that a ray
    that hits the light finds the density with which light sampling would have drawn that point
    (the path tracer's MIS weight). */
@@ -119,7 +119,6 @@ CS_INLINE void prim_sample_coords(Prim pr, float3 p, float hu, float hv, float *
 
 /* A textured light's sampling grid (tables at g: the inclusive cdf over its n rows, then each
    row's inclusive cdf over its n cells; a row is a range of u2, a cell one of u1 in it). */
-CS_INLINE float grid_step(CS_GLOBAL const float *cdf, int i) { return cdf[i] - (i > 0 ? cdf[i - 1] : 0.0f); }
 CS_INLINE float grid_remap(CS_GLOBAL const float *cdf, int i, float u) {
     float lo = i > 0 ? cdf[i - 1] : 0.0f, w = cdf[i] - lo;
     return f_min(w > 0.0f ? (u - lo) / w : 0.5f, 0.99999994f);
@@ -130,7 +129,7 @@ CS_INLINE float light_grid_sample(CS_GLOBAL const float *g, int n, float *u1, fl
     int y = sample_cdf(g, n, *u2);
     CS_GLOBAL const float *row = g + n + y * n;
     int x = sample_cdf(row, n, *u1);
-    float density = grid_step(g, y) * grid_step(row, x) * (float)(n * n);
+    float density = cdf_step(g, y) * cdf_step(row, x) * (float)(n * n);
     *u2 = ((float)y + grid_remap(g, y, *u2)) / (float)n;
     *u1 = ((float)x + grid_remap(row, x, *u1)) / (float)n;
     return density;
@@ -140,7 +139,7 @@ CS_INLINE float light_grid_density(CS_GLOBAL const float *g, int n, float u1, fl
     int x = (int)(u1 * (float)n), y = (int)(u2 * (float)n);
     x = x < 0 ? 0 : (x >= n ? n - 1 : x);
     y = y < 0 ? 0 : (y >= n ? n - 1 : y);
-    return grid_step(g, y) * grid_step(g + n + y * n, x) * (float)(n * n);
+    return cdf_step(g, y) * cdf_step(g + n + y * n, x) * (float)(n * n);
 }
 
 /* The density per unit area with which sampling area light l draws the point p (hit parameters
@@ -148,10 +147,10 @@ CS_INLINE float light_grid_density(CS_GLOBAL const float *g, int n, float u1, fl
 CS_INLINE float area_light_position_pdf(SceneRefs sr, Light l, Prim pr, float3 p, float hu, float hv) {
     float density = 1.0f;
 #if CS_FEATURE_TEXTURES
-    if (l.grid >= 0) {
+    if (l.grid_offset >= 0) {
         float u1, u2;
         prim_sample_coords(pr, p, hu, hv, &u1, &u2);
-        density = light_grid_density(sr.light_cdf + l.grid, l.grid_n, u1, u2);
+        density = light_grid_density(sr.light_cdf + l.grid_offset, l.grid_n, u1, u2);
     }
 #else
     (void)sr; (void)pr; (void)p; (void)hu; (void)hv;
@@ -176,7 +175,7 @@ CS_INLINE float3 shape_radiance(SceneRefs sr, Shape sh, float u, float v) {
 CS_INLINE float3 surface_emission(SceneRefs sr, Shape sh, Surface s) { return shape_radiance(sr, sh, s.u, s.v); }
 
 /* The probability with which an area light is picked: the step of the inclusive cdf at i. */
-CS_INLINE float light_pick_prob(CS_GLOBAL const float *cdf, int i) { return cdf[i] - (i > 0 ? cdf[i - 1] : 0.0f); }
+CS_INLINE float light_pick_prob(CS_GLOBAL const float *cdf, int i) { return cdf_step(cdf, i); }
 
 /* The solid-angle pdf with which next-event estimation picks point q (normal nq) of the
    primitive that hit h found, shading point p, light selection included. */
@@ -210,7 +209,7 @@ CS_INLINE LightSample sample_light(SceneRefs sr, int index, float3 p, float u1, 
         Shape sh = sr.shapes[cs_as_int(pr.a.w)];
         float density = 1.0f; /* per unit of sample space */
 #if CS_FEATURE_TEXTURES
-        if (l.grid >= 0) density = light_grid_sample(sr.light_cdf + l.grid, l.grid_n, &u1, &u2);
+        if (l.grid_offset >= 0) density = light_grid_sample(sr.light_cdf + l.grid_offset, l.grid_n, &u1, &u2);
 #endif
         float3 q, err, n;
         float area, hu, hv;

@@ -35,6 +35,8 @@ CS_INLINE void sample_uniform_triangle(float u1, float u2, float *b1, float *b2)
     *b1 = 1.0f - su;
     *b2 = u2 * su;
 }
+/* The probability of entry i of an inclusive cdf: its step. */
+CS_INLINE float cdf_step(CS_GLOBAL const float *cdf, int i) { return cdf[i] - (i > 0 ? cdf[i - 1] : 0.0f); }
 /* Index of the first cdf entry above u (cdf is inclusive, cdf[n-1] = 1). */
 CS_INLINE int sample_cdf(CS_GLOBAL const float *cdf, int n, float u) {
     int lo = 0, hi = n - 1;

@@ -113,7 +113,8 @@ typedef struct {
 #define LIGHT_DIRECTIONAL 3
 /* A light. Area lights: one entry per emitting primitive (prim = its index in leaf order); one
    whose radiance is a texture may have a sampling grid (cl/lights.h): grid_n^2 cells of its
-   sample space whose tables start at light_cdf[grid], or grid = -1 (sampled uniformly by area).
+   sample space whose tables start at light_cdf[grid_offset], or grid_offset = -1 (sampled
+   uniformly by area).
    point/spot: position; spot: axis = beam direction, params = (cos cutoff, cutoff, beam width);
    directional: axis = direction of travel. power: for the light-selection cdf. */
 typedef struct {
@@ -121,7 +122,7 @@ typedef struct {
     int prim;
     float area;
     float power;
-    int grid;
+    int grid_offset;
     int grid_n;
     int pad0, pad1;
     float4 position;

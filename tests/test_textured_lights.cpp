@@ -27,11 +27,12 @@ std::string texture_file(const std::string& name) { return test_source_dir() + "
 std::string bitmap_radiance(const std::string& file) {
     return "<texture type=\"bitmap\" name=\"radiance\"><string name=\"filename\" value=\"" + texture_file(file) + "\"/></texture>";
 }
-std::string checker_radiance(double c0, double c1, double repeats) {
-    return "<texture type=\"checkerboard\" name=\"radiance\"><rgb name=\"color0\" value=\"" + std::to_string(c0) +
+std::string checker_texture(const std::string& name, double c0, double c1, double repeats) {
+    return "<texture type=\"checkerboard\" name=\"" + name + "\"><rgb name=\"color0\" value=\"" + std::to_string(c0) +
            "\"/><rgb name=\"color1\" value=\"" + std::to_string(c1) + "\"/><transform name=\"to_uv\"><scale value=\"" +
            std::to_string(repeats) + "\"/></transform></texture>";
 }
+std::string checker_radiance(double c0, double c1, double repeats) { return checker_texture("radiance", c0, c1, repeats); }
 // A shape of `type` under `transform` that emits `radiance` (an <rgb> or a texture).
 std::string emitter(const std::string& type, const std::string& transform, const std::string& radiance) {
     return "  <shape type=\"" + type + "\"><transform name=\"to_world\">" + transform +
@@ -118,7 +119,7 @@ TEST_CASE("a primitive's sample space: prim_sample_coords inverts sample_prim_ar
                                                                                                                 : std::fabs(u1 - 0.5) + std::fabs(u2 - 0.5) < 1e-3;
             if (degenerate) continue;
             if (std::max(e1, e2) > worst_error) worst_error = std::max(e1, e2);
-            worst += std::max(e1, e2) > 2e-4;
+            worst += std::max(e1, e2) > 2e-5;
         }
         INFO("primitive kind " << cs_as_int(pr.b.w) << ": worst error " << worst_error);
         CHECK(worst == 0);
@@ -137,7 +138,7 @@ TEST_CASE("textured light sampling: the pdf it states is the pdf a ray to the po
     GpuScene g = build_gpu_scene(s, 8, 8, 8, glm::dvec3(0.0));
     REQUIRE(g.info.num_area_lights > 3);
     int grids = 0;
-    for (int i = 0; i < g.info.num_area_lights; ++i) grids += g.lights[i].grid >= 0;
+    for (int i = 0; i < g.info.num_area_lights; ++i) grids += g.lights[i].grid_offset >= 0;
     CHECK(grids == g.info.num_area_lights);  // every one covers more than a texel
     const uint32_t n = 100000;
     auto r = light_probe(g, n, glm::vec3(0.0f));
@@ -151,14 +152,14 @@ TEST_CASE("textured light sampling: the pdf it states is the pdf a ray to the po
     INFO(traced << " samples reached their light; pdf differs at " << pdf_mismatch << ", radiance at " << radiance_mismatch);
     CHECK(traced > (int)n * 3 / 4);  // the sphere's far side is drawn too, and refused
     // a point on a grid cell's edge may be given to its neighbour by rounding
-    CHECK(pdf_mismatch <= traced / 1000);
-    CHECK(radiance_mismatch <= traced / 1000);
+    CHECK(pdf_mismatch <= traced / 10000);
+    CHECK(radiance_mismatch <= traced / 10000);
 }
 
-TEST_CASE("textured light sampling follows the texture: the estimate's spread is the geometry's, not the texture's", "[unit]") {
-    // glow-f.exr's F is fifty times brighter than its ground: drawn uniformly, the radiance / pdf
-    // of a sample spreads by more than its mean; drawn by the texture, by the cosines and the
-    // distance alone (a few percent from 4 below)
+TEST_CASE("textured light sampling follows the texture: radiance / pdf barely spreads where uniform draws spread widely", "[unit]") {
+    // glow-f.exr's F is fifty times brighter than its ground. radiance / (pdf per unit area) of
+    // a sample estimates the light's integrated radiance: a sampler that followed the texture
+    // exactly would make it constant; drawn uniformly it spreads by more than its mean
     std::string body = emitter("rectangle", "<scale x=\"0.5\" y=\"0.4\"/><rotate x=\"1\" angle=\"180\"/><translate z=\"1\"/>",
                                bitmap_radiance("glow-f.exr"));
     Scene s = load_scene(write_top_down_scene("tl-follow.xml", body, 8));
@@ -225,36 +226,91 @@ TEST_CASE("a plane under a textured area light matches the brute-force integral 
 
 TEST_CASE("every algorithm sees a textured light as the path tracer does; a one-colour texture is the constant", "[render]") {
     const int n = 32;
-    // a checkerboard radiance, its four squares' light on the floor apart; and a one-colour one
-    std::string textured = write_top_down_scene("tl-algos.xml", std::string(kFloor) + emitter("rectangle", kBesideView, checker_radiance(1.0, 0.05, 1.0)), n);
+    // a checkerboard radiance of 1 and 0, its quadrants' light on the floor apart; and a
+    // one-colour one
+    std::string textured = write_top_down_scene("tl-algos.xml", std::string(kFloor) + emitter("rectangle", kBesideView, checker_radiance(1.0, 0.0, 1.0)), n);
     std::string flat = write_top_down_scene("tl-flat.xml", std::string(kFloor) + emitter("rectangle", kBesideView, checker_radiance(0.5, 0.5, 1.0)), n);
     std::string constant = write_top_down_scene("tl-const.xml", std::string(kFloor) + emitter("rectangle", kBesideView, "<rgb name=\"radiance\" value=\"0.5\"/>"), n);
-    const std::string ref_algo = reference_algorithm().name;
-    Image ref = render(textured, ref_algo, n, 256);
-    // the floor's right half, in four bands along y (the light's rows of squares)
-    auto bands = [&](const Image& img) {
-        std::vector<double> b(4, 0.0);
-        for (int y = 0; y < n; ++y)
-            for (int x = n / 2; x < n; ++x) b[y * 4 / n] += img.rgb[((size_t)y * n + x) * 3 + 1];
-        return b;
+    // 2 x 4 cells over x in [0.25, 0.75], y in [-0.75, 0.75] of the floor (a density estimate
+    // darkens the floor's edges: left out); their pattern (each cell's share of their sum) and
+    // their sum
+    auto cells = [&](auto pixel) {
+        std::vector<double> c(8, 0.0);
+        for (int y = n / 8; y < n - n / 8; ++y)
+            for (int x = n / 2 + n / 8; x < n - n / 8; ++x) c[((y - n / 8) * 4 / (n - n / 4)) * 2 + (x - n / 2 - n / 8) * 2 / (n / 4)] += pixel(x, y);
+        return c;
     };
-    std::vector<double> ref_b = bands(ref);
+    auto image_cells = [&](const Image& img) { return cells([&](int x, int y) { return (double)img.rgb[((size_t)y * n + x) * 3 + 1]; }); };
+    auto sum = [](const std::vector<double>& c) { double t = 0; for (double v : c) t += v; return t; };
+    // the test can tell a light that ignores its texture: the same light, uniform (its mean), on
+    // the floor by brute force, has another pattern
+    {
+        GpuScene g = build_gpu_scene(load_scene(textured), n, n, 2, glm::dvec3(0.0));
+        GpuScene uniform = g;
+        for (Shape& sh : uniform.shapes) sh.radiance_texture = -1;
+        auto floor_point = [&](int x, int y) { return glm::dvec3(-1.0 + (x + 0.5) * 2.0 / n, 1.0 - (y + 0.5) * 2.0 / n, 0.0); };
+        auto t = cells([&](int x, int y) { return brute_force_irradiance(g, floor_point(x, y), 48); });
+        auto u = cells([&](int x, int y) { return brute_force_irradiance(uniform, floor_point(x, y), 48); });
+        double apart = 0;
+        for (int i = 0; i < 8; ++i) apart = std::max(apart, std::fabs((u[i] / sum(u)) / (t[i] / sum(t)) - 1.0));
+        INFO("a uniform light's pattern differs by up to " << apart);
+        REQUIRE(apart > 0.15);
+    }
+    const std::string ref_algo = reference_algorithm().name;
+    std::vector<double> ref = image_cells(render(textured, ref_algo, n, 256));
     for (const AlgorithmInfo& alg : algorithms()) {
         const std::string algo = alg.name;
         INFO(algo);
-        uint64_t photons = alg.light_paths_to_camera ? 400000 : 60000;
-        Image img = render(textured, algo, n, 16, photons);
-        std::vector<double> b = bands(img);
-        for (int i = 0; i < 4; ++i) {
-            INFO("band " << i << ": " << b[i] << " against " << ref_b[i]);
-            CHECK(std::fabs(b[i] / ref_b[i] - 1.0) < 0.08);
+        // pm's one map of 60,000 photons moved a cell's share by up to 19% from seed to seed
+        uint64_t photons = alg.light_paths_to_camera ? 400000 : 600000;
+        std::vector<double> c = image_cells(render(textured, algo, n, 16, photons));
+        // the pattern within 6% (the density estimates' bias is mostly a common factor: the
+        // floor's edge), the total within 10%
+        for (int i = 0; i < 8; ++i) {
+            INFO("cell " << i << ": share " << c[i] / sum(c) << " against " << ref[i] / sum(ref));
+            CHECK(std::fabs((c[i] / sum(c)) / (ref[i] / sum(ref)) - 1.0) < 0.06);
         }
+        CHECK(std::fabs(sum(c) / sum(ref) - 1.0) < 0.10);
         // the same samples and photons from a uniform texture as from the constant
-        Image a = render(flat, algo, n, 4, photons / 4), c = render(constant, algo, n, 4, photons / 4);
-        RefError e = reference_error(a, c);
+        Image a = render(flat, algo, n, 4, photons / 4), k = render(constant, algo, n, 4, photons / 4);
+        RefError e = reference_error(a, k);
         INFO("one-colour texture against the constant: mean ratio " << e.mean_ratio << ", relMSE " << e.relmse);
         CHECK(e.mean_ratio == Approx(1.0).epsilon(1e-3));
         CHECK(e.relmse < 1e-4);
+    }
+}
+
+TEST_CASE("a mesh without texture coordinates keeps Mitsuba's barycentric uvs when caustic reverses its winding", "[unit]") {
+    // a triangle read as written, with flip_normals, mirrored by to_world, and both: at the same
+    // point each reads the uv of the triangle as written (Mitsuba keeps the winding and flips the
+    // normal instead)
+    std::string obj = write_temp_file("tl-tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    auto uv_at = [&](const std::string& name, const std::string& shape_extra, double px, double py) {
+        Scene s = load_scene(write_temp_file(name, "<scene version=\"3.0.0\"><shape type=\"obj\"><string name=\"filename\" value=\"" + obj +
+                                                       "\"/>" + shape_extra + "<bsdf type=\"diffuse\">" + checker_texture("reflectance", 1, 0, 1) +
+                                                       "</bsdf></shape><emitter type=\"constant\"/><sensor type=\"perspective\"/></scene>"));
+        GpuScene g = build_gpu_scene(s, 8, 8, 2, glm::dvec3(0.0));
+        const Prim& pr = g.prims[0];
+        // the point's barycentrics in the primitive's own vertex order
+        glm::dvec3 a(pr.a.x, pr.a.y, pr.a.z), b(pr.b.x, pr.b.y, pr.b.z), c(pr.c.x, pr.c.y, pr.c.z), p(px, py, 0.0);
+        glm::dvec3 mirror = glm::dvec3(a.x + b.x + c.x < 0 ? -1.0 : 1.0, 1.0, 1.0);  // the mirrored copy lies at -x
+        p *= mirror;
+        double area = glm::cross(b - a, c - a).z;
+        double b1 = glm::cross(p - a, c - a).z / area, b2 = glm::cross(b - a, p - a).z / area;
+        float u, v;
+        hit_uv(g.prims.data(), g.shapes.data(), g.uvs.data(), 0, MAKE_FLOAT3((float)p.x, (float)p.y, 0.0f), (float)b1, (float)b2, &u, &v);
+        return glm::dvec2(u, v);
+    };
+    glm::dvec2 plain = uv_at("tl-plain.xml", "", 0.2, 0.5);
+    CHECK(plain.x == Approx(0.2));
+    CHECK(plain.y == Approx(0.5));
+    for (const auto& variant : {std::string("<boolean name=\"flip_normals\" value=\"true\"/>"),
+                                std::string("<transform name=\"to_world\"><scale x=\"-1\"/></transform>"),
+                                std::string("<boolean name=\"flip_normals\" value=\"true\"/><transform name=\"to_world\"><scale x=\"-1\"/></transform>")}) {
+        INFO(variant);
+        glm::dvec2 uv = uv_at("tl-variant.xml", variant, 0.2, 0.5);
+        CHECK(uv.x == Approx(plain.x).margin(1e-5));
+        CHECK(uv.y == Approx(plain.y).margin(1e-5));
     }
 }
 

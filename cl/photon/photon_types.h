@@ -4,7 +4,9 @@
 
 /* One emitter of photons: a light, or the environment (light = -1). Photon paths
    [first, next emitter's first) leave it, each carrying flux = its RGB power / its photon count,
-   so every light emits exactly its power whatever the count (the stratified choice). */
+   so every light emits exactly its power whatever the count (the stratified choice); a textured
+   area light's photons carry pi area / count, times the radiance at their point over its
+   density (cl/photon/trace.h): its power in expectation. */
 typedef struct {
     float4 flux;
     uint32_t first;

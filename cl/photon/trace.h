@@ -129,7 +129,7 @@ CS_INLINE int emit_photon_vertex(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL c
 #if CS_FEATURE_TEXTURES
         /* a textured light: a point by its grid, and the photon's flux = the radiance there over
            the point's density per unit of sample space (the host's flux is pi area / paths) */
-        float density = l.grid >= 0 ? light_grid_sample(sr.light_cdf + l.grid, l.grid_n, &pu, &pv) : 1.0f;
+        float density = l.grid_offset >= 0 ? light_grid_sample(sr.light_cdf + l.grid_offset, l.grid_n, &pu, &pv) : 1.0f;
 #endif
         sample_prim_area(pr, sh.flags, pu, pv, &p, &err, &n, &area, &hu, &hv);
 #if CS_FEATURE_TEXTURES

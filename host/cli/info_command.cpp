@@ -60,7 +60,7 @@ int run_info(const std::string& path, const std::vector<std::string>& define_arg
         std::memcpy(&shape, &g.prims[l.prim].a.w, sizeof shape);
         if (g.shapes[shape].radiance_texture < 0) continue;
         ++textured;
-        if (l.grid >= 0) {
+        if (l.grid_offset >= 0) {
             cells += (size_t)l.grid_n * l.grid_n;
             floats += (size_t)l.grid_n * l.grid_n + l.grid_n;  // the cells' and the rows' cdfs
         }

@@ -17,7 +17,7 @@ static_assert(sizeof(Shape) == 32 && offsetof(Shape, radiance) == 16, "Shape");
 static_assert(sizeof(Material) == 112 && offsetof(Material, diffuse) == 16 && offsetof(Material, reflectance_texture) == 64, "Material");
 static_assert(sizeof(PrimUVs) == 32, "PrimUVs");
 static_assert(sizeof(Texture) == 96 && offsetof(Texture, to_u) == 32, "Texture");
-static_assert(sizeof(Light) == 96 && offsetof(Light, grid) == 16 && offsetof(Light, position) == 32, "Light");
+static_assert(sizeof(Light) == 96 && offsetof(Light, grid_offset) == 16 && offsetof(Light, position) == 32, "Light");
 static_assert(sizeof(SceneInfo) == 9 * 16 + 48 && offsetof(SceneInfo, width) == 144, "SceneInfo");
 static_assert(sizeof(Hit) == 20, "Hit");
 static_assert(sizeof(Instance) == 112 && offsetof(Instance, root) == 96, "Instance");

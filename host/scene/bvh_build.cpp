@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "gpu_scene.h"
+#include "common/run_parts.h"
 
 namespace caustic {
 namespace {
@@ -70,33 +71,6 @@ Box prim_box(const Prim& p) {
     return b;
 }
 
-// Runs task(0) here and task(1) .. task(parts - 1) on threads of their own, and returns when all
-// are done, also when one throws: the first exception is rethrown then (an exception may not leave
-// a thread, nor a thread be left running). A task whose thread cannot be started runs here.
-template <class Task>
-void run_parts(int parts, Task task) {
-    std::vector<std::exception_ptr> errors(parts);
-    auto guarded = [&](int p) {
-        try {
-            task(p);
-        } catch (...) {
-            errors[p] = std::current_exception();
-        }
-    };
-    std::vector<std::thread> pool;
-    pool.reserve(parts);
-    for (int p = 1; p < parts; ++p) {
-        try {
-            pool.emplace_back(guarded, p);
-        } catch (const std::system_error&) {
-            guarded(p);
-        }
-    }
-    guarded(0);
-    for (auto& t : pool) t.join();
-    for (auto& e : errors)
-        if (e) std::rethrow_exception(e);
-}
 
 // The bins of one node: a box and a count per bin on each axis, filled from a range of items.
 // Boxes grow by min/max, so bins filled in parts and merged equal bins filled in one pass, and

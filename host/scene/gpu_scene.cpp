@@ -2,9 +2,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "gpu_scene.h"
 #include "textured_lights.h"
+#include "common/run_parts.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -141,7 +143,10 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         // SHAPE_UVS: uvs[] holds the shape's entries (a mesh's coordinates, a sphere's frame), which
         // it does only in a scene with textures, and they are read only where the material reads a
         // texture (a hit elsewhere fetches none)
-        bool uv_entries = any_textures && s.reads_texture(scene.materials) && ((s.kind == SceneShape::Mesh && !s.uvs.empty()) || s.kind == SceneShape::Sphere);
+        // (a mesh without texture coordinates has its triangles' barycentrics as Mitsuba has them:
+        // stored where caustic reversed the winding, by flip_normals or a mirroring to_world)
+        bool uv_entries = any_textures && s.reads_texture(scene.materials) &&
+                          ((s.kind == SceneShape::Mesh && (!s.uvs.empty() || s.mirrored != s.flip_normals)) || s.kind == SceneShape::Sphere);
         sh.flags = (s.flip_normals ? SHAPE_FLIP_NORMALS : 0) | (!s.normals.empty() ? SHAPE_VERTEX_NORMALS : 0) |
                    (uv_entries ? SHAPE_UVS : 0) | (s.group >= 0 ? SHAPE_IN_GROUP : 0) |
                    (scene.materials[s.material].masked() ? SHAPE_MASKED : 0);
@@ -183,6 +188,11 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
                         glm::vec2 a = s.uvs[tt.x], b = s.uvs[tt.y], c = s.uvs[tt.z];
                         pu.uv01 = float4{a.x, a.y, b.x, b.y};
                         pu.uv2 = float4{c.x, c.y, 0.0f, 0.0f};
+                    } else if (s.mirrored != s.flip_normals) {
+                        // the file's vertex order reversed (second and third swapped): its
+                        // barycentrics (b1, b2) are this primitive's (b2, b1)
+                        pu.uv01 = float4{0.0f, 0.0f, 0.0f, 1.0f};
+                        pu.uv2 = float4{1.0f, 0.0f, 0.0f, 0.0f};
                     }
                     g.uvs.push_back(pu);
                 }
@@ -284,7 +294,7 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         Light l{};
         l.type = LIGHT_AREA;
         l.prim = (int)i;
-        l.grid = -1;
+        l.grid_offset = -1;
         l.area = (float)area;
         l.power = (float)(lum(s.radiance) * area * M_PI);
         l.intensity = v4(s.radiance);
@@ -306,22 +316,35 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         }
     const double max_cells = double(1 << 22);
     double shrink = cells > max_cells ? std::sqrt(max_cells / cells) : 1.0;
+    std::vector<TexturedLightTables> tables(textured.size());
+    int parts = (int)std::clamp<size_t>(std::thread::hardware_concurrency(), 1, std::max<size_t>(textured.size(), 1));
+    run_parts(parts, [&](int part) {
+        for (size_t t = part; t < textured.size(); t += parts)
+            tables[t] = integrate_textured_light(g, textured[t], std::max(1, (int)std::floor(side[t] * shrink)));
+    });
     std::vector<float> grids;
+    std::vector<glm::dvec3> shape_radiance(g.shapes.size(), glm::dvec3(0.0));
+    std::vector<double> shape_area(g.shapes.size(), 0.0);
     for (size_t t = 0; t < textured.size(); ++t) {
         Light& l = g.lights[textured[t]];
-        int n = std::max(1, (int)std::floor(side[t] * shrink));
-        TexturedLightTables tl = integrate_textured_light(g, textured[t], n);
+        const TexturedLightTables& tl = tables[t];
         area_power -= l.power;
         l.intensity = v4(tl.mean_radiance);
         l.power = (float)(lum(glm::vec3(tl.mean_radiance)) * l.area * M_PI);
         area_power += l.power;
-        l.grid = -1;
+        l.grid_offset = -1;
         if (!tl.tables.empty()) {
-            l.grid = num_area + (int)grids.size();
-            l.grid_n = n;
+            l.grid_offset = num_area + (int)grids.size();
+            l.grid_n = tl.side;
             grids.insert(grids.end(), tl.tables.begin(), tl.tables.end());
         }
+        int si = cs_as_int(g.prims[l.prim].a.w);
+        shape_radiance[si] += tl.mean_radiance * (double)l.area;
+        shape_area[si] += l.area;
     }
+    // a textured shape's constant: its mean radiance (what a build without textures would emit)
+    for (size_t si = 0; si < g.shapes.size(); ++si)
+        if (shape_area[si] > 0) g.shapes[si].radiance = v4(shape_radiance[si] / shape_area[si]);
     for (int i = 0; i < num_area; ++i) {
         double prev = i ? g.light_cdf.back() : 0.0;
         double p = area_power > 0 ? g.lights[i].power / area_power : 1.0 / num_area;
@@ -338,7 +361,7 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
     for (const auto& sl : scene.lights) {
         Light l{};
         l.prim = -1;
-        l.grid = -1;
+        l.grid_offset = -1;
         l.intensity = v4(sl.intensity);
         l.position = v4(sl.position - off);
         l.axis = v4(sl.axis);

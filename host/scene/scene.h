@@ -80,7 +80,7 @@ struct SceneShape {
     double radius = 1.0;
     glm::dvec3 axis_u{1, 0, 0}, axis_v{0, 1, 0};
     // Sphere: its object frame's x and y axes (unit, world space) and whether to_world mirrors,
-    // for Mitsuba's texture coordinates
+    // for Mitsuba's texture coordinates; Mesh: whether to_world mirrors (its winding reversed)
     bool mirrored = false;
     // the shapegroup holding it (its coordinates are then the group's, and only instances show
     // it), or -1

@@ -160,8 +160,21 @@ void validate_scene(Scene& scene) {
         }
     };
     for (const auto& l : scene.lights) check_power(l.origin, l.intensity, l.type == SceneLight::Directional ? "irradiance" : "intensity");
+    // a textured radiance: its texture's brightest value
+    auto texture_max = [&](const SceneTexture& t) {
+        if (t.type == SceneTexture::Checkerboard) return glm::max(t.color0, t.color1);
+        float m = 0.0f;
+        if (!t.rgba8.empty()) {
+            for (size_t i = 0; i < t.rgba8.size(); ++i)
+                if (i % 4 != 3) m = std::max(m, t.rgba8[i] / 255.0f);
+        } else {
+            for (size_t i = 0; i < t.rgba32f.size(); ++i)
+                if (i % 4 != 3) m = std::max(m, t.rgba32f[i]);
+        }
+        return glm::vec3(m);
+    };
     for (const auto& s : scene.shapes)
-        if (s.emitter) check_power(s.origin, s.radiance, "radiance");
+        if (s.emitter) check_power(s.origin, s.radiance_texture >= 0 ? texture_max(scene.textures[s.radiance_texture]) : s.radiance, "radiance");
     for (const auto& m : scene.materials)
         if ((m.type == SceneMaterial::Dielectric || m.type == SceneMaterial::ThinDielectric) && m.int_ior == m.ext_ior)
             scene.warnings.push_back(scene.path + ": warning: a dielectric with int_ior = ext_ior is invisible (no refraction, no reflection)");

@@ -81,7 +81,7 @@ void read_texture_image(const std::string& path, bool raw, SceneTexture& t) {
     for (size_t i = 0; i < t.rgba32f.size(); ++i)
         if (!std::isfinite(t.rgba32f[i]) || (t.rgba32f[i] < 0 && i % 4 != 3))
             throw InputError(path, 0, "texel " + std::to_string(i / 4) + " holds " + std::to_string(t.rgba32f[i]) +
-                                          ": a reflectance must be finite and not negative");
+                                          ": a texel must be finite and not negative");
 }
 
 }  // namespace caustic

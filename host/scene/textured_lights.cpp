@@ -45,6 +45,8 @@ int textured_light_grid_side(const GpuScene& g, int light_index) {
         }
     }
     uv_area *= std::fabs((double)t.to_u.x * t.to_v.y - (double)t.to_u.y * t.to_v.x);
+    // a checkerboard's 2 x 2 squares a unit of uv counted as 8 x 8 texels: its edges then fall
+    // in cells an eighth of a square wide (four cells a texel side, below)
     double texels = uv_area * (t.type == TEX_CHECKERBOARD ? 64.0 : (double)t.width * t.height);
     return (int)std::clamp(std::ceil(4.0 * std::sqrt(std::max(texels, 0.0))), 1.0, 256.0);
 }
@@ -52,7 +54,8 @@ int textured_light_grid_side(const GpuScene& g, int light_index) {
 TexturedLightTables integrate_textured_light(const GpuScene& g, int light_index, int n) {
     const Light& l = g.lights[light_index];
     TexturedLightTables out;
-    const int k = n == 1 ? 8 : 2;  // quadrature points per cell and axis
+    out.side = n;
+    const int k = std::max(2, (8 + n - 1) / n);  // quadrature points per cell and axis
     std::vector<double> weight((size_t)n * n);
     glm::dvec3 sum(0.0);
     for (int y = 0; y < n; ++y)

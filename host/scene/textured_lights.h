@@ -16,12 +16,14 @@ int textured_light_grid_side(const GpuScene& g, int light_index);
 
 struct TexturedLightTables {
     glm::dvec3 mean_radiance{0.0};  // over the primitive's area
+    int side = 1;                   // the grid's side n
     std::vector<float> tables;      // the grid's (cl/lights.h), empty for a side of 1 or a black light
 };
 
 // Integrates light `light_index`'s radiance over its primitive on a grid of side n: every cell
-// by 2 x 2 points (8 x 8 for n = 1), each cell's weight its mean luminance, floored at 1% of the
-// light's mean so that no cell the texture lights is left out by the quadrature.
+// by k x k points (k = max(2, ceil(8 / n)): 64 points at least a primitive), each cell's weight
+// its mean luminance, floored at 1% of the light's mean so that no cell the texture lights is
+// left out by the quadrature. Reads g alone: lights may be integrated side by side.
 TexturedLightTables integrate_textured_light(const GpuScene& g, int light_index, int n);
 
 }  // namespace caustic

@@ -971,6 +971,7 @@ private:
         if (s.kind == SceneShape::Mesh && glm::determinant(glm::dmat3(m)) < 0) {
             // a mirroring transform reverses the winding: keep normals pointing outwards
             for (auto& t : s.triangles) std::swap(t.y, t.z);
+            s.mirrored = true;
         }
         scene_.shapes.push_back(std::move(s));
     }
