@@ -334,6 +334,11 @@ TEST_CASE("textured radiance is read as Mitsuba reads it, and bad ones are refus
     Scene ref = load_scene(scene_with("r-ref.xml", "<ref name=\"radiance\" id=\"t\"/>", "<texture type=\"checkerboard\" id=\"t\"/>\n"));
     CHECK(ref.shapes[0].radiance_texture == 0);
     CHECK((analyse_features(ref) & FEATURE_TEXTURES) != 0);
+    // a texture that is black everywhere: the light adds nothing, and says so
+    Scene black = load_scene(scene_with("r-black.xml", checker_radiance(0.0, 0.0, 1.0)));
+    bool warned = false;
+    for (const auto& w : black.warnings) warned |= w.find("radiance is zero") != std::string::npos;
+    CHECK(warned);
 
     CHECK_THAT(error_of("r1.xml", "<texture type=\"checkerboard\" name=\"irradiance\"/>"),
                Catch::Contains("r1.xml:3") && Catch::Contains("must be its 'radiance'"));
