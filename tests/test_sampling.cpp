@@ -20,24 +20,6 @@ double chi2(const std::vector<double>& observed, const std::vector<double>& expe
     return c;
 }
 
-std::vector<float4> probe(const GpuScene& g, uint32_t which, uint32_t n, glm::vec3 p, uint32_t material) {
-    DeviceScene ds(test_device(), g);
-    auto out = test_device().alloc(n * sizeof(float4));
-    auto k = test_program(FEATURE_ALL, kProbeProgram).kernel("sampling_probe");
-    int a = ds.bind(*k);
-    k->set_buffer(a, *out);
-    k->set_u32(a + 1, n);
-    k->set_u32(a + 2, which);
-    k->set_f32(a + 3, p.x);
-    k->set_f32(a + 4, p.y);
-    k->set_f32(a + 5, p.z);
-    k->set_u32(a + 6, material);
-    k->launch(n);
-    std::vector<float4> r(n);
-    test_device().download(*out, r.data(), n * sizeof(float4));
-    return r;
-}
-
 Scene light_scene() {
     Scene s = test_scene(8, 8, {0, 0, 3}, {0, 0, 0}, 40);
     int m = add_diffuse(s, glm::vec3(0.5f));
@@ -59,7 +41,7 @@ TEST_CASE("device cosine-hemisphere sampling matches cos(theta)/pi", "[unit]") {
     Scene s = light_scene();
     GpuScene g = build_gpu_scene(s, 8, 8, 8, glm::dvec3(0.0));
     const uint32_t n = 200000;
-    auto r = probe(g, 0, n, {0, 0, 0}, 0);
+    auto r = sampling_probe(g, 0, n, {0, 0, 0}, 0);
     const int nt = 10, np = 12;
     std::vector<double> obs(nt * np, 0), exp(nt * np, (double)n / (nt * np));
     for (const auto& v : r) {
@@ -76,7 +58,7 @@ TEST_CASE("device area-light sampling: lights by power, points uniform by area, 
     GpuScene g = build_gpu_scene(s, 8, 8, 8, glm::dvec3(0.0));
     const uint32_t n = 200000;
     glm::dvec3 p(0.1, -0.2, 0.0);
-    auto r = probe(g, 1, n, glm::vec3(p), 0);
+    auto r = sampling_probe(g, 1, n, glm::vec3(p), 0);
     // light powers: 0.8 x 0.6 x 2 and 0.4 x 0.4 x 5
     const double a0 = 0.48, a1 = 0.16, w0 = a0 * 2.0, w1 = a1 * 5.0;
     const int bins = 6;
@@ -126,7 +108,7 @@ TEST_CASE("device BSDF lobe choice: Fresnel for glass, albedo for the mixture", 
     auto lum = [](glm::vec3 c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; };
     for (double theta : {0.0, 0.8, 1.4}) {
         glm::vec3 wo((float)std::sin(theta), 0.0f, (float)std::cos(theta));
-        auto r = probe(g, 2, n, wo, (uint32_t)gi);
+        auto r = sampling_probe(g, 2, n, wo, (uint32_t)gi);
         // Fresnel at this angle, and the radiance scaling of the refracted lobe
         double ci = std::cos(theta), eta = 1.5, st2 = (1 - ci * ci) / (eta * eta), ct = std::sqrt(1 - st2);
         double rs = (ci - eta * ct) / (ci + eta * ct), rp = (eta * ci - ct) / (eta * ci + ct), F = 0.5 * (rs * rs + rp * rp);
@@ -138,7 +120,7 @@ TEST_CASE("device BSDF lobe choice: Fresnel for glass, albedo for the mixture", 
         CHECK(r[0].y == Approx(r[0].x == 0 ? p0 : 1 - p0).epsilon(1e-3));
     }
     glm::vec3 wo(0.3f, 0.0f, 0.954f);
-    auto r = probe(g, 2, n, glm::normalize(wo), (uint32_t)mi);
+    auto r = sampling_probe(g, 2, n, glm::normalize(wo), (uint32_t)mi);
     // mixture: diffuse, reflect, transmit in proportion to their luminance (transmission at
     // this angle refracts: weight rho_t / eta^2 in radiance mode)
     double ld = lum(mix.diffuse), ls = lum(mix.specular), lt = lum(mix.transmit) / (1.5 * 1.5), tot = ld + ls + lt;

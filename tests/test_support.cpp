@@ -209,6 +209,24 @@ caustic::Program& test_program(uint32_t features, const char* program) {
     return cache.get(caustic::feature_defines(features), program);
 }
 
+std::vector<float4> sampling_probe(const caustic::GpuScene& g, uint32_t which, uint32_t n, glm::vec3 p, uint32_t material) {
+    caustic::DeviceScene ds(test_device(), g);
+    auto out = test_device().alloc(n * sizeof(float4));
+    auto k = test_program(FEATURE_ALL, caustic::kProbeProgram).kernel("sampling_probe");
+    int a = ds.bind(*k);
+    k->set_buffer(a, *out);
+    k->set_u32(a + 1, n);
+    k->set_u32(a + 2, which);
+    k->set_f32(a + 3, p.x);
+    k->set_f32(a + 4, p.y);
+    k->set_f32(a + 5, p.z);
+    k->set_u32(a + 6, material);
+    k->launch(n);
+    std::vector<float4> r(n);
+    test_device().download(*out, r.data(), n * sizeof(float4));
+    return r;
+}
+
 caustic::Scene photon_furnace_scene() {
     caustic::Scene s = test_scene(16, 16, {0, 0, 0}, {0, 0, -1}, 70);
     int m = add_diffuse(s, glm::vec3(0.8f));

@@ -64,6 +64,9 @@ RenderSettingsBuilder render_settings(const std::string& algo);
 // A kernel program for a feature mask on the test device (built once per process): the render
 // program, or kProbeProgram (the probes), kBenchRaysProgram (trace-only stages).
 caustic::Program& test_program(uint32_t features, const char* program = caustic::kRenderProgram);
+// n samples of cl/probes.cl's sampling_probe (mode `which`, point or direction p, material) in
+// scene g, all features on.
+std::vector<float4> sampling_probe(const caustic::GpuScene& g, uint32_t which, uint32_t n, glm::vec3 p, uint32_t material);
 
 // An image against a reference of the same size: the ratio of their means and the relMSE of
 // docs/cli.md (mean of (x - r)^2 / (r^2 + 0.01) over pixels and channels).

@@ -44,24 +44,6 @@ const char* kFloor = "  <shape type=\"rectangle\"><bsdf type=\"diffuse\"><rgb na
 // camera's view, which spans |x| < 2/3 there), lighting the floor's right side
 const char* kBesideView = "<scale value=\"0.5\"/><rotate x=\"1\" angle=\"180\"/><translate x=\"1.2\" y=\"0\" z=\"1\"/>";
 
-std::vector<float4> light_probe(const GpuScene& g, uint32_t n, glm::vec3 p) {
-    DeviceScene ds(test_device(), g);
-    auto out = test_device().alloc(n * sizeof(float4));
-    auto k = test_program(FEATURE_ALL, kProbeProgram).kernel("sampling_probe");
-    int a = ds.bind(*k);
-    k->set_buffer(a, *out);
-    k->set_u32(a + 1, n);
-    k->set_u32(a + 2, 3u);
-    k->set_f32(a + 3, p.x);
-    k->set_f32(a + 4, p.y);
-    k->set_f32(a + 5, p.z);
-    k->set_u32(a + 6, 0u);
-    k->launch(n);
-    std::vector<float4> r(n);
-    test_device().download(*out, r.data(), n * sizeof(float4));
-    return r;
-}
-
 // The irradiance at floor point x (normal +z) from every area light of g, by brute force: k x k
 // points uniform by area on each light's primitive, the radiance looked up at each.
 double brute_force_irradiance(const GpuScene& g, glm::dvec3 x, int k) {
@@ -141,7 +123,7 @@ TEST_CASE("textured light sampling: the pdf it states is the pdf a ray to the po
     for (int i = 0; i < g.info.num_area_lights; ++i) grids += g.lights[i].grid_offset >= 0;
     CHECK(grids == g.info.num_area_lights);  // every one covers more than a texel
     const uint32_t n = 100000;
-    auto r = light_probe(g, n, glm::vec3(0.0f));
+    auto r = sampling_probe(g, 3u, n, glm::vec3(0.0f), 0u);
     int traced = 0, pdf_mismatch = 0, radiance_mismatch = 0;
     for (const auto& v : r) {
         if (!(v.x > 0.0f)) continue;
@@ -165,7 +147,7 @@ TEST_CASE("textured light sampling follows the texture: radiance / pdf barely sp
     Scene s = load_scene(write_top_down_scene("tl-follow.xml", body, 8));
     GpuScene g = build_gpu_scene(s, 8, 8, 8, glm::dvec3(0.0));
     const uint32_t n = 50000;
-    auto r = light_probe(g, n, glm::vec3(0.1f, -0.1f, -3.0f));
+    auto r = sampling_probe(g, 3u, n, glm::vec3(0.1f, -0.1f, -3.0f), 0u);
     double sum = 0, sum2 = 0, uniform_sum = 0, uniform_sum2 = 0;
     int count = 0;
     for (const auto& v : r) {
