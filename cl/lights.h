@@ -173,6 +173,20 @@ CS_INLINE float3 shape_radiance(SceneRefs sr, Shape sh, float u, float v) {
 }
 /* What an emitting surface a ray hit sends back along it (s's uv from scene_surface). */
 CS_INLINE float3 surface_emission(SceneRefs sr, Shape sh, Surface s) { return shape_radiance(sr, sh, s.u, s.v); }
+/* What area light l (a primitive of shape sh) emits at the point q, hit parameters (hu, hv),
+   that sample_prim_area drew on it: light sampling's and photon emission's. */
+CS_INLINE float3 light_point_radiance(SceneRefs sr, Light l, Shape sh, float3 q, float hu, float hv) {
+#if CS_FEATURE_TEXTURES
+    if (sh.radiance_texture >= 0) {
+        float u, v;
+        hit_uv(sr.prims, sr.shapes, sr.uvs, l.prim, q, hu, hv, &u, &v);
+        return shape_radiance(sr, sh, u, v);
+    }
+#else
+    (void)sr; (void)l; (void)q; (void)hu; (void)hv;
+#endif
+    return f3(sh.radiance);
+}
 
 /* The probability with which an area light is picked: the step of the inclusive cdf at i. */
 CS_INLINE float light_pick_prob(CS_GLOBAL const float *cdf, int i) { return cdf_step(cdf, i); }
@@ -221,14 +235,7 @@ CS_INLINE LightSample sample_light(SceneRefs sr, int index, float3 p, float u1, 
         float3 wi = d * (1.0f / dist);
         float cos_l = -dot(n, wi);
         if (cos_l <= 0.0f) return ls; /* emits from its front side only */
-        float3 Le = f3(l.intensity);
-#if CS_FEATURE_TEXTURES
-        if (sh.radiance_texture >= 0) {
-            float u, v;
-            hit_uv(sr.prims, sr.shapes, sr.uvs, l.prim, q, hu, hv, &u, &v);
-            Le = shape_radiance(sr, sh, u, v);
-        }
-#endif
+        float3 Le = light_point_radiance(sr, l, sh, q, hu, hv);
         ls.wi = wi;
         ls.target = offset_ray_origin(q, err, n, -wi);
         ls.pdf_area = density / area;

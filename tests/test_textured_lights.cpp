@@ -44,27 +44,34 @@ const char* kFloor = "  <shape type=\"rectangle\"><bsdf type=\"diffuse\"><rgb na
 // camera's view, which spans |x| < 2/3 there), lighting the floor's right side
 const char* kBesideView = "<scale value=\"0.5\"/><rotate x=\"1\" angle=\"180\"/><translate x=\"1.2\" y=\"0\" z=\"1\"/>";
 
+// The point at sample-space (u1, u2) of area light li of g, its normal and its radiance (the
+// texture looked up there), as the kernels map and look them up.
+struct LightPoint { glm::dvec3 p, n; double area; float3 radiance; };
+LightPoint light_point(const GpuScene& g, int li, float u1, float u2) {
+    const Light& l = g.lights[li];
+    const Prim& pr = g.prims[l.prim];
+    const Shape& sh = g.shapes[cs_as_int(pr.a.w)];
+    float3 p, err, n;
+    float area, hu, hv, u, v;
+    sample_prim_area(pr, sh.flags, u1, u2, &p, &err, &n, &area, &hu, &hv);
+    hit_uv(g.prims.data(), g.shapes.data(), g.uvs.data(), l.prim, p, hu, hv, &u, &v);
+    float3 L = sh.radiance_texture >= 0 ? texture_eval(&g.textures[sh.radiance_texture], g.texels.data(), u, v) : f3(sh.radiance);
+    return {glm::dvec3(p.x, p.y, p.z), glm::dvec3(n.x, n.y, n.z), area, L};
+}
+
 // The irradiance at floor point x (normal +z) from every area light of g, by brute force: k x k
 // points uniform by area on each light's primitive, the radiance looked up at each.
 double brute_force_irradiance(const GpuScene& g, glm::dvec3 x, int k) {
     double E = 0;
-    for (int li = 0; li < g.info.num_area_lights; ++li) {
-        const Light& l = g.lights[li];
-        const Prim& pr = g.prims[l.prim];
-        const Shape& sh = g.shapes[cs_as_int(pr.a.w)];
+    for (int li = 0; li < g.info.num_area_lights; ++li)
         for (int j = 0; j < k; ++j)
             for (int i = 0; i < k; ++i) {
-                float3 p, err, n;
-                float area, hu, hv, u, v;
-                sample_prim_area(pr, sh.flags, (i + 0.5f) / k, (j + 0.5f) / k, &p, &err, &n, &area, &hu, &hv);
-                hit_uv(g.prims.data(), g.shapes.data(), g.uvs.data(), l.prim, p, hu, hv, &u, &v);
-                float3 L = sh.radiance_texture >= 0 ? texture_eval(&g.textures[sh.radiance_texture], g.texels.data(), u, v) : f3(sh.radiance);
-                glm::dvec3 d = glm::dvec3(p.x, p.y, p.z) - x;
+                LightPoint q = light_point(g, li, (i + 0.5f) / k, (j + 0.5f) / k);
+                glm::dvec3 d = q.p - x;
                 double r2 = glm::dot(d, d), r = std::sqrt(r2);
-                double cos_x = d.z / r, cos_l = -(n.x * d.x + n.y * d.y + n.z * d.z) / r;
-                if (cos_x > 0 && cos_l > 0) E += L.x * cos_x * cos_l / r2 * area / (k * k);
+                double cos_x = d.z / r, cos_l = -glm::dot(q.n, d) / r;
+                if (cos_x > 0 && cos_l > 0) E += q.radiance.x * cos_x * cos_l / r2 * q.area / (k * k);
             }
-    }
     return E;
 }
 
@@ -158,21 +165,13 @@ TEST_CASE("textured light sampling follows the texture: radiance / pdf barely sp
         ++count;
     }
     // the texture's own spread over the light's area: what uniform sampling would see
-    for (int li = 0; li < g.info.num_area_lights; ++li) {
-        const Light& l = g.lights[li];
-        const Prim& pr = g.prims[l.prim];
-        const Shape& sh = g.shapes[cs_as_int(pr.a.w)];
+    for (int li = 0; li < g.info.num_area_lights; ++li)
         for (int j = 0; j < 64; ++j)
             for (int i = 0; i < 64; ++i) {
-                float3 p, err, nn;
-                float area, hu, hv, u, v;
-                sample_prim_area(pr, sh.flags, (i + 0.5f) / 64, (j + 0.5f) / 64, &p, &err, &nn, &area, &hu, &hv);
-                hit_uv(g.prims.data(), g.shapes.data(), g.uvs.data(), l.prim, p, hu, hv, &u, &v);
-                double L = texture_luminance(texture_eval(&g.textures[sh.radiance_texture], g.texels.data(), u, v));
+                double L = texture_luminance(light_point(g, li, (i + 0.5f) / 64, (j + 0.5f) / 64).radiance);
                 uniform_sum += L;
                 uniform_sum2 += L * L;
             }
-    }
     double mean = sum / count, cv = std::sqrt(std::max(0.0, sum2 / count - mean * mean)) / mean;
     double um = uniform_sum / (2 * 64 * 64), ucv = std::sqrt(uniform_sum2 / (2 * 64 * 64) - um * um) / um;
     INFO("coefficient of variation: " << cv << " drawn by the texture, " << ucv << " uniformly");

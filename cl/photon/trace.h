@@ -135,10 +135,10 @@ CS_INLINE int emit_photon_vertex(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL c
 #if CS_FEATURE_TEXTURES
         if (sh.radiance_texture >= 0) {
             if (!(density > 0.0f)) return 0;
-            float u, v;
-            hit_uv(sr.prims, sr.shapes, sr.uvs, l.prim, p, hu, hv, &u, &v);
-            *flux = *flux * shape_radiance(sr, sh, u, v) * (1.0f / density);
+            *flux = *flux * light_point_radiance(sr, l, sh, p, hu, hv) * (1.0f / density);
         }
+#else
+        (void)hu; (void)hv;
 #endif
         float3 d = to_world_frame(sample_cosine_hemisphere(du, dv), n);
         float pdf;
@@ -153,7 +153,6 @@ CS_INLINE int emit_photon_vertex(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL c
         origin->shape = cs_as_int(pr.a.w); origin->prim_id = cs_as_int(pr.c.w);
         origin->u = 0.0f; origin->v = 0.0f;
         surface_unmapped(origin);
-        (void)hu; (void)hv;
         *on_surface = 1;
         return 1;
     }
