@@ -9,7 +9,8 @@
 #define CS_GLOBAL __global
 #define CS_CONSTANT __constant
 #define CS_INLINE static inline
-#define CS_NOINLINE static inline /* out of line on CUDA alone (its prelude) */
+#define CS_MAX_REGISTERS(n) /* a register cap on CUDA alone (its prelude) */
+#define CS_NO_UNROLL _Pragma("unroll 1") /* a loop kept rolled: one copy of its body */
 
 typedef uint uint32_t;
 typedef int int32_t;

@@ -12,31 +12,82 @@
 #include "surface.h"
 
 #if CS_FEATURE_TEXTURES
-/* A texel index wrapped into [0, n) as Mitsuba wraps each axis */
-CS_INLINE int texel_wrap(int i, int n, int mode) {
-    if (mode == TEX_WRAP_CLAMP) return i < 0 ? 0 : (i >= n ? n - 1 : i);
-    if (mode == TEX_WRAP_REPEAT) {
-        int r = i % n;
-        return r < 0 ? r + n : r;
-    }
-    /* mirror: period 2n, the edge texel repeated (-1 -> 0, n -> n - 1) */
-    int r = i % (2 * n);
-    if (r < 0) r += 2 * n;
-    return r < n ? r : 2 * n - 1 - r;
+/* A coordinate (after to_uv) brought into its wrap mode's period, [0, 1] repeating and [0, 2]
+   mirrored (the upper end only where a tiny negative coordinate rounds up to it), so that the
+   texel indices it gives lie in [-1, n] and [-1, 2n] and wrap by comparisons, not by integer
+   division. Exact: x - floor(x) has no rounding error. Clamped coordinates are kept (their
+   indices are clamped). The lookup is written as selects, not branches, throughout: the kernels
+   inline it at every material and light, and its length is what the GPU's instruction caches
+   pay for (docs/benchmarks.md, "What textures cost"). */
+CS_INLINE float texel_period(float x, int mode) {
+    float period = mode == TEX_WRAP_MIRROR ? 2.0f : 1.0f;
+    float wrapped = x - period * floor(x * (1.0f / period));
+    return mode == TEX_WRAP_CLAMP ? x : wrapped;
 }
 
-CS_INLINE float3 texel_fetch(CS_GLOBAL const Texture *t, CS_GLOBAL const uint32_t *texels, int x, int y) {
+/* A texel index from a coordinate in its period (texel_period) wrapped into [0, n) as Mitsuba
+   wraps each axis: repeat takes i in [-1, n], mirror i in [-1, 2n] (period 2n, the edge texel
+   repeated: -1 -> 0, n -> n - 1) */
+CS_INLINE int texel_wrap(int i, int n, int mode) {
+    int repeated = i < 0 ? i + n : (i >= n ? i - n : i);
+    int j = i < 0 ? -1 - i : (i >= 2 * n ? i - 2 * n : i);
+    int mirrored = j < n ? j : 2 * n - 1 - j;
+    int clamped = i < 0 ? 0 : (i >= n ? n - 1 : i);
+    return mode == TEX_WRAP_REPEAT ? repeated : (mode == TEX_WRAP_MIRROR ? mirrored : clamped);
+}
+
+/* A texel's linear RGB: an 8-bit word through the sRGB decode table at the start of texels
+   (cl/types.h) or scaled, or three float words at texels[i]. */
+CS_INLINE float3 texel_rgba8(CS_GLOBAL const uint32_t *texels, uint32_t w, int srgb) {
+    uint32_t r = w & 255u, g = (w >> 8) & 255u, b = (w >> 16) & 255u;
+    if (srgb) return MAKE_FLOAT3(cs_as_float(texels[r]), cs_as_float(texels[g]), cs_as_float(texels[b]));
+    return MAKE_FLOAT3((float)r, (float)g, (float)b) * (1.0f / 255.0f);
+}
+CS_INLINE float3 texel_rgb32f(CS_GLOBAL const uint32_t *texels, uint32_t i) {
+    return MAKE_FLOAT3(cs_as_float(texels[i]), cs_as_float(texels[i + 1u]), cs_as_float(texels[i + 2u]));
+}
+
+/* The four texels a lookup at (u, v) (after to_uv) reads, wrapped, and the weights of the second
+   column and row. Bilinear: texel centres sit at (i + 1/2) / size. Nearest: the texel under
+   (u, v), four times, weights 0 (one code path for both). */
+typedef struct {
+    int xa, xb, ya, yb;
+    float wx, wy;
+} TexelFootprint;
+CS_INLINE TexelFootprint texel_footprint(CS_GLOBAL const Texture *t, float u, float v) {
+    TexelFootprint f;
+    int bilinear = t->bilinear, w = t->width, h = t->height, wrap = t->wrap;
+    float centre = bilinear ? 0.5f : 0.0f;
+    float px = texel_period(u, wrap) * (float)w - centre, py = texel_period(v, wrap) * (float)h - centre;
+    float fx = floor(px), fy = floor(py);
+    f.wx = bilinear ? px - fx : 0.0f;
+    f.wy = bilinear ? py - fy : 0.0f;
+    int x0 = (int)fx, y0 = (int)fy, step = bilinear ? 1 : 0;
+    f.xa = texel_wrap(x0, w, wrap);
+    f.xb = texel_wrap(x0 + step, w, wrap);
+    f.ya = texel_wrap(y0, h, wrap);
+    f.yb = texel_wrap(y0 + step, h, wrap);
+    return f;
+}
+
+/* The footprint's four texels: c[0] (xa, ya), c[1] (xb, ya), c[2] (xa, yb), c[3] (xb, yb). */
+CS_INLINE void texel_quad(CS_GLOBAL const Texture *t, CS_GLOBAL const uint32_t *texels, TexelFootprint f, float3 *c) {
     /* 32-bit unsigned: the host keeps every texture's words below 2^31 */
-    uint32_t i = (uint32_t)y * (uint32_t)t->width + (uint32_t)x;
+    uint32_t w = (uint32_t)t->width, o = (uint32_t)t->offset;
+    uint32_t ra = (uint32_t)f.ya * w, rb = (uint32_t)f.yb * w;
+    uint32_t i0 = ra + (uint32_t)f.xa, i1 = ra + (uint32_t)f.xb, i2 = rb + (uint32_t)f.xa, i3 = rb + (uint32_t)f.xb;
     if (t->rgba8) {
-        uint32_t w = texels[(uint32_t)t->offset + i];
-        uint32_t r = w & 255u, g = (w >> 8) & 255u, b = (w >> 16) & 255u;
-        if (t->srgb) /* the decode table at the start of texels (cl/types.h) */
-            return MAKE_FLOAT3(cs_as_float(texels[r]), cs_as_float(texels[g]), cs_as_float(texels[b]));
-        return MAKE_FLOAT3((float)r, (float)g, (float)b) * (1.0f / 255.0f);
+        int srgb = t->srgb;
+        c[0] = texel_rgba8(texels, texels[o + i0], srgb);
+        c[1] = texel_rgba8(texels, texels[o + i1], srgb);
+        c[2] = texel_rgba8(texels, texels[o + i2], srgb);
+        c[3] = texel_rgba8(texels, texels[o + i3], srgb);
+    } else {
+        c[0] = texel_rgb32f(texels, o + 4u * i0);
+        c[1] = texel_rgb32f(texels, o + 4u * i1);
+        c[2] = texel_rgb32f(texels, o + 4u * i2);
+        c[3] = texel_rgb32f(texels, o + 4u * i3);
     }
-    CS_GLOBAL const uint32_t *p = texels + (uint32_t)t->offset + 4u * i;
-    return MAKE_FLOAT3(cs_as_float(p[0]), cs_as_float(p[1]), cs_as_float(p[2]));
 }
 
 /* Mitsuba's luminance of a linear RGB colour (its one-channel view of a texture) */
@@ -49,46 +100,20 @@ CS_INLINE void texture_uv(CS_GLOBAL const Texture *t, float u0, float v0, float 
     *v = fmin(fmax(t->to_v.x * u0 + t->to_v.y * v0 + t->to_v.z, -1.0e4f), 1.0e4f);
 }
 
-/* The four texels a bilinear lookup at (u, v) (after to_uv) reads, wrapped, and the weights of
-   the second column and row: texel centres sit at (i + 1/2) / size. */
-typedef struct {
-    int xa, xb, ya, yb;
-    float wx, wy;
-} TexelFootprint;
-CS_INLINE TexelFootprint texel_footprint(CS_GLOBAL const Texture *t, float u, float v) {
-    TexelFootprint f;
-    float px = u * (float)t->width - 0.5f, py = v * (float)t->height - 0.5f;
-    float fx = floor(px), fy = floor(py);
-    f.wx = px - fx;
-    f.wy = py - fy;
-    int x0 = (int)fx, y0 = (int)fy;
-    f.xa = texel_wrap(x0, t->width, t->wrap);
-    f.xb = texel_wrap(x0 + 1, t->width, t->wrap);
-    f.ya = texel_wrap(y0, t->height, t->wrap);
-    f.yb = texel_wrap(y0 + 1, t->height, t->wrap);
-    return f;
-}
-
 /* Whether a checkerboard shows color0 at (u, v) (after to_uv): where the fractional parts of u and
    v lie on the same side of 1/2. */
 CS_INLINE int checker_first(float u, float v) { return (u - floor(u) > 0.5f) == (v - floor(v) > 0.5f); }
 
 /* The texture's value at (u, v): uv (0, 0) is a bitmap's top-left corner; bilinear filtering
-   interpolates decoded (linear) values. Out of line on CUDA (its prelude): a material's four
-   textured parameters, each integrator's surfaces and the lights call it. */
-CS_NOINLINE float3 texture_eval(CS_GLOBAL const Texture *t, CS_GLOBAL const uint32_t *texels, float u0, float v0) {
+   interpolates decoded (linear) values. */
+CS_INLINE float3 texture_eval(CS_GLOBAL const Texture *t, CS_GLOBAL const uint32_t *texels, float u0, float v0) {
     float u, v;
     texture_uv(t, u0, v0, &u, &v);
     if (t->type == TEX_CHECKERBOARD) return checker_first(u, v) ? f3(t->color0) : f3(t->color1);
-    if (!t->bilinear) {
-        int x = texel_wrap((int)floor(u * (float)t->width), t->width, t->wrap);
-        int y = texel_wrap((int)floor(v * (float)t->height), t->height, t->wrap);
-        return texel_fetch(t, texels, x, y);
-    }
+    float3 c[4];
     TexelFootprint f = texel_footprint(t, u, v);
-    float3 c00 = texel_fetch(t, texels, f.xa, f.ya), c10 = texel_fetch(t, texels, f.xb, f.ya);
-    float3 c01 = texel_fetch(t, texels, f.xa, f.yb), c11 = texel_fetch(t, texels, f.xb, f.yb);
-    return (c00 * (1.0f - f.wx) + c10 * f.wx) * (1.0f - f.wy) + (c01 * (1.0f - f.wx) + c11 * f.wx) * f.wy;
+    texel_quad(t, texels, f, c);
+    return (c[0] * (1.0f - f.wx) + c[1] * f.wx) * (1.0f - f.wy) + (c[2] * (1.0f - f.wx) + c[3] * f.wx) * f.wy;
 }
 #endif
 
@@ -96,14 +121,14 @@ CS_NOINLINE float3 texture_eval(CS_GLOBAL const Texture *t, CS_GLOBAL const uint
 /* A one-channel parameter's value at (u, v), as Mitsuba 3.9.1's eval_1 gives it: a bitmap's
    luminance, and a checkerboard's colour with the two colours swapped (its eval_1 picks color1
    where its eval picks color0: measured on the PyPI build; matched, since the same file must give
-   the same image). */
+   the same image). texture_checker_1: the colour whose luminance that is, for a checkerboard. */
+CS_INLINE float3 texture_checker_1(CS_GLOBAL const Texture *t, float u0, float v0) {
+    float u, v;
+    texture_uv(t, u0, v0, &u, &v);
+    return checker_first(u, v) ? f3(t->color1) : f3(t->color0);
+}
 CS_INLINE float texture_eval_1(CS_GLOBAL const Texture *t, CS_GLOBAL const uint32_t *texels, float u0, float v0) {
-    if (t->type == TEX_CHECKERBOARD) {
-        float u, v;
-        texture_uv(t, u0, v0, &u, &v);
-        return texture_luminance(checker_first(u, v) ? f3(t->color1) : f3(t->color0));
-    }
-    return texture_luminance(texture_eval(t, texels, u0, v0));
+    return texture_luminance(t->type == TEX_CHECKERBOARD ? texture_checker_1(t, u0, v0) : texture_eval(t, texels, u0, v0));
 }
 
 #if CS_FEATURE_NORMAL_MAPS
@@ -116,8 +141,9 @@ CS_INLINE void texture_gradient(CS_GLOBAL const Texture *t, CS_GLOBAL const uint
     float u, v;
     texture_uv(t, u0, v0, &u, &v);
     TexelFootprint f = texel_footprint(t, u, v);
-    float f00 = texture_luminance(texel_fetch(t, texels, f.xa, f.ya)), f10 = texture_luminance(texel_fetch(t, texels, f.xb, f.ya));
-    float f01 = texture_luminance(texel_fetch(t, texels, f.xa, f.yb)), f11 = texture_luminance(texel_fetch(t, texels, f.xb, f.yb));
+    float3 c[4];
+    texel_quad(t, texels, f, c);
+    float f00 = texture_luminance(c[0]), f10 = texture_luminance(c[1]), f01 = texture_luminance(c[2]), f11 = texture_luminance(c[3]);
     float wx = f.wx, wy = f.wy;
     /* per texel, then per unit of the transformed uv, then of the surface's uv */
     float dx = ((1.0f - wy) * (f10 - f00) + wy * (f11 - f01)) * (float)t->width;
@@ -128,25 +154,24 @@ CS_INLINE void texture_gradient(CS_GLOBAL const Texture *t, CS_GLOBAL const uint
 #endif
 #endif
 
-/* The material at a surface point, its textured parameters looked up there. */
+/* The material at a surface point, its textured parameters looked up there. One lookup in a
+   loop over the four parameters, not four: every integrator inlines this, and four inlined
+   lookups each made the GPU's kernels half as long again (docs/benchmarks.md, "What textures
+   cost"). */
 CS_INLINE Material surface_material(SceneRefs sr, Surface s) {
     Material m = sr.materials[sr.shapes[s.shape].material];
 #if CS_FEATURE_TEXTURES
-    if (m.reflectance_texture >= 0) {
-        float3 c = texture_eval(sr.textures + m.reflectance_texture, sr.texels, s.u, s.v);
-        m.diffuse = MAKE_FLOAT4(c.x, c.y, c.z, m.diffuse.w);
-    }
-    if (m.specular_texture >= 0) {
-        float3 c = texture_eval(sr.textures + m.specular_texture, sr.texels, s.u, s.v);
-        m.specular = MAKE_FLOAT4(c.x, c.y, c.z, m.specular.w);
-    }
-    if (m.transmit_texture >= 0) {
-        float3 c = texture_eval(sr.textures + m.transmit_texture, sr.texels, s.u, s.v);
-        m.transmit = MAKE_FLOAT4(c.x, c.y, c.z, m.transmit.w);
-    }
-    if (m.alpha_texture >= 0) {
-        /* clamped as Mitsuba clamps every microfacet alpha */
-        m.diffuse.w = f_max(texture_eval_1(sr.textures + m.alpha_texture, sr.texels, s.u, s.v), 1e-4f);
+    CS_NO_UNROLL
+    for (int k = 0; k < 4; ++k) {
+        int index = k == 0 ? m.reflectance_texture : k == 1 ? m.specular_texture : k == 2 ? m.transmit_texture : m.alpha_texture;
+        if (index < 0) continue;
+        CS_GLOBAL const Texture *t = sr.textures + index;
+        /* alpha is a one-channel parameter (texture_eval_1: a checkerboard's colours swapped) */
+        float3 c = k == 3 && t->type == TEX_CHECKERBOARD ? texture_checker_1(t, s.u, s.v) : texture_eval(t, sr.texels, s.u, s.v);
+        if (k == 0) m.diffuse = MAKE_FLOAT4(c.x, c.y, c.z, m.diffuse.w);
+        else if (k == 1) m.specular = MAKE_FLOAT4(c.x, c.y, c.z, m.specular.w);
+        else if (k == 2) m.transmit = MAKE_FLOAT4(c.x, c.y, c.z, m.transmit.w);
+        else m.diffuse.w = f_max(texture_luminance(c), 1e-4f); /* clamped as Mitsuba clamps every microfacet alpha */
     }
 #endif
     return m;

@@ -7,23 +7,12 @@
 
 #define CS_CUDA 1
 #define CS_KERNEL extern "C" __global__ void
-/* a kernel whose blocks of at most `threads` must fit `blocks` to an SM (the register budget
-   follows: 65536 / (threads * blocks) a thread) */
 #define CS_GLOBAL
 #define CS_CONSTANT __constant__
 #define CS_INLINE static __forceinline__
-/* a function kept out of line: one copy of code that many call sites would otherwise repeat
-   (NVRTC inlines every call; a kernel's code is read through an instruction cache of its own:
-   a texture lookup inlined at each of its call sites doubled render_camera's code). Set
-   CS_OUT_OF_LINE=0 to inline these too. */
-#ifndef CS_OUT_OF_LINE
-#define CS_OUT_OF_LINE 1
-#endif
-#if CS_OUT_OF_LINE
-#define CS_NOINLINE static __noinline__
-#else
-#define CS_NOINLINE static __forceinline__
-#endif
+/* a kernel whose threads get at most n registers each (more of them fit an SM) */
+#define CS_MAX_REGISTERS(n) __maxnreg__(n)
+#define CS_NO_UNROLL _Pragma("unroll 1") /* a loop kept rolled: one copy of its body */
 
 typedef unsigned int uint32_t;
 typedef int int32_t;

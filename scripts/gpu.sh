@@ -84,8 +84,8 @@
 # textures        CUDA         path at 1024^2, TEX_SPP (64) spp, on scenes/textures.xml and its copy with
 #                              constant reflectances (scripts/untextured.py), alternating, ROUNDS (1) times:
 #                              rays/s with and without textures (--stats-json); and the textured one for each
-#                              kernel variant in TEX_DEFS (e.g. TEXEL_SRGB_DECODE=1, through CAUSTIC_KERNEL_DEFINES),
-#                              the untextured one for each in TEX_UNTEXTURED_DEFS (e.g. CS_FEATURE_TEXTURES=1)
+#                              kernel variant in TEX_DEFS (e.g. CS_RENDER_CAMERA_REGISTERS=0, through
+#                              CAUSTIC_KERNEL_DEFINES), the untextured one for each in TEX_UNTEXTURED_DEFS
 # bigmesh         python3      a 10 M-triangle PLY (scripts/make-big-mesh.py): caustic info (load and BVH
 #                              build on this machine's cores), then a 1024^2 path render of it on CUDA
 set -u

@@ -34,8 +34,21 @@
     out[id] = f4(sum, discarded);                                                                \
     cs_atomic_add_u64(ray_count, (uint64_t)rays)
 
+/* The camera-path tracers wait on instruction fetch and memory, not on registers: capped at 96
+   registers a thread, five blocks of 128 threads fit an SM instead of four, and both the textured
+   and the untextured path tracer gain 10% (docs/benchmarks.md, "What textures cost").
+   CS_RENDER_CAMERA_REGISTERS=0 lifts the cap, for an A/B on one binary. */
+#ifndef CS_RENDER_CAMERA_REGISTERS
+#define CS_RENDER_CAMERA_REGISTERS 96
+#endif
+#if CS_RENDER_CAMERA_REGISTERS > 0
+#define RENDER_CAMERA_BOUNDS CS_MAX_REGISTERS(CS_RENDER_CAMERA_REGISTERS)
+#else
+#define RENDER_CAMERA_BOUNDS
+#endif
+
 /* whitted and path. ray_count gets the rays traced. Items: pixels. */
-CS_KERNEL render_camera(SCENE_PARAMS, CS_GLOBAL float4 *out, CS_GLOBAL uint64_t *ray_count,
+CS_KERNEL RENDER_CAMERA_BOUNDS render_camera(SCENE_PARAMS, CS_GLOBAL float4 *out, CS_GLOBAL uint64_t *ray_count,
                         uint32_t sample_begin, uint32_t sample_count, uint32_t seed, uint32_t integrator,
                         int rr_depth, STAGE_RANGE) {
     STAGE_ITEM(id);

@@ -11,7 +11,8 @@
 #define CS_GLOBAL
 #define CS_CONSTANT
 #define CS_INLINE static inline
-#define CS_NOINLINE static inline /* out of line on CUDA alone (its prelude) */
+#define CS_MAX_REGISTERS(n) /* a register cap on CUDA alone (its prelude) */
+#define CS_NO_UNROLL /* a loop the device compilers must not unroll (one copy of its body) */
 
 struct float3 { float x, y, z; };
 struct alignas(16) float4 { float x, y, z, w; };

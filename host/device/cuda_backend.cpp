@@ -3,6 +3,8 @@
 // by NVRTC at run time to a CUBIN for the device's own architecture and cached on disk.
 #include <cstdlib>
 #include <memory>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "backend.h"
@@ -214,6 +216,14 @@ public:
         std::string source = kernel_program_source(Dialect::CUDA, options.program);
         std::string flags;
         for (const auto& d : options.defines) flags += " -D" + d;
+        // CAUSTIC_NVRTC_OPTIONS="-lineinfo ...": extra compiler options, for profiling (Nsight
+        // Compute's source view); they enter the cache key
+        std::vector<std::string> extra;
+        if (const char* e = std::getenv("CAUSTIC_NVRTC_OPTIONS")) {
+            std::istringstream in(e);
+            for (std::string o; in >> o;) extra.push_back(o);
+        }
+        for (const auto& o : extra) flags += " " + o;
         KernelCache cache(options.cache_dir);
         std::string key = content_hash("cuda\n" + source + "\n" + flags + "\n" + arch_ + "\n" + info_.name + "\n" + info_.driver);
         std::string blob;
@@ -221,7 +231,7 @@ public:
         if (cache.load(key, blob) && cuda_driver().cuModuleLoadDataEx(&module, blob.data(), 0, nullptr, nullptr) == CUDA_SUCCESS)
             return std::make_unique<CuProgram>(module, *this, *events_);
         if (options.before_compile) options.before_compile();
-        blob = nvrtc_compile(source, arch_, options.defines);
+        blob = nvrtc_compile(source, arch_, options.defines, extra);
         check(cuda_driver().cuModuleLoadDataEx(&module, blob.data(), 0, nullptr, nullptr), "cuModuleLoadDataEx");
         cache.store(key, blob);
         return std::make_unique<CuProgram>(module, *this, *events_);
