@@ -15,8 +15,11 @@
 /* A coordinate (after to_uv) brought into its wrap mode's period, [0, 1] repeating and [0, 2]
    mirrored (the upper end only where a tiny negative coordinate rounds up to it), so that the
    texel indices it gives lie in [-1, n] and [-1, 2n] and wrap by comparisons, not by integer
-   division. Exact: x - floor(x) has no rounding error. Clamped coordinates are kept (their
-   indices are clamped). The lookup is written as selects, not branches, throughout: the kernels
+   division. x - floor(x) is exact for x >= 0 (and below -1/2, or -1 mirrored); a small negative
+   x rounds by half an ulp at most, to the period's end when tiny, which picks the same texels. So
+   the texels are those of Mitsuba's integer wrapping of x * size, up to rounding at a texel's
+   edge, and beyond |x| size ~ 2^15 more precise. Clamped coordinates are kept (their indices are
+   clamped). The lookup is written as selects, not branches, throughout: the kernels
    inline it at every material and light, and its length is what the GPU's instruction caches
    pay for (docs/benchmarks.md, "What textures cost"). */
 CS_INLINE float texel_period(float x, int mode) {
@@ -155,8 +158,8 @@ CS_INLINE void texture_gradient(CS_GLOBAL const Texture *t, CS_GLOBAL const uint
 #endif
 
 /* The material at a surface point, its textured parameters looked up there. One lookup in a
-   loop over the four parameters, not four: every integrator inlines this, and four inlined
-   lookups each made the GPU's kernels half as long again (docs/benchmarks.md, "What textures
+   loop over the four parameters, not four: every integrator inlines this, and the lookups inlined
+   at every call site had doubled the path tracer's kernel (docs/benchmarks.md, "What textures
    cost"). */
 CS_INLINE Material surface_material(SceneRefs sr, Surface s) {
     Material m = sr.materials[sr.shapes[s.shape].material];

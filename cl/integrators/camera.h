@@ -35,8 +35,9 @@
     cs_atomic_add_u64(ray_count, (uint64_t)rays)
 
 /* The camera-path tracers wait on instruction fetch and memory, not on registers: capped at 96
-   registers a thread, five blocks of 128 threads fit an SM instead of four, and both the textured
-   and the untextured path tracer gain 10% (docs/benchmarks.md, "What textures cost").
+   registers a thread, five blocks of 128 threads fit an SM instead of four, and the path tracer
+   gains 10-17% on the scenes measured (docs/benchmarks.md, "What textures cost"; Whitted, which
+   shares the kernel, is not measured).
    CS_RENDER_CAMERA_REGISTERS=0 lifts the cap, for an A/B on one binary. */
 #ifndef CS_RENDER_CAMERA_REGISTERS
 #define CS_RENDER_CAMERA_REGISTERS 96
