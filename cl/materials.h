@@ -1,5 +1,5 @@
-/* materials.h - the BSDFs of the scene format: Lambertian diffuse, perfect mirror, smooth and
-   thin dielectric with Fresnel, the mixture material of the classic photon-mapping papers, and
+/* materials.h - the BSDFs of the scene format: Lambertian diffuse, smooth conductor (a perfect
+   mirror, or a metal's complex Fresnel reflectance), smooth and thin dielectric with Fresnel, the mixture material of the classic photon-mapping papers, and
    the GGX rough conductor and dielectric (microfacet.h).
    A material splits into a diffuse part (shaded by direct light) and at most two specular lobes
    (followed as rays). A rough material's lobes are those of one microfacet normal drawn from
@@ -27,6 +27,31 @@ CS_INLINE float fresnel_dielectric(float cos_i, float eta, float *cos_t) {
     float rp = (eta * cos_i - ct) / (eta * cos_i + ct);
     return 0.5f * (rs * rs + rp * rp);
 }
+/* Unpolarised Fresnel reflectance of a conductor of complex index of refraction eta + i k, light
+   arriving at cos_i (> 0) from a medium of index 1: per channel, the textbook closed form (the
+   squared moduli of the s and p amplitude ratios, with a + i b the square root of
+   (eta + i k)^2 - sin^2). */
+CS_INLINE float fresnel_conductor_1(float cos_i, float eta, float k) {
+    float c2 = cos_i * cos_i, s2 = 1.0f - c2;
+    float t = eta * eta - k * k - s2;
+    float ab2 = sqrt(t * t + 4.0f * eta * eta * k * k); /* a^2 + b^2 */
+    float a = sqrt(f_max(0.5f * (ab2 + t), 0.0f));
+    float num_s = ab2 + c2 - 2.0f * a * cos_i, den_s = ab2 + c2 + 2.0f * a * cos_i;
+    float rs = den_s > 0.0f ? num_s / den_s : 1.0f;
+    float num_p = ab2 * c2 + s2 * s2 - 2.0f * a * cos_i * s2, den_p = ab2 * c2 + s2 * s2 + 2.0f * a * cos_i * s2;
+    float rp = den_p > 0.0f ? rs * num_p / den_p : rs;
+    return 0.5f * (rs + rp);
+}
+/* A conductor's reflectance at cos_i: its specular_reflectance times its Fresnel reflectance (1
+   for the perfect mirror). */
+CS_INLINE float3 conductor_reflectance(Material m, float cos_i) {
+    float3 r = f3(m.specular);
+    if (m.eta.w == 0.0f) return r;
+    cos_i = f_min(f_max(cos_i, 0.0f), 1.0f);
+    return r * MAKE_FLOAT3(fresnel_conductor_1(cos_i, m.eta.x, m.k.x), fresnel_conductor_1(cos_i, m.eta.y, m.k.y),
+                           fresnel_conductor_1(cos_i, m.eta.z, m.k.z));
+}
+
 CS_INLINE float3 reflect_dir(float3 wo, float3 n) { return n * (2.0f * dot(wo, n)) - wo; }
 /* n on the side of wo; eta = n_t / n_i; cos_t from fresnel_dielectric. */
 CS_INLINE float3 refract_dir(float3 wo, float3 n, float eta, float cos_t) {
@@ -84,12 +109,12 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
 #if CS_FEATURE_CONDUCTOR
 #if CS_FEATURE_ROUGH
     if (m.type == MAT_ROUGHCONDUCTOR && sampled) {
-        /* F = 1 (material "none"), the sample's weight G1(wi) (separable Smith, visible normals) */
+        /* Fresnel on the microfacet, the sample's weight G1(wi) (separable Smith, visible normals) */
         if (front || twosided) {
             float3 rl = reflect_dir(wl, ml);
             float g = rl.z > 0.0f ? ggx_g1(rl, ml, alpha) : 0.0f;
             sc.lobe[0].dir = t * rl.x + b * rl.y + n * rl.z;
-            sc.lobe[0].weight = f3(m.specular) * g;
+            sc.lobe[0].weight = conductor_reflectance(m, dot(wl, ml)) * g;
             sc.lobe[0].transmit = 0;
             sc.lobe[0].eta2 = 1.0f;
             sc.count = g > 0.0f ? 1 : 0;
@@ -100,7 +125,7 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
     if (m.type == MAT_CONDUCTOR || m.type == MAT_ROUGHCONDUCTOR) {
         if (front || twosided) {
             sc.lobe[0].dir = reflect_dir(wo, n);
-            sc.lobe[0].weight = f3(m.specular);
+            sc.lobe[0].weight = conductor_reflectance(m, dot(wo, n));
             sc.lobe[0].transmit = 0;
             sc.lobe[0].eta2 = 1.0f;
             sc.count = 1;
@@ -242,7 +267,7 @@ CS_INLINE float3 material_eval_pdf_rough(Material m, float3 n, int front, float3
         float D = ggx_d(h, alpha), gi = ggx_g1(i, h, alpha);
         float ci = dot(i, h);
         if (ci > 0.0f) *pdf = gi * ci * D / i.z / (4.0f * ci);
-        return f3(m.specular) * (D * gi * ggx_g1(o, h, alpha) / (4.0f * i.z));
+        return conductor_reflectance(m, ci) * (D * gi * ggx_g1(o, h, alpha) / (4.0f * i.z));
     }
     if (m.type != MAT_ROUGHDIELECTRIC) return f3s(0.0f);
     int reflect = o.z > 0.0f;

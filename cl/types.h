@@ -83,6 +83,10 @@ typedef struct {
     float opacity;
     int opacity_texture;
     int pad0, pad1, pad2;
+    /* conductor, roughconductor: the complex index of refraction eta + i k (Mitsuba's eta and k,
+       or its named material's); eta.w 1 where there is one, 0 for the perfect mirror (material
+       "none": Fresnel reflectance 1 at every angle) */
+    float4 eta, k;
 } Material;
 
 #define NORMAL_MAP_FLIP_INVALID 1 /* flip_invalid_normals: mirror a normal the viewer is behind */

@@ -81,7 +81,7 @@ TEST_CASE("films too large are refused while parsing", "[badinput]") {
     CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 10.0);
 }
 
-TEST_CASE("Mitsuba rules: sphere shear, point with both position and to_world, twosided dielectric", "[badinput]") {
+TEST_CASE("Mitsuba rules: sphere shear, point with both position and to_world, twosided dielectric, a conductor's eta, k and name", "[badinput]") {
     expect_error("shear.xml", std::string(kHead) + "<shape type=\"sphere\">\n<transform name=\"to_world\"><scale x=\"1\" y=\"2\" z=\"1\"/></transform>\n</shape>\n</scene>\n",
                  "non-uniformly", 3);
     expect_error("point.xml", std::string(kHead) + "<emitter type=\"point\">\n<point name=\"position\" value=\"0,0,0\"/>\n"
@@ -90,7 +90,15 @@ TEST_CASE("Mitsuba rules: sphere shear, point with both position and to_world, t
     expect_error("twosided.xml", std::string(kHead) + "<bsdf type=\"twosided\" id=\"a\">\n<bsdf type=\"dielectric\"/>\n</bsdf>\n</scene>\n",
                  "transmissive", 3);
     expect_error("conductor.xml", std::string(kHead) + "<bsdf type=\"conductor\" id=\"a\">\n<string name=\"material\" value=\"Au\"/>\n<float name=\"eta\" value=\"1\"/>\n</bsdf>\n</scene>\n",
-                 "not both", 3);
+                 "not both", 5);
+    // a named conductor Mitsuba does not know (the message lists the names), a negative or NaN
+    // index of refraction
+    expect_error("unknown-ior.xml", std::string(kHead) + "<bsdf type=\"conductor\" id=\"a\">\n<string name=\"material\" value=\"gold\"/>\n</bsdf>\n</scene>\n",
+                 "unknown material 'gold' (none, a-C, Ag, Al,", 4);
+    expect_error("negative-k.xml", std::string(kHead) + "<bsdf type=\"conductor\" id=\"a\">\n<rgb name=\"k\" value=\"1, -2, 3\"/>\n</bsdf>\n</scene>\n",
+                 "'k' must not be negative", 4);
+    expect_error("nan-eta.xml", std::string(kHead) + "<bsdf type=\"roughconductor\" id=\"a\">\n<float name=\"eta\" value=\"nan\"/>\n</bsdf>\n</scene>\n",
+                 "not finite", 4);
 }
 
 TEST_CASE("recursive include and missing files", "[badinput]") {

@@ -68,7 +68,7 @@ TEST_CASE("CUDA and OpenCL render the same image from the same seed", "[cuda][ma
     }
     std::unique_ptr<Device> cu = cuda_open(0);
     const char* scenes[] = {"cornell-spheres.xml", "glass-bunny.xml", "textures.xml", "mesh-files.xml", "textured-materials.xml",
-                            "normal-maps.xml", "masks.xml", "instances.xml", "textured-lights.xml"};
+                            "normal-maps.xml", "masks.xml", "instances.xml", "textured-lights.xml", "conductors.xml"};
     const int count = (int)(sizeof(scenes) / sizeof(scenes[0]));
     for (int index = 0; index < count; ++index) {
         if (!in_shard(index, count)) continue;

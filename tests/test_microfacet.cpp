@@ -96,11 +96,18 @@ TEST_CASE("rough conductor and dielectric: the sampled lobes carry what the BSDF
     // with the sample variance: sum of z^2 is chi-square. From outside and from inside the glass,
     // in radiance mode (the path tracer, sppm's eye) and importance mode (photons, the light tracer).
     const int nc = 24, np = 24, sub = 12, n = 300000;
-    struct Case { int type; float alpha; double view; int inside; int radiance; };
+    // complex: a conductor with eta + i k (1.2 + 1.5 i in the channel tested, whose Fresnel
+    // reflectance varies strongly with the facet's angle), else the mirror's F = 1
+    struct Case { int type; float alpha; double view; int inside; int radiance; int complex = 0; };
     for (Case c : {Case{MAT_ROUGHCONDUCTOR, 0.3f, 30, 0, 1}, Case{MAT_ROUGHCONDUCTOR, 0.7f, 70, 0, 1},
+                   Case{MAT_ROUGHCONDUCTOR, 0.3f, 40, 0, 1, 1}, Case{MAT_ROUGHCONDUCTOR, 0.6f, 75, 0, 0, 1},
                    Case{MAT_ROUGHDIELECTRIC, 0.3f, 30, 0, 1}, Case{MAT_ROUGHDIELECTRIC, 0.5f, 60, 0, 0},
                    Case{MAT_ROUGHDIELECTRIC, 0.4f, 20, 1, 1}, Case{MAT_ROUGHDIELECTRIC, 0.6f, 50, 1, 0}}) {
         Material m = rough(c.type, c.alpha);
+        if (c.complex) {
+            m.eta = MAKE_FLOAT4(1.2f, 0.4f, 1.4f, 1.0f);
+            m.k = MAKE_FLOAT4(1.5f, 2.4f, 1.6f, 0.0f);
+        }
         Surface s{};
         s.ng = s.ns = MAKE_FLOAT3(0, 0, c.inside ? -1.0f : 1.0f);  // inside: the outward normal points away
         float3 wo = from_angles(c.view * M_PI / 180.0, 1.1);
@@ -151,7 +158,7 @@ TEST_CASE("rough conductor and dielectric: the sampled lobes carry what the BSDF
         }
         chi2 += z2(pool_sum, pool_sum2, pool_int);
         ++dof;
-        INFO((c.type == MAT_ROUGHCONDUCTOR ? "roughconductor" : "roughdielectric") << " alpha " << c.alpha << " view " << c.view
+        INFO((c.type == MAT_ROUGHCONDUCTOR ? (c.complex ? "roughconductor (eta + i k)" : "roughconductor") : "roughdielectric") << " alpha " << c.alpha << " view " << c.view
              << (c.inside ? " inside" : " outside") << (c.radiance ? " radiance" : " importance") << ": albedo sampled "
              << sampled_total << ", integrated " << expected_total << "; chi2 " << chi2 << " over " << dof << " bins");
         CHECK(sampled_total == Approx(expected_total).epsilon(0.01));

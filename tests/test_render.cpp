@@ -24,13 +24,6 @@ using namespace caustic;
 
 namespace {
 
-// Per-channel mean of an image.
-glm::dvec3 image_mean(const Image& im) {
-    glm::dvec3 m(0.0);
-    for (size_t i = 0; i < im.rgb.size() / 3; ++i) m += glm::dvec3(im.rgb[3 * i], im.rgb[3 * i + 1], im.rgb[3 * i + 2]);
-    return m / (double)(im.rgb.size() / 3);
-}
-
 double rel_mse(const Image& a, const Image& b) {
     double s = 0;
     for (size_t i = 0; i < a.rgb.size(); ++i) {

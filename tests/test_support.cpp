@@ -244,6 +244,12 @@ double mean_value(const caustic::Image& img) {
     return img.rgb.empty() ? 0.0 : t / img.rgb.size();
 }
 
+glm::dvec3 image_mean(const caustic::Image& img) {
+    glm::dvec3 m(0.0);
+    for (size_t i = 0; i < img.rgb.size() / 3; ++i) m += glm::dvec3(img.rgb[3 * i], img.rgb[3 * i + 1], img.rgb[3 * i + 2]);
+    return img.rgb.empty() ? m : m / (double)(img.rgb.size() / 3);
+}
+
 RefError reference_error(const caustic::Image& img, const caustic::Image& ref) {
     double mi = 0, mr = 0, rel = 0;
     for (size_t i = 0; i < img.rgb.size(); ++i) {

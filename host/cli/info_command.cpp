@@ -39,7 +39,9 @@ int run_info(const std::string& path, const std::vector<std::string>& define_arg
     }
     glm::dvec3 lo, hi;
     scene.bounds(lo, hi);
-    const char* mat_names[] = {"diffuse", "conductor", "dielectric", "thindielectric", "mixture"};
+    // SceneMaterial::Type's order
+    const char* mat_names[] = {"diffuse", "conductor", "dielectric", "thindielectric", "mixture", "roughconductor", "roughdielectric"};
+    const int mat_types = (int)(sizeof(mat_names) / sizeof(mat_names[0]));
     printf("scene       %s\n", path.c_str());
     printf("film        %d x %d, %d spp, integrator %s\n", scene.width, scene.height, scene.spp, (scene.integrator.empty() ? default_algorithm().name + " (the default)" : scene.integrator).c_str());
     printf("shapes      %zu (%zu meshes, %zu spheres, %zu disks)\n", scene.shapes.size(), meshes, spheres, disks);
@@ -69,11 +71,15 @@ int run_info(const std::string& path, const std::vector<std::string>& define_arg
         printf("            %d of them textured: their points drawn by %zu grid cells (%.1f MiB)\n", textured, cells,
                floats * sizeof(float) / 1048576.0);
     printf("materials   ");
-    int counts[5] = {0};
-    for (const auto& m : scene.materials) counts[m.type]++;
+    int counts[mat_types] = {0}, metals = 0;
+    for (const auto& m : scene.materials) {
+        counts[m.type]++;
+        metals += m.complex_ior;
+    }
     bool first = true;
-    for (int i = 0; i < 5; ++i)
+    for (int i = 0; i < mat_types; ++i)
         if (counts[i]) { printf("%s%d %s", first ? "" : ", ", counts[i], mat_names[i]); first = false; }
+    if (metals) printf(" (%d of the conductors with a complex index of refraction)", metals);
     printf("\n");
     printf("bounds      (%g, %g, %g) - (%g, %g, %g)\n", lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
     printf("bvh         %zu nodes, built in %.3f s\n", g.nodes.size(), g.bvh_build_seconds);

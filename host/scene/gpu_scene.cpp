@@ -79,6 +79,8 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         if (m.type == SceneMaterial::RoughConductor || m.type == SceneMaterial::RoughDielectric) mm.diffuse = {0, 0, 0, m.alpha};
         mm.specular = v4(m.specular);
         mm.transmit = v4(m.transmit);
+        mm.eta = {m.eta.x, m.eta.y, m.eta.z, m.complex_ior ? 1.0f : 0.0f};
+        mm.k = {m.k.x, m.k.y, m.k.z, 0.0f};
         mm.reflectance_texture = m.reflectance_texture;
         mm.specular_texture = m.specular_texture;
         mm.transmit_texture = m.transmit_texture;

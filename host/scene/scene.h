@@ -18,6 +18,10 @@ struct SceneMaterial {
     glm::vec3 diffuse{0.5f}, specular{1.0f}, transmit{1.0f};
     float int_ior = 1.5046f, ext_ior = 1.000277f;
     float alpha = 0.1f;  // roughconductor, roughdielectric: GGX roughness (Mitsuba's alpha)
+    // conductor, roughconductor: the complex index of refraction eta + i k where complex_ior (eta
+    // and k given, or a named material); without it the perfect mirror (Mitsuba's material "none")
+    bool complex_ior = false;
+    glm::vec3 eta{0.0f}, k{1.0f};
     // textured parameters (Scene::textures indices, -1: the constant above): diffuse's reflectance,
     // specular_reflectance, specular_transmittance, and the rough types' alpha
     int reflectance_texture = -1, specular_texture = -1, transmit_texture = -1, alpha_texture = -1;

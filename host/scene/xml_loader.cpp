@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "conductor_iors.h"
 #include "scene.h"
 
 namespace caustic {
@@ -616,11 +617,25 @@ private:
         } else if (type == "conductor" || type == "roughconductor") {
             m.type = type == "conductor" ? SceneMaterial::Conductor : SceneMaterial::RoughConductor;
             if (m.type == SceneMaterial::RoughConductor) m.alpha = get_roughness(f, n, p, owner);
+            // Mitsuba's rule: eta and k (defaults 0 and 1: the perfect mirror), or a named
+            // material, whose eta and k are its measured ones (conductor_iors.cpp)
+            Prop* mat = find(p, "material");
             std::string material = get_string(f, p, "material", "none");
-            bool has_eta = find(p, "eta") != nullptr;
-            if (has_eta && material != "none") fail(f, n, "conductor: give either 'eta' or a named 'material', not both");
-            if (has_eta || find(p, "k")) fail(f, n, "conductor: only the perfect mirror (material=\"none\") is supported, not eta/k");
-            if (material != "none") fail(f, n, "conductor: only material=\"none\" (a perfect mirror) is supported, not '" + material + "'");
+            Prop* eta = find(p, "eta");
+            Prop* k = find(p, "k");
+            if ((eta || k) && material != "none")
+                fail(f, (eta ? eta : k)->node, owner + ": give either eta and k or a named 'material', not both");
+            if (material != "none") {
+                const ConductorIor* c = find_conductor_ior(material);
+                if (!c) fail(f, mat->node, owner + ": unknown material '" + material + "' (none, " + conductor_ior_names() + ")");
+                m.complex_ior = true;
+                m.eta = c->eta;
+                m.k = c->k;
+            } else if (eta || k) {
+                m.complex_ior = true;
+                m.eta = get_emission(f, p, "eta", glm::vec3(0.0f));
+                m.k = get_emission(f, p, "k", glm::vec3(1.0f));
+            }
             m.specular = get_reflectance(f, p, "specular_reflectance", glm::vec3(1.0f));
             m.specular_texture = texture_of("specular_reflectance");
             m.alpha_texture = alpha_texture;
