@@ -1,6 +1,7 @@
 /* materials.h - the BSDFs of the scene format: Lambertian diffuse, smooth conductor (a perfect
-   mirror, or a metal's complex Fresnel reflectance), smooth and thin dielectric with Fresnel, the mixture material of the classic photon-mapping papers, and
-   the GGX rough conductor and dielectric (microfacet.h).
+   mirror, or a metal's complex Fresnel reflectance), smooth and thin dielectric with Fresnel, the
+   mixture material of the classic photon-mapping papers, and the GGX rough conductor and
+   dielectric (microfacet.h).
    A material splits into a diffuse part (shaded by direct light) and at most two specular lobes
    (followed as rays). A rough material's lobes are those of one microfacet normal drawn from
    the visible normals (material_scatter_sampled: the reflection and the refraction about it,

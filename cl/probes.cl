@@ -48,8 +48,8 @@ CS_KERNEL layout_probe(CS_GLOBAL uint32_t *out) {
     out[12] = (uint32_t)sizeof(PhotonMapInfo);
     out[13] = (uint32_t)sizeof(PrimUVs);
     out[14] = (uint32_t)sizeof(Texture);
-    /* the one field after Material's float4s, where a layout could differ (no offsetof in
-       OpenCL C: the distance between two addresses of one struct) */
+    /* the first field after Material's leading float4s, where a layout could differ (no offsetof
+       in OpenCL C: the distance between two addresses of one struct) */
     Material m;
     out[15] = (uint32_t)((char *)&m.reflectance_texture - (char *)&m);
 }

@@ -5,24 +5,28 @@ value="Au"/>` in a conductor or roughconductor), as its RGB variants use them:
     python3 scripts/conductor-iors.py > host/scene/conductor_iors.inc
 
 Needs Mitsuba 3 (`pip install mitsuba==3.9.1`, a virtual environment: never a dependency of the
-build). Mitsuba ships each material's eta and k as measured spectra (data/ior/NAME.eta.spd and
-.k.spd; those named _palik from Palik's Handbook of Optical Constants of Solids, the others
-from other authors' measurements) and, in an RGB variant,
-turns each spectrum into one sRGB triple (integrated against the CIE 1931 matching functions,
-negative channels clamped to 0, with a warning, for a few of the dielectrics' k); this script
-reads those triples back from a conductor of each name, so caustic's
+build). Mitsuba ships each material's eta and k as measured spectra, data/ior/NAME.eta.spd and
+NAME.k.spd in its package (from the Luxpop database: Palik's Handbook of Optical Constants of
+Solids and, for some, CXRO/LLNL data concatenated with it; the same set as pbrt's). A name is
+any pair of files there: the 65 its conductor documentation lists and six more (Se-e, Te-e,
+TiO2-e and their _palik twins, the extraordinary rays of the birefringent ones). An RGB variant
+turns each spectrum into one sRGB triple: integrated against the CIE 1931 matching functions
+over 360-830 nm where the file has data (no illuminant), converted to linear sRGB, negative
+channels clamped to 0 (AlSb's data end at 590 nm, so its red eta and k are 0: a red mirror, in
+Mitsuba too). This script reads those triples back from a conductor of each name, so caustic's
 table holds the values Mitsuba renders with, to the float.
 """
+import os
+
 import mitsuba as mi
 
 mi.set_variant("scalar_rgb")
 mi.set_log_level(mi.LogLevel.Error)  # its warnings go to stdout
-# the presets its conductor documentation lists (src/bsdfs/conductor.cpp), in alphabetical order
-NAMES = """a-C Ag Al AlAs AlAs_palik AlSb AlSb_palik Au Be Be_palik Cr CsI CsI_palik Cu Cu_palik Cu2O
-Cu2O_palik CuO CuO_palik d-C d-C_palik Hg Hg_palik HgTe HgTe_palik Ir Ir_palik K K_palik Li Li_palik
-MgO MgO_palik Mo Mo_palik Na_palik Nb Nb_palik Ni_palik Rh Rh_palik Se Se_palik SiC SiC_palik SnTe
-SnTe_palik Ta Ta_palik Te Te_palik ThF4 ThF4_palik TiC TiC_palik TiN TiN_palik TiO2 TiO2_palik VC
-VC_palik V_palik VN VN_palik W""".split()
+
+# every name Mitsuba knows: each pair of spectra in its data/ior folder
+IOR_DIR = os.path.join(os.path.dirname(mi.__file__), "data", "ior")
+NAMES = sorted(f[: -len(".eta.spd")] for f in os.listdir(IOR_DIR) if f.endswith(".eta.spd"))
+
 
 def c_float(v):
     """v as a C++ float literal that reads back to the same float"""

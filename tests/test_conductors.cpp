@@ -115,9 +115,8 @@ TEST_CASE("named conductors carry Mitsuba 3.9.1's eta and k; eta and k as given;
     CHECK(!mirror.complex_ior);
     // every name of the table loads, with finite, non-negative values
     std::string names = conductor_ior_names();
-    CHECK(names.find("Au") != std::string::npos);
-    CHECK(names.find("W") != std::string::npos);
-    for (size_t b = 0; b < names.size();) {
+    int count = 0;
+    for (size_t b = 0; b < names.size(); ++count) {
         size_t e = names.find(", ", b);
         std::string n = names.substr(b, e == std::string::npos ? std::string::npos : e - b);
         const ConductorIor* c = find_conductor_ior(n);
@@ -126,6 +125,7 @@ TEST_CASE("named conductors carry Mitsuba 3.9.1's eta and k; eta and k as given;
         for (int i = 0; i < 3; ++i) CHECK((std::isfinite(c->eta[i]) && c->eta[i] >= 0 && std::isfinite(c->k[i]) && c->k[i] >= 0));
         b = e == std::string::npos ? names.size() : e + 2;
     }
+    CHECK(count == 71);  // every pair of spectra in Mitsuba 3.9.1's data/ior
     CHECK(find_conductor_ior("au") == nullptr);  // names are case-sensitive, as in Mitsuba
 }
 
@@ -154,8 +154,9 @@ TEST_CASE("a rough gold plane: path, ptracer and sppm see its Fresnel reflectanc
     auto rough = [](const std::string& ior) {
         return "<bsdf type=\"roughconductor\"><string name=\"distribution\" value=\"ggx\"/><float name=\"alpha\" value=\"0.4\"/>" + ior + "</bsdf>";
     };
-    // a 20-degree view of a large plane (all of it on the plane: a light tracer does not see the
-    // environment itself), whose light the light tracer's photons find often enough
+    // a large plane seen at 70 degrees from its normal through a 20-degree field of view (all of
+    // the view on the plane: a light tracer does not see the environment itself), whose light
+    // the light tracer's photons find often enough
     Scene gold = load_scene(plane_scene("rough-gold.xml", rough("<string name=\"material\" value=\"Au\"/>"), 70.0, 20.0, 10.0));
     Scene mirror = load_scene(plane_scene("rough-mirror.xml", rough(""), 70.0, 20.0, 10.0));
     Scene smooth = load_scene(plane_scene("smooth-gold.xml", kGold, 70.0, 20.0, 10.0));
@@ -177,4 +178,40 @@ TEST_CASE("a rough gold plane: path, ptracer and sppm see its Fresnel reflectanc
         CHECK(path[c] < smooth_path[c]);  // the shadowing, and each facet's own Fresnel
         CHECK(path[c] > 0.5 * smooth_path[c]);
     }
+}
+
+TEST_CASE("photons reflected by a gold mirror carry its Fresnel reflectance: a spot light's caustic, gold against the mirror", "[render]") {
+    // a narrow spot light meets a conductor plane at 45 degrees; the reflected beam lights a
+    // diffuse screen the spot itself does not reach, seen by the camera. Only light paths carry
+    // this light (a camera path cannot reach a point light through a mirror): per algorithm that
+    // sees it, the screen under gold against the screen under the perfect mirror, from the same
+    // seed, is gold's reflectance at 45 degrees (the cone spans 35-55 degrees: F varies by 1%)
+    auto scene = [](const std::string& name, const std::string& ior) {
+        return load_scene(write_temp_file(name, std::string("<scene version=\"3.0.0\">\n") +
+            "<sensor type=\"perspective\"><float name=\"fov\" value=\"30\"/>\n"
+            "<transform name=\"to_world\"><lookat origin=\"0, 0, 1.5\" target=\"1.5, 0, 1.5\" up=\"0, 0, 1\"/></transform>\n"
+            "<film type=\"hdrfilm\"><integer name=\"width\" value=\"16\"/><integer name=\"height\" value=\"16\"/></film></sensor>\n"
+            "<shape type=\"rectangle\"><transform name=\"to_world\"><scale value=\"3\"/></transform>"
+            "<bsdf type=\"conductor\">" + ior + "</bsdf></shape>\n"
+            "<shape type=\"rectangle\"><transform name=\"to_world\"><rotate y=\"1\" angle=\"-90\"/><translate x=\"1.5\" z=\"1.5\"/></transform>"
+            "<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0.8\"/></bsdf></shape>\n"
+            "<emitter type=\"spot\"><float name=\"cutoff_angle\" value=\"10\"/><float name=\"beam_width\" value=\"8\"/>"
+            "<rgb name=\"intensity\" value=\"20\"/>"
+            "<transform name=\"to_world\"><lookat origin=\"-1, 0, 1\" target=\"0, 0, 0\" up=\"0, 0, 1\"/></transform></emitter>\n</scene>\n"));
+    };
+    Scene gold = scene("caustic-gold.xml", "<string name=\"material\" value=\"Au\"/>"), mirror = scene("caustic-mirror.xml", "");
+    const ConductorIor* au = find_conductor_ior("Au");
+    int seen = 0;
+    for (const AlgorithmInfo& alg : algorithms()) {
+        RenderSettings rs = render_settings(alg.name).size(16).passes(8).photons(200000).seed(5);
+        glm::dvec3 g = image_mean(render_image(test_device(), gold, rs)), m = image_mean(render_image(test_device(), mirror, rs));
+        INFO(alg.name << ": gold " << g.x << ", " << g.y << ", " << g.z << "; the mirror " << m.x);
+        if (!(m.x > 1e-3)) {
+            CHECK(g.x < 1e-6);  // an algorithm that cannot see the caustic sees it under neither
+            continue;
+        }
+        ++seen;
+        for (int c = 0; c < 3; ++c) CHECK(g[c] / m[c] == Approx(fresnel_reference(std::sqrt(0.5), au->eta[c], au->k[c])).epsilon(0.03));
+    }
+    CHECK(seen >= 5);  // the photon maps and the light tracer
 }

@@ -305,6 +305,8 @@ private:
         std::string what = "'" + name + "'";
         if (q->tag == "float") return glm::vec3((float)parse_number(f, q->node, attr(f, q->node, "value"), what));
         if (q->tag == "spectrum") {
+            if (q->node.attribute("filename"))
+                fail(f, q->node, what + ": spectrum files are not supported (give an <rgb>, or a named conductor's 'material')");
             std::string s = attr(f, q->node, "value");
             if (s.find(':') != std::string::npos)
                 fail(f, q->node, what + ": only a single-number <spectrum> is supported (got '" + s + "')");
@@ -635,6 +637,10 @@ private:
                 m.complex_ior = true;
                 m.eta = get_emission(f, p, "eta", glm::vec3(0.0f));
                 m.k = get_emission(f, p, "k", glm::vec3(1.0f));
+                // the Fresnel formula squares eta^2 k^2 in float: far beyond any material's
+                for (int c = 0; c < 3; ++c)
+                    if (m.eta[c] > 1e4f || m.k[c] > 1e4f)
+                        fail(f, (m.eta[c] > 1e4f ? eta : k)->node, owner + ": eta and k must be at most 10^4");
             }
             m.specular = get_reflectance(f, p, "specular_reflectance", glm::vec3(1.0f));
             m.specular_texture = texture_of("specular_reflectance");
