@@ -124,14 +124,18 @@ CS_INLINE float3 texture_eval(CS_GLOBAL const Texture *t, CS_GLOBAL const uint32
 /* A one-channel parameter's value at (u, v), as Mitsuba 3.9.1's eval_1 gives it: a bitmap's
    luminance, and a checkerboard's colour with the two colours swapped (its eval_1 picks color1
    where its eval picks color0: measured on the PyPI build; matched, since the same file must give
-   the same image). texture_checker_1: the colour whose luminance that is, for a checkerboard. */
-CS_INLINE float3 texture_checker_1(CS_GLOBAL const Texture *t, float u0, float v0) {
-    float u, v;
-    texture_uv(t, u0, v0, &u, &v);
-    return checker_first(u, v) ? f3(t->color1) : f3(t->color0);
+   the same image). texture_eval_channels: the colour a parameter of that many channels (1 or 3)
+   reads, a one-channel one taking its luminance. */
+CS_INLINE float3 texture_eval_channels(CS_GLOBAL const Texture *t, CS_GLOBAL const uint32_t *texels, float u0, float v0, int channels) {
+    if (channels == 1 && t->type == TEX_CHECKERBOARD) {
+        float u, v;
+        texture_uv(t, u0, v0, &u, &v);
+        return checker_first(u, v) ? f3(t->color1) : f3(t->color0);
+    }
+    return texture_eval(t, texels, u0, v0);
 }
 CS_INLINE float texture_eval_1(CS_GLOBAL const Texture *t, CS_GLOBAL const uint32_t *texels, float u0, float v0) {
-    return texture_luminance(t->type == TEX_CHECKERBOARD ? texture_checker_1(t, u0, v0) : texture_eval(t, texels, u0, v0));
+    return texture_luminance(texture_eval_channels(t, texels, u0, v0, 1));
 }
 
 #if CS_FEATURE_NORMAL_MAPS
@@ -168,9 +172,8 @@ CS_INLINE Material surface_material(SceneRefs sr, Surface s) {
     for (int k = 0; k < 4; ++k) {
         int index = k == 0 ? m.reflectance_texture : k == 1 ? m.specular_texture : k == 2 ? m.transmit_texture : m.alpha_texture;
         if (index < 0) continue;
-        CS_GLOBAL const Texture *t = sr.textures + index;
-        /* alpha is a one-channel parameter (texture_eval_1: a checkerboard's colours swapped) */
-        float3 c = k == 3 && t->type == TEX_CHECKERBOARD ? texture_checker_1(t, s.u, s.v) : texture_eval(t, sr.texels, s.u, s.v);
+        /* alpha is a one-channel parameter (texture_eval_1) */
+        float3 c = texture_eval_channels(sr.textures + index, sr.texels, s.u, s.v, k == 3 ? 1 : 3);
         if (k == 0) m.diffuse = MAKE_FLOAT4(c.x, c.y, c.z, m.diffuse.w);
         else if (k == 1) m.specular = MAKE_FLOAT4(c.x, c.y, c.z, m.specular.w);
         else if (k == 2) m.transmit = MAKE_FLOAT4(c.x, c.y, c.z, m.transmit.w);

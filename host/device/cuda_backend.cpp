@@ -3,11 +3,11 @@
 // by NVRTC at run time to a CUBIN for the device's own architecture and cached on disk.
 #include <cstdlib>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "backend.h"
+#include "common/env_words.h"
 #include "cuda_loader.h"
 #include "kernel_cache.h"
 #include "kernel_source.h"
@@ -218,11 +218,7 @@ public:
         for (const auto& d : options.defines) flags += " -D" + d;
         // CAUSTIC_NVRTC_OPTIONS="-lineinfo ...": extra compiler options, for profiling (Nsight
         // Compute's source view); they enter the cache key
-        std::vector<std::string> extra;
-        if (const char* e = std::getenv("CAUSTIC_NVRTC_OPTIONS")) {
-            std::istringstream in(e);
-            for (std::string o; in >> o;) extra.push_back(o);
-        }
+        std::vector<std::string> extra = env_words("CAUSTIC_NVRTC_OPTIONS");
         for (const auto& o : extra) flags += " " + o;
         KernelCache cache(options.cache_dir);
         std::string key = content_hash("cuda\n" + source + "\n" + flags + "\n" + arch_ + "\n" + info_.name + "\n" + info_.driver);

@@ -1,21 +1,8 @@
 #include "program_cache.h"
 
-#include <cstdlib>
-#include <sstream>
+#include "common/env_words.h"
 
 namespace caustic {
-namespace {
-// CAUSTIC_KERNEL_DEFINES="NAME=VALUE ...": extra -D flags for both compilers, for A/B runs of
-// kernel variants without a rebuild (they enter the kernel cache key like any other option).
-std::vector<std::string> extra_kernel_defines() {
-    std::vector<std::string> out;
-    if (const char* e = std::getenv("CAUSTIC_KERNEL_DEFINES")) {
-        std::istringstream in(e);
-        for (std::string d; in >> d;) out.push_back(d);
-    }
-    return out;
-}
-}  // namespace
 
 Program& ProgramCache::get(const std::vector<std::string>& defines, const std::string& program) {
     std::string key = program + ";";
@@ -25,7 +12,9 @@ Program& ProgramCache::get(const std::vector<std::string>& defines, const std::s
         BuildOptions o;
         o.program = program;
         o.defines = defines;
-        static const std::vector<std::string> extra = extra_kernel_defines();
+        // CAUSTIC_KERNEL_DEFINES="NAME=VALUE ...": extra -D flags for both compilers, for A/B runs
+        // of kernel variants without a rebuild (they enter the kernel cache key like any other option)
+        static const std::vector<std::string> extra = env_words("CAUSTIC_KERNEL_DEFINES");
         o.defines.insert(o.defines.end(), extra.begin(), extra.end());
         o.cache_dir = cache_dir_;
         o.before_compile = notice_;
