@@ -14,12 +14,14 @@
 #define FEATURE_THINLENS       (1u << 6)
 #define FEATURE_ANALYTIC       (1u << 7) /* sphere and disk primitives beside triangles */
 #define FEATURE_VERTEX_NORMALS (1u << 8) /* interpolated shading normals */
-#define FEATURE_ROUGH          (1u << 9) /* roughconductor, roughdielectric (GGX) */
+#define FEATURE_ROUGH          (1u << 9) /* roughconductor, roughdielectric */
 #define FEATURE_TEXTURES       (1u << 10) /* textured reflectance, texture coordinates */
 #define FEATURE_NORMAL_MAPS    (1u << 11) /* normalmap and bumpmap bsdfs: shading normals from a texture */
 #define FEATURE_MASKS          (1u << 12) /* mask bsdfs: surfaces rays pass through with probability 1 - opacity */
 #define FEATURE_INSTANCES      (1u << 13) /* shapegroups and their instances: a two-level BVH */
-#define FEATURE_COUNT 14
+#define FEATURE_BECKMANN       (1u << 14) /* rough types with the Beckmann distribution (else GGX only) */
+#define FEATURE_ANISOTROPIC    (1u << 15) /* rough types with alpha_u != alpha_v: tangent frames from dp/du */
+#define FEATURE_COUNT 16
 #define FEATURE_ALL ((1u << FEATURE_COUNT) - 1u)
 /* specular surfaces of any kind: an eye path may branch into several hit points, and a caustic
    map has photons (the host's test; CS_FEATURE_SPECULAR below is the kernels') */
@@ -67,9 +69,20 @@
 #ifndef CS_FEATURE_MASKS
 #define CS_FEATURE_MASKS 1
 #endif
+#ifndef CS_FEATURE_BECKMANN
+#define CS_FEATURE_BECKMANN 1
+#endif
+#ifndef CS_FEATURE_ANISOTROPIC
+#define CS_FEATURE_ANISOTROPIC 1
+#endif
 #if CS_FEATURE_NORMAL_MAPS && !CS_FEATURE_TEXTURES
 #error "FEATURE_NORMAL_MAPS reads its normals through the texture code (FEATURE_TEXTURES)"
 #endif
+#if CS_FEATURE_ANISOTROPIC && !CS_FEATURE_TEXTURES
+#error "FEATURE_ANISOTROPIC takes its tangents from the texture coordinates (FEATURE_TEXTURES)"
+#endif
+/* a Surface carries dp/du and dp/dv: normal and bump maps, anisotropic roughness */
+#define CS_SURFACE_TANGENTS (CS_FEATURE_NORMAL_MAPS || CS_FEATURE_ANISOTROPIC)
 
 /* specular surfaces of any kind: eye rays may branch, and caustic photons exist */
 #define CS_FEATURE_SPECULAR (CS_FEATURE_DIELECTRIC || CS_FEATURE_CONDUCTOR || CS_FEATURE_MIXTURE)

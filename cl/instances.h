@@ -62,6 +62,8 @@ CS_INLINE Surface surface_to_world(CS_GLOBAL const Instance *inst, Surface s) {
     s.ns = normalize(MAKE_FLOAT3(dot(c0, s.ns), dot(c1, s.ns), dot(c2, s.ns)));
 #if CS_FEATURE_NORMAL_MAPS
     s.ns_unmapped = s.ns;
+#endif
+#if CS_SURFACE_TANGENTS
     s.dpdu = rows_vector(inst->to_world, s.dpdu);
     s.dpdv = rows_vector(inst->to_world, s.dpdv);
 #endif

@@ -1,7 +1,7 @@
 /* materials.h - the BSDFs of the scene format: Lambertian diffuse, smooth conductor (a perfect
    mirror, or a metal's complex Fresnel reflectance), smooth and thin dielectric with Fresnel, the
-   mixture material of the classic photon-mapping papers, and the GGX rough conductor and
-   dielectric (microfacet.h).
+   mixture material of the classic photon-mapping papers, and the rough conductor and dielectric
+   (GGX or Beckmann, isotropic or not: microfacet.h).
    A material splits into a diffuse part (shaded by direct light) and at most two specular lobes
    (followed as rays). A rough material's lobes are those of one microfacet normal drawn from
    the visible normals (material_scatter_sampled: the reflection and the refraction about it,
@@ -75,6 +75,26 @@ typedef struct {
     float3 n;        /* shading normal on the side of wo */
 } Scattering;
 
+#if CS_FEATURE_ROUGH
+CS_INLINE Microfacet material_microfacet(Material m) { return make_microfacet(m.distribution, m.diffuse.w, m.alpha_v); }
+
+/* A rough material's microfacet frame at s about n (the shading normal on either side): alpha_u
+   along dp/du where the roughness is anisotropic, as in Mitsuba's shading frame; any frame of n
+   otherwise (an isotropic distribution does not tell them apart). */
+CS_INLINE Frame microfacet_frame(Material m, Surface s, float3 n) {
+#if CS_FEATURE_ANISOTROPIC
+    if (m.alpha_v != m.diffuse.w) return tangent_frame(n, s.dpdu);
+#else
+    (void)s;
+#endif
+    (void)m;
+    Frame fr;
+    fr.n = n;
+    make_basis(n, &fr.t, &fr.b);
+    return fr;
+}
+#endif
+
 /* radiance_mode: camera paths scale refracted radiance by (eta_i/eta_t)^2; photons do not.
    rough: a rough material's lobes about the visible microfacet normal drawn with (u1, u2);
    otherwise its smooth counterpart's. */
@@ -96,13 +116,16 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
 #if CS_FEATURE_ROUGH
     /* the visible microfacet normal, where it is asked for: the lobes are worked out in the
        frame (t, b, n), wo as wl and the facet as ml, and turned back to world once each */
-    float alpha = m.diffuse.w;
+    Microfacet mf = material_microfacet(m);
     int sampled = rough && (m.type == MAT_ROUGHCONDUCTOR || m.type == MAT_ROUGHDIELECTRIC);
-    float3 t = n, b = n, wl = n, ml = n;
+    Frame fr;
+    fr.t = fr.b = fr.n = n;
+    float3 wl = n, ml = n;
     if (sampled) {
-        make_basis(n, &t, &b);
-        wl = normalize(MAKE_FLOAT3(dot(wo, t), dot(wo, b), f_max(dot(wo, n), 1e-6f)));
-        ml = ggx_sample_visible(wl, alpha, u1, u2);
+        fr = microfacet_frame(m, s, n);
+        float3 w = to_frame(fr, wo);
+        wl = normalize(MAKE_FLOAT3(w.x, w.y, f_max(w.z, 1e-6f)));
+        ml = microfacet_sample_visible(wl, mf, u1, u2);
     }
 #else
     (void)rough; (void)u1; (void)u2;
@@ -113,8 +136,8 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
         /* Fresnel on the microfacet, the sample's weight G1(wi) (separable Smith, visible normals) */
         if (front || twosided) {
             float3 rl = reflect_dir(wl, ml);
-            float g = rl.z > 0.0f ? ggx_g1(rl, ml, alpha) : 0.0f;
-            sc.lobe[0].dir = t * rl.x + b * rl.y + n * rl.z;
+            float g = rl.z > 0.0f ? microfacet_g1(rl, ml, mf) : 0.0f;
+            sc.lobe[0].dir = from_frame(fr, rl);
             sc.lobe[0].weight = conductor_reflectance(m, dot(wl, ml)) * g;
             sc.lobe[0].transmit = 0;
             sc.lobe[0].eta2 = 1.0f;
@@ -143,17 +166,17 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
         float cos_t = 0.0f;  /* set whenever F < 1 */
         float F = cos_i > 0.0f ? fresnel_dielectric(cos_i, eta, &cos_t) : 1.0f;
         float3 rl = reflect_dir(wl, ml);
-        float gr = rl.z > 0.0f ? ggx_g1(rl, ml, alpha) : 0.0f;
-        sc.lobe[0].dir = t * rl.x + b * rl.y + n * rl.z;
+        float gr = rl.z > 0.0f ? microfacet_g1(rl, ml, mf) : 0.0f;
+        sc.lobe[0].dir = from_frame(fr, rl);
         sc.lobe[0].weight = f3(m.specular) * (F * gr);
         sc.lobe[0].transmit = 0;
         sc.lobe[0].eta2 = 1.0f;
         sc.count = 1;
         if (F < 1.0f) {
             float3 tl = refract_dir(wl, ml, eta, cos_t);
-            float gt = tl.z < 0.0f ? ggx_g1(tl, ml, alpha) : 0.0f;
+            float gt = tl.z < 0.0f ? microfacet_g1(tl, ml, mf) : 0.0f;
             float scale = radiance_mode ? 1.0f / (eta * eta) : 1.0f;
-            sc.lobe[1].dir = t * tl.x + b * tl.y + n * tl.z;
+            sc.lobe[1].dir = from_frame(fr, tl);
             sc.lobe[1].weight = f3(m.transmit) * ((1.0f - F) * gt * scale);
             sc.lobe[1].transmit = 1;
             sc.lobe[1].eta2 = 1.0f / scale;
@@ -249,26 +272,28 @@ CS_INLINE Scattering material_scatter_sampled(Material m, Surface s, float3 wo, 
 
 #if CS_FEATURE_ROUGH
 /* A rough material's BSDF times |cos| of wo, for light arriving from wi and leaving towards wo
-   (both away from the surface; n the shading normal on the side of wi, front whether that side is
-   the outside): Mitsuba 3's roughconductor and roughdielectric evaluation. radiance_mode scales
+   (both away from the surface; s the surface, n its shading normal on the side of wi, front
+   whether that side is the outside): Mitsuba 3's roughconductor and roughdielectric evaluation. radiance_mode scales
    refraction by (eta_i / eta_t)^2 as material_scatter does. And in *pdf the density (solid
    angle) with which material_scatter_sampled and choose_lobe, given the viewer wo := wi, draw the
    direction wo: the visible normal h that maps one to the other, the Jacobian of that map, and
    the choice of h's reflection or refraction lobe in proportion to their weights at h. The light
    tracer's camera connections read the value (importance: radiance_mode 0), the path tracer's
    light sampling both (multiple importance sampling). */
-CS_INLINE float3 material_eval_pdf_rough(Material m, float3 n, int front, float3 wi, float3 wo, int radiance_mode, float *pdf) {
+CS_INLINE float3 material_eval_pdf_rough(Material m, Surface s, float3 n, int front, float3 wi, float3 wo, int radiance_mode,
+                                         float *pdf) {
     *pdf = 0.0f;
-    float alpha = m.diffuse.w;
-    float3 i = to_local_frame(wi, n), o = to_local_frame(wo, n);
+    Microfacet mf = material_microfacet(m);
+    Frame fr = microfacet_frame(m, s, n);
+    float3 i = to_frame(fr, wi), o = to_frame(fr, wo);
     if (i.z <= 0.0f || o.z == 0.0f) return f3s(0.0f);
     if (m.type == MAT_ROUGHCONDUCTOR) {
         if (o.z <= 0.0f || !(front || m.twosided)) return f3s(0.0f);
         float3 h = normalize(i + o);
-        float D = ggx_d(h, alpha), gi = ggx_g1(i, h, alpha);
+        float D = microfacet_d(h, mf), gi = microfacet_g1(i, h, mf);
         float ci = dot(i, h);
         if (ci > 0.0f) *pdf = gi * ci * D / i.z / (4.0f * ci);
-        return conductor_reflectance(m, ci) * (D * gi * ggx_g1(o, h, alpha) / (4.0f * i.z));
+        return conductor_reflectance(m, ci) * (D * gi * microfacet_g1(o, h, mf) / (4.0f * i.z));
     }
     if (m.type != MAT_ROUGHDIELECTRIC) return f3s(0.0f);
     int reflect = o.z > 0.0f;
@@ -279,14 +304,14 @@ CS_INLINE float3 material_eval_pdf_rough(Material m, float3 n, int front, float3
     if (ci * i.z <= 0.0f || co * o.z <= 0.0f) return f3s(0.0f);
     float cos_t;
     float F = fresnel_dielectric(ci, eta, &cos_t);
-    float D = ggx_d(h, alpha), gi = ggx_g1(i, h, alpha), G = gi * ggx_g1(o, h, alpha);
+    float D = microfacet_d(h, mf), gi = microfacet_g1(i, h, mf), G = gi * microfacet_g1(o, h, mf);
     float scale = radiance_mode ? 1.0f / (eta * eta) : 1.0f;
     /* both lobes' choice weights about h, as material_scatter_u gives them */
     float3 rl = reflect_dir(i, h);
-    float pr = rl.z > 0.0f ? f3_luminance(f3(m.specular)) * F * ggx_g1(rl, h, alpha) : 0.0f, pt = 0.0f;
+    float pr = rl.z > 0.0f ? f3_luminance(f3(m.specular)) * F * microfacet_g1(rl, h, mf) : 0.0f, pt = 0.0f;
     if (F < 1.0f) {
         float3 tl = refract_dir(i, h, eta, cos_t);
-        pt = tl.z < 0.0f ? f3_luminance(f3(m.transmit)) * (1.0f - F) * ggx_g1(tl, h, alpha) * scale : 0.0f;
+        pt = tl.z < 0.0f ? f3_luminance(f3(m.transmit)) * (1.0f - F) * microfacet_g1(tl, h, mf) * scale : 0.0f;
     }
     float visible = gi * ci * D / i.z, total = pr + pt;
     if (reflect) {
@@ -297,13 +322,13 @@ CS_INLINE float3 material_eval_pdf_rough(Material m, float3 n, int front, float3
     if (total > 0.0f) *pdf = visible * (pt / total) * eta * eta * fabs(co) / (denom * denom);
     return f3(m.transmit) * fabs(scale * (1.0f - F) * D * G * eta * eta * ci * co / (i.z * denom * denom));
 }
-CS_INLINE float3 material_eval_rough(Material m, float3 n, int front, float3 wi, float3 wo, int radiance_mode) {
+CS_INLINE float3 material_eval_rough(Material m, Surface s, float3 n, int front, float3 wi, float3 wo, int radiance_mode) {
     float pdf;
-    return material_eval_pdf_rough(m, n, front, wi, wo, radiance_mode, &pdf);
+    return material_eval_pdf_rough(m, s, n, front, wi, wo, radiance_mode, &pdf);
 }
-CS_INLINE float material_pdf_rough(Material m, float3 n, int front, float3 wi, float3 wo, int radiance_mode) {
+CS_INLINE float material_pdf_rough(Material m, Surface s, float3 n, int front, float3 wi, float3 wo, int radiance_mode) {
     float pdf;
-    material_eval_pdf_rough(m, n, front, wi, wo, radiance_mode, &pdf);
+    material_eval_pdf_rough(m, s, n, front, wi, wo, radiance_mode, &pdf);
     return pdf;
 }
 #endif

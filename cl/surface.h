@@ -18,10 +18,13 @@ typedef struct {
     float u, v;    /* texture coordinates as Mitsuba 3 defines them: surface_from_hit gives a
                       triangle's barycentric ones and a disk's; scene_surface a mesh's stored
                       ones and a sphere's */
-#if CS_FEATURE_NORMAL_MAPS
+#if CS_SURFACE_TANGENTS
     float3 dpdu, dpdv; /* the surface's derivatives along u and v (not unit; Mitsuba's dp/du and
-                          dp/dv): a normal map's x axis, a bump map's surface; zero where the
-                          uvs span no area (textures.h picks a frame then) */
+                          dp/dv): a normal map's x axis, a bump map's surface, an anisotropic
+                          material's first tangent; zero where the uvs span no area (any frame
+                          is picked then) */
+#endif
+#if CS_FEATURE_NORMAL_MAPS
     float3 ns_unmapped;    /* the shading normal before a normal map replaced ns (= ns without one) */
     float shadow_a2; /* the normal map's shadowing term's alpha^2, 0 for none (normal_map_light_term) */
 #endif
@@ -30,8 +33,10 @@ typedef struct {
 /* The normal-map fields of a Surface that no map has touched (its normals ng and ns set): what
    normal_map_light_term reads. Every Surface is made so (surface_from_hit, and by hand). */
 CS_INLINE void surface_unmapped(Surface *s) {
-#if CS_FEATURE_NORMAL_MAPS
+#if CS_SURFACE_TANGENTS
     s->dpdu = s->dpdv = f3s(0.0f);
+#endif
+#if CS_FEATURE_NORMAL_MAPS
     s->ns_unmapped = s->ns;
     s->shadow_a2 = 0.0f;
 #else
@@ -97,7 +102,7 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
         if (sh.flags & SHAPE_FLIP_NORMALS) s.ng = -s.ng;
         s.ns = s.ng;
         surface_unmapped(&s);
-#if CS_FEATURE_NORMAL_MAPS
+#if CS_SURFACE_TANGENTS
         /* Mitsuba's disk: u the radius, v the angle; dp/du and dp/dv the object's radial and
            tangential unit directions (cos phi, sin phi, 0) and (-sin phi, cos phi, 0) mapped by
            to_world */
@@ -133,7 +138,7 @@ CS_INLINE Surface surface_from_hit(CS_GLOBAL const Prim *prims, CS_GLOBAL const 
     (void)normals;
 #endif
     surface_unmapped(&s);
-#if CS_FEATURE_NORMAL_MAPS
+#if CS_SURFACE_TANGENTS
     s.dpdu = v1 - v0; /* barycentric uvs: u along the first edge; scene_surface: from stored uvs */
     s.dpdv = v2 - v0;
 #endif
@@ -179,7 +184,7 @@ CS_INLINE Surface scene_surface(CS_GLOBAL const Prim *prims, CS_GLOBAL const Sha
     Surface s = surface_from_hit(prims, shapes, normals, r, h);
 #if CS_FEATURE_TEXTURES
     hit_uv(prims, shapes, uvs, h.prim, s.p, h.u, h.v, &s.u, &s.v);
-#if CS_FEATURE_NORMAL_MAPS
+#if CS_SURFACE_TANGENTS
     int kind = cs_as_int(prims[h.prim].b.w);
     if (kind == PRIM_TRIANGLE && (shapes[s.shape].flags & SHAPE_UVS)) {
         /* Mitsuba's dp/du from the triangle's uv differences; a triangle whose uvs span no area

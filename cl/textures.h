@@ -162,22 +162,27 @@ CS_INLINE void texture_gradient(CS_GLOBAL const Texture *t, CS_GLOBAL const uint
 #endif
 
 /* The material at a surface point, its textured parameters looked up there. One lookup in a
-   loop over the four parameters, not four: every integrator inlines this, and the lookups inlined
+   loop over the five parameters, not five: every integrator inlines this, and the lookups inlined
    at every call site had doubled the path tracer's kernel (docs/benchmarks.md, "What textures
    cost"). */
 CS_INLINE Material surface_material(SceneRefs sr, Surface s) {
     Material m = sr.materials[sr.shapes[s.shape].material];
 #if CS_FEATURE_TEXTURES
     CS_NO_UNROLL
-    for (int k = 0; k < 4; ++k) {
-        int index = k == 0 ? m.reflectance_texture : k == 1 ? m.specular_texture : k == 2 ? m.transmit_texture : m.alpha_texture;
+    for (int k = 0; k < 5; ++k) {
+        int index = k == 0 ? m.reflectance_texture : k == 1 ? m.specular_texture : k == 2 ? m.transmit_texture
+                  : k == 3 ? m.alpha_texture : m.alpha_v_texture;
         if (index < 0) continue;
-        /* alpha is a one-channel parameter (texture_eval_1) */
-        float3 c = texture_eval_channels(sr.textures + index, sr.texels, s.u, s.v, k == 3 ? 1 : 3);
+        /* alpha_v from alpha_u's own texture (an isotropic alpha): no second lookup */
+        if (k == 4 && index == m.alpha_texture) { m.alpha_v = m.diffuse.w; continue; }
+        /* alpha_u and alpha_v are one-channel parameters (texture_eval_1), clamped as Mitsuba
+           clamps every microfacet alpha */
+        float3 c = texture_eval_channels(sr.textures + index, sr.texels, s.u, s.v, k >= 3 ? 1 : 3);
         if (k == 0) m.diffuse = MAKE_FLOAT4(c.x, c.y, c.z, m.diffuse.w);
         else if (k == 1) m.specular = MAKE_FLOAT4(c.x, c.y, c.z, m.specular.w);
         else if (k == 2) m.transmit = MAKE_FLOAT4(c.x, c.y, c.z, m.transmit.w);
-        else m.diffuse.w = f_max(texture_luminance(c), 1e-4f); /* clamped as Mitsuba clamps every microfacet alpha */
+        else if (k == 3) m.diffuse.w = f_max(texture_luminance(c), 1e-4f);
+        else m.alpha_v = f_max(texture_luminance(c), 1e-4f);
     }
 #endif
     return m;
@@ -232,6 +237,9 @@ CS_INLINE Material surface_shade(SceneRefs sr, Surface *s, float3 wo) {
             nl = nl * (1.0f / ln);
             s->ns = normalize(t * nl.x + b * nl.y + n0 * nl.z);
             s->ns_unmapped = n0;
+            /* an anisotropic roughness's first tangent: the frame's before, as Mitsuba's
+               normalmap keeps it (microfacet_frame turns it across the new normal) */
+            s->dpdu = t;
             if (m.normal_flags & NORMAL_MAP_SHADOWING) {
                 float z2 = nl.z * nl.z;
                 s->shadow_a2 = z2 > 0.0f ? f_min(0.125f * f_max(1.0f - z2, 0.0f) / z2, 1.0f) : 1.0f;

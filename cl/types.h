@@ -60,19 +60,21 @@ typedef struct {
 #define MAT_MIXTURE 4
 #define MAT_ROUGHCONDUCTOR 5
 #define MAT_ROUGHDIELECTRIC 6
+#define MICROFACET_GGX 0
+#define MICROFACET_BECKMANN 1
 typedef struct {
     int type;
     int twosided;
     float int_ior;
     float ext_ior;
-    float4 diffuse;  /* diffuse reflectance; mixture: rho_d; rough types: w = GGX alpha */
+    float4 diffuse;  /* diffuse reflectance; mixture: rho_d; rough types: w = alpha_u */
     float4 specular; /* conductor / dielectric specular reflectance; mixture: rho_s */
     float4 transmit; /* dielectric specular transmittance; mixture: rho_t */
     /* textured parameters: textures[] entries, or -1 for the constant above */
     int reflectance_texture; /* diffuse: the reflectance (diffuse.xyz) */
     int specular_texture;    /* conductor, dielectric: specular_reflectance (specular) */
     int transmit_texture;    /* dielectric: specular_transmittance (transmit) */
-    int alpha_texture;       /* rough types: alpha (diffuse.w), from the texture's luminance */
+    int alpha_texture;       /* rough types: alpha_u (diffuse.w), from the texture's luminance */
     /* normalmap or bumpmap (Mitsuba 3's, wrapping this material): the textures[] entry of its
        tangent-space normals or of its heights, or -1; NORMAL_MAP_* flags; a bump map's scale */
     int normal_texture;
@@ -82,7 +84,12 @@ typedef struct {
        from opacity_texture's luminance when that is >= 0; 1 and -1 without a mask (cl/masks.h) */
     float opacity;
     int opacity_texture;
-    int pad0, pad1, pad2;
+    /* rough types: the microfacet distribution (MICROFACET_GGX or MICROFACET_BECKMANN), the
+       roughness alpha_v along the shading frame's second tangent and its texture (-1: the
+       constant; alpha_texture's own where alpha_u and alpha_v are one texture) */
+    int distribution;
+    float alpha_v;
+    int alpha_v_texture;
     /* conductor, roughconductor: the complex index of refraction eta + i k (Mitsuba's eta and k,
        or its named material's); eta.w 1 where there is one, 0 for the perfect mirror (material
        "none": Fresnel reflectance 1 at every angle) */

@@ -218,16 +218,20 @@ TEST_CASE("bad input says where and what: includes, mismatched tags, binary mesh
     CHECK(warned);
 }
 
-TEST_CASE("rough materials: only GGX, isotropic, alpha in (0, 1]", "[badinput]") {
+TEST_CASE("rough materials: a known distribution, alpha in (0, 1], alpha or both alpha_u and alpha_v", "[badinput]") {
     auto shape = [](const std::string& bsdf) {
         return std::string(kHead) + "<shape type=\"sphere\">\n" + bsdf + "\n</shape>\n</scene>\n";
     };
-    expect_error("beckmann.xml", shape(R"(<bsdf type="roughconductor"><string name="distribution" value="beckmann"/></bsdf>)"),
-                 "distribution 'beckmann' is not supported (only ggx)", 4);
+    expect_error("phong.xml", shape(R"(<bsdf type="roughconductor"><string name="distribution" value="phong"/></bsdf>)"),
+                 "unknown distribution 'phong' (beckmann or ggx)", 4);
     expect_error("alpha0.xml", shape(R"(<bsdf type="roughdielectric"><string name="distribution" value="ggx"/>
 <float name="alpha" value="0"/></bsdf>)"), "alpha must lie in (0, 1]", 5);
-    expect_error("aniso.xml", shape(R"(<bsdf type="roughconductor"><string name="distribution" value="ggx"/>
-<float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.3"/></bsdf>)"), "anisotropic roughness", 5);
+    expect_error("alpha-v-negative.xml", shape(R"(<bsdf type="roughconductor">
+<float name="alpha_u" value="0.1"/><float name="alpha_v" value="-0.3"/></bsdf>)"), "alpha_v must lie in (0, 1]", 5);
+    expect_error("alpha-u-alone.xml", shape(R"(<bsdf type="roughconductor">
+<float name="alpha_u" value="0.1"/></bsdf>)"), "give both alpha_u and alpha_v, or alpha", 5);
+    expect_error("alpha-and-alpha-u.xml", shape(R"(<bsdf type="roughconductor"><float name="alpha" value="0.2"/>
+<float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.3"/></bsdf>)"), "give alpha, or alpha_u and alpha_v, not both", 5);
     expect_error("twosided-rough-glass.xml", shape(R"(<bsdf type="twosided"><bsdf type="roughdielectric"><string name="distribution" value="ggx"/></bsdf></bsdf>)"),
                  "twosided may not wrap a transmissive bsdf", 4);
 }

@@ -68,7 +68,8 @@ TEST_CASE("CUDA and OpenCL render the same image from the same seed", "[cuda][ma
     }
     std::unique_ptr<Device> cu = cuda_open(0);
     const char* scenes[] = {"cornell-spheres.xml", "glass-bunny.xml", "textures.xml", "mesh-files.xml", "textured-materials.xml",
-                            "normal-maps.xml", "masks.xml", "instances.xml", "textured-lights.xml", "conductors.xml"};
+                            "normal-maps.xml", "masks.xml", "instances.xml", "textured-lights.xml", "conductors.xml",
+                            "anisotropic.xml"};
     const int count = (int)(sizeof(scenes) / sizeof(scenes[0]));
     for (int index = 0; index < count; ++index) {
         if (!in_shard(index, count)) continue;
@@ -114,13 +115,16 @@ TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[
                    Case{"cornell-spheres.xml", "ppm", "grid", {}}, Case{"cornell-spheres.xml", "ppm", "kdtree", {}},
                    Case{"cornell-spheres.xml", "ppm", "hashgrid", {{"photon_end", "reshoot"}}},
                    Case{"cornell-spheres.xml", "sppm", "grid", {}}, Case{"glass-bunny.xml", "sppm", "hashgrid", {}},
-                   Case{"cornell-spheres.xml", "sppm", "brute_hitpoints", {}}, Case{"cornell-spheres.xml", "pppm", "grid", {}}};
+                   Case{"cornell-spheres.xml", "sppm", "brute_hitpoints", {}}, Case{"cornell-spheres.xml", "pppm", "grid", {}},
+                   // Beckmann and anisotropic microfacets, sampled and evaluated
+                   Case{"anisotropic.xml", "path", "", {}}, Case{"anisotropic.xml", "ptracer", "", {}},
+                   Case{"anisotropic.xml", "sppm", "grid", {}}};
     for (size_t index = 0; index < cases.size(); ++index) {
         if (!in_shard(index, cases.size())) continue;
         const Case& c = cases[index];
         Scene s = load_scene(test_source_dir() + "/scenes/" + c.scene);
         RenderSettings rs = render_settings(c.algo).size(64).spp(16);
-        if (std::string(c.algo) != "ptracer" && std::string(c.algo) != "fg1") {
+        if (std::string(c.algo) != "ptracer" && std::string(c.algo) != "fg1" && std::string(c.algo) != "path") {
             rs.photons = 100000;
             rs.params["structure"] = c.structure;
         }

@@ -1,7 +1,8 @@
-// The GGX rough materials (cl/microfacet.h, cl/materials.h), as plain C++ through
-// host/common/prelude_cpp.h: chi-square tests of the visible-normal sampling against its density,
-// and of the sampled lobes (what the path tracer, sppm and the light tracer follow) against the
-// BSDF's evaluation (what the light tracer connects with), in radiance and importance modes.
+// The rough materials (cl/microfacet.h, cl/materials.h: GGX and Beckmann, isotropic and
+// anisotropic), as plain C++ through host/common/prelude_cpp.h: chi-square tests of the
+// visible-normal sampling against its density, and of the sampled lobes (what the path tracer,
+// sppm and the light tracer follow) against the BSDF's evaluation (what the light tracer connects
+// with), in radiance and importance modes; the evaluation against Mitsuba 3's.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -19,6 +20,7 @@
 #include "cl/microfacet.h"
 #include "cl/materials.h"
 #include "render/session.h"
+#include "scene/gpu_scene.h"
 #include "scene/scene.h"
 #include "test_support.h"
 
@@ -28,12 +30,14 @@ float3 from_angles(double theta, double phi) {
     return MAKE_FLOAT3((float)(std::sin(theta) * std::cos(phi)), (float)(std::sin(theta) * std::sin(phi)), (float)std::cos(theta));
 }
 
-Material rough(int type, float alpha) {
+Material rough(int type, float alpha, float alpha_v = -1.0f, int distribution = MICROFACET_GGX) {
     Material m{};
     m.type = type;
     m.int_ior = 1.5f;
     m.ext_ior = 1.0f;
     m.diffuse = MAKE_FLOAT4(0, 0, 0, alpha);
+    m.alpha_v = alpha_v > 0.0f ? alpha_v : alpha;
+    m.distribution = distribution;
     m.specular = MAKE_FLOAT4(1, 1, 1, 0);
     m.transmit = MAKE_FLOAT4(1, 1, 1, 0);
     return m;
@@ -41,17 +45,23 @@ Material rough(int type, float alpha) {
 
 }  // namespace
 
-TEST_CASE("GGX: visible normals are drawn with the density G1 max(0, v.m) D / v.z (chi-square)", "[unit]") {
-    // bins in t = tan^2 / (alpha^2 + tan^2), the CDF of D cos over theta (near-uniform bins at
-    // every roughness), and in phi; each bin's expectation by the midpoint rule on 64 x 8 points in theta and phi
+TEST_CASE("GGX and Beckmann: visible normals are drawn with the density G1 max(0, v.m) D / v.z (chi-square)", "[unit]") {
+    // bins in t = tan^2 / (alpha^2 + tan^2), the CDF of GGX's D cos over theta (near-uniform bins at
+    // every roughness; alpha the geometric mean of alpha_u and alpha_v), and in phi; each bin's
+    // expectation by the midpoint rule on 64 x 8 points in theta and phi
     const int nt = 16, np = 16, sub_t = 64, sub_p = 8, n = 400000;
-    for (float alpha : {0.05f, 0.3f, 0.8f})
+    struct Case { int type; float ax, ay; };
+    for (Case c : {Case{MICROFACET_GGX, 0.05f, 0.05f}, Case{MICROFACET_GGX, 0.3f, 0.3f}, Case{MICROFACET_GGX, 0.8f, 0.8f},
+                   Case{MICROFACET_BECKMANN, 0.05f, 0.05f}, Case{MICROFACET_BECKMANN, 0.3f, 0.3f}, Case{MICROFACET_BECKMANN, 0.8f, 0.8f},
+                   Case{MICROFACET_GGX, 0.1f, 0.5f}, Case{MICROFACET_BECKMANN, 0.6f, 0.08f}})
         for (double view : {0.0, 40.0, 80.0}) {
+            Microfacet mf = make_microfacet(c.type, c.ax, c.ay);
+            float alpha = std::sqrt(c.ax * c.ay);
             float3 v = from_angles(view * M_PI / 180.0, 0.3);
             std::vector<double> observed(nt * np, 0.0), expected(nt * np, 0.0);
             for (int i = 0; i < n; ++i) {
                 RngStream s = rng_stream(7, (uint32_t)i, 0);
-                float3 m = ggx_sample_visible(v, alpha, rng_uniform(s, 0), rng_uniform(s, 1));
+                float3 m = microfacet_sample_visible(v, mf, rng_uniform(s, 0), rng_uniform(s, 1));
                 REQUIRE(std::fabs(length(m) - 1.0f) < 1e-4f);
                 double tan2 = (1.0 - (double)m.z * m.z) / std::max((double)m.z * m.z, 1e-30);
                 double t = tan2 / ((double)alpha * alpha + tan2);
@@ -69,13 +79,14 @@ TEST_CASE("GGX: visible normals are drawn with the density G1 max(0, v.m) D / v.
                     for (int i = 0; i < sub_t; ++i)
                         for (int j = 0; j < sub_p; ++j) {
                             double theta = th0 + (th1 - th0) * (i + 0.5) / sub_t, phi = (b + (j + 0.5) / sub_p) / np * 2 * M_PI - M_PI;
-                            e += ggx_visible_pdf(v, from_angles(theta, phi), alpha) * std::sin(theta);
+                            e += microfacet_visible_pdf(v, from_angles(theta, phi), mf) * std::sin(theta);
                         }
                     e *= (th1 - th0) / sub_t * (2 * M_PI / (np * sub_p));
                     expected[a * np + b] = e * n;
                     total += e;
                 }
-            INFO("alpha " << alpha << ", view " << view << " deg: the density integrates to " << total);
+            INFO((c.type == MICROFACET_GGX ? "GGX" : "Beckmann") << " alpha " << c.ax << " x " << c.ay << ", view " << view
+                                                                << " deg: the density integrates to " << total);
             CHECK(total == Approx(1.0).epsilon(2e-3));
             double chi2 = 0, pooled_o = 0, pooled_e = 0;
             int dof = 0;
@@ -98,18 +109,23 @@ TEST_CASE("rough conductor and dielectric: the sampled lobes carry what the BSDF
     const int nc = 24, np = 24, sub = 12, n = 300000;
     // complex: a conductor with eta + i k (1.2 + 1.5 i in the channel tested, whose Fresnel
     // reflectance varies strongly with the facet's angle), else the mirror's F = 1
-    struct Case { int type; float alpha; double view; int inside; int radiance; int complex = 0; };
+    // beckmann: that distribution (else GGX); alpha_v: anisotropic (else alpha along both tangents)
+    struct Case { int type; float alpha; double view; int inside; int radiance; int complex = 0; int beckmann = 0; float alpha_v = -1.0f; };
     for (Case c : {Case{MAT_ROUGHCONDUCTOR, 0.3f, 30, 0, 1}, Case{MAT_ROUGHCONDUCTOR, 0.7f, 70, 0, 1},
                    Case{MAT_ROUGHCONDUCTOR, 0.3f, 40, 0, 1, 1}, Case{MAT_ROUGHCONDUCTOR, 0.6f, 75, 0, 0, 1},
                    Case{MAT_ROUGHDIELECTRIC, 0.3f, 30, 0, 1}, Case{MAT_ROUGHDIELECTRIC, 0.5f, 60, 0, 0},
-                   Case{MAT_ROUGHDIELECTRIC, 0.4f, 20, 1, 1}, Case{MAT_ROUGHDIELECTRIC, 0.6f, 50, 1, 0}}) {
-        Material m = rough(c.type, c.alpha);
+                   Case{MAT_ROUGHDIELECTRIC, 0.4f, 20, 1, 1}, Case{MAT_ROUGHDIELECTRIC, 0.6f, 50, 1, 0},
+                   Case{MAT_ROUGHCONDUCTOR, 0.3f, 30, 0, 1, 0, 1}, Case{MAT_ROUGHCONDUCTOR, 0.1f, 60, 0, 1, 1, 1, 0.5f},
+                   Case{MAT_ROUGHCONDUCTOR, 0.5f, 45, 0, 0, 0, 0, 0.12f}, Case{MAT_ROUGHDIELECTRIC, 0.4f, 40, 0, 0, 0, 1},
+                   Case{MAT_ROUGHDIELECTRIC, 0.5f, 50, 1, 1, 0, 0, 0.15f}, Case{MAT_ROUGHDIELECTRIC, 0.15f, 30, 0, 1, 0, 1, 0.45f}}) {
+        Material m = rough(c.type, c.alpha, c.alpha_v, c.beckmann ? MICROFACET_BECKMANN : MICROFACET_GGX);
         if (c.complex) {
             m.eta = MAKE_FLOAT4(1.2f, 0.4f, 1.4f, 1.0f);
             m.k = MAKE_FLOAT4(1.5f, 2.4f, 1.6f, 0.0f);
         }
         Surface s{};
         s.ng = s.ns = MAKE_FLOAT3(0, 0, c.inside ? -1.0f : 1.0f);  // inside: the outward normal points away
+        s.dpdu = MAKE_FLOAT3(0.8f, 0.6f, 0.3f);  // an anisotropic roughness's first tangent: (0.8, 0.6, 0) across n
         float3 wo = from_angles(c.view * M_PI / 180.0, 1.1);
         std::vector<double> sum(nc * np, 0.0), sum2(nc * np, 0.0), integral(nc * np, 0.0), hits(nc * np, 0.0);
         for (int i = 0; i < n; ++i) {
@@ -136,7 +152,7 @@ TEST_CASE("rough conductor and dielectric: the sampled lobes carry what the BSDF
                         double z = -1.0 + 2.0 * (a + (i + 0.5) / sub) / nc, phi = (b + (j + 0.5) / sub) / np * 2 * M_PI - M_PI;
                         double rxy = std::sqrt(std::max(0.0, 1 - z * z));
                         float3 wi = MAKE_FLOAT3((float)(rxy * std::cos(phi)), (float)(rxy * std::sin(phi)), (float)z);
-                        e += material_eval_rough(m, n_wo, !c.inside, wo, wi, c.radiance).x;
+                        e += material_eval_rough(m, s, n_wo, !c.inside, wo, wi, c.radiance).x;
                     }
                 integral[a * np + b] = e * (2.0 / (nc * sub)) * (2 * M_PI / (np * sub));
                 expected_total += integral[a * np + b];
@@ -158,12 +174,53 @@ TEST_CASE("rough conductor and dielectric: the sampled lobes carry what the BSDF
         }
         chi2 += z2(pool_sum, pool_sum2, pool_int);
         ++dof;
-        INFO((c.type == MAT_ROUGHCONDUCTOR ? (c.complex ? "roughconductor (eta + i k)" : "roughconductor") : "roughdielectric") << " alpha " << c.alpha << " view " << c.view
+        INFO((c.type == MAT_ROUGHCONDUCTOR ? (c.complex ? "roughconductor (eta + i k)" : "roughconductor") : "roughdielectric")
+             << (c.beckmann ? " beckmann" : " ggx") << " alpha " << c.alpha << " x " << m.alpha_v << " view " << c.view
              << (c.inside ? " inside" : " outside") << (c.radiance ? " radiance" : " importance") << ": albedo sampled "
              << sampled_total << ", integrated " << expected_total << "; chi2 " << chi2 << " over " << dof << " bins");
         CHECK(sampled_total == Approx(expected_total).epsilon(0.01));
         if (!(c.inside && c.radiance)) CHECK(sampled_total <= 1.0 + 1e-3);  // radiance leaving glass gains eta^2
         CHECK(chi2_p_value(chi2, dof) > 1e-4);
+    }
+}
+
+TEST_CASE("rough conductor: anisotropic Beckmann and GGX evaluate as in Mitsuba 3", "[unit]") {
+    // Mitsuba 3.9.1 (scalar_rgb): roughconductor, material none, alpha_u 0.1 along the shading
+    // frame's s = (1, 0, 0), alpha_v 0.4; bsdf.eval (f cos of wo) and bsdf.pdf for si.wi = wi.
+    // Beckmann's G1 here is Smith's exact one, Mitsuba's a rational fit within 0.35%: the Beckmann
+    // values agree to that (the last row, grazing along the rougher axis, is where they differ most).
+    struct Row { float wi[3], wo[3]; double beckmann_f, beckmann_pdf, ggx_f, ggx_pdf; };
+    const Row rows[] = {
+        {{0, 0, 1}, {0, 0, 1}, 1.989437, 1.989437, 1.989437, 1.989437},
+        {{0.1961161f, 0, 0.9805807f}, {0, 0, 1}, 0.7760718, 0.7760718, 0.5273933, 0.5273933},
+        {{0, 0.1961161f, 0.9805807f}, {0, 0, 1}, 1.945844, 1.945844, 1.833869, 1.833869},
+        {{0.4472136f, 0, 0.8944272f}, {-0.2873479f, 0, 0.9578263f}, 1.071807, 1.071807, 0.7408179, 0.7409846},
+        {{0, 0.4472136f, 0.8944272f}, {0, -0.2873479f, 0.9578263f}, 2.154824, 2.154824, 2.033626, 2.040920},
+        {{0.3179994f, -0.4239992f, 0.8479983f}, {-0.1078328f, 0.6469966f, 0.7548294f}, 0.4002112, 0.4002112, 0.3006831, 0.3092885},
+        {{0.9805807f, 0, 0.1961161f}, {-0.9578263f, 0, 0.2873479f}, 8.164618, 8.164618, 6.278386, 6.448192},
+        {{0, 0.9805807f, 0.1961161f}, {0, -0.9578263f, 0.2873479f}, 7.793617, 8.353309, 4.594830, 6.126439},
+    };
+    Surface s{};
+    s.ng = s.ns = MAKE_FLOAT3(0, 0, 1);
+    s.dpdu = MAKE_FLOAT3(2, 0, 0.5f);  // its part across n is s
+    for (int beckmann = 0; beckmann < 2; ++beckmann) {
+        Material m = rough(MAT_ROUGHCONDUCTOR, 0.1f, 0.4f, beckmann ? MICROFACET_BECKMANN : MICROFACET_GGX);
+        int index = 0;
+        for (const Row& r : rows) {
+            float pdf;
+            float3 wi = MAKE_FLOAT3(r.wi[0], r.wi[1], r.wi[2]), wo = MAKE_FLOAT3(r.wo[0], r.wo[1], r.wo[2]);
+            float3 f = material_eval_pdf_rough(m, s, s.ns, 1, wi, wo, 1, &pdf);
+            double want_f = beckmann ? r.beckmann_f : r.ggx_f, want_pdf = beckmann ? r.beckmann_pdf : r.ggx_pdf;
+            // Mitsuba's Beckmann G1 is 1 from a = 1.6 on (Smith's exact one 0.9997 there); in the
+            // last row both G1s are below that, each off by up to 0.35%
+            double tol = beckmann ? (index == 7 ? 7e-3 : 1e-3) : 2e-5;
+            INFO((beckmann ? "Beckmann" : "GGX") << " row " << index << ": f " << f.x << " (Mitsuba " << want_f << "), pdf " << pdf
+                                                 << " (Mitsuba " << want_pdf << ")");
+            CHECK(f.x == Approx(want_f).epsilon(tol));
+            CHECK(f.y == f.x);
+            CHECK(pdf == Approx(want_pdf).epsilon(tol));
+            ++index;
+        }
     }
 }
 
@@ -238,4 +295,34 @@ TEST_CASE("rough Cornell box: path, ptracer and sppm agree; whitted and pm see t
         INFO(algo << ": largest pixel difference, rough against smooth " << diff);
         CHECK(diff < 1e-5);
     }
+}
+
+TEST_CASE("anisotropic Beckmann and GGX in the rough Cornell box: path and ptracer agree", "[render]") {
+    // the rough box's metal made Beckmann with alpha_u 0.05 and alpha_v 0.4 along its faces' dp/du
+    // and dp/dv, its glass GGX with 0.4 and 0.1: the light tracer connects through the evaluation,
+    // the path tracer samples the visible normals and weighs light samples by the evaluated pdf
+    using namespace caustic;
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-rough.xml");
+    for (auto& m : s.materials) {
+        if (m.type == SceneMaterial::RoughConductor) { m.distribution = SceneMaterial::Beckmann; m.alpha = 0.05f; m.alpha_v = 0.4f; }
+        if (m.type == SceneMaterial::RoughDielectric) { m.distribution = SceneMaterial::GGX; m.alpha = 0.4f; m.alpha_v = 0.1f; }
+    }
+    uint32_t f = analyse_features(s);
+    REQUIRE((f & FEATURE_BECKMANN));
+    REQUIRE((f & FEATURE_ANISOTROPIC));
+    auto settings = [](const char* algo, uint32_t spp, uint32_t seed) { return (RenderSettings)render_settings(algo).size(32).passes(spp).seed(seed); };
+    Image path = render_image(test_device(), s, settings("path", 2048, 1)), path2 = render_image(test_device(), s, settings("path", 2048, 2));
+    Image pt = render_image(test_device(), s, settings("ptracer", 2048, 3));
+    std::vector<double> ref = block_means(path, 8);
+    auto worst = [&](const Image& img) {
+        std::vector<double> b = block_means(img, 8);
+        double w = 0;
+        for (size_t i = 0; i < b.size(); ++i) w = std::max(w, std::fabs(b[i] / ref[i] - 1.0));
+        return w;
+    };
+    double noise = worst(path2), w_pt = worst(pt);
+    INFO("largest block difference from path: path (seed 2) " << noise << ", ptracer " << w_pt << "; image means " << mean_value(path)
+                                                             << " / " << mean_value(pt));
+    CHECK(mean_value(pt) == Approx(mean_value(path)).epsilon(0.02));
+    CHECK(w_pt < 0.06);
 }

@@ -202,7 +202,7 @@ TEST_CASE("--camera overrides the camera", "[scene]") {
     CHECK(s.camera.fov_axis == "x");
 }
 
-TEST_CASE("roughconductor and roughdielectric: GGX alpha, iors; a missing distribution is warned about", "[scene]") {
+TEST_CASE("roughconductor and roughdielectric: distribution (Beckmann by default), alpha or alpha_u and alpha_v, iors", "[scene]") {
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-rough.xml");
     int conductor = -1, dielectric = -1;
     for (const auto& sh : s.shapes) {
@@ -213,6 +213,8 @@ TEST_CASE("roughconductor and roughdielectric: GGX alpha, iors; a missing distri
     REQUIRE(conductor >= 0);
     REQUIRE(dielectric >= 0);
     CHECK(s.materials[conductor].alpha == Approx(0.15f));
+    CHECK(s.materials[conductor].alpha_v == Approx(0.15f));
+    CHECK(s.materials[conductor].distribution == SceneMaterial::GGX);
     CHECK(s.materials[dielectric].alpha == Approx(0.2f));
     CHECK(s.materials[dielectric].int_ior == Approx(1.5f));
     CHECK(s.warnings.empty());
@@ -220,14 +222,33 @@ TEST_CASE("roughconductor and roughdielectric: GGX alpha, iors; a missing distri
     CHECK((f & FEATURE_ROUGH));
     CHECK((f & FEATURE_CONDUCTOR));
     CHECK((f & FEATURE_DIELECTRIC));
+    CHECK(!(f & FEATURE_BECKMANN));
+    CHECK(!(f & FEATURE_ANISOTROPIC));
+    // no distribution: Mitsuba's default, Beckmann; alpha_u and alpha_v apart: anisotropic, whose
+    // tangents come from the texture coordinates; alpha_v as a texture
     std::string p = write_temp_file("rough-default.xml", R"(<scene version="3.0.0">
   <sensor type="perspective"><transform name="to_world"><lookat origin="0,0,5" target="0,0,0"/></transform></sensor>
   <shape type="sphere"><bsdf type="roughconductor"><float name="alpha_u" value="0.3"/><float name="alpha_v" value="0.3"/>
     <rgb name="specular_reflectance" value="0.9"/></bsdf></shape>
+  <shape type="sphere"><point name="center" x="3" y="0" z="0"/><bsdf type="roughconductor"><float name="alpha_u" value="0.1"/>
+    <texture type="checkerboard" name="alpha_v"/><string name="distribution" value="ggx"/></bsdf></shape>
   <emitter type="constant"/>
 </scene>)");
     Scene d = load_scene(p);
-    CHECK(d.materials[d.shapes[0].material].alpha == Approx(0.3f));
-    REQUIRE(d.warnings.size() == 1);
-    CHECK(d.warnings[0].find("no 'distribution' given: caustic uses ggx (Mitsuba's default is beckmann)") != std::string::npos);
+    const SceneMaterial& iso = d.materials[d.shapes[0].material];
+    CHECK(iso.alpha == Approx(0.3f));
+    CHECK(iso.alpha_v == Approx(0.3f));
+    CHECK(iso.distribution == SceneMaterial::Beckmann);
+    CHECK(!iso.anisotropic());
+    const SceneMaterial& aniso = d.materials[d.shapes[1].material];
+    CHECK(aniso.alpha == Approx(0.1f));
+    CHECK(aniso.alpha_texture < 0);
+    CHECK(aniso.alpha_v_texture >= 0);
+    CHECK(aniso.distribution == SceneMaterial::GGX);
+    CHECK(aniso.anisotropic());
+    CHECK(d.warnings.empty());
+    uint32_t g = analyse_features(d);
+    CHECK((g & FEATURE_BECKMANN));
+    CHECK((g & FEATURE_ANISOTROPIC));
+    CHECK((g & FEATURE_TEXTURES));
 }

@@ -69,7 +69,7 @@ CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Mat
         /* the shading and geometric normals must agree about the light's side */
         if (ls.valid && prob > 0.0f && dot(ls.wi, n) * dot(ls.wi, s.ng) * dot(n, s.ng) > 0.0f) {
             float bsdf_pdf;
-            float3 fc = material_eval_pdf_rough(m, n, front, wo, ls.wi, 1, &bsdf_pdf);
+            float3 fc = material_eval_pdf_rough(m, s, n, front, wo, ls.wi, 1, &bsdf_pdf);
             if (!f3_is_black(fc)) {
                 ++*rays;
                 float pass = light_transmittance(sr, s, ls);
@@ -85,7 +85,7 @@ CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Mat
     for (int j = info.num_area_lights; j < info.num_lights; ++j) {
         LightSample ls = sample_light(sr, j, s.p, 0.0f, 0.0f);
         if (!ls.valid || dot(ls.wi, n) * dot(ls.wi, s.ng) * dot(n, s.ng) <= 0.0f) continue;
-        float3 fc = material_eval_rough(m, n, front, wo, ls.wi, 1);
+        float3 fc = material_eval_rough(m, s, n, front, wo, ls.wi, 1);
         if (f3_is_black(fc)) continue;
         ++*rays;
         float pass = light_transmittance(sr, s, ls);
@@ -185,7 +185,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
 #if CS_FEATURE_ROUGH
             if (rough) {
                 /* a lobe of a rough surface: the light it finds is weighed against light sampling */
-                prev_pdf = material_pdf_rough(m, sc.n, dot(wo, s.ng) > 0.0f, wo, wi, 1);
+                prev_pdf = material_pdf_rough(m, s, sc.n, dot(wo, s.ng) > 0.0f, wo, wi, 1);
                 specular = !(prev_pdf > 0.0f);
             }
 #endif

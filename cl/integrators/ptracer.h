@@ -123,7 +123,7 @@ CS_INLINE void connect_rough_and_splat(SceneRefs sr, SceneInfo sc, Surface s, Ma
     if (!cc.valid) return;
     /* the shading and geometric sides must agree about where the camera is */
     if (dot(n, cc.wc) * dot(s.ng, cc.wc) * dot(n, s.ng) <= 0.0f) return;
-    float3 fc = material_eval_rough(m, n, dot(wi, s.ng) > 0.0f, wi, cc.wc, 0);
+    float3 fc = material_eval_rough(m, s, n, dot(wi, s.ng) > 0.0f, wi, cc.wc, 0);
     if (f3_is_black(fc)) return;
     float dist;
     Ray r = spawn_ray_to(s, cc.lens, &dist);

@@ -5,7 +5,8 @@ namespace caustic {
 
 static const char* kFeatureNames[FEATURE_COUNT] = {"DIELECTRIC", "CONDUCTOR", "MIXTURE", "AREA_LIGHT", "DELTA_LIGHT",
                                                    "ENV_LIGHT", "THINLENS", "ANALYTIC", "VERTEX_NORMALS", "ROUGH",
-                                                   "TEXTURES", "NORMAL_MAPS", "MASKS", "INSTANCES"};
+                                                   "TEXTURES", "NORMAL_MAPS", "MASKS", "INSTANCES", "BECKMANN",
+                                                   "ANISOTROPIC"};
 
 uint32_t analyse_features(const Scene& scene) {
     uint32_t m = 0;
@@ -20,7 +21,9 @@ uint32_t analyse_features(const Scene& scene) {
     for (size_t i = 0; i < scene.materials.size(); ++i) {
         if (!used[i]) continue;
         const auto& mat = scene.materials[i];
-        if (mat.reads_texture()) m |= FEATURE_TEXTURES;
+        if (mat.reads_uvs()) m |= FEATURE_TEXTURES;
+        if (mat.rough() && mat.distribution == SceneMaterial::Beckmann) m |= FEATURE_BECKMANN;
+        if (mat.anisotropic()) m |= FEATURE_ANISOTROPIC;
         if (mat.normal_texture >= 0) m |= FEATURE_NORMAL_MAPS;
         if (mat.masked()) m |= FEATURE_MASKS;
         switch (mat.type) {

@@ -76,7 +76,9 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         mm.int_ior = m.int_ior;
         mm.ext_ior = m.ext_ior;
         mm.diffuse = v4(m.diffuse);
-        if (m.type == SceneMaterial::RoughConductor || m.type == SceneMaterial::RoughDielectric) mm.diffuse = {0, 0, 0, m.alpha};
+        if (m.rough()) mm.diffuse = {0, 0, 0, m.alpha};
+        mm.distribution = m.distribution == SceneMaterial::GGX ? MICROFACET_GGX : MICROFACET_BECKMANN;
+        mm.alpha_v = m.rough() ? m.alpha_v : 0.0f;
         mm.specular = v4(m.specular);
         mm.transmit = v4(m.transmit);
         mm.eta = {m.eta.x, m.eta.y, m.eta.z, m.complex_ior ? 1.0f : 0.0f};
@@ -85,6 +87,7 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         mm.specular_texture = m.specular_texture;
         mm.transmit_texture = m.transmit_texture;
         mm.alpha_texture = m.alpha_texture;
+        mm.alpha_v_texture = m.alpha_v_texture;
         mm.normal_texture = m.normal_texture;
         mm.normal_flags = (m.normal_flip_invalid ? NORMAL_MAP_FLIP_INVALID : 0) | (m.normal_shadowing ? NORMAL_MAP_SHADOWING : 0) |
                           (m.bump ? NORMAL_MAP_BUMP : 0);
@@ -144,10 +147,10 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         sh.material = s.material;
         // SHAPE_UVS: uvs[] holds the shape's entries (a mesh's coordinates, a sphere's frame), which
         // it does only in a scene with textures, and they are read only where the material reads a
-        // texture (a hit elsewhere fetches none)
+        // texture or an anisotropic roughness its tangent (a hit elsewhere fetches none)
         // (a mesh without texture coordinates has its triangles' barycentrics as Mitsuba has them:
         // stored where caustic reversed the winding, by flip_normals or a mirroring to_world)
-        bool uv_entries = any_textures && s.reads_texture(scene.materials) &&
+        bool uv_entries = any_textures && s.reads_uvs(scene.materials) &&
                           ((s.kind == SceneShape::Mesh && (!s.uvs.empty() || s.mirrored != s.flip_normals)) || s.kind == SceneShape::Sphere);
         sh.flags = (s.flip_normals ? SHAPE_FLIP_NORMALS : 0) | (!s.normals.empty() ? SHAPE_VERTEX_NORMALS : 0) |
                    (uv_entries ? SHAPE_UVS : 0) | (s.group >= 0 ? SHAPE_IN_GROUP : 0) |

@@ -17,14 +17,17 @@ struct SceneMaterial {
     bool twosided = false;
     glm::vec3 diffuse{0.5f}, specular{1.0f}, transmit{1.0f};
     float int_ior = 1.5046f, ext_ior = 1.000277f;
-    float alpha = 0.1f;  // roughconductor, roughdielectric: GGX roughness (Mitsuba's alpha)
+    // roughconductor, roughdielectric: the microfacet distribution (Mitsuba's default Beckmann)
+    // and the roughness along the shading frame's two tangents (alpha_u, alpha_v; alpha gives both)
+    enum Distribution { Beckmann, GGX } distribution = Beckmann;
+    float alpha = 0.1f, alpha_v = 0.1f;
     // conductor, roughconductor: the complex index of refraction eta + i k where complex_ior (eta
     // and k given, or a named material); without it the perfect mirror (Mitsuba's material "none")
     bool complex_ior = false;
     glm::vec3 eta{0.0f}, k{1.0f};
     // textured parameters (Scene::textures indices, -1: the constant above): diffuse's reflectance,
-    // specular_reflectance, specular_transmittance, and the rough types' alpha
-    int reflectance_texture = -1, specular_texture = -1, transmit_texture = -1, alpha_texture = -1;
+    // specular_reflectance, specular_transmittance, and the rough types' alpha_u and alpha_v
+    int reflectance_texture = -1, specular_texture = -1, transmit_texture = -1, alpha_texture = -1, alpha_v_texture = -1;
     // normalmap or bumpmap wrapping this material: its texture (-1: none), whether it holds heights
     // (bumpmap) and their scale, and the options (Mitsuba 3.9.1's defaults)
     int normal_texture = -1;
@@ -39,8 +42,14 @@ struct SceneMaterial {
     // whether any parameter is a texture (its shapes' hits then read texture coordinates)
     bool reads_texture() const {
         return reflectance_texture >= 0 || specular_texture >= 0 || transmit_texture >= 0 || alpha_texture >= 0 ||
-               normal_texture >= 0 || opacity_texture >= 0;
+               alpha_v_texture >= 0 || normal_texture >= 0 || opacity_texture >= 0;
     }
+    bool rough() const { return type == RoughConductor || type == RoughDielectric; }
+    // a rough type whose roughness differs along the two tangents (or may: two textures)
+    bool anisotropic() const { return rough() && (alpha != alpha_v || alpha_texture != alpha_v_texture); }
+    // whether its shapes' hits need texture coordinates: for textures, or for the tangent frame
+    // of an anisotropic roughness (dp/du)
+    bool reads_uvs() const { return reads_texture() || anisotropic(); }
 };
 
 // A texture as Mitsuba 3's `bitmap` and `checkerboard` define it, over a shape's uv coordinates.
@@ -70,8 +79,8 @@ struct SceneShape {
     glm::vec3 radiance{0.0f};
     int radiance_texture = -1;  // Scene::textures entry of a textured radiance, or -1 for radiance
     // whether its hits read texture coordinates (its material's textures, or its radiance's)
-    bool reads_texture(const std::vector<SceneMaterial>& materials) const {
-        return materials[material].reads_texture() || (emitter && radiance_texture >= 0);
+    bool reads_uvs(const std::vector<SceneMaterial>& materials) const {
+        return materials[material].reads_uvs() || (emitter && radiance_texture >= 0);
     }
     // Mesh: world-space positions, optional normals and texture coordinates (one per position),
     // triangles

@@ -353,26 +353,37 @@ private:
         return v;
     }
 
-    // roughconductor / roughdielectric: GGX only, isotropic; Mitsuba's default distribution is
-    // Beckmann, so a file that does not say which gets a warning
-    float get_roughness(const SourceFile& f, const pugi::xml_node& n, Props& p, const std::string& owner) {
+    // roughconductor / roughdielectric: Mitsuba's distribution (beckmann by default, or ggx) and
+    // roughness: alpha (0.1 by default) for both tangents, or alpha_u and alpha_v, each a value or a
+    // texture (textures: this bsdf's, by parameter name)
+    void get_roughness(const SourceFile& f, const pugi::xml_node& n, Props& p, const std::map<std::string, int>& textures,
+                       const std::map<std::string, pugi::xml_node>& texture_nodes, const std::string& owner, SceneMaterial& m) {
         Prop* d = find(p, "distribution");
-        std::string dist = get_string(f, p, "distribution", "ggx");
-        if (dist != "ggx") fail(f, d->node, owner + ": distribution '" + dist + "' is not supported (only ggx)");
-        if (!d) warn(f, n, owner + ": no 'distribution' given: caustic uses ggx (Mitsuba's default is beckmann)");
-        Prop* au = find(p, "alpha_u");
-        Prop* av = find(p, "alpha_v");
-        double alpha = get_float(f, p, "alpha", 0.1);
-        if (au || av) {
-            if (!au || !av) fail(f, (au ? au : av)->node, owner + ": give both alpha_u and alpha_v, or alpha");
-            double u = get_float(f, p, "alpha_u", alpha), v = get_float(f, p, "alpha_v", alpha);
-            if (u != v) fail(f, au->node, owner + ": anisotropic roughness (alpha_u != alpha_v) is not supported");
-            alpha = u;
-        }
+        std::string dist = get_string(f, p, "distribution", "beckmann");
+        if (dist != "ggx" && dist != "beckmann")
+            fail(f, d->node, owner + ": unknown distribution '" + dist + "' (beckmann or ggx)");
+        m.distribution = dist == "ggx" ? SceneMaterial::GGX : SceneMaterial::Beckmann;
         get_bool(f, p, "sample_visible", true);  // caustic always samples the visible normals
-        Prop* q = find(p, "alpha");
-        if (!(alpha > 0.0 && alpha <= 1.0)) fail(f, q ? q->node : (au ? au->node : n), owner + ": alpha must lie in (0, 1] (got " + std::to_string(alpha) + ")");
-        return (float)alpha;
+        auto given = [&](const char* name) { return find(p, name) != nullptr || textures.count(name) > 0; };
+        auto node_of = [&](const char* name) { Prop* q = find(p, name); return q ? q->node : texture_nodes.at(name); };
+        auto texture_of = [&](const char* name) { return textures.count(name) ? textures.at(name) : -1; };
+        if (given("alpha") && (given("alpha_u") || given("alpha_v")))
+            fail(f, node_of(given("alpha_u") ? "alpha_u" : "alpha_v"), owner + ": give alpha, or alpha_u and alpha_v, not both");
+        if (given("alpha_u") != given("alpha_v"))
+            fail(f, node_of(given("alpha_u") ? "alpha_u" : "alpha_v"), owner + ": give both alpha_u and alpha_v, or alpha");
+        const char* names[2] = {"alpha_u", "alpha_v"};
+        if (given("alpha")) names[0] = names[1] = "alpha";
+        float* values[2] = {&m.alpha, &m.alpha_v};
+        int* texs[2] = {&m.alpha_texture, &m.alpha_v_texture};
+        for (int i = 0; i < 2; ++i) {
+            *texs[i] = texture_of(names[i]);
+            if (*texs[i] >= 0) { *values[i] = 0.1f; continue; }
+            Prop* q = find(p, names[i]);
+            double a = get_float(f, p, names[i], 0.1);
+            if (!(a > 0.0 && a <= 1.0))
+                fail(f, q ? q->node : n, owner + ": " + names[i] + " must lie in (0, 1] (got " + std::to_string(a) + ")");
+            *values[i] = (float)a;
+        }
     }
 
     glm::dmat4 get_transform(const SourceFile& f, Props& p, const std::string& name) {
@@ -603,22 +614,13 @@ private:
             texture_nodes[name] = c;
         }
         auto texture_of = [&](const char* name) { return textures.count(name) ? textures[name] : -1; };
-        // a rough type's roughness as a texture: alpha, or alpha_u and alpha_v naming one texture
-        int alpha_texture = texture_of("alpha");
-        if (textures.count("alpha_u") || textures.count("alpha_v")) {
-            const pugi::xml_node& at = texture_nodes[textures.count("alpha_u") ? "alpha_u" : "alpha_v"];
-            if (alpha_texture >= 0) fail(f, at, owner + ": give alpha, or alpha_u and alpha_v, not both");
-            if (!textures.count("alpha_u") || !textures.count("alpha_v") || textures["alpha_u"] != textures["alpha_v"])
-                fail(f, at, owner + ": anisotropic roughness (alpha_u and alpha_v not one texture) is not supported");
-            alpha_texture = textures["alpha_u"];
-        }
         if (type == "diffuse") {
             m.type = SceneMaterial::Diffuse;
             m.diffuse = get_reflectance(f, p, "reflectance", glm::vec3(0.5f));
             m.reflectance_texture = texture_of("reflectance");
         } else if (type == "conductor" || type == "roughconductor") {
             m.type = type == "conductor" ? SceneMaterial::Conductor : SceneMaterial::RoughConductor;
-            if (m.type == SceneMaterial::RoughConductor) m.alpha = get_roughness(f, n, p, owner);
+            if (m.type == SceneMaterial::RoughConductor) get_roughness(f, n, p, textures, texture_nodes, owner, m);
             // Mitsuba's rule: eta and k (defaults 0 and 1: the perfect mirror), or a named
             // material, whose eta and k are its measured ones (conductor_iors.cpp)
             Prop* mat = find(p, "material");
@@ -644,17 +646,15 @@ private:
             }
             m.specular = get_reflectance(f, p, "specular_reflectance", glm::vec3(1.0f));
             m.specular_texture = texture_of("specular_reflectance");
-            m.alpha_texture = alpha_texture;
         } else if (type == "dielectric" || type == "thindielectric" || type == "roughdielectric") {
             m.type = type == "dielectric" ? SceneMaterial::Dielectric : type == "thindielectric" ? SceneMaterial::ThinDielectric : SceneMaterial::RoughDielectric;
-            if (m.type == SceneMaterial::RoughDielectric) m.alpha = get_roughness(f, n, p, owner);
+            if (m.type == SceneMaterial::RoughDielectric) get_roughness(f, n, p, textures, texture_nodes, owner, m);
             m.int_ior = get_ior(f, p, "int_ior", 1.5046f);
             m.ext_ior = get_ior(f, p, "ext_ior", 1.000277f);
             m.specular = get_reflectance(f, p, "specular_reflectance", glm::vec3(1.0f));
             m.transmit = get_reflectance(f, p, "specular_transmittance", glm::vec3(1.0f));
             m.specular_texture = texture_of("specular_reflectance");
             m.transmit_texture = texture_of("specular_transmittance");
-            m.alpha_texture = alpha_texture;
         } else if (type == "mixture") {
             m.type = SceneMaterial::Mixture;
             m.diffuse = get_reflectance(f, p, "diffuse", glm::vec3(0.5f));
