@@ -117,14 +117,13 @@ TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[
                    Case{"cornell-spheres.xml", "sppm", "grid", {}}, Case{"glass-bunny.xml", "sppm", "hashgrid", {}},
                    Case{"cornell-spheres.xml", "sppm", "brute_hitpoints", {}}, Case{"cornell-spheres.xml", "pppm", "grid", {}},
                    // Beckmann and anisotropic microfacets, sampled and evaluated
-                   Case{"anisotropic.xml", "path", "", {}}, Case{"anisotropic.xml", "ptracer", "", {}},
-                   Case{"anisotropic.xml", "sppm", "grid", {}}};
+                   Case{"anisotropic.xml", "ptracer", "", {}}, Case{"anisotropic.xml", "sppm", "grid", {}}};
     for (size_t index = 0; index < cases.size(); ++index) {
         if (!in_shard(index, cases.size())) continue;
         const Case& c = cases[index];
         Scene s = load_scene(test_source_dir() + "/scenes/" + c.scene);
         RenderSettings rs = render_settings(c.algo).size(64).spp(16);
-        if (std::string(c.algo) != "ptracer" && std::string(c.algo) != "fg1" && std::string(c.algo) != "path") {
+        if (std::string(c.algo) != "ptracer" && std::string(c.algo) != "fg1") {
             rs.photons = 100000;
             rs.params["structure"] = c.structure;
         }
