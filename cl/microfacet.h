@@ -8,7 +8,8 @@
    Beckmann's G1 is Smith's exact one (with erfc); Mitsuba evaluates a rational approximation of
    it, within 0.35%, and samples the exact visible normals, so its sampled weight and its
    evaluation differ by that much. Here the sampler (microfacet_sample_visible), the density
-   (microfacet_visible_pdf) and the evaluation agree exactly, which the chi-square tests check. */
+   (microfacet_visible_pdf) and the evaluation agree to float precision, which the chi-square
+   tests check. */
 #ifndef CS_MICROFACET_H
 #define CS_MICROFACET_H
 
@@ -34,7 +35,10 @@ CS_INLINE float microfacet_d(float3 m, Microfacet f) {
     if (m.z <= 0.0f) return 0.0f;
     float x = m.x / f.ax, y = m.y / f.ay, z2 = m.z * m.z;
 #if CS_FEATURE_BECKMANN
-    if (f.type == MICROFACET_BECKMANN) return exp(-(x * x + y * y) / z2) / (CS_PI * f.ax * f.ay * z2 * z2);
+    if (f.type == MICROFACET_BECKMANN) {
+        float e = (x * x + y * y) / z2;
+        return e < 80.0f ? exp(-e) / (CS_PI * f.ax * f.ay * z2 * z2) : 0.0f; /* no 0 / 0 at grazing m */
+    }
 #endif
     float t = x * x + y * y + z2;
     return 1.0f / (CS_PI * f.ax * f.ay * t * t);
@@ -71,20 +75,27 @@ CS_INLINE float erfinv_guess(float y) {
    the normal in the xz plane (cot_theta = cot theta >= 0), a facet (-x, -y, 1) being visible in
    proportion to max(0, cot_theta - x) times the slopes' density exp(-x^2 - y^2) / pi. The two are
    independent: y is Gaussian, x has the CDF
-   F(x) = [c sqrt(pi)/2 (1 + erf x) + exp(-x^2)/2] / [c sqrt(pi)/2 (1 + erf c) + exp(-c^2)/2]
-   on x < c = cot_theta, inverted by Newton's method kept inside a shrinking bracket. */
+   F(x) = [c sqrt(pi)/2 erfc(-x) + exp(-x^2)/2] / [c sqrt(pi)/2 erfc(-c) + exp(-c^2)/2]
+   on x < c = cot_theta, inverted by Newton's method kept inside a shrinking bracket. Both are
+   solved through erfc, which keeps its relative precision in the tails (1 + erf x, or erf y
+   against 2 u - 1, would be rounding alone there, and backends' erf differ by ulps); the samples
+   are kept 1e-6 off 0 and 1, as Mitsuba keeps them. */
 CS_INLINE void beckmann_visible_slopes(float cot_theta, float u1, float u2, float *sx, float *sy) {
-    *sy = erfinv_guess(2.0f * u2 - 1.0f);
-    /* two Newton steps refine the Gaussian's quantile: erf(y) = 2 u2 - 1 */
-    for (int i = 0; i < 2; ++i) *sy -= (erf(*sy) - (2.0f * u2 - 1.0f)) * 0.8862269255f * exp(*sy * *sy);
-    float c = f_min(cot_theta, 1e6f);
     const float half_sqrt_pi = 0.8862269255f;
-    float inv_norm = 1.0f / (c * half_sqrt_pi * (1.0f + erf(c)) + 0.5f * exp(-c * c));
+    u1 = f_min(f_max(u1, 1e-6f), 1.0f - 1e-6f);
+    u2 = f_min(f_max(u2, 1e-6f), 1.0f - 1e-6f);
+    /* y: the Gaussian's quantile, erfc(|y|) = p = 2 min(u2, 1 - u2), two Newton steps */
+    float p = 2.0f * f_min(u2, 1.0f - u2);
+    float ay = fabs(erfinv_guess(1.0f - p));
+    for (int i = 0; i < 2; ++i) ay = f_max(ay + (erfc(ay) - p) * half_sqrt_pi * exp(ay * ay), 0.0f);
+    *sy = u2 < 0.5f ? -ay : ay;
+    float c = f_min(cot_theta, 1e6f);
+    float inv_norm = 1.0f / (c * half_sqrt_pi * erfc(-c) + 0.5f * exp(-c * c));
     float lo = -6.0f, hi = f_min(c, 6.0f);
     float x = f_min(f_max(erfinv_guess(2.0f * u1 - 1.0f), lo), hi);
     for (int i = 0; i < 24; ++i) {
         float e = exp(-x * x);
-        float g = (c * half_sqrt_pi * (1.0f + erf(x)) + 0.5f * e) * inv_norm - u1;
+        float g = (c * half_sqrt_pi * erfc(-x) + 0.5f * e) * inv_norm - u1;
         if (g > 0.0f) hi = x; else lo = x;
         float density = (c - x) * e * inv_norm;
         float next = density > 0.0f ? x - g / density : 0.5f * (lo + hi);
@@ -143,8 +154,9 @@ CS_INLINE Frame tangent_frame(float3 n, float3 tangent) {
     Frame fr;
     fr.n = n;
     float3 t = tangent - n * dot(n, tangent);
-    float lt2 = dot(t, t);
-    if (lt2 > 1e-20f * f_max(dot(tangent, tangent), 1e-30f)) {
+    float lt2 = dot(t, t), l2 = dot(tangent, tangent);
+    /* a part across n of at least 1e-4 of the tangent's length, or float rounding decides it */
+    if (l2 > 0.0f && l2 < 1e30f && lt2 > 1e-8f * l2) {
         fr.t = t * (1.0f / sqrt(lt2));
         fr.b = cross(n, fr.t);
     } else {

@@ -188,7 +188,8 @@ CS_INLINE Surface scene_surface(CS_GLOBAL const Prim *prims, CS_GLOBAL const Sha
     int kind = cs_as_int(prims[h.prim].b.w);
     if (kind == PRIM_TRIANGLE && (shapes[s.shape].flags & SHAPE_UVS)) {
         /* Mitsuba's dp/du from the triangle's uv differences; a triangle whose uvs span no area
-           falls back to an arbitrary tangent (zero here: textures.h picks one) */
+           falls back to an arbitrary tangent (zero here: textures.h and
+           microfacet.h's tangent_frame pick one) */
         PrimUVs t = uvs[s.prim_id];
         Prim pr = prims[h.prim];
         float3 dp0 = f3(pr.b) - f3(pr.a), dp1 = f3(pr.c) - f3(pr.a);

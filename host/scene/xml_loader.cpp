@@ -382,7 +382,7 @@ private:
             double a = get_float(f, p, names[i], 0.1);
             if (!(a > 0.0 && a <= 1.0))
                 fail(f, q ? q->node : n, owner + ": " + names[i] + " must lie in (0, 1] (got " + std::to_string(a) + ")");
-            *values[i] = (float)a;
+            *values[i] = (float)std::max(a, 1e-4);  // clamped as Mitsuba clamps every microfacet alpha
         }
     }
 
