@@ -238,6 +238,14 @@ std::vector<double> block_means(const caustic::Image& img, int b) {
     return out;
 }
 
+// The largest relative difference of the image's 8 x 8 block means from ref's (block_means).
+double worst_block_difference(const caustic::Image& img, const std::vector<double>& ref) {
+    std::vector<double> b = block_means(img, 8);
+    double w = 0;
+    for (size_t i = 0; i < b.size(); ++i) w = std::max(w, std::fabs(b[i] / ref[i] - 1.0));
+    return w;
+}
+
 }  // namespace
 
 TEST_CASE("rough Cornell box: path, ptracer and sppm agree; whitted and pm see the smooth counterparts", "[render]") {
@@ -252,12 +260,7 @@ TEST_CASE("rough Cornell box: path, ptracer and sppm agree; whitted and pm see t
     Image pt = render_image(test_device(), s, settings("ptracer", 2048, 3)), sppm = render_image(test_device(), s, settings("sppm", 512, 4));
     // 16 blocks of 8 x 8 pixels: each block's mean against the path tracer's, relative
     std::vector<double> ref = block_means(path, 8);
-    auto worst = [&](const Image& img) {
-        std::vector<double> b = block_means(img, 8);
-        double w = 0;
-        for (size_t i = 0; i < b.size(); ++i) w = std::max(w, std::fabs(b[i] / ref[i] - 1.0));
-        return w;
-    };
+    auto worst = [&](const Image& img) { return worst_block_difference(img, ref); };
     double noise = worst(path2), w_pt = worst(pt), w_sppm = worst(sppm);
     INFO("largest block difference from path: path (seed 2) " << noise << ", ptracer " << w_pt << ", sppm " << w_sppm
                                                              << "; image means " << mean_value(path) << " / " << mean_value(pt) << " / "
@@ -314,12 +317,7 @@ TEST_CASE("anisotropic Beckmann and GGX in the rough Cornell box: path and ptrac
     Image path = render_image(test_device(), s, settings("path", 2048, 1)), path2 = render_image(test_device(), s, settings("path", 2048, 2));
     Image pt = render_image(test_device(), s, settings("ptracer", 2048, 3));
     std::vector<double> ref = block_means(path, 8);
-    auto worst = [&](const Image& img) {
-        std::vector<double> b = block_means(img, 8);
-        double w = 0;
-        for (size_t i = 0; i < b.size(); ++i) w = std::max(w, std::fabs(b[i] / ref[i] - 1.0));
-        return w;
-    };
+    auto worst = [&](const Image& img) { return worst_block_difference(img, ref); };
     double noise = worst(path2), w_pt = worst(pt);
     INFO("largest block difference from path: path (seed 2) " << noise << ", ptracer " << w_pt << "; image means " << mean_value(path)
                                                              << " / " << mean_value(pt));

@@ -2,7 +2,9 @@
 // spellings of 0.6 and 3), defaults and -D, includes, plain OBJ scenes, feature analysis.
 #include <catch2/catch.hpp>
 
+#include "render/surface_pick.h"
 #include "scene/gpu_scene.h"
+#include "scene/material_description.h"
 #include "scene/scene.h"
 #include "test_support.h"
 
@@ -251,4 +253,32 @@ TEST_CASE("roughconductor and roughdielectric: distribution (Beckmann by default
     CHECK((g & FEATURE_BECKMANN));
     CHECK((g & FEATURE_ANISOTROPIC));
     CHECK((g & FEATURE_TEXTURES));
+}
+
+TEST_CASE("the surface under a pixel and its material in words (the preview's overlay, caustic-view --pick)", "[scene]") {
+    Scene s = load_scene(test_source_dir() + "/scenes/anisotropic.xml");
+    GpuScene g = build_gpu_scene(s, 64, 64, 8);
+    auto at = [&](int x, int y) {
+        SurfacePick p = pick_surface(g, x, y);
+        return p.hit ? s.shapes[p.shape].type + ": " + describe_material(s.materials[p.material]) : std::string("nothing");
+    };
+    std::string path = test_source_dir() + "/scenes/anisotropic.xml";
+    CHECK(at(44, 40) == "sphere: roughconductor Al, beckmann, alpha_u 0.05, alpha_v 0.35 (" + path + ":104)");
+    CHECK(at(20, 40) == "cube: roughdielectric, int_ior 1.5, ext_ior 1, ggx, alpha_u 0.3, alpha_v textured (" + path + ":130)");
+    CHECK(at(40, 22) == "disk: roughconductor Cu, ggx, alpha_u 0.4, alpha_v 0.04 (" + path + ":149)");
+    CHECK(at(32, 2).find("rectangle: diffuse, reflectance (0.886, 0.699, 0.666)") == 0);
+    CHECK(at(64, 0) == "nothing");  // off the film
+    SurfacePick p = pick_surface(g, 44, 40);
+    CHECK(p.distance > 3.0);  // the camera is 3.9 from the box's centre, the sphere in front of it
+    CHECK(p.distance < 3.9);
+    // the wrappers and the named parameters
+    SceneMaterial m;
+    m.type = SceneMaterial::Conductor;
+    m.twosided = true;
+    m.opacity = 0.5f;
+    m.normal_texture = 0;
+    CHECK(describe_material(m) == "twosided conductor perfect mirror; under a normalmap; under a mask (opacity 0.5)");
+    m = SceneMaterial{};
+    m.reflectance_texture = 2;
+    CHECK(describe_material(m) == "diffuse, reflectance textured");
 }

@@ -49,6 +49,13 @@ TEST_CASE("the preview window shows what the CLI renders (Xvfb)", "[gui][may-ski
     stbi_image_free(b);
     CHECK(mean / n > 20.0);  // not blank
     CHECK(diff / n < 1.0);   // the same image, to within 8-bit rounding
+    // --pick: the overlay's line naming the surface under a pixel, printed at exit
+    rc = run_shell("xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(CAUSTIC_VIEW_BINARY) + " " + scene +
+                       " --backend opencl --frames 1 --pick 20 34" + common,
+                   &out);
+    INFO(out);
+    CHECK(rc == 0);
+    CHECK(out.find("under the cursor: sphere (" + scene + ":97): conductor perfect mirror (" + scene + ":100)") != std::string::npos);
 #endif
 }
 

@@ -101,10 +101,13 @@ void on_cursor(GLFWwindow* w, double x, double y) {
     glfwGetWindowSize(w, &ww, &wh);
     if (s->dragging_left) { s->camera->orbit(dx, dy); s->camera_moved = true; }
     else if (s->dragging_right) { s->camera->pan(dx, dy, wh); s->camera_moved = true; }
-    else if (s->gather_view) {
+    else {
         int px, py;
-        if (window_to_pixel(fit_image(s->image_w, s->image_h, ww, wh), s->image_w, s->image_h, x, y, &px, &py))
-            s->worker->set_debug_pixel(px, py);
+        bool inside = window_to_pixel(fit_image(s->image_w, s->image_h, ww, wh), s->image_w, s->image_h, x, y, &px, &py);
+        if (inside && s->gather_view) s->worker->set_debug_pixel(px, py);
+        // the overlay names the surface under the cursor
+        if (inside) s->worker->set_pick_pixel(px, py);
+        else s->worker->set_pick_pixel(-1, -1);
     }
 }
 
@@ -160,6 +163,9 @@ int main(int argc, char** argv) {
     app.add_option("--frames", frames, "render N frames (integrator iterations), then exit (with --screenshot)");
     app.add_option("--screenshot", screenshot, "save what the window shows as PNG after --frames");
     app.add_flag("--overlay", overlay_in_screenshot, "keep the stats overlay on in --frames mode");
+    std::vector<int> pick;
+    app.add_option("--pick", pick, "name the surface and material that pixel X Y shows first (the overlay's line; printed at exit)")
+        ->expected(2);
     std::string frame_log;
     app.add_option("--frame-log", frame_log,
                    "at exit, write FILE.csv: when each rendered frame was ready and the interval since the one before (ms)");
@@ -178,6 +184,8 @@ int main(int argc, char** argv) {
     OutputFile screenshot_file, frame_log_file;  // claimed before any work
     try {
         if (!screenshot.empty() && frames <= 0) throw InputError("--screenshot", 0, "needs --frames N (N > 0)");
+        if (!pick.empty() && (pick[0] < 0 || pick[1] < 0))
+            throw InputError("--pick", 0, "pixel " + std::to_string(pick[0]) + " " + std::to_string(pick[1]) + " is off the film");
         if (!screenshot.empty()) screenshot_file = OutputFile(screenshot);
         if (!frame_log.empty()) frame_log_file = OutputFile(frame_log);
         pr = prepare_render(rc);
@@ -232,6 +240,7 @@ int main(int argc, char** argv) {
         vs.exposure = rc.exposure;
         vs.scene_name = pr.scene.name;
         vs.stats = screenshot.empty() || overlay_in_screenshot;
+        if (!pick.empty()) worker.set_pick_pixel(pick[0], pick[1]);
         glfwSetWindowUserPointer(window, &vs);
         glfwSetKeyCallback(window, on_key);
         glfwSetMouseButtonCallback(window, on_mouse_button);
@@ -276,6 +285,7 @@ int main(int argc, char** argv) {
                     lines.push_back(l);
                     if (frame.error_relmse >= 0) lines.push_back("relMSE vs reference " + fmt(frame.error_relmse, 6));
                     if (!frame.debug_views.empty()) lines.push_back("view: " + frame.debug_views[frame.debug_view] + " (V)");
+                    if (!frame.under_cursor.empty()) lines.push_back("under the cursor: " + frame.under_cursor);
                 }
                 lines.push_back(frame.status + "   (H: help)");
             }
@@ -314,6 +324,7 @@ int main(int argc, char** argv) {
             glfwSwapBuffers(window);
         }
         if (frame_log_file.claimed() && write_frame_log(frame_log_file, worker.frame_times()) != 0) status = 1;
+        if (!pick.empty()) std::cout << "under the cursor: " << (frame.under_cursor.empty() ? "(off the film)" : frame.under_cursor) << "\n";
     }
     glfwDestroyWindow(window);
     glfwTerminate();

@@ -4,6 +4,8 @@
 #include <cstdio>
 
 #include "render/metrics.h"
+#include "render/surface_pick.h"
+#include "scene/material_description.h"
 #include "common/input_error.h"
 
 namespace caustic {
@@ -32,6 +34,13 @@ void RenderWorker::cycle_debug_view() { std::lock_guard<std::mutex> l(mutex_); p
 void RenderWorker::set_debug_pixel(int x, int y) {
     std::lock_guard<std::mutex> l(mutex_);
     pending_pixel_ = std::make_pair(x, y);
+    wake_.notify_all();
+}
+void RenderWorker::set_pick_pixel(int x, int y) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (std::make_pair(x, y) == pick_pixel_) return;
+    pick_pixel_ = std::make_pair(x, y);
+    pending_pick_ = pick_pixel_;
     wake_.notify_all();
 }
 void RenderWorker::hold() { std::lock_guard<std::mutex> l(mutex_); held_ = true; wake_.notify_all(); }
@@ -87,7 +96,8 @@ void RenderWorker::run() {
     for (;;) {
         std::optional<SceneCamera> cam;
         std::optional<std::string> algo, save;
-        std::optional<std::pair<int, int>> pixel;
+        std::optional<std::pair<int, int>> pixel, pick;
+        std::pair<int, int> pick_at;
         bool debug = false, restart = false;
         double save_ev = 0;
         {
@@ -95,13 +105,15 @@ void RenderWorker::run() {
             // sleep while there is nothing to do: the image is complete and no request is waiting
             wake_.wait(lock, [&] {
                 return quit_ || (!held_ && (pending_camera_ || pending_algo_ || pending_save_ || pending_debug_ || pending_restart_ ||
-                                            pending_pixel_ || !idle_));
+                                            pending_pixel_ || pending_pick_ || !idle_));
             });
             if (quit_) return;
             std::swap(cam, pending_camera_);
             std::swap(algo, pending_algo_);
             std::swap(save, pending_save_);
             std::swap(pixel, pending_pixel_);
+            std::swap(pick, pending_pick_);
+            pick_at = pick_pixel_;
             save_ev = pending_save_exposure_;
             debug = pending_debug_;
             restart = pending_restart_;
@@ -143,6 +155,24 @@ void RenderWorker::run() {
             }
             Integrator& integ = session_->integrator();
             if (pixel) integ.set_debug_pixel(pixel->first, pixel->second);
+            // the surface under the cursor, when the cursor or the camera moved (on the host, through
+            // the kernels' code on the scene's own arrays: the render thread owns them)
+            if (pick || cam) {
+                std::string text;
+                if (pick_at.first >= 0 && pick_at.first < settings_.width && pick_at.second < settings_.height) {
+                    SurfacePick sp = pick_surface(session_->gpu(), pick_at.first, pick_at.second);
+                    if (sp.hit) {
+                        const SceneShape& shape = scene_.shapes[sp.shape];
+                        text = shape.type + (shape.origin.empty() ? "" : " (" + shape.origin + ")") + ": " +
+                               describe_material(scene_.materials[sp.material]);
+                    } else {
+                        text = "nothing (the environment)";
+                    }
+                }
+                std::lock_guard<std::mutex> l(mutex_);
+                frame_.under_cursor = text;
+                frame_dirty_ = true;
+            }
             auto views = integ.debug_views();
             if (debug && !views.empty()) debug_view_ = (debug_view_ + 1) % (int)views.size();
             bool rendered = false;

@@ -26,6 +26,7 @@ struct PublishedFrame {
     bool ready = false;        // kernels built and rendering
     bool done = false;         // the integrator reached its target (spp, passes)
     std::string error;         // a failure (shown in the window)
+    std::string under_cursor;  // the shape and material the pixel under the cursor shows first
 };
 
 class RenderWorker {
@@ -38,6 +39,7 @@ public:
     void set_algorithm(const std::string& algo);
     void cycle_debug_view();
     void set_debug_pixel(int x, int y);  // the pixel the gather view looks at
+    void set_pick_pixel(int x, int y);   // the pixel under the cursor (-1: none): its surface named
     void restart();
     // No more iterations (--frames reached its count): the frame published last stays.
     void hold();
@@ -64,7 +66,8 @@ private:
     bool quit_ = false, frame_dirty_ = false, held_ = false, record_frames_ = false;
     std::optional<SceneCamera> pending_camera_;
     std::optional<std::string> pending_algo_, pending_save_;
-    std::optional<std::pair<int, int>> pending_pixel_;
+    std::optional<std::pair<int, int>> pending_pixel_, pending_pick_;
+    std::pair<int, int> pick_pixel_{-1, -1};
     double pending_save_exposure_ = 0;
     bool pending_debug_ = false, pending_restart_ = false;
     int debug_view_ = 0;

@@ -14,6 +14,7 @@ namespace caustic {
 
 struct SceneMaterial {
     enum Type { Diffuse, Conductor, Dielectric, ThinDielectric, Mixture, RoughConductor, RoughDielectric } type = Diffuse;
+    std::string origin;  // "file:line" of its <bsdf> (the wrapped one's under twosided, normalmap, bumpmap, mask); empty for defaults
     bool twosided = false;
     glm::vec3 diffuse{0.5f}, specular{1.0f}, transmit{1.0f};
     float int_ior = 1.5046f, ext_ior = 1.000277f;
@@ -25,6 +26,7 @@ struct SceneMaterial {
     // and k given, or a named material); without it the perfect mirror (Mitsuba's material "none")
     bool complex_ior = false;
     glm::vec3 eta{0.0f}, k{1.0f};
+    std::string conductor_name;  // the named material ("Au"), or empty for eta and k given
     // textured parameters (Scene::textures indices, -1: the constant above): diffuse's reflectance,
     // specular_reflectance, specular_transmittance, and the rough types' alpha_u and alpha_v
     int reflectance_texture = -1, specular_texture = -1, transmit_texture = -1, alpha_texture = -1, alpha_v_texture = -1;

@@ -575,6 +575,7 @@ private:
         std::string type = attr(f, n, "type");
         Props p = collect(f, n);
         SceneMaterial m;
+        m.origin = f.path + ":" + std::to_string(f.line_at(n.offset_debug()));
         std::string owner = "<bsdf type=\"" + type + "\">";
         if (type == "twosided") {
             int count = 0, inner = -1;
@@ -635,6 +636,7 @@ private:
                 m.complex_ior = true;
                 m.eta = c->eta;
                 m.k = c->k;
+                m.conductor_name = material;
             } else if (eta || k) {
                 m.complex_ior = true;
                 m.eta = get_emission(f, p, "eta", glm::vec3(0.0f));
