@@ -88,10 +88,15 @@
 #                              CAUSTIC_KERNEL_DEFINES), the untextured one for each in TEX_UNTEXTURED_DEFS
 # bigmesh         python3      a 10 M-triangle PLY (scripts/make-big-mesh.py): caustic info (load and BVH
 #                              build on this machine's cores), then a 1024^2 path render of it on CUDA
+# pathcmp         CUDA, NVCL*  the path tracer on CUDA against OpenCL (NVIDIA's where there, else PoCL), one
+#                              seed, 64^2 x 16 spp, on PATHCMP_SCENES (anisotropic cornell-rough cornell-spheres
+#                              textured-materials), CUDA once per kernel variant in PATHCMP_DEFS ("-": none;
+#                              default "- CS_RENDER_CAMERA_REGISTERS=0"): the rows where they differ
+#                              (scripts/row-diff.py) -> pathcmp.txt
 set -u
 [ $# -gt 0 ] || { sed -n '2,/^set -u/p' "$0" | sed '$d'; exit 2; }
 steps=" tests stop rays refs128 refs sppmref conv floor tables defs tables-ocl allfeat tables-ppm tables-accurate "
-steps+="sppm onepoint memory photons cmp nvcl ncu nsys textures bigmesh "
+steps+="sppm onepoint memory photons cmp nvcl ncu nsys textures bigmesh pathcmp "
 for step in "$@"; do
   case "$steps" in *" $step "*) ;; *) echo "gpu.sh: no step '$step' (bash scripts/gpu.sh lists them)" >&2; exit 2 ;; esac
 done
@@ -364,6 +369,18 @@ for step in "$@"; do
       done
     done
     rm -f scenes/textures-untextured.xml ;;
+  pathcmp)
+    dev=$(nvcl_device); ocl="--backend opencl"; [ -n "$dev" ] && ocl="--backend opencl --device $dev"
+    common="--algo path --width 64 --height 64 --spp 16 --seed 0 --quiet"
+    for sc in ${PATHCMP_SCENES:-anisotropic cornell-rough cornell-spheres textured-materials}; do
+      run timeout "$(cap 150)" "$g/caustic" render scenes/$sc.xml $ocl $common -o "$tmp/$sc-ocl.pfm"
+      for v in ${PATHCMP_DEFS:-- CS_RENDER_CAMERA_REGISTERS=0}; do
+        ( [ "$v" = - ] || export CAUSTIC_KERNEL_DEFINES=${v//,/ }
+          run timeout "$(cap 150)" "$g/caustic" render scenes/$sc.xml --backend cuda $common -o "$tmp/$sc-cuda-$v.pfm" )
+        [ -f "$tmp/$sc-ocl.pfm" ] && [ -f "$tmp/$sc-cuda-$v.pfm" ] &&
+          echo "$sc, CUDA ($v) against $ocl: $(python3 scripts/row-diff.py "$tmp/$sc-ocl.pfm" "$tmp/$sc-cuda-$v.pfm")" | tee -a "$d/pathcmp.txt" >>"$log"
+      done
+    done ;;
   bigmesh)
     python3 scripts/make-big-mesh.py "$tmp/big" >>"$log" 2>&1 || echo "bigmesh: scripts/make-big-mesh.py failed (above): skipped" >>"$log"
     [ -f "$tmp/big/big.xml" ] && { t0=$(date +%s.%N); run timeout "$(cap 120)" "$g/caustic" info "$tmp/big/big.xml"
