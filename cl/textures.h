@@ -162,27 +162,30 @@ CS_INLINE void texture_gradient(CS_GLOBAL const Texture *t, CS_GLOBAL const uint
 #endif
 
 /* The material at a surface point, its textured parameters looked up there. One lookup in a
-   loop over the five parameters, not five: every integrator inlines this, and the lookups inlined
+   loop over the seven parameters, not seven: every integrator inlines this, and the lookups inlined
    at every call site had doubled the path tracer's kernel (docs/benchmarks.md, "What textures
    cost"). */
 CS_INLINE Material surface_material(SceneRefs sr, Surface s) {
     Material m = sr.materials[sr.shapes[s.shape].material];
 #if CS_FEATURE_TEXTURES
     CS_NO_UNROLL
-    for (int k = 0; k < 5; ++k) {
+    for (int k = 0; k < 7; ++k) {
         int index = k == 0 ? m.reflectance_texture : k == 1 ? m.specular_texture : k == 2 ? m.transmit_texture
-                  : k == 3 ? m.alpha_texture : m.alpha_v_texture;
+                  : k == 3 ? m.alpha_texture : k == 4 ? m.alpha_v_texture : k == 5 ? m.eta_texture : m.k_texture;
         if (index < 0) continue;
         /* alpha_v from alpha_u's own texture (an isotropic alpha): no second lookup */
         if (k == 4 && index == m.alpha_texture) { m.alpha_v = m.diffuse.w; continue; }
         /* alpha_u and alpha_v are one-channel parameters (texture_eval_1), clamped as Mitsuba
            clamps every microfacet alpha */
-        float3 c = texture_eval_channels(sr.textures + index, sr.texels, s.u, s.v, k >= 3 ? 1 : 3);
+        float3 c = texture_eval_channels(sr.textures + index, sr.texels, s.u, s.v, k == 3 || k == 4 ? 1 : 3);
         if (k == 0) m.diffuse = MAKE_FLOAT4(c.x, c.y, c.z, m.diffuse.w);
         else if (k == 1) m.specular = MAKE_FLOAT4(c.x, c.y, c.z, m.specular.w);
         else if (k == 2) m.transmit = MAKE_FLOAT4(c.x, c.y, c.z, m.transmit.w);
         else if (k == 3) m.diffuse.w = f_max(texture_luminance(c), 1e-4f);
-        else m.alpha_v = f_max(texture_luminance(c), 1e-4f);
+        else if (k == 4) m.alpha_v = f_max(texture_luminance(c), 1e-4f);
+        /* eta and k per channel, kept where the Fresnel formula holds (as the loader keeps constants) */
+        else if (k == 5) m.eta = MAKE_FLOAT4(f_min(f_max(c.x, 0.0f), 1e4f), f_min(f_max(c.y, 0.0f), 1e4f), f_min(f_max(c.z, 0.0f), 1e4f), m.eta.w);
+        else m.k = MAKE_FLOAT4(f_min(f_max(c.x, 0.0f), 1e4f), f_min(f_max(c.y, 0.0f), 1e4f), f_min(f_max(c.z, 0.0f), 1e4f), m.k.w);
     }
 #endif
     return m;

@@ -94,6 +94,8 @@ typedef struct {
        or its named material's); eta.w 1 where there is one, 0 for the perfect mirror (material
        "none": Fresnel reflectance 1 at every angle) */
     float4 eta, k;
+    int eta_texture, k_texture; /* conductors: eta and k as textures (textures[] entries), or -1 */
+    int pad0, pad1;
 } Material;
 
 #define NORMAL_MAP_FLIP_INVALID 1 /* flip_invalid_normals: mirror a normal the viewer is behind */

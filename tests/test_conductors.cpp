@@ -16,6 +16,8 @@
 #include "cl/surface.h"
 #include "cl/microfacet.h"
 #include "cl/materials.h"
+#include "render/algorithms.h"
+#include "render/image_io.h"
 #include "render/session.h"
 #include "scene/conductor_iors.h"
 #include "scene/scene.h"
@@ -214,4 +216,60 @@ TEST_CASE("photons reflected by a gold mirror carry its Fresnel reflectance: a s
         for (int c = 0; c < 3; ++c) CHECK(g[c] / m[c] == Approx(fresnel_reference(std::sqrt(0.5), au->eta[c], au->k[c])).epsilon(0.03));
     }
     CHECK(seen >= 5);  // the photon maps and the light tracer
+}
+
+TEST_CASE("eta and k as textures: one texel of gold renders as gold; two texels, gold and copper, each half as its constant", "[render]") {
+    const ConductorIor* au = find_conductor_ior("Au");
+    const ConductorIor* cu = find_conductor_ior("Cu");
+    REQUIRE((au && cu));
+    // float EXRs of eta and of k: texel 0 gold, texel 1 (where there are two) copper
+    auto texture = [&](const std::string& name, bool two, bool of_k) {
+        Image img;
+        img.width = two ? 2 : 1;
+        img.height = 1;
+        for (const ConductorIor* c : {au, cu}) {
+            if (c == cu && !two) break;
+            for (int i = 0; i < 3; ++i) img.rgb.push_back(of_k ? c->k[i] : c->eta[i]);
+        }
+        std::string path = test_temp_dir() + "/" + name;
+        write_image(path, img, {}, 0.0);
+        return "<texture type=\"bitmap\" name=\"" + std::string(of_k ? "k" : "eta") + "\"><string name=\"filename\" value=\"" + path +
+               "\"/><string name=\"filter_type\" value=\"nearest\"/></texture>";
+    };
+    auto render = [&](const std::string& name, const std::string& ior) {
+        // the plane at 60 degrees through a 2-degree field of view: the film's left half sees
+        // u < 0.5 (texel 0), its right half u > 0.5
+        Scene s = load_scene(plane_scene(name, "<bsdf type=\"conductor\">" + ior + "</bsdf>", 60.0, 2.0));
+        return render_image(test_device(), s, render_settings(reference_algorithm().name).size(16).spp(2));
+    };
+    auto named = [](const char* n) { return std::string("<string name=\"material\" value=\"") + n + "\"/>"; };
+    Image gold = render("au-constant.xml", named("Au")), copper = render("cu-constant.xml", named("Cu"));
+    Image one = render("au-texture.xml", texture("au-eta.exr", false, false) + texture("au-k.exr", false, true));
+    Image two = render("au-cu-texture.xml", texture("au-cu-eta.exr", true, false) + texture("au-cu-k.exr", true, true));
+    // eta textured and k constant: the k of the texture's gold
+    Image mixed = render("au-mixed.xml", texture("au-eta2.exr", false, false) + "<rgb name=\"k\" value=\"" + std::to_string(au->k[0]) + ", " +
+                                             std::to_string(au->k[1]) + ", " + std::to_string(au->k[2]) + "\"/>");
+    REQUIRE(gold.rgb.size() == one.rgb.size());
+    double worst_one = 0.0, worst_two = 0.0, worst_mixed = 0.0;
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) {
+            if (x == 7 || x == 8) continue;  // the pixels the texel boundary may cross
+            for (int c = 0; c < 3; ++c) {
+                size_t i = (size_t(y) * 16 + x) * 3 + c;
+                double against = (x < 8 ? gold : copper).rgb[i];
+                // float texels, nearest: equal but for rounding
+                worst_one = std::max(worst_one, std::fabs(double(one.rgb[i]) - gold.rgb[i]) / gold.rgb[i]);
+                worst_two = std::max(worst_two, std::fabs(two.rgb[i] - against) / against);
+                worst_mixed = std::max(worst_mixed, std::fabs(double(mixed.rgb[i]) - gold.rgb[i]) / gold.rgb[i]);
+            }
+        }
+    INFO("worst relative difference: one texel " << worst_one << ", gold and copper " << worst_two << ", eta only " << worst_mixed);
+    CHECK(worst_one < 2e-3);
+    CHECK(worst_two < 2e-3);
+    CHECK(worst_mixed < 2e-3);
+    // copper is not gold: the test can tell them apart
+    CHECK(std::fabs(gold.rgb[2] - copper.rgb[2]) > 0.05 * gold.rgb[2]);
+    // a texture and a named material at once is refused
+    std::string both = plane_scene("au-both.xml", "<bsdf type=\"conductor\">" + named("Au") + texture("au-eta3.exr", false, false) + "</bsdf>", 60.0);
+    CHECK_THROWS_WITH(load_scene(both), Catch::Contains("not both"));
 }

@@ -281,4 +281,10 @@ TEST_CASE("the surface under a pixel and its material in words (the preview's ov
     m = SceneMaterial{};
     m.reflectance_texture = 2;
     CHECK(describe_material(m) == "diffuse, reflectance textured");
+    m = SceneMaterial{};
+    m.type = SceneMaterial::Conductor;
+    m.complex_ior = true;
+    m.eta_texture = 0;
+    m.k = glm::vec3(2.0f);
+    CHECK(describe_material(m) == "conductor eta textured, k 2");
 }

@@ -14,7 +14,7 @@ static_assert(sizeof(BvhNode) == 64, "BvhNode");
 static_assert(sizeof(Prim) == 48, "Prim");
 static_assert(sizeof(PrimNormals) == 48, "PrimNormals");
 static_assert(sizeof(Shape) == 32 && offsetof(Shape, radiance) == 16, "Shape");
-static_assert(sizeof(Material) == 144 && offsetof(Material, eta) == 112 && offsetof(Material, diffuse) == 16 && offsetof(Material, reflectance_texture) == 64, "Material");
+static_assert(sizeof(Material) == 160 && offsetof(Material, eta) == 112 && offsetof(Material, diffuse) == 16 && offsetof(Material, reflectance_texture) == 64, "Material");
 static_assert(sizeof(PrimUVs) == 32, "PrimUVs");
 static_assert(sizeof(Texture) == 96 && offsetof(Texture, to_u) == 32, "Texture");
 static_assert(sizeof(Light) == 96 && offsetof(Light, grid_offset) == 16 && offsetof(Light, position) == 32, "Light");

@@ -88,6 +88,8 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         mm.transmit_texture = m.transmit_texture;
         mm.alpha_texture = m.alpha_texture;
         mm.alpha_v_texture = m.alpha_v_texture;
+        mm.eta_texture = m.eta_texture;
+        mm.k_texture = m.k_texture;
         mm.normal_texture = m.normal_texture;
         mm.normal_flags = (m.normal_flip_invalid ? NORMAL_MAP_FLIP_INVALID : 0) | (m.normal_shadowing ? NORMAL_MAP_SHADOWING : 0) |
                           (m.bump ? NORMAL_MAP_BUMP : 0);

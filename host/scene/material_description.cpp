@@ -32,7 +32,7 @@ std::string roughness(const SceneMaterial& m) {
 std::string conductor_ior(const SceneMaterial& m) {
     if (!m.complex_ior) return "perfect mirror";
     if (!m.conductor_name.empty()) return m.conductor_name;
-    return "eta " + colour(m.eta) + ", k " + colour(m.k);
+    return param("eta", m.eta, m.eta_texture) + ", " + param("k", m.k, m.k_texture);
 }
 
 std::string iors(const SceneMaterial& m) { return "int_ior " + num(m.int_ior) + ", ext_ior " + num(m.ext_ior); }

@@ -27,6 +27,7 @@ struct SceneMaterial {
     bool complex_ior = false;
     glm::vec3 eta{0.0f}, k{1.0f};
     std::string conductor_name;  // the named material ("Au"), or empty for eta and k given
+    int eta_texture = -1, k_texture = -1;  // eta and k as textures (Scene::textures), or -1
     // textured parameters (Scene::textures indices, -1: the constant above): diffuse's reflectance,
     // specular_reflectance, specular_transmittance, and the rough types' alpha_u and alpha_v
     int reflectance_texture = -1, specular_texture = -1, transmit_texture = -1, alpha_texture = -1, alpha_v_texture = -1;
@@ -44,7 +45,7 @@ struct SceneMaterial {
     // whether any parameter is a texture (its shapes' hits then read texture coordinates)
     bool reads_texture() const {
         return reflectance_texture >= 0 || specular_texture >= 0 || transmit_texture >= 0 || alpha_texture >= 0 ||
-               alpha_v_texture >= 0 || normal_texture >= 0 || opacity_texture >= 0;
+               alpha_v_texture >= 0 || eta_texture >= 0 || k_texture >= 0 || normal_texture >= 0 || opacity_texture >= 0;
     }
     bool rough() const { return type == RoughConductor || type == RoughDielectric; }
     // a rough type whose roughness differs along the two tangents (or may: two textures)

@@ -553,8 +553,8 @@ private:
     // The parameters of a bsdf type that take a texture, as Mitsuba 3 takes them.
     static std::vector<std::string> texture_parameter_list(const std::string& type) {
         if (type == "diffuse") return {"reflectance"};
-        if (type == "conductor") return {"specular_reflectance"};
-        if (type == "roughconductor") return {"specular_reflectance", "alpha", "alpha_u", "alpha_v"};
+        if (type == "conductor") return {"specular_reflectance", "eta", "k"};
+        if (type == "roughconductor") return {"specular_reflectance", "eta", "k", "alpha", "alpha_u", "alpha_v"};
         if (type == "dielectric" || type == "thindielectric") return {"specular_reflectance", "specular_transmittance"};
         if (type == "roughdielectric") return {"specular_reflectance", "specular_transmittance", "alpha", "alpha_u", "alpha_v"};
         return {};
@@ -628,8 +628,13 @@ private:
             std::string material = get_string(f, p, "material", "none");
             Prop* eta = find(p, "eta");
             Prop* k = find(p, "k");
-            if ((eta || k) && material != "none")
-                fail(f, (eta ? eta : k)->node, owner + ": give either eta and k or a named 'material', not both");
+            // eta and k may each be a texture (an EXR's texels: they pass 1), read per channel
+            m.eta_texture = texture_of("eta");
+            m.k_texture = texture_of("k");
+            bool textured = m.eta_texture >= 0 || m.k_texture >= 0;
+            if ((eta || k || textured) && material != "none")
+                fail(f, eta || k ? (eta ? eta : k)->node : texture_nodes[m.eta_texture >= 0 ? "eta" : "k"],
+                     owner + ": give either eta and k or a named 'material', not both");
             if (material != "none") {
                 const ConductorIor* c = find_conductor_ior(material);
                 if (!c) fail(f, mat->node, owner + ": unknown material '" + material + "' (none, " + conductor_ior_names() + ")");
@@ -637,7 +642,7 @@ private:
                 m.eta = c->eta;
                 m.k = c->k;
                 m.conductor_name = material;
-            } else if (eta || k) {
+            } else if (eta || k || textured) {
                 m.complex_ior = true;
                 m.eta = get_emission(f, p, "eta", glm::vec3(0.0f));
                 m.k = get_emission(f, p, "k", glm::vec3(1.0f));
