@@ -21,7 +21,8 @@
 #define FEATURE_INSTANCES      (1u << 13) /* shapegroups and their instances: a two-level BVH */
 #define FEATURE_BECKMANN       (1u << 14) /* rough types with the Beckmann distribution (else GGX only) */
 #define FEATURE_ANISOTROPIC    (1u << 15) /* rough types with alpha_u != alpha_v: tangent frames from dp/du */
-#define FEATURE_COUNT 16
+#define FEATURE_ENVMAP         (1u << 16) /* the environment is an image (envmap), with ENV_LIGHT */
+#define FEATURE_COUNT 17
 #define FEATURE_ALL ((1u << FEATURE_COUNT) - 1u)
 /* specular surfaces of any kind: an eye path may branch into several hit points, and a caustic
    map has photons (the host's test; CS_FEATURE_SPECULAR below is the kernels') */
@@ -74,6 +75,12 @@
 #endif
 #ifndef CS_FEATURE_ANISOTROPIC
 #define CS_FEATURE_ANISOTROPIC 1
+#endif
+#ifndef CS_FEATURE_ENVMAP
+#define CS_FEATURE_ENVMAP CS_FEATURE_ENV_LIGHT /* on with environments, unless told */
+#endif
+#if CS_FEATURE_ENVMAP && !CS_FEATURE_ENV_LIGHT
+#error "FEATURE_ENVMAP is an environment light (FEATURE_ENV_LIGHT)"
 #endif
 #if CS_FEATURE_NORMAL_MAPS && !CS_FEATURE_TEXTURES
 #error "FEATURE_NORMAL_MAPS reads its normals through the texture code (FEATURE_TEXTURES)"

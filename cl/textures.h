@@ -11,6 +11,18 @@
 #include "scene_refs.h"
 #include "surface.h"
 
+/* A texel's linear RGB (bitmap textures; the environment map, cl/envmap.h, with or without
+   FEATURE_TEXTURES): an 8-bit word through the sRGB decode table at the start of texels
+   (cl/types.h) or scaled, or three float words at texels[i]. */
+CS_INLINE float3 texel_rgba8(CS_GLOBAL const uint32_t *texels, uint32_t w, int srgb) {
+    uint32_t r = w & 255u, g = (w >> 8) & 255u, b = (w >> 16) & 255u;
+    if (srgb) return MAKE_FLOAT3(cs_as_float(texels[r]), cs_as_float(texels[g]), cs_as_float(texels[b]));
+    return MAKE_FLOAT3((float)r, (float)g, (float)b) * (1.0f / 255.0f);
+}
+CS_INLINE float3 texel_rgb32f(CS_GLOBAL const uint32_t *texels, uint32_t i) {
+    return MAKE_FLOAT3(cs_as_float(texels[i]), cs_as_float(texels[i + 1u]), cs_as_float(texels[i + 2u]));
+}
+
 #if CS_FEATURE_TEXTURES
 /* A coordinate (after to_uv) brought into its wrap mode's period, [0, 1] repeating and [0, 2]
    mirrored (the upper end only where a tiny negative coordinate rounds up to it), so that the
@@ -37,17 +49,6 @@ CS_INLINE int texel_wrap(int i, int n, int mode) {
     int mirrored = j < n ? j : 2 * n - 1 - j;
     int clamped = i < 0 ? 0 : (i >= n ? n - 1 : i);
     return mode == TEX_WRAP_REPEAT ? repeated : (mode == TEX_WRAP_MIRROR ? mirrored : clamped);
-}
-
-/* A texel's linear RGB: an 8-bit word through the sRGB decode table at the start of texels
-   (cl/types.h) or scaled, or three float words at texels[i]. */
-CS_INLINE float3 texel_rgba8(CS_GLOBAL const uint32_t *texels, uint32_t w, int srgb) {
-    uint32_t r = w & 255u, g = (w >> 8) & 255u, b = (w >> 16) & 255u;
-    if (srgb) return MAKE_FLOAT3(cs_as_float(texels[r]), cs_as_float(texels[g]), cs_as_float(texels[b]));
-    return MAKE_FLOAT3((float)r, (float)g, (float)b) * (1.0f / 255.0f);
-}
-CS_INLINE float3 texel_rgb32f(CS_GLOBAL const uint32_t *texels, uint32_t i) {
-    return MAKE_FLOAT3(cs_as_float(texels[i]), cs_as_float(texels[i + 1u]), cs_as_float(texels[i + 2u]));
 }
 
 /* The four texels a lookup at (u, v) (after to_uv) reads, wrapped, and the weights of the second

@@ -159,6 +159,12 @@ typedef struct {
     int width, height, num_prims, num_nodes;
     int num_lights, num_area_lights, num_delta_lights, max_depth;
     float total_light_power, pad0, pad1, pad2;
+    /* the environment map (cl/envmap.h), with env_radiance its mean radiance: its texture
+       (textures[] entry, or -1: the environment is env_radiance everywhere), the offset of its
+       sampling tables in light_cdf, its scale, and the rows of its world-to-map rotation */
+    int env_texture, env_table;
+    float env_scale, pad3;
+    float4 env_frame[3];
 } SceneInfo;
 
 /* A closest hit: t, the primitive (leaf order) and its parametric coordinates, and the instance

@@ -51,11 +51,11 @@
 /* whitted and path. ray_count gets the rays traced. Items: pixels. */
 CS_KERNEL RENDER_CAMERA_BOUNDS render_camera(SCENE_PARAMS, CS_GLOBAL float4 *out, CS_GLOBAL uint64_t *ray_count,
                         uint32_t sample_begin, uint32_t sample_count, uint32_t seed, uint32_t integrator,
-                        int rr_depth, STAGE_RANGE) {
+                        int rr_depth, int envmap_nee, STAGE_RANGE) {
     STAGE_ITEM(id);
     SceneInfo sc = *info;
     SceneRefs sr = SCENE_REFS;
-    PIXEL_SAMPLES(integrator == INTEGRATOR_PATH ? path_radiance(sr, sc, r, rs, &rays, sc.max_depth, rr_depth)
+    PIXEL_SAMPLES(integrator == INTEGRATOR_PATH ? path_radiance(sr, sc, r, rs, &rays, sc.max_depth, rr_depth, envmap_nee)
                                                 : whitted_radiance(sr, sc, r, rs, &rays));
 }
 

@@ -1,9 +1,11 @@
 /* direct.h - direct illumination at a diffuse point: one area-light sample chosen by power,
-   every point/spot/directional light, and one cosine-weighted sample of the environment. */
+   every point/spot/directional light, and one sample of the environment (cosine-weighted for the
+   constant emitter, by its tables for an envmap). */
 #ifndef CS_DIRECT_H
 #define CS_DIRECT_H
 
 #include "../bvh.h"
+#include "../envmap.h"
 #include "../lights.h"
 #include "../rng.h"
 #include "../scene_refs.h"
@@ -69,13 +71,24 @@ CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, floa
     sum = add_delta_lights(sr, info, s, n, side, f3s(1.0f), sum, rays);
 #if CS_FEATURE_ENV_LIGHT
     if (!f3_is_black(f3(info.env_radiance))) {
-        float3 lv = sample_cosine_hemisphere(rng_bounce(rs, bounce, DIM_ENV_U), rng_bounce(rs, bounce, DIM_ENV_V));
-        float3 wi = to_world_frame(lv, n);
-        if (side * dot(s.ng, wi) > 0.0f) {
+        float eu = rng_bounce(rs, bounce, DIM_ENV_U), ev = rng_bounce(rs, bounce, DIM_ENV_V);
+        /* a constant: one cosine-weighted direction (its ideal sampler), irradiance pi L pass */
+        float3 wi = to_world_frame(sample_cosine_hemisphere(eu, ev), n);
+        float3 weight = f3(info.env_radiance) * CS_PI;
+#if CS_FEATURE_ENVMAP
+        /* a map: one direction by its tables, L cos / pdf */
+        if (info.env_texture >= 0) {
+            float pdf;
+            float3 radiance;
+            if (!envmap_sample(sr, info, eu, ev, &wi, &pdf, &radiance)) wi = -n;
+            weight = radiance * (f_max(dot(n, wi), 0.0f) / pdf);
+        }
+#endif
+        if (side * dot(s.ng, wi) > 0.0f && dot(n, wi) > 0.0f) {
             Ray r = spawn_ray(s, wi);
             ++*rays;
             float pass = scene_transmittance(sr, r);
-            if (pass > 0.0f) sum += f3(info.env_radiance) * (CS_PI * pass * normal_map_light_term(s, wi));
+            if (pass > 0.0f) sum += weight * (pass * normal_map_light_term(s, wi));
         }
     }
 #endif

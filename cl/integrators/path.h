@@ -1,7 +1,9 @@
 /* path.h - the unbiased reference: a path tracer with next-event estimation and multiple
    importance sampling (power heuristic) between light sampling and BSDF sampling for area
-   lights, light sampling alone for point/spot/directional lights, BSDF sampling alone for the
-   constant environment (the cosine lobe is its ideal sampler), Russian roulette after rr_depth.
+   lights and for an environment map (envmap_nee: its tables, cl/envmap.h; 0 leaves it to BSDF
+   sampling alone), light sampling alone for point/spot/directional lights, BSDF sampling alone for
+   the constant environment (the cosine lobe is its ideal sampler), Russian roulette after
+   rr_depth.
    With -DCOMPONENTS (components.h) only the paths of the chosen components add: the path's
    phase says what its vertices were so far (path_emission_class, path_nee_class). */
 #ifndef CS_PATH_H
@@ -11,6 +13,7 @@
 #include "components.h"
 #include "direct.h"
 #include "../bvh.h"
+#include "../envmap.h"
 #include "../lights.h"
 #include "../materials.h"
 #include "../ray.h"
@@ -49,6 +52,18 @@ CS_INLINE int path_next_phase(int phase, int diffuse) {
     return phase;
 }
 
+#if CS_FEATURE_ENVMAP
+/* One direction towards the environment map drawn by its tables for next-event estimation, its
+   density in *pdf: the radiance along it, 0 where the draw failed or where the geometric and
+   shading normals disagree about the side it lies on (the shadow ray is the caller's). */
+CS_INLINE float3 envmap_nee_sample(SceneRefs sr, SceneInfo info, Surface s, float3 n, RngStream rs, int b, float3 *wi, float *pdf) {
+    float3 radiance;
+    if (!envmap_sample(sr, info, rng_bounce(rs, b, DIM_ENV_U), rng_bounce(rs, b, DIM_ENV_V), wi, pdf, &radiance)) return f3s(0.0f);
+    if (dot(*wi, n) * dot(*wi, s.ng) * dot(n, s.ng) <= 0.0f) return f3s(0.0f);
+    return radiance;
+}
+#endif
+
 /* max_depth < 0: unlimited; rr_depth: the first depth at which Russian roulette may stop a path.
    CS_TEST_NAN_PERIOD > 0 (a define of the tests alone): every sample whose stream key is a
    multiple of it gets a NaN throughput, which the caller must discard and count. */
@@ -60,8 +75,23 @@ CS_INLINE int path_next_phase(int phase, int diffuse) {
    side's being the outside): one area light, weighted against the BSDF's own sampling by the power
    heuristic, and every delta light (which only light sampling can find). */
 CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Material m, float3 n, int front, float3 wo,
-                                    RngStream rs, int b, uint32_t *rays) {
+                                    RngStream rs, int b, uint32_t *rays, int envmap_nee) {
     float3 L = f3s(0.0f);
+#if CS_FEATURE_ENVMAP
+    if (envmap_nee && info.env_texture >= 0) {
+        float3 wi;
+        float light_pdf, bsdf_pdf;
+        float3 radiance = envmap_nee_sample(sr, info, s, n, rs, b, &wi, &light_pdf);
+        float3 fc = f3_is_black(radiance) ? f3s(0.0f) : material_eval_pdf_rough(m, s, n, front, wo, wi, 1, &bsdf_pdf);
+        if (!f3_is_black(fc)) {
+            ++*rays;
+            float pass = scene_transmittance(sr, spawn_ray(s, wi));
+            if (pass > 0.0f) L += fc * radiance * (power_heuristic(light_pdf, bsdf_pdf) * pass / light_pdf * normal_map_light_term(s, wi));
+        }
+    }
+#else
+    (void)envmap_nee;
+#endif
 #if CS_FEATURE_AREA_LIGHT
     if (info.num_area_lights > 0) {
         float prob;
@@ -97,7 +127,7 @@ CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Mat
 #endif
 
 CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream rs, uint32_t *rays,
-                               int max_depth, int rr_depth) {
+                               int max_depth, int rr_depth, int envmap_nee) {
     float3 L = f3s(0.0f), beta = f3s(1.0f);
     /* the product of (eta_t / eta_i)^2 over the refractions so far: radiance is scaled down
        entering glass and back up leaving it, and Russian roulette on beta alone would end
@@ -113,7 +143,15 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
         ++*rays;
         if (!scene_closest_hit(sr, ray, &h, rng_bounce_key(rs, depth, DIM_MASK))) {
 #if CS_FEATURE_ENV_LIGHT
-            if (COMPONENT_ON(path_emission_class(phase, depth))) L += beta * f3(info.env_radiance);
+            if (COMPONENT_ON(path_emission_class(phase, depth))) {
+                float3 radiance = environment_radiance(sr, info, ray.d);
+#if CS_FEATURE_ENVMAP
+                /* a map found by a BSDF sample, weighed against its own sampling */
+                if (envmap_nee && info.env_texture >= 0 && !specular)
+                    radiance *= power_heuristic(prev_pdf, envmap_pdf(sr, info, ray.d));
+#endif
+                L += beta * radiance;
+            }
 #endif
             break;
         }
@@ -137,7 +175,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
 #if CS_FEATURE_ROUGH
         rough = m.type == MAT_ROUGHCONDUCTOR || m.type == MAT_ROUGHDIELECTRIC;
         if (rough && COMPONENT_ON(path_nee_class(phase)))
-            L += beta * rough_direct_light(sr, info, s, m, sc.n, dot(wo, s.ng) > 0.0f, wo, rs, b, rays);
+            L += beta * rough_direct_light(sr, info, s, m, sc.n, dot(wo, s.ng) > 0.0f, wo, rs, b, rays, envmap_nee);
 #endif
         float pd = f3_luminance(sc.diffuse);
         float total = pd;
@@ -163,6 +201,22 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
             }
 #endif
             L = add_delta_lights(sr, info, s, sc.n, side, beta * f, L, rays);
+#if CS_FEATURE_ENVMAP
+            if (envmap_nee && info.env_texture >= 0) {
+                float3 wi;
+                float light_pdf;
+                float3 radiance = envmap_nee_sample(sr, info, s, sc.n, rs, b, &wi, &light_pdf);
+                float c = dot(sc.n, wi);
+                if (c > 0.0f && !f3_is_black(radiance)) {
+                    ++*rays;
+                    float pass = scene_transmittance(sr, spawn_ray(s, wi));
+                    if (pass > 0.0f) {
+                        float w = power_heuristic(light_pdf, sel_d * c * CS_INV_PI);
+                        L += beta * f * radiance * (c * w * pass / light_pdf * normal_map_light_term(s, wi));
+                    }
+                }
+            }
+#endif
         }
         /* choose one lobe in proportion to its albedo */
         float lobe_prob;

@@ -61,7 +61,7 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
         RngStream brs = e.key == 0u ? rs : rng_branch(rs, e.key);
         if (!scene_closest_hit(sr, e.ray, &h, rng_bounce_key(brs, e.depth, DIM_MASK))) {
 #if CS_FEATURE_ENV_LIGHT
-            if (COMPONENT_ON(e.depth == 1 ? COMPONENT_DIRECT : COMPONENT_SPECULAR)) L += e.throughput * f3(info.env_radiance);
+            if (COMPONENT_ON(e.depth == 1 ? COMPONENT_DIRECT : COMPONENT_SPECULAR)) L += e.throughput * environment_radiance(sr, info, e.ray.d);
 #endif
             continue;
         }

@@ -9,6 +9,7 @@
 
 #include "photon.h"
 #include "photon_types.h"
+#include "../envmap.h"
 #include "../lights.h"
 #include "../materials.h"
 #include "../math.h"
@@ -110,8 +111,19 @@ CS_INLINE int emit_photon_vertex(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL c
     float R = tp.scene_centre.w;
     if (em.light < 0) {
 #if CS_FEATURE_ENV_LIGHT
-        /* the environment: a direction uniform on the sphere, from a disk covering the scene */
+        /* the environment: a direction uniform on the sphere (a constant) or by the map's tables
+           (its photon's flux: the host's pi R^2 / paths times radiance over density), from a
+           disk covering the scene */
         float3 d = -sample_uniform_sphere(du, dv);
+#if CS_FEATURE_ENVMAP
+        if (sr.info->env_texture >= 0) {
+            float3 wi, radiance;
+            float pdf;
+            if (!envmap_sample(sr, *sr.info, du, dv, &wi, &pdf, &radiance)) return 0;
+            d = -wi;
+            *flux = *flux * radiance * (1.0f / pdf);
+        }
+#endif
         float3 o = disk_point(c - d * R, d, R, pu, pv);
         *ray = make_ray(o, d, 0.0f, CS_INF);
         return 1;

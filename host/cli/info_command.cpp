@@ -55,6 +55,12 @@ int run_info(const std::string& path, const std::vector<std::string>& define_arg
     }
     printf("lights      %d area (emitting primitives), %zu point/spot/directional%s\n", g.info.num_area_lights,
            scene.lights.size(), glm::length(scene.env_radiance) > 0 ? ", constant environment" : "");
+    if (scene.envmap.texture >= 0) {
+        const SceneTexture& t = scene.textures[scene.envmap.texture];
+        printf("envmap      %d x %d texels, scale %g, mean radiance %.4g (%s); %d x %d sampling cells\n", t.width, t.height,
+               (double)scene.envmap.scale, (double)(g.info.env_radiance.x + g.info.env_radiance.y + g.info.env_radiance.z) / 3.0,
+               scene.envmap.origin.c_str(), t.width, t.height - 1);
+    }
     int textured = 0;
     size_t cells = 0, floats = 0;
     for (int i = 0; i < g.info.num_area_lights; ++i) {
@@ -106,6 +112,7 @@ int run_info(const std::string& path, const std::vector<std::string>& define_arg
     if (!(g.features & FEATURE_AREA_LIGHT)) skip.push_back("area-light sampling");
     if (!(g.features & FEATURE_DELTA_LIGHT)) skip.push_back("point/spot/directional lights");
     if (!(g.features & FEATURE_ENV_LIGHT)) skip.push_back("environment lighting");
+    else if (!(g.features & FEATURE_ENVMAP)) skip.push_back("environment-map lookup and sampling (a constant environment)");
     if (!(g.features & FEATURE_THINLENS)) skip.push_back("thin-lens sampling");
     if (skip.empty()) printf("nothing: the scene uses every feature\n");
     for (size_t i = 0; i < skip.size(); ++i) printf("%s%s\n", i ? "            " : "", skip[i].c_str());

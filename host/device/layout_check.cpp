@@ -18,7 +18,7 @@ static_assert(sizeof(Material) == 160 && offsetof(Material, eta) == 112 && offse
 static_assert(sizeof(PrimUVs) == 32, "PrimUVs");
 static_assert(sizeof(Texture) == 96 && offsetof(Texture, to_u) == 32, "Texture");
 static_assert(sizeof(Light) == 96 && offsetof(Light, grid_offset) == 16 && offsetof(Light, position) == 32, "Light");
-static_assert(sizeof(SceneInfo) == 9 * 16 + 48 && offsetof(SceneInfo, width) == 144, "SceneInfo");
+static_assert(sizeof(SceneInfo) == 9 * 16 + 48 + 16 + 48 && offsetof(SceneInfo, width) == 144 && offsetof(SceneInfo, env_frame) == 208, "SceneInfo");
 static_assert(sizeof(Hit) == 20, "Hit");
 static_assert(sizeof(Instance) == 112 && offsetof(Instance, root) == 96, "Instance");
 static_assert(sizeof(RayRecord) == 32, "RayRecord");

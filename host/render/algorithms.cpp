@@ -48,7 +48,14 @@ const ParamSpec& spec_or_throw(const AlgorithmInfo& a, const std::string& name) 
 
 std::string value_of(const ParamSpec& p, const std::map<std::string, std::string>& params) {
     auto it = params.find(p.name);
-    return it == params.end() ? p.def : it->second;
+    std::string v = it == params.end() ? p.def : it->second;
+    // a switch (switch_param) written as a scene file's <boolean>: true is on, false off
+    bool is_switch = p.type == ParamSpec::Choice && p.choices.size() == 2 &&
+                     std::find(p.choices.begin(), p.choices.end(), "on") != p.choices.end() &&
+                     std::find(p.choices.begin(), p.choices.end(), "off") != p.choices.end();
+    if (is_switch && v == "true") return "on";
+    if (is_switch && v == "false") return "off";
+    return v;
 }
 
 // A bound as a user writes it: integers without a decimal point.

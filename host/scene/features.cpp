@@ -6,7 +6,7 @@ namespace caustic {
 static const char* kFeatureNames[FEATURE_COUNT] = {"DIELECTRIC", "CONDUCTOR", "MIXTURE", "AREA_LIGHT", "DELTA_LIGHT",
                                                    "ENV_LIGHT", "THINLENS", "ANALYTIC", "VERTEX_NORMALS", "ROUGH",
                                                    "TEXTURES", "NORMAL_MAPS", "MASKS", "INSTANCES", "BECKMANN",
-                                                   "ANISOTROPIC"};
+                                                   "ANISOTROPIC", "ENVMAP"};
 
 uint32_t analyse_features(const Scene& scene) {
     uint32_t m = 0;
@@ -44,6 +44,7 @@ uint32_t analyse_features(const Scene& scene) {
     if (!scene.instances.empty()) m |= FEATURE_INSTANCES;
     if (!scene.lights.empty()) m |= FEATURE_DELTA_LIGHT;
     if (glm::length(scene.env_radiance) > 0) m |= FEATURE_ENV_LIGHT;
+    if (scene.envmap.texture >= 0) m |= FEATURE_ENV_LIGHT | FEATURE_ENVMAP;
     if (scene.camera.thin_lens && scene.camera.aperture_radius > 0) m |= FEATURE_THINLENS;
     return m;
 }

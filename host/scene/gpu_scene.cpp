@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "gpu_scene.h"
+#include "envmap_tables.h"
 #include "textured_lights.h"
 #include "common/run_parts.h"
 
@@ -360,6 +361,17 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
     if (!g.light_cdf.empty()) g.light_cdf.back() = 1.0f;
     if (g.light_cdf.empty()) g.light_cdf.push_back(1.0f);
     g.light_cdf.insert(g.light_cdf.end(), grids.begin(), grids.end());
+    // the environment map's tables after the grids (cl/envmap.h), its mean radiance the
+    // environment's constant (what a build without FEATURE_ENVMAP shows, and the test of whether
+    // there is an environment at all)
+    glm::vec3 env_radiance = scene.env_radiance;
+    int env_table = -1;
+    if (scene.envmap.texture >= 0) {
+        EnvmapTables et = build_envmap_tables(scene.textures[scene.envmap.texture], scene.envmap.scale);
+        env_table = (int)g.light_cdf.size();
+        g.light_cdf.insert(g.light_cdf.end(), et.tables.begin(), et.tables.end());
+        env_radiance = glm::vec3(et.mean_radiance);
+    }
 
     glm::dvec3 lo, hi;
     scene.bounds(lo, hi);
@@ -390,7 +402,13 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
 
     SceneInfo& info = g.info;
     fill_camera(scene.camera, width, height, off, info);
-    info.env_radiance = v4(scene.env_radiance);
+    info.env_radiance = v4(env_radiance);
+    info.env_texture = scene.envmap.texture;
+    info.env_table = env_table;
+    info.env_scale = scene.envmap.scale;
+    // the rows of the world-to-map rotation: the transpose of to_world (a rotation)
+    glm::dmat3 to_map = glm::transpose(scene.envmap.to_world);
+    for (int r = 0; r < 3; ++r) info.env_frame[r] = v4(glm::dvec3(to_map[0][r], to_map[1][r], to_map[2][r]));
     info.bounds_min = v4(lo - off);
     info.bounds_max = v4(hi - off);
     info.width = width;

@@ -72,6 +72,14 @@ struct SceneTexture {
     glm::vec3 color0{0.4f}, color1{0.2f};
 };
 
+// Mitsuba 3's envmap emitter: a latitude-longitude image of the radiance at infinity (cl/envmap.h).
+struct SceneEnvmap {
+    int texture = -1;              // Scene::textures entry holding its image, or -1: no envmap
+    float scale = 1.0f;
+    glm::dmat3 to_world{1.0};      // a rotation (the loader refuses other maps)
+    std::string origin;            // "file:line" of its element
+};
+
 struct SceneShape {
     enum Kind { Mesh, Sphere, Disk } kind = Mesh;
     std::string type;                  // as written: obj, rectangle, cube, sphere, disk
@@ -151,7 +159,8 @@ struct Scene {
     std::vector<SceneGroup> groups;
     std::vector<SceneInstance> instances;
     std::vector<SceneLight> lights;
-    glm::vec3 env_radiance{0.0f};
+    glm::vec3 env_radiance{0.0f};  // the constant emitter's radiance (0: none)
+    SceneEnvmap envmap;             // the envmap emitter (texture -1: none)
     std::vector<std::string> warnings;
 
     size_t triangle_count() const;  // as stored: a group's once, however many instances show it

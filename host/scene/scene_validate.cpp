@@ -178,7 +178,7 @@ void validate_scene(Scene& scene) {
     for (const auto& m : scene.materials)
         if ((m.type == SceneMaterial::Dielectric || m.type == SceneMaterial::ThinDielectric) && m.int_ior == m.ext_ior)
             scene.warnings.push_back(scene.path + ": warning: a dielectric with int_ior = ext_ior is invisible (no refraction, no reflection)");
-    bool lit = glm::length(scene.env_radiance) > 0.0f || !scene.lights.empty();
+    bool lit = glm::length(scene.env_radiance) > 0.0f || scene.envmap.texture >= 0 || !scene.lights.empty();
     for (const auto& s : scene.shapes) lit |= s.emitter;
     if (!lit) scene.warnings.push_back(scene.path + ": warning: the scene has no light: the image will be black");
 }

@@ -1004,6 +1004,55 @@ private:
         scene_.shapes.push_back(std::move(s));
     }
 
+    // <emitter type="envmap">: Mitsuba 3's parameters (filename, scale, to_world, mis_compensation)
+    void parse_envmap(const SourceFile& f, const pugi::xml_node& n, Props& p, const std::string& owner) {
+        if (scene_.envmap.texture >= 0 || glm::length(scene_.env_radiance) > 0)
+            fail(f, n, "only one environment emitter per scene, as in Mitsuba");
+        SceneEnvmap e;
+        e.origin = f.path + ":" + std::to_string(f.line_at(n.offset_debug()));
+        std::string file = get_string(f, p, "filename", "");
+        if (file.empty()) fail(f, n, "envmap needs <string name=\"filename\" value=\"...\"/>");
+        double scale = get_float(f, p, "scale", 1.0);
+        if (!(scale >= 0) || !std::isfinite(scale)) fail(f, n, "envmap: scale must be finite and not negative");
+        e.scale = (float)scale;
+        // sampling only: Mitsuba's MIS compensation changes no expected value
+        get_bool(f, p, "mis_compensation", false);
+        glm::dmat3 r(get_transform(f, p, "to_world"));
+        // directions turn by the linear part; only a rotation (or a mirror) keeps them unit
+        glm::dmat3 rtr = glm::transpose(r) * r;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                if (std::fabs(rtr[i][j] - (i == j ? 1.0 : 0.0)) > 1e-4)
+                    fail(f, n, "envmap: to_world must be a rotation (no scale or shear: it turns directions)");
+        e.to_world = r;
+        SceneTexture t;
+        t.origin = e.origin;
+        std::string path = (fs::path(f.path).parent_path() / file).lexically_normal().string();
+        if (!fs::exists(path)) fail(f, n, "envmap file not found: " + path);
+        // the image's problem named beside the element that reads it
+        try {
+            read_texture_image(path, false, t);
+        } catch (const InputError& e) {
+            fail(f, n, std::string("envmap: ") + e.what());
+        }
+        if (t.width < 2 || t.height < 3)
+            fail(f, n, "envmap " + path + ": " + std::to_string(t.width) + " x " + std::to_string(t.height) + " pixels (at least 2 x 3)");
+        if (t.width != 2 * t.height)
+            warn(f, n, "envmap " + path + ": " + std::to_string(t.width) + " x " + std::to_string(t.height) +
+                           " pixels, not twice as wide as high: a latitude-longitude map is (it is read as one)");
+        check_unused(f, p, owner);
+        bool dark = true;
+        for (size_t i = 0; i < t.rgba32f.size() && dark; ++i) dark = i % 4 == 3 || t.rgba32f[i] == 0.0f;
+        for (size_t i = 0; i < t.rgba8.size() && dark; ++i) dark = i % 4 == 3 || t.rgba8[i] == 0;
+        if (dark || scale == 0) {
+            warn(f, n, "envmap " + path + " emits nothing (all its pixels are black, or scale is 0): dropped");
+            return;
+        }
+        scene_.textures.push_back(std::move(t));
+        e.texture = (int)scene_.textures.size() - 1;
+        scene_.envmap = e;
+    }
+
     void parse_emitter(const SourceFile& f, const pugi::xml_node& n) {
         std::string type = attr(f, n, "type");
         Props p = collect(f, n);
@@ -1044,11 +1093,15 @@ private:
             l.axis = glm::normalize(dir);
             l.intensity = get_emission(f, p, "irradiance", glm::vec3(1.0f));
         } else if (type == "constant") {
+            if (scene_.envmap.texture >= 0) fail(f, n, "only one environment emitter per scene, as in Mitsuba (an envmap came first)");
             scene_.env_radiance += get_emission(f, p, "radiance", glm::vec3(1.0f));
             check_unused(f, p, owner);
             return;
+        } else if (type == "envmap") {
+            parse_envmap(f, n, p, owner);
+            return;
         } else {
-            fail(f, n, "unknown emitter type '" + type + "' (area, point, spot, directional, constant)");
+            fail(f, n, "unknown emitter type '" + type + "' (area, point, spot, directional, constant, envmap)");
         }
         check_unused(f, p, owner);
         scene_.lights.push_back(l);

@@ -19,6 +19,8 @@ std::vector<AlgorithmInfo> camera_algorithms() {
     AlgorithmInfo path{"path", {"pt"}, "unbiased path tracer with next-event estimation and MIS (the reference)", -1, '2',
                        {
                            P{"rr_depth", P::Int, "5", "first depth at which Russian roulette may end a path"}.in(at_least(1)),
+                           switch_param("envmap_sampling", true,
+                                        "sample an environment map's directions for next-event estimation (off: only BSDF samples find it)"),
                            components_param(),
                        },
                        make(CameraIntegrator::Path)};
@@ -29,6 +31,7 @@ std::vector<AlgorithmInfo> camera_algorithms() {
 void CameraIntegrator::prepare() {
     const auto& s = ctx_.settings;
     int rr_depth = kind_ == Path ? ctx_.param_int("rr_depth") : 5;
+    bool envmap_nee = kind_ == Path ? ctx_.param_on("envmap_sampling") : true;
     Program& prog = ctx_.program();  // after the parameters' checks: bad input costs no compile
     sampler_ = std::make_unique<PixelSampler>(ctx_, prog);
 
@@ -40,6 +43,7 @@ void CameraIntegrator::prepare() {
     render_.u32(s.seed);
     render_.u32((uint32_t)kind_);
     render_.u32((uint32_t)rr_depth);
+    render_.u32(envmap_nee ? 1u : 0u);
     sampler_->bind(&render_, first, count);
     pass_.add("render_camera", [this] { return sampler_->run_chunk(); });
 

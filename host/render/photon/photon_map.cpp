@@ -57,8 +57,11 @@ PhotonEmission plan_photon_emission(const GpuScene& gpu, uint32_t paths) {
     }
     glm::dvec3 env = rgb(info.env_radiance);
     if (average(env) > 0) {
+        // a constant's photons leave uniformly over the sphere of directions; an envmap's by its
+        // tables, the device multiplying each by the radiance over the density (env is its mean)
         glm::dvec3 p = env * (4.0 * M_PI * M_PI * radius * radius);
-        sources.push_back({-1, p, p});
+        glm::dvec3 basis = info.env_texture >= 0 ? glm::dvec3(M_PI * radius * radius) : p;
+        sources.push_back({-1, p, basis});
     }
     double total = 0;
     for (auto& s : sources) total += std::max(0.0, average(s.power));
