@@ -22,7 +22,8 @@
 #define FEATURE_BECKMANN       (1u << 14) /* rough types with the Beckmann distribution (else GGX only) */
 #define FEATURE_ANISOTROPIC    (1u << 15) /* rough types with alpha_u != alpha_v: tangent frames from dp/du */
 #define FEATURE_ENVMAP         (1u << 16) /* the environment is an image (envmap), with ENV_LIGHT */
-#define FEATURE_COUNT 17
+#define FEATURE_PLASTIC        (1u << 17) /* plastic: a diffuse base under a smooth dielectric coat */
+#define FEATURE_COUNT 18
 #define FEATURE_ALL ((1u << FEATURE_COUNT) - 1u)
 /* specular surfaces of any kind: an eye path may branch into several hit points, and a caustic
    map has photons (the host's test; CS_FEATURE_SPECULAR below is the kernels') */
@@ -75,6 +76,9 @@
 #endif
 #ifndef CS_FEATURE_ANISOTROPIC
 #define CS_FEATURE_ANISOTROPIC 1
+#endif
+#ifndef CS_FEATURE_PLASTIC
+#define CS_FEATURE_PLASTIC 1
 #endif
 #ifndef CS_FEATURE_ENVMAP
 #define CS_FEATURE_ENVMAP CS_FEATURE_ENV_LIGHT /* on with environments, unless told */

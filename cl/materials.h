@@ -73,7 +73,27 @@ typedef struct {
     SpecularLobe lobe[2];
     float3 diffuse;  /* Lambertian albedo seen from wo (0 when one-sided and seen from behind) */
     float3 n;        /* shading normal on the side of wo */
+    /* plastic: the coat's relative index, the diffuse part then also weighed by the coat's
+       transmittance towards the other direction (coat_transmittance); 0 for a bare surface */
+    float coat_eta;
 } Scattering;
+
+/* The share of light a plastic's coat lets through towards (or from) direction d about n:
+   1 - F(cos), the coat's Fresnel transmittance; 1 for a bare diffuse surface (coat_eta 0), 0
+   below the surface. Every estimate of a diffuse part between wo and another direction d takes
+   it: the diffuse part of a plastic is sc.diffuse (which holds wo's share) times this of d. */
+CS_INLINE float coat_transmittance(float coat_eta, float3 n, float3 d) {
+#if CS_FEATURE_PLASTIC
+    if (coat_eta > 0.0f) {
+        float c = dot(n, d), cos_t;
+        return c > 0.0f ? 1.0f - fresnel_dielectric(f_min(c, 1.0f), coat_eta, &cos_t) : 0.0f;
+    }
+#else
+    (void)n; (void)d;
+#endif
+    (void)coat_eta;
+    return 1.0f;
+}
 
 #if CS_FEATURE_ROUGH
 CS_INLINE Microfacet material_microfacet(Material m) { return make_microfacet(m.distribution, m.diffuse.w, m.alpha_v); }
@@ -102,6 +122,7 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
     Scattering sc;
     sc.count = 0;
     sc.diffuse = f3s(0.0f);
+    sc.coat_eta = 0.0f;
     float cos_g = dot(wo, s.ng);
     int front = cos_g > 0.0f;
     float3 n = front ? s.ns : -s.ns;
@@ -113,6 +134,27 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
         if (front || twosided) sc.diffuse = f3(m.diffuse);
         return sc;
     }
+#if CS_FEATURE_PLASTIC
+    if (m.type == MAT_PLASTIC) {
+        /* Mitsuba 3's plastic, one-sided: the coat reflects F(wo) of the light specularly; the
+           rest enters, scatters in the base, whose internal reflections off the coat's inside
+           (fdr_int) are summed in closed form, and leaves through the coat, 1 - F on each side,
+           scaled by 1 / eta^2 for the change of medium */
+        if (!(front || twosided)) return sc;
+        float eta = m.int_ior / m.ext_ior, cos_t;
+        float F = fresnel_dielectric(f_min(dot(wo, n), 1.0f), eta, &cos_t);
+        float3 base = f3(m.diffuse);
+        float3 inner = m.coat_nonlinear ? base * m.coat_fdr_int : f3s(m.coat_fdr_int);
+        sc.diffuse = base / (f3s(1.0f) - inner) * ((1.0f - F) / (eta * eta));
+        sc.coat_eta = eta;
+        sc.lobe[0].dir = reflect_dir(wo, n);
+        sc.lobe[0].weight = f3(m.specular) * F;
+        sc.lobe[0].transmit = 0;
+        sc.lobe[0].eta2 = 1.0f;
+        sc.count = 1;
+        return sc;
+    }
+#endif
 #if CS_FEATURE_ROUGH
     /* the visible microfacet normal, where it is asked for: the lobes are worked out in the
        frame (t, b, n), wo as wl and the facet as ml, and turned back to world once each */

@@ -60,6 +60,7 @@ typedef struct {
 #define MAT_MIXTURE 4
 #define MAT_ROUGHCONDUCTOR 5
 #define MAT_ROUGHDIELECTRIC 6
+#define MAT_PLASTIC 7
 #define MICROFACET_GGX 0
 #define MICROFACET_BECKMANN 1
 typedef struct {
@@ -95,7 +96,11 @@ typedef struct {
        "none": Fresnel reflectance 1 at every angle) */
     float4 eta, k;
     int eta_texture, k_texture; /* conductors: eta and k as textures (textures[] entries), or -1 */
-    int pad0, pad1;
+    /* plastic (Mitsuba 3's: a smooth dielectric coat of int_ior / ext_ior over a diffuse base):
+       whether the base's internal reflections are nonlinear in its reflectance, and the coat's
+       diffuse Fresnel reflectance seen from inside (fresnel_diffuse_reflectance(1 / eta)) */
+    int coat_nonlinear;
+    float coat_fdr_int;
 } Material;
 
 #define NORMAL_MAP_FLIP_INVALID 1 /* flip_invalid_normals: mirror a normal the viewer is behind */

@@ -50,7 +50,8 @@ TEST_CASE("unknown elements, types and parameters", "[badinput]") {
     expect_error("shape.xml", std::string(kHead) + "<shape type=\"torus\"/>\n</scene>\n", "unknown shape type 'torus'", 3);
     expect_error("param.xml", std::string(kHead) + "<shape type=\"sphere\">\n<float name=\"radius\" value=\"1\"/>\n<float name=\"wobble\" value=\"1\"/>\n</shape>\n</scene>\n",
                  "no parameter 'wobble'", 5);
-    expect_error("bsdf.xml", std::string(kHead) + "<shape type=\"sphere\"><bsdf type=\"plastic\"/></shape>\n</scene>\n", "unknown bsdf type", 3);
+    expect_error("bsdf.xml", std::string(kHead) + "<shape type=\"sphere\"><bsdf type=\"velvet\"/></shape>\n</scene>\n", "unknown bsdf type 'velvet'", 3);
+    expect_error("roughplastic.xml", std::string(kHead) + "<shape type=\"sphere\"><bsdf type=\"roughplastic\"/></shape>\n</scene>\n", "roughplastic is not read yet", 3);
     expect_error("ref.xml", std::string(kHead) + "<shape type=\"sphere\"><ref id=\"nope\"/></shape>\n</scene>\n", "names no bsdf", 3);
     expect_error("dollar.xml", std::string(kHead) + "<shape type=\"sphere\"><float name=\"radius\" value=\"$r\"/></shape>\n</scene>\n", "$r", 3);
 }

@@ -7,6 +7,7 @@
 #include "../bvh.h"
 #include "../envmap.h"
 #include "../lights.h"
+#include "../materials.h"
 #include "../rng.h"
 #include "../scene_refs.h"
 #include "../surface.h"
@@ -22,9 +23,10 @@ CS_INLINE float light_transmittance(SceneRefs sr, Surface s, LightSample ls) {
 
 /* Adds weight * (the irradiance from every visible point, spot and directional light at s, about
    n) to acc: the one loop over delta lights of every integrator. side: the geometric side of s
-   the light must be on. */
+   the light must be on; coat_eta: a plastic's coat (Scattering.coat_eta), each light's
+   irradiance then weighed by the coat's transmittance towards it. */
 CS_INLINE float3 add_delta_lights(SceneRefs sr, SceneInfo info, Surface s, float3 n, float side, float3 weight,
-                                  float3 acc, uint32_t *rays) {
+                                  float3 acc, uint32_t *rays, float coat_eta) {
 #if CS_FEATURE_DELTA_LIGHT
     for (int j = info.num_area_lights; j < info.num_lights; ++j) {
         LightSample ls = sample_light(sr, j, s.p, 0.0f, 0.0f);
@@ -32,11 +34,11 @@ CS_INLINE float3 add_delta_lights(SceneRefs sr, SceneInfo info, Surface s, float
         if (ls.valid && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f) {
             ++*rays;
             float pass = light_transmittance(sr, s, ls);
-            if (pass > 0.0f) acc += weight * ls.value * (c * pass * normal_map_light_term(s, ls.wi));
+            if (pass > 0.0f) acc += weight * ls.value * (c * pass * normal_map_light_term(s, ls.wi) * coat_transmittance(coat_eta, n, ls.wi));
         }
     }
 #else
-    (void)sr; (void)info; (void)s; (void)n; (void)side; (void)weight; (void)rays;
+    (void)sr; (void)info; (void)s; (void)n; (void)side; (void)weight; (void)rays; (void)coat_eta;
 #endif
     return acc;
 }
@@ -51,9 +53,10 @@ CS_INLINE LightSample sample_one_area_light(SceneRefs sr, SceneInfo info, float3
 }
 #endif
 
-/* Returns the estimate of the integral of Li cos(theta) over the hemisphere about n. */
+/* Returns the estimate of the integral of Li cos(theta) over the hemisphere about n, each
+   direction's light weighed by a plastic's coat transmittance (coat_eta 0: a bare surface). */
 CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, float3 n, RngStream rs, int bounce,
-                                   uint32_t *rays) {
+                                   uint32_t *rays, float coat_eta) {
     float3 sum = f3s(0.0f);
     float side = dot(n, s.ng) >= 0.0f ? 1.0f : -1.0f; /* geometric side the light must be on */
 #if CS_FEATURE_AREA_LIGHT
@@ -64,11 +67,11 @@ CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, floa
         if (ls.valid && prob > 0.0f && c > 0.0f && side * dot(s.ng, ls.wi) > 0.0f) {
             ++*rays;
             float pass = light_transmittance(sr, s, ls);
-            if (pass > 0.0f) sum += ls.value * (c * pass / prob * normal_map_light_term(s, ls.wi));
+            if (pass > 0.0f) sum += ls.value * (c * pass / prob * normal_map_light_term(s, ls.wi) * coat_transmittance(coat_eta, n, ls.wi));
         }
     }
 #endif
-    sum = add_delta_lights(sr, info, s, n, side, f3s(1.0f), sum, rays);
+    sum = add_delta_lights(sr, info, s, n, side, f3s(1.0f), sum, rays, coat_eta);
 #if CS_FEATURE_ENV_LIGHT
     if (!f3_is_black(f3(info.env_radiance))) {
         float eu = rng_bounce(rs, bounce, DIM_ENV_U), ev = rng_bounce(rs, bounce, DIM_ENV_V);
@@ -88,7 +91,7 @@ CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, floa
             Ray r = spawn_ray(s, wi);
             ++*rays;
             float pass = scene_transmittance(sr, r);
-            if (pass > 0.0f) sum += weight * (pass * normal_map_light_term(s, wi));
+            if (pass > 0.0f) sum += weight * (pass * normal_map_light_term(s, wi) * coat_transmittance(coat_eta, n, wi));
         }
     }
 #endif

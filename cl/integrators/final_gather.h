@@ -58,14 +58,18 @@ CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs
         Scattering sc = material_scatter(m, s, wo, 1);
         if (!f3_is_black(sc.diffuse)) {
             if (mode == GATHER_MAP && !(v == 0 && h.t < min_dist)) {
-                if (imap.info.k != 0u) /* the precomputed irradiance (irradiance.h) */
-                    return beta * precomputed_radiance(imap, s.p, sc.n, sc.diffuse, (gmap.info.flags & MAP_FLUX_OUTGOING) != 0u);
+                if (imap.info.k != 0u) { /* the precomputed irradiance (irradiance.h) */
+                    int outgoing = (gmap.info.flags & MAP_FLUX_OUTGOING) != 0u;
+                    /* an outgoing flux holds the coat's share from the photons' side, not from wo's */
+                    float coat = outgoing ? coat_transmittance(sc.coat_eta, sc.n, wo) : 1.0f;
+                    return beta * precomputed_radiance(imap, s.p, sc.n, sc.diffuse, outgoing) * coat;
+                }
                 if (!search) return f3s(0.0f); /* not compiled: the host runs final_gather_search */
                 uint32_t found;
                 return beta * photon_radiance(gmap, s.p, sc.n, sc.diffuse, &found);
             }
             RngStream ds = rng_branch(rs, 0x9e37u + (uint32_t)v);
-            return beta * sc.diffuse * direct_irradiance(sr, info, s, sc.n, ds, 1, rays) * CS_INV_PI;
+            return beta * sc.diffuse * direct_irradiance(sr, info, s, sc.n, ds, 1, rays, sc.coat_eta) * CS_INV_PI;
         }
         if (sc.count == 0) return f3s(0.0f);
         float prob;
@@ -133,6 +137,7 @@ CS_INLINE float3 final_gather_radiance(SceneRefs sr, SceneInfo info, PhotonMapRe
                                        uint32_t sampling, uint32_t mode, float min_dist, RngStream rs, uint32_t *rays,
                                        int search) {
     float3 n = hit_point_normal(hp);
+    float coat_eta = hit_point_coat_eta(hp);
     float3 sum = f3s(0.0f);
     /* importance sampling reads the k nearest photons: only where the kernel searches */
     int importance = search && (sampling == GATHER_IMPORTANCE || sampling == GATHER_IMPORTANCE_WEIGHTED);
@@ -144,7 +149,8 @@ CS_INLINE float3 final_gather_radiance(SceneRefs sr, SceneInfo info, PhotonMapRe
         float ratio;
         if (!gather_direction(hp, n, j, gather_rays, pattern, cell_w, total, rs, &wi, &ratio)) continue;
         RngStream gs = gather_ray_stream(rs, j);
-        sum += gather_ray_radiance(sr, info, gmap, imap, hit_point_ray(hp, wi), mode, min_dist, gs, rays, search) * (1.0f / ratio);
+        sum += gather_ray_radiance(sr, info, gmap, imap, hit_point_ray(hp, wi), mode, min_dist, gs, rays, search) *
+               (coat_transmittance(coat_eta, n, wi) / ratio);
     }
     return hit_point_albedo(hp) * sum * (1.0f / (float)(gather_rays > 0u ? gather_rays : 1u));
 }

@@ -195,12 +195,12 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
                     float pass = light_transmittance(sr, s, ls);
                     if (pass > 0.0f) {
                         float w = power_heuristic(prob * ls.pdf, sel_d * c * CS_INV_PI);
-                        L += beta * f * ls.value * (c * w * pass / prob * normal_map_light_term(s, ls.wi));
+                        L += beta * f * ls.value * (c * w * pass / prob * normal_map_light_term(s, ls.wi) * coat_transmittance(sc.coat_eta, sc.n, ls.wi));
                     }
                 }
             }
 #endif
-            L = add_delta_lights(sr, info, s, sc.n, side, beta * f, L, rays);
+            L = add_delta_lights(sr, info, s, sc.n, side, beta * f, L, rays, sc.coat_eta);
 #if CS_FEATURE_ENVMAP
             if (envmap_nee && info.env_texture >= 0) {
                 float3 wi;
@@ -212,7 +212,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
                     float pass = scene_transmittance(sr, spawn_ray(s, wi));
                     if (pass > 0.0f) {
                         float w = power_heuristic(light_pdf, sel_d * c * CS_INV_PI);
-                        L += beta * f * radiance * (c * w * pass / light_pdf * normal_map_light_term(s, wi));
+                        L += beta * f * radiance * (c * w * pass / light_pdf * normal_map_light_term(s, wi) * coat_transmittance(sc.coat_eta, sc.n, wi));
                     }
                 }
             }
@@ -226,7 +226,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
             float3 lv = sample_cosine_hemisphere(rng_bounce(rs, b, DIM_BSDF_U), rng_bounce(rs, b, DIM_BSDF_V));
             wi = to_world_frame(lv, sc.n);
             if (side * dot(s.ng, wi) <= 0.0f || lv.z <= 0.0f) break;
-            beta *= sc.diffuse * (normal_map_light_term(s, wi) / sel_d);
+            beta *= sc.diffuse * (normal_map_light_term(s, wi) * coat_transmittance(sc.coat_eta, sc.n, wi) / sel_d);
             prev_pdf = sel_d * lv.z * CS_INV_PI;
             specular = 0;
             phase = path_next_phase(phase, 1);

@@ -132,7 +132,7 @@ CS_KERNEL ppm_photons(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
             if (photon_walk_start(sr, tp, emitters, path, photon_path_stream(tp, path, attempt), &w, &v) == PHOTON_WALK_LIGHT_VERTEX)
                 ppm_deposit(refs, v.p, v.wo, v.flux, 1);
             while (w.alive)
-                if (photon_walk_step(sr, tp, &w, &v)) ppm_deposit(refs, v.p, v.wo, v.flux, 0);
+                if (photon_walk_step(sr, tp, &w, &v)) ppm_deposit(refs, v.p, v.wo, v.flux * v.coat, 0);
             rays += w.rays;
             if (w.stored_any || !(tp.flags & TRACE_RESHOOT) || attempt >= (uint32_t)PHOTON_MAX_RESHOOTS) break;
             ++reshot;

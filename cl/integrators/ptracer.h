@@ -96,8 +96,8 @@ CS_INLINE void splat(CS_GLOBAL uint64_t *film, CS_GLOBAL uint32_t *counters, uin
 /* The splat of vertex s (shading normal n on the side the light came from, f the BSDF value
    towards the camera, flux the path's flux) if the camera sees it. wl: towards where the light
    came from (the shading normal's adjoint correction), or zero at the light itself. */
-CS_INLINE void connect_and_splat(SceneRefs sr, SceneInfo sc, Surface s, float3 n, float3 f, float3 wl, float3 flux, RngStream rs,
-                                 uint32_t depth, CS_GLOBAL uint64_t *film, CS_GLOBAL uint32_t *counters, uint32_t *rays) {
+CS_INLINE void connect_and_splat(SceneRefs sr, SceneInfo sc, Surface s, float3 n, float3 f, float coat_eta, float3 wl, float3 flux,
+                                 RngStream rs, uint32_t depth, CS_GLOBAL uint64_t *film, CS_GLOBAL uint32_t *counters, uint32_t *rays) {
     CameraConnection cc = connect_camera(sc, s.p, rng_bounce(rs, (int)depth, DIM_PT_LENS_U), rng_bounce(rs, (int)depth, DIM_PT_LENS_V));
     if (!cc.valid) return;
     float cos_x = dot(n, cc.wc);
@@ -109,7 +109,7 @@ CS_INLINE void connect_and_splat(SceneRefs sr, SceneInfo sc, Surface s, float3 n
     float pass = scene_transmittance(sr, r);
     if (!(pass > 0.0f)) return;
     float adjoint = dot(wl, wl) > 0.0f ? shading_adjoint(s, wl, cc.wc) : 1.0f;
-    splat(film, counters, cc.pixel, flux * f * (cos_x * cc.weight * adjoint * pass));
+    splat(film, counters, cc.pixel, flux * f * (cos_x * cc.weight * adjoint * pass * coat_transmittance(coat_eta, n, cc.wc)));
 }
 
 #if CS_FEATURE_ROUGH
@@ -161,7 +161,7 @@ CS_KERNEL light_trace(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
     if (!emit_photon_vertex(sr, tp, emitters, path, rs, &ray, &flux, &origin, &on_surface)) return;
 #if CS_FEATURE_AREA_LIGHT
     /* the light seen directly: its emission is Lambertian, flux / pi per unit projected area */
-    if (on_surface) connect_and_splat(sr, sc, origin, origin.ng, f3s(CS_INV_PI), f3s(0.0f), flux, rs, 63u, film, counters, &rays);
+    if (on_surface) connect_and_splat(sr, sc, origin, origin.ng, f3s(CS_INV_PI), 0.0f, f3s(0.0f), flux, rs, 63u, film, counters, &rays);
 #endif
     int specular_only = 1;
     int max_depth = sc.max_depth;
@@ -178,7 +178,7 @@ CS_KERNEL light_trace(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
         /* path vertices so far, the camera's included, as the path tracer's max_depth counts them */
         if (max_depth >= 0 && (int)depth + 2 > max_depth) break;
         if (!f3_is_black(scat.diffuse))
-            connect_and_splat(sr, sc, s, scat.n, scat.diffuse * CS_INV_PI, wo, flux, rs, depth, film, counters, &rays);
+            connect_and_splat(sr, sc, s, scat.n, scat.diffuse * CS_INV_PI, scat.coat_eta, wo, flux, rs, depth, film, counters, &rays);
 #if CS_FEATURE_ROUGH
         if (m.type == MAT_ROUGHCONDUCTOR || m.type == MAT_ROUGHDIELECTRIC)
             connect_rough_and_splat(sr, sc, s, m, scat.n, wo, flux, rs, depth, film, counters, &rays);

@@ -90,12 +90,12 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
             L += e.throughput * surface_emission(sr, sh, s);
         if (!f3_is_black(sc.diffuse)) {
             if ((diffuse_mode & DIFFUSE_DIRECT) && COMPONENT_ON(own)) {
-                float3 E = direct_irradiance(sr, info, s, sc.n, brs, e.depth - 1, rays);
+                float3 E = direct_irradiance(sr, info, s, sc.n, brs, e.depth - 1, rays, sc.coat_eta);
                 L += e.throughput * sc.diffuse * E * CS_INV_PI;
             }
             if ((diffuse_mode & DIFFUSE_HIT_POINTS) &&
                 COMPONENT_ON(e.depth == 1 ? COMPONENT_CAUSTIC | COMPONENT_INDIRECT : COMPONENT_SPECULAR))
-                hit_point_store(sink, s, sc.n, e.throughput, sc.diffuse, e.depth > 1);
+                hit_point_store(sink, s, sc.n, e.throughput, sc.diffuse, e.depth > 1, sc.coat_eta);
         }
         if (!COMPONENT_ON(COMPONENT_SPECULAR) && e.depth == 1) continue; /* nothing through the lobes is wanted */
         for (int i = sc.count - 1; i >= 0; --i) {

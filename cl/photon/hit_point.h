@@ -24,7 +24,8 @@
 /* rough surfaces sampled (a runtime bit: sppm's eye pass) */
 #define DIFFUSE_SAMPLE_ROUGH 8u
 
-/* 64 bytes: position, shading normal (on the viewer's side), the path's throughput, the
+/* 64 bytes: position, shading normal (on the viewer's side; its length is 1 + a plastic's coat
+   eta, 1 on a bare surface: the final gather weighs each direction by the coat), the path's throughput, the
    surface's diffuse albedo split over the three w components, and the geometric normal with the
    position's largest rounding error, so that a later stage can spawn rays from it (final gather);
    the error's sign bit marks a hit point seen through a specular lobe of the camera ray's hit
@@ -37,7 +38,9 @@ typedef struct {
 } HitPoint;
 
 CS_INLINE float3 hit_point_position(HitPoint h) { return f3(h.p_rho_r); }
-CS_INLINE float3 hit_point_normal(HitPoint h) { return f3(h.n_rho_g); }
+CS_INLINE float3 hit_point_normal(HitPoint h) { return normalize(f3(h.n_rho_g)); }
+/* the coat's eta of a plastic's hit point (Scattering.coat_eta), 0 for a bare surface */
+CS_INLINE float hit_point_coat_eta(HitPoint h) { return f_max(length(f3(h.n_rho_g)) - 1.0f, 0.0f); }
 CS_INLINE float3 hit_point_weight(HitPoint h) { return f3(h.w_rho_b); }
 CS_INLINE float3 hit_point_albedo(HitPoint h) { return MAKE_FLOAT3(h.p_rho_r.w, h.n_rho_g.w, h.w_rho_b.w); }
 /* A ray leaving the hit point in direction dir, its origin outside the rounding-error box. */
@@ -57,10 +60,10 @@ typedef struct {
 
 CS_INLINE float hit_point_importance(float3 w, float3 rho) { return f3_luminance(w * rho); }
 
-CS_INLINE void hit_point_store(HitPointSink *sink, Surface s, float3 n, float3 w, float3 rho, int through) {
+CS_INLINE void hit_point_store(HitPointSink *sink, Surface s, float3 n, float3 w, float3 rho, int through, float coat_eta) {
     HitPoint h;
     h.p_rho_r = f4(s.p, rho.x);
-    h.n_rho_g = f4(n, rho.y);
+    h.n_rho_g = f4(n * (1.0f + coat_eta), rho.y);
     h.w_rho_b = f4(w, rho.z);
     float err = f_max(s.err.x, f_max(s.err.y, s.err.z));
     h.ng_err = f4(s.ng, through ? -err : err);

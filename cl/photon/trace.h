@@ -269,7 +269,7 @@ CS_INLINE int photon_continue(Scattering sc, Surface s, float3 wo, Roulette rr, 
         wi = to_world_frame(lv, sc.n);
         float side = dot(sc.n, s.ng) >= 0.0f ? 1.0f : -1.0f;
         if (side * dot(s.ng, wi) <= 0.0f || lv.z <= 0.0f) return 0;
-        *flux = *flux * sc.diffuse * (1.0f / rr.pd);
+        *flux = *flux * sc.diffuse * (coat_transmittance(sc.coat_eta, sc.n, wi) / rr.pd);
         *specular_only = 0;
     } else {
         wi = sc.lobe[rr.choice].dir;

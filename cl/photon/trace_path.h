@@ -21,6 +21,9 @@ typedef struct {
     float3 n;       /* the surface's shading normal (the photon map's normal filter) */
     float3 flux;    /* relative to an emitted photon's (with TRACE_STORE_ABSORBED: / P(absorbed)) */
     float3 diffuse; /* the surface's diffuse reflectance (a map's TRACE_FLUX_OUTGOING) */
+    float coat;     /* a plastic's coat transmittance from where the photon came (1: bare): what an
+                       estimate of irradiance from the photon weighs it by (the outgoing flux's
+                       diffuse already holds it) */
     uint32_t flags; /* PHOTON_BOUNCED, PHOTON_CAUSTIC */
 } PhotonVertex;
 
@@ -112,6 +115,7 @@ CS_INLINE int photon_walk_step(SceneRefs sr, PhotonTraceParams tp, PhotonWalk *w
             v->n = sc.n;
             v->flux = stored * shading_arrival(s, wo);
             v->diffuse = sc.diffuse;
+            v->coat = coat_transmittance(sc.coat_eta, sc.n, wo);
             v->flags = (depth > 0u ? PHOTON_BOUNCED : 0u) | (depth > 0u && w->specular_only ? PHOTON_CAUSTIC : 0u);
             store = 1;
         }
@@ -144,7 +148,7 @@ CS_KERNEL photon_trace(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS
     if (photon_walk_start(sr, tp, emitters, path, photon_path_stream(tp, path, 0u), &w, &v) == PHOTON_WALK_NONE) return;
     while (w.alive)
         if (photon_walk_step(sr, tp, &w, &v))
-            store_photon(points, payload, counters, tp.capacity, v.p, (tp.flags & TRACE_FLUX_OUTGOING) ? v.flux * v.diffuse : v.flux,
+            store_photon(points, payload, counters, tp.capacity, v.p, (tp.flags & TRACE_FLUX_OUTGOING) ? v.flux * v.diffuse : v.flux * v.coat,
                          v.wo, v.flags, v.n);
     cs_atomic_add_u32(counters + 2, w.rays);
 }

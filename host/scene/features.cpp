@@ -6,7 +6,7 @@ namespace caustic {
 static const char* kFeatureNames[FEATURE_COUNT] = {"DIELECTRIC", "CONDUCTOR", "MIXTURE", "AREA_LIGHT", "DELTA_LIGHT",
                                                    "ENV_LIGHT", "THINLENS", "ANALYTIC", "VERTEX_NORMALS", "ROUGH",
                                                    "TEXTURES", "NORMAL_MAPS", "MASKS", "INSTANCES", "BECKMANN",
-                                                   "ANISOTROPIC", "ENVMAP"};
+                                                   "ANISOTROPIC", "ENVMAP", "PLASTIC"};
 
 uint32_t analyse_features(const Scene& scene) {
     uint32_t m = 0;
@@ -31,6 +31,8 @@ uint32_t analyse_features(const Scene& scene) {
         // the rough ones are their smooth counterparts where an integrator treats them so
         case SceneMaterial::RoughConductor: m |= FEATURE_CONDUCTOR | FEATURE_ROUGH; break;
         case SceneMaterial::RoughDielectric: m |= FEATURE_DIELECTRIC | FEATURE_ROUGH; break;
+        // the coat's reflection is a specular lobe beside the diffuse base
+        case SceneMaterial::Plastic: m |= FEATURE_PLASTIC | FEATURE_CONDUCTOR; break;
         case SceneMaterial::Dielectric:
         case SceneMaterial::ThinDielectric: m |= FEATURE_DIELECTRIC; break;
         case SceneMaterial::Mixture:

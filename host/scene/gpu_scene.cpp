@@ -46,8 +46,16 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
     return build_gpu_scene(scene, width, height, max_depth, scene.camera.origin);
 }
 
+double fresnel_diffuse_reflectance(double eta) {
+    // Mitsuba 3's fits: Egan and Hilgeman's below 1, d'Eon and Irving's above
+    if (eta < 1.0) return 0.0636 / eta + eta * (eta * -1.4399 + 0.7099) + 0.6681;
+    double x = 1.0 / eta;
+    return 0.919317 + x * (-3.4793 + x * (6.75335 + x * (-7.80989 + x * (4.98554 + x * -1.36881))));
+}
+
 bool material_is_specular(const Material& m) {
-    if (m.type == MAT_CONDUCTOR || m.type == MAT_DIELECTRIC || m.type == MAT_THINDIELECTRIC) return true;
+    // a plastic's coat reflects specularly too: its caustics are aimed at
+    if (m.type == MAT_CONDUCTOR || m.type == MAT_DIELECTRIC || m.type == MAT_THINDIELECTRIC || m.type == MAT_PLASTIC) return true;
     return m.type == MAT_MIXTURE && (m.specular.x + m.specular.y + m.specular.z + m.transmit.x + m.transmit.y + m.transmit.z) > 0;
 }
 
@@ -72,7 +80,8 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
                 : m.type == SceneMaterial::Dielectric ? MAT_DIELECTRIC
                 : m.type == SceneMaterial::ThinDielectric ? MAT_THINDIELECTRIC
                 : m.type == SceneMaterial::RoughConductor ? MAT_ROUGHCONDUCTOR
-                : m.type == SceneMaterial::RoughDielectric ? MAT_ROUGHDIELECTRIC : MAT_MIXTURE;
+                : m.type == SceneMaterial::RoughDielectric ? MAT_ROUGHDIELECTRIC
+                : m.type == SceneMaterial::Plastic ? MAT_PLASTIC : MAT_MIXTURE;
         mm.twosided = m.twosided ? 1 : 0;
         mm.int_ior = m.int_ior;
         mm.ext_ior = m.ext_ior;
@@ -97,6 +106,10 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         mm.bump_scale = m.bump_scale;
         mm.opacity = m.opacity;
         mm.opacity_texture = m.opacity_texture;
+        if (m.type == SceneMaterial::Plastic) {
+            mm.coat_nonlinear = m.nonlinear ? 1 : 0;
+            mm.coat_fdr_int = (float)fresnel_diffuse_reflectance(m.ext_ior / m.int_ior);
+        }
         g.materials.push_back(mm);
     }
     bool any_normals = (g.features & FEATURE_VERTEX_NORMALS) != 0;

@@ -42,6 +42,10 @@ struct GpuScene {
 // part): what the caustic photons aim at (photon_map.cpp's projection targets).
 bool material_is_specular(const Material& m);
 
+// The hemispherical average of a dielectric interface's Fresnel reflectance for relative index
+// eta, by Mitsuba 3's polynomial fits (what its plastic divides its base by).
+double fresnel_diffuse_reflectance(double eta);
+
 // A primitive's surface area (0 for an instance's box).
 double prim_area(const Prim& p);
 

@@ -13,7 +13,7 @@
 namespace caustic {
 
 struct SceneMaterial {
-    enum Type { Diffuse, Conductor, Dielectric, ThinDielectric, Mixture, RoughConductor, RoughDielectric } type = Diffuse;
+    enum Type { Diffuse, Conductor, Dielectric, ThinDielectric, Mixture, RoughConductor, RoughDielectric, Plastic } type = Diffuse;
     std::string origin;  // "file:line" of its <bsdf> (the wrapped one's under twosided, normalmap, bumpmap, mask); empty for defaults
     bool twosided = false;
     glm::vec3 diffuse{0.5f}, specular{1.0f}, transmit{1.0f};
@@ -24,6 +24,7 @@ struct SceneMaterial {
     float alpha = 0.1f, alpha_v = 0.1f;
     // conductor, roughconductor: the complex index of refraction eta + i k where complex_ior (eta
     // and k given, or a named material); without it the perfect mirror (Mitsuba's material "none")
+    bool nonlinear = false;  // plastic: Mitsuba's nonlinear (the base's internal reflections tint it)
     bool complex_ior = false;
     glm::vec3 eta{0.0f}, k{1.0f};
     std::string conductor_name;  // the named material ("Au"), or empty for eta and k given

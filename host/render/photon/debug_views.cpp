@@ -32,7 +32,9 @@ std::vector<HitPointHost> PhotonMapper::first_hit_points() const {
     for (size_t i = 0; i < pixels; ++i) {
         if (!count[i]) continue;
         out[i].p = float3{hp[i].p_rho_r.x, hp[i].p_rho_r.y, hp[i].p_rho_r.z};
-        out[i].n = float3{hp[i].n_rho_g.x, hp[i].n_rho_g.y, hp[i].n_rho_g.z};
+        // unit: the stored normal's length carries a plastic's coat (cl/photon/hit_point.h)
+        glm::vec3 n = glm::normalize(glm::vec3(hp[i].n_rho_g.x, hp[i].n_rho_g.y, hp[i].n_rho_g.z));
+        out[i].n = float3{n.x, n.y, n.z};
         out[i].valid = true;
     }
     return out;
