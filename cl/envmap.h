@@ -49,9 +49,11 @@ CS_INLINE void envmap_cell(Texture t, float3 l, int *i, int *j, float *wx, float
     float fx = floor(x), fy = f_min(floor(y), (float)(t.height - 2));
     *wx = x - fx;
     *wy = f_min(f_max(y - fy, 0.0f), 1.0f);
-    int c = (int)fx;
-    *i = c < 0 ? c + t.width : (c >= t.width ? c - t.width : c);
-    *j = (int)f_max(fy, 0.0f);
+    /* clamped: a direction of NaNs must not read past the texels */
+    int c = (int)f_min(f_max(fx, -1.0f), (float)t.width);
+    c = c < 0 ? c + t.width : (c >= t.width ? c - t.width : c);
+    *i = c < 0 ? 0 : (c >= t.width ? t.width - 1 : c);
+    *j = (int)f_min(f_max(fy, 0.0f), (float)(t.height - 2));
 }
 
 /* The map's radiance from world direction d (towards the environment). */
@@ -66,10 +68,12 @@ CS_INLINE float3 envmap_eval(SceneRefs sr, SceneInfo info, float3 d) {
     return (top * (1.0f - wy) + bottom * wy) * info.env_scale;
 }
 
-/* The solid angle of the cells of row j: 2pi / W (cos theta_j - cos theta_j+1). */
+/* The solid angle of the cells of row j: 2pi / W (cos theta_j - cos theta_j+1), written as
+   2 sin(mid) sin(step / 2), which keeps its precision at the poles (where the difference of
+   cosines cancels to a few ulps in a tall map). */
 CS_INLINE float envmap_cell_solid_angle(Texture t, int j) {
     float step = CS_PI / (float)(t.height - 1);
-    return (2.0f * CS_PI / (float)t.width) * (cos((float)j * step) - cos((float)(j + 1) * step));
+    return (2.0f * CS_PI / (float)t.width) * 2.0f * sin(((float)j + 0.5f) * step) * sin(0.5f * step);
 }
 
 /* The solid-angle density with which envmap_sample draws world direction d. */
@@ -98,9 +102,14 @@ CS_INLINE int envmap_sample(SceneRefs sr, SceneInfo info, float u1, float u2, fl
     float omega = envmap_cell_solid_angle(t, j);
     if (!(p > 0.0f) || !(omega > 0.0f)) return 0;
     float ru = f_min(f_max(grid_remap(row, i, u1), 0.0f), 1.0f), rv = f_min(f_max(grid_remap(rows, j, u2), 0.0f), 1.0f);
+    /* cos theta uniform over the row, by its distance from the nearer pole (1 - cos = 2 sin^2 of
+       the half angle, exact near it), so that the rows by the poles keep their precision */
     float step = CS_PI / (float)rows_n;
-    float c0 = cos((float)j * step), c1 = cos((float)(j + 1) * step);
-    float cos_theta = c0 + (c1 - c0) * rv, sin_theta = safe_sqrt(1.0f - cos_theta * cos_theta);
+    int north = 2 * j < rows_n;
+    float h0 = north ? (float)j * step : CS_PI - (float)(j + 1) * step, h1 = h0 + step;
+    float s0 = sin(0.5f * h0), s1 = sin(0.5f * h1);
+    float a = 2.0f * (s0 * s0 + (s1 * s1 - s0 * s0) * (north ? rv : 1.0f - rv));  /* 1 -+ cos theta */
+    float sin_theta = safe_sqrt(a * (2.0f - a)), cos_theta = north ? 1.0f - a : a - 1.0f;
     float phi = (2.0f * CS_PI / (float)t.width) * ((float)i + 0.5f + ru);
     float3 l = MAKE_FLOAT3(sin(phi) * sin_theta, cos_theta, -cos(phi) * sin_theta);
     *wi = normalize(envmap_to_world(info, l));

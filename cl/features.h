@@ -27,7 +27,7 @@
 #define FEATURE_ALL ((1u << FEATURE_COUNT) - 1u)
 /* specular surfaces of any kind: an eye path may branch into several hit points, and a caustic
    map has photons (the host's test; CS_FEATURE_SPECULAR below is the kernels') */
-#define FEATURE_SPECULAR_ANY (FEATURE_DIELECTRIC | FEATURE_CONDUCTOR | FEATURE_MIXTURE)
+#define FEATURE_SPECULAR_ANY (FEATURE_DIELECTRIC | FEATURE_CONDUCTOR | FEATURE_MIXTURE | FEATURE_PLASTIC)
 
 #ifndef CS_FEATURE_DIELECTRIC
 #define CS_FEATURE_DIELECTRIC 1
@@ -96,6 +96,6 @@
 #define CS_SURFACE_TANGENTS (CS_FEATURE_NORMAL_MAPS || CS_FEATURE_ANISOTROPIC)
 
 /* specular surfaces of any kind: eye rays may branch, and caustic photons exist */
-#define CS_FEATURE_SPECULAR (CS_FEATURE_DIELECTRIC || CS_FEATURE_CONDUCTOR || CS_FEATURE_MIXTURE)
+#define CS_FEATURE_SPECULAR (CS_FEATURE_DIELECTRIC || CS_FEATURE_CONDUCTOR || CS_FEATURE_MIXTURE || CS_FEATURE_PLASTIC)
 
 #endif

@@ -71,7 +71,10 @@ typedef struct {
 typedef struct {
     int count;
     SpecularLobe lobe[2];
-    float3 diffuse;  /* Lambertian albedo seen from wo (0 when one-sided and seen from behind) */
+    float3 diffuse;  /* the diffuse part's albedo seen from wo (0 when one-sided and seen from behind):
+                        Lambertian, but for a plastic, whose base holds wo's share of the coat
+                        (and may exceed 1: its internal reflections summed) and is weighed by
+                        coat_transmittance towards the other direction */
     float3 n;        /* shading normal on the side of wo */
     /* plastic: the coat's relative index, the diffuse part then also weighed by the coat's
        transmittance towards the other direction (coat_transmittance); 0 for a bare surface */

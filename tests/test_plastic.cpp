@@ -1,11 +1,12 @@
 // Mitsuba 3's plastic: a diffuse base under a smooth dielectric coat. Its evaluation against
 // Mitsuba 3.9.1's own (linear and nonlinear); the coat's diffuse Fresnel reflectance against the
 // integral; every algorithm's image of a plastic plane in a uniform environment against the
-// closed form; the light tracer against the path tracer on a plastic floor; the final-gather
-// algorithms refuse it.
+// closed form (the light tracer's: its diffuse part); the photon mappers against the path tracer
+// in a plastic Cornell box; the final gather's coat on a floor lit only through it.
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 
 #include "common/prelude_cpp.h"
 #include "cl/features.h"
@@ -16,6 +17,7 @@
 #include "cl/surface.h"
 #include "cl/microfacet.h"
 #include "cl/materials.h"
+#include "cl/photon/hit_point.h"
 #include "common/input_error.h"
 #include "render/algorithms.h"
 #include "render/session.h"
@@ -123,15 +125,7 @@ TEST_CASE("every algorithm sees a plastic plane in a uniform environment as its 
             // pm (one map) spread by 2-3% from seed to seed at 200,000 photons; path by 2.5% at 8 spp
             RenderSettings rs = render_settings(alg.name).size(16).passes(32).photons(1000000);
             INFO(alg.name << " at " << degrees << " degrees");
-            Image img;
-            try {
-                img = render_image(test_device(), s, rs);
-            } catch (const InputError& e) {
-                // the final gather's hit points do not carry the coat yet: refused, never wrong
-                INFO(e.what());
-                CHECK(std::string(e.what()).find("plastic") != std::string::npos);
-                continue;
-            }
+            Image img = render_image(test_device(), s, rs);
             glm::dvec3 mean = image_mean(img);
             double Fo = fresnel(std::cos(degrees * M_PI / 180.0), eta);
             for (int c = 0; c < 3; ++c) {
@@ -150,7 +144,7 @@ TEST_CASE("in a Cornell box of plastic, the photon mappers agree with the path t
     // scenes/plastic.xml: a sphere, a textured nonlinear box and a half-reflecting box of
     // plastic. Each estimate weighs the coat at both ends: the photons' (their flux through the
     // coat) and the eye's (the hit point's albedo, and the final gather's rays each by the
-    // coat towards them); leaving one out shows as the coat's mean reflectance, 9% at eta 1.49.
+    // coat towards them).
     Scene scene = load_scene(test_source_dir() + "/scenes/plastic.xml");
     const int n = 24;
     // the lower half of the film: the objects and the floor. The lamp's few pixels would
@@ -183,7 +177,7 @@ TEST_CASE("a plastic floor lit only from a ceiling: the final gather weighs its 
     // white ceiling at z = 1.5 lit by a lamp beside the view that faces it (the floor sees the
     // lamp's back, which emits nothing): all of the floor's light comes by the ceiling, through
     // the gather rays of pm_accurate and fg1, each weighed by the coat's transmittance towards
-    // it (left out, the floor reads 9% brighter: the coat's mean reflectance)
+    // it (left out, the floor read 5.5% brighter under both)
     std::string file = write_temp_file("plastic-ceiling.xml", std::string("<scene version=\"3.0.0\">\n") +
         "<sensor type=\"perspective\"><float name=\"fov\" value=\"45\"/><transform name=\"to_world\"><lookat origin=\"0,0,1.2\" target=\"0,0,0\" up=\"0,1,0\"/></transform>"
         "<film type=\"hdrfilm\"><integer name=\"width\" value=\"16\"/><integer name=\"height\" value=\"16\"/></film></sensor>\n"
@@ -207,4 +201,51 @@ TEST_CASE("a plastic floor lit only from a ceiling: the final gather weighs its 
             CHECK(m[c] == Approx(ref[c]).epsilon(0.03));
         }
     }
+}
+
+TEST_CASE("a hit point carries a plastic's coat in its normal's length, and a bare surface's normal none", "[unit]") {
+    std::mt19937 rng(3);
+    std::normal_distribution<float> g(0.0f, 1.0f);
+    HitPoint storage;
+    HitPointSink sink{&storage, 1u, 0u, 1u, 0u, 0u};
+    Surface s{};
+    int bare_with_coat = 0;
+    for (int i = 0; i < 100000; ++i) {
+        float3 n = normalize(MAKE_FLOAT3(g(rng), g(rng), g(rng)));
+        sink.n = 0u;
+        hit_point_store(&sink, s, n, f3s(1.0f), f3s(0.5f), 0, 0.0f);
+        bare_with_coat += hit_point_coat_eta(storage) != 0.0f;
+        float3 back = hit_point_normal(storage);
+        CHECK(std::fabs(dot(back, n) - 1.0f) < 1e-6f);
+        if (i % 1000 == 0) {
+            sink.n = 0u;
+            hit_point_store(&sink, s, n, f3s(1.0f), f3s(0.5f), 0, 1.49f);
+            CHECK(hit_point_coat_eta(storage) == Approx(1.49f).epsilon(1e-5));
+            CHECK(std::fabs(dot(hit_point_normal(storage), n) - 1.0f) < 1e-6f);
+        }
+    }
+    CHECK(bare_with_coat == 0);
+}
+
+TEST_CASE("plastic's bad input: an index ratio past the closed form's range; flux=outgoing; a switch as a <boolean>", "[badinput]") {
+    auto scene = [](const std::string& name, const std::string& bsdf, const std::string& integrator = "") {
+        return write_temp_file(name, "<scene version=\"3.0.0\">" + integrator +
+                                         "<sensor type=\"perspective\"><transform name=\"to_world\"><lookat origin=\"0,0,5\" target=\"0,0,0\"/></transform>"
+                                         "<film type=\"hdrfilm\"><integer name=\"width\" value=\"8\"/><integer name=\"height\" value=\"8\"/></film></sensor>"
+                                         "<shape type=\"sphere\">" + bsdf + "</shape><emitter type=\"constant\"/></scene>");
+    };
+    for (const char* ior : {"4.0", "0.4"}) {
+        INFO("int_ior " << ior);
+        CHECK_THROWS_WITH(load_scene(scene("plastic-ior.xml", std::string("<bsdf type=\"plastic\"><float name=\"int_ior\" value=\"") + ior + "\"/></bsdf>")),
+                          Catch::Contains("int_ior / ext_ior") && Catch::Contains("plastic-ior.xml:"));
+    }
+    // an outgoing flux leaves the query's albedo out: Lambertian only
+    Scene s = load_scene(scene("plastic-outgoing.xml", kPlastic));
+    CHECK_THROWS_WITH(render_image(test_device(), s, render_settings("pm").size(8).spp(1).photons(1000).param("flux", "outgoing")),
+                      Catch::Contains("flux=outgoing"));
+    // a switch written as a scene file's <boolean>
+    std::string out;
+    std::string file = scene("switch.xml", kPlastic, "<integrator type=\"path\"><boolean name=\"envmap_sampling\" value=\"false\"/></integrator>");
+    CHECK(run_caustic("info " + file + " --algo path", &out) == 0);
+    INFO(out);
 }

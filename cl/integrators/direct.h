@@ -81,9 +81,9 @@ CS_INLINE float3 direct_irradiance(SceneRefs sr, SceneInfo info, Surface s, floa
 #if CS_FEATURE_ENVMAP
         /* a map: one direction by its tables, L cos / pdf */
         if (info.env_texture >= 0) {
-            float pdf;
-            float3 radiance;
-            if (!envmap_sample(sr, info, eu, ev, &wi, &pdf, &radiance)) wi = -n;
+            float pdf = 1.0f;
+            float3 radiance = f3s(0.0f);
+            if (!envmap_sample(sr, info, eu, ev, &wi, &pdf, &radiance)) { wi = -n; pdf = 1.0f; radiance = f3s(0.0f); }
             weight = radiance * (f_max(dot(n, wi), 0.0f) / pdf);
         }
 #endif

@@ -58,6 +58,8 @@ CS_INLINE int path_next_phase(int phase, int diffuse) {
    shading normals disagree about the side it lies on (the shadow ray is the caller's). */
 CS_INLINE float3 envmap_nee_sample(SceneRefs sr, SceneInfo info, Surface s, float3 n, RngStream rs, int b, float3 *wi, float *pdf) {
     float3 radiance;
+    *wi = n;
+    *pdf = 1.0f;
     if (!envmap_sample(sr, info, rng_bounce(rs, b, DIM_ENV_U), rng_bounce(rs, b, DIM_ENV_V), wi, pdf, &radiance)) return f3s(0.0f);
     if (dot(*wi, n) * dot(*wi, s.ng) * dot(n, s.ng) <= 0.0f) return f3s(0.0f);
     return radiance;

@@ -39,8 +39,13 @@ typedef struct {
 
 CS_INLINE float3 hit_point_position(HitPoint h) { return f3(h.p_rho_r); }
 CS_INLINE float3 hit_point_normal(HitPoint h) { return normalize(f3(h.n_rho_g)); }
-/* the coat's eta of a plastic's hit point (Scattering.coat_eta), 0 for a bare surface */
-CS_INLINE float hit_point_coat_eta(HitPoint h) { return f_max(length(f3(h.n_rho_g)) - 1.0f, 0.0f); }
+/* the coat's eta of a plastic's hit point (Scattering.coat_eta), 0 for a bare surface: a bare
+   surface's normal is unit up to rounding (1 + an ulp or two, more through a fast rsqrt), a
+   plastic's 1 + eta with eta at least 0.5 (the loader refuses less), so the two never meet */
+CS_INLINE float hit_point_coat_eta(HitPoint h) {
+    float len = length(f3(h.n_rho_g));
+    return len > 1.25f ? len - 1.0f : 0.0f;
+}
 CS_INLINE float3 hit_point_weight(HitPoint h) { return f3(h.w_rho_b); }
 CS_INLINE float3 hit_point_albedo(HitPoint h) { return MAKE_FLOAT3(h.p_rho_r.w, h.n_rho_g.w, h.w_rho_b.w); }
 /* A ray leaving the hit point in direction dir, its origin outside the rounding-error box. */

@@ -63,6 +63,7 @@ CS_INLINE int photon_walk_start(SceneRefs sr, PhotonTraceParams tp, CS_GLOBAL co
     light->n = origin.ng;
     light->flux = w->flux;
     light->diffuse = f3s(1.0f);
+    light->coat = 1.0f;
     light->flags = 0u;
     w->stored_any = 1;
     return PHOTON_WALK_LIGHT_VERTEX;

@@ -46,16 +46,19 @@ const ParamSpec& spec_or_throw(const AlgorithmInfo& a, const std::string& name) 
     return *p;
 }
 
-std::string value_of(const ParamSpec& p, const std::map<std::string, std::string>& params) {
-    auto it = params.find(p.name);
-    std::string v = it == params.end() ? p.def : it->second;
-    // a switch (switch_param) written as a scene file's <boolean>: true is on, false off
+// A switch (switch_param) written as a scene file's <boolean>: true is on, false off.
+std::string as_written(const ParamSpec& p, const std::string& v) {
     bool is_switch = p.type == ParamSpec::Choice && p.choices.size() == 2 &&
                      std::find(p.choices.begin(), p.choices.end(), "on") != p.choices.end() &&
                      std::find(p.choices.begin(), p.choices.end(), "off") != p.choices.end();
     if (is_switch && v == "true") return "on";
     if (is_switch && v == "false") return "off";
     return v;
+}
+
+std::string value_of(const ParamSpec& p, const std::map<std::string, std::string>& params) {
+    auto it = params.find(p.name);
+    return as_written(p, it == params.end() ? p.def : it->second);
 }
 
 // A bound as a user writes it: integers without a decimal point.
@@ -220,7 +223,7 @@ std::vector<std::string> check_params(const AlgorithmInfo& algo, const std::map<
         std::string file = at == lines.end() ? "integrator" : at->second.first;
         int line = at == lines.end() ? 0 : at->second.second;
         if (const ParamSpec* p = find_param(algo, kv.first)) {
-            if (!(p->name == "max_depth" && kv.second.empty())) check_value(algo.name, *p, kv.second, file, line);
+            if (!(p->name == "max_depth" && kv.second.empty())) check_value(algo.name, *p, as_written(*p, kv.second), file, line);
             continue;
         }
         std::vector<std::string> users;

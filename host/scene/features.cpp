@@ -31,8 +31,8 @@ uint32_t analyse_features(const Scene& scene) {
         // the rough ones are their smooth counterparts where an integrator treats them so
         case SceneMaterial::RoughConductor: m |= FEATURE_CONDUCTOR | FEATURE_ROUGH; break;
         case SceneMaterial::RoughDielectric: m |= FEATURE_DIELECTRIC | FEATURE_ROUGH; break;
-        // the coat's reflection is a specular lobe beside the diffuse base
-        case SceneMaterial::Plastic: m |= FEATURE_PLASTIC | FEATURE_CONDUCTOR; break;
+        // the coat's reflection is a specular lobe beside the diffuse base (FEATURE_SPECULAR_ANY)
+        case SceneMaterial::Plastic: m |= FEATURE_PLASTIC; break;
         case SceneMaterial::Dielectric:
         case SceneMaterial::ThinDielectric: m |= FEATURE_DIELECTRIC; break;
         case SceneMaterial::Mixture:

@@ -24,11 +24,11 @@ struct SceneMaterial {
     float alpha = 0.1f, alpha_v = 0.1f;
     // conductor, roughconductor: the complex index of refraction eta + i k where complex_ior (eta
     // and k given, or a named material); without it the perfect mirror (Mitsuba's material "none")
-    bool nonlinear = false;  // plastic: Mitsuba's nonlinear (the base's internal reflections tint it)
     bool complex_ior = false;
     glm::vec3 eta{0.0f}, k{1.0f};
     std::string conductor_name;  // the named material ("Au"), or empty for eta and k given
     int eta_texture = -1, k_texture = -1;  // eta and k as textures (Scene::textures), or -1
+    bool nonlinear = false;  // plastic: Mitsuba's nonlinear (the base's internal reflections tint it)
     // textured parameters (Scene::textures indices, -1: the constant above): diffuse's reflectance,
     // specular_reflectance, specular_transmittance, and the rough types' alpha_u and alpha_v
     int reflectance_texture = -1, specular_texture = -1, transmit_texture = -1, alpha_texture = -1, alpha_v_texture = -1;

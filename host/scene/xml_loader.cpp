@@ -675,6 +675,12 @@ private:
             m.int_ior = get_ior(f, p, "int_ior", 1.49f);
             m.ext_ior = get_ior(f, p, "ext_ior", 1.000277f);
             m.nonlinear = get_bool(f, p, "nonlinear", false);
+            // Mitsuba's fit of the coat's inner diffuse reflectance reaches 1 near eta 3.8 (the
+            // base's closed form then divides by 0); below 0.5 the preview's hit points could
+            // not carry the coat (cl/photon/hit_point.h)
+            double ratio = (double)m.int_ior / m.ext_ior;
+            if (!(ratio >= 0.5 && ratio <= 3.5))
+                fail(f, n, "plastic: int_ior / ext_ior = " + std::to_string(ratio) + " (it must lie in [0.5, 3.5])");
         } else if (type == "mixture") {
             m.type = SceneMaterial::Mixture;
             m.diffuse = get_reflectance(f, p, "diffuse", glm::vec3(0.5f));

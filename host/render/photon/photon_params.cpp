@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "common/input_error.h"
 #include "render/integrator.h"
 
 namespace caustic {
@@ -82,6 +83,10 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx) {
     if (sum == KnnSum::Rescan || (sum == KnnSum::Auto && k > 32)) m.map_flags |= MAP_RESCAN;
     if (ctx.param_enum<GridExpansion>("grid_expand") == GridExpansion::Block) m.map_flags |= MAP_EXPAND_BLOCK;
     if (ctx.param_enum<StoredFlux>("flux") == StoredFlux::Outgoing) {
+        // an outgoing flux is the photon's side of the BSDF alone: right for a Lambertian
+        // surface, not for a plastic, whose light also depends on the view's side of the coat
+        if (ctx.gpu.features & FEATURE_PLASTIC)
+            throw InputError(ctx.scene.path, 0, "flux=outgoing assumes Lambertian surfaces: a scene with plastic needs flux=incoming");
         m.trace_flags |= TRACE_FLUX_OUTGOING;
         m.map_flags |= MAP_FLUX_OUTGOING;
     }
