@@ -56,16 +56,21 @@ CS_INLINE void envmap_cell(Texture t, float3 l, int *i, int *j, float *wx, float
     *j = (int)f_min(f_max(fy, 0.0f), (float)(t.height - 2));
 }
 
+/* The radiance at weights (wx, wy) inside cell (i, j): its four corner texels, bilinearly. */
+CS_INLINE float3 envmap_bilinear(SceneRefs sr, SceneInfo info, Texture t, int i, int j, float wx, float wy) {
+    int i1 = i + 1 == t.width ? 0 : i + 1;
+    float3 top = envmap_texel(sr, t, i, j) * (1.0f - wx) + envmap_texel(sr, t, i1, j) * wx;
+    float3 bottom = envmap_texel(sr, t, i, j + 1) * (1.0f - wx) + envmap_texel(sr, t, i1, j + 1) * wx;
+    return (top * (1.0f - wy) + bottom * wy) * info.env_scale;
+}
+
 /* The map's radiance from world direction d (towards the environment). */
 CS_INLINE float3 envmap_eval(SceneRefs sr, SceneInfo info, float3 d) {
     Texture t = sr.textures[info.env_texture];
     int i, j;
     float wx, wy;
     envmap_cell(t, envmap_to_local(info, d), &i, &j, &wx, &wy);
-    int i1 = i + 1 == t.width ? 0 : i + 1;
-    float3 top = envmap_texel(sr, t, i, j) * (1.0f - wx) + envmap_texel(sr, t, i1, j) * wx;
-    float3 bottom = envmap_texel(sr, t, i, j + 1) * (1.0f - wx) + envmap_texel(sr, t, i1, j + 1) * wx;
-    return (top * (1.0f - wy) + bottom * wy) * info.env_scale;
+    return envmap_bilinear(sr, info, t, i, j, wx, wy);
 }
 
 /* The solid angle of the cells of row j: 2pi / W (cos theta_j - cos theta_j+1), written as
@@ -114,8 +119,26 @@ CS_INLINE int envmap_sample(SceneRefs sr, SceneInfo info, float u1, float u2, fl
     float3 l = MAKE_FLOAT3(sin(phi) * sin_theta, cos_theta, -cos(phi) * sin_theta);
     *wi = normalize(envmap_to_world(info, l));
     *pdf = p / omega;
-    *radiance = envmap_eval(sr, info, *wi);
+    /* the radiance from the cell and the weights the draw gave (no inverse map to the cell) */
+    float half_angle = asin(f_min(safe_sqrt(0.5f * a), 1.0f));  /* theta / 2 from the nearer pole: well conditioned */
+    float theta = north ? 2.0f * half_angle : CS_PI - 2.0f * half_angle;
+    float wy = f_min(f_max(theta / step - (float)j, 0.0f), 1.0f);
+    *radiance = envmap_bilinear(sr, info, t, i, j, ru, wy);
     return 1;
+}
+
+/* The map's radiance from world direction d and, in *pdf, the density envmap_sample draws d
+   with: one inverse map for both (a path's BSDF sample that leaves the scene needs the two). */
+CS_INLINE float3 envmap_eval_pdf(SceneRefs sr, SceneInfo info, float3 d, float *pdf) {
+    Texture t = sr.textures[info.env_texture];
+    int i, j;
+    float wx, wy;
+    envmap_cell(t, envmap_to_local(info, d), &i, &j, &wx, &wy);
+    CS_GLOBAL const float *rows = sr.light_cdf + info.env_table;
+    CS_GLOBAL const float *row = rows + (t.height - 1) + j * t.width;
+    float omega = envmap_cell_solid_angle(t, j);
+    *pdf = omega > 0.0f ? cdf_step(rows, j) * cdf_step(row, i) / omega : 0.0f;
+    return envmap_bilinear(sr, info, t, i, j, wx, wy);
 }
 #endif
 

@@ -146,12 +146,15 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
         if (!scene_closest_hit(sr, ray, &h, rng_bounce_key(rs, depth, DIM_MASK))) {
 #if CS_FEATURE_ENV_LIGHT
             if (COMPONENT_ON(path_emission_class(phase, depth))) {
-                float3 radiance = environment_radiance(sr, info, ray.d);
+                float3 radiance;
 #if CS_FEATURE_ENVMAP
                 /* a map found by a BSDF sample, weighed against its own sampling */
-                if (envmap_nee && info.env_texture >= 0 && !specular)
-                    radiance *= power_heuristic(prev_pdf, envmap_pdf(sr, info, ray.d));
+                if (envmap_nee && info.env_texture >= 0 && !specular) {
+                    float light_pdf;
+                    radiance = envmap_eval_pdf(sr, info, ray.d, &light_pdf) * power_heuristic(prev_pdf, light_pdf);
+                } else
 #endif
+                radiance = environment_radiance(sr, info, ray.d);
                 L += beta * radiance;
             }
 #endif
