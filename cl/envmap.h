@@ -81,16 +81,21 @@ CS_INLINE float envmap_cell_solid_angle(Texture t, int j) {
     return (2.0f * CS_PI / (float)t.width) * 2.0f * sin(((float)j + 0.5f) * step) * sin(0.5f * step);
 }
 
+/* The solid-angle density of a direction in cell (i, j): the cell's probability over its solid angle. */
+CS_INLINE float envmap_cell_pdf(SceneRefs sr, SceneInfo info, Texture t, int i, int j) {
+    CS_GLOBAL const float *rows = sr.light_cdf + info.env_table;
+    CS_GLOBAL const float *row = rows + (t.height - 1) + j * t.width;
+    float omega = envmap_cell_solid_angle(t, j);
+    return omega > 0.0f ? cdf_step(rows, j) * cdf_step(row, i) / omega : 0.0f;
+}
+
 /* The solid-angle density with which envmap_sample draws world direction d. */
 CS_INLINE float envmap_pdf(SceneRefs sr, SceneInfo info, float3 d) {
     Texture t = sr.textures[info.env_texture];
     int i, j;
     float wx, wy;
     envmap_cell(t, envmap_to_local(info, d), &i, &j, &wx, &wy);
-    CS_GLOBAL const float *rows = sr.light_cdf + info.env_table;
-    CS_GLOBAL const float *row = rows + (t.height - 1) + j * t.width;
-    float omega = envmap_cell_solid_angle(t, j);
-    return omega > 0.0f ? cdf_step(rows, j) * cdf_step(row, i) / omega : 0.0f;
+    return envmap_cell_pdf(sr, info, t, i, j);
 }
 
 /* A direction towards the map drawn from (u1, u2) by the tables, its density and the radiance
@@ -134,10 +139,7 @@ CS_INLINE float3 envmap_eval_pdf(SceneRefs sr, SceneInfo info, float3 d, float *
     int i, j;
     float wx, wy;
     envmap_cell(t, envmap_to_local(info, d), &i, &j, &wx, &wy);
-    CS_GLOBAL const float *rows = sr.light_cdf + info.env_table;
-    CS_GLOBAL const float *row = rows + (t.height - 1) + j * t.width;
-    float omega = envmap_cell_solid_angle(t, j);
-    *pdf = omega > 0.0f ? cdf_step(rows, j) * cdf_step(row, i) / omega : 0.0f;
+    *pdf = envmap_cell_pdf(sr, info, t, i, j);
     return envmap_bilinear(sr, info, t, i, j, wx, wy);
 }
 #endif
