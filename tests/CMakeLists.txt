@@ -30,9 +30,11 @@ caustic_test(scene "[scene]" "scene")
 caustic_test(badinput "[badinput]" "badinput")
 caustic_test(geometry "[geometry]" "geometry")
 caustic_test(kernels "[kernels]" "kernels")
-# the render label in two entries of about equal time, so that two cores share it
-caustic_test(render "[render]~[#test_microfacet]~[#test_gather]~[#test_envmap]~[#test_plastic]" "render")
+# the render label in entries of about equal time, so that two cores share it (the Mitsuba
+# references apart)
+caustic_test(render "[render]~[#test_microfacet]~[#test_gather]~[#test_envmap]~[#test_plastic]~[#test_mitsuba_refs]" "render")
 caustic_test(render-gather "[render][#test_microfacet],[render][#test_gather],[render][#test_envmap],[render][#test_plastic]" "render")
+caustic_test(render-mitsuba "[render][#test_mitsuba_refs]" "render")
 caustic_test(cli "[cli]" "cli")
 caustic_test(gui "[gui]~[may-skip]" "gui")
 caustic_skippable_test(gui-window "[gui-window]" "gui")
