@@ -60,6 +60,8 @@ set_tests_properties(ppm PROPERTIES COST 140)
 set_tests_properties(nvrtc PROPERTIES COST 60)
 set_tests_properties(cli PROPERTIES COST 47)
 set_tests_properties(photon PROPERTIES COST 42)
+# eleven kernels built for the Mitsuba references: started early, beside the long entries
+set_tests_properties(render-mitsuba PROPERTIES COST 70)
 set_tests_properties(stop PROPERTIES COST 41)
 set_tests_properties(stress PROPERTIES COST 23)
 set_tests_properties(kernels PROPERTIES COST 19)
