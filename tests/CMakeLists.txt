@@ -60,7 +60,7 @@ set_tests_properties(ppm PROPERTIES COST 140)
 set_tests_properties(nvrtc PROPERTIES COST 60)
 set_tests_properties(cli PROPERTIES COST 47)
 set_tests_properties(photon PROPERTIES COST 42)
-# eleven kernels built for the Mitsuba references: started early, beside the long entries
+# eleven kernels built for the Mitsuba references: started after the longest entries, not last
 set_tests_properties(render-mitsuba PROPERTIES COST 70)
 set_tests_properties(stop PROPERTIES COST 41)
 set_tests_properties(stress PROPERTIES COST 23)

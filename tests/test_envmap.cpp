@@ -94,7 +94,10 @@ TEST_CASE("the envmap's lookup is Mitsuba's: u = atan2(x, -z) / 2 pi, v = acos(y
 }
 
 TEST_CASE("envmap sampling: the density it states is envmap_pdf's and integrates to one; radiance / density estimates the map's integral", "[unit]") {
-    const std::string sun = write_map("sun.exr", 32, 16, 0.2f, {{10, 4, 40.0f}, {11, 4, 40.0f}, {10, 5, 40.0f}, {11, 5, 40.0f}});
+    // a sun in the northern half and a bright patch in the southern (whose rows are drawn from
+    // the south pole: both halves' weights are checked)
+    const std::string sun = write_map("sun.exr", 32, 16, 0.2f, {{10, 4, 40.0f}, {11, 4, 40.0f}, {10, 5, 40.0f}, {11, 5, 40.0f},
+                                                                 {22, 11, 15.0f}, {23, 11, 15.0f}, {22, 12, 15.0f}});
     for (const std::string& file : {sun, test_source_dir() + "/scenes/textures/sky.exr"}) {
         INFO(file);
         GpuScene g = map_scene("sampling.xml", envmap_xml(file, "<rotate x=\"1\" y=\"1\" angle=\"30\"/>"));

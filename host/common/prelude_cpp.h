@@ -66,4 +66,4 @@ inline float3 normalize(float3 a) { return a * (1.0f / length(a)); }
 inline float3 fabs(float3 a) { return {std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)}; }
 inline float3 fmin(float3 a, float3 b) { return {std::fmin(a.x, b.x), std::fmin(a.y, b.y), std::fmin(a.z, b.z)}; }
 inline float3 fmax(float3 a, float3 b) { return {std::fmax(a.x, b.x), std::fmax(a.y, b.y), std::fmax(a.z, b.z)}; }
-using std::sqrt; using std::fabs; using std::floor; using std::ceil; using std::exp; using std::abs; using std::cos; using std::sin; using std::acos; using std::fmin; using std::fmax;
+using std::sqrt; using std::fabs; using std::floor; using std::ceil; using std::exp; using std::abs; using std::cos; using std::sin; using std::acos; using std::asin; using std::atan2; using std::fmin; using std::fmax;
