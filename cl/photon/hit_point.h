@@ -9,6 +9,7 @@
 #ifndef CS_HIT_POINT_H
 #define CS_HIT_POINT_H
 
+#include "../features.h"
 #include "../math.h"
 #include "../ray.h"
 #include "../surface.h"
@@ -38,13 +39,25 @@ typedef struct {
 } HitPoint;
 
 CS_INLINE float3 hit_point_position(HitPoint h) { return f3(h.p_rho_r); }
-CS_INLINE float3 hit_point_normal(HitPoint h) { return normalize(f3(h.n_rho_g)); }
+/* (the estimates read it at every hit point of every frame: without plastic, stored unit) */
+CS_INLINE float3 hit_point_normal(HitPoint h) {
+#if CS_FEATURE_PLASTIC
+    return normalize(f3(h.n_rho_g));
+#else
+    return f3(h.n_rho_g);
+#endif
+}
 /* the coat's eta of a plastic's hit point (Scattering.coat_eta), 0 for a bare surface: a bare
    surface's normal is unit up to rounding (1 + an ulp or two, more through a fast rsqrt), a
    plastic's 1 + eta with eta at least 0.5 (the loader refuses less), so the two never meet */
 CS_INLINE float hit_point_coat_eta(HitPoint h) {
+#if CS_FEATURE_PLASTIC
     float len = length(f3(h.n_rho_g));
     return len > 1.25f ? len - 1.0f : 0.0f;
+#else
+    (void)h;
+    return 0.0f;
+#endif
 }
 CS_INLINE float3 hit_point_weight(HitPoint h) { return f3(h.w_rho_b); }
 CS_INLINE float3 hit_point_albedo(HitPoint h) { return MAKE_FLOAT3(h.p_rho_r.w, h.n_rho_g.w, h.w_rho_b.w); }
