@@ -93,10 +93,16 @@
 #                              textured-materials), CUDA once per kernel variant in PATHCMP_DEFS ("-": none;
 #                              default "- CS_RENDER_CAMERA_REGISTERS=0"): the rows where they differ
 #                              (scripts/row-diff.py) -> pathcmp.txt
+# nvrtcopts       CUDA, NVCL*  CUDA's compiler options against NVIDIA's OpenCL (whose division and square root
+#                              may be approximate by the OpenCL rules, where CUDA's are IEEE by default):
+#                              sppm seconds for 1,000 passes (as the step sppm) and bench tables --tables 6 at 512^2
+#                              for each entry of NVRTC_VARIANTS ("-": none; commas for spaces) through
+#                              CAUSTIC_NVRTC_OPTIONS, then the same on NVIDIA's OpenCL; each sppm image against
+#                              the first variant's (caustic compare) -> nvrtcopts.txt
 set -u
 [ $# -gt 0 ] || { sed -n '2,/^set -u/p' "$0" | sed '$d'; exit 2; }
 steps=" tests stop rays refs128 refs sppmref conv floor tables defs tables-ocl allfeat tables-ppm tables-accurate "
-steps+="sppm onepoint memory photons cmp nvcl ncu nsys textures bigmesh pathcmp "
+steps+="sppm onepoint memory photons cmp nvcl ncu nsys textures bigmesh pathcmp nvrtcopts "
 for step in "$@"; do
   case "$steps" in *" $step "*) ;; *) echo "gpu.sh: no step '$step' (bash scripts/gpu.sh lists them)" >&2; exit 2 ;; esac
 done
@@ -381,6 +387,23 @@ for step in "$@"; do
           echo "$sc, CUDA ($v) against $ocl: $(python3 scripts/row-diff.py "$tmp/$sc-ocl.pfm" "$tmp/$sc-cuda-$v.pfm")" | tee -a "$d/pathcmp.txt" >>"$log"
       done
     done ;;
+  nvrtcopts)
+    sp=(render $S --algo sppm --width 512 --height 512 --photons 262144 --passes 1000 --quiet)
+    first=
+    for v in ${NVRTC_VARIANTS:-- --prec-div=false,--prec-sqrt=false --ftz=true --use_fast_math}; do
+      n=${v//[^a-z0-9=-]/}; [ "$v" = - ] && n=default
+      ( [ "$v" = - ] || export CAUSTIC_NVRTC_OPTIONS=${v//,/ }
+        run timeout "$(cap 90)" "$g/caustic" "${sp[@]}" --backend cuda --stats-json "$d/sppm-$n.json" -o "$tmp/sppm-$n.pfm"
+        run timeout "$(cap 120)" "$g/caustic" bench tables $S --backend cuda --tables 6 --csv "$d/table6-$n.csv" )
+      echo "$n: sppm $(grep -o '"seconds": [0-9.e+-]*' "$d/sppm-$n.json" 2>/dev/null)" >>"$d/nvrtcopts.txt"
+      if [ -z "$first" ]; then first=$n; elif [ -f "$tmp/sppm-$n.pfm" ]; then
+        echo "$n against $first: $("$g/caustic" compare "$tmp/sppm-$first.pfm" "$tmp/sppm-$n.pfm" 2>&1 | tail -n 2 | tr '\n' ' ')" >>"$d/nvrtcopts.txt"; fi
+    done
+    dev=$(nvcl_device)
+    [ -n "$dev" ] && { run timeout "$(cap 90)" "$g/caustic" "${sp[@]}" --backend opencl --device "$dev" --stats-json "$d/sppm-nvcl.json" -o "$tmp/sppm-nvcl.pfm"
+      run timeout "$(cap 120)" "$g/caustic" bench tables $S --backend opencl --device "$dev" --tables 6 --csv "$d/table6-nvcl.csv"
+      echo "nvcl: sppm $(grep -o '"seconds": [0-9.e+-]*' "$d/sppm-nvcl.json" 2>/dev/null)" >>"$d/nvrtcopts.txt"; }
+    cat "$d/nvrtcopts.txt" >>"$log" ;;
   bigmesh)
     python3 scripts/make-big-mesh.py "$tmp/big" >>"$log" 2>&1 || echo "bigmesh: scripts/make-big-mesh.py failed (above): skipped" >>"$log"
     [ -f "$tmp/big/big.xml" ] && { t0=$(date +%s.%N); run timeout "$(cap 120)" "$g/caustic" info "$tmp/big/big.xml"
