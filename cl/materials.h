@@ -1,7 +1,8 @@
 /* materials.h - the BSDFs of the scene format: Lambertian diffuse, smooth conductor (a perfect
    mirror, or a metal's complex Fresnel reflectance), smooth and thin dielectric with Fresnel, the
-   mixture material of the classic photon-mapping papers, and the rough conductor and dielectric
-   (GGX or Beckmann, isotropic or not: microfacet.h).
+   mixture material of the classic photon-mapping papers, the rough conductor and dielectric
+   (GGX or Beckmann, isotropic or not: microfacet.h), and plastic and roughplastic (a diffuse
+   base under a smooth or rough dielectric coat).
    A material splits into a diffuse part (shaded by direct light) and at most two specular lobes
    (followed as rays). A rough material's lobes are those of one microfacet normal drawn from
    the visible normals (material_scatter_sampled: the reflection and the refraction about it,
@@ -14,6 +15,7 @@
 
 #include "microfacet.h"
 #include "ray.h"
+#include "scene_refs.h"
 #include "surface.h"
 #include "types.h"
 
@@ -76,26 +78,82 @@ typedef struct {
                         (and may exceed 1: its internal reflections summed) and is weighed by
                         coat_transmittance towards the other direction */
     float3 n;        /* shading normal on the side of wo */
-    /* plastic: the coat's relative index, the diffuse part then also weighed by the coat's
-       transmittance towards the other direction (coat_transmittance); 0 for a bare surface */
-    float coat_eta;
+    /* the coat over the diffuse part, which is then also weighed by the coat's transmittance
+       towards the other direction (coat_transmittance): 0 for a bare surface, a plastic's
+       relative eta, COAT_ROUGH + its table's index for a roughplastic (types.h) */
+    float coat;
 } Scattering;
 
-/* The share of light a plastic's coat lets through towards (or from) direction d about n:
-   1 - F(cos), the coat's Fresnel transmittance; 1 for a bare diffuse surface (coat_eta 0), 0
-   below the surface. Every estimate of a diffuse part between wo and another direction d takes
-   it: the diffuse part of a plastic is sc.diffuse (which holds wo's share) times this of d. */
-CS_INLINE float coat_transmittance(float coat_eta, float3 n, float3 d) {
+/* The normal material_scatter_u shades with: the shading normal on the side of wo, or the
+   geometric one where the shading normal disagrees with the side the ray came from. */
+CS_INLINE float3 scatter_normal(Surface s, float3 wo) {
+    int front = dot(wo, s.ng) > 0.0f;
+    float3 n = front ? s.ns : -s.ns;
+    if (dot(wo, n) <= 0.0f) n = front ? s.ng : -s.ng;
+    return n;
+}
+
 #if CS_FEATURE_PLASTIC
-    if (coat_eta > 0.0f) {
+/* A roughplastic coat's transmittance at mu = cos theta (clamped to [0, 1]) from its table,
+   linear between the entries, as Mitsuba reads it. */
+CS_INLINE float rough_coat_lookup(SceneRefs sr, int table, float mu) {
+    CS_GLOBAL const float *t = sr.light_cdf + sr.info->coat_tables + COAT_TABLE_SIZE * table;
+    float x = f_min(f_max(mu, 0.0f), 1.0f) * (float)(COAT_TABLE_SIZE - 1);
+    int i = (int)f_min(x, (float)(COAT_TABLE_SIZE - 2));
+    return t[i] + (t[i + 1] - t[i]) * (x - (float)i);
+}
+#endif
+
+/* The share of light a coat lets through towards (or from) direction d about n: 1 for a bare
+   diffuse surface (coat 0); a smooth coat's Fresnel transmittance 1 - F(cos); a rough coat's
+   tabulated one; 0 below the surface. Every estimate of a diffuse part between wo and another
+   direction d takes it: the diffuse part of a plastic is sc.diffuse (which holds wo's share)
+   times this of d. */
+CS_INLINE float coat_transmittance(SceneRefs sr, float coat, float3 n, float3 d) {
+#if CS_FEATURE_PLASTIC
+    if (coat > 0.0f) {
         float c = dot(n, d), cos_t;
-        return c > 0.0f ? 1.0f - fresnel_dielectric(f_min(c, 1.0f), coat_eta, &cos_t) : 0.0f;
+        if (!(c > 0.0f)) return 0.0f;
+        if (coat >= COAT_ROUGH) return rough_coat_lookup(sr, (int)(coat - COAT_ROUGH + 0.5f), c);
+        return 1.0f - fresnel_dielectric(f_min(c, 1.0f), coat, &cos_t);
     }
 #else
-    (void)n; (void)d;
+    (void)sr; (void)n; (void)d;
 #endif
-    (void)coat_eta;
+    (void)coat;
     return 1.0f;
+}
+
+#if CS_FEATURE_PLASTIC
+/* A roughplastic's view-dependent parameter, looked up once where its material is fetched for
+   the viewer wo (surface_shade): the coat's transmittance towards wo, into transmit.x. */
+CS_INLINE Material material_for_view(SceneRefs sr, Material m, Surface s, float3 wo) {
+    if (m.type == MAT_ROUGHPLASTIC) m.transmit.x = rough_coat_lookup(sr, cs_as_int(m.transmit.w), dot(scatter_normal(s, wo), wo));
+    return m;
+}
+
+/* A plastic's diffuse part seen from a direction whose coat transmittance is t (1 - F for the
+   smooth coat): the base under the coat, its light reflected inside (inner: the coat's diffuse
+   reflectance from within, the base's albedo times it where nonlinear) summed in closed form,
+   scaled by 1 / eta^2 for the change of medium. */
+CS_INLINE float3 coated_base(Material m, float t) {
+    float eta = m.int_ior / m.ext_ior;
+    float3 base = f3(m.diffuse);
+    float3 inner = m.coat_nonlinear ? base * m.coat_fdr_int : f3s(m.coat_fdr_int);
+    return base / (f3s(1.0f) - inner) * (t / (eta * eta));
+}
+#endif
+
+/* Whether m's lobes are a microfacet's, drawn about a visible normal (material_scatter_sampled)
+   and evaluated by material_eval_pdf_rough: the light sampling of the path tracer and the light
+   tracer's camera connections then take them too. */
+CS_INLINE int material_is_rough(Material m) {
+#if CS_FEATURE_ROUGH
+    return m.type == MAT_ROUGHCONDUCTOR || m.type == MAT_ROUGHDIELECTRIC || m.type == MAT_ROUGHPLASTIC;
+#else
+    (void)m;
+    return 0;
+#endif
 }
 
 #if CS_FEATURE_ROUGH
@@ -125,12 +183,9 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
     Scattering sc;
     sc.count = 0;
     sc.diffuse = f3s(0.0f);
-    sc.coat_eta = 0.0f;
-    float cos_g = dot(wo, s.ng);
-    int front = cos_g > 0.0f;
-    float3 n = front ? s.ns : -s.ns;
-    /* a shading normal may disagree with the side the ray came from: fall back to ng */
-    if (dot(wo, n) <= 0.0f) n = front ? s.ng : -s.ng;
+    sc.coat = 0.0f;
+    int front = dot(wo, s.ng) > 0.0f;
+    float3 n = scatter_normal(s, wo);
     sc.n = n;
     int twosided = m.twosided;
     if (m.type == MAT_DIFFUSE) {
@@ -138,18 +193,16 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
         return sc;
     }
 #if CS_FEATURE_PLASTIC
-    if (m.type == MAT_PLASTIC) {
+    if (m.type == MAT_PLASTIC || (m.type == MAT_ROUGHPLASTIC && !rough)) {
         /* Mitsuba 3's plastic, one-sided: the coat reflects F(wo) of the light specularly; the
-           rest enters, scatters in the base, whose internal reflections off the coat's inside
-           (fdr_int) are summed in closed form, and leaves through the coat, 1 - F on each side,
-           scaled by 1 / eta^2 for the change of medium */
+           rest enters, scatters in the base (coated_base) and leaves through the coat, 1 - F on
+           each side. A roughplastic's smooth counterpart: its coat taken smooth, its base's
+           internal reflectance its own */
         if (!(front || twosided)) return sc;
         float eta = m.int_ior / m.ext_ior, cos_t;
         float F = fresnel_dielectric(f_min(dot(wo, n), 1.0f), eta, &cos_t);
-        float3 base = f3(m.diffuse);
-        float3 inner = m.coat_nonlinear ? base * m.coat_fdr_int : f3s(m.coat_fdr_int);
-        sc.diffuse = base / (f3s(1.0f) - inner) * ((1.0f - F) / (eta * eta));
-        sc.coat_eta = eta;
+        sc.diffuse = coated_base(m, 1.0f - F);
+        sc.coat = eta;
         sc.lobe[0].dir = reflect_dir(wo, n);
         sc.lobe[0].weight = f3(m.specular) * F;
         sc.lobe[0].transmit = 0;
@@ -162,7 +215,7 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
     /* the visible microfacet normal, where it is asked for: the lobes are worked out in the
        frame (t, b, n), wo as wl and the facet as ml, and turned back to world once each */
     Microfacet mf = material_microfacet(m);
-    int sampled = rough && (m.type == MAT_ROUGHCONDUCTOR || m.type == MAT_ROUGHDIELECTRIC);
+    int sampled = rough && material_is_rough(m);
     Frame fr;
     fr.t = fr.b = fr.n = n;
     float3 wl = n, ml = n;
@@ -174,6 +227,25 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
     }
 #else
     (void)rough; (void)u1; (void)u2;
+#endif
+#if CS_FEATURE_ROUGH && CS_FEATURE_PLASTIC
+    if (m.type == MAT_ROUGHPLASTIC && sampled) {
+        /* Mitsuba 3's roughplastic, one-sided: the coat's microfacets reflect specularly (the
+           visible normal's reflection, weighted F G1 as a rough conductor's), the base under it
+           is seen through the coat's tabulated transmittance on each side */
+        if (!(front || twosided)) return sc;
+        float3 rl = reflect_dir(wl, ml);
+        float g = rl.z > 0.0f ? microfacet_g1(rl, ml, mf) : 0.0f, cos_t;
+        float F = fresnel_dielectric(f_min(f_max(dot(wl, ml), 0.0f), 1.0f), m.int_ior / m.ext_ior, &cos_t);
+        sc.diffuse = coated_base(m, m.transmit.x);
+        sc.coat = COAT_ROUGH + (float)cs_as_int(m.transmit.w);
+        sc.lobe[0].dir = from_frame(fr, rl);
+        sc.lobe[0].weight = f3(m.specular) * (F * g);
+        sc.lobe[0].transmit = 0;
+        sc.lobe[0].eta2 = 1.0f;
+        sc.count = g > 0.0f ? 1 : 0;
+        return sc;
+    }
 #endif
 #if CS_FEATURE_CONDUCTOR
 #if CS_FEATURE_ROUGH
@@ -316,17 +388,26 @@ CS_INLINE Scattering material_scatter_sampled(Material m, Surface s, float3 wo, 
 }
 
 #if CS_FEATURE_ROUGH
+/* What a rough material's density counts in (material_eval_pdf_rough_u) */
+#define LOBES_FOLLOWED 0
+#define LOBES_CHOSEN 1
+#define LOBES_AND_DIFFUSE_CHOSEN 2
+
 /* A rough material's BSDF times |cos| of wo, for light arriving from wi and leaving towards wo
    (both away from the surface; s the surface, n its shading normal on the side of wi, front
-   whether that side is the outside): Mitsuba 3's roughconductor and roughdielectric evaluation. radiance_mode scales
+   whether that side is the outside): Mitsuba 3's roughconductor and roughdielectric evaluation,
+   and roughplastic's glossy coat (its diffuse part is the Scattering's, as a plastic's is; m
+   fetched for the viewer wi: material_for_view). radiance_mode scales
    refraction by (eta_i / eta_t)^2 as material_scatter does. And in *pdf the density (solid
    angle) with which material_scatter_sampled and choose_lobe, given the viewer wo := wi, draw the
    direction wo: the visible normal h that maps one to the other, the Jacobian of that map, and
-   the choice of h's reflection or refraction lobe in proportion to their weights at h. The light
+   the choice of the lobe in proportion to the weights at h: lobe_choice LOBES_CHOSEN among the
+   lobes (the specular tree), LOBES_AND_DIFFUSE_CHOSEN among them and the diffuse part (the path
+   tracer), LOBES_FOLLOWED none (every lobe followed: the visible normal's density alone). The light
    tracer's camera connections read the value (importance: radiance_mode 0), the path tracer's
    light sampling both (multiple importance sampling). */
-CS_INLINE float3 material_eval_pdf_rough(Material m, Surface s, float3 n, int front, float3 wi, float3 wo, int radiance_mode,
-                                         float *pdf) {
+CS_INLINE float3 material_eval_pdf_rough_u(Material m, Surface s, float3 n, int front, float3 wi, float3 wo, int radiance_mode,
+                                           int lobe_choice, float *pdf) {
     *pdf = 0.0f;
     Microfacet mf = material_microfacet(m);
     Frame fr = microfacet_frame(m, s, n);
@@ -340,6 +421,21 @@ CS_INLINE float3 material_eval_pdf_rough(Material m, Surface s, float3 n, int fr
         if (ci > 0.0f) *pdf = gi * ci * D / i.z / (4.0f * ci);
         return conductor_reflectance(m, ci) * (D * gi * microfacet_g1(o, h, mf) / (4.0f * i.z));
     }
+#if CS_FEATURE_PLASTIC
+    if (m.type == MAT_ROUGHPLASTIC) {
+        /* the coat's glossy reflection alone (the base is the Scattering's diffuse part); its
+           sample chosen against the diffuse part in proportion to their weights at h */
+        if (o.z <= 0.0f || !(front || m.twosided)) return f3s(0.0f);
+        float3 h = normalize(i + o);
+        float ci = dot(i, h), cos_t;
+        if (!(ci > 0.0f)) return f3s(0.0f);
+        float F = fresnel_dielectric(f_min(ci, 1.0f), m.int_ior / m.ext_ior, &cos_t);
+        float D = microfacet_d(h, mf), gi = microfacet_g1(i, h, mf), go = microfacet_g1(o, h, mf);
+        float ps = f3_luminance(f3(m.specular)) * F * go, pd = f3_luminance(coated_base(m, m.transmit.x));
+        if (ps > 0.0f) *pdf = gi * D / i.z * (lobe_choice == LOBES_AND_DIFFUSE_CHOSEN ? ps / (ps + pd) : 1.0f) * 0.25f;
+        return f3(m.specular) * (F * D * gi * go / (4.0f * i.z));
+    }
+#endif
     if (m.type != MAT_ROUGHDIELECTRIC) return f3s(0.0f);
     int reflect = o.z > 0.0f;
     float eta = front ? m.int_ior / m.ext_ior : m.ext_ior / m.int_ior;
@@ -359,6 +455,7 @@ CS_INLINE float3 material_eval_pdf_rough(Material m, Surface s, float3 n, int fr
         pt = tl.z < 0.0f ? f3_luminance(f3(m.transmit)) * (1.0f - F) * microfacet_g1(tl, h, mf) * scale : 0.0f;
     }
     float visible = gi * ci * D / i.z, total = pr + pt;
+    if (lobe_choice == LOBES_FOLLOWED) pr = pt = total = 1.0f; /* the visible normal's density alone */
     if (reflect) {
         if (total > 0.0f) *pdf = visible * (pr / total) / (4.0f * ci);
         return f3(m.specular) * (F * D * G / (4.0f * i.z));
@@ -367,6 +464,11 @@ CS_INLINE float3 material_eval_pdf_rough(Material m, Surface s, float3 n, int fr
     if (total > 0.0f) *pdf = visible * (pt / total) * eta * eta * fabs(co) / (denom * denom);
     return f3(m.transmit) * fabs(scale * (1.0f - F) * D * G * eta * eta * ci * co / (i.z * denom * denom));
 }
+/* The path tracer's: one lobe chosen in proportion to the lobes' weights at the visible normal. */
+CS_INLINE float3 material_eval_pdf_rough(Material m, Surface s, float3 n, int front, float3 wi, float3 wo, int radiance_mode,
+                                         float *pdf) {
+    return material_eval_pdf_rough_u(m, s, n, front, wi, wo, radiance_mode, LOBES_AND_DIFFUSE_CHOSEN, pdf);
+}
 CS_INLINE float3 material_eval_rough(Material m, Surface s, float3 n, int front, float3 wi, float3 wo, int radiance_mode) {
     float pdf;
     return material_eval_pdf_rough(m, s, n, front, wi, wo, radiance_mode, &pdf);
@@ -374,6 +476,13 @@ CS_INLINE float3 material_eval_rough(Material m, Surface s, float3 n, int front,
 CS_INLINE float material_pdf_rough(Material m, Surface s, float3 n, int front, float3 wi, float3 wo, int radiance_mode) {
     float pdf;
     material_eval_pdf_rough(m, s, n, front, wi, wo, radiance_mode, &pdf);
+    return pdf;
+}
+/* The density of wo among the lobes' samples where one lobe is chosen but the diffuse part is
+   handled apart (the specular tree of whitted.h). */
+CS_INLINE float material_lobe_pdf_rough(Material m, Surface s, float3 n, int front, float3 wi, float3 wo) {
+    float pdf;
+    material_eval_pdf_rough_u(m, s, n, front, wi, wo, 1, LOBES_CHOSEN, &pdf);
     return pdf;
 }
 #endif

@@ -7,6 +7,7 @@
 #define CS_TEXTURES_H
 
 #include "instances.h"
+#include "materials.h"
 #include "math.h"
 #include "scene_refs.h"
 #include "surface.h"
@@ -198,7 +199,8 @@ CS_INLINE Material surface_material(SceneRefs sr, Surface s) {
    bumpmap: the normal of the surface displaced by the heights, in the same frame); with
    NORMAL_MAP_FLIP_INVALID a normal that wo sees from behind, relative to ns, is mirrored about ns
    (its x and y negated). ns_unmapped keeps the normal before, and shadow_a2 the shadowing term's
-   alpha^2 (normal_map_light_term). Every integrator fetches its materials through here. */
+   alpha^2 (normal_map_light_term); and a roughplastic's coat towards wo (material_for_view).
+   Every integrator fetches its materials through here. */
 CS_INLINE Material surface_shade(SceneRefs sr, Surface *s, float3 wo) {
     Material m = surface_material(sr, *s);
 #if CS_FEATURE_NORMAL_MAPS
@@ -257,9 +259,11 @@ CS_INLINE Material surface_shade(SceneRefs sr, Surface *s, float3 wo) {
             }
         }
     }
-#else
-    (void)wo;
 #endif
+#if CS_FEATURE_PLASTIC
+    m = material_for_view(sr, m, *s, wo);
+#endif
+    (void)wo;
     return m;
 }
 

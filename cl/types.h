@@ -61,6 +61,12 @@ typedef struct {
 #define MAT_ROUGHCONDUCTOR 5
 #define MAT_ROUGHDIELECTRIC 6
 #define MAT_PLASTIC 7
+#define MAT_ROUGHPLASTIC 8
+/* A roughplastic coat's transmittance 1 - R(mu) against mu = cos theta, tabulated at mu = i / (SIZE
+   - 1), Mitsuba's resolution; and the coat codes a Scattering and a hit point carry (materials.h):
+   0 no coat, a smooth coat's relative eta below COAT_ROUGH, COAT_ROUGH + i rough table i */
+#define COAT_TABLE_SIZE 64
+#define COAT_ROUGH 4.0f
 #define MICROFACET_GGX 0
 #define MICROFACET_BECKMANN 1
 typedef struct {
@@ -70,7 +76,8 @@ typedef struct {
     float ext_ior;
     float4 diffuse;  /* diffuse reflectance; mixture: rho_d; rough types: w = alpha_u */
     float4 specular; /* conductor / dielectric specular reflectance; mixture: rho_s */
-    float4 transmit; /* dielectric specular transmittance; mixture: rho_t */
+    float4 transmit; /* dielectric specular transmittance; mixture: rho_t; roughplastic: w = the
+                        index of its coat's transmittance table (int bits; coat_transmittance) */
     /* textured parameters: textures[] entries, or -1 for the constant above */
     int reflectance_texture; /* diffuse: the reflectance (diffuse.xyz) */
     int specular_texture;    /* conductor, dielectric: specular_reflectance (specular) */
@@ -96,9 +103,10 @@ typedef struct {
        "none": Fresnel reflectance 1 at every angle) */
     float4 eta, k;
     int eta_texture, k_texture; /* conductors: eta and k as textures (textures[] entries), or -1 */
-    /* plastic (Mitsuba 3's: a smooth dielectric coat of int_ior / ext_ior over a diffuse base):
-       whether the base's internal reflections are nonlinear in its reflectance, and the coat's
-       diffuse Fresnel reflectance seen from inside (fresnel_diffuse_reflectance(1 / eta)) */
+    /* plastic (Mitsuba 3's: a smooth dielectric coat of int_ior / ext_ior over a diffuse base)
+       and roughplastic (the coat rough): whether the base's internal reflections are nonlinear in
+       its reflectance, and the coat's diffuse reflectance seen from inside (plastic:
+       fresnel_diffuse_reflectance(1 / eta); roughplastic: integrated over its microfacets) */
     int coat_nonlinear;
     float coat_fdr_int;
 } Material;
@@ -168,7 +176,10 @@ typedef struct {
        (textures[] entry, or -1: the environment is env_radiance everywhere), the offset of its
        sampling tables in light_cdf, its scale, and the rows of its world-to-map rotation */
     int env_texture, env_table;
-    float env_scale, pad3;
+    float env_scale;
+    /* the roughplastic coats' transmittance tables in light_cdf: COAT_TABLE_SIZE floats each,
+       table i at coat_tables + COAT_TABLE_SIZE i (-1: none) */
+    int coat_tables;
     float4 env_frame[3];
 } SceneInfo;
 

@@ -1,8 +1,8 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!-- The Cornell box of cornell-box.xml with rough boxes: the tall one a GGX rough mirror
-     (roughconductor, alpha 0.15), the short one rough glass (roughdielectric, alpha 0.2). path,
-     ptracer and sppm render them exactly; whitted and the pm family see a smooth mirror and
-     smooth glass. Mitsuba 3 renders the same file with -D integrator=path. -->
+     (roughconductor, alpha 0.15), the short one rough glass (roughdielectric, alpha 0.2). Every
+     algorithm samples their lobes but whitted, which sees a smooth mirror and smooth glass.
+     Mitsuba 3 renders the same file with -D integrator=path. -->
 <scene version="3.0.0">
     <default name="integrator" value="whitted"/>
     <default name="spp" value="64"/>
@@ -95,11 +95,15 @@
         <ref id="red"/>
     </shape>
 
+    <!-- the glass box sinks 1 mm into the floor (as the tall box does 1 cm): a bottom face in the
+         floor's plane leaves it to rounding which of the two a ray meets first, and the photon
+         mappers and the path tracer broke that tie differently (7% of the light seen in the
+         rough boxes); 1 mm above it, the air gap beneath is a light trap slow to converge -->
     <shape type="cube" id="small-box">
         <transform name="to_world">
             <scale value="0.3"/>
             <rotate y="1" angle="-17"/>
-            <translate x="0.335" y="-0.7" z="0.38"/>
+            <translate x="0.335" y="-0.701" z="0.38"/>
         </transform>
         <bsdf type="roughdielectric">
             <string name="distribution" value="ggx"/>

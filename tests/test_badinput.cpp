@@ -51,7 +51,13 @@ TEST_CASE("unknown elements, types and parameters", "[badinput]") {
     expect_error("param.xml", std::string(kHead) + "<shape type=\"sphere\">\n<float name=\"radius\" value=\"1\"/>\n<float name=\"wobble\" value=\"1\"/>\n</shape>\n</scene>\n",
                  "no parameter 'wobble'", 5);
     expect_error("bsdf.xml", std::string(kHead) + "<shape type=\"sphere\"><bsdf type=\"velvet\"/></shape>\n</scene>\n", "unknown bsdf type 'velvet'", 3);
-    expect_error("roughplastic.xml", std::string(kHead) + "<shape type=\"sphere\"><bsdf type=\"roughplastic\"/></shape>\n</scene>\n", "roughplastic is not read yet", 3);
+    // roughplastic's coat is isotropic in Mitsuba 3 (it refuses alpha_u != alpha_v), its alpha a float
+    expect_error("roughplastic.xml", std::string(kHead) + "<shape type=\"sphere\"><bsdf type=\"roughplastic\">\n<float name=\"alpha_u\" value=\"0.1\"/>"
+                 "<float name=\"alpha_v\" value=\"0.3\"/></bsdf></shape>\n</scene>\n", "roughplastic's coat must be isotropic", 4);
+    expect_error("roughplastic-tex.xml", std::string(kHead) + "<shape type=\"sphere\"><bsdf type=\"roughplastic\">\n<texture type=\"checkerboard\" name=\"alpha\"/>"
+                 "</bsdf></shape>\n</scene>\n", "'alpha' cannot be a texture", 4);
+    expect_error("roughplastic-alpha.xml", std::string(kHead) + "<shape type=\"sphere\"><bsdf type=\"roughplastic\">\n<float name=\"alpha\" value=\"0\"/>"
+                 "</bsdf></shape>\n</scene>\n", "alpha must lie in (0, 1]", 4);
     expect_error("ref.xml", std::string(kHead) + "<shape type=\"sphere\"><ref id=\"nope\"/></shape>\n</scene>\n", "names no bsdf", 3);
     expect_error("dollar.xml", std::string(kHead) + "<shape type=\"sphere\"><float name=\"radius\" value=\"$r\"/></shape>\n</scene>\n", "$r", 3);
 }

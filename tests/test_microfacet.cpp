@@ -20,6 +20,7 @@
 #include "cl/microfacet.h"
 #include "cl/materials.h"
 #include "render/session.h"
+#include "render/surface_pick.h"
 #include "scene/gpu_scene.h"
 #include "scene/scene.h"
 #include "test_support.h"
@@ -248,11 +249,13 @@ double worst_block_difference(const caustic::Image& img, const std::vector<doubl
 
 }  // namespace
 
-TEST_CASE("rough Cornell box: path, ptracer and sppm agree; whitted and pm see the smooth counterparts", "[render]") {
+TEST_CASE("rough Cornell box: path, ptracer and sppm agree", "[render]") {
     using namespace caustic;
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-rough.xml");
+    // max_depth 24: the depth rules differ (sppm's eye and photon paths are cut apart), and the
+    // glass box's long internal paths would tell them apart at 8
     auto settings = [](const char* algo, uint32_t spp, uint32_t seed) {
-        RenderSettingsBuilder rs = render_settings(algo).size(32).passes(spp).seed(seed);
+        RenderSettingsBuilder rs = render_settings(algo).size(32).passes(spp).seed(seed).max_depth(24);
         if (std::string(algo) == "sppm") rs.photons(20000);
         return (RenderSettings)rs;
     };
@@ -283,21 +286,60 @@ TEST_CASE("rough Cornell box: path, ptracer and sppm agree; whitted and pm see t
                                                                             << mean_value(pl_path) << " / " << mean_value(pl_pt));
     CHECK(mean_value(pl_pt) == Approx(mean_value(pl_path)).epsilon(0.02));
     CHECK(pl_w < 0.06);
-    // the smooth counterparts: the same scene with a mirror and glass renders the same image
+}
+
+TEST_CASE("rough Cornell box: every photon mapper approaches the path tracer on the rough objects; whitted sees the smooth counterparts", "[render]") {
+    using namespace caustic;
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-rough.xml");
+    const int n = 32;
+    // the pixels whose camera ray meets a rough object first (the glass box, the metal box)
+    GpuScene g = build_gpu_scene(s, n, n, 8);
+    std::vector<int> rough_pixels;
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            SurfacePick pick = pick_surface(g, x, y);
+            if (pick.hit && s.materials[pick.material].rough()) rough_pixels.push_back(y * n + x);
+        }
+    REQUIRE(rough_pixels.size() > 100);
+    auto rough_mean = [&](const Image& img) {
+        double sum = 0;
+        for (int p : rough_pixels)
+            for (int c = 0; c < 3; ++c) sum += img.rgb[(size_t)p * 3 + c];
+        return sum / (3.0 * rough_pixels.size());
+    };
+    // max_depth 24: deep enough that the depth rules (the path tracer's vertices; the eye's and
+    // the photon's together) no longer tell the algorithms apart (path gains 0.01% to 48)
+    const int depth = 24;
+    double ref = rough_mean(render_image(test_device(), s, render_settings("path").size(n).spp(8192).seed(1).max_depth(depth)));
+    // 10^6 photons each: in one map (pm, pm_direct, pm_accurate's global and caustic maps), or
+    // 400 passes of 2,500 (the progressive ones); the eye samples the rough lobes anew each
+    // sample, so its samples (not the photons) set the glossy noise: 256 of them, pm_accurate's
+    // with 8 gather rays each. Measured (seed 2): pm +0.10%, pm_direct -0.03%, pm_accurate
+    // +0.03%, sppm +0.02%, pppm -1.29% (its radius's blur; docs/photon-mapping.md has 10^7).
+    // ppm (one eye sample a pixel: each pixel keeps its glossy sample, the mean swings by 30%
+    // from seed to seed) and fg1 (one bounce of indirect light by definition) are left out
+    struct Case { const char* algo; uint32_t passes; uint64_t photons; double tolerance; };
+    for (const Case& c : {Case{"pm", 256, 1000000, 0.02}, Case{"pm_direct", 256, 1000000, 0.02}, Case{"pm_accurate", 256, 1000000, 0.02},
+                          Case{"sppm", 400, 2500, 0.02}, Case{"pppm", 400, 2500, 0.02}}) {
+        RenderSettingsBuilder rs = render_settings(c.algo).size(n).passes(c.passes).photons(c.photons).seed(2).max_depth(depth);
+        if (std::string(c.algo) == "pm_accurate") rs.param("final_gather_rays", "8");
+        double m = rough_mean(render_image(test_device(), s, rs));
+        INFO(c.algo << ": the rough objects' mean " << m << " against path's " << ref << " (" << (m / ref - 1) * 100 << "%)");
+        CHECK(m == Approx(ref).epsilon(c.tolerance));
+    }
+    // whitted, a deterministic tracer, follows the smooth counterparts: the same scene with a
+    // mirror and glass renders the same image
     Scene smooth = s;
     for (auto& m : smooth.materials) {
         if (m.type == SceneMaterial::RoughConductor) m.type = SceneMaterial::Conductor;
         if (m.type == SceneMaterial::RoughDielectric) m.type = SceneMaterial::Dielectric;
     }
-    for (const char* algo : {"whitted", "pm"}) {
-        RenderSettings rs = settings(algo, 4, 5);
-        rs.photons = 20000;
-        Image a = render_image(test_device(), s, rs), b = render_image(test_device(), smooth, rs);
-        double diff = 0;
-        for (size_t i = 0; i < a.rgb.size(); ++i) diff = std::max(diff, (double)std::fabs(a.rgb[i] - b.rgb[i]));
-        INFO(algo << ": largest pixel difference, rough against smooth " << diff);
-        CHECK(diff < 1e-5);
-    }
+    RenderSettings rs = render_settings("whitted").size(n).spp(4).seed(5);
+    Image a = render_image(test_device(), s, rs), b = render_image(test_device(), smooth, rs);
+    double diff = 0;
+    for (size_t i = 0; i < a.rgb.size(); ++i) diff = std::max(diff, (double)std::fabs(a.rgb[i] - b.rgb[i]));
+    INFO("whitted: largest pixel difference, rough against smooth " << diff);
+    CHECK(diff < 1e-5);
 }
 
 TEST_CASE("anisotropic Beckmann and GGX in the rough Cornell box: path and ptracer agree", "[render]") {

@@ -29,22 +29,13 @@ using namespace caustic;
 
 namespace {
 
-// The unpolarised Fresnel reflectance of a dielectric interface of relative index eta (double).
-double fresnel(double cos_i, double eta) {
-    double sin2_t = (1.0 - cos_i * cos_i) / (eta * eta);
-    if (sin2_t >= 1.0) return 1.0;
-    double cos_t = std::sqrt(1.0 - sin2_t);
-    double rs = (cos_i - eta * cos_t) / (cos_i + eta * cos_t), rp = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
-    return 0.5 * (rs * rs + rp * rp);
-}
-
 // The hemispherical (cosine-weighted) average of fresnel over incidence.
 double fresnel_average(double eta) {
     const int n = 20000;
     double sum = 0.0;
     for (int i = 0; i < n; ++i) {
         double c = std::sqrt((i + 0.5) / n);  // cos theta of equal cosine-weighted measure
-        sum += fresnel(c, eta);
+        sum += fresnel_reflectance(c, eta);
     }
     return sum / n;
 }
@@ -63,7 +54,7 @@ float3 diffuse_eval(const Material& m, float3 wo, float3 wi) {
     Surface s{};
     s.ng = s.ns = MAKE_FLOAT3(0.0f, 0.0f, 1.0f);
     Scattering sc = material_scatter(m, s, wo, 1);
-    return sc.diffuse * (coat_transmittance(sc.coat_eta, sc.n, wi) * wi.z * CS_INV_PI);
+    return sc.diffuse * (coat_transmittance(SceneRefs{}, sc.coat, sc.n, wi) * wi.z * CS_INV_PI);
 }
 
 // A plastic square 0.2 across at z = 0 seen from 3 away at `degrees` from its normal through a
@@ -127,7 +118,7 @@ TEST_CASE("every algorithm sees a plastic plane in a uniform environment as its 
             INFO(alg.name << " at " << degrees << " degrees");
             Image img = render_image(test_device(), s, rs);
             glm::dvec3 mean = image_mean(img);
-            double Fo = fresnel(std::cos(degrees * M_PI / 180.0), eta);
+            double Fo = fresnel_reflectance(std::cos(degrees * M_PI / 180.0), eta);
             for (int c = 0; c < 3; ++c) {
                 // the coat's reflection of the environment (which a light tracer does not see)
                 // and the base's light: in through the coat from every direction, out towards wo
@@ -214,13 +205,13 @@ TEST_CASE("a hit point carries a plastic's coat in its normal's length, and a ba
         float3 n = normalize(MAKE_FLOAT3(g(rng), g(rng), g(rng)));
         sink.n = 0u;
         hit_point_store(&sink, s, n, f3s(1.0f), f3s(0.5f), 0, 0.0f);
-        bare_with_coat += hit_point_coat_eta(storage) != 0.0f;
+        bare_with_coat += hit_point_coat(storage) != 0.0f;
         float3 back = hit_point_normal(storage);
         CHECK(std::fabs(dot(back, n) - 1.0f) < 1e-6f);
         if (i % 1000 == 0) {
             sink.n = 0u;
             hit_point_store(&sink, s, n, f3s(1.0f), f3s(0.5f), 0, 1.49f);
-            CHECK(hit_point_coat_eta(storage) == Approx(1.49f).epsilon(1e-5));
+            CHECK(hit_point_coat(storage) == Approx(1.49f).epsilon(1e-5));
             CHECK(std::fabs(dot(hit_point_normal(storage), n) - 1.0f) < 1e-6f);
         }
     }

@@ -238,6 +238,14 @@ caustic::Scene photon_furnace_scene() {
     return s;
 }
 
+double fresnel_reflectance(double cos_i, double eta) {
+    double sin2_t = (1.0 - cos_i * cos_i) / (eta * eta);
+    if (sin2_t >= 1.0) return 1.0;
+    double cos_t = std::sqrt(1.0 - sin2_t);
+    double rs = (cos_i - eta * cos_t) / (cos_i + eta * cos_t), rp = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+    return 0.5 * (rs * rs + rp * rp);
+}
+
 double mean_value(const caustic::Image& img) {
     double t = 0;
     for (float v : img.rgb) t += v;

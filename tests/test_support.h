@@ -73,6 +73,9 @@ std::vector<float4> sampling_probe(const caustic::GpuScene& g, uint32_t which, u
 struct RefError { double mean_ratio = 0, relmse = 0; };
 // The mean over all pixels and channels.
 double mean_value(const caustic::Image& img);
+// The unpolarised Fresnel reflectance of a dielectric interface of relative index eta at cos_i
+// (1 past the critical angle), in double precision: the tests' closed forms.
+double fresnel_reflectance(double cos_i, double eta);
 glm::dvec3 image_mean(const caustic::Image& img);  // per channel
 // The photon mappers' white furnace: the camera inside a sphere of albedo 0.8 emitting 0.2
 // inwards, so L = 0.2 / (1 - 0.8) = 1 everywhere (16 x 16 film).

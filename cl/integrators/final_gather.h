@@ -1,8 +1,8 @@
 /* final_gather.h - indirect light at an eye hit point by final gathering (Jensen's accurate photon
    mapping): gather_rays cosine-distributed rays from the hit point; each that meets an emitter or
    leaves the scene adds nothing (direct light is sampled at the hit point itself); one that meets
-   a specular surface follows the specular chain (one lobe chosen by its albedo at each vertex) to
-   the next diffuse surface, where
+   a specular or rough surface follows the chain (the diffuse part or one lobe, chosen by their
+   albedos at each vertex; a rough lobe about a sampled visible normal) to a diffuse part, where
      GATHER_MAP     the global photon map's radiance estimate is read (pm_accurate; from the
                     precomputed irradiance map when there is one: irradiance.h), or, when the
                     ray's first segment is shorter than min_dist (the corner fix), the direct light
@@ -55,13 +55,20 @@ CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs
         Surface s = scene_hit_surface(sr, ray, h);
         float3 wo = -ray.d;
         Material m = surface_shade(sr, &s, wo);
-        Scattering sc = material_scatter(m, s, wo, 1);
-        if (!f3_is_black(sc.diffuse)) {
+        /* a rough surface's lobes about a visible normal drawn for this vertex */
+        Scattering sc = material_scatter_sampled(m, s, wo, 1, rng_bounce(rs, v, DIM_MICROFACET_U), rng_bounce(rs, v, DIM_MICROFACET_V));
+        /* the diffuse part or one lobe, in proportion to their albedos (a plastic has both) */
+        float prob;
+        int lobe = sc.count == 0 ? -1 : choose_lobe(sc, rng_bounce(rs, v, DIM_BSDF_LOBE), &prob);
+        if (sc.count == 0) prob = 1.0f;
+        if (lobe == -1) {
+            if (f3_is_black(sc.diffuse)) return f3s(0.0f);
+            beta *= 1.0f / prob;
             if (mode == GATHER_MAP && !(v == 0 && h.t < min_dist)) {
                 if (imap.info.k != 0u) { /* the precomputed irradiance (irradiance.h) */
                     int outgoing = (gmap.info.flags & MAP_FLUX_OUTGOING) != 0u;
                     /* an outgoing flux holds the coat's share from the photons' side, not from wo's */
-                    float coat = outgoing ? coat_transmittance(sc.coat_eta, sc.n, wo) : 1.0f;
+                    float coat = outgoing ? coat_transmittance(sr, sc.coat, sc.n, wo) : 1.0f;
                     return beta * precomputed_radiance(imap, s.p, sc.n, sc.diffuse, outgoing) * coat;
                 }
                 if (!search) return f3s(0.0f); /* not compiled: the host runs final_gather_search */
@@ -69,11 +76,8 @@ CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs
                 return beta * photon_radiance(gmap, s.p, sc.n, sc.diffuse, &found);
             }
             RngStream ds = rng_branch(rs, 0x9e37u + (uint32_t)v);
-            return beta * sc.diffuse * direct_irradiance(sr, info, s, sc.n, ds, 1, rays, sc.coat_eta) * CS_INV_PI;
+            return beta * sc.diffuse * direct_irradiance(sr, info, s, sc.n, ds, 1, rays, sc.coat) * CS_INV_PI;
         }
-        if (sc.count == 0) return f3s(0.0f);
-        float prob;
-        int lobe = choose_lobe(sc, rng_uniform(rs, 2u + (uint32_t)v), &prob);
         if (lobe < 0 || !(prob > 0.0f)) return f3s(0.0f);
         beta *= sc.lobe[lobe].weight * (normal_map_light_term(s, sc.lobe[lobe].dir) / prob);
         ray = spawn_ray(s, sc.lobe[lobe].dir);
@@ -137,7 +141,7 @@ CS_INLINE float3 final_gather_radiance(SceneRefs sr, SceneInfo info, PhotonMapRe
                                        uint32_t sampling, uint32_t mode, float min_dist, RngStream rs, uint32_t *rays,
                                        int search) {
     float3 n = hit_point_normal(hp);
-    float coat_eta = hit_point_coat_eta(hp);
+    float coat = hit_point_coat(hp);
     float3 sum = f3s(0.0f);
     /* importance sampling reads the k nearest photons: only where the kernel searches */
     int importance = search && (sampling == GATHER_IMPORTANCE || sampling == GATHER_IMPORTANCE_WEIGHTED);
@@ -150,7 +154,7 @@ CS_INLINE float3 final_gather_radiance(SceneRefs sr, SceneInfo info, PhotonMapRe
         if (!gather_direction(hp, n, j, gather_rays, pattern, cell_w, total, rs, &wi, &ratio)) continue;
         RngStream gs = gather_ray_stream(rs, j);
         sum += gather_ray_radiance(sr, info, gmap, imap, hit_point_ray(hp, wi), mode, min_dist, gs, rays, search) *
-               (coat_transmittance(coat_eta, n, wi) / ratio);
+               (coat_transmittance(sr, coat, n, wi) / ratio);
     }
     return hit_point_albedo(hp) * sum * (1.0f / (float)(gather_rays > 0u ? gather_rays : 1u));
 }

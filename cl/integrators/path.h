@@ -22,11 +22,6 @@
 #include "../surface.h"
 #include "../types.h"
 
-CS_INLINE float power_heuristic(float a, float b) {
-    float a2 = a * a, b2 = b * b;
-    return a2 + b2 > 0.0f ? a2 / (a2 + b2) : 0.0f;
-}
-
 /* The phase of a path, for COMPONENTS: nothing scattered yet; the first vertex (x) scattered
    diffusely and only specular vertices since; x diffuse and another diffuse vertex since; x
    specular. */
@@ -52,80 +47,12 @@ CS_INLINE int path_next_phase(int phase, int diffuse) {
     return phase;
 }
 
-#if CS_FEATURE_ENVMAP
-/* One direction towards the environment map drawn by its tables for next-event estimation, its
-   density in *pdf: the radiance along it, 0 where the draw failed or where the geometric and
-   shading normals disagree about the side it lies on (the shadow ray is the caller's). */
-CS_INLINE float3 envmap_nee_sample(SceneRefs sr, SceneInfo info, Surface s, float3 n, RngStream rs, int b, float3 *wi, float *pdf) {
-    float3 radiance;
-    *wi = n;
-    *pdf = 1.0f;
-    if (!envmap_sample(sr, info, rng_bounce(rs, b, DIM_ENV_U), rng_bounce(rs, b, DIM_ENV_V), wi, pdf, &radiance)) return f3s(0.0f);
-    if (dot(*wi, n) * dot(*wi, s.ng) * dot(n, s.ng) <= 0.0f) return f3s(0.0f);
-    return radiance;
-}
-#endif
 
 /* max_depth < 0: unlimited; rr_depth: the first depth at which Russian roulette may stop a path.
    CS_TEST_NAN_PERIOD > 0 (a define of the tests alone): every sample whose stream key is a
    multiple of it gets a NaN throughput, which the caller must discard and count. */
 #ifndef CS_TEST_NAN_PERIOD
 #define CS_TEST_NAN_PERIOD 0
-#endif
-#if CS_FEATURE_ROUGH
-/* Light sampling at a rough surface (n the shading normal on the viewer's side wo, front that
-   side's being the outside): one area light, weighted against the BSDF's own sampling by the power
-   heuristic, and every delta light (which only light sampling can find). */
-CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Material m, float3 n, int front, float3 wo,
-                                    RngStream rs, int b, uint32_t *rays, int envmap_nee) {
-    float3 L = f3s(0.0f);
-#if CS_FEATURE_ENVMAP
-    if (envmap_nee && info.env_texture >= 0) {
-        float3 wi;
-        float light_pdf, bsdf_pdf;
-        float3 radiance = envmap_nee_sample(sr, info, s, n, rs, b, &wi, &light_pdf);
-        float3 fc = f3_is_black(radiance) ? f3s(0.0f) : material_eval_pdf_rough(m, s, n, front, wo, wi, 1, &bsdf_pdf);
-        if (!f3_is_black(fc)) {
-            ++*rays;
-            float pass = scene_transmittance(sr, spawn_ray(s, wi));
-            if (pass > 0.0f) L += fc * radiance * (power_heuristic(light_pdf, bsdf_pdf) * pass / light_pdf * normal_map_light_term(s, wi));
-        }
-    }
-#else
-    (void)envmap_nee;
-#endif
-#if CS_FEATURE_AREA_LIGHT
-    if (info.num_area_lights > 0) {
-        float prob;
-        LightSample ls = sample_one_area_light(sr, info, s.p, rs, b, &prob);
-        /* the shading and geometric normals must agree about the light's side */
-        if (ls.valid && prob > 0.0f && dot(ls.wi, n) * dot(ls.wi, s.ng) * dot(n, s.ng) > 0.0f) {
-            float bsdf_pdf;
-            float3 fc = material_eval_pdf_rough(m, s, n, front, wo, ls.wi, 1, &bsdf_pdf);
-            if (!f3_is_black(fc)) {
-                ++*rays;
-                float pass = light_transmittance(sr, s, ls);
-                if (pass > 0.0f) {
-                    float w = power_heuristic(prob * ls.pdf, bsdf_pdf);
-                    L += fc * ls.value * (w * pass / prob * normal_map_light_term(s, ls.wi));
-                }
-            }
-        }
-    }
-#endif
-#if CS_FEATURE_DELTA_LIGHT
-    for (int j = info.num_area_lights; j < info.num_lights; ++j) {
-        LightSample ls = sample_light(sr, j, s.p, 0.0f, 0.0f);
-        if (!ls.valid || dot(ls.wi, n) * dot(ls.wi, s.ng) * dot(n, s.ng) <= 0.0f) continue;
-        float3 fc = material_eval_rough(m, s, n, front, wo, ls.wi, 1);
-        if (f3_is_black(fc)) continue;
-        ++*rays;
-        float pass = light_transmittance(sr, s, ls);
-        if (pass > 0.0f) L += fc * ls.value * (pass * normal_map_light_term(s, ls.wi));
-    }
-#endif
-    return L;
-}
 #endif
 
 CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream rs, uint32_t *rays,
@@ -178,9 +105,9 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
         int rough = 0;
         (void)rough;
 #if CS_FEATURE_ROUGH
-        rough = m.type == MAT_ROUGHCONDUCTOR || m.type == MAT_ROUGHDIELECTRIC;
+        rough = material_is_rough(m);
         if (rough && COMPONENT_ON(path_nee_class(phase)))
-            L += beta * rough_direct_light(sr, info, s, m, sc.n, dot(wo, s.ng) > 0.0f, wo, rs, b, rays, envmap_nee);
+            L += beta * rough_direct_light(sr, info, s, m, sc.n, dot(wo, s.ng) > 0.0f, wo, rs, b, rays, envmap_nee, LOBES_AND_DIFFUSE_CHOSEN);
 #endif
         float pd = f3_luminance(sc.diffuse);
         float total = pd;
@@ -200,12 +127,12 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
                     float pass = light_transmittance(sr, s, ls);
                     if (pass > 0.0f) {
                         float w = power_heuristic(prob * ls.pdf, sel_d * c * CS_INV_PI);
-                        L += beta * f * ls.value * (c * w * pass / prob * normal_map_light_term(s, ls.wi) * coat_transmittance(sc.coat_eta, sc.n, ls.wi));
+                        L += beta * f * ls.value * (c * w * pass / prob * normal_map_light_term(s, ls.wi) * coat_transmittance(sr, sc.coat, sc.n, ls.wi));
                     }
                 }
             }
 #endif
-            L = add_delta_lights(sr, info, s, sc.n, side, beta * f, L, rays, sc.coat_eta);
+            L = add_delta_lights(sr, info, s, sc.n, side, beta * f, L, rays, sc.coat);
 #if CS_FEATURE_ENVMAP
             if (envmap_nee && info.env_texture >= 0) {
                 float3 wi;
@@ -217,7 +144,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
                     float pass = scene_transmittance(sr, spawn_ray(s, wi));
                     if (pass > 0.0f) {
                         float w = power_heuristic(light_pdf, sel_d * c * CS_INV_PI);
-                        L += beta * f * radiance * (c * w * pass / light_pdf * normal_map_light_term(s, wi) * coat_transmittance(sc.coat_eta, sc.n, wi));
+                        L += beta * f * radiance * (c * w * pass / light_pdf * normal_map_light_term(s, wi) * coat_transmittance(sr, sc.coat, sc.n, wi));
                     }
                 }
             }
@@ -231,7 +158,7 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
             float3 lv = sample_cosine_hemisphere(rng_bounce(rs, b, DIM_BSDF_U), rng_bounce(rs, b, DIM_BSDF_V));
             wi = to_world_frame(lv, sc.n);
             if (side * dot(s.ng, wi) <= 0.0f || lv.z <= 0.0f) break;
-            beta *= sc.diffuse * (normal_map_light_term(s, wi) * coat_transmittance(sc.coat_eta, sc.n, wi) / sel_d);
+            beta *= sc.diffuse * (normal_map_light_term(s, wi) * coat_transmittance(sr, sc.coat, sc.n, wi) / sel_d);
             prev_pdf = sel_d * lv.z * CS_INV_PI;
             specular = 0;
             phase = path_next_phase(phase, 1);

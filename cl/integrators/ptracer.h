@@ -96,7 +96,7 @@ CS_INLINE void splat(CS_GLOBAL uint64_t *film, CS_GLOBAL uint32_t *counters, uin
 /* The splat of vertex s (shading normal n on the side the light came from, f the BSDF value
    towards the camera, flux the path's flux) if the camera sees it. wl: towards where the light
    came from (the shading normal's adjoint correction), or zero at the light itself. */
-CS_INLINE void connect_and_splat(SceneRefs sr, SceneInfo sc, Surface s, float3 n, float3 f, float coat_eta, float3 wl, float3 flux,
+CS_INLINE void connect_and_splat(SceneRefs sr, SceneInfo sc, Surface s, float3 n, float3 f, float coat, float3 wl, float3 flux,
                                  RngStream rs, uint32_t depth, CS_GLOBAL uint64_t *film, CS_GLOBAL uint32_t *counters, uint32_t *rays) {
     CameraConnection cc = connect_camera(sc, s.p, rng_bounce(rs, (int)depth, DIM_PT_LENS_U), rng_bounce(rs, (int)depth, DIM_PT_LENS_V));
     if (!cc.valid) return;
@@ -109,7 +109,7 @@ CS_INLINE void connect_and_splat(SceneRefs sr, SceneInfo sc, Surface s, float3 n
     float pass = scene_transmittance(sr, r);
     if (!(pass > 0.0f)) return;
     float adjoint = dot(wl, wl) > 0.0f ? shading_adjoint(s, wl, cc.wc) : 1.0f;
-    splat(film, counters, cc.pixel, flux * f * (cos_x * cc.weight * adjoint * pass * coat_transmittance(coat_eta, n, cc.wc)));
+    splat(film, counters, cc.pixel, flux * f * (cos_x * cc.weight * adjoint * pass * coat_transmittance(sr, coat, n, cc.wc)));
 }
 
 #if CS_FEATURE_ROUGH
@@ -178,13 +178,13 @@ CS_KERNEL light_trace(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
         /* path vertices so far, the camera's included, as the path tracer's max_depth counts them */
         if (max_depth >= 0 && (int)depth + 2 > max_depth) break;
         if (!f3_is_black(scat.diffuse))
-            connect_and_splat(sr, sc, s, scat.n, scat.diffuse * CS_INV_PI, scat.coat_eta, wo, flux, rs, depth, film, counters, &rays);
+            connect_and_splat(sr, sc, s, scat.n, scat.diffuse * CS_INV_PI, scat.coat, wo, flux, rs, depth, film, counters, &rays);
 #if CS_FEATURE_ROUGH
-        if (m.type == MAT_ROUGHCONDUCTOR || m.type == MAT_ROUGHDIELECTRIC)
+        if (material_is_rough(m))
             connect_rough_and_splat(sr, sc, s, m, scat.n, wo, flux, rs, depth, film, counters, &rays);
 #endif
         Roulette rr = photon_roulette(scat, rng_bounce(rs, (int)depth, DIM_BSDF_LOBE));
-        if (!photon_continue(scat, s, wo, rr, rs, depth, 0, 0u, 1u, &flux, &ray, &specular_only)) break;
+        if (!photon_continue(sr, scat, s, wo, rr, rs, depth, 0, 0u, 1u, &flux, &ray, &specular_only)) break;
     }
     atomic_add_u64((CS_GLOBAL uint64_t *)counters, (uint64_t)rays);
 }

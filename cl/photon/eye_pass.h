@@ -37,7 +37,7 @@ CS_KERNEL eye_hit_points(SCENE_PARAMS, CS_GLOBAL HitPoint *points, CS_GLOBAL uin
     int rough = (int)(mode & DIFFUSE_SAMPLE_ROUGH);
     uint32_t fixed = mode & ~DIFFUSE_SAMPLE_ROUGH;
     float3 L = fixed == (DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS)
-                   ? specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS, &sink)
+                   ? specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS | rough, &sink)
                : fixed == (DIFFUSE_HIT_POINTS | DIFFUSE_EMISSION_BY_PHOTONS)
                    ? specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_HIT_POINTS | DIFFUSE_EMISSION_BY_PHOTONS | rough, &sink)
                    : specular_tree_radiance(sr, sc, r, rs, &rays, DIFFUSE_HIT_POINTS | rough, &sink);

@@ -26,7 +26,7 @@
 #define DIFFUSE_SAMPLE_ROUGH 8u
 
 /* 64 bytes: position, shading normal (on the viewer's side; its length is 1 + a plastic's coat
-   eta, 1 on a bare surface: the final gather weighs each direction by the coat), the path's throughput, the
+   code, 1 on a bare surface: the final gather weighs each direction by the coat), the path's throughput, the
    surface's diffuse albedo split over the three w components, and the geometric normal with the
    position's largest rounding error, so that a later stage can spawn rays from it (final gather);
    the error's sign bit marks a hit point seen through a specular lobe of the camera ray's hit
@@ -47,10 +47,11 @@ CS_INLINE float3 hit_point_normal(HitPoint h) {
     return f3(h.n_rho_g);
 #endif
 }
-/* the coat's eta of a plastic's hit point (Scattering.coat_eta), 0 for a bare surface: a bare
-   surface's normal is unit up to rounding (1 + an ulp or two, more through a fast rsqrt), a
-   plastic's 1 + eta with eta at least 0.5 (the loader refuses less), so the two never meet */
-CS_INLINE float hit_point_coat_eta(HitPoint h) {
+/* the coat of a plastic's hit point (Scattering.coat), 0 for a bare surface: a bare surface's
+   normal is unit up to rounding (1 + an ulp or two, more through a fast rsqrt), a plastic's
+   1 + coat with a coat of at least 0.5 (the loader refuses a smaller eta), so the two never
+   meet; a rough coat's table index comes back within rounding (coat_transmittance rounds it) */
+CS_INLINE float hit_point_coat(HitPoint h) {
 #if CS_FEATURE_PLASTIC
     float len = length(f3(h.n_rho_g));
     return len > 1.25f ? len - 1.0f : 0.0f;
@@ -78,10 +79,10 @@ typedef struct {
 
 CS_INLINE float hit_point_importance(float3 w, float3 rho) { return f3_luminance(w * rho); }
 
-CS_INLINE void hit_point_store(HitPointSink *sink, Surface s, float3 n, float3 w, float3 rho, int through, float coat_eta) {
+CS_INLINE void hit_point_store(HitPointSink *sink, Surface s, float3 n, float3 w, float3 rho, int through, float coat) {
     HitPoint h;
     h.p_rho_r = f4(s.p, rho.x);
-    h.n_rho_g = f4(n * (1.0f + coat_eta), rho.y);
+    h.n_rho_g = f4(n * (1.0f + coat), rho.y);
     h.w_rho_b = f4(w, rho.z);
     float err = f_max(s.err.x, f_max(s.err.y, s.err.z));
     h.ng_err = f4(s.ng, through ? -err : err);

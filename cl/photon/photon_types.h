@@ -23,7 +23,7 @@ typedef struct {
 #define TRACE_PROJECTION (1u << 5)        /* aim emission at the target spheres (the caustic map) */
 #define TRACE_RESHOOT (1u << 6)           /* ppm: a path that stores nothing is emitted again (counted) */
 #define TRACE_LIGHT_VERTEX (1u << 7)      /* ppm: a photon also deposits where an area light emits it */
-#define TRACE_SAMPLE_ROUGH (1u << 8)      /* rough surfaces sampled, not their smooth lobes (sppm) */
+#define TRACE_SAMPLE_ROUGH (1u << 8)      /* rough surfaces sampled, not their smooth lobes (every photon mapper) */
 #define PHOTON_MAX_RESHOOTS 8
 #define PHOTON_MAX_TARGETS 8
 typedef struct {

@@ -258,7 +258,7 @@ CS_INLINE Roulette photon_roulette(Scattering sc, float u) {
    per channel (so the estimate stays unbiased), with Veach's adjoint correction for shading
    normals. Returns 0 when the path ends. lattice: use the fixed pattern (j of n) for a diffuse
    bounce. */
-CS_INLINE int photon_continue(Scattering sc, Surface s, float3 wo, Roulette rr, RngStream rs, uint32_t depth, int lattice,
+CS_INLINE int photon_continue(SceneRefs sr, Scattering sc, Surface s, float3 wo, Roulette rr, RngStream rs, uint32_t depth, int lattice,
                               uint32_t j, uint32_t n, float3 *flux, Ray *ray, int *specular_only) {
     if (rr.choice == 2) return 0;
     float3 wi;
@@ -269,7 +269,7 @@ CS_INLINE int photon_continue(Scattering sc, Surface s, float3 wo, Roulette rr, 
         wi = to_world_frame(lv, sc.n);
         float side = dot(sc.n, s.ng) >= 0.0f ? 1.0f : -1.0f;
         if (side * dot(s.ng, wi) <= 0.0f || lv.z <= 0.0f) return 0;
-        *flux = *flux * sc.diffuse * (coat_transmittance(sc.coat_eta, sc.n, wi) / rr.pd);
+        *flux = *flux * sc.diffuse * (coat_transmittance(sr, sc.coat, sc.n, wi) / rr.pd);
         *specular_only = 0;
     } else {
         wi = sc.lobe[rr.choice].dir;

@@ -87,7 +87,7 @@ CS_INLINE int photon_walk_step(SceneRefs sr, PhotonTraceParams tp, PhotonWalk *w
     float3 wo = -w->ray.d;
     Material m = surface_shade(sr, &s, wo);
     w->flux *= normal_map_light_term(s, wo); /* a normal map's term for the light's direction */
-    /* sppm samples rough surfaces (TRACE_SAMPLE_ROUGH); the pm family takes their smooth lobes */
+    /* rough surfaces sampled (TRACE_SAMPLE_ROUGH: every photon mapper), or their smooth lobes */
     Scattering sc = (tp.flags & TRACE_SAMPLE_ROUGH)
                         ? material_scatter_sampled(m, s, wo, 0, rng_bounce(w->rs, (int)depth, DIM_MICROFACET_U),
                                                    rng_bounce(w->rs, (int)depth, DIM_MICROFACET_V))
@@ -116,13 +116,13 @@ CS_INLINE int photon_walk_step(SceneRefs sr, PhotonTraceParams tp, PhotonWalk *w
             v->n = sc.n;
             v->flux = stored * shading_arrival(s, wo);
             v->diffuse = sc.diffuse;
-            v->coat = coat_transmittance(sc.coat_eta, sc.n, wo);
+            v->coat = coat_transmittance(sr, sc.coat, sc.n, wo);
             v->flags = (depth > 0u ? PHOTON_BOUNCED : 0u) | (depth > 0u && w->specular_only ? PHOTON_CAUSTIC : 0u);
             store = 1;
         }
     }
     int lattice = (tp.flags & TRACE_LINEAR_SAMPLING) && w->specular_only;
-    if (!photon_continue(sc, s, wo, rr, w->rs, depth, lattice, w->path, tp.num_paths, &w->flux, &w->ray, &w->specular_only))
+    if (!photon_continue(sr, sc, s, wo, rr, w->rs, depth, lattice, w->path, tp.num_paths, &w->flux, &w->ray, &w->specular_only))
         w->alive = 0;
     w->depth = depth + 1u;
     return store;

@@ -33,6 +33,7 @@ uint32_t analyse_features(const Scene& scene) {
         case SceneMaterial::RoughDielectric: m |= FEATURE_DIELECTRIC | FEATURE_ROUGH; break;
         // the coat's reflection is a specular lobe beside the diffuse base (FEATURE_SPECULAR_ANY)
         case SceneMaterial::Plastic: m |= FEATURE_PLASTIC; break;
+        case SceneMaterial::RoughPlastic: m |= FEATURE_PLASTIC | FEATURE_ROUGH; break;
         case SceneMaterial::Dielectric:
         case SceneMaterial::ThinDielectric: m |= FEATURE_DIELECTRIC; break;
         case SceneMaterial::Mixture:

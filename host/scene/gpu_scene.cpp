@@ -13,6 +13,7 @@
 
 #include "common/input_error.h"
 #include "cl/scene_refs.h"
+#include "rough_coat_tables.h"
 
 namespace caustic {
 namespace {
@@ -55,7 +56,9 @@ double fresnel_diffuse_reflectance(double eta) {
 
 bool material_is_specular(const Material& m) {
     // a plastic's coat reflects specularly too: its caustics are aimed at
-    if (m.type == MAT_CONDUCTOR || m.type == MAT_DIELECTRIC || m.type == MAT_THINDIELECTRIC || m.type == MAT_PLASTIC) return true;
+    if (m.type == MAT_CONDUCTOR || m.type == MAT_DIELECTRIC || m.type == MAT_THINDIELECTRIC || m.type == MAT_PLASTIC ||
+        m.type == MAT_ROUGHCONDUCTOR || m.type == MAT_ROUGHDIELECTRIC || m.type == MAT_ROUGHPLASTIC)
+        return true;
     return m.type == MAT_MIXTURE && (m.specular.x + m.specular.y + m.specular.z + m.transmit.x + m.transmit.y + m.transmit.z) > 0;
 }
 
@@ -73,6 +76,13 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
     const glm::dvec3 off = world_offset;
     g.world_offset = off;
     g.features = analyse_features(scene);
+    // roughplastic coats (rough_coat_tables.h), by distribution, alpha and eta
+    struct CoatKey {
+        int dist;
+        float alpha, eta;
+        RoughCoat coat;
+    };
+    std::vector<CoatKey> coat_keys;
     for (const auto& m : scene.materials) {
         Material mm{};
         mm.type = m.type == SceneMaterial::Diffuse ? MAT_DIFFUSE
@@ -81,12 +91,14 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
                 : m.type == SceneMaterial::ThinDielectric ? MAT_THINDIELECTRIC
                 : m.type == SceneMaterial::RoughConductor ? MAT_ROUGHCONDUCTOR
                 : m.type == SceneMaterial::RoughDielectric ? MAT_ROUGHDIELECTRIC
-                : m.type == SceneMaterial::Plastic ? MAT_PLASTIC : MAT_MIXTURE;
+                : m.type == SceneMaterial::Plastic ? MAT_PLASTIC
+                : m.type == SceneMaterial::RoughPlastic ? MAT_ROUGHPLASTIC : MAT_MIXTURE;
         mm.twosided = m.twosided ? 1 : 0;
         mm.int_ior = m.int_ior;
         mm.ext_ior = m.ext_ior;
         mm.diffuse = v4(m.diffuse);
         if (m.rough()) mm.diffuse = {0, 0, 0, m.alpha};
+        if (m.type == SceneMaterial::RoughPlastic) mm.diffuse = {m.diffuse.x, m.diffuse.y, m.diffuse.z, m.alpha};
         mm.distribution = m.distribution == SceneMaterial::GGX ? MICROFACET_GGX : MICROFACET_BECKMANN;
         mm.alpha_v = m.rough() ? m.alpha_v : 0.0f;
         mm.specular = v4(m.specular);
@@ -109,6 +121,19 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         if (m.type == SceneMaterial::Plastic) {
             mm.coat_nonlinear = m.nonlinear ? 1 : 0;
             mm.coat_fdr_int = (float)fresnel_diffuse_reflectance(m.ext_ior / m.int_ior);
+        }
+        if (m.type == SceneMaterial::RoughPlastic) {
+            // one table for every roughplastic of the same coat, after the light tables
+            int dist = mm.distribution;
+            float eta = m.int_ior / m.ext_ior;
+            size_t t = 0;
+            while (t < coat_keys.size() && !(coat_keys[t].dist == dist && coat_keys[t].alpha == m.alpha && coat_keys[t].eta == eta)) ++t;
+            if (t == coat_keys.size()) {
+                coat_keys.push_back({dist, m.alpha, eta, build_rough_coat(dist, m.alpha, eta)});
+            }
+            mm.coat_nonlinear = m.nonlinear ? 1 : 0;
+            mm.coat_fdr_int = coat_keys[t].coat.internal_reflectance;
+            mm.transmit = {0, 0, 0, cs_as_float((int)t)};
         }
         g.materials.push_back(mm);
     }
@@ -386,6 +411,13 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         env_radiance = glm::vec3(et.mean_radiance);
     }
 
+    // the roughplastic coats' transmittance tables after them (cl/materials.h)
+    int coat_tables = -1;
+    if (!coat_keys.empty()) {
+        coat_tables = (int)g.light_cdf.size();
+        for (const CoatKey& k : coat_keys) g.light_cdf.insert(g.light_cdf.end(), k.coat.transmittance.begin(), k.coat.transmittance.end());
+    }
+
     glm::dvec3 lo, hi;
     scene.bounds(lo, hi);
     double scene_radius = glm::length(hi - lo) * 0.5;
@@ -419,6 +451,7 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
     info.env_texture = scene.envmap.texture;
     info.env_table = env_table;
     info.env_scale = scene.envmap.scale;
+    info.coat_tables = coat_tables;
     // the rows of the world-to-map rotation: the transpose of to_world (a rotation)
     glm::dmat3 to_map = glm::transpose(scene.envmap.to_world);
     for (int r = 0; r < 3; ++r) info.env_frame[r] = v4(glm::dvec3(to_map[0][r], to_map[1][r], to_map[2][r]));

@@ -38,8 +38,9 @@ struct GpuScene {
     glm::dvec3 world_offset{0.0};
 };
 
-// Whether a material reflects or transmits specularly (a mirror, glass, a mixture with a specular
-// part): what the caustic photons aim at (photon_map.cpp's projection targets).
+// Whether a material reflects or transmits specularly or through rough lobes (a mirror, glass, a
+// mixture with a specular part, a plastic's coat, the rough types): what the caustic photons aim
+// at (photon_map.cpp's projection targets).
 bool material_is_specular(const Material& m);
 
 // The hemispherical average of a dielectric interface's Fresnel reflectance for relative index

@@ -51,12 +51,16 @@ std::string describe_material(const SceneMaterial& m) {
     case SceneMaterial::Plastic:
         out = "plastic, " + param("diffuse_reflectance", m.diffuse, m.reflectance_texture) + ", " + iors(m) + (m.nonlinear ? ", nonlinear" : "");
         break;
+    case SceneMaterial::RoughPlastic:
+        out = "roughplastic, " + param("diffuse_reflectance", m.diffuse, m.reflectance_texture) + ", " + iors(m) + ", " + roughness(m) +
+              (m.nonlinear ? ", nonlinear" : "");
+        break;
     case SceneMaterial::Mixture:
         out = "mixture, diffuse " + colour(m.diffuse) + ", reflect " + colour(m.specular) + ", transmit " + colour(m.transmit);
         break;
     }
     if ((m.type == SceneMaterial::Conductor || m.type == SceneMaterial::RoughConductor || m.type == SceneMaterial::Dielectric ||
-         m.type == SceneMaterial::Plastic ||
+         m.type == SceneMaterial::Plastic || m.type == SceneMaterial::RoughPlastic ||
          m.type == SceneMaterial::ThinDielectric || m.type == SceneMaterial::RoughDielectric) &&
         (m.specular != glm::vec3(1.0f) || m.specular_texture >= 0))
         out += ", " + param("specular_reflectance", m.specular, m.specular_texture);

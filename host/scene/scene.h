@@ -13,12 +13,12 @@
 namespace caustic {
 
 struct SceneMaterial {
-    enum Type { Diffuse, Conductor, Dielectric, ThinDielectric, Mixture, RoughConductor, RoughDielectric, Plastic } type = Diffuse;
+    enum Type { Diffuse, Conductor, Dielectric, ThinDielectric, Mixture, RoughConductor, RoughDielectric, Plastic, RoughPlastic } type = Diffuse;
     std::string origin;  // "file:line" of its <bsdf> (the wrapped one's under twosided, normalmap, bumpmap, mask); empty for defaults
     bool twosided = false;
     glm::vec3 diffuse{0.5f}, specular{1.0f}, transmit{1.0f};
     float int_ior = 1.5046f, ext_ior = 1.000277f;
-    // roughconductor, roughdielectric: the microfacet distribution (Mitsuba's default Beckmann)
+    // roughconductor, roughdielectric, roughplastic: the microfacet distribution (Mitsuba's default Beckmann)
     // and the roughness along the shading frame's two tangents (alpha_u, alpha_v; alpha gives both)
     enum Distribution { Beckmann, GGX } distribution = Beckmann;
     float alpha = 0.1f, alpha_v = 0.1f;
@@ -28,7 +28,7 @@ struct SceneMaterial {
     glm::vec3 eta{0.0f}, k{1.0f};
     std::string conductor_name;  // the named material ("Au"), or empty for eta and k given
     int eta_texture = -1, k_texture = -1;  // eta and k as textures (Scene::textures), or -1
-    bool nonlinear = false;  // plastic: Mitsuba's nonlinear (the base's internal reflections tint it)
+    bool nonlinear = false;  // plastic, roughplastic: Mitsuba's nonlinear (the base's internal reflections tint it)
     // textured parameters (Scene::textures indices, -1: the constant above): diffuse's reflectance,
     // specular_reflectance, specular_transmittance, and the rough types' alpha_u and alpha_v
     int reflectance_texture = -1, specular_texture = -1, transmit_texture = -1, alpha_texture = -1, alpha_v_texture = -1;
@@ -48,7 +48,7 @@ struct SceneMaterial {
         return reflectance_texture >= 0 || specular_texture >= 0 || transmit_texture >= 0 || alpha_texture >= 0 ||
                alpha_v_texture >= 0 || eta_texture >= 0 || k_texture >= 0 || normal_texture >= 0 || opacity_texture >= 0;
     }
-    bool rough() const { return type == RoughConductor || type == RoughDielectric; }
+    bool rough() const { return type == RoughConductor || type == RoughDielectric || type == RoughPlastic; }
     // a rough type whose roughness differs along the two tangents (or may: two textures)
     bool anisotropic() const { return rough() && (alpha != alpha_v || alpha_texture != alpha_v_texture); }
     // whether its shapes' hits need texture coordinates: for textures, or for the tangent frame

@@ -553,7 +553,7 @@ private:
     // The parameters of a bsdf type that take a texture, as Mitsuba 3 takes them.
     static std::vector<std::string> texture_parameter_list(const std::string& type) {
         if (type == "diffuse") return {"reflectance"};
-        if (type == "plastic") return {"diffuse_reflectance", "specular_reflectance"};
+        if (type == "plastic" || type == "roughplastic") return {"diffuse_reflectance", "specular_reflectance"};
         if (type == "conductor") return {"specular_reflectance", "eta", "k"};
         if (type == "roughconductor") return {"specular_reflectance", "eta", "k", "alpha", "alpha_u", "alpha_v"};
         if (type == "dielectric" || type == "thindielectric") return {"specular_reflectance", "specular_transmittance"};
@@ -663,11 +663,16 @@ private:
             m.transmit = get_reflectance(f, p, "specular_transmittance", glm::vec3(1.0f));
             m.specular_texture = texture_of("specular_reflectance");
             m.transmit_texture = texture_of("specular_transmittance");
-        } else if (type == "roughplastic") {
-            fail(f, n, "roughplastic is not read yet (plastic, its smooth coat, is)");
-        } else if (type == "plastic") {
-            // Mitsuba 3's plastic and its defaults: polypropylene in air, a base of 0.5
-            m.type = SceneMaterial::Plastic;
+        } else if (type == "plastic" || type == "roughplastic") {
+            // Mitsuba 3's plastic and roughplastic and their defaults: polypropylene in air, a
+            // base of 0.5; the rough coat's microfacets isotropic, as Mitsuba requires
+            m.type = type == "plastic" ? SceneMaterial::Plastic : SceneMaterial::RoughPlastic;
+            if (m.type == SceneMaterial::RoughPlastic) {
+                get_roughness(f, n, p, textures, texture_nodes, owner, m);
+                if (m.alpha != m.alpha_v)
+                    fail(f, find(p, "alpha_v") ? find(p, "alpha_v")->node : n,
+                         owner + ": alpha_u and alpha_v differ, and roughplastic's coat must be isotropic (as in Mitsuba 3)");
+            }
             m.diffuse = get_reflectance(f, p, "diffuse_reflectance", glm::vec3(0.5f));
             m.reflectance_texture = texture_of("diffuse_reflectance");
             m.specular = get_reflectance(f, p, "specular_reflectance", glm::vec3(1.0f));
@@ -680,7 +685,7 @@ private:
             // not carry the coat (cl/photon/hit_point.h)
             double ratio = (double)m.int_ior / m.ext_ior;
             if (!(ratio >= 0.5 && ratio <= 3.5))
-                fail(f, n, "plastic: int_ior / ext_ior = " + std::to_string(ratio) + " (it must lie in [0.5, 3.5])");
+                fail(f, n, type + ": int_ior / ext_ior = " + std::to_string(ratio) + " (it must lie in [0.5, 3.5])");
         } else if (type == "mixture") {
             m.type = SceneMaterial::Mixture;
             m.diffuse = get_reflectance(f, p, "diffuse", glm::vec3(0.5f));
@@ -692,7 +697,7 @@ private:
             for (int i = 0; i < 3; ++i)
                 if (sum[i] > 1.0f + 1e-6f) fail(f, n, "mixture: diffuse + reflect + transmit exceeds 1 (channel " + std::to_string(i) + ")");
         } else {
-            fail(f, n, "unknown bsdf type '" + type + "' (diffuse, plastic, conductor, roughconductor, dielectric, thindielectric, roughdielectric, twosided, normalmap, bumpmap, mask, mixture)");
+            fail(f, n, "unknown bsdf type '" + type + "' (diffuse, plastic, roughplastic, conductor, roughconductor, dielectric, thindielectric, roughdielectric, twosided, normalmap, bumpmap, mask, mixture)");
         }
         check_unused(f, p, owner);
         scene_.materials.push_back(m);

@@ -124,7 +124,7 @@ PhotonMapSettings AccurateIntegrator::caustic_map_settings() const {
     return m;
 }
 
-uint32_t AccurateIntegrator::eye_mode() const { return DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS; }
+uint32_t AccurateIntegrator::eye_mode() const { return DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS | DIFFUSE_SAMPLE_ROUGH; }
 
 void AccurateIntegrator::make_maps(Program& prog) {
     if (one_bounce_) return;  // fg1's gather rays trace their bounce

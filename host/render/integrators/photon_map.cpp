@@ -31,6 +31,8 @@ PhotonMapSettings PhotonMapIntegrator::map_settings() const {
     return m;
 }
 
-uint32_t PhotonMapIntegrator::eye_mode() const { return direct_light_ ? DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS : DIFFUSE_HIT_POINTS; }
+uint32_t PhotonMapIntegrator::eye_mode() const {
+    return (direct_light_ ? DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS : DIFFUSE_HIT_POINTS) | DIFFUSE_SAMPLE_ROUGH;
+}
 
 }  // namespace caustic

@@ -39,7 +39,7 @@ PhotonMapSettings PppmIntegrator::map_settings() const {
     return m;
 }
 
-uint32_t PppmIntegrator::eye_mode() const { return DIFFUSE_HIT_POINTS; }
+uint32_t PppmIntegrator::eye_mode() const { return DIFFUSE_HIT_POINTS | DIFFUSE_SAMPLE_ROUGH; }
 
 void PppmIntegrator::read_params() {
     alpha_ = ctx_.param_float("alpha");

@@ -116,9 +116,10 @@ void PpmIntegrator::prepare() {
     eye_stage_.buffers(*hit_points_, *point_count_, *dropped_, *eye_, *rays_);
     eye_sample_slot_ = eye_stage_.u32(0);  // ppm: one sample, the hit points stored once; sppm: the pass
     eye_stage_.u32(s.seed);
-    // sppm samples rough surfaces afresh every pass (exact); ppm takes their smooth lobes
+    // rough surfaces' lobes sampled: sppm afresh every pass (exact); ppm once, with its one eye
+    // sample (exact on average over pixels; each pixel keeps its sample's noise)
     uint32_t eye_mode = light_vertex ? DIFFUSE_HIT_POINTS | DIFFUSE_EMISSION_BY_PHOTONS : DIFFUSE_HIT_POINTS;
-    if (stochastic_) eye_mode |= DIFFUSE_SAMPLE_ROUGH;
+    eye_mode |= DIFFUSE_SAMPLE_ROUGH;
     eye_stage_.u32(eye_mode);
     eye_stage_.u32(slots_);
     eye_chunks_ = ChunkedLaunch(eye_stage_, ctx_.launch_policy());
@@ -167,7 +168,7 @@ void PpmIntegrator::prepare() {
     if (absorbed) flags |= TRACE_STORE_ABSORBED;
     if (reshoot) flags |= TRACE_RESHOOT;
     if (light_vertex) flags |= TRACE_LIGHT_VERTEX;
-    if (stochastic_) flags |= TRACE_SAMPLE_ROUGH;
+    flags |= TRACE_SAMPLE_ROUGH;
     trace_params_ = make_trace_params(ctx_.gpu, emission_, photons_per_pass_, flags, s.seed, photon_depth, 0u);
     emitters_ = dev.upload_new(emission_.emitters.data(), emission_.emitters.size() * sizeof(PhotonEmitter));
     params_ = dev.upload_new(&trace_params_, sizeof trace_params_);

@@ -73,7 +73,9 @@ PhotonMapSettings photon_map_settings(const RenderContext& ctx) {
     m.filter = (uint32_t)ctx.param_enum<DensityFilter>("filter");
     m.cone_k = (float)ctx.param_float("cone_k");
     m.ellipsoid = (float)ctx.param_float("ellipsoid");
-    m.trace_flags = 0;
+    // photons follow a rough surface's lobes about a sampled visible normal, as the eye does
+    // (DIFFUSE_SAMPLE_ROUGH): every photon mapper renders rough materials as they are
+    m.trace_flags = TRACE_SAMPLE_ROUGH;
     if (ctx.param_enum<PhotonStore>("store") == PhotonStore::Absorbed) m.trace_flags |= TRACE_STORE_ABSORBED;
     if (ctx.param_enum<PhotonSampling>("photon_sampling") == PhotonSampling::Linear) m.trace_flags |= TRACE_LINEAR_SAMPLING;
     m.map_flags = 0;
