@@ -2,9 +2,12 @@
 // (cl/microfacet.h's sampler and Smith terms, the same the kernels use).
 #include "rough_coat_tables.h"
 
+#include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include "common/prelude_cpp.h"
+#include "common/run_parts.h"
 #include "cl/features.h"
 #include "cl/math.h"
 #include "cl/types.h"
@@ -41,10 +44,14 @@ namespace {
 // The integral over the visible normals m of direction wi of G1(wo, m) times the Fresnel term,
 // wo the reflection (reflect) or the refraction of wi about m: the Fresnel reflectance F of
 // relative index eta, or 1 - F; contributions on the wrong side of the surface left out.
-double coat_integral(const Microfacet& mf, float3 wi, float eta, bool reflect) {
-    int res = eta > 1.0f ? 32 : 128;
+struct Quadrature {
     std::vector<double> x, w;
-    gauss_legendre(res, x, w);
+};
+
+double coat_integral(const Microfacet& mf, float3 wi, float eta, bool reflect, const Quadrature& q32, const Quadrature& q128) {
+    const Quadrature& q = eta > 1.0f ? q32 : q128;
+    const std::vector<double>&x = q.x, &w = q.w;
+    const int res = (int)x.size();
     double sum = 0.0;
     for (int a = 0; a < res; ++a) {
         for (int b = 0; b < res; ++b) {
@@ -71,14 +78,25 @@ double coat_integral(const Microfacet& mf, float3 wi, float eta, bool reflect) {
 RoughCoat build_rough_coat(int distribution, float alpha, float eta) {
     RoughCoat c;
     Microfacet mf = make_microfacet(distribution, alpha, alpha);
-    double inner = 0.0;
-    for (int i = 0; i < COAT_TABLE_SIZE; ++i) {
-        float mu = std::max(1e-6f, (float)i / (float)(COAT_TABLE_SIZE - 1));
-        float3 wi = MAKE_FLOAT3(std::sqrt(1.0f - mu * mu), 0.0f, mu);
-        c.transmittance.push_back((float)coat_integral(mf, wi, eta, false));
-        inner += coat_integral(mf, wi, 1.0f / eta, true) * mu;
-    }
-    c.internal_reflectance = (float)(2.0 * inner / COAT_TABLE_SIZE);
+    Quadrature q32, q128;
+    gauss_legendre(32, q32.x, q32.w);
+    gauss_legendre(128, q128.x, q128.w);
+    // the table's directions on threads (a few hundred thousand visible-normal samples each:
+    // 0.35 s a coat on one core)
+    c.transmittance.assign(COAT_TABLE_SIZE, 0.0f);
+    std::vector<double> inner(COAT_TABLE_SIZE, 0.0);
+    const int parts = (int)std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+    run_parts(parts, [&](int part) {
+        for (int i = part; i < COAT_TABLE_SIZE; i += parts) {
+            float mu = std::max(1e-6f, (float)i / (float)(COAT_TABLE_SIZE - 1));
+            float3 wi = MAKE_FLOAT3(std::sqrt(1.0f - mu * mu), 0.0f, mu);
+            c.transmittance[i] = (float)coat_integral(mf, wi, eta, false, q32, q128);
+            inner[i] = coat_integral(mf, wi, 1.0f / eta, true, q32, q128) * mu;
+        }
+    });
+    double sum = 0.0;
+    for (double v : inner) sum += v;
+    c.internal_reflectance = (float)(2.0 * sum / COAT_TABLE_SIZE);
     return c;
 }
 
