@@ -7,9 +7,8 @@
    (followed as rays). A rough material's lobes are those of one microfacet normal drawn from
    the visible normals (material_scatter_sampled: the reflection and the refraction about it,
    each weighted by what it carries, so that following the lobes in proportion to their weights
-   samples the BSDF exactly); material_scatter gives the smooth counterpart's lobes instead (the
-   integrators that follow every lobe: whitted and the pm family). Directions point away from
-   the surface. */
+   samples the BSDF exactly); material_scatter gives the smooth counterpart's lobes instead
+   (whitted, a deterministic tracer). Directions point away from the surface. */
 #ifndef CS_MATERIALS_H
 #define CS_MATERIALS_H
 
@@ -93,6 +92,11 @@ CS_INLINE float3 scatter_normal(Surface s, float3 wo) {
     return n;
 }
 
+/* Whether a coat code is a rough coat's, and its table (types.h: the code may come back from a
+   hit point's normal length a few ulps off, so the test keeps a margin from the smooth codes). */
+CS_INLINE int coat_is_rough(float coat) { return coat > COAT_ROUGH - 0.25f; }
+CS_INLINE int coat_table(float coat) { return (int)f_max(coat - COAT_ROUGH + 0.5f, 0.0f); }
+
 #if CS_FEATURE_PLASTIC
 /* A roughplastic coat's transmittance at mu = cos theta (clamped to [0, 1]) from its table,
    linear between the entries, as Mitsuba reads it. */
@@ -114,7 +118,7 @@ CS_INLINE float coat_transmittance(SceneRefs sr, float coat, float3 n, float3 d)
     if (coat > 0.0f) {
         float c = dot(n, d), cos_t;
         if (!(c > 0.0f)) return 0.0f;
-        if (coat >= COAT_ROUGH) return rough_coat_lookup(sr, (int)(coat - COAT_ROUGH + 0.5f), c);
+        if (coat_is_rough(coat)) return rough_coat_lookup(sr, coat_table(coat), c);
         return 1.0f - fresnel_dielectric(f_min(c, 1.0f), coat, &cos_t);
     }
 #else
@@ -388,8 +392,9 @@ CS_INLINE Scattering material_scatter_sampled(Material m, Surface s, float3 wo, 
 }
 
 #if CS_FEATURE_ROUGH
-/* What a rough material's density counts in (material_eval_pdf_rough_u) */
-#define LOBES_FOLLOWED 0
+/* What a rough material's density counts in (material_eval_pdf_rough_lobes): the choice of one
+   lobe among its lobes (the specular tree, which handles a diffuse part apart), or among its
+   lobes and its diffuse part (the path tracer) */
 #define LOBES_CHOSEN 1
 #define LOBES_AND_DIFFUSE_CHOSEN 2
 
@@ -403,10 +408,10 @@ CS_INLINE Scattering material_scatter_sampled(Material m, Surface s, float3 wo, 
    direction wo: the visible normal h that maps one to the other, the Jacobian of that map, and
    the choice of the lobe in proportion to the weights at h: lobe_choice LOBES_CHOSEN among the
    lobes (the specular tree), LOBES_AND_DIFFUSE_CHOSEN among them and the diffuse part (the path
-   tracer), LOBES_FOLLOWED none (every lobe followed: the visible normal's density alone). The light
+   tracer). The light
    tracer's camera connections read the value (importance: radiance_mode 0), the path tracer's
    light sampling both (multiple importance sampling). */
-CS_INLINE float3 material_eval_pdf_rough_u(Material m, Surface s, float3 n, int front, float3 wi, float3 wo, int radiance_mode,
+CS_INLINE float3 material_eval_pdf_rough_lobes(Material m, Surface s, float3 n, int front, float3 wi, float3 wo, int radiance_mode,
                                            int lobe_choice, float *pdf) {
     *pdf = 0.0f;
     Microfacet mf = material_microfacet(m);
@@ -455,7 +460,6 @@ CS_INLINE float3 material_eval_pdf_rough_u(Material m, Surface s, float3 n, int 
         pt = tl.z < 0.0f ? f3_luminance(f3(m.transmit)) * (1.0f - F) * microfacet_g1(tl, h, mf) * scale : 0.0f;
     }
     float visible = gi * ci * D / i.z, total = pr + pt;
-    if (lobe_choice == LOBES_FOLLOWED) pr = pt = total = 1.0f; /* the visible normal's density alone */
     if (reflect) {
         if (total > 0.0f) *pdf = visible * (pr / total) / (4.0f * ci);
         return f3(m.specular) * (F * D * G / (4.0f * i.z));
@@ -467,7 +471,7 @@ CS_INLINE float3 material_eval_pdf_rough_u(Material m, Surface s, float3 n, int 
 /* The path tracer's: one lobe chosen in proportion to the lobes' weights at the visible normal. */
 CS_INLINE float3 material_eval_pdf_rough(Material m, Surface s, float3 n, int front, float3 wi, float3 wo, int radiance_mode,
                                          float *pdf) {
-    return material_eval_pdf_rough_u(m, s, n, front, wi, wo, radiance_mode, LOBES_AND_DIFFUSE_CHOSEN, pdf);
+    return material_eval_pdf_rough_lobes(m, s, n, front, wi, wo, radiance_mode, LOBES_AND_DIFFUSE_CHOSEN, pdf);
 }
 CS_INLINE float3 material_eval_rough(Material m, Surface s, float3 n, int front, float3 wi, float3 wo, int radiance_mode) {
     float pdf;
@@ -482,7 +486,7 @@ CS_INLINE float material_pdf_rough(Material m, Surface s, float3 n, int front, f
    handled apart (the specular tree of whitted.h). */
 CS_INLINE float material_lobe_pdf_rough(Material m, Surface s, float3 n, int front, float3 wi, float3 wo) {
     float pdf;
-    material_eval_pdf_rough_u(m, s, n, front, wi, wo, 1, LOBES_CHOSEN, &pdf);
+    material_eval_pdf_rough_lobes(m, s, n, front, wi, wo, 1, LOBES_CHOSEN, &pdf);
     return pdf;
 }
 #endif

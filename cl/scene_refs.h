@@ -16,7 +16,7 @@
     X(Shape, shapes)                        \
     X(Material, materials)                  \
     X(Light, lights)                        \
-    X(float, light_cdf)     /* inclusive cdf over the area lights, by power; then the grids of textured lights (Light.grid_offset) */ \
+    X(float, light_cdf)     /* inclusive cdf over the area lights, by power; then the grids of textured lights (Light.grid_offset), the envmap's tables (SceneInfo.env_table), the roughplastic coats' tables (SceneInfo.coat_tables) */ \
     X(int, light_of_prim)   /* area light index of each primitive (leaf order), or -1 */ \
     X(Texture, textures)                    \
     X(uint32_t, texels)     /* the bitmaps' texels (Texture.offset) */ \

@@ -64,7 +64,9 @@ typedef struct {
 #define MAT_ROUGHPLASTIC 8
 /* A roughplastic coat's transmittance 1 - R(mu) against mu = cos theta, tabulated at mu = i / (SIZE
    - 1), Mitsuba's resolution; and the coat codes a Scattering and a hit point carry (materials.h):
-   0 no coat, a smooth coat's relative eta below COAT_ROUGH, COAT_ROUGH + i rough table i */
+   0 no coat, a smooth coat's relative eta (at most 3.5: the loader's limit), COAT_ROUGH + i rough
+   table i; read back through coat_is_rough and coat_table (materials.h), which allow for the
+   rounding of a hit point's normal length */
 #define COAT_TABLE_SIZE 64
 #define COAT_ROUGH 4.0f
 #define MICROFACET_GGX 0
@@ -77,7 +79,9 @@ typedef struct {
     float4 diffuse;  /* diffuse reflectance; mixture: rho_d; rough types: w = alpha_u */
     float4 specular; /* conductor / dielectric specular reflectance; mixture: rho_s */
     float4 transmit; /* dielectric specular transmittance; mixture: rho_t; roughplastic: w = the
-                        index of its coat's transmittance table (int bits; coat_transmittance) */
+                        index of its coat's transmittance table (int bits; coat_transmittance),
+                        x = the coat's transmittance towards the viewer, which surface_shade
+                        looks up (material_for_view): 0 in a Material not fetched so */
     /* textured parameters: textures[] entries, or -1 for the constant above */
     int reflectance_texture; /* diffuse: the reflectance (diffuse.xyz) */
     int specular_texture;    /* conductor, dielectric: specular_reflectance (specular) */

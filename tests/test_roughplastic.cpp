@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "common/prelude_cpp.h"
@@ -189,6 +190,19 @@ TEST_CASE("a hit point carries a rough coat's table index in its normal's length
         CHECK(std::fabs(dot(hit_point_normal(storage), n) - 1.0f) < 1e-6f);
         CHECK(coat_transmittance(c.sr(), coat, hit_point_normal(storage), d) == rough_coat_lookup(c.sr(), table, dot(n, d)));
     }
+    // the first table's code (COAT_ROUGH itself) comes back a few ulps either side of it: never
+    // read as a smooth coat's eta, whatever the normal
+    std::mt19937 rng(7);
+    std::normal_distribution<float> gauss(0.0f, 1.0f);
+    int misread = 0;
+    for (int i = 0; i < 100000; ++i) {
+        float3 ni = normalize(MAKE_FLOAT3(gauss(rng), gauss(rng), gauss(rng)));
+        sink.n = 0u;
+        hit_point_store(&sink, surf, ni, f3s(1.0f), f3s(0.5f), 0, COAT_ROUGH);
+        float coat = hit_point_coat(storage);
+        misread += !(coat_is_rough(coat) && coat_table(coat) == 0);
+    }
+    CHECK(misread == 0);
     // the tables differ: a rougher coat lets more through at grazing angles, a denser one less
     CHECK(rough_coat_lookup(c.sr(), 1, 0.1f) != rough_coat_lookup(c.sr(), 0, 0.1f));
     CHECK(rough_coat_lookup(c.sr(), 2, 0.9f) < rough_coat_lookup(c.sr(), 0, 0.9f));

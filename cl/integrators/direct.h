@@ -123,16 +123,17 @@ CS_INLINE float3 envmap_nee_sample(SceneRefs sr, SceneInfo info, Surface s, floa
    that side's being the outside): one area light and the environment map (where envmap_nee),
    weighted against the BSDF's own sampling by the power heuristic, and every delta light (which
    only light sampling can find). lobe_choice: how the caller samples the lobes, what the BSDF's
-   density includes (LOBES_* of materials.h). */
+   density includes (LOBES_* of materials.h). area_nee 0 leaves the area lights to the lobes (the
+   eye of ppm with light_vertex, whose photons estimate what the emitters give). */
 CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Material m, float3 n, int front, float3 wo,
-                                    RngStream rs, int b, uint32_t *rays, int envmap_nee, int lobe_choice) {
+                                    RngStream rs, int b, uint32_t *rays, int envmap_nee, int lobe_choice, int area_nee) {
     float3 L = f3s(0.0f);
 #if CS_FEATURE_ENVMAP
     if (envmap_nee && info.env_texture >= 0) {
         float3 wi;
         float light_pdf, bsdf_pdf;
         float3 radiance = envmap_nee_sample(sr, info, s, n, rs, b, &wi, &light_pdf);
-        float3 fc = f3_is_black(radiance) ? f3s(0.0f) : material_eval_pdf_rough_u(m, s, n, front, wo, wi, 1, lobe_choice, &bsdf_pdf);
+        float3 fc = f3_is_black(radiance) ? f3s(0.0f) : material_eval_pdf_rough_lobes(m, s, n, front, wo, wi, 1, lobe_choice, &bsdf_pdf);
         if (!f3_is_black(fc)) {
             ++*rays;
             float pass = scene_transmittance(sr, spawn_ray(s, wi));
@@ -143,13 +144,13 @@ CS_INLINE float3 rough_direct_light(SceneRefs sr, SceneInfo info, Surface s, Mat
     (void)envmap_nee;
 #endif
 #if CS_FEATURE_AREA_LIGHT
-    if (info.num_area_lights > 0) {
+    if (area_nee && info.num_area_lights > 0) {
         float prob;
         LightSample ls = sample_one_area_light(sr, info, s.p, rs, b, &prob);
         /* the shading and geometric normals must agree about the light's side */
         if (ls.valid && prob > 0.0f && dot(ls.wi, n) * dot(ls.wi, s.ng) * dot(n, s.ng) > 0.0f) {
             float bsdf_pdf;
-            float3 fc = material_eval_pdf_rough_u(m, s, n, front, wo, ls.wi, 1, lobe_choice, &bsdf_pdf);
+            float3 fc = material_eval_pdf_rough_lobes(m, s, n, front, wo, ls.wi, 1, lobe_choice, &bsdf_pdf);
             if (!f3_is_black(fc)) {
                 ++*rays;
                 float pass = light_transmittance(sr, s, ls);

@@ -106,8 +106,9 @@ CS_INLINE float3 path_radiance(SceneRefs sr, SceneInfo info, Ray ray, RngStream 
         (void)rough;
 #if CS_FEATURE_ROUGH
         rough = material_is_rough(m);
-        if (rough && COMPONENT_ON(path_nee_class(phase)))
-            L += beta * rough_direct_light(sr, info, s, m, sc.n, dot(wo, s.ng) > 0.0f, wo, rs, b, rays, envmap_nee, LOBES_AND_DIFFUSE_CHOSEN);
+        /* of the class of the light its lobes would find (the next vertex's emission) */
+        if (rough && COMPONENT_ON(path_emission_class(path_next_phase(phase, 0), depth + 1)))
+            L += beta * rough_direct_light(sr, info, s, m, sc.n, dot(wo, s.ng) > 0.0f, wo, rs, b, rays, envmap_nee, LOBES_AND_DIFFUSE_CHOSEN, 1);
 #endif
         float pd = f3_luminance(sc.diffuse);
         float total = pd;

@@ -1,5 +1,6 @@
 /* whitted.h - Whitted-style ray tracing: emission seen directly or through specular chains,
-   every specular lobe followed (reflection and refraction both), depth-first through an
+   every specular lobe followed (reflection and refraction both; at a sampled rough surface one
+   lobe, chosen by weight), depth-first through an
    explicit stack, and at each diffuse part what the caller asks for (bits of diffuse_mode):
      DIFFUSE_DIRECT      direct light by light sampling (whitted; pm_direct)
      DIFFUSE_HIT_POINTS  the hit point stored for a later stage (pm: the photon map's estimate,
@@ -104,8 +105,11 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
 #if CS_FEATURE_AREA_LIGHT
         emits = sh.light_first >= 0 && dot(wo, s.ng) > 0.0f && COMPONENT_ON(own);
         if (emits) {
-            /* found by a rough lobe, which sampled the lights too: weighed against that */
-            float w = WHITTED_LOBE_PDF(e) > 0.0f ? power_heuristic(WHITTED_LOBE_PDF(e), area_light_pdf(sr, info, h, e.ray.o, s.p, s.ng)) : 1.0f;
+            /* found by a rough lobe, which sampled the lights too: weighed against that (not
+               where photons bring the emitters' light: the lobe's vertex left them alone) */
+            float w = WHITTED_LOBE_PDF(e) > 0.0f && !(diffuse_mode & DIFFUSE_EMISSION_BY_PHOTONS)
+                          ? power_heuristic(WHITTED_LOBE_PDF(e), area_light_pdf(sr, info, h, e.ray.o, s.p, s.ng))
+                          : 1.0f;
             emitted = e.throughput * surface_emission(sr, sh, s) * w;
         }
 #endif
@@ -114,7 +118,7 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
             continue;
         }
         Material m = surface_shade(sr, &s, wo);
-        /* DIFFUSE_SAMPLE_ROUGH (sppm's eye pass): a rough surface's lobes about a visible normal
+        /* DIFFUSE_SAMPLE_ROUGH (the photon mappers' eye): a rough surface's lobes about a visible normal
            drawn for this branch; otherwise its smooth counterpart's */
         Scattering sc = (diffuse_mode & DIFFUSE_SAMPLE_ROUGH)
                             ? material_scatter_sampled(m, s, wo, 1, rng_bounce(brs, 0, DIM_MICROFACET_U),
@@ -137,7 +141,9 @@ CS_INLINE float3 specular_tree_radiance(SceneRefs sr, SceneInfo info, Ray camera
 #if CS_FEATURE_ROUGH
         /* the lights through a sampled rough lobe: light sampling, weighed against the lobe */
         rough = (diffuse_mode & DIFFUSE_SAMPLE_ROUGH) && material_is_rough(m);
-        if (rough) L += e.throughput * rough_direct_light(sr, info, s, m, sc.n, front, wo, brs, e.depth - 1, rays, 1, LOBES_CHOSEN);
+        if (rough)
+            L += e.throughput * rough_direct_light(sr, info, s, m, sc.n, front, wo, brs, e.depth - 1, rays, 1, LOBES_CHOSEN,
+                                                   !(diffuse_mode & DIFFUSE_EMISSION_BY_PHOTONS));
 #endif
         /* a rough surface's lobes are a sample already: one of them is followed, chosen in
            proportion to its weight, so that the tree does not branch there (every branch ends

@@ -33,7 +33,8 @@ CS_KERNEL eye_hit_points(SCENE_PARAMS, CS_GLOBAL HitPoint *points, CS_GLOBAL uin
     uint32_t rays = 0;
     RngStream rs = rng_stream(seed, id, sample);
     Ray r = pixel_sample_ray(sc, id, rs);
-    /* the mode's constant bits select a compiled variant; DIFFUSE_SAMPLE_ROUGH stays a runtime bit */
+    /* the mode's constant bits select a compiled variant; DIFFUSE_SAMPLE_ROUGH stays a runtime bit
+       (every photon mapper sets it: a smooth-counterpart eye stays one host change away) */
     int rough = (int)(mode & DIFFUSE_SAMPLE_ROUGH);
     uint32_t fixed = mode & ~DIFFUSE_SAMPLE_ROUGH;
     float3 L = fixed == (DIFFUSE_DIRECT | DIFFUSE_HIT_POINTS)

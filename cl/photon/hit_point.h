@@ -22,7 +22,7 @@
 /* with DIFFUSE_HIT_POINTS: an emitter's radiance is left out where a hit point is stored on it,
    the photons' own light vertices bringing it instead (ppm's light_vertex=on) */
 #define DIFFUSE_EMISSION_BY_PHOTONS 4u
-/* rough surfaces sampled (a runtime bit: sppm's eye pass) */
+/* rough surfaces sampled (a runtime bit; every photon mapper's eye sets it, whitted does not) */
 #define DIFFUSE_SAMPLE_ROUGH 8u
 
 /* 64 bytes: position, shading normal (on the viewer's side; its length is 1 + a plastic's coat

@@ -28,7 +28,7 @@ uint32_t analyse_features(const Scene& scene) {
         if (mat.masked()) m |= FEATURE_MASKS;
         switch (mat.type) {
         case SceneMaterial::Conductor: m |= FEATURE_CONDUCTOR; break;
-        // the rough ones are their smooth counterparts where an integrator treats them so
+        // the rough ones are their smooth counterparts where an integrator treats them so (whitted)
         case SceneMaterial::RoughConductor: m |= FEATURE_CONDUCTOR | FEATURE_ROUGH; break;
         case SceneMaterial::RoughDielectric: m |= FEATURE_DIELECTRIC | FEATURE_ROUGH; break;
         // the coat's reflection is a specular lobe beside the diffuse base (FEATURE_SPECULAR_ANY)

@@ -22,7 +22,8 @@ struct GpuScene {
     std::vector<Material> materials;
     std::vector<Light> lights;        // area lights first, then point/spot/directional
     std::vector<float> light_cdf;     // over the area lights, by power (one dummy entry when none),
-                                      // then the textured lights' sampling grids (Light::grid_offset)
+                                      // then the textured lights' sampling grids (Light::grid_offset),
+                                      // the envmap's tables and the roughplastic coats' tables
     std::vector<int32_t> light_of_prim; // area light of each primitive (leaf order), -1 for none
     std::vector<Texture> textures;    // one dummy entry when none
     std::vector<uint32_t> texels;     // the bitmaps' texels (one dummy word when none)
