@@ -180,6 +180,20 @@ CS_INLINE Frame microfacet_frame(Material m, Surface s, float3 n) {
 }
 #endif
 
+#if CS_FEATURE_ROUGH
+/* A rough reflection's lobe: wl reflected about the visible normal ml (frame fr), carrying the
+   facet's reflectance times G1 of the reflected direction (none where that falls below). */
+CS_INLINE void rough_reflection_lobe(Scattering *sc, Frame fr, float3 wl, float3 ml, Microfacet mf, float3 reflectance) {
+    float3 rl = reflect_dir(wl, ml);
+    float g = rl.z > 0.0f ? microfacet_g1(rl, ml, mf) : 0.0f;
+    sc->lobe[0].dir = from_frame(fr, rl);
+    sc->lobe[0].weight = reflectance * g;
+    sc->lobe[0].transmit = 0;
+    sc->lobe[0].eta2 = 1.0f;
+    sc->count = g > 0.0f ? 1 : 0;
+}
+#endif
+
 /* radiance_mode: camera paths scale refracted radiance by (eta_i/eta_t)^2; photons do not.
    rough: a rough material's lobes about the visible microfacet normal drawn with (u1, u2);
    otherwise its smooth counterpart's. */
@@ -238,16 +252,11 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
            visible normal's reflection, weighted F G1 as a rough conductor's), the base under it
            is seen through the coat's tabulated transmittance on each side */
         if (!(front || twosided)) return sc;
-        float3 rl = reflect_dir(wl, ml);
-        float g = rl.z > 0.0f ? microfacet_g1(rl, ml, mf) : 0.0f, cos_t;
+        float cos_t;
         float F = fresnel_dielectric(f_min(f_max(dot(wl, ml), 0.0f), 1.0f), m.int_ior / m.ext_ior, &cos_t);
         sc.diffuse = coated_base(m, m.transmit.x);
         sc.coat = COAT_ROUGH + (float)cs_as_int(m.transmit.w);
-        sc.lobe[0].dir = from_frame(fr, rl);
-        sc.lobe[0].weight = f3(m.specular) * (F * g);
-        sc.lobe[0].transmit = 0;
-        sc.lobe[0].eta2 = 1.0f;
-        sc.count = g > 0.0f ? 1 : 0;
+        rough_reflection_lobe(&sc, fr, wl, ml, mf, f3(m.specular) * F);
         return sc;
     }
 #endif
@@ -255,15 +264,7 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
 #if CS_FEATURE_ROUGH
     if (m.type == MAT_ROUGHCONDUCTOR && sampled) {
         /* Fresnel on the microfacet, the sample's weight G1(wi) (separable Smith, visible normals) */
-        if (front || twosided) {
-            float3 rl = reflect_dir(wl, ml);
-            float g = rl.z > 0.0f ? microfacet_g1(rl, ml, mf) : 0.0f;
-            sc.lobe[0].dir = from_frame(fr, rl);
-            sc.lobe[0].weight = conductor_reflectance(m, dot(wl, ml)) * g;
-            sc.lobe[0].transmit = 0;
-            sc.lobe[0].eta2 = 1.0f;
-            sc.count = g > 0.0f ? 1 : 0;
-        }
+        if (front || twosided) rough_reflection_lobe(&sc, fr, wl, ml, mf, conductor_reflectance(m, dot(wl, ml)));
         return sc;
     }
 #endif
@@ -436,8 +437,10 @@ CS_INLINE float3 material_eval_pdf_rough_lobes(Material m, Surface s, float3 n, 
         if (!(ci > 0.0f)) return f3s(0.0f);
         float F = fresnel_dielectric(f_min(ci, 1.0f), m.int_ior / m.ext_ior, &cos_t);
         float D = microfacet_d(h, mf), gi = microfacet_g1(i, h, mf), go = microfacet_g1(o, h, mf);
-        float ps = f3_luminance(f3(m.specular)) * F * go, pd = f3_luminance(coated_base(m, m.transmit.x));
-        if (ps > 0.0f) *pdf = gi * D / i.z * (lobe_choice == LOBES_AND_DIFFUSE_CHOSEN ? ps / (ps + pd) : 1.0f) * 0.25f;
+        /* the choice against the diffuse part: its weight is the Scattering's, luminance of the base */
+        float ps = f3_luminance(f3(m.specular)) * F * go, choice = 1.0f;
+        if (lobe_choice == LOBES_AND_DIFFUSE_CHOSEN && ps > 0.0f) choice = ps / (ps + f3_luminance(coated_base(m, m.transmit.x)));
+        if (ps > 0.0f) *pdf = gi * D / i.z * choice * 0.25f;
         return f3(m.specular) * (F * D * gi * go / (4.0f * i.z));
     }
 #endif

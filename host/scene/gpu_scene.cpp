@@ -98,7 +98,6 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
         mm.ext_ior = m.ext_ior;
         mm.diffuse = v4(m.diffuse);
         if (m.rough()) mm.diffuse = {0, 0, 0, m.alpha};
-        if (m.type == SceneMaterial::RoughPlastic) mm.diffuse = {m.diffuse.x, m.diffuse.y, m.diffuse.z, m.alpha};
         mm.distribution = m.distribution == SceneMaterial::GGX ? MICROFACET_GGX : MICROFACET_BECKMANN;
         mm.alpha_v = m.rough() ? m.alpha_v : 0.0f;
         mm.specular = v4(m.specular);
@@ -131,6 +130,7 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
             if (t == coat_keys.size()) {
                 coat_keys.push_back({dist, m.alpha, eta, build_rough_coat(dist, m.alpha, eta)});
             }
+            mm.diffuse = {m.diffuse.x, m.diffuse.y, m.diffuse.z, m.alpha};  // the base, and alpha as the rough types keep it
             mm.coat_nonlinear = m.nonlinear ? 1 : 0;
             mm.coat_fdr_int = coat_keys[t].coat.internal_reflectance;
             mm.transmit = {0, 0, 0, cs_as_float((int)t)};
