@@ -191,8 +191,9 @@ TEST_CASE("an envmap of one colour renders as the constant emitter, under every 
     std::string constant = floor_scene("env-constant.xml", "<emitter type=\"constant\"><rgb name=\"radiance\" value=\"0.5\"/></emitter>", false, n);
     for (const AlgorithmInfo& alg : algorithms()) {
         INFO(alg.name);
-        // pm's one map: 3.1% low at 200,000 photons (its noise over the centre), 400,000 here
-        uint64_t photons = 400000;
+        // pm's one map: 3.1% low at 200,000 photons (its noise over the centre), 400,000 here;
+        // the progressive ones 1.6 million in all
+        uint64_t photons = photons_per_pass(alg.name) ? 100000 : 400000;
         double a = centre_mean(render(uniform, alg.name, n, 16, photons)), k = centre_mean(render(constant, alg.name, n, 16, photons));
         INFO("envmap " << a << ", constant " << k << ", exact 0.4");
         // the floor under a uniform sky of 0.5: 0.8 x 0.5
@@ -221,10 +222,12 @@ TEST_CASE("under a map with a sun, path agrees with and without sampling the map
     for (const AlgorithmInfo& alg : algorithms()) {
         if (alg.name == ref_algo) continue;
         INFO(alg.name);
-        std::vector<double> c = cells(render(scene, alg.name, n, 32, alg.light_paths_to_camera ? 400000 : 300000));
+        uint64_t photons = photons_per_pass(alg.name) ? 50000 : alg.light_paths_to_camera ? 400000 : 300000;
+        std::vector<double> c = cells(render(scene, alg.name, n, 32, photons));
         double sum = 0.0, ref_sum = 0.0;
         for (int i = 0; i < 16; ++i) sum += c[i], ref_sum += ref[i];
         // the photons carry the map's power: the floor's total within 5%
+        INFO(sum << " against path's " << ref_sum);
         CHECK(sum == Approx(ref_sum).epsilon(0.05));
     }
 }

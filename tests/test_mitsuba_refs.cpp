@@ -30,10 +30,10 @@ TEST_CASE("the path tracer renders each shipped scene as Mitsuba 3 does: image a
         Image ref = read_image(ref_path.string());
         REQUIRE((ref.width == n && ref.height == n));
         Scene scene = load_scene(test_source_dir() + "/scenes/" + name);
-        // 4,096 spp (the worst tile of 1,024 was 5% off in conductors.xml); envmap.xml's sun
-        // reaches the floor through the glass by BSDF samples alone, and its image mean swung
-        // by 5% at 1,024 spp: 16,384 there
-        uint32_t spp = name == "envmap.xml" ? 16384 : 4096;
+        // 2,048 spp (the worst tile of 1,024 was 5% off in conductors.xml; at 2,048 every scene's
+        // worst is within 1.7%); envmap.xml's sun reaches the floor through the glass by BSDF
+        // samples alone, and its image mean swung by 5% at 1,024 spp: 16,384 there (worst tile 4.8%)
+        uint32_t spp = name == "envmap.xml" ? 16384 : 2048;
         Image img = render_image(test_device(), scene, render_settings(reference_algorithm().name).size(n).spp(spp).seed(3));
         // per channel over the image, then over each tile's pixels and channels
         glm::dvec3 mean = image_mean(img), ref_mean = image_mean(ref);

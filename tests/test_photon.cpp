@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <cstring>
+#include <map>
 #include <glm/gtc/matrix_transform.hpp>
 #include <random>
+#include <tuple>
 
 #include "render/photon/photon_mapper.h"
 #include "render/prefix_sum.h"
@@ -80,8 +82,9 @@ std::vector<float> brute_knn(const std::vector<float4>& pts, const std::vector<g
         if (normal_filter && glm::dot(dirs[i], n) <= 0.0f) continue;
         d2.push_back(d);
     }
-    std::sort(d2.begin(), d2.end());
-    if (d2.size() > k) d2.resize(k);
+    size_t keep = std::min<size_t>(k, d2.size());
+    std::partial_sort(d2.begin(), d2.begin() + keep, d2.end());
+    d2.resize(keep);
     return d2;
 }
 
@@ -185,6 +188,7 @@ TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[pho
         dev.upload(*qb, queries.data(), queries.size() * sizeof(float4));
         dev.upload(*nb, normals.data(), normals.size() * sizeof(float4));
         auto d2b = dev.alloc(queries.size() * 64 * sizeof(float)), nbuf = dev.alloc(queries.size() * sizeof(uint32_t));
+        std::map<std::tuple<uint32_t, bool, float>, std::vector<std::vector<float>>> brute_answers;
         // builds the map with these settings, runs every query, and counts the queries whose
         // k nearest distances differ from brute force's
         auto mismatches = [&](PhotonMapSettings ms) {
@@ -204,11 +208,16 @@ TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[pho
             std::vector<uint32_t> found(queries.size());
             dev.download(*d2b, d2.data(), d2.size() * sizeof(float));
             dev.download(*nbuf, found.data(), found.size() * sizeof(uint32_t));
+            // brute force depends on k, the normal filter and the flattening alone: once each
+            bool normal_filter = (ms.map_flags & MAP_NORMAL_FILTER) != 0;
+            auto& expected = brute_answers[std::make_tuple(ms.k, normal_filter, ms.ellipsoid)];
+            if (expected.empty())
+                for (size_t q = 0; q < queries.size(); ++q)
+                    expected.push_back(brute_knn(pts, dirs, glm::vec3(queries[q].x, queries[q].y, queries[q].z), qn[q], ms.k,
+                                                 0.35f * 0.35f, normal_filter, ms.ellipsoid * ms.ellipsoid - 1.0f));
             int bad = 0;
             for (size_t q = 0; q < queries.size(); ++q) {
-                auto expect = brute_knn(pts, dirs, glm::vec3(queries[q].x, queries[q].y, queries[q].z), qn[q], ms.k,
-                                        0.35f * 0.35f, (ms.map_flags & MAP_NORMAL_FILTER) != 0,
-                                        ms.ellipsoid * ms.ellipsoid - 1.0f);
+                const std::vector<float>& expect = expected[q];
                 std::vector<float> got(d2.begin() + q * 64, d2.begin() + q * 64 + found[q]);
                 std::sort(got.begin(), got.end());
                 if (got != expect) ++bad;

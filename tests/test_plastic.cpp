@@ -113,8 +113,9 @@ TEST_CASE("every algorithm sees a plastic plane in a uniform environment as its 
     for (const AlgorithmInfo& alg : algorithms()) {
         for (double degrees : {20.0, 70.0}) {
             Scene s = load_scene(plane_scene("plastic-plane.xml", kPlastic, degrees));
-            // pm (one map) spread by 2-3% from seed to seed at 200,000 photons; path by 2.5% at 8 spp
-            RenderSettings rs = render_settings(alg.name).size(16).passes(32).photons(1000000);
+            // pm (one map) spread by 2-3% from seed to seed at 200,000 photons; path by 2.5% at 8 spp.
+            // The progressive ones: 4 million photons in all
+            RenderSettings rs = render_settings(alg.name).size(16).passes(32).photons(photons_per_pass(alg.name) ? 125000 : 1000000);
             INFO(alg.name << " at " << degrees << " degrees");
             Image img = render_image(test_device(), s, rs);
             glm::dvec3 mean = image_mean(img);

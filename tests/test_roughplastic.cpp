@@ -348,7 +348,7 @@ TEST_CASE("a roughplastic plane in a uniform environment: every algorithm sees t
         Scene s = load_scene(rough_plane_scene(bsdf, degrees));
         for (const AlgorithmInfo& alg : algorithms()) {
             const char* algo = alg.name.c_str();
-            RenderSettings rs = render_settings(algo).size(16).passes(16).photons(1000000);
+            RenderSettings rs = render_settings(algo).size(16).passes(16).photons(photons_per_pass(algo) ? 250000 : 1000000);
             glm::dvec3 mean = image_mean(render_image(test_device(), s, rs));
             for (int ch = 0; ch < 3; ++ch) {
                 double expected = albedo[ch];

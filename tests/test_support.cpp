@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include "render/integrators/families.h"
 #include "render/session.h"
 
 using namespace caustic;
@@ -33,6 +34,13 @@ RenderSettingsBuilder render_settings(const std::string& algo) {
     b.settings.set_algorithm(algo);
     b.settings.max_depth = 8;
     return b;
+}
+
+bool photons_per_pass(const std::string& algo) {
+    for (auto family : {caustic::progressive_algorithms, caustic::pppm_algorithms})
+        for (const caustic::AlgorithmInfo& a : family())
+            if (a.name == caustic::require_algorithm(algo).name) return true;
+    return false;
 }
 
 std::string read_text(const std::filesystem::path& path) {

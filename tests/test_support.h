@@ -59,6 +59,9 @@ struct RenderSettingsBuilder {
     operator caustic::RenderSettings() const { return settings; }
 };
 RenderSettingsBuilder render_settings(const std::string& algo);
+// Whether --photons counts each pass's photons (the progressive families: ppm, sppm, pppm)
+// rather than all of a render's, so a test can give every algorithm the same photons in all.
+bool photons_per_pass(const std::string& algo);
 
 #include "render/device_scene.h"
 // A kernel program for a feature mask on the test device (built once per process): the render

@@ -9,7 +9,8 @@
    Global memory is read and written in coalesced order; a length of one tile takes
    scan_tile_apply alone. So the photon map's ten million cells take three launches: few matter,
    as at most two launches are in flight (host/device/launch_window.h) and these are short.
-   Deterministic: integer sums. Every thread of a group reaches every barrier. */
+   Deterministic: integer sums. Every thread of a group reaches every barrier, or a whole group
+   past the end returns before the first. */
 #ifndef CS_SCAN_H
 #define CS_SCAN_H
 
@@ -25,13 +26,14 @@ CS_KERNEL scan_tile_sums(CS_GLOBAL const uint32_t *data, CS_GLOBAL uint32_t *sum
     CS_SHARED uint32_t tile_total[1];
     uint32_t lid = cs_local_id(), size = cs_local_size(), tile = cs_global_id() / size;
     uint32_t base = tile * SCAN_TILE, end = scan_min_u32(base + SCAN_TILE, n);
+    if (base >= n) return;  /* the whole group past the end (a warm-up's launch over nothing) */
     if (lid == 0u) tile_total[0] = 0u;
     cs_barrier();
     uint32_t s = 0u;
     for (uint32_t i = base + lid; i < end; i += size) s += data[i];
     if (s) cs_local_add_u32(tile_total, s);
     cs_barrier();
-    if (lid == 0u && base < n) sums[tile] = tile_total[0];
+    if (lid == 0u) sums[tile] = tile_total[0];
 }
 
 /* data[i] = offsets[tile of i] (0 without offsets) + the values before i in its tile; copy gets
@@ -42,6 +44,7 @@ CS_KERNEL scan_tile_apply(CS_GLOBAL uint32_t *data, CS_GLOBAL const uint32_t *of
     CS_SHARED uint32_t part[SCAN_GROUP_MAX];
     uint32_t lid = cs_local_id(), size = cs_local_size(), tile = cs_global_id() / size;
     uint32_t base = tile * SCAN_TILE;
+    if (base >= n) return;  /* the whole group past the end: it takes no barrier, as none of it does */
     for (uint32_t k = lid; k < SCAN_TILE; k += size) values[scan_padded(k)] = base + k < n ? data[base + k] : 0u;
     cs_barrier();
     uint32_t per = (SCAN_TILE + size - 1u) / size;
@@ -56,7 +59,7 @@ CS_KERNEL scan_tile_apply(CS_GLOBAL uint32_t *data, CS_GLOBAL const uint32_t *of
         part[lid] = v;
         cs_barrier();
     }
-    uint32_t offset = has_offsets && base < n ? offsets[tile] : 0u;
+    uint32_t offset = has_offsets ? offsets[tile] : 0u;
     uint32_t run = offset + part[lid] - s;
     for (uint32_t k = begin; k < end; ++k) {
         uint32_t v = values[scan_padded(k)];
@@ -69,7 +72,7 @@ CS_KERNEL scan_tile_apply(CS_GLOBAL uint32_t *data, CS_GLOBAL const uint32_t *of
         data[base + k] = v;
         copy[base + k] = v;
     }
-    if (lid == 0u && base < n && n - base <= SCAN_TILE) total[0] = offset + part[size - 1u];
+    if (lid == 0u && n - base <= SCAN_TILE) total[0] = offset + part[size - 1u];
 }
 
 #endif
