@@ -23,11 +23,12 @@
 #define FEATURE_ANISOTROPIC    (1u << 15) /* rough types with alpha_u != alpha_v: tangent frames from dp/du */
 #define FEATURE_ENVMAP         (1u << 16) /* the environment is an image (envmap), with ENV_LIGHT */
 #define FEATURE_PLASTIC        (1u << 17) /* plastic: a diffuse base under a smooth dielectric coat */
-#define FEATURE_COUNT 18
+#define FEATURE_PRINCIPLED     (1u << 18) /* principled: Mitsuba 3's Disney BSDF (with FEATURE_ROUGH) */
+#define FEATURE_COUNT 19
 #define FEATURE_ALL ((1u << FEATURE_COUNT) - 1u)
 /* specular surfaces of any kind: an eye path may branch into several hit points, and a caustic
    map has photons (the host's test; CS_FEATURE_SPECULAR below is the kernels') */
-#define FEATURE_SPECULAR_ANY (FEATURE_DIELECTRIC | FEATURE_CONDUCTOR | FEATURE_MIXTURE | FEATURE_PLASTIC)
+#define FEATURE_SPECULAR_ANY (FEATURE_DIELECTRIC | FEATURE_CONDUCTOR | FEATURE_MIXTURE | FEATURE_PLASTIC | FEATURE_PRINCIPLED)
 
 #ifndef CS_FEATURE_DIELECTRIC
 #define CS_FEATURE_DIELECTRIC 1
@@ -80,6 +81,9 @@
 #ifndef CS_FEATURE_PLASTIC
 #define CS_FEATURE_PLASTIC 1
 #endif
+#ifndef CS_FEATURE_PRINCIPLED
+#define CS_FEATURE_PRINCIPLED 1
+#endif
 #ifndef CS_FEATURE_ENVMAP
 #define CS_FEATURE_ENVMAP CS_FEATURE_ENV_LIGHT /* on with environments, unless told */
 #endif
@@ -92,10 +96,16 @@
 #if CS_FEATURE_ANISOTROPIC && !CS_FEATURE_TEXTURES
 #error "FEATURE_ANISOTROPIC takes its tangents from the texture coordinates (FEATURE_TEXTURES)"
 #endif
+#if CS_FEATURE_PRINCIPLED && !CS_FEATURE_ROUGH
+#error "FEATURE_PRINCIPLED samples its lobes as the rough types do (FEATURE_ROUGH)"
+#endif
+/* a Scattering's diffuse part may sit under a coat (materials.h, coat_transmittance): a plastic's,
+   or the principled BSDF's Schlick factor */
+#define CS_COATED (CS_FEATURE_PLASTIC || CS_FEATURE_PRINCIPLED)
 /* a Surface carries dp/du and dp/dv: normal and bump maps, anisotropic roughness */
 #define CS_SURFACE_TANGENTS (CS_FEATURE_NORMAL_MAPS || CS_FEATURE_ANISOTROPIC)
 
 /* specular surfaces of any kind: eye rays may branch, and caustic photons exist */
-#define CS_FEATURE_SPECULAR (CS_FEATURE_DIELECTRIC || CS_FEATURE_CONDUCTOR || CS_FEATURE_MIXTURE || CS_FEATURE_PLASTIC)
+#define CS_FEATURE_SPECULAR (CS_FEATURE_DIELECTRIC || CS_FEATURE_CONDUCTOR || CS_FEATURE_MIXTURE || CS_FEATURE_PLASTIC || CS_FEATURE_PRINCIPLED)
 
 #endif

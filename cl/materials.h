@@ -12,38 +12,14 @@
 #ifndef CS_MATERIALS_H
 #define CS_MATERIALS_H
 
+#include "fresnel.h"
 #include "microfacet.h"
+#include "principled.h"
 #include "ray.h"
 #include "scene_refs.h"
 #include "surface.h"
 #include "types.h"
 
-/* Unpolarised Fresnel reflectance at a smooth interface. cos_i > 0 on the incident side; eta is
-   n_transmitted / n_incident. Returns 1 on total internal reflection; *cos_t gets cos theta_t. */
-CS_INLINE float fresnel_dielectric(float cos_i, float eta, float *cos_t) {
-    float sin2_t = (1.0f - cos_i * cos_i) / (eta * eta);
-    if (sin2_t >= 1.0f) { *cos_t = 0.0f; return 1.0f; }
-    float ct = sqrt(1.0f - sin2_t);
-    *cos_t = ct;
-    float rs = (cos_i - eta * ct) / (cos_i + eta * ct);
-    float rp = (eta * cos_i - ct) / (eta * cos_i + ct);
-    return 0.5f * (rs * rs + rp * rp);
-}
-/* Unpolarised Fresnel reflectance of a conductor of complex index of refraction eta + i k, light
-   arriving at cos_i (> 0) from a medium of index 1: per channel, the textbook closed form (the
-   squared moduli of the s and p amplitude ratios, with a + i b the square root of
-   (eta + i k)^2 - sin^2). */
-CS_INLINE float fresnel_conductor_1(float cos_i, float eta, float k) {
-    float c2 = cos_i * cos_i, s2 = 1.0f - c2;
-    float t = eta * eta - k * k - s2;
-    float ab2 = sqrt(t * t + 4.0f * eta * eta * k * k); /* a^2 + b^2 */
-    float a = sqrt(f_max(0.5f * (ab2 + t), 0.0f));
-    float num_s = ab2 + c2 - 2.0f * a * cos_i, den_s = ab2 + c2 + 2.0f * a * cos_i;
-    float rs = den_s > 0.0f ? num_s / den_s : 1.0f;
-    float num_p = ab2 * c2 + s2 * s2 - 2.0f * a * cos_i * s2, den_p = ab2 * c2 + s2 * s2 + 2.0f * a * cos_i * s2;
-    float rp = den_p > 0.0f ? rs * num_p / den_p : rs;
-    return 0.5f * (rs + rp);
-}
 /* A conductor's reflectance at cos_i: its specular_reflectance times its Fresnel reflectance (1
    for the perfect mirror). */
 CS_INLINE float3 conductor_reflectance(Material m, float cos_i) {
@@ -52,13 +28,6 @@ CS_INLINE float3 conductor_reflectance(Material m, float cos_i) {
     cos_i = f_min(f_max(cos_i, 0.0f), 1.0f);
     return r * MAKE_FLOAT3(fresnel_conductor_1(cos_i, m.eta.x, m.k.x), fresnel_conductor_1(cos_i, m.eta.y, m.k.y),
                            fresnel_conductor_1(cos_i, m.eta.z, m.k.z));
-}
-
-CS_INLINE float3 reflect_dir(float3 wo, float3 n) { return n * (2.0f * dot(wo, n)) - wo; }
-/* n on the side of wo; eta = n_t / n_i; cos_t from fresnel_dielectric. */
-CS_INLINE float3 refract_dir(float3 wo, float3 n, float eta, float cos_t) {
-    float cos_i = dot(wo, n);
-    return normalize(-wo * (1.0f / eta) + n * (cos_i / eta - cos_t));
 }
 
 typedef struct {
@@ -112,15 +81,23 @@ CS_INLINE float rough_coat_lookup(SceneRefs sr, int table, float mu) {
    diffuse surface (coat 0); a smooth coat's Fresnel transmittance 1 - F(cos); a rough coat's
    tabulated one; 0 below the surface. Every estimate of a diffuse part between wo and another
    direction d takes it: the diffuse part of a plastic is sc.diffuse (which holds wo's share)
-   times this of d. */
+   times this of d. The principled BSDF's diffuse part takes its Schlick factor 1 - F(cos) / 2
+   so (principled.h). */
 CS_INLINE float coat_transmittance(SceneRefs sr, float coat, float3 n, float3 d) {
-#if CS_FEATURE_PLASTIC
+#if CS_COATED
     if (coat > 0.0f) {
-        float c = dot(n, d), cos_t;
+        float c = dot(n, d);
         if (!(c > 0.0f)) return 0.0f;
+#if CS_FEATURE_PRINCIPLED
+        if (coat_is_principled(coat)) return 1.0f - 0.5f * schlick_weight(c);
+#endif
+#if CS_FEATURE_PLASTIC
+        float cos_t;
         if (coat_is_rough(coat)) return rough_coat_lookup(sr, coat_table(coat), c);
         return 1.0f - fresnel_dielectric(f_min(c, 1.0f), coat, &cos_t);
+#endif
     }
+    (void)sr;
 #else
     (void)sr; (void)n; (void)d;
 #endif
@@ -153,7 +130,7 @@ CS_INLINE float3 coated_base(Material m, float t) {
    tracer's camera connections then take them too. */
 CS_INLINE int material_is_rough(Material m) {
 #if CS_FEATURE_ROUGH
-    return m.type == MAT_ROUGHCONDUCTOR || m.type == MAT_ROUGHDIELECTRIC || m.type == MAT_ROUGHPLASTIC;
+    return m.type == MAT_ROUGHCONDUCTOR || m.type == MAT_ROUGHDIELECTRIC || m.type == MAT_ROUGHPLASTIC || m.type == MAT_PRINCIPLED;
 #else
     (void)m;
     return 0;
@@ -241,7 +218,7 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
         fr = microfacet_frame(m, s, n);
         float3 w = to_frame(fr, wo);
         wl = normalize(MAKE_FLOAT3(w.x, w.y, f_max(w.z, 1e-6f)));
-        ml = microfacet_sample_visible(wl, mf, u1, u2);
+        if (m.type != MAT_PRINCIPLED) ml = microfacet_sample_visible(wl, mf, u1, u2);  /* (it draws its own) */
     }
 #else
     (void)rough; (void)u1; (void)u2;
@@ -257,6 +234,57 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
         sc.diffuse = coated_base(m, m.transmit.x);
         sc.coat = COAT_ROUGH + (float)cs_as_int(m.transmit.w);
         rough_reflection_lobe(&sc, fr, wl, ml, mf, f3(m.specular) * F);
+        return sc;
+    }
+#endif
+#if CS_FEATURE_PRINCIPLED
+    if (m.type == MAT_PRINCIPLED) {
+        /* principled.h: the diffuse part (front side only) and one lobe of the rest, drawn from
+           its mixture and weighted by eval / density; the smooth counterpart (whitted): the
+           diffuse part, a mirror carrying the reflection's Fresnel and the clearcoat's, and the
+           refraction carrying the transmission */
+        float3 i = sampled ? wl : MAKE_FLOAT3(0.0f, 0.0f, f_min(f_max(dot(wo, n), 1e-6f), 1.0f));
+        float eta_p = front ? m.int_ior : 1.0f / m.int_ior;
+        if (front) {
+            sc.diffuse = principled_diffuse_part(m, i.z);
+            sc.coat = COAT_PRINCIPLED;
+        }
+        sc.lobe[0].transmit = 0;
+        sc.lobe[0].eta2 = 1.0f;
+        if (sampled) {
+            float3 o;
+            if (!principled_sample_rest(m, mf, i, front, u1, u2, &o)) return sc;
+            float density;
+            float3 value = principled_eval_rest(m, mf, i, o, front, radiance_mode, &density);
+            if (!(density > 0.0f) || f3_is_black(value)) return sc;
+            sc.lobe[0].dir = from_frame(fr, o);
+            sc.lobe[0].weight = value * (1.0f / density);
+            if (o.z < 0.0f) {
+                sc.lobe[0].transmit = 1;
+                sc.lobe[0].eta2 = radiance_mode ? eta_p * eta_p : 1.0f;
+            }
+            sc.count = 1;
+            return sc;
+        }
+        float cos_t, F = fresnel_dielectric(i.z, eta_p, &cos_t), metallic = m.specular.x;
+        float3 base = f3(m.diffuse), spec;
+        if (front)
+            spec = f3s((1.0f - metallic) * (1.0f - m.specular.z) * F) + principled_schlick(base, i.z, m.int_ior) * metallic +
+                   principled_schlick(principled_tint(base) * principled_r0(m.int_ior), i.z, m.int_ior) * ((1.0f - metallic) * m.specular.z) +
+                   principled_schlick(f3s(0.04f), i.z, m.int_ior) * (0.25f * m.transmit.z);
+        else
+            spec = f3s(principled_bsdf_weight(m) * F);
+        sc.lobe[0].dir = reflect_dir(wo, n);
+        sc.lobe[0].weight = spec;
+        sc.count = 1;
+        float bsdf = principled_bsdf_weight(m);
+        if (bsdf > 0.0f && F < 1.0f) {
+            sc.lobe[1].dir = refract_dir(wo, n, eta_p, cos_t);
+            sc.lobe[1].weight = MAKE_FLOAT3(sqrt(base.x), sqrt(base.y), sqrt(base.z)) * (bsdf * (1.0f - F) * (radiance_mode ? 1.0f / (eta_p * eta_p) : 1.0f));
+            sc.lobe[1].transmit = 1;
+            sc.lobe[1].eta2 = radiance_mode ? eta_p * eta_p : 1.0f;
+            sc.count = 2;
+        }
         return sc;
     }
 #endif
@@ -442,6 +470,23 @@ CS_INLINE float3 material_eval_pdf_rough_lobes(Material m, Surface s, float3 n, 
         if (lobe_choice == LOBES_AND_DIFFUSE_CHOSEN && ps > 0.0f) choice = ps / (ps + f3_luminance(coated_base(m, m.transmit.x)));
         if (ps > 0.0f) *pdf = gi * D / i.z * choice * 0.25f;
         return f3(m.specular) * (F * D * gi * go / (4.0f * i.z));
+    }
+#endif
+#if CS_FEATURE_PRINCIPLED
+    if (m.type == MAT_PRINCIPLED) {
+        /* the rest (the diffuse part is the Scattering's), its sample chosen against the diffuse
+           part in proportion to their weights there, as choose_lobe does */
+        float density;
+        float3 value = principled_eval_rest(m, mf, i, o, front, radiance_mode, &density);
+        if (density > 0.0f) {
+            float choice = 1.0f;
+            if (lobe_choice == LOBES_AND_DIFFUSE_CHOSEN && front) {
+                float pl = f3_luminance(value) / density, pd = f3_luminance(principled_diffuse_part(m, i.z));
+                choice = pl > 0.0f ? pl / (pl + pd) : 0.0f;
+            }
+            *pdf = density * choice;
+        }
+        return value;
     }
 #endif
     if (m.type != MAT_ROUGHDIELECTRIC) return f3s(0.0f);

@@ -189,6 +189,33 @@ CS_INLINE Material surface_material(SceneRefs sr, Surface s) {
         else if (k == 5) m.eta = MAKE_FLOAT4(f_min(f_max(c.x, 0.0f), 1e4f), f_min(f_max(c.y, 0.0f), 1e4f), f_min(f_max(c.z, 0.0f), 1e4f), m.eta.w);
         else m.k = MAKE_FLOAT4(f_min(f_max(c.x, 0.0f), 1e4f), f_min(f_max(c.y, 0.0f), 1e4f), f_min(f_max(c.z, 0.0f), 1e4f), m.k.w);
     }
+#if CS_FEATURE_PRINCIPLED
+    if (m.type == MAT_PRINCIPLED && cs_as_int(m.eta.z) >= 0) {
+        /* its textured scalars (principled.h's order), each a texture's luminance as Mitsuba's
+           eval_1 reads it; then the microfacet roughness from roughness and anisotropic */
+        CS_GLOBAL const int *entries = sr.material_textures + cs_as_int(m.eta.z);
+        CS_NO_UNROLL
+        for (int k = 0; k < PRINCIPLED_TEXTURE_COUNT; ++k) {
+            int index = entries[k];
+            if (index < 0) continue;
+            float v = texture_luminance(texture_eval_channels(sr.textures + index, sr.texels, s.u, s.v, 1));
+            if (k == 0) m.eta.x = v;
+            else if (k == 1) m.eta.y = v;
+            else if (k == 2) m.specular.x = v;
+            else if (k == 3) m.specular.y = v;
+            else if (k == 4) m.specular.z = v;
+            else if (k == 5) m.specular.w = v;
+            else if (k == 6) m.transmit.x = v;
+            else if (k == 7) m.transmit.y = v;
+            else if (k == 8) m.transmit.z = v;
+            else m.transmit.w = v;
+        }
+        float au, av;
+        principled_alphas(m.eta.x, m.eta.y, &au, &av);
+        m.diffuse.w = au;
+        m.alpha_v = av;
+    }
+#endif
 #endif
     return m;
 }

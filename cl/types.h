@@ -62,6 +62,7 @@ typedef struct {
 #define MAT_ROUGHDIELECTRIC 6
 #define MAT_PLASTIC 7
 #define MAT_ROUGHPLASTIC 8
+#define MAT_PRINCIPLED 9 /* its parameters' places in a Material: principled.h */
 /* A roughplastic coat's transmittance 1 - R(mu) against mu = cos theta, tabulated at mu = i / (SIZE
    - 1), Mitsuba's resolution; and the coat codes a Scattering and a hit point carry (materials.h):
    0 no coat, a smooth coat's relative eta (at most 3.5: the loader's limit), COAT_ROUGH + i rough
@@ -76,7 +77,8 @@ typedef struct {
     int twosided;
     float int_ior;
     float ext_ior;
-    float4 diffuse;  /* diffuse reflectance; mixture: rho_d; rough types: w = alpha_u */
+    float4 diffuse;  /* diffuse reflectance; mixture: rho_d; rough types: w = alpha_u; principled:
+                        base_color (its other parameters' places: principled.h) */
     float4 specular; /* conductor / dielectric specular reflectance; mixture: rho_s */
     float4 transmit; /* dielectric specular transmittance; mixture: rho_t; roughplastic: w = the
                         index of its coat's transmittance table (int bits; coat_transmittance),

@@ -21,7 +21,7 @@ SCENES = {
     "mesh-files.xml": "path", "textures.xml": "path", "textured-materials.xml": "path",
     "normal-maps.xml": "path", "masks.xml": "volpath", "instances.xml": "path",
     "textured-lights.xml": "path", "conductors.xml": "path", "anisotropic.xml": "path",
-    "envmap.xml": "path", "plastic.xml": "path", "roughplastic.xml": "path",
+    "envmap.xml": "path", "plastic.xml": "path", "roughplastic.xml": "path", "principled.xml": "path",
 }
 SIZE = 32
 

@@ -39,18 +39,6 @@ double fresnel_reference(double cos_i, double eta, double k) {
 // A plane of `bsdf` at z = 0, `half_size` across each way from the origin, seen from 3 away at
 // `degrees` from its normal through a field of view of `fov` degrees, in a uniform environment of
 // radiance 1: each pixel shows the reflectance at its viewing angle.
-std::string plane_scene(const std::string& name, const std::string& bsdf, double degrees, double fov = 1.0, double half_size = 1.0) {
-    double t = degrees * M_PI / 180.0;
-    char eye[96];
-    std::snprintf(eye, sizeof eye, "%.9g, 0, %.9g", 3.0 * std::sin(t), 3.0 * std::cos(t));
-    std::string view = std::to_string(fov), size = std::to_string(half_size);
-    return write_temp_file(name, std::string("<scene version=\"3.0.0\">\n") +
-                                     "<sensor type=\"perspective\"><float name=\"fov\" value=\"" + view + "\"/>\n"
-                                     "<transform name=\"to_world\"><lookat origin=\"" + eye + "\" target=\"0, 0, 0\" up=\"0, 1, 0\"/></transform>\n"
-                                     "<film type=\"hdrfilm\"><integer name=\"width\" value=\"16\"/><integer name=\"height\" value=\"16\"/></film></sensor>\n"
-                                     "<shape type=\"rectangle\"><transform name=\"to_world\"><scale value=\"" + size + "\"/></transform>" + bsdf + "</shape>\n"
-                                     "<emitter type=\"constant\"><rgb name=\"radiance\" value=\"1\"/></emitter>\n</scene>\n");
-}
 
 const char* kGold = "<bsdf type=\"conductor\"><string name=\"material\" value=\"Au\"/></bsdf>";
 
@@ -138,7 +126,7 @@ TEST_CASE("every algorithm sees a gold plane in a uniform environment as its Fre
         // a light tracer never reaches a pinhole camera through a mirror
         if (alg.light_paths_to_camera) continue;
         for (double degrees : {20.0, 75.0}) {
-            Scene s = load_scene(plane_scene("gold.xml", kGold, degrees));
+            Scene s = load_scene(uniform_sky_plane_scene("gold.xml", kGold, degrees));
             RenderSettings rs = render_settings(alg.name).size(16).passes(2).photons(1000);
             Image img = render_image(test_device(), s, rs);
             glm::dvec3 mean = image_mean(img);
@@ -159,9 +147,9 @@ TEST_CASE("a rough gold plane: path, ptracer and sppm see its Fresnel reflectanc
     // a large plane seen at 70 degrees from its normal through a 20-degree field of view (all of
     // the view on the plane: a light tracer does not see the environment itself), whose light
     // the light tracer's photons find often enough
-    Scene gold = load_scene(plane_scene("rough-gold.xml", rough("<string name=\"material\" value=\"Au\"/>"), 70.0, 20.0, 10.0));
-    Scene mirror = load_scene(plane_scene("rough-mirror.xml", rough(""), 70.0, 20.0, 10.0));
-    Scene smooth = load_scene(plane_scene("smooth-gold.xml", kGold, 70.0, 20.0, 10.0));
+    Scene gold = load_scene(uniform_sky_plane_scene("rough-gold.xml", rough("<string name=\"material\" value=\"Au\"/>"), 70.0, 20.0, 10.0));
+    Scene mirror = load_scene(uniform_sky_plane_scene("rough-mirror.xml", rough(""), 70.0, 20.0, 10.0));
+    Scene smooth = load_scene(uniform_sky_plane_scene("smooth-gold.xml", kGold, 70.0, 20.0, 10.0));
     auto render = [&](const Scene& s, const char* algo, uint32_t spp, uint32_t seed, uint64_t photons) {
         return render_image(test_device(), s, render_settings(algo).size(16).passes(spp).seed(seed).photons(photons));
     };
@@ -239,7 +227,7 @@ TEST_CASE("eta and k as textures: one texel of gold renders as gold; two texels,
     auto render = [&](const std::string& name, const std::string& ior) {
         // the plane at 60 degrees through a 2-degree field of view: the film's left half sees
         // u < 0.5 (texel 0), its right half u > 0.5
-        Scene s = load_scene(plane_scene(name, "<bsdf type=\"conductor\">" + ior + "</bsdf>", 60.0, 2.0));
+        Scene s = load_scene(uniform_sky_plane_scene(name, "<bsdf type=\"conductor\">" + ior + "</bsdf>", 60.0, 2.0));
         return render_image(test_device(), s, render_settings(reference_algorithm().name).size(16).spp(2));
     };
     auto named = [](const char* n) { return std::string("<string name=\"material\" value=\"") + n + "\"/>"; };
@@ -270,6 +258,6 @@ TEST_CASE("eta and k as textures: one texel of gold renders as gold; two texels,
     // copper is not gold: the test can tell them apart
     CHECK(std::fabs(gold.rgb[2] - copper.rgb[2]) > 0.05 * gold.rgb[2]);
     // a texture and a named material at once is refused
-    std::string both = plane_scene("au-both.xml", "<bsdf type=\"conductor\">" + named("Au") + texture("au-eta3.exr", false, false) + "</bsdf>", 60.0);
+    std::string both = uniform_sky_plane_scene("au-both.xml", "<bsdf type=\"conductor\">" + named("Au") + texture("au-eta3.exr", false, false) + "</bsdf>", 60.0);
     CHECK_THROWS_WITH(load_scene(both), Catch::Contains("not both"));
 }

@@ -60,17 +60,6 @@ float3 diffuse_eval(const Material& m, float3 wo, float3 wi) {
 // A plastic square 0.2 across at z = 0 seen from 3 away at `degrees` from its normal through a
 // 1-degree view (all of it on the square), in a uniform environment of radiance 1: small, so
 // that the photon estimates' radius is small against the view and their noise averages out.
-std::string plane_scene(const std::string& name, const std::string& bsdf, double degrees) {
-    double t = degrees * M_PI / 180.0;
-    char eye[96];
-    std::snprintf(eye, sizeof eye, "%.9g, 0, %.9g", 3.0 * std::sin(t), 3.0 * std::cos(t));
-    return write_temp_file(name, std::string("<scene version=\"3.0.0\">\n") +
-                                     "<sensor type=\"perspective\"><float name=\"fov\" value=\"1\"/>\n"
-                                     "<transform name=\"to_world\"><lookat origin=\"" + eye + "\" target=\"0, 0, 0\" up=\"0, 1, 0\"/></transform>\n"
-                                     "<film type=\"hdrfilm\"><integer name=\"width\" value=\"16\"/><integer name=\"height\" value=\"16\"/></film></sensor>\n"
-                                     "<shape type=\"rectangle\"><transform name=\"to_world\"><scale value=\"0.1\"/></transform>" + bsdf + "</shape>\n"
-                                     "<emitter type=\"constant\"><rgb name=\"radiance\" value=\"1\"/></emitter>\n</scene>\n");
-}
 
 const char* kPlastic = "<bsdf type=\"plastic\"><rgb name=\"diffuse_reflectance\" value=\"0.2, 0.5, 0.8\"/></bsdf>";
 
@@ -112,7 +101,7 @@ TEST_CASE("every algorithm sees a plastic plane in a uniform environment as its 
     const double base[3] = {0.2, 0.5, 0.8};
     for (const AlgorithmInfo& alg : algorithms()) {
         for (double degrees : {20.0, 70.0}) {
-            Scene s = load_scene(plane_scene("plastic-plane.xml", kPlastic, degrees));
+            Scene s = load_scene(uniform_sky_plane_scene("plastic-plane.xml", kPlastic, degrees, 1.0, 0.1));
             // pm (one map) spread by 2-3% from seed to seed at 200,000 photons; path by 2.5% at 8 spp.
             // The progressive ones: 4 million photons in all
             RenderSettings rs = render_settings(alg.name).size(16).passes(32).photons(photons_per_pass(alg.name) ? 125000 : 1000000);

@@ -308,17 +308,6 @@ namespace {
 
 // A roughplastic square 0.2 across at z = 0 seen from 3 away at `degrees` from its normal through
 // a 1-degree view, in a uniform environment of radiance 1 (test_plastic.cpp's plane).
-std::string rough_plane_scene(const std::string& bsdf, double degrees) {
-    double t = degrees * M_PI / 180.0;
-    char eye[96];
-    std::snprintf(eye, sizeof eye, "%.9g, 0, %.9g", 3.0 * std::sin(t), 3.0 * std::cos(t));
-    return write_temp_file("roughplastic-plane.xml", std::string("<scene version=\"3.0.0\">\n") +
-        "<sensor type=\"perspective\"><float name=\"fov\" value=\"1\"/>\n"
-        "<transform name=\"to_world\"><lookat origin=\"" + eye + "\" target=\"0, 0, 0\" up=\"0, 1, 0\"/></transform>\n"
-        "<film type=\"hdrfilm\"><integer name=\"width\" value=\"16\"/><integer name=\"height\" value=\"16\"/></film></sensor>\n"
-        "<shape type=\"rectangle\"><transform name=\"to_world\"><scale value=\"0.1\"/></transform>" + bsdf + "</shape>\n"
-        "<emitter type=\"constant\"><rgb name=\"radiance\" value=\"1\"/></emitter>\n</scene>\n");
-}
 
 }  // namespace
 
@@ -345,7 +334,7 @@ TEST_CASE("a roughplastic plane in a uniform environment: every algorithm sees t
         double Fo = fresnel_reflectance(std::cos(degrees * M_PI / 180.0), eta), through = 0.0;
         for (int i = 0; i < 20000; ++i) through += (1.0 - fresnel_reflectance(std::sqrt((i + 0.5) / 20000), eta)) / 20000;
         const double base[3] = {0.2, 0.5, 0.8};
-        Scene s = load_scene(rough_plane_scene(bsdf, degrees));
+        Scene s = load_scene(uniform_sky_plane_scene("roughplastic-plane.xml", bsdf, degrees, 1.0, 0.1));
         for (const AlgorithmInfo& alg : algorithms()) {
             const char* algo = alg.name.c_str();
             RenderSettings rs = render_settings(algo).size(16).passes(16).photons(photons_per_pass(algo) ? 250000 : 1000000);

@@ -43,6 +43,19 @@ bool photons_per_pass(const std::string& algo) {
     return false;
 }
 
+std::string uniform_sky_plane_scene(const std::string& name, const std::string& bsdf, double degrees, double fov, double half_size) {
+    double t = degrees * M_PI / 180.0;
+    char eye[96];
+    std::snprintf(eye, sizeof eye, "%.9g, 0, %.9g", 3.0 * std::sin(t), 3.0 * std::cos(t));
+    std::string view = std::to_string(fov), size = std::to_string(half_size);
+    return write_temp_file(name, std::string("<scene version=\"3.0.0\">\n") +
+                                     "<sensor type=\"perspective\"><float name=\"fov\" value=\"" + view + "\"/>\n"
+                                     "<transform name=\"to_world\"><lookat origin=\"" + eye + "\" target=\"0, 0, 0\" up=\"0, 1, 0\"/></transform>\n"
+                                     "<film type=\"hdrfilm\"><integer name=\"width\" value=\"16\"/><integer name=\"height\" value=\"16\"/></film></sensor>\n"
+                                     "<shape type=\"rectangle\"><transform name=\"to_world\"><scale value=\"" + size + "\"/></transform>" + bsdf + "</shape>\n"
+                                     "<emitter type=\"constant\"><rgb name=\"radiance\" value=\"1\"/></emitter>\n</scene>\n");
+}
+
 std::string read_text(const std::filesystem::path& path) {
     std::ifstream in(path);
     std::stringstream ss;

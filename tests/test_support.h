@@ -62,6 +62,11 @@ RenderSettingsBuilder render_settings(const std::string& algo);
 // Whether --photons counts each pass's photons (the progressive families: ppm, sppm, pppm)
 // rather than all of a render's, so a test can give every algorithm the same photons in all.
 bool photons_per_pass(const std::string& algo);
+// A square of `bsdf` (half size half_size, in the plane z = 0) under a uniform sky of radiance 1,
+// seen at `degrees` from its normal from 3 away through a 16 x 16 film of field of view `fov`
+// degrees: the scene file's path.
+std::string uniform_sky_plane_scene(const std::string& name, const std::string& bsdf, double degrees, double fov = 1.0,
+                                    double half_size = 1.0);
 
 #include "render/device_scene.h"
 // A kernel program for a feature mask on the test device (built once per process): the render

@@ -41,7 +41,7 @@ typedef struct {
 CS_INLINE float3 hit_point_position(HitPoint h) { return f3(h.p_rho_r); }
 /* (the estimates read it at every hit point of every frame: without plastic, stored unit) */
 CS_INLINE float3 hit_point_normal(HitPoint h) {
-#if CS_FEATURE_PLASTIC
+#if CS_COATED
     return normalize(f3(h.n_rho_g));
 #else
     return f3(h.n_rho_g);
@@ -52,7 +52,7 @@ CS_INLINE float3 hit_point_normal(HitPoint h) {
    1 + coat with a coat of at least 0.5 (the loader refuses a smaller eta), so the two never
    meet; a rough coat's table index comes back within rounding (coat_transmittance rounds it) */
 CS_INLINE float hit_point_coat(HitPoint h) {
-#if CS_FEATURE_PLASTIC
+#if CS_COATED
     float len = length(f3(h.n_rho_g));
     return len > 1.25f ? len - 1.0f : 0.0f;
 #else

@@ -41,9 +41,9 @@ int run_info(const std::string& path, const std::vector<std::string>& define_arg
     scene.bounds(lo, hi);
     // SceneMaterial::Type's order
     const char* mat_names[] = {"diffuse",        "conductor",       "dielectric", "thindielectric", "mixture",
-                               "roughconductor", "roughdielectric", "plastic",    "roughplastic"};
+                               "roughconductor", "roughdielectric", "plastic",    "roughplastic",   "principled"};
     const int mat_types = (int)(sizeof(mat_names) / sizeof(mat_names[0]));
-    static_assert(sizeof(mat_names) / sizeof(mat_names[0]) == SceneMaterial::RoughPlastic + 1, "a name for every material type");
+    static_assert(sizeof(mat_names) / sizeof(mat_names[0]) == SceneMaterial::Principled + 1, "a name for every material type");
     printf("scene       %s\n", path.c_str());
     printf("film        %d x %d, %d spp, integrator %s\n", scene.width, scene.height, scene.spp, (scene.integrator.empty() ? default_algorithm().name + " (the default)" : scene.integrator).c_str());
     printf("shapes      %zu (%zu meshes, %zu spheres, %zu disks)\n", scene.shapes.size(), meshes, spheres, disks);

@@ -36,6 +36,7 @@ DeviceScene::DeviceScene(Device& device, const GpuScene& s) : device_(device) {
         if (n == "light_cdf") return upload_vector(device, s.light_cdf, bytes_);
         if (n == "light_of_prim") return upload_vector(device, s.light_of_prim, bytes_);
         if (n == "instances") return upload_vector(device, s.instances, bytes_);
+        if (n == "material_textures") return upload_vector(device, s.material_textures, bytes_);
         throw DeviceError("DeviceScene: no host array for scene array '" + n + "'");
     };
 #define CS_UPLOAD_(T, name) arrays_.push_back(get(#name));

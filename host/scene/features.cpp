@@ -6,7 +6,7 @@ namespace caustic {
 static const char* kFeatureNames[FEATURE_COUNT] = {"DIELECTRIC", "CONDUCTOR", "MIXTURE", "AREA_LIGHT", "DELTA_LIGHT",
                                                    "ENV_LIGHT", "THINLENS", "ANALYTIC", "VERTEX_NORMALS", "ROUGH",
                                                    "TEXTURES", "NORMAL_MAPS", "MASKS", "INSTANCES", "BECKMANN",
-                                                   "ANISOTROPIC", "ENVMAP", "PLASTIC"};
+                                                   "ANISOTROPIC", "ENVMAP", "PLASTIC", "PRINCIPLED"};
 
 uint32_t analyse_features(const Scene& scene) {
     uint32_t m = 0;
@@ -34,6 +34,7 @@ uint32_t analyse_features(const Scene& scene) {
         // the coat's reflection is a specular lobe beside the diffuse base (FEATURE_SPECULAR_ANY)
         case SceneMaterial::Plastic: m |= FEATURE_PLASTIC; break;
         case SceneMaterial::RoughPlastic: m |= FEATURE_PLASTIC | FEATURE_ROUGH; break;
+        case SceneMaterial::Principled: m |= FEATURE_PRINCIPLED | FEATURE_ROUGH; break;
         case SceneMaterial::Dielectric:
         case SceneMaterial::ThinDielectric: m |= FEATURE_DIELECTRIC; break;
         case SceneMaterial::Mixture:

@@ -12,6 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "common/input_error.h"
+#include "cl/principled.h"
 #include "cl/scene_refs.h"
 #include "rough_coat_tables.h"
 
@@ -57,7 +58,7 @@ double fresnel_diffuse_reflectance(double eta) {
 bool material_is_specular(const Material& m) {
     // a plastic's coat reflects specularly too: its caustics are aimed at
     if (m.type == MAT_CONDUCTOR || m.type == MAT_DIELECTRIC || m.type == MAT_THINDIELECTRIC || m.type == MAT_PLASTIC ||
-        m.type == MAT_ROUGHCONDUCTOR || m.type == MAT_ROUGHDIELECTRIC || m.type == MAT_ROUGHPLASTIC)
+        m.type == MAT_ROUGHCONDUCTOR || m.type == MAT_ROUGHDIELECTRIC || m.type == MAT_ROUGHPLASTIC || m.type == MAT_PRINCIPLED)
         return true;
     return m.type == MAT_MIXTURE && (m.specular.x + m.specular.y + m.specular.z + m.transmit.x + m.transmit.y + m.transmit.z) > 0;
 }
@@ -92,7 +93,8 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
                 : m.type == SceneMaterial::RoughConductor ? MAT_ROUGHCONDUCTOR
                 : m.type == SceneMaterial::RoughDielectric ? MAT_ROUGHDIELECTRIC
                 : m.type == SceneMaterial::Plastic ? MAT_PLASTIC
-                : m.type == SceneMaterial::RoughPlastic ? MAT_ROUGHPLASTIC : MAT_MIXTURE;
+                : m.type == SceneMaterial::RoughPlastic ? MAT_ROUGHPLASTIC
+                : m.type == SceneMaterial::Principled ? MAT_PRINCIPLED : MAT_MIXTURE;
         mm.twosided = m.twosided ? 1 : 0;
         mm.int_ior = m.int_ior;
         mm.ext_ior = m.ext_ior;
@@ -134,6 +136,23 @@ GpuScene build_gpu_scene(const Scene& scene, int width, int height, int max_dept
             mm.coat_nonlinear = m.nonlinear ? 1 : 0;
             mm.coat_fdr_int = coat_keys[t].coat.internal_reflectance;
             mm.transmit = {0, 0, 0, cs_as_float((int)t)};
+        }
+        if (m.type == SceneMaterial::Principled) {
+            // its parameters' places (cl/principled.h); its textured scalars' entries in material_textures
+            const auto& q = m.principled;
+            float au, av;
+            principled_alphas(q[0], q[1], &au, &av);
+            mm.diffuse = {m.diffuse.x, m.diffuse.y, m.diffuse.z, au};
+            mm.alpha_v = av;
+            mm.specular = {q[2], q[3], q[4], q[5]};
+            mm.transmit = {q[6], q[7], q[8], q[9]};
+            int first = -1;
+            if (m.principled_textured()) {
+                first = (int)g.material_textures.size();
+                g.material_textures.insert(g.material_textures.end(), m.principled_texture.begin(), m.principled_texture.end());
+            }
+            mm.eta = {q[0], q[1], cs_as_float(first), 0.0f};
+            mm.k = {m.sampling_rates.x, m.sampling_rates.y, m.sampling_rates.z, 0.0f};
         }
         g.materials.push_back(mm);
     }

@@ -28,6 +28,7 @@ struct GpuScene {
     std::vector<Texture> textures;    // one dummy entry when none
     std::vector<uint32_t> texels;     // the bitmaps' texels (one dummy word when none)
     std::vector<Instance> instances;  // shapegroup instances (empty when none: a dummy is uploaded)
+    std::vector<int32_t> material_textures; // principled: each textured one's scalar textures (cl/principled.h)
     std::vector<char> instance_specular; // per instance: whether its group holds a specular shape
     std::vector<double> instance_area;   // per instance: its surface area (its group's, scaled)
     uint32_t features = 0;

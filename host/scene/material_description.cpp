@@ -55,6 +55,14 @@ std::string describe_material(const SceneMaterial& m) {
         out = "roughplastic, " + param("diffuse_reflectance", m.diffuse, m.reflectance_texture) + ", " + iors(m) + ", " + roughness(m) +
               (m.nonlinear ? ", nonlinear" : "");
         break;
+    case SceneMaterial::Principled: {
+        out = "principled, " + param("base_color", m.diffuse, m.reflectance_texture) + ", eta " + num(m.int_ior);
+        // the parameters away from their defaults (roughness 0.5, the others 0)
+        for (int i = 0; i < SceneMaterial::kPrincipledParams; ++i)
+            if (m.principled_texture[i] >= 0 || m.principled[i] != (i == 0 ? 0.5f : 0.0f))
+                out += std::string(", ") + kPrincipledParamNames[i] + " " + (m.principled_texture[i] >= 0 ? "textured" : num(m.principled[i]));
+        break;
+    }
     case SceneMaterial::Mixture:
         out = "mixture, diffuse " + colour(m.diffuse) + ", reflect " + colour(m.specular) + ", transmit " + colour(m.transmit);
         break;

@@ -2,6 +2,7 @@
 // triangle meshes or analytic spheres and disks, materials, lights, camera, film, integrator.
 #pragma once
 #include <glm/glm.hpp>
+#include <array>
 #include <cmath>
 #include <map>
 #include <set>
@@ -12,8 +13,12 @@
 
 namespace caustic {
 
+// principled's scalar parameters, in the order SceneMaterial::principled and cl/principled.h keep them
+inline constexpr const char* kPrincipledParamNames[10] = {"roughness", "anisotropic", "metallic", "spec_trans", "spec_tint",
+                                                          "sheen", "sheen_tint", "flatness", "clearcoat", "clearcoat_gloss"};
+
 struct SceneMaterial {
-    enum Type { Diffuse, Conductor, Dielectric, ThinDielectric, Mixture, RoughConductor, RoughDielectric, Plastic, RoughPlastic } type = Diffuse;
+    enum Type { Diffuse, Conductor, Dielectric, ThinDielectric, Mixture, RoughConductor, RoughDielectric, Plastic, RoughPlastic, Principled } type = Diffuse;
     std::string origin;  // "file:line" of its <bsdf> (the wrapped one's under twosided, normalmap, bumpmap, mask); empty for defaults
     bool twosided = false;
     glm::vec3 diffuse{0.5f}, specular{1.0f}, transmit{1.0f};
@@ -32,6 +37,18 @@ struct SceneMaterial {
     // textured parameters (Scene::textures indices, -1: the constant above): diffuse's reflectance,
     // specular_reflectance, specular_transmittance, and the rough types' alpha_u and alpha_v
     int reflectance_texture = -1, specular_texture = -1, transmit_texture = -1, alpha_texture = -1, alpha_v_texture = -1;
+    // principled (Mitsuba 3's, cl/principled.h): base_color in diffuse (its texture
+    // reflectance_texture), eta in int_ior (ext_ior 1), and its scalars in kPrincipledParamNames'
+    // order, each a constant or a texture (Scene::textures, -1: the constant); the sampling rates
+    // of its main specular, clearcoat and diffuse lobes
+    static constexpr int kPrincipledParams = 10;
+    std::array<float, kPrincipledParams> principled{0.5f, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    std::array<int, kPrincipledParams> principled_texture{-1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
+    glm::vec3 sampling_rates{1.0f};
+    bool principled_textured() const {
+        for (int t : principled_texture) if (t >= 0) return true;
+        return false;
+    }
     // normalmap or bumpmap wrapping this material: its texture (-1: none), whether it holds heights
     // (bumpmap) and their scale, and the options (Mitsuba 3.9.1's defaults)
     int normal_texture = -1;
@@ -46,11 +63,15 @@ struct SceneMaterial {
     // whether any parameter is a texture (its shapes' hits then read texture coordinates)
     bool reads_texture() const {
         return reflectance_texture >= 0 || specular_texture >= 0 || transmit_texture >= 0 || alpha_texture >= 0 ||
-               alpha_v_texture >= 0 || eta_texture >= 0 || k_texture >= 0 || normal_texture >= 0 || opacity_texture >= 0;
+               alpha_v_texture >= 0 || eta_texture >= 0 || k_texture >= 0 || normal_texture >= 0 || opacity_texture >= 0 ||
+               principled_textured();
     }
-    bool rough() const { return type == RoughConductor || type == RoughDielectric || type == RoughPlastic; }
+    bool rough() const { return type == RoughConductor || type == RoughDielectric || type == RoughPlastic || type == Principled; }
     // a rough type whose roughness differs along the two tangents (or may: two textures)
-    bool anisotropic() const { return rough() && (alpha != alpha_v || alpha_texture != alpha_v_texture); }
+    bool anisotropic() const {
+        if (type == Principled) return principled[1] != 0.0f || principled_texture[1] >= 0;
+        return rough() && (alpha != alpha_v || alpha_texture != alpha_v_texture);
+    }
     // whether its shapes' hits need texture coordinates: for textures, or for the tangent frame
     // of an anisotropic roughness (dp/du)
     bool reads_uvs() const { return reads_texture() || anisotropic(); }

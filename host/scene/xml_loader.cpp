@@ -558,6 +558,11 @@ private:
         if (type == "roughconductor") return {"specular_reflectance", "eta", "k", "alpha", "alpha_u", "alpha_v"};
         if (type == "dielectric" || type == "thindielectric") return {"specular_reflectance", "specular_transmittance"};
         if (type == "roughdielectric") return {"specular_reflectance", "specular_transmittance", "alpha", "alpha_u", "alpha_v"};
+        if (type == "principled") {
+            std::vector<std::string> list = {"base_color"};
+            for (const char* name : kPrincipledParamNames) list.push_back(name);
+            return list;
+        }
         return {};
     }
     static bool texture_parameter(const std::string& type, const std::string& name) {
@@ -686,6 +691,8 @@ private:
             double ratio = (double)m.int_ior / m.ext_ior;
             if (!(ratio >= 0.5 && ratio <= 3.5))
                 fail(f, n, type + ": int_ior / ext_ior = " + std::to_string(ratio) + " (it must lie in [0.5, 3.5])");
+        } else if (type == "principled") {
+            parse_principled(f, n, p, textures, owner, m);
         } else if (type == "mixture") {
             m.type = SceneMaterial::Mixture;
             m.diffuse = get_reflectance(f, p, "diffuse", glm::vec3(0.5f));
@@ -697,11 +704,60 @@ private:
             for (int i = 0; i < 3; ++i)
                 if (sum[i] > 1.0f + 1e-6f) fail(f, n, "mixture: diffuse + reflect + transmit exceeds 1 (channel " + std::to_string(i) + ")");
         } else {
-            fail(f, n, "unknown bsdf type '" + type + "' (diffuse, plastic, roughplastic, conductor, roughconductor, dielectric, thindielectric, roughdielectric, twosided, normalmap, bumpmap, mask, mixture)");
+            fail(f, n, "unknown bsdf type '" + type + "' (diffuse, plastic, roughplastic, principled, conductor, roughconductor, dielectric, thindielectric, roughdielectric, twosided, normalmap, bumpmap, mask, mixture)");
         }
         check_unused(f, p, owner);
         scene_.materials.push_back(m);
         return (int)scene_.materials.size() - 1;
+    }
+
+    // Mitsuba 3's principled and its defaults: base_color 0.5, roughness 0.5, the other scalars 0,
+    // each a constant or a texture (a constant <rgb> read as its channels' mean, as Mitsuba's
+    // eval_1 reads it); eta, or the specular that gives it (never both, as in Mitsuba); the
+    // sampling rates. Values Mitsuba leaves unchecked but documents within [0, 1] must lie there.
+    void parse_principled(const SourceFile& f, const pugi::xml_node& n, Props& p, std::map<std::string, int>& textures,
+                          const std::string& owner, SceneMaterial& m) {
+        m.type = SceneMaterial::Principled;
+        m.distribution = SceneMaterial::GGX;
+        m.diffuse = get_reflectance(f, p, "base_color", glm::vec3(0.5f));
+        m.reflectance_texture = textures.count("base_color") ? textures["base_color"] : -1;
+        for (int i = 0; i < SceneMaterial::kPrincipledParams; ++i) {
+            const char* name = kPrincipledParamNames[i];
+            Prop* q = find(p, name);
+            glm::vec3 v = get_rgb(f, p, name, glm::vec3(i == 0 ? 0.5f : 0.0f));
+            float mean = (v.x + v.y + v.z) / 3.0f;
+            if (!(mean >= 0.0f && mean <= 1.0f))
+                fail(f, q->node, owner + ": '" + name + "' must lie in [0, 1] (got " + std::to_string(mean) + ")");
+            m.principled[i] = mean;
+            m.principled_texture[i] = textures.count(name) ? textures[name] : -1;
+        }
+        // spec_trans is "there" when given as a texture or a non-zero constant (Mitsuba's flag)
+        bool transmits = m.principled_texture[3] >= 0 || m.principled[3] != 0.0f;
+        Prop* eta = find(p, "eta");
+        Prop* specular = find(p, "specular");
+        if (eta && specular) fail(f, specular->node, owner + ": give either 'eta' or 'specular', not both (as in Mitsuba 3)");
+        float e;
+        if (eta) {
+            e = (float)get_float(f, p, "eta", 1.5);
+            if (!(e > 0.0f && e <= 10.0f)) fail(f, eta->node, owner + ": 'eta' must lie in (0, 10] (got " + std::to_string(e) + ")");
+            if (transmits && e == 1.0f) e = 1.001f;  // Mitsuba's: a refraction needs an interface
+        } else {
+            float sp = (float)get_float(f, p, "specular", 0.5);
+            if (!(sp >= 0.0f && sp <= 10.0f))
+                fail(f, specular->node, owner + ": 'specular' must lie in [0, 10] (got " + std::to_string(sp) + ")");
+            if (transmits && sp == 0.0f) sp = 1e-3f;
+            // the index whose normal reflectance ((eta - 1) / (eta + 1))^2 is 0.08 specular
+            e = 2.0f / (1.0f - std::sqrt(0.08f * sp)) - 1.0f;
+        }
+        m.int_ior = e;
+        m.ext_ior = 1.0f;
+        const char* rates[3] = {"main_specular_sampling_rate", "clearcoat_sampling_rate", "diffuse_reflectance_sampling_rate"};
+        for (int i = 0; i < 3; ++i) {
+            Prop* q = find(p, rates[i]);
+            double r = get_float(f, p, rates[i], 1.0);
+            if (!(r >= 0.0 && r <= 1e6)) fail(f, q->node, owner + ": '" + rates[i] + "' must not be negative");
+            m.sampling_rates[i] = (float)r;
+        }
     }
 
     // Mitsuba 3's normalmap: one nested bsdf (or a <ref id>) and a texture named "normalmap" whose
