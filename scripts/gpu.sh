@@ -81,6 +81,9 @@
 #                              1024^2/2 M/k 100: of the kernel NCU_KERNEL (hit_point_estimate; empty:
 #                              every kernel), NCU_COUNT (1) launches after NCU_SKIP (2: prepare()'s warm-ups)
 # nsys            CUDA, nsys   Nsight Systems' kernel summary of 500 sppm passes on S at 512^2
+# materials       CUDA         path at 1024^2 (MAT_SPP, 64 spp) and sppm at 512^2 (MAT_PASSES, 500 passes of 262,144
+#                              photons) on scenes/materials.xml and its copy with every BSDF diffuse
+#                              (scripts/diffuse-only.py), ROUNDS (1) times (--stats-json)
 # textures        CUDA         path at 1024^2, TEX_SPP (64) spp, on scenes/textures.xml and its copy with
 #                              constant reflectances (scripts/untextured.py), alternating, ROUNDS (1) times:
 #                              rays/s with and without textures (--stats-json); and the textured one for each
@@ -375,6 +378,16 @@ for step in "$@"; do
       done
     done
     rm -f scenes/textures-untextured.xml ;;
+  materials)
+    # what materials cost: path and sppm on every material against the same scene all diffuse
+    python3 scripts/diffuse-only.py scenes/materials.xml >scenes/materials-diffuse.xml
+    for r in $(seq "${ROUNDS:-1}"); do for f in materials materials-diffuse; do
+      run timeout "$(cap 120)" "$g/caustic" render scenes/$f.xml --backend cuda --algo path --width 1024 --height 1024 \
+        --spp "${MAT_SPP:-64}" --quiet --stats-json "$d/$f-path-$r.json" -o "$d/$f-path-$r.png"
+      run timeout "$(cap 120)" "$g/caustic" render scenes/$f.xml --backend cuda --algo sppm --width 512 --height 512 \
+        --photons 262144 --passes "${MAT_PASSES:-500}" --quiet --stats-json "$d/$f-sppm-$r.json" -o "$d/$f-sppm-$r.png"
+    done; done
+    rm -f scenes/materials-diffuse.xml ;;
   pathcmp)
     dev=$(nvcl_device); ocl="--backend opencl"; [ -n "$dev" ] && ocl="--backend opencl --device $dev"
     common="--algo path --width 64 --height 64 --spp 16 --seed 0 --quiet"

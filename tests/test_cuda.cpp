@@ -69,7 +69,7 @@ TEST_CASE("CUDA and OpenCL render the same image from the same seed", "[cuda][ma
     std::unique_ptr<Device> cu = cuda_open(0);
     const char* scenes[] = {"cornell-spheres.xml", "glass-bunny.xml", "textures.xml", "mesh-files.xml", "textured-materials.xml",
                             "normal-maps.xml", "masks.xml", "instances.xml", "textured-lights.xml", "conductors.xml",
-                            "anisotropic.xml", "envmap.xml", "plastic.xml", "roughplastic.xml"};
+                            "anisotropic.xml", "envmap.xml", "plastic.xml", "roughplastic.xml", "principled.xml"};
     const int count = (int)(sizeof(scenes) / sizeof(scenes[0]));
     for (int index = 0; index < count; ++index) {
         if (!in_shard(index, count)) continue;
@@ -124,7 +124,8 @@ TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[
                    // roughplastic's tabulated coat; the pm family's sampled rough lobes, light sampling
                    // there, and the final gather's choice between a diffuse part and the lobes
                    Case{"roughplastic.xml", "pm", "grid", {}}, Case{"roughplastic.xml", "ptracer", "", {}},
-                   Case{"cornell-rough.xml", "pm_accurate", "grid", {{"final_gather_rays", "16"}}}};
+                   Case{"cornell-rough.xml", "pm_accurate", "grid", {{"final_gather_rays", "16"}}},
+                   Case{"principled.xml", "sppm", "grid", {}}, Case{"principled.xml", "ptracer", "", {}}};
     for (size_t index = 0; index < cases.size(); ++index) {
         if (!in_shard(index, cases.size())) continue;
         const Case& c = cases[index];
