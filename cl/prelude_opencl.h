@@ -9,6 +9,7 @@
 #define CS_GLOBAL __global
 #define CS_CONSTANT __constant
 #define CS_INLINE static inline
+#define CS_OUT_OF_LINE static inline /* a large function of several call sites: kept out of line on CUDA (its prelude) */
 #define CS_MAX_REGISTERS(n) /* a register cap on CUDA alone (its prelude) */
 #define CS_NO_UNROLL _Pragma("unroll 1") /* a loop kept rolled: one copy of its body */
 

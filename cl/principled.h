@@ -111,8 +111,9 @@ CS_INLINE float4 principled_mixture(Material m, float3 i, int front) {
 
 /* The rest (everything but the diffuse part) times |o.z| for light between i and o, and in *pdf
    the density with which principled_sample_rest draws o. radiance_mode: the transmission in
-   radiance (eta_p^2 divided out) or importance. */
-CS_INLINE float3 principled_eval_rest(Material m, Microfacet mf, float3 i, float3 o, int front, int radiance_mode, float *pdf) {
+   radiance (eta_p^2 divided out) or importance. Out of line: the path tracer evaluates it at
+   each light sample, and inlined at every call it outgrew the GPU's instruction cache (docs/benchmarks.md). */
+CS_OUT_OF_LINE float3 principled_eval_rest(Material m, Microfacet mf, float3 i, float3 o, int front, int radiance_mode, float *pdf) {
     *pdf = 0.0f;
     if (i.z <= 0.0f || o.z == 0.0f) return f3s(0.0f);
     int reflect = o.z > 0.0f;
@@ -184,7 +185,7 @@ CS_INLINE float3 principled_eval_rest(Material m, Microfacet mf, float3 i, float
 
 /* One direction o from the rest's mixture with (u1, u2): u1 picks the component and is stretched
    back onto [0, 1) for it. Returns 0 where the draw gives no direction. */
-CS_INLINE int principled_sample_rest(Material m, Microfacet mf, float3 i, int front, float u1, float u2, float3 *o) {
+CS_OUT_OF_LINE int principled_sample_rest(Material m, Microfacet mf, float3 i, int front, float u1, float u2, float3 *o) {
     float4 w = principled_mixture(m, i, front);
     float total = w.x + w.y + w.z + w.w;
     if (!(total > 0.0f) || i.z <= 0.0f) return 0;

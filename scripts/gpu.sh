@@ -105,7 +105,7 @@
 set -u
 [ $# -gt 0 ] || { sed -n '2,/^set -u/p' "$0" | sed '$d'; exit 2; }
 steps=" tests stop rays refs128 refs sppmref conv floor tables defs tables-ocl allfeat tables-ppm tables-accurate "
-steps+="sppm onepoint memory photons cmp nvcl ncu nsys textures bigmesh pathcmp nvrtcopts "
+steps+="sppm onepoint memory photons cmp nvcl ncu nsys textures bigmesh pathcmp nvrtcopts materials "
 for step in "$@"; do
   case "$steps" in *" $step "*) ;; *) echo "gpu.sh: no step '$step' (bash scripts/gpu.sh lists them)" >&2; exit 2 ;; esac
 done
