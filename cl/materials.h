@@ -1,8 +1,8 @@
 /* materials.h - the BSDFs of the scene format: Lambertian diffuse, smooth conductor (a perfect
    mirror, or a metal's complex Fresnel reflectance), smooth and thin dielectric with Fresnel, the
    mixture material of the classic photon-mapping papers, the rough conductor and dielectric
-   (GGX or Beckmann, isotropic or not: microfacet.h), and plastic and roughplastic (a diffuse
-   base under a smooth or rough dielectric coat).
+   (GGX or Beckmann, isotropic or not: microfacet.h), plastic and roughplastic (a diffuse
+   base under a smooth or rough dielectric coat), and the principled BSDF (principled.h).
    A material splits into a diffuse part (shaded by direct light) and at most two specular lobes
    (followed as rays). A rough material's lobes are those of one microfacet normal drawn from
    the visible normals (material_scatter_sampled: the reflection and the refraction about it,
@@ -48,7 +48,8 @@ typedef struct {
     float3 n;        /* shading normal on the side of wo */
     /* the coat over the diffuse part, which is then also weighed by the coat's transmittance
        towards the other direction (coat_transmittance): 0 for a bare surface, a plastic's
-       relative eta, COAT_ROUGH + its table's index for a roughplastic (types.h) */
+       relative eta, COAT_ROUGH + its table's index for a roughplastic (types.h), COAT_PRINCIPLED
+       for the principled BSDF's Schlick factor (principled.h) */
     float coat;
 } Scattering;
 
@@ -244,6 +245,7 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
            diffuse part, a mirror carrying the reflection's Fresnel and the clearcoat's, and the
            refraction carrying the transmission */
         float3 i = sampled ? wl : MAKE_FLOAT3(0.0f, 0.0f, f_min(f_max(dot(wo, n), 1e-6f), 1.0f));
+        front = front || twosided;  /* twosided: each side seen as the front */
         float eta_p = front ? m.int_ior : 1.0f / m.int_ior;
         if (front) {
             sc.diffuse = principled_diffuse_part(m, i.z);
@@ -266,18 +268,14 @@ CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int ra
             sc.count = 1;
             return sc;
         }
-        float cos_t, F = fresnel_dielectric(i.z, eta_p, &cos_t), metallic = m.specular.x;
-        float3 base = f3(m.diffuse), spec;
-        if (front)
-            spec = f3s((1.0f - metallic) * (1.0f - m.specular.z) * F) + principled_schlick(base, i.z, m.int_ior) * metallic +
-                   principled_schlick(principled_tint(base) * principled_r0(m.int_ior), i.z, m.int_ior) * ((1.0f - metallic) * m.specular.z) +
-                   principled_schlick(f3s(0.04f), i.z, m.int_ior) * (0.25f * m.transmit.z);
-        else
-            spec = f3s(principled_bsdf_weight(m) * F);
+        /* (the clearcoat's mirror carries 0.25 clearcoat times its Schlick term: its lobe is not
+           a microfacet one, so this is the smooth counterpart's convention, not its albedo) */
+        float cos_t, F = fresnel_dielectric(i.z, eta_p, &cos_t), bsdf = principled_bsdf_weight(m);
+        float3 base = f3(m.diffuse);
         sc.lobe[0].dir = reflect_dir(wo, n);
-        sc.lobe[0].weight = spec;
+        sc.lobe[0].weight = front ? principled_reflection_fresnel(m, F, i.z) + principled_schlick(f3s(0.04f), i.z, m.int_ior) * (0.25f * m.transmit.z)
+                                  : f3s(bsdf * F);
         sc.count = 1;
-        float bsdf = principled_bsdf_weight(m);
         if (bsdf > 0.0f && F < 1.0f) {
             sc.lobe[1].dir = refract_dir(wo, n, eta_p, cos_t);
             sc.lobe[1].weight = MAKE_FLOAT3(sqrt(base.x), sqrt(base.y), sqrt(base.z)) * (bsdf * (1.0f - F) * (radiance_mode ? 1.0f / (eta_p * eta_p) : 1.0f));
@@ -477,6 +475,7 @@ CS_INLINE float3 material_eval_pdf_rough_lobes(Material m, Surface s, float3 n, 
         /* the rest (the diffuse part is the Scattering's), its sample chosen against the diffuse
            part in proportion to their weights there, as choose_lobe does */
         float density;
+        front = front || m.twosided;
         float3 value = principled_eval_rest(m, mf, i, o, front, radiance_mode, &density);
         if (density > 0.0f) {
             float choice = 1.0f;

@@ -19,7 +19,7 @@
    clearcoat_gloss), eta = (roughness, anisotropic, its textures' first entry in material_textures
    as int bits or -1, -), k = the sampling rates (main specular, clearcoat, diffuse), int_ior the
    relative index of refraction. Local frames have the viewer i above (i.z > 0); front tells
-   whether that side is the outside. */
+   whether that side is the outside (always, under twosided). */
 #ifndef CS_PRINCIPLED_H
 #define CS_PRINCIPLED_H
 
@@ -70,6 +70,16 @@ CS_INLINE float3 principled_tint(float3 base) {
 CS_INLINE float principled_brdf_weight(Material m) { return (1.0f - m.specular.x) * (1.0f - m.specular.y); }
 CS_INLINE float principled_bsdf_weight(Material m) { return (1.0f - m.specular.x) * m.specular.y; }
 
+/* The main reflection's Fresnel term on the front side at cos c of the facet (F the dielectric's
+   there): the dielectric's, a Schlick term tinted by the base colour's hue (spec_tint) and the
+   metal's Schlick term of the base colour, blended by metallic and spec_tint. */
+CS_INLINE float3 principled_reflection_fresnel(Material m, float F, float c) {
+    float metallic = m.specular.x, spec_tint = m.specular.z, eta = m.int_ior;
+    float3 base = f3(m.diffuse);
+    return f3s((1.0f - metallic) * (1.0f - spec_tint) * F) + principled_schlick(base, c, eta) * metallic +
+           principled_schlick(principled_tint(base) * principled_r0(eta), c, eta) * ((1.0f - metallic) * spec_tint);
+}
+
 /* The diffuse part's albedo seen from a viewer at cos ci on the front side (the Scattering's
    diffuse; its other factor is coat_transmittance's 1 - F / 2). */
 CS_INLINE float3 principled_diffuse_part(Material m, float ci) {
@@ -102,7 +112,7 @@ CS_INLINE float4 principled_mixture(Material m, float3 i, int front) {
     float4 w;
     if (!front) return MAKE_FLOAT4(0.0f, F, bsdf > 0.0f ? T : 0.0f, 0.0f);
     float brdf = principled_brdf_weight(m), flat = m.transmit.y;
-    w.x = m.k.z * (brdf * ((1.0f - flat) * m.eta.x + flat) + m.specular.w * (1.0f - m.specular.x) * 0.25f);
+    w.x = brdf > 0.0f ? m.k.z * (brdf * ((1.0f - flat) * m.eta.x + flat) + m.specular.w * (1.0f - m.specular.x) * 0.25f) : 0.0f;
     w.y = m.k.x * (1.0f - bsdf * (1.0f - F));
     w.z = m.k.x * bsdf * T;
     w.w = 0.25f * m.transmit.z * m.k.y;
@@ -112,7 +122,8 @@ CS_INLINE float4 principled_mixture(Material m, float3 i, int front) {
 /* The rest (everything but the diffuse part) times |o.z| for light between i and o, and in *pdf
    the density with which principled_sample_rest draws o. radiance_mode: the transmission in
    radiance (eta_p^2 divided out) or importance. Out of line: the path tracer evaluates it at
-   each light sample, and inlined at every call it outgrew the GPU's instruction cache (docs/benchmarks.md). */
+   each light sample, and inlined at every call it outgrew the GPU's instruction cache
+   (docs/benchmarks.md, "What materials cost"). */
 CS_OUT_OF_LINE float3 principled_eval_rest(Material m, Microfacet mf, float3 i, float3 o, int front, int radiance_mode, float *pdf) {
     *pdf = 0.0f;
     if (i.z <= 0.0f || o.z == 0.0f) return f3s(0.0f);
@@ -137,14 +148,7 @@ CS_OUT_OF_LINE float3 principled_eval_rest(Material m, Microfacet mf, float3 i, 
     if (reflect) {
         if (ci > 0.0f && co > 0.0f) {
             float D = microfacet_d(h, mf), G = microfacet_g1(i, h, mf) * microfacet_g1(o, h, mf);
-            float3 Fp;
-            if (front) {
-                float spec_tint = m.specular.z;
-                Fp = f3s((1.0f - metallic) * (1.0f - spec_tint) * F) + principled_schlick(base, ci, eta) * metallic +
-                     principled_schlick(principled_tint(base) * principled_r0(eta), ci, eta) * ((1.0f - metallic) * spec_tint);
-            } else {
-                Fp = f3s(bsdf * F);
-            }
+            float3 Fp = front ? principled_reflection_fresnel(m, F, ci) : f3s(bsdf * F);
             if (F > 0.0f) value += Fp * (D * G / (4.0f * i.z));
             density += w.y * visible / (4.0f * co);
             if (front && m.transmit.z > 0.0f) {
@@ -209,6 +213,7 @@ CS_OUT_OF_LINE int principled_sample_rest(Material m, Microfacet mf, float3 i, i
         return o->z < 0.0f;
     }
     /* GTR1: cos^2 theta_h = (1 - a2^(1 - v)) / (1 - a2) */
+    if (!(w.w > 0.0f)) return 0;  /* (rounding past the other weights) */
     float a = principled_clearcoat_alpha(m), a2 = a * a, v = f_min((x - w.y - w.z) / w.w, 0.99999994f);
     float z2 = (1.0f - pow(a2, 1.0f - v)) / (1.0f - a2), z = sqrt(f_clamp(z2, 0.0f, 1.0f)), r = sqrt(f_max(1.0f - z * z, 0.0f));
     float phi = 2.0f * CS_PI * u2;

@@ -20,8 +20,8 @@
     X(int, light_of_prim)   /* area light index of each primitive (leaf order), or -1 */ \
     X(Texture, textures)                    \
     X(uint32_t, texels)     /* the bitmaps' texels (Texture.offset) */ \
-    X(Instance, instances)  /* shapegroup instances (FEATURE_INSTANCES) */ \
-    X(int, material_textures) /* principled: each textured one's PRINCIPLED_TEXTURE_COUNT textures[] entries (or -1), from its eta.z */
+    X(int, material_textures) /* principled: each textured one's PRINCIPLED_TEXTURE_COUNT textures[] entries (or -1), from its eta.z */ \
+    X(Instance, instances)  /* shapegroup instances (FEATURE_INSTANCES); the last (DeviceScene::instances) */
 
 #define CS_SCENE_FIELD_(T, name) CS_GLOBAL const T *name;
 #define CS_SCENE_PARAM_(T, name) , CS_GLOBAL const T *name

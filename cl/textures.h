@@ -198,7 +198,8 @@ CS_INLINE Material surface_material(SceneRefs sr, Surface s) {
         for (int k = 0; k < PRINCIPLED_TEXTURE_COUNT; ++k) {
             int index = entries[k];
             if (index < 0) continue;
-            float v = texture_luminance(texture_eval_channels(sr.textures + index, sr.texels, s.u, s.v, 1));
+            /* within [0, 1], as the loader keeps the constants */
+            float v = f_clamp(texture_luminance(texture_eval_channels(sr.textures + index, sr.texels, s.u, s.v, 1)), 0.0f, 1.0f);
             if (k == 0) m.eta.x = v;
             else if (k == 1) m.eta.y = v;
             else if (k == 2) m.specular.x = v;

@@ -65,7 +65,8 @@ typedef struct {
 #define MAT_PRINCIPLED 9 /* its parameters' places in a Material: principled.h */
 /* A roughplastic coat's transmittance 1 - R(mu) against mu = cos theta, tabulated at mu = i / (SIZE
    - 1), Mitsuba's resolution; and the coat codes a Scattering and a hit point carry (materials.h):
-   0 no coat, a smooth coat's relative eta (at most 3.5: the loader's limit), COAT_ROUGH + i rough
+   0 no coat, a smooth coat's relative eta (at most 3.5: the loader's limit), COAT_PRINCIPLED
+   (3.625: principled.h) the principled BSDF's Schlick factor, COAT_ROUGH + i rough
    table i; read back through coat_is_rough and coat_table (materials.h), which allow for the
    rounding of a hit point's normal length */
 #define COAT_TABLE_SIZE 64

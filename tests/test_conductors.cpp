@@ -36,9 +36,6 @@ double fresnel_reference(double cos_i, double eta, double k) {
     return 0.5 * (std::norm(rs) + std::norm(rp));
 }
 
-// A plane of `bsdf` at z = 0, `half_size` across each way from the origin, seen from 3 away at
-// `degrees` from its normal through a field of view of `fov` degrees, in a uniform environment of
-// radiance 1: each pixel shows the reflectance at its viewing angle.
 
 const char* kGold = "<bsdf type=\"conductor\"><string name=\"material\" value=\"Au\"/></bsdf>";
 

@@ -57,9 +57,8 @@ float3 diffuse_eval(const Material& m, float3 wo, float3 wi) {
     return sc.diffuse * (coat_transmittance(SceneRefs{}, sc.coat, sc.n, wi) * wi.z * CS_INV_PI);
 }
 
-// A plastic square 0.2 across at z = 0 seen from 3 away at `degrees` from its normal through a
-// 1-degree view (all of it on the square), in a uniform environment of radiance 1: small, so
-// that the photon estimates' radius is small against the view and their noise averages out.
+// The plane tests' square is 0.2 across, seen through a 1-degree view (all of it on the square):
+// small, so that the photon estimates' radius is small against the view and their noise averages out.
 
 const char* kPlastic = "<bsdf type=\"plastic\"><rgb name=\"diffuse_reflectance\" value=\"0.2, 0.5, 0.8\"/></bsdf>";
 

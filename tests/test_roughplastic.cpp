@@ -304,12 +304,6 @@ TEST_CASE("roughplastic: what the path tracer samples carries what the BSDF eval
     }
 }
 
-namespace {
-
-// A roughplastic square 0.2 across at z = 0 seen from 3 away at `degrees` from its normal through
-// a 1-degree view, in a uniform environment of radiance 1 (test_plastic.cpp's plane).
-
-}  // namespace
 
 TEST_CASE("a roughplastic plane in a uniform environment: every algorithm sees the BSDF's integral, whitted its smooth counterpart", "[render]") {
     // the radiance towards the viewer is the BSDF's albedo there: its evaluation integrated over

@@ -48,9 +48,9 @@ CS_INLINE float3 hit_point_normal(HitPoint h) {
 #endif
 }
 /* the coat of a plastic's hit point (Scattering.coat), 0 for a bare surface: a bare surface's
-   normal is unit up to rounding (1 + an ulp or two, more through a fast rsqrt), a plastic's
-   1 + coat with a coat of at least 0.5 (the loader refuses a smaller eta), so the two never
-   meet; a rough coat's table index comes back within rounding (coat_transmittance rounds it) */
+   normal is unit up to rounding (1 + an ulp or two, more through a fast rsqrt), a coated one's
+   (plastic, principled) 1 + coat with a coat of at least 0.5 (the loader refuses a smaller eta),
+   so the two never meet; a rough coat's table index comes back within rounding (coat_transmittance rounds it) */
 CS_INLINE float hit_point_coat(HitPoint h) {
 #if CS_COATED
     float len = length(f3(h.n_rho_g));

@@ -592,8 +592,9 @@ private:
             }
             if (count != 1) fail(f, n, "twosided wraps exactly one bsdf");
             m = scene_.materials[inner];
+            bool principled_transmits = m.type == SceneMaterial::Principled && (m.principled[3] != 0.0f || m.principled_texture[3] >= 0);
             if (m.type == SceneMaterial::Dielectric || m.type == SceneMaterial::ThinDielectric || m.type == SceneMaterial::Mixture ||
-                m.type == SceneMaterial::RoughDielectric)
+                m.type == SceneMaterial::RoughDielectric || principled_transmits)
                 fail(f, n, "twosided may not wrap a transmissive bsdf (dielectrics are two-sided by nature)");
             m.twosided = true;
             check_unused(f, p, owner);
@@ -743,8 +744,9 @@ private:
             if (transmits && e == 1.0f) e = 1.001f;  // Mitsuba's: a refraction needs an interface
         } else {
             float sp = (float)get_float(f, p, "specular", 0.5);
-            if (!(sp >= 0.0f && sp <= 10.0f))
-                fail(f, specular->node, owner + ": 'specular' must lie in [0, 10] (got " + std::to_string(sp) + ")");
+            // (8: an eta of 9.5, within eta's own bound)
+            if (!(sp >= 0.0f && sp <= 8.0f))
+                fail(f, specular->node, owner + ": 'specular' must lie in [0, 8] (got " + std::to_string(sp) + ")");
             if (transmits && sp == 0.0f) sp = 1e-3f;
             // the index whose normal reflectance ((eta - 1) / (eta + 1))^2 is 0.08 specular
             e = 2.0f / (1.0f - std::sqrt(0.08f * sp)) - 1.0f;
