@@ -130,12 +130,7 @@ TEST_CASE("in a Cornell box of plastic, the photon mappers agree with the path t
     // the lower half of the film: the objects and the floor. The lamp's few pixels would
     // dominate the image's mean and their antialiasing its noise (2.5% at 16 spp of 24^2)
     auto render = [&](const std::string& algo, uint32_t passes, uint64_t photons) {
-        Image img = render_image(test_device(), scene, render_settings(algo).size(n).passes(passes).photons(photons));
-        glm::dvec3 sum(0.0);
-        for (int y = n / 2; y < n; ++y)
-            for (int x = 0; x < n; ++x)
-                for (int c = 0; c < 3; ++c) sum[c] += img.rgb[((size_t)y * n + x) * 3 + c];
-        return sum / double(n * n / 2);
+        return lower_half_mean(render_image(test_device(), scene, render_settings(algo).size(n).passes(passes).photons(photons)));
     };
     // path at 1024 spp read 0.3% above itself at 8192 (the coat's caustics: fireflies)
     glm::dvec3 ref = render(reference_algorithm().name, 4096, 0);

@@ -128,74 +128,28 @@ TEST_CASE("principled: what the path tracer samples carries what the BSDF evalua
         float3 view = MAKE_FLOAT3((float)std::sin(k.view * M_PI / 180.0) * 0.8f, (float)std::sin(k.view * M_PI / 180.0) * 0.6f,
                                   (float)std::cos(k.view * M_PI / 180.0));
         int front = view.z > 0.0f;
-        std::vector<double> sum(nc * np, 0.0), sum2(nc * np, 0.0), integral(nc * np, 0.0), lobe_hits(nc * np, 0.0), lobe_pdf(nc * np, 0.0);
-        auto bin = [&](float3 d) {
-            int a = std::min(nc - 1, std::max(0, (int)((d.z + 1.0f) * 0.5f * nc)));
-            int b = std::min(np - 1, (int)((std::atan2((double)d.y, (double)d.x) + M_PI) / (2 * M_PI) * np));
-            return a * np + b;
-        };
-        for (int i = 0; i < n; ++i) {
+        auto sample = [&](int i) {
             RngStream r = rng_stream(7, (uint32_t)i, 0);
             Scattering sc = material_scatter_sampled(m, s, view, 1, rng_uniform(r, 0), rng_uniform(r, 1));
             float prob;
             int lobe = choose_lobe(sc, rng_uniform(r, 2), &prob);
-            if (lobe == -2) continue;
-            float3 d;
-            double w;
+            SampledDirection out;
+            if (lobe == -2) return out;
+            out.valid = true;
             if (lobe == -1) {
-                d = to_world_frame(sample_cosine_hemisphere(rng_uniform(r, 3), rng_uniform(r, 4)), sc.n);
-                w = sc.diffuse.x * coat_transmittance(sr, sc.coat, sc.n, d) / prob;
+                out.dir = to_world_frame(sample_cosine_hemisphere(rng_uniform(r, 3), rng_uniform(r, 4)), sc.n);
+                out.weight = sc.diffuse.x * coat_transmittance(sr, sc.coat, sc.n, out.dir) / prob;
             } else {
-                d = sc.lobe[lobe].dir;
-                w = sc.lobe[lobe].weight.x / prob;
-                lobe_hits[bin(d)] += 1.0;
+                out.dir = sc.lobe[lobe].dir;
+                out.weight = sc.lobe[lobe].weight.x / prob;
+                out.lobe = true;
             }
-            sum[bin(d)] += w;
-            sum2[bin(d)] += w * w;
-        }
-        double expected_total = 0, sampled_total = 0;
-        for (int a = 0; a < nc; ++a)
-            for (int b = 0; b < np; ++b) {
-                double e = 0, p = 0;
-                for (int i = 0; i < sub; ++i)
-                    for (int j = 0; j < sub; ++j) {
-                        double z = (a + (i + 0.5) / sub) / nc * 2 - 1, phi = (b + (j + 0.5) / sub) / np * 2 * M_PI - M_PI;
-                        double rxy = std::sqrt(std::max(0.0, 1 - z * z));
-                        float3 d = MAKE_FLOAT3((float)(rxy * std::cos(phi)), (float)(rxy * std::sin(phi)), (float)z);
-                        e += full_eval(m, view, d, 1).x;
-                        p += material_pdf_rough(m, s, front ? s.ns : -s.ns, front, view, d, 1);
-                    }
-                double cell = (2.0 / (nc * sub)) * (2 * M_PI / (np * sub));
-                integral[a * np + b] = e * cell;
-                lobe_pdf[a * np + b] = p * cell;
-                expected_total += integral[a * np + b];
-                sampled_total += sum[a * np + b] / n;
-            }
-        double chi2 = 0, chi2_pdf = 0, pool[3] = {0, 0, 0}, pool_hits = 0, pool_pdf = 0;
-        int dof = 0, dof_pdf = 0;
-        auto z2 = [&](double s1, double s2, double integ) {
-            double mean = s1 / n, var = (s2 / n - mean * mean) / n;
-            return (mean - integ) * (mean - integ) / (std::max(var, 1e-12) + 1e-4 * integ * integ);  // 1%: the quadrature
+            return out;
         };
-        for (int b = 0; b < nc * np; ++b) {
-            if (sum2[b] > 0 && sum[b] * sum[b] / sum2[b] >= 64) {
-                chi2 += z2(sum[b], sum2[b], integral[b]);
-                ++dof;
-            } else {
-                pool[0] += sum[b]; pool[1] += sum2[b]; pool[2] += integral[b];
-            }
-            double expected = lobe_pdf[b] * n;
-            if (expected >= 20) {
-                chi2_pdf += (lobe_hits[b] - expected) * (lobe_hits[b] - expected) / (expected + 1e-4 * expected * expected);
-                ++dof_pdf;
-            } else {
-                pool_hits += lobe_hits[b];
-                pool_pdf += expected;
-            }
-        }
-        chi2 += z2(pool[0], pool[1], pool[2]);
-        ++dof;
-        if (pool_pdf > 0) { chi2_pdf += (pool_hits - pool_pdf) * (pool_hits - pool_pdf) / pool_pdf; ++dof_pdf; }
+        BinnedSampler t = binned_sampler_test(nc, np, sub, n, true, sample, [&](float3 d) { return (double)full_eval(m, view, d, 1).x; },
+                                              [&](float3 d) { return (double)material_pdf_rough(m, s, front ? s.ns : -s.ns, front, view, d, 1); });
+        double sampled_total = t.sampled_total, expected_total = t.expected_total, chi2 = t.weights.chi2, chi2_pdf = t.counts.chi2;
+        int dof = t.weights.dof, dof_pdf = t.counts.dof;
         INFO(k.params << " view " << k.view << ": albedo sampled " << sampled_total << ", integrated " << expected_total << "; chi2 " << chi2
                       << " over " << dof << " bins; the rest's density: chi2 " << chi2_pdf << " over " << dof_pdf << " bins");
         CHECK(sampled_total == Approx(expected_total).epsilon(0.01));
@@ -279,12 +233,7 @@ TEST_CASE("in the principled Cornell box, the photon mappers and the light trace
     Scene scene = load_scene(test_source_dir() + "/scenes/principled.xml");
     const int n = 24;
     auto render = [&](const std::string& algo, uint32_t passes, uint64_t photons) {
-        Image img = render_image(test_device(), scene, render_settings(algo).size(n).passes(passes).photons(photons).seed(3));
-        glm::dvec3 sum(0.0);
-        for (int y = n / 2; y < n; ++y)
-            for (int x = 0; x < n; ++x)
-                for (int c = 0; c < 3; ++c) sum[c] += img.rgb[((size_t)y * n + x) * 3 + c];
-        return sum / double(n * n / 2);
+        return lower_half_mean(render_image(test_device(), scene, render_settings(algo).size(n).passes(passes).photons(photons).seed(3)));
     };
     glm::dvec3 ref = render(reference_algorithm().name, 4096, 0);
     struct Case { const char* algo; uint32_t passes; uint64_t photons; };

@@ -225,76 +225,28 @@ TEST_CASE("roughplastic: what the path tracer samples carries what the BSDF eval
         Surface s = plane();
         float3 wo = from_angles(k.view * M_PI / 180.0, 0.7);
         Material m = material_for_view(c.sr(), c.m, s, wo);
-        std::vector<double> sum(nc * np, 0.0), sum2(nc * np, 0.0), integral(nc * np, 0.0), lobe_hits(nc * np, 0.0), lobe_pdf(nc * np, 0.0);
-        auto bin = [&](float3 d) {
-            int a = std::min(nc - 1, (int)(d.z * nc));
-            int b = std::min(np - 1, (int)((std::atan2((double)d.y, (double)d.x) + M_PI) / (2 * M_PI) * np));
-            return a * np + b;
-        };
-        for (int i = 0; i < n; ++i) {
+        auto sample = [&](int i) {
             RngStream r = rng_stream(5, (uint32_t)i, 0);
             Scattering sc = material_scatter_sampled(m, s, wo, 1, rng_uniform(r, 0), rng_uniform(r, 1));
             float prob;
             int lobe = choose_lobe(sc, rng_uniform(r, 2), &prob);
-            if (lobe == -2) continue;
-            float3 d;
-            double w;
+            SampledDirection out;
+            if (lobe == -2) return out;
+            out.valid = true;
             if (lobe == -1) {
-                float3 lv = sample_cosine_hemisphere(rng_uniform(r, 3), rng_uniform(r, 4));
-                d = lv;
-                w = sc.diffuse.x * coat_transmittance(c.sr(), sc.coat, sc.n, d) / prob;
+                out.dir = sample_cosine_hemisphere(rng_uniform(r, 3), rng_uniform(r, 4));
+                out.weight = sc.diffuse.x * coat_transmittance(c.sr(), sc.coat, sc.n, out.dir) / prob;
             } else {
-                d = sc.lobe[lobe].dir;
-                w = sc.lobe[lobe].weight.x / prob;
-                if (d.z > 0.0f) lobe_hits[bin(d)] += 1.0;
+                out.dir = sc.lobe[lobe].dir;
+                out.weight = sc.lobe[lobe].weight.x / prob;
+                out.lobe = true;
             }
-            if (!(d.z > 0.0f)) continue;
-            sum[bin(d)] += w;
-            sum2[bin(d)] += w * w;
-        }
-        double expected_total = 0, sampled_total = 0;
-        for (int a = 0; a < nc; ++a)
-            for (int b = 0; b < np; ++b) {
-                double e = 0, p = 0;
-                for (int i = 0; i < sub; ++i)
-                    for (int j = 0; j < sub; ++j) {
-                        double z = (a + (i + 0.5) / sub) / nc, phi = (b + (j + 0.5) / sub) / np * 2 * M_PI - M_PI;
-                        double rxy = std::sqrt(std::max(0.0, 1 - z * z));
-                        float3 wi = MAKE_FLOAT3((float)(rxy * std::cos(phi)), (float)(rxy * std::sin(phi)), (float)z);
-                        e += full_eval(c, wo, wi).x;
-                        p += material_pdf_rough(m, s, MAKE_FLOAT3(0, 0, 1), 1, wo, wi, 1);
-                    }
-                double cell = (1.0 / (nc * sub)) * (2 * M_PI / (np * sub));
-                integral[a * np + b] = e * cell;
-                lobe_pdf[a * np + b] = p * cell;
-                expected_total += integral[a * np + b];
-                sampled_total += sum[a * np + b] / n;
-            }
-        double chi2 = 0, chi2_pdf = 0, pool[3] = {0, 0, 0}, pool_hits = 0, pool_pdf = 0;
-        int dof = 0, dof_pdf = 0;
-        auto z2 = [&](double s1, double s2, double integ) {
-            double mean = s1 / n, var = (s2 / n - mean * mean) / n;
-            return (mean - integ) * (mean - integ) / (std::max(var, 1e-12) + 1e-4 * integ * integ);  // 1%: the quadrature
+            return out;
         };
-        for (int b = 0; b < nc * np; ++b) {
-            if (sum2[b] > 0 && sum[b] * sum[b] / sum2[b] >= 64) {
-                chi2 += z2(sum[b], sum2[b], integral[b]);
-                ++dof;
-            } else {
-                pool[0] += sum[b]; pool[1] += sum2[b]; pool[2] += integral[b];
-            }
-            double expected = lobe_pdf[b] * n;  // the lobe's samples: Poisson counts
-            if (expected >= 20) {
-                chi2_pdf += (lobe_hits[b] - expected) * (lobe_hits[b] - expected) / (expected + 1e-4 * expected * expected);
-                ++dof_pdf;
-            } else {
-                pool_hits += lobe_hits[b];
-                pool_pdf += expected;
-            }
-        }
-        chi2 += z2(pool[0], pool[1], pool[2]);
-        ++dof;
-        if (pool_pdf > 0) { chi2_pdf += (pool_hits - pool_pdf) * (pool_hits - pool_pdf) / pool_pdf; ++dof_pdf; }
+        BinnedSampler t = binned_sampler_test(nc, np, sub, n, false, sample, [&](float3 d) { return (double)full_eval(c, wo, d).x; },
+                                              [&](float3 d) { return (double)material_pdf_rough(m, s, MAKE_FLOAT3(0, 0, 1), 1, wo, d, 1); });
+        double sampled_total = t.sampled_total, expected_total = t.expected_total, chi2 = t.weights.chi2, chi2_pdf = t.counts.chi2;
+        int dof = t.weights.dof, dof_pdf = t.counts.dof;
         INFO(bsdf << " view " << k.view << ": albedo sampled " << sampled_total << ", integrated " << expected_total << "; chi2 " << chi2
                   << " over " << dof << " bins; the lobe's density: chi2 " << chi2_pdf << " over " << dof_pdf << " bins");
         CHECK(sampled_total == Approx(expected_total).epsilon(0.01));

@@ -1,5 +1,6 @@
 #include "test_support.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -41,6 +42,83 @@ bool photons_per_pass(const std::string& algo) {
         for (const caustic::AlgorithmInfo& a : family())
             if (a.name == caustic::require_algorithm(algo).name) return true;
     return false;
+}
+
+ChiSquare weight_chi_square(const std::vector<double>& sum, const std::vector<double>& sum2, const std::vector<double>& integral, int n) {
+    auto z2 = [&](double s1, double s2, double integ) {
+        double mean = s1 / n, var = (s2 / n - mean * mean) / n;
+        return (mean - integ) * (mean - integ) / (std::max(var, 1e-12) + 1e-4 * integ * integ);  // 1%: the quadrature
+    };
+    ChiSquare c;
+    double pool[3] = {0, 0, 0};
+    for (size_t b = 0; b < sum.size(); ++b) {
+        if (sum2[b] > 0 && sum[b] * sum[b] / sum2[b] >= 64) {
+            c.chi2 += z2(sum[b], sum2[b], integral[b]);
+            ++c.dof;
+        } else {
+            pool[0] += sum[b]; pool[1] += sum2[b]; pool[2] += integral[b];
+        }
+    }
+    c.chi2 += z2(pool[0], pool[1], pool[2]);
+    ++c.dof;
+    return c;
+}
+
+ChiSquare count_chi_square(const std::vector<double>& hits, const std::vector<double>& probability, int n) {
+    ChiSquare c;
+    double pool_hits = 0, pool_expected = 0;
+    for (size_t b = 0; b < hits.size(); ++b) {
+        double expected = probability[b] * n;
+        if (expected >= 20) {
+            c.chi2 += (hits[b] - expected) * (hits[b] - expected) / (expected + 1e-4 * expected * expected);
+            ++c.dof;
+        } else {
+            pool_hits += hits[b];
+            pool_expected += expected;
+        }
+    }
+    if (pool_expected > 0) { c.chi2 += (pool_hits - pool_expected) * (pool_hits - pool_expected) / pool_expected; ++c.dof; }
+    return c;
+}
+
+BinnedSampler binned_sampler_test(int nc, int np, int sub, int n, bool sphere, const std::function<SampledDirection(int)>& sample,
+                                  const std::function<double(float3)>& eval, const std::function<double(float3)>& lobe_pdf) {
+    std::vector<double> sum(nc * np, 0.0), sum2(nc * np, 0.0), integral(nc * np, 0.0), hits(nc * np, 0.0), density(nc * np, 0.0);
+    const double z0 = sphere ? -1.0 : 0.0, dz = (1.0 - z0) / nc;
+    auto bin = [&](float3 d) {
+        int a = std::min(nc - 1, std::max(0, (int)((d.z - z0) / dz)));
+        int b = std::min(np - 1, (int)((std::atan2((double)d.y, (double)d.x) + M_PI) / (2 * M_PI) * np));
+        return a * np + b;
+    };
+    for (int i = 0; i < n; ++i) {
+        SampledDirection s = sample(i);
+        if (!s.valid || (!sphere && !(s.dir.z > 0.0f))) continue;
+        int b = bin(s.dir);
+        if (s.lobe) hits[b] += 1.0;
+        sum[b] += s.weight;
+        sum2[b] += s.weight * s.weight;
+    }
+    BinnedSampler t;
+    for (int a = 0; a < nc; ++a)
+        for (int b = 0; b < np; ++b) {
+            double e = 0, p = 0;
+            for (int i = 0; i < sub; ++i)
+                for (int j = 0; j < sub; ++j) {
+                    double z = z0 + (a + (i + 0.5) / sub) * dz, phi = (b + (j + 0.5) / sub) / np * 2 * M_PI - M_PI;
+                    double rxy = std::sqrt(std::max(0.0, 1 - z * z));
+                    float3 d = MAKE_FLOAT3((float)(rxy * std::cos(phi)), (float)(rxy * std::sin(phi)), (float)z);
+                    e += eval(d);
+                    p += lobe_pdf(d);
+                }
+            double cell = (dz / sub) * (2 * M_PI / (np * sub));
+            integral[a * np + b] = e * cell;
+            density[a * np + b] = p * cell;
+            t.expected_total += integral[a * np + b];
+            t.sampled_total += sum[a * np + b] / n;
+        }
+    t.weights = weight_chi_square(sum, sum2, integral, n);
+    t.counts = count_chi_square(hits, density, n);
+    return t;
 }
 
 std::string uniform_sky_plane_scene(const std::string& name, const std::string& bsdf, double degrees, double fov, double half_size) {
@@ -277,6 +355,13 @@ glm::dvec3 image_mean(const caustic::Image& img) {
     glm::dvec3 m(0.0);
     for (size_t i = 0; i < img.rgb.size() / 3; ++i) m += glm::dvec3(img.rgb[3 * i], img.rgb[3 * i + 1], img.rgb[3 * i + 2]);
     return img.rgb.empty() ? m : m / (double)(img.rgb.size() / 3);
+}
+
+glm::dvec3 lower_half_mean(const caustic::Image& img) {
+    glm::dvec3 m(0.0);
+    size_t first = (size_t)(img.height / 2) * img.width, end = (size_t)img.height * img.width;
+    for (size_t i = first; i < end; ++i) m += glm::dvec3(img.rgb[3 * i], img.rgb[3 * i + 1], img.rgb[3 * i + 2]);
+    return end > first ? m / (double)(end - first) : m;
 }
 
 RefError reference_error(const caustic::Image& img, const caustic::Image& ref) {

@@ -2,8 +2,10 @@
 // set per process, and small scene builders.
 #pragma once
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "backend.h"
 #include "render/image_io.h"
@@ -62,6 +64,23 @@ RenderSettingsBuilder render_settings(const std::string& algo);
 // Whether --photons counts each pass's photons (the progressive families: ppm, sppm, pppm)
 // rather than all of a render's, so a test can give every algorithm the same photons in all.
 bool photons_per_pass(const std::string& algo);
+// Chi-square tests of a sampler over bins of directions. weight_chi_square: per bin the sum and
+// the sum of squares of n samples' weights against the bin's integral (the quadrature's error
+// allowed as 1% of it), bins of fewer than 64 effective samples pooled into one.
+// count_chi_square: the samples counted per bin against n times the bin's integrated density,
+// Poisson, bins expecting fewer than 20 pooled.
+struct ChiSquare { double chi2 = 0; int dof = 0; };
+ChiSquare weight_chi_square(const std::vector<double>& sum, const std::vector<double>& sum2, const std::vector<double>& integral, int n);
+ChiSquare count_chi_square(const std::vector<double>& hits, const std::vector<double>& probability, int n);
+// A BSDF sampler against its evaluation and its stated density, over nc bins of cos theta (of
+// the upper hemisphere, or of the sphere) by np of phi: n samples (sample(i): a direction, its
+// weight, whether a lobe (not the diffuse part) drew it; invalid ones are skipped), integrated
+// over each bin by a midpoint rule of sub x sub points of f |cos| (eval) and of the lobes'
+// density (lobe_pdf); the two chi-squares, and the sampled and integrated albedo.
+struct SampledDirection { float3 dir = MAKE_FLOAT3(0.0f, 0.0f, 1.0f); double weight = 0; bool lobe = false, valid = false; };
+struct BinnedSampler { double sampled_total = 0, expected_total = 0; ChiSquare weights, counts; };
+BinnedSampler binned_sampler_test(int nc, int np, int sub, int n, bool sphere, const std::function<SampledDirection(int)>& sample,
+                                  const std::function<double(float3)>& eval, const std::function<double(float3)>& lobe_pdf);
 // A square of `bsdf` (half size half_size, in the plane z = 0) under a uniform sky of radiance 1,
 // seen at `degrees` from its normal from 3 away through a 16 x 16 film of field of view `fov`
 // degrees: the scene file's path.
@@ -85,6 +104,7 @@ double mean_value(const caustic::Image& img);
 // (1 past the critical angle), in double precision: the tests' closed forms.
 double fresnel_reflectance(double cos_i, double eta);
 glm::dvec3 image_mean(const caustic::Image& img);  // per channel
+glm::dvec3 lower_half_mean(const caustic::Image& img);  // per channel, over the film's lower half
 // The photon mappers' white furnace: the camera inside a sphere of albedo 0.8 emitting 0.2
 // inwards, so L = 0.2 / (1 - 0.8) = 1 everywhere (16 x 16 film).
 caustic::Scene photon_furnace_scene();
