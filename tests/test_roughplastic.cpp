@@ -298,3 +298,36 @@ TEST_CASE("a roughplastic plane in a uniform environment: every algorithm sees t
         }
     }
 }
+
+TEST_CASE("a roughplastic floor under a spot light: the highlight as the path tracer sees it under pm, sppm and the light tracer", "[render]") {
+    // the floor (GGX, alpha 0.2, a dark base) at z = 0, the spot 2 up and 1 to the side aimed at
+    // the origin, the camera at its mirror image: the glossy highlight fills the film's centre
+    // (five times the base's light there), which no photon lights as a diffuse part and no lobe
+    // can hit (the eye samples the spot there). Measured: pm +0.14%, sppm +0.02%, ptracer -0.18%
+    std::string file = write_temp_file("roughplastic-spot.xml", std::string("<scene version=\"3.0.0\">\n") +
+        "<sensor type=\"perspective\"><float name=\"fov\" value=\"30\"/><transform name=\"to_world\"><lookat origin=\"1, 0, 2\" target=\"0, 0, 0\" up=\"0, 0, 1\"/></transform>"
+        "<film type=\"hdrfilm\"><integer name=\"width\" value=\"32\"/><integer name=\"height\" value=\"32\"/></film></sensor>\n"
+        "<shape type=\"rectangle\"><transform name=\"to_world\"><scale value=\"3\"/></transform><bsdf type=\"roughplastic\">"
+        "<string name=\"distribution\" value=\"ggx\"/><float name=\"alpha\" value=\"0.2\"/>"
+        "<rgb name=\"diffuse_reflectance\" value=\"0.05\"/></bsdf></shape>\n"
+        "<emitter type=\"spot\"><transform name=\"to_world\"><lookat origin=\"-1, 0, 2\" target=\"0, 0, 0\" up=\"0, 0, 1\"/></transform>"
+        "<rgb name=\"intensity\" value=\"10\"/><float name=\"cutoff_angle\" value=\"40\"/></emitter>\n</scene>\n");
+    Scene scene = load_scene(file);
+    const int n = 32;
+    auto crop = [&](const Image& img) {  // the central 12 x 12 pixels
+        glm::dvec3 sum(0.0);
+        for (int y = 10; y < 22; ++y)
+            for (int x = 10; x < 22; ++x)
+                for (int c = 0; c < 3; ++c) sum[c] += img.rgb[((size_t)y * n + x) * 3 + c];
+        return sum / 144.0;
+    };
+    glm::dvec3 ref = crop(render_image(test_device(), scene, render_settings(reference_algorithm().name).size(n).spp(1024).seed(1)));
+    struct Case { const char* algo; uint32_t passes; uint64_t photons; };
+    for (const Case& c : {Case{"pm", 64, 200000}, Case{"sppm", 64, 50000}, Case{"ptracer", 1, 2000000}}) {
+        glm::dvec3 m = crop(render_image(test_device(), scene, render_settings(c.algo).size(n).passes(c.passes).photons(c.photons).seed(2)));
+        for (int ch = 0; ch < 3; ++ch) {
+            INFO(c.algo << " channel " << ch << ": " << m[ch] << " against path's " << ref[ch]);
+            CHECK(m[ch] == Approx(ref[ch]).epsilon(0.02));
+        }
+    }
+}
