@@ -26,6 +26,7 @@
 #include "render/session.h"
 #include "scene/gpu_scene.h"
 #include "scene/scene.h"
+#include "bsdf_sample.h"
 #include "test_support.h"
 
 using namespace caustic;
@@ -128,24 +129,7 @@ TEST_CASE("principled: what the path tracer samples carries what the BSDF evalua
         float3 view = MAKE_FLOAT3((float)std::sin(k.view * M_PI / 180.0) * 0.8f, (float)std::sin(k.view * M_PI / 180.0) * 0.6f,
                                   (float)std::cos(k.view * M_PI / 180.0));
         int front = view.z > 0.0f;
-        auto sample = [&](int i) {
-            RngStream r = rng_stream(7, (uint32_t)i, 0);
-            Scattering sc = material_scatter_sampled(m, s, view, 1, rng_uniform(r, 0), rng_uniform(r, 1));
-            float prob;
-            int lobe = choose_lobe(sc, rng_uniform(r, 2), &prob);
-            SampledDirection out;
-            if (lobe == -2) return out;
-            out.valid = true;
-            if (lobe == -1) {
-                out.dir = to_world_frame(sample_cosine_hemisphere(rng_uniform(r, 3), rng_uniform(r, 4)), sc.n);
-                out.weight = sc.diffuse.x * coat_transmittance(sr, sc.coat, sc.n, out.dir) / prob;
-            } else {
-                out.dir = sc.lobe[lobe].dir;
-                out.weight = sc.lobe[lobe].weight.x / prob;
-                out.lobe = true;
-            }
-            return out;
-        };
+        auto sample = [&](int i) { return path_bsdf_sample(m, s, view, sr, 7, i); };
         BinnedSampler t = binned_sampler_test(nc, np, sub, n, true, sample, [&](float3 d) { return (double)full_eval(m, view, d, 1).x; },
                                               [&](float3 d) { return (double)material_pdf_rough(m, s, front ? s.ns : -s.ns, front, view, d, 1); });
         double sampled_total = t.sampled_total, expected_total = t.expected_total, chi2 = t.weights.chi2, chi2_pdf = t.counts.chi2;

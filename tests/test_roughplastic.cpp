@@ -27,6 +27,7 @@
 #include "scene/gpu_scene.h"
 #include "scene/rough_coat_tables.h"
 #include "scene/scene.h"
+#include "bsdf_sample.h"
 #include "test_support.h"
 
 using namespace caustic;
@@ -225,24 +226,7 @@ TEST_CASE("roughplastic: what the path tracer samples carries what the BSDF eval
         Surface s = plane();
         float3 wo = from_angles(k.view * M_PI / 180.0, 0.7);
         Material m = material_for_view(c.sr(), c.m, s, wo);
-        auto sample = [&](int i) {
-            RngStream r = rng_stream(5, (uint32_t)i, 0);
-            Scattering sc = material_scatter_sampled(m, s, wo, 1, rng_uniform(r, 0), rng_uniform(r, 1));
-            float prob;
-            int lobe = choose_lobe(sc, rng_uniform(r, 2), &prob);
-            SampledDirection out;
-            if (lobe == -2) return out;
-            out.valid = true;
-            if (lobe == -1) {
-                out.dir = sample_cosine_hemisphere(rng_uniform(r, 3), rng_uniform(r, 4));
-                out.weight = sc.diffuse.x * coat_transmittance(c.sr(), sc.coat, sc.n, out.dir) / prob;
-            } else {
-                out.dir = sc.lobe[lobe].dir;
-                out.weight = sc.lobe[lobe].weight.x / prob;
-                out.lobe = true;
-            }
-            return out;
-        };
+        auto sample = [&](int i) { return path_bsdf_sample(m, s, wo, c.sr(), 5, i); };
         BinnedSampler t = binned_sampler_test(nc, np, sub, n, false, sample, [&](float3 d) { return (double)full_eval(c, wo, d).x; },
                                               [&](float3 d) { return (double)material_pdf_rough(m, s, MAKE_FLOAT3(0, 0, 1), 1, wo, d, 1); });
         double sampled_total = t.sampled_total, expected_total = t.expected_total, chi2 = t.weights.chi2, chi2_pdf = t.counts.chi2;
