@@ -314,18 +314,19 @@ TEST_CASE("rough Cornell box: every photon mapper approaches the path tracer on 
     // 10^6 photons each: in one map (pm, pm_direct, pm_accurate's global and caustic maps), or
     // 400 passes of 2,500 (the progressive ones); the eye samples the rough lobes anew each
     // sample, so its samples (not the photons) set the glossy noise: 256 of them, pm_accurate's
-    // with 8 gather rays each. Measured (seed 2): pm +0.10%, pm_direct -0.03%, pm_accurate
-    // +0.03%, sppm +0.02%, pppm -1.29% (its radius's blur; docs/photon-mapping.md has 10^7).
-    // ppm (one eye sample a pixel: each pixel keeps its glossy sample, the mean swings by 30%
-    // from seed to seed) and fg1 (one bounce of indirect light by definition) are left out
+    // with 8 gather rays each, ppm's 64 (eye_samples: its one eye pass keeps them all; at one
+    // the mean swings by 15% from seed to seed). Measured (seed 2): pm +0.10%, pm_direct -0.03%,
+    // pm_accurate +0.03%, ppm -0.14%, sppm +0.02%, pppm -1.29% (its radius's blur;
+    // docs/photon-mapping.md has 10^7). fg1 (one bounce of indirect light by definition) is left out
     // sppm with light_vertex=on: the emitters' light from the photons, the rough lobes' light
     // sampling then leaving the area lights alone (the two would count a highlight twice)
     struct Case { const char* algo; uint32_t passes; uint64_t photons; double tolerance; const char* light_vertex; };
     for (const Case& c : {Case{"pm", 256, 1000000, 0.02, ""}, Case{"pm_direct", 256, 1000000, 0.02, ""},
-                          Case{"pm_accurate", 256, 1000000, 0.02, ""}, Case{"sppm", 400, 2500, 0.02, ""},
+                          Case{"pm_accurate", 256, 1000000, 0.02, ""}, Case{"ppm", 400, 2500, 0.02, ""}, Case{"sppm", 400, 2500, 0.02, ""},
                           Case{"sppm", 400, 2500, 0.02, "on"}, Case{"pppm", 400, 2500, 0.02, ""}}) {
         RenderSettingsBuilder rs = render_settings(c.algo).size(n).passes(c.passes).photons(c.photons).seed(2).max_depth(depth);
         if (std::string(c.algo) == "pm_accurate") rs.param("final_gather_rays", "8");
+        if (std::string(c.algo) == "ppm") rs.param("eye_samples", "64");
         if (*c.light_vertex) rs.param("light_vertex", c.light_vertex);
         double m = rough_mean(render_image(test_device(), s, rs));
         INFO(c.algo << (*c.light_vertex ? " (light_vertex=on)" : "") << ": the rough objects' mean " << m << " against path's " << ref << " ("

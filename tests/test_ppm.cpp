@@ -364,3 +364,47 @@ TEST_CASE("sppm: depth of field converges to the path tracer's (a thin lens on c
     INFO("sppm through a pinhole against the thin lens's path: relMSE " << sharp.relmse);
     CHECK(sharp.relmse > 3 * e.relmse);
 }
+
+TEST_CASE("ppm: eye_samples traces each pixel that many times, each sample with hit points of its own, the image their mean", "[ppm]") {
+    // the furnace: every pixel sample has one hit point, so E samples keep E times as many, and
+    // L stays 1
+    RenderSettings fs = ppm_settings(16, 16, 20000);
+    fs.max_depth = -1;
+    auto furnace = [&](const char* samples) {
+        RenderSettings rs = fs;
+        rs.params["eye_samples"] = samples;
+        RenderSession session(test_device(), photon_furnace_scene(), rs, "");
+        session.prepare();
+        Integrator& integ = session.integrator();
+        while (integ.iterate()) {}
+        return std::make_pair(dynamic_cast<PpmIntegrator&>(integ).hit_points(), mean_value(integ.image()));
+    };
+    auto one = furnace("1"), four = furnace("4");
+    INFO("hit points " << one.first << " / " << four.first << "; means " << one.second << " / " << four.second);
+    CHECK(one.first == 16u * 16u);
+    CHECK(four.first == 4 * one.first);
+    CHECK(four.second == Approx(1.0).epsilon(0.02));
+    // a thin lens: one sample a pixel cannot blur (each pixel keeps its one lens position), 64
+    // of them approach the path tracer's depth of field as sppm does. Measured at 64 passes:
+    // relMSE 0.095 at one sample, 0.0073 at 64; the image's mean 2.1% high at 64 (the blurred
+    // lamp's edges: the path tracer at 64 spp is 2.3% off its 1024-spp self)
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-box.xml");
+    s.camera.thin_lens = true;
+    s.camera.aperture_radius = 0.15;
+    s.camera.focus_distance = 2.5;
+    RenderSettings path = ppm_settings(32, 1, 0, 2);
+    path.set_algorithm("path");
+    path.spp = 1024;
+    Image ref = render_image(test_device(), s, path);
+    auto lens = [&](const char* samples) {
+        RenderSettings rs = ppm_settings(32, 64, 20000, 3);
+        rs.params["eye_samples"] = samples;
+        return reference_error(render_image(test_device(), s, rs), ref);
+    };
+    RefError e1 = lens("1"), e64 = lens("64");
+    INFO("ppm with a thin lens against path: relMSE " << e1.relmse << " at 1 eye sample, " << e64.relmse << " at 64 (mean ratio "
+                                                        << e64.mean_ratio << ", " << e1.mean_ratio << " at 1)");
+    CHECK(e64.mean_ratio == Approx(1.0).epsilon(0.04));
+    CHECK(e64.relmse < 0.012);
+    CHECK(e1.relmse > 3 * e64.relmse);
+}

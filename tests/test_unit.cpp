@@ -295,6 +295,7 @@ TEST_CASE("the registry's parameter ranges: defaults inside, bounds inclusive or
     CHECK(param_error("sppm", {{"max_hit_points_per_pixel", "65"}}) ==
           "integrator: parameter max_hit_points_per_pixel=65 for sppm must be 1 .. 64");
     CHECK(param_error("ppm", {{"footprint", "0"}}) == "integrator: parameter footprint=0 for ppm must be positive");
+    CHECK(param_error("ppm", {{"eye_samples", "1025"}}) == "integrator: parameter eye_samples=1025 for ppm must be 1 .. 1024");
     CHECK(param_error("pm", {{"max_radius", "-0.5"}}) == "integrator: parameter max_radius=-0.5 for pm must not be negative");
     CHECK(param_error("pm", {{"ellipsoid", "0.9"}}) == "integrator: parameter ellipsoid=0.9 for pm must be at least 1");
     CHECK(param_error("pm", {{"photon_count", "67108865"}}) ==

@@ -1,6 +1,7 @@
 /* progressive.h - progressive photon mapping's entry points, ppm and sppm (Hachisuka, Ogaki and
    Jensen 2008; cl/progressive/ holds their deposit and fold). The eye pass (eye_hit_points)
-   stores each pixel's hit points once; then, pass after pass:
+   stores each pixel's hit points once (those of eye_samples samples, one after another); then,
+   pass after pass:
      ppm_photons  photon paths, each photon deposited at the hit points around it (ppm_deposit.h)
      ppm_update   per hit point, with M the photons it received in the pass and Phi_M their
                   summed f_r * flux: N' = N + alpha M, R'^2 = R^2 (N + alpha M) / (N + M),
@@ -200,12 +201,13 @@ CS_KERNEL ppm_update_records(CS_GLOBAL uint4 *h_pos, CS_GLOBAL const uint32_t *h
     h_pos[j] = rec;
 }
 
-/* Items: pixels. out[id] = eye[id] + sum over the pixel's hit points of W tau / (pi R^2 passes),
-   passes the paths emitted over those of a pass (reshot ones included),
-   flux_scale: an emitted photon's flux (the sums are relative to it). */
+/* Items: pixels. out[id] = (eye[id] + sum over the pixel's hit points of W tau / (pi R^2 passes))
+   / eye_samples, passes the paths emitted over those of a pass (reshot ones included),
+   flux_scale: an emitted photon's flux (the sums are relative to it); eye[id] and the hit points
+   are those of all the pixel's eye samples. */
 CS_KERNEL ppm_resolve(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count,
                       CS_GLOBAL const PpmStat *stats, CS_GLOBAL const float4 *eye, CS_GLOBAL float4 *out, float passes,
-                      float flux_scale, STAGE_RANGE) {
+                      float flux_scale, float eye_samples, STAGE_RANGE) {
     STAGE_ITEM(id);
     SceneInfo sc = *info;
     uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
@@ -222,7 +224,7 @@ CS_KERNEL ppm_resolve(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint 
         g += (double)w.y * st.tau_g * k;
         b += (double)w.z * st.tau_b * k;
     }
-    float3 L = f3(e) + MAKE_FLOAT3((float)r, (float)g, (float)b);
+    float3 L = (f3(e) + MAKE_FLOAT3((float)r, (float)g, (float)b)) / eye_samples;
     out[id] = pixel_value(L, e.w);
 }
 

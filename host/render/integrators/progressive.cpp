@@ -19,9 +19,9 @@ namespace caustic {
 
 namespace {
 
-std::vector<ParamSpec> progressive_params() {
+std::vector<ParamSpec> progressive_params(bool stochastic) {
     using P = ParamSpec;
-    return {
+    std::vector<ParamSpec> p = {
         P{"photon_count", P::Int, "262144", "photon paths per pass (--photons sets the same)"}.in(between(1, kMaxPathsPerMap)),
         P{"alpha", P::Float, "0.7", "the share of a pass's photons a hit point keeps: its radius shrinks by it"}.in(strictly_between(0, 1)),
         P{"initial_radius", P::Float, "0", "every hit point's first radius; 0: footprint pixels at its distance"}.in(at_least(0)),
@@ -44,6 +44,12 @@ std::vector<ParamSpec> progressive_params() {
                      "a work-group's deposits to one hit point summed in shared memory before the global atomics (many photons "
                      "into few hit points)"),
     };
+    // sppm's eye pass runs every pass; ppm's once, with this many samples a pixel
+    if (!stochastic)
+        p.push_back(P{"eye_samples", P::Int, "1",
+                      "samples a pixel in ppm's one eye pass, each with hit points of its own (rough surfaces, a lens and the "
+                      "pixel's area averaged over them)"}.in(between(1, kMaxPpmEyeSamples)));
+    return p;
 }
 
 }  // namespace
@@ -58,9 +64,9 @@ std::vector<AlgorithmInfo> progressive_algorithms() {
                    ? "light_vertex=on needs a structure over the hit points, not brute_hitpoints" : "";
     }};
     return {
-        {"ppm", {}, "progressive photon mapping: hit points stored once, photon passes shrink their radii", 8, '7', progressive_params(),
+        {"ppm", {}, "progressive photon mapping: hit points stored once, photon passes shrink their radii", 8, '7', progressive_params(false),
          make(false), {light_vertex_lookup}},
-        {"sppm", {}, "stochastic progressive photon mapping: the eye pass every pass, a statistic per pixel", 8, '8', progressive_params(),
+        {"sppm", {}, "stochastic progressive photon mapping: the eye pass every pass, a statistic per pixel", 8, '8', progressive_params(true),
          make(true), {light_vertex_lookup}},
     };
 }
@@ -73,6 +79,7 @@ void PpmIntegrator::prepare() {
     // each value's range is the registry's (checked as it is read); what is left, how they go together
     alpha_ = (float)ctx_.param_float("alpha");
     slots_ = (uint32_t)ctx_.param_int("max_hit_points_per_pixel");
+    eye_samples_ = stochastic_ ? 1u : (uint32_t)ctx_.param_int("eye_samples");
     float initial_radius = (float)ctx_.param_float("initial_radius");
     float footprint = (float)ctx_.param_float("footprint");
     photons_per_pass_ = s.photons ? (uint32_t)s.photons : (uint32_t)ctx_.param_int("photon_count");  // bench tables set s.photons
@@ -85,11 +92,17 @@ void PpmIntegrator::prepare() {
     const bool absorbed = ctx_.param_enum<PhotonStore>("store") == PhotonStore::Absorbed;
     const bool reshoot = ctx_.param_enum<PhotonEnd>("photon_end") == PhotonEnd::Reshoot;
     check_rules(ctx_.algorithm, ctx_.settings.params);  // how they go together
+    size_t pixels = (size_t)s.width * s.height, n = pixels * slots_ * eye_samples_, nstat = statistic_count();
+    if (n > kMaxPpmHitPointSlots)
+        throw InputError("integrator", 0,
+                         "ppm: " + std::to_string(s.width) + " x " + std::to_string(s.height) + " pixels x max_hit_points_per_pixel " +
+                             std::to_string(slots_) + " x eye_samples " + std::to_string(eye_samples_) + " = " + std::to_string(n) +
+                             " hit points, more than " + std::to_string(kMaxPpmHitPointSlots) +
+                             " (148 bytes each): lower eye_samples or max_hit_points_per_pixel");
     // after the parameters' checks: bad input costs no compile
     program_ = &ctx_.programs.get(defines);
     Program& prog = *program_;
 
-    size_t pixels = (size_t)s.width * s.height, n = pixels * slots_, nstat = statistic_count();
     hit_points_ = dev.alloc(n * sizeof(HitPoint));
     point_count_ = dev.alloc(pixels * sizeof(uint32_t));
     dropped_ = dev.alloc(sizeof(uint32_t));
@@ -114,14 +127,15 @@ void PpmIntegrator::prepare() {
     eye_stage_ = Stage(prog, "eye_hit_points");
     eye_stage_.scene(ctx_.dscene);
     eye_stage_.buffers(*hit_points_, *point_count_, *dropped_, *eye_, *rays_);
-    eye_sample_slot_ = eye_stage_.u32(0);  // ppm: one sample, the hit points stored once; sppm: the pass
+    eye_sample_slot_ = eye_stage_.u32(0);  // ppm: the eye sample, the hit points stored once; sppm: the pass
     eye_stage_.u32(s.seed);
-    // rough surfaces' lobes sampled: sppm afresh every pass (exact); ppm once, with its one eye
-    // sample (exact on average over pixels; each pixel keeps its sample's noise)
+    // rough surfaces' lobes sampled: sppm afresh every pass (exact); ppm once, with its eye
+    // samples (exact on average over pixels; each pixel keeps its samples' noise)
     uint32_t eye_mode = light_vertex ? DIFFUSE_HIT_POINTS | DIFFUSE_EMISSION_BY_PHOTONS : DIFFUSE_HIT_POINTS;
     eye_mode |= DIFFUSE_SAMPLE_ROUGH;
     eye_stage_.u32(eye_mode);
     eye_stage_.u32(slots_);
+    eye_append_slot_ = eye_stage_.u32(0);  // ppm's later eye samples append their hit points
     eye_chunks_ = ChunkedLaunch(eye_stage_, ctx_.launch_policy());
     eye_chunks_.warm_up(pixels);
 
@@ -148,7 +162,7 @@ void PpmIntegrator::prepare() {
     if (!stochastic_) {
         init_ = Stage(prog, "ppm_init");
         init_.buffers(ctx_.dscene.info(), *hit_points_, *point_count_);
-        init_.u32(slots_);
+        init_.u32(slots_ * eye_samples_);
         init_.f32(initial_radius);
         init_.f32(footprint);
         init_.buffers(*stats_, *radius2_, *acc_, *bound_);
@@ -197,6 +211,7 @@ void PpmIntegrator::prepare() {
     resolve_.buffer(*out_);
     resolve_passes_slot_ = resolve_.f32(0.0f);
     resolve_.f32((float)emission_.flux_scale);
+    if (!stochastic_) resolve_.f32((float)eye_samples_);
     if (stochastic_) resolve_eye_slot_ = resolve_.f32(0.0f);
     resolve_.warm_up(pixels, pixels);
 
@@ -255,7 +270,7 @@ uint64_t PpmIntegrator::reshot_paths(bool committed) const {
 
 size_t PpmIntegrator::statistic_count() const {
     size_t pixels = (size_t)ctx_.settings.width * ctx_.settings.height;
-    return stochastic_ ? pixels : pixels * slots_;
+    return stochastic_ ? pixels : pixels * slots_ * eye_samples_;
 }
 
 // The grid's cells from the largest radius (read back once): at least as large, so a photon's 27
@@ -288,6 +303,7 @@ void PpmIntegrator::fit_grid() {
 void PpmIntegrator::reset(ResetScope) {
     passes_ = 0;
     next_path_ = 0;
+    eye_sample_ = 0;
     set_up_ = false;
     pass_map_started_ = pass_map_ready_ = false;
     pass_map_build_.rewind();
@@ -314,7 +330,13 @@ bool PpmIntegrator::setup_chunk() {
         set_up_ = true;
         return true;
     }
+    // the eye samples one after another, each appending its hit points to the pixel's
+    if (eye_chunks_.at_start()) {
+        eye_stage_.set_u32(eye_sample_slot_, eye_sample_);
+        eye_stage_.set_u32(eye_append_slot_, eye_sample_ > 0 ? 1u : 0u);
+    }
     if (!eye_chunks_.step(pixels)) return false;
+    if (++eye_sample_ < eye_samples_) return false;
     grid_->reset();
     init_.launch(pixels);
     hit_point_count_ = grid_->stats().stored;
@@ -469,7 +491,8 @@ std::vector<std::string> PpmIntegrator::summary() const {
     std::vector<std::string> out;
     out.push_back(std::string(stochastic_ ? "stochastic progressive photon mapping: " : "progressive photon mapping: ") +
                   std::to_string(passes_) + " passes of " + std::to_string(photons_per_pass_) + " photon paths, " +
-                  std::to_string(hit_point_count_) + (stochastic_ ? " hit points in the first pass" : " hit points") + ", alpha " +
+                  std::to_string(hit_point_count_) + (stochastic_ ? " hit points in the first pass" : " hit points") +
+                  (eye_samples_ > 1 ? " of " + std::to_string(eye_samples_) + " eye samples a pixel" : "") + ", alpha " +
                   std::to_string(alpha_) +
                   // brute_photons: each photon runs over every hit point; brute_hitpoints: each hit
                   // point over the pass's stored photons

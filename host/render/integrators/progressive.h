@@ -1,7 +1,8 @@
 // progressive.h - the progressive family: progressive photon mapping (ppm) and its stochastic
 // form (sppm); kernels in cl/integrators/progressive.h and cl/progressive/. The eye pass
 // stores each pixel's hit points once (the same eye_hit_points stage as pm: up to
-// max_hit_points_per_pixel diffuse hits of the eye's specular tree); ppm_init starts their
+// max_hit_points_per_pixel diffuse hits of the eye's specular tree, for each of eye_samples
+// samples a pixel); ppm_init starts their
 // statistics and a uniform grid is built over them (a derived photon map: the photon-map grid,
 // its records hit points). Then each pass traces photon_count photon paths that deposit at the
 // hit points around them (ppm_photons), and ppm_update folds the pass into each hit point's
@@ -18,6 +19,11 @@
 #include "cl/progressive/ppm_types.h"
 
 namespace caustic {
+
+// ppm's eye samples a pixel at most, and its hit points' slots (pixels x max_hit_points_per_pixel
+// x eye_samples; 148 bytes each on the device with their statistics) at most
+constexpr uint32_t kMaxPpmEyeSamples = 1024;
+constexpr size_t kMaxPpmHitPointSlots = size_t(1) << 27;
 
 // What finds the hit points around a photon: a uniform grid over them, every hit point per
 // photon (brute_photons), a hash grid, the pass's photons stored and every photon per hit point
@@ -79,11 +85,12 @@ private:
     ChunkedLaunch eye_chunks_, photon_chunks_, gather_chunks_;  // pixels, photon paths, pixels (brute_hitpoints)
     bool pass_map_started_ = false, pass_map_ready_ = false;    // brute_hitpoints: the pass's photons stored
     mutable Stage resolve_;
-    int resolve_passes_slot_ = 0, resolve_eye_slot_ = 0, eye_sample_slot_ = 0, init_max_r_slot_ = 0, photons_pass_slot_ = 0;
+    int resolve_passes_slot_ = 0, resolve_eye_slot_ = 0, eye_sample_slot_ = 0, eye_append_slot_ = 0, init_max_r_slot_ = 0, photons_pass_slot_ = 0;
     float max_r_ = 0;
     Pass setup_, pass_;
     bool set_up_ = false;
     uint32_t slots_ = 4, photons_per_pass_ = 0, next_path_ = 0;
+    uint32_t eye_samples_ = 1, eye_sample_ = 0;  // ppm's eye samples a pixel, and the next one to trace
     uint64_t passes_ = 0, hit_point_count_ = 0;
     float alpha_ = 0.7f;
     mutable double mean_radius_ = 0;

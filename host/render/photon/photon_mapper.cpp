@@ -49,6 +49,7 @@ void PhotonMapper::prepare() {
     eye_.u32(s.seed);
     eye_.u32(eye_mode());
     eye_.u32(slots_);
+    eye_.u32(0);  // append: each sample's hit points replace the last one's
     sampler_->bind(&eye_, first);
     sampler_->warm_up();
     estimate_chunks_ = ChunkedLaunch(estimate_, ctx_.launch_policy());
