@@ -105,7 +105,7 @@ TEST_CASE("Mitsuba rules: sphere shear, point with both position and to_world, t
     expect_error("negative-k.xml", std::string(kHead) + "<bsdf type=\"conductor\" id=\"a\">\n<rgb name=\"k\" value=\"1, -2, 3\"/>\n</bsdf>\n</scene>\n",
                  "'k' must not be negative", 4);
     expect_error("spectrum-file.xml", std::string(kHead) + "<bsdf type=\"conductor\" id=\"a\">\n<spectrum name=\"eta\" filename=\"Au.eta.spd\"/>\n</bsdf>\n</scene>\n",
-                 "spectrum files are not supported", 4);
+                 "spectrum file not found", 4);
     expect_error("huge-k.xml", std::string(kHead) + "<bsdf type=\"conductor\" id=\"a\">\n<float name=\"k\" value=\"1e20\"/>\n</bsdf>\n</scene>\n",
                  "at most 10^4", 4);
     expect_error("nan-eta.xml", std::string(kHead) + "<bsdf type=\"roughconductor\" id=\"a\">\n<float name=\"eta\" value=\"nan\"/>\n</bsdf>\n</scene>\n",

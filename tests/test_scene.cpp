@@ -124,7 +124,9 @@ TEST_CASE("Mitsuba 0.6 camelCase names and named iors are accepted", "[scene]") 
     CHECK(s.materials[s.shapes[0].material].int_ior == Approx(2.419f));
     CHECK(s.materials[s.shapes[0].material].ext_ior == Approx(1.3330f));
     CHECK(s.shapes[1].flip_normals);
-    CHECK(s.shapes[1].radiance.y == 2.0f);
+    // a one-number <spectrum> on an emitter: a flat spectrum under sRGB's D65 white, as in Mitsuba
+    // 3's RGB variants (2 x (1.205, 0.948, 0.909))
+    CHECK(s.shapes[1].radiance.y == Approx(1.89658201f).epsilon(1e-5));
 }
 
 TEST_CASE("includes, references and twosided", "[scene]") {

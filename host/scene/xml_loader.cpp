@@ -15,6 +15,7 @@
 
 #include "conductor_iors.h"
 #include "scene.h"
+#include "spectrum.h"
 
 namespace caustic {
 namespace {
@@ -299,24 +300,51 @@ private:
             if (n.attribute(axes[i])) r[i] = parse_number(f, n, attr(f, n, axes[i]), std::string("<") + n.name() + "> " + axes[i]);
         return r;
     }
-    glm::vec3 get_rgb(const SourceFile& f, Props& p, const std::string& name, glm::vec3 def) {
+    // An RGB value: <rgb>, <float> (grey), or <spectrum> (one number, wavelength:value pairs, or
+    // a .spd file), a spectrum turned into RGB as Mitsuba's RGB variants do for its role
+    glm::vec3 get_rgb(const SourceFile& f, Props& p, const std::string& name, glm::vec3 def,
+                      SpectrumRole role = SpectrumRole::Reflectance) {
         Prop* q = find(p, name);
         if (!q) return def;
         std::string what = "'" + name + "'";
         if (q->tag == "float") return glm::vec3((float)parse_number(f, q->node, attr(f, q->node, "value"), what));
-        if (q->tag == "spectrum") {
-            if (q->node.attribute("filename"))
-                fail(f, q->node, what + ": spectrum files are not supported (give an <rgb>, or a named conductor's 'material')");
-            std::string s = attr(f, q->node, "value");
-            if (s.find(':') != std::string::npos)
-                fail(f, q->node, what + ": only a single-number <spectrum> is supported (got '" + s + "')");
-            return glm::vec3((float)parse_number(f, q->node, s, what));
-        }
+        if (q->tag == "spectrum") return get_spectrum(f, q->node, what, role);
         if (q->tag != "rgb" && q->tag != "color") fail(f, q->node, what + " must be an <rgb>, <spectrum> or <float>");
         auto v = parse_list(f, q->node, attr(f, q->node, "value"), what);
         if (v.size() == 1) return glm::vec3((float)v[0]);
         if (v.size() != 3) fail(f, q->node, what + ": <rgb> needs 1 or 3 numbers");
         return {(float)v[0], (float)v[1], (float)v[2]};
+    }
+    glm::vec3 get_spectrum(const SourceFile& f, const pugi::xml_node& n, const std::string& what, SpectrumRole role) {
+        SampledSpectrum sp;
+        if (n.attribute("filename")) {
+            if (n.attribute("value")) fail(f, n, what + ": a <spectrum> has a value or a filename, not both");
+            std::string path = (fs::path(f.path).parent_path() / attr(f, n, "filename")).lexically_normal().string();
+            if (!fs::exists(path)) fail(f, n, what + ": spectrum file not found: " + path);
+            try {
+                sp = read_spd_file(path);
+            } catch (const InputError& e) {
+                fail(f, n, what + ": " + e.what());  // both places: the scene's line and the file's
+            }
+        } else {
+            std::string text = attr(f, n, "value");
+            if (text.find(':') == std::string::npos)
+                return glm::vec3(uniform_spectrum_rgb(parse_number(f, n, text, what), role));
+            std::string problem = parse_spectrum_pairs(text, sp);
+            if (!problem.empty()) fail(f, n, what + ": " + problem);
+        }
+        // the values' own range (a reflectance's within [0, 1], nothing negative), as for <rgb>
+        for (double v : sp.values) {
+            if (role == SpectrumRole::Reflectance && (v < 0.0 || v > 1.0))
+                fail(f, n, what + ": a reflectance spectrum's values must lie in [0, 1] (got " + std::to_string(v) + ")");
+            if (v < 0.0) fail(f, n, what + ": a spectrum's values must not be negative (got " + std::to_string(v) + ")");
+        }
+        bool clamped = false;
+        glm::dvec3 rgb = spectrum_to_rgb(sp, role, &clamped);
+        if (clamped)
+            warn(f, n, what + ": the spectrum's colour lies outside sRGB and was clamped to (" + std::to_string(rgb.x) + ", " +
+                           std::to_string(rgb.y) + ", " + std::to_string(rgb.z) + "), as Mitsuba clamps it");
+        return glm::vec3(rgb);
     }
     glm::vec3 get_reflectance(const SourceFile& f, Props& p, const std::string& name, glm::vec3 def) {
         Prop* q = nullptr;
@@ -327,10 +355,12 @@ private:
                 fail(f, q->node, "'" + name + "' must lie in [0, 1] (got " + std::to_string(v[i]) + ")");
         return v;
     }
-    glm::vec3 get_emission(const SourceFile& f, Props& p, const std::string& name, glm::vec3 def) {
+    // a non-negative RGB value: an emitter's (role Emission) or a conductor's eta and k (Unbounded)
+    glm::vec3 get_emission(const SourceFile& f, Props& p, const std::string& name, glm::vec3 def,
+                           SpectrumRole role = SpectrumRole::Emission) {
         Prop* q = nullptr;
         for (auto& it : p.items) if (it.name == name) q = &it;
-        glm::vec3 v = get_rgb(f, p, name, def);
+        glm::vec3 v = get_rgb(f, p, name, def, role);
         for (int i = 0; i < 3; ++i)
             if (v[i] < 0.0f) fail(f, q->node, "'" + name + "' must not be negative");
         return v;
@@ -651,8 +681,8 @@ private:
                 m.conductor_name = material;
             } else if (eta || k || textured) {
                 m.complex_ior = true;
-                m.eta = get_emission(f, p, "eta", glm::vec3(0.0f));
-                m.k = get_emission(f, p, "k", glm::vec3(1.0f));
+                m.eta = get_emission(f, p, "eta", glm::vec3(0.0f), SpectrumRole::Unbounded);
+                m.k = get_emission(f, p, "k", glm::vec3(1.0f), SpectrumRole::Unbounded);
                 // the Fresnel formula squares eta^2 k^2 in float: far beyond any material's
                 for (int c = 0; c < 3; ++c)
                     if (m.eta[c] > 1e4f || m.k[c] > 1e4f)
