@@ -227,28 +227,6 @@ TEST_CASE("rough conductor: anisotropic Beckmann and GGX evaluate as in Mitsuba 
 
 // ---- rendering with them ---------------------------------------------------------------------
 
-namespace {
-
-// The image's means over blocks of b x b pixels.
-std::vector<double> block_means(const caustic::Image& img, int b) {
-    int bw = img.width / b, bh = img.height / b;
-    std::vector<double> out((size_t)bw * bh, 0.0);
-    for (int y = 0; y < bh * b; ++y)
-        for (int x = 0; x < bw * b; ++x)
-            for (int c = 0; c < 3; ++c) out[(y / b) * bw + x / b] += img.rgb[3 * ((size_t)y * img.width + x) + c] / (3.0 * b * b);
-    return out;
-}
-
-// The largest relative difference of the image's 8 x 8 block means from ref's (block_means).
-double worst_block_difference(const caustic::Image& img, const std::vector<double>& ref) {
-    std::vector<double> b = block_means(img, 8);
-    double w = 0;
-    for (size_t i = 0; i < b.size(); ++i) w = std::max(w, std::fabs(b[i] / ref[i] - 1.0));
-    return w;
-}
-
-}  // namespace
-
 TEST_CASE("rough Cornell box: path, ptracer and sppm agree", "[render]") {
     using namespace caustic;
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-rough.xml");

@@ -2,8 +2,9 @@
 // every parameter away from its default, front and back side, radiance and importance; a
 // chi-square test over the sphere of what the path tracer samples (the diffuse part by a cosine,
 // the rest's mixture) against the evaluation, and of the rest's density against the pdf multiple
-// importance sampling weighs it by; bad input; and the algorithms on a principled plane in a
-// uniform environment against the BSDF's own integral.
+// importance sampling weighs it by; bad input; the algorithms on a principled plane in a
+// uniform environment against the BSDF's own integral; and the light tracer against the path
+// tracer through a spec_trans slab (the adjoint form).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -24,6 +25,7 @@
 #include "common/input_error.h"
 #include "render/algorithms.h"
 #include "render/session.h"
+#include "render/surface_pick.h"
 #include "scene/gpu_scene.h"
 #include "scene/scene.h"
 #include "bsdf_sample.h"
@@ -228,5 +230,57 @@ TEST_CASE("in the principled Cornell box, the photon mappers and the light trace
             INFO(c.algo << " channel " << ch << ": " << m[ch] << " against path's " << ref[ch]);
             CHECK(m[ch] == Approx(ref[ch]).epsilon(0.03));
         }
+    }
+}
+
+TEST_CASE("a rough principled glass slab, lit from above and from a lamp inside it: the light tracer equals the path tracer", "[render]") {
+    // a spec_trans slab (roughness 0.3, eta 1.5) over a diffuse floor, seen from above at an
+    // angle: the floor lit through it, and the floor seen through it. The light tracer's photons
+    // refract (its sampled weights) and connect to the camera through the slab's rough faces (its
+    // evaluations) in the importance form, the path tracer carries radiance. With the lamp above,
+    // every path crosses the glass in and out and the two forms' eta^2 factors cancel; with the
+    // lamp inside the slab (facing the floor) a path crosses once, and using the radiance form for
+    // the photons would put the light tracer off by eta^2 = 2.25.
+    auto scene = [](const std::string& lamp) {
+        return R"(<scene version="3.0.0">
+<sensor type="perspective"><float name="fov" value="40"/>
+  <transform name="to_world"><lookat origin="0, 2.2, 2.2" target="0, 0.2, 0" up="0, 1, 0"/></transform></sensor>
+<shape type="rectangle"><transform name="to_world"><scale value="1.5"/><rotate x="1" angle="-90"/></transform>
+  <bsdf type="diffuse"><rgb name="reflectance" value="0.8"/></bsdf></shape>
+<shape type="cube"><transform name="to_world"><scale x="0.6" y="0.06" z="0.6"/><translate y="0.5"/></transform>
+  <bsdf type="principled"><rgb name="base_color" value="0.9, 0.8, 0.7"/><float name="spec_trans" value="1"/>
+    <float name="roughness" value="0.3"/><float name="eta" value="1.5"/></bsdf></shape>
+<shape type="rectangle"><transform name="to_world"><scale value="0.3"/><rotate x="1" angle="90"/><translate y=")" + lamp + R"("/></transform>
+  <emitter type="area"><rgb name="radiance" value="20"/></emitter></shape>
+</scene>)";
+    };
+    const int n = 32;
+    auto mean_over = [](const Image& img, const std::vector<int>& pixels) {
+        double sum = 0;
+        for (int p : pixels)
+            for (int c = 0; c < 3; ++c) sum += img.rgb[(size_t)p * 3 + c];
+        return sum / (3.0 * pixels.size());
+    };
+    auto settings = [&](const char* algo, uint32_t seed) { return (RenderSettings)render_settings(algo).size(n).spp(4096).seed(seed).max_depth(64); };
+    // the lamp above the slab, and inside it. Measured over ptracer seeds 3, 4, 5: lamp above,
+    // the slab's pixels +1.5%, -1.3%, -0.3%, the floor's -0.9%, -0.2%, -0.6%; lamp inside, the
+    // slab's pixels -4.2%, -1.3%, +0.3% (light that leaves the glass only through its rough top
+    // face, a few connections carrying much of it), the floor's -1.0%, -0.6%, -0.9%
+    for (const char* lamp : {"1.6", "0.5"}) {
+        Scene s = load_scene(write_temp_file(std::string("principled-slab-") + lamp + ".xml", scene(lamp)));
+        // the pixels whose camera ray meets the slab first, and the others (the floor)
+        GpuScene g = build_gpu_scene(s, n, n, 8);
+        std::vector<int> slab, floor;
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                SurfacePick pick = pick_surface(g, x, y);
+                if (pick.hit) (s.materials[pick.material].type == SceneMaterial::Principled ? slab : floor).push_back(y * n + x);
+            }
+        REQUIRE(slab.size() > 100);
+        Image path = render_image(test_device(), s, settings("path", 1)), pt = render_image(test_device(), s, settings("ptracer", 3));
+        INFO("lamp at y = " << lamp << ": the slab's pixels: ptracer " << mean_over(pt, slab) << ", path " << mean_over(path, slab)
+                            << "; the floor's: ptracer " << mean_over(pt, floor) << ", path " << mean_over(path, floor));
+        CHECK(mean_over(pt, slab) == Approx(mean_over(path, slab)).epsilon(std::string(lamp) == "0.5" ? 0.06 : 0.03));
+        CHECK(mean_over(pt, floor) == Approx(mean_over(path, floor)).epsilon(0.02));
     }
 }

@@ -357,6 +357,22 @@ glm::dvec3 image_mean(const caustic::Image& img) {
     return img.rgb.empty() ? m : m / (double)(img.rgb.size() / 3);
 }
 
+std::vector<double> block_means(const caustic::Image& img, int b) {
+    int bw = img.width / b, bh = img.height / b;
+    std::vector<double> out((size_t)bw * bh, 0.0);
+    for (int y = 0; y < bh * b; ++y)
+        for (int x = 0; x < bw * b; ++x)
+            for (int c = 0; c < 3; ++c) out[(y / b) * bw + x / b] += img.rgb[3 * ((size_t)y * img.width + x) + c] / (3.0 * b * b);
+    return out;
+}
+
+double worst_block_difference(const caustic::Image& img, const std::vector<double>& ref) {
+    std::vector<double> b = block_means(img, 8);
+    double w = 0;
+    for (size_t i = 0; i < b.size(); ++i) w = std::max(w, std::fabs(b[i] / ref[i] - 1.0));
+    return w;
+}
+
 glm::dvec3 lower_half_mean(const caustic::Image& img) {
     glm::dvec3 m(0.0);
     size_t first = (size_t)(img.height / 2) * img.width, end = (size_t)img.height * img.width;

@@ -105,6 +105,10 @@ double mean_value(const caustic::Image& img);
 double fresnel_reflectance(double cos_i, double eta);
 glm::dvec3 image_mean(const caustic::Image& img);  // per channel
 glm::dvec3 lower_half_mean(const caustic::Image& img);  // per channel, over the film's lower half
+// The image's means over blocks of b x b pixels (all channels), and the largest relative
+// difference of its 8 x 8 block means from ref's (ref: block_means(other, 8)).
+std::vector<double> block_means(const caustic::Image& img, int b);
+double worst_block_difference(const caustic::Image& img, const std::vector<double>& ref);
 // The photon mappers' white furnace: the camera inside a sphere of albedo 0.8 emitting 0.2
 // inwards, so L = 0.2 / (1 - 0.8) = 1 everywhere (16 x 16 film).
 caustic::Scene photon_furnace_scene();
