@@ -222,6 +222,18 @@ TEST_CASE("in the principled Cornell box, the photon mappers and the light trace
         return lower_half_mean(render_image(test_device(), scene, render_settings(algo).size(n).passes(passes).photons(photons).seed(3)));
     };
     glm::dvec3 ref = render(reference_algorithm().name, 4096, 0);
+    // photons stored only where absorbed (flux / P(absorbed)) against stored at every hit, the
+    // same paths: the rest's sampled weight can reach 1, where a roulette capped at 1 absorbs
+    // nothing, and that lost 2.3% here before the cap moved below 1 (PHOTON_ABSORBED_MOST_SURVIVAL)
+    {
+        RenderSettingsBuilder rs = render_settings("sppm").size(n).passes(64).photons(50000).seed(3);
+        glm::dvec3 every = lower_half_mean(render_image(test_device(), scene, rs));
+        glm::dvec3 absorbed = lower_half_mean(render_image(test_device(), scene, rs.param("store", "absorbed")));
+        for (int ch = 0; ch < 3; ++ch) {
+            INFO("sppm store=absorbed, channel " << ch << ": " << absorbed[ch] << " against every_hit's " << every[ch]);
+            CHECK(absorbed[ch] == Approx(every[ch]).epsilon(0.01));
+        }
+    }
     struct Case { const char* algo; uint32_t passes; uint64_t photons; };
     for (const Case& c : {Case{"pm", 16, 400000}, Case{"pm_accurate", 16, 400000}, Case{"sppm", 64, 50000}, Case{"pppm", 64, 50000},
                           Case{"ptracer", 1, 4000000}}) {

@@ -183,7 +183,7 @@ CS_KERNEL light_trace(SCENE_PARAMS, CS_GLOBAL const PhotonEmitter *emitters, CS_
         if (material_is_rough(m))
             connect_rough_and_splat(sr, sc, s, m, scat.n, wo, flux, rs, depth, film, counters, &rays);
 #endif
-        Roulette rr = photon_roulette(scat, rng_bounce(rs, (int)depth, DIM_BSDF_LOBE));
+        Roulette rr = photon_roulette(scat, rng_bounce(rs, (int)depth, DIM_BSDF_LOBE), 1.0f);
         if (!photon_continue(sr, scat, s, wo, rr, rs, depth, 0, 0u, 1u, &flux, &ray, &specular_only)) break;
     }
     atomic_add_u64((CS_GLOBAL uint64_t *)counters, (uint64_t)rays);

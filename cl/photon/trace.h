@@ -237,19 +237,27 @@ CS_INLINE void store_photon(CS_GLOBAL float4 *points, CS_GLOBAL uint2 *payload, 
 }
 
 /* Russian roulette at a photon's hit on the average reflectances: diffuse reflection (choice -1),
-   specular lobe 0 or 1, or absorption (2), with their probabilities. */
+   specular lobe 0 or 1, or absorption (2), with their probabilities; their sum at most `most`.
+   A sampled lobe's weight (a rough lobe's, principled's rest) is a random variable that can
+   reach 1 and more, where nothing is absorbed: storing only absorbed photons (TRACE_STORE_ABSORBED,
+   flux / P(absorbed)) is unbiased only if P(absorbed) > 0 at every sample, so it passes a most
+   below 1 (PHOTON_ABSORBED_MOST_SURVIVAL). */
 typedef struct {
     int choice;
     float pd, p0, p1, total;
 } Roulette;
 
-CS_INLINE Roulette photon_roulette(Scattering sc, float u) {
+#define PHOTON_ABSORBED_MOST_SURVIVAL 0.95f
+
+CS_INLINE Roulette photon_roulette(Scattering sc, float u, float most) {
     Roulette r;
     r.pd = f3_average(sc.diffuse);
     r.p0 = sc.count > 0 ? f3_average(sc.lobe[0].weight) : 0.0f;
     r.p1 = sc.count > 1 ? f3_average(sc.lobe[1].weight) : 0.0f;
     r.total = r.pd + r.p0 + r.p1;
-    if (r.total > 1.0f) { r.pd /= r.total; r.p0 /= r.total; r.p1 /= r.total; r.total = 1.0f; }
+    if (r.total > most) { /* (x / total) * most: with most 1, exactly the division */
+        r.pd = r.pd / r.total * most; r.p0 = r.p0 / r.total * most; r.p1 = r.p1 / r.total * most; r.total = most;
+    }
     r.choice = u < r.pd ? -1 : (u < r.pd + r.p0 ? 0 : (u < r.total ? 1 : 2));
     return r;
 }

@@ -92,7 +92,8 @@ CS_INLINE int photon_walk_step(SceneRefs sr, PhotonTraceParams tp, PhotonWalk *w
                         ? material_scatter_sampled(m, s, wo, 0, rng_bounce(w->rs, (int)depth, DIM_MICROFACET_U),
                                                    rng_bounce(w->rs, (int)depth, DIM_MICROFACET_V))
                         : material_scatter(m, s, wo, 0);
-    Roulette rr = photon_roulette(sc, rng_bounce(w->rs, (int)depth, DIM_BSDF_LOBE));
+    Roulette rr = photon_roulette(sc, rng_bounce(w->rs, (int)depth, DIM_BSDF_LOBE),
+                                  (tp.flags & TRACE_STORE_ABSORBED) ? PHOTON_ABSORBED_MOST_SURVIVAL : 1.0f);
     int store = 0;
     if (rr.pd > 0.0f) {
         int eligible = (depth > 0u || (tp.flags & TRACE_STORE_DIRECT)) &&
