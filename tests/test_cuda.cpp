@@ -125,7 +125,10 @@ TEST_CASE("CUDA and OpenCL agree on the photon mappers and the light tracer", "[
                    // there, and the final gather's choice between a diffuse part and the lobes
                    Case{"roughplastic.xml", "pm", "grid", {}}, Case{"roughplastic.xml", "ptracer", "", {}},
                    Case{"cornell-rough.xml", "pm_accurate", "grid", {{"final_gather_rays", "16"}}},
-                   Case{"principled.xml", "sppm", "grid", {}}, Case{"principled.xml", "ptracer", "", {}}};
+                   Case{"principled.xml", "sppm", "grid", {}}, Case{"principled.xml", "ptracer", "", {}},
+                   // ppm's appended eye samples; photons stored where absorbed, under the capped roulette
+                   Case{"cornell-rough.xml", "ppm", "grid", {{"eye_samples", "4"}}},
+                   Case{"principled.xml", "sppm", "grid", {{"store", "absorbed"}}}};
     for (size_t index = 0; index < cases.size(); ++index) {
         if (!in_shard(index, cases.size())) continue;
         const Case& c = cases[index];
