@@ -102,13 +102,10 @@
 #                              for each entry of NVRTC_VARIANTS ("-": none; commas for spaces) through
 #                              CAUSTIC_NVRTC_OPTIONS, then the same on NVIDIA's OpenCL; each sppm image against
 #                              the first variant's (caustic compare) -> nvrtcopts.txt
-# window          CUDA, NVCL*  the launch window's depth: sppm (1,000 passes, as nvrtcopts) and bench tables
-#                              --tables 6 at 512^2 for each CAUSTIC_MAX_IN_FLIGHT in WINDOWS (2 4 8), on CUDA and
-#                              on NVIDIA's OpenCL -> window.txt
 set -u
 [ $# -gt 0 ] || { sed -n '2,/^set -u/p' "$0" | sed '$d'; exit 2; }
 steps=" tests stop rays refs128 refs sppmref conv floor tables defs tables-ocl allfeat tables-ppm tables-accurate "
-steps+="sppm onepoint memory photons cmp nvcl ncu nsys textures bigmesh pathcmp nvrtcopts materials window "
+steps+="sppm onepoint memory photons cmp nvcl ncu nsys textures bigmesh pathcmp nvrtcopts materials "
 for step in "$@"; do
   case "$steps" in *" $step "*) ;; *) echo "gpu.sh: no step '$step' (bash scripts/gpu.sh lists them)" >&2; exit 2 ;; esac
 done
@@ -420,19 +417,6 @@ for step in "$@"; do
       run timeout "$(cap 120)" "$g/caustic" bench tables $S --backend opencl --device "$dev" --tables 6 --csv "$d/table6-nvcl.csv"
       echo "nvcl: sppm $(grep -o '"seconds": [0-9.e+-]*' "$d/sppm-nvcl.json" 2>/dev/null)" >>"$d/nvrtcopts.txt"; }
     cat "$d/nvrtcopts.txt" >>"$log" ;;
-  window)
-    sp=(render $S --algo sppm --width 512 --height 512 --photons 262144 --passes 1000 --quiet)
-    dev=$(nvcl_device)
-    for w in ${WINDOWS:-2 4 8}; do
-      for b in cuda ${dev:+nvcl}; do
-        be=(--backend cuda); [ $b = nvcl ] && be=(--backend opencl --device "$dev")
-        ( export CAUSTIC_MAX_IN_FLIGHT=$w
-          run timeout "$(cap 90)" "$g/caustic" "${sp[@]}" "${be[@]}" --stats-json "$d/sppm-$b-$w.json" -o "$tmp/sppm-$b-$w.pfm"
-          run timeout "$(cap 120)" "$g/caustic" bench tables $S "${be[@]}" --tables 6 --csv "$d/table6-$b-$w.csv" )
-        echo "$b window $w: sppm $(grep -o '"seconds": [0-9.e+-]*' "$d/sppm-$b-$w.json" 2>/dev/null); table 6: $(tail -n 1 "$d/table6-$b-$w.csv" 2>/dev/null)" >>"$d/window.txt"
-      done
-    done
-    cat "$d/window.txt" >>"$log" ;;
   bigmesh)
     python3 scripts/make-big-mesh.py "$tmp/big" >>"$log" 2>&1 || echo "bigmesh: scripts/make-big-mesh.py failed (above): skipped" >>"$log"
     [ -f "$tmp/big/big.xml" ] && { t0=$(date +%s.%N); run timeout "$(cap 120)" "$g/caustic" info "$tmp/big/big.xml"

@@ -1,7 +1,6 @@
 #include "launch_window.h"
 
 #include <algorithm>
-#include <cstdlib>
 
 namespace caustic {
 
@@ -13,22 +12,12 @@ void LaunchWindow::retire_front() {
     in_flight_.pop_front();
 }
 
-size_t LaunchWindow::max_in_flight() {
-    static const size_t n = [] {
-        const char* e = std::getenv("CAUSTIC_MAX_IN_FLIGHT");
-        int v = e ? std::atoi(e) : 0;
-        return v >= 1 && v <= 64 ? (size_t)v : kMaxInFlight;
-    }();
-    return n;
-}
-
 void LaunchWindow::before_launch() {
     if (stop_ && stop_()) throw LaunchCancelled{};
     // an in-order queue completes its launches in order: the front is the oldest
     while (!in_flight_.empty() && in_flight_.front().event->complete()) retire_front();
-    const size_t most = max_in_flight();
-    if (in_flight_.size() < most) return;
-    while (in_flight_.size() >= most) {
+    if (in_flight_.size() < kMaxInFlight) return;
+    while (in_flight_.size() >= kMaxInFlight) {
         in_flight_.front().event->wait();
         retire_front();
     }

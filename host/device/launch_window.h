@@ -38,9 +38,6 @@ public:
 class LaunchWindow {
 public:
     static constexpr size_t kMaxInFlight = 2;
-    // The launches that may be in flight: kMaxInFlight, or CAUSTIC_MAX_IN_FLIGHT (1 to 64) for
-    // measurements of what the bound costs (a deeper window runs the host further ahead).
-    static size_t max_in_flight();
     // Before an enqueue: throws LaunchCancelled if the stop condition holds; retires the launches
     // that have completed and waits for the oldest while kMaxInFlight are in flight.
     void before_launch();
