@@ -223,7 +223,7 @@ TEST_CASE("in the principled Cornell box, the photon mappers and the light trace
     };
     glm::dvec3 ref = render(reference_algorithm().name, 4096, 0);
     // photons stored only where absorbed (flux / P(absorbed)) against stored at every hit, the
-    // same paths: the rest's sampled weight can reach 1, where a roulette capped at 1 absorbs
+    // same seed: the rest's sampled weight can reach 1, where a roulette capped at 1 absorbs
     // nothing, and that lost 2.3% here before the cap moved below 1 (PHOTON_ABSORBED_MOST_SURVIVAL)
     {
         RenderSettingsBuilder rs = render_settings("sppm").size(n).passes(64).photons(50000).seed(3);

@@ -54,6 +54,7 @@ TEST_CASE("a measured spectrum becomes the RGB triple Mitsuba 3 makes of it, as 
     struct Case { const char* name; const char* where; const char* param; const char* attrs; };
     const Case cases[] = {
         {"diffuse-pairs", "diffuse", "reflectance", "value=\"400:0.2, 500:0.5, 700:0.9\""},
+        {"diffuse-pairs", "diffuse", "reflectance", "value=\"400:0.2 500:0.5,700:0.9\""},  // white space or commas, as in Mitsuba
         {"diffuse-file", "diffuse", "reflectance", "filename=\"smooth.spd\""},
         {"diffuse-spike", "diffuse", "reflectance", "value=\"500:0, 520:1, 540:0\""},
         {"conductor-eta-file", "conductor", "eta", "filename=\"partial.spd\""},
@@ -125,6 +126,8 @@ TEST_CASE("bad spectra name the file and the line", "[scene][badinput]") {
     std::string spd_order = write_temp_file("bad/order.spd", "400 1.0\n500 1.0\n450 1.0\n");
     std::string spd_word = write_temp_file("bad/word.spd", "400 1.0\n500 one\n");
     std::string spd_empty = write_temp_file("bad/empty.spd", "# nothing\n");
+    std::string spd_nan = write_temp_file("bad/first-nan.spd", "# a bad first sample\nnan 1.0\n500 1.0\n");
+    std::string spd_dark = write_temp_file("bad/negative.spd", "400 1.0\n500 -1.0\n");
     const Case cases[] = {
         {"spectrum-pair.xml", bsdf("diffuse", "<spectrum name=\"reflectance\" value=\"400:0.5, 500\"/>"), "'500' is not a wavelength:value pair", "spectrum-pair.xml:4:"},
         {"spectrum-one-pair.xml", bsdf("diffuse", "<spectrum name=\"reflectance\" value=\"400:0.5\"/>"), "at least two wavelengths", "spectrum-one-pair.xml:4:"},
@@ -138,6 +141,8 @@ TEST_CASE("bad spectra name the file and the line", "[scene][badinput]") {
         {"spectrum-file-order.xml", bsdf("conductor", "<spectrum name=\"eta\" filename=\"" + spd_order + "\"/>"), "wavelengths must increase", "order.spd:3:"},
         {"spectrum-word.xml", bsdf("conductor", "<spectrum name=\"eta\" filename=\"" + spd_word + "\"/>"), "is not a wavelength and a value", "word.spd:2:"},
         {"spectrum-empty.xml", bsdf("conductor", "<spectrum name=\"eta\" filename=\"" + spd_empty + "\"/>"), "at least two wavelengths", "empty.spd"},
+        {"spectrum-first-nan.xml", bsdf("conductor", "<spectrum name=\"eta\" filename=\"" + spd_nan + "\"/>"), "must be finite", "first-nan.spd:2:"},
+        {"spectrum-file-negative.xml", bsdf("conductor", "<spectrum name=\"k\" filename=\"" + spd_dark + "\"/>"), "must not be negative", "(in "},
     };
     for (const Case& c : cases) {
         std::string e = error(c.name, c.text);

@@ -202,9 +202,10 @@ CS_KERNEL ppm_update_records(CS_GLOBAL uint4 *h_pos, CS_GLOBAL const uint32_t *h
 }
 
 /* Items: pixels. out[id] = (eye[id] + sum over the pixel's hit points of W tau / (pi R^2 passes))
-   / eye_samples, passes the paths emitted over those of a pass (reshot ones included),
+   / the eye samples kept, passes the paths emitted over those of a pass (reshot ones included),
    flux_scale: an emitted photon's flux (the sums are relative to it); eye[id] and the hit points
-   are those of all the pixel's eye samples. */
+   are those of all the pixel's eye_samples samples, eye[id].w the number discarded (a NaN: no
+   radiance, no hit points), which the mean leaves out as the film's does. */
 CS_KERNEL ppm_resolve(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count,
                       CS_GLOBAL const PpmStat *stats, CS_GLOBAL const float4 *eye, CS_GLOBAL float4 *out, float passes,
                       float flux_scale, float eye_samples, STAGE_RANGE) {
@@ -224,7 +225,8 @@ CS_KERNEL ppm_resolve(CS_GLOBAL const SceneInfo *info, CS_GLOBAL const HitPoint 
         g += (double)w.y * st.tau_g * k;
         b += (double)w.z * st.tau_b * k;
     }
-    float3 L = (f3(e) + MAKE_FLOAT3((float)r, (float)g, (float)b)) / eye_samples;
+    float kept = eye_samples - e.w;
+    float3 L = kept > 0.0f ? (f3(e) + MAKE_FLOAT3((float)r, (float)g, (float)b)) / kept : f3s(0.0f);
     out[id] = pixel_value(L, e.w);
 }
 

@@ -97,10 +97,12 @@ std::string spectrum_problem(const SampledSpectrum& s) {
 
 std::string parse_spectrum_pairs(const std::string& text, SampledSpectrum& out) {
     out = {};
-    std::stringstream ss(text);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-        item = trim(item);
+    // pairs apart by commas or white space, or both (Mitsuba's tokens)
+    std::string spaced = text;
+    for (char& c : spaced)
+        if (c == ',') c = ' ';
+    std::istringstream ss(spaced);
+    for (std::string item; ss >> item;) {
         size_t colon = item.find(':');
         double w, v;
         if (colon == std::string::npos || !parse_double(trim(item.substr(0, colon)), w) || !parse_double(trim(item.substr(colon + 1)), v))
@@ -128,6 +130,9 @@ SampledSpectrum read_spd_file(const std::string& path) {
         if (fields.size() != 2) throw InputError(path, number, "a line needs a wavelength and a value (found " + std::to_string(fields.size()) + " fields)");
         if (!parse_double(fields[0], w) || !parse_double(fields[1], v))
             throw InputError(path, number, "'" + trim(line) + "' is not a wavelength and a value");
+        // each line's own problems at its line (a lone first sample passes spectrum_problem's count)
+        if (!std::isfinite(w) || !std::isfinite(v)) throw InputError(path, number, "wavelengths and values must be finite");
+        if (!(w > 0.0)) throw InputError(path, number, "wavelengths must be positive (nm)");
         s.wavelengths.push_back(w);
         s.values.push_back(v);
         std::string problem = spectrum_problem(s);

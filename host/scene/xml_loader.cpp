@@ -317,10 +317,12 @@ private:
     }
     glm::vec3 get_spectrum(const SourceFile& f, const pugi::xml_node& n, const std::string& what, SpectrumRole role) {
         SampledSpectrum sp;
+        std::string from;  // " (in FILE)" for a file's values
         if (n.attribute("filename")) {
             if (n.attribute("value")) fail(f, n, what + ": a <spectrum> has a value or a filename, not both");
             std::string path = (fs::path(f.path).parent_path() / attr(f, n, "filename")).lexically_normal().string();
             if (!fs::exists(path)) fail(f, n, what + ": spectrum file not found: " + path);
+            from = " (in " + path + ")";
             try {
                 sp = read_spd_file(path);
             } catch (const InputError& e) {
@@ -336,8 +338,8 @@ private:
         // the values' own range (a reflectance's within [0, 1], nothing negative), as for <rgb>
         for (double v : sp.values) {
             if (role == SpectrumRole::Reflectance && (v < 0.0 || v > 1.0))
-                fail(f, n, what + ": a reflectance spectrum's values must lie in [0, 1] (got " + std::to_string(v) + ")");
-            if (v < 0.0) fail(f, n, what + ": a spectrum's values must not be negative (got " + std::to_string(v) + ")");
+                fail(f, n, what + ": a reflectance spectrum's values must lie in [0, 1] (got " + std::to_string(v) + ")" + from);
+            if (v < 0.0) fail(f, n, what + ": a spectrum's values must not be negative (got " + std::to_string(v) + ")" + from);
         }
         bool clamped = false;
         glm::dvec3 rgb = spectrum_to_rgb(sp, role, &clamped);

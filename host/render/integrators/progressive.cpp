@@ -93,12 +93,12 @@ void PpmIntegrator::prepare() {
     const bool reshoot = ctx_.param_enum<PhotonEnd>("photon_end") == PhotonEnd::Reshoot;
     check_rules(ctx_.algorithm, ctx_.settings.params);  // how they go together
     size_t pixels = (size_t)s.width * s.height, n = pixels * slots_ * eye_samples_, nstat = statistic_count();
-    if (n > kMaxPpmHitPointSlots)
+    if (!stochastic_ && n > kMaxPpmHitPointSlots)  // (a statistic each: their 64-bit sums' indices stay 32-bit)
         throw InputError("integrator", 0,
                          "ppm: " + std::to_string(s.width) + " x " + std::to_string(s.height) + " pixels x max_hit_points_per_pixel " +
                              std::to_string(slots_) + " x eye_samples " + std::to_string(eye_samples_) + " = " + std::to_string(n) +
                              " hit points, more than " + std::to_string(kMaxPpmHitPointSlots) +
-                             " (148 bytes each): lower eye_samples or max_hit_points_per_pixel");
+                             " (about 200 bytes each with their statistics and grid): lower eye_samples or max_hit_points_per_pixel");
     // after the parameters' checks: bad input costs no compile
     program_ = &ctx_.programs.get(defines);
     Program& prog = *program_;

@@ -21,9 +21,10 @@
 namespace caustic {
 
 // ppm's eye samples a pixel at most, and its hit points' slots (pixels x max_hit_points_per_pixel
-// x eye_samples; 148 bytes each on the device with their statistics) at most
+// x eye_samples; about 200 bytes each on the device with their statistics and grid) at most: the
+// largest film's at the default 4 a pixel (8192^2 x 4)
 constexpr uint32_t kMaxPpmEyeSamples = 1024;
-constexpr size_t kMaxPpmHitPointSlots = size_t(1) << 27;
+constexpr size_t kMaxPpmHitPointSlots = size_t(1) << 28;
 
 // What finds the hit points around a photon: a uniform grid over them, every hit point per
 // photon (brute_photons), a hash grid, the pass's photons stored and every photon per hit point
