@@ -47,7 +47,7 @@ CS_INLINE MaskPass mask_pass_none(void) {
 }
 
 /* The geometric test of one primitive against r: 1 with its distance and parameters. */
-CS_INLINE int prim_test(Prim pr, Ray r, RayPre pre, float *t, float *u, float *v) {
+CS_ALWAYS_INLINE int prim_test(Prim pr, Ray r, RayPre pre, float *t, float *u, float *v) {
 #if CS_FEATURE_ANALYTIC
     int kind = cs_as_int(pr.b.w);
     if (kind == PRIM_SPHERE) {
@@ -63,7 +63,7 @@ CS_INLINE int prim_test(Prim pr, Ray r, RayPre pre, float *t, float *u, float *v
 /* Tests one primitive; on a hit closer than r->tmax that the masks let the ray meet (mp), shrinks
    r->tmax and fills hit. A sphere let through on its near side is tested again on its far side
    (the same ray with tmin at the near root finds exactly the far one), with a draw of its own. */
-CS_INLINE int intersect_prim(CS_GLOBAL const Prim *prims, int index, Ray *r, RayPre *pre, Hit *hit, MaskPass mp) {
+CS_ALWAYS_INLINE int intersect_prim(CS_GLOBAL const Prim *prims, int index, Ray *r, RayPre *pre, Hit *hit, MaskPass mp) {
     Prim pr = prims[index];
     float t, u, v;
     Ray probe = *r;
@@ -84,12 +84,12 @@ CS_INLINE int intersect_prim(CS_GLOBAL const Prim *prims, int index, Ray *r, Ray
 }
 
 /* Decodes a leaf reference (< 0) into its first primitive and count. */
-CS_INLINE int bvh_leaf_first(int ref) { return (~ref) >> BVH_LEAF_COUNT_BITS; }
-CS_INLINE int bvh_leaf_count(int ref) { return ((~ref) & ((1 << BVH_LEAF_COUNT_BITS) - 1)) + 1; }
+CS_ALWAYS_INLINE int bvh_leaf_first(int ref) { return (~ref) >> BVH_LEAF_COUNT_BITS; }
+CS_ALWAYS_INLINE int bvh_leaf_count(int ref) { return ((~ref) & ((1 << BVH_LEAF_COUNT_BITS) - 1)) + 1; }
 
 /* Fetches node ref and tests its two child boxes against r: the entry distances (CS_INF: missed)
    and the child references. */
-CS_INLINE void bvh_test_children(CS_GLOBAL const BvhNode *nodes, int ref, Ray r, RayPre pre,
+CS_ALWAYS_INLINE void bvh_test_children(CS_GLOBAL const BvhNode *nodes, int ref, Ray r, RayPre pre,
                                  float *tl, float *tr, int *left, int *right) {
     CS_GLOBAL const BvhNode *n = nodes + ref;
     float4 lmin = n->lmin, lmax = n->lmax, rmin = n->rmin, rmax = n->rmax;
@@ -101,7 +101,7 @@ CS_INLINE void bvh_test_children(CS_GLOBAL const BvhNode *nodes, int ref, Ray r,
 
 /* One interior step: tests the children of node ref and moves ref to the nearer child entered,
    deferring the other, or pops a deferred child. Returns 0 when nothing is left. */
-CS_INLINE int bvh_step(CS_GLOBAL const BvhNode *nodes, Ray r, RayPre pre, int *ref, int *stack, int *top) {
+CS_ALWAYS_INLINE int bvh_step(CS_GLOBAL const BvhNode *nodes, Ray r, RayPre pre, int *ref, int *stack, int *top) {
     float tl, tr;
     int left, right;
     bvh_test_children(nodes, *ref, r, pre, &tl, &tr, &left, &right);
@@ -160,7 +160,7 @@ CS_INLINE BvhSpace bvh_instance_space(CS_GLOBAL const Prim *prims, CS_GLOBAL con
 #endif
 
 /* Moves *ref to the next entry of the stack: 0 when it is empty. */
-CS_INLINE int bvh_pop(int *ref, int *stack, int *top) {
+CS_ALWAYS_INLINE int bvh_pop(int *ref, int *stack, int *top) {
     if (*top == 0) return 0;
     *ref = stack[--(*top)];
     return 1;
@@ -186,7 +186,7 @@ CS_INLINE void bvh_switch_space(CS_GLOBAL const Prim *prims, CS_GLOBAL const Ins
 }
 
 /* A leaf's instance primitive: its entry pushed (1), to be entered after the leaf. */
-CS_INLINE int bvh_defer_instance(CS_GLOBAL const Prim *prims, int p, int *stack, int *top) {
+CS_ALWAYS_INLINE int bvh_defer_instance(CS_GLOBAL const Prim *prims, int p, int *stack, int *top) {
 #if CS_FEATURE_INSTANCES
     if (cs_as_int(prims[p].b.w) != PRIM_INSTANCE) return 0;
     if (*top < BVH_STACK_SIZE) stack[(*top)++] = BVH_REF_INSTANCE + p;

@@ -13,7 +13,7 @@ typedef struct {
     float3 inv_d;
 } RayPre;
 
-CS_INLINE RayPre ray_precompute(Ray r) {
+CS_ALWAYS_INLINE RayPre ray_precompute(Ray r) {
     RayPre p;
     float3 ad = fabs(r.d);
     p.kz = (ad.x > ad.y) ? (ad.x > ad.z ? 0 : 2) : (ad.y > ad.z ? 1 : 2);
@@ -31,7 +31,7 @@ CS_INLINE RayPre ray_precompute(Ray r) {
 /* Slab test. The far distance is enlarged by 1 + 2 gamma(3) so that rounding never lets a ray
    slip past a box it grazes (Ize, "Robust BVH Ray Traversal", JCGT 2013). Returns the entry
    distance, or CS_INF for a miss. */
-CS_INLINE float intersect_box(float3 o, float3 inv_d, float3 bmin, float3 bmax, float tmin, float tmax) {
+CS_ALWAYS_INLINE float intersect_box(float3 o, float3 inv_d, float3 bmin, float3 bmax, float tmin, float tmax) {
     float3 t0 = (bmin - o) * inv_d;
     float3 t1 = (bmax - o) * inv_d;
     float3 tn = fmin(t0, t1), tf = fmax(t0, t1);
@@ -46,7 +46,7 @@ CS_INLINE float intersect_box(float3 o, float3 inv_d, float3 bmin, float3 bmax, 
    barycentrics of v1 and v2. Edges are evaluated without fused multiply-add (cs_fmul_rn), so
    the edge function of a shared edge is bit-for-bit the negation of its neighbour's and no ray
    passes between two triangles. */
-CS_INLINE int intersect_triangle(Ray r, RayPre p, float3 v0, float3 v1, float3 v2,
+CS_ALWAYS_INLINE int intersect_triangle(Ray r, RayPre p, float3 v0, float3 v1, float3 v2,
                                  float *t_out, float *b1_out, float *b2_out) {
     float3 a = v0 - r.o, b = v1 - r.o, c = v2 - r.o;
     float az = f3_get(a, p.kz), bz = f3_get(b, p.kz), cz = f3_get(c, p.kz);
@@ -84,7 +84,7 @@ CS_INLINE int intersect_triangle(Ray r, RayPre p, float3 v0, float3 v1, float3 v
 
 /* Ray/sphere with the discriminant computed as r^2 - |f - (f.d) d|^2, which keeps its precision
    when the sphere is small or far away (Haines et al., Ray Tracing Gems ch. 7). r.d is unit. */
-CS_INLINE int intersect_sphere(Ray r, float3 centre, float radius, float *t_out) {
+CS_ALWAYS_INLINE int intersect_sphere(Ray r, float3 centre, float radius, float *t_out) {
     float3 f = r.o - centre;
     float b = dot(f, r.d);
     float3 l = f - r.d * b;
@@ -100,7 +100,7 @@ CS_INLINE int intersect_sphere(Ray r, float3 centre, float radius, float *t_out)
 }
 
 /* The disk centre + s U + t V (s^2 + t^2 <= 1). Returns (s, t) of the hit. */
-CS_INLINE int intersect_disk(Ray r, float3 centre, float3 U, float3 V, float *t_out, float *s_out, float *q_out) {
+CS_ALWAYS_INLINE int intersect_disk(Ray r, float3 centre, float3 U, float3 V, float *t_out, float *s_out, float *q_out) {
     float3 n = cross(U, V);
     float denom = dot(r.d, n);
     if (denom == 0.0f) return 0;

@@ -175,7 +175,7 @@ CS_INLINE void rough_reflection_lobe(Scattering *sc, Frame fr, float3 wl, float3
 /* radiance_mode: camera paths scale refracted radiance by (eta_i/eta_t)^2; photons do not.
    rough: a rough material's lobes about the visible microfacet normal drawn with (u1, u2);
    otherwise its smooth counterpart's. */
-CS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int radiance_mode, int rough, float u1, float u2) {
+CS_ALWAYS_INLINE Scattering material_scatter_u(Material m, Surface s, float3 wo, int radiance_mode, int rough, float u1, float u2) {
     Scattering sc;
     sc.count = 0;
     sc.diffuse = f3s(0.0f);

@@ -9,6 +9,11 @@
 #define CS_GLOBAL __global
 #define CS_CONSTANT __constant
 #define CS_INLINE static inline
+/* the hot small functions (the traversal's steps and primitive tests, the hit's surface, light
+   sampling, the BSDF's sample): inlined whatever the compiler's budget. PoCL's LLVM left them out
+   of line, their Ray, Material and SceneInfo arguments copied at every call; inlined, the path
+   tracer runs 1.24x as fast on PoCL for the same image and compile time (docs/benchmarks.md) */
+#define CS_ALWAYS_INLINE static inline __attribute__((always_inline))
 #define CS_OUT_OF_LINE static inline /* a large function of several call sites: kept out of line on CUDA (its prelude) */
 #define CS_MAX_REGISTERS(n) /* a register cap on CUDA alone (its prelude) */
 #define CS_NO_UNROLL _Pragma("unroll 1") /* a loop kept rolled: one copy of its body */

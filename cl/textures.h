@@ -296,7 +296,7 @@ CS_INLINE Material surface_shade(SceneRefs sr, Surface *s, float3 wo) {
 }
 
 /* What a ray hit, texture coordinates included, in the world (an instance's hit carried there). */
-CS_INLINE Surface scene_hit_surface(SceneRefs sr, Ray r, Hit h) {
+CS_ALWAYS_INLINE Surface scene_hit_surface(SceneRefs sr, Ray r, Hit h) {
 #if CS_FEATURE_INSTANCES
     if (h.inst >= 0) {
         Ray group_ray = hit_ray_in_own_space(sr.instances, r, &h);

@@ -52,7 +52,7 @@ CS_INLINE float3 add_delta_lights(SceneRefs sr, SceneInfo info, Surface s, float
 #if CS_FEATURE_AREA_LIGHT
 /* Light sampling at p: one area light chosen by power (*prob the choice's probability) and a
    point on it, with bounce b's dimensions. */
-CS_INLINE LightSample sample_one_area_light(SceneRefs sr, SceneInfo info, float3 p, RngStream rs, int b, float *prob) {
+CS_ALWAYS_INLINE LightSample sample_one_area_light(SceneRefs sr, SceneInfo info, float3 p, RngStream rs, int b, float *prob) {
     int i = sample_cdf(sr.light_cdf, info.num_area_lights, rng_bounce(rs, b, DIM_LIGHT_SELECT));
     *prob = light_pick_prob(sr.light_cdf, i);
     return sample_light(sr, i, p, rng_bounce(rs, b, DIM_LIGHT_U), rng_bounce(rs, b, DIM_LIGHT_V));

@@ -11,6 +11,7 @@
 #define CS_GLOBAL
 #define CS_CONSTANT
 #define CS_INLINE static inline
+#define CS_ALWAYS_INLINE static inline
 #define CS_OUT_OF_LINE static inline /* a large function of several call sites: kept out of line on CUDA (its prelude) */
 #define CS_MAX_REGISTERS(n) /* a register cap on CUDA alone (its prelude) */
 #define CS_NO_UNROLL /* a loop the device compilers must not unroll (one copy of its body) */
