@@ -199,7 +199,7 @@ CS_ALWAYS_INLINE int bvh_defer_instance(CS_GLOBAL const Prim *prims, int p, int 
 
 /* Closest hit along r (within r.tmin, r.tmax) that the masks let the ray meet (mp). Returns 1
    on a hit. steps, if not null, counts node visits (for the BVH heat map). */
-CS_INLINE int bvh_closest_hit_masked(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims,
+CS_ALWAYS_INLINE int bvh_closest_hit_masked(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims,
                                      CS_GLOBAL const Instance *instances, Ray r, Hit *hit, int *steps, MaskPass mp) {
     BvhSpace sp = bvh_world_space(r, mp);
     int stack[BVH_STACK_SIZE];
@@ -243,7 +243,7 @@ CS_INLINE int bvh_closest_hit(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Pr
    at the first opaque surface found, else the product of (1 - opacity) over the masked surfaces
    crossed (mp). A product does not care about order, so the traversal never shrinks r and visits
    every surface on the segment once; without masks it ends at the first hit. */
-CS_INLINE float bvh_transmittance(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims,
+CS_ALWAYS_INLINE float bvh_transmittance(CS_GLOBAL const BvhNode *nodes, CS_GLOBAL const Prim *prims,
                                   CS_GLOBAL const Instance *instances, Ray r, MaskPass mp) {
     BvhSpace sp = bvh_world_space(r, mp);
     int stack[BVH_STACK_SIZE];
@@ -289,10 +289,10 @@ CS_INLINE MaskPass scene_mask_pass(SceneRefs sr, uint32_t key) {
     return mask_pass_none();
 #endif
 }
-CS_INLINE int scene_closest_hit(SceneRefs sr, Ray r, Hit *hit, uint32_t key) {
+CS_ALWAYS_INLINE int scene_closest_hit(SceneRefs sr, Ray r, Hit *hit, uint32_t key) {
     return bvh_closest_hit_masked(sr.nodes, sr.prims, sr.instances, r, hit, 0, scene_mask_pass(sr, key));
 }
-CS_INLINE float scene_transmittance(SceneRefs sr, Ray r) {
+CS_ALWAYS_INLINE float scene_transmittance(SceneRefs sr, Ray r) {
     return bvh_transmittance(sr.nodes, sr.prims, sr.instances, r, scene_mask_pass(sr, 0u));
 }
 
