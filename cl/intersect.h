@@ -24,7 +24,13 @@ CS_ALWAYS_INLINE RayPre ray_precompute(Ray r) {
     p.sx = f3_get(r.d, p.kx) / dz;
     p.sy = f3_get(r.d, p.ky) / dz;
     p.sz = 1.0f / dz;
-    p.inv_d = MAKE_FLOAT3(1.0f / r.d.x, 1.0f / r.d.y, 1.0f / r.d.z);
+    /* finite, even along an axis the ray does not move on: 0 * inf would be NaN where the
+       origin lies on a box's plane, and the slab test's min and max assume no NaN. A huge
+       finite value in place of inf can only make a parallel ray meet a box it grazes from
+       outside (a box test may be conservative: the primitives decide) */
+    const float big = 1e30f;
+    p.inv_d = MAKE_FLOAT3(f_min(f_max(1.0f / r.d.x, -big), big), f_min(f_max(1.0f / r.d.y, -big), big),
+                          f_min(f_max(1.0f / r.d.z, -big), big));
     return p;
 }
 
@@ -34,11 +40,11 @@ CS_ALWAYS_INLINE RayPre ray_precompute(Ray r) {
 CS_ALWAYS_INLINE float intersect_box(float3 o, float3 inv_d, float3 bmin, float3 bmax, float tmin, float tmax) {
     float3 t0 = (bmin - o) * inv_d;
     float3 t1 = (bmax - o) * inv_d;
-    float3 tn = fmin(t0, t1), tf = fmax(t0, t1);
-    /* fmin/fmax (one instruction each on GPUs): no operand is NaN, as a box is never flat
-       (bvh_build rounds it outwards), so at most one of t0, t1 per axis is 0 * inf */
-    float enter = fmax(fmax(tn.x, tn.y), fmax(tn.z, tmin));
-    float leave = fmin(fmin(tf.x, tf.y), fmin(tf.z, tmax)) * (1.0f + 2.0f * cs_gamma(3));
+    /* no operand is NaN: inv_d is finite (ray_precompute), so t0 and t1 are finite or infinite */
+    float nx = cs_box_min(t0.x, t1.x), ny = cs_box_min(t0.y, t1.y), nz = cs_box_min(t0.z, t1.z);
+    float fx = cs_box_max(t0.x, t1.x), fy = cs_box_max(t0.y, t1.y), fz = cs_box_max(t0.z, t1.z);
+    float enter = cs_box_max(cs_box_max(nx, ny), cs_box_max(nz, tmin));
+    float leave = cs_box_min(cs_box_min(fx, fy), cs_box_min(fz, tmax)) * (1.0f + 2.0f * cs_gamma(3));
     return enter <= leave ? enter : CS_INF;
 }
 

@@ -11,6 +11,8 @@
 #define CS_CONSTANT __constant__
 #define CS_INLINE static __forceinline__
 #define CS_ALWAYS_INLINE static __forceinline__
+#define cs_box_min(a, b) fminf(a, b) /* the slab test's (cl/prelude_opencl.h) */
+#define cs_box_max(a, b) fmaxf(a, b)
 #define CS_OUT_OF_LINE static __noinline__ /* a large function of several call sites: one copy (the instruction cache) */
 /* a kernel whose threads get at most n registers each (more of them fit an SM) */
 #define CS_MAX_REGISTERS(n) __maxnreg__(n)

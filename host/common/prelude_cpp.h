@@ -12,6 +12,8 @@
 #define CS_CONSTANT
 #define CS_INLINE static inline
 #define CS_ALWAYS_INLINE static inline
+#define cs_box_min(a, b) ((a) < (b) ? (a) : (b)) /* the slab test's (cl/prelude_opencl.h) */
+#define cs_box_max(a, b) ((a) > (b) ? (a) : (b))
 #define CS_OUT_OF_LINE static inline /* a large function of several call sites: kept out of line on CUDA (its prelude) */
 #define CS_MAX_REGISTERS(n) /* a register cap on CUDA alone (its prelude) */
 #define CS_NO_UNROLL /* a loop the device compilers must not unroll (one copy of its body) */
