@@ -4,15 +4,25 @@
 
 #include "math.h"
 
-/* Shirley-Chiu concentric map of the unit square onto the unit disk. */
+/* sin and cos of x within [-pi/4, pi/4], where no argument reduction is needed: the float
+   minimax polynomials of the classic libm's (Cephes) kernels, within 1.3 ulp (tests/test_unit.cpp).
+   PoCL's sin and cos send every argument through a general reduction routine: with it, the
+   concentric map cost the path tracer 11% of its time on two cores. */
+CS_INLINE void sincos_quarter(float x, float *s, float *c) {
+    float x2 = x * x;
+    *s = x + x * x2 * (-1.6666654611e-1f + x2 * (8.3321608736e-3f + x2 * -1.9515295891e-4f));
+    *c = 1.0f - 0.5f * x2 + x2 * x2 * (4.166664568298827e-2f + x2 * (-1.388731625493765e-3f + x2 * 2.443315711809948e-5f));
+}
+/* Shirley-Chiu concentric map of the unit square onto the unit disk. The angle is taken within
+   [-pi/4, pi/4] (the other half's pi/2 - theta swaps its cos and sin). */
 CS_INLINE void sample_concentric_disk(float u1, float u2, float *x, float *y) {
     float a = 2.0f * u1 - 1.0f, b = 2.0f * u2 - 1.0f;
     if (a == 0.0f && b == 0.0f) { *x = 0.0f; *y = 0.0f; return; }
-    float r, phi;
-    if (fabs(a) > fabs(b)) { r = a; phi = (CS_PI * 0.25f) * (b / a); }
-    else { r = b; phi = CS_PI * 0.5f - (CS_PI * 0.25f) * (a / b); }
-    *x = r * cos(phi);
-    *y = r * sin(phi);
+    int wide = fabs(a) > fabs(b);
+    float r = wide ? a : b, c, s;
+    sincos_quarter((CS_PI * 0.25f) * (wide ? b / a : a / b), &s, &c);
+    *x = r * (wide ? c : s);
+    *y = r * (wide ? s : c);
 }
 /* Cosine-weighted direction about +z; pdf = cos(theta) / pi. */
 CS_INLINE float3 sample_cosine_hemisphere(float u1, float u2) {

@@ -339,3 +339,32 @@ TEST_CASE("tiled pixel order: every pixel once, a warp's 32 items one 8 x 4 tile
         REQUIRE(y0 % PIXEL_TILE_H == 0);
     }
 }
+
+TEST_CASE("sincos_quarter: sin and cos within 1.3 ulp over [-pi/4, pi/4]; the concentric map stays on the unit disk", "[unit]") {
+    double worst_sin = 0, worst_cos = 0;
+    const int n = 200000;
+    for (int i = 0; i <= n; ++i) {
+        float x = (float)(-M_PI / 4 + (M_PI / 2) * i / n), s, c;
+        sincos_quarter(x, &s, &c);
+        float fs = (float)std::sin((double)x), fc = (float)std::cos((double)x);
+        double ulp_s = std::nextafter(std::fabs(fs), 2.0f) - std::fabs(fs), ulp_c = std::nextafter(fc, 2.0f) - fc;
+        if (fs != 0.0f) worst_sin = std::max(worst_sin, std::fabs(s - std::sin((double)x)) / ulp_s);
+        worst_cos = std::max(worst_cos, std::fabs(c - std::cos((double)x)) / ulp_c);
+    }
+    INFO("worst error: sin " << worst_sin << " ulp, cos " << worst_cos << " ulp");
+    CHECK(worst_sin < 1.3);
+    CHECK(worst_cos < 1.3);
+    // the map's points on the disk, its boundary reached, its quadrants covered alike
+    double r_max = 0;
+    int quadrant[4] = {0, 0, 0, 0};
+    for (int i = 0; i < 256; ++i)
+        for (int j = 0; j < 256; ++j) {
+            float x, y;
+            sample_concentric_disk((i + 0.5f) / 256, (j + 0.5f) / 256, &x, &y);
+            r_max = std::max(r_max, std::sqrt((double)x * x + (double)y * y));
+            ++quadrant[(x >= 0 ? 0 : 1) + (y >= 0 ? 0 : 2)];
+        }
+    CHECK(r_max <= 1.0 + 1e-6);
+    CHECK(r_max > 0.99);
+    for (int q : quadrant) CHECK(q == 256 * 256 / 4);
+}
