@@ -24,13 +24,7 @@ CS_ALWAYS_INLINE RayPre ray_precompute(Ray r) {
     p.sx = f3_get(r.d, p.kx) / dz;
     p.sy = f3_get(r.d, p.ky) / dz;
     p.sz = 1.0f / dz;
-    /* finite, even along an axis the ray does not move on: 0 * inf would be NaN where the
-       origin lies on a box's plane, and the slab test's min and max assume no NaN. A huge
-       finite value in place of inf can only make a parallel ray meet a box it grazes from
-       outside (a box test may be conservative: the primitives decide) */
-    const float big = 1e30f;
-    p.inv_d = MAKE_FLOAT3(f_min(f_max(1.0f / r.d.x, -big), big), f_min(f_max(1.0f / r.d.y, -big), big),
-                          f_min(f_max(1.0f / r.d.z, -big), big));
+    p.inv_d = MAKE_FLOAT3(1.0f / r.d.x, 1.0f / r.d.y, 1.0f / r.d.z);
     return p;
 }
 
@@ -40,9 +34,12 @@ CS_ALWAYS_INLINE RayPre ray_precompute(Ray r) {
 CS_ALWAYS_INLINE float intersect_box(float3 o, float3 inv_d, float3 bmin, float3 bmax, float tmin, float tmax) {
     float3 t0 = (bmin - o) * inv_d;
     float3 t1 = (bmax - o) * inv_d;
-    /* no operand is NaN: inv_d is finite (ray_precompute), so t0 and t1 are finite or infinite */
-    float nx = cs_box_min(t0.x, t1.x), ny = cs_box_min(t0.y, t1.y), nz = cs_box_min(t0.z, t1.z);
-    float fx = cs_box_max(t0.x, t1.x), fy = cs_box_max(t0.y, t1.y), fz = cs_box_max(t0.z, t1.z);
+    /* per axis IEEE fmin/fmax, which drop a NaN operand: 0 * inf where the ray does not move
+       along an axis and its origin lies on a box's plane. A box is never flat (bvh_build rounds
+       it outwards), so at most one of t0, t1 per axis is NaN and tn, tf are NaN-free: the
+       minimum and maximum over the axes then need no NaN check (cs_box_min, cs_box_max) */
+    float3 tn = fmin(t0, t1), tf = fmax(t0, t1);
+    float nx = tn.x, ny = tn.y, nz = tn.z, fx = tf.x, fy = tf.y, fz = tf.z;
     float enter = cs_box_max(cs_box_max(nx, ny), cs_box_max(nz, tmin));
     float leave = cs_box_min(cs_box_min(fx, fy), cs_box_min(fz, tmax)) * (1.0f + 2.0f * cs_gamma(3));
     return enter <= leave ? enter : CS_INF;

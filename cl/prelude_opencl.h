@@ -14,10 +14,10 @@
    of line, their Ray, Material and SceneInfo arguments copied at every call; inlined, the path
    tracer runs 1.24x as fast on PoCL for the same image and compile time (docs/benchmarks.md) */
 #define CS_ALWAYS_INLINE static inline __attribute__((always_inline))
-/* the slab test's min and max of numbers that are never NaN (cl/intersect.h): a compare and a
-   select on a CPU, one vminps (IEEE fmin costs a NaN check and a blend besides: 13% of the path
-   tracer's time on PoCL), fmin and fmax elsewhere (one instruction on GPUs) */
-#if defined(__x86_64__) || defined(__i386__) || defined(__aarch64__)
+/* the slab test's min and max of numbers that are never NaN (cl/intersect.h; macros: arguments
+   are evaluated twice): on x86 a compare and a select, one vminps, where IEEE fmin costs a NaN
+   check and a blend besides; fmin and fmax elsewhere (one instruction on GPUs and on AArch64) */
+#if defined(__x86_64__) || defined(__i386__)
 #define cs_box_min(a, b) ((a) < (b) ? (a) : (b))
 #define cs_box_max(a, b) ((a) > (b) ? (a) : (b))
 #else

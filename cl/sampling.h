@@ -5,7 +5,7 @@
 #include "math.h"
 
 /* sin and cos of x within [-pi/4, pi/4], where no argument reduction is needed: the float
-   minimax polynomials of the classic libm's (Cephes) kernels, within 1.3 ulp (tests/test_unit.cpp).
+   minimax polynomials of the classic libm's (Cephes) kernels, within 1.3 ulp at the 200,001 points tests/test_unit.cpp samples.
    PoCL's sin and cos send every argument through a general reduction routine: with it, the
    concentric map cost the path tracer 11% of its time on two cores. */
 CS_INLINE void sincos_quarter(float x, float *s, float *c) {
