@@ -27,6 +27,7 @@
 #define CS_OUT_OF_LINE static inline /* a large function of several call sites: kept out of line on CUDA (its prelude) */
 #define CS_MAX_REGISTERS(n) /* a register cap on CUDA alone (its prelude) */
 #define CS_NO_UNROLL _Pragma("unroll 1") /* a loop kept rolled: one copy of its body */
+#define CS_UNROLL _Pragma("unroll") /* a loop of a constant count unrolled whole (its arrays in registers) */
 
 typedef uint uint32_t;
 typedef int int32_t;

@@ -17,6 +17,7 @@
 /* a kernel whose threads get at most n registers each (more of them fit an SM) */
 #define CS_MAX_REGISTERS(n) __maxnreg__(n)
 #define CS_NO_UNROLL _Pragma("unroll 1") /* a loop kept rolled: one copy of its body */
+#define CS_UNROLL _Pragma("unroll") /* a loop of a constant count unrolled whole (its arrays in registers) */
 
 typedef unsigned int uint32_t;
 typedef int int32_t;

@@ -102,10 +102,14 @@
 #                              for each entry of NVRTC_VARIANTS ("-": none; commas for spaces) through
 #                              CAUSTIC_NVRTC_OPTIONS, then the same on NVIDIA's OpenCL; each sppm image against
 #                              the first variant's (caustic compare) -> nvrtcopts.txt
+# stages          CUDA, NVCL*  sppm's stages on each backend: SPPM_PASSES (1000) passes of 262,144 photons on S at
+#                              512^2, once as a render (seconds) and once with --stage-times (a wait after every
+#                              stage), for each kernel variant in STAGE_DEFS ("-": none; through
+#                              CAUSTIC_KERNEL_DEFINES); each image against its backend's first variant -> stages.txt
 set -u
 [ $# -gt 0 ] || { sed -n '2,/^set -u/p' "$0" | sed '$d'; exit 2; }
 steps=" tests stop rays refs128 refs sppmref conv floor tables defs tables-ocl allfeat tables-ppm tables-accurate "
-steps+="sppm onepoint memory photons cmp nvcl ncu nsys textures bigmesh pathcmp nvrtcopts materials "
+steps+="sppm onepoint memory photons cmp nvcl ncu nsys textures bigmesh pathcmp nvrtcopts materials stages "
 for step in "$@"; do
   case "$steps" in *" $step "*) ;; *) echo "gpu.sh: no step '$step' (bash scripts/gpu.sh lists them)" >&2; exit 2 ;; esac
 done
@@ -417,6 +421,26 @@ for step in "$@"; do
       run timeout "$(cap 120)" "$g/caustic" bench tables $S --backend opencl --device "$dev" --tables 6 --csv "$d/table6-nvcl.csv"
       echo "nvcl: sppm $(grep -o '"seconds": [0-9.e+-]*' "$d/sppm-nvcl.json" 2>/dev/null)" >>"$d/nvrtcopts.txt"; }
     cat "$d/nvrtcopts.txt" >>"$log" ;;
+  stages)
+    sp=(render $S --algo sppm --width 512 --height 512 --photons 262144 --passes "${SPPM_PASSES:-1000}" --quiet)
+    dev=$(nvcl_device)
+    first=
+    for v in ${STAGE_DEFS:--}; do
+      n=${v//[^A-Za-z0-9_=]/}; [ "$v" = - ] && n=default
+      [ -n "$first" ] || first=$n
+      for be in cuda ${dev:+opencl}; do
+        ( [ "$v" = - ] || export CAUSTIC_KERNEL_DEFINES=${v//,/ }
+          opts=(--backend "$be"); [ "$be" = opencl ] && opts+=(--device "$dev")
+          run timeout "$(cap 120)" "$g/caustic" "${sp[@]}" "${opts[@]}" --stats-json "$d/$be-$n.json" -o "$tmp/$be-$n.pfm"
+          run timeout "$(cap 120)" "$g/caustic" "${sp[@]}" "${opts[@]}" --stage-times --stats-json "$d/$be-$n-stages.json" -o "$tmp/$be-$n-st.pfm" )
+        { echo "$be $n: $(grep -o '"seconds": [0-9.e+-]*' "$d/$be-$n.json" 2>/dev/null)"
+          echo "  $(grep -o '"stage_seconds": {[^}]*}' "$d/$be-$n-stages.json" 2>/dev/null)"
+          [ "$n" != "$first" ] && [ -f "$tmp/$be-$n.pfm" ] &&
+            echo "  against $be $first: $("$g/caustic" compare "$tmp/$be-$first.pfm" "$tmp/$be-$n.pfm" 2>&1 | head -n 2 | tr '\n' ' ')"
+        } >>"$d/stages.txt"
+      done
+    done
+    cat "$d/stages.txt" >>"$log" ;;
   bigmesh)
     python3 scripts/make-big-mesh.py "$tmp/big" >>"$log" 2>&1 || echo "bigmesh: scripts/make-big-mesh.py failed (above): skipped" >>"$log"
     [ -f "$tmp/big/big.xml" ] && { t0=$(date +%s.%N); run timeout "$(cap 120)" "$g/caustic" info "$tmp/big/big.xml"

@@ -118,6 +118,60 @@ TEST_CASE("CAUSTIC_KERNEL_DEFINES builds kernel variants that render the same im
     CHECK(out.find("rmse 0\n") != std::string::npos);
 }
 
+TEST_CASE("sppm's deposits give the same image in batches of any size", "[cli]") {
+    // a photon's deposit loads PPM_DEPOSIT_BATCH = 4 grid records before it looks at any
+    // (cl/progressive/ppm_deposit.h); 1 is a record at a time, 3 leaves a partial batch at most
+    // rows' ends
+    std::string dir = test_temp_dir() + "/deposit-batches";
+    fs::create_directories(dir);
+    for (const char* structure : {"grid", "kdtree"}) {
+        INFO(structure);
+        std::string args = std::string(" render ") + scene("cornell-box.xml") + quick() + "--algo sppm --photons 4000 --seed 5 -D structure=" +
+                           structure + " -o ";
+        std::string out;
+        REQUIRE(run_caustic(args + dir + "/four.exr", &out) == 0);
+        for (const char* batch : {"1", "3"}) {
+            INFO("PPM_DEPOSIT_BATCH=" << batch);
+            REQUIRE(run_shell(std::string("CAUSTIC_KERNEL_DEFINES=PPM_DEPOSIT_BATCH=") + batch + " " + caustic_binary() + args + dir +
+                                  "/batch.exr",
+                              &out) == 0);
+            REQUIRE(run_caustic("compare " + dir + "/four.exr " + dir + "/batch.exr", &out) == 0);
+            CHECK(out.find("rmse 0\n") != std::string::npos);
+        }
+    }
+}
+
+TEST_CASE("--stage-times reports each stage's seconds and steps", "[cli]") {
+    std::string dir = test_temp_dir() + "/stage-times";
+    fs::create_directories(dir);
+    std::string out;
+    REQUIRE(run_caustic("render " + scene("cornell-box.xml") + quick() + "--algo sppm --photons 2000 --passes 3 --stage-times --stats-json " +
+                            dir + "/s.json -o " + dir + "/s.png",
+                        &out) == 0);
+    INFO(out);
+    CHECK(out.find("stages (--stage-times)") != std::string::npos);
+    std::ifstream js(dir + "/s.json");
+    std::stringstream ss;
+    ss << js.rdbuf();
+    std::string j = ss.str();
+    INFO(j);
+    // sppm's pass: the eye pass, the photons, the update; each ran once a pass at least
+    for (const char* stage : {"eye_hit_points", "ppm_photons", "ppm_update"}) {
+        size_t at = j.find(std::string("\"") + stage + "\": ", j.find("\"stage_steps\""));
+        REQUIRE(at != std::string::npos);
+        CHECK(std::stoi(j.substr(at + std::string(stage).size() + 4)) >= 3);
+        CHECK(j.find(std::string("\"") + stage + "\": ", j.find("\"stage_seconds\"")) < j.find("\"stage_steps\""));
+    }
+    // without the flag the JSON has no stage fields
+    REQUIRE(run_caustic("render " + scene("cornell-box.xml") + quick() + "--algo sppm --photons 2000 --passes 3 --stats-json " + dir +
+                            "/plain.json -o " + dir + "/p.png",
+                        &out) == 0);
+    std::ifstream pj(dir + "/plain.json");
+    std::stringstream ps;
+    ps << pj.rdbuf();
+    CHECK(ps.str().find("stage_seconds") == std::string::npos);
+}
+
 TEST_CASE("--time stops the render and Ctrl-C writes what has accumulated", "[cli]") {
     std::string dir = test_temp_dir() + "/time";
     fs::create_directories(dir);

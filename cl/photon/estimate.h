@@ -24,39 +24,34 @@
    albedo rho, from the photon map. *found gets the number of photons used. */
 CS_INLINE float3 photon_radiance(PhotonMapRefs pm, float3 x, float3 n, float3 rho, uint32_t *found) {
     Knn q;
-    if (pm.info.flags & MAP_FIXED_RADIUS) {
+    PhotonMapInfo g = pm.info;
+    int fixed_radius = (g.flags & MAP_FIXED_RADIUS) != 0u;
+    float r2 = g.max_radius2;
+    if (fixed_radius) {
         /* a fixed radius (pppm's radius of the pass): the sum of every photon within it, which
            over pi r^2 is the density exactly, no rim to leave out */
-        PhotonMapInfo g = pm.info;
-        knn_init(&q, 1u, 0, g.max_radius2);
-        q.keep_idx = 0;
-        q.summing = 1;
-        q.sum_r2 = g.max_radius2;
-        knn_update_bound(&q);
-        knn_traverse(pm, &q, x, n);
+        knn_init(&q, 1u, 0, r2);
+        *found = 0u;
+    } else {
+        knn_search(pm, &q, x, n);
         *found = q.n;
-        if (!(g.max_radius2 > 0.0f)) return f3s(0.0f);
-        const float inv = 1.0f / FIXED_SCALE;
-        float3 sum = MAKE_FLOAT3((float)q.sx * inv, (float)q.sy * inv, (float)q.sz * inv);
-        float scale = g.flux_scale / (CS_PI * g.max_radius2 * photon_filter_norm(g)) * CS_INV_PI;
-        return (g.flags & MAP_FLUX_OUTGOING) ? sum * scale : sum * rho * scale;
+        if (q.n == 0u) return f3s(0.0f);
+        if (q.n == q.k) r2 = knn_bound(&q);
     }
-    knn_search(pm, &q, x, n);
-    *found = q.n;
-    if (q.n == 0u) return f3s(0.0f);
-    PhotonMapInfo g = pm.info;
-    float r2 = q.n == q.k ? knn_bound(&q) : g.max_radius2;
     if (!(r2 > 0.0f)) return f3s(0.0f);
     /* summed in 64-bit fixed point: exact in any order, so the image does not depend on the order
        of photons within a grid cell (atomics decide it) or of the candidates in the heap */
-    if (g.flags & MAP_RESCAN) {
+    if (fixed_radius || (g.flags & MAP_RESCAN)) {
         /* every photon closer than the rim photon, or than the radius when fewer than k: the
-           first search's candidates less the rim, as the bound excludes d2 == r2 */
+           first search's candidates less the rim, as the bound excludes d2 == r2. One call site
+           of the traversal for both sums (it is inlined: one copy in the kernels) */
+        q.keep_idx = 0;
         q.summing = 1;
         q.sum_r2 = r2;
         q.n = 0u;
         knn_update_bound(&q);
         knn_traverse(pm, &q, x, n);
+        if (fixed_radius) *found = q.n;
     } else {
         /* the rim photon: the heap's root, the sorted list's last */
         uint32_t rim = (q.n == q.k && q.k > 1u) ? (q.heap ? 0u : q.n - 1u) : q.n;

@@ -174,6 +174,9 @@ CS_INLINE void knn_visit(PhotonMapRefs pm, Knn *q, float d2, uint32_t j) {
     ++q->n;
 }
 
+/* One photon at a time: batches of photons loaded before any was looked at (more loads in
+   flight) made the heap's gather 1.3-1.4 times slower on the GPU (docs/benchmarks.md), where the
+   same batches speed up sppm's deposits (ppm_deposit.h). */
 CS_INLINE void knn_scan(PhotonMapRefs pm, Knn *q, float3 x, float3 n, uint32_t begin, uint32_t end) {
     int normal_filter = (pm.info.flags & MAP_NORMAL_FILTER) != 0u;
     float bound = knn_bound(q); /* in a register: it changes only when a candidate is taken */
@@ -257,11 +260,13 @@ CS_INLINE void knn_grid(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
                 float hy = slab_distance(x.y, g.lo.y, c, y);
                 float h2 = hy * hy + hz * hz;
                 if (h2 >= knn_bound(q)) continue;
-                if (block || abs(z - cz) == r || abs(y - cy) == r) {
-                    knn_row(pm, q, x, n, cx - r, cx + r, y, z, h2);
-                } else {
-                    knn_row(pm, q, x, n, cx - r, cx - r, y, z, h2); /* r > 0 here */
-                    knn_row(pm, q, x, n, cx + r, cx + r, y, z, h2);
+                /* the whole row, or (r > 0 here) its two end cells: one call site of the scan,
+                   which is inlined, so that the kernels carry one copy of it */
+                int whole = block || abs(z - cz) == r || abs(y - cy) == r;
+                CS_NO_UNROLL
+                for (int end = 0; end < (whole ? 1 : 2); ++end) {
+                    int x0 = end ? cx + r : cx - r, x1 = whole || end ? cx + r : cx - r;
+                    knn_row(pm, q, x, n, x0, x1, y, z, h2);
                 }
             }
         }

@@ -74,8 +74,7 @@ CS_INLINE void ppm_add(PpmRefs r, uint32_t stat, float3 f) {
 
 /* emitted: the photon's light vertex, whose density on the light estimates its exitance (pi L_e
    for a Lambertian emitter): weighted 1 / pi, not by the hit point's albedo. */
-CS_INLINE void ppm_take(PpmRefs r, uint32_t j, float3 x, float3 wi, float3 flux, int emitted) {
-    uint4 rec = r.hits.photon_pos[j];
+CS_INLINE void ppm_take(PpmRefs r, uint32_t j, uint4 rec, float3 x, float3 wi, float3 flux, int emitted) {
     float3 d = photon_record_position(rec) - x;
     float d2 = dot(d, d);
     if (d2 >= ppm_record_radius2(rec.w)) return;
@@ -90,13 +89,45 @@ CS_INLINE void ppm_take(PpmRefs r, uint32_t j, float3 x, float3 wi, float3 flux,
     ppm_add(r, stat, f);
 }
 
+/* Hit points a scan of records loads before it looks at any of them: a photon's search waits on
+   each load in turn, and a batch has that many in flight (4 against one at a time: sppm 7% faster
+   on an H100, docs/benchmarks.md). Those whose record holds the photon are then taken in order,
+   as one at a time would, by one copy of ppm_take, not unrolled: unrolled copies multiply the
+   code of every call site (with the k-nearest scan batched alike, NVRTC took three times as
+   long to compile the program). */
+#ifndef PPM_DEPOSIT_BATCH
+#define PPM_DEPOSIT_BATCH 4
+#endif
+
+/* The grid records begin .. end - 1 (hit points next to each other: a row of cells, a leaf). */
+CS_INLINE void ppm_take_range(PpmRefs r, uint32_t begin, uint32_t end, float3 x, float3 wi, float3 flux, int emitted) {
+    for (uint32_t j = begin; j < end; j += (uint32_t)PPM_DEPOSIT_BATCH) {
+        uint4 rec[PPM_DEPOSIT_BATCH];
+        uint32_t inside = 0u;
+        CS_UNROLL
+        for (int b = 0; b < PPM_DEPOSIT_BATCH; ++b) {
+            rec[b] = r.hits.photon_pos[j + (uint32_t)b < end ? j + (uint32_t)b : end - 1u];
+            float3 d = photon_record_position(rec[b]) - x;
+            if (j + (uint32_t)b < end && dot(d, d) < ppm_record_radius2(rec[b].w)) inside |= 1u << b;
+        }
+        CS_NO_UNROLL
+        for (int b = 0; inside != 0u; ++b, inside >>= 1) {
+            if (!(inside & 1u)) continue;
+            uint4 h = rec[0];
+            CS_UNROLL
+            for (int c = 1; c < PPM_DEPOSIT_BATCH; ++c) h = b == c ? rec[c] : h; /* rec[b], no array indexed by a variable */
+            ppm_take(r, j + (uint32_t)b, h, x, wi, flux, emitted);
+        }
+    }
+}
+
 /* A photon at x arriving from direction wi (towards where it came from; at a light vertex the
    light's normal), flux relative to an emitted photon's. */
 CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux, int emitted) {
     PhotonMapInfo g = r.hits.info;
     if (r.lookup == PPM_LOOKUP_BRUTE) {
         uint32_t n = point_count(r.hits.counters, g.capacity);
-        for (uint32_t j = 0; j < n; ++j) ppm_take(r, j, x, wi, flux, emitted);
+        ppm_take_range(r, 0u, n, x, wi, flux, emitted);
         return;
     }
     if (g.flags & MAP_KDTREE) {
@@ -113,7 +144,7 @@ CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux, int emit
                 if (delta * delta < r.max_r2 && top < KD_STACK) stack[top++] = far_child;
                 nd = r.hits.kd_nodes[near_child];
             }
-            for (uint32_t j = nd.a; j < nd.b; ++j) ppm_take(r, j, x, wi, flux, emitted);
+            ppm_take_range(r, nd.a, nd.b, x, wi, flux, emitted);
             if (top == 0) break;
             node = stack[--top];
         }
@@ -134,11 +165,12 @@ CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux, int emit
                     uint32_t b = hash_bucket(g, hx, hy, hz);
                     uint32_t end = r.hits.cell_start[b + 1u];
                     for (uint32_t j = r.hits.cell_start[b]; j < end; ++j) {
-                        float3 p = photon_record_position(r.hits.photon_pos[j]);
+                        uint4 rec = r.hits.photon_pos[j];
+                        float3 p = photon_record_position(rec);
                         if (hash_axis_cell(p.x, g.lo.x, g.inv_cell) != hx || hash_axis_cell(p.y, g.lo.y, g.inv_cell) != hy ||
                             hash_axis_cell(p.z, g.lo.z, g.inv_cell) != hz)
                             continue;
-                        ppm_take(r, j, x, wi, flux, emitted);
+                        ppm_take(r, j, rec, x, wi, flux, emitted);
                     }
                 }
         return;
@@ -152,8 +184,7 @@ CS_INLINE void ppm_deposit(PpmRefs r, float3 x, float3 wi, float3 flux, int emit
     for (int az = z0; az <= z1; ++az)
         for (int ay = y0; ay <= y1; ++ay) {
             uint32_t row = grid_cell_index(g, 0, ay, az);
-            uint32_t end = r.hits.cell_start[row + (uint32_t)x1 + 1u];
-            for (uint32_t j = r.hits.cell_start[row + (uint32_t)x0]; j < end; ++j) ppm_take(r, j, x, wi, flux, emitted);
+            ppm_take_range(r, r.hits.cell_start[row + (uint32_t)x0], r.hits.cell_start[row + (uint32_t)x1 + 1u], x, wi, flux, emitted);
         }
 }
 

@@ -21,6 +21,7 @@ struct RenderCommand {
     long long photons = -1;
     int passes = -1;
     int write_every = 0;  // caustic render: the outputs every K passes (0: at the end only)
+    bool stage_times = false;  // caustic render: a wait after every stage, its device time by name
     double time_limit = 0;
     int width = -1, height = -1;
     std::string camera;

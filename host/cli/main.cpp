@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
     auto* render = app.add_subcommand("render", "Render a scene to images");
     add_render_options(*render, rc);
     render->add_option("--write-every", rc.write_every, "write the outputs every K passes as well (progressive algorithms)");
+    render->add_flag("--stage-times", rc.stage_times, "wait after every stage and report each stage's time (slower: a profile)");
 
     std::string cmp_image, cmp_ref, cmp_map;
     double cmp_peak = 0;

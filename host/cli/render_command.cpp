@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <utility>
 #include <sstream>
 
 #include "caustic_version.h"
@@ -191,10 +193,24 @@ int run_render(const RenderCommand& cmd) {
                               std::chrono::duration<double>(error_log ? error_log->excluded_seconds() : 0.0)); };
     window.set_stop([&] { return g_interrupted.load() || (timed && std::chrono::steady_clock::now() >= deadline + excluded()); });
     double elapsed = 0;
+    // --stage-times: each stage's seconds (its enqueue and device time, a wait after every step)
+    struct StageTime {
+        double seconds = 0;
+        uint64_t steps = 0;
+    };
+    std::map<std::string, StageTime> stage_times;
     try {
         for (;;) {
             if (g_interrupted) break;
+            std::string stage = cmd.stage_times ? integ.progress().stage : std::string();
+            auto s0 = std::chrono::steady_clock::now();
             bool more = integ.iterate();
+            if (cmd.stage_times) {
+                session.device().finish();
+                StageTime& st = stage_times[stage];
+                st.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+                ++st.steps;
+            }
             elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             if (error_log && error_log->due(elapsed - error_log->excluded_seconds())) {
                 session.device().finish();
@@ -269,6 +285,12 @@ int run_render(const RenderCommand& cmd) {
         << "  host memory                " << (process_memory_kib("VmHWM") >= 0 ? std::to_string(process_memory_kib("VmHWM") / 1024) + " MiB resident at most" : std::string("unknown")) << "\n"
         << "  discarded samples          " << integ.discarded_samples() << "\n";
     for (const auto& line : integ.summary()) sum << "  " << line << "\n";
+    if (cmd.stage_times) {
+        sum << "  stages (--stage-times)    ";
+        const char* sep = "";
+        for (const auto& kv : stage_times) sum << std::exchange(sep, ",") << " " << kv.first << " " << kv.second.seconds << " s (" << kv.second.steps << " steps)";
+        sum << "\n";
+    }
     if (!written_at.empty()) {
         sum << "  --write-every " << cmd.write_every << ": outputs also written after passes";
         for (size_t i = 0; i < written_at.size() && i < 8; ++i) sum << " " << written_at[i];
@@ -297,7 +319,23 @@ int run_render(const RenderCommand& cmd) {
           << "  \"launches_after_deadline\": " << launches.after_stop << ",\n"
           << "  \"max_in_flight\": " << launches.max_in_flight << ",\n"
           << "  \"features\": \"" << describe_features(session.gpu().features) << "\",\n"
-          << "  \"interrupted\": " << (g_interrupted ? "true" : "false") << ",\n"
+          << "  \"interrupted\": " << (g_interrupted ? "true" : "false") << ",\n";
+        if (cmd.stage_times) {
+            j << "  \"stage_seconds\": {";
+            const char* sep = "";
+            for (const auto& kv : stage_times) {
+                j << sep << "\"" << json_escape(kv.first) << "\": " << kv.second.seconds;
+                sep = ", ";
+            }
+            j << "},\n  \"stage_steps\": {";
+            sep = "";
+            for (const auto& kv : stage_times) {
+                j << sep << "\"" << json_escape(kv.first) << "\": " << kv.second.steps;
+                sep = ", ";
+            }
+            j << "},\n";
+        }
+        j
           << "  \"outputs\": [";
         for (size_t i = 0; i < outputs.size(); ++i) j << (i ? ", " : "") << "\"" << json_escape(outputs[i]) << "\"";
         j << "]\n}\n";

@@ -17,6 +17,7 @@
 #define CS_OUT_OF_LINE static inline /* a large function of several call sites: kept out of line on CUDA (its prelude) */
 #define CS_MAX_REGISTERS(n) /* a register cap on CUDA alone (its prelude) */
 #define CS_NO_UNROLL /* a loop the device compilers must not unroll (one copy of its body) */
+#define CS_UNROLL /* a loop of a constant count the device compilers unroll whole */
 
 struct float3 { float x, y, z; };
 struct alignas(16) float4 { float x, y, z, w; };
