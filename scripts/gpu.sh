@@ -105,7 +105,8 @@
 # stages          CUDA, NVCL*  sppm's stages on each backend: SPPM_PASSES (1000) passes of 262,144 photons on S at
 #                              512^2, once as a render (seconds) and once with --stage-times (a wait after every
 #                              stage), for each kernel variant in STAGE_DEFS ("-": none; through
-#                              CAUSTIC_KERNEL_DEFINES); each image against its backend's first variant -> stages.txt
+#                              CAUSTIC_KERNEL_DEFINES); each image against its backend's first variant and the
+#                              --stage-times image against the plain one (rmse 0 expected) -> stages.txt
 set -u
 [ $# -gt 0 ] || { sed -n '2,/^set -u/p' "$0" | sed '$d'; exit 2; }
 steps=" tests stop rays refs128 refs sppmref conv floor tables defs tables-ocl allfeat tables-ppm tables-accurate "
@@ -435,6 +436,8 @@ for step in "$@"; do
           run timeout "$(cap 120)" "$g/caustic" "${sp[@]}" "${opts[@]}" --stage-times --stats-json "$d/$be-$n-stages.json" -o "$tmp/$be-$n-st.pfm" )
         { echo "$be $n: $(grep -o '"seconds": [0-9.e+-]*' "$d/$be-$n.json" 2>/dev/null)"
           echo "  $(grep -o '"stage_seconds": {[^}]*}' "$d/$be-$n-stages.json" 2>/dev/null)"
+          [ -f "$tmp/$be-$n-st.pfm" ] &&
+            echo "  --stage-times against the plain render: $("$g/caustic" compare "$tmp/$be-$n.pfm" "$tmp/$be-$n-st.pfm" 2>&1 | head -n 1)"
           [ "$n" != "$first" ] && [ -f "$tmp/$be-$n.pfm" ] &&
             echo "  against $be $first: $("$g/caustic" compare "$tmp/$be-$first.pfm" "$tmp/$be-$n.pfm" 2>&1 | head -n 2 | tr '\n' ' ')"
         } >>"$d/stages.txt"

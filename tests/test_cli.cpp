@@ -118,13 +118,13 @@ TEST_CASE("CAUSTIC_KERNEL_DEFINES builds kernel variants that render the same im
     CHECK(out.find("rmse 0\n") != std::string::npos);
 }
 
-TEST_CASE("sppm's deposits give the same image in batches of any size", "[cli]") {
+TEST_CASE("sppm's deposits give the same image in batches of 1, 3 and 4 records", "[cli]") {
     // a photon's deposit loads PPM_DEPOSIT_BATCH = 4 grid records before it looks at any
     // (cl/progressive/ppm_deposit.h); 1 is a record at a time, 3 leaves a partial batch at most
     // rows' ends
     std::string dir = test_temp_dir() + "/deposit-batches";
     fs::create_directories(dir);
-    for (const char* structure : {"grid", "kdtree"}) {
+    for (const char* structure : {"grid", "kdtree", "brute_photons"}) {
         INFO(structure);
         std::string args = std::string(" render ") + scene("cornell-box.xml") + quick() + "--algo sppm --photons 4000 --seed 5 -D structure=" +
                            structure + " -o ";
@@ -170,6 +170,30 @@ TEST_CASE("--stage-times reports each stage's seconds and steps", "[cli]") {
     std::stringstream ps;
     ps << pj.rdbuf();
     CHECK(ps.str().find("stage_seconds") == std::string::npos);
+}
+
+TEST_CASE("devices have names across backends: caustic devices lists them and --device takes them", "[cli]") {
+    std::string out;
+    REQUIRE(run_caustic("devices", &out) == 0);
+    INFO(out);
+    CHECK(out.find(" name ") != std::string::npos);
+    CHECK(out.find(" pci") != std::string::npos);
+    std::string dir = test_temp_dir() + "/device-names";
+    fs::create_directories(dir);
+    // the test device by its name (PoCL: an OpenCL device), with and without --backend
+    std::string name = std::string(backend_name(test_device().info().backend)) + ":" + std::to_string(test_device().info().index);
+    CHECK(out.find(name) != std::string::npos);
+    std::string args = " render " + scene("cornell-box.xml") + quick() + "-o " + dir + "/a.png --device ";
+    CHECK(run_caustic(args + name, &out) == 0);
+    CHECK(run_caustic(args + name + " --backend " + backend_name(test_device().info().backend), &out) == 0);
+    // bad input: exit 2, naming the option and what it takes
+    for (const char* bad : {"gpu:0", "opencl:", "opencl:x", "cuda:0:1", "1x"}) {
+        INFO(bad);
+        CHECK(run_caustic(args + bad, &out) == 2);
+        CHECK(out.find("--device: '") != std::string::npos);
+    }
+    CHECK(run_caustic(args + "opencl:0 --backend cuda", &out) == 2);
+    CHECK(out.find("names the opencl backend, but --backend is cuda") != std::string::npos);
 }
 
 TEST_CASE("--time stops the render and Ctrl-C writes what has accumulated", "[cli]") {

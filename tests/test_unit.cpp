@@ -368,3 +368,23 @@ TEST_CASE("sincos_quarter: sin and cos within 1.3 ulp over [-pi/4, pi/4]; the co
     CHECK(r_max > 0.99);
     for (int q : quadrant) CHECK(q == 256 * 256 / 4);
 }
+
+TEST_CASE("device names and PCI locations: cuda:N and opencl:N, domain:bus:device.function as lspci writes it", "[unit]") {
+    CHECK(caustic::pci_location(0, 0x1b, 0, 0) == "0000:1b:00.0");
+    CHECK(caustic::pci_location(0x10, 0xc1, 0x1f, 7) == "0010:c1:1f.7");
+    caustic::DeviceInfo d;
+    d.backend = caustic::BackendKind::CUDA;
+    d.index = 3;
+    CHECK(caustic::device_name(d) == "cuda:3");
+    caustic::DeviceChoice c = caustic::parse_device_choice("auto", "opencl:2");
+    CHECK(c.backend == "opencl");
+    CHECK(c.index == 2);
+    c = caustic::parse_device_choice("cuda", "1");
+    CHECK(c.backend == "cuda");
+    CHECK(c.index == 1);
+    c = caustic::parse_device_choice("auto", "");
+    CHECK(c.backend == "auto");
+    CHECK(c.index == -1);
+    CHECK_THROWS_AS(caustic::parse_device_choice("auto", "vulkan:0"), caustic::InputError);
+    CHECK_THROWS_AS(caustic::parse_device_choice("cuda", "opencl:0"), caustic::InputError);
+}

@@ -90,13 +90,16 @@ CS_INLINE void ppm_take(PpmRefs r, uint32_t j, uint4 rec, float3 x, float3 wi, f
 }
 
 /* Hit points a scan of records loads before it looks at any of them: a photon's search waits on
-   each load in turn, and a batch has that many in flight (4 against one at a time: sppm 7% faster
-   on an H100, docs/benchmarks.md). Those whose record holds the photon are then taken in order,
+   each load in turn, and a batch has that many in flight (sppm 7.7% faster on an H100 than one
+   at a time, docs/benchmarks.md). Those whose record holds the photon are then taken in order,
    as one at a time would, by one copy of ppm_take, not unrolled: unrolled copies multiply the
-   code of every call site (with the k-nearest scan batched alike, NVRTC took three times as
-   long to compile the program). */
+   code of every call site (with the k-nearest scan batched and unrolled alike, NVRTC took 80 s
+   to compile the program, against 24-34 s). */
 #ifndef PPM_DEPOSIT_BATCH
 #define PPM_DEPOSIT_BATCH 4
+#endif
+#if PPM_DEPOSIT_BATCH < 1 || PPM_DEPOSIT_BATCH > 32
+#error "PPM_DEPOSIT_BATCH must be 1 to 32 (a bit of a 32-bit mask a record)"
 #endif
 
 /* The grid records begin .. end - 1 (hit points next to each other: a row of cells, a leaf). */
@@ -108,7 +111,8 @@ CS_INLINE void ppm_take_range(PpmRefs r, uint32_t begin, uint32_t end, float3 x,
         for (int b = 0; b < PPM_DEPOSIT_BATCH; ++b) {
             rec[b] = r.hits.photon_pos[j + (uint32_t)b < end ? j + (uint32_t)b : end - 1u];
             float3 d = photon_record_position(rec[b]) - x;
-            if (j + (uint32_t)b < end && dot(d, d) < ppm_record_radius2(rec[b].w)) inside |= 1u << b;
+            /* not "<": a NaN distance goes on to ppm_take, as it did one record at a time */
+            if (j + (uint32_t)b < end && !(dot(d, d) >= ppm_record_radius2(rec[b].w))) inside |= 1u << b;
         }
         CS_NO_UNROLL
         for (int b = 0; inside != 0u; ++b, inside >>= 1) {

@@ -12,7 +12,7 @@ inline void add_render_options(CLI::App& app, RenderCommand& rc) {
     app.add_option("SCENE", rc.scene, "scene .xml or .obj")->required();
     app.add_option("-o,--output", rc.outputs, ".exr/.pfm (linear HDR) or .png (tone-mapped); repeatable");
     app.add_option("--backend", rc.backend, "auto | cuda | opencl")->check(CLI::IsMember({"auto", "cuda", "opencl"}));
-    app.add_option("--device", rc.device, "index within the backend (see `caustic devices`)");
+    app.add_option("--device", rc.device, "an index within the backend, or a name from `caustic devices` (cuda:0, opencl:1)");
     app.add_option("--algo", rc.algo, "one of: " + algorithm_list());
     app.add_option("--spp", rc.spp, "samples per pixel");
     app.add_option("--photons", rc.photons, "photons per pass / in the map");

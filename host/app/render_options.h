@@ -15,7 +15,7 @@ struct RenderCommand {
     std::string scene;
     std::vector<std::string> outputs;
     std::string backend = "auto";
-    int device = -1;
+    std::string device;  // --device: an index within the backend, or a name of `caustic devices` (cuda:0)
     std::string algo;
     int spp = -1;
     long long photons = -1;

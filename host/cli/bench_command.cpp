@@ -110,9 +110,11 @@ int run_bench(const BenchCommand& cmd) {
     if (!cmd.camera.empty()) apply_camera_override(scene, cmd.camera);
     std::string cache = resolve_cache_dir(cmd.kernel_cache);
     std::vector<DeviceInfo> devices;
+    // --backend all (the default) takes every device; --device one of them (its name sets the backend)
+    DeviceChoice choice = parse_device_choice(cmd.backend == "all" ? "auto" : cmd.backend, cmd.device);
     for (const auto& d : list_devices(nullptr)) {
-        if (cmd.backend != "all" && cmd.backend != "auto" && cmd.backend != backend_name(d.backend)) continue;
-        if (cmd.device >= 0 && d.index != cmd.device) continue;
+        if (choice.backend != "all" && choice.backend != "auto" && choice.backend != backend_name(d.backend)) continue;
+        if (choice.index >= 0 && d.index != choice.index) continue;
         devices.push_back(d);
     }
     if (devices.empty()) throw DeviceError("no device matches --backend " + cmd.backend);

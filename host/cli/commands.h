@@ -20,7 +20,7 @@ int run_info(const std::string& scene, const std::vector<std::string>& defines, 
 struct BenchCommand {
     std::string kind, scene;
     std::string backend = "all";
-    int device = -1;
+    std::string device;  // --device: an index within the backend or a name (cuda:0); "": the default
     int width = 480, height = 320, spp = 16;
     std::string camera;
     int repeats = 8;
@@ -33,7 +33,7 @@ int run_bench(const BenchCommand& cmd);
 // `caustic bench tables`: the thesis's photon-map tables (host/cli/tables_command.cpp).
 struct TablesCommand {
     std::string scene, algo, backend = "auto", tables, csv, kernel_cache;  // algo "": the first bench_tables_takes
-    int device = -1;
+    std::string device;  // --device: an index within the backend or a name (cuda:0); "": the default
     int width = 512, height = 512, k = 20, repeats = 5;
     long long photons = 262144;
     long long max_photons = 100000000;  // ppm, sppm: the photons each row runs to
@@ -51,7 +51,8 @@ int run_progressive_tables(const TablesCommand& cmd, OutputStream& csv);
 // count (host/cli/photons_command.cpp).
 struct PhotonsBenchCommand {
     std::string scene, algo, backend = "auto", structures = "grid,kdtree,hashgrid", csv, kernel_cache;  // algo "": the first bench_photons_takes
-    int device = -1, repeats = 5;
+    std::string device;  // as BenchCommand's
+    int repeats = 5;
     long long photons = 262144;
     long long max_photons = 0;  // 0: --photons alone; else counts doubling from --photons to it
     bool all_features = false;
@@ -66,7 +67,7 @@ struct ConvergenceCommand {
     bool replot = false, save_images = false;
     double seconds = 10;
     std::string backend = "auto";
-    int device = -1;
+    std::string device;  // --device: an index within the backend or a name (cuda:0); "": the default
     uint32_t seed = 0;
     std::string kernel_cache;
     std::vector<std::string> defines;

@@ -15,10 +15,19 @@ namespace caustic {
 int run_devices() {
     std::vector<std::string> notes;
     auto list = list_devices(&notes);
-    printf("%-5s %-7s %-34s %-44s %-4s %5s %10s\n", "index", "backend", "platform", "device", "type", "units", "memory");
+    printf("%-5s %-7s %-34s %-44s %-4s %5s %10s  %-9s %s\n", "index", "backend", "platform", "device", "type", "units", "memory", "name",
+           "pci");
     for (const auto& d : list)
-        printf("%-5d %-7s %-34.34s %-44.44s %-4s %5d %7.1f GiB\n", d.index, backend_name(d.backend), d.platform.c_str(),
-               d.name.c_str(), d.is_gpu ? "GPU" : "CPU", d.compute_units, d.memory_bytes / 1073741824.0);
+        printf("%-5d %-7s %-34.34s %-44.44s %-4s %5d %7.1f GiB  %-9s %s\n", d.index, backend_name(d.backend), d.platform.c_str(),
+               d.name.c_str(), d.is_gpu ? "GPU" : "CPU", d.compute_units, d.memory_bytes / 1073741824.0, device_name(d).c_str(),
+               d.pci.empty() ? "-" : d.pci.c_str());
+    // one card under two backends (CUDA and NVIDIA's OpenCL): the same PCI location
+    for (size_t i = 0; i < list.size(); ++i)
+        for (size_t j = 0; j < i; ++j)
+            if (!list[i].pci.empty() && list[i].pci == list[j].pci) {
+                printf("note: %s is the card of %s (PCI %s)\n", device_name(list[i]).c_str(), device_name(list[j]).c_str(), list[i].pci.c_str());
+                break;
+            }
     for (const auto& n : notes) printf("note: %s\n", n.c_str());
     if (list.empty()) printf("no device found: install pocl-opencl-icd for the CPU (scripts/install-deps.sh)\n");
     return 0;

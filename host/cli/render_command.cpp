@@ -11,6 +11,7 @@
 #include <iostream>
 #include <map>
 #include <utility>
+#include <vector>
 #include <sstream>
 
 #include "caustic_version.h"
@@ -193,24 +194,35 @@ int run_render(const RenderCommand& cmd) {
                               std::chrono::duration<double>(error_log ? error_log->excluded_seconds() : 0.0)); };
     window.set_stop([&] { return g_interrupted.load() || (timed && std::chrono::steady_clock::now() >= deadline + excluded()); });
     double elapsed = 0;
-    // --stage-times: each stage's seconds (its enqueue and device time, a wait after every step)
+    // --stage-times: each stage's seconds (its enqueue and device time, a wait after every step),
+    // the stages in the order they first ran; a step cut short by the stop counts too
     struct StageTime {
+        std::string stage;
         double seconds = 0;
         uint64_t steps = 0;
     };
-    std::map<std::string, StageTime> stage_times;
+    std::vector<StageTime> stage_times;
+    std::string stage;
+    bool in_step = false;
+    auto step_start = std::chrono::steady_clock::now();
+    auto add_stage_time = [&] {
+        in_step = false;
+        session.device().finish();
+        auto it = std::find_if(stage_times.begin(), stage_times.end(), [&](const StageTime& t) { return t.stage == stage; });
+        if (it == stage_times.end()) it = stage_times.insert(stage_times.end(), StageTime{stage});
+        it->seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count();
+        ++it->steps;
+    };
     try {
         for (;;) {
             if (g_interrupted) break;
-            std::string stage = cmd.stage_times ? integ.progress().stage : std::string();
-            auto s0 = std::chrono::steady_clock::now();
-            bool more = integ.iterate();
             if (cmd.stage_times) {
-                session.device().finish();
-                StageTime& st = stage_times[stage];
-                st.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
-                ++st.steps;
+                stage = integ.progress().stage;
+                step_start = std::chrono::steady_clock::now();
+                in_step = true;
             }
+            bool more = integ.iterate();
+            if (cmd.stage_times) add_stage_time();
             elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             if (error_log && error_log->due(elapsed - error_log->excluded_seconds())) {
                 session.device().finish();
@@ -234,6 +246,7 @@ int run_render(const RenderCommand& cmd) {
         }
     } catch (const LaunchCancelled&) {
         // the stop came between two launches of a step: what the steps completed stands
+        if (in_step) add_stage_time();
     }
     window.set_stop(nullptr);
     session.device().finish();
@@ -288,7 +301,8 @@ int run_render(const RenderCommand& cmd) {
     if (cmd.stage_times) {
         sum << "  stages (--stage-times)    ";
         const char* sep = "";
-        for (const auto& kv : stage_times) sum << std::exchange(sep, ",") << " " << kv.first << " " << kv.second.seconds << " s (" << kv.second.steps << " steps)";
+        for (const auto& t : stage_times) sum << std::exchange(sep, ",") << " " << t.stage << " " << t.seconds << " s (" << t.steps << " steps)";
+        if (stage_times.empty()) sum << " none (no step ran)";
         sum << "\n";
     }
     if (!written_at.empty()) {
@@ -323,14 +337,14 @@ int run_render(const RenderCommand& cmd) {
         if (cmd.stage_times) {
             j << "  \"stage_seconds\": {";
             const char* sep = "";
-            for (const auto& kv : stage_times) {
-                j << sep << "\"" << json_escape(kv.first) << "\": " << kv.second.seconds;
+            for (const auto& t : stage_times) {
+                j << sep << "\"" << json_escape(t.stage) << "\": " << t.seconds;
                 sep = ", ";
             }
             j << "},\n  \"stage_steps\": {";
             sep = "";
-            for (const auto& kv : stage_times) {
-                j << sep << "\"" << json_escape(kv.first) << "\": " << kv.second.steps;
+            for (const auto& t : stage_times) {
+                j << sep << "\"" << json_escape(t.stage) << "\": " << t.steps;
                 sep = ", ";
             }
             j << "},\n";

@@ -32,7 +32,26 @@ struct DeviceInfo {
     int compute_units = 0;
     uint64_t memory_bytes = 0;
     std::string driver;       // driver version (part of the kernel-cache key)
+    // where the device sits on the PCI bus, "domain:bus:device.function" in hex as lspci writes
+    // it ("0000:1b:00.0"); empty where the driver does not say (a CPU). One card seen by CUDA
+    // and by NVIDIA's OpenCL has one location.
+    std::string pci;
 };
+
+// A device's name across backends: "cuda:0", "opencl:1" (its backend and index there).
+std::string device_name(const DeviceInfo& d);
+// "domain:bus:device.function" as DeviceInfo::pci has it
+std::string pci_location(unsigned domain, unsigned bus, unsigned device, unsigned function);
+
+// A --device argument: an index within the backend chosen by --backend, or a name of
+// device_name's form, which chooses the backend too. index -1: none given.
+struct DeviceChoice {
+    std::string backend;
+    int index = -1;
+};
+// Throws InputError (bad input, exit 2) for anything else, or a name whose backend differs
+// from an explicit --backend.
+DeviceChoice parse_device_choice(const std::string& backend, const std::string& device);
 
 // The bytes a device's buffers hold now and at most (shared with the buffers, which may outlive
 // their device's object).
@@ -134,6 +153,8 @@ std::vector<DeviceInfo> list_devices(std::vector<std::string>* notes = nullptr);
 // backend: "auto" | "cuda" | "opencl"; index < 0: the first suitable one (auto: CUDA GPU, then
 // OpenCL GPU, then OpenCL CPU). Throws DeviceError if nothing fits.
 std::unique_ptr<Device> open_device(const std::string& backend, int index);
+// The same for a --device argument (parse_device_choice): "" is the first suitable one.
+std::unique_ptr<Device> open_device(const std::string& backend, const std::string& device);
 
 // Per-backend entry points (used by list_devices / open_device).
 std::vector<DeviceInfo> opencl_devices(std::string* note);

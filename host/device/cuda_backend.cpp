@@ -48,6 +48,11 @@ DeviceInfo describe(int index) {
     size_t mem = 0;
     cu.cuDeviceTotalMem(&mem, dev);
     info.memory_bytes = mem;
+    int domain = 0, bus = 0, device = 0;
+    if (cu.cuDeviceGetAttribute(&domain, CU_DEVICE_ATTRIBUTE_PCI_DOMAIN_ID, dev) == CUDA_SUCCESS &&
+        cu.cuDeviceGetAttribute(&bus, CU_DEVICE_ATTRIBUTE_PCI_BUS_ID, dev) == CUDA_SUCCESS &&
+        cu.cuDeviceGetAttribute(&device, CU_DEVICE_ATTRIBUTE_PCI_DEVICE_ID, dev) == CUDA_SUCCESS)
+        info.pci = pci_location((unsigned)domain, (unsigned)bus, (unsigned)device, 0u);  // CUDA devices are function 0
     return info;
 }
 

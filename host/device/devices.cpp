@@ -1,9 +1,45 @@
 // devices.cpp - device listing and the --backend auto order: CUDA GPU, OpenCL GPU, OpenCL CPU.
 #include "backend.h"
 
+#include <cstdio>
+
+#include "common/input_error.h"
+
 namespace caustic {
 
 const char* backend_name(BackendKind kind) { return kind == BackendKind::CUDA ? "cuda" : "opencl"; }
+
+std::string device_name(const DeviceInfo& d) { return std::string(backend_name(d.backend)) + ":" + std::to_string(d.index); }
+
+std::string pci_location(unsigned domain, unsigned bus, unsigned device, unsigned function) {
+    char s[32];
+    std::snprintf(s, sizeof s, "%04x:%02x:%02x.%x", domain, bus, device, function);
+    return s;
+}
+
+DeviceChoice parse_device_choice(const std::string& backend, const std::string& device) {
+    DeviceChoice c{backend, -1};
+    if (device.empty()) return c;
+    auto number = [](const std::string& s, int* out) {
+        if (s.empty() || s.size() > 6 || s.find_first_not_of("0123456789") != std::string::npos) return false;
+        *out = std::stoi(s);
+        return true;
+    };
+    if (number(device, &c.index)) return c;
+    size_t colon = device.find(':');
+    std::string kind = device.substr(0, colon);
+    if (colon == std::string::npos || (kind != "cuda" && kind != "opencl") || !number(device.substr(colon + 1), &c.index))
+        throw InputError("--device", 0, "'" + device + "' is not a device: an index within the backend, or a name that `caustic devices` lists (cuda:0, opencl:1, ...)");
+    if (backend != "auto" && backend != kind)
+        throw InputError("--device", 0, "'" + device + "' names the " + kind + " backend, but --backend is " + backend);
+    c.backend = kind;
+    return c;
+}
+
+std::unique_ptr<Device> open_device(const std::string& backend, const std::string& device) {
+    DeviceChoice c = parse_device_choice(backend, device);
+    return open_device(c.backend, c.index);
+}
 
 #ifndef CAUSTIC_HAVE_CUDA
 std::vector<DeviceInfo> cuda_devices(std::string* note) {

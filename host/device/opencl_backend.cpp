@@ -1,6 +1,7 @@
 // opencl_backend.cpp - the OpenCL 1.2 implementation of backend.h (PoCL in CI, any vendor's GPU).
 #define CL_TARGET_OPENCL_VERSION 120
 #include <CL/cl.h>
+#include <CL/cl_ext.h>
 
 #include <cstring>
 #include <vector>
@@ -56,6 +57,27 @@ struct ClDeviceRef {
     DeviceInfo info;
 };
 
+// The device's PCI location: cl_khr_pci_bus_info, or NVIDIA's attribute query (whose slot holds
+// the device number above the function's three bits); "" for neither (PoCL's CPU).
+std::string pci_bus_location(cl_device_id d) {
+    std::string ext = device_string(d, CL_DEVICE_EXTENSIONS);
+    if (ext.find("cl_khr_pci_bus_info") != std::string::npos) {
+        cl_device_pci_bus_info_khr info{};
+        if (clGetDeviceInfo(d, CL_DEVICE_PCI_BUS_INFO_KHR, sizeof info, &info, nullptr) == CL_SUCCESS)
+            return pci_location(info.pci_domain, info.pci_bus, info.pci_device, info.pci_function);
+    }
+    if (ext.find("cl_nv_device_attribute_query") != std::string::npos) {
+        const cl_device_info kBusNv = 0x4008, kSlotNv = 0x4009, kDomainNv = 0x400A;  // CL_DEVICE_PCI_*_ID_NV
+        cl_uint bus = 0, slot = 0, domain = 0;
+        if (clGetDeviceInfo(d, kBusNv, sizeof bus, &bus, nullptr) == CL_SUCCESS &&
+            clGetDeviceInfo(d, kSlotNv, sizeof slot, &slot, nullptr) == CL_SUCCESS) {
+            if (clGetDeviceInfo(d, kDomainNv, sizeof domain, &domain, nullptr) != CL_SUCCESS) domain = 0;
+            return pci_location(domain, bus, slot >> 3, slot & 7u);
+        }
+    }
+    return "";
+}
+
 std::vector<ClDeviceRef> enumerate(std::string* note) {
     std::vector<ClDeviceRef> out;
     cl_uint np = 0;
@@ -87,6 +109,7 @@ std::vector<ClDeviceRef> enumerate(std::string* note) {
             cl_ulong mem = 0;
             clGetDeviceInfo(d, CL_DEVICE_GLOBAL_MEM_SIZE, sizeof mem, &mem, nullptr);
             r.info.memory_bytes = mem;
+            r.info.pci = pci_bus_location(d);
             out.push_back(r);
         }
     }

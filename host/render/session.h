@@ -13,7 +13,7 @@ namespace caustic {
 
 struct SessionOptions {
     std::string backend = "auto";
-    int device = -1;
+    std::string device;     // --device: an index within the backend or a name ("cuda:0"); empty: the first suitable
     std::string cache_dir;  // empty: no kernel cache
 };
 
