@@ -17,11 +17,7 @@
 #include "ray.h"
 #include "scene_refs.h"
 #include "types.h"
-#if CS_FEATURE_MASKS
 #include "masks.h"
-#else
-typedef struct { int on; } MaskPass; /* masks.h's, when a scene has no masks: none to pass */
-#endif
 
 /* the builder caps a BVH's depth at 60 (host/scene/bvh_build.cpp), so a traversal's pending
    entries stay below 64; with instances both levels' do, plus a leaf's deferred instances (at

@@ -22,6 +22,10 @@
 #include "textures.h"
 #include "types.h"
 
+#if !CS_FEATURE_MASKS
+typedef struct { int on; } MaskPass; /* a scene without masks: none to pass (bvh.h's traversals take one) */
+#else
+
 /* What a traversal passes masked surfaces with: the scene to look their opacity up in and the
    ray's key, from which it draws one number a primitive. on = 0: no masks (a geometric query,
    such as the ray benchmark's). */
@@ -89,5 +93,7 @@ CS_INLINE float mask_transmission(MaskPass mp, int index, Ray r, Hit hit) {
         u = v = 0.0f;
     }
 }
+
+#endif /* CS_FEATURE_MASKS */
 
 #endif

@@ -3,8 +3,10 @@
 #include <catch2/catch.hpp>
 
 #include <iostream>
+#include <sstream>
 
 #include "backend.h"
+#include "embedded_kernels.h"
 #include "kernel_source.h"
 #include "test_support.h"
 #ifdef CAUSTIC_HAVE_CUDA
@@ -30,6 +32,32 @@ TEST_CASE("the kernel program builds on OpenCL with every feature and with none"
         o.program = program;
         INFO(program);
         CHECK_NOTHROW(dev.build(o));
+    }
+}
+
+TEST_CASE("no kernel source includes a file inside a conditional (the program holds each file once, at its first include)", "[unit]") {
+    // bvh.h once included masks.h under #if CS_FEATURE_MASKS: without masks, masks.h's rng.h was
+    // compiled out there, and a program whose first rng.h came that way did not compile
+    for (const auto& file : embedded_files()) {
+        const std::string& name = file.first;
+        if (name.rfind("cl/", 0) != 0) continue;
+        std::istringstream in(file.second);
+        std::string line;
+        int depth = 0, line_no = 0;
+        const int guard = name.compare(name.size() - 2, 2, ".h") == 0 ? 1 : 0;  // a header's include guard
+        while (std::getline(in, line)) {
+            ++line_no;
+            size_t p = line.find_first_not_of(" \t");
+            if (p == std::string::npos || line[p] != '#') continue;
+            std::string d = line.substr(p + 1);
+            d = d.substr(d.find_first_not_of(" \t") == std::string::npos ? 0 : d.find_first_not_of(" \t"));
+            if (d.rfind("if", 0) == 0) ++depth;
+            else if (d.rfind("endif", 0) == 0) --depth;
+            else if (d.rfind("include", 0) == 0) {
+                INFO(name << ":" << line_no << ": " << line);
+                CHECK(depth <= guard);
+            }
+        }
     }
 }
 

@@ -33,7 +33,9 @@ void expand(const std::string& path, std::set<std::string>& seen, std::string& o
     const auto& files = embedded_files();
     auto it = files.find(path);
     if (it == files.end()) throw std::runtime_error("kernel source not embedded: " + path);
-    if (!seen.insert(path).second) return;  // every header has include guards: once is enough
+    // every header has include guards: once is enough. So no header may be included inside an
+    // #if (its one copy could be compiled out where a later include needs it): a test checks that
+    if (!seen.insert(path).second) return;
     std::istringstream in(it->second);
     std::string line;
     while (std::getline(in, line)) {
