@@ -98,7 +98,7 @@ struct RenderContext {
     RenderSettings settings;
     const AlgorithmInfo& algorithm;
     std::vector<std::string> defines() const;  // feature -D flags (all on when !specialise)
-    Program& program() const { return programs.get(defines()); }
+    Program& program() const { return programs.get(defines(), algorithm.program); }  // the family's (AlgorithmInfo::program)
     // How the chunked stages size their launches on this device.
     LaunchPolicy launch_policy() const;
     int param_int(const std::string& name) const { return caustic::param_int(algorithm, settings.params, name); }

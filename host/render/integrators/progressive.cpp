@@ -100,7 +100,7 @@ void PpmIntegrator::prepare() {
                              " hit points, more than " + std::to_string(kMaxPpmHitPointSlots) +
                              " (about 200 bytes each with their statistics and grid): lower eye_samples or max_hit_points_per_pixel");
     // after the parameters' checks: bad input costs no compile
-    program_ = &ctx_.programs.get(defines);
+    program_ = &ctx_.programs.get(defines, ctx_.algorithm.program);
     Program& prog = *program_;
 
     hit_points_ = dev.alloc(n * sizeof(HitPoint));

@@ -29,7 +29,7 @@ void PhotonMapper::prepare() {
     // the eye's specular stack sized to max_depth (max_depth + 2 entries suffice): less private
     // memory for eye_hit_points than the 26 entries of an unbounded depth
     if (s.max_depth >= 1 && s.max_depth < 24) defines.push_back("WHITTED_STACK=" + std::to_string(s.max_depth + 2));
-    Program& prog = ctx_.programs.get(defines);
+    Program& prog = ctx_.programs.get(defines, ctx_.algorithm.program);
     program_ = &prog;
     make_maps(prog);
     no_map_ = ctx_.device.alloc(sizeof(PhotonMapInfo));
