@@ -3,11 +3,13 @@
 #include <catch2/catch.hpp>
 
 #include <iostream>
+#include <set>
 #include <sstream>
 
 #include "backend.h"
 #include "embedded_kernels.h"
 #include "kernel_source.h"
+#include "render/algorithms.h"
 #include "test_support.h"
 #ifdef CAUSTIC_HAVE_CUDA
 #include "cuda_loader.h"
@@ -90,6 +92,14 @@ TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[nvrtc][
             continue;
         INFO(name);
         CHECK_NOTHROW(nvrtc_compile(expand_embedded("cuda/prelude_cuda.h") + expand_embedded(name), "compute_90", {}, syntax_only));
+    }
+    // every family's program alone (what a render builds: the registry's AlgorithmInfo::program)
+    std::set<std::string> programs;
+    for (const AlgorithmInfo& a : algorithms()) programs.insert(a.program);
+    CHECK(programs.size() >= 5);
+    for (const std::string& program : programs) {
+        INFO(program);
+        CHECK_NOTHROW(nvrtc_compile(kernel_program_source(Dialect::CUDA, program), "compute_90", {}, syntax_only));
     }
 #else
     std::cout << "SKIP: built without the CUDA backend\n";
