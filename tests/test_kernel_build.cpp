@@ -67,7 +67,7 @@ TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[nvrtc][
 #ifdef CAUSTIC_HAVE_CUDA
     const Nvrtc& nv = nvrtc();
     if (!nv.ok) { std::cout << "SKIP: " << nv.error << "\n"; return; }
-    // the render program as the backend builds it for the default scene, a CUBIN for the
+    // every family's program (cl/kernels.cl) for the default scene's features, a CUBIN for the
     // device's own architecture (its entry points' names are in the CUBIN's string table), and
     // with every feature as PTX (NVVM's work; ptxas on every feature took as long again, 2026-12-24)
     std::string cubin;
@@ -97,10 +97,12 @@ TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[nvrtc][
     std::set<std::string> programs;
     for (const AlgorithmInfo& a : algorithms()) programs.insert(a.program);
     CHECK(programs.size() >= 5);
-    for (const std::string& program : programs) {
-        INFO(program);
-        CHECK_NOTHROW(nvrtc_compile(kernel_program_source(Dialect::CUDA, program), "compute_90", {}, syntax_only));
-    }
+    // with every feature and with none: a file a program needs may sit behind a feature elsewhere
+    for (const std::string& program : programs)
+        for (uint32_t mask : {~0u, 0u}) {
+            INFO(program << (mask ? ", every feature" : ", no feature"));
+            CHECK_NOTHROW(nvrtc_compile(kernel_program_source(Dialect::CUDA, program), "compute_90", feature_defines(mask), syntax_only));
+        }
 #else
     std::cout << "SKIP: built without the CUDA backend\n";
 #endif

@@ -1,4 +1,3 @@
 /* ptracer.cl - the program of the light tracer (host/render/integrators/ptracer.cpp): its paths
    and the light film's fold (cl/programs/camera.cl says why a program a family). */
-#include "../film.h"
 #include "../integrators/ptracer.h"

@@ -40,6 +40,7 @@ Scene load_scene_with_defines(const std::string& path, const std::vector<std::st
 PreparedRender prepare_render(const RenderCommand& cmd) {
     if (!std::isfinite(cmd.exposure) || std::fabs(cmd.exposure) > 64)
         throw InputError("--exposure", 0, "the exposure must be a finite number of stops (-64 .. 64)");
+    parse_device_choice(cmd.backend, cmd.device);  // a bad --device is bad input before any work
     PreparedRender pr;
     pr.scene = load_scene_with_defines(cmd.scene, cmd.defines);
     Scene& scene = pr.scene;

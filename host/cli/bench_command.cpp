@@ -117,7 +117,7 @@ int run_bench(const BenchCommand& cmd) {
         if (choice.index >= 0 && d.index != choice.index) continue;
         devices.push_back(d);
     }
-    if (devices.empty()) throw DeviceError("no device matches --backend " + cmd.backend);
+    if (devices.empty()) throw DeviceError("no device matches --backend " + cmd.backend + (cmd.device.empty() ? "" : " --device " + cmd.device));
     size_t tris = scene.triangle_count();
     std::vector<Row> rows;
     for (const auto& d : devices) {

@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
     bench->add_option("SCENE", bc.scene, "scene .xml or .obj")->required();
     bench->add_option("--backend", bc.backend, "rays: all (default) | cuda | opencl; convergence: auto (default) | cuda | opencl")
         ->check(CLI::IsMember({"all", "auto", "cuda", "opencl"}));
-    bench->add_option("--device", bc.device, "an index within the backend, or a name from `caustic devices` (default: every device)");
+    bench->add_option("--device", bc.device, "an index within the backend, or a name from `caustic devices` (bench rays: every device by default; the others: the first suitable)");
     bench->add_option("--width", bc.width, "image width (default 480, as tinybvh's speedtest; tables: 512)");
     bench->add_option("--height", bc.height, "image height (default 320; tables: 512)");
     bench->add_option("--spp", bc.spp, "samples per pixel (default 16)");

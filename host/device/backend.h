@@ -96,8 +96,9 @@ public:
     virtual Device& device() = 0;  // the device it was built for
 };
 
-// The programs a device builds, each a root file of cl/ and what it includes: the render program
-// (every entry point a render launches), the tests' probes, and the ray benchmark's stages.
+// The programs a device builds, each a root file of cl/ and what it includes. A render builds its
+// family's (cl/programs/, AlgorithmInfo::program); kRenderProgram holds every family's at once
+// (the tests' builds); the tests' probes and the ray benchmark's stages are programs of their own.
 constexpr const char* kRenderProgram = "cl/kernels.cl";
 constexpr const char* kProbeProgram = "cl/probes.cl";
 constexpr const char* kBenchRaysProgram = "cl/bench_rays.cl";

@@ -19,7 +19,7 @@ std::string pci_location(unsigned domain, unsigned bus, unsigned device, unsigne
 
 DeviceChoice parse_device_choice(const std::string& backend, const std::string& device) {
     DeviceChoice c{backend, -1};
-    if (device.empty()) return c;
+    if (device.empty() || device == "-1") return c;  // -1: none given, as the option's old integer had it
     auto number = [](const std::string& s, int* out) {
         if (s.empty() || s.size() > 6 || s.find_first_not_of("0123456789") != std::string::npos) return false;
         *out = std::stoi(s);

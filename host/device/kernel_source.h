@@ -1,5 +1,5 @@
 // kernel_source.h - a kernel program as one translation unit: the backend's prelude followed by
-// the program's root file (cl/kernels.cl, ...) with every #include "..." expanded from the sources
+// the program's root file (cl/programs/camera.cl, ...) with every #include "..." expanded from the sources
 // embedded in the binary at build time. The expanded text is what both compilers see and what the cache key hashes.
 #pragma once
 #include <string>
@@ -8,7 +8,7 @@
 namespace caustic {
 
 enum class Dialect { OpenCL, CUDA };
-// program: its root file ("cl/kernels.cl", backend.h's k*Program).
+// program: its root file (a family's cl/programs/*.cl, or backend.h's k*Program).
 std::string kernel_program_source(Dialect dialect, const std::string& program = "cl/kernels.cl");
 // Expands the includes of an embedded file ("cl/..." or "cuda/..."); throws on a missing one.
 std::string expand_embedded(const std::string& path);

@@ -71,7 +71,7 @@ std::string pci_bus_location(cl_device_id d) {
         cl_uint bus = 0, slot = 0, domain = 0;
         if (clGetDeviceInfo(d, kBusNv, sizeof bus, &bus, nullptr) == CL_SUCCESS &&
             clGetDeviceInfo(d, kSlotNv, sizeof slot, &slot, nullptr) == CL_SUCCESS) {
-            if (clGetDeviceInfo(d, kDomainNv, sizeof domain, &domain, nullptr) != CL_SUCCESS) domain = 0;
+            if (clGetDeviceInfo(d, kDomainNv, sizeof domain, &domain, nullptr) != CL_SUCCESS) return "";  // a guessed domain could mislead
             return pci_location(domain, bus, slot >> 3, slot & 7u);
         }
     }

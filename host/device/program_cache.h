@@ -14,7 +14,8 @@ namespace caustic {
 class ProgramCache {
 public:
     ProgramCache(Device& device, std::string cache_dir) : device_(device), cache_dir_(std::move(cache_dir)) {}
-    // The program of that root file (backend.h's k*Program) for these -D flags.
+    // The program of that root file (a family's cl/programs/*.cl: AlgorithmInfo::program, or
+    // backend.h's k*Program) for these -D flags.
     Program& get(const std::vector<std::string>& defines, const std::string& program = kRenderProgram);
     Device& device() { return device_; }
     // Called before a program is compiled, not when it comes from a cache (progress messages).
