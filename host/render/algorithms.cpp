@@ -145,11 +145,8 @@ const ParamSpec* AlgorithmInfo::param(const std::string& n) const {
 const std::vector<AlgorithmInfo>& algorithms() {
     static const std::vector<AlgorithmInfo> r = [] {
         std::vector<AlgorithmInfo> all;
-        for (const AlgorithmFamily& family : algorithm_families())
-            for (AlgorithmInfo& a : family.algorithms()) {
-                a.program = family.program;
-                all.push_back(std::move(a));
-            }
+        for (AlgorithmFamily family : algorithm_families())
+            for (AlgorithmInfo& a : family()) all.push_back(std::move(a));
         return all;
     }();
     return r;

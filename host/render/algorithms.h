@@ -70,8 +70,8 @@ struct AlgorithmInfo {
                                          // rule (a normal map's flip) is decided from there
     bool is_default = false;           // what a scene without <integrator> renders (one entry)
     bool is_reference = false;         // the unbiased reference the others are measured against (one entry)
-    // the kernel program its integrator builds: its family's (integrators/families.cpp), which
-    // holds the entry points that family launches and no other family's code
+    // the kernel program its integrator builds: its family's (in_program, integrators/families.h),
+    // which holds the entry points that family launches and no other family's code
     std::string program = "cl/kernels.cl";
     const ParamSpec* param(const std::string& name) const;
 };

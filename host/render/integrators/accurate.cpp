@@ -89,7 +89,7 @@ std::vector<AlgorithmInfo> accurate_algorithms() {
                            }};
     AlgorithmInfo fg1{"fg1", {}, "final gathering's rays as one path-traced bounce with next-event estimation (no photon map)", 8, '6',
                       fg1_params(), make(true), {needs_map}};
-    return {accurate, fg1};
+    return in_program({accurate, fg1}, "cl/programs/accurate.cl");
 }
 
 void AccurateIntegrator::read_params() {

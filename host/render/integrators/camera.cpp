@@ -25,7 +25,7 @@ std::vector<AlgorithmInfo> camera_algorithms() {
                        },
                        make(CameraIntegrator::Path)};
     path.is_reference = true;
-    return {whitted, path};
+    return in_program({whitted, path}, "cl/programs/camera.cl");
 }
 
 void CameraIntegrator::prepare() {

@@ -3,10 +3,8 @@
 namespace caustic {
 
 const std::vector<AlgorithmFamily>& algorithm_families() {
-    static const std::vector<AlgorithmFamily> families = {
-        {camera_algorithms, "cl/programs/camera.cl"},           {photon_map_algorithms, "cl/programs/photon_map.cl"},
-        {accurate_algorithms, "cl/programs/accurate.cl"},       {progressive_algorithms, "cl/programs/progressive.cl"},
-        {pppm_algorithms, "cl/programs/photon_map.cl"},         {ptracer_algorithms, "cl/programs/ptracer.cl"}};
+    static const std::vector<AlgorithmFamily> families = {camera_algorithms,      photon_map_algorithms, accurate_algorithms,
+                                                          progressive_algorithms, pppm_algorithms,       ptracer_algorithms};
     return families;
 }
 

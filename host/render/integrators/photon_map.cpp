@@ -22,7 +22,7 @@ std::vector<AlgorithmInfo> photon_map_algorithms() {
                      photon_map_params(), make(false), photon_map_rules()};
     AlgorithmInfo pm_direct{"pm_direct", {}, "direct light by ray tracing, indirect from the photon map", 8, '4', photon_map_params(),
                             make(true), photon_map_rules()};
-    return {pm, pm_direct};
+    return in_program({pm, pm_direct}, "cl/programs/photon_map.cl");
 }
 
 PhotonMapSettings PhotonMapIntegrator::map_settings() const {

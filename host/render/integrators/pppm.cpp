@@ -20,9 +20,10 @@ std::vector<AlgorithmInfo> pppm_algorithms() {
     params.push_back(P{"alpha", P::Float, "0.7", "the radius sequence r_{i+1}^2 = r_i^2 (i + alpha) / (i + 1)"}.in(strictly_between(0, 1)));
     params.push_back(P{"initial_radius", P::Float, "0", "the first pass's radius; 0: the radius that would hold k photons spread evenly"}
                          .in(at_least(0)));
-    return {{"pppm", {}, "probabilistic progressive photon mapping: independent photon-map passes, a shrinking radius, averaged", 8, '9',
-             params, [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PppmIntegrator>(ctx); },
-             photon_map_rules()}};
+    return in_program({{"pppm", {}, "probabilistic progressive photon mapping: independent photon-map passes, a shrinking radius, averaged",
+                        8, '9', params, [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PppmIntegrator>(ctx); },
+                        photon_map_rules()}},
+                      "cl/programs/photon_map.cl");  // pm's stages at a radius of the pass
 }
 
 void PppmIntegrator::prepare() {

@@ -20,7 +20,7 @@ std::vector<AlgorithmInfo> ptracer_algorithms() {
         [](RenderContext& ctx) -> std::unique_ptr<Integrator> { return std::make_unique<PtracerIntegrator>(ctx); }};
     ptracer.photons_replace_spp = true;
     ptracer.light_paths_to_camera = true;
-    return {ptracer};
+    return in_program({ptracer}, "cl/programs/ptracer.cl");
 }
 
 // N light paths go in P = ceil(N / full pass) passes, the first N mod P of them one path longer,
