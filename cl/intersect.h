@@ -39,9 +39,8 @@ CS_ALWAYS_INLINE float intersect_box(float3 o, float3 inv_d, float3 bmin, float3
        it outwards), so at most one of t0, t1 per axis is NaN and tn, tf are NaN-free: the
        minimum and maximum over the axes then need no NaN check (cs_box_min, cs_box_max) */
     float3 tn = fmin(t0, t1), tf = fmax(t0, t1);
-    float nx = tn.x, ny = tn.y, nz = tn.z, fx = tf.x, fy = tf.y, fz = tf.z;
-    float enter = cs_box_max(cs_box_max(nx, ny), cs_box_max(nz, tmin));
-    float leave = cs_box_min(cs_box_min(fx, fy), cs_box_min(fz, tmax)) * (1.0f + 2.0f * cs_gamma(3));
+    float enter = cs_box_max(cs_box_max(tn.x, tn.y), cs_box_max(tn.z, tmin));
+    float leave = cs_box_min(cs_box_min(tf.x, tf.y), cs_box_min(tf.z, tmax)) * (1.0f + 2.0f * cs_gamma(3));
     return enter <= leave ? enter : CS_INF;
 }
 
