@@ -260,13 +260,14 @@ CS_INLINE void knn_grid(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
                 float hy = slab_distance(x.y, g.lo.y, c, y);
                 float h2 = hy * hy + hz * hz;
                 if (h2 >= knn_bound(q)) continue;
-                /* the whole row, or (r > 0 here) its two end cells: one call site of the scan,
-                   which is inlined, so that the kernels carry one copy of it */
-                int whole = block || abs(z - cz) == r || abs(y - cy) == r;
-                CS_NO_UNROLL
-                for (int end = 0; end < (whole ? 1 : 2); ++end) {
-                    int x0 = end ? cx + r : cx - r, x1 = whole || end ? cx + r : cx - r;
-                    knn_row(pm, q, x, n, x0, x1, y, z, h2);
+                /* the whole row, or (r > 0 here) its two end cells: three inlined copies of
+                   the scan, where one loop over one or two ranges would make one; the single
+                   copy was 1.6-1.8% slower on the GPU (docs/benchmarks.md) */
+                if (block || abs(z - cz) == r || abs(y - cy) == r) {
+                    knn_row(pm, q, x, n, cx - r, cx + r, y, z, h2);
+                } else {
+                    knn_row(pm, q, x, n, cx - r, cx - r, y, z, h2);
+                    knn_row(pm, q, x, n, cx + r, cx + r, y, z, h2);
                 }
             }
         }
