@@ -102,6 +102,14 @@
 #                              for each entry of NVRTC_VARIANTS ("-": none; commas for spaces) through
 #                              CAUSTIC_NVRTC_OPTIONS, then the same on NVIDIA's OpenCL; each sppm image against
 #                              the first variant's (caustic compare) -> nvrtcopts.txt
+# compile         CUDA         the first kernel build of each of COMPILE_ALGOS (all ten) through NVRTC, a fresh
+#                              kernel cache a render (--kernel-cache off, CUDA_CACHE_DISABLE=1), twice, for
+#                              caustic-base and caustic: the summary's kernel build seconds -> compile.csv
+# devices         CUDA         one card named twice: for DEV_ALGOS (path pppm ptracer sppm) on S at 512^2, a plain
+#                              render, --devices cuda:0 and --devices cuda:0,cuda:0 (DEV_WORK: 1024 spp; pppm,
+#                              sppm DEV_PASSES (256) passes of 262,144 photons, ptracer's of the film), seconds and units a worker
+#                              (--stats-json); each --devices image against the one-device one (rmse 0
+#                              expected but for sppm's chains) -> devices.txt
 # stages          CUDA, NVCL*  sppm's stages on each backend: SPPM_PASSES (1000) passes of 262,144 photons on S at
 #                              512^2, once as a render (seconds) and once with --stage-times (a wait after every
 #                              stage), for each kernel variant in STAGE_DEFS ("-": none; through
@@ -110,7 +118,7 @@
 set -u
 [ $# -gt 0 ] || { sed -n '2,/^set -u/p' "$0" | sed '$d'; exit 2; }
 steps=" tests stop rays refs128 refs sppmref conv floor tables defs tables-ocl allfeat tables-ppm tables-accurate "
-steps+="sppm onepoint memory photons cmp nvcl ncu nsys textures bigmesh pathcmp nvrtcopts materials stages "
+steps+="sppm onepoint memory photons cmp nvcl ncu nsys textures bigmesh pathcmp nvrtcopts materials stages compile devices "
 for step in "$@"; do
   case "$steps" in *" $step "*) ;; *) echo "gpu.sh: no step '$step' (bash scripts/gpu.sh lists them)" >&2; exit 2 ;; esac
 done
@@ -327,6 +335,33 @@ for step in "$@"; do
   photons)
     run timeout "$(cap 120)" "$g/caustic" bench photons $S --backend cuda --photons 262144 --max-photons 2097152 \
       --csv "$d/photons.csv" ;;
+  devices)
+    for a in ${DEV_ALGOS:-path pppm ptracer sppm}; do
+      case $a in path) work="--spp ${DEV_WORK:-1024}" ;; ptracer) work="--spp ${DEV_PASSES:-256}" ;;
+        *) work="--passes ${DEV_PASSES:-256} --spp ${DEV_PASSES:-256} --photons 262144" ;; esac
+      for v in plain one two; do
+        case $v in plain) dv= ;; one) dv="--devices cuda:0" ;; two) dv="--devices cuda:0,cuda:0" ;; esac
+        run timeout "$(cap 120)" "$g/caustic" render $S --backend cuda --algo $a --width 512 --height 512 $work $dv --quiet \
+          --no-warnings -o "$tmp/dev-$a-$v.exr" --stats-json "$d/$a-$v.json"
+      done
+      echo "devices $a one vs plain: $("$g/caustic" compare "$tmp/dev-$a-one.exr" "$tmp/dev-$a-plain.exr" 2>&1 | head -2 | tr '\n' ' ')" >>"$d/devices.txt"
+      echo "devices $a two vs one: $("$g/caustic" compare "$tmp/dev-$a-two.exr" "$tmp/dev-$a-one.exr" 2>&1 | head -2 | tr '\n' ' ')" >>"$d/devices.txt"
+    done
+    cat "$d/devices.txt" >>"$log" ;;
+  compile)
+    echo "binary,algorithm,run,seconds" >"$d/compile.csv"
+    for a in ${COMPILE_ALGOS:-$all_algos}; do
+      for b in "${bins[@]}"; do
+        for again in first again; do  # the second: what a cache nobody asked for would show
+          CUDA_CACHE_DISABLE=1 timeout "$(cap 120)" "$g/$b" render $S --backend cuda --algo $a --width 32 --height 32 --spp 1 \
+            --passes 1 --photons 1000 --kernel-cache off --quiet --no-warnings -o "$tmp/compile.exr" \
+            --stats-json "$tmp/compile.json" >/dev/null 2>&1
+          echo "$b,$a,$again,$(sed -n 's/.*"compile_seconds": \([0-9.e+-]*\).*/\1/p' "$tmp/compile.json")" >>"$d/compile.csv"
+          rm -f "$tmp/compile.json"
+        done
+      done
+    done
+    cat "$d/compile.csv" >>"$log" ;;
   cmp)
     if [ ! -x "$g/caustic-base" ]; then echo "cmp: no .gpu/caustic-base: skipped" >>"$log"
     else for a in $all_algos; do

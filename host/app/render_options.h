@@ -16,6 +16,8 @@ struct RenderCommand {
     std::vector<std::string> outputs;
     std::string backend = "auto";
     std::string device;  // --device: an index within the backend, or a name of `caustic devices` (cuda:0)
+    std::string devices;  // caustic render --devices: all, or names (cuda:0,opencl:1): the render spread over them
+    int unit_samples = 0;  // --unit-samples: samples (passes) a unit over devices; 0: from the film's size
     std::string algo;
     int spp = -1;
     long long photons = -1;

@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
     add_render_options(*render, rc);
     render->add_option("--write-every", rc.write_every, "write the outputs every K passes as well (progressive algorithms)");
     render->add_flag("--stage-times", rc.stage_times, "wait after every stage and report each stage's time (slower: a profile)");
+    render->add_option("--devices", rc.devices,
+                       "spread the render over devices: all (every GPU once), or names from `caustic devices`, e.g. cuda:0,cuda:1 (a name twice: two workers)");
+    render->add_option("--unit-samples", rc.unit_samples, "with --devices: samples per pixel (passes) a unit of work (default: about 2^20 samples a unit)");
 
     std::string cmp_image, cmp_ref, cmp_map;
     double cmp_peak = 0;

@@ -16,6 +16,7 @@
 
 #include "caustic_version.h"
 #include "commands.h"
+#include "render_report.h"
 #include "common/process_memory.h"
 #include "render/error_log.h"
 #include "render/image_io.h"
@@ -28,63 +29,6 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 void on_sigint(int) { g_interrupted = true; }
-
-std::string human_rate(double per_s) {
-    char buf[64];
-    if (per_s >= 1e9) snprintf(buf, sizeof buf, "%.2f G", per_s / 1e9);
-    else if (per_s >= 1e6) snprintf(buf, sizeof buf, "%.2f M", per_s / 1e6);
-    else if (per_s >= 1e3) snprintf(buf, sizeof buf, "%.2f k", per_s / 1e3);
-    else snprintf(buf, sizeof buf, "%.0f ", per_s);
-    return buf;
-}
-
-class ProgressLine {
-public:
-    explicit ProgressLine(bool quiet) : quiet_(quiet), tty_(isatty(2)) {}
-    void message(const std::string& m) {
-        if (quiet_) return;
-        std::cerr << (tty_ ? "\r\033[K" : "") << m << (tty_ ? "" : "\n") << std::flush;
-    }
-    // Whether a line is due: the progress is read only then (reading it waits for the device).
-    bool due() const {
-        return !quiet_ && std::chrono::duration<double>(std::chrono::steady_clock::now() - last_).count() >= (tty_ ? 0.2 : 5.0);
-    }
-    void update(const Progress& p, double elapsed, double time_limit, bool force = false) {
-        if (quiet_) return;
-        auto now = std::chrono::steady_clock::now();
-        double since = std::chrono::duration<double>(now - last_).count();
-        if (!force && since < (tty_ ? 0.2 : 5.0)) return;
-        last_ = now;
-        double frac = p.fraction;
-        if (time_limit > 0) frac = std::max(frac, std::min(1.0, elapsed / time_limit));
-        double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
-        if (time_limit > 0) eta = std::min(eta, std::max(0.0, time_limit - elapsed));
-        int width = 30, fill = (int)(frac * width);
-        std::ostringstream s;
-        s << "[" << std::string(fill, '#') << std::string(width - fill, '.') << "] " << (int)(frac * 100) << "%  "
-          << p.spp << " spp  " << (p.photons ? std::to_string(p.photons) + " photons  " : std::string())
-          << (p.stage.empty() ? std::string() : p.stage + "  ") << std::fixed;
-        s.precision(1);
-        s << elapsed << " s, ETA " << eta << " s";
-        // no rate before a tenth of a second: the first launches' rays over almost no time
-        if (elapsed >= 0.1) s << "  " << human_rate(p.rays / elapsed) << "rays/s";
-        std::cerr << (tty_ ? "\r\033[K" : "") << s.str() << (tty_ ? "" : "\n") << std::flush;
-    }
-    void done() { if (!quiet_ && tty_) std::cerr << "\n"; }
-private:
-    bool quiet_, tty_;
-    std::chrono::steady_clock::time_point last_{};
-};
-
-std::string json_escape(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '"' || c == '\\') { o += '\\'; o += c; }
-        else if ((unsigned char)c < 0x20) { char b[8]; snprintf(b, sizeof b, "\\u%04x", c); o += b; }
-        else o += c;
-    }
-    return o;
-}
 
 }  // namespace
 
@@ -106,6 +50,22 @@ int run_render(const RenderCommand& cmd) {
     RenderSettings& settings = pr.settings;
     std::vector<std::string>& outputs = pr.outputs;
     if (cmd.write_every < 0) throw InputError("--write-every", 0, "the pass interval must not be negative");
+    std::vector<DeviceChoice> devices;
+    if (!cmd.devices.empty()) {
+        auto refuse = [](bool given, const char* option) {
+            if (given) throw InputError("--devices", 0, std::string(option) + " renders on one device: leave --devices out to use it");
+        };
+        refuse(!cmd.device.empty(), "--device");
+        refuse(!cmd.debug_view.empty(), "--debug-view");
+        refuse(!cmd.reference.empty(), "--reference");
+        refuse(cmd.stage_times, "--stage-times");
+        if (cmd.write_every > 0 && settings.algo().spreads_as_chains)
+            throw InputError("--devices", 0, "--write-every: " + settings.algo().name +
+                                                 "'s chains (one a device) are merged at their end only: leave --write-every out");
+        devices = parse_device_list(cmd.backend, cmd.devices);
+    }
+    if (cmd.unit_samples < 0) throw InputError("--unit-samples", 0, "the samples a unit must be positive");
+    settings.unit_samples = (uint32_t)cmd.unit_samples;
     // every file written, claimed before any device work: a place that cannot be written is bad input
     std::vector<OutputFile> claimed;
     for (size_t i = 0; i < outputs.size(); ++i) {
@@ -116,6 +76,7 @@ int run_render(const RenderCommand& cmd) {
     }
     OutputFile stats_file;
     if (!cmd.stats_json.empty()) stats_file = OutputFile(cmd.stats_json);
+    if (!devices.empty()) return render_on_devices(cmd, pr, devices, claimed, stats_file, g_interrupted, on_sigint);
     std::unique_ptr<ErrorLog> error_log;
     if (!cmd.reference.empty()) {
         Image ref = read_image(cmd.reference);

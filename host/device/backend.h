@@ -52,6 +52,14 @@ struct DeviceChoice {
 // Throws InputError (bad input, exit 2) for anything else, or a name whose backend differs
 // from an explicit --backend.
 DeviceChoice parse_device_choice(const std::string& backend, const std::string& device);
+// A --devices argument: names or indices (as --device), separated by commas; a device named twice
+// gets two workers (two contexts). "all": every GPU once, a card that CUDA and NVIDIA's OpenCL
+// both list (one PCI location) under CUDA; the CPU only where named beside it ("all,opencl:0").
+// InputError for a bad entry, or "all" on a host without a GPU.
+std::vector<DeviceChoice> parse_device_list(const std::string& backend, const std::string& list);
+// What "all" takes of these devices (list_devices' order: CUDA's first): every GPU of the backend
+// ("auto": any), one per PCI location.
+std::vector<DeviceChoice> every_gpu_once(const std::vector<DeviceInfo>& devices, const std::string& backend);
 
 // The bytes a device's buffers hold now and at most (shared with the buffers, which may outlive
 // their device's object).

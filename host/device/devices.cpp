@@ -1,6 +1,7 @@
 // devices.cpp - device listing and the --backend auto order: CUDA GPU, OpenCL GPU, OpenCL CPU.
 #include "backend.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "common/input_error.h"
@@ -34,6 +35,49 @@ DeviceChoice parse_device_choice(const std::string& backend, const std::string& 
         throw InputError("--device", 0, "'" + device + "' names the " + kind + " backend, but --backend is " + backend);
     c.backend = kind;
     return c;
+}
+
+std::vector<DeviceChoice> every_gpu_once(const std::vector<DeviceInfo>& devices, const std::string& backend) {
+    std::vector<DeviceChoice> out;
+    std::vector<std::string> seen;  // PCI locations taken
+    for (const DeviceInfo& d : devices) {
+        if (!d.is_gpu || (backend != "auto" && backend != backend_name(d.backend))) continue;
+        if (!d.pci.empty() && std::find(seen.begin(), seen.end(), d.pci) != seen.end()) continue;  // the card's CUDA entry came first
+        if (!d.pci.empty()) seen.push_back(d.pci);
+        out.push_back({backend_name(d.backend), d.index});
+    }
+    return out;
+}
+
+std::vector<DeviceChoice> parse_device_list(const std::string& backend, const std::string& list) {
+    std::vector<DeviceChoice> out;
+    size_t at = 0;
+    for (;;) {
+        size_t comma = list.find(',', at);
+        std::string entry = list.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+        if (entry.empty()) throw InputError("--devices", 0, "'" + list + "' has an empty entry (names or indices, separated by commas)");
+        if (entry == "all") {
+            std::vector<DeviceChoice> gpus = every_gpu_once(list_devices(), backend);
+            out.insert(out.end(), gpus.begin(), gpus.end());
+            if (gpus.empty())
+                throw InputError("--devices", 0, "'all' takes every GPU, and this host has none" +
+                                                     std::string(backend == "auto" ? "" : " under --backend " + backend) +
+                                                     ": name the CPU's device instead (`caustic devices` lists them, e.g. opencl:0)");
+        } else {
+            DeviceChoice c;
+            try {
+                c = parse_device_choice(backend, entry);
+            } catch (const InputError& e) {
+                throw InputError("--devices", 0, "'" + entry + "' is not a device: an index within --backend, a name that `caustic devices` lists (cuda:0, opencl:1, ...), or all");
+            }
+            if (c.backend == "auto")
+                throw InputError("--devices", 0, "'" + entry + "' is an index: say the backend (--backend cuda|opencl), or name the device (cuda:0, opencl:1)");
+            out.push_back(c);
+        }
+        if (comma == std::string::npos) break;
+        at = comma + 1;
+    }
+    return out;
 }
 
 std::unique_ptr<Device> open_device(const std::string& backend, const std::string& device) {

@@ -1,5 +1,6 @@
 #include "kernel_cache.h"
 
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -31,7 +32,9 @@ void KernelCache::store(const std::string& key, const std::string& blob) const {
     std::error_code ec;
     std::filesystem::create_directories(dir_, ec);
     std::string final_path = dir_ + "/" + key + ".bin";
-    std::string tmp = final_path + ".tmp" + std::to_string(getpid());
+    // a name of this process and store: two devices of one render may store the same key at once
+    static std::atomic<unsigned> stores{0};
+    std::string tmp = final_path + ".tmp" + std::to_string(getpid()) + "." + std::to_string(stores++);
     {
         std::ofstream out(tmp, std::ios::binary);
         if (!out) return;

@@ -68,6 +68,10 @@ struct AlgorithmInfo {
     bool light_paths_to_camera = false;  // every path starts at a light and ends at the camera (ptracer):
                                          // its BSDFs are seen from the light's side, so a view-dependent
                                          // rule (a normal map's flip) is decided from there
+    // over several devices (--devices, unit_render.h): each device runs a chain of its own passes
+    // (another seed) and the chains' images are averaged by passes, where the others hand out units
+    // (Integrator::unit_plan); ppm and sppm carry their statistics from pass to pass
+    bool spreads_as_chains = false;
     bool is_default = false;           // what a scene without <integrator> renders (one entry)
     bool is_reference = false;         // the unbiased reference the others are measured against (one entry)
     // the kernel program its integrator builds: its family's (in_program, integrators/families.h),

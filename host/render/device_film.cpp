@@ -56,6 +56,18 @@ uint64_t DeviceFilm::discarded() const {
     return total;
 }
 
+void DeviceFilm::read_sums(std::vector<double>& rgb, std::vector<uint32_t>& kept) const {
+    if (!accumulate_.valid()) {
+        rgb = host_.sums();
+        kept = host_.kept();
+        return;
+    }
+    rgb.resize(pixels_ * 3);
+    kept.resize(pixels_);
+    device_.download(*film_, rgb.data(), rgb.size() * sizeof(double));
+    device_.download(*kept_, kept.data(), kept.size() * sizeof(uint32_t));
+}
+
 std::vector<float> DeviceFilm::mean() const {
     if (!accumulate_.valid()) return host_.mean();
     std::vector<double> sum(pixels_ * 3);

@@ -24,6 +24,8 @@ public:
     uint64_t samples_per_pixel() const { return spp_; }
     uint64_t discarded() const;  // reads back the kept-sample counts
     std::vector<float> mean() const;  // reads back; never NaN
+    // Reads back the raw sums (3 a pixel) and each pixel's kept samples (a unit's merge: fixed_film.h).
+    void read_sums(std::vector<double>& rgb, std::vector<uint32_t>& kept) const;
     Image image() const { return Image{width_, height_, mean()}; }
     bool on_device() const { return accumulate_.valid(); }
 private:

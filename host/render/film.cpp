@@ -21,6 +21,11 @@ void Film::accumulate(const std::vector<float4>& sums, uint32_t samples) {
     spp_ += samples;
 }
 
+std::vector<uint32_t> Film::kept() const {
+    if (!kept_.empty()) return kept_;
+    return std::vector<uint32_t>((size_t)width_ * height_, (uint32_t)spp_);
+}
+
 void Film::clear() {
     std::fill(sum_.begin(), sum_.end(), 0.0);
     kept_.clear();

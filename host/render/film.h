@@ -21,6 +21,9 @@ public:
     uint64_t discarded() const { return discarded_; }
     // The mean radiance, linear RGB, 3 floats per pixel, top row first. Never NaN.
     std::vector<float> mean() const;
+    // The raw sums (3 a pixel) and each pixel's kept samples, for a unit's merge (fixed_film.h).
+    const std::vector<double>& sums() const { return sum_; }
+    std::vector<uint32_t> kept() const;
 private:
     int width_ = 0, height_ = 0;
     std::vector<double> sum_;

@@ -1,5 +1,6 @@
 #include "integrator.h"
 
+#include <algorithm>
 #include <cstdlib>
 
 #include "components.h"
@@ -11,6 +12,16 @@ namespace caustic {
 static_assert(COMPONENT_DIRECT == 1u << ((int)Component::Direct - 1) && COMPONENT_SPECULAR == 1u << ((int)Component::Specular - 1) &&
                   COMPONENT_CAUSTIC == 1u << ((int)Component::Caustic - 1) && COMPONENT_INDIRECT == 1u << ((int)Component::Indirect - 1),
               "the components' choices after all are in COMPONENT_* bit order");
+
+UnitPlan pixel_unit_plan(const RenderSettings& s, uint64_t spp) {
+    UnitPlan plan;
+    uint64_t pixels = std::max<uint64_t>(1, (uint64_t)s.width * s.height);
+    uint64_t samples = s.unit_gpu_only ? (1u << 22) : (1u << 18);
+    plan.per_unit = s.unit_samples ? s.unit_samples : (uint32_t)std::clamp<uint64_t>(samples / pixels, 1, 256);
+    plan.work = spp;
+    plan.units = (spp + plan.per_unit - 1) / plan.per_unit;
+    return plan;
+}
 
 LaunchPolicy RenderContext::launch_policy() const {
     LaunchPolicy p;

@@ -15,6 +15,7 @@
 #include "backend.h"
 #include "chunked_launch.h"
 #include "device_scene.h"
+#include "fixed_film.h"
 #include "image_io.h"
 #include "program_cache.h"
 #include "scene/gpu_scene.h"
@@ -45,6 +46,8 @@ struct RenderSettings {
     double launch_target_ms = 100.0;
     uint32_t max_samples_per_launch = 0;  // 0: 2^24 samples (GPU) or 2^20 (CPU) over the film
     size_t launch_items = 0;              // nonzero: every chunked launch this many items (tests)
+    uint32_t unit_samples = 0;            // --unit-samples: samples (passes) a unit over devices; 0: pixel_unit_plan's
+    bool unit_gpu_only = false;           // every device of the render is a GPU: larger units (pixel_unit_plan)
     // --time: launches adapt to launch_target_ms, and none is planned past the deadline (set by
     // the caller when the clock starts: RenderSession::set_deadline)
     bool has_deadline = false;
@@ -60,6 +63,17 @@ struct Progress {
     uint64_t rays = 0;
     uint64_t target_spp = 0, target_passes = 0;
     double fraction = 0;      // of the requested work, 0..1
+};
+
+// A render spread over devices (unit_render.h) takes the requested work in numbered units, each a
+// pure function of (seed, index): samples [i * per_unit, (i + 1) * per_unit) of every pixel (the
+// last unit may have fewer), or the light tracer's pass i. No units: the algorithm's passes hang
+// together (ppm and sppm carry each hit point's statistics from one pass to the next).
+struct UnitPlan {
+    uint64_t units = 0;
+    uint64_t work = 0;      // samples per pixel (passes) in all
+    uint32_t per_unit = 1;  // samples (passes) a unit
+    FixedFilm::Mean mean = FixedFilm::Mean::PerPixel;
 };
 
 // What a reset throws away: the camera moved (redo the eye-side work), or the scene changed
@@ -86,7 +100,19 @@ public:
     virtual Image debug_view(int index) { return image(); }
     // The pixel a debug view looks at (the gather view's; the preview's cursor). -1: the centre.
     virtual void set_debug_pixel(int x, int y) { (void)x; (void)y; }
+    // --- spreading over devices (unit_render.h). The plan depends on the settings only, never
+    // on the device, so every device's integrator plans alike.
+    virtual UnitPlan unit_plan() const { return {}; }
+    // From here iterate() renders unit `index` alone (done() once it is), into a film of its own;
+    // add_unit() adds the finished unit's estimate. A unit cut short by a stop is not added.
+    virtual void begin_unit(uint64_t index) { (void)index; }
+    virtual void add_unit(FixedFilm& film) const { (void)film; }
 };
+
+// The plan of the per-pixel estimators: spp samples in units of per_unit, a pure function of the
+// settings: --unit-samples, else about 2^18 samples a unit (2^22 where every device is a GPU: a
+// unit then takes milliseconds there, where a CPU's takes a tenth of a second), 1 to 256 a pixel.
+UnitPlan pixel_unit_plan(const RenderSettings& settings, uint64_t spp);
 
 // What an integrator gets: the device, its programs, the uploaded scene.
 struct RenderContext {

@@ -40,8 +40,17 @@ public:
     void end_chunk();
     // The warm-up of the bound stage: the launch sizes a pass uses.
     void warm_up() { chunks_.warm_up((size_t)ctx_.settings.width * ctx_.settings.height); }
-    bool done() const { return film_->samples_per_pixel() >= ctx_.settings.spp; }
+    bool done() const { return film_->samples_per_pixel() >= target_; }
     void reset();
+    // A unit of a render spread over devices (unit_render.h): the film cleared, then samples
+    // first .. first + count - 1 of every pixel, as one pass (its split must not depend on the
+    // device or the clock: the unit is rendered whole, or dropped when the render stops).
+    void set_range(uint64_t first, uint32_t count);
+    // Unit `index` of the plan (its sample range, set_range), and the finished unit into a merged film.
+    void begin_unit(const UnitPlan& plan, uint64_t index);
+    void add_unit(FixedFilm& film) const;
+    // The first sample of the pass under way, or of the next one (the film's samples after the range's first).
+    uint64_t sample_index() const { return first_ + film_->samples_per_pixel(); }
     uint32_t samples_per_launch() const { return chunk_; }  // of the next launch, before the deadline cap
     uint64_t rays() const;
     void fill_progress(Progress& p) const;
@@ -53,6 +62,9 @@ private:
     int first_slot_ = 0, count_slot_ = 0;
     uint32_t chunk_ = 1, chunk_cap_ = 1;
     uint32_t pending_ = 0;  // samples of the pass begun
+    uint64_t first_ = 0;    // the sample the film's first is (set_range)
+    uint64_t target_ = 0;   // samples the film is to hold: --spp, or the unit's
+    bool unit_ = false;     // a unit: one pass of target_ samples
     ChunkedLaunch chunks_;
     std::chrono::steady_clock::time_point started_;
     double last_ms_per_sample_ = 0;

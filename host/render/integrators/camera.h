@@ -24,6 +24,12 @@ public:
     uint64_t discarded_samples() const override { return sampler_->film().discarded(); }
     std::vector<std::string> debug_views() const override { return {"image", "BVH heat map"}; }
     Image debug_view(int index) override;
+    UnitPlan unit_plan() const override { return pixel_unit_plan(ctx_.settings, ctx_.settings.spp); }
+    void begin_unit(uint64_t index) override {
+        sampler_->begin_unit(unit_plan(), index);
+        pass_.rewind();
+    }
+    void add_unit(FixedFilm& film) const override { sampler_->add_unit(film); }
 private:
     RenderContext& ctx_;
     Kind kind_;

@@ -61,9 +61,18 @@ void PppmIntegrator::after_prepare() {
 
 // the next sample is a pass of its own: new photons, a smaller radius
 void PppmIntegrator::after_sample() {
-    uint64_t pass = sampler_->film().samples_per_pixel();
+    uint64_t pass = sampler_->sample_index();
     map_->set_pass((uint32_t)pass);
     map_->set_max_radius((float)radius(pass));
+    restart_build();
+}
+
+// A unit of passes: its first pass's map. Pass 0's map is built first, once, so that every device
+// fits the map's capacity and grid to the photons of the same pass, as one device does.
+void PppmIntegrator::on_begin_unit(uint64_t first) {
+    while (!capacity_checked_ || !map_built_) iterate();
+    map_->set_pass((uint32_t)first);
+    map_->set_max_radius((float)radius(first));
     restart_build();
 }
 

@@ -18,6 +18,7 @@ protected:
     void read_params() override;
     void after_prepare() override;
     void after_sample() override;
+    void on_begin_unit(uint64_t first) override;
     void on_reset(ResetScope scope) override;
     bool rebuilds_on_reset(ResetScope) const override { return true; }  // from pass 0 again
     void add_progress(Progress& p) const override;

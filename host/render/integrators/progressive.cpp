@@ -63,13 +63,14 @@ std::vector<AlgorithmInfo> progressive_algorithms() {
         return param_on(a, p, "light_vertex") && param_enum<HitPointLookup>(a, p, "structure") == HitPointLookup::BruteHitPoints
                    ? "light_vertex=on needs a structure over the hit points, not brute_hitpoints" : "";
     }};
-    return in_program({
-                          {"ppm", {}, "progressive photon mapping: hit points stored once, photon passes shrink their radii", 8, '7',
-                           progressive_params(false), make(false), {light_vertex_lookup}},
-                          {"sppm", {}, "stochastic progressive photon mapping: the eye pass every pass, a statistic per pixel", 8, '8',
-                           progressive_params(true), make(true), {light_vertex_lookup}},
-                      },
-                      "cl/programs/progressive.cl");
+    std::vector<AlgorithmInfo> family = {
+        {"ppm", {}, "progressive photon mapping: hit points stored once, photon passes shrink their radii", 8, '7',
+         progressive_params(false), make(false), {light_vertex_lookup}},
+        {"sppm", {}, "stochastic progressive photon mapping: the eye pass every pass, a statistic per pixel", 8, '8',
+         progressive_params(true), make(true), {light_vertex_lookup}},
+    };
+    for (auto& a : family) a.spreads_as_chains = true;  // each hit point's statistics carry from pass to pass
+    return in_program(family, "cl/programs/progressive.cl");
 }
 
 void PpmIntegrator::prepare() {

@@ -83,6 +83,7 @@ void PtracerIntegrator::reset(ResetScope) {
     passes_ = 0;
     traced_paths_ = 0;
     next_path_ = 0;
+    unit_ = false;
     pass_.rewind();
 }
 
@@ -104,6 +105,30 @@ bool PtracerIntegrator::trace_chunk() {
     ++passes_;
     traced_paths_ += plan.paths;
     return true;
+}
+
+UnitPlan PtracerIntegrator::unit_plan() const {
+    UnitPlan plan;
+    plan.units = plan.work = total_passes_;
+    plan.mean = FixedFilm::Mean::PerPass;
+    return plan;
+}
+
+void PtracerIntegrator::begin_unit(uint64_t index) {
+    ctx_.device.fill_zero(*film_);
+    ctx_.device.fill_zero(*pass_film_);
+    chunks_.rewind();
+    pass_.rewind();
+    next_path_ = 0;
+    unit_ = true;
+    unit_index_ = passes_ = index;
+}
+
+void PtracerIntegrator::add_unit(FixedFilm& film) const {
+    const auto& s = ctx_.settings;
+    std::vector<uint64_t> fixed((size_t)s.width * s.height * 3);
+    ctx_.device.download(*film_, fixed.data(), fixed.size() * sizeof(uint64_t));
+    film.add_pass_film(fixed, plan_of(unit_index_).paths, full_pass_);
 }
 
 bool PtracerIntegrator::iterate() {

@@ -16,13 +16,17 @@ public:
     std::string name() const override { return ctx_.algorithm.name; }
     void prepare() override;
     bool iterate() override;
-    bool done() const override { return passes_ >= total_passes_; }
+    bool done() const override { return unit_ ? passes_ > unit_index_ : passes_ >= total_passes_; }
     void reset(ResetScope) override;
     Image image() const override;
     Progress progress() const override;
     uint64_t discarded_samples() const override;
     // the light paths, in how many passes; a light whose share rounds to no path of a pass
     std::vector<std::string> summary() const override;
+    // a unit is a pass (its index picks its random numbers and its plan)
+    UnitPlan unit_plan() const override;
+    void begin_unit(uint64_t index) override;
+    void add_unit(FixedFilm& film) const override;
 private:
     // One pass size's emission: its stratified emitters (fluxes scaled by paths / full_pass_) and
     // trace parameters.
@@ -44,6 +48,8 @@ private:
     uint32_t full_pass_ = 0, next_path_ = 0;
     uint64_t total_passes_ = 0, long_passes_ = 0;
     uint64_t passes_ = 0, traced_paths_ = 0;  // whole passes so far and their paths
+    bool unit_ = false;                       // rendering unit unit_index_ alone
+    uint64_t unit_index_ = 0;
 };
 
 }  // namespace caustic

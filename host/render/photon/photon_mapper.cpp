@@ -77,10 +77,18 @@ Stage PhotonMapper::density_estimate(PhotonMap& m) {
 
 bool PhotonMapper::estimate_step() {
     if (gather_sample_slot_ >= 0 && estimate_chunks_.at_start())
-        estimate_.set_u32(gather_sample_slot_, (uint32_t)sampler_->film().samples_per_pixel());
+        estimate_.set_u32(gather_sample_slot_, (uint32_t)sampler_->sample_index());
     if (!estimate_chunks_.step(pixels())) return false;
     sampler_->end_chunk();
     return true;
+}
+
+void PhotonMapper::begin_unit(uint64_t index) {
+    UnitPlan plan = unit_plan();
+    sampler_->begin_unit(plan, index);
+    gather_pass_.rewind();
+    estimate_chunks_.rewind();
+    on_begin_unit(index * plan.per_unit);
 }
 
 void PhotonMapper::restart_build() {

@@ -39,6 +39,10 @@ public:
     std::vector<std::string> debug_views() const override;
     Image debug_view(int index) override;
     void set_debug_pixel(int x, int y) override { debug_x_ = x; debug_y_ = y; }
+    // units of eye samples over the maps every device builds alike (pppm: of passes)
+    UnitPlan unit_plan() const override { return pixel_unit_plan(ctx_.settings, ctx_.settings.spp); }
+    void begin_unit(uint64_t index) override;
+    void add_unit(FixedFilm& film) const override { sampler_->add_unit(film); }
     // Whether this reset's maps are built (the build pass ran; the estimate pass comes next).
     bool maps_built() const { return map_built_; }
     PhotonMap& photon_map() { return *map_; }  // the global map (none for fg1)
@@ -71,6 +75,8 @@ protected:
     virtual void after_refit(bool rebind, bool retrace) { (void)rebind; (void)retrace; }
     // a sample of every pixel is in the film and more are to come
     virtual void after_sample() {}
+    // a unit begins at sample `first` (the maps stand, unless the family's depend on the sample)
+    virtual void on_begin_unit(uint64_t first) { (void)first; }
     // a reset of this scope: rewind the family's own chunked stages; rebuild the maps?
     virtual void on_reset(ResetScope scope) { (void)scope; }
     virtual bool rebuilds_on_reset(ResetScope scope) const { return scope == ResetScope::Scene; }

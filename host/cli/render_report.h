@@ -1,0 +1,85 @@
+// render_report.h - what `caustic render` shows while it runs and writes when done: the
+// progress line and the pieces of its summary and --stats-json, shared by the one-device render
+// (render_command.cpp) and the render over several devices (devices_render.cpp).
+#pragma once
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include <atomic>
+#include <vector>
+
+#include "app/render_options.h"
+#include "common/output_file.h"
+#include "render/integrator.h"
+
+namespace caustic {
+
+
+inline std::string human_rate(double per_s) {
+    char buf[64];
+    if (per_s >= 1e9) snprintf(buf, sizeof buf, "%.2f G", per_s / 1e9);
+    else if (per_s >= 1e6) snprintf(buf, sizeof buf, "%.2f M", per_s / 1e6);
+    else if (per_s >= 1e3) snprintf(buf, sizeof buf, "%.2f k", per_s / 1e3);
+    else snprintf(buf, sizeof buf, "%.0f ", per_s);
+    return buf;
+}
+
+class ProgressLine {
+public:
+    explicit ProgressLine(bool quiet) : quiet_(quiet), tty_(isatty(2)) {}
+    void message(const std::string& m) {
+        if (quiet_) return;
+        std::cerr << (tty_ ? "\r\033[K" : "") << m << (tty_ ? "" : "\n") << std::flush;
+    }
+    // Whether a line is due: the progress is read only then (reading it waits for the device).
+    bool due() const {
+        return !quiet_ && std::chrono::duration<double>(std::chrono::steady_clock::now() - last_).count() >= (tty_ ? 0.2 : 5.0);
+    }
+    void update(const Progress& p, double elapsed, double time_limit, bool force = false) {
+        if (quiet_) return;
+        auto now = std::chrono::steady_clock::now();
+        double since = std::chrono::duration<double>(now - last_).count();
+        if (!force && since < (tty_ ? 0.2 : 5.0)) return;
+        last_ = now;
+        double frac = p.fraction;
+        if (time_limit > 0) frac = std::max(frac, std::min(1.0, elapsed / time_limit));
+        double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
+        if (time_limit > 0) eta = std::min(eta, std::max(0.0, time_limit - elapsed));
+        int width = 30, fill = (int)(frac * width);
+        std::ostringstream s;
+        s << "[" << std::string(fill, '#') << std::string(width - fill, '.') << "] " << (int)(frac * 100) << "%  "
+          << p.spp << " spp  " << (p.photons ? std::to_string(p.photons) + " photons  " : std::string())
+          << (p.stage.empty() ? std::string() : p.stage + "  ") << std::fixed;
+        s.precision(1);
+        s << elapsed << " s, ETA " << eta << " s";
+        // no rate before a tenth of a second: the first launches' rays over almost no time
+        if (elapsed >= 0.1) s << "  " << human_rate(p.rays / elapsed) << "rays/s";
+        std::cerr << (tty_ ? "\r\033[K" : "") << s.str() << (tty_ ? "" : "\n") << std::flush;
+    }
+    void done() { if (!quiet_ && tty_) std::cerr << "\n"; }
+private:
+    bool quiet_, tty_;
+    std::chrono::steady_clock::time_point last_{};
+};
+
+inline std::string json_escape(const std::string& s) {
+    std::string o;
+    for (char c : s) {
+        if (c == '"' || c == '\\') { o += '\\'; o += c; }
+        else if ((unsigned char)c < 0x20) { char b[8]; snprintf(b, sizeof b, "\\u%04x", c); o += b; }
+        else o += c;
+    }
+    return o;
+}
+
+// `caustic render --devices`: the render spread over devices (devices_render.cpp); outputs and
+// the stats file claimed by run_render, interrupted set by `handler` on SIGINT.
+int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::vector<DeviceChoice>& devices,
+                      std::vector<OutputFile>& claimed, OutputFile& stats_file, std::atomic<bool>& interrupted, void (*handler)(int));
+
+}  // namespace caustic

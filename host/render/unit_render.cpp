@@ -1,0 +1,344 @@
+#include "unit_render.h"
+
+#include <algorithm>
+
+#include "common/input_error.h"
+#include "session.h"
+
+namespace caustic {
+
+struct UnitRender::Worker {
+    int index = 0;
+    DeviceChoice choice;
+    std::thread thread;
+    mutable std::mutex film_mutex;
+    FixedFilm film;
+    UnitPlan plan;
+    bool ready = false, failed = false, running = false;
+    RenderSettings settings;          // the render's, or its chain's (seed, passes)
+    std::atomic<uint64_t> live_work{0};  // a chain's passes so far
+    WorkerReport report;
+    std::atomic<uint64_t> rays{0};
+};
+
+uint32_t chain_seed(uint32_t seed, uint32_t chain) { return seed + chain * 0x9E3779B9u; }
+
+UnitRender::UnitRender(const Scene& scene, const RenderSettings& settings, UnitRenderOptions options)
+    : scene_(scene), settings_(settings), options_(std::move(options)) {
+    name_ = settings_.algo().name;
+    chains_ = settings_.algo().spreads_as_chains;
+    if (options_.devices.empty()) throw InputError("--devices", 0, "no device named");
+    const uint64_t chains = options_.devices.size(), passes = settings_.passes ? settings_.passes : settings_.spp;  // the family's rule
+    if (chains_) {
+        plan_.units = chains;
+        plan_.work = passes;
+        plan_.per_unit = (uint32_t)((passes + chains - 1) / chains);
+        plan_.mean = FixedFilm::Mean::PerWeight;
+    }
+    // the unit's size from the kinds of the devices named (the same list, the same plan)
+    std::vector<DeviceInfo> listed = list_devices();
+    settings_.unit_gpu_only = true;
+    for (const DeviceChoice& c : options_.devices) {
+        bool gpu = false;
+        for (const DeviceInfo& d : listed) gpu |= backend_name(d.backend) == c.backend && d.index == c.index && d.is_gpu;
+        settings_.unit_gpu_only &= gpu;
+    }
+    for (size_t i = 0; i < options_.devices.size(); ++i) {
+        auto w = std::make_unique<Worker>();
+        w->index = (int)i;
+        w->choice = options_.devices[i];
+        w->settings = settings_;
+        if (chains_) {
+            w->settings.seed = chain_seed(settings_.seed, (uint32_t)i);
+            w->settings.passes = (uint32_t)(passes / chains + (i < passes % chains ? 1 : 0));
+        }
+        w->report.device = w->choice.backend + ":" + std::to_string(w->choice.index);
+        workers_.push_back(std::move(w));
+    }
+}
+
+UnitRender::~UnitRender() {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        quit_ = true;
+        started_ = true;
+    }
+    cv_.notify_all();
+    for (auto& w : workers_)
+        if (w->thread.joinable()) w->thread.join();
+}
+
+void UnitRender::prepare() {
+    for (auto& w : workers_) w->thread = std::thread([this, &w] { run(*w); });
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait(lock, [&] { return ready_ == (int)workers_.size(); });
+    if (input_error_) std::rethrow_exception(input_error_);
+    std::string failures;
+    const Worker* first = nullptr;
+    for (const auto& w : workers_) {
+        if (w->ready) {
+            if (!first) first = w.get();
+            // the plan depends on the settings alone: every device's integrator plans alike
+            else if (w->plan.units != first->plan.units || w->plan.per_unit != first->plan.per_unit || w->plan.mean != first->plan.mean)
+                throw std::logic_error("unit plans differ between devices");
+        } else {
+            failures += (failures.empty() ? "" : "; ") + w->report.device + ": " + w->report.failure;
+        }
+    }
+    if (!first) throw DeviceError("no device of --devices could render: " + failures);
+    if (!chains_) plan_ = first->plan;
+    if (plan_.units == 0) throw InputError("--devices", 0, name_ + " does not spread over devices (its passes depend on each other): leave --devices out");
+}
+
+void UnitRender::start(bool has_deadline, std::chrono::steady_clock::time_point deadline) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        has_deadline_ = has_deadline;
+        deadline_ = deadline;
+        started_ = true;
+    }
+    cv_.notify_all();
+}
+
+bool UnitRender::wait(double seconds) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    auto running = [&] {
+        for (const auto& w : workers_)
+            if (w->running) return true;
+        return false;
+    };
+    cv_.wait_for(lock, std::chrono::duration<double>(seconds), [&] { return !running(); });
+    return running();
+}
+
+bool UnitRender::take(uint64_t& unit) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+        if (quit_) return false;
+        if (!given_back_.empty()) {
+            unit = given_back_.front();
+            given_back_.pop_front();
+            ++in_flight_;
+            return true;
+        }
+        if (next_unit_ < plan_.units) {
+            unit = next_unit_++;
+            ++in_flight_;
+            return true;
+        }
+        if (in_flight_ == 0) return false;
+        // a unit under way elsewhere may come back; the stop is polled meanwhile
+        if (options_.stop && options_.stop()) return false;
+        cv_.wait_for(lock, std::chrono::milliseconds(20));
+    }
+}
+
+void UnitRender::give_back(uint64_t unit) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        given_back_.push_back(unit);
+        --in_flight_;
+    }
+    cv_.notify_all();
+}
+
+void UnitRender::finished(uint64_t unit) {
+    (void)unit;
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        --in_flight_;
+    }
+    cv_.notify_all();
+}
+
+void UnitRender::run(Worker& w) {
+    std::unique_ptr<Device> device;
+    std::unique_ptr<RenderSession> session;
+    auto end_setup = [&](bool ok) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        w.ready = ok;
+        w.failed = !ok;
+        w.running = ok;
+        ++ready_;
+        cv_.notify_all();
+    };
+    // every device call on this thread, the session's end included (CUDA's context is current here)
+    try {
+        {
+            // one device opened at a time: listing OpenCL's platforms from two threads at once
+            // loses devices (PoCL)
+            static std::mutex open_mutex;
+            std::lock_guard<std::mutex> lock(open_mutex);
+            device = open_device(w.choice.backend, w.choice.index);
+        }
+        w.report.device = device_name(device->info()) + " (" + device->info().name + ")";
+        if (chains_ && w.settings.passes == 0) throw DeviceError("no pass left for its chain (more devices than passes)");
+        session = std::make_unique<RenderSession>(*device, scene_, w.settings, options_.cache_dir);
+        session->prepare();
+        w.report.compile_seconds = session->compile_seconds;
+        w.plan = chains_ ? plan_ : session->integrator().unit_plan();
+        w.film = FixedFilm(session->settings().width, session->settings().height, w.plan.mean);
+    } catch (const InputError&) {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            if (!input_error_) input_error_ = std::current_exception();
+        }
+        w.report.failure = "bad input";
+        end_setup(false);
+        return;
+    } catch (const std::exception& e) {
+        w.report.failure = std::string("before its first unit: ") + e.what();
+        end_setup(false);
+        return;
+    }
+    end_setup(true);
+    {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cv_.wait(lock, [&] { return started_; });
+        if (has_deadline_) session->set_deadline(deadline_);
+    }
+    Integrator& integ = session->integrator();
+    LaunchWindow& window = device->launches();
+    window.set_stop([this] { return quit_ || (options_.stop && options_.stop()); });
+    if (chains_) run_chain(w, integ, *device);
+    else run_units(w, integ, *device);
+    try {
+        window.set_stop(nullptr);
+        device->finish();
+        w.rays = integ.progress().rays;
+        w.report.discarded = integ.discarded_samples();
+        w.report.summary = integ.summary();
+    } catch (const std::exception& e) {
+        if (w.report.failure.empty()) w.report.failure = e.what();
+    }
+    w.report.rays = w.rays;
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        w.running = false;  // the render's clock stops here: freeing the device's memory is not rendering
+    }
+    cv_.notify_all();
+    session.reset();
+    device.reset();
+}
+
+void UnitRender::run_units(Worker& w, Integrator& integ, Device& device) {
+    uint64_t unit = 0, taken = 0;
+    bool holding = false;
+    try {
+        while (take(unit)) {
+            holding = true;
+            integ.begin_unit(unit);
+            bool fail = w.index == options_.fail_worker && taken == options_.fail_at_unit;
+            ++taken;
+            while (integ.iterate()) {
+                if (fail) throw DeviceError("a launch failed (the test hook of this worker)");
+            }
+            if (fail) throw DeviceError("a launch failed (the test hook of this worker)");
+            device.finish();
+            {
+                std::lock_guard<std::mutex> lock(w.film_mutex);
+                integ.add_unit(w.film);
+                w.report.units.push_back(unit);
+            }
+            holding = false;
+            work_done_ += std::min<uint64_t>(plan_.per_unit, plan_.work - std::min(plan_.work, unit * plan_.per_unit));
+            ++units_done_;
+            finished(unit);
+            w.rays = integ.progress().rays;
+        }
+    } catch (const LaunchCancelled&) {
+        // the stop: the unit under way is dropped
+        if (holding) finished(unit);
+    } catch (const std::exception& e) {
+        w.report.failure = e.what();
+        if (holding) give_back(unit);  // the others render it
+    }
+}
+
+void UnitRender::run_chain(Worker& w, Integrator& integ, Device& device) {
+    bool fail = w.index == options_.fail_worker;
+    auto polled = std::chrono::steady_clock::now();
+    try {
+        while (integ.iterate()) {
+            if (fail) throw DeviceError("a launch failed (the test hook of this worker)");
+            if (std::chrono::steady_clock::now() - polled > std::chrono::milliseconds(200)) {
+                Progress p = integ.progress();
+                w.live_work = p.passes;
+                w.rays = p.rays;
+                polled = std::chrono::steady_clock::now();
+            }
+        }
+    } catch (const LaunchCancelled&) {
+        // the stop: the chain's whole passes stand
+    } catch (const std::exception& e) {
+        w.report.failure = e.what() + std::string(" (its chain is lost)");
+        w.live_work = 0;
+        return;
+    }
+    device.finish();
+    Progress p = integ.progress();
+    w.rays = p.rays;
+    if (p.passes == 0) return;
+    {
+        std::lock_guard<std::mutex> lock(w.film_mutex);
+        w.film.add_weighted_image(integ.image(), p.passes);
+        w.report.units.push_back((uint64_t)w.index);
+    }
+    w.live_work = 0;
+    work_done_ += p.passes;
+    ++units_done_;
+}
+
+Image UnitRender::image() const {
+    FixedFilm sum;
+    for (const auto& w : workers_) {
+        std::lock_guard<std::mutex> lock(w->film_mutex);
+        sum.add(w->film);
+    }
+    if (sum.width() == 0) return Image{settings_.width, settings_.height, std::vector<float>((size_t)settings_.width * settings_.height * 3, 0.0f)};
+    return sum.image();
+}
+
+uint64_t UnitRender::discarded() const {
+    uint64_t d = 0;
+    for (const auto& w : workers_) {
+        std::lock_guard<std::mutex> lock(w->film_mutex);
+        d += w->film.discarded();
+    }
+    return d;
+}
+
+uint64_t UnitRender::saturated() const {
+    uint64_t d = 0;
+    for (const auto& w : workers_) {
+        std::lock_guard<std::mutex> lock(w->film_mutex);
+        d += w->film.saturated();
+    }
+    return d;
+}
+
+Progress UnitRender::progress() const {
+    Progress p;
+    uint64_t work = work_done_;
+    for (const auto& w : workers_) work += w->live_work;
+    if (plan_.mean != FixedFilm::Mean::PerPixel) p.passes = work;
+    p.spp = work;
+    p.target_spp = plan_.work;
+    p.fraction = plan_.units ? (double)units_done_ / (double)plan_.units : 1.0;
+    for (const auto& w : workers_) p.rays += w->rays;
+    p.stage = "units";
+    return p;
+}
+
+std::vector<WorkerReport> UnitRender::reports() const {
+    std::vector<WorkerReport> out;
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& w : workers_) {
+        std::lock_guard<std::mutex> film_lock(w->film_mutex);
+        out.push_back(w->report);
+        out.back().rays = w->rays;
+    }
+    return out;
+}
+
+}  // namespace caustic

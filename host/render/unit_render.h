@@ -1,0 +1,108 @@
+// unit_render.h - one render spread over several devices of this host (--devices). A worker a
+// device: a thread with its own RenderSession (context, kernels, uploaded scene) and integrator.
+// The integrator's units (Integrator::unit_plan: a pure function of the settings, each unit of
+// (seed, index)) are handed out one at a time, so a slower device takes fewer; a finished unit is
+// merged into its worker's fixed-point film (fixed_film.h), and the image is the films' sum: the
+// same bit for bit whichever device rendered which unit, where the devices compute alike.
+//
+// A stop (the time, Ctrl-C) drops the units under way: the image holds the finished ones. A
+// worker whose device fails (an error, out of memory) gives its unit back and ends; the render
+// goes on while a worker is left, and a worker with nothing to take waits while units are under
+// way elsewhere (one may come back). Every device call of a worker is made on its own thread.
+//
+// ppm and sppm (AlgorithmInfo::spreads_as_chains) carry each hit point's statistics from pass to
+// pass, so they do not split into units: worker c runs a chain of its own, seed chain_seed(seed,
+// c) (chain 0 the render's seed) and its share of the passes (or passes until the time is up),
+// and the image is the chains' images averaged by their passes. Each chain is PPM over its own
+// passes, so the average has the bias of a chain of P/C passes, not of one chain of P (the
+// radius shrinks with a chain's own passes), with the variance of all P passes; a chain whose
+// device fails is lost (the others' average stands).
+#pragma once
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "integrator.h"
+
+namespace caustic {
+
+struct UnitRenderOptions {
+    std::vector<DeviceChoice> devices;  // parse_device_list; a device twice: two workers
+    std::string cache_dir;              // the kernel cache ("": none)
+    std::function<bool()> stop;         // polled by every worker's launch window (thread-safe)
+    // tests: worker fail_worker's device fails inside its fail_at_unit-th unit (0: the first)
+    int fail_worker = -1;
+    uint64_t fail_at_unit = 0;
+};
+
+// What a worker did, for the summary and --stats-json.
+struct WorkerReport {
+    std::string device;  // "cuda:0 (NVIDIA H100 ...)"
+    std::vector<uint64_t> units;  // finished, in the order it finished them
+    std::string failure;          // why it ended early ("": it did not)
+    double compile_seconds = 0;
+    uint64_t rays = 0, discarded = 0;
+    std::vector<std::string> summary;  // its integrator's summary lines, at its end
+};
+
+// Chain c's seed (chain 0: the render's own).
+uint32_t chain_seed(uint32_t seed, uint32_t chain);
+
+class UnitRender {
+public:
+    UnitRender(const Scene& scene, const RenderSettings& settings, UnitRenderOptions options);
+    ~UnitRender();  // stops and joins the workers
+    // Opens every device and builds its kernels, in parallel; returns once every worker is ready
+    // or has failed. Rethrows the first InputError (bad input: every worker meets it), and throws
+    // DeviceError when no worker is left.
+    void prepare();
+    // The render's clock starts: no launch is planned past deadline (has_deadline), units go out.
+    void start(bool has_deadline, std::chrono::steady_clock::time_point deadline);
+    // Waits up to `seconds`; true while any worker still renders.
+    bool wait(double seconds);
+    const UnitPlan& plan() const { return plan_; }
+    Image image() const;            // the finished units' merged image
+    Progress progress() const;      // of the finished units
+    uint64_t units_done() const { return units_done_; }
+    uint64_t discarded() const;
+    uint64_t saturated() const;     // fixed-point sums held at their limit
+    std::vector<WorkerReport> reports() const;  // complete once wait() has returned false
+    std::string name() const { return name_; }  // the algorithm's
+
+private:
+    struct Worker;
+    void run(Worker& w);
+    void run_units(Worker& w, Integrator& integ, Device& device);
+    void run_chain(Worker& w, Integrator& integ, Device& device);
+    bool take(uint64_t& unit);      // the next unit (one given back first); false: none will come
+    void give_back(uint64_t unit);  // a failed worker's unit
+    void finished(uint64_t unit);   // a unit merged
+    const Scene& scene_;
+    RenderSettings settings_;
+    UnitRenderOptions options_;
+    UnitPlan plan_;
+    bool chains_ = false;
+    std::string name_;
+    std::vector<std::unique_ptr<Worker>> workers_;
+    mutable std::mutex mutex_;
+    std::condition_variable cv_;
+    int ready_ = 0;                 // workers prepared or failed
+    bool started_ = false;
+    std::atomic<bool> quit_{false};  // the destructor's stop
+    bool has_deadline_ = false;
+    std::chrono::steady_clock::time_point deadline_{};
+    uint64_t next_unit_ = 0, in_flight_ = 0;
+    std::deque<uint64_t> given_back_;
+    std::atomic<uint64_t> units_done_{0}, work_done_{0};
+    std::exception_ptr input_error_;
+};
+
+}  // namespace caustic
