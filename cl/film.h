@@ -8,6 +8,7 @@
 
 #include "math.h"
 #include "stage.h"
+#include "util/atomics.h"
 
 /* A pixel's radiance is kept when finite and non-negative; otherwise it is a discarded sample. */
 CS_INLINE int radiance_ok(float3 L) { return f3_is_finite(L) && L.x >= 0.0f && L.y >= 0.0f && L.z >= 0.0f; }
@@ -19,7 +20,43 @@ CS_INLINE void pixel_add(CS_GLOBAL float4 *out, uint32_t id, float3 L) {
     out[id] = radiance_ok(L) ? f4(f3(o) + L, o.w) : f4(f3s(0.0f), 1.0f);
 }
 
+/* A render over several devices (host/render/unit_render.h) keeps each worker's finished units
+   here in fixed point: a value v as round(v 2^32) in an unsigned 64-bit sum (the light tracer's
+   FIXED_SCALE). A sum that would pass 2^64 - 1 is held there and counted in saturated[0]. */
+CS_INLINE void fixed_add_held(CS_GLOBAL uint64_t *sum, uint64_t v, CS_GLOBAL uint32_t *saturated) {
+    uint64_t s = *sum + v;
+    if (s < v) {
+        s = ~(uint64_t)0;
+        atomic_inc_u32(saturated);
+    }
+    *sum = s;
+}
+
+/* A light-tracing unit's film (already fixed point) into the worker's. */
+CS_KERNEL film_add_fixed(CS_GLOBAL uint64_t *fixed, CS_GLOBAL uint32_t *saturated, CS_GLOBAL const uint64_t *unit, STAGE_RANGE) {
+    STAGE_ITEM(i);
+    fixed_add_held(&fixed[i], unit[i], saturated);
+}
+
 #if CS_HAS_FP64
+/* A per-pixel unit's film (film_accumulate's sums, each >= 0) and kept samples into the worker's. */
+CS_KERNEL film_fold_fixed(CS_GLOBAL uint64_t *fixed, CS_GLOBAL uint32_t *kept_total, CS_GLOBAL uint32_t *saturated,
+                          CS_GLOBAL const double *film, CS_GLOBAL const uint32_t *kept, STAGE_RANGE) {
+    STAGE_ITEM(i);
+    for (uint32_t c = 0u; c < 3u; ++c) {
+        double x = film[3u * i + c] * 4294967296.0 + 0.5;
+        uint64_t v = (uint64_t)0;
+        if (x >= 18446744073709551616.0) {
+            v = ~(uint64_t)0;
+            atomic_inc_u32(saturated);
+        } else if (x >= 1.0) {
+            v = (uint64_t)x;
+        }
+        fixed_add_held(&fixed[3u * i + c], v, saturated);
+    }
+    kept_total[i] += kept[i];
+}
+
 CS_KERNEL film_accumulate(CS_GLOBAL double *film, CS_GLOBAL uint32_t *kept, CS_GLOBAL const float4 *sums,
                           uint32_t samples, STAGE_RANGE) {
     STAGE_ITEM(i);

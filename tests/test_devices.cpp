@@ -206,6 +206,14 @@ TEST_CASE("caustic render --devices: the summary, the stats, a failed device, ba
     REQUIRE(rc == 0);
     CHECK(read_image(dir + "/one.exr").rgb == read_image(dir + "/two.exr").rgb);
 
+    // --write-every: the films read back from the devices while they render; the last image the same
+    rc = run_caustic("render " + scene_path("cornell-spheres.xml") + common + "--algo path --devices " + cpu_name + "," + cpu_name +
+                         " --write-every 1 -o " + dir + "/every.exr",
+                     &out);
+    REQUIRE(rc == 0);
+    CHECK(out.find("--write-every 1: outputs also written after") != std::string::npos);
+    CHECK(read_image(dir + "/every.exr").rgb == read_image(dir + "/two.exr").rgb);
+
     // a device that fails: a warning that names it, its unit rendered by the other, exit 0
     rc = run_shell("CAUSTIC_TEST_FAIL_DEVICE=1:0 " + caustic_binary() + " render " + scene_path("cornell-spheres.xml") + common +
                        "--algo path --devices " + cpu_name + "," + cpu_name + " -o " + dir + "/failed.exr 2>&1",

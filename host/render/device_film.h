@@ -28,6 +28,9 @@ public:
     void read_sums(std::vector<double>& rgb, std::vector<uint32_t>& kept) const;
     Image image() const { return Image{width_, height_, mean()}; }
     bool on_device() const { return accumulate_.valid(); }
+    // The double sums (3 a pixel) and kept samples on the device (on_device() only).
+    Buffer& film_buffer() { return *film_; }
+    Buffer& kept_buffer() { return *kept_; }
 private:
     Device& device_;
     int width_, height_;

@@ -7,7 +7,7 @@
 namespace caustic {
 
 bool to_fixed_64(double v, uint64_t& out) {
-    double x = std::nearbyint(v * FixedFilm::kScale);
+    double x = std::floor(v * FixedFilm::kScale + 0.5);  // as cl/film.h rounds
     if (!(x >= 0.0)) { out = 0; return true; }  // NaN or negative: never sent (discarded on the device)
     if (x >= 18446744073709551616.0) { out = UINT64_MAX; return false; }
     out = (uint64_t)x;
@@ -44,6 +44,17 @@ void FixedFilm::add_pass_film(const std::vector<uint64_t>& fixed, uint64_t paths
     for (size_t i = 0; i < sum_.size(); ++i) add_value(sum_[i], fixed[i]);
     samples_ += paths;
     full_pass_ = full_pass;
+}
+
+void FixedFilm::add_fixed_sums(const std::vector<uint64_t>& sums, const std::vector<uint32_t>& kept, uint64_t samples,
+                               uint64_t full_pass, uint64_t saturated) {
+    if (sums.size() != sum_.size() || kept.size() != kept_.size() || full_pass == 0)
+        throw std::logic_error("FixedFilm::add_fixed_sums: sums of another film");
+    for (size_t i = 0; i < sum_.size(); ++i) add_value(sum_[i], sums[i]);
+    for (size_t i = 0; i < kept_.size(); ++i) kept_[i] += kept[i];
+    samples_ += samples;
+    full_pass_ = full_pass;
+    saturated_ += saturated;
 }
 
 void FixedFilm::add_weighted_image(const Image& image, uint64_t weight) {

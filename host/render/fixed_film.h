@@ -29,6 +29,10 @@ public:
     void add_pixel_sums(const std::vector<double>& rgb, const std::vector<uint32_t>& kept, uint32_t samples);
     // A light-tracing unit: its film already in fixed point, of `paths` light paths, full_pass a full pass.
     void add_pass_film(const std::vector<uint64_t>& fixed, uint64_t paths, uint64_t full_pass);
+    // Sums already in fixed point (a device's, cl/film.h): 3 a pixel, the kept samples a pixel
+    // (PerPixel; else empty), their samples or paths, and the sums the device held at the limit.
+    void add_fixed_sums(const std::vector<uint64_t>& sums, const std::vector<uint32_t>& kept, uint64_t samples, uint64_t full_pass,
+                        uint64_t saturated);
     // A chain's image, weighted (its passes).
     void add_weighted_image(const Image& image, uint64_t weight);
     void add(const FixedFilm& other);

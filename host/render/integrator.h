@@ -76,6 +76,17 @@ struct UnitPlan {
     FixedFilm::Mean mean = FixedFilm::Mean::PerPixel;
 };
 
+class DeviceFilm;
+// Where a finished unit goes: its worker's fixed-point film (unit_render.cpp), on the unit's device.
+class UnitSink {
+public:
+    virtual ~UnitSink() = default;
+    // A per-pixel unit: the film's sums and kept samples, of film.samples_per_pixel() samples.
+    virtual void add_pixel_unit(DeviceFilm& film) = 0;
+    // A light-tracing unit: its film on the device in fixed point (FixedFilm::kScale), of `paths` paths.
+    virtual void add_pass_unit(Buffer& fixed, uint64_t paths, uint64_t full_pass) = 0;
+};
+
 // What a reset throws away: the camera moved (redo the eye-side work), or the scene changed
 // (also rebuild what depends on the lights and geometry, such as photon maps).
 enum class ResetScope { Camera, Scene };
@@ -104,9 +115,9 @@ public:
     // on the device, so every device's integrator plans alike.
     virtual UnitPlan unit_plan() const { return {}; }
     // From here iterate() renders unit `index` alone (done() once it is), into a film of its own;
-    // add_unit() adds the finished unit's estimate. A unit cut short by a stop is not added.
+    // add_unit() hands the finished unit's film to the sink. A unit cut short by a stop is not added.
     virtual void begin_unit(uint64_t index) { (void)index; }
-    virtual void add_unit(FixedFilm& film) const { (void)film; }
+    virtual void add_unit(UnitSink& sink) { (void)sink; }
 };
 
 // The plan of the per-pixel estimators: spp samples in units of per_unit, a pure function of the

@@ -50,13 +50,6 @@ void PixelSampler::begin_unit(const UnitPlan& plan, uint64_t index) {
     set_range(first, (uint32_t)std::min<uint64_t>(plan.per_unit, plan.work - std::min(plan.work, first)));
 }
 
-void PixelSampler::add_unit(FixedFilm& film) const {
-    std::vector<double> rgb;
-    std::vector<uint32_t> kept;
-    film_->read_sums(rgb, kept);
-    film.add_pixel_sums(rgb, kept, (uint32_t)film_->samples_per_pixel());
-}
-
 bool PixelSampler::launch_step() {
     const auto& s = ctx_.settings;
     if (pending_ == 0) {  // a new pass

@@ -48,7 +48,7 @@ public:
     void set_range(uint64_t first, uint32_t count);
     // Unit `index` of the plan (its sample range, set_range), and the finished unit into a merged film.
     void begin_unit(const UnitPlan& plan, uint64_t index);
-    void add_unit(FixedFilm& film) const;
+    void add_unit(UnitSink& sink) { sink.add_pixel_unit(*film_); }
     // The first sample of the pass under way, or of the next one (the film's samples after the range's first).
     uint64_t sample_index() const { return first_ + film_->samples_per_pixel(); }
     uint32_t samples_per_launch() const { return chunk_; }  // of the next launch, before the deadline cap

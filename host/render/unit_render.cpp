@@ -3,16 +3,94 @@
 #include <algorithm>
 
 #include "common/input_error.h"
+#include "device_film.h"
 #include "session.h"
 
 namespace caustic {
+
+namespace {
+
+// A worker's finished units, folded into fixed-point sums on its device (cl/film.h: no transfer
+// a unit) and read back only for an image; a device without doubles, and a chain's image, add on
+// the host.
+class WorkerFilm : public UnitSink {
+public:
+    WorkerFilm(Device& device, ProgramCache& programs, int width, int height, FixedFilm::Mean mean)
+        : device_(device), pixels_((size_t)width * height), host_(width, height, mean), mean_(mean) {
+        Program& prog = programs.get({}, "cl/programs/film.cl");
+        size_t values = pixels_ * 3;
+        fixed_ = device.alloc(values * sizeof(uint64_t));
+        kept_ = device.alloc(pixels_ * sizeof(uint32_t));
+        saturated_ = device.alloc(sizeof(uint32_t));
+        device.fill_zero(*fixed_);
+        device.fill_zero(*kept_);
+        device.fill_zero(*saturated_);
+        add_ = Stage(prog, "film_add_fixed");
+        add_.buffers(*fixed_, *saturated_);
+        add_unit_slot_ = add_.buffer(*fixed_);  // rebound to the unit's film at each add
+        try {
+            fold_ = Stage(prog, "film_fold_fixed");  // not compiled without cl_khr_fp64
+            fold_.buffers(*fixed_, *kept_, *saturated_);
+            fold_film_slot_ = fold_.buffer(*fixed_);
+            fold_kept_slot_ = fold_.buffer(*kept_);
+        } catch (const DeviceError&) {
+            fold_ = Stage();
+        }
+    }
+    void add_pixel_unit(DeviceFilm& film) override {
+        if (!film.on_device() || !fold_.valid()) {
+            std::vector<double> rgb;
+            std::vector<uint32_t> kept;
+            film.read_sums(rgb, kept);
+            host_.add_pixel_sums(rgb, kept, (uint32_t)film.samples_per_pixel());
+            return;
+        }
+        fold_.set_buffer(fold_film_slot_, film.film_buffer());
+        fold_.set_buffer(fold_kept_slot_, film.kept_buffer());
+        fold_.launch(pixels_);
+        samples_ += film.samples_per_pixel();
+    }
+    void add_pass_unit(Buffer& fixed, uint64_t paths, uint64_t full_pass) override {
+        add_.set_buffer(add_unit_slot_, fixed);
+        add_.launch(pixels_ * 3);
+        samples_ += paths;
+        full_pass_ = full_pass;
+    }
+    FixedFilm& host() { return host_; }
+    // Everything added so far, read back (on the worker's thread).
+    FixedFilm read() const {
+        FixedFilm out = host_;
+        if (samples_ == 0) return out;
+        std::vector<uint64_t> sums(pixels_ * 3);
+        std::vector<uint32_t> kept(mean_ == FixedFilm::Mean::PerPixel ? pixels_ : 0);
+        uint32_t saturated = 0;
+        device_.download(*fixed_, sums.data(), sums.size() * sizeof(uint64_t));
+        if (!kept.empty()) device_.download(*kept_, kept.data(), kept.size() * sizeof(uint32_t));
+        device_.download(*saturated_, &saturated, sizeof saturated);
+        out.add_fixed_sums(sums, kept, samples_, full_pass_, saturated);
+        return out;
+    }
+private:
+    Device& device_;
+    size_t pixels_;
+    FixedFilm host_;
+    FixedFilm::Mean mean_;
+    std::unique_ptr<Buffer> fixed_, kept_, saturated_;
+    Stage fold_, add_;
+    int fold_film_slot_ = 0, fold_kept_slot_ = 0, add_unit_slot_ = 0;
+    uint64_t samples_ = 0, full_pass_ = 1;
+};
+
+}  // namespace
 
 struct UnitRender::Worker {
     int index = 0;
     DeviceChoice choice;
     std::thread thread;
     mutable std::mutex film_mutex;
-    FixedFilm film;
+    std::unique_ptr<WorkerFilm> film;  // on the worker's device
+    FixedFilm snapshot;                // film's last read (film_mutex)
+    uint64_t served = 0;               // the snapshot request it answers
     UnitPlan plan;
     bool ready = false, failed = false, running = false;
     RenderSettings settings;          // the render's, or its chain's (seed, passes)
@@ -107,11 +185,13 @@ bool UnitRender::wait(double seconds) {
             if (w->running) return true;
         return false;
     };
-    cv_.wait_for(lock, std::chrono::duration<double>(seconds), [&] { return !running(); });
+    const uint64_t done = units_done_;
+    cv_.wait_for(lock, std::chrono::duration<double>(seconds), [&] { return !running() || units_done_ != done; });
     return running();
 }
 
-bool UnitRender::take(uint64_t& unit) {
+bool UnitRender::take(uint64_t& unit, uint64_t served) {
+    unit = kNoUnit;
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
         if (quit_) return false;
@@ -127,8 +207,10 @@ bool UnitRender::take(uint64_t& unit) {
             return true;
         }
         if (in_flight_ == 0) return false;
-        // a unit under way elsewhere may come back; the stop is polled meanwhile
+        // a unit under way elsewhere may come back; the stop is polled meanwhile, and a snapshot
+        // asked for is served (snapshot_due)
         if (options_.stop && options_.stop()) return false;
+        if (snapshot_wanted_ > served) return true;
         cv_.wait_for(lock, std::chrono::milliseconds(20));
     }
 }
@@ -177,7 +259,9 @@ void UnitRender::run(Worker& w) {
         session->prepare();
         w.report.compile_seconds = session->compile_seconds;
         w.plan = chains_ ? plan_ : session->integrator().unit_plan();
-        w.film = FixedFilm(session->settings().width, session->settings().height, w.plan.mean);
+        w.film = std::make_unique<WorkerFilm>(*device, session->programs(), session->settings().width, session->settings().height,
+                                              w.plan.mean);
+        w.snapshot = FixedFilm(session->settings().width, session->settings().height, w.plan.mean);
     } catch (const InputError&) {
         {
             std::lock_guard<std::mutex> lock(mutex_);
@@ -205,6 +289,7 @@ void UnitRender::run(Worker& w) {
     try {
         window.set_stop(nullptr);
         device->finish();
+        serve_snapshot(w, true);  // the worker's last film, for the image
         w.rays = integ.progress().rays;
         w.report.discarded = integ.discarded_samples();
         w.report.summary = integ.summary();
@@ -221,11 +306,30 @@ void UnitRender::run(Worker& w) {
     device.reset();
 }
 
+void UnitRender::serve_snapshot(Worker& w, bool always) {
+    uint64_t wanted = snapshot_wanted_;
+    if (!always && wanted <= w.served) return;
+    FixedFilm f = w.film->read();
+    {
+        std::lock_guard<std::mutex> lock(w.film_mutex);
+        w.snapshot = std::move(f);
+    }
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        w.served = std::max(w.served, wanted);
+    }
+    cv_.notify_all();
+}
+
 void UnitRender::run_units(Worker& w, Integrator& integ, Device& device) {
     uint64_t unit = 0, taken = 0;
     bool holding = false;
     try {
-        while (take(unit)) {
+        while (take(unit, w.served)) {
+            if (unit == kNoUnit) {  // a snapshot is wanted while this worker waits for units
+                serve_snapshot(w, false);
+                continue;
+            }
             holding = true;
             integ.begin_unit(unit);
             bool fail = w.index == options_.fail_worker && taken == options_.fail_at_unit;
@@ -234,17 +338,17 @@ void UnitRender::run_units(Worker& w, Integrator& integ, Device& device) {
                 if (fail) throw DeviceError("a launch failed (the test hook of this worker)");
             }
             if (fail) throw DeviceError("a launch failed (the test hook of this worker)");
-            device.finish();
+            integ.add_unit(*w.film);  // folded on the device, behind the unit's launches
             {
                 std::lock_guard<std::mutex> lock(w.film_mutex);
-                integ.add_unit(w.film);
                 w.report.units.push_back(unit);
             }
             holding = false;
             work_done_ += std::min<uint64_t>(plan_.per_unit, plan_.work - std::min(plan_.work, unit * plan_.per_unit));
             ++units_done_;
-            finished(unit);
+            finished(unit);  // wakes wait()
             w.rays = integ.progress().rays;
+            serve_snapshot(w, false);
         }
     } catch (const LaunchCancelled&) {
         // the stop: the unit under way is dropped
@@ -281,7 +385,7 @@ void UnitRender::run_chain(Worker& w, Integrator& integ, Device& device) {
     if (p.passes == 0) return;
     {
         std::lock_guard<std::mutex> lock(w.film_mutex);
-        w.film.add_weighted_image(integ.image(), p.passes);
+        w.film->host().add_weighted_image(integ.image(), p.passes);
         w.report.units.push_back((uint64_t)w.index);
     }
     w.live_work = 0;
@@ -289,11 +393,23 @@ void UnitRender::run_chain(Worker& w, Integrator& integ, Device& device) {
     ++units_done_;
 }
 
-Image UnitRender::image() const {
+Image UnitRender::image() {
+    {
+        // the films are on the workers' devices: every running worker reads its own back
+        // (after its unit under way), and the image waits for them
+        std::unique_lock<std::mutex> lock(mutex_);
+        uint64_t wanted = ++snapshot_wanted_;
+        cv_.notify_all();
+        cv_.wait(lock, [&] {
+            for (const auto& w : workers_)
+                if (w->running && w->served < wanted) return false;
+            return true;
+        });
+    }
     FixedFilm sum;
     for (const auto& w : workers_) {
         std::lock_guard<std::mutex> lock(w->film_mutex);
-        sum.add(w->film);
+        sum.add(w->snapshot);
     }
     if (sum.width() == 0) return Image{settings_.width, settings_.height, std::vector<float>((size_t)settings_.width * settings_.height * 3, 0.0f)};
     return sum.image();
@@ -303,7 +419,7 @@ uint64_t UnitRender::discarded() const {
     uint64_t d = 0;
     for (const auto& w : workers_) {
         std::lock_guard<std::mutex> lock(w->film_mutex);
-        d += w->film.discarded();
+        d += w->snapshot.discarded();
     }
     return d;
 }
@@ -312,7 +428,7 @@ uint64_t UnitRender::saturated() const {
     uint64_t d = 0;
     for (const auto& w : workers_) {
         std::lock_guard<std::mutex> lock(w->film_mutex);
-        d += w->film.saturated();
+        d += w->snapshot.saturated();
     }
     return d;
 }

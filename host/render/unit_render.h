@@ -66,14 +66,14 @@ public:
     void prepare();
     // The render's clock starts: no launch is planned past deadline (has_deadline), units go out.
     void start(bool has_deadline, std::chrono::steady_clock::time_point deadline);
-    // Waits up to `seconds`; true while any worker still renders.
+    // Waits up to `seconds`, or until a unit is finished; true while any worker still renders.
     bool wait(double seconds);
     const UnitPlan& plan() const { return plan_; }
-    Image image() const;            // the finished units' merged image
+    Image image();                  // the finished units' merged image (waits for the running workers to read theirs back)
     Progress progress() const;      // of the finished units
     uint64_t units_done() const { return units_done_; }
-    uint64_t discarded() const;
-    uint64_t saturated() const;     // fixed-point sums held at their limit
+    uint64_t discarded() const;     // of the last image()
+    uint64_t saturated() const;     // fixed-point sums held at their limit, of the last image()
     std::vector<WorkerReport> reports() const;  // complete once wait() has returned false
     std::string name() const { return name_; }  // the algorithm's
 
@@ -82,7 +82,11 @@ private:
     void run(Worker& w);
     void run_units(Worker& w, Integrator& integ, Device& device);
     void run_chain(Worker& w, Integrator& integ, Device& device);
-    bool take(uint64_t& unit);      // the next unit (one given back first); false: none will come
+    // The next unit (one given back first), or kNoUnit when a snapshot newer than `served` is
+    // wanted while none is free; false: none will come.
+    bool take(uint64_t& unit, uint64_t served);
+    void serve_snapshot(Worker& w, bool always);  // w's film read back, if asked for (or always)
+    static constexpr uint64_t kNoUnit = ~(uint64_t)0;
     void give_back(uint64_t unit);  // a failed worker's unit
     void finished(uint64_t unit);   // a unit merged
     const Scene& scene_;
@@ -101,6 +105,7 @@ private:
     std::chrono::steady_clock::time_point deadline_{};
     uint64_t next_unit_ = 0, in_flight_ = 0;
     std::deque<uint64_t> given_back_;
+    std::atomic<uint64_t> snapshot_wanted_{0};  // image()'s requests
     std::atomic<uint64_t> units_done_{0}, work_done_{0};
     std::exception_ptr input_error_;
 };

@@ -29,7 +29,7 @@ public:
         sampler_->begin_unit(unit_plan(), index);
         pass_.rewind();
     }
-    void add_unit(FixedFilm& film) const override { sampler_->add_unit(film); }
+    void add_unit(UnitSink& sink) override { sampler_->add_unit(sink); }
 private:
     RenderContext& ctx_;
     Kind kind_;

@@ -124,12 +124,7 @@ void PtracerIntegrator::begin_unit(uint64_t index) {
     unit_index_ = passes_ = index;
 }
 
-void PtracerIntegrator::add_unit(FixedFilm& film) const {
-    const auto& s = ctx_.settings;
-    std::vector<uint64_t> fixed((size_t)s.width * s.height * 3);
-    ctx_.device.download(*film_, fixed.data(), fixed.size() * sizeof(uint64_t));
-    film.add_pass_film(fixed, plan_of(unit_index_).paths, full_pass_);
-}
+void PtracerIntegrator::add_unit(UnitSink& sink) { sink.add_pass_unit(*film_, plan_of(unit_index_).paths, full_pass_); }
 
 bool PtracerIntegrator::iterate() {
     if (done()) return false;

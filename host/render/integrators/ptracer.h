@@ -26,7 +26,7 @@ public:
     // a unit is a pass (its index picks its random numbers and its plan)
     UnitPlan unit_plan() const override;
     void begin_unit(uint64_t index) override;
-    void add_unit(FixedFilm& film) const override;
+    void add_unit(UnitSink& sink) override;
 private:
     // One pass size's emission: its stratified emitters (fluxes scaled by paths / full_pass_) and
     // trace parameters.

@@ -42,7 +42,7 @@ public:
     // units of eye samples over the maps every device builds alike (pppm: of passes)
     UnitPlan unit_plan() const override { return pixel_unit_plan(ctx_.settings, ctx_.settings.spp); }
     void begin_unit(uint64_t index) override;
-    void add_unit(FixedFilm& film) const override { sampler_->add_unit(film); }
+    void add_unit(UnitSink& sink) override { sampler_->add_unit(sink); }
     // Whether this reset's maps are built (the build pass ran; the estimate pass comes next).
     bool maps_built() const { return map_built_; }
     PhotonMap& photon_map() { return *map_; }  // the global map (none for fg1)
