@@ -283,3 +283,56 @@ TEST_CASE("caustic render --devices: Ctrl-C writes the finished units and exits 
     REQUIRE(fs::exists(dir + "/i.exr"));
     CHECK(std::stoull(read_exr_metadata(dir + "/i.exr")["caustic.units"]) >= 1);
 }
+
+TEST_CASE("--checkpoint then --resume ends with the image of an uninterrupted render; another render's checkpoint is refused", "[cli]") {
+    std::string dir = test_temp_dir() + "/checkpoint";
+    fs::create_directories(dir);
+    std::string base = "render " + scene_path("cornell-spheres.xml") + " --algo path --width 48 --height 48 --unit-samples 1 --quiet " +
+                       "--kernel-cache " + cache() + " ";
+    auto units_done = [](const std::string& json) {
+        std::string js = read_text(json);
+        size_t at = js.find("\"units_done\": ");
+        return at == std::string::npos ? 0ull : std::stoull(js.substr(at + 14));
+    };
+    std::string out;
+    // one device: its units are finished in order, so two timed runs hold units 0 .. m - 1
+    int rc = run_caustic(base + "--time 0.5 --checkpoint " + dir + "/c.bin -o " + dir + "/a.exr --stats-json " + dir + "/a.json", &out);
+    INFO(out);
+    REQUIRE(rc == 0);
+    uint64_t first = units_done(dir + "/a.json");
+    REQUIRE(first >= 1);
+    rc = run_caustic(base + "--time 0.5 --resume " + dir + "/c.bin --checkpoint " + dir + "/c.bin -o " + dir + "/b.exr --stats-json " + dir +
+                         "/b.json",
+                     &out);
+    REQUIRE(rc == 0);
+    CHECK(out.find("resumed                    " + std::to_string(first) + " units") != std::string::npos);
+    uint64_t both = units_done(dir + "/b.json");
+    CHECK(both > first);
+    rc = run_caustic(base + "--spp " + std::to_string(both) + " --devices opencl:" + std::to_string(test_device().info().index) + " -o " +
+                         dir + "/whole.exr",
+                     &out);
+    REQUIRE(rc == 0);
+    CHECK(read_image(dir + "/b.exr").rgb == read_image(dir + "/whole.exr").rgb);
+
+    // refused, exit 2, the checkpoint left as it was: another seed, a corrupt file, ppm's statistics
+    std::string before = read_text(dir + "/c.bin");
+    rc = run_caustic(base + "--time 0.5 --seed 5 --resume " + dir + "/c.bin --checkpoint " + dir + "/c.bin -o " + dir + "/x.exr", &out);
+    CHECK(rc == 2);
+    CHECK(out.find("the seed: '0' in the checkpoint, '5' here") != std::string::npos);
+    CHECK(read_text(dir + "/c.bin") == before);
+    std::string corrupt = before;
+    corrupt[corrupt.size() / 2] ^= 0x5a;
+    { std::ofstream(dir + "/bad.bin", std::ios::binary) << corrupt; }
+    rc = run_caustic(base + "--time 0.5 --resume " + dir + "/bad.bin -o " + dir + "/x.exr", &out);
+    CHECK(rc == 2);
+    CHECK(out.find("corrupt") != std::string::npos);
+    { std::ofstream(dir + "/short.bin", std::ios::binary) << before.substr(0, 30); }
+    rc = run_caustic(base + "--time 0.5 --resume " + dir + "/short.bin -o " + dir + "/x.exr", &out);
+    CHECK(rc == 2);
+    rc = run_caustic("render " + scene_path("cornell-spheres.xml") + " --algo sppm --width 24 --height 24 --quiet --checkpoint " + dir +
+                         "/p.bin -o " + dir + "/x.exr",
+                     &out);
+    CHECK(rc == 2);
+    CHECK(out.find("statistics") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir + "/x.exr"));
+}

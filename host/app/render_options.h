@@ -18,6 +18,8 @@ struct RenderCommand {
     std::string device;  // --device: an index within the backend, or a name of `caustic devices` (cuda:0)
     std::string devices;  // caustic render --devices: all, or names (cuda:0,opencl:1): the render spread over them
     int unit_samples = 0;  // --unit-samples: samples (passes) a unit over devices; 0: from the film's size
+    std::string checkpoint, resume;  // --checkpoint FILE (written every checkpoint_every s and at the end), --resume FILE
+    double checkpoint_every = 60;
     std::string algo;
     int spp = -1;
     long long photons = -1;

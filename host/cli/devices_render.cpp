@@ -7,6 +7,7 @@
 
 #include "caustic_version.h"
 #include "common/input_error.h"
+#include "render/checkpoint.h"
 #include "render/image_io.h"
 #include "render/unit_render.h"
 #include "render_report.h"
@@ -35,6 +36,27 @@ int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::v
             options.fail_at_unit = n;
         }
     }
+    // --resume: the checkpoint of this very render (its key), read before any work
+    std::vector<std::string> kinds;
+    {
+        std::vector<DeviceInfo> listed = list_devices();
+        for (const DeviceChoice& c : devices) {
+            std::string kind = c.backend + ":" + std::to_string(c.index);
+            for (const DeviceInfo& d : listed)
+                if (backend_name(d.backend) == c.backend && d.index == c.index) kind = c.backend + " " + d.name + " (" + d.driver + ")";
+            kinds.push_back(kind);
+        }
+    }
+    CheckpointKey key;
+    if (!cmd.checkpoint.empty() || !cmd.resume.empty()) key = checkpoint_key(scene, settings, kinds);
+    Checkpoint resumed;
+    if (!cmd.resume.empty()) {
+        resumed = read_checkpoint(cmd.resume);
+        std::string differs = resumed.key.difference(key);
+        if (!differs.empty()) throw InputError(cmd.resume, 0, "the checkpoint is of another render: " + differs);
+        options.resume = &resumed;
+    }
+    if (!cmd.checkpoint.empty()) OutputFile probe(cmd.checkpoint);  // a place that cannot be written is bad input now
     // the deadline is set before the stop can read it: no launch runs before start()
     deadline = std::chrono::steady_clock::time_point::max();
     UnitRender render(scene, settings, options);
@@ -76,9 +98,23 @@ int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::v
     // --write-every K: after every K samples or passes of finished units
     std::vector<uint64_t> written_at;
     uint64_t next_write = cmd.write_every > 0 ? (uint64_t)cmd.write_every : ~0ull;
-    double elapsed = 0;
+    double elapsed = 0, checkpointed = 0;
+    std::vector<std::string> checkpoint_failed;
+    auto write_checkpoint_now = [&] {
+        Checkpoint c = render.checkpoint();
+        c.key = key;
+        try {
+            write_checkpoint(cmd.checkpoint, c);
+        } catch (const std::exception& e) {
+            checkpoint_failed.push_back(e.what());
+        }
+    };
     while (render.wait(0.05)) {
         elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (!cmd.checkpoint.empty() && elapsed - checkpointed >= cmd.checkpoint_every) {
+            write_checkpoint_now();
+            checkpointed = elapsed;
+        }
         progress.update(render.progress(), elapsed, cmd.time_limit);
         uint64_t work = render.progress().spp;
         if (cmd.write_every > 0 && work >= next_write) {
@@ -117,6 +153,8 @@ int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::v
     if (nothing && !cmd.no_warnings) std::cerr << "warning: no unit was complete: the image is empty\n";
     std::vector<std::string> failed;
     write_outputs(elapsed, false, failed);
+    if (!cmd.checkpoint.empty()) write_checkpoint_now();  // the render's last state, whole
+    failed.insert(failed.end(), checkpoint_failed.begin(), checkpoint_failed.end());
 
     std::ostringstream sum;
     sum.setf(std::ios::fixed);
@@ -143,6 +181,8 @@ int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::v
         if (written_at.size() > 8) sum << " ... " << written_at.back() << " (" << written_at.size() << " times)";
         sum << (render.plan().mean == FixedFilm::Mean::PerPixel ? " samples\n" : " passes\n");
     }
+    if (options.resume) sum << "  resumed                    " << resumed.units.size() << " units from " << cmd.resume << "\n";
+    if (!cmd.checkpoint.empty() && checkpoint_failed.empty()) sum << "  checkpoint                 " << cmd.checkpoint << "\n";
     for (const auto& o : pr.outputs) {
         bool bad = false;
         for (const auto& f : failed) bad = bad || f.find(o + ":") != std::string::npos;

@@ -46,6 +46,9 @@ int main(int argc, char** argv) {
     render->add_flag("--stage-times", rc.stage_times, "wait after every stage and report each stage's time (slower: a profile)");
     render->add_option("--devices", rc.devices,
                        "spread the render over devices: all (every GPU once), or names from `caustic devices`, e.g. cuda:0,cuda:1 (a name twice: two workers)");
+    render->add_option("--checkpoint", rc.checkpoint, "write the finished units and their image to FILE every --checkpoint-every seconds and at the end (a render over units: --devices, or the one device)");
+    render->add_option("--checkpoint-every", rc.checkpoint_every, "seconds between checkpoints (default 60)");
+    render->add_option("--resume", rc.resume, "continue the render of a checkpoint: the same scene, files, parameters and devices' kinds");
     render->add_option("--unit-samples", rc.unit_samples, "with --devices: samples per pixel (passes) a unit of work (default: about 2^20 samples a unit)");
 
     std::string cmp_image, cmp_ref, cmp_map;

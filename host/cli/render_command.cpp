@@ -51,18 +51,28 @@ int run_render(const RenderCommand& cmd) {
     std::vector<std::string>& outputs = pr.outputs;
     if (cmd.write_every < 0) throw InputError("--write-every", 0, "the pass interval must not be negative");
     std::vector<DeviceChoice> devices;
-    if (!cmd.devices.empty()) {
-        auto refuse = [](bool given, const char* option) {
-            if (given) throw InputError("--devices", 0, std::string(option) + " renders on one device: leave --devices out to use it");
+    const bool checkpoints = !cmd.checkpoint.empty() || !cmd.resume.empty();
+    if (checkpoints) {
+        if (settings.algo().spreads_as_chains)
+            throw InputError(cmd.checkpoint.empty() ? "--resume" : "--checkpoint", 0,
+                             settings.algo().name + " keeps each hit point's statistics on the device, which a checkpoint does not hold yet");
+        if (!(cmd.checkpoint_every > 0)) throw InputError("--checkpoint-every", 0, "the interval must be a positive number of seconds");
+    }
+    if (!cmd.devices.empty() || checkpoints) {
+        const char* by = cmd.devices.empty() ? (cmd.checkpoint.empty() ? "--resume" : "--checkpoint") : "--devices";
+        auto refuse = [&](bool given, const char* option) {
+            if (given) throw InputError(by, 0, std::string(option) + " renders without units: leave " + by + " out to use it");
         };
-        refuse(!cmd.device.empty(), "--device");
+        refuse(!cmd.device.empty() && !cmd.devices.empty(), "--device");
         refuse(!cmd.debug_view.empty(), "--debug-view");
         refuse(!cmd.reference.empty(), "--reference");
         refuse(cmd.stage_times, "--stage-times");
         if (cmd.write_every > 0 && settings.algo().spreads_as_chains)
             throw InputError("--devices", 0, "--write-every: " + settings.algo().name +
                                                  "'s chains (one a device) are merged at their end only: leave --write-every out");
-        devices = parse_device_list(cmd.backend, cmd.devices);
+        // a checkpoint is a render in units: on --devices, or on the one device of --device
+        devices = cmd.devices.empty() ? std::vector<DeviceChoice>{resolve_device_choice(cmd.backend, cmd.device)}
+                                      : parse_device_list(cmd.backend, cmd.devices);
     }
     if (cmd.unit_samples < 0) throw InputError("--unit-samples", 0, "the samples a unit must be positive");
     settings.unit_samples = (uint32_t)cmd.unit_samples;

@@ -57,6 +57,8 @@ DeviceChoice parse_device_choice(const std::string& backend, const std::string& 
 // both list (one PCI location) under CUDA; the CPU only where named beside it ("all,opencl:0").
 // InputError for a bad entry, or "all" on a host without a GPU.
 std::vector<DeviceChoice> parse_device_list(const std::string& backend, const std::string& list);
+// The device open_device(backend, device) would open, as a choice (DeviceError if none fits).
+DeviceChoice resolve_device_choice(const std::string& backend, const std::string& device);
 // What "all" takes of these devices (list_devices' order: CUDA's first): every GPU of the backend
 // ("auto": any), one per PCI location.
 std::vector<DeviceChoice> every_gpu_once(const std::vector<DeviceInfo>& devices, const std::string& backend);

@@ -37,6 +37,24 @@ DeviceChoice parse_device_choice(const std::string& backend, const std::string& 
     return c;
 }
 
+DeviceChoice resolve_device_choice(const std::string& backend, const std::string& device) {
+    DeviceChoice c = parse_device_choice(backend, device);
+    std::vector<DeviceInfo> listed = list_devices();
+    auto first = [&](const char* kind, bool gpu_only) -> int {
+        for (const DeviceInfo& d : listed)
+            if (backend_name(d.backend) == std::string(kind) && (!gpu_only || d.is_gpu)) return d.index;
+        return -1;
+    };
+    if (c.backend == "auto") {
+        if (c.index >= 0) return {first("cuda", false) >= 0 ? "cuda" : "opencl", c.index};
+        if (first("cuda", false) >= 0) return {"cuda", first("cuda", false)};
+        c.backend = "opencl";
+    }
+    if (c.index < 0) c.index = c.backend == "opencl" && first("opencl", true) >= 0 ? first("opencl", true) : first(c.backend.c_str(), false);
+    if (c.index < 0) throw DeviceError("no " + c.backend + " device found");
+    return c;
+}
+
 std::vector<DeviceChoice> every_gpu_once(const std::vector<DeviceInfo>& devices, const std::string& backend) {
     std::vector<DeviceChoice> out;
     std::vector<std::string> seen;  // PCI locations taken

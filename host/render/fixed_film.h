@@ -42,6 +42,11 @@ public:
     uint64_t saturated() const { return saturated_; }  // sums held at the limit
     int width() const { return width_; }
     int height() const { return height_; }
+    Mean mean() const { return mean_; }
+    // the raw sums, for a checkpoint (checkpoint.h); add_fixed_sums restores them
+    const std::vector<uint64_t>& sums() const { return sum_; }
+    std::vector<uint32_t> kept() const { return std::vector<uint32_t>(kept_.begin(), kept_.end()); }
+    uint64_t full_pass() const { return full_pass_; }
 private:
     void add_value(uint64_t& sum, uint64_t v);
     int width_ = 0, height_ = 0;

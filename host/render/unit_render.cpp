@@ -90,6 +90,7 @@ struct UnitRender::Worker {
     mutable std::mutex film_mutex;
     std::unique_ptr<WorkerFilm> film;  // on the worker's device
     FixedFilm snapshot;                // film's last read (film_mutex)
+    std::vector<uint64_t> snapshot_units;  // the units in it
     uint64_t served = 0;               // the snapshot request it answers
     UnitPlan plan;
     bool ready = false, failed = false, running = false;
@@ -166,6 +167,18 @@ void UnitRender::prepare() {
     if (!first) throw DeviceError("no device of --devices could render: " + failures);
     if (!chains_) plan_ = first->plan;
     if (plan_.units == 0) throw InputError("--devices", 0, name_ + " does not spread over devices (its passes depend on each other): leave --devices out");
+    if (const Checkpoint* c = options_.resume) {
+        if (chains_ || c->plan.units != plan_.units || c->plan.per_unit != plan_.per_unit || c->plan.mean != plan_.mean ||
+            c->film.width() != settings_.width || c->film.height() != settings_.height)
+            throw InputError("--resume", 0, "the checkpoint's units are not this render's");
+        resumed_.assign(plan_.units, false);
+        for (uint64_t u : c->units) {
+            resumed_[u] = true;
+            ++units_done_;
+            work_done_ += std::min<uint64_t>(plan_.per_unit, plan_.work - std::min(plan_.work, u * plan_.per_unit));
+        }
+        resumed_film_ = c->film;
+    }
 }
 
 void UnitRender::start(bool has_deadline, std::chrono::steady_clock::time_point deadline) {
@@ -201,6 +214,7 @@ bool UnitRender::take(uint64_t& unit, uint64_t served) {
             ++in_flight_;
             return true;
         }
+        while (next_unit_ < plan_.units && !resumed_.empty() && resumed_[next_unit_]) ++next_unit_;  // in the checkpoint
         if (next_unit_ < plan_.units) {
             unit = next_unit_++;
             ++in_flight_;
@@ -285,7 +299,7 @@ void UnitRender::run(Worker& w) {
     LaunchWindow& window = device->launches();
     window.set_stop([this] { return quit_ || (options_.stop && options_.stop()); });
     if (chains_) run_chain(w, integ, *device);
-    else run_units(w, integ, *device);
+    else run_units(w, integ);
     try {
         window.set_stop(nullptr);
         device->finish();
@@ -309,10 +323,16 @@ void UnitRender::run(Worker& w) {
 void UnitRender::serve_snapshot(Worker& w, bool always) {
     uint64_t wanted = snapshot_wanted_;
     if (!always && wanted <= w.served) return;
+    std::vector<uint64_t> units;
+    {
+        std::lock_guard<std::mutex> lock(w.film_mutex);
+        units = w.report.units;  // every unit in the film read next (their folds are enqueued)
+    }
     FixedFilm f = w.film->read();
     {
         std::lock_guard<std::mutex> lock(w.film_mutex);
         w.snapshot = std::move(f);
+        w.snapshot_units = std::move(units);
     }
     {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -321,8 +341,9 @@ void UnitRender::serve_snapshot(Worker& w, bool always) {
     cv_.notify_all();
 }
 
-void UnitRender::run_units(Worker& w, Integrator& integ, Device& device) {
+void UnitRender::run_units(Worker& w, Integrator& integ) {
     uint64_t unit = 0, taken = 0;
+    auto rays_read = std::chrono::steady_clock::now();
     bool holding = false;
     try {
         while (take(unit, w.served)) {
@@ -347,7 +368,11 @@ void UnitRender::run_units(Worker& w, Integrator& integ, Device& device) {
             work_done_ += std::min<uint64_t>(plan_.per_unit, plan_.work - std::min(plan_.work, unit * plan_.per_unit));
             ++units_done_;
             finished(unit);  // wakes wait()
-            w.rays = integ.progress().rays;
+            // the ray count is a read-back, which waits for the device: a few times a second
+            if (std::chrono::steady_clock::now() - rays_read > std::chrono::milliseconds(200)) {
+                w.rays = integ.progress().rays;
+                rays_read = std::chrono::steady_clock::now();
+            }
             serve_snapshot(w, false);
         }
     } catch (const LaunchCancelled&) {
@@ -393,10 +418,10 @@ void UnitRender::run_chain(Worker& w, Integrator& integ, Device& device) {
     ++units_done_;
 }
 
-Image UnitRender::image() {
+void UnitRender::gather(FixedFilm& sum, std::vector<uint64_t>* units) {
     {
         // the films are on the workers' devices: every running worker reads its own back
-        // (after its unit under way), and the image waits for them
+        // (after its unit under way), and the caller waits for them
         std::unique_lock<std::mutex> lock(mutex_);
         uint64_t wanted = ++snapshot_wanted_;
         cv_.notify_all();
@@ -406,17 +431,33 @@ Image UnitRender::image() {
             return true;
         });
     }
-    FixedFilm sum;
+    sum = resumed_film_;
+    if (units && options_.resume) *units = options_.resume->units;
     for (const auto& w : workers_) {
         std::lock_guard<std::mutex> lock(w->film_mutex);
         sum.add(w->snapshot);
+        if (units) units->insert(units->end(), w->snapshot_units.begin(), w->snapshot_units.end());
     }
+    if (units) std::sort(units->begin(), units->end());
+}
+
+Image UnitRender::image() {
+    FixedFilm sum;
+    gather(sum, nullptr);
     if (sum.width() == 0) return Image{settings_.width, settings_.height, std::vector<float>((size_t)settings_.width * settings_.height * 3, 0.0f)};
     return sum.image();
 }
 
+Checkpoint UnitRender::checkpoint() {
+    Checkpoint c;
+    c.plan = plan_;
+    gather(c.film, &c.units);
+    if (c.film.width() == 0) c.film = FixedFilm(settings_.width, settings_.height, plan_.mean);
+    return c;
+}
+
 uint64_t UnitRender::discarded() const {
-    uint64_t d = 0;
+    uint64_t d = resumed_film_.discarded();
     for (const auto& w : workers_) {
         std::lock_guard<std::mutex> lock(w->film_mutex);
         d += w->snapshot.discarded();
@@ -425,7 +466,7 @@ uint64_t UnitRender::discarded() const {
 }
 
 uint64_t UnitRender::saturated() const {
-    uint64_t d = 0;
+    uint64_t d = resumed_film_.saturated();
     for (const auto& w : workers_) {
         std::lock_guard<std::mutex> lock(w->film_mutex);
         d += w->snapshot.saturated();

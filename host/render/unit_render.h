@@ -30,6 +30,7 @@
 #include <thread>
 #include <vector>
 
+#include "checkpoint.h"
 #include "integrator.h"
 
 namespace caustic {
@@ -38,6 +39,7 @@ struct UnitRenderOptions {
     std::vector<DeviceChoice> devices;  // parse_device_list; a device twice: two workers
     std::string cache_dir;              // the kernel cache ("": none)
     std::function<bool()> stop;         // polled by every worker's launch window (thread-safe)
+    const Checkpoint* resume = nullptr;  // --resume: its units are done (its key checked by the caller)
     // tests: worker fail_worker's device fails inside its fail_at_unit-th unit (0: the first)
     int fail_worker = -1;
     uint64_t fail_at_unit = 0;
@@ -70,6 +72,8 @@ public:
     bool wait(double seconds);
     const UnitPlan& plan() const { return plan_; }
     Image image();                  // the finished units' merged image (waits for the running workers to read theirs back)
+    // The finished units and their merged film, as image() gathers them (a checkpoint's; key unset).
+    Checkpoint checkpoint();
     Progress progress() const;      // of the finished units
     uint64_t units_done() const { return units_done_; }
     uint64_t discarded() const;     // of the last image()
@@ -80,12 +84,13 @@ public:
 private:
     struct Worker;
     void run(Worker& w);
-    void run_units(Worker& w, Integrator& integ, Device& device);
+    void run_units(Worker& w, Integrator& integ);
     void run_chain(Worker& w, Integrator& integ, Device& device);
     // The next unit (one given back first), or kNoUnit when a snapshot newer than `served` is
     // wanted while none is free; false: none will come.
     bool take(uint64_t& unit, uint64_t served);
     void serve_snapshot(Worker& w, bool always);  // w's film read back, if asked for (or always)
+    void gather(FixedFilm& film, std::vector<uint64_t>* units);  // every worker's snapshot, and the resumed
     static constexpr uint64_t kNoUnit = ~(uint64_t)0;
     void give_back(uint64_t unit);  // a failed worker's unit
     void finished(uint64_t unit);   // a unit merged
@@ -105,6 +110,8 @@ private:
     std::chrono::steady_clock::time_point deadline_{};
     uint64_t next_unit_ = 0, in_flight_ = 0;
     std::deque<uint64_t> given_back_;
+    std::vector<bool> resumed_;     // units the checkpoint resumed from holds
+    FixedFilm resumed_film_;
     std::atomic<uint64_t> snapshot_wanted_{0};  // image()'s requests
     std::atomic<uint64_t> units_done_{0}, work_done_{0};
     std::exception_ptr input_error_;

@@ -259,6 +259,7 @@ ObjMesh read_obj(const std::string& path, bool with_materials) {
 Scene load_obj_scene(const std::string& path) {
     Scene scene;
     scene.path = path;
+    scene.files.push_back(path);  // (its .mtl and textures are not listed)
     scene.name = fs::path(path).stem().string();
     scene.width = 768;
     scene.height = 576;

@@ -184,6 +184,9 @@ struct Scene {
     glm::vec3 env_radiance{0.0f};  // the constant emitter's radiance (0: none)
     SceneEnvmap envmap;             // the envmap emitter (texture -1: none)
     std::vector<std::string> warnings;
+    // every file the scene read, in order: itself, its includes, meshes, textures, spectra (a
+    // checkpoint's key hashes their bytes)
+    std::vector<std::string> files;
 
     size_t triangle_count() const;  // as stored: a group's once, however many instances show it
     void bounds(glm::dvec3& lo, glm::dvec3& hi) const;  // of what the scene shows, instances included

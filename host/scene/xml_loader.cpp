@@ -145,6 +145,7 @@ private:
             }
             throw InputError(path, f->line_at(r.offset), what);
         }
+        scene_.files.push_back(path);
         files_.push_back(std::move(f));
         return *files_.back();
     }
@@ -324,6 +325,7 @@ private:
             if (!fs::exists(path)) fail(f, n, what + ": spectrum file not found: " + path);
             from = " (in " + path + ")";
             try {
+                scene_.files.push_back(path);
                 sp = read_spd_file(path);
             } catch (const InputError& e) {
                 fail(f, n, what + ": " + e.what());  // both places: the scene's line and the file's
@@ -566,6 +568,7 @@ private:
             bool raw = get_bool(f, p, "raw", false);
             std::string path = (fs::path(f.path).parent_path() / file).lexically_normal().string();
             if (!fs::exists(path)) fail(f, n, "texture file not found: " + path);
+            scene_.files.push_back(path);
             read_texture_image(path, raw, t);
             check_unused(f, p, owner, {"accel", "format"});
         } else if (type == "checkerboard") {
@@ -1030,6 +1033,7 @@ private:
             if (shape_index < 0) fail(f, n, "serialized: shape_index must be 0 or more (got " + std::to_string(shape_index) + ")");
             std::string path = (fs::path(f.path).parent_path() / file).lexically_normal().string();
             if (!fs::exists(path)) fail(f, n, "mesh file not found: " + path);
+            scene_.files.push_back(path);
             ObjMesh mesh;
             if (type == "obj") {
                 mesh = read_obj(path, false);
@@ -1145,6 +1149,7 @@ private:
         if (!fs::exists(path)) fail(f, n, "envmap file not found: " + path);
         // the image's problem named beside the element that reads it
         try {
+            scene_.files.push_back(path);
             read_texture_image(path, false, t);
         } catch (const InputError& e) {
             fail(f, n, std::string("envmap: ") + e.what());

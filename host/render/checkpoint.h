@@ -1,0 +1,44 @@
+// checkpoint.h - what a render over devices (unit_render.h) has finished, on disk: the merged
+// fixed-point film and the numbers of the units in it, so that --resume renders the rest and ends
+// with the image of an uninterrupted run, bit for bit on the same kind of device (integer sums
+// do not depend on the order of the units).
+//
+// The file: "caustic checkpoint 1\n", then zlib's compression of the key's lines, the plan, the
+// film and the finished units, then the CRC-32 of the compressed bytes. It is keyed by what makes
+// the image: the bytes of the scene and of every file it read, the algorithm, its parameters, the
+// seed, the sample, pass and photon counts, the film, max_depth, the unit plan, caustic's version
+// and the devices' kinds; a resume whose key differs is refused, naming what differs.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fixed_film.h"
+#include "integrator.h"
+
+namespace caustic {
+
+struct Scene;
+
+// The key: named parts, each a line of text (a file's part is its content hash).
+struct CheckpointKey {
+    std::vector<std::pair<std::string, std::string>> parts;
+    // "" when equal, else what differs first ("the seed: 3 in the checkpoint, 4 here")
+    std::string difference(const CheckpointKey& here) const;
+};
+CheckpointKey checkpoint_key(const Scene& scene, const RenderSettings& settings, const std::vector<std::string>& device_kinds);
+
+struct Checkpoint {
+    CheckpointKey key;
+    UnitPlan plan;
+    FixedFilm film;
+    std::vector<uint64_t> units;  // finished, ascending
+};
+
+// Written whole beside `path`, then renamed over it (a crash leaves the last checkpoint intact).
+void write_checkpoint(const std::string& path, const Checkpoint& checkpoint);
+// InputError naming the file: not a checkpoint, corrupt (its CRC), or truncated.
+Checkpoint read_checkpoint(const std::string& path);
+
+}  // namespace caustic
