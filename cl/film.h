@@ -22,13 +22,12 @@ CS_INLINE void pixel_add(CS_GLOBAL float4 *out, uint32_t id, float3 L) {
 
 /* A render over several devices (host/render/unit_render.h) keeps each worker's finished units
    here in fixed point: a value v as round(v 2^32) in an unsigned 64-bit sum (the light tracer's
-   FIXED_SCALE). A sum that would pass 2^64 - 1 is held there and counted in saturated[0]. */
+   FIXED_SCALE). A sum that would pass 2^64 - 1 is held there, and counted in saturated[0] when it
+   gets there. */
 CS_INLINE void fixed_add_held(CS_GLOBAL uint64_t *sum, uint64_t v, CS_GLOBAL uint32_t *saturated) {
-    uint64_t s = *sum + v;
-    if (s < v) {
-        s = ~(uint64_t)0;
-        atomic_inc_u32(saturated);
-    }
+    uint64_t old = *sum, s = old + v;
+    if (s < v) s = ~(uint64_t)0;
+    if (s == ~(uint64_t)0 && old != ~(uint64_t)0) atomic_inc_u32(saturated);  /* once, as it gets there */
     *sum = s;
 }
 
@@ -47,8 +46,7 @@ CS_KERNEL film_fold_fixed(CS_GLOBAL uint64_t *fixed, CS_GLOBAL uint32_t *kept_to
         double x = film[3u * i + c] * 4294967296.0 + 0.5;
         uint64_t v = (uint64_t)0;
         if (x >= 18446744073709551616.0) {
-            v = ~(uint64_t)0;
-            atomic_inc_u32(saturated);
+            v = ~(uint64_t)0; /* the sum reaches the limit */
         } else if (x >= 1.0) {
             v = (uint64_t)x;
         }

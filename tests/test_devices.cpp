@@ -139,7 +139,10 @@ TEST_CASE("the fixed-point film: sums in any order, the limit held, the means", 
     big.add_pixel_sums({3e9, 1.0, 1.0}, {1}, 1);
     big.add_pixel_sums({3e9, 1.0, 1.0}, {1}, 1);
     CHECK(big.saturated() == 1);
-    CHECK(big.image().rgb[0] == Approx(4294967296.0 / 2).epsilon(1e-6));
+    CHECK(big.image().rgb[0] == Approx(4294967296.0 / 2).epsilon(1e-6));  // the limit over 2 samples
+    big.add_pixel_sums({3e9, 1.0, 1.0}, {1}, 1);
+    CHECK(big.saturated() == 1);  // counted once, when it got there
+    CHECK(big.image().rgb[0] == Approx(4294967296.0 / 3).epsilon(1e-6));
     uint64_t v;
     CHECK_FALSE(to_fixed_64(5e9, v));
     CHECK(to_fixed_64(0.5, v));
@@ -176,10 +179,13 @@ TEST_CASE("--devices all takes every GPU once, CUDA's entry of a card", "[unit]"
     CHECK((all[2].backend == "opencl" && all[2].index == 3));  // another vendor's card; the CPU left out
     std::vector<DeviceChoice> cl = every_gpu_once(listed, "opencl");
     CHECK(cl.size() == 3);
-    // names and indices, a device twice
-    std::vector<DeviceChoice> list = parse_device_list("opencl", "opencl:1,1,0");
-    REQUIRE(list.size() == 3);
-    CHECK((list[0].index == 1 && list[1].index == 1 && list[2].index == 0));
+    // names and indices, a device twice; one this host does not have is bad input
+    std::string cpu_index = std::to_string(test_device().info().index);
+    std::vector<DeviceChoice> list = parse_device_list("opencl", "opencl:" + cpu_index + "," + cpu_index);
+    REQUIRE(list.size() == 2);
+    CHECK((list[0].index == test_device().info().index && list[1].index == test_device().info().index));
+    CHECK_THROWS_AS(parse_device_list("auto", "opencl:99"), InputError);
+    CHECK_THROWS_AS(parse_device_list("auto", "cuda:99"), InputError);
     CHECK_THROWS_AS(parse_device_list("auto", "0"), InputError);
     CHECK_THROWS_AS(parse_device_list("auto", "opencl:0,,opencl:0"), InputError);
     CHECK_THROWS_AS(parse_device_list("cuda", "opencl:0"), InputError);
@@ -220,7 +226,7 @@ TEST_CASE("caustic render --devices: the summary, the stats, a failed device, ba
                    &out);
     CHECK(rc == 0);
     CHECK(out.find("warning: " + cpu_name) != std::string::npos);
-    CHECK(out.find("its unit went to the other devices") != std::string::npos);
+    CHECK(out.find("(1 unit given back to the others)") != std::string::npos);
     CHECK(read_image(dir + "/failed.exr").rgb == read_image(dir + "/two.exr").rgb);
     // none left before a unit was done: exit 1, and an earlier output is not replaced
     rc = run_shell("CAUSTIC_TEST_FAIL_DEVICE=0:0 " + caustic_binary() + " render " + scene_path("cornell-spheres.xml") + common +
@@ -335,4 +341,20 @@ TEST_CASE("--checkpoint then --resume ends with the image of an uninterrupted re
     CHECK(rc == 2);
     CHECK(out.find("statistics") != std::string::npos);
     CHECK_FALSE(fs::exists(dir + "/x.exr"));
+}
+
+TEST_CASE("sppm's chains over two devices stop at --time with their finished passes", "[cli]") {
+    std::string dir = test_temp_dir() + "/chains-time";
+    fs::create_directories(dir);
+    std::string cpu_name = "opencl:" + std::to_string(test_device().info().index);
+    std::string out;
+    int rc = run_caustic("render " + scene_path("cornell-spheres.xml") + " --algo sppm --width 32 --height 32 --photons 2000 --time 1 " +
+                             "--quiet --kernel-cache " + cache() + " --devices " + cpu_name + "," + cpu_name + " -o " + dir +
+                             "/s.exr --stats-json " + dir + "/s.json",
+                         &out);
+    INFO(out);
+    REQUIRE(rc == 0);
+    std::string js = read_text(dir + "/s.json");
+    CHECK(js.find("\"units_done\": 2") != std::string::npos);
+    CHECK(std::stoull(read_exr_metadata(dir + "/s.exr")["caustic.passes"]) >= 2);
 }

@@ -48,7 +48,11 @@ int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::v
         }
     }
     CheckpointKey key;
-    if (!cmd.checkpoint.empty() || !cmd.resume.empty()) key = checkpoint_key(scene, settings, kinds);
+    if (!cmd.checkpoint.empty() || !cmd.resume.empty()) {
+        std::string defines;
+        for (const auto& d : cmd.defines) defines += (defines.empty() ? "" : " ") + d;
+        key = checkpoint_key(scene, settings, kinds, {{"--camera", cmd.camera}, {"-D", defines}});
+    }
     Checkpoint resumed;
     if (!cmd.resume.empty()) {
         resumed = read_checkpoint(cmd.resume);
@@ -134,12 +138,20 @@ int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::v
     std::vector<WorkerReport> reports = render.reports();
     size_t failed_workers = 0;
     for (const auto& r : reports) failed_workers += !r.failure.empty();
-    // every worker failed before the work was done: a runtime failure (the units rendered are written)
-    const bool lost = failed_workers == reports.size() && render.units_done() < render.plan().units && !interrupted;
-    for (const auto& r : reports)
-        if (!r.failure.empty()) std::cerr << (lost ? "error: " : "warning: ") << r.device << " failed: " << r.failure
-                                          << (lost || r.failure.rfind("before its first unit", 0) == 0 ? "" : " (its unit went to the other devices)")
-                                          << "\n";
+    // units left unrendered with no stop asked for: devices failed and none was left to take them
+    // (a chain whose device failed is lost by design: the others' average stands), or every device failed
+    const bool chains = render.plan().mean == FixedFilm::Mean::PerWeight;
+    const bool lost = failed_workers > 0 && !interrupted &&
+                      (failed_workers == reports.size() || (!timed && !chains && render.units_done() < render.plan().units));
+    for (const auto& r : reports) {
+        if (r.failure.empty()) continue;
+        std::cerr << (lost ? "error: " : "warning: ") << r.device << " failed: " << r.failure;
+        if (r.given_back) std::cerr << " (" << r.given_back << (r.given_back == 1 ? " unit" : " units") << " given back to the others)";
+        std::cerr << "\n";
+    }
+    if (lost && render.units_done() < render.plan().units && !chains)
+        std::cerr << "error: " << render.plan().units - render.units_done() << " of " << render.plan().units
+                  << " units were not rendered: no device was left to take them\n";
     const bool nothing = render.units_done() == 0;
     if (nothing && interrupted) {
         if (!cmd.quiet) std::cerr << "interrupted before the first unit: no output written\n";

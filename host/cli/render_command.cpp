@@ -61,7 +61,7 @@ int run_render(const RenderCommand& cmd) {
     if (!cmd.devices.empty() || checkpoints) {
         const char* by = cmd.devices.empty() ? (cmd.checkpoint.empty() ? "--resume" : "--checkpoint") : "--devices";
         auto refuse = [&](bool given, const char* option) {
-            if (given) throw InputError(by, 0, std::string(option) + " renders without units: leave " + by + " out to use it");
+            if (given) throw InputError(by, 0, std::string(option) + " goes with a render on one device without units: leave " + by + " out to use it");
         };
         refuse(!cmd.device.empty() && !cmd.devices.empty(), "--device");
         refuse(!cmd.debug_view.empty(), "--debug-view");
@@ -74,7 +74,9 @@ int run_render(const RenderCommand& cmd) {
         devices = cmd.devices.empty() ? std::vector<DeviceChoice>{resolve_device_choice(cmd.backend, cmd.device)}
                                       : parse_device_list(cmd.backend, cmd.devices);
     }
-    if (cmd.unit_samples < 0) throw InputError("--unit-samples", 0, "the samples a unit must be positive");
+    // a unit's pass is one launch a chunk of pixels: more than 256 samples a pixel would make launches the stop cannot cut short
+    if (cmd.unit_samples < 0 || cmd.unit_samples > 256)
+        throw InputError("--unit-samples", 0, "the samples a unit are 1 to 256 (0: from the film's size)");
     settings.unit_samples = (uint32_t)cmd.unit_samples;
     // every file written, claimed before any device work: a place that cannot be written is bad input
     std::vector<OutputFile> claimed;

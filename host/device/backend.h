@@ -53,9 +53,9 @@ struct DeviceChoice {
 // from an explicit --backend.
 DeviceChoice parse_device_choice(const std::string& backend, const std::string& device);
 // A --devices argument: names or indices (as --device), separated by commas; a device named twice
-// gets two workers (two contexts). "all": every GPU once, a card that CUDA and NVIDIA's OpenCL
+// gets two workers. "all": every GPU once, a card that CUDA and NVIDIA's OpenCL
 // both list (one PCI location) under CUDA; the CPU only where named beside it ("all,opencl:0").
-// InputError for a bad entry, or "all" on a host without a GPU.
+// InputError for a bad entry, a device this host does not list, or "all" on a host without a GPU.
 std::vector<DeviceChoice> parse_device_list(const std::string& backend, const std::string& list);
 // The device open_device(backend, device) would open, as a choice (DeviceError if none fits).
 DeviceChoice resolve_device_choice(const std::string& backend, const std::string& device);

@@ -86,10 +86,15 @@ std::vector<DeviceChoice> parse_device_list(const std::string& backend, const st
             try {
                 c = parse_device_choice(backend, entry);
             } catch (const InputError& e) {
-                throw InputError("--devices", 0, "'" + entry + "' is not a device: an index within --backend, a name that `caustic devices` lists (cuda:0, opencl:1, ...), or all");
+                // its reason, under --devices: "'x' is not a device: ...", or another backend than --backend's
+                std::string why = e.what(), prefix = "--device: ";
+                throw InputError("--devices", 0, why.rfind(prefix, 0) == 0 ? why.substr(prefix.size()) : why);
             }
             if (c.backend == "auto")
                 throw InputError("--devices", 0, "'" + entry + "' is an index: say the backend (--backend cuda|opencl), or name the device (cuda:0, opencl:1)");
+            bool listed = false;
+            for (const DeviceInfo& d : list_devices()) listed |= backend_name(d.backend) == c.backend && d.index == c.index;
+            if (!listed) throw InputError("--devices", 0, "'" + entry + "' is not a device of this host (`caustic devices` lists them)");
             out.push_back(c);
         }
         if (comma == std::string::npos) break;

@@ -2,6 +2,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -57,10 +58,12 @@ struct Reader {
 
 }  // namespace
 
-CheckpointKey checkpoint_key(const Scene& scene, const RenderSettings& s, const std::vector<std::string>& device_kinds) {
+CheckpointKey checkpoint_key(const Scene& scene, const RenderSettings& s, const std::vector<std::string>& device_kinds,
+                             const std::vector<std::pair<std::string, std::string>>& extra) {
     CheckpointKey k;
     auto add = [&](const std::string& name, const std::string& value) { k.parts.emplace_back(name, value); };
     for (const std::string& f : scene.files) add("the file " + f, content_hash(file_bytes(f)));
+    for (const auto& [name, value] : extra) add(name, value);
     add("the algorithm", s.algo().name);
     std::string params;
     for (const auto& [name, value] : s.params) params += (params.empty() ? "" : " ") + name + "=" + value;
@@ -72,7 +75,10 @@ CheckpointKey checkpoint_key(const Scene& scene, const RenderSettings& s, const 
     add("the film", std::to_string(s.width) + "x" + std::to_string(s.height));
     add("max_depth", std::to_string(s.max_depth));
     add("the kernels' features", s.specialise ? "specialised" : "all");
-    add("the unit samples", std::to_string(s.unit_samples) + (s.unit_gpu_only ? " (GPUs)" : ""));
+    add("the unit samples", std::to_string(s.unit_samples));
+    std::string defines;
+    for (const auto& d : s.kernel_defines) defines += (defines.empty() ? "" : " ") + d;
+    add("the kernel defines", defines);
     add("caustic's version", std::string(CAUSTIC_VERSION) + " (" + CAUSTIC_COMMIT + ")");
     std::string kinds;
     for (const auto& d : device_kinds) kinds += (kinds.empty() ? "" : ", ") + d;
@@ -121,10 +127,11 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
     if (compress2((Bytef*)packed.data(), &packed_size, (const Bytef*)body.data(), (uLong)body.size(), 1) != Z_OK)
         throw std::runtime_error("cannot write " + path + ": zlib could not compress the checkpoint");
     packed.resize(packed_size);
-    std::string out = kMagic;
-    put_u64(out, body.size());
-    out += packed;
-    put_u64(out, crc32(0L, (const Bytef*)packed.data(), (uInt)packed.size()));
+    std::string out = kMagic, checked;
+    put_u64(checked, body.size());
+    checked += packed;
+    out += checked;
+    put_u64(out, crc32(0L, (const Bytef*)checked.data(), (uInt)checked.size()));
     OutputFile file(path);  // beside, then renamed over the last one
     file.write_text(out);
 }
@@ -138,13 +145,14 @@ Checkpoint read_checkpoint(const std::string& path) {
     const size_t magic = sizeof kMagic - 1;
     if (data.compare(0, magic, kMagic) != 0) throw InputError(path, 1, "not a caustic checkpoint");
     if (data.size() < magic + 16) throw InputError(path, 0, "the checkpoint is truncated");
+    Reader tail{data, path, data.size() - 8};
+    if (tail.u64() != crc32(0L, (const Bytef*)data.data() + magic, (uInt)(data.size() - magic - 8)))
+        throw InputError(path, 0, "the checkpoint is corrupt or truncated (its CRC-32 does not match)");
     Reader head{data, path, magic};
     uint64_t body_size = head.u64();
     std::string packed = data.substr(magic + 8, data.size() - magic - 16);
-    Reader tail{data, path, data.size() - 8};
-    if (tail.u64() != crc32(0L, (const Bytef*)packed.data(), (uInt)packed.size()))
-        throw InputError(path, 0, "the checkpoint is corrupt (its CRC-32 does not match)");
-    if (body_size > (uint64_t)1 << 36) throw InputError(path, 0, "the checkpoint is corrupt (its size)");
+    // deflate expands at most about 1032 times: a larger size is not what compress2 wrote
+    if (body_size > 1100 * (uint64_t)packed.size() + 4096) throw InputError(path, 0, "the checkpoint is corrupt (its size)");
     std::string body(body_size, '\0');
     uLongf got = (uLongf)body_size;
     if (uncompress((Bytef*)body.data(), &got, (const Bytef*)packed.data(), (uLong)packed.size()) != Z_OK || got != body_size)
@@ -174,9 +182,10 @@ Checkpoint read_checkpoint(const std::string& path) {
     uint64_t nunits = r.u64();
     if (nunits > c.plan.units) throw InputError(path, 0, "the checkpoint is corrupt (its units)");
     c.units.resize(nunits);
-    for (auto& u : c.units) {
-        u = r.u64();
-        if (u >= c.plan.units) throw InputError(path, 0, "the checkpoint is corrupt (a unit's number)");
+    for (size_t i = 0; i < c.units.size(); ++i) {
+        c.units[i] = r.u64();
+        if (c.units[i] >= c.plan.units || (i > 0 && c.units[i] <= c.units[i - 1]))
+            throw InputError(path, 0, "the checkpoint is corrupt (its units' numbers)");
     }
     c.film = FixedFilm((int)w, (int)h, c.plan.mean);
     c.film.add_fixed_sums(sums, kept, samples, full_pass ? full_pass : 1, saturated);

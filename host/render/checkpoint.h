@@ -5,9 +5,10 @@
 //
 // The file: "caustic checkpoint 1\n", then zlib's compression of the key's lines, the plan, the
 // film and the finished units, then the CRC-32 of the compressed bytes. It is keyed by what makes
-// the image: the bytes of the scene and of every file it read, the algorithm, its parameters, the
-// seed, the sample, pass and photon counts, the film, max_depth, the unit plan, caustic's version
-// and the devices' kinds; a resume whose key differs is refused, naming what differs.
+// the image: the bytes of the scene and of every file it read, --camera and the -D values, the
+// algorithm, its parameters, the seed, the sample, pass and photon counts, the film, max_depth,
+// the unit size, caustic's version and the devices' kinds; a resume whose key differs is
+// refused, naming what differs. The CRC covers everything after the first line.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -27,7 +28,9 @@ struct CheckpointKey {
     // "" when equal, else what differs first ("the seed: 3 in the checkpoint, 4 here")
     std::string difference(const CheckpointKey& here) const;
 };
-CheckpointKey checkpoint_key(const Scene& scene, const RenderSettings& settings, const std::vector<std::string>& device_kinds);
+// extra: what else changed the scene on its way here (the command line's --camera and -D values)
+CheckpointKey checkpoint_key(const Scene& scene, const RenderSettings& settings, const std::vector<std::string>& device_kinds,
+                             const std::vector<std::pair<std::string, std::string>>& extra);
 
 struct Checkpoint {
     CheckpointKey key;

@@ -19,11 +19,12 @@ FixedFilm::FixedFilm(int width, int height, Mean mean)
     if (mean == Mean::PerPixel) kept_.assign((size_t)width * height, 0);
 }
 
+// A sum that reaches the limit is counted once, when it gets there.
 void FixedFilm::add_value(uint64_t& sum, uint64_t v) {
-    if (__builtin_add_overflow(sum, v, &sum)) {
-        sum = UINT64_MAX;
-        ++saturated_;
-    }
+    uint64_t s;
+    if (__builtin_add_overflow(sum, v, &s)) s = UINT64_MAX;
+    if (s == UINT64_MAX && sum != UINT64_MAX) ++saturated_;
+    sum = s;
 }
 
 void FixedFilm::add_pixel_sums(const std::vector<double>& rgb, const std::vector<uint32_t>& kept, uint32_t samples) {
@@ -31,7 +32,7 @@ void FixedFilm::add_pixel_sums(const std::vector<double>& rgb, const std::vector
         throw std::logic_error("FixedFilm::add_pixel_sums: a unit of another film");
     for (size_t i = 0; i < sum_.size(); ++i) {
         uint64_t v;
-        if (!to_fixed_64(rgb[i], v)) ++saturated_;
+        to_fixed_64(rgb[i], v);  // UINT64_MAX past the range: the sum reaches the limit
         add_value(sum_[i], v);
     }
     for (size_t i = 0; i < kept_.size(); ++i) kept_[i] += kept[i];
@@ -62,7 +63,7 @@ void FixedFilm::add_weighted_image(const Image& image, uint64_t weight) {
         throw std::logic_error("FixedFilm::add_weighted_image: an image of another size");
     for (size_t i = 0; i < sum_.size(); ++i) {
         uint64_t v;
-        if (!to_fixed_64((double)image.rgb[i] * (double)weight, v)) ++saturated_;
+        to_fixed_64((double)image.rgb[i] * (double)weight, v);
         add_value(sum_[i], v);
     }
     samples_ += weight;

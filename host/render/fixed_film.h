@@ -7,7 +7,7 @@
 // and a largest sum of 2^32 = 4.29e9 per pixel and channel, e.g. 10^5 samples of a pixel whose
 // mean is 4.3e4, or a 4K film of 10^10 light paths (1,200 a pixel) that reach 3.6e6 each. Every
 // estimate here is non-negative (a negative or non-finite sample is discarded on the device). A
-// sum that would pass the limit is held at it and counted (saturated()), never wrapped.
+// sum that would pass the limit is held at it and counted once (saturated()), never wrapped.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -39,7 +39,7 @@ public:
     Image image() const;
     uint64_t samples() const { return samples_; }  // per pixel (PerPixel), light paths (PerPass), the weights (PerWeight)
     uint64_t discarded() const;                     // samples left out of the per-pixel means
-    uint64_t saturated() const { return saturated_; }  // sums held at the limit
+    uint64_t saturated() const { return saturated_; }  // sums that reached the limit (each counted once)
     int width() const { return width_; }
     int height() const { return height_; }
     Mean mean() const { return mean_; }

@@ -222,7 +222,7 @@ bool UnitRender::take(uint64_t& unit, uint64_t served) {
         }
         if (in_flight_ == 0) return false;
         // a unit under way elsewhere may come back; the stop is polled meanwhile, and a snapshot
-        // asked for is served (snapshot_due)
+        // asked for is served (kNoUnit: the caller's serve_snapshot)
         if (options_.stop && options_.stop()) return false;
         if (snapshot_wanted_ > served) return true;
         cv_.wait_for(lock, std::chrono::milliseconds(20));
@@ -238,8 +238,7 @@ void UnitRender::give_back(uint64_t unit) {
     cv_.notify_all();
 }
 
-void UnitRender::finished(uint64_t unit) {
-    (void)unit;
+void UnitRender::finished() {
     {
         std::lock_guard<std::mutex> lock(mutex_);
         --in_flight_;
@@ -300,15 +299,18 @@ void UnitRender::run(Worker& w) {
     window.set_stop([this] { return quit_ || (options_.stop && options_.stop()); });
     if (chains_) run_chain(w, integ, *device);
     else run_units(w, integ);
+    window.set_stop(nullptr);
     try {
-        window.set_stop(nullptr);
         device->finish();
         serve_snapshot(w, true);  // the worker's last film, for the image
-        w.rays = integ.progress().rays;
-        w.report.discarded = integ.discarded_samples();
-        w.report.summary = integ.summary();
     } catch (const std::exception& e) {
         if (w.report.failure.empty()) w.report.failure = e.what();
+        lose_film(w);
+    }
+    try {
+        w.rays = integ.progress().rays;
+        w.report.summary = integ.summary();
+    } catch (const std::exception&) {
     }
     w.report.rays = w.rays;
     {
@@ -316,8 +318,31 @@ void UnitRender::run(Worker& w) {
         w.running = false;  // the render's clock stops here: freeing the device's memory is not rendering
     }
     cv_.notify_all();
+    // the film's buffers, the session's and the device itself, on this thread (CUDA's context is current here)
+    w.film.reset();
     session.reset();
     device.reset();
+}
+
+void UnitRender::lose_film(Worker& w) {
+    std::vector<uint64_t> lost;
+    {
+        std::lock_guard<std::mutex> lock(w.film_mutex);
+        for (uint64_t u : w.report.units)
+            if (std::find(w.snapshot_units.begin(), w.snapshot_units.end(), u) == w.snapshot_units.end()) lost.push_back(u);
+        w.report.units = w.snapshot_units;  // what the last read-back holds stands
+    }
+    if (lost.empty()) return;
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        for (uint64_t u : lost) {
+            given_back_.push_back(u);
+            --units_done_;
+            work_done_ -= std::min<uint64_t>(plan_.per_unit, plan_.work - std::min(plan_.work, u * plan_.per_unit));
+        }
+        w.report.given_back += lost.size();
+    }
+    cv_.notify_all();
 }
 
 void UnitRender::serve_snapshot(Worker& w, bool always) {
@@ -367,7 +392,7 @@ void UnitRender::run_units(Worker& w, Integrator& integ) {
             holding = false;
             work_done_ += std::min<uint64_t>(plan_.per_unit, plan_.work - std::min(plan_.work, unit * plan_.per_unit));
             ++units_done_;
-            finished(unit);  // wakes wait()
+            finished();  // wakes wait()
             // the ray count is a read-back, which waits for the device: a few times a second
             if (std::chrono::steady_clock::now() - rays_read > std::chrono::milliseconds(200)) {
                 w.rays = integ.progress().rays;
@@ -377,10 +402,20 @@ void UnitRender::run_units(Worker& w, Integrator& integ) {
         }
     } catch (const LaunchCancelled&) {
         // the stop: the unit under way is dropped
-        if (holding) finished(unit);
+        if (holding) finished();
     } catch (const std::exception& e) {
         w.report.failure = e.what();
-        if (holding) give_back(unit);  // the others render it
+        if (holding) {
+            give_back(unit);  // the others render it
+            std::lock_guard<std::mutex> lock(mutex_);
+            ++w.report.given_back;
+        }
+        // the finished units are on the device: read them back, or give them back too
+        try {
+            serve_snapshot(w, true);
+        } catch (const std::exception&) {
+            lose_film(w);
+        }
     }
 }
 
@@ -404,18 +439,24 @@ void UnitRender::run_chain(Worker& w, Integrator& integ, Device& device) {
         w.live_work = 0;
         return;
     }
-    device.finish();
-    Progress p = integ.progress();
-    w.rays = p.rays;
-    if (p.passes == 0) return;
-    {
-        std::lock_guard<std::mutex> lock(w.film_mutex);
-        w.film->host().add_weighted_image(integ.image(), p.passes);
-        w.report.units.push_back((uint64_t)w.index);
+    // the chain's image: its resolve is a launch, which the stop must not cancel now
+    device.launches().set_stop(nullptr);
+    try {
+        device.finish();
+        Progress p = integ.progress();
+        w.rays = p.rays;
+        if (p.passes > 0) {
+            Image image = integ.image();
+            std::lock_guard<std::mutex> lock(w.film_mutex);
+            w.film->host().add_weighted_image(image, p.passes);
+            w.report.units.push_back((uint64_t)w.index);
+            work_done_ += p.passes;
+            ++units_done_;
+        }
+    } catch (const std::exception& e) {
+        w.report.failure = e.what() + std::string(" (its chain is lost)");
     }
     w.live_work = 0;
-    work_done_ += p.passes;
-    ++units_done_;
 }
 
 void UnitRender::gather(FixedFilm& sum, std::vector<uint64_t>* units) {

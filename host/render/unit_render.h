@@ -50,8 +50,9 @@ struct WorkerReport {
     std::string device;  // "cuda:0 (NVIDIA H100 ...)"
     std::vector<uint64_t> units;  // finished, in the order it finished them
     std::string failure;          // why it ended early ("": it did not)
+    uint64_t given_back = 0;      // units it gave back to the others when it failed
     double compile_seconds = 0;
-    uint64_t rays = 0, discarded = 0;
+    uint64_t rays = 0;
     std::vector<std::string> summary;  // its integrator's summary lines, at its end
 };
 
@@ -67,6 +68,7 @@ public:
     // DeviceError when no worker is left.
     void prepare();
     // The render's clock starts: no launch is planned past deadline (has_deadline), units go out.
+    // image() and checkpoint() are for after start() (until then the workers wait for it).
     void start(bool has_deadline, std::chrono::steady_clock::time_point deadline);
     // Waits up to `seconds`, or until a unit is finished; true while any worker still renders.
     bool wait(double seconds);
@@ -74,8 +76,8 @@ public:
     Image image();                  // the finished units' merged image (waits for the running workers to read theirs back)
     // The finished units and their merged film, as image() gathers them (a checkpoint's; key unset).
     Checkpoint checkpoint();
-    Progress progress() const;      // of the finished units
-    uint64_t units_done() const { return units_done_; }
+    Progress progress() const;      // of the finished units (and the chains' passes so far)
+    uint64_t units_done() const { return units_done_; }  // finished, the resumed checkpoint's among them
     uint64_t discarded() const;     // of the last image()
     uint64_t saturated() const;     // fixed-point sums held at their limit, of the last image()
     std::vector<WorkerReport> reports() const;  // complete once wait() has returned false
@@ -93,7 +95,8 @@ private:
     void gather(FixedFilm& film, std::vector<uint64_t>* units);  // every worker's snapshot, and the resumed
     static constexpr uint64_t kNoUnit = ~(uint64_t)0;
     void give_back(uint64_t unit);  // a failed worker's unit
-    void finished(uint64_t unit);   // a unit merged
+    void finished();                // the unit under way merged, or dropped at the stop
+    void lose_film(Worker& w);      // w's device failed before its finished units were read back: give them back
     const Scene& scene_;
     RenderSettings settings_;
     UnitRenderOptions options_;
