@@ -281,10 +281,12 @@ void UnitRender::run(Worker& w) {
             if (!input_error_) input_error_ = std::current_exception();
         }
         w.report.failure = "bad input";
+        w.film.reset();  // before the device, on this thread
         end_setup(false);
         return;
     } catch (const std::exception& e) {
         w.report.failure = std::string("before its first unit: ") + e.what();
+        w.film.reset();
         end_setup(false);
         return;
     }
