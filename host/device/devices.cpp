@@ -46,8 +46,16 @@ DeviceChoice resolve_device_choice(const std::string& backend, const std::string
         return -1;
     };
     if (c.backend == "auto") {
-        if (c.index >= 0) return {first("cuda", false) >= 0 ? "cuda" : "opencl", c.index};
-        if (first("cuda", false) >= 0) return {"cuda", first("cuda", false)};
+        // as open_device: CUDA where a CUDA device opens, else OpenCL
+        bool cuda = first("cuda", false) >= 0;
+        if (cuda) {
+            try {
+                cuda_open(c.index >= 0 ? c.index : first("cuda", false));
+            } catch (const DeviceError&) {
+                cuda = false;
+            }
+        }
+        if (cuda) return {"cuda", c.index >= 0 ? c.index : first("cuda", false)};
         c.backend = "opencl";
     }
     if (c.index < 0) c.index = c.backend == "opencl" && first("opencl", true) >= 0 ? first("opencl", true) : first(c.backend.c_str(), false);

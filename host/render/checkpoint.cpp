@@ -75,7 +75,7 @@ CheckpointKey checkpoint_key(const Scene& scene, const RenderSettings& s, const 
     add("the film", std::to_string(s.width) + "x" + std::to_string(s.height));
     add("max_depth", std::to_string(s.max_depth));
     add("the kernels' features", s.specialise ? "specialised" : "all");
-    add("the unit samples", std::to_string(s.unit_samples));
+    add("the unit samples", std::to_string(s.unit_samples));  // (the default's inputs: the devices, below)
     std::string defines;
     for (const auto& d : s.kernel_defines) defines += (defines.empty() ? "" : " ") + d;
     add("the kernel defines", defines);

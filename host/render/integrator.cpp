@@ -17,7 +17,9 @@ UnitPlan pixel_unit_plan(const RenderSettings& s, uint64_t spp) {
     UnitPlan plan;
     uint64_t pixels = std::max<uint64_t>(1, (uint64_t)s.width * s.height);
     uint64_t samples = s.unit_gpu_only ? (1u << 22) : (1u << 18);
-    plan.per_unit = s.unit_samples ? s.unit_samples : (uint32_t)std::clamp<uint64_t>(samples / pixels, 1, 256);
+    uint64_t per_unit = std::clamp<uint64_t>(samples / pixels, 1, 256);
+    uint64_t spread = (spp + 4ull * s.unit_workers - 1) / (4ull * s.unit_workers);  // 4 units a worker
+    plan.per_unit = s.unit_samples ? s.unit_samples : (uint32_t)std::max<uint64_t>(1, std::min(per_unit, spread));
     plan.work = spp;
     plan.units = (spp + plan.per_unit - 1) / plan.per_unit;
     return plan;

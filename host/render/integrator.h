@@ -48,6 +48,7 @@ struct RenderSettings {
     size_t launch_items = 0;              // nonzero: every chunked launch this many items (tests)
     uint32_t unit_samples = 0;            // --unit-samples: samples (passes) a unit over devices; 0: pixel_unit_plan's
     bool unit_gpu_only = false;           // every device of the render is a GPU: larger units (pixel_unit_plan)
+    uint32_t unit_workers = 1;            // the render's workers: at least 4 units each where the work allows
     // --time: launches adapt to launch_target_ms, and none is planned past the deadline (set by
     // the caller when the clock starts: RenderSession::set_deadline)
     bool has_deadline = false;
@@ -122,7 +123,8 @@ public:
 
 // The plan of the per-pixel estimators: spp samples in units of per_unit, a pure function of the
 // settings: --unit-samples, else about 2^18 samples a unit (2^22 where every device is a GPU: a
-// unit then takes milliseconds there, where a CPU's takes a tenth of a second), 1 to 256 a pixel.
+// unit then takes milliseconds there, where a CPU's takes a tenth of a second), 1 to 256 a pixel,
+// and small enough for 4 units a worker where spp allows (no device idle while another works).
 UnitPlan pixel_unit_plan(const RenderSettings& settings, uint64_t spp);
 
 // What an integrator gets: the device, its programs, the uploaded scene.

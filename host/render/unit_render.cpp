@@ -117,6 +117,7 @@ UnitRender::UnitRender(const Scene& scene, const RenderSettings& settings, UnitR
     // the unit's size from the kinds of the devices named (the same list, the same plan)
     std::vector<DeviceInfo> listed = list_devices();
     settings_.unit_gpu_only = true;
+    settings_.unit_workers = (uint32_t)options_.devices.size();
     for (const DeviceChoice& c : options_.devices) {
         bool gpu = false;
         for (const DeviceInfo& d : listed) gpu |= backend_name(d.backend) == c.backend && d.index == c.index && d.is_gpu;

@@ -82,6 +82,7 @@ void PtracerIntegrator::reset(ResetScope) {
     ctx_.device.fill_zero(*counters_);
     passes_ = 0;
     traced_paths_ = 0;
+    traced_passes_ = 0;
     next_path_ = 0;
     unit_ = false;
     pass_.rewind();
@@ -103,6 +104,7 @@ bool PtracerIntegrator::trace_chunk() {
     fold_.launch((size_t)s.width * s.height * 3);
     next_path_ = 0;
     ++passes_;
+    ++traced_passes_;
     traced_paths_ += plan.paths;
     return true;
 }
@@ -164,7 +166,7 @@ Progress PtracerIntegrator::progress() const {
 
 std::vector<std::string> PtracerIntegrator::summary() const {
     std::vector<std::string> out;
-    out.push_back("light paths: " + std::to_string(traced_paths_ + next_path_) + " in " + std::to_string(passes_) + " passes of " +
+    out.push_back("light paths: " + std::to_string(traced_paths_ + next_path_) + " in " + std::to_string(traced_passes_) + " passes of " +
                   (plans_.size() > 1 ? std::to_string(plans_.back().paths) + "-" : std::string()) + std::to_string(plans_.front().paths));
     for (const auto& n : notes_) out.push_back("warning: " + n);
     return out;

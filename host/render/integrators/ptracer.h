@@ -47,7 +47,8 @@ private:
     int pass_slot_ = 0, emitters_slot_ = 0, params_slot_ = 0;
     uint32_t full_pass_ = 0, next_path_ = 0;
     uint64_t total_passes_ = 0, long_passes_ = 0;
-    uint64_t passes_ = 0, traced_paths_ = 0;  // whole passes so far and their paths
+    uint64_t passes_ = 0, traced_paths_ = 0;  // whole passes so far (a unit's: its index + 1) and their paths
+    uint64_t traced_passes_ = 0;              // whole passes traced (a worker's, over its units)
     bool unit_ = false;                       // rendering unit unit_index_ alone
     uint64_t unit_index_ = 0;
 };
