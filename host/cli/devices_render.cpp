@@ -87,17 +87,7 @@ int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::v
             {"caustic.command_line", cmd.command_line},
             {"caustic.version", std::string(CAUSTIC_VERSION) + " (" + CAUSTIC_COMMIT + ")"},
             {"caustic.device", cmd.devices}};
-        for (OutputFile& o : claimed) {
-            if (!o.claimed()) {
-                failed.push_back("cannot write " + o.path() + ": its temporary file could not be made again");
-                continue;
-            }
-            try {
-                write_image(o, img, meta, cmd.exposure, again);
-            } catch (const std::exception& e) {
-                failed.push_back(e.what());
-            }
-        }
+        write_claimed_outputs(claimed, img, meta, cmd.exposure, again, failed);
     };
     // --write-every K: after every K samples or passes of finished units
     std::vector<uint64_t> written_at;
@@ -195,11 +185,7 @@ int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::v
     }
     if (options.resume) sum << "  resumed                    " << resumed.units.size() << " units from " << cmd.resume << "\n";
     if (!cmd.checkpoint.empty() && checkpoint_failed.empty()) sum << "  checkpoint                 " << cmd.checkpoint << "\n";
-    for (const auto& o : pr.outputs) {
-        bool bad = false;
-        for (const auto& f : failed) bad = bad || f.find(o + ":") != std::string::npos;
-        if (!bad) sum << "  wrote " << o << "\n";
-    }
+    wrote_lines(sum, pr.outputs, failed);
     std::cout << sum.str();
 
     if (stats_file.claimed()) {

@@ -138,18 +138,7 @@ int run_render(const RenderCommand& cmd) {
             {"caustic.command_line", cmd.command_line},
             {"caustic.version", std::string(CAUSTIC_VERSION) + " (" + CAUSTIC_COMMIT + ")"},
             {"caustic.device", std::string(backend_name(dev.backend)) + ": " + dev.name}};
-        // every output is tried: one that cannot be written does not cost the others
-        for (OutputFile& o : claimed) {
-            if (!o.claimed()) {  // --write-every could not claim it again
-                failed.push_back("cannot write " + o.path() + ": its temporary file could not be made again");
-                continue;
-            }
-            try {
-                write_image(o, img, meta, cmd.exposure, again);
-            } catch (const std::exception& e) {
-                failed.push_back(e.what());
-            }
-        }
+        write_claimed_outputs(claimed, img, meta, cmd.exposure, again, failed);
     };
     std::vector<uint64_t> written_at;  // the passes after which --write-every wrote
     uint64_t next_write = cmd.write_every > 0 ? (uint64_t)cmd.write_every : ~0ull;
@@ -284,11 +273,7 @@ int run_render(const RenderCommand& cmd) {
         if (written_at.size() > 8) sum << " ... " << written_at.back() << " (" << written_at.size() << " times)";
         sum << "\n";
     }
-    for (const auto& o : outputs) {
-        bool bad = false;
-        for (const auto& f : failed) bad = bad || f.find(o + ":") != std::string::npos;
-        if (!bad) sum << "  wrote " << o << "\n";
-    }
+    wrote_lines(sum, outputs, failed);
     std::cout << sum.str();
 
     if (stats_file.claimed()) {

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <map>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -15,6 +16,7 @@
 
 #include "app/render_options.h"
 #include "common/output_file.h"
+#include "render/image_io.h"
 #include "render/integrator.h"
 
 namespace caustic {
@@ -75,6 +77,32 @@ inline std::string json_escape(const std::string& s) {
         else o += c;
     }
     return o;
+}
+
+// Writes the image into every claimed output (each one tried: one that cannot be written does
+// not cost the others; `again`: claimed anew for a later write); the errors go to `failed`.
+inline void write_claimed_outputs(std::vector<OutputFile>& claimed, const Image& img, const std::map<std::string, std::string>& meta,
+                                  double exposure, bool again, std::vector<std::string>& failed) {
+    for (OutputFile& o : claimed) {
+        if (!o.claimed()) {  // --write-every could not claim it again
+            failed.push_back("cannot write " + o.path() + ": its temporary file could not be made again");
+            continue;
+        }
+        try {
+            write_image(o, img, meta, exposure, again);
+        } catch (const std::exception& e) {
+            failed.push_back(e.what());
+        }
+    }
+}
+
+// The summary's "wrote FILE" lines: the outputs no error names.
+inline void wrote_lines(std::ostream& sum, const std::vector<std::string>& outputs, const std::vector<std::string>& failed) {
+    for (const auto& o : outputs) {
+        bool bad = false;
+        for (const auto& f : failed) bad = bad || f.find(o + ":") != std::string::npos;
+        if (!bad) sum << "  wrote " << o << "\n";
+    }
 }
 
 // `caustic render --devices`: the render spread over devices (devices_render.cpp); outputs and
