@@ -7,6 +7,7 @@ packages=(
   libglm-dev libtinyobjloader-dev libpugixml-dev libstb-dev libtinyexr-dev
   catch2 libcli11-dev zlib1g-dev
   libglfw3-dev libepoxy-dev xvfb xauth libgl1-mesa-dri xdotool
+  libopenmpi-dev openmpi-bin
   gnuplot-nox python3-pip
 )
 # --fuzz: also clang, for the libFuzzer targets (scripts/fuzz.sh); --nvrtc: NVRTC from PyPI even

@@ -20,6 +20,7 @@ struct RenderCommand {
     int unit_samples = 0;  // --unit-samples: samples (passes) a unit over devices; 0: from the film's size
     std::string checkpoint, resume;  // --checkpoint FILE (written every checkpoint_every s and at the end), --resume FILE
     double checkpoint_every = 60;
+    bool mpi = false;  // --mpi: one rank of `mpirun -n N caustic render ... --mpi` (host/mpi/)
     std::string algo;
     int spp = -1;
     long long photons = -1;

@@ -14,6 +14,31 @@
 
 namespace caustic {
 
+std::vector<std::string> device_kinds(const std::vector<DeviceChoice>& devices) {
+    std::vector<std::string> kinds;
+    std::vector<DeviceInfo> listed = list_devices();
+    for (const DeviceChoice& c : devices) {
+        std::string kind = c.backend + ":" + std::to_string(c.index);
+        for (const DeviceInfo& d : listed)
+            if (backend_name(d.backend) == c.backend && d.index == c.index) kind = c.backend + " " + d.name + " (" + d.driver + ")";
+        kinds.push_back(kind);
+    }
+    return kinds;
+}
+
+std::map<std::string, std::string> unit_render_meta(const RenderCommand& cmd, const std::string& algorithm, const Progress& p, uint64_t units,
+                                                    double seconds, uint32_t seed, const std::string& devices) {
+    return {{"caustic.algorithm", algorithm},
+            {"caustic.spp", std::to_string(p.spp)},
+            {"caustic.passes", std::to_string(p.passes)},
+            {"caustic.units", std::to_string(units)},
+            {"caustic.seconds", std::to_string(seconds)},
+            {"caustic.seed", std::to_string(seed)},
+            {"caustic.command_line", cmd.command_line},
+            {"caustic.version", std::string(CAUSTIC_VERSION) + " (" + CAUSTIC_COMMIT + ")"},
+            {"caustic.device", devices}};
+}
+
 int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::vector<DeviceChoice>& devices,
                       std::vector<OutputFile>& claimed, OutputFile& stats_file, std::atomic<bool>& interrupted, void (*handler)(int)) {
     Scene& scene = pr.scene;
@@ -37,16 +62,7 @@ int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::v
         }
     }
     // --resume: the checkpoint of this very render (its key), read before any work
-    std::vector<std::string> kinds;
-    {
-        std::vector<DeviceInfo> listed = list_devices();
-        for (const DeviceChoice& c : devices) {
-            std::string kind = c.backend + ":" + std::to_string(c.index);
-            for (const DeviceInfo& d : listed)
-                if (backend_name(d.backend) == c.backend && d.index == c.index) kind = c.backend + " " + d.name + " (" + d.driver + ")";
-            kinds.push_back(kind);
-        }
-    }
+    std::vector<std::string> kinds = device_kinds(devices);
     CheckpointKey key;
     if (!cmd.checkpoint.empty() || !cmd.resume.empty()) {
         std::string defines;
@@ -77,17 +93,8 @@ int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::v
     auto write_outputs = [&](double seconds, bool again, std::vector<std::string>& failed) {
         Progress p = render.progress();
         Image img = render.image();
-        std::map<std::string, std::string> meta = {
-            {"caustic.algorithm", name},
-            {"caustic.spp", std::to_string(p.spp)},
-            {"caustic.passes", std::to_string(p.passes)},
-            {"caustic.units", std::to_string(render.units_done())},
-            {"caustic.seconds", std::to_string(seconds)},
-            {"caustic.seed", std::to_string(settings.seed)},
-            {"caustic.command_line", cmd.command_line},
-            {"caustic.version", std::string(CAUSTIC_VERSION) + " (" + CAUSTIC_COMMIT + ")"},
-            {"caustic.device", cmd.devices}};
-        write_claimed_outputs(claimed, img, meta, cmd.exposure, again, failed);
+        write_claimed_outputs(claimed, img, unit_render_meta(cmd, name, p, render.units_done(), seconds, settings.seed, cmd.devices),
+                              cmd.exposure, again, failed);
     };
     // --write-every K: after every K samples or passes of finished units
     std::vector<uint64_t> written_at;
@@ -124,100 +131,26 @@ int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::v
     progress.done();
     std::signal(SIGINT, old_handler);
 
-    Progress p = render.progress();
-    std::vector<WorkerReport> reports = render.reports();
-    size_t failed_workers = 0;
-    for (const auto& r : reports) failed_workers += !r.failure.empty();
-    // units left unrendered with no stop asked for: devices failed and none was left to take them
-    // (a chain whose device failed is lost by design: the others' average stands), or every device failed
-    const bool chains = render.plan().mean == FixedFilm::Mean::PerWeight;
-    const bool lost = failed_workers > 0 && !interrupted &&
-                      (failed_workers == reports.size() || (!timed && !chains && render.units_done() < render.plan().units));
-    for (const auto& r : reports) {
-        if (r.failure.empty()) continue;
-        std::cerr << (lost ? "error: " : "warning: ") << r.device << " failed: " << r.failure;
-        if (r.given_back) std::cerr << " (" << r.given_back << (r.given_back == 1 ? " unit" : " units") << " given back to the others)";
-        std::cerr << "\n";
-    }
-    if (lost && render.units_done() < render.plan().units && !chains)
-        std::cerr << "error: " << render.plan().units - render.units_done() << " of " << render.plan().units
-                  << " units were not rendered: no device was left to take them\n";
-    const bool nothing = render.units_done() == 0;
-    if (nothing && interrupted) {
-        if (!cmd.quiet) std::cerr << "interrupted before the first unit: no output written\n";
-        return 130;
-    }
-    if (interrupted && !cmd.quiet) std::cerr << "interrupted: writing what has accumulated\n";
-    if (nothing && lost) {
-        std::cerr << "caustic: error: no device is left and no unit was complete: no output written\n";
-        return 1;
-    }
-    if (nothing && !cmd.no_warnings) std::cerr << "warning: no unit was complete: the image is empty\n";
-    std::vector<std::string> failed;
-    write_outputs(elapsed, false, failed);
-    if (!cmd.checkpoint.empty()) write_checkpoint_now();  // the render's last state, whole
-    failed.insert(failed.end(), checkpoint_failed.begin(), checkpoint_failed.end());
-
-    std::ostringstream sum;
-    sum.setf(std::ios::fixed);
-    sum.precision(3);
-    sum << "caustic render: " << scene.name << " " << settings.width << "x" << settings.height << ", " << name << ", " << p.spp
-        << (render.plan().mean == FixedFilm::Mean::PerPixel ? " spp" : " passes") << " in " << render.units_done() << " of "
-        << render.plan().units << (render.plan().mean == FixedFilm::Mean::PerWeight ? " chains of up to " : " units of ")
-        << render.plan().per_unit << ", on " << reports.size() << " devices\n"
-        << "  render                     " << elapsed << " s, " << p.rays << " rays, " << human_rate(elapsed > 0 ? p.rays / elapsed : 0)
-        << "rays/s\n"
-        << "  discarded samples          " << render.discarded() << "\n";
-    for (size_t i = 0; i < reports.size(); ++i) {
-        const WorkerReport& r = reports[i];
-        sum << "  worker " << i << "                   " << r.device << ": " << r.units.size() << " units, kernel build "
-            << r.compile_seconds << " s" << (r.failure.empty() ? "" : ", failed: " + r.failure) << "\n";
-    }
-    if (render.saturated())
-        sum << "  warning: " << render.saturated() << " pixel sums reached the fixed-point film's limit (4.29e9) and were held there\n";
-    if (!reports.empty())
-        for (const auto& line : reports.front().summary) sum << "  worker 0: " << line << "\n";
-    if (!written_at.empty()) {
-        sum << "  --write-every " << cmd.write_every << ": outputs also written after";
-        for (size_t i = 0; i < written_at.size() && i < 8; ++i) sum << " " << written_at[i];
-        if (written_at.size() > 8) sum << " ... " << written_at.back() << " (" << written_at.size() << " times)";
-        sum << (render.plan().mean == FixedFilm::Mean::PerPixel ? " samples\n" : " passes\n");
-    }
-    if (options.resume) sum << "  resumed                    " << resumed.units.size() << " units from " << cmd.resume << "\n";
-    if (!cmd.checkpoint.empty() && checkpoint_failed.empty()) sum << "  checkpoint                 " << cmd.checkpoint << "\n";
-    wrote_lines(sum, pr.outputs, failed);
-    std::cout << sum.str();
-
-    if (stats_file.claimed()) {
-        std::ostringstream j;
-        j << "{\n  \"scene\": \"" << json_escape(cmd.scene) << "\",\n  \"algorithm\": \"" << name << "\",\n"
-          << "  \"width\": " << settings.width << ",\n  \"height\": " << settings.height << ",\n"
-          << "  \"spp\": " << p.spp << ",\n  \"passes\": " << p.passes << ",\n"
-          << "  \"units\": " << render.plan().units << ",\n  \"units_done\": " << render.units_done() << ",\n"
-          << "  \"unit_samples\": " << render.plan().per_unit << ",\n"
-          << "  \"seed\": " << settings.seed << ",\n  \"seconds\": " << elapsed << ",\n"
-          << "  \"rays\": " << p.rays << ",\n  \"discarded_samples\": " << render.discarded() << ",\n"
-          << "  \"saturated_sums\": " << render.saturated() << ",\n"
-          << "  \"interrupted\": " << (interrupted ? "true" : "false") << ",\n  \"devices\": [";
-        for (size_t i = 0; i < reports.size(); ++i) {
-            const WorkerReport& r = reports[i];
-            j << (i ? "," : "") << "\n    {\"device\": \"" << json_escape(r.device) << "\", \"compile_seconds\": " << r.compile_seconds
-              << ", \"rays\": " << r.rays << ", \"failure\": \"" << json_escape(r.failure) << "\", \"units\": [";
-            for (size_t k = 0; k < r.units.size(); ++k) j << (k ? ", " : "") << r.units[k];
-            j << "]}";
-        }
-        j << "\n  ],\n  \"outputs\": [";
-        for (size_t i = 0; i < pr.outputs.size(); ++i) j << (i ? ", " : "") << "\"" << json_escape(pr.outputs[i]) << "\"";
-        j << "]\n}\n";
-        try {
-            stats_file.write_text(j.str());
-        } catch (const std::exception& e) {
-            failed.push_back(e.what());
-        }
-    }
-    for (const auto& f : failed) std::cerr << "caustic: error: " << f << "\n";
-    if (!failed.empty() || lost) return 1;
-    return interrupted ? 130 : 0;
+    UnitRenderEnd end;
+    end.name = name;
+    end.progress = render.progress();
+    end.plan = render.plan();
+    end.units_done = render.units_done();
+    end.elapsed = elapsed;
+    end.timed = timed;
+    end.interrupted = interrupted;
+    end.reports = render.reports();
+    end.written_at = written_at;
+    end.resumed_units = options.resume ? resumed.units.size() : 0;
+    end.where = "on " + std::to_string(end.reports.size()) + " devices";
+    auto write_last = [&](std::vector<std::string>& failed, std::vector<std::string>& last_checkpoint_failed) {
+        write_outputs(elapsed, false, failed);
+        if (!cmd.checkpoint.empty()) write_checkpoint_now();  // the render's last state, whole
+        last_checkpoint_failed = checkpoint_failed;
+        end.discarded = render.discarded();  // of the last image
+        end.saturated = render.saturated();
+    };
+    return finish_unit_render(cmd, pr, end, stats_file, write_last);
 }
 
 }  // namespace caustic

@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
     render->add_option("--checkpoint", rc.checkpoint, "write the finished units and their image to FILE every --checkpoint-every seconds and at the end (a render over units: --devices, or the one device)");
     render->add_option("--checkpoint-every", rc.checkpoint_every, "seconds between checkpoints (default 60)");
     render->add_option("--resume", rc.resume, "continue the render of a checkpoint: the same scene, files, parameters and devices' kinds");
+    render->add_flag("--mpi", rc.mpi, "one rank of `mpirun -n N caustic render SCENE --mpi`: rank 0 reads the scene and sends its files, every rank renders units on its --devices (default local-rank: the GPU of its index on its host), rank 0 writes");
     render->add_option("--unit-samples", rc.unit_samples, "a render in units (--devices, --checkpoint): samples per pixel (or passes) a unit, 1 to 256 (default: about 2^18 samples a unit, 2^22 on GPUs only)");
 
     std::string cmp_image, cmp_ref, cmp_map;

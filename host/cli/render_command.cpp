@@ -17,6 +17,7 @@
 #include "caustic_version.h"
 #include "commands.h"
 #include "render_report.h"
+#include "mpi/mpi_render.h"
 #include "common/process_memory.h"
 #include "render/error_log.h"
 #include "render/image_io.h"
@@ -32,7 +33,47 @@ void on_sigint(int) { g_interrupted = true; }
 
 }  // namespace
 
+void check_render_counts(const RenderCommand& cmd, RenderSettings& settings) {
+    if (cmd.write_every < 0) throw InputError("--write-every", 0, "the pass interval must not be negative");
+    // a unit's pass is one launch a chunk of pixels: more than 256 samples a pixel would make launches the stop cannot cut short
+    if (cmd.unit_samples < 0 || cmd.unit_samples > 256)
+        throw InputError("--unit-samples", 0, "the samples a unit are 1 to 256 (0: from the film's size)");
+    settings.unit_samples = (uint32_t)cmd.unit_samples;
+}
+
+void check_unit_render(const RenderCommand& cmd, const RenderSettings& settings, const char* by) {
+    if (!cmd.checkpoint.empty() || !cmd.resume.empty()) {
+        if (settings.algo().spreads_as_chains)
+            throw InputError(cmd.checkpoint.empty() ? "--resume" : "--checkpoint", 0,
+                             settings.algo().name + " keeps each hit point's statistics on the device, which a checkpoint does not hold yet");
+        if (!(cmd.checkpoint_every > 0)) throw InputError("--checkpoint-every", 0, "the interval must be a positive number of seconds");
+    }
+    auto refuse = [&](bool given, const char* option) {
+        if (given) throw InputError(by, 0, std::string(option) + " goes with a render on one device without units: leave " + by + " out to use it");
+    };
+    refuse(!cmd.device.empty() && !cmd.devices.empty(), "--device");
+    refuse(!cmd.debug_view.empty(), "--debug-view");
+    refuse(!cmd.reference.empty(), "--reference");
+    refuse(cmd.stage_times, "--stage-times");
+    if (cmd.write_every > 0 && settings.algo().spreads_as_chains)
+        throw InputError(by, 0, "--write-every: " + settings.algo().name +
+                                    "'s chains (one a device) are merged at their end only: leave --write-every out");
+}
+
+std::vector<OutputFile> claim_outputs(const std::vector<std::string>& outputs) {
+    // every file written, claimed before any device work: a place that cannot be written is bad input
+    std::vector<OutputFile> claimed;
+    for (size_t i = 0; i < outputs.size(); ++i) {
+        for (size_t j = 0; j < i; ++j)
+            if (std::filesystem::absolute(outputs[i]).lexically_normal() == std::filesystem::absolute(outputs[j]).lexically_normal())
+                throw InputError(outputs[i], 0, "given twice as an output");
+        claimed.emplace_back(outputs[i]);
+    }
+    return claimed;
+}
+
 int run_render(const RenderCommand& cmd) {
+    if (cmd.mpi) return run_mpi_render(cmd);
     PreparedRender pr = prepare_render(cmd);
     // voronoi: every photon's cell, by a two-photon estimate with the cone filter (the thesis's
     // picture of a map); the other views come from the integrator after the render
@@ -49,43 +90,15 @@ int run_render(const RenderCommand& cmd) {
     Scene& scene = pr.scene;
     RenderSettings& settings = pr.settings;
     std::vector<std::string>& outputs = pr.outputs;
-    if (cmd.write_every < 0) throw InputError("--write-every", 0, "the pass interval must not be negative");
+    check_render_counts(cmd, settings);
     std::vector<DeviceChoice> devices;
-    const bool checkpoints = !cmd.checkpoint.empty() || !cmd.resume.empty();
-    if (checkpoints) {
-        if (settings.algo().spreads_as_chains)
-            throw InputError(cmd.checkpoint.empty() ? "--resume" : "--checkpoint", 0,
-                             settings.algo().name + " keeps each hit point's statistics on the device, which a checkpoint does not hold yet");
-        if (!(cmd.checkpoint_every > 0)) throw InputError("--checkpoint-every", 0, "the interval must be a positive number of seconds");
-    }
-    if (!cmd.devices.empty() || checkpoints) {
-        const char* by = cmd.devices.empty() ? (cmd.checkpoint.empty() ? "--resume" : "--checkpoint") : "--devices";
-        auto refuse = [&](bool given, const char* option) {
-            if (given) throw InputError(by, 0, std::string(option) + " goes with a render on one device without units: leave " + by + " out to use it");
-        };
-        refuse(!cmd.device.empty() && !cmd.devices.empty(), "--device");
-        refuse(!cmd.debug_view.empty(), "--debug-view");
-        refuse(!cmd.reference.empty(), "--reference");
-        refuse(cmd.stage_times, "--stage-times");
-        if (cmd.write_every > 0 && settings.algo().spreads_as_chains)
-            throw InputError("--devices", 0, "--write-every: " + settings.algo().name +
-                                                 "'s chains (one a device) are merged at their end only: leave --write-every out");
+    if (!cmd.devices.empty() || !cmd.checkpoint.empty() || !cmd.resume.empty()) {
+        check_unit_render(cmd, settings, cmd.devices.empty() ? (cmd.checkpoint.empty() ? "--resume" : "--checkpoint") : "--devices");
         // a checkpoint is a render in units: on --devices, or on the one device of --device
         devices = cmd.devices.empty() ? std::vector<DeviceChoice>{resolve_device_choice(cmd.backend, cmd.device)}
                                       : parse_device_list(cmd.backend, cmd.devices);
     }
-    // a unit's pass is one launch a chunk of pixels: more than 256 samples a pixel would make launches the stop cannot cut short
-    if (cmd.unit_samples < 0 || cmd.unit_samples > 256)
-        throw InputError("--unit-samples", 0, "the samples a unit are 1 to 256 (0: from the film's size)");
-    settings.unit_samples = (uint32_t)cmd.unit_samples;
-    // every file written, claimed before any device work: a place that cannot be written is bad input
-    std::vector<OutputFile> claimed;
-    for (size_t i = 0; i < outputs.size(); ++i) {
-        for (size_t j = 0; j < i; ++j)
-            if (std::filesystem::absolute(outputs[i]).lexically_normal() == std::filesystem::absolute(outputs[j]).lexically_normal())
-                throw InputError(outputs[i], 0, "given twice as an output");
-        claimed.emplace_back(outputs[i]);
-    }
+    std::vector<OutputFile> claimed = claim_outputs(outputs);
     OutputFile stats_file;
     if (!cmd.stats_json.empty()) stats_file = OutputFile(cmd.stats_json);
     if (!devices.empty()) return render_on_devices(cmd, pr, devices, claimed, stats_file, g_interrupted, on_sigint);

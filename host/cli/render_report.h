@@ -1,9 +1,11 @@
 // render_report.h - what `caustic render` shows while it runs and writes when done: the
 // progress line and the pieces of its summary and --stats-json, shared by the one-device render
-// (render_command.cpp) and the render over several devices (devices_render.cpp).
+// (render_command.cpp), the render over several devices (devices_render.cpp) and over MPI ranks
+// (host/mpi/mpi_render.cpp).
 #pragma once
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <cstdio>
@@ -12,12 +14,14 @@
 #include <string>
 
 #include <atomic>
+#include <functional>
 #include <vector>
 
 #include "app/render_options.h"
 #include "common/output_file.h"
 #include "render/image_io.h"
 #include "render/integrator.h"
+#include "render/unit_render.h"
 
 namespace caustic {
 
@@ -48,7 +52,7 @@ public:
         double since = std::chrono::duration<double>(now - last_).count();
         if (!force && since < (tty_ ? 0.2 : 5.0)) return;
         last_ = now;
-        double frac = p.fraction;
+        double frac = std::min(1.0, std::max(0.0, p.fraction));
         if (time_limit > 0) frac = std::max(frac, std::min(1.0, elapsed / time_limit));
         double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
         if (time_limit > 0) eta = std::min(eta, std::max(0.0, time_limit - elapsed));
@@ -109,5 +113,38 @@ inline void wrote_lines(std::ostream& sum, const std::vector<std::string>& outpu
 // the stats file claimed by run_render, interrupted set by `handler` on SIGINT.
 int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::vector<DeviceChoice>& devices,
                       std::vector<OutputFile>& claimed, OutputFile& stats_file, std::atomic<bool>& interrupted, void (*handler)(int));
+
+// The checks of render_command.cpp that a render over MPI ranks makes too: the counts
+// (--write-every, --unit-samples, into settings), what a render in units refuses (`by`: the
+// option that asks for units), and every output claimed (bad input where it cannot be written).
+void check_render_counts(const RenderCommand& cmd, RenderSettings& settings);
+void check_unit_render(const RenderCommand& cmd, const RenderSettings& settings, const char* by);
+std::vector<OutputFile> claim_outputs(const std::vector<std::string>& outputs);
+
+// The kinds of these devices, as a checkpoint's key names them, and the metadata of a render in
+// units' outputs (devices_render.cpp).
+std::vector<std::string> device_kinds(const std::vector<DeviceChoice>& devices);
+std::map<std::string, std::string> unit_render_meta(const RenderCommand& cmd, const std::string& algorithm, const Progress& p, uint64_t units,
+                                                    double seconds, uint32_t seed, const std::string& devices);
+
+// How a render in units ended, on the devices of one host or over MPI ranks, for its end.
+struct UnitRenderEnd {
+    std::string name;  // the algorithm's
+    Progress progress;
+    UnitPlan plan;
+    uint64_t units_done = 0, discarded = 0, saturated = 0;  // the last two: of the last image
+    double elapsed = 0;
+    bool timed = false, interrupted = false;
+    std::vector<WorkerReport> reports;  // every worker's (over MPI, its device named with its rank)
+    std::vector<uint64_t> written_at;   // the samples or passes of the --write-every outputs
+    size_t resumed_units = 0;
+    std::string where;                  // "on 2 devices"
+    std::vector<std::string> notes;     // more summary lines (after the workers')
+};
+// The end (unit_render_end.cpp): the devices that failed named, write_last's outputs and
+// checkpoint (it fills the film's discarded and saturated counts), the summary and --stats-json;
+// returns the exit code.
+int finish_unit_render(const RenderCommand& cmd, PreparedRender& pr, UnitRenderEnd& end, OutputFile& stats_file,
+                       const std::function<void(std::vector<std::string>& failed, std::vector<std::string>& checkpoint_failed)>& write_last);
 
 }  // namespace caustic

@@ -85,6 +85,7 @@ private:
 
 struct UnitRender::Worker {
     int index = 0;
+    uint32_t chain = 0;  // its chain's number among every process's (ppm, sppm)
     DeviceChoice choice;
     std::thread thread;
     mutable std::mutex film_mutex;
@@ -102,12 +103,26 @@ struct UnitRender::Worker {
 
 uint32_t chain_seed(uint32_t seed, uint32_t chain) { return seed + chain * 0x9E3779B9u; }
 
+bool devices_all_gpu(const std::vector<DeviceChoice>& devices) {
+    std::vector<DeviceInfo> listed = list_devices();
+    bool all = true;
+    for (const DeviceChoice& c : devices) {
+        bool gpu = false;
+        for (const DeviceInfo& d : listed) gpu |= backend_name(d.backend) == c.backend && d.index == c.index && d.is_gpu;
+        all &= gpu;
+    }
+    return all;
+}
+
 UnitRender::UnitRender(const Scene& scene, const RenderSettings& settings, UnitRenderOptions options)
     : scene_(scene), settings_(settings), options_(std::move(options)) {
     name_ = settings_.algo().name;
     chains_ = settings_.algo().spreads_as_chains;
     if (options_.devices.empty()) throw InputError("--devices", 0, "no device named");
-    const uint64_t chains = options_.devices.size(), passes = settings_.passes ? settings_.passes : settings_.spp;  // the family's rule
+    if (options_.ranks == 0 || options_.rank >= options_.ranks) throw std::logic_error("UnitRender: a rank outside the ranks");
+    const bool alone = options_.total_workers == 0;
+    const uint64_t chains = alone ? options_.devices.size() : options_.total_workers;
+    const uint64_t passes = settings_.passes ? settings_.passes : settings_.spp;  // the family's rule
     if (chains_) {
         plan_.units = chains;
         plan_.work = passes;
@@ -115,22 +130,17 @@ UnitRender::UnitRender(const Scene& scene, const RenderSettings& settings, UnitR
         plan_.mean = FixedFilm::Mean::PerWeight;
     }
     // the unit's size from the kinds of the devices named (the same list, the same plan)
-    std::vector<DeviceInfo> listed = list_devices();
-    settings_.unit_gpu_only = true;
-    settings_.unit_workers = (uint32_t)options_.devices.size();
-    for (const DeviceChoice& c : options_.devices) {
-        bool gpu = false;
-        for (const DeviceInfo& d : listed) gpu |= backend_name(d.backend) == c.backend && d.index == c.index && d.is_gpu;
-        settings_.unit_gpu_only &= gpu;
-    }
+    settings_.unit_gpu_only = alone ? devices_all_gpu(options_.devices) : options_.all_gpu;
+    settings_.unit_workers = (uint32_t)chains;
     for (size_t i = 0; i < options_.devices.size(); ++i) {
         auto w = std::make_unique<Worker>();
         w->index = (int)i;
+        w->chain = (alone ? 0 : options_.first_worker) + (uint32_t)i;
         w->choice = options_.devices[i];
         w->settings = settings_;
         if (chains_) {
-            w->settings.seed = chain_seed(settings_.seed, (uint32_t)i);
-            w->settings.passes = (uint32_t)(passes / chains + (i < passes % chains ? 1 : 0));
+            w->settings.seed = chain_seed(settings_.seed, w->chain);
+            w->settings.passes = (uint32_t)(passes / chains + (w->chain < passes % chains ? 1 : 0));
         }
         w->report.device = w->choice.backend + ":" + std::to_string(w->choice.index);
         workers_.push_back(std::move(w));
@@ -174,11 +184,13 @@ void UnitRender::prepare() {
             throw InputError("--resume", 0, "the checkpoint's units are not this render's");
         resumed_.assign(plan_.units, false);
         for (uint64_t u : c->units) {
+            if (u >= plan_.units) throw InputError("--resume", 0, "the checkpoint holds unit " + std::to_string(u) + " of " + std::to_string(plan_.units));
             resumed_[u] = true;
+            if (options_.resumed_elsewhere) continue;
             ++units_done_;
             work_done_ += std::min<uint64_t>(plan_.per_unit, plan_.work - std::min(plan_.work, u * plan_.per_unit));
         }
-        resumed_film_ = c->film;
+        if (!options_.resumed_elsewhere) resumed_film_ = c->film;
     }
 }
 
@@ -215,7 +227,9 @@ bool UnitRender::take(uint64_t& unit, uint64_t served) {
             ++in_flight_;
             return true;
         }
-        while (next_unit_ < plan_.units && !resumed_.empty() && resumed_[next_unit_]) ++next_unit_;  // in the checkpoint
+        // in the checkpoint, or another rank's
+        while (next_unit_ < plan_.units && ((!resumed_.empty() && resumed_[next_unit_]) || next_unit_ % options_.ranks != options_.rank))
+            ++next_unit_;
         if (next_unit_ < plan_.units) {
             unit = next_unit_++;
             ++in_flight_;
@@ -452,7 +466,7 @@ void UnitRender::run_chain(Worker& w, Integrator& integ, Device& device) {
             Image image = integ.image();
             std::lock_guard<std::mutex> lock(w.film_mutex);
             w.film->host().add_weighted_image(image, p.passes);
-            w.report.units.push_back((uint64_t)w.index);
+            w.report.units.push_back((uint64_t)w.chain);
             work_done_ += p.passes;
             ++units_done_;
         }
@@ -476,7 +490,7 @@ void UnitRender::gather(FixedFilm& sum, std::vector<uint64_t>* units) {
         });
     }
     sum = resumed_film_;
-    if (units && options_.resume) *units = options_.resume->units;
+    if (units && options_.resume && !options_.resumed_elsewhere) *units = options_.resume->units;
     for (const auto& w : workers_) {
         std::lock_guard<std::mutex> lock(w->film_mutex);
         sum.add(w->snapshot);

@@ -40,6 +40,13 @@ struct UnitRenderOptions {
     std::string cache_dir;              // the kernel cache ("": none)
     std::function<bool()> stop;         // polled by every worker's launch window (thread-safe)
     const Checkpoint* resume = nullptr;  // --resume: its units are done (its key checked by the caller)
+    bool resumed_elsewhere = false;      // MPI ranks but 0: resume's units are skipped, their film and counts are rank 0's
+    // One process of an MPI render (host/mpi/): rank `rank` of `ranks` takes the units u with
+    // u % ranks == rank, and its workers are chains first_worker, first_worker + 1, ... of
+    // total_workers; every rank plans the units alike, from total_workers and all_gpu (every
+    // rank's devices GPUs). total_workers 0: this process alone.
+    uint32_t rank = 0, ranks = 1, first_worker = 0, total_workers = 0;
+    bool all_gpu = false;
     // tests: worker fail_worker's device fails inside its fail_at_unit-th unit (0: the first)
     int fail_worker = -1;
     uint64_t fail_at_unit = 0;
@@ -55,6 +62,9 @@ struct WorkerReport {
     uint64_t rays = 0;
     std::vector<std::string> summary;  // its integrator's summary lines, at its end
 };
+
+// Every device of the list is a GPU (the render then takes larger units: pixel_unit_plan).
+bool devices_all_gpu(const std::vector<DeviceChoice>& devices);
 
 // Chain c's seed (chain 0: the render's own).
 uint32_t chain_seed(uint32_t seed, uint32_t chain);

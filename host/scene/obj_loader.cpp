@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "scene.h"
+#include "scene_files.h"
 
 namespace caustic {
 namespace {
@@ -43,9 +44,10 @@ void check_numbers(const std::string& path, int line, std::istringstream& ss, si
 }
 
 // Checks every line; returns the counts of v/vn/vt.
-void validate_obj_text(const std::string& path, std::vector<std::string>& warnings) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, 0, "cannot open the mesh file");
+// mtl_libs: the material libraries it names that exist, in order.
+void validate_obj_text(const std::string& path, const std::string& text, std::vector<std::string>& warnings,
+                       std::vector<std::string>& mtl_libs) {
+    std::istringstream in(text);
     {
         // a binary file (an image, a compiled program) given as .obj: say so, not "no vertices"
         char head[4096];
@@ -121,8 +123,9 @@ void validate_obj_text(const std::string& path, std::vector<std::string>& warnin
             std::string lib;
             std::getline(ss >> std::ws, lib);
             while (!lib.empty() && (lib.back() == ' ' || lib.back() == '\t')) lib.pop_back();
-            std::error_code ec;
-            if (!lib.empty() && !fs::is_regular_file(fs::path(path).parent_path() / lib, ec))
+            std::string lib_path = (fs::path(path).parent_path() / lib).lexically_normal().string();
+            if (!lib.empty() && scene_file_exists(lib_path)) mtl_libs.push_back(lib_path);
+            else if (!lib.empty())
                 warnings.push_back(InputError::format(path, lineno, "warning: material library '" + lib +
                                                                          "' not found: its materials are grey diffuse"));
         } else if (key == "o" || key == "g" || key == "s" || key == "usemtl") {
@@ -148,14 +151,20 @@ void validate_obj_text(const std::string& path, std::vector<std::string>& warnin
 
 ObjMesh read_obj(const std::string& path, bool with_materials) {
     ObjMesh mesh;
-    validate_obj_text(path, mesh.warnings);
+    std::string text, mtl_text;
+    if (!read_scene_file(path, text)) throw InputError(path, 0, "cannot open the mesh file");
+    std::vector<std::string> mtl_libs;
+    validate_obj_text(path, text, mesh.warnings, mtl_libs);
+    // the libraries' text read here (from disk, or the bytes an MPI render sent), one after the other
+    for (const std::string& lib : with_materials ? mtl_libs : std::vector<std::string>{}) {
+        std::string t;
+        if (read_scene_file(lib, t)) mtl_text += t + "\n";
+    }
     tinyobj::ObjReaderConfig config;
     config.triangulate = true;
     config.vertex_color = false;
-    config.mtl_search_path = fs::path(path).parent_path().string();
     tinyobj::ObjReader reader;
-    if (!with_materials) config.mtl_search_path = "/nonexistent-caustic-skip-mtl/";
-    if (!reader.ParseFromFile(path, config))
+    if (!reader.ParseFromString(text, mtl_text, config))
         throw InputError(path, 0, "cannot read the mesh: " + reader.Error());
     if (with_materials && !reader.Warning().empty()) {
         std::istringstream ws(reader.Warning());
@@ -259,7 +268,7 @@ ObjMesh read_obj(const std::string& path, bool with_materials) {
 Scene load_obj_scene(const std::string& path) {
     Scene scene;
     scene.path = path;
-    scene.files.push_back(path);  // (its .mtl and textures are not listed)
+    SceneFileScope files;  // the mesh and its .mtl
     scene.name = fs::path(path).stem().string();
     scene.width = 768;
     scene.height = 576;
@@ -333,6 +342,7 @@ Scene load_obj_scene(const std::string& path) {
         scene.lights.push_back(l);
     }
     validate_scene(scene);
+    scene.files = files.paths();
     return scene;
 }
 

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "common/input_error.h"
+#include "scene_files.h"
 #include "scene.h"
 
 namespace caustic {
@@ -163,9 +164,8 @@ int find_property(const Element& e, std::initializer_list<const char*> names) {
 }  // namespace
 
 MeshFile read_ply(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, 0, "cannot open the PLY file");
-    std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string data;
+    if (!read_scene_file(path, data)) throw InputError(path, 0, "cannot open the PLY file");
 
     // ---- the header: text lines up to end_header
     size_t pos = 0;

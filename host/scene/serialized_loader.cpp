@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "common/input_error.h"
+#include "scene_files.h"
 #include "scene.h"
 
 namespace caustic {
@@ -93,11 +94,8 @@ template <class T> T le_at(const std::string& file, size_t at) {
 }  // namespace
 
 MeshFile read_serialized(const std::string& path, int shape_index) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, 0, "cannot open the serialized mesh file");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    const std::string file = ss.str();
+    std::string file;
+    if (!read_scene_file(path, file)) throw InputError(path, 0, "cannot open the serialized mesh file");
     auto fail = [&](const std::string& what) -> void { throw InputError(path, 0, what); };
     if (file.size() < 4 || le_at<uint16_t>(file, 0) != kFormatId)
         fail("not a Mitsuba serialized mesh (its first two bytes must be 0x041C, little-endian)");

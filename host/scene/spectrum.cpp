@@ -3,6 +3,7 @@
 // evenly spaced wavelengths over the CIE tables' 360-830 nm, those outside the spectrum's samples
 // skipped, the spectrum linear between its samples, the tables linear between theirs.
 #include "spectrum.h"
+#include "scene_files.h"
 
 #include <cerrno>
 #include <cmath>
@@ -114,8 +115,9 @@ std::string parse_spectrum_pairs(const std::string& text, SampledSpectrum& out) 
 }
 
 SampledSpectrum read_spd_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, 0, "cannot open the spectrum file");
+    std::string text;
+    if (!read_scene_file(path, text)) throw InputError(path, 0, "cannot open the spectrum file");
+    std::istringstream in(text);
     SampledSpectrum s;
     std::string line;
     int number = 0, last = 0;

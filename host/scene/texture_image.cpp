@@ -7,11 +7,13 @@
 
 #include <algorithm>
 #include <cctype>
+#include <climits>
 #include <cmath>
 #include <filesystem>
 
 #include "common/input_error.h"
 #include "scene.h"
+#include "scene_files.h"
 
 namespace caustic {
 
@@ -21,11 +23,16 @@ void read_texture_image(const std::string& path, bool raw, SceneTexture& t) {
     std::string ext = std::filesystem::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return (char)std::tolower(c); });
     constexpr int kMaxSide = 1 << 15;
+    std::string file;  // from disk, or the bytes an MPI render sent (scene_files.h)
+    if (!read_scene_file(path, file)) throw InputError(path, 0, "cannot open the texture image");
+    const auto* bytes = reinterpret_cast<const unsigned char*>(file.data());
+    if (file.size() > (size_t)INT32_MAX) throw InputError(path, 0, "a texture file of more than 2 GiB");
+    const int size = (int)file.size();
     if (ext == ".exr") {
         float* rgba = nullptr;
         const char* err = nullptr;
         int w = 0, h = 0;
-        if (LoadEXR(&rgba, &w, &h, path.c_str(), &err) != TINYEXR_SUCCESS) {
+        if (LoadEXRFromMemory(&rgba, &w, &h, bytes, file.size(), &err) != TINYEXR_SUCCESS) {
             std::string what = err ? err : "unreadable";
             if (err) FreeEXRErrorMessage(err);
             throw InputError(path, 0, "cannot read the EXR texture: " + what);
@@ -36,21 +43,21 @@ void read_texture_image(const std::string& path, bool raw, SceneTexture& t) {
         free(rgba);
     } else if (ext == ".hdr") {
         int w = 0, h = 0, n = 0;
-        float* px = stbi_loadf(path.c_str(), &w, &h, &n, 4);
+        float* px = stbi_loadf_from_memory(bytes, size, &w, &h, &n, 4);
         if (!px) throw InputError(path, 0, std::string("cannot read the HDR texture: ") + stbi_failure_reason());
         t.width = w;
         t.height = h;
         t.rgba32f.assign(px, px + (size_t)w * h * 4);
         stbi_image_free(px);
-    } else if (int w = 0, h = 0, n = 0; stbi_info(path.c_str(), &w, &h, &n) && (w > kMaxSide || h > kMaxSide)) {
+    } else if (int w = 0, h = 0, n = 0; stbi_info_from_memory(bytes, size, &w, &h, &n) && (w > kMaxSide || h > kMaxSide)) {
         // refused before its texels are read (a 32768-square 16-bit image would take 8 GiB)
         t.width = w;
         t.height = h;
-    } else if (stbi_is_16_bit(path.c_str())) {
+    } else if (stbi_is_16_bit_from_memory(bytes, size)) {
         // 16-bit PNG: kept at 16 bits as Mitsuba keeps it, as linear floats (decoded from sRGB
         // here unless raw: Mitsuba decodes wider-than-8-bit images when it loads them)
         int w = 0, h = 0, n = 0;
-        stbi_us* px = stbi_load_16(path.c_str(), &w, &h, &n, 4);
+        stbi_us* px = stbi_load_16_from_memory(bytes, size, &w, &h, &n, 4);
         if (!px) throw InputError(path, 0, std::string("cannot read the texture image: ") + stbi_failure_reason());
         t.width = w;
         t.height = h;
@@ -65,7 +72,7 @@ void read_texture_image(const std::string& path, bool raw, SceneTexture& t) {
         stbi_image_free(px);
     } else {
         int w = 0, h = 0, n = 0;
-        unsigned char* px = stbi_load(path.c_str(), &w, &h, &n, 4);  // grey spread to RGB, alpha 255 when absent
+        unsigned char* px = stbi_load_from_memory(bytes, size, &w, &h, &n, 4);  // grey spread to RGB, alpha 255 when absent
         if (!px) throw InputError(path, 0, std::string("cannot read the texture image: ") + stbi_failure_reason());
         t.width = w;
         t.height = h;

@@ -15,6 +15,7 @@
 
 #include "conductor_iors.h"
 #include "scene.h"
+#include "scene_files.h"
 #include "spectrum.h"
 
 namespace caustic {
@@ -129,11 +130,7 @@ private:
     SourceFile& open(const std::string& path) {
         auto f = std::make_unique<SourceFile>();
         f->path = path;
-        std::ifstream in(path, std::ios::binary);
-        if (!in) throw InputError(path, 0, "cannot open the scene file");
-        std::ostringstream ss;
-        ss << in.rdbuf();
-        f->text = ss.str();
+        if (!read_scene_file(path, f->text)) throw InputError(path, 0, "cannot open the scene file");
         for (size_t i = 0; i < f->text.size(); ++i) if (f->text[i] == '\n') f->newlines.push_back(i);
         pugi::xml_parse_result r = f->doc.load_buffer(f->text.data(), f->text.size(), pugi::parse_default | pugi::parse_comments);
         if (!r) {
@@ -145,7 +142,6 @@ private:
             }
             throw InputError(path, f->line_at(r.offset), what);
         }
-        scene_.files.push_back(path);
         files_.push_back(std::move(f));
         return *files_.back();
     }
@@ -322,10 +318,9 @@ private:
         if (n.attribute("filename")) {
             if (n.attribute("value")) fail(f, n, what + ": a <spectrum> has a value or a filename, not both");
             std::string path = (fs::path(f.path).parent_path() / attr(f, n, "filename")).lexically_normal().string();
-            if (!fs::exists(path)) fail(f, n, what + ": spectrum file not found: " + path);
+            if (!scene_file_exists(path)) fail(f, n, what + ": spectrum file not found: " + path);
             from = " (in " + path + ")";
             try {
-                scene_.files.push_back(path);
                 sp = read_spd_file(path);
             } catch (const InputError& e) {
                 fail(f, n, what + ": " + e.what());  // both places: the scene's line and the file's
@@ -525,7 +520,7 @@ private:
                     fail(f, c, "recursive <include> of " + name);
                 if (include_stack_.size() >= 16) fail(f, c, "<include> nested more than 16 deep");
                 include_stack_.push_back(canon);
-                if (!fs::is_regular_file(path, ec)) fail(f, c, "<include>: cannot open " + path);
+                if (!scene_file_exists(path)) fail(f, c, "<include>: cannot open " + path);
                 SourceFile& inc = open(path);
                 pugi::xml_node r = inc.doc.document_element();
                 if (std::string(r.name()) != "scene") fail(inc, r, "an included file must have a <scene> root");
@@ -567,8 +562,7 @@ private:
             else fail(f, n, "bitmap: wrap_mode '" + wrap + "' (repeat, mirror, clamp)");
             bool raw = get_bool(f, p, "raw", false);
             std::string path = (fs::path(f.path).parent_path() / file).lexically_normal().string();
-            if (!fs::exists(path)) fail(f, n, "texture file not found: " + path);
-            scene_.files.push_back(path);
+            if (!scene_file_exists(path)) fail(f, n, "texture file not found: " + path);
             read_texture_image(path, raw, t);
             check_unused(f, p, owner, {"accel", "format"});
         } else if (type == "checkerboard") {
@@ -1032,8 +1026,7 @@ private:
             int shape_index = type == "serialized" ? get_int(f, p, "shape_index", 0) : 0;
             if (shape_index < 0) fail(f, n, "serialized: shape_index must be 0 or more (got " + std::to_string(shape_index) + ")");
             std::string path = (fs::path(f.path).parent_path() / file).lexically_normal().string();
-            if (!fs::exists(path)) fail(f, n, "mesh file not found: " + path);
-            scene_.files.push_back(path);
+            if (!scene_file_exists(path)) fail(f, n, "mesh file not found: " + path);
             ObjMesh mesh;
             if (type == "obj") {
                 mesh = read_obj(path, false);
@@ -1146,10 +1139,9 @@ private:
         SceneTexture t;
         t.origin = e.origin;
         std::string path = (fs::path(f.path).parent_path() / file).lexically_normal().string();
-        if (!fs::exists(path)) fail(f, n, "envmap file not found: " + path);
+        if (!scene_file_exists(path)) fail(f, n, "envmap file not found: " + path);
         // the image's problem named beside the element that reads it
         try {
-            scene_.files.push_back(path);
             read_texture_image(path, false, t);
         } catch (const InputError& e) {
             fail(f, n, std::string("envmap: ") + e.what());
@@ -1323,8 +1315,10 @@ Scene load_xml_scene(const std::string& path, const std::map<std::string, std::s
     Scene scene;
     scene.path = path;
     scene.name = fs::path(path).stem().string();
+    SceneFileScope files;
     XmlLoader loader(scene, defines);
     loader.load_root(path);
+    scene.files = files.paths();
     if (!scene.camera.defined) throw InputError(path, 0, "the scene has no <sensor>");
     validate_scene(scene);
     return scene;
@@ -1333,8 +1327,9 @@ Scene load_xml_scene(const std::string& path, const std::map<std::string, std::s
 Scene load_scene(const std::string& path, const std::map<std::string, std::string>& defines) {
     std::string ext = fs::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    if (!fs::exists(path)) throw InputError(path, 0, "no such file");
-    if (fs::is_directory(path)) throw InputError(path, 0, "is a folder, not a scene file");
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) throw InputError(path, 0, "is a folder, not a scene file");
+    if (!scene_file_exists(path)) throw InputError(path, 0, "no such file");
     if (ext == ".obj") return load_obj_scene(path);
     if (ext == ".xml") return load_xml_scene(path, defines);
     throw InputError(path, 0, "unknown scene format '" + ext + "' (a .xml scene or an .obj mesh)");
