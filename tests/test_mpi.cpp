@@ -160,6 +160,19 @@ TEST_CASE("mpirun: --checkpoint then --resume ends with the uninterrupted image;
     CHECK(out.find("corrupt") != std::string::npos);
     CHECK_FALSE(fs::exists(dir + "/x.exr"));
     CHECK(read_text(dir + "/c.bin") == before);
+
+    // sppm: a chain a rank, their states in the checkpoint
+    const std::string sppm = mpirun(2) + caustic_binary() + " render " + scene_path("cornell-spheres.xml") +
+                             " --mpi --algo sppm --width 24 --height 24 --photons 1000 --passes 6000 --quiet --kernel-cache " + cache() +
+                             " --devices " + cpu() + " ";
+    run_shell("CAUSTIC_TEST_KILL_RANK=1:8 " + sppm + "--time 100 --checkpoint " + dir + "/s.bin --checkpoint-every 0.1 -o " + dir + "/s-a.exr", &out);
+    REQUIRE(fs::exists(dir + "/s.bin"));
+    rc = run_shell(sppm + "--time 100 --resume " + dir + "/s.bin -o " + dir + "/s-resumed.exr", &out);
+    REQUIRE(rc == 0);
+    CHECK(out.find("2 chains under way") != std::string::npos);
+    rc = run_shell(sppm + "-o " + dir + "/s-whole.exr", &out);
+    REQUIRE(rc == 0);
+    CHECK(read_image(dir + "/s-resumed.exr").rgb == read_image(dir + "/s-whole.exr").rgb);
 }
 
 TEST_CASE("caustic render --mpi where caustic-mpi is not beside caustic: exit 2, saying why", "[cli]") {

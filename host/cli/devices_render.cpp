@@ -142,6 +142,7 @@ int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::v
     end.reports = render.reports();
     end.written_at = written_at;
     end.resumed_units = options.resume ? resumed.units.size() : 0;
+    end.resumed_chains = options.resume ? resumed.chains.size() : 0;
     end.where = "on " + std::to_string(end.reports.size()) + " devices";
     auto write_last = [&](std::vector<std::string>& failed, std::vector<std::string>& last_checkpoint_failed) {
         write_outputs(elapsed, false, failed);

@@ -137,7 +137,7 @@ struct UnitRenderEnd {
     bool timed = false, interrupted = false;
     std::vector<WorkerReport> reports;  // every worker's (over MPI, its device named with its rank)
     std::vector<uint64_t> written_at;   // the samples or passes of the --write-every outputs
-    size_t resumed_units = 0;
+    size_t resumed_units = 0, resumed_chains = 0;  // the checkpoint's finished units, and its chains under way
     std::string where;                  // "on 2 devices"
     std::vector<std::string> notes;     // more summary lines (after the workers')
 };

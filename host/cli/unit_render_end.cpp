@@ -72,7 +72,11 @@ int finish_unit_render(const RenderCommand& cmd, PreparedRender& pr, UnitRenderE
         if (end.written_at.size() > 8) sum << " ... " << end.written_at.back() << " (" << end.written_at.size() << " times)";
         sum << (end.plan.mean == FixedFilm::Mean::PerPixel ? " samples\n" : " passes\n");
     }
-    if (end.resumed_units) sum << "  resumed                    " << end.resumed_units << " units from " << cmd.resume << "\n";
+    if (!cmd.resume.empty()) {
+        sum << "  resumed                    " << end.resumed_units << " units";
+        if (end.resumed_chains) sum << " and " << end.resumed_chains << (end.resumed_chains == 1 ? " chain" : " chains") << " under way";
+        sum << " from " << cmd.resume << "\n";
+    }
     if (!cmd.checkpoint.empty() && checkpoint_failed.empty()) sum << "  checkpoint                 " << cmd.checkpoint << "\n";
     wrote_lines(sum, pr.outputs, failed);
     std::cout << sum.str();

@@ -139,7 +139,11 @@ private:
 struct Summed {
     FixedFilm film;
     std::vector<uint64_t> units;
+    std::vector<std::pair<uint64_t, std::string>> chains;  // ppm's and sppm's under way: their states
 };
+
+void put(std::string& out, const std::string& s);
+std::string take(const std::string& in, size_t& at);
 Summed sum_ranks(const MpiJob& job, UnitRender& render, int width, int height, FixedFilm::Mean mean, bool with_units) {
     Checkpoint c = render.checkpoint();
     std::vector<uint64_t> sums = c.film.sums();
@@ -159,6 +163,16 @@ Summed sum_ranks(const MpiJob& job, UnitRender& render, int width, int height, F
             std::memcpy(out.units.data() + at, s.data(), n * sizeof(uint64_t));
         }
         std::sort(out.units.begin(), out.units.end());
+        std::string states;
+        for (const auto& [chain, state] : c.chains) {
+            put(states, std::to_string(chain));
+            put(states, state);
+        }
+        for (const std::string& r : job.gather(states))
+            for (size_t at = 0; at < r.size();) {
+                uint64_t chain = std::stoull(take(r, at));
+                out.chains.emplace_back(chain, take(r, at));
+            }
     }
     if (job.rank == 0) {
         out.film = FixedFilm(width, height, mean);
@@ -313,6 +327,14 @@ int render_rank(const MpiJob& job, const RenderCommand& cmd) {
         uint64_t plan[4] = {resumed.plan.units, resumed.plan.work, resumed.plan.per_unit, (uint64_t)resumed.plan.mean};
         job.bcast(units);
         MPI_Bcast(plan, 4, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+        // the chains under way: every rank gets every state and restores its own chains'
+        uint64_t chains = resumed.chains.size();
+        job.bcast(chains);
+        resumed.chains.resize(chains);
+        for (auto& [chain, state] : resumed.chains) {
+            job.bcast(chain);
+            job.bcast(state);
+        }
         if (!root) {
             resumed.units.resize(units.size() / sizeof(uint64_t));
             std::memcpy(resumed.units.data(), units.data(), units.size());
@@ -383,6 +405,7 @@ int render_rank(const MpiJob& job, const RenderCommand& cmd) {
         c.plan = plan;
         c.film = std::move(s.film);
         c.units = std::move(s.units);
+        c.chains = std::move(s.chains);
         try {
             write_checkpoint(rc.checkpoint, c);
         } catch (const std::exception& e) {
@@ -407,7 +430,8 @@ int render_rank(const MpiJob& job, const RenderCommand& cmd) {
         p.spp = all[kWork];
         p.passes = plan.mean != FixedFilm::Mean::PerPixel ? all[kWork] : 0;
         p.rays = all[kRays];
-        p.fraction = plan.units ? (double)units_done / (double)plan.units : 1.0;
+        p.fraction = plan.mean == FixedFilm::Mean::PerWeight ? (plan.work ? (double)p.spp / (double)plan.work : 1.0)  // chains: by their passes
+                                                             : plan.units ? (double)units_done / (double)plan.units : 1.0;
         ++ticks_run;
         if (all[kWriteOutputs] || all[kWriteCheckpoint]) {
             Summed s = sum_ranks(job, *render, settings.width, settings.height, plan.mean, all[kWriteCheckpoint] > 0);
@@ -459,6 +483,7 @@ int render_rank(const MpiJob& job, const RenderCommand& cmd) {
             for (WorkerReport& w : decode(encoded[r], r)) end.reports.push_back(std::move(w));
         end.written_at = written_at;
         end.resumed_units = rc.resume.empty() ? 0 : resumed.units.size();
+        end.resumed_chains = rc.resume.empty() ? 0 : resumed.chains.size();
         end.where = "on " + std::to_string(end.reports.size()) + " devices of " + std::to_string(job.ranks) + " ranks";
         std::ostringstream note;
         note.setf(std::ios::fixed);

@@ -17,7 +17,7 @@ namespace caustic {
 
 namespace {
 
-const char kMagic[] = "caustic checkpoint 1\n";
+const char kMagic[] = "caustic checkpoint 2\n";
 
 std::string file_bytes(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -121,6 +121,11 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
     for (uint32_t v : kept) put_u64(body, v);
     put_u64(body, c.units.size());
     for (uint64_t u : c.units) put_u64(body, u);
+    put_u64(body, c.chains.size());
+    for (const auto& [chain, state] : c.chains) {
+        put_u64(body, chain);
+        put_string(body, state);
+    }
 
     uLongf packed_size = compressBound((uLong)body.size());
     std::string packed(packed_size, '\0');
@@ -143,7 +148,9 @@ Checkpoint read_checkpoint(const std::string& path) {
     ss << in.rdbuf();
     const std::string data = ss.str();
     const size_t magic = sizeof kMagic - 1;
-    if (data.compare(0, magic, kMagic) != 0) throw InputError(path, 1, "not a caustic checkpoint");
+    if (data.compare(0, magic, kMagic) != 0)
+        throw InputError(path, 1, data.compare(0, 19, "caustic checkpoint ") == 0 ? "a checkpoint of another caustic (another format)"
+                                                                                 : "not a caustic checkpoint");
     if (data.size() < magic + 16) throw InputError(path, 0, "the checkpoint is truncated");
     Reader tail{data, path, data.size() - 8};
     if (tail.u64() != crc32(0L, (const Bytef*)data.data() + magic, (uInt)(data.size() - magic - 8)))
@@ -187,7 +194,14 @@ Checkpoint read_checkpoint(const std::string& path) {
         if (c.units[i] >= c.plan.units || (i > 0 && c.units[i] <= c.units[i - 1]))
             throw InputError(path, 0, "the checkpoint is corrupt (its units' numbers)");
     }
-    c.film = FixedFilm((int)w, (int)h, c.plan.mean);
+    uint64_t nchains = r.u64();
+    if (nchains > c.plan.units) throw InputError(path, 0, "the checkpoint is corrupt (its chains)");
+    for (uint64_t i = 0; i < nchains; ++i) {
+        uint64_t chain = r.u64();
+        if (chain >= c.plan.units) throw InputError(path, 0, "the checkpoint is corrupt (its chains' numbers)");
+        c.chains.emplace_back(chain, r.string());
+    }
+        c.film = FixedFilm((int)w, (int)h, c.plan.mean);
     c.film.add_fixed_sums(sums, kept, samples, full_pass ? full_pass : 1, saturated);
     return c;
 }

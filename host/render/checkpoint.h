@@ -3,8 +3,8 @@
 // with the image of an uninterrupted run, bit for bit on the same kind of device (integer sums
 // do not depend on the order of the units).
 //
-// The file: "caustic checkpoint 1\n", then zlib's compression of the key's lines, the plan, the
-// film and the finished units, then the CRC-32 of the compressed bytes. It is keyed by what makes
+// The file: "caustic checkpoint 2\n", then zlib's compression of the key's lines, the plan, the
+// film, the finished units and the states of the chains under way, then the CRC-32 of the compressed bytes. It is keyed by what makes
 // the image: the bytes of the scene and of every file it read, --camera and the -D values, the
 // algorithm, its parameters, the seed, the sample, pass and photon counts, the film, max_depth,
 // the unit size, caustic's version and the devices' kinds; a resume whose key differs is
@@ -37,6 +37,9 @@ struct Checkpoint {
     UnitPlan plan;
     FixedFilm film;
     std::vector<uint64_t> units;  // finished, ascending
+    // ppm's and sppm's chains under way (a unit each): the chain's number and its state between
+    // two passes (Integrator::save_state); the film holds the finished chains alone
+    std::vector<std::pair<uint64_t, std::string>> chains;
 };
 
 // Written whole beside `path`, then renamed over it (a crash leaves the last checkpoint intact).

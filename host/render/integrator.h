@@ -119,6 +119,12 @@ public:
     // add_unit() hands the finished unit's film to the sink. A unit cut short by a stop is not added.
     virtual void begin_unit(uint64_t index) { (void)index; }
     virtual void add_unit(UnitSink& sink) { (void)sink; }
+    // A chain's state between two passes, for a checkpoint (ppm, sppm: every statistic): "" where
+    // the integrator keeps none or is inside a pass. restore_state puts a saved state back after
+    // prepare() and before the first iterate(), and the chain goes on as it would have.
+    virtual bool saves_state() const { return false; }
+    virtual std::string save_state() { return ""; }
+    virtual void restore_state(const std::string& state) { (void)state; throw std::logic_error(name() + ": no state to restore"); }
 };
 
 // The plan of the per-pixel estimators: spp samples in units of per_unit, a pure function of the

@@ -97,6 +97,9 @@ struct UnitRender::Worker {
     bool ready = false, failed = false, running = false;
     RenderSettings settings;          // the render's, or its chain's (seed, passes)
     std::atomic<uint64_t> live_work{0};  // a chain's passes so far
+    std::string chain_state;            // the chain's last state between passes, for a checkpoint (film_mutex)
+    bool chain_complete = false;        // its chain ran all its passes (a finished unit)
+    FixedFilm stopped;                  // a chain stopped short: its image, weighted (film_mutex)
     WorkerReport report;
     std::atomic<uint64_t> rays{0};
 };
@@ -140,11 +143,16 @@ UnitRender::UnitRender(const Scene& scene, const RenderSettings& settings, UnitR
         w->settings = settings_;
         if (chains_) {
             w->settings.seed = chain_seed(settings_.seed, w->chain);
-            w->settings.passes = (uint32_t)(passes / chains + (w->chain < passes % chains ? 1 : 0));
+            w->settings.passes = (uint32_t)chain_passes(w->chain);
         }
         w->report.device = w->choice.backend + ":" + std::to_string(w->choice.index);
         workers_.push_back(std::move(w));
     }
+}
+
+uint64_t UnitRender::chain_passes(uint64_t chain) const {
+    const uint64_t chains = plan_.units, passes = plan_.work;
+    return passes / chains + (chain < passes % chains ? 1 : 0);
 }
 
 UnitRender::~UnitRender() {
@@ -179,7 +187,7 @@ void UnitRender::prepare() {
     if (!chains_) plan_ = first->plan;
     if (plan_.units == 0) throw InputError("--devices", 0, name_ + " does not spread over devices (its passes depend on each other): leave --devices out");
     if (const Checkpoint* c = options_.resume) {
-        if (chains_ || c->plan.units != plan_.units || c->plan.per_unit != plan_.per_unit || c->plan.mean != plan_.mean ||
+        if ((chains_ && !settings_.algo().checkpoints_chains) || c->plan.units != plan_.units || c->plan.per_unit != plan_.per_unit || c->plan.mean != plan_.mean ||
             c->film.width() != settings_.width || c->film.height() != settings_.height)
             throw InputError("--resume", 0, "the checkpoint's units are not this render's");
         resumed_.assign(plan_.units, false);
@@ -188,7 +196,7 @@ void UnitRender::prepare() {
             resumed_[u] = true;
             if (options_.resumed_elsewhere) continue;
             ++units_done_;
-            work_done_ += std::min<uint64_t>(plan_.per_unit, plan_.work - std::min(plan_.work, u * plan_.per_unit));
+            work_done_ += chains_ ? chain_passes(u) : std::min<uint64_t>(plan_.per_unit, plan_.work - std::min(plan_.work, u * plan_.per_unit));
         }
         if (!options_.resumed_elsewhere) resumed_film_ = c->film;
     }
@@ -286,6 +294,12 @@ void UnitRender::run(Worker& w) {
         session = std::make_unique<RenderSession>(*device, scene_, w.settings, options_.cache_dir);
         session->prepare();
         w.report.compile_seconds = session->compile_seconds;
+        if (chains_ && options_.resume)  // a chain under way in the checkpoint goes on from its state
+            for (const auto& [chain, state] : options_.resume->chains)
+                if (chain == w.chain) {
+                    session->integrator().restore_state(state);
+                    w.chain_state = state;  // until a newer one is taken
+                }
         w.plan = chains_ ? plan_ : session->integrator().unit_plan();
         w.film = std::make_unique<WorkerFilm>(*device, session->programs(), session->settings().width, session->settings().height,
                                               w.plan.mean);
@@ -314,8 +328,8 @@ void UnitRender::run(Worker& w) {
     Integrator& integ = session->integrator();
     LaunchWindow& window = device->launches();
     window.set_stop([this] { return quit_ || (options_.stop && options_.stop()); });
-    if (chains_) run_chain(w, integ, *device);
-    else run_units(w, integ);
+    if (chains_ && !(resumed_.size() > w.chain && resumed_[w.chain])) run_chain(w, integ, *device);  // (a finished chain is in the checkpoint's film)
+    else if (!chains_) run_units(w, integ);
     window.set_stop(nullptr);
     try {
         device->finish();
@@ -436,12 +450,28 @@ void UnitRender::run_units(Worker& w, Integrator& integ) {
     }
 }
 
+void UnitRender::serve_chain_state(Worker& w, Integrator& integ) {
+    uint64_t wanted = snapshot_wanted_;
+    if (integ.saves_state()) {
+        std::string state = integ.save_state();
+        if (state.empty()) return;  // inside a pass: at the next pass's start
+        std::lock_guard<std::mutex> lock(w.film_mutex);
+        w.chain_state = std::move(state);
+    }
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        w.served = std::max(w.served, wanted);
+    }
+    cv_.notify_all();
+}
+
 void UnitRender::run_chain(Worker& w, Integrator& integ, Device& device) {
     bool fail = w.index == options_.fail_worker;
     auto polled = std::chrono::steady_clock::now();
     try {
         while (integ.iterate()) {
             if (fail) throw DeviceError("a launch failed (the test hook of this worker)");
+            if (snapshot_wanted_ > w.served) serve_chain_state(w, integ);
             if (std::chrono::steady_clock::now() - polled > std::chrono::milliseconds(200)) {
                 Progress p = integ.progress();
                 w.live_work = p.passes;
@@ -464,8 +494,15 @@ void UnitRender::run_chain(Worker& w, Integrator& integ, Device& device) {
         w.rays = p.rays;
         if (p.passes > 0) {
             Image image = integ.image();
+            const bool complete = integ.done();
             std::lock_guard<std::mutex> lock(w.film_mutex);
-            w.film->host().add_weighted_image(image, p.passes);
+            // a chain stopped short is in the image, but a checkpoint holds its state instead
+            if (complete) w.film->host().add_weighted_image(image, p.passes);
+            else {
+                w.stopped = FixedFilm(image.width, image.height, FixedFilm::Mean::PerWeight);
+                w.stopped.add_weighted_image(image, p.passes);
+            }
+            w.chain_complete = complete;
             w.report.units.push_back((uint64_t)w.chain);
             work_done_ += p.passes;
             ++units_done_;
@@ -476,7 +513,7 @@ void UnitRender::run_chain(Worker& w, Integrator& integ, Device& device) {
     w.live_work = 0;
 }
 
-void UnitRender::gather(FixedFilm& sum, std::vector<uint64_t>* units) {
+void UnitRender::gather(FixedFilm& sum, std::vector<uint64_t>* units, std::vector<std::pair<uint64_t, std::string>>* chain_states) {
     {
         // the films are on the workers' devices: every running worker reads its own back
         // (after its unit under way), and the caller waits for them
@@ -494,14 +531,22 @@ void UnitRender::gather(FixedFilm& sum, std::vector<uint64_t>* units) {
     for (const auto& w : workers_) {
         std::lock_guard<std::mutex> lock(w->film_mutex);
         sum.add(w->snapshot);
-        if (units) units->insert(units->end(), w->snapshot_units.begin(), w->snapshot_units.end());
+        if (!chains_) {
+            if (units) units->insert(units->end(), w->snapshot_units.begin(), w->snapshot_units.end());
+        } else if (chain_states) {
+            // for a checkpoint: the finished chains, and the state of the others where one was taken
+            if (w->chain_complete && units) units->push_back(w->chain);
+            if (!w->chain_complete && !w->chain_state.empty()) chain_states->emplace_back(w->chain, w->chain_state);
+        } else {
+            sum.add(w->stopped);  // for the image: the chains stopped short too
+        }
     }
     if (units) std::sort(units->begin(), units->end());
 }
 
 Image UnitRender::image() {
     FixedFilm sum;
-    gather(sum, nullptr);
+    gather(sum, nullptr, nullptr);
     if (sum.width() == 0) return Image{settings_.width, settings_.height, std::vector<float>((size_t)settings_.width * settings_.height * 3, 0.0f)};
     return sum.image();
 }
@@ -509,7 +554,7 @@ Image UnitRender::image() {
 Checkpoint UnitRender::checkpoint() {
     Checkpoint c;
     c.plan = plan_;
-    gather(c.film, &c.units);
+    gather(c.film, &c.units, &c.chains);
     if (c.film.width() == 0) c.film = FixedFilm(settings_.width, settings_.height, plan_.mean);
     return c;
 }
@@ -539,7 +584,8 @@ Progress UnitRender::progress() const {
     if (plan_.mean != FixedFilm::Mean::PerPixel) p.passes = work;
     p.spp = work;
     p.target_spp = plan_.work;
-    p.fraction = plan_.units ? (double)units_done_ / (double)plan_.units : 1.0;
+    // (a chain is one unit: its passes say how far it is)
+    p.fraction = chains_ ? (plan_.work ? (double)work / (double)plan_.work : 1.0) : plan_.units ? (double)units_done_ / (double)plan_.units : 1.0;
     for (const auto& w : workers_) p.rays += w->rays;
     p.stage = "units";
     return p;

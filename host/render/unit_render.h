@@ -16,7 +16,10 @@
 // and the image is the chains' images averaged by their passes. Each chain is PPM over its own
 // passes, so the average has the bias of a chain of P/C passes, not of one chain of P (the
 // radius shrinks with a chain's own passes), with the variance of all P passes; a chain whose
-// device fails is lost (the others' average stands).
+// device fails is lost (the others' average stands). sppm's chains go into checkpoints
+// (AlgorithmInfo::checkpoints_chains): a checkpoint asks each chain for its state at its next
+// pass's start (Integrator::save_state) and holds the chains that ran all their passes in its
+// film; a resumed chain goes on from its state, so the image is the uninterrupted render's.
 #pragma once
 #include <atomic>
 #include <chrono>
@@ -102,7 +105,11 @@ private:
     // wanted while none is free; false: none will come.
     bool take(uint64_t& unit, uint64_t served);
     void serve_snapshot(Worker& w, bool always);  // w's film read back, if asked for (or always)
-    void gather(FixedFilm& film, std::vector<uint64_t>* units);  // every worker's snapshot, and the resumed
+    // every worker's snapshot, and the resumed; chain_states: for a checkpoint (the film then
+    // without the chains stopped short, whose states go there)
+    void gather(FixedFilm& film, std::vector<uint64_t>* units, std::vector<std::pair<uint64_t, std::string>>* chain_states);
+    void serve_chain_state(Worker& w, Integrator& integ);  // its chain's state, taken between two passes, if asked for
+    uint64_t chain_passes(uint64_t chain) const;  // a chain's share of the passes
     static constexpr uint64_t kNoUnit = ~(uint64_t)0;
     void give_back(uint64_t unit);  // a failed worker's unit
     void finished();                // the unit under way merged, or dropped at the stop

@@ -2,6 +2,8 @@
 // the passes.
 #include "progressive.h"
 
+#include <cstring>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -70,6 +72,7 @@ std::vector<AlgorithmInfo> progressive_algorithms() {
          progressive_params(true), make(true), {light_vertex_lookup}},
     };
     for (auto& a : family) a.spreads_as_chains = true;  // each hit point's statistics carry from pass to pass
+    family[1].checkpoints_chains = true;  // sppm's statistics are per pixel; ppm's radii live in its grid's records too
     return in_program(family, "cl/programs/progressive.cl");
 }
 
@@ -424,6 +427,55 @@ std::vector<PpmStat> PpmIntegrator::statistics() const {
     std::vector<PpmStat> out(n);
     ctx_.device.download(*stats_, out.data(), n * sizeof(PpmStat));
     return out;
+}
+
+namespace {
+const char kSppmState[] = "sppm state 1";
+}
+
+std::string PpmIntegrator::save_state() {
+    if (!stochastic_ || !set_up_ || !pass_.at_start() || next_path_ != 0) return "";
+    Device& dev = ctx_.device;
+    std::string out = kSppmState;
+    auto put = [&](const void* p, size_t n) { out.append((const char*)p, n); };
+    auto buffer = [&](Buffer& b) {
+        uint64_t n = b.size();
+        put(&n, sizeof n);
+        size_t at = out.size();
+        out.resize(at + n);
+        dev.download(b, out.data() + at, n);
+    };
+    put(&passes_, sizeof passes_);
+    for (Buffer* b : {stats_.get(), radius2_.get(), acc_.get(), totals_.get(), committed_totals_.get(), bound_.get(), eye_sum_.get(), rays_.get()})
+        buffer(*b);
+    return out;
+}
+
+void PpmIntegrator::restore_state(const std::string& state) {
+    const size_t head = sizeof kSppmState - 1;
+    if (!stochastic_ || state.compare(0, head, kSppmState) != 0) throw InputError("--resume", 0, "the checkpoint's chain state is not sppm's");
+    Device& dev = ctx_.device;
+    size_t at = head;
+    auto get = [&](void* p, size_t n) {
+        if (at + n > state.size()) throw InputError("--resume", 0, "the checkpoint's chain state is truncated");
+        std::memcpy(p, state.data() + at, n);
+        at += n;
+    };
+    uint64_t passes = 0;
+    get(&passes, sizeof passes);
+    // the start and pass 0's eye pass, as the chain ran them: they fit the grid to pass 0's hit points
+    while (!set_up_) setup_.run_next();
+    while (!sppm_eye_chunk()) {}
+    for (Buffer* b : {stats_.get(), radius2_.get(), acc_.get(), totals_.get(), committed_totals_.get(), bound_.get(), eye_sum_.get(), rays_.get()}) {
+        uint64_t n = 0;
+        get(&n, sizeof n);
+        if (n != b->size() || at + n > state.size()) throw InputError("--resume", 0, "the checkpoint's chain state is of another film");
+        dev.upload(*b, state.data() + at, n);
+        at += n;
+    }
+    passes_ = passes;
+    next_path_ = 0;
+    pass_.rewind();
 }
 
 bool PpmIntegrator::iterate() {

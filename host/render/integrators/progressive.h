@@ -56,6 +56,11 @@ public:
     void trace_pass_only();
     std::vector<uint64_t> pass_sums() const;
     uint64_t hit_points() const { return hit_point_count_; }
+    // sppm's chain between passes: the statistics, the pixels' emission sums and the counts
+    // (ppm's hit points also carry their radii in the structure over them: not saved yet)
+    bool saves_state() const override { return stochastic_; }
+    std::string save_state() override;
+    void restore_state(const std::string& state) override;
 private:
     uint64_t target_passes() const { return ctx_.settings.passes ? ctx_.settings.passes : ctx_.settings.spp; }
     bool setup_chunk();
