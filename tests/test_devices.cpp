@@ -320,7 +320,7 @@ TEST_CASE("--checkpoint then --resume ends with the image of an uninterrupted re
     REQUIRE(rc == 0);
     CHECK(read_image(dir + "/b.exr").rgb == read_image(dir + "/whole.exr").rgb);
 
-    // refused, exit 2, the checkpoint left as it was: another seed, a corrupt file, ppm's statistics
+    // refused, exit 2, the checkpoint left as it was: another seed, a corrupt file
     std::string before = read_text(dir + "/c.bin");
     rc = run_caustic(base + "--time 0.5 --seed 5 --resume " + dir + "/c.bin --checkpoint " + dir + "/c.bin -o " + dir + "/x.exr", &out);
     CHECK(rc == 2);
@@ -335,11 +335,6 @@ TEST_CASE("--checkpoint then --resume ends with the image of an uninterrupted re
     { std::ofstream(dir + "/short.bin", std::ios::binary) << before.substr(0, 30); }
     rc = run_caustic(base + "--time 0.5 --resume " + dir + "/short.bin -o " + dir + "/x.exr", &out);
     CHECK(rc == 2);
-    rc = run_caustic("render " + scene_path("cornell-spheres.xml") + " --algo ppm --width 24 --height 24 --quiet --checkpoint " + dir +
-                         "/p.bin -o " + dir + "/x.exr",
-                     &out);
-    CHECK(rc == 2);
-    CHECK(out.find("radii") != std::string::npos);
     CHECK_FALSE(fs::exists(dir + "/x.exr"));
 }
 
@@ -359,25 +354,30 @@ TEST_CASE("sppm's chains over two devices stop at --time with their finished pas
     CHECK(std::stoull(read_exr_metadata(dir + "/s.exr")["caustic.passes"]) >= 2);
 }
 
-TEST_CASE("sppm: a checkpoint holds its chains' states; --resume ends with the uninterrupted image", "[cli]") {
+TEST_CASE("ppm and sppm: a checkpoint holds their chains' states; --resume ends with the uninterrupted image", "[cli]") {
     std::string dir = test_temp_dir() + "/chains-checkpoint";
     fs::create_directories(dir);
     std::string cpu_name = "opencl:" + std::to_string(test_device().info().index);
-    const std::string base = "render " + scene_path("cornell-spheres.xml") + " --algo sppm --width 24 --height 24 --photons 1000 --passes 1500 " +
-                             "--quiet --kernel-cache " + cache() + " --devices " + cpu_name + "," + cpu_name + " ";
-    std::string out;
-    // stopped with both chains under way: the checkpoint holds their states (taken every tenth of a second)
-    int rc = run_caustic(base + "--time 0.6 --checkpoint-every 0.1 --checkpoint " + dir + "/c.bin -o " + dir + "/a.exr", &out);
-    INFO(out);
-    REQUIRE(rc == 0);
-    uint64_t first = std::stoull(read_exr_metadata(dir + "/a.exr")["caustic.passes"]);
-    REQUIRE(first < 1500);
-    // (--time as in the checkpoint's render, which keys its samples; the chains end at their passes)
-    rc = run_caustic(base + "--time 100 --resume " + dir + "/c.bin -o " + dir + "/resumed.exr", &out);
-    REQUIRE(rc == 0);
-    CHECK(out.find("2 chains under way") != std::string::npos);
-    CHECK(read_exr_metadata(dir + "/resumed.exr")["caustic.passes"] == "1500");
-    rc = run_caustic(base + "-o " + dir + "/whole.exr", &out);
-    REQUIRE(rc == 0);
-    CHECK(read_image(dir + "/resumed.exr").rgb == read_image(dir + "/whole.exr").rgb);
+    for (const char* algo : {"ppm", "sppm"}) {
+        INFO(algo);
+        const std::string base = "render " + scene_path("cornell-spheres.xml") + " --algo " + algo +
+                                 " --width 24 --height 24 --photons 1000 --passes 1500 --quiet --kernel-cache " + cache() + " --devices " +
+                                 cpu_name + "," + cpu_name + " ";
+        const std::string d = dir + "/" + algo;
+        std::string out;
+        // stopped with both chains under way: the checkpoint holds their states (taken every tenth of a second)
+        int rc = run_caustic(base + "--time 0.6 --checkpoint-every 0.1 --checkpoint " + d + "-c.bin -o " + d + "-a.exr", &out);
+        INFO(out);
+        REQUIRE(rc == 0);
+        uint64_t first = std::stoull(read_exr_metadata(d + "-a.exr")["caustic.passes"]);
+        REQUIRE(first < 1500);
+        // (--time as in the checkpoint's render, which keys its samples; the chains end at their passes)
+        rc = run_caustic(base + "--time 100 --resume " + d + "-c.bin -o " + d + "-resumed.exr", &out);
+        REQUIRE(rc == 0);
+        CHECK(out.find("2 chains under way") != std::string::npos);
+        CHECK(read_exr_metadata(d + "-resumed.exr")["caustic.passes"] == "1500");
+        rc = run_caustic(base + "-o " + d + "-whole.exr", &out);
+        REQUIRE(rc == 0);
+        CHECK(read_image(d + "-resumed.exr").rgb == read_image(d + "-whole.exr").rgb);
+    }
 }

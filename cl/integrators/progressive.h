@@ -201,6 +201,17 @@ CS_KERNEL ppm_update_records(CS_GLOBAL uint4 *h_pos, CS_GLOBAL const uint32_t *h
     h_pos[j] = rec;
 }
 
+/* ppm resumed from a checkpoint (Integrator::restore_state): the records, rebuilt with their first
+   radii, take their statistics' radii again (a record's radius bits always follow radius2). */
+CS_KERNEL ppm_sync_records(CS_GLOBAL uint4 *h_pos, CS_GLOBAL const uint32_t *h_index, CS_GLOBAL const uint32_t *h_counters,
+                           uint32_t capacity, CS_GLOBAL const float *radius2, STAGE_RANGE) {
+    STAGE_ITEM(j);
+    if (j >= point_count(h_counters, capacity)) return;
+    uint4 rec = h_pos[j];
+    rec.w = (rec.w & 0xffffu) | (ppm_record_radius_bits(radius2[h_index[j]]) << 16);
+    h_pos[j] = rec;
+}
+
 /* Items: pixels. out[id] = (eye[id] + sum over the pixel's hit points of W tau / (pi R^2 passes))
    / the eye samples kept, passes the paths emitted over those of a pass (reshot ones included),
    flux_scale: an emitted photon's flux (the sums are relative to it); eye[id] and the hit points

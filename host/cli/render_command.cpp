@@ -43,9 +43,6 @@ void check_render_counts(const RenderCommand& cmd, RenderSettings& settings) {
 
 void check_unit_render(const RenderCommand& cmd, const RenderSettings& settings, const char* by) {
     if (!cmd.checkpoint.empty() || !cmd.resume.empty()) {
-        if (settings.algo().spreads_as_chains && !settings.algo().checkpoints_chains)
-            throw InputError(cmd.checkpoint.empty() ? "--resume" : "--checkpoint", 0,
-                             settings.algo().name + " keeps its hit points' radii in the structure over them as well, which a checkpoint does not hold yet");
         if (!(cmd.checkpoint_every > 0)) throw InputError("--checkpoint-every", 0, "the interval must be a positive number of seconds");
     }
     auto refuse = [&](bool given, const char* option) {

@@ -72,7 +72,6 @@ struct AlgorithmInfo {
     // (another seed) and the chains' images are averaged by passes, where the others hand out units
     // (Integrator::unit_plan); ppm and sppm carry their statistics from pass to pass
     bool spreads_as_chains = false;
-    bool checkpoints_chains = false;   // a chain's state goes into a checkpoint (Integrator::save_state)
     bool is_default = false;           // what a scene without <integrator> renders (one entry)
     bool is_reference = false;         // the unbiased reference the others are measured against (one entry)
     // the kernel program its integrator builds: its family's (in_program, integrators/families.h),

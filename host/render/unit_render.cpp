@@ -187,7 +187,7 @@ void UnitRender::prepare() {
     if (!chains_) plan_ = first->plan;
     if (plan_.units == 0) throw InputError("--devices", 0, name_ + " does not spread over devices (its passes depend on each other): leave --devices out");
     if (const Checkpoint* c = options_.resume) {
-        if ((chains_ && !settings_.algo().checkpoints_chains) || c->plan.units != plan_.units || c->plan.per_unit != plan_.per_unit || c->plan.mean != plan_.mean ||
+        if (c->plan.units != plan_.units || c->plan.per_unit != plan_.per_unit || c->plan.mean != plan_.mean ||
             c->film.width() != settings_.width || c->film.height() != settings_.height)
             throw InputError("--resume", 0, "the checkpoint's units are not this render's");
         resumed_.assign(plan_.units, false);

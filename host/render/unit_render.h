@@ -16,8 +16,7 @@
 // and the image is the chains' images averaged by their passes. Each chain is PPM over its own
 // passes, so the average has the bias of a chain of P/C passes, not of one chain of P (the
 // radius shrinks with a chain's own passes), with the variance of all P passes; a chain whose
-// device fails is lost (the others' average stands). sppm's chains go into checkpoints
-// (AlgorithmInfo::checkpoints_chains): a checkpoint asks each chain for its state at its next
+// device fails is lost (the others' average stands). The chains go into checkpoints: a checkpoint asks each chain for its state at its next
 // pass's start (Integrator::save_state) and holds the chains that ran all their passes in its
 // film; a resumed chain goes on from its state, so the image is the uninterrupted render's.
 #pragma once

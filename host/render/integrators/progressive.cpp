@@ -72,7 +72,6 @@ std::vector<AlgorithmInfo> progressive_algorithms() {
          progressive_params(true), make(true), {light_vertex_lookup}},
     };
     for (auto& a : family) a.spreads_as_chains = true;  // each hit point's statistics carry from pass to pass
-    family[1].checkpoints_chains = true;  // sppm's statistics are per pixel; ppm's radii live in its grid's records too
     return in_program(family, "cl/programs/progressive.cl");
 }
 
@@ -429,14 +428,18 @@ std::vector<PpmStat> PpmIntegrator::statistics() const {
     return out;
 }
 
-namespace {
-const char kSppmState[] = "sppm state 1";
+// The buffers a chain's state holds, and the state's first bytes.
+std::vector<Buffer*> PpmIntegrator::state_buffers() const {
+    std::vector<Buffer*> b = {stats_.get(), radius2_.get(), acc_.get(), totals_.get(), committed_totals_.get(), bound_.get(), rays_.get()};
+    if (stochastic_) b.push_back(eye_sum_.get());
+    return b;
 }
+static std::string state_head(bool stochastic) { return stochastic ? "sppm state 1" : "ppm state 1"; }
 
 std::string PpmIntegrator::save_state() {
-    if (!stochastic_ || !set_up_ || !pass_.at_start() || next_path_ != 0) return "";
+    if (!set_up_ || !pass_.at_start() || next_path_ != 0) return "";
     Device& dev = ctx_.device;
-    std::string out = kSppmState;
+    std::string out = state_head(stochastic_);
     auto put = [&](const void* p, size_t n) { out.append((const char*)p, n); };
     auto buffer = [&](Buffer& b) {
         uint64_t n = b.size();
@@ -446,16 +449,15 @@ std::string PpmIntegrator::save_state() {
         dev.download(b, out.data() + at, n);
     };
     put(&passes_, sizeof passes_);
-    for (Buffer* b : {stats_.get(), radius2_.get(), acc_.get(), totals_.get(), committed_totals_.get(), bound_.get(), eye_sum_.get(), rays_.get()})
-        buffer(*b);
+    for (Buffer* b : state_buffers()) buffer(*b);
     return out;
 }
 
 void PpmIntegrator::restore_state(const std::string& state) {
-    const size_t head = sizeof kSppmState - 1;
-    if (!stochastic_ || state.compare(0, head, kSppmState) != 0) throw InputError("--resume", 0, "the checkpoint's chain state is not sppm's");
+    const std::string head = state_head(stochastic_);
+    if (state.compare(0, head.size(), head) != 0) throw InputError("--resume", 0, "the checkpoint's chain state is not " + name() + "'s");
     Device& dev = ctx_.device;
-    size_t at = head;
+    size_t at = head.size();
     auto get = [&](void* p, size_t n) {
         if (at + n > state.size()) throw InputError("--resume", 0, "the checkpoint's chain state is truncated");
         std::memcpy(p, state.data() + at, n);
@@ -463,15 +465,22 @@ void PpmIntegrator::restore_state(const std::string& state) {
     };
     uint64_t passes = 0;
     get(&passes, sizeof passes);
-    // the start and pass 0's eye pass, as the chain ran them: they fit the grid to pass 0's hit points
+    // the start as the chain ran it (ppm: the eye pass, the hit points and their structure), and
+    // sppm's pass 0 eye pass, which fits the grid to its hit points
     while (!set_up_) setup_.run_next();
-    while (!sppm_eye_chunk()) {}
-    for (Buffer* b : {stats_.get(), radius2_.get(), acc_.get(), totals_.get(), committed_totals_.get(), bound_.get(), eye_sum_.get(), rays_.get()}) {
+    if (stochastic_) while (!sppm_eye_chunk()) {}
+    for (Buffer* b : state_buffers()) {
         uint64_t n = 0;
         get(&n, sizeof n);
         if (n != b->size() || at + n > state.size()) throw InputError("--resume", 0, "the checkpoint's chain state is of another film");
         dev.upload(*b, state.data() + at, n);
         at += n;
+    }
+    if (!stochastic_) {
+        Stage sync(*program_, "ppm_sync_records");
+        grid_->bind_records(sync);
+        sync.buffers(*radius2_);
+        sync.launch(statistic_count());
     }
     passes_ = passes;
     next_path_ = 0;

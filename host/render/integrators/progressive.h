@@ -56,9 +56,9 @@ public:
     void trace_pass_only();
     std::vector<uint64_t> pass_sums() const;
     uint64_t hit_points() const { return hit_point_count_; }
-    // sppm's chain between passes: the statistics, the pixels' emission sums and the counts
-    // (ppm's hit points also carry their radii in the structure over them: not saved yet)
-    bool saves_state() const override { return stochastic_; }
+    // the chain between passes: the statistics, their sums and the counts (sppm: the pixels'
+    // emission sums too); ppm's records take their radii again from the statistics at a restore
+    bool saves_state() const override { return true; }
     std::string save_state() override;
     void restore_state(const std::string& state) override;
 private:
@@ -71,6 +71,7 @@ private:
     // the paths emitted again: so far, or up to the last complete pass (committed)
     uint64_t reshot_paths(bool committed) const;
     size_t statistic_count() const;
+    std::vector<Buffer*> state_buffers() const;
     bool photon_chunk();
     void update();
     RenderContext& ctx_;
