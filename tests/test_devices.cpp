@@ -94,6 +94,22 @@ TEST_CASE("a device that fails inside a unit loses no unit", "[devices]") {
     CHECK(failed.image.rgb == whole.image.rgb);
 }
 
+TEST_CASE("a chain whose device fails is run by another device: the image of no failure", "[devices]") {
+    Scene scene = load_scene(scene_path("cornell-spheres.xml"));
+    for (const char* algo : {"ppm", "sppm"}) {
+        INFO(algo);
+        RenderSettings s = render_settings(algo).size(24).passes(20).photons(2000).default_depth().settings;
+        UnitResult whole = render_on(scene, s, {cpu(), cpu()});
+        UnitResult failed = render_on(scene, s, {cpu(), cpu()}, 1, 0);  // worker 1's chain fails at its start
+        REQUIRE(failed.reports.size() == 2);
+        CHECK(failed.reports[1].failure.find("test hook") != std::string::npos);
+        CHECK(failed.reports[1].given_back == 1);
+        CHECK(failed.reports[0].units.size() == 2);  // its own chain and the one given back
+        CHECK(failed.done == 2);
+        CHECK(failed.image.rgb == whole.image.rgb);
+    }
+}
+
 TEST_CASE("ppm and sppm over two devices average two chains by their passes", "[devices]") {
     Scene scene = load_scene(scene_path("cornell-spheres.xml"));
     for (const char* algo : {"ppm", "sppm"}) {

@@ -1,6 +1,7 @@
 // unit_render_end.cpp - the end of a render in units, on the devices of one host
 // (devices_render.cpp) or over the ranks of an MPI render (host/mpi/mpi_render.cpp): the devices
 // that failed named, the last outputs and checkpoint written, the summary and --stats-json.
+#include <cstring>
 #include <iostream>
 #include <sstream>
 
@@ -17,20 +18,23 @@ int finish_unit_render(const RenderCommand& cmd, PreparedRender& pr, UnitRenderE
     const bool interrupted = end.interrupted, timed = end.timed;
     size_t failed_workers = 0;
     for (const auto& r : reports) failed_workers += !r.failure.empty();
-    // units left unrendered with no stop asked for: devices failed and none was left to take them
-    // (a chain whose device failed is lost by design: the others' average stands), or every device failed
+    // units (or chains) left unrendered with no stop asked for: devices failed and none was left
+    // to take them, or every device failed
     const bool chains = end.plan.mean == FixedFilm::Mean::PerWeight;
+    const char* what = chains ? " chains" : " units";
     const bool lost = failed_workers > 0 && !interrupted &&
-                      (failed_workers == reports.size() || (!timed && !chains && end.units_done < end.plan.units));
+                      (failed_workers == reports.size() || (!timed && end.units_done < end.plan.units));
     for (const auto& r : reports) {
         if (r.failure.empty()) continue;
         std::cerr << (lost ? "error: " : "warning: ") << r.device << " failed: " << r.failure;
-        if (r.given_back) std::cerr << " (" << r.given_back << (r.given_back == 1 ? " unit" : " units") << " given back to the others)";
+        if (r.given_back)
+            std::cerr << " (" << r.given_back << (r.given_back == 1 ? std::string(what).substr(0, std::strlen(what) - 1) : std::string(what))
+                      << " given back to the others)";
         std::cerr << "\n";
     }
-    if (lost && end.units_done < end.plan.units && !chains)
-        std::cerr << "error: " << end.plan.units - end.units_done << " of " << end.plan.units
-                  << " units were not rendered: no device was left to take them\n";
+    if (lost && end.units_done < end.plan.units)
+        std::cerr << "error: " << end.plan.units - end.units_done << " of " << end.plan.units << what
+                  << " were not rendered: no device was left to take them\n";
     const bool nothing = end.units_done == 0;
     if (nothing && interrupted) {
         if (!cmd.quiet) std::cerr << "interrupted before the first unit: no output written\n";

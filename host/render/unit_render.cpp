@@ -1,6 +1,7 @@
 #include "unit_render.h"
 
 #include <algorithm>
+#include <map>
 
 #include "common/input_error.h"
 #include "device_film.h"
@@ -95,11 +96,15 @@ struct UnitRender::Worker {
     uint64_t served = 0;               // the snapshot request it answers
     UnitPlan plan;
     bool ready = false, failed = false, running = false;
+    bool chain_done = false;          // (mutex_) its chains are over: none of them can come back
+    bool taking = false;              // (mutex_) waiting for a chain given back
     RenderSettings settings;          // the render's, or its chain's (seed, passes)
     std::atomic<uint64_t> live_work{0};  // a chain's passes so far
-    std::string chain_state;            // the chain's last state between passes, for a checkpoint (film_mutex)
-    bool chain_complete = false;        // its chain ran all its passes (a finished unit)
-    FixedFilm stopped;                  // a chain stopped short: its image, weighted (film_mutex)
+    // (film_mutex) its chains' last states between passes, for a checkpoint; the chains that ran
+    // all their passes (finished units); the images of those stopped short, weighted
+    std::map<uint64_t, std::string> chain_states;
+    std::vector<uint64_t> complete_chains;
+    FixedFilm stopped;
     WorkerReport report;
     std::atomic<uint64_t> rays{0};
 };
@@ -290,16 +295,19 @@ void UnitRender::run(Worker& w) {
             device = open_device(w.choice.backend, w.choice.index);
         }
         w.report.device = device_name(device->info()) + " (" + device->info().name + ")";
-        if (chains_ && w.settings.passes == 0) throw DeviceError("no pass left for its chain (more devices than passes)");
+        if (chains_ && w.settings.passes == 0) {
+            w.chain_done = true;  // nothing to give back
+            throw DeviceError("no pass left for its chain (more devices than passes)");
+        }
         session = std::make_unique<RenderSession>(*device, scene_, w.settings, options_.cache_dir);
         session->prepare();
         w.report.compile_seconds = session->compile_seconds;
-        if (chains_ && options_.resume)  // a chain under way in the checkpoint goes on from its state
-            for (const auto& [chain, state] : options_.resume->chains)
-                if (chain == w.chain) {
-                    session->integrator().restore_state(state);
-                    w.chain_state = state;  // until a newer one is taken
-                }
+        if (chains_) {
+            if (const std::string* state = resumed_state(w.chain)) {  // a chain under way in the checkpoint goes on from its state
+                session->integrator().restore_state(*state);
+                w.chain_states[w.chain] = *state;  // until a newer one is taken
+            }
+        }
         w.plan = chains_ ? plan_ : session->integrator().unit_plan();
         w.film = std::make_unique<WorkerFilm>(*device, session->programs(), session->settings().width, session->settings().height,
                                               w.plan.mean);
@@ -316,6 +324,7 @@ void UnitRender::run(Worker& w) {
     } catch (const std::exception& e) {
         w.report.failure = std::string("before its first unit: ") + e.what();
         w.film.reset();
+        if (chains_ && !w.chain_done) give_back_chain(w, w.chain);  // another device runs it
         end_setup(false);
         return;
     }
@@ -328,8 +337,49 @@ void UnitRender::run(Worker& w) {
     Integrator& integ = session->integrator();
     LaunchWindow& window = device->launches();
     window.set_stop([this] { return quit_ || (options_.stop && options_.stop()); });
-    if (chains_ && !(resumed_.size() > w.chain && resumed_[w.chain])) run_chain(w, integ, *device);  // (a finished chain is in the checkpoint's film)
-    else if (!chains_) run_units(w, integ);
+    if (chains_) {
+        // its own chain (unless the checkpoint holds it finished), then any a failed device gave back
+        bool ok = (resumed_.size() > w.chain && resumed_[w.chain]) || run_chain(w, integ, *device, w.chain);
+        for (uint64_t chain; ok && take_chain(w, chain);) {
+            RenderSettings cs = settings_;
+            cs.seed = chain_seed(settings_.seed, (uint32_t)chain);
+            cs.passes = (uint32_t)chain_passes(chain);
+            std::unique_ptr<RenderSession> other;
+            std::string state;
+            try {
+                other = std::make_unique<RenderSession>(*device, scene_, cs, options_.cache_dir);
+                other->prepare();
+                if (has_deadline_) other->set_deadline(deadline_);
+                {
+                    std::lock_guard<std::mutex> lock(mutex_);
+                    auto it = given_back_states_.find(chain);
+                    if (it != given_back_states_.end()) state = std::move(it->second), given_back_states_.erase(it);
+                }
+                if (!state.empty()) {
+                    other->integrator().restore_state(state);
+                    std::lock_guard<std::mutex> lock(w.film_mutex);
+                    w.chain_states[chain] = state;
+                }
+            } catch (const std::exception& e) {
+                w.report.failure = std::string("taking a chain given back: ") + e.what();
+                if (!state.empty()) {
+                    std::lock_guard<std::mutex> lock(w.film_mutex);
+                    w.chain_states[chain] = state;
+                }
+                give_back_chain(w, chain);
+                break;
+            }
+            ok = run_chain(w, other->integrator(), *device, chain);
+            other.reset();  // on this thread
+        }
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            w.chain_done = true;  // no chain of it can come back now
+        }
+        cv_.notify_all();
+    } else {
+        run_units(w, integ);
+    }
     window.set_stop(nullptr);
     try {
         device->finish();
@@ -450,13 +500,13 @@ void UnitRender::run_units(Worker& w, Integrator& integ) {
     }
 }
 
-void UnitRender::serve_chain_state(Worker& w, Integrator& integ) {
+void UnitRender::serve_chain_state(Worker& w, Integrator& integ, uint64_t chain) {
     uint64_t wanted = snapshot_wanted_;
     if (integ.saves_state()) {
         std::string state = integ.save_state();
         if (state.empty()) return;  // inside a pass: at the next pass's start
         std::lock_guard<std::mutex> lock(w.film_mutex);
-        w.chain_state = std::move(state);
+        w.chain_states[chain] = std::move(state);
     }
     {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -465,13 +515,13 @@ void UnitRender::serve_chain_state(Worker& w, Integrator& integ) {
     cv_.notify_all();
 }
 
-void UnitRender::run_chain(Worker& w, Integrator& integ, Device& device) {
-    bool fail = w.index == options_.fail_worker;
+bool UnitRender::run_chain(Worker& w, Integrator& integ, Device& device, uint64_t chain) {
+    bool fail = w.index == options_.fail_worker && chain == w.chain;
     auto polled = std::chrono::steady_clock::now();
     try {
         while (integ.iterate()) {
             if (fail) throw DeviceError("a launch failed (the test hook of this worker)");
-            if (snapshot_wanted_ > w.served) serve_chain_state(w, integ);
+            if (snapshot_wanted_ > w.served) serve_chain_state(w, integ, chain);
             if (std::chrono::steady_clock::now() - polled > std::chrono::milliseconds(200)) {
                 Progress p = integ.progress();
                 w.live_work = p.passes;
@@ -482,9 +532,10 @@ void UnitRender::run_chain(Worker& w, Integrator& integ, Device& device) {
     } catch (const LaunchCancelled&) {
         // the stop: the chain's whole passes stand
     } catch (const std::exception& e) {
-        w.report.failure = e.what() + std::string(" (its chain is lost)");
+        w.report.failure = e.what();
         w.live_work = 0;
-        return;
+        give_back_chain(w, chain);  // from its last state: another device goes on with it
+        return false;
     }
     // the chain's image: its resolve is a launch, which the stop must not cancel now
     device.launches().set_stop(nullptr);
@@ -497,20 +548,69 @@ void UnitRender::run_chain(Worker& w, Integrator& integ, Device& device) {
             const bool complete = integ.done();
             std::lock_guard<std::mutex> lock(w.film_mutex);
             // a chain stopped short is in the image, but a checkpoint holds its state instead
-            if (complete) w.film->host().add_weighted_image(image, p.passes);
-            else {
-                w.stopped = FixedFilm(image.width, image.height, FixedFilm::Mean::PerWeight);
+            if (complete) {
+                w.film->host().add_weighted_image(image, p.passes);
+                w.complete_chains.push_back(chain);
+                w.chain_states.erase(chain);
+            } else {
+                if (w.stopped.width() == 0) w.stopped = FixedFilm(image.width, image.height, FixedFilm::Mean::PerWeight);
                 w.stopped.add_weighted_image(image, p.passes);
             }
-            w.chain_complete = complete;
-            w.report.units.push_back((uint64_t)w.chain);
+            w.report.units.push_back(chain);
             work_done_ += p.passes;
             ++units_done_;
         }
     } catch (const std::exception& e) {
-        w.report.failure = e.what() + std::string(" (its chain is lost)");
+        w.report.failure = e.what();
+        w.live_work = 0;
+        give_back_chain(w, chain);
+        return false;
     }
     w.live_work = 0;
+    return !(options_.stop && options_.stop()) && !quit_;  // stopped: no other chain starts
+}
+
+void UnitRender::give_back_chain(Worker& w, uint64_t chain) {
+    {
+        std::lock_guard<std::mutex> film_lock(w.film_mutex);
+        std::lock_guard<std::mutex> lock(mutex_);
+        given_back_.push_back(chain);
+        auto it = w.chain_states.find(chain);
+        if (it != w.chain_states.end()) {
+            given_back_states_[chain] = std::move(it->second);
+            w.chain_states.erase(it);
+        }
+        ++w.report.given_back;
+    }
+    cv_.notify_all();
+}
+
+bool UnitRender::take_chain(Worker& w, uint64_t& chain) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    w.taking = true;
+    for (;;) {
+        if (!quit_ && !(options_.stop && options_.stop()) && !given_back_.empty()) {
+            chain = given_back_.front();
+            given_back_.pop_front();
+            w.taking = false;
+            return true;
+        }
+        // another device's chain may still fail and come back (not from one that waits here too)
+        bool pending = false;
+        for (const auto& o : workers_) pending |= o.get() != &w && o->ready && !o->chain_done && !o->taking;
+        if (quit_ || (options_.stop && options_.stop()) || !pending) {
+            w.taking = false;
+            return false;
+        }
+        cv_.wait_for(lock, std::chrono::milliseconds(20));
+    }
+}
+
+const std::string* UnitRender::resumed_state(uint64_t chain) const {
+    if (!options_.resume) return nullptr;
+    for (const auto& [c, state] : options_.resume->chains)
+        if (c == chain) return &state;
+    return nullptr;
 }
 
 void UnitRender::gather(FixedFilm& sum, std::vector<uint64_t>* units, std::vector<std::pair<uint64_t, std::string>>* chain_states) {
@@ -535,11 +635,15 @@ void UnitRender::gather(FixedFilm& sum, std::vector<uint64_t>* units, std::vecto
             if (units) units->insert(units->end(), w->snapshot_units.begin(), w->snapshot_units.end());
         } else if (chain_states) {
             // for a checkpoint: the finished chains, and the state of the others where one was taken
-            if (w->chain_complete && units) units->push_back(w->chain);
-            if (!w->chain_complete && !w->chain_state.empty()) chain_states->emplace_back(w->chain, w->chain_state);
+            if (units) units->insert(units->end(), w->complete_chains.begin(), w->complete_chains.end());
+            for (const auto& cs : w->chain_states) chain_states->push_back(cs);
         } else {
             sum.add(w->stopped);  // for the image: the chains stopped short too
         }
+    }
+    if (chain_states) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        for (const auto& cs : given_back_states_) chain_states->push_back(cs);  // given back, not yet taken
     }
     if (units) std::sort(units->begin(), units->end());
 }

@@ -15,8 +15,9 @@
 // c) (chain 0 the render's seed) and its share of the passes (or passes until the time is up),
 // and the image is the chains' images averaged by their passes. Each chain is PPM over its own
 // passes, so the average has the bias of a chain of P/C passes, not of one chain of P (the
-// radius shrinks with a chain's own passes), with the variance of all P passes; a chain whose
-// device fails is lost (the others' average stands). The chains go into checkpoints: a checkpoint asks each chain for its state at its next
+// radius shrinks with a chain's own passes), with the variance of all P passes. A chain whose
+// device fails is given back, from its last state where one was taken (else from its start): a
+// worker that has finished its own chain runs it, in a session of its own. The chains go into checkpoints: a checkpoint asks each chain for its state at its next
 // pass's start (Integrator::save_state) and holds the chains that ran all their passes in its
 // film; a resumed chain goes on from its state, so the image is the uninterrupted render's.
 #pragma once
@@ -26,6 +27,7 @@
 #include <deque>
 #include <exception>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -99,7 +101,11 @@ private:
     struct Worker;
     void run(Worker& w);
     void run_units(Worker& w, Integrator& integ);
-    void run_chain(Worker& w, Integrator& integ, Device& device);
+    // chain c on w's device; false where the device failed (the chain given back) or the render stopped
+    bool run_chain(Worker& w, Integrator& integ, Device& device, uint64_t chain);
+    void give_back_chain(Worker& w, uint64_t chain);  // with its last state, for another device
+    bool take_chain(Worker& w, uint64_t& chain);       // a chain given back, for w; false: none will come
+    const std::string* resumed_state(uint64_t chain) const;  // the checkpoint's state of a chain under way
     // The next unit (one given back first), or kNoUnit when a snapshot newer than `served` is
     // wanted while none is free; false: none will come.
     bool take(uint64_t& unit, uint64_t served);
@@ -107,7 +113,7 @@ private:
     // every worker's snapshot, and the resumed; chain_states: for a checkpoint (the film then
     // without the chains stopped short, whose states go there)
     void gather(FixedFilm& film, std::vector<uint64_t>* units, std::vector<std::pair<uint64_t, std::string>>* chain_states);
-    void serve_chain_state(Worker& w, Integrator& integ);  // its chain's state, taken between two passes, if asked for
+    void serve_chain_state(Worker& w, Integrator& integ, uint64_t chain);  // its chain's state, taken between two passes, if asked for
     uint64_t chain_passes(uint64_t chain) const;  // a chain's share of the passes
     static constexpr uint64_t kNoUnit = ~(uint64_t)0;
     void give_back(uint64_t unit);  // a failed worker's unit
@@ -128,7 +134,8 @@ private:
     bool has_deadline_ = false;
     std::chrono::steady_clock::time_point deadline_{};
     uint64_t next_unit_ = 0, in_flight_ = 0;
-    std::deque<uint64_t> given_back_;
+    std::deque<uint64_t> given_back_;  // units, or chains (whose states, where taken, are beside)
+    std::map<uint64_t, std::string> given_back_states_;
     std::vector<bool> resumed_;     // units the checkpoint resumed from holds
     FixedFilm resumed_film_;
     std::atomic<uint64_t> snapshot_wanted_{0};  // image()'s requests
