@@ -110,6 +110,11 @@
 #                              sppm DEV_PASSES (256) passes of 262,144 photons, ptracer's of the film), seconds and units a worker
 #                              (--stats-json); each --devices image against the one-device one (rmse 0
 #                              expected but for sppm's chains) -> devices.txt
+# chains          CUDA         ppm's and sppm's chains on one card named twice, S at 256^2, CHAIN_PASSES (3000)
+#                              passes of 20,000 photons: a render stopped at 1.5 s with a checkpoint every 0.2 s,
+#                              its --resume, and the uninterrupted render (rmse 0 expected); then worker 1's
+#                              chain failing at its start (CAUSTIC_TEST_FAIL_DEVICE=1:0) against no failure
+#                              (rmse 0 expected) -> chains.txt
 # stages          CUDA, NVCL*  sppm's stages on each backend: SPPM_PASSES (1000) passes of 262,144 photons on S at
 #                              512^2, once as a render (seconds) and once with --stage-times (a wait after every
 #                              stage), for each kernel variant in STAGE_DEFS ("-": none; through
@@ -118,7 +123,7 @@
 set -u
 [ $# -gt 0 ] || { sed -n '2,/^set -u/p' "$0" | sed '$d'; exit 2; }
 steps=" tests stop rays refs128 refs sppmref conv floor tables defs tables-ocl allfeat tables-ppm tables-accurate "
-steps+="sppm onepoint memory photons cmp nvcl ncu nsys textures bigmesh pathcmp nvrtcopts materials stages compile devices "
+steps+="sppm onepoint memory photons cmp nvcl ncu nsys textures bigmesh pathcmp nvrtcopts materials stages compile devices chains "
 for step in "$@"; do
   case "$steps" in *" $step "*) ;; *) echo "gpu.sh: no step '$step' (bash scripts/gpu.sh lists them)" >&2; exit 2 ;; esac
 done
@@ -348,6 +353,18 @@ for step in "$@"; do
       echo "devices $a two vs one: $("$g/caustic" compare "$tmp/dev-$a-two.exr" "$tmp/dev-$a-one.exr" 2>&1 | head -2 | tr '\n' ' ')" >>"$d/devices.txt"
     done
     cat "$d/devices.txt" >>"$log" ;;
+  chains)
+    for a in ppm sppm; do
+      c="$g/caustic render $S --backend cuda --algo $a --width 256 --height 256 --passes ${CHAIN_PASSES:-3000} --photons 20000 --devices cuda:0,cuda:0 --quiet --no-warnings"
+      run timeout "$(cap 60)" $c --time 1.5 --checkpoint-every 0.2 --checkpoint "$tmp/$a.ckpt" -o "$tmp/$a-a.exr"
+      run timeout "$(cap 120)" $c --time 1000 --resume "$tmp/$a.ckpt" -o "$tmp/$a-resumed.exr"
+      run timeout "$(cap 120)" $c -o "$tmp/$a-whole.exr" --stats-json "$d/$a-whole.json"
+      CAUSTIC_TEST_FAIL_DEVICE=1:0 run timeout "$(cap 120)" $c -o "$tmp/$a-failed.exr"
+      echo "chains $a resumed vs whole: $("$g/caustic" compare "$tmp/$a-resumed.exr" "$tmp/$a-whole.exr" 2>&1 | head -2 | tr '\n' ' ')" >>"$d/chains.txt"
+      echo "chains $a first run vs whole: $("$g/caustic" compare "$tmp/$a-a.exr" "$tmp/$a-whole.exr" 2>&1 | head -2 | tr '\n' ' ')" >>"$d/chains.txt"
+      echo "chains $a failed vs whole: $("$g/caustic" compare "$tmp/$a-failed.exr" "$tmp/$a-whole.exr" 2>&1 | head -2 | tr '\n' ' ')" >>"$d/chains.txt"
+    done
+    cat "$d/chains.txt" >>"$log" ;;
   compile)
     echo "binary,algorithm,run,seconds" >"$d/compile.csv"
     for a in ${COMPILE_ALGOS:-$all_algos}; do

@@ -387,7 +387,8 @@ TEST_CASE("ppm and sppm: a checkpoint holds their chains' states; --resume ends 
         REQUIRE(rc == 0);
         uint64_t first = std::stoull(read_exr_metadata(d + "-a.exr")["caustic.passes"]);
         REQUIRE(first < 1500);
-        // (--time as in the checkpoint's render, which keys its samples; the chains end at their passes)
+        // the resume takes --time as the checkpoint's render did (the key holds the sample count
+        // --time sets); the chains end at their passes. The uninterrupted render needs none.
         rc = run_caustic(base + "--time 100 --resume " + d + "-c.bin -o " + d + "-resumed.exr", &out);
         REQUIRE(rc == 0);
         CHECK(out.find("2 chains under way") != std::string::npos);

@@ -66,6 +66,21 @@ TEST_CASE("mpirun -n 2: the image of one process's same units, bit for bit; the 
         CHECK(read_image(dir + "/mpi-" + algo + ".exr").rgb == read_image(dir + "/one-" + algo + ".exr").rgb);
     }
 
+    // ppm's and sppm's chains stopped by --time: in the image (a chain a rank)
+    for (const char* algo : {"ppm", "sppm"}) {
+        INFO(algo);
+        int rc = run_shell(mpirun(2) + caustic_binary() + " render " + scene_path("cornell-spheres.xml") + " --mpi --algo " + algo +
+                               " --width 24 --height 24 --photons 1000 --passes 1000000 --time 0.5 --quiet --kernel-cache " + cache() +
+                               " --devices " + cpu() + " -o " + dir + "/timed-" + algo + ".exr",
+                           &out);
+        INFO(out);
+        REQUIRE(rc == 0);
+        CHECK(out.find("2 of 2 chains") != std::string::npos);
+        double sum = 0;
+        for (float v : read_image(dir + "/timed-" + algo + ".exr").rgb) sum += v;
+        CHECK(sum > 0);
+    }
+
     // rank 1 starts in an empty folder: the scene (a PLY, an OBJ, PNG and EXR textures) reaches it
     // as the bytes rank 0 read, and it writes nothing
     std::string here = dir + "/here", empty = dir + "/empty";
@@ -87,7 +102,7 @@ TEST_CASE("mpirun -n 2: the image of one process's same units, bit for bit; the 
 
     // bad input: exit 2 from the rank that met it, nothing written
     rc = run_shell(mpirun(2) + caustic_binary() + " render " + dir + "/missing.xml --mpi --quiet -o " + dir + "/x.exr", &out);
-    CHECK(rc != 0);
+    CHECK(rc == 2);
     CHECK(out.find("missing.xml: no such file") != std::string::npos);
     CHECK_FALSE(fs::exists(dir + "/x.exr"));
 }
@@ -144,18 +159,24 @@ TEST_CASE("mpirun: --checkpoint then --resume ends with the uninterrupted image;
     std::string before = read_text(dir + "/c.bin");
     int rc = run_shell(base + "--resume " + dir + "/c.bin -o " + dir + "/resumed.exr --stats-json " + dir + "/resumed.json", &out);
     REQUIRE(rc == 0);
-    CHECK(out.find("resumed") != std::string::npos);
+    // the killed job had finished some units, not all
+    size_t at = out.find("resumed ");
+    REQUIRE(at != std::string::npos);
+    uint64_t resumed = std::stoull(out.substr(out.find_first_not_of(' ', at + 8)));
+    CHECK(resumed > 0);
+    CHECK(resumed < 4096);
     rc = run_shell(base + "-o " + dir + "/whole.exr", &out);
     REQUIRE(rc == 0);
     CHECK(read_image(dir + "/resumed.exr").rgb == read_image(dir + "/whole.exr").rgb);
 
-    rc = run_shell(base + "--seed 5 --resume " + dir + "/c.bin -o " + dir + "/x.exr", &out);
+    // refused with the checkpoint named as the one to write as well: it is left as it was
+    rc = run_shell(base + "--seed 5 --resume " + dir + "/c.bin --checkpoint " + dir + "/c.bin -o " + dir + "/x.exr", &out);
     CHECK(rc == 2);
     CHECK(out.find("the seed: '0' in the checkpoint, '5' here") != std::string::npos);
     std::string corrupt = before;
     corrupt[corrupt.size() / 2] ^= 0x5a;
     { std::ofstream(dir + "/bad.bin", std::ios::binary) << corrupt; }
-    rc = run_shell(base + "--resume " + dir + "/bad.bin -o " + dir + "/x.exr", &out);
+    rc = run_shell(base + "--resume " + dir + "/bad.bin --checkpoint " + dir + "/c.bin -o " + dir + "/x.exr", &out);
     CHECK(rc == 2);
     CHECK(out.find("corrupt") != std::string::npos);
     CHECK_FALSE(fs::exists(dir + "/x.exr"));

@@ -54,8 +54,14 @@ TEST_CASE("a scene loads from the bytes another load read, with none of its file
         CHECK(sent.textures[i].rgba8 == read.textures[i].rgba8);
         CHECK(sent.textures[i].rgba32f == read.textures[i].rgba32f);
     }
-    // a file not among the bytes is missing, with the usual message
-    bytes.erase(bytes.find(read.files.back()));
+    // a file not among the bytes is missing, with the message a missing file on disk gets
+    const std::string missing = read.files.back();
+    bytes.erase(bytes.find(missing));
     SceneFileScope scope(bytes);
-    CHECK_THROWS_AS(load_scene(path), InputError);
+    try {
+        load_scene(path);
+        FAIL("loaded without " << missing);
+    } catch (const InputError& e) {
+        CHECK(std::string(e.what()).find("not found: " + missing) != std::string::npos);
+    }
 }

@@ -52,6 +52,7 @@ public:
     MpiJob() {
         int provided = 0;
         MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);  // MPI from this thread only
+        if (provided < MPI_THREAD_FUNNELED) throw std::runtime_error("this MPI cannot be used beside threads (MPI_THREAD_FUNNELED)");
         MPI_Comm_rank(MPI_COMM_WORLD, &rank);
         MPI_Comm_size(MPI_COMM_WORLD, &ranks);
         MPI_Comm host;
@@ -97,20 +98,25 @@ public:
         for (uint64_t at = 0; at < n; at += kChunk) MPI_Bcast(s.data() + at, (int)std::min<uint64_t>(kChunk, n - at), MPI_CHAR, 0, MPI_COMM_WORLD);
     }
     void bcast(uint64_t& v) const { MPI_Bcast(&v, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD); }
-    // Every rank's string, at rank 0 (in rank order).
+    // Every rank's string, at rank 0 (in rank order): sizes of 64 bits, the bytes in chunks.
     std::vector<std::string> gather(const std::string& mine) const {
-        int n = (int)mine.size();
-        std::vector<int> sizes(ranks), at(ranks, 0);
-        MPI_Gather(&n, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-        std::string all;
-        if (rank == 0) {
-            for (int r = 1; r < ranks; ++r) at[r] = at[r - 1] + sizes[r - 1];
-            all.resize((size_t)at[ranks - 1] + sizes[ranks - 1]);
-        }
-        MPI_Gatherv(mine.data(), n, MPI_CHAR, all.data(), sizes.data(), at.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+        uint64_t n = mine.size();
+        std::vector<uint64_t> sizes(ranks);
+        MPI_Gather(&n, 1, MPI_UINT64_T, sizes.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
         std::vector<std::string> out;
-        if (rank == 0)
-            for (int r = 0; r < ranks; ++r) out.push_back(all.substr(at[r], sizes[r]));
+        if (rank == 0) {
+            out.resize(ranks);
+            out[0] = mine;
+            for (int r = 1; r < ranks; ++r) {
+                out[r].resize(sizes[r]);
+                for (uint64_t at = 0; at < sizes[r]; at += kChunk)
+                    MPI_Recv(out[r].data() + at, (int)std::min<uint64_t>(kChunk, sizes[r] - at), MPI_CHAR, r, kGatherTag, MPI_COMM_WORLD,
+                             MPI_STATUS_IGNORE);
+            }
+        } else {
+            for (uint64_t at = 0; at < n; at += kChunk)
+                MPI_Send(mine.data() + at, (int)std::min<uint64_t>(kChunk, n - at), MPI_CHAR, 0, kGatherTag, MPI_COMM_WORLD);
+        }
         return out;
     }
     // Fixed-point sums added into rank 0's, held at the limit where they would pass it.
@@ -125,6 +131,7 @@ public:
 
 private:
     static constexpr uint64_t kChunk = 1u << 30;  // bytes a call (MPI counts are ints)
+    static constexpr int kGatherTag = 7;
     static void saturating_sum(void* in, void* inout, int* len, MPI_Datatype*) {
         const auto* a = static_cast<const uint64_t*>(in);
         auto* b = static_cast<uint64_t*>(inout);
@@ -134,50 +141,62 @@ private:
     MPI_Op sum_op{};
 };
 
-// What every rank has finished, summed at rank 0: the film (held sums counted by the sum) and,
-// where asked for, the units. A collective: every rank calls it at the same step.
+// What every rank has finished, summed at rank 0: the image's film (held sums counted by the sum)
+// and, for a checkpoint, its film (ppm's and sppm's: without the chains stopped short, whose states
+// it holds instead), the units and the chains' states. A collective: every rank calls it at the same step.
 struct Summed {
-    FixedFilm film;
+    FixedFilm film, checkpoint_film;
     std::vector<uint64_t> units;
     std::vector<std::pair<uint64_t, std::string>> chains;  // ppm's and sppm's under way: their states
 };
 
 void put(std::string& out, const std::string& s);
 std::string take(const std::string& in, size_t& at);
-Summed sum_ranks(const MpiJob& job, UnitRender& render, int width, int height, FixedFilm::Mean mean, bool with_units) {
-    Checkpoint c = render.checkpoint();
-    std::vector<uint64_t> sums = c.film.sums();
-    std::vector<uint32_t> kept = c.film.kept(), kept_all(job.rank == 0 ? kept.size() : 0);
-    uint64_t counts[2] = {c.film.samples(), c.film.full_pass()}, all[2] = {0, 0};
+// One film of every rank, added into rank 0's (the collective reduces).
+FixedFilm reduce_film(const MpiJob& job, const FixedFilm& mine, int width, int height, FixedFilm::Mean mean) {
+    std::vector<uint64_t> sums = mine.width() ? mine.sums() : std::vector<uint64_t>((size_t)width * height * 3, 0);
+    std::vector<uint32_t> kept = mine.width() ? mine.kept() : std::vector<uint32_t>(mean == FixedFilm::Mean::PerPixel ? (size_t)width * height : 0, 0);
+    std::vector<uint32_t> kept_all(job.rank == 0 ? kept.size() : 0);
+    uint64_t counts[2] = {mine.samples(), mine.full_pass()}, all[2] = {0, 0};
     job.reduce_sums(sums);
     if (!kept.empty())
         MPI_Reduce(kept.data(), job.rank == 0 ? kept_all.data() : nullptr, (int)kept.size(), MPI_UINT32_T, MPI_SUM, 0, MPI_COMM_WORLD);
     MPI_Reduce(&counts[0], &all[0], 1, MPI_UINT64_T, MPI_SUM, 0, MPI_COMM_WORLD);
     MPI_Reduce(&counts[1], &all[1], 1, MPI_UINT64_T, MPI_MAX, 0, MPI_COMM_WORLD);
-    Summed out;
-    if (with_units) {
-        std::string mine((const char*)c.units.data(), c.units.size() * sizeof(uint64_t));
-        for (const std::string& s : job.gather(mine)) {
-            size_t n = s.size() / sizeof(uint64_t), at = out.units.size();
-            out.units.resize(at + n);
-            std::memcpy(out.units.data() + at, s.data(), n * sizeof(uint64_t));
-        }
-        std::sort(out.units.begin(), out.units.end());
-        std::string states;
-        for (const auto& [chain, state] : c.chains) {
-            put(states, std::to_string(chain));
-            put(states, state);
-        }
-        for (const std::string& r : job.gather(states))
-            for (size_t at = 0; at < r.size();) {
-                uint64_t chain = std::stoull(take(r, at));
-                out.chains.emplace_back(chain, take(r, at));
-            }
-    }
+    FixedFilm out;
     if (job.rank == 0) {
-        out.film = FixedFilm(width, height, mean);
-        out.film.add_fixed_sums(sums, kept_all, all[0], std::max<uint64_t>(all[1], 1), 0);  // the held sums counted once here
+        out = FixedFilm(width, height, mean);
+        out.add_fixed_sums(sums, kept_all, all[0], std::max<uint64_t>(all[1], 1), 0);  // the held sums counted once here
     }
+    return out;
+}
+
+Summed sum_ranks(const MpiJob& job, UnitRender& render, int width, int height, FixedFilm::Mean mean, bool for_checkpoint) {
+    Checkpoint c = render.checkpoint();
+    const bool chains = mean == FixedFilm::Mean::PerWeight;
+    Summed out;
+    FixedFilm image = c.film;
+    if (chains) image.add(render.stopped_chains());
+    out.film = reduce_film(job, image, width, height, mean);
+    if (!for_checkpoint) return out;
+    out.checkpoint_film = chains ? reduce_film(job, c.film, width, height, mean) : out.film;
+    std::string mine((const char*)c.units.data(), c.units.size() * sizeof(uint64_t));
+    for (const std::string& s : job.gather(mine)) {
+        size_t n = s.size() / sizeof(uint64_t), at = out.units.size();
+        out.units.resize(at + n);
+        std::memcpy(out.units.data() + at, s.data(), n * sizeof(uint64_t));
+    }
+    std::sort(out.units.begin(), out.units.end());
+    std::string states;
+    for (const auto& [chain, state] : c.chains) {
+        put(states, std::to_string(chain));
+        put(states, state);
+    }
+    for (const std::string& r : job.gather(states))
+        for (size_t at = 0; at < r.size();) {
+            uint64_t chain = std::stoull(take(r, at));
+            out.chains.emplace_back(chain, take(r, at));
+        }
     return out;
 }
 
@@ -403,7 +422,7 @@ int render_rank(const MpiJob& job, const RenderCommand& cmd) {
         Checkpoint c;
         c.key = key;
         c.plan = plan;
-        c.film = std::move(s.film);
+        c.film = std::move(s.checkpoint_film);
         c.units = std::move(s.units);
         c.chains = std::move(s.chains);
         try {
@@ -411,7 +430,6 @@ int render_rank(const MpiJob& job, const RenderCommand& cmd) {
         } catch (const std::exception& e) {
             checkpoint_failed.push_back(e.what());
         }
-        s.film = std::move(c.film);
     };
     for (;;) {
         auto tick_end = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);

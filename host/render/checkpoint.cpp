@@ -136,7 +136,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
     put_u64(checked, body.size());
     checked += packed;
     out += checked;
-    put_u64(out, crc32(0L, (const Bytef*)checked.data(), (uInt)checked.size()));
+    put_u64(out, crc32_z(0L, (const Bytef*)checked.data(), checked.size()));
     OutputFile file(path);  // beside, then renamed over the last one
     file.write_text(out);
 }
@@ -153,7 +153,7 @@ Checkpoint read_checkpoint(const std::string& path) {
                                                                                  : "not a caustic checkpoint");
     if (data.size() < magic + 16) throw InputError(path, 0, "the checkpoint is truncated");
     Reader tail{data, path, data.size() - 8};
-    if (tail.u64() != crc32(0L, (const Bytef*)data.data() + magic, (uInt)(data.size() - magic - 8)))
+    if (tail.u64() != crc32_z(0L, (const Bytef*)data.data() + magic, data.size() - magic - 8))
         throw InputError(path, 0, "the checkpoint is corrupt or truncated (its CRC-32 does not match)");
     Reader head{data, path, magic};
     uint64_t body_size = head.u64();
@@ -180,6 +180,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     if (mean > 2 || w == 0 || h == 0 || w * h > (uint64_t)kMaxFilmPixels) throw InputError(path, 0, "the checkpoint is corrupt (its film)");
     c.plan.mean = (FixedFilm::Mean)mean;
     uint64_t samples = r.u64(), full_pass = r.u64(), saturated = r.u64();
+    if (w * h * 3 > (body.size() - r.at) / 8) throw InputError(path, 0, "the checkpoint is truncated (its film)");
     std::vector<uint64_t> sums(w * h * 3);
     for (auto& v : sums) v = r.u64();
     uint64_t nkept = r.u64();
@@ -187,7 +188,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     std::vector<uint32_t> kept(nkept);
     for (auto& v : kept) v = (uint32_t)r.u64();
     uint64_t nunits = r.u64();
-    if (nunits > c.plan.units) throw InputError(path, 0, "the checkpoint is corrupt (its units)");
+    if (nunits > c.plan.units || nunits > (body.size() - r.at) / 8) throw InputError(path, 0, "the checkpoint is corrupt (its units)");
     c.units.resize(nunits);
     for (size_t i = 0; i < c.units.size(); ++i) {
         c.units[i] = r.u64();
@@ -195,7 +196,7 @@ Checkpoint read_checkpoint(const std::string& path) {
             throw InputError(path, 0, "the checkpoint is corrupt (its units' numbers)");
     }
     uint64_t nchains = r.u64();
-    if (nchains > c.plan.units) throw InputError(path, 0, "the checkpoint is corrupt (its chains)");
+    if (nchains > c.plan.units || nchains > (body.size() - r.at) / 16) throw InputError(path, 0, "the checkpoint is corrupt (its chains)");
     for (uint64_t i = 0; i < nchains; ++i) {
         uint64_t chain = r.u64();
         if (chain >= c.plan.units) throw InputError(path, 0, "the checkpoint is corrupt (its chains' numbers)");

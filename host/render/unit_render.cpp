@@ -107,6 +107,7 @@ struct UnitRender::Worker {
     FixedFilm stopped;
     WorkerReport report;
     std::atomic<uint64_t> rays{0};
+    std::atomic<uint64_t> chain_rays{0};  // of the chains it has finished
 };
 
 uint32_t chain_seed(uint32_t seed, uint32_t chain) { return seed + chain * 0x9E3779B9u; }
@@ -386,10 +387,10 @@ void UnitRender::run(Worker& w) {
         serve_snapshot(w, true);  // the worker's last film, for the image
     } catch (const std::exception& e) {
         if (w.report.failure.empty()) w.report.failure = e.what();
-        lose_film(w);
+        if (!chains_) lose_film(w);  // (a chain's film is on the host)
     }
     try {
-        w.rays = integ.progress().rays;
+        if (!chains_) w.rays = integ.progress().rays;  // (a chain's are counted at its end: a worker may run several)
         w.report.summary = integ.summary();
     } catch (const std::exception&) {
     }
@@ -501,22 +502,18 @@ void UnitRender::run_units(Worker& w, Integrator& integ) {
 }
 
 void UnitRender::serve_chain_state(Worker& w, Integrator& integ, uint64_t chain) {
-    uint64_t wanted = snapshot_wanted_;
     if (integ.saves_state()) {
         std::string state = integ.save_state();
         if (state.empty()) return;  // inside a pass: at the next pass's start
         std::lock_guard<std::mutex> lock(w.film_mutex);
         w.chain_states[chain] = std::move(state);
     }
-    {
-        std::lock_guard<std::mutex> lock(mutex_);
-        w.served = std::max(w.served, wanted);
-    }
-    cv_.notify_all();
+    serve_snapshot(w, true);  // the film of the chains it has finished, with the state beside it
 }
 
 bool UnitRender::run_chain(Worker& w, Integrator& integ, Device& device, uint64_t chain) {
     bool fail = w.index == options_.fail_worker && chain == w.chain;
+    device.launches().set_stop([this] { return quit_ || (options_.stop && options_.stop()); });  // (the last chain's end cleared it)
     auto polled = std::chrono::steady_clock::now();
     try {
         while (integ.iterate()) {
@@ -525,7 +522,7 @@ bool UnitRender::run_chain(Worker& w, Integrator& integ, Device& device, uint64_
             if (std::chrono::steady_clock::now() - polled > std::chrono::milliseconds(200)) {
                 Progress p = integ.progress();
                 w.live_work = p.passes;
-                w.rays = p.rays;
+                w.rays = w.chain_rays + p.rays;
                 polled = std::chrono::steady_clock::now();
             }
         }
@@ -542,7 +539,8 @@ bool UnitRender::run_chain(Worker& w, Integrator& integ, Device& device, uint64_
     try {
         device.finish();
         Progress p = integ.progress();
-        w.rays = p.rays;
+        w.chain_rays += p.rays;
+        w.rays = w.chain_rays.load();
         if (p.passes > 0) {
             Image image = integ.image();
             const bool complete = integ.done();
@@ -571,15 +569,19 @@ bool UnitRender::run_chain(Worker& w, Integrator& integ, Device& device, uint64_
 }
 
 void UnitRender::give_back_chain(Worker& w, uint64_t chain) {
+    std::string state;
     {
         std::lock_guard<std::mutex> film_lock(w.film_mutex);
-        std::lock_guard<std::mutex> lock(mutex_);
-        given_back_.push_back(chain);
         auto it = w.chain_states.find(chain);
         if (it != w.chain_states.end()) {
-            given_back_states_[chain] = std::move(it->second);
+            state = std::move(it->second);
             w.chain_states.erase(it);
         }
+    }
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        given_back_.push_back(chain);
+        if (!state.empty()) given_back_states_[chain] = std::move(state);
         ++w.report.given_back;
     }
     cv_.notify_all();
@@ -589,11 +591,19 @@ bool UnitRender::take_chain(Worker& w, uint64_t& chain) {
     std::unique_lock<std::mutex> lock(mutex_);
     w.taking = true;
     for (;;) {
+        // (a chain given back before the checkpoint was read may be one it holds finished)
+        while (!given_back_.empty() && resumed_.size() > given_back_.front() && resumed_[given_back_.front()]) given_back_.pop_front();
         if (!quit_ && !(options_.stop && options_.stop()) && !given_back_.empty()) {
             chain = given_back_.front();
             given_back_.pop_front();
             w.taking = false;
             return true;
+        }
+        if (snapshot_wanted_ > w.served) {  // a checkpoint waits for this worker's film too
+            lock.unlock();
+            serve_snapshot(w, true);
+            lock.lock();
+            continue;
         }
         // another device's chain may still fail and come back (not from one that waits here too)
         bool pending = false;
@@ -661,6 +671,15 @@ Checkpoint UnitRender::checkpoint() {
     gather(c.film, &c.units, &c.chains);
     if (c.film.width() == 0) c.film = FixedFilm(settings_.width, settings_.height, plan_.mean);
     return c;
+}
+
+FixedFilm UnitRender::stopped_chains() const {
+    FixedFilm sum;
+    for (const auto& w : workers_) {
+        std::lock_guard<std::mutex> lock(w->film_mutex);
+        sum.add(w->stopped);
+    }
+    return sum;
 }
 
 uint64_t UnitRender::discarded() const {

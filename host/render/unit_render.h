@@ -90,6 +90,9 @@ public:
     Image image();                  // the finished units' merged image (waits for the running workers to read theirs back)
     // The finished units and their merged film, as image() gathers them (a checkpoint's; key unset).
     Checkpoint checkpoint();
+    // The images of the chains stopped short (--time, Ctrl-C), weighted: in image(), not in a
+    // checkpoint's film (which holds their states instead)
+    FixedFilm stopped_chains() const;
     Progress progress() const;      // of the finished units (and the chains' passes so far)
     uint64_t units_done() const { return units_done_; }  // finished, the resumed checkpoint's among them
     uint64_t discarded() const;     // of the last image()

@@ -44,8 +44,8 @@ void check_numbers(const std::string& path, int line, std::istringstream& ss, si
 }
 
 // Checks every line; returns the counts of v/vn/vt.
-// mtl_libs: the material libraries it names that exist, in order.
-void validate_obj_text(const std::string& path, const std::string& text, std::vector<std::string>& warnings,
+// mtl_libs: the material libraries it names that exist, in order (with_materials: else none is looked for).
+void validate_obj_text(const std::string& path, const std::string& text, bool with_materials, std::vector<std::string>& warnings,
                        std::vector<std::string>& mtl_libs) {
     std::istringstream in(text);
     {
@@ -120,6 +120,7 @@ void validate_obj_text(const std::string& path, const std::string& text, std::ve
             if (count < 3) throw InputError(path, lineno, "face with " + std::to_string(count) + " vertices (at least 3 needed)");
             ++faces;
         } else if (key == "mtllib") {
+            if (!with_materials) continue;  // (a shape of an XML scene: its BSDF is the scene's)
             std::string lib;
             std::getline(ss >> std::ws, lib);
             while (!lib.empty() && (lib.back() == ' ' || lib.back() == '\t')) lib.pop_back();
@@ -154,9 +155,9 @@ ObjMesh read_obj(const std::string& path, bool with_materials) {
     std::string text, mtl_text;
     if (!read_scene_file(path, text)) throw InputError(path, 0, "cannot open the mesh file");
     std::vector<std::string> mtl_libs;
-    validate_obj_text(path, text, mesh.warnings, mtl_libs);
+    validate_obj_text(path, text, with_materials, mesh.warnings, mtl_libs);
     // the libraries' text read here (from disk, or the bytes an MPI render sent), one after the other
-    for (const std::string& lib : with_materials ? mtl_libs : std::vector<std::string>{}) {
+    for (const std::string& lib : mtl_libs) {
         std::string t;
         if (read_scene_file(lib, t)) mtl_text += t + "\n";
     }

@@ -465,6 +465,7 @@ void PpmIntegrator::restore_state(const std::string& state) {
     };
     uint64_t passes = 0;
     get(&passes, sizeof passes);
+    if (passes > target_passes()) throw InputError("--resume", 0, "the checkpoint's chain state has more passes than its chain");
     // the start as the chain ran it (ppm: the eye pass, the hit points and their structure), and
     // sppm's pass 0 eye pass, which fits the grid to its hit points
     while (!set_up_) setup_.run_next();
@@ -473,6 +474,14 @@ void PpmIntegrator::restore_state(const std::string& state) {
         uint64_t n = 0;
         get(&n, sizeof n);
         if (n != b->size() || at + n > state.size()) throw InputError("--resume", 0, "the checkpoint's chain state is of another film");
+        // the radii and their bound as floats: finite and not negative (a crafted file must not
+        // make every lookup unbounded)
+        if (b == radius2_.get() || b == bound_.get())
+            for (size_t i = 0; i + 4 <= n; i += 4) {
+                float v;
+                std::memcpy(&v, state.data() + at + i, 4);
+                if (!(v >= 0.0f) || !std::isfinite(v)) throw InputError("--resume", 0, "the checkpoint's chain state holds a radius of " + std::to_string(v));
+            }
         dev.upload(*b, state.data() + at, n);
         at += n;
     }
