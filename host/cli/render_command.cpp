@@ -317,15 +317,7 @@ int run_render(const RenderCommand& cmd) {
             }
             j << "},\n";
         }
-        j
-          << "  \"outputs\": [";
-        for (size_t i = 0; i < outputs.size(); ++i) j << (i ? ", " : "") << "\"" << json_escape(outputs[i]) << "\"";
-        j << "]\n}\n";
-        try {
-            stats_file.write_text(j.str());
-        } catch (const std::exception& e) {
-            failed.push_back(e.what());
-        }
+        end_stats_json(j, outputs, stats_file, failed);
     }
     for (const auto& f : failed) std::cerr << "caustic: error: " << f << "\n";
     if (!failed.empty()) return 1;

@@ -114,6 +114,19 @@ inline void wrote_lines(std::ostream& sum, const std::vector<std::string>& outpu
 int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::vector<DeviceChoice>& devices,
                       std::vector<OutputFile>& claimed, OutputFile& stats_file, std::atomic<bool>& interrupted, void (*handler)(int));
 
+// --stats-json's last member, the outputs, and the file written (a failure joins `failed`).
+inline void end_stats_json(std::ostringstream& j, const std::vector<std::string>& outputs, OutputFile& stats_file,
+                           std::vector<std::string>& failed) {
+    j << "  \"outputs\": [";
+    for (size_t i = 0; i < outputs.size(); ++i) j << (i ? ", " : "") << "\"" << json_escape(outputs[i]) << "\"";
+    j << "]\n}\n";
+    try {
+        stats_file.write_text(j.str());
+    } catch (const std::exception& e) {
+        failed.push_back(e.what());
+    }
+}
+
 // The checks of render_command.cpp that a render over MPI ranks makes too: the counts
 // (--write-every, --unit-samples, into settings), what a render in units refuses (`by`: the
 // option that asks for units), and every output claimed (bad input where it cannot be written).

@@ -103,14 +103,8 @@ int finish_unit_render(const RenderCommand& cmd, PreparedRender& pr, UnitRenderE
             for (size_t k = 0; k < r.units.size(); ++k) j << (k ? ", " : "") << r.units[k];
             j << "]}";
         }
-        j << "\n  ],\n  \"outputs\": [";
-        for (size_t i = 0; i < pr.outputs.size(); ++i) j << (i ? ", " : "") << "\"" << json_escape(pr.outputs[i]) << "\"";
-        j << "]\n}\n";
-        try {
-            stats_file.write_text(j.str());
-        } catch (const std::exception& e) {
-            failed.push_back(e.what());
-        }
+        j << "\n  ],\n";
+        end_stats_json(j, pr.outputs, stats_file, failed);
     }
     for (const auto& f : failed) std::cerr << "caustic: error: " << f << "\n";
     if (!failed.empty() || lost) return 1;
