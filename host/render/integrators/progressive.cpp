@@ -430,7 +430,9 @@ std::vector<PpmStat> PpmIntegrator::statistics() const {
 
 // The buffers a chain's state holds, and the state's first bytes.
 std::vector<Buffer*> PpmIntegrator::state_buffers() const {
-    std::vector<Buffer*> b = {stats_.get(), radius2_.get(), acc_.get(), totals_.get(), committed_totals_.get(), bound_.get(), rays_.get()};
+    // (rays_ and dropped_ only for the summary's counts)
+    std::vector<Buffer*> b = {stats_.get(), radius2_.get(), acc_.get(), totals_.get(), committed_totals_.get(), bound_.get(), rays_.get(),
+                              dropped_.get()};
     if (stochastic_) b.push_back(eye_sum_.get());
     return b;
 }
