@@ -376,23 +376,28 @@ TEST_CASE("ppm and sppm: a checkpoint holds their chains' states; --resume ends 
     std::string cpu_name = "opencl:" + std::to_string(test_device().info().index);
     for (const char* algo : {"ppm", "sppm"}) {
         INFO(algo);
-        const std::string base = "render " + scene_path("cornell-spheres.xml") + " --algo " + algo +
-                                 " --width 24 --height 24 --photons 1000 --passes 1500 --quiet --kernel-cache " + cache() + " --devices " +
-                                 cpu_name + "," + cpu_name + " ";
         const std::string d = dir + "/" + algo;
-        std::string out;
-        // stopped with both chains under way: the checkpoint holds their states (taken every tenth of a second)
-        int rc = run_caustic(base + "--time 0.6 --checkpoint-every 0.1 --checkpoint " + d + "-c.bin -o " + d + "-a.exr", &out);
+        std::string out, base;
+        // stopped with both chains under way: the checkpoint holds their states (taken every
+        // twentieth of a second); twice the passes where a fast machine finished them first
+        int rc = 0;
+        uint64_t passes = 2000, first = 0;
+        for (int round = 0; round < 5; ++round, passes *= 2) {
+            base = "render " + scene_path("cornell-spheres.xml") + " --algo " + algo + " --width 24 --height 24 --photons 1000 --passes " +
+                   std::to_string(passes) + " --quiet --kernel-cache " + cache() + " --devices " + cpu_name + "," + cpu_name + " ";
+            rc = run_caustic(base + "--time 0.3 --checkpoint-every 0.05 --checkpoint " + d + "-c.bin -o " + d + "-a.exr", &out);
+            REQUIRE(rc == 0);
+            first = std::stoull(read_exr_metadata(d + "-a.exr")["caustic.passes"]);
+            if (first < passes) break;
+        }
         INFO(out);
-        REQUIRE(rc == 0);
-        uint64_t first = std::stoull(read_exr_metadata(d + "-a.exr")["caustic.passes"]);
-        REQUIRE(first < 1500);
+        REQUIRE(first < passes);
         // the resume takes --time as the checkpoint's render did (the key holds the sample count
         // --time sets); the chains end at their passes. The uninterrupted render needs none.
         rc = run_caustic(base + "--time 100 --resume " + d + "-c.bin -o " + d + "-resumed.exr", &out);
         REQUIRE(rc == 0);
         CHECK(out.find("2 chains under way") != std::string::npos);
-        CHECK(read_exr_metadata(d + "-resumed.exr")["caustic.passes"] == "1500");
+        CHECK(read_exr_metadata(d + "-resumed.exr")["caustic.passes"] == std::to_string(passes));
         rc = run_caustic(base + "-o " + d + "-whole.exr", &out);
         REQUIRE(rc == 0);
         CHECK(read_image(d + "-resumed.exr").rgb == read_image(d + "-whole.exr").rgb);

@@ -186,7 +186,7 @@ TEST_CASE("mpirun: --checkpoint then --resume ends with the uninterrupted image;
     const std::string sppm = mpirun(2) + caustic_binary() + " render " + scene_path("cornell-spheres.xml") +
                              " --mpi --algo sppm --width 24 --height 24 --photons 1000 --passes 6000 --quiet --kernel-cache " + cache() +
                              " --devices " + cpu() + " ";
-    run_shell("CAUSTIC_TEST_KILL_RANK=1:8 " + sppm + "--time 100 --checkpoint " + dir + "/s.bin --checkpoint-every 0.1 -o " + dir + "/s-a.exr", &out);
+    run_shell("CAUSTIC_TEST_KILL_RANK=1:4 " + sppm + "--time 100 --checkpoint " + dir + "/s.bin --checkpoint-every 0.1 -o " + dir + "/s-a.exr", &out);
     REQUIRE(fs::exists(dir + "/s.bin"));
     rc = run_shell(sppm + "--time 100 --resume " + dir + "/s.bin -o " + dir + "/s-resumed.exr", &out);
     REQUIRE(rc == 0);

@@ -197,6 +197,7 @@ Summed sum_ranks(const MpiJob& job, UnitRender& render, int width, int height, F
             uint64_t chain = std::stoull(take(r, at));
             out.chains.emplace_back(chain, take(r, at));
         }
+    std::sort(out.chains.begin(), out.chains.end(), [](const auto& a, const auto& b) { return a.first < b.first; });  // (the file's order)
     return out;
 }
 

@@ -199,7 +199,8 @@ Checkpoint read_checkpoint(const std::string& path) {
     if (nchains > c.plan.units || nchains > (body.size() - r.at) / 16) throw InputError(path, 0, "the checkpoint is corrupt (its chains)");
     for (uint64_t i = 0; i < nchains; ++i) {
         uint64_t chain = r.u64();
-        if (chain >= c.plan.units) throw InputError(path, 0, "the checkpoint is corrupt (its chains' numbers)");
+        if (chain >= c.plan.units || (!c.chains.empty() && chain <= c.chains.back().first))
+            throw InputError(path, 0, "the checkpoint is corrupt (its chains' numbers)");
         c.chains.emplace_back(chain, r.string());
     }
         c.film = FixedFilm((int)w, (int)h, c.plan.mean);

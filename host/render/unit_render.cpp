@@ -92,7 +92,8 @@ struct UnitRender::Worker {
     mutable std::mutex film_mutex;
     std::unique_ptr<WorkerFilm> film;  // on the worker's device
     FixedFilm snapshot;                // film's last read (film_mutex)
-    std::vector<uint64_t> snapshot_units;  // the units in it
+    std::vector<uint64_t> snapshot_units;  // the units in it (ppm, sppm: the chains finished)
+    std::map<uint64_t, std::string> snapshot_states;  // ppm, sppm: the chains' states beside it
     uint64_t served = 0;               // the snapshot request it answers
     UnitPlan plan;
     bool ready = false, failed = false, running = false;
@@ -431,15 +432,20 @@ void UnitRender::serve_snapshot(Worker& w, bool always) {
     uint64_t wanted = snapshot_wanted_;
     if (!always && wanted <= w.served) return;
     std::vector<uint64_t> units;
+    std::map<uint64_t, std::string> states;
     {
         std::lock_guard<std::mutex> lock(w.film_mutex);
-        units = w.report.units;  // every unit in the film read next (their folds are enqueued)
+        // every unit in the film read next (their folds are enqueued); a chain's worker reads its
+        // film (on the host) on its own thread, so its finished chains and states match the film
+        units = chains_ ? w.complete_chains : w.report.units;
+        if (chains_) states = w.chain_states;
     }
     FixedFilm f = w.film->read();
     {
         std::lock_guard<std::mutex> lock(w.film_mutex);
         w.snapshot = std::move(f);
         w.snapshot_units = std::move(units);
+        w.snapshot_states = std::move(states);
     }
     {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -577,6 +583,7 @@ void UnitRender::give_back_chain(Worker& w, uint64_t chain) {
             state = std::move(it->second);
             w.chain_states.erase(it);
         }
+        w.snapshot_states.erase(chain);  // its state is the given-back one from here
     }
     {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -644,9 +651,10 @@ void UnitRender::gather(FixedFilm& sum, std::vector<uint64_t>* units, std::vecto
         if (!chains_) {
             if (units) units->insert(units->end(), w->snapshot_units.begin(), w->snapshot_units.end());
         } else if (chain_states) {
-            // for a checkpoint: the finished chains, and the state of the others where one was taken
-            if (units) units->insert(units->end(), w->complete_chains.begin(), w->complete_chains.end());
-            for (const auto& cs : w->chain_states) chain_states->push_back(cs);
+            // for a checkpoint: the finished chains, and the state of the others where one was
+            // taken, as they were when the film was read
+            if (units) units->insert(units->end(), w->snapshot_units.begin(), w->snapshot_units.end());
+            for (const auto& cs : w->snapshot_states) chain_states->push_back(cs);
         } else {
             sum.add(w->stopped);  // for the image: the chains stopped short too
         }
@@ -654,6 +662,10 @@ void UnitRender::gather(FixedFilm& sum, std::vector<uint64_t>* units, std::vecto
     if (chain_states) {
         std::lock_guard<std::mutex> lock(mutex_);
         for (const auto& cs : given_back_states_) chain_states->push_back(cs);  // given back, not yet taken
+        // one state a chain (a worker's snapshot may be a moment behind a give-back)
+        std::sort(chain_states->begin(), chain_states->end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        chain_states->erase(std::unique(chain_states->begin(), chain_states->end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+                            chain_states->end());
     }
     if (units) std::sort(units->begin(), units->end());
 }

@@ -51,7 +51,7 @@ struct UnitRenderOptions {
     // rank's devices GPUs). total_workers 0: this process alone.
     uint32_t rank = 0, ranks = 1, first_worker = 0, total_workers = 0;
     bool all_gpu = false;
-    // tests: worker fail_worker's device fails inside its fail_at_unit-th unit (0: the first)
+    // tests: worker fail_worker's device fails inside its fail_at_unit-th unit (0: the first; a chain: at its first pass)
     int fail_worker = -1;
     uint64_t fail_at_unit = 0;
 };
