@@ -26,6 +26,20 @@ std::vector<std::string> device_kinds(const std::vector<DeviceChoice>& devices) 
     return kinds;
 }
 
+CheckpointKey render_checkpoint_key(const RenderCommand& cmd, const Scene& scene, const RenderSettings& settings,
+                                    const std::vector<std::string>& kinds) {
+    std::string defines;
+    for (const auto& d : cmd.defines) defines += (defines.empty() ? "" : " ") + d;
+    return checkpoint_key(scene, settings, kinds, {{"--camera", cmd.camera}, {"-D", defines}});
+}
+
+Checkpoint read_resumed_checkpoint(const std::string& path, const CheckpointKey& key) {
+    Checkpoint c = read_checkpoint(path);
+    std::string differs = c.key.difference(key);
+    if (!differs.empty()) throw InputError(path, 0, "the checkpoint is of another render: " + differs);
+    return c;
+}
+
 std::map<std::string, std::string> unit_render_meta(const RenderCommand& cmd, const std::string& algorithm, const Progress& p, uint64_t units,
                                                     double seconds, uint32_t seed, const std::string& devices) {
     return {{"caustic.algorithm", algorithm},
@@ -62,18 +76,11 @@ int render_on_devices(const RenderCommand& cmd, PreparedRender& pr, const std::v
         }
     }
     // --resume: the checkpoint of this very render (its key), read before any work
-    std::vector<std::string> kinds = device_kinds(devices);
     CheckpointKey key;
-    if (!cmd.checkpoint.empty() || !cmd.resume.empty()) {
-        std::string defines;
-        for (const auto& d : cmd.defines) defines += (defines.empty() ? "" : " ") + d;
-        key = checkpoint_key(scene, settings, kinds, {{"--camera", cmd.camera}, {"-D", defines}});
-    }
+    if (!cmd.checkpoint.empty() || !cmd.resume.empty()) key = render_checkpoint_key(cmd, scene, settings, device_kinds(devices));
     Checkpoint resumed;
     if (!cmd.resume.empty()) {
-        resumed = read_checkpoint(cmd.resume);
-        std::string differs = resumed.key.difference(key);
-        if (!differs.empty()) throw InputError(cmd.resume, 0, "the checkpoint is of another render: " + differs);
+        resumed = read_resumed_checkpoint(cmd.resume, key);
         options.resume = &resumed;
     }
     if (!cmd.checkpoint.empty()) OutputFile probe(cmd.checkpoint);  // a place that cannot be written is bad input now

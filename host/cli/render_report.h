@@ -20,6 +20,7 @@
 #include "app/render_options.h"
 #include "common/output_file.h"
 #include "render/image_io.h"
+#include "render/checkpoint.h"
 #include "render/integrator.h"
 #include "render/unit_render.h"
 
@@ -139,6 +140,12 @@ std::vector<OutputFile> claim_outputs(const std::vector<std::string>& outputs);
 std::vector<std::string> device_kinds(const std::vector<DeviceChoice>& devices);
 std::map<std::string, std::string> unit_render_meta(const RenderCommand& cmd, const std::string& algorithm, const Progress& p, uint64_t units,
                                                     double seconds, uint32_t seed, const std::string& devices);
+
+// A checkpoint's key for this command's render (--camera and -D beside the scene and settings),
+// and the --resume checkpoint read and checked against it (InputError naming what differs).
+CheckpointKey render_checkpoint_key(const RenderCommand& cmd, const Scene& scene, const RenderSettings& settings,
+                                    const std::vector<std::string>& kinds);
+Checkpoint read_resumed_checkpoint(const std::string& path, const CheckpointKey& key);
 
 // How a render in units ended, on the devices of one host or over MPI ranks, for its end.
 struct UnitRenderEnd {

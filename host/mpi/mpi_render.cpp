@@ -333,13 +333,8 @@ int render_rank(const MpiJob& job, const RenderCommand& cmd) {
                 std::istringstream in(ks);
                 for (std::string k; std::getline(in, k);) kinds.push_back(k);
             }
-            std::string defines;
-            for (const auto& d : rc.defines) defines += (defines.empty() ? "" : " ") + d;
-            key = checkpoint_key(scene, settings, kinds, {{"--camera", rc.camera}, {"-D", defines}});
-            if (rc.resume.empty()) return;
-            resumed = read_checkpoint(rc.resume);
-            std::string differs = resumed.key.difference(key);
-            if (!differs.empty()) throw InputError(rc.resume, 0, "the checkpoint is of another render: " + differs);
+            key = render_checkpoint_key(rc, scene, settings, kinds);
+            if (!rc.resume.empty()) resumed = read_resumed_checkpoint(rc.resume, key);
         }))
         return code;
     if (!rc.resume.empty()) {
