@@ -118,6 +118,27 @@ TEST_CASE("CAUSTIC_KERNEL_DEFINES builds kernel variants that render the same im
     CHECK(out.find("rmse 0\n") != std::string::npos);
 }
 
+TEST_CASE("a candidate heap in shared memory gives the private heap's image", "[cli]") {
+    // KNN_SHARED_HEAP (cl/photon/knn.h): 2 the candidates' distances and indices in the
+    // work-group's shared memory (pm at k 20 sums from the indices), 1 the distances alone
+    // (pm_accurate at k 50 searches again to sum, the rescan; its gather rays search from
+    // final_gather_search). The kNN probe test checks both against brute force.
+    std::string dir = test_temp_dir() + "/shared-heap";
+    fs::create_directories(dir);
+    struct Case { const char* name; const char* args; const char* level; };
+    for (Case c : {Case{"pm k 20", "--algo pm --photons 5000 -D k=20", "2"},
+                   Case{"pm_accurate, an estimate a gather ray", "--algo pm_accurate --photons 3000 -D final_gather_rays=4 -D gather_lookup=estimate", "1"}}) {
+        INFO(c.name << ", KNN_SHARED_HEAP=" << c.level);
+        std::string args = std::string(" render ") + scene("cornell-spheres.xml") + quick() + c.args + " --seed 3 -o ";
+        std::string out;
+        REQUIRE(run_caustic(args + dir + "/private.exr", &out) == 0);
+        REQUIRE(run_shell(std::string("CAUSTIC_KERNEL_DEFINES=KNN_SHARED_HEAP=") + c.level + " " + caustic_binary() + args + dir + "/shared.exr",
+                          &out) == 0);
+        REQUIRE(run_caustic("compare " + dir + "/private.exr " + dir + "/shared.exr", &out) == 0);
+        CHECK(out.find("rmse 0\n") != std::string::npos);
+    }
+}
+
 TEST_CASE("sppm's deposits give the same image in batches of 1, 3 and 4 records", "[cli]") {
     // a photon's deposit loads PPM_DEPOSIT_BATCH = 4 grid records before it looks at any
     // (cl/progressive/ppm_deposit.h); 1 is a record at a time, 3 leaves a partial batch at most

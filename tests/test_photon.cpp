@@ -11,6 +11,7 @@
 #include <random>
 #include <tuple>
 
+#include "device/program_cache.h"
 #include "render/photon/photon_mapper.h"
 #include "render/prefix_sum.h"
 #include "render/session.h"
@@ -143,6 +144,15 @@ TEST_CASE("the device prefix sum equals the host's for every length", "[photon][
 }
 
 TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[photon][kernels]") {
+    // the probe's program again with the candidate heap in shared memory (cl/photon/knn.h):
+    // distances and indices, the first 21 entries (a 4-ary heap's top three levels) shared and
+    // at k 64 the rest private
+    Device& device = test_device();
+    std::vector<std::string> shared_defines = feature_defines(FEATURE_ALL);
+    for (std::string d : {"KNN_SHARED_HEAP=2", "KNN_SHARED_TOP=21"}) shared_defines.push_back(d);
+    shared_defines.push_back("KNN_GROUP=" + std::to_string(device.local_size()));
+    static ProgramCache shared_cache(device, "");
+    Program& shared_heap_program = shared_cache.get(shared_defines, "cl/programs/photon_map.cl");
     struct Cloud { const char* name; glm::dvec3 offset; int kind; };
     for (Cloud cloud : {Cloud{"uniform", {0, 0, 0}, 0}, Cloud{"clustered caustic", {-3, -2, -1}, 1},
                         Cloud{"boundary-heavy", {0, 0, 0}, 2}, Cloud{"uniform at 1e5", {1e5, -1e5, 1e5}, 0}}) {
@@ -197,17 +207,6 @@ TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[pho
             ms.max_radius = 0.35f;
             MapFixture f(box_scene(lo - 0.01, hi + 0.01, true), ms);
             f.map->load_points(pts, payload);
-            Stage probe(test_program(FEATURE_ALL), "knn_probe");
-            f.map->bind_lookup(probe);
-            probe.buffer(*qb);
-            probe.buffer(*nb);
-            probe.buffer(*d2b);
-            probe.buffer(*nbuf);
-            probe.launch(queries.size());
-            std::vector<float> d2(queries.size() * 64);
-            std::vector<uint32_t> found(queries.size());
-            dev.download(*d2b, d2.data(), d2.size() * sizeof(float));
-            dev.download(*nbuf, found.data(), found.size() * sizeof(uint32_t));
             // brute force depends on k, the normal filter and the flattening alone: once each
             bool normal_filter = (ms.map_flags & MAP_NORMAL_FILTER) != 0;
             auto& expected = brute_answers[std::make_tuple(ms.k, normal_filter, ms.ellipsoid)];
@@ -216,11 +215,25 @@ TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[pho
                     expected.push_back(brute_knn(pts, dirs, glm::vec3(queries[q].x, queries[q].y, queries[q].z), qn[q], ms.k,
                                                  0.35f * 0.35f, normal_filter, ms.ellipsoid * ms.ellipsoid - 1.0f));
             int bad = 0;
-            for (size_t q = 0; q < queries.size(); ++q) {
-                const std::vector<float>& expect = expected[q];
-                std::vector<float> got(d2.begin() + q * 64, d2.begin() + q * 64 + found[q]);
-                std::sort(got.begin(), got.end());
-                if (got != expect) ++bad;
+            // the candidates in private memory, then in the work-group's shared memory
+            for (Program* program : {&test_program(FEATURE_ALL), &shared_heap_program}) {
+                Stage probe(*program, "knn_probe");
+                f.map->bind_lookup(probe);
+                probe.buffer(*qb);
+                probe.buffer(*nb);
+                probe.buffer(*d2b);
+                probe.buffer(*nbuf);
+                probe.launch(queries.size());
+                std::vector<float> d2(queries.size() * 64);
+                std::vector<uint32_t> found(queries.size());
+                dev.download(*d2b, d2.data(), d2.size() * sizeof(float));
+                dev.download(*nbuf, found.data(), found.size() * sizeof(uint32_t));
+                for (size_t q = 0; q < queries.size(); ++q) {
+                    const std::vector<float>& expect = expected[q];
+                    std::vector<float> got(d2.begin() + q * 64, d2.begin() + q * 64 + found[q]);
+                    std::sort(got.begin(), got.end());
+                    if (got != expect) ++bad;
+                }
             }
             return bad;
         };

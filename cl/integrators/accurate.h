@@ -67,6 +67,7 @@ CS_KERNEL final_gather(FINAL_GATHER_PARAMS) {
 CS_KERNEL final_gather_search(FINAL_GATHER_PARAMS) {
     STAGE_ITEM(id);
     FINAL_GATHER_MAPS;
+    KNN_HEAP_STORAGE(gm)
     final_gather_pixel(SCENE_REFS, *info, gm, im, points, point_count, out, ray_count, id, sample, seed, gather_rays, sampling,
                        mode, min_dist, 1);
 }
@@ -91,6 +92,7 @@ CS_KERNEL gather_debug_rays(SCENE_PARAMS, PHOTON_MAP_PARAMS(g), CS_GLOBAL const 
     for (uint32_t j = 0; j < gather_rays; ++j) seg[2u * j] = f4(f3s(0.0f), 0.0f);
     if (point_count[pixel] == 0u) return;
     PhotonMapRefs gm = PHOTON_MAP_REFS(g);
+    KNN_HEAP_STORAGE(gm)
     HitPoint h = points[pixel];
     RngStream rs = rng_branch(rng_branch(rng_stream(seed, pixel, sample), 0x6a7u), 1u);
     float3 n = hit_point_normal(h);

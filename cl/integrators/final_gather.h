@@ -91,7 +91,7 @@ CS_INLINE float gather_histogram(PhotonMapRefs gmap, HitPoint hp, int weighted, 
     for (int c = 0; c < GI_CELLS; ++c) cell_w[c] = 0.0f;
     float3 n = hit_point_normal(hp);
     Knn q;
-    knn_init(&q, gmap.info.k, (gmap.info.flags & MAP_HEAP) != 0u, gmap.info.max_radius2);
+    knn_init(&q, gmap, gmap.info.k, (gmap.info.flags & MAP_HEAP) != 0u, gmap.info.max_radius2);
     q.keep_idx = 1; /* the photons themselves are wanted, whatever the estimate does */
     knn_traverse(gmap, &q, hit_point_position(hp), n);
     float r2 = q.n == q.k ? knn_bound(&q) : gmap.info.max_radius2;
@@ -99,12 +99,12 @@ CS_INLINE float gather_histogram(PhotonMapRefs gmap, HitPoint hp, int weighted, 
     make_basis(n, &t, &b);
     float total = 0.0f;
     for (uint32_t i = 0; i < q.n; ++i) {
-        uint4 rec = gmap.photon_pos[q.idx[i]];
+        uint4 rec = gmap.photon_pos[KNN_IDX(&q, i)];
         float3 d = unpack_direction(rec.w & 0xffffu);
         float3 l = MAKE_FLOAT3(dot(d, t), dot(d, b), dot(d, n));
         if (l.z <= 0.0f) continue;
-        float w = f3_luminance(unpack_rgb9e5(gmap.photon_flux[q.idx[i]]));
-        if (weighted && r2 > 0.0f) w *= f_max(0.0f, 1.0f - sqrt(q.d2[i] / r2));
+        float w = f3_luminance(unpack_rgb9e5(gmap.photon_flux[KNN_IDX(&q, i)]));
+        if (weighted && r2 > 0.0f) w *= f_max(0.0f, 1.0f - sqrt(KNN_D2(&q, i) / r2));
         cell_w[gather_cell_of_local(l)] += w;
         total += w;
     }

@@ -30,7 +30,7 @@ CS_INLINE float3 photon_radiance(PhotonMapRefs pm, float3 x, float3 n, float3 rh
     if (fixed_radius) {
         /* a fixed radius (pppm's radius of the pass): the sum of every photon within it, which
            over pi r^2 is the density exactly, no rim to leave out */
-        knn_init(&q, 1u, 0, r2);
+        knn_init(&q, pm, 1u, 0, r2);
         *found = 0u;
     } else {
         knn_search(pm, &q, x, n);
@@ -57,7 +57,7 @@ CS_INLINE float3 photon_radiance(PhotonMapRefs pm, float3 x, float3 n, float3 rh
         uint32_t rim = (q.n == q.k && q.k > 1u) ? (q.heap ? 0u : q.n - 1u) : q.n;
         for (uint32_t i = 0; i < q.n; ++i) {
             if (i == rim) continue;
-            float3 f = unpack_rgb9e5(pm.photon_flux[q.idx[i]]) * photon_filter_weight(g, q.d2[i], r2);
+            float3 f = unpack_rgb9e5(pm.photon_flux[KNN_IDX(&q, i)]) * photon_filter_weight(g, KNN_D2(&q, i), r2);
             q.sx += to_fixed(f.x, FIXED_SCALE);
             q.sy += to_fixed(f.y, FIXED_SCALE);
             q.sz += to_fixed(f.z, FIXED_SCALE);
@@ -88,6 +88,7 @@ CS_KERNEL hit_point_estimate(
     if (slot_begin > 0u && out[id].w != 0.0f) return;
     uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
     PhotonMapRefs pm = PHOTON_MAP_REFS(m);
+    KNN_HEAP_STORAGE(pm)
     float3 L = f3s(0.0f);
     for (uint32_t s = slot_begin; s < n; ++s) {
         HitPoint h = points[s * stride + id];
@@ -107,9 +108,10 @@ CS_KERNEL knn_probe(PHOTON_MAP_PARAMS(m), CS_GLOBAL const float4 *queries, CS_GL
                     CS_GLOBAL float *out_d2, CS_GLOBAL uint32_t *out_n, STAGE_RANGE) {
     STAGE_ITEM(i);
     PhotonMapRefs pm = PHOTON_MAP_REFS(m);
+    KNN_HEAP_STORAGE(pm)
     Knn q;
     knn_search(pm, &q, f3(queries[i]), f3(normals[i]));
-    for (uint32_t j = 0; j < q.n; ++j) out_d2[i * (uint32_t)KNN_MAX_K + j] = q.d2[j];
+    for (uint32_t j = 0; j < q.n; ++j) out_d2[i * (uint32_t)KNN_MAX_K + j] = KNN_D2(&q, j);
     out_n[i] = q.n;
 }
 

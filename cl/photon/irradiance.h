@@ -33,6 +33,7 @@ CS_KERNEL photon_irradiance(PHOTON_MAP_PARAMS(g), CS_GLOBAL const float4 *g_poin
                             CS_GLOBAL uint32_t *counters, uint32_t stride, uint32_t capacity, float inv_scale, STAGE_RANGE) {
     STAGE_ITEM(i);
     PhotonMapRefs gm = PHOTON_MAP_REFS(g);
+    KNN_HEAP_STORAGE(gm)
     if (i >= point_count(gm.counters, gm.info.capacity)) return;
     float4 p = g_points[i];
     if (!irradiance_chosen(f3(p), stride)) return;

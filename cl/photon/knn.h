@@ -18,6 +18,80 @@
 #define KNN_MAX_K 64
 #endif
 
+/* Where the candidates live. In a thread's private memory by default. A GPU keeps private arrays
+   that are indexed at run time in local memory behind L1, where a heap's scattered moves use a
+   few bytes of each 32-byte sector (Nsight Compute, docs/benchmarks.md); KNN_SHARED_HEAP puts
+   them in the work-group's shared memory instead: 1 the distances, 2 the indices too, the first
+   KNN_SHARED_TOP entries of each (all by default; a heap's top levels, which every replacement
+   passes, where a whole heap would take the shared memory that more resident threads need).
+   Entry i < KNN_SHARED_TOP of thread t is at [i * KNN_GROUP + t], so whichever entries a warp's
+   threads touch, each stays in its own bank. KNN_GROUP is the work-group size the host launches
+   with; a kernel that searches declares the arrays with KNN_HEAP_STORAGE(pm) at its top (OpenCL
+   allows shared arrays only at kernel scope), which points its map's refs at them. The heap
+   reads entries with KNN_D2(q, i) / KNN_IDX(q, i) and writes them with KNN_SET_D2 / KNN_SET_IDX. */
+#ifndef KNN_SHARED_HEAP
+#define KNN_SHARED_HEAP 0
+#endif
+#if KNN_SHARED_HEAP && !defined(KNN_GROUP)
+#error "KNN_SHARED_HEAP needs KNN_GROUP, the work-group size"
+#endif
+#if !defined(KNN_SHARED_TOP) || KNN_SHARED_TOP > KNN_MAX_K
+#define KNN_TOP_ KNN_MAX_K
+#else
+#define KNN_TOP_ KNN_SHARED_TOP
+#endif
+/* entry i of the shared part of a thread's array */
+#define KNN_SHARED_AT_(q, name, i) (q)->name[(i) * (uint32_t)KNN_GROUP]
+#if KNN_SHARED_HEAP
+#if KNN_TOP_ < KNN_MAX_K
+#define KNN_D2_FIELD CS_LOCAL float *d2; float d2_rest[KNN_MAX_K - KNN_TOP_];
+#define KNN_D2(q, i) ((i) < (uint32_t)KNN_TOP_ ? KNN_SHARED_AT_(q, d2, i) : (q)->d2_rest[(i) - (uint32_t)KNN_TOP_])
+#define KNN_SET_D2(q, i, v)                                                            \
+    do {                                                                               \
+        uint32_t e_ = (i);                                                             \
+        if (e_ < (uint32_t)KNN_TOP_) KNN_SHARED_AT_(q, d2, e_) = (v);                  \
+        else (q)->d2_rest[e_ - (uint32_t)KNN_TOP_] = (v);                              \
+    } while (0)
+#else
+#define KNN_D2_FIELD CS_LOCAL float *d2;
+#define KNN_D2(q, i) KNN_SHARED_AT_(q, d2, i)
+#define KNN_SET_D2(q, i, v) (KNN_SHARED_AT_(q, d2, i) = (v))
+#endif
+#define KNN_D2_STORAGE CS_SHARED float knn_heap_d2_[KNN_TOP_ * KNN_GROUP];
+#define KNN_D2_BIND(pm) (pm).heap_d2 = knn_heap_d2_ + cs_local_id();
+#else
+#define KNN_D2_FIELD float d2[KNN_MAX_K];
+#define KNN_D2(q, i) (q)->d2[i]
+#define KNN_SET_D2(q, i, v) ((q)->d2[i] = (v))
+#define KNN_D2_STORAGE
+#define KNN_D2_BIND(pm)
+#endif
+#if KNN_SHARED_HEAP >= 2
+#if KNN_TOP_ < KNN_MAX_K
+#define KNN_IDX_FIELD CS_LOCAL uint32_t *idx; uint32_t idx_rest[KNN_MAX_K - KNN_TOP_];
+#define KNN_IDX(q, i) ((i) < (uint32_t)KNN_TOP_ ? KNN_SHARED_AT_(q, idx, i) : (q)->idx_rest[(i) - (uint32_t)KNN_TOP_])
+#define KNN_SET_IDX(q, i, v)                                                           \
+    do {                                                                               \
+        uint32_t e_ = (i);                                                             \
+        if (e_ < (uint32_t)KNN_TOP_) KNN_SHARED_AT_(q, idx, e_) = (v);                 \
+        else (q)->idx_rest[e_ - (uint32_t)KNN_TOP_] = (v);                             \
+    } while (0)
+#else
+#define KNN_IDX_FIELD CS_LOCAL uint32_t *idx;
+#define KNN_IDX(q, i) KNN_SHARED_AT_(q, idx, i)
+#define KNN_SET_IDX(q, i, v) (KNN_SHARED_AT_(q, idx, i) = (v))
+#endif
+#define KNN_IDX_STORAGE CS_SHARED uint32_t knn_heap_idx_[KNN_TOP_ * KNN_GROUP];
+#define KNN_IDX_BIND(pm) (pm).heap_idx = knn_heap_idx_ + cs_local_id();
+#else
+#define KNN_IDX_FIELD uint32_t idx[KNN_MAX_K];
+#define KNN_IDX(q, i) (q)->idx[i]
+#define KNN_SET_IDX(q, i, v) ((q)->idx[i] = (v))
+#define KNN_IDX_STORAGE
+#define KNN_IDX_BIND(pm)
+#endif
+#define KNN_HEAP_STORAGE(pm) KNN_D2_STORAGE KNN_IDX_STORAGE KNN_D2_BIND(pm) KNN_IDX_BIND(pm)
+
 /* A photon map's arrays as the lookups read them, listed once: X(element type, prefix, name), in
    the host's binding order (PhotonMap::bind_lookup expands the same list), the map's info after
    them. The kernel parameters of a map (PHOTON_MAP_PARAMS(g): g_photon_pos, ..., g_info), the
@@ -38,6 +112,12 @@
 typedef struct {
     CS_PHOTON_MAP_ARRAYS(CS_PM_FIELD_, unused)
     PhotonMapInfo info;
+#if KNN_SHARED_HEAP
+    CS_LOCAL float *heap_d2; /* the searching thread's candidates (KNN_HEAP_STORAGE) */
+#endif
+#if KNN_SHARED_HEAP >= 2
+    CS_LOCAL uint32_t *heap_idx;
+#endif
 } PhotonMapRefs;
 
 /* The parameters of one map in an entry point: CS_KERNEL k(..., PHOTON_MAP_PARAMS(g), ...) */
@@ -47,17 +127,25 @@ CS_INLINE PhotonMapRefs photon_map_refs(PHOTON_MAP_PARAMS(a)) {
     PhotonMapRefs m;
     CS_PHOTON_MAP_ARRAYS(CS_PM_ASSIGN_, a)
     m.info = *a_info;
+#if KNN_SHARED_HEAP
+    m.heap_d2 = 0; /* a kernel that searches points it at its storage (KNN_HEAP_STORAGE) */
+#endif
+#if KNN_SHARED_HEAP >= 2
+    m.heap_idx = 0;
+#endif
     return m;
 }
 /* Inside an entry point declared with PHOTON_MAP_PARAMS(p): that map's PhotonMapRefs. */
 #define PHOTON_MAP_REFS(p) photon_map_refs(CS_PHOTON_MAP_ARRAYS(CS_PM_ARG_, p) p##_info)
 
+
 /* The search's state. It either collects candidates (d2, and idx unless the estimate will search
    again) or, on the second search of MAP_RESCAN, sums the filtered flux of every photon closer
-   than the k-th distance found by the first (sum_r2): the same traversal code visits both. */
+   than the k-th distance found by the first (sum_r2): the same traversal code visits both.
+   Read the candidates through KNN_D2(q, i) and KNN_IDX(q, i). */
 typedef struct {
-    float d2[KNN_MAX_K];
-    uint32_t idx[KNN_MAX_K];
+    KNN_D2_FIELD
+    KNN_IDX_FIELD
     uint32_t n, k;
     int heap, keep_idx;
     int summing;
@@ -66,7 +154,13 @@ typedef struct {
     uint64_t sx, sy, sz; /* 64-bit fixed point (FIXED_SCALE) */
 } Knn;
 
-CS_INLINE void knn_init(Knn *q, uint32_t k, int heap, float max_r2) {
+CS_INLINE void knn_init(Knn *q, PhotonMapRefs pm, uint32_t k, int heap, float max_r2) {
+#if KNN_SHARED_HEAP
+    q->d2 = pm.heap_d2;
+#endif
+#if KNN_SHARED_HEAP >= 2
+    q->idx = pm.heap_idx;
+#endif
     q->n = 0u;
     q->bound = max_r2;
     q->max_r2 = max_r2;
@@ -84,7 +178,7 @@ CS_INLINE float knn_bound(const Knn *q) { return q->bound; }
 CS_INLINE void knn_update_bound(Knn *q) {
     if (q->summing) q->bound = q->sum_r2;
     else if (q->n < q->k) q->bound = q->max_r2;
-    else q->bound = q->heap ? q->d2[0] : q->d2[q->n - 1u];
+    else q->bound = q->heap ? KNN_D2(q, 0) : KNN_D2(q, q->n - 1u);
 }
 /* The block expansion searches each larger cube from scratch. */
 CS_INLINE void knn_restart(Knn *q) {
@@ -109,9 +203,9 @@ CS_INLINE void knn_insert(Knn *q, float d2, uint32_t idx) {
             i = q->n++;
             while (i > 0u) { /* sift up */
                 uint32_t p = (i - 1u) / D;
-                if (q->d2[p] >= d2) break;
-                q->d2[i] = q->d2[p];
-                if (q->keep_idx) q->idx[i] = q->idx[p];
+                if (KNN_D2(q, p) >= d2) break;
+                KNN_SET_D2(q, i, KNN_D2(q, p));
+                if (q->keep_idx) KNN_SET_IDX(q, i, KNN_IDX(q, p));
                 i = p;
             }
         } else {
@@ -120,32 +214,32 @@ CS_INLINE void knn_insert(Knn *q, float d2, uint32_t idx) {
                 uint32_t c = D * i + 1u;
                 if (c >= q->n) break;
                 uint32_t last = c + D < q->n ? c + D : q->n, m = c;
-                float dm = q->d2[c];
+                float dm = KNN_D2(q, c);
                 for (uint32_t j = c + 1u; j < last; ++j) {
-                    float dj = q->d2[j];
+                    float dj = KNN_D2(q, j);
                     if (dj > dm) { dm = dj; m = j; }
                 }
                 if (dm <= d2) break;
-                q->d2[i] = dm;
-                if (q->keep_idx) q->idx[i] = q->idx[m];
+                KNN_SET_D2(q, i, dm);
+                if (q->keep_idx) KNN_SET_IDX(q, i, KNN_IDX(q, m));
                 i = m;
             }
         }
-        q->d2[i] = d2;
-        if (q->keep_idx) q->idx[i] = idx;
-        if (q->n == q->k) q->bound = q->d2[0];
+        KNN_SET_D2(q, i, d2);
+        if (q->keep_idx) KNN_SET_IDX(q, i, idx);
+        if (q->n == q->k) q->bound = KNN_D2(q, 0);
         return;
     }
     /* sorted list, nearest first */
     uint32_t m = q->n < q->k ? q->n++ : q->n - 1u;
-    while (m > 0u && q->d2[m - 1u] > d2) {
-        q->d2[m] = q->d2[m - 1u];
-        if (q->keep_idx) q->idx[m] = q->idx[m - 1u];
+    while (m > 0u && KNN_D2(q, m - 1u) > d2) {
+        KNN_SET_D2(q, m, KNN_D2(q, m - 1u));
+        if (q->keep_idx) KNN_SET_IDX(q, m, KNN_IDX(q, m - 1u));
         --m;
     }
-    q->d2[m] = d2;
-    if (q->keep_idx) q->idx[m] = idx;
-    if (q->n == q->k) q->bound = q->d2[q->n - 1u];
+    KNN_SET_D2(q, m, d2);
+    if (q->keep_idx) KNN_SET_IDX(q, m, idx);
+    if (q->n == q->k) q->bound = KNN_D2(q, q->n - 1u);
 }
 
 /* The search metric: Euclidean, or with flatten2 > 0 a sphere squashed along the query's normal
@@ -351,7 +445,7 @@ CS_INLINE void knn_traverse(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
 }
 
 CS_INLINE void knn_search(PhotonMapRefs pm, Knn *q, float3 x, float3 n) {
-    knn_init(q, pm.info.k, (pm.info.flags & MAP_HEAP) != 0u, pm.info.max_radius2);
+    knn_init(q, pm, pm.info.k, (pm.info.flags & MAP_HEAP) != 0u, pm.info.max_radius2);
     q->keep_idx = (pm.info.flags & MAP_RESCAN) == 0u;
     knn_traverse(pm, q, x, n);
 }

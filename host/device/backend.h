@@ -124,6 +124,9 @@ class Device {
 public:
     virtual ~Device() = default;
     virtual const DeviceInfo& info() const = 0;
+    // the work-group size its kernels launch with (Kernel::local_size), for kernels compiled
+    // to it (a heap laid out in shared memory by it: cl/photon/knn.h)
+    virtual size_t local_size() const = 0;
     virtual std::unique_ptr<Buffer> alloc(size_t bytes) = 0;
     virtual void upload(Buffer& buffer, const void* data, size_t bytes, size_t offset = 0) = 0;
     virtual void download(Buffer& buffer, void* data, size_t bytes, size_t offset = 0) = 0;

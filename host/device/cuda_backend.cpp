@@ -104,6 +104,16 @@ private:
     CuEventPool::Event start_, end_;
 };
 
+// threads per block: 128, or CAUSTIC_CUDA_BLOCK for tuning experiments
+size_t cuda_block_size() {
+    static const unsigned block = [] {
+        const char* e = std::getenv("CAUSTIC_CUDA_BLOCK");
+        int v = e ? std::atoi(e) : 0;
+        return v >= 32 && v <= 1024 ? (unsigned)v : 128u;
+    }();
+    return block;
+}
+
 class CuKernel : public Kernel {
 public:
     CuKernel(CUfunction f, LaunchWindow& window, CuEventPool& events) : fn_(f), window_(window), events_(events) {}
@@ -138,15 +148,7 @@ public:
         auto event = std::make_unique<CuLaunchEvent>(std::move(start), std::move(end));
         return window_.after_launch(std::move(event));
     }
-    // threads per block: 128, or CAUSTIC_CUDA_BLOCK for tuning experiments
-    size_t local_size() const override {
-        static const unsigned block = [] {
-            const char* e = std::getenv("CAUSTIC_CUDA_BLOCK");
-            int v = e ? std::atoi(e) : 0;
-            return v >= 32 && v <= 1024 ? (unsigned)v : 128u;
-        }();
-        return block;
-    }
+    size_t local_size() const override { return cuda_block_size(); }
 private:
     CUfunction fn_;
     LaunchWindow& window_;
@@ -189,6 +191,7 @@ public:
         cuda_driver().cuDevicePrimaryCtxRelease(dev_);
     }
     const DeviceInfo& info() const override { return info_; }
+    size_t local_size() const override { return cuda_block_size(); }
     std::unique_ptr<Buffer> alloc(size_t bytes) override {
         CUdeviceptr p;
         size_t n = bytes ? bytes : 16;

@@ -215,6 +215,7 @@ public:
         clReleaseContext(context_);
     }
     const DeviceInfo& info() const override { return ref_.info; }
+    size_t local_size() const override { return local_; }
     std::unique_ptr<Buffer> alloc(size_t bytes) override {
         cl_int e;
         size_t n = bytes ? bytes : 16;

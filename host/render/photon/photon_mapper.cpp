@@ -26,6 +26,7 @@ void PhotonMapper::prepare() {
     // the candidate heap's size is a compile-time bound
     std::vector<std::string> defines = ctx_.defines();
     defines.push_back("KNN_MAX_K=" + std::to_string(knn_heap_size()));
+    for (auto& d : knn_heap_defines(ctx_.device, knn_heap_size())) defines.push_back(d);
     // the eye's specular stack sized to max_depth (max_depth + 2 entries suffice): less private
     // memory for eye_hit_points than the 26 entries of an unbounded depth
     if (s.max_depth >= 1 && s.max_depth < 24) defines.push_back("WHITTED_STACK=" + std::to_string(s.max_depth + 2));
@@ -63,6 +64,17 @@ void PhotonMapper::prepare() {
 }
 
 int PhotonMapper::knn_heap_size() const { return knn_max_k(ctx_); }
+
+std::vector<std::string> knn_heap_defines(const Device& device, int max_k) {
+    // the work-group size the launches use, which a heap in shared memory is laid out by
+    std::vector<std::string> d = {"KNN_GROUP=" + std::to_string(device.local_size())};
+    // on a GPU the candidates of a small k in the work-group's shared memory, distances and
+    // indices (8 bytes a candidate): 24 candidates of 128 threads take 24 KiB a group, which
+    // leaves the residency that the gather's registers allow (docs/benchmarks.md, "The candidate
+    // heap in shared memory"); a larger heap stays private
+    if (device.info().is_gpu && max_k * 8 <= 192) d.push_back("KNN_SHARED_HEAP=2");
+    return d;
+}
 
 Stage PhotonMapper::density_estimate(PhotonMap& m) {
     Stage st(*program_, "hit_point_estimate");
