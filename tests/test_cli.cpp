@@ -131,7 +131,8 @@ TEST_CASE("a candidate heap in shared memory gives the private heap's image", "[
         INFO(c.name << ", KNN_SHARED_HEAP=" << c.level);
         std::string args = std::string(" render ") + scene("cornell-spheres.xml") + quick() + c.args + " --seed 3 -o ";
         std::string out;
-        REQUIRE(run_caustic(args + dir + "/private.exr", &out) == 0);
+        // the private heap named, as a GPU would take the shared one by default
+        REQUIRE(run_shell("CAUSTIC_KERNEL_DEFINES=KNN_SHARED_HEAP=0 " + caustic_binary() + args + dir + "/private.exr", &out) == 0);
         REQUIRE(run_shell(std::string("CAUSTIC_KERNEL_DEFINES=KNN_SHARED_HEAP=") + c.level + " " + caustic_binary() + args + dir + "/shared.exr",
                           &out) == 0);
         REQUIRE(run_caustic("compare " + dir + "/private.exr " + dir + "/shared.exr", &out) == 0);

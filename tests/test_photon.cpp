@@ -144,15 +144,19 @@ TEST_CASE("the device prefix sum equals the host's for every length", "[photon][
 }
 
 TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[photon][kernels]") {
-    // the probe's program again with the candidate heap in shared memory (cl/photon/knn.h):
-    // distances and indices, the first 21 entries (a 4-ary heap's top three levels) shared and
-    // at k 64 the rest private
-    Device& device = test_device();
-    std::vector<std::string> shared_defines = feature_defines(FEATURE_ALL);
-    for (std::string d : {"KNN_SHARED_HEAP=2", "KNN_SHARED_TOP=21"}) shared_defines.push_back(d);
-    shared_defines.push_back("KNN_GROUP=" + std::to_string(device.local_size()));
-    static ProgramCache shared_cache(device, "");
-    Program& shared_heap_program = shared_cache.get(shared_defines, "cl/programs/photon_map.cl");
+    // the probe's program with the candidates in private memory, and again with them in the
+    // work-group's shared memory (cl/photon/knn.h), distances and indices: all 64 entries, and
+    // the first 21 (a 4-ary heap's top three levels) with the rest private
+    static ProgramCache shared_cache(test_device(), "");
+    auto shared_heap = [&](std::vector<std::string> heap) -> Program& {
+        std::vector<std::string> d = feature_defines(FEATURE_ALL);
+        d.insert(d.end(), heap.begin(), heap.end());
+        return shared_cache.get(d, "cl/programs/photon_map.cl");
+    };
+    std::vector<std::pair<const char*, Program*>> programs = {
+        {"private heap", &test_program(FEATURE_ALL)},
+        {"shared heap", &shared_heap({"KNN_SHARED_HEAP=2"})},
+        {"shared top of the heap", &shared_heap({"KNN_SHARED_HEAP=2", "KNN_SHARED_TOP=21"})}};
     struct Cloud { const char* name; glm::dvec3 offset; int kind; };
     for (Cloud cloud : {Cloud{"uniform", {0, 0, 0}, 0}, Cloud{"clustered caustic", {-3, -2, -1}, 1},
                         Cloud{"boundary-heavy", {0, 0, 0}, 2}, Cloud{"uniform at 1e5", {1e5, -1e5, 1e5}, 0}}) {
@@ -215,8 +219,7 @@ TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[pho
                     expected.push_back(brute_knn(pts, dirs, glm::vec3(queries[q].x, queries[q].y, queries[q].z), qn[q], ms.k,
                                                  0.35f * 0.35f, normal_filter, ms.ellipsoid * ms.ellipsoid - 1.0f));
             int bad = 0;
-            // the candidates in private memory, then in the work-group's shared memory
-            for (Program* program : {&test_program(FEATURE_ALL), &shared_heap_program}) {
+            for (auto& [name, program] : programs) {
                 Stage probe(*program, "knn_probe");
                 f.map->bind_lookup(probe);
                 probe.buffer(*qb);
@@ -228,12 +231,15 @@ TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[pho
                 std::vector<uint32_t> found(queries.size());
                 dev.download(*d2b, d2.data(), d2.size() * sizeof(float));
                 dev.download(*nbuf, found.data(), found.size() * sizeof(uint32_t));
+                int differ = 0;
                 for (size_t q = 0; q < queries.size(); ++q) {
                     const std::vector<float>& expect = expected[q];
                     std::vector<float> got(d2.begin() + q * 64, d2.begin() + q * 64 + found[q]);
                     std::sort(got.begin(), got.end());
-                    if (got != expect) ++bad;
+                    if (got != expect) ++differ;
                 }
+                if (differ) UNSCOPED_INFO(name << ": " << differ << " queries differ");
+                bad += differ;
             }
             return bad;
         };

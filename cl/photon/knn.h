@@ -33,12 +33,19 @@
 #define KNN_SHARED_HEAP 0
 #endif
 #if KNN_SHARED_HEAP && !defined(KNN_GROUP)
-#error "KNN_SHARED_HEAP needs KNN_GROUP, the work-group size"
+#error "KNN_SHARED_HEAP needs KNN_GROUP, the work-group size (host/device/program_cache.cpp defines it)"
 #endif
 #if !defined(KNN_SHARED_TOP) || KNN_SHARED_TOP > KNN_MAX_K
 #define KNN_TOP_ KNN_MAX_K
 #else
 #define KNN_TOP_ KNN_SHARED_TOP
+#endif
+#if KNN_SHARED_HEAP && KNN_TOP_ < 1
+#error "KNN_SHARED_TOP must be at least 1"
+#endif
+/* CUDA's static shared memory of a block is 48 KiB (OpenCL GPUs: at least 32 KiB, NVIDIA's 48) */
+#if KNN_SHARED_HEAP && KNN_TOP_ * KNN_GROUP * (KNN_SHARED_HEAP >= 2 ? 8 : 4) > 49152
+#error "the candidate heap in shared memory takes over 48 KiB a work-group: lower KNN_SHARED_TOP, KNN_MAX_K or the group size (CAUSTIC_CUDA_BLOCK)"
 #endif
 /* entry i of the shared part of a thread's array */
 #define KNN_SHARED_AT_(q, name, i) (q)->name[(i) * (uint32_t)KNN_GROUP]

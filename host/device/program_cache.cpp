@@ -25,6 +25,11 @@ Program& ProgramCache::get(const std::vector<std::string>& defines, const std::s
                             o.defines.end());
         }
         o.defines.insert(o.defines.end(), extra.begin(), extra.end());
+        // the work-group size the device launches with, which kernels that lay data out by it
+        // are compiled to (the candidate heap in shared memory, cl/photon/knn.h): never overridden
+        o.defines.erase(std::remove_if(o.defines.begin(), o.defines.end(), [&](const std::string& d) { return name_of(d) == "KNN_GROUP"; }),
+                        o.defines.end());
+        o.defines.push_back("KNN_GROUP=" + std::to_string(device_.local_size()));
         o.cache_dir = cache_dir_;
         o.before_compile = notice_;
         slot = device_.build(o);

@@ -66,13 +66,12 @@ void PhotonMapper::prepare() {
 int PhotonMapper::knn_heap_size() const { return knn_max_k(ctx_); }
 
 std::vector<std::string> knn_heap_defines(const Device& device, int max_k) {
-    // the work-group size the launches use, which a heap in shared memory is laid out by
-    std::vector<std::string> d = {"KNN_GROUP=" + std::to_string(device.local_size())};
-    // on a GPU the candidates of a small k in the work-group's shared memory, distances and
-    // indices (8 bytes a candidate): 24 candidates of 128 threads take 24 KiB a group, which
-    // leaves the residency that the gather's registers allow (docs/benchmarks.md, "The candidate
-    // heap in shared memory"); a larger heap stays private
-    if (device.info().is_gpu && max_k * 8 <= 192) d.push_back("KNN_SHARED_HEAP=2");
+    // on a GPU the candidates of a small heap in the work-group's shared memory, distances and
+    // indices (8 bytes a candidate), where a group's take at most 24 KiB (k <= 24 at 128 threads):
+    // that leaves the residency the gather's registers allow (docs/benchmarks.md, "The candidate
+    // heap in shared memory"). A larger heap stays private. (ProgramCache adds KNN_GROUP.)
+    std::vector<std::string> d;
+    if (device.info().is_gpu && (size_t)max_k * 8 * device.local_size() <= 24 * 1024) d.push_back("KNN_SHARED_HEAP=2");
     return d;
 }
 

@@ -20,8 +20,8 @@ struct HitPointHost {
     bool valid = false;
 };
 
-// The -D flags of the k-nearest search's candidate heap beside KNN_MAX_K = max_k: the group size,
-// and where the candidates live on this device (cl/photon/knn.h).
+// The -D flags of the k-nearest search's candidate heap beside KNN_MAX_K = max_k: where the
+// candidates live on this device (cl/photon/knn.h).
 std::vector<std::string> knn_heap_defines(const Device& device, int max_k);
 
 class PhotonMapper : public Integrator {
