@@ -140,6 +140,19 @@ TEST_CASE("a candidate heap in shared memory gives the private heap's image", "[
     }
 }
 
+TEST_CASE("pm_accurate's importance-sampled gathers give the same image every run", "[cli]") {
+    // the histogram's weights come in the heap's order, which follows the photons' order within
+    // a grid cell (atomics decide it); they are summed as whole numbers, exactly
+    std::string dir = test_temp_dir() + "/importance-repeat";
+    fs::create_directories(dir);
+    std::string args = " render " + scene("cornell-spheres.xml") + quick() +
+                       "--algo pm_accurate --photons 20000 -D final_gather_rays=4 -D gather_sampling=importance_weighted --seed 2 -o ";
+    std::string out;
+    for (const char* run : {"a", "b"}) REQUIRE(run_caustic(args + dir + "/" + run + ".exr", &out) == 0);
+    REQUIRE(run_caustic("compare " + dir + "/a.exr " + dir + "/b.exr", &out) == 0);
+    CHECK(out.find("rmse 0\n") != std::string::npos);
+}
+
 TEST_CASE("sppm's deposits give the same image in batches of 1, 3 and 4 records", "[cli]") {
     // a photon's deposit loads PPM_DEPOSIT_BATCH = 4 grid records before it looks at any
     // (cl/progressive/ppm_deposit.h); 1 is a record at a time, 3 leaves a partial batch at most

@@ -86,7 +86,22 @@ CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs
 }
 
 /* The importance histogram of hit point hp: the global map's k nearest photons' incoming
-   directions, by flux (and with weighted, 1 - d / r), in the cells of gather_sampling.h. */
+   directions, by flux (and with weighted, 1 - d / r), in the cells of gather_sampling.h. The
+   candidates come in the order the heap holds them, which follows the photons' order within a
+   grid cell (atomics decide it), so the weights are summed as whole numbers: each one scaled so
+   that all of them together stay within 2^24 and rounded down, every partial sum of floats is
+   exact and the histogram the same in any order. */
+CS_INLINE float gather_photon_weight(PhotonMapRefs gmap, Knn *q, uint32_t i, float3 t, float3 b, float3 n, int weighted, float r2,
+                                     int *cell) {
+    uint4 rec = gmap.photon_pos[KNN_IDX(q, i)];
+    float3 d = unpack_direction(rec.w & 0xffffu);
+    float3 l = MAKE_FLOAT3(dot(d, t), dot(d, b), dot(d, n));
+    if (l.z <= 0.0f) return -1.0f; /* from below the surface: not in the histogram */
+    *cell = gather_cell_of_local(l);
+    float w = f3_luminance(unpack_rgb9e5(gmap.photon_flux[KNN_IDX(q, i)]));
+    if (weighted && r2 > 0.0f) w *= f_max(0.0f, 1.0f - sqrt(KNN_D2(q, i) / r2));
+    return w;
+}
 CS_INLINE float gather_histogram(PhotonMapRefs gmap, HitPoint hp, int weighted, float *cell_w) {
     for (int c = 0; c < GI_CELLS; ++c) cell_w[c] = 0.0f;
     float3 n = hit_point_normal(hp);
@@ -97,16 +112,24 @@ CS_INLINE float gather_histogram(PhotonMapRefs gmap, HitPoint hp, int weighted, 
     float r2 = q.n == q.k ? knn_bound(&q) : gmap.info.max_radius2;
     float3 t, b;
     make_basis(n, &t, &b);
+    float w_max = 0.0f;
+    uint32_t counted = 0u;
+    int cell;
+    for (uint32_t i = 0; i < q.n; ++i) {
+        float w = gather_photon_weight(gmap, &q, i, t, b, n, weighted, r2, &cell);
+        if (w < 0.0f) continue;
+        w_max = f_max(w_max, w);
+        ++counted;
+    }
+    if (!(w_max > 0.0f)) return 0.0f;
+    float scale = 16777216.0f / (w_max * (float)counted) * 0.99999f; /* the terms' sum under 2^24 */
     float total = 0.0f;
     for (uint32_t i = 0; i < q.n; ++i) {
-        uint4 rec = gmap.photon_pos[KNN_IDX(&q, i)];
-        float3 d = unpack_direction(rec.w & 0xffffu);
-        float3 l = MAKE_FLOAT3(dot(d, t), dot(d, b), dot(d, n));
-        if (l.z <= 0.0f) continue;
-        float w = f3_luminance(unpack_rgb9e5(gmap.photon_flux[KNN_IDX(&q, i)]));
-        if (weighted && r2 > 0.0f) w *= f_max(0.0f, 1.0f - sqrt(KNN_D2(&q, i) / r2));
-        cell_w[gather_cell_of_local(l)] += w;
-        total += w;
+        float w = gather_photon_weight(gmap, &q, i, t, b, n, weighted, r2, &cell);
+        if (w < 0.0f) continue;
+        float units = floor(w * scale);
+        cell_w[cell] += units;
+        total += units;
     }
     return total;
 }
