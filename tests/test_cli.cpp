@@ -120,20 +120,23 @@ TEST_CASE("CAUSTIC_KERNEL_DEFINES builds kernel variants that render the same im
 
 TEST_CASE("a candidate heap in shared memory gives the private heap's image", "[cli]") {
     // KNN_SHARED_HEAP (cl/photon/knn.h): 2 the candidates' distances and indices in the
-    // work-group's shared memory (pm at k 20 sums from the indices), 1 the distances alone
-    // (pm_accurate at k 50 searches again to sum, the rescan; its gather rays search from
-    // final_gather_search). The kNN probe test checks both against brute force.
+    // work-group's shared memory (pm at k 20 sums from the indices), all of them or the first 5
+    // (the rest private), 1 the distances alone (pm_accurate at k 50 searches again to sum, the
+    // rescan; its gather rays search from final_gather_search). The kNN probe test checks the
+    // distances against brute force.
     std::string dir = test_temp_dir() + "/shared-heap";
     fs::create_directories(dir);
-    struct Case { const char* name; const char* args; const char* level; };
-    for (Case c : {Case{"pm k 20", "--algo pm --photons 5000 -D k=20", "2"},
-                   Case{"pm_accurate, an estimate a gather ray", "--algo pm_accurate --photons 3000 -D final_gather_rays=4 -D gather_lookup=estimate", "1"}}) {
-        INFO(c.name << ", KNN_SHARED_HEAP=" << c.level);
+    struct Case { const char* name; const char* args; const char* defines; };
+    for (Case c : {Case{"pm k 20", "--algo pm --photons 5000 -D k=20", "KNN_SHARED_HEAP=2"},
+                   Case{"pm k 20, the heap's top two levels shared", "--algo pm --photons 5000 -D k=20", "'KNN_SHARED_HEAP=2 KNN_SHARED_TOP=5'"},
+                   Case{"pm_accurate, an estimate a gather ray", "--algo pm_accurate --photons 3000 -D final_gather_rays=4 -D gather_lookup=estimate",
+                        "KNN_SHARED_HEAP=1"}}) {
+        INFO(c.name << ", " << c.defines);
         std::string args = std::string(" render ") + scene("cornell-spheres.xml") + quick() + c.args + " --seed 3 -o ";
         std::string out;
         // the private heap named, as a GPU would take the shared one by default
         REQUIRE(run_shell("CAUSTIC_KERNEL_DEFINES=KNN_SHARED_HEAP=0 " + caustic_binary() + args + dir + "/private.exr", &out) == 0);
-        REQUIRE(run_shell(std::string("CAUSTIC_KERNEL_DEFINES=KNN_SHARED_HEAP=") + c.level + " " + caustic_binary() + args + dir + "/shared.exr",
+        REQUIRE(run_shell(std::string("CAUSTIC_KERNEL_DEFINES=") + c.defines + " " + caustic_binary() + args + dir + "/shared.exr",
                           &out) == 0);
         REQUIRE(run_caustic("compare " + dir + "/private.exr " + dir + "/shared.exr", &out) == 0);
         CHECK(out.find("rmse 0\n") != std::string::npos);

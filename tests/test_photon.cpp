@@ -145,17 +145,20 @@ TEST_CASE("the device prefix sum equals the host's for every length", "[photon][
 
 TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[photon][kernels]") {
     // the probe's program with the candidates in private memory, and again with them in the
-    // work-group's shared memory (cl/photon/knn.h), distances and indices: all 64 entries, and
-    // the first 21 (a 4-ary heap's top three levels) with the rest private
+    // work-group's shared memory (cl/photon/knn.h): all 64 entries, and the first 21 (a 4-ary
+    // heap's top three levels) with the rest private. The probe reads distances alone; the CLI
+    // test "a candidate heap in shared memory ..." checks the indices through images
     static ProgramCache shared_cache(test_device(), "");
     auto shared_heap = [&](std::vector<std::string> heap) -> Program& {
         std::vector<std::string> d = feature_defines(FEATURE_ALL);
         d.insert(d.end(), heap.begin(), heap.end());
         return shared_cache.get(d, "cl/programs/photon_map.cl");
     };
+    // all 64 where a group's take at most 48 KiB (PoCL's 64 threads), else as many as fit
+    size_t fit = 49152 / (8 * test_device().local_size());
     std::vector<std::pair<const char*, Program*>> programs = {
         {"private heap", &test_program(FEATURE_ALL)},
-        {"shared heap", &shared_heap({"KNN_SHARED_HEAP=2"})},
+        {"shared heap", &shared_heap({"KNN_SHARED_HEAP=2", "KNN_SHARED_TOP=" + std::to_string(std::min<size_t>(fit, 64))})},
         {"shared top of the heap", &shared_heap({"KNN_SHARED_HEAP=2", "KNN_SHARED_TOP=21"})}};
     struct Cloud { const char* name; glm::dvec3 offset; int kind; };
     for (Cloud cloud : {Cloud{"uniform", {0, 0, 0}, 0}, Cloud{"clustered caustic", {-3, -2, -1}, 1},

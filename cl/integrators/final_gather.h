@@ -85,12 +85,8 @@ CS_INLINE float3 gather_ray_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs
     return f3s(0.0f);
 }
 
-/* The importance histogram of hit point hp: the global map's k nearest photons' incoming
-   directions, by flux (and with weighted, 1 - d / r), in the cells of gather_sampling.h. The
-   candidates come in the order the heap holds them, which follows the photons' order within a
-   grid cell (atomics decide it), so the weights are summed as whole numbers: each one scaled so
-   that all of them together stay within 2^24 and rounded down, every partial sum of floats is
-   exact and the histogram the same in any order. */
+/* Candidate i's weight in the importance histogram (its flux, with weighted times 1 - d / r) and
+   its cell; -1 for a photon from below the surface, which the histogram leaves out. */
 CS_INLINE float gather_photon_weight(PhotonMapRefs gmap, Knn *q, uint32_t i, float3 t, float3 b, float3 n, int weighted, float r2,
                                      int *cell) {
     uint4 rec = gmap.photon_pos[KNN_IDX(q, i)];
@@ -102,6 +98,14 @@ CS_INLINE float gather_photon_weight(PhotonMapRefs gmap, Knn *q, uint32_t i, flo
     if (weighted && r2 > 0.0f) w *= f_max(0.0f, 1.0f - sqrt(KNN_D2(q, i) / r2));
     return w;
 }
+/* The importance histogram of hit point hp: the global map's k nearest photons' incoming
+   directions, by weight, in the cells of gather_sampling.h. The candidates come in the order the
+   heap holds them, which follows the photons' order within a grid cell (atomics decide it), so
+   the weights are summed as whole numbers: each scaled so that all of them together stay under
+   2^24 and rounded down, every partial sum of floats is exact and the histogram the same in any
+   order (up to photons at exactly the k-th distance, which the search takes first come). That
+   takes two passes over the candidates, the first for the largest weight; a histogram is built
+   once a hit point, not once a gather ray. */
 CS_INLINE float gather_histogram(PhotonMapRefs gmap, HitPoint hp, int weighted, float *cell_w) {
     for (int c = 0; c < GI_CELLS; ++c) cell_w[c] = 0.0f;
     float3 n = hit_point_normal(hp);
@@ -122,7 +126,8 @@ CS_INLINE float gather_histogram(PhotonMapRefs gmap, HitPoint hp, int weighted, 
         ++counted;
     }
     if (!(w_max > 0.0f)) return 0.0f;
-    float scale = 16777216.0f / (w_max * (float)counted) * 0.99999f; /* the terms' sum under 2^24 */
+    /* the terms' sum under 2^24; the margin covers the rounding of scale and of w * scale */
+    float scale = 16777216.0f / (w_max * (float)counted) * 0.99999f;
     float total = 0.0f;
     for (uint32_t i = 0; i < q.n; ++i) {
         float w = gather_photon_weight(gmap, &q, i, t, b, n, weighted, r2, &cell);

@@ -27,7 +27,8 @@
    Entry i < KNN_SHARED_TOP of thread t is at [i * KNN_GROUP + t], so whichever entries a warp's
    threads touch, each stays in its own bank. KNN_GROUP is the work-group size the host launches
    with; a kernel that searches declares the arrays with KNN_HEAP_STORAGE(pm) at its top (OpenCL
-   allows shared arrays only at kernel scope), which points its map's refs at them. The heap
+   allows shared arrays only at kernel scope), which points that map's refs at them (one map: a
+   kernel that searched two would bind the second's refs to the same arrays). The heap
    reads entries with KNN_D2(q, i) / KNN_IDX(q, i) and writes them with KNN_SET_D2 / KNN_SET_IDX. */
 #ifndef KNN_SHARED_HEAP
 #define KNN_SHARED_HEAP 0
@@ -53,11 +54,11 @@
 #if KNN_TOP_ < KNN_MAX_K
 #define KNN_D2_FIELD CS_LOCAL float *d2; float d2_rest[KNN_MAX_K - KNN_TOP_];
 #define KNN_D2(q, i) ((i) < (uint32_t)KNN_TOP_ ? KNN_SHARED_AT_(q, d2, i) : (q)->d2_rest[(i) - (uint32_t)KNN_TOP_])
-#define KNN_SET_D2(q, i, v)                                                            \
-    do {                                                                               \
-        uint32_t e_ = (i);                                                             \
-        if (e_ < (uint32_t)KNN_TOP_) KNN_SHARED_AT_(q, d2, e_) = (v);                  \
-        else (q)->d2_rest[e_ - (uint32_t)KNN_TOP_] = (v);                              \
+#define KNN_SET_D2(q, i, v)                                                                   \
+    do {                                                                                      \
+        uint32_t knn_e_ = (i);                                                                \
+        if (knn_e_ < (uint32_t)KNN_TOP_) KNN_SHARED_AT_(q, d2, knn_e_) = (v);                 \
+        else (q)->d2_rest[knn_e_ - (uint32_t)KNN_TOP_] = (v);                                 \
     } while (0)
 #else
 #define KNN_D2_FIELD CS_LOCAL float *d2;
@@ -77,11 +78,11 @@
 #if KNN_TOP_ < KNN_MAX_K
 #define KNN_IDX_FIELD CS_LOCAL uint32_t *idx; uint32_t idx_rest[KNN_MAX_K - KNN_TOP_];
 #define KNN_IDX(q, i) ((i) < (uint32_t)KNN_TOP_ ? KNN_SHARED_AT_(q, idx, i) : (q)->idx_rest[(i) - (uint32_t)KNN_TOP_])
-#define KNN_SET_IDX(q, i, v)                                                           \
-    do {                                                                               \
-        uint32_t e_ = (i);                                                             \
-        if (e_ < (uint32_t)KNN_TOP_) KNN_SHARED_AT_(q, idx, e_) = (v);                 \
-        else (q)->idx_rest[e_ - (uint32_t)KNN_TOP_] = (v);                             \
+#define KNN_SET_IDX(q, i, v)                                                                  \
+    do {                                                                                      \
+        uint32_t knn_e_ = (i);                                                                \
+        if (knn_e_ < (uint32_t)KNN_TOP_) KNN_SHARED_AT_(q, idx, knn_e_) = (v);                \
+        else (q)->idx_rest[knn_e_ - (uint32_t)KNN_TOP_] = (v);                                \
     } while (0)
 #else
 #define KNN_IDX_FIELD CS_LOCAL uint32_t *idx;
@@ -144,7 +145,6 @@ CS_INLINE PhotonMapRefs photon_map_refs(PHOTON_MAP_PARAMS(a)) {
 }
 /* Inside an entry point declared with PHOTON_MAP_PARAMS(p): that map's PhotonMapRefs. */
 #define PHOTON_MAP_REFS(p) photon_map_refs(CS_PHOTON_MAP_ARRAYS(CS_PM_ARG_, p) p##_info)
-
 
 /* The search's state. It either collects candidates (d2, and idx unless the estimate will search
    again) or, on the second search of MAP_RESCAN, sums the filtered flux of every photon closer
