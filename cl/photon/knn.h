@@ -48,53 +48,52 @@
 #if KNN_SHARED_HEAP && KNN_TOP_ * KNN_GROUP * (KNN_SHARED_HEAP >= 2 ? 8 : 4) > 49152
 #error "the candidate heap in shared memory takes over 48 KiB a work-group: lower KNN_SHARED_TOP, KNN_MAX_K or the group size (CAUSTIC_CUDA_BLOCK)"
 #endif
-/* entry i of the shared part of a thread's array */
+/* One array of a thread's candidates (name: d2 or idx) in shared memory: entry i < KNN_TOP_ at
+   [i * KNN_GROUP] past the thread's pointer, any further ones in a private remainder name_rest. */
 #define KNN_SHARED_AT_(q, name, i) (q)->name[(i) * (uint32_t)KNN_GROUP]
-#if KNN_SHARED_HEAP
 #if KNN_TOP_ < KNN_MAX_K
-#define KNN_D2_FIELD CS_LOCAL float *d2; float d2_rest[KNN_MAX_K - KNN_TOP_];
-#define KNN_D2(q, i) ((i) < (uint32_t)KNN_TOP_ ? KNN_SHARED_AT_(q, d2, i) : (q)->d2_rest[(i) - (uint32_t)KNN_TOP_])
-#define KNN_SET_D2(q, i, v)                                                                   \
+#define KNN_SHARED_FIELD_(T, name) CS_LOCAL T *name; T name##_rest[KNN_MAX_K - KNN_TOP_];
+#define KNN_SHARED_GET_(q, name, i) ((i) < (uint32_t)KNN_TOP_ ? KNN_SHARED_AT_(q, name, i) : (q)->name##_rest[(i) - (uint32_t)KNN_TOP_])
+#define KNN_SHARED_SET_(q, name, i, v)                                                        \
     do {                                                                                      \
         uint32_t knn_e_ = (i);                                                                \
-        if (knn_e_ < (uint32_t)KNN_TOP_) KNN_SHARED_AT_(q, d2, knn_e_) = (v);                 \
-        else (q)->d2_rest[knn_e_ - (uint32_t)KNN_TOP_] = (v);                                 \
+        if (knn_e_ < (uint32_t)KNN_TOP_) KNN_SHARED_AT_(q, name, knn_e_) = (v);               \
+        else (q)->name##_rest[knn_e_ - (uint32_t)KNN_TOP_] = (v);                             \
     } while (0)
 #else
-#define KNN_D2_FIELD CS_LOCAL float *d2;
-#define KNN_D2(q, i) KNN_SHARED_AT_(q, d2, i)
-#define KNN_SET_D2(q, i, v) (KNN_SHARED_AT_(q, d2, i) = (v))
+#define KNN_SHARED_FIELD_(T, name) CS_LOCAL T *name;
+#define KNN_SHARED_GET_(q, name, i) KNN_SHARED_AT_(q, name, i)
+#define KNN_SHARED_SET_(q, name, i, v) (KNN_SHARED_AT_(q, name, i) = (v))
 #endif
-#define KNN_D2_STORAGE CS_SHARED float knn_heap_d2_[KNN_TOP_ * KNN_GROUP];
-#define KNN_D2_BIND(pm) (pm).heap_d2 = knn_heap_d2_ + cs_local_id();
+#define KNN_SHARED_STORAGE_(T, name) CS_SHARED T knn_heap_##name##_[KNN_TOP_ * KNN_GROUP];
+#define KNN_SHARED_BIND_(pm, name) (pm).heap_##name = knn_heap_##name##_ + cs_local_id();
+/* ... or in private memory */
+#define KNN_PRIVATE_FIELD_(T, name) T name[KNN_MAX_K];
+#define KNN_PRIVATE_GET_(q, name, i) (q)->name[i]
+#define KNN_PRIVATE_SET_(q, name, i, v) ((q)->name[i] = (v))
+#if KNN_SHARED_HEAP
+#define KNN_D2_FIELD KNN_SHARED_FIELD_(float, d2)
+#define KNN_D2(q, i) KNN_SHARED_GET_(q, d2, i)
+#define KNN_SET_D2(q, i, v) KNN_SHARED_SET_(q, d2, i, v)
+#define KNN_D2_STORAGE KNN_SHARED_STORAGE_(float, d2)
+#define KNN_D2_BIND(pm) KNN_SHARED_BIND_(pm, d2)
 #else
-#define KNN_D2_FIELD float d2[KNN_MAX_K];
-#define KNN_D2(q, i) (q)->d2[i]
-#define KNN_SET_D2(q, i, v) ((q)->d2[i] = (v))
+#define KNN_D2_FIELD KNN_PRIVATE_FIELD_(float, d2)
+#define KNN_D2(q, i) KNN_PRIVATE_GET_(q, d2, i)
+#define KNN_SET_D2(q, i, v) KNN_PRIVATE_SET_(q, d2, i, v)
 #define KNN_D2_STORAGE
 #define KNN_D2_BIND(pm)
 #endif
 #if KNN_SHARED_HEAP >= 2
-#if KNN_TOP_ < KNN_MAX_K
-#define KNN_IDX_FIELD CS_LOCAL uint32_t *idx; uint32_t idx_rest[KNN_MAX_K - KNN_TOP_];
-#define KNN_IDX(q, i) ((i) < (uint32_t)KNN_TOP_ ? KNN_SHARED_AT_(q, idx, i) : (q)->idx_rest[(i) - (uint32_t)KNN_TOP_])
-#define KNN_SET_IDX(q, i, v)                                                                  \
-    do {                                                                                      \
-        uint32_t knn_e_ = (i);                                                                \
-        if (knn_e_ < (uint32_t)KNN_TOP_) KNN_SHARED_AT_(q, idx, knn_e_) = (v);                \
-        else (q)->idx_rest[knn_e_ - (uint32_t)KNN_TOP_] = (v);                                \
-    } while (0)
+#define KNN_IDX_FIELD KNN_SHARED_FIELD_(uint32_t, idx)
+#define KNN_IDX(q, i) KNN_SHARED_GET_(q, idx, i)
+#define KNN_SET_IDX(q, i, v) KNN_SHARED_SET_(q, idx, i, v)
+#define KNN_IDX_STORAGE KNN_SHARED_STORAGE_(uint32_t, idx)
+#define KNN_IDX_BIND(pm) KNN_SHARED_BIND_(pm, idx)
 #else
-#define KNN_IDX_FIELD CS_LOCAL uint32_t *idx;
-#define KNN_IDX(q, i) KNN_SHARED_AT_(q, idx, i)
-#define KNN_SET_IDX(q, i, v) (KNN_SHARED_AT_(q, idx, i) = (v))
-#endif
-#define KNN_IDX_STORAGE CS_SHARED uint32_t knn_heap_idx_[KNN_TOP_ * KNN_GROUP];
-#define KNN_IDX_BIND(pm) (pm).heap_idx = knn_heap_idx_ + cs_local_id();
-#else
-#define KNN_IDX_FIELD uint32_t idx[KNN_MAX_K];
-#define KNN_IDX(q, i) (q)->idx[i]
-#define KNN_SET_IDX(q, i, v) ((q)->idx[i] = (v))
+#define KNN_IDX_FIELD KNN_PRIVATE_FIELD_(uint32_t, idx)
+#define KNN_IDX(q, i) KNN_PRIVATE_GET_(q, idx, i)
+#define KNN_SET_IDX(q, i, v) KNN_PRIVATE_SET_(q, idx, i, v)
 #define KNN_IDX_STORAGE
 #define KNN_IDX_BIND(pm)
 #endif

@@ -6,6 +6,16 @@
 
 namespace caustic {
 
+namespace {
+// defines gets "NAME=VALUE" in place of any define of the same NAME
+void set_define(std::vector<std::string>& defines, const std::string& define) {
+    auto name_of = [](const std::string& d) { return d.substr(0, d.find('=')); };
+    std::string name = name_of(define);
+    defines.erase(std::remove_if(defines.begin(), defines.end(), [&](const std::string& d) { return name_of(d) == name; }), defines.end());
+    defines.push_back(define);
+}
+}  // namespace
+
 Program& ProgramCache::get(const std::vector<std::string>& defines, const std::string& program) {
     std::string key = program + ";";
     for (const auto& d : defines) key += d + ";";
@@ -18,18 +28,10 @@ Program& ProgramCache::get(const std::vector<std::string>& defines, const std::s
         // of kernel variants without a rebuild (they enter the kernel cache key like any other
         // option); a NAME the host defines too takes the extra's value
         static const std::vector<std::string> extra = env_words("CAUSTIC_KERNEL_DEFINES");
-        auto name_of = [](const std::string& d) { return d.substr(0, d.find('=')); };
-        for (const auto& e : extra) {
-            std::string name = name_of(e);
-            o.defines.erase(std::remove_if(o.defines.begin(), o.defines.end(), [&](const std::string& d) { return name_of(d) == name; }),
-                            o.defines.end());
-        }
-        o.defines.insert(o.defines.end(), extra.begin(), extra.end());
+        for (const auto& e : extra) set_define(o.defines, e);
         // the work-group size the device launches with, which kernels that lay data out by it
         // are compiled to (the candidate heap in shared memory, cl/photon/knn.h): never overridden
-        o.defines.erase(std::remove_if(o.defines.begin(), o.defines.end(), [&](const std::string& d) { return name_of(d) == "KNN_GROUP"; }),
-                        o.defines.end());
-        o.defines.push_back("KNN_GROUP=" + std::to_string(device_.local_size()));
+        set_define(o.defines, "KNN_GROUP=" + std::to_string(device_.local_size()));
         o.cache_dir = cache_dir_;
         o.before_compile = notice_;
         slot = device_.build(o);
