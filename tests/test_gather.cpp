@@ -328,3 +328,32 @@ TEST_CASE("precomputed irradiance keeps the gather's accuracy (cornell-box)", "[
     INFO(stored << " photons stored, " << points << " precomputed");
     CHECK(std::abs((double)points - expect) < 4 * sigma);
 }
+
+TEST_CASE("a pixel's gather rays in chunks give the image of one item a pixel, up to rounding", "[photon][render]") {
+    // final_gather with chunks > 1 (cl/integrators/accurate.h, CAUSTIC_GATHER_CHUNKS): the same
+    // rays, their shares summed in chunk order by final_gather_sum; a GPU's default. Glass gives
+    // pixels several hit points; 64 chunks of 16 rays clamp to one ray a chunk.
+    Scene s = load_scene(test_source_dir() + "/scenes/cornell-spheres.xml");
+    struct Case { const char* algo; const char* sampling; };
+    for (Case c : {Case{"pm_accurate", "random"}, Case{"pm_accurate", "stratified"}, Case{"fg1", "random"}}) {
+        RenderSettings g = gather_settings(c.algo, 24, 2, c.algo[0] == 'p' ? 20000 : 0, 16);
+        g.params["gather_sampling"] = c.sampling;
+        auto with_chunks = [&](const char* n) {
+            setenv("CAUSTIC_GATHER_CHUNKS", n, 1);
+            Image img = render_image(test_device(), s, g);
+            unsetenv("CAUSTIC_GATHER_CHUNKS");
+            return img;
+        };
+        Image one = with_chunks("1"), three = with_chunks("3"), each_ray = with_chunks("64");
+        for (const Image* img : {&three, &each_ray}) {
+            double worst = 0, top = 0;
+            for (size_t i = 0; i < one.rgb.size(); ++i) {
+                worst = std::max(worst, (double)std::fabs(img->rgb[i] - one.rgb[i]));
+                top = std::max(top, (double)std::fabs(one.rgb[i]));
+            }
+            INFO(c.algo << ", " << c.sampling << ": largest difference " << worst << " of values up to " << top);
+            CHECK(top > 0.0);
+            CHECK(worst <= 1e-5 * top);
+        }
+    }
+}

@@ -292,6 +292,74 @@ TEST_CASE("kNN on the grid equals brute force for every option and cloud", "[pho
     }
 }
 
+TEST_CASE("the precomputed irradiance's nearest point equals brute force", "[photon][kernels]") {
+    // irradiance_nearest (cl/photon/irradiance.h), the lookup of every pm_accurate gather ray:
+    // its row-by-row ring search against the nearest point on the query's side by brute force,
+    // on grids from one cell to many, over a uniform cloud, a tight blob and the box's faces
+    Device& dev = test_device();
+    for (int kind : {0, 1, 2}) {
+        std::mt19937 rng(23 + kind);
+        std::uniform_real_distribution<float> u(0.0f, 1.0f);
+        std::vector<float4> pts;
+        std::vector<uint2> payload;
+        std::vector<glm::vec3> dirs;
+        const uint32_t n = 3000;
+        for (uint32_t i = 0; i < n; ++i) {
+            glm::vec3 p = glm::vec3(u(rng), u(rng), u(rng)) * 1.98f - 0.99f;
+            if (kind == 1 && i % 2 == 0) p = glm::vec3(0.3f, -0.2f, 0.0f) + (glm::vec3(u(rng), u(rng), u(rng)) - 0.5f) * 0.03f;
+            if (kind == 2) p[i % 3] = (i / 3) % 2 ? 0.999f : -0.999f;
+            pts.push_back(float4{p.x, p.y, p.z, cs_as_float(i)});
+            float3 df = normalize(MAKE_FLOAT3(u(rng) - 0.5f, u(rng) - 0.5f, u(rng) - 0.5f));
+            float3 back = unpack_direction(pack_direction(df));  // the stored normal, as the device sees it
+            dirs.push_back(glm::vec3(back.x, back.y, back.z));
+            payload.push_back(uint2{pack_rgb9e5(MAKE_FLOAT3(1.0f, 1.0f, 1.0f)), pack_direction(df)});
+        }
+        std::vector<float4> queries, normals;
+        for (int i = 0; i < 400; ++i) {
+            glm::vec3 q = glm::vec3(u(rng), u(rng), u(rng)) * 2.2f - 1.1f;
+            if (kind == 1 && i % 2) q = glm::vec3(0.3f, -0.2f, 0.0f) + (glm::vec3(u(rng), u(rng), u(rng)) - 0.5f) * 0.05f;
+            glm::vec3 nn = glm::normalize(glm::vec3(u(rng) - 0.5f, u(rng) - 0.5f, u(rng) - 0.5f));
+            queries.push_back(float4{q.x, q.y, q.z, 0});
+            normals.push_back(float4{nn.x, nn.y, nn.z, 0});
+        }
+        auto qb = dev.alloc(queries.size() * sizeof(float4)), nb = dev.alloc(normals.size() * sizeof(float4));
+        auto out = dev.alloc(queries.size() * sizeof(float));
+        dev.upload(*qb, queries.data(), queries.size() * sizeof(float4));
+        dev.upload(*nb, normals.data(), normals.size() * sizeof(float4));
+        for (float radius : {0.05f, 0.3f})
+            for (uint32_t grid_cells : {1u, 7u, 40u}) {
+                PhotonMapSettings ms;
+                ms.paths = n;
+                ms.capacity = n;
+                ms.max_radius = radius;
+                ms.grid_cells = grid_cells;
+                ms.k = 1;
+                MapFixture f(box_scene(glm::dvec3(-1.01), glm::dvec3(1.01), true), ms);
+                f.map->load_points(pts, payload);
+                Stage probe(test_program(FEATURE_ALL), "irradiance_nearest_probe");
+                f.map->bind_lookup(probe);
+                probe.buffer(*qb);
+                probe.buffer(*nb);
+                probe.buffer(*out);
+                probe.launch(queries.size());
+                std::vector<float> got(queries.size());
+                dev.download(*out, got.data(), got.size() * sizeof(float));
+                int differ = 0, found = 0;
+                for (size_t q = 0; q < queries.size(); ++q) {
+                    glm::vec3 x(queries[q].x, queries[q].y, queries[q].z), nq(normals[q].x, normals[q].y, normals[q].z);
+                    std::vector<float> nearest = brute_knn(pts, dirs, x, nq, 1, radius * radius, true);
+                    float expect = nearest.empty() ? -1.0f : nearest[0];
+                    differ += got[q] != expect;
+                    found += !nearest.empty();
+                }
+                INFO("cloud " << kind << ", radius " << radius << ", grid " << grid_cells << ": " << found << " of "
+                              << queries.size() << " queries have a point");
+                CHECK(found > 0);
+                CHECK(differ == 0);
+            }
+    }
+}
+
 TEST_CASE("a median-split KD-tree is balanced", "[photon][unit]") {
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);

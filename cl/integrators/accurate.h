@@ -17,20 +17,27 @@
 #include "../stage.h"
 #include "../util/atomics.h"
 
-/* pm_accurate and fg1, the gather stage: at each hit point of pixel id, final gathering's
+/* pm_accurate and fg1, the gather stage: at each hit point of a pixel, final gathering's
    indirect light (GATHER_MAP: from the precomputed irradiance or the global map; GATHER_DIRECT:
-   one path-traced bounce), weighted by the path's throughput and added to out[id] (pm_accurate's
-   caustic map is read before, by hit_point_estimate). `search` is a constant of each entry point:
-   final_gather runs no k-nearest search (precomputed lookups, fg1), final_gather_search does
-   (gather_lookup=estimate, importance sampling), so the common kernel carries no candidate heap.
-   Items: pixels. */
+   one path-traced bounce), weighted by the path's throughput (pm_accurate's caustic map is read
+   before, by hit_point_estimate). `search` is a constant of each entry point: final_gather runs
+   no k-nearest search (precomputed lookups, fg1), final_gather_search does (gather_lookup=estimate,
+   importance sampling), so the common kernel carries no candidate heap.
+   Items: pixels x chunks, item = chunk x pixels + pixel. With one chunk an item gathers all of
+   its pixel's rays and adds them to out[pixel]; with more, chunk c takes rays c x gather_rays /
+   chunks onwards at every hit point and writes its share to partial[item], which
+   final_gather_sum adds up in chunk order: a GPU gets more, shorter items to spread over its
+   cores (a pixel seen through glass has up to four hit points), and the image is the same every
+   run. */
 CS_INLINE void final_gather_pixel(SceneRefs sr, SceneInfo sc, PhotonMapRefs gm, PhotonMapRefs im, CS_GLOBAL const HitPoint *points,
-                                  CS_GLOBAL const uint32_t *point_count, CS_GLOBAL float4 *out, CS_GLOBAL uint64_t *ray_count,
-                                  uint32_t id, uint32_t sample, uint32_t seed, uint32_t gather_rays, uint32_t sampling,
-                                  uint32_t mode, float min_dist, int search) {
-    uint32_t n = point_count[id];
-    if (n == 0u) return;
+                                  CS_GLOBAL const uint32_t *point_count, CS_GLOBAL float4 *out, CS_GLOBAL float4 *partial,
+                                  CS_GLOBAL uint64_t *ray_count, uint32_t item, uint32_t chunks, uint32_t sample, uint32_t seed,
+                                  uint32_t gather_rays, uint32_t sampling, uint32_t mode, float min_dist, int search) {
     uint32_t stride = (uint32_t)sc.width * (uint32_t)sc.height;
+    uint32_t id = item % stride, chunk = item / stride;
+    uint32_t n = point_count[id];
+    /* rays j0 .. j1 - 1 of every hit point (gather_rays <= 65536 and chunks <= 64: no overflow) */
+    uint32_t j0 = chunk * gather_rays / chunks, j1 = (chunk + 1u) * gather_rays / chunks;
     /* the gather's own stream: independent of the eye pass's dimensions */
     RngStream rs = rng_branch(rng_stream(seed, id, sample), 0x6a7u);
     uint32_t rays = 0;
@@ -41,35 +48,46 @@ CS_INLINE void final_gather_pixel(SceneRefs sr, SceneInfo sc, PhotonMapRefs gm, 
         /* a hit point seen through a specular lobe belongs to the specular component whole */
         if (!COMPONENT_ON(COMPONENT_INDIRECT) && !hit_point_through_specular(h)) continue;
 #endif
-        L += hit_point_weight(h) *
-             final_gather_radiance(sr, sc, gm, im, h, gather_rays, sampling, mode, min_dist, rng_branch(rs, s + 1u), &rays, search);
+        L += hit_point_weight(h) * final_gather_radiance(sr, sc, gm, im, h, gather_rays, j0, j1, sampling, mode, min_dist,
+                                                         rng_branch(rs, s + 1u), &rays, search);
     }
-    pixel_add(out, id, L);
-    cs_atomic_add_u64(ray_count, (uint64_t)rays);
+    if (chunks > 1u) partial[item] = f4(L, 0.0f);
+    else if (n > 0u) pixel_add(out, id, L);
+    if (rays > 0u) cs_atomic_add_u64(ray_count, (uint64_t)rays);
 }
 
 #define FINAL_GATHER_PARAMS SCENE_PARAMS, PHOTON_MAP_PARAMS(g), PHOTON_MAP_PARAMS(i), \
     CS_GLOBAL const HitPoint *points, CS_GLOBAL const uint32_t *point_count, \
-    CS_GLOBAL float4 *out, CS_GLOBAL uint64_t *ray_count, uint32_t sample, uint32_t seed, uint32_t gather_rays, \
-    uint32_t sampling, uint32_t mode, float min_dist, STAGE_RANGE
+    CS_GLOBAL float4 *out, CS_GLOBAL float4 *partial, CS_GLOBAL uint64_t *ray_count, uint32_t chunks, uint32_t sample, \
+    uint32_t seed, uint32_t gather_rays, uint32_t sampling, uint32_t mode, float min_dist, STAGE_RANGE
 /* The maps as the gather reads them: the global map (its search, importance histograms) and the
    precomputed irradiance (info.k = 0 when there is none). */
 #define FINAL_GATHER_MAPS \
     PhotonMapRefs gm = PHOTON_MAP_REFS(g), im = PHOTON_MAP_REFS(i)
 
 CS_KERNEL final_gather(FINAL_GATHER_PARAMS) {
-    STAGE_ITEM(id);
+    STAGE_ITEM(item);
     FINAL_GATHER_MAPS;
-    final_gather_pixel(SCENE_REFS, *info, gm, im, points, point_count, out, ray_count, id, sample, seed, gather_rays, sampling,
-                       mode, min_dist, 0);
+    final_gather_pixel(SCENE_REFS, *info, gm, im, points, point_count, out, partial, ray_count, item, chunks, sample, seed,
+                       gather_rays, sampling, mode, min_dist, 0);
 }
 
 CS_KERNEL final_gather_search(FINAL_GATHER_PARAMS) {
-    STAGE_ITEM(id);
+    STAGE_ITEM(item);
     FINAL_GATHER_MAPS;
     KNN_HEAP_STORAGE(gm)
-    final_gather_pixel(SCENE_REFS, *info, gm, im, points, point_count, out, ray_count, id, sample, seed, gather_rays, sampling,
-                       mode, min_dist, 1);
+    final_gather_pixel(SCENE_REFS, *info, gm, im, points, point_count, out, partial, ray_count, item, chunks, sample, seed,
+                       gather_rays, sampling, mode, min_dist, 1);
+}
+
+/* The chunks' shares of pixel id's gather (final_gather with chunks > 1) added to out[id], in
+   chunk order. Items: pixels. */
+CS_KERNEL final_gather_sum(CS_GLOBAL const float4 *partial, CS_GLOBAL float4 *out, uint32_t pixels, uint32_t chunks,
+                           STAGE_RANGE) {
+    STAGE_ITEM(id);
+    float3 L = f3s(0.0f);
+    for (uint32_t c = 0; c < chunks; ++c) L += f3(partial[c * pixels + id]);
+    pixel_add(out, id, L);
 }
 
 /* What a gather ray of the debug view met first. */

@@ -163,9 +163,10 @@ CS_INLINE int gather_direction(HitPoint hp, float3 n, uint32_t j, uint32_t gathe
     return side * dot(ng, *wi) > 0.0f && lv.z > 0.0f;
 }
 
-/* The indirect radiance at hit point hp from gather_rays rays (the albedo applied). */
+/* The share of rays j0 <= j < j1 of hit point hp's gather_rays in its indirect radiance (the
+   albedo applied): the whole of it for 0 .. gather_rays. */
 CS_INLINE float3 final_gather_radiance(SceneRefs sr, SceneInfo info, PhotonMapRefs gmap, PhotonMapRefs imap, HitPoint hp,
-                                       uint32_t gather_rays,
+                                       uint32_t gather_rays, uint32_t j0, uint32_t j1,
                                        uint32_t sampling, uint32_t mode, float min_dist, RngStream rs, uint32_t *rays,
                                        int search) {
     float3 n = hit_point_normal(hp);
@@ -176,7 +177,7 @@ CS_INLINE float3 final_gather_radiance(SceneRefs sr, SceneInfo info, PhotonMapRe
     float cell_w[GI_CELLS];
     float total = importance ? gather_histogram(gmap, hp, sampling == GATHER_IMPORTANCE_WEIGHTED, cell_w) : 0.0f;
     uint32_t pattern = importance || sampling < GATHER_IMPORTANCE ? sampling : GATHER_RANDOM;
-    for (uint32_t j = 0; j < gather_rays; ++j) {
+    for (uint32_t j = j0; j < j1; ++j) {
         float3 wi;
         float ratio;
         if (!gather_direction(hp, n, j, gather_rays, pattern, cell_w, total, rs, &wi, &ratio)) continue;

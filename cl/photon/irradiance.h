@@ -54,37 +54,61 @@ CS_KERNEL photon_irradiance(PHOTON_MAP_PARAMS(g), CS_GLOBAL const float4 *g_poin
     payload[slot] = pl;
 }
 
-/* The nearest precomputed point to x on its side of the surface (stored normal . n > 0) within
-   the irradiance map's radius, on its uniform grid, ring by ring; -1 when there is none. A
-   search of its own, not knn.h's: one candidate needs no heap, and the gather kernel that runs it
-   per ray stays small. */
+/* The nearest point to x on its side (stored normal . n > 0) among cells x0 .. x1 of grid row
+   (y, z), h2 the row's squared distance in y and z: the row's cells that can hold a point nearer
+   than *best lie next to each other, and so do their points, scanned as one range. */
+CS_INLINE void irradiance_row(PhotonMapRefs im, float3 x, float3 n, int x0, int x1, int y, int z, float h2, float *best,
+                              int *found) {
+    PhotonMapInfo g = im.info;
+    float c = g.lo.w, rest = *best - h2, d;
+    x0 = i_max(x0, 0);
+    x1 = i_min(x1, (int)g.dim_x - 1);
+    for (; x0 <= x1; ++x0) { d = slab_distance(x.x, g.lo.x, c, x0); if (d * d < rest) break; }
+    for (; x1 >= x0; --x1) { d = slab_distance(x.x, g.lo.x, c, x1); if (d * d < rest) break; }
+    if (x0 > x1) return;
+    uint32_t row = grid_cell_index(g, 0, y, z);
+    uint32_t end = im.cell_start[row + (uint32_t)x1 + 1u];
+    for (uint32_t j = im.cell_start[row + (uint32_t)x0]; j < end; ++j) {
+        uint4 ph = im.photon_pos[j];
+        float3 dv = photon_record_position(ph) - x;
+        float d2 = dot(dv, dv);
+        if (d2 >= *best || dot(unpack_direction_unnormalised(ph.w & 0xffffu), n) <= 0.0f) continue;
+        *best = d2;
+        *found = (int)j;
+    }
+}
+
+/* The nearest precomputed point to x on its side of the surface within the irradiance map's
+   radius, on its uniform grid, ring by ring and row by row as knn_grid searches (rows skipped
+   whole by their distance in y and z, a row's cells within reach scanned as one range of
+   points); -1 when there is none. A search of its own, not knn.h's: one candidate needs no heap,
+   and the gather kernel that runs it per ray stays small. It visits the points a cell-by-cell
+   search would, in the same order, past cells that could hold no nearer point: the same point. */
 CS_INLINE int irradiance_nearest(PhotonMapRefs im, float3 x, float3 n) {
     PhotonMapInfo g = im.info;
     GridRings gr = grid_rings(g, x);
-    int cx = gr.cx, cy = gr.cy, cz = gr.cz, rmax = gr.rmax;
-    float inner = gr.inner;
-    float best = g.max_radius2;
+    int cx = gr.cx, cy = gr.cy, cz = gr.cz;
+    float c = g.lo.w, best = g.max_radius2;
     int found = -1;
-    for (int r = 0; r <= rmax; ++r) {
-        for (int dz = -r; dz <= r; ++dz)
-            for (int dy = -r; dy <= r; ++dy)
-                for (int dx = -r; dx <= r; ++dx) {
-                    if (i_max(abs(dx), i_max(abs(dy), abs(dz))) != r) continue;
-                    int ax = cx + dx, ay = cy + dy, az = cz + dz;
-                    if (ax < 0 || ay < 0 || az < 0 || ax >= (int)g.dim_x || ay >= (int)g.dim_y || az >= (int)g.dim_z) continue;
-                    if (cell_distance2(g, x, ax, ay, az) >= best) continue;
-                    uint32_t c = grid_cell_index(g, ax, ay, az);
-                    uint32_t end = im.cell_start[c + 1u];
-                    for (uint32_t j = im.cell_start[c]; j < end; ++j) {
-                        uint4 ph = im.photon_pos[j];
-                        float3 d = photon_record_position(ph) - x;
-                        float d2 = dot(d, d);
-                        if (d2 >= best || dot(unpack_direction_unnormalised(ph.w & 0xffffu), n) <= 0.0f) continue;
-                        best = d2;
-                        found = (int)j;
-                    }
+    for (int r = 0; r <= gr.rmax; ++r) {
+        int z0 = i_max(cz - r, 0), z1 = i_min(cz + r, (int)g.dim_z - 1);
+        int y0 = i_max(cy - r, 0), y1 = i_min(cy + r, (int)g.dim_y - 1);
+        for (int z = z0; z <= z1; ++z) {
+            float hz = slab_distance(x.z, g.lo.z, c, z);
+            if (hz * hz >= best) continue;
+            for (int y = y0; y <= y1; ++y) {
+                float hy = slab_distance(x.y, g.lo.y, c, y);
+                float h2 = hy * hy + hz * hz;
+                if (h2 >= best) continue;
+                if (abs(z - cz) == r || abs(y - cy) == r) { /* on the ring's faces in y or z: the whole row */
+                    irradiance_row(im, x, n, cx - r, cx + r, y, z, h2, &best, &found);
+                } else { /* inside them: the row's two end cells */
+                    irradiance_row(im, x, n, cx - r, cx - r, y, z, h2, &best, &found);
+                    irradiance_row(im, x, n, cx + r, cx + r, y, z, h2, &best, &found);
                 }
-        float reach = (float)r * g.lo.w + inner;
+            }
+        }
+        float reach = (float)r * c + gr.inner;
         if (reach * reach >= best) break;
     }
     return found;
@@ -98,6 +122,18 @@ CS_INLINE float3 precomputed_radiance(PhotonMapRefs im, float3 x, float3 n, floa
     if (j < 0) return f3s(0.0f);
     float3 L = unpack_rgb9e5(im.photon_flux[j]) * im.info.flux_scale;
     return flux_outgoing ? L : L * rho;
+}
+
+/* For the tests: the nearest point irradiance_nearest finds for each query (normal in
+   normals[i]); out_d2[i] its squared distance, -1 where there is none. */
+CS_KERNEL irradiance_nearest_probe(PHOTON_MAP_PARAMS(m), CS_GLOBAL const float4 *queries, CS_GLOBAL const float4 *normals,
+                                   CS_GLOBAL float *out_d2, STAGE_RANGE) {
+    STAGE_ITEM(i);
+    PhotonMapRefs im = PHOTON_MAP_REFS(m);
+    float3 x = f3(queries[i]);
+    int j = irradiance_nearest(im, x, f3(normals[i]));
+    float3 d = j < 0 ? f3s(0.0f) : photon_record_position(im.photon_pos[j]) - x;
+    out_d2[i] = j < 0 ? -1.0f : dot(d, d);
 }
 
 #endif

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include "families.h"
 #include "render/components.h"
@@ -193,14 +194,38 @@ void AccurateIntegrator::bind_estimate() {
         if (m) m->bind_lookup(estimate_);
         else PhotonMap::bind_none(estimate_, *no_map_);
     }
-    estimate_.buffers(*hit_points_, *point_count_, sampler_->film().sums(), sampler_->ray_counter());
+    gather_chunks_ = gather_chunks();
+    size_t partial_bytes = (gather_chunks_ > 1 ? pixels() * gather_chunks_ : 1) * sizeof(float4);
+    if (!gather_partial_ || gather_partial_->size() < partial_bytes) gather_partial_ = ctx_.device.alloc(partial_bytes);
+    estimate_.buffers(*hit_points_, *point_count_, sampler_->film().sums(), *gather_partial_, sampler_->ray_counter());
+    estimate_.u32(gather_chunks_);
     gather_sample_slot_ = estimate_.u32(0);
     estimate_.u32(ctx_.settings.seed);
     estimate_.u32(rays_);
     estimate_.u32(sampling);
     estimate_.u32(one_bounce_ ? 1u : 0u);  // GATHER_MAP, GATHER_DIRECT
     estimate_.f32(min_dist_);
-    estimate_chunks_.warm_up(pixels());
+    estimate_chunks_.warm_up(pixels() * gather_chunks_);
+    gather_sum_ = Stage();
+    if (gather_chunks_ > 1) {
+        gather_sum_ = Stage(*program_, "final_gather_sum");
+        gather_sum_.buffers(*gather_partial_, sampler_->film().sums());
+        gather_sum_.u32((uint32_t)pixels());
+        gather_sum_.u32(gather_chunks_);
+        gather_sum_.warm_up(pixels(), pixels());
+    }
+}
+
+// On a GPU each pixel's gather rays may go in GPU_GATHER_CHUNKS items, so that a frame has more,
+// shorter items than the pixels; on a CPU, whose few threads a pixel an item keeps busy, one.
+// Importance sampling builds its histogram once a hit point, so its rays stay in one item.
+// CAUSTIC_GATHER_CHUNKS sets the count (1 to 64), for measuring (docs/tuning.md).
+uint32_t AccurateIntegrator::gather_chunks() const {
+    constexpr uint32_t GPU_GATHER_CHUNKS = 1;  // not yet timed on a GPU
+    if (sampling_ >= GATHER_IMPORTANCE) return 1;
+    uint32_t n = ctx_.device.info().is_gpu ? GPU_GATHER_CHUNKS : 1;
+    if (const char* e = std::getenv("CAUSTIC_GATHER_CHUNKS"); e && *e) n = (uint32_t)std::clamp(std::atoi(e), 1, 64);
+    return std::min(n, std::max(rays_, 1u));
 }
 
 void AccurateIntegrator::add_build_steps() {
@@ -211,7 +236,9 @@ void AccurateIntegrator::add_build_steps() {
 
 void AccurateIntegrator::add_sample_steps() {
     if (caustic_) gather_pass_.add("caustic_estimate", [this] { return caustic_chunks_.step(pixels()); });
-    gather_pass_.add("final_gather", [this] { return estimate_step(); });
+    gather_pass_.add("final_gather", [this] {
+        return estimate_step(pixels() * gather_chunks_, gather_chunks_ > 1 ? &gather_sum_ : nullptr);
+    });
 }
 
 void AccurateIntegrator::after_refit(bool rebind, bool retrace) {

@@ -40,6 +40,7 @@ private:
     void make_irradiance_map();  // the map and its stage, over the global map's current buffers
     bool build_irradiance();     // its points from the global map, then its grid
     Image gather_view(const Image& base);
+    uint32_t gather_chunks() const;  // final_gather's chunks of a pixel's rays (cl/integrators/accurate.h)
     bool one_bounce_;
     // the family's parameters (accurate.cpp's table), read once; the map's are pm_accurate's only
     uint32_t rays_ = 64, sampling_ = 0;        // final_gather_rays; gather_sampling as GATHER_*
@@ -48,6 +49,9 @@ private:
     uint32_t caustic_photons_ = 0, irradiance_stride_ = 4;
     std::unique_ptr<PhotonMap> caustic_, irradiance_;
     Stage caustic_estimate_, irradiance_stage_;
+    uint32_t gather_chunks_ = 1;
+    std::unique_ptr<Buffer> gather_partial_;  // the chunks' shares, with gather_chunks_ > 1
+    Stage gather_sum_;                        // final_gather_sum, with gather_chunks_ > 1
     ChunkedLaunch caustic_chunks_, irradiance_chunks_;
 };
 

@@ -86,10 +86,11 @@ Stage PhotonMapper::density_estimate(PhotonMap& m) {
     return st;
 }
 
-bool PhotonMapper::estimate_step() {
+bool PhotonMapper::estimate_step(size_t items, Stage* then) {
     if (gather_sample_slot_ >= 0 && estimate_chunks_.at_start())
         estimate_.set_u32(gather_sample_slot_, (uint32_t)sampler_->sample_index());
-    if (!estimate_chunks_.step(pixels())) return false;
+    if (!estimate_chunks_.step(items ? items : pixels())) return false;
+    if (then) then->launch(pixels());
     sampler_->end_chunk();
     return true;
 }

@@ -92,8 +92,9 @@ protected:
     size_t pixels() const { return (size_t)ctx_.settings.width * ctx_.settings.height; }
     // hit_point_estimate over one map at every hit point of a pixel (up to estimate_slots_)
     Stage density_estimate(PhotonMap& map);
-    // one chunk of estimate_ over the pixels; the sample ends with its last chunk
-    bool estimate_step();
+    // one chunk of estimate_ over `items` (0: the pixels); once all are launched, `then` (a
+    // stage over the pixels, if any) and the end of the sample
+    bool estimate_step(size_t items = 0, Stage* then = nullptr);
     // The map's lines of the summary: paths, stored photons, structure, overflow.
     static void describe_map(const char* what, const PhotonMap& map, std::vector<std::string>& out);
     std::vector<HitPointHost> first_hit_points() const;
