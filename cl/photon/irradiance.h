@@ -26,27 +26,43 @@ CS_INLINE int irradiance_chosen(float3 p, uint32_t stride) {
     return stride <= 1u || h % stride == 0u;
 }
 
-/* Items: the global map's stored photons. g_points: its unsorted points (w: the packed normal,
-   trace.h). The chosen ones go to points/payload (x: radiance / the irradiance map's flux_scale
-   in rgb9e5; y: the packed normal), their count to counters[0]. */
-CS_KERNEL photon_irradiance(PHOTON_MAP_PARAMS(g), CS_GLOBAL const float4 *g_points, CS_GLOBAL float4 *points, CS_GLOBAL uint2 *payload,
-                            CS_GLOBAL uint32_t *counters, uint32_t stride, uint32_t capacity, float inv_scale, STAGE_RANGE) {
+/* The precomputed points are made in two stages with the same parameters. photon_irradiance_pick
+   (items: the global map's stored photons; g_points its unsorted points, w the packed normal,
+   trace.h) gives each chosen photon a slot of the irradiance map, its index in payload[slot].x,
+   their count in counters[0]. photon_irradiance (items: the irradiance map's slots) then runs a
+   k-nearest estimate for each: a warp of chosen photons, where one stage over every photon left
+   all but one thread in irradiance_stride of a warp idle while the others searched.
+   photon_irradiance writes points (radiance / the irradiance map's flux_scale in rgb9e5, payload
+   x; the packed normal, payload y). */
+CS_KERNEL photon_irradiance_pick(PHOTON_MAP_PARAMS(g), CS_GLOBAL const float4 *g_points, CS_GLOBAL float4 *points,
+                                 CS_GLOBAL uint2 *payload, CS_GLOBAL uint32_t *counters, uint32_t stride, uint32_t capacity,
+                                 float inv_scale, STAGE_RANGE) {
     STAGE_ITEM(i);
-    PhotonMapRefs gm = PHOTON_MAP_REFS(g);
-    KNN_HEAP_STORAGE(gm)
-    if (i >= point_count(gm.counters, gm.info.capacity)) return;
-    float4 p = g_points[i];
-    if (!irradiance_chosen(f3(p), stride)) return;
-    uint32_t nbits = cs_as_uint(p.w) & 0xffffu;
-    float3 n = unpack_direction(nbits);
-    uint32_t found;
-    /* for albedo 1; with MAP_FLUX_OUTGOING the stored flux has the albedo in it already */
-    float3 L = photon_radiance(gm, f3(p), n, f3s(1.0f), &found) * inv_scale;
+    if (i >= point_count(g_counters, g_info->capacity)) return;
+    if (!irradiance_chosen(f3(g_points[i]), stride)) return;
     uint32_t slot = atomic_inc_u32(counters);
     if (slot >= capacity) {
         atomic_inc_u32(counters + 1);
         return;
     }
+    uint2 pick;
+    pick.x = i;
+    pick.y = 0u;
+    payload[slot] = pick;
+}
+
+CS_KERNEL photon_irradiance(PHOTON_MAP_PARAMS(g), CS_GLOBAL const float4 *g_points, CS_GLOBAL float4 *points, CS_GLOBAL uint2 *payload,
+                            CS_GLOBAL uint32_t *counters, uint32_t stride, uint32_t capacity, float inv_scale, STAGE_RANGE) {
+    STAGE_ITEM(slot);
+    PhotonMapRefs gm = PHOTON_MAP_REFS(g);
+    KNN_HEAP_STORAGE(gm)
+    if (slot >= point_count(counters, capacity)) return;
+    float4 p = g_points[payload[slot].x];
+    uint32_t nbits = cs_as_uint(p.w) & 0xffffu;
+    float3 n = unpack_direction(nbits);
+    uint32_t found;
+    /* for albedo 1; with MAP_FLUX_OUTGOING the stored flux has the albedo in it already */
+    float3 L = photon_radiance(gm, f3(p), n, f3s(1.0f), &found) * inv_scale;
     points[slot] = MAKE_FLOAT4(p.x, p.y, p.z, 0.0f);
     uint2 pl;
     pl.x = pack_rgb9e5(L);

@@ -164,22 +164,33 @@ void AccurateIntegrator::make_irradiance_map() {
     m.flux_scale = area > 0 ? map_->emission().flux_scale * paths / (CS_PI * area) * CS_INV_PI : 1.0;
     if (!(m.flux_scale > 0) || !std::isfinite(m.flux_scale)) m.flux_scale = 1.0;
     irradiance_ = std::make_unique<PhotonMap>(ctx_, *program_, m);
-    irradiance_stage_ = Stage(*program_, "photon_irradiance");
-    map_->bind_lookup(irradiance_stage_);
-    map_->bind_point_positions(irradiance_stage_);  // unsorted: their w holds the normals
-    irradiance_->bind_points(irradiance_stage_);
-    irradiance_stage_.u32((uint32_t)stride);
-    irradiance_stage_.u32(m.capacity);
-    irradiance_stage_.f32((float)(1.0 / m.flux_scale));
+    // the chosen photons' slots, then their estimates (the kernels' parameters are the same)
+    for (Stage* st : {&irradiance_pick_, &irradiance_stage_}) {
+        *st = Stage(*program_, st == &irradiance_pick_ ? "photon_irradiance_pick" : "photon_irradiance");
+        map_->bind_lookup(*st);
+        map_->bind_point_positions(*st);  // unsorted: their w holds the normals
+        irradiance_->bind_points(*st);
+        st->u32((uint32_t)stride);
+        st->u32(m.capacity);
+        st->f32((float)(1.0 / m.flux_scale));
+    }
+    irradiance_pick_chunks_ = ChunkedLaunch(irradiance_pick_, ctx_.launch_policy());
+    irradiance_pick_chunks_.warm_up(map_->capacity());  // build_irradiance()'s launches
     irradiance_chunks_ = ChunkedLaunch(irradiance_stage_, ctx_.launch_policy());
-    irradiance_chunks_.warm_up(map_->capacity());  // build_irradiance()'s launches
+    irradiance_chunks_.warm_up(m.capacity);
+    irradiance_picked_ = false;
 }
 
-// The irradiance at one stored photon in irradiance_stride, in chunks of the global map's
-// photons, then its grid.
+// The precomputed points: one stored photon in irradiance_stride picked, in chunks of the global
+// map's photons; their irradiance, in chunks of the picks; then their grid.
 bool AccurateIntegrator::build_irradiance() {
-    if (irradiance_chunks_.at_start()) irradiance_->reset();
-    if (!irradiance_chunks_.step(map_->capacity())) return false;
+    if (!irradiance_picked_) {
+        if (irradiance_pick_chunks_.at_start()) irradiance_->reset();
+        if (!irradiance_pick_chunks_.step(map_->capacity())) return false;
+        irradiance_picked_ = true;
+    }
+    if (!irradiance_chunks_.step(irradiance_->capacity())) return false;
+    irradiance_picked_ = false;
     return irradiance_->build_grid();
 }
 
@@ -254,7 +265,11 @@ void AccurateIntegrator::after_refit(bool rebind, bool retrace) {
 
 void AccurateIntegrator::on_reset(ResetScope scope) {
     caustic_chunks_.rewind();
-    if (scope == ResetScope::Scene) irradiance_chunks_.rewind();
+    if (scope == ResetScope::Scene) {
+        irradiance_pick_chunks_.rewind();
+        irradiance_chunks_.rewind();
+        irradiance_picked_ = false;
+    }
 }
 
 void AccurateIntegrator::map_lines(std::vector<std::string>& out) const {

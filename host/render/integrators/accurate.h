@@ -48,11 +48,12 @@ private:
     bool precomputed_ = true, debug_caustic_ = false, caustic_projection_ = true;  // gather_lookup, debug_map
     uint32_t caustic_photons_ = 0, irradiance_stride_ = 4;
     std::unique_ptr<PhotonMap> caustic_, irradiance_;
-    Stage caustic_estimate_, irradiance_stage_;
+    Stage caustic_estimate_, irradiance_pick_, irradiance_stage_;
     uint32_t gather_chunks_ = 1;
     std::unique_ptr<Buffer> gather_partial_;  // the chunks' shares, with gather_chunks_ > 1
     Stage gather_sum_;                        // final_gather_sum, with gather_chunks_ > 1
-    ChunkedLaunch caustic_chunks_, irradiance_chunks_;
+    ChunkedLaunch caustic_chunks_, irradiance_pick_chunks_, irradiance_chunks_;
+    bool irradiance_picked_ = false;  // build_irradiance() is past its picks
 };
 
 }  // namespace caustic
