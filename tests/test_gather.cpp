@@ -331,28 +331,31 @@ TEST_CASE("precomputed irradiance keeps the gather's accuracy (cornell-box)", "[
 
 TEST_CASE("a pixel's gather rays in chunks give the image of one item a pixel, up to rounding", "[photon][render]") {
     // final_gather with chunks > 1 (cl/integrators/accurate.h, CAUSTIC_GATHER_CHUNKS): the same
-    // rays, their shares summed in chunk order by final_gather_sum; a GPU's default. Glass gives
-    // pixels several hit points; 64 chunks of 16 rays clamp to one ray a chunk.
+    // rays, their shares summed in chunk order by final_gather_sum. Glass gives pixels several
+    // hit points; 64 chunks of 16 rays clamp to one ray a chunk.
     Scene s = load_scene(test_source_dir() + "/scenes/cornell-spheres.xml");
     struct Case { const char* algo; const char* sampling; };
     for (Case c : {Case{"pm_accurate", "random"}, Case{"pm_accurate", "stratified"}, Case{"fg1", "random"}}) {
         RenderSettings g = gather_settings(c.algo, 24, 2, c.algo[0] == 'p' ? 20000 : 0, 16);
         g.params["gather_sampling"] = c.sampling;
         auto with_chunks = [&](const char* n) {
+            struct Unset { ~Unset() { unsetenv("CAUSTIC_GATHER_CHUNKS"); } } unset;  // also if the render throws
             setenv("CAUSTIC_GATHER_CHUNKS", n, 1);
-            Image img = render_image(test_device(), s, g);
-            unsetenv("CAUSTIC_GATHER_CHUNKS");
-            return img;
+            return render_image(test_device(), s, g);
         };
         Image one = with_chunks("1"), three = with_chunks("3"), each_ray = with_chunks("64");
         for (const Image* img : {&three, &each_ray}) {
             double worst = 0, top = 0;
+            size_t moved = 0;  // pixels whose rounding differs: the chunks did run
             for (size_t i = 0; i < one.rgb.size(); ++i) {
                 worst = std::max(worst, (double)std::fabs(img->rgb[i] - one.rgb[i]));
                 top = std::max(top, (double)std::fabs(one.rgb[i]));
+                moved += img->rgb[i] != one.rgb[i];
             }
-            INFO(c.algo << ", " << c.sampling << ": largest difference " << worst << " of values up to " << top);
+            INFO(c.algo << ", " << c.sampling << ": largest difference " << worst << " of values up to " << top << ", "
+                        << moved << " values moved");
             CHECK(top > 0.0);
+            CHECK(moved > 0);
             CHECK(worst <= 1e-5 * top);
         }
     }

@@ -27,8 +27,8 @@
    its pixel's rays and adds them to out[pixel]; with more, chunk c takes rays c x gather_rays /
    chunks onwards at every hit point and writes its share to partial[item], which
    final_gather_sum adds up in chunk order: a GPU gets more, shorter items to spread over its
-   cores (a pixel seen through glass has up to four hit points), and the image is the same every
-   run. */
+   cores (a pixel seen through glass has up to max_hit_points_per_pixel hit points), and the
+   image is the same every run, the one chunk's up to rounding. */
 CS_INLINE void final_gather_pixel(SceneRefs sr, SceneInfo sc, PhotonMapRefs gm, PhotonMapRefs im, CS_GLOBAL const HitPoint *points,
                                   CS_GLOBAL const uint32_t *point_count, CS_GLOBAL float4 *out, CS_GLOBAL float4 *partial,
                                   CS_GLOBAL uint64_t *ray_count, uint32_t item, uint32_t chunks, uint32_t sample, uint32_t seed,

@@ -26,14 +26,15 @@ CS_INLINE int irradiance_chosen(float3 p, uint32_t stride) {
     return stride <= 1u || h % stride == 0u;
 }
 
-/* The precomputed points are made in two stages with the same parameters. photon_irradiance_pick
-   (items: the global map's stored photons; g_points its unsorted points, w the packed normal,
-   trace.h) gives each chosen photon a slot of the irradiance map, its index in payload[slot].x,
-   their count in counters[0]. photon_irradiance (items: the irradiance map's slots) then runs a
-   k-nearest estimate for each: a warp of chosen photons, where one stage over every photon left
-   all but one thread in irradiance_stride of a warp idle while the others searched.
-   photon_irradiance writes points (radiance / the irradiance map's flux_scale in rgb9e5, payload
-   x; the packed normal, payload y). */
+/* The precomputed points are made in two stages with the same parameters, once each a frame.
+   photon_irradiance_pick (items: the global map's stored photons; g_points its unsorted points,
+   w the packed normal, trace.h) gives each chosen photon a slot of the irradiance map, its index
+   in payload[slot].x, their count in counters[0]. photon_irradiance (items: the irradiance map's
+   slots) then runs a k-nearest estimate for each, so that a warp searches for chosen photons
+   only (over every photon, all but about one thread in irradiance_stride of a warp waited while
+   the others searched). It writes each slot's position to points and replaces its payload with
+   x: the radiance / the irradiance map's flux_scale in rgb9e5, y: the packed normal; so it runs
+   once after each pick (it checks the index it reads, never trusts it). */
 CS_KERNEL photon_irradiance_pick(PHOTON_MAP_PARAMS(g), CS_GLOBAL const float4 *g_points, CS_GLOBAL float4 *points,
                                  CS_GLOBAL uint2 *payload, CS_GLOBAL uint32_t *counters, uint32_t stride, uint32_t capacity,
                                  float inv_scale, STAGE_RANGE) {
@@ -57,7 +58,9 @@ CS_KERNEL photon_irradiance(PHOTON_MAP_PARAMS(g), CS_GLOBAL const float4 *g_poin
     PhotonMapRefs gm = PHOTON_MAP_REFS(g);
     KNN_HEAP_STORAGE(gm)
     if (slot >= point_count(counters, capacity)) return;
-    float4 p = g_points[payload[slot].x];
+    uint32_t i = payload[slot].x;
+    if (i >= point_count(g_counters, g_info->capacity)) return;
+    float4 p = g_points[i];
     uint32_t nbits = cs_as_uint(p.w) & 0xffffu;
     float3 n = unpack_direction(nbits);
     uint32_t found;
@@ -99,7 +102,8 @@ CS_INLINE void irradiance_row(PhotonMapRefs im, float3 x, float3 n, int x0, int 
    whole by their distance in y and z, a row's cells within reach scanned as one range of
    points); -1 when there is none. A search of its own, not knn.h's: one candidate needs no heap,
    and the gather kernel that runs it per ray stays small. It visits the points a cell-by-cell
-   search would, in the same order, past cells that could hold no nearer point: the same point. */
+   search would, in the same order, past cells that could hold no nearer point: the same point
+   (up to rounding in the cells' distances at the bound). */
 CS_INLINE int irradiance_nearest(PhotonMapRefs im, float3 x, float3 n) {
     PhotonMapInfo g = im.info;
     GridRings gr = grid_rings(g, x);

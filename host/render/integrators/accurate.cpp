@@ -188,6 +188,7 @@ bool AccurateIntegrator::build_irradiance() {
         if (irradiance_pick_chunks_.at_start()) irradiance_->reset();
         if (!irradiance_pick_chunks_.step(map_->capacity())) return false;
         irradiance_picked_ = true;
+        return false;  // one chunk a call: the estimates next time
     }
     if (!irradiance_chunks_.step(irradiance_->capacity())) return false;
     irradiance_picked_ = false;
@@ -227,16 +228,18 @@ void AccurateIntegrator::bind_estimate() {
     }
 }
 
-// On a GPU each pixel's gather rays may go in GPU_GATHER_CHUNKS items, so that a frame has more,
-// shorter items than the pixels; on a CPU, whose few threads a pixel an item keeps busy, one.
-// Importance sampling builds its histogram once a hit point, so its rays stay in one item.
-// CAUSTIC_GATHER_CHUNKS sets the count (1 to 64), for measuring (docs/tuning.md).
+// How many items share a pixel's gather rays. On a GPU GPU_GATHER_CHUNKS, so that a frame can
+// have more, shorter items than pixels; on a CPU one: its few threads are kept busy by an item a
+// pixel. Importance sampling builds its histogram once a hit point, so its rays stay in one
+// item. CAUSTIC_GATHER_CHUNKS sets the count (1 to 64), for measuring (docs/tuning.md). At most
+// the rays, and as many as keep the chunks' shares within 256 MiB and the items under 2^31.
 uint32_t AccurateIntegrator::gather_chunks() const {
     constexpr uint32_t GPU_GATHER_CHUNKS = 1;  // not yet timed on a GPU
     if (sampling_ >= GATHER_IMPORTANCE) return 1;
     uint32_t n = ctx_.device.info().is_gpu ? GPU_GATHER_CHUNKS : 1;
     if (const char* e = std::getenv("CAUSTIC_GATHER_CHUNKS"); e && *e) n = (uint32_t)std::clamp(std::atoi(e), 1, 64);
-    return std::min(n, std::max(rays_, 1u));
+    size_t fit = std::max<size_t>(1, std::min<size_t>((size_t(256) << 20) / (pixels() * sizeof(float4)), (size_t(1) << 31) / pixels()));
+    return (uint32_t)std::min<size_t>({n, std::max(rays_, 1u), fit});
 }
 
 void AccurateIntegrator::add_build_steps() {

@@ -37,7 +37,7 @@ protected:
 
 private:
     PhotonMapSettings caustic_map_settings() const;
-    void make_irradiance_map();  // the map and its stage, over the global map's current buffers
+    void make_irradiance_map();  // the map and its two stages, over the global map's current buffers
     bool build_irradiance();     // its points from the global map, then its grid
     Image gather_view(const Image& base);
     uint32_t gather_chunks() const;  // final_gather's chunks of a pixel's rays (cl/integrators/accurate.h)
