@@ -234,7 +234,7 @@ void AccurateIntegrator::bind_estimate() {
 // item. CAUSTIC_GATHER_CHUNKS sets the count (1 to 64), for measuring (docs/tuning.md). At most
 // the rays, and as many as keep the chunks' shares within 256 MiB and the items under 2^31.
 uint32_t AccurateIntegrator::gather_chunks() const {
-    constexpr uint32_t GPU_GATHER_CHUNKS = 1;  // not yet timed on a GPU
+    constexpr uint32_t GPU_GATHER_CHUNKS = 16;  // the fastest of 1, 2, 4, 8, 16 on an H100
     if (sampling_ >= GATHER_IMPORTANCE) return 1;
     uint32_t n = ctx_.device.info().is_gpu ? GPU_GATHER_CHUNKS : 1;
     if (const char* e = std::getenv("CAUSTIC_GATHER_CHUNKS"); e && *e) n = (uint32_t)std::clamp(std::atoi(e), 1, 64);
