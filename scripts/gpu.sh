@@ -64,7 +64,9 @@
 # tables-ppm      CUDA         bench tables --algo ppm --tables 9,10,11 on S at 1024^2: seconds to each
 #                              tenth of 1e8 photons, passes of 1e7
 # tables-accurate CUDA         bench tables --algo pm_accurate --tables 10 --k 50 at 512^2 on TABLE_SCENES
-#                              (cornell-spheres cornell-box)
+#                              (cornell-spheres cornell-box), for each kernel variant in ACC_DEFS ("-": none;
+#                              through CAUSTIC_KERNEL_DEFINES, e.g. IRRADIANCE_BY_CELLS=1) and each gather
+#                              chunk count in ACC_CHUNKS ("-": the default; CAUSTIC_GATHER_CHUNKS), ROUNDS (1) times
 # sppm            CUDA, base*  sppm passes/s on S at 512^2, 262,144 photons a pass, 2,000 passes
 #                              (--stats-json): the defaults for caustic-base and caustic alternating,
 #                              ROUNDS (1) times; then caustic with structure=SPPM_STRUCTURES (hashgrid)
@@ -309,10 +311,14 @@ for step in "$@"; do
     run timeout "$(cap 300)" "$g/caustic" bench tables $S --algo ppm --backend cuda --tables 9,10,11 \
       --width 1024 --height 1024 --photons 10000000 --max-photons 100000000 --csv "$d/ppm-tables-1024.csv" ;;
   tables-accurate)
-    for s in ${TABLE_SCENES:-cornell-spheres cornell-box}; do
-      run timeout "$(cap 120)" "$g/caustic" bench tables scenes/$s.xml --algo pm_accurate --backend cuda --tables 10 --k 50 \
-        --csv "$d/table10-$s.csv"
-    done ;;
+    for r in $(seq "${ROUNDS:-1}"); do for v in ${ACC_DEFS:--}; do for c in ${ACC_CHUNKS:--}; do
+      for s in ${TABLE_SCENES:-cornell-spheres cornell-box}; do
+        defs=""; [ "$v" = - ] || defs=${v//,/ }
+        chunks=""; [ "$c" = - ] || chunks=$c
+        run env CAUSTIC_KERNEL_DEFINES="$defs" CAUSTIC_GATHER_CHUNKS="$chunks" timeout "$(cap 120)" "$g/caustic" bench tables \
+          scenes/$s.xml --algo pm_accurate --backend cuda --tables 10 --k 50 --csv "$d/table10-$s-$v-$c-$r.csv"
+      done
+    done; done; done ;;
   sppm)
     sppm=(render $S --algo sppm --backend cuda --width 512 --height 512 --photons 262144 --passes 2000 --quiet)
     for r in $(seq "${ROUNDS:-1}"); do for b in "${bins[@]}"; do

@@ -104,7 +104,9 @@ TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[nvrtc][
             CHECK_NOTHROW(nvrtc_compile(kernel_program_source(Dialect::CUDA, program), "compute_90", feature_defines(mask), syntax_only));
         }
     // the photon families' programs with the candidate heap in shared memory (cl/photon/knn.h):
-    // as a GPU takes it at k 24, its top levels alone at k 100, and refused past 48 KiB a block
+    // as a GPU takes it at k 24, its top levels alone at k 100 (with, in the same build, the
+    // precomputed irradiance looked up cell by cell: its variant to time, cl/photon/irradiance.h),
+    // and refused past 48 KiB a block
     for (const char* program : {"cl/programs/photon_map.cl", "cl/programs/accurate.cl"}) {
         INFO(program);
         auto with = [&](std::vector<std::string> heap) {
@@ -115,7 +117,8 @@ TEST_CASE("the kernel program compiles through NVRTC (no GPU needed)", "[nvrtc][
         CHECK_NOTHROW(nvrtc_compile(kernel_program_source(Dialect::CUDA, program), "compute_90",
                                     with({"KNN_MAX_K=24", "KNN_GROUP=128", "KNN_SHARED_HEAP=2"}), syntax_only));
         CHECK_NOTHROW(nvrtc_compile(kernel_program_source(Dialect::CUDA, program), "compute_90",
-                                    with({"KNN_MAX_K=100", "KNN_GROUP=128", "KNN_SHARED_HEAP=1", "KNN_SHARED_TOP=21"}), syntax_only));
+                                    with({"KNN_MAX_K=100", "KNN_GROUP=128", "KNN_SHARED_HEAP=1", "KNN_SHARED_TOP=21", "IRRADIANCE_BY_CELLS=1"}),
+                                    syntax_only));
         CHECK_THROWS(nvrtc_compile(kernel_program_source(Dialect::CUDA, program), "compute_90",
                                    with({"KNN_MAX_K=64", "KNN_GROUP=128", "KNN_SHARED_HEAP=2"}), syntax_only));
     }

@@ -104,7 +104,7 @@ CS_INLINE void irradiance_row(PhotonMapRefs im, float3 x, float3 n, int x0, int 
    and the gather kernel that runs it per ray stays small. It visits the points a cell-by-cell
    search would, in the same order, past cells that could hold no nearer point: the same point
    (up to rounding in the cells' distances at the bound). */
-CS_INLINE int irradiance_nearest(PhotonMapRefs im, float3 x, float3 n) {
+CS_INLINE int irradiance_nearest_by_rows(PhotonMapRefs im, float3 x, float3 n) {
     PhotonMapInfo g = im.info;
     GridRings gr = grid_rings(g, x);
     int cx = gr.cx, cy = gr.cy, cz = gr.cz;
@@ -132,6 +132,55 @@ CS_INLINE int irradiance_nearest(PhotonMapRefs im, float3 x, float3 n) {
         if (reach * reach >= best) break;
     }
     return found;
+}
+
+/* The same search cell by cell: every cell of ring r in turn, skipped when its box is as far as
+   the best point so far. Kept beside the rows to time the two against each other on a GPU
+   (IRRADIANCE_BY_CELLS=1 through CAUSTIC_KERNEL_DEFINES): with one gather chunk a pixel the
+   gather kernel with the rows was 13% slower on an H100, the rows or the chunks' bookkeeping
+   (docs/benchmarks.md, "Final gathering"). */
+CS_INLINE int irradiance_nearest_by_cells(PhotonMapRefs im, float3 x, float3 n) {
+    PhotonMapInfo g = im.info;
+    GridRings gr = grid_rings(g, x);
+    int cx = gr.cx, cy = gr.cy, cz = gr.cz, rmax = gr.rmax;
+    float inner = gr.inner;
+    float best = g.max_radius2;
+    int found = -1;
+    for (int r = 0; r <= rmax; ++r) {
+        for (int dz = -r; dz <= r; ++dz)
+            for (int dy = -r; dy <= r; ++dy)
+                for (int dx = -r; dx <= r; ++dx) {
+                    if (i_max(abs(dx), i_max(abs(dy), abs(dz))) != r) continue;
+                    int ax = cx + dx, ay = cy + dy, az = cz + dz;
+                    if (ax < 0 || ay < 0 || az < 0 || ax >= (int)g.dim_x || ay >= (int)g.dim_y || az >= (int)g.dim_z) continue;
+                    if (cell_distance2(g, x, ax, ay, az) >= best) continue;
+                    uint32_t c = grid_cell_index(g, ax, ay, az);
+                    uint32_t end = im.cell_start[c + 1u];
+                    for (uint32_t j = im.cell_start[c]; j < end; ++j) {
+                        uint4 ph = im.photon_pos[j];
+                        float3 d = photon_record_position(ph) - x;
+                        float d2 = dot(d, d);
+                        if (d2 >= best || dot(unpack_direction_unnormalised(ph.w & 0xffffu), n) <= 0.0f) continue;
+                        best = d2;
+                        found = (int)j;
+                    }
+                }
+        float reach = (float)r * g.lo.w + inner;
+        if (reach * reach >= best) break;
+    }
+    return found;
+}
+
+#ifndef IRRADIANCE_BY_CELLS
+#define IRRADIANCE_BY_CELLS 0
+#endif
+/* The nearest precomputed point to x on its side of the surface, -1 when there is none. */
+CS_INLINE int irradiance_nearest(PhotonMapRefs im, float3 x, float3 n) {
+#if IRRADIANCE_BY_CELLS
+    return irradiance_nearest_by_cells(im, x, n);
+#else
+    return irradiance_nearest_by_rows(im, x, n);
+#endif
 }
 
 /* Radiance of a Lambertian surface of albedo rho at x (normal n on the viewer's side): the
