@@ -64,9 +64,10 @@
 # tables-ppm      CUDA         bench tables --algo ppm --tables 9,10,11 on S at 1024^2: seconds to each
 #                              tenth of 1e8 photons, passes of 1e7
 # tables-accurate CUDA         bench tables --algo pm_accurate --tables 10 --k 50 at 512^2 on TABLE_SCENES
-#                              (cornell-spheres cornell-box), for each kernel variant in ACC_DEFS ("-": none;
-#                              through CAUSTIC_KERNEL_DEFINES, e.g. IRRADIANCE_BY_CELLS=1) and each gather
-#                              chunk count in ACC_CHUNKS ("-": the default; CAUSTIC_GATHER_CHUNKS), ROUNDS (1) times
+#                              (cornell-spheres cornell-box), for each kernel variant in ACC_DEFS (-; "-": none,
+#                              through CAUSTIC_KERNEL_DEFINES, commas for spaces, e.g. IRRADIANCE_BY_CELLS=1) and
+#                              each gather chunk count in ACC_CHUNKS (-; "-": the default, else CAUSTIC_GATHER_CHUNKS),
+#                              ROUNDS (1) times -> table10-SCENE-defs_V-chunks_C-rR.csv
 # sppm            CUDA, base*  sppm passes/s on S at 512^2, 262,144 photons a pass, 2,000 passes
 #                              (--stats-json): the defaults for caustic-base and caustic alternating,
 #                              ROUNDS (1) times; then caustic with structure=SPPM_STRUCTURES (hashgrid)
@@ -316,7 +317,8 @@ for step in "$@"; do
         defs=""; [ "$v" = - ] || defs=${v//,/ }
         chunks=""; [ "$c" = - ] || chunks=$c
         run env CAUSTIC_KERNEL_DEFINES="$defs" CAUSTIC_GATHER_CHUNKS="$chunks" timeout "$(cap 120)" "$g/caustic" bench tables \
-          scenes/$s.xml --algo pm_accurate --backend cuda --tables 10 --k 50 --csv "$d/table10-$s-$v-$c-$r.csv"
+          scenes/$s.xml --algo pm_accurate --backend cuda --tables 10 --k 50 \
+          --csv "$d/table10-$s-defs_${v/#-/default}-chunks_${c/#-/default}-r$r.csv"
       done
     done; done; done ;;
   sppm)

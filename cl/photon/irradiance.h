@@ -137,8 +137,8 @@ CS_INLINE int irradiance_nearest_by_rows(PhotonMapRefs im, float3 x, float3 n) {
 /* The same search cell by cell: every cell of ring r in turn, skipped when its box is as far as
    the best point so far. Kept beside the rows to time the two against each other on a GPU
    (IRRADIANCE_BY_CELLS=1 through CAUSTIC_KERNEL_DEFINES): with one gather chunk a pixel the
-   gather kernel with the rows was 13% slower on an H100, the rows or the chunks' bookkeeping
-   (docs/benchmarks.md, "Final gathering"). */
+   gather kernel with the rows was 13% slower on an H100 than 149f360's by cells, the rows or the
+   chunks' bookkeeping (docs/benchmarks.md, "Final gathering"). */
 CS_INLINE int irradiance_nearest_by_cells(PhotonMapRefs im, float3 x, float3 n) {
     PhotonMapInfo g = im.info;
     GridRings gr = grid_rings(g, x);

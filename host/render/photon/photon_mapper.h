@@ -107,7 +107,7 @@ protected:
     std::unique_ptr<Buffer> no_map_;  // bound where a map is absent (never read there)
     std::unique_ptr<PixelSampler> sampler_;
     Stage eye_, estimate_;
-    ChunkedLaunch estimate_chunks_;  // the estimate in chunks of pixels
+    ChunkedLaunch estimate_chunks_;  // the estimate in chunks of its items (pixels; pm_accurate: pixels x gather chunks)
     int gather_sample_slot_ = -1;    // the estimate's sample argument, when it takes one
     uint32_t slots_ = 4;             // max_hit_points_per_pixel
     uint32_t estimate_slots_ = 1;    // hit points a pixel can have: slots_, 1 without specular surfaces
