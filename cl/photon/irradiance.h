@@ -79,12 +79,7 @@ CS_KERNEL photon_irradiance(PHOTON_MAP_PARAMS(g), CS_GLOBAL const float4 *g_poin
 CS_INLINE void irradiance_row(PhotonMapRefs im, float3 x, float3 n, int x0, int x1, int y, int z, float h2, float *best,
                               int *found) {
     PhotonMapInfo g = im.info;
-    float c = g.lo.w, rest = *best - h2, d;
-    x0 = i_max(x0, 0);
-    x1 = i_min(x1, (int)g.dim_x - 1);
-    for (; x0 <= x1; ++x0) { d = slab_distance(x.x, g.lo.x, c, x0); if (d * d < rest) break; }
-    for (; x1 >= x0; --x1) { d = slab_distance(x.x, g.lo.x, c, x1); if (d * d < rest) break; }
-    if (x0 > x1) return;
+    if (!grid_row_reach(g, x.x, *best - h2, &x0, &x1)) return;
     uint32_t row = grid_cell_index(g, 0, y, z);
     uint32_t end = im.cell_start[row + (uint32_t)x1 + 1u];
     for (uint32_t j = im.cell_start[row + (uint32_t)x0]; j < end; ++j) {

@@ -304,16 +304,24 @@ CS_INLINE float cell_distance2(PhotonMapInfo g, float3 x, int cx, int cy, int cz
     return dx * dx + dy * dy + dz * dz;
 }
 
+/* Cells *x0 .. *x1 of a grid row along x, clipped to the grid and trimmed at both ends to those
+   whose x distance from the query's x squared is under rest (the bound less the row's squared
+   distance in y and z): the cells between the ends are nearer still. 0 when none is left. */
+CS_INLINE int grid_row_reach(PhotonMapInfo g, float x, float rest, int *x0, int *x1) {
+    float c = g.lo.w, d;
+    int a = i_max(*x0, 0), b = i_min(*x1, (int)g.dim_x - 1);
+    for (; a <= b; ++a) { d = slab_distance(x, g.lo.x, c, a); if (d * d < rest) break; }
+    for (; b >= a; --b) { d = slab_distance(x, g.lo.x, c, b); if (d * d < rest) break; }
+    *x0 = a;
+    *x1 = b;
+    return a <= b;
+}
+
 /* Cells x0 .. x1 of the row (y, z) along x, h2 the row's squared distance in y and z: those of
    them within the bound lie next to each other, and so do their photons, scanned as one range. */
 CS_INLINE void knn_row(PhotonMapRefs pm, Knn *q, float3 x, float3 n, int x0, int x1, int y, int z, float h2) {
     PhotonMapInfo g = pm.info;
-    float c = g.lo.w, rest = knn_bound(q) - h2, d;
-    x0 = i_max(x0, 0);
-    x1 = i_min(x1, (int)g.dim_x - 1);
-    for (; x0 <= x1; ++x0) { d = slab_distance(x.x, g.lo.x, c, x0); if (d * d < rest) break; }
-    for (; x1 >= x0; --x1) { d = slab_distance(x.x, g.lo.x, c, x1); if (d * d < rest) break; }
-    if (x0 > x1) return;
+    if (!grid_row_reach(g, x.x, knn_bound(q) - h2, &x0, &x1)) return;
     uint32_t row = grid_cell_index(g, 0, y, z);
     knn_scan(pm, q, x, n, pm.cell_start[row + (uint32_t)x0], pm.cell_start[row + (uint32_t)x1 + 1u]);
 }
